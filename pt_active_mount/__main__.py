@@ -1,0 +1,7 @@
+"""``python -m pt_active_mount``: the same as the ``pt-active-mount`` command."""
+
+import sys
+
+from .cli import main
+
+sys.exit(main())

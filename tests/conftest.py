@@ -1,0 +1,120 @@
+"""Shared test helpers: random valid systems and eigenvalue matching."""
+
+import numpy as np
+import pytest
+from scipy.optimize import linear_sum_assignment
+
+import pt_active_mount as pam
+
+
+def match_eigenvalues(a, b):
+    """Largest relative distance between two eigenvalue sets, optimally paired."""
+    a, b = np.asarray(a), np.asarray(b)
+    assert a.shape == b.shape, (a.shape, b.shape)
+    distance = np.abs(a[:, None] - b[None, :])
+    rows, cols = linear_sum_assignment(distance)
+    return float(np.max(distance[rows, cols] / np.abs(a[rows])))
+
+
+def random_inertia(rng):
+    """A physical inertia tensor with products of inertia (from point masses)."""
+    points = rng.normal(scale=0.2, size=(12, 3))
+    masses = rng.uniform(1.0, 10.0, size=12)
+    tensor = sum(m * (p @ p * np.eye(3) - np.outer(p, p)) for m, p in zip(masses, points))
+    return masses.sum(), tensor
+
+
+def random_element(rng, allow_active=True, allow_high_order=True):
+    """A random valid element; ``allow_high_order=False`` keeps every K_TP(s) within 2/2."""
+    kinds = ["rubber", "hydraulic", "coefficients", "rational2"]
+    if allow_high_order:
+        kinds.append("rational3")
+    if allow_active:
+        kinds += ["active", "active-coefficients", "parallel"]
+    kind = kinds[rng.integers(len(kinds))]
+    k = rng.uniform(5e4, 5e5)
+    c = rng.uniform(10.0, 500.0)
+    if kind == "rubber":
+        return pam.Rubber(k, c)
+    physical = dict(k_r=k, A_r=rng.uniform(2e-3, 6e-3), C_1=rng.uniform(1e-11, 5e-11),
+                    C_2=rng.uniform(2e-10, 8e-10), I_i=rng.uniform(1e6, 5e6),
+                    R_i=rng.uniform(5e7, 5e8))
+    if allow_high_order:
+        physical.update(c_r=rng.choice([0.0, c]), m_r=rng.choice([0.0, rng.uniform(0.05, 0.5)]))
+    if kind == "hydraulic":
+        return pam.Hydraulic(**physical)
+    if kind == "active":
+        return pam.ActiveHydraulic(A_A=rng.uniform(1e-3, 3e-3), **physical)
+    # the coefficient forms from physical parameters, so that they stay passive
+    alpha, beta = pam.Hydraulic(**physical).alpha_beta
+    rubber = {key: physical[key] for key in ("k_r", "c_r", "m_r") if key in physical}
+    if kind == "coefficients":
+        return pam.HydraulicCoefficients(alpha, beta, A_r=physical["A_r"], **rubber)
+    if kind == "active-coefficients":
+        return pam.ActiveHydraulicCoefficients(alpha, beta, A_r=physical["A_r"], A_A=1.6e-3,
+                                               **rubber)
+    pole = rng.uniform(50.0, 400.0)
+    if kind == "rational2":  # k (1 + s/z1)(1 + s/z2) / ((1 + s/p)(1 + s / 2p))
+        zeros = pole * rng.uniform(0.3, 0.9, size=2)
+        num = k * np.poly(-zeros) / np.prod(zeros)
+        den = np.poly([-pole, -2 * pole]) / (2 * pole * pole)
+        return pam.Rational(tuple(num), tuple(den))
+    if kind == "rational3":  # numerator order 3 over denominator order 3
+        zeros = pole * rng.uniform(0.3, 0.9, size=3)
+        poles = pole * np.array([1.0, 1.7, 2.9])
+        num = k * np.poly(-zeros) / np.prod(zeros)
+        den = np.poly(-poles) / np.prod(poles)
+        return pam.Rational(tuple(num), tuple(den))
+    passive = pam.Rubber(k, c)
+    return pam.ParallelActive(passive, (rng.uniform(1e4, 1e5),), (1.0 / pole, 1.0))
+
+
+def random_system(seed, allow_high_order=True, mounts=None):
+    """A random but valid system: 3 to 5 mounts around the CG, arbitrary orientations."""
+    rng = np.random.default_rng(seed)
+    mass, inertia = random_inertia(rng)
+    count = mounts or int(rng.integers(3, 6))
+    result = []
+    for i in range(count):
+        angle = 2 * np.pi * i / count + rng.uniform(-0.3, 0.3)
+        location = (0.35 * np.cos(angle), 0.25 * np.sin(angle), rng.uniform(-0.15, 0.05))
+        elements = {}
+        active_used = False
+        for axis in pam.AXES:
+            if axis != "z" and rng.random() < 0.15:
+                continue
+            if axis != "z" and rng.random() < 0.7:
+                elements[axis] = pam.Rubber(rng.uniform(5e4, 2e5), rng.uniform(10.0, 100.0))
+                continue
+            element = random_element(rng, allow_active=not active_used,
+                                     allow_high_order=allow_high_order)
+            active_used |= element.is_active
+            elements[axis] = element
+        result.append(pam.Mount(f"m{i + 1}", location, angles_deg=rng.uniform(-40, 40, 3),
+                                **elements))
+    axis = rng.normal(size=3)
+    return pam.MountingSystem(pam.RigidBody(mass, inertia), result,
+                              crank_axis=axis / np.linalg.norm(axis), name=f"random-{seed}")
+
+
+@pytest.fixture(params=pam.example_names())
+def paper_system(request):
+    return pam.example(request.param)
+
+
+def actuator_only_poles(system):
+    """Poles of actuator paths that do not share the passive path's states.
+
+    The extended form of Eq. (27) holds the passive dynamics only; the state
+    space also holds these poles (driven by x_A alone).
+    """
+    poles = []
+    for mount in system.mounts:
+        for element in mount.elements:
+            if element is not None and element.is_active:
+                den_p = np.asarray(element.denominator)
+                den_a = np.asarray(element.actuator_denominator)
+                if len(den_p) == len(den_a) and np.allclose(den_p / den_p[0], den_a / den_a[0]):
+                    continue
+                poles += list(np.roots(den_a))
+    return np.array(poles, dtype=complex)

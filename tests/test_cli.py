@@ -1,0 +1,90 @@
+"""The command line: the modes contract, TOML output, one-line errors with status 2."""
+
+import io
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import pt_active_mount as pam
+from pt_active_mount.cli import main
+
+
+def run(*argv):
+    out = io.StringIO()
+    status = main(list(argv), out=out)
+    return status, out.getvalue()
+
+
+def test_modes_json_contract():
+    status, text = run("modes", "park-singh-active", "--json")
+    assert status == 0
+    document = json.loads(text)
+    assert list(document) == ["system", "modes"] and document["system"] == "park-singh-active"
+    modes = document["modes"]
+    assert len(modes) == 7
+    for mode in modes:
+        assert list(mode) == ["frequency_hz", "damping_ratio", "kind", "dominant",
+                              "kinetic_energy"]
+        assert isinstance(mode["frequency_hz"], float) and isinstance(mode["damping_ratio"], float)
+        assert mode["kind"] in ("body", "mount")
+        assert set(mode["dominant"]) <= set(pam.DOF_NAMES) and mode["dominant"]
+        assert list(mode["kinetic_energy"]) == list(pam.DOF_NAMES)
+        assert sum(mode["kinetic_energy"].values()) == pytest.approx(1.0, abs=1e-12)
+    frequencies = [m["frequency_hz"] for m in modes]
+    assert frequencies == sorted(frequencies)
+    np.testing.assert_allclose(frequencies, pam.example("park-singh-active").modes().frequencies_hz)
+    assert [m["kind"] for m in modes].count("mount") == 1
+
+
+def test_modes_table_and_real_modes():
+    status, text = run("modes", "park-singh-passive")
+    assert status == 0 and "6 modes (complex eigensolution" in text and "zeta [%]" in text
+    status, text = run("modes", "park-singh-passive", "--real", "--frequency", "20", "--json")
+    document = json.loads(text)
+    assert all(m["kind"] == "body" and m["damping_ratio"] == 0.0 for m in document["modes"])
+
+
+def test_examples_and_example_round_trip(tmp_path):
+    status, text = run("examples")
+    assert status == 0 and all(name in text for name in pam.example_names())
+    status, text = run("example", "park-singh-coupled")
+    path = tmp_path / "coupled.toml"
+    path.write_text(text)
+    assert pam.load(path) == pam.example("park-singh-coupled")
+    status, text = run("modes", str(path), "--json")
+    assert status == 0 and json.loads(text)["system"] == "park-singh-coupled"
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["modes", "nowhere.toml"], "SYSTEM = 'nowhere.toml': neither a built-in example"),
+    (["example", "park-singh"], "NAME = 'park-singh': unknown"),
+    (["modes", "park-singh-active", "--frequency", "10"], "use it with --real"),
+    (["modes", "park-singh-active", "--real", "--frequency", "ten"], "invalid float value"),
+    (["modes", "park-singh-active", "--real", "--frequency", "-5"], "must be >= 0"),
+    (["launch"], "invalid choice"),
+    ([], "the following arguments are required"),
+])
+def test_bad_input_is_one_line_on_stderr_and_status_2(argv, message, capsys):
+    status, text = run(*argv)
+    err = capsys.readouterr().err
+    assert status == 2 and text == ""
+    assert err.count("\n") == 1 and err.startswith("pt-active-mount: error: ")
+    assert message in err
+
+
+def test_bad_file_reports_the_key(tmp_path, capsys):
+    path = tmp_path / "bad.toml"
+    path.write_text(pam.dumps(pam.example("park-singh-passive")).replace(
+        "k = 280000.0", 'k = "280 N"', 1))
+    status, _ = run("modes", str(path))
+    err = capsys.readouterr().err
+    assert status == 2 and "mount[0] (m1).z.k = '280 N'" in err and err.count("\n") == 1
+
+
+def test_module_entry_point_runs():
+    result = subprocess.run([sys.executable, "-m", "pt_active_mount", "examples"],
+                            capture_output=True, text=True, check=False)
+    assert result.returncode == 0 and "park-singh-active" in result.stdout

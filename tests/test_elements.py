@@ -1,0 +1,149 @@
+"""Mount elements: transfer functions, the Eq. (7)-(10) derivation, validation."""
+
+import re
+
+import control
+import numpy as np
+import pytest
+
+import pt_active_mount as pam
+
+PHYSICAL = dict(k_r=2.1e5, A_r=4.5e-3, C_1=3e-11, C_2=6e-10, I_i=2.5e6, R_i=2e8)
+PAPER = dict(alpha=(16.2, 103.0, 2590.0), beta=(2.12e-7, 1.36e-6, 8.18e-4), A_r=4123e-6,
+             k_r=127.4e3)
+FREQUENCIES = 2j * np.pi * np.array([0.0, 0.5, 3.0, 9.9, 27.0, 120.0])
+
+
+def direct_solution(s, X, X_A, k_r, A_r, C_1, C_2, I_i, R_i, A_A=0.0, c_r=0.0, m_r=0.0):
+    """Solve Eqs. (7)-(10) in the Laplace domain for F, p1, p2, q_i at one s."""
+    # unknowns [F, P1, P2, Q]
+    matrix = np.array([
+        [1.0, -A_r, 0.0, 0.0],              # (7): F - A_r P1 = (m_r s^2 + c_r s + k_r) X
+        [0.0, C_1 * s, 0.0, 1.0],           # (8): C_1 s P1 + Q = A_r s X - A_A s X_A
+        [0.0, 0.0, -C_2 * s, 1.0],          # (9): Q - C_2 s P2 = 0
+        [0.0, 1.0, -1.0, -(I_i * s + R_i)],  # (10): P1 - P2 - (I_i s + R_i) Q = 0
+    ], dtype=complex)
+    rhs = np.array([(m_r * s**2 + c_r * s + k_r) * X, A_r * s * X - A_A * s * X_A, 0.0, 0.0])
+    return np.linalg.solve(matrix, rhs)[0]
+
+
+@pytest.mark.parametrize("extra", [{}, {"c_r": 80.0}, {"m_r": 0.3, "c_r": 40.0}])
+def test_hydraulic_matches_direct_solution_of_eqs_7_to_10(extra):
+    element = pam.Hydraulic(**PHYSICAL, **extra)
+    s = FREQUENCIES[1:]
+    expected = [direct_solution(z, 1.0, 0.0, **PHYSICAL, **extra) for z in s]
+    np.testing.assert_allclose(element.dynamic_stiffness(s), expected, rtol=1e-12)
+
+
+@pytest.mark.parametrize("extra", [{}, {"c_r": 80.0, "m_r": 0.2}])
+def test_active_hydraulic_paths_match_direct_solution(extra):
+    element = pam.ActiveHydraulic(A_A=1.7e-3, **PHYSICAL, **extra)
+    s = FREQUENCIES[1:]
+    passive = [direct_solution(z, 1.0, 0.0, A_A=1.7e-3, **PHYSICAL, **extra) for z in s]
+    active = [direct_solution(z, 0.0, 1.0, A_A=1.7e-3, **PHYSICAL, **extra) for z in s]
+    np.testing.assert_allclose(element.dynamic_stiffness(s), passive, rtol=1e-12)
+    np.testing.assert_allclose(element.actuator_stiffness(s), active, rtol=1e-12)
+
+
+def test_printed_eq_11_differs_from_the_derivation():
+    """The printed alpha_0 = A_r^2 and beta_1 R_i are typos: they do not solve Eqs. (7)-(10)."""
+    p = PHYSICAL
+    alpha = (p["C_2"] * p["A_r"] * p["I_i"], p["C_2"] * p["A_r"] * p["R_i"], p["A_r"] ** 2)
+    beta = (p["I_i"] * p["C_1"] * p["C_2"], p["C_1"] * p["C_2"] * p["R_i"] * p["R_i"],
+            p["C_1"] + p["C_2"])
+    printed = pam.HydraulicCoefficients(alpha, beta, A_r=p["A_r"], k_r=p["k_r"])
+    s = FREQUENCIES[2]
+    exact = direct_solution(s, 1.0, 0.0, **PHYSICAL)
+    assert abs(printed.dynamic_stiffness(s) - exact) > 1e-3 * abs(exact)
+
+
+def test_coefficient_form_equals_physical_form():
+    physical = pam.ActiveHydraulic(A_A=1.7e-3, **PHYSICAL)
+    alpha, beta = physical.alpha_beta
+    coefficients = pam.ActiveHydraulicCoefficients(alpha, beta, A_r=PHYSICAL["A_r"], A_A=1.7e-3,
+                                                   k_r=PHYSICAL["k_r"])
+    np.testing.assert_allclose(coefficients.dynamic_stiffness(FREQUENCIES),
+                               physical.dynamic_stiffness(FREQUENCIES), rtol=1e-13)
+    np.testing.assert_allclose(coefficients.actuator_stiffness(FREQUENCIES),
+                               physical.actuator_stiffness(FREQUENCIES), rtol=1e-13)
+
+
+def test_paper_active_mount_static_values():
+    element = pam.ActiveHydraulicCoefficients(A_A=1662e-6, **PAPER)
+    # K_TP(0) = k_r + A_r alpha_0 / beta_0 and K_TA(0) = -A_A alpha_0 / beta_0
+    np.testing.assert_allclose(element.static_stiffness, 127.4e3 + 4123e-6 * 2590 / 8.18e-4)
+    np.testing.assert_allclose(element.actuator_stiffness(0.0), -1662e-6 * 2590 / 8.18e-4)
+
+
+def test_rubber_is_a_named_transfer_function():
+    tf = pam.Rubber(280e3, 30.0).tf
+    assert isinstance(tf, control.TransferFunction)
+    assert tf.name == "rubber" and tf.input_labels == ["compression"]
+    np.testing.assert_allclose(tf(2j * np.pi * 10.0), 280e3 + 30.0 * 2j * np.pi * 10.0)
+
+
+@pytest.mark.parametrize("element", [
+    pam.Rubber(1e5, 20.0), pam.Hydraulic(**PHYSICAL, m_r=0.2, c_r=30.0),
+    pam.Rational((2.0, 3e3, 2e6), (1e-3, 1.0)),
+    pam.ActiveHydraulicCoefficients(A_A=1662e-6, **PAPER),
+    pam.ParallelActive(pam.Rubber(2e5, 50.0), (3e5,), (1 / 600.0, 1.0)),
+    pam.ParallelActive(pam.Hydraulic(**PHYSICAL), (3e5, 1e8), (1.0, 300.0, 4e4)),
+])
+def test_realization_reproduces_the_transfer_functions(element):
+    r = element.realization()
+    s = FREQUENCIES[1:]
+    p0, p1, p2 = r.polynomial
+    rest = np.array([(r.C @ np.linalg.solve(z * np.eye(len(r.A)) - r.A, r.B)).ravel()
+                     if len(r.A) else np.zeros(r.B.shape[1]) for z in s])
+    np.testing.assert_allclose(p0 + p1 * s + p2 * s**2 + rest[:, 0],
+                               element.dynamic_stiffness(s), rtol=1e-10)
+    if element.is_active:
+        np.testing.assert_allclose(r.d_a + rest[:, 1], element.actuator_stiffness(s), rtol=1e-10)
+    assert len(r.A) == max(len(element.denominator),
+                           len(getattr(element, "actuator_denominator", ()))) - 1 or \
+        len(r.A) == len(element.denominator) + len(element.actuator_denominator) - 2
+
+
+def test_active_hydraulic_paths_share_their_states():
+    r = pam.ActiveHydraulicCoefficients(A_A=1662e-6, **PAPER).realization()
+    assert r.A.shape == (2, 2) and r.B.shape == (2, 2)
+
+
+def test_parallel_active_from_tf_and_as_element():
+    tf = control.tf([3e5], [1 / 600.0, 1])
+    element = pam.ParallelActive.from_tf(control.tf([50.0, 2e5], [1.0]), tf)
+    assert element.passive == pam.Rational((50.0, 2e5), (1.0,))
+    np.testing.assert_allclose(element.actuator_stiffness(0.0), 3e5)
+    assert pam.as_element(control.tf([1.0, 5.0], [1.0])) == pam.Rational((1.0, 5.0), (1.0,))
+
+
+@pytest.mark.parametrize("build, message", [
+    (lambda: pam.Rubber(-1.0, 2.0), "k = -1.0: must be >= 0"),
+    (lambda: pam.Rubber(0.0, 0.0), "needs k > 0 or c > 0"),
+    (lambda: pam.Rubber("280 N/mm", 1.0), "must be a real number, not str"),
+    (lambda: pam.Rubber(float("nan"), 1.0), "k = nan: must be finite"),
+    (lambda: pam.Rational((1.0, 2.0), (1.0, -3.0)), "must be stable"),
+    (lambda: pam.Rational((1.0, 2.0), (1.0, 0.0)), "must be stable"),
+    (lambda: pam.Rational((1.0, 3.0, 2.0), (1.0, 1.0)), "share the root"),
+    (lambda: pam.Rational((1.0, 1.0, 1.0, 1.0), (1.0,)), "at most 2 more powers of s"),
+    (lambda: pam.Rational((0.0, 1.0), (1.0,)), "leading coefficient is 0"),
+    (lambda: pam.Rational((-5.0,), (1.0,)), "static stiffness K(0) = -5 N/m must be >= 0"),
+    (lambda: pam.Rational((-1.0, 0.0, 5.0), (1.0,)), "mass-like s^2 term -1 kg"),
+    (lambda: pam.Rational((1.0, float("inf")), (1.0,)), "must be finite"),
+    (lambda: pam.Rational((), (1.0,)), "must not be empty"),
+    (lambda: pam.Rational((0.0,), (1.0,)), "zero polynomial"),
+    (lambda: pam.Hydraulic(**{**PHYSICAL, "R_i": 0.0}), "R_i = 0.0: must be > 0"),
+    (lambda: pam.Hydraulic(**{**PHYSICAL, "C_1": -1e-11}), "C_1 = -1e-11: must be > 0"),
+    (lambda: pam.HydraulicCoefficients((1.0, 2.0, 3.0, 4.0), (1.0, 2.0), 1e-3, 1e5),
+     "at most three coefficients"),
+    (lambda: pam.ActiveHydraulicCoefficients(A_A=0.0, **PAPER), "A_A = 0.0: must be > 0"),
+    (lambda: pam.ParallelActive(pam.Rubber(1e5, 1.0), (1.0, 2.0), (1.0,)),
+     "must be a proper transfer function"),
+    (lambda: pam.ParallelActive(pam.ActiveHydraulicCoefficients(A_A=1e-3, **PAPER), (1.0,),
+                                (1.0,)), "must be a passive element"),
+    (lambda: pam.ParallelActive("rubber", (1.0,), (1.0,)), "must be a mount element"),
+    (lambda: pam.Rational.from_tf(control.tf([1.0], [1.0, 1.0], dt=0.1)), "continuous-time"),
+])
+def test_bad_elements_are_rejected_with_a_clear_message(build, message):
+    with pytest.raises((pam.ModelError, pam.ModelTypeError), match=re.escape(message)):
+        build()

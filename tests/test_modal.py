@@ -1,0 +1,134 @@
+"""Complex and real eigensolutions: analytic limits, decoupling, energies, kinds."""
+
+import numpy as np
+import pytest
+from conftest import random_system
+
+import pt_active_mount as pam
+
+PHYSICAL = dict(k_r=2.1e5, A_r=4.5e-3, C_1=3e-11, C_2=6e-10, I_i=2.5e6, R_i=2e8)
+
+
+def symmetric_system(element, mass=80.0):
+    """Four identical mounts in the CG plane at (+-a, +-b, 0): z is exactly a 1-DOF system."""
+    shear = pam.Rubber(9e4, 15.0)
+    mounts = [pam.Mount(f"m{i}", (x, y, 0.0), x=shear, y=shear, z=element)
+              for i, (x, y) in enumerate([(0.3, 0.2), (0.3, -0.2), (-0.3, 0.2), (-0.3, -0.2)])]
+    return pam.MountingSystem(pam.RigidBody(mass, np.diag([2.0, 3.1, 3.6])), mounts)
+
+
+@pytest.mark.parametrize("element", [pam.Rubber(2.5e5, 120.0), pam.Hydraulic(**PHYSICAL),
+                                     pam.Hydraulic(**PHYSICAL, m_r=0.4, c_r=60.0)])
+def test_bounce_mode_equals_the_one_dof_mass_on_four_mounts(element):
+    """Roots of m s^2 + 4 K(s) = 0, i.e. of m s^2 den(s) + 4 num(s)."""
+    system = symmetric_system(element)
+    characteristic = np.polyadd(np.polymul([80.0, 0.0, 0.0], element.denominator),
+                                4 * np.asarray(element.numerator))
+    roots = np.roots(characteristic)
+    eigenvalues = system.modes().eigenvalues
+    for root in roots:
+        assert np.min(np.abs(eigenvalues - root)) < 1e-9 * abs(root)
+    bounce = [m for m in system.modes() if m.dominant == ("z",) and m.kind == "body"]
+    assert len(bounce) == 1
+    np.testing.assert_allclose(bounce[0].kinetic_energy, [0, 0, 1, 0, 0, 0], atol=1e-12)
+
+
+def test_rubber_bounce_frequency_and_damping_are_the_textbook_ones():
+    k, c, m = 2.5e5, 120.0, 80.0
+    bounce = [x for x in symmetric_system(pam.Rubber(k, c), m).modes() if x.dominant == ("z",)][0]
+    omega_n = np.sqrt(4 * k / m)
+    np.testing.assert_allclose(bounce.frequency_hz, omega_n / (2 * np.pi), rtol=1e-12)
+    np.testing.assert_allclose(bounce.damping_ratio, 4 * c / (2 * m * omega_n), rtol=1e-10)
+
+
+def test_decoupled_example_roll_mode_is_pure():
+    modes = pam.example("park-singh-decoupled").modes()
+    roll = [m for m in modes if m.kind == "body" and m.dominant == ("rx",)]
+    assert len(roll) == 1
+    np.testing.assert_allclose(roll[0].kinetic_energy[[0, 1, 2, 4, 5]], 0.0, atol=1e-14)
+    coupled = [m for m in pam.example("park-singh-coupled").modes()
+               if m.kind == "body" and m.dominant[0] == "rx"]
+    assert len(coupled) == 1 and coupled[0].kinetic_energy[3] < 0.99  # inclined mount #1 couples
+
+
+def test_repeated_eigenvalues_get_pure_biorthonormal_vectors():
+    """In the decoupled example x and y share one eigenvalue (same shear on a symmetric layout)."""
+    modes = pam.example("park-singh-decoupled").modes()
+    x, y = [m for m in modes if m.dominant in (("x",), ("y",))]
+    np.testing.assert_allclose(x.eigenvalue, y.eigenvalue, rtol=1e-12)
+    np.testing.assert_allclose(x.kinetic_energy + y.kinetic_energy, [1, 1, 0, 0, 0, 0], atol=1e-12)
+    form = modes.first_order_form
+    np.testing.assert_allclose(modes.left.T @ form.A @ modes.right, np.eye(len(form.A)),
+                               atol=1e-10)
+
+
+@pytest.mark.parametrize("system", [pam.example("park-singh-active"), random_system(8)])
+def test_right_and_left_vectors_solve_eqs_31_and_32(system):
+    modes = system.modes()
+    A, B = modes.first_order_form.A, modes.first_order_form.B
+    lam, U, V = modes.eigenvalues, modes.right, modes.left
+    scale = np.abs(B).max()
+    np.testing.assert_allclose(A @ U * lam + B @ U, 0.0, atol=1e-9 * scale * np.abs(U).max())
+    np.testing.assert_allclose(A.T @ V * lam + B.T @ V, 0.0, atol=1e-9 * scale * np.abs(V).max())
+    np.testing.assert_allclose(V.T @ A @ U, np.eye(len(A)), atol=1e-9)
+    np.testing.assert_allclose(V.T @ B @ U, -np.diag(lam), atol=1e-9 * np.abs(lam).max())
+
+
+def test_kinetic_energy_uses_the_full_mass_matrix():
+    rng = np.random.default_rng(4)
+    u = rng.normal(size=6) + 1j * rng.normal(size=6)
+    M = pam.RigidBody(50.0, [[2.0, -0.3, 0.1], [-0.3, 2.5, 0.05], [0.1, 0.05, 2.8]]).mass_matrix()
+    energy = pam.kinetic_energy_fractions(u, M)
+    np.testing.assert_allclose(energy.sum(), 1.0)
+    # the rotational share equals the rotational kinetic energy over the total
+    rotational = np.real(np.conj(u[3:]) @ M[3:, 3:] @ u[3:]) / np.real(np.conj(u) @ M @ u)
+    np.testing.assert_allclose(energy[3:].sum(), rotational)
+    diagonal_only = np.abs(u) ** 2 * np.diag(M) / np.sum(np.abs(u) ** 2 * np.diag(M))
+    assert np.abs(energy - diagonal_only).max() > 1e-3
+
+
+@pytest.mark.parametrize("name, mount_modes", [("park-singh-passive", 0), ("park-singh-active", 1),
+                                               ("park-singh-decoupled", 2),
+                                               ("park-singh-coupled", 2)])
+def test_paper_examples_have_six_body_modes_and_the_mount_modes(name, mount_modes):
+    modes = pam.example(name).modes()
+    kinds = [m.kind for m in modes]
+    assert kinds.count("body") == 6 and kinds.count("mount") == mount_modes
+    assert list(modes.frequencies_hz) == sorted(modes.frequencies_hz)
+    body = [m for m in modes if m.kind == "body"]
+    assert sorted(d for m in body for d in m.dominant[:1]) == sorted(pam.DOF_NAMES)
+    for m in modes:
+        np.testing.assert_allclose(m.kinetic_energy.sum(), 1.0, rtol=1e-12)
+        assert 0.0 < m.damping_ratio < 1.0
+
+
+def test_undamped_complex_modes_equal_real_modes():
+    mounts = [pam.rubber_mount(m.name, m.location, 280e3, 1e-12) for m in
+              pam.example("park-singh-passive").mounts]
+    system = pam.example("park-singh-passive").replace(mounts=mounts)
+    np.testing.assert_allclose(system.modes().frequencies_hz, system.real_modes().frequencies_hz,
+                               rtol=1e-10)
+
+
+def test_real_modes_stiffness_choice():
+    passive = pam.example("park-singh-passive")
+    np.testing.assert_allclose(passive.real_modes(35.0).frequencies_hz,
+                               passive.real_modes().frequencies_hz, rtol=1e-13)
+    active = pam.example("park-singh-active")
+    static, dynamic = active.real_modes(), active.real_modes(30.0)
+    assert "30 Hz" in dynamic.stiffness and static.stiffness == "static K(0)"
+    assert not np.allclose(static.frequencies_hz, dynamic.frequencies_hz)
+    M = active.mass_matrix()
+    for m in static:  # mass-normalised shapes
+        np.testing.assert_allclose(m.shape @ M @ m.shape, 1.0)
+    with pytest.raises(pam.ModelError, match="frequency_hz = -1.0: must be >= 0"):
+        active.real_modes(-1.0)
+
+
+def test_mode_table_and_dict():
+    modes = pam.example("park-singh-active").modes()
+    table = modes.table()
+    assert "f [Hz]" in table and "mount" in table and len(table.splitlines()) == 2 + len(modes)
+    entry = modes[0].as_dict()
+    assert set(entry) == {"frequency_hz", "damping_ratio", "kind", "dominant", "kinetic_energy"}
+    assert list(entry["kinetic_energy"]) == list(pam.DOF_NAMES)

@@ -1,0 +1,177 @@
+"""System files: round trips, units, and every documented bad-input message."""
+
+import re
+
+import numpy as np
+import pytest
+from conftest import random_system
+
+import pt_active_mount as pam
+
+GOOD = """
+format = 1
+name = "bench"
+crank_axis = [0.0, 1.0, 0.0]
+
+[body]
+mass = "150 kg"
+Ixx = "5 kg*m^2"
+Iyy = 6.0
+Izz = "7000000 kg*mm^2"
+Ixy = "0.2 kg*m^2"
+products_of_inertia = "integral"
+
+[[mount]]
+name = "front"
+location = ["300 mm", "0 mm", "-0.1 m"]
+angles_deg = [15, "0 deg", "0.5 rad"]
+
+[mount.x]
+type = "rubber"
+k = "112 N/mm"
+c = "12 N*s/m"
+
+[mount.z]
+type = "active-hydraulic"
+k_r = "200 N/mm"
+A_r = "45 cm^2"
+A_A = "17 cm^2"
+C_1 = 3e-11
+C_2 = "6e-10 m^5/N"
+I_i = 2.5e6
+R_i = "2e8 N*s/m^5"
+
+[[mount]]
+name = "left"
+location = [-0.3, 0.25, 0.0]
+[mount.z]
+type = "rubber"
+k = "280 N/mm"
+c = 30
+[mount.x]
+type = "rational"
+numerator = [2.0, 3.0e3, 2.0e6]
+denominator = [1.0e-3, 1.0]
+[mount.y]
+type = "parallel-active"
+passive = { type = "rubber", k = "100 N/mm", c = 20 }
+actuator_numerator = [3e5]
+actuator_denominator = [0.00166, 1.0]
+
+[[mount]]
+name = "right"
+location = [-0.3, -0.25, 0.0]
+[mount.x]
+type = "hydraulic-coefficients"
+alpha = [16.2, 103.0, 2590.0]
+beta = [2.12e-7, 1.36e-6, 8.18e-4]
+A_r = "4123 mm^2"
+k_r = "127.4 N/mm"
+[mount.y]
+type = "rubber"
+k = 1e5
+[mount.z]
+type = "hydraulic"
+k_r = 2e5
+A_r = 4.5e-3
+C_1 = 3e-11
+C_2 = 6e-10
+I_i = 2.5e6
+R_i = 2e8
+m_r = "300 g"
+"""
+
+
+def test_units_are_converted_to_si():
+    system = pam.loads(GOOD)
+    assert system.crank_axis == (0.0, 1.0, 0.0)
+    assert system.body.mass == 150.0
+    np.testing.assert_allclose(system.body.inertia_tensor[2, 2], 7.0)
+    np.testing.assert_allclose(system.body.inertia_tensor[0, 1], -0.2)  # integral convention
+    front = system.mounts[0]
+    np.testing.assert_allclose(front.location, (0.3, 0.0, -0.1))
+    np.testing.assert_allclose(front.angles_deg, (15.0, 0.0, np.degrees(0.5)))
+    assert front.x == pam.Rubber(112e3, 12.0)
+    np.testing.assert_allclose(front.z.A_r, 45e-4)
+    np.testing.assert_allclose(system.mounts[2].z.m_r, 0.3)
+    assert system.active_mounts == ("front", "left")
+
+
+@pytest.mark.parametrize("system", [pam.example(n) for n in pam.example_names()]
+                         + [random_system(s) for s in (1, 2, 3)], ids=lambda s: s.name)
+def test_round_trip_is_identical(system, tmp_path):
+    path = tmp_path / "system.toml"
+    pam.save(system, path)
+    again = pam.load(path)
+    assert again == system
+    np.testing.assert_array_equal(again.state_space().A, system.state_space().A)
+
+
+def test_round_trip_of_a_file_with_units():
+    system = pam.loads(GOOD)
+    assert pam.loads(pam.dumps(system)) == system
+
+
+def replace_line(old, new):
+    assert old in GOOD, old
+    return GOOD.replace(old, new, 1)
+
+
+BAD = [
+    (replace_line('k = "112 N/mm"', 'k = "112 N"'),
+     "mount[0] (front).x.k = '112 N': has dimension [mass] * [length] / [time] ** 2, "
+     "expected that of N/m"),
+    (replace_line('k = "112 N/mm"', 'k = "112 Nm/mmm"'), "cannot be read as a quantity"),
+    (replace_line('k = "112 N/mm"', 'k = "112"'), "has no unit"),
+    (replace_line('k = "112 N/mm"', "k = nan"), "x.k = nan: must be finite"),
+    (replace_line('k = "112 N/mm"', "k = true"), "not a boolean"),
+    (replace_line('k = "112 N/mm"', 'k = "-112 N/mm"'), "front).x: k = -112000.0: must be >= 0"),
+    (replace_line('k = "112 N/mm"', 'stiffness = "112 N/mm"'), "unknown key(s) ['stiffness']"),
+    (replace_line('c = "12 N*s/m"\n', 'c = "12 N*s/m"\ncolour = "red"\n'), "['colour']"),
+    (replace_line('type = "rubber"\nk = "112', 'type = "bushing"\nk = "112'),
+     "type = 'bushing': unknown; known types are"),
+    (replace_line('R_i = "2e8 N*s/m^5"\n', ''), "(front).z: missing key(s) ['R_i']"),
+    (replace_line('mass = "150 kg"\n', ''), "body: missing key(s) ['mass']"),
+    (replace_line('mass = "150 kg"', 'mass = "-150 kg"'), "body: mass = -150.0: must be > 0"),
+    (replace_line('Izz = "7000000 kg*mm^2"', 'Izz = 60'), "triangle inequality"),
+    (replace_line('products_of_inertia = "integral"\n', ''), "products_of_inertia is missing"),
+    (replace_line('format = 1', 'format = 2'), "format = 2: this version reads format = 1"),
+    (replace_line('format = 1\n', ''), "file: missing key(s) ['format']"),
+    (replace_line('location = [-0.3, 0.25, 0.0]', 'location = [-0.3, 0.25]'),
+     "location = [-0.3, 0.25]: must have 3 items"),
+    (replace_line('name = "left"', 'name = "front"'), "mount names ['front']: must be unique"),
+    (replace_line('name = "left"', 'name = "left mount"'), "must start with a letter"),
+    (replace_line('crank_axis = [0.0, 1.0, 0.0]', 'crank_axis = [0.0, 2.0, 0.0]'),
+     "crank_axis = (0.0, 2.0, 0.0): must be a unit vector"),
+    (replace_line('numerator = [2.0, 3.0e3, 2.0e6]', 'numerator = [2.0, "3 kN", 2.0e6]'),
+     "numerator[1] = '3 kN': coefficients must be plain numbers"),
+    (replace_line('denominator = [1.0e-3, 1.0]', 'denominator = [-1.0e-3, 1.0]'),
+     "must be stable"),
+    (replace_line('[mount.x]\ntype = "rubber"', '[mount.w]\ntype = "rubber"'),
+     "unknown key(s) ['w']"),
+    (GOOD + "\n[[mount\n", "not valid TOML"),
+    (replace_line("angles_deg = [15,", "angles_deg = [\"15 mm\","),
+     "angles_deg[0] = '15 mm': has dimension [length], expected that of deg"),
+]
+
+
+@pytest.mark.parametrize("text, message", BAD)
+def test_bad_files_give_one_clear_message(text, message):
+    with pytest.raises(pam.SystemFileError, match=re.escape(message)) as info:
+        pam.loads(text, source="bad.toml")
+    assert str(info.value).startswith("bad.toml: ")
+
+
+def test_missing_and_non_utf8_files(tmp_path):
+    with pytest.raises(pam.SystemFileError, match="nothing.toml: cannot be read"):
+        pam.load(tmp_path / "nothing.toml")
+    path = tmp_path / "latin.toml"
+    path.write_bytes(b"name = \"\xe9\"")
+    with pytest.raises(pam.SystemFileError, match="not UTF-8"):
+        pam.load(path)
+
+
+def test_system_file_errors_are_value_errors():
+    assert issubclass(pam.SystemFileError, ValueError)
+    with pytest.raises(pam.ModelTypeError, match="must be a MountingSystem"):
+        pam.dumps("park-singh-active")

@@ -1,0 +1,238 @@
+"""The MIMO state space, the paper's first-order and extended forms, sign conventions."""
+
+import re
+
+import control
+import numpy as np
+import pytest
+from conftest import actuator_only_poles, match_eigenvalues, random_system
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+import pt_active_mount as pam
+
+
+def element_state_count(system):
+    """States the physics needs: each element's denominator order, shared with K_TA when equal."""
+    return sum(len(e.denominator) - 1 for m in system.mounts for e in m.elements
+                         if e is not None) + sum(len(p) for p in [actuator_only_poles(system)])
+
+
+def pbh_minimal(ss):
+    """Popov-Belevitch-Hautus rank test on a balanced copy: all modes controllable, observable."""
+    import scipy.linalg
+    _, (scale, _) = scipy.linalg.matrix_balance(ss.A, permute=False, separate=True)
+    A = ss.A * scale[None, :] / scale[:, None]
+    B, C = ss.B / scale[:, None], ss.C * scale[None, :]
+    n = len(A)
+    for value in np.linalg.eigvals(A):
+        pencil = value * np.eye(n) - A
+        controllable = np.linalg.svd(np.hstack([pencil, B]), compute_uv=False)
+        observable = np.linalg.svd(np.vstack([pencil, C]), compute_uv=False)
+        if controllable[-1] < 1e-10 * controllable[0] or observable[-1] < 1e-10 * observable[0]:
+            return False
+    return True
+
+
+def test_signal_names_are_exactly_the_documented_ones():
+    system = pam.example("park-singh-active")
+    ss = system.state_space()
+    assert ss.input_labels == ["T", "Fx", "Fy", "Fz", "Mx", "My", "Mz", "xa_m1"]
+    forces = [f"F_m{i}_{a}" for i in range(1, 5) for a in "xyz"]
+    assert ss.output_labels == ["x", "y", "z", "rx", "ry", "rz"] + forces
+    assert ss.state_labels == ([f"body_{d}" for d in pam.DOF_NAMES]
+                               + [f"body_v{d}" for d in pam.DOF_NAMES] + ["m1_z_xi0", "m1_z_xi1"])
+    assert isinstance(ss, control.StateSpace) and ss is system.state_space()
+
+
+def test_names_survive_standard_tools():
+    ss = pam.example("park-singh-active").state_space()
+    response = control.frequency_response(ss, [10.0])
+    assert response.input_labels[-1] == "xa_m1" and response.output_labels[3] == "rx"
+
+
+@pytest.mark.parametrize("name", pam.example_names())
+def test_paper_examples_are_minimal_and_the_three_eigen_formulations_agree(name):
+    system = pam.example(name)
+    ss = system.state_space()
+    assert ss.nstates == 12 + element_state_count(system)
+    assert pbh_minimal(ss)
+    poles = ss.poles()
+    assert match_eigenvalues(poles, system.modes().eigenvalues) < 1e-12
+    assert match_eigenvalues(poles, system.extended_matrices().eigenvalues()) < 1e-9
+
+
+def test_separately_realised_actuator_path_would_not_be_minimal():
+    """The check above can fail: duplicating the fluid states breaks the PBH test."""
+    system = pam.example("park-singh-active")
+    element = system.mounts[0].z
+    r = element.realization()
+    A = np.block([[r.A, np.zeros((2, 2))], [np.zeros((2, 2)), r.A]])
+    B = np.block([[r.B[:, :1], np.zeros((2, 1))], [np.zeros((2, 1)), r.B[:, 1:]]])
+    C = np.hstack([r.C, r.C])
+    block = control.ss(A, B, C, np.zeros((1, 2)))
+    assert not pbh_minimal(block)
+    assert pbh_minimal(control.ss(r.A, r.B, r.C, np.zeros((1, 2))))
+
+
+@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(seed=st.integers(0, 2**31 - 1), second_order=st.booleans())
+def test_random_systems_three_formulations_agree(seed, second_order):
+    system = random_system(seed, allow_high_order=not second_order)
+    ss = system.state_space()
+    poles = ss.poles()
+    assert ss.nstates == 12 + element_state_count(system)
+    assert poles.real.max() < 0.0  # passive mounts on a rigid body: asymptotically stable
+    assert match_eigenvalues(poles, system.modes().eigenvalues) < 1e-9
+    if second_order:
+        extended = system.extended_matrices().eigenvalues()
+        assert match_eigenvalues(poles, np.concatenate([extended, actuator_only_poles(system)])) \
+            < 1e-8
+
+
+def direct_inversion(system, s):
+    """[s^2 M + K(s)] q = f for every input, and the element forces (Eqs. 3, 16-22)."""
+    M = system.mass_matrix()
+    K = system.stiffness_matrix(s)  # the elements' m_r s^2 terms are inside K(s)
+    forces = np.zeros((6, len(system.input_names)), dtype=complex)
+    forces[:, :7] = system.input_matrix()
+    for mount in system.mounts:
+        if mount.active_axis:
+            j = "xyz".index(mount.active_axis)
+            element = mount.elements[j]
+            column = system.input_names.index(f"xa_{mount.name}")
+            forces[:, column] = mount.kinematics()[j] * element.actuator_stiffness(s)
+    q = np.linalg.solve(s * s * M + K, forces)
+    rows = [q]
+    for mount in system.mounts:
+        G = mount.kinematics()
+        for j, element in enumerate(mount.elements):
+            if element is None:
+                continue
+            force = -element.dynamic_stiffness(s) * (G[j] @ q)
+            if element.is_active:
+                column = system.input_names.index(f"xa_{mount.name}")
+                force[column] += element.actuator_stiffness(s)
+            rows.append(force[None])
+    return np.vstack(rows)
+
+
+@pytest.mark.parametrize("seed", [3, 11, 27])
+@pytest.mark.parametrize("frequency_hz", [0.7, 9.0, 41.0])
+def test_state_space_equals_direct_inversion(seed, frequency_hz):
+    """An independent witness of the interconnection, mount forces and added mass included."""
+    for system in (random_system(seed), pam.example("park-singh-coupled")):
+        s = 2j * np.pi * frequency_hz
+        expected = direct_inversion(system, s)
+        actual = system.state_space()(s)
+        np.testing.assert_allclose(actual, expected, rtol=1e-9,
+                                   atol=1e-12 * np.abs(expected).max())
+
+
+def test_zero_frequency_gain_is_the_static_solution():
+    system = pam.example("park-singh-active")
+    gain = system.state_space().dcgain()
+    np.testing.assert_allclose(gain[:6, :7], np.linalg.solve(system.static_stiffness(),
+                                                             system.input_matrix()), rtol=1e-10)
+
+
+def test_static_sag_sign_convention():
+    """A weight on four symmetric rubber mounts sinks the body and compresses every mount."""
+    mounts = [pam.rubber_mount(f"m{i}", (x, y, 0.0), k_a=2e5, c_a=10.0)
+              for i, (x, y) in enumerate([(0.3, 0.2), (0.3, -0.2), (-0.3, 0.2), (-0.3, -0.2)])]
+    system = pam.MountingSystem(pam.RigidBody(100.0, np.diag([2.0, 3.0, 3.5])), mounts)
+    gain = system.state_space().dcgain()
+    weight = 100.0 * 9.80665
+    fz = system.input_names.index("Fz")
+    response = gain[:, fz] * -weight
+    np.testing.assert_allclose(response[2], -weight / (4 * 2e5))
+    np.testing.assert_allclose(response[[0, 1, 3, 4, 5]], 0.0, atol=1e-15)
+    for i in range(4):
+        np.testing.assert_allclose(response[system.output_names.index(f"F_m{i}_z")], weight / 4)
+
+
+def test_actuator_force_sign_convention():
+    """F_T = K_TP c + K_TA x_A and the body receives +F_T along the principal axis."""
+    system = pam.example("park-singh-active")
+    element = system.mounts[0].z
+    gain = system.state_space().dcgain()
+    xa = system.input_names.index("xa_m1")
+    G = system.mounts[0].kinematics()[2]
+    q = np.linalg.solve(system.static_stiffness(), G * element.actuator_stiffness(0.0).real)
+    np.testing.assert_allclose(gain[:6, xa], q, rtol=1e-10)
+    compression = -G @ q
+    np.testing.assert_allclose(gain[system.output_names.index("F_m1_z"), xa],
+                               element.static_stiffness * compression
+                               + element.actuator_stiffness(0.0).real, rtol=1e-10)
+    # K_TA(0) < 0: a positive stroke pulls the engine down at mount 1 (z < 0 there)
+    assert (system.mounts[0].kinematics()[2] @ q) < 0
+
+
+def test_fig_9_out_of_phase_actuator_reduces_roll_and_in_phase_amplifies_it():
+    system = pam.example("park-singh-active")
+    s = 2j * np.pi * np.linspace(1.0, 50.0, 491)
+    H = system.state_space()(s)
+    T, xa, rx = system.input_names.index("T"), system.input_names.index("xa_m1"), 3
+    passive = np.abs(100.0 * H[rx, T])
+    out_of_phase = np.abs(100.0 * H[rx, T] + 1.5e-3 * np.exp(1j * np.pi) * H[rx, xa])
+    in_phase = np.abs(100.0 * H[rx, T] + 1.0e-3 * H[rx, xa])
+    assert np.mean(out_of_phase < passive) > 0.7
+    assert np.mean(in_phase > passive) > 0.7
+
+
+def rotated(system, R):
+    mounts = [pam.Mount(m.name, R @ np.array(m.location), *m.elements,
+                        angles_deg=pam.euler_angles(R @ m.rotation)) for m in system.mounts]
+    J = R @ system.body.inertia_tensor @ R.T
+    return pam.MountingSystem(pam.RigidBody(system.body.mass, (J + J.T) / 2), mounts,
+                              crank_axis=R @ np.array(system.crank_axis), name="rotated")
+
+
+@pytest.mark.parametrize("angles", [(90, 0, 0), (12, -35, 71)])
+@pytest.mark.parametrize("system", [pam.example("park-singh-coupled"), random_system(5)])
+def test_whole_system_rotation_leaves_the_modes_unchanged(system, angles):
+    R = pam.rotation_matrix(angles)
+    before, after = system.modes(), rotated(system, R).modes()
+    np.testing.assert_allclose(after.frequencies_hz, before.frequencies_hz, rtol=1e-10)
+    np.testing.assert_allclose(after.damping_ratios, before.damping_ratios, rtol=1e-8)
+
+
+def test_extended_matrices_have_the_structure_of_eq_27():
+    system = pam.example("park-singh-active")
+    ext = system.extended_matrices()
+    assert ext.coordinates == pam.DOF_NAMES + ("f_m1_z",)
+    G = system.mounts[0].kinematics()[2]
+    np.testing.assert_allclose(ext.K[:6, 6], -G)
+    np.testing.assert_allclose(ext.K[6, :6], 4123e-6 * 2590.0 * G + 127.4e3 * 8.18e-4 * G)
+    np.testing.assert_allclose(ext.M[6, 6], 2.12e-7)
+    A, B = ext.duncan_form()
+    np.testing.assert_allclose(A[:7, :7], ext.M)
+    np.testing.assert_allclose(B[7:, :7], ext.K)
+
+
+def test_extended_form_refuses_high_order_elements():
+    system = random_system(0)
+    high = [m for m in system.mounts for e in m.elements
+            if e is not None and (len(e.numerator) > 3 or len(e.denominator) > 3)]
+    if not high:
+        pytest.skip("seed without a high-order element")
+    with pytest.raises(pam.ModelError, match="extended form of Eq. \\(27\\) needs at most 2"):
+        system.extended_matrices()
+
+
+@pytest.mark.parametrize("build, message", [
+    (lambda: pam.MountingSystem(pam.RigidBody(1.0, np.eye(3)),
+                                [pam.Mount("a", (0, 0, 0), z=pam.Rubber(1e5))]),
+     "the mounts do not restrain the body"),
+    (lambda: pam.MountingSystem("body", []), "body = 'body': must be a RigidBody"),
+    (lambda: pam.MountingSystem(pam.RigidBody(1.0, np.eye(3)), []), "at least one mount"),
+    (lambda: pam.example("park-singh-active").replace(
+        mounts=pam.example("park-singh-active").mounts * 2), "must be unique"),
+    (lambda: pam.example("park-singh-active").replace(crank_axis=(1, 1, 0)),
+     "must be a unit vector"),
+    (lambda: pam.example("park-singh-active").replace(colour="red"), "unknown arguments"),
+    (lambda: pam.example("nope"), "example name = 'nope': unknown"),
+])
+def test_bad_systems_are_rejected(build, message):
+    with pytest.raises((pam.ModelError, pam.ModelTypeError), match=re.escape(message)):
+        build()
