@@ -13,10 +13,14 @@ from .elements import (ActiveElement, ActiveHydraulic, ActiveHydraulicCoefficien
 from .errors import ModelError, ModelTypeError, SystemFileError
 from .geometry import (euler_angles, point_displacement_matrix, principal_kinematics,
                        rotation_matrix, skew)
+from .measured import FrequencyDomainElement, MeasuredStiffness, StructuralDamping
 from .modal import (DOMINANT_FRACTION, Mode, ModeSet, complex_modes, kinetic_energy_fractions,
                     real_modes)
 from .mounts import AXES, Mount, rubber_mount
 from .system import EXTERNAL_INPUTS, ExtendedMatrices, FirstOrderForm, MountingSystem
+from .plots import plot_motions, plot_mount_forces
+from .response import (BASE_LOAD_NAMES, METHODS, HarmonicResponse, frequency_response,
+                       harmonic_response, transmissibility)
 from .sysfile import ELEMENT_TYPES, FORMAT_VERSION, dumps, load, loads, save
 
 __version__ = "0.1.0"
@@ -29,5 +33,5 @@ __all__ = [
     "rotation_matrix", "skew", "DOMINANT_FRACTION", "Mode", "ModeSet", "complex_modes",
     "kinetic_energy_fractions", "real_modes", "AXES", "Mount", "rubber_mount",
     "EXTERNAL_INPUTS", "ExtendedMatrices", "FirstOrderForm", "MountingSystem",
-    "ELEMENT_TYPES", "FORMAT_VERSION", "dumps", "load", "loads", "save",
+    "FrequencyDomainElement", "MeasuredStiffness", "StructuralDamping", "ELEMENT_TYPES", "FORMAT_VERSION", "dumps", "load", "loads", "save",
 ]

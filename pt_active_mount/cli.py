@@ -6,12 +6,17 @@ Bad input prints one line on stderr and exits with status 2.
 from __future__ import annotations
 
 import argparse
+import csv
 import json
 import os
+import re
 import sys
+
+import numpy as np
 
 from .catalog import example, example_names
 from .errors import ModelError, ModelTypeError
+from .response import METHODS, harmonic_response
 from .sysfile import dumps, load
 
 __all__ = ["main"]
@@ -66,6 +71,106 @@ def _modes(arguments, out):
     print(modes.table(), file=out)
 
 
+_XA = re.compile(r"^(?P<mount>[^=@]+)=(?P<amplitude>[^=@]+)@(?P<phase>[^=@]+)$")
+
+
+def parse_actuator(text: str) -> tuple:
+    """``MOUNT=AMPLITUDE_M@PHASE_DEG`` -> (mount, amplitude in m, phase in degrees)."""
+    match = _XA.match(text)
+    if not match:
+        raise ModelError(f"--xa {text!r}: must be MOUNT=AMPLITUDE_M@PHASE_DEG, e.g. m1=1.5e-3@180")
+    try:
+        amplitude, phase = float(match["amplitude"]), float(match["phase"])
+    except ValueError:
+        raise ModelError(f"--xa {text!r}: amplitude and phase must be numbers (m and degrees)") \
+            from None
+    return match["mount"].strip(), amplitude, phase
+
+
+def frequency_grid(arguments) -> np.ndarray:
+    """The ``--fmin``/``--fmax``/``--points`` grid: numpy.linspace with both ends."""
+    if not (np.isfinite(arguments.fmin) and np.isfinite(arguments.fmax)):
+        raise ModelError(f"--fmin {arguments.fmin} --fmax {arguments.fmax}: must be finite")
+    if arguments.fmin < 0.0:
+        raise ModelError(f"--fmin {arguments.fmin}: must be >= 0 Hz")
+    if arguments.fmin >= arguments.fmax:
+        raise ModelError(f"--fmin {arguments.fmin} --fmax {arguments.fmax}: fmin must be < fmax")
+    if arguments.points <= 0:
+        raise ModelError(f"--points {arguments.points}: must be a positive number of points")
+    return np.linspace(arguments.fmin, arguments.fmax, arguments.points)
+
+
+def _add_grid_options(parser):
+    parser.add_argument("--torque", type=float, default=100.0, metavar="NM",
+                        help="engine torque amplitude, N m (default 100)")
+    parser.add_argument("--fmin", type=float, default=1.0, metavar="HZ",
+                        help="lowest frequency, Hz (default 1)")
+    parser.add_argument("--fmax", type=float, default=50.0, metavar="HZ",
+                        help="highest frequency, Hz (default 50)")
+    parser.add_argument("--points", type=int, default=491, metavar="N",
+                        help="number of frequencies, ends included (default 491)")
+
+
+def _frf(arguments, out):
+    system = resolve_system(arguments.system)
+    f = frequency_grid(arguments)
+    actuators = {}
+    for text in arguments.xa:
+        mount, amplitude, phase = parse_actuator(text)
+        if mount in actuators:
+            raise ModelError(f"--xa {text!r}: mount {mount!r} is given twice")
+        actuators[mount] = (amplitude, phase)
+    response = harmonic_response(system, f, torque=arguments.torque, actuators=actuators,
+                                 method=arguments.method)
+    if arguments.plot:
+        _save_motion_plot(response, arguments.plot)
+    if arguments.json:
+        json.dump(response.as_dict(), out)
+        out.write("\n")
+        return
+    if arguments.csv:
+        _write_csv(response, arguments.csv)
+    commands = ", ".join(f"{m}: {a:g} m at {p:g} deg" for m, (a, p) in actuators.items())
+    print(f"{system.name}: response to T = {arguments.torque:g} N m"
+          f"{' with ' + commands if commands else ''}, {f[0]:g}-{f[-1]:g} Hz, "
+          f"{len(f)} points, method {arguments.method}", file=out)
+    print(f"{'output':<10} {'peak':>12} {'unit':<4} {'at [Hz]':>8}", file=out)
+    for name in response.outputs:
+        magnitude = response.magnitude(name)
+        k = int(np.argmax(magnitude))
+        unit = "N" if name.startswith("F_") else ("rad" if name in ("rx", "ry", "rz") else "m")
+        print(f"{name:<10} {magnitude[k]:12.4e} {unit:<4} {f[k]:8.2f}", file=out)
+
+
+def _write_csv(response, path):
+    try:
+        with open(path, "w", newline="", encoding="utf-8") as handle:
+            writer = csv.writer(handle)
+            writer.writerow(["frequency_hz"] + [f"{o}_{part}" for o in response.outputs
+                                                for part in ("real", "imag")])
+            for k, frequency in enumerate(response.frequency_hz):
+                row = [repr(float(frequency))]
+                for values in response.amplitudes:
+                    row += [repr(float(values[k].real)), repr(float(values[k].imag))]
+                writer.writerow(row)
+    except OSError as error:
+        raise ModelError(f"--csv {path}: cannot be written ({error.strerror})") from None
+
+
+def _save_motion_plot(response, path):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from .plots import plot_motions
+    figure, _ = plot_motions(response)
+    try:
+        figure.savefig(path, dpi=110)
+    except OSError as error:
+        raise ModelError(f"--plot {path}: cannot be written ({error.strerror})") from None
+    finally:
+        plt.close(figure)
+
+
 def _parser() -> _Parser:
     parser = _Parser(prog=PROG, description="Powertrain mounting systems with active and "
                      "passive mounts (Park & Singh 2009).")
@@ -83,6 +188,18 @@ def _parser() -> _Parser:
                      help="with --real: use Re K(j 2 pi HZ) instead of the static stiffness")
     sub.add_argument("--json", action="store_true", help="print JSON")
     sub.set_defaults(run=_modes)
+    sub = commands.add_parser("frf", help="response to a harmonic torque and actuator commands")
+    sub.add_argument("system", help="a built-in name or a system file (TOML)")
+    _add_grid_options(sub)
+    sub.add_argument("--xa", action="append", default=[], metavar="MOUNT=AMPLITUDE_M@PHASE_DEG",
+                     help="actuator displacement amplitude (m) and phase against the torque "
+                          "(deg); repeat for several active mounts")
+    sub.add_argument("--method", choices=METHODS, default="modal")
+    formats = sub.add_mutually_exclusive_group()
+    formats.add_argument("--json", action="store_true", help="print JSON")
+    formats.add_argument("--csv", metavar="FILE", help="write complex amplitudes as CSV")
+    sub.add_argument("--plot", metavar="FILE.png", help="save the six motions as a figure")
+    sub.set_defaults(run=_frf)
     return parser
 
 

@@ -151,6 +151,7 @@ class Element:
     units: ClassVar[dict] = {}
 
     is_active: ClassVar[bool] = False
+    has_transfer_function: ClassVar[bool] = True
 
     # ``numerator`` / ``denominator`` (and ``actuator_numerator`` /
     # ``actuator_denominator`` for active elements) are set by each subclass's
@@ -608,11 +609,16 @@ class ParallelActive(ActiveElement):
                    tuple(np.asarray(actuator.den[0][0], float)))
 
 
-def as_element(value, name: str = "element") -> Element:
-    """Return ``value`` as an `Element`; a `control.TransferFunction` is wrapped in `Rational`."""
-    if isinstance(value, Element):
+def as_element(value, name: str = "element"):
+    """Return ``value`` as a mount element; a `control.TransferFunction` is wrapped in `Rational`.
+
+    Accepted: any `Element`, a `FrequencyDomainElement` (measured table,
+    structural damping) or a SISO `control.TransferFunction`.
+    """
+    from .measured import FrequencyDomainElement
+    if isinstance(value, (Element, FrequencyDomainElement)):
         return value
     if isinstance(value, control.TransferFunction):
         return Rational.from_tf(value)
     raise ModelTypeError(f"{name} = {value!r}: must be a mount element (Rubber, Rational, "
-                         "Hydraulic, ...) or a control.TransferFunction")
+                         "Hydraulic, MeasuredStiffness, ...) or a control.TransferFunction")

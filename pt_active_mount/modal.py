@@ -244,6 +244,8 @@ def complex_modes(system) -> ModeSet:
         modes.append(Mode(lam, abs(lam) / (2 * np.pi), -lam.real / abs(lam),
                           "body" if k in body else "mount", energy, _dominant(energy),
                           _scaled(u), _scaled(v), float(participation[i])))
+    for array in (values, right, left, *form[:3], *form[4:]):
+        array.setflags(write=False)  # shared by every caller of the cached system.modes()
     return ModeSet(modes, method="complex", eigenvalues=values, right=right, left=left,
                    first_order_form=form, stiffness="spectrally varying K(s)")
 

@@ -16,6 +16,7 @@ from .body import RigidBody
 from .elements import (ActiveHydraulic, ActiveHydraulicCoefficients, Element, Hydraulic,
                        HydraulicCoefficients, ParallelActive, Rational, Rubber)
 from .errors import ModelError, ModelTypeError, SystemFileError
+from .measured import MeasuredStiffness, StructuralDamping
 from .mounts import AXES, Mount
 from .system import MountingSystem
 from .units import to_si
@@ -28,7 +29,7 @@ FORMAT_VERSION = 1
 #: Element classes by their ``type`` in system files.
 ELEMENT_TYPES = {cls.kind: cls for cls in (Rubber, Rational, Hydraulic, HydraulicCoefficients,
                                            ActiveHydraulic, ActiveHydraulicCoefficients,
-                                           ParallelActive)}
+                                           ParallelActive, MeasuredStiffness, StructuralDamping)}
 
 _INERTIA_KEYS = ("Ixx", "Iyy", "Izz", "Ixy", "Ixz", "Iyz")
 
@@ -43,6 +44,12 @@ def _check_keys(where: str, table, allowed, required=()):
     missing = [key for key in required if key not in table]
     if missing:
         raise SystemFileError(f"{where}: missing key(s) {missing}")
+
+
+def _points(table) -> dict:
+    if not isinstance(table, dict):
+        raise SystemFileError(f"points = {table!r}: must be a table of name = [x, y, z]")
+    return {name: _numbers(f"points.{name}", location, "m", 3) for name, location in table.items()}
 
 
 def _numbers(where: str, value, unit: str | None, length: int | None = None) -> tuple:
@@ -79,8 +86,12 @@ def _element(where: str, table) -> Element:
         key = f"{where}.{name}"
         if unit == "element":
             arguments[name] = _element(key, value)
-        elif unit is None:
-            arguments[name] = _numbers(key, value, None)
+        elif unit == "bool":
+            if not isinstance(value, bool):
+                raise SystemFileError(f"{key} = {value!r}: must be true or false")
+            arguments[name] = value
+        elif unit is None or isinstance(value, list):
+            arguments[name] = _numbers(key, value, unit)
         else:
             arguments[name] = to_si(key, value, unit)
     try:
@@ -135,8 +146,8 @@ def loads(text: str, source: str = "<string>") -> MountingSystem:
     except tomllib.TOMLDecodeError as error:
         raise SystemFileError(f"{source}: not valid TOML: {error}") from None
     try:
-        _check_keys("file", document, ("format", "name", "description", "crank_axis", "body",
-                                       "mount"), ("format", "name", "body", "mount"))
+        _check_keys("file", document, ("format", "name", "description", "crank_axis", "points",
+                                       "body", "mount"), ("format", "name", "body", "mount"))
         if document["format"] != FORMAT_VERSION:
             raise SystemFileError(f"format = {document['format']!r}: this version reads "
                                   f"format = {FORMAT_VERSION}")
@@ -147,7 +158,9 @@ def loads(text: str, source: str = "<string>") -> MountingSystem:
         mounts = [_mount(i, table) for i, table in enumerate(mounts)]
         crank_axis = _numbers("crank_axis", document.get("crank_axis", [1.0, 0.0, 0.0]), None, 3)
         try:
-            return MountingSystem(body, mounts, crank_axis=crank_axis, name=document["name"],
+            return MountingSystem(body, mounts, crank_axis=crank_axis,
+                                  points=_points(document.get("points", {})) or None,
+                                  name=document["name"],
                                   description=document.get("description", ""))
         except (ModelError, ModelTypeError) as error:
             raise SystemFileError(str(error)) from None
@@ -180,6 +193,8 @@ def load(path) -> MountingSystem:
 
 
 def _value(value) -> str:
+    if isinstance(value, bool):
+        return "true" if value else "false"
     if isinstance(value, str):
         return json.dumps(value)
     if isinstance(value, (tuple, list)):
@@ -190,11 +205,13 @@ def _value(value) -> str:
 def _element_lines(element: Element, comments: bool = True) -> list:
     lines = [f"type = {_value(element.kind)}"]
     for name, value in element.parameters().items():
+        if value is None:  # an optional parameter left out
+            continue
         unit = element.units[name]
         if unit == "element":  # an inline table, where TOML allows no comments
             lines.append(f"{name} = {{ {', '.join(_element_lines(value, False))} }}")
         else:
-            comment = f"  # {unit}" if unit and comments else ""
+            comment = f"  # {unit}" if unit and unit != "bool" and comments else ""
             lines.append(f"{name} = {_value(value)}{comment}")
     return lines
 
@@ -215,12 +232,16 @@ def dumps(system: MountingSystem) -> str:
     lines = ["# pt_active_mount system file: SI units (m, kg, N, s), angles in degrees",
              f"format = {FORMAT_VERSION}", f"name = {_value(system.name)}",
              f"description = {_value(system.description)}",
-             f"crank_axis = {_value(system.crank_axis)}", "", "[body]",
-             f"mass = {_value(body.mass)}  # kg",
-             f"Ixx = {_value(J[0][0])}  # kg m^2", f"Iyy = {_value(J[1][1])}",
-             f"Izz = {_value(J[2][2])}", f"Ixy = {_value(J[0][1])}", f"Ixz = {_value(J[0][2])}",
-             f"Iyz = {_value(J[1][2])}",
-             'products_of_inertia = "tensor"  # Ixy = -integral(x y dm)']
+             f"crank_axis = {_value(system.crank_axis)}", ""]
+    if system.points:
+        lines += ["[points]  # m, from the CG"]
+        lines += [f"{name} = {_value(location)}" for name, location in system.points.items()]
+        lines += [""]
+    lines += ["[body]", f"mass = {_value(body.mass)}  # kg",
+              f"Ixx = {_value(J[0][0])}  # kg m^2", f"Iyy = {_value(J[1][1])}",
+              f"Izz = {_value(J[2][2])}", f"Ixy = {_value(J[0][1])}", f"Ixz = {_value(J[0][2])}",
+              f"Iyz = {_value(J[1][2])}",
+              'products_of_inertia = "tensor"  # Ixy = -integral(x y dm)']
     for mount in system.mounts:
         lines += ["", "[[mount]]", f"name = {_value(mount.name)}",
                   f"location = {_value(mount.location)}  # m",

@@ -12,6 +12,7 @@ import scipy.linalg
 from ._validate import identifier, real_vector
 from .body import DOF_NAMES, RigidBody
 from .errors import ModelError, ModelTypeError
+from .geometry import point_displacement_matrix
 from .mounts import AXES, Mount
 
 __all__ = ["MountingSystem", "FirstOrderForm", "ExtendedMatrices", "EXTERNAL_INPUTS"]
@@ -26,13 +27,19 @@ class FirstOrderForm(NamedTuple):
 
     The state is ``p = [dq/dt, q, xi]``: body velocities, body coordinates
     and the internal states of the mount elements (``state_names``); ``u`` is
-    ordered as `MountingSystem.input_names`.
+    ordered as `MountingSystem.input_names`.  The outputs of
+    `MountingSystem.output_names` are
+    ``y = output_matrix @ p + output_rate_matrix @ dp/dt + feedthrough @ u``
+    (the rate term carries the force of mass-like ``s^2`` element terms).
     """
 
     A: np.ndarray
     B: np.ndarray
     input_matrix: np.ndarray
     state_names: tuple
+    output_matrix: np.ndarray
+    output_rate_matrix: np.ndarray
+    feedthrough: np.ndarray
 
 
 class ExtendedMatrices(NamedTuple):
@@ -105,6 +112,10 @@ class MountingSystem:
     crank_axis : sequence of 3 floats, optional
         Unit vector of the crankshaft in the global frame (default +X); the
         input ``T`` is the engine torque about it.
+    points : dict, optional
+        Named body points, ``{name: (x, y, z)}`` from the CG in m, whose
+        displacements (Eq. 16) become outputs ``x_<name>``, ``y_<name>``,
+        ``z_<name>`` (global frame).
     name : str, optional
         A label used in reports.
     description : str, optional
@@ -118,7 +129,8 @@ class MountingSystem:
       ``xa_<mount>`` (m) for each active mount, in mount order;
     - outputs ``x y z`` (m), ``rx ry rz`` (rad), then ``F_<mount>_<axis>`` (N)
       for every element: the force the mount transmits to the base along that
-      principal axis, ``F_T = K_TP(s) c + K_TA(s) x_A``, positive in compression.
+      principal axis, ``F_T = K_TP(s) c + K_TA(s) x_A``, positive in
+      compression; then ``x_<point> y_<point> z_<point>`` (m) for each point.
 
     Examples
     --------
@@ -131,7 +143,7 @@ class MountingSystem:
     """
 
     def __init__(self, body: RigidBody, mounts, *, crank_axis=(1.0, 0.0, 0.0),
-                 name: str = "system", description: str = ""):
+                 points=None, name: str = "system", description: str = ""):
         if not isinstance(body, RigidBody):
             raise ModelTypeError(f"body = {body!r}: must be a RigidBody")
         if isinstance(mounts, Mount) or not hasattr(mounts, "__iter__"):
@@ -157,12 +169,29 @@ class MountingSystem:
         self._body = body
         self._mounts = mounts
         self._crank_axis = tuple(float(v) for v in axis)
+        self._points = self._check_points(points)
         self._name = name
         self._description = description
         self._check_restrained()
 
+    @staticmethod
+    def _check_points(points) -> tuple:
+        if points is None:
+            return ()
+        if not isinstance(points, dict):
+            raise ModelTypeError(f"points = {points!r}: must be a dict of name -> location (m)")
+        checked = []
+        for point_name, location in points.items():
+            identifier("point name", point_name)
+            checked.append((point_name, real_vector(f"points[{point_name!r}]", location, 3)))
+        return tuple(checked)
+
     def _check_restrained(self):
-        stiffness = self.static_stiffness()
+        # static K(0) for transfer-function elements, a representative storage
+        # stiffness for measured tables (only the rank matters here)
+        stiffness = sum(np.outer(s.kinematics, s.kinematics) * (
+            s.element.static_stiffness if s.element.has_transfer_function
+            else s.element.reference_stiffness) for s in self._slots)
         values, vectors = np.linalg.eigh(stiffness)
         if values[0] <= 1e-12 * max(values[-1], 0.0) or values[-1] <= 0.0:
             motion = vectors[:, 0]
@@ -178,11 +207,17 @@ class MountingSystem:
     name = property(lambda self: self._name, doc="The system's label.")
     description = property(lambda self: self._description, doc="Free-text description.")
 
+    @property
+    def points(self) -> dict:
+        """Named body points (name -> location from the CG, m) whose displacement is an output."""
+        return dict(self._points)
+
     def __eq__(self, other):
         if not isinstance(other, MountingSystem):
             return NotImplemented
-        return (self._name, self._description, self._body, self._mounts, self._crank_axis) == \
-            (other._name, other._description, other._body, other._mounts, other._crank_axis)
+        return (self._name, self._description, self._body, self._mounts, self._crank_axis,
+                self._points) == (other._name, other._description, other._body, other._mounts,
+                                  other._crank_axis, other._points)
 
     def __hash__(self):
         return hash((self._name, self._body, self._mounts, self._crank_axis))
@@ -194,7 +229,8 @@ class MountingSystem:
     def replace(self, **changes) -> "MountingSystem":
         """A copy with some of ``body``, ``mounts``, ``crank_axis``, ``name``, ``description`` changed."""
         arguments = dict(body=self._body, mounts=self._mounts, crank_axis=self._crank_axis,
-                         name=self._name, description=self._description)
+                         points=self.points or None, name=self._name,
+                         description=self._description)
         unknown = set(changes) - set(arguments)
         if unknown:
             raise ModelTypeError(f"replace({sorted(unknown)}): unknown arguments; allowed are "
@@ -229,19 +265,42 @@ class MountingSystem:
         return tuple(f"F_{slot.label}" for slot in self._slots)
 
     @property
+    def point_output_names(self) -> tuple:
+        """``x_<point>``, ``y_<point>``, ``z_<point>`` for every named point (global frame, m)."""
+        return tuple(f"{axis}_{name}" for name, _ in self._points for axis in "xyz")
+
+    @property
     def output_names(self) -> tuple:
-        """``('x', 'y', 'z', 'rx', 'ry', 'rz')`` followed by `force_output_names`."""
-        return DOF_NAMES + self.force_output_names
+        """``x y z rx ry rz``, then `force_output_names`, then `point_output_names`."""
+        return DOF_NAMES + self.force_output_names + self.point_output_names
+
+    def point_matrix(self) -> np.ndarray:
+        """Rows of `point_output_names`: displacement of each named point per unit q (Eq. 16)."""
+        rows = [point_displacement_matrix(location) for _, location in self._points]
+        return np.vstack(rows) if rows else np.zeros((0, 6))
+
+    def element_kinematics(self) -> np.ndarray:
+        """Rows of `force_output_names`: each element's principal-axis displacement per unit q."""
+        return np.array([s.kinematics for s in self._slots])
 
     # -- matrices --------------------------------------------------------------------
     def mass_matrix(self) -> np.ndarray:
         """The body's 6x6 mass matrix (without mount added mass)."""
         return self._body.mass_matrix()
 
+    def _require_transfer_functions(self, what: str):
+        others = [s.label for s in self._slots if not s.element.has_transfer_function]
+        if others:
+            raise ModelError(f"{what} needs transfer-function elements, but {others} are "
+                             "frequency-domain only (measured tables, structural damping); use "
+                             "frequency_response(..., method='direct')")
+
     def added_mass_matrix(self) -> np.ndarray:
         """6x6 mass added by the s^2 terms of the elements (``m_r`` of hydraulic mounts)."""
         added = np.zeros((6, 6))
         for slot in self._slots:
+            if not slot.element.has_transfer_function:
+                continue
             p2 = slot.element.realization().polynomial[2]
             added += p2 * np.outer(slot.kinematics, slot.kinematics)
         return added
@@ -254,8 +313,19 @@ class MountingSystem:
         return sum(m.stiffness_matrix(s) for m in self._mounts)
 
     def static_stiffness(self) -> np.ndarray:
-        """``K(0)``, the static stiffness of all mounts (N/m, N m/rad), real 6x6."""
-        return self.stiffness_matrix(0.0).real
+        """``K(0)``, the static stiffness of all mounts (N/m, N m/rad), real 6x6.
+
+        A measured table contributes its ``static_stiffness`` and must have one.
+        """
+        matrix = np.zeros((6, 6))
+        for slot in self._slots:
+            static = slot.element.static_stiffness
+            if static is None:
+                raise ModelError(f"element {slot.label} is a measured table without "
+                                 "static_stiffness; its lowest point is not K(0), so give the "
+                                 "static rate")
+            matrix += static * np.outer(slot.kinematics, slot.kinematics)
+        return matrix
 
     def input_matrix(self) -> np.ndarray:
         """6x7 generalised force per unit ``T, Fx, Fy, Fz, Mx, My, Mz``."""
@@ -283,6 +353,7 @@ class MountingSystem:
 
     @cached_property
     def _state_space(self):
+        self._require_transfer_functions("state_space()")
         mass = self.mass_matrix() + self.added_mass_matrix()
         inverse_mass = np.linalg.inv(mass)
         slots = self._slots
@@ -300,6 +371,10 @@ class MountingSystem:
         D_rows += [np.zeros((2 * len(slots), n_in))]
         outputs += [f"c_{l}" for l in labels] + [f"cdot_{l}" for l in labels]
         massive = [i for i, r in enumerate(realizations) if r.polynomial[2] != 0.0]
+        P = self.point_matrix()
+        C_rows.append(np.hstack([P, np.zeros_like(P)]))
+        D_rows.append(np.zeros((len(P), n_in)))
+        outputs += list(self.point_output_names)
         for i in massive:  # p2 * d2c/dt2 = -p2 G q'' = -p2 G M^-1 (force inputs)
             C_rows.append(np.zeros((1, 12)))
             D_rows.append(-realizations[i].polynomial[2] * (G[i] @ inverse_mass @ force_map)[None])
@@ -329,6 +404,7 @@ class MountingSystem:
                             [f"body.f_{slot.label}", f"{slot.label}.F"]]
             outlist.append([f"{slot.label}.F", f"body.a_{slot.label}"] if i in massive
                            else f"{slot.label}.F")
+        outlist += [f"body.{name}" for name in self.point_output_names]
         return control.interconnect(blocks, connections=connections, inplist=inplist,
                                     outlist=outlist, inputs=list(self.input_names),
                                     outputs=list(self.output_names), name=self._name)
@@ -340,6 +416,7 @@ class MountingSystem:
         ``A = diag(M + M_added, I, I)`` and ``p = [q', q, xi]`` with the element
         states of `state_space`; ``g = input_matrix @ u``.
         """
+        self._require_transfer_functions("first_order_form()")
         mass = self.mass_matrix() + self.added_mass_matrix()
         slots = self._slots
         realizations = [s.element.realization() for s in slots]
@@ -356,12 +433,23 @@ class MountingSystem:
         B[:6, 6:12] = stiffness
         B[6:12, :6] = -np.eye(6)
         inputs = self.input_names
+        n_slots = len(slots)
+        C = np.zeros((6 + n_slots, n))
+        C[:6, 6:12] = np.eye(6)
+        E = np.zeros((6 + n_slots, n))
+        D = np.zeros((6 + n_slots, len(inputs)))
         g = np.zeros((n, len(inputs)))
         g[:6, :len(EXTERNAL_INPUTS)] = self.input_matrix()
         names = [f"v{d}" for d in DOF_NAMES] + list(DOF_NAMES)
         start = 12
-        for slot, r, size in zip(slots, realizations, sizes):
+        for j, (slot, r, size) in enumerate(zip(slots, realizations, sizes)):
             block = slice(start, start + size)
+            p0, p1, p2 = r.polynomial
+            # F_T = p0 c + p1 c' + p2 c'' + C xi + d_a x_A with c = -G q
+            C[6 + j, :6] = -p1 * slot.kinematics
+            C[6 + j, 6:12] = -p0 * slot.kinematics
+            C[6 + j, block] = r.C[0]
+            E[6 + j, :6] = -p2 * slot.kinematics
             B[:6, block] = -np.outer(slot.kinematics, r.C[0]) if size else 0.0
             B[block, 6:12] = np.outer(r.B[:, 0], slot.kinematics)
             B[block, block] = -r.A
@@ -369,9 +457,14 @@ class MountingSystem:
                 column = inputs.index(f"xa_{slot.mount.name}")
                 g[:6, column] = slot.kinematics * r.d_a
                 g[block, column] = r.B[:, 1]
+                D[6 + j, column] = r.d_a
             names += [f"{slot.label}_xi{k}" for k in range(size)]
             start += size
-        return FirstOrderForm(A, B, g, tuple(names))
+        P = self.point_matrix()
+        C = np.vstack([C, np.hstack([np.zeros_like(P), P, np.zeros((len(P), n_xi))])])
+        E = np.vstack([E, np.zeros((len(P), n))])
+        D = np.vstack([D, np.zeros((len(P), len(inputs)))])
+        return FirstOrderForm(A, B, g, tuple(names), C, E, D)
 
     def extended_matrices(self) -> ExtendedMatrices:
         """The extended matrices ``M_e, C_e, K_e`` of Eq. (27).
@@ -380,6 +473,7 @@ class MountingSystem:
         other element adds its force as a coordinate.  Requires every K_TP(s) to
         be at most second order over second order (else use `first_order_form`).
         """
+        self._require_transfer_functions("extended_matrices()")
         dynamic = [s for s in self._slots if len(s.element.denominator) > 1]
         for slot in self._slots:
             num, den = slot.element.numerator, slot.element.denominator
@@ -413,7 +507,11 @@ class MountingSystem:
 
     # -- modes -----------------------------------------------------------------------
     def modes(self):
-        """The complex eigensolution (Eqs. 31-32); see `pt_active_mount.complex_modes`."""
+        """The complex eigensolution (Eqs. 31-32), cached; see `pt_active_mount.complex_modes`."""
+        return self._modes
+
+    @cached_property
+    def _modes(self):
         from .modal import complex_modes
         return complex_modes(self)
 

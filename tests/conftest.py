@@ -93,8 +93,14 @@ def random_system(seed, allow_high_order=True, mounts=None):
         result.append(pam.Mount(f"m{i + 1}", location, angles_deg=rng.uniform(-40, 40, 3),
                                 **elements))
     axis = rng.normal(size=3)
-    return pam.MountingSystem(pam.RigidBody(mass, inertia), result,
-                              crank_axis=axis / np.linalg.norm(axis), name=f"random-{seed}")
+    try:
+        return pam.MountingSystem(pam.RigidBody(mass, inertia), result,
+                                  crank_axis=axis / np.linalg.norm(axis), name=f"random-{seed}")
+    except pam.ModelError:  # too few axes restrain the body: give every mount all three
+        full = [pam.Mount(m.name, m.location, *(e or pam.Rubber(1e5, 20.0) for e in m.elements),
+                          angles_deg=m.angles_deg) for m in result]
+        return pam.MountingSystem(pam.RigidBody(mass, inertia), full,
+                                  crank_axis=axis / np.linalg.norm(axis), name=f"random-{seed}")
 
 
 @pytest.fixture(params=pam.example_names())
@@ -118,3 +124,30 @@ def actuator_only_poles(system):
                     continue
                 poles += list(np.roots(den_a))
     return np.array(poles, dtype=complex)
+
+
+def response_difference(system, a, b):
+    """Largest difference of two (outputs, inputs, frequencies) responses, relative, unit-consistent.
+
+    For each input, the body motion is compared in the kinetic-energy norm
+    ``sqrt(dq^H M dq)`` against the largest motion over frequency, and the
+    element forces and point displacements as vectors against their largest
+    norm; so channels that vanish exactly (a decoupled layout) are judged
+    against the physical scale of the response, not against zero.
+    """
+    a, b = np.asarray(a), np.asarray(b)
+    names = system.output_names
+    worst = 0.0
+    M = system.mass_matrix()
+    for i in range(a.shape[1]):
+        dq, q = a[:6, i] - b[:6, i], b[:6, i]
+        energy = lambda v: np.sqrt(np.abs(np.einsum("kf,kl,lf->f", v.conj(), M, v)))
+        worst = max(worst, energy(dq).max() / energy(q).max())
+        for group in (system.force_output_names, system.point_output_names):
+            rows = [names.index(n) for n in group]
+            if rows:
+                scale = np.linalg.norm(b[rows, i], axis=0).max()
+                if scale > 0:
+                    worst = max(worst, np.linalg.norm(a[rows, i] - b[rows, i], axis=0).max()
+                                / scale)
+    return float(worst)

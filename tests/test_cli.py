@@ -88,3 +88,54 @@ def test_module_entry_point_runs():
     result = subprocess.run([sys.executable, "-m", "pt_active_mount", "examples"],
                             capture_output=True, text=True, check=False)
     assert result.returncode == 0 and "park-singh-active" in result.stdout
+
+
+def test_frf_json_contract():
+    status, text = run("frf", "park-singh-active", "--json", "--xa", "m1=1.5e-3@180")
+    assert status == 0
+    document = json.loads(text)
+    assert list(document) == ["system", "method", "torque", "actuators", "frequency_hz",
+                              "response"]
+    assert document["method"] == "modal" and document["torque"] == 100.0
+    assert document["actuators"] == {"m1": {"amplitude": 1.5e-3, "phase_deg": 180.0}}
+    np.testing.assert_allclose(document["frequency_hz"], np.linspace(1.0, 50.0, 491))
+    system = pam.example("park-singh-active")
+    assert list(document["response"]) == list(system.output_names)
+    expected = pam.harmonic_response(system, np.linspace(1, 50, 491),
+                                     actuators={"m1": (1.5e-3, 180.0)})
+    rx = document["response"]["rx"]
+    np.testing.assert_allclose(np.array(rx["real"]) + 1j * np.array(rx["imag"]), expected["rx"],
+                               rtol=1e-12)
+
+
+def test_frf_csv_plot_and_options(tmp_path):
+    csv_path, png_path = tmp_path / "frf.csv", tmp_path / "frf.png"
+    status, text = run("frf", "park-singh-passive", "--fmin", "2", "--fmax", "30", "--points",
+                       "15", "--torque", "50", "--method", "direct", "--csv", str(csv_path),
+                       "--plot", str(png_path))
+    assert status == 0 and "T = 50 N m" in text and "method direct" in text
+    rows = csv_path.read_text().splitlines()
+    assert rows[0].startswith("frequency_hz,x_real,x_imag,y_real") and len(rows) == 16
+    assert png_path.stat().st_size > 10000
+    values = np.loadtxt(csv_path, delimiter=",", skiprows=1)
+    expected = pam.harmonic_response(pam.example("park-singh-passive"), np.linspace(2, 30, 15),
+                                     torque=50.0)
+    np.testing.assert_allclose(values[:, 7] + 1j * values[:, 8], expected["rx"], rtol=1e-9)
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["frf", "park-singh-active", "--xa", "m1=1e-3"], "must be MOUNT=AMPLITUDE_M@PHASE_DEG"),
+    (["frf", "park-singh-active", "--xa", "m1=big@0"], "amplitude and phase must be numbers"),
+    (["frf", "park-singh-active", "--xa", "m9=1e-3@0"], "unknown mount"),
+    (["frf", "park-singh-active", "--xa", "m3=1e-3@0"], "not an active mount"),
+    (["frf", "park-singh-active", "--xa", "m1=1e-3@0", "--xa", "m1=2e-3@0"], "given twice"),
+    (["frf", "park-singh-active", "--fmin", "20", "--fmax", "20"], "fmin must be < fmax"),
+    (["frf", "park-singh-active", "--fmin", "-1"], "must be >= 0 Hz"),
+    (["frf", "park-singh-active", "--points", "0"], "must be a positive number"),
+    (["frf", "park-singh-active", "--method", "fast"], "invalid choice"),
+    (["frf", "park-singh-active", "--json", "--csv", "a.csv"], "not allowed with"),
+])
+def test_frf_bad_input(argv, message, capsys):
+    status, _ = run(*argv)
+    err = capsys.readouterr().err
+    assert status == 2 and message in err and err.count("\n") == 1

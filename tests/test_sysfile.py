@@ -175,3 +175,35 @@ def test_system_file_errors_are_value_errors():
     assert issubclass(pam.SystemFileError, ValueError)
     with pytest.raises(pam.ModelTypeError, match="must be a MountingSystem"):
         pam.dumps("park-singh-active")
+
+
+def test_tables_structural_damping_and_points_round_trip():
+    table = pam.MeasuredStiffness((1.0, 10.0, 50.0), k=(2.8e5, 2.9e5, 3.1e5), c=(300.0, 250.0, 200.0),
+                                  static_stiffness=2.7e5)
+    polar = pam.MeasuredStiffness((2.0, 20.0), magnitude=(1e5, 1.2e5), loss_angle_deg=(5.0, 12.0),
+                                  extrapolate=True)
+    base = pam.example("park-singh-passive")
+    mounts = [pam.Mount("m1", base.mounts[0].location, x=polar, y=pam.StructuralDamping(1e5, 0.1),
+                        z=table)] + list(base.mounts[1:])
+    system = base.replace(mounts=mounts, points={"sensor": (0.5, 0.0, 0.2)})
+    text = pam.dumps(system)
+    assert "[points]" in text and "extrapolate = true" in text
+    assert pam.loads(text) == system
+
+
+def test_table_with_units_in_a_file():
+    text = GOOD.replace('''[mount.x]
+type = "rubber"
+k = "112 N/mm"
+c = "12 N*s/m"''', '''[mount.x]
+type = "table"
+frequency_hz = ["1 Hz", 10, 50]
+k = ["112 N/mm", "115 N/mm", "120 N/mm"]
+c = [12, 11, 10]
+static_stiffness = "110 N/mm"''') + '\n[points]\nhead = ["0.4 m", 0, "200 mm"]\n'
+    system = pam.loads(text)
+    table = system.mounts[0].x
+    assert table.k == (112e3, 115e3, 120e3) and table.static_stiffness == 110e3
+    assert system.points == {"head": (0.4, 0.0, 0.2)}
+    with pytest.raises(pam.SystemFileError, match=re.escape("extrapolate = 'yes': must be true")):
+        pam.loads(text.replace('static_stiffness = "110 N/mm"', 'extrapolate = "yes"'))

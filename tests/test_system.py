@@ -90,45 +90,6 @@ def test_random_systems_three_formulations_agree(seed, second_order):
             < 1e-8
 
 
-def direct_inversion(system, s):
-    """[s^2 M + K(s)] q = f for every input, and the element forces (Eqs. 3, 16-22)."""
-    M = system.mass_matrix()
-    K = system.stiffness_matrix(s)  # the elements' m_r s^2 terms are inside K(s)
-    forces = np.zeros((6, len(system.input_names)), dtype=complex)
-    forces[:, :7] = system.input_matrix()
-    for mount in system.mounts:
-        if mount.active_axis:
-            j = "xyz".index(mount.active_axis)
-            element = mount.elements[j]
-            column = system.input_names.index(f"xa_{mount.name}")
-            forces[:, column] = mount.kinematics()[j] * element.actuator_stiffness(s)
-    q = np.linalg.solve(s * s * M + K, forces)
-    rows = [q]
-    for mount in system.mounts:
-        G = mount.kinematics()
-        for j, element in enumerate(mount.elements):
-            if element is None:
-                continue
-            force = -element.dynamic_stiffness(s) * (G[j] @ q)
-            if element.is_active:
-                column = system.input_names.index(f"xa_{mount.name}")
-                force[column] += element.actuator_stiffness(s)
-            rows.append(force[None])
-    return np.vstack(rows)
-
-
-@pytest.mark.parametrize("seed", [3, 11, 27])
-@pytest.mark.parametrize("frequency_hz", [0.7, 9.0, 41.0])
-def test_state_space_equals_direct_inversion(seed, frequency_hz):
-    """An independent witness of the interconnection, mount forces and added mass included."""
-    for system in (random_system(seed), pam.example("park-singh-coupled")):
-        s = 2j * np.pi * frequency_hz
-        expected = direct_inversion(system, s)
-        actual = system.state_space()(s)
-        np.testing.assert_allclose(actual, expected, rtol=1e-9,
-                                   atol=1e-12 * np.abs(expected).max())
-
-
 def test_zero_frequency_gain_is_the_static_solution():
     system = pam.example("park-singh-active")
     gain = system.state_space().dcgain()

@@ -1,0 +1,359 @@
+"""Frequency responses three ways, harmonic excitation, transmitted forces (Eqs. 1, 3, 33).
+
+- ``"direct"`` (Method I): at every frequency solve ``[-w^2 M + K(j w)] q = f``
+  with each element's complex dynamic stiffness; the only method that accepts
+  measured tables and structural damping.
+- ``"modal"`` (Method II): the modal expansion of Eq. (33) with the right and
+  left eigenvectors of the first-order form, ``p = U (j w I - Lambda)^-1 V^T g``.
+- ``"state-space"``: `control.frequency_response` on `MountingSystem.state_space`.
+
+All three are vectorised over frequency.  Frequencies are in Hz at the
+interface; ``omega = 2 pi f`` inside.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import control
+import numpy as np
+
+from ._validate import identifier, real_number
+from .body import DOF_NAMES
+from .errors import ModelError, ModelTypeError
+from .mounts import AXES
+
+__all__ = ["frequency_response", "harmonic_response", "transmissibility", "HarmonicResponse",
+           "METHODS", "BASE_LOAD_NAMES"]
+
+#: The frequency-response methods.
+METHODS = ("modal", "direct", "state-space")
+
+#: Names of the total load into the base: force (N) and moment about the CG (N m), global frame.
+BASE_LOAD_NAMES = ("base_Fx", "base_Fy", "base_Fz", "base_Mx", "base_My", "base_Mz")
+
+# frequencies per block of the modal evaluation (bounds the memory, not a per-point loop)
+_CHUNK = 8192
+
+
+def _frequencies(f_hz) -> np.ndarray:
+    if isinstance(f_hz, (str, bytes)):
+        raise ModelTypeError(f"f_hz = {f_hz!r}: must be a number or a 1-D array of numbers (Hz)")
+    try:
+        f = np.asarray(f_hz, dtype=float)
+    except (TypeError, ValueError):
+        raise ModelTypeError(f"f_hz = {f_hz!r}: must be a number or a 1-D array of numbers "
+                             "(Hz)") from None
+    f = np.atleast_1d(f)
+    if f.ndim != 1 or f.size == 0:
+        raise ModelError(f"f_hz: must be a non-empty 1-D array of frequencies, has shape {f.shape}")
+    if not np.all(np.isfinite(f)) or np.any(f < 0.0):
+        bad = f[~np.isfinite(f) | (f < 0.0)][0]
+        raise ModelError(f"f_hz contains {float(bad)!r}: frequencies must be finite and >= 0 Hz")
+    return f
+
+
+def _select(kind: str, requested, available) -> list:
+    if requested is None:
+        return list(available)
+    if isinstance(requested, str):
+        requested = [requested]
+    requested = list(requested)
+    unknown = [name for name in requested if name not in available]
+    if unknown:
+        raise ModelError(f"{kind} {unknown}: unknown; this system has {kind} {list(available)}")
+    if not requested:
+        raise ModelError(f"{kind} = []: choose at least one")
+    return requested
+
+
+def _direct(system, s, inputs, outputs):
+    """Method I: [s^2 M + K(s)] q = f at every s at once, then the element forces."""
+    names = system.input_names
+    stiffness = system.stiffness_matrix(s)  # (nf, 6, 6), element mass terms included
+    impedance = s[:, None, None] ** 2 * system.mass_matrix() + stiffness
+    forces = np.zeros((len(s), 6, len(names)), dtype=complex)
+    forces[:, :, :7] = system.input_matrix()
+    actuator = {}
+    for mount in system.mounts:
+        if mount.active_axis is not None:
+            j = AXES.index(mount.active_axis)
+            column = names.index(f"xa_{mount.name}")
+            k_ta = mount.elements[j].actuator_stiffness(s)
+            forces[:, :, column] = mount.kinematics()[j][None, :] * k_ta[:, None]
+            actuator[(mount.name, mount.active_axis)] = (column, k_ta)
+    columns = [names.index(u) for u in inputs]
+    q = np.linalg.solve(impedance, forces[:, :, columns])  # (nf, 6, n_in)
+    rows = {d: q[:, i, :] for i, d in enumerate(DOF_NAMES)}
+    for mount in system.mounts:
+        G = mount.kinematics()
+        for j, (axis, element) in enumerate(zip(AXES, mount.elements)):
+            if element is None:
+                continue
+            force = -element.dynamic_stiffness(s)[:, None] * np.einsum("k,fki->fi", G[j], q)
+            if (mount.name, axis) in actuator:
+                column, k_ta = actuator[(mount.name, axis)]
+                for i, c in enumerate(columns):
+                    if c == column:
+                        force[:, i] += k_ta
+            rows[f"F_{mount.name}_{axis}"] = force
+    points = np.einsum("pk,fki->fpi", system.point_matrix(), q)
+    for i, name in enumerate(system.point_output_names):
+        rows[name] = points[:, i, :]
+    return np.stack([rows[o] for o in outputs], axis=1)  # (nf, n_out, n_in)
+
+
+def _modal(system, s, inputs, outputs):
+    """Method II, Eq. (33): y = (C + s E) U (sI - Lambda)^-1 V^T g u + D u."""
+    modes = system.modes()
+    form = modes.first_order_form
+    out_rows = [system.output_names.index(o) for o in outputs]
+    in_cols = [system.input_names.index(u) for u in inputs]
+    U, V, lam = modes.right, modes.left, modes.eigenvalues
+    projected = V.T @ form.input_matrix[:, in_cols]           # (n, n_in)
+    left = form.output_matrix[out_rows] @ U                    # (n_out, n)
+    left_rate = form.output_rate_matrix[out_rows] @ U
+    # residues R_r = left[:, r] x projected[r, :], as one (n, n_out * n_in) matrix
+    residues = np.einsum("or,ri->roi", left, projected).reshape(len(lam), -1)
+    residues_rate = np.einsum("or,ri->roi", left_rate, projected).reshape(len(lam), -1)
+    has_rate = bool(np.any(residues_rate))
+    result = np.empty((len(s), len(outputs), len(inputs)), dtype=complex)
+    feedthrough = form.feedthrough[np.ix_(out_rows, in_cols)]
+    for start in range(0, len(s), _CHUNK):
+        block = s[start:start + _CHUNK]
+        weights = 1.0 / (block[:, None] - lam[None, :])        # (nf, n)
+        values = weights @ residues
+        if has_rate:
+            values += block[:, None] * (weights @ residues_rate)
+        result[start:start + _CHUNK] = values.reshape(len(block), len(outputs), len(inputs)) \
+            + feedthrough
+    return result
+
+
+def _state_space(system, s, inputs, outputs):
+    ss = system.state_space()
+    response = control.frequency_response(ss, np.asarray(s.imag, dtype=float))
+    data = response.frdata  # (outputs, inputs, frequencies), never squeezed
+    rows = [ss.output_labels.index(o) for o in outputs]
+    cols = [ss.input_labels.index(u) for u in inputs]
+    return np.transpose(data[np.ix_(rows, cols)], (2, 0, 1))
+
+
+_IMPLEMENTATIONS = {"modal": _modal, "direct": _direct, "state-space": _state_space}
+
+
+def _evaluate(system, f_hz, inputs, outputs, method):
+    if method not in METHODS:
+        raise ModelError(f"method = {method!r}: must be one of {METHODS}")
+    f = _frequencies(f_hz)
+    inputs = _select("inputs", inputs, system.input_names)
+    outputs = _select("outputs", outputs, system.output_names)
+    if method != "direct":
+        system._require_transfer_functions(f"method={method!r}")
+    return f, inputs, outputs, _IMPLEMENTATIONS[method](system, 2j * np.pi * f, inputs, outputs)
+
+
+def frequency_response(system, f_hz, inputs=None, outputs=None,
+                       method: str = "modal") -> control.FrequencyResponseData:
+    """Frequency response of a mounting system, by any of three methods.
+
+    Parameters
+    ----------
+    system : MountingSystem
+    f_hz : array_like
+        Frequencies in Hz (finite, >= 0).
+    inputs, outputs : list of str, optional
+        Signal names (default all): inputs ``T``, ``Fx``..``Mz``, ``xa_<mount>``;
+        outputs ``x``..``rz``, ``F_<mount>_<axis>`` and ``x_<point>``...
+    method : {"modal", "direct", "state-space"}
+        Method II (modal expansion, Eq. 33), Method I (direct inversion with
+        the elements' K(j w), the only one that takes measured tables and
+        structural damping), or python-control's own evaluation.
+
+    Returns
+    -------
+    control.FrequencyResponseData
+        Shape (outputs, inputs, frequencies), with the signal names, so that
+        `control.bode_plot` and the rest of python-control work on it; its
+        ``omega`` is in rad/s.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import pt_active_mount as pam
+    >>> system = pam.example("park-singh-active")
+    >>> frd = pam.frequency_response(system, [5.0, 20.0], inputs=["T"], outputs=["rx"])
+    >>> frd.frdata.shape, frd.input_labels, frd.output_labels
+    ((1, 1, 2), ['T'], ['rx'])
+    >>> direct = pam.frequency_response(system, [5.0, 20.0], ["T"], ["rx"], method="direct")
+    >>> bool(np.allclose(frd.frdata, direct.frdata, rtol=1e-9))
+    True
+    """
+    f, inputs, outputs, data = _evaluate(system, f_hz, inputs, outputs, method)
+    return control.FrequencyResponseData(np.transpose(data, (1, 2, 0)), 2 * np.pi * f,
+                                         inputs=inputs, outputs=outputs, name=system.name)
+
+
+def _actuator_commands(system, actuators) -> dict:
+    if actuators is None:
+        return {}
+    if not isinstance(actuators, dict):
+        raise ModelTypeError(f"actuators = {actuators!r}: must be a dict mount -> "
+                             "(amplitude_m, phase_deg)")
+    commands = {}
+    for mount, command in actuators.items():
+        identifier("actuator mount", mount)
+        if mount not in [m.name for m in system.mounts]:
+            raise ModelError(f"actuators[{mount!r}]: unknown mount; {system.name!r} has mounts "
+                             f"{[m.name for m in system.mounts]}")
+        if mount not in system.active_mounts:
+            raise ModelError(f"actuators[{mount!r}]: not an active mount of {system.name!r}; "
+                             f"active mounts are {list(system.active_mounts)}")
+        if isinstance(command, (str, bytes)) or np.ndim(command) != 1 or len(command) != 2:
+            raise ModelError(f"actuators[{mount!r}] = {command!r}: must be "
+                             "(amplitude_m, phase_deg)")
+        amplitude = real_number(f"actuators[{mount!r}] amplitude", command[0], minimum=0.0)
+        phase = real_number(f"actuators[{mount!r}] phase_deg", command[1])
+        commands[mount] = (amplitude, phase)
+    return commands
+
+
+@dataclass(frozen=True)
+class HarmonicResponse:
+    """Complex amplitudes of every output under a harmonic torque and actuator commands.
+
+    ``y(t) = Re(Y e^{j w t})`` for ``T(t) = T_eng e^{j w t}`` and
+    ``x_A(t) = X_A e^{j (w t + phi_A)}``; phases are relative to the torque.
+
+    Attributes
+    ----------
+    system_name : str
+    frequency_hz : ndarray
+    outputs : tuple of str
+    amplitudes : ndarray, complex, shape (outputs, frequencies)
+    torque : float
+        T_eng, N m.
+    actuators : dict
+        mount -> (amplitude m, phase deg).
+    method : str
+    """
+
+    system_name: str
+    frequency_hz: np.ndarray
+    outputs: tuple
+    amplitudes: np.ndarray
+    torque: float
+    actuators: dict
+    method: str
+
+    def __getitem__(self, output: str) -> np.ndarray:
+        """The complex amplitude of one output over frequency."""
+        if output not in self.outputs:
+            raise ModelError(f"output {output!r}: unknown; the outputs are {list(self.outputs)}")
+        return self.amplitudes[self.outputs.index(output)]
+
+    def magnitude(self, output: str) -> np.ndarray:
+        """``|Y|`` of one output."""
+        return np.abs(self[output])
+
+    def phase_deg(self, output: str) -> np.ndarray:
+        """Phase of one output relative to the torque, degrees in (-180, 180]."""
+        return np.degrees(np.angle(self[output]))
+
+    def base_load(self, system) -> np.ndarray:
+        """Total force (N) and moment about the CG (N m) into the base, global frame.
+
+        Each element pushes the base with ``-w F_T`` at its mount point, so the
+        load is ``-sum_j G_j^T F_T,j``; shape (6, frequencies), ordered as
+        `BASE_LOAD_NAMES`.
+        """
+        forces = np.array([self[name] for name in system.force_output_names])
+        return -system.element_kinematics().T @ forces
+
+    def mount_forces(self, system, frame: str = "principal") -> dict:
+        """Transmitted force of every mount: mount -> (3, frequencies) complex, N.
+
+        ``frame="principal"``: along the mount's local x, y, z (compression
+        positive, as the outputs); ``"global"``: the force the mount exerts on
+        the body, ``Theta @ F_principal``, in global X, Y, Z.
+        """
+        if frame not in ("principal", "global"):
+            raise ModelError(f"frame = {frame!r}: must be 'principal' or 'global'")
+        result = {}
+        for mount in system.mounts:
+            local = np.zeros((3, len(self.frequency_hz)), dtype=complex)
+            for j, axis in enumerate(AXES):
+                name = f"F_{mount.name}_{axis}"
+                if name in self.outputs:
+                    local[j] = self[name]
+            result[mount.name] = local if frame == "principal" else mount.rotation @ local
+        return result
+
+    def as_dict(self) -> dict:
+        """The JSON form of the command line's ``frf --json``."""
+        return {"system": self.system_name, "method": self.method, "torque": self.torque,
+                "actuators": {m: {"amplitude": a, "phase_deg": p}
+                              for m, (a, p) in self.actuators.items()},
+                "frequency_hz": self.frequency_hz.tolist(),
+                "response": {name: {"real": values.real.tolist(), "imag": values.imag.tolist()}
+                             for name, values in zip(self.outputs, self.amplitudes)}}
+
+
+def harmonic_response(system, f_hz, torque: float = 100.0, actuators=None,
+                      method: str = "modal") -> HarmonicResponse:
+    """Response to ``T_eng e^{j w t}`` plus ``X_A e^{j (w t + phi_A)}`` at each active mount.
+
+    Parameters
+    ----------
+    system : MountingSystem
+    f_hz : array_like
+        Frequencies, Hz.
+    torque : float
+        ``T_eng``, N m (default 100 N m, as in the paper's Figs. 8-12).
+    actuators : dict, optional
+        ``{mount: (amplitude_m, phase_deg)}``; phases relative to the torque.
+    method : {"modal", "direct", "state-space"}
+
+    Returns
+    -------
+    HarmonicResponse
+        The complex amplitudes of every output, by superposition.
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> system = pam.example("park-singh-active")
+    >>> off = pam.harmonic_response(system, [20.0])
+    >>> on = pam.harmonic_response(system, [20.0], actuators={"m1": (1.5e-3, 180.0)})
+    >>> bool(on.magnitude("rx")[0] < off.magnitude("rx")[0])
+    True
+    """
+    torque = real_number("torque", torque)
+    commands = _actuator_commands(system, actuators)
+    inputs = ["T"] + [f"xa_{m}" for m in commands]
+    f, _, outputs, data = _evaluate(system, f_hz, inputs, None, method)
+    amplitude = np.array([torque] + [a * np.exp(1j * np.radians(p))
+                                     for a, p in commands.values()])
+    return HarmonicResponse(system.name, f, tuple(outputs), (data @ amplitude).T, torque,
+                            commands, method)
+
+
+def transmissibility(system, f_hz, inputs=None, method: str = "modal") \
+        -> control.FrequencyResponseData:
+    """Load into the base per unit input: force and moment (`BASE_LOAD_NAMES`) over each input.
+
+    For a force input the force rows are the classical (dimensionless) force
+    transmissibility; for the torque ``T`` the moment rows are the torque
+    transmissibility and the force rows are in N per N m.
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> frd = pam.transmissibility(pam.example("park-singh-passive"), [0.0], inputs=["Fz"])
+    >>> round(float(abs(frd.frdata[2, 0, 0])), 9)   # static: the base carries the whole load
+    1.0
+    """
+    f, inputs, _, data = _evaluate(system, f_hz, inputs, system.force_output_names, method)
+    load = -np.einsum("ek,fei->kif", system.element_kinematics(), data)
+    return control.FrequencyResponseData(load, 2 * np.pi * f, inputs=inputs,
+                                         outputs=list(BASE_LOAD_NAMES), name=system.name)

@@ -1,0 +1,251 @@
+"""Frequency responses: three methods, analytic limits, reciprocity, decoupling, base loads."""
+
+import re
+
+import control
+import numpy as np
+import pytest
+from conftest import random_system, response_difference
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+import pt_active_mount as pam
+
+F_HZ = np.linspace(0.0, 60.0, 241)
+
+
+def all_methods(system, f_hz=F_HZ):
+    return {m: np.asarray(pam.frequency_response(system, f_hz, method=m).frdata)
+            for m in pam.METHODS}
+
+
+@pytest.mark.parametrize("name", pam.example_names())
+def test_three_methods_agree_on_the_paper_examples(name):
+    system = pam.example(name)
+    r = all_methods(system)
+    assert response_difference(system, r["modal"], r["direct"]) < 1e-10
+    assert response_difference(system, r["state-space"], r["direct"]) < 1e-10
+
+
+@settings(max_examples=15, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(seed=st.integers(0, 2**31 - 1))
+def test_three_methods_agree_on_random_systems(seed):
+    system = random_system(seed).replace(points={"sensor": (0.4, -0.2, 0.3)})
+    r = all_methods(system, np.linspace(0.0, 80.0, 161))
+    assert response_difference(system, r["modal"], r["direct"]) < 1e-9
+    # python-control's evaluation (slycot tb05ad) is the least accurate of the three
+    assert response_difference(system, r["state-space"], r["direct"]) < 5e-9
+
+
+def test_frequency_response_data_works_with_python_control():
+    system = pam.example("park-singh-active")
+    frd = pam.frequency_response(system, F_HZ[1:], inputs=["T", "xa_m1"], outputs=["rx", "F_m1_z"])
+    assert isinstance(frd, control.FrequencyResponseData)
+    assert frd.input_labels == ["T", "xa_m1"] and frd.output_labels == ["rx", "F_m1_z"]
+    np.testing.assert_allclose(frd.omega, 2 * np.pi * F_HZ[1:])
+    reference = control.frequency_response(system.state_space()[["rx"], ["T"]], frd.omega)
+    np.testing.assert_allclose(frd.frdata[0, 0], reference.frdata[0, 0], rtol=1e-9)
+    import matplotlib.pyplot as plt
+    control.bode_plot(frd)
+    plt.close("all")
+
+
+def test_zero_frequency_equals_the_static_solution():
+    system = pam.example("park-singh-coupled")
+    frd = pam.frequency_response(system, [0.0], outputs=list(pam.DOF_NAMES))
+    static = np.linalg.solve(system.static_stiffness(), system.input_matrix())
+    np.testing.assert_allclose(frd.frdata[:, :7, 0], static, rtol=1e-10,
+                               atol=1e-14 * np.abs(static).max())
+
+
+@pytest.mark.parametrize("system", [pam.example("park-singh-coupled"), random_system(7)],
+                         ids=["coupled", "random"])
+@pytest.mark.parametrize("method", pam.METHODS)
+def test_force_to_displacement_response_is_reciprocal(system, method):
+    inputs = ["Fx", "Fy", "Fz", "Mx", "My", "Mz"]
+    H = np.asarray(pam.frequency_response(system, [3.0, 17.0, 45.0], inputs=inputs,
+                                          outputs=list(pam.DOF_NAMES), method=method).frdata)
+    for k in range(H.shape[2]):
+        np.testing.assert_allclose(H[:, :, k], H[:, :, k].T, rtol=1e-8,
+                                   atol=1e-9 * np.abs(H[:, :, k]).max())
+
+
+def test_decoupled_layout_torque_moves_only_z_rx_ry():
+    system = pam.example("park-singh-decoupled")
+    f = np.linspace(1.0, 50.0, 99)
+    for actuators in (None, {"m1": (1.5e-3, 180.0)}):
+        response = pam.harmonic_response(system, f, actuators=actuators, method="direct")
+        roll = response.magnitude("rx").max()
+        for dof in ("x", "y", "rz"):
+            assert response.magnitude(dof).max() <= 1e-14 * roll, dof
+    passive = pam.harmonic_response(system, f)
+    active = pam.harmonic_response(system, f, actuators={"m1": (1.5e-3, 180.0)})
+    assert passive.magnitude("z").max() < 1e-12 * passive.magnitude("rx").max()
+    assert active.magnitude("z").max() > 1e-3 * active.magnitude("rx").max()
+    assert active.magnitude("ry").max() > 1e-3 * active.magnitude("rx").max()
+
+
+def test_fig_9_actuator_phase_effect_on_roll():
+    system = pam.example("park-singh-active")
+    f = np.linspace(1.0, 50.0, 491)
+    off = pam.harmonic_response(system, f).magnitude("rx")
+    out_of_phase = pam.harmonic_response(system, f, actuators={"m1": (1.5e-3, 180.0)})
+    in_phase = pam.harmonic_response(system, f, actuators={"m1": (1.0e-3, 0.0)})
+    assert np.mean(out_of_phase.magnitude("rx") < off) > 0.7
+    assert np.mean(in_phase.magnitude("rx") > off) > 0.7
+
+
+def test_harmonic_response_is_the_superposition():
+    system = pam.example("park-singh-active")
+    f = np.array([4.0, 12.0, 33.0])
+    frd = np.asarray(pam.frequency_response(system, f, inputs=["T", "xa_m1"]).frdata)
+    response = pam.harmonic_response(system, f, torque=80.0, actuators={"m1": (1e-3, 45.0)})
+    expected = 80.0 * frd[:, 0] + 1e-3 * np.exp(1j * np.pi / 4) * frd[:, 1]
+    np.testing.assert_allclose(response.amplitudes, expected, rtol=1e-12)
+    np.testing.assert_allclose(response.phase_deg("rx"), np.degrees(np.angle(expected[3])))
+
+
+@pytest.mark.parametrize("system", [pam.example("park-singh-active"), random_system(9)],
+                         ids=["active", "random"])
+def test_base_load_balances_the_body_momentum(system):
+    """Newton: load into the base = applied load + omega^2 M q (actuator forces are internal)."""
+    f = np.array([0.0, 7.0, 26.0])
+    actuators = {m: (1e-3, 30.0) for m in system.active_mounts}
+    response = pam.harmonic_response(system, f, torque=100.0, actuators=actuators)
+    q = np.array([response[d] for d in pam.DOF_NAMES])
+    applied = system.input_matrix()[:, :1] * 100.0
+    omega = 2 * np.pi * f
+    expected = applied + omega**2 * (system.mass_matrix() @ q)
+    np.testing.assert_allclose(response.base_load(system), expected, rtol=1e-9,
+                               atol=1e-9 * np.abs(expected).max())
+
+
+def test_transmissibility_and_global_mount_forces():
+    system = pam.example("park-singh-passive")
+    frd = pam.transmissibility(system, [0.0, 10.0], inputs=["Fz", "T"])
+    assert frd.output_labels == list(pam.BASE_LOAD_NAMES)
+    np.testing.assert_allclose(frd.frdata[:, 0, 0], [0, 0, 1, 0, 0, 0], atol=1e-12)
+    np.testing.assert_allclose(frd.frdata[:, 1, 0], [0, 0, 0, 1, 0, 0], atol=1e-12)
+    tilted = pam.example("park-singh-coupled")
+    response = pam.harmonic_response(tilted, [10.0])
+    local = response.mount_forces(tilted)["m1"]
+    world = response.mount_forces(tilted, frame="global")["m1"]
+    np.testing.assert_allclose(world, tilted.mounts[0].rotation @ local)
+    np.testing.assert_allclose(np.linalg.norm(world), np.linalg.norm(local))
+
+
+def test_point_displacement_is_eq_16():
+    system = pam.example("park-singh-active").replace(points={"p": (0.5, 0.1, 0.2)})
+    response = pam.harmonic_response(system, [8.0, 30.0], method="direct")
+    q = np.array([response[d] for d in pam.DOF_NAMES])
+    expected = pam.point_displacement_matrix((0.5, 0.1, 0.2)) @ q
+    np.testing.assert_allclose([response["x_p"], response["y_p"], response["z_p"]], expected,
+                               rtol=1e-12)
+    assert system.state_space().output_labels[-3:] == ["x_p", "y_p", "z_p"]
+
+
+def tabulated(system, f_hz, form):
+    """The system with every element replaced by a measured table sampled from its TF."""
+    mounts = []
+    w = 2 * np.pi * np.asarray(f_hz)
+    for mount in system.mounts:
+        elements = {}
+        for axis, element in zip(pam.AXES, mount.elements):
+            if element is None or element.is_active:
+                elements[axis] = element
+                continue
+            K = element.dynamic_stiffness(1j * w)
+            if form == "kc":
+                table = pam.MeasuredStiffness(tuple(f_hz), k=tuple(K.real),
+                                              c=tuple(K.imag / w))
+            else:
+                table = pam.MeasuredStiffness(tuple(f_hz), magnitude=tuple(np.abs(K)),
+                                              loss_angle_deg=tuple(np.degrees(np.angle(K))))
+            elements[axis] = table
+        mounts.append(pam.Mount(mount.name, mount.location, angles_deg=mount.angles_deg,
+                                **elements))
+    return system.replace(mounts=mounts)
+
+
+@pytest.mark.parametrize("form", ["kc", "magnitude"])
+def test_method_i_with_tables_sampled_from_tfs_equals_method_ii(form):
+    system = pam.example("park-singh-decoupled")
+    f = np.linspace(1.0, 50.0, 50)
+    table_system = tabulated(system, f, form)
+    direct = np.asarray(pam.frequency_response(table_system, f, method="direct").frdata)
+    modal = np.asarray(pam.frequency_response(system, f, method="modal").frdata)
+    assert response_difference(system, direct, modal) < 1e-10
+    with pytest.raises(pam.ModelError, match="frequency 60 Hz is outside the measured table"):
+        pam.frequency_response(table_system, [60.0], method="direct")
+    for method in ("modal", "state-space"):
+        with pytest.raises(pam.ModelError, match=f"method='{method}' needs transfer-function"):
+            pam.frequency_response(table_system, f, method=method)
+
+
+def test_structural_damping_matches_an_equivalent_viscous_element_at_one_frequency():
+    system = pam.example("park-singh-passive")
+    f0 = 13.0
+    w0 = 2 * np.pi * f0
+    mounts = [pam.Mount(m.name, m.location,
+                        *[pam.StructuralDamping(e.k, e.c * w0 / e.k) for e in m.elements])
+              for m in system.mounts]
+    structural = system.replace(mounts=mounts)
+    a = pam.frequency_response(structural, [f0], method="direct").frdata
+    b = pam.frequency_response(system, [f0], method="direct").frdata
+    np.testing.assert_allclose(a, b, rtol=1e-12)
+    with pytest.raises(pam.ModelError, match="needs transfer-function elements"):
+        structural.modes()
+
+
+def test_measured_table_extrapolation_holds_the_end_values():
+    table = pam.MeasuredStiffness((1.0, 10.0), k=(1e5, 2e5), c=(100.0, 50.0), extrapolate=True)
+    w = 2 * np.pi * np.array([0.5, 20.0])
+    np.testing.assert_allclose(table.dynamic_stiffness(1j * w),
+                               [1e5 + 1j * 2 * np.pi * 1.0 * 100.0,
+                                2e5 + 1j * 2 * np.pi * 10.0 * 50.0])
+
+
+@pytest.mark.parametrize("call, message", [
+    (lambda s: pam.frequency_response(s, [1.0], method="exact"), "method = 'exact': must be one"),
+    (lambda s: pam.frequency_response(s, [1.0], inputs=["Tq"]), "inputs ['Tq']: unknown"),
+    (lambda s: pam.frequency_response(s, [1.0], outputs=["theta"]), "outputs ['theta']: unknown"),
+    (lambda s: pam.frequency_response(s, [-1.0]), "f_hz contains -1.0"),
+    (lambda s: pam.frequency_response(s, [np.nan]), "must be finite and >= 0 Hz"),
+    (lambda s: pam.frequency_response(s, []), "non-empty 1-D array"),
+    (lambda s: pam.frequency_response(s, [[1.0, 2.0]]), "non-empty 1-D array"),
+    (lambda s: pam.frequency_response(s, "10 Hz"), "f_hz = '10 Hz'"),
+    (lambda s: pam.harmonic_response(s, [1.0], actuators={"m2": (1e-3, 0.0)}),
+     "actuators['m2']: not an active mount"),
+    (lambda s: pam.harmonic_response(s, [1.0], actuators={"m1": 1e-3}), "(amplitude_m, phase_deg)"),
+    (lambda s: pam.harmonic_response(s, [1.0], actuators={"m1": (-1e-3, 0.0)}), "must be >= 0"),
+    (lambda s: pam.harmonic_response(s, [1.0], torque=float("inf")), "torque = inf"),
+    (lambda s: pam.harmonic_response(s, [1.0])["phi"], "output 'phi': unknown"),
+])
+def test_bad_requests_are_rejected(call, message):
+    with pytest.raises((pam.ModelError, pam.ModelTypeError), match=re.escape(message)):
+        call(pam.example("park-singh-active"))
+
+
+@pytest.mark.parametrize("kwargs, message", [
+    (dict(frequency_hz=(1.0,), k=(1.0,), c=(1.0,)), "at least two points"),
+    (dict(frequency_hz=(2.0, 1.0), k=(1.0, 1.0), c=(1.0, 1.0)), "strictly increasing"),
+    (dict(frequency_hz=(1.0, 1.0), k=(1.0, 1.0), c=(1.0, 1.0)), "no duplicates"),
+    (dict(frequency_hz=(1.0, 2.0), k=(1.0, 1.0)), "c is missing"),
+    (dict(frequency_hz=(1.0, 2.0), k=(1.0, 1.0), c=(1.0, 1.0), magnitude=(1.0, 1.0)),
+     "exactly one of the two forms"),
+    (dict(frequency_hz=(1.0, 2.0), k=(1.0, 1.0), c=(1.0, -1.0)), "must be >= 0"),
+    (dict(frequency_hz=(1.0, 2.0), k=(1.0, 1.0, 1.0), c=(1.0, 1.0)), "has 3 values for 2"),
+    (dict(frequency_hz=(1.0, 2.0), magnitude=(1.0, 1.0), loss_angle_deg=(10.0, 185.0)),
+     "must be in [0, 180]"),
+    (dict(frequency_hz=(1.0, 2.0), k=(1.0, 1.0), c=(1.0, 1.0), static_stiffness=0.0),
+     "static_stiffness = 0.0: must be > 0"),
+])
+def test_bad_tables_are_rejected(kwargs, message):
+    with pytest.raises(pam.ModelError, match=re.escape(message)):
+        pam.MeasuredStiffness(**kwargs)
+
+
+def test_table_without_static_rate_has_no_static_stiffness():
+    system = tabulated(pam.example("park-singh-passive"), np.linspace(1, 50, 10), "kc")
+    with pytest.raises(pam.ModelError, match="measured table without static_stiffness"):
+        system.static_stiffness()
