@@ -5,6 +5,8 @@ Everything public is importable from this namespace; see ``docs/`` for the
 theory and the sign conventions.
 """
 
+from .actuator import (ActuatorDesign, OrderTracking, PhaseMap, design_actuator, engine_order,
+                       order_tracking, phase_map, phase_sweep)
 from .body import DOF_NAMES, RigidBody
 from .catalog import example, example_names
 from .elements import (ActiveElement, ActiveHydraulic, ActiveHydraulicCoefficients, Element,
@@ -18,7 +20,7 @@ from .modal import (DOMINANT_FRACTION, Mode, ModeSet, complex_modes, kinetic_ene
                     real_modes)
 from .mounts import AXES, Mount, rubber_mount
 from .system import EXTERNAL_INPUTS, ExtendedMatrices, FirstOrderForm, MountingSystem
-from .plots import plot_motions, plot_mount_forces
+from .plots import plot_design, plot_motions, plot_mount_forces, plot_phase_map
 from .response import (BASE_LOAD_NAMES, METHODS, HarmonicResponse, frequency_response,
                        harmonic_response, transmissibility)
 from .sysfile import ELEMENT_TYPES, FORMAT_VERSION, dumps, load, loads, save
@@ -26,6 +28,8 @@ from .sysfile import ELEMENT_TYPES, FORMAT_VERSION, dumps, load, loads, save
 __version__ = "0.1.0"
 
 __all__ = [
+    "ActuatorDesign", "OrderTracking", "PhaseMap", "design_actuator", "engine_order",
+    "order_tracking", "phase_map", "phase_sweep",
     "DOF_NAMES", "RigidBody", "example", "example_names", "ActiveElement", "ActiveHydraulic",
     "ActiveHydraulicCoefficients", "Element", "Hydraulic", "HydraulicCoefficients",
     "ParallelActive", "Rational", "Rubber", "as_element", "ModelError", "ModelTypeError",

@@ -14,6 +14,7 @@ import sys
 
 import numpy as np
 
+from .actuator import design_actuator
 from .catalog import example, example_names
 from .errors import ModelError, ModelTypeError
 from .response import METHODS, harmonic_response
@@ -43,6 +44,11 @@ def resolve_system(spec: str):
                      " nor an existing file")
 
 
+def _print_json(document, out):
+    json.dump(document, out)
+    out.write("\n")
+
+
 def _examples(arguments, out):
     for name in example_names():
         print(f"{name:<22} {example(name).description}", file=out)
@@ -62,8 +68,7 @@ def _modes(arguments, out):
     system = resolve_system(arguments.system)
     modes = system.real_modes(arguments.frequency) if arguments.real else system.modes()
     if arguments.json:
-        json.dump({"system": system.name, "modes": [m.as_dict() for m in modes]}, out)
-        out.write("\n")
+        _print_json({"system": system.name, "modes": [m.as_dict() for m in modes]}, out)
         return
     kind = ("real eigensolution, " + modes.stiffness) if arguments.real else \
         "complex eigensolution, spectrally-varying mounts"
@@ -123,10 +128,9 @@ def _frf(arguments, out):
     response = harmonic_response(system, f, torque=arguments.torque, actuators=actuators,
                                  method=arguments.method)
     if arguments.plot:
-        _save_motion_plot(response, arguments.plot)
+        _save_figure("motions", response, arguments.plot)
     if arguments.json:
-        json.dump(response.as_dict(), out)
-        out.write("\n")
+        _print_json(response.as_dict(), out)
         return
     if arguments.csv:
         _write_csv(response, arguments.csv)
@@ -140,6 +144,34 @@ def _frf(arguments, out):
         k = int(np.argmax(magnitude))
         unit = "N" if name.startswith("F_") else ("rad" if name in ("rx", "ry", "rz") else "m")
         print(f"{name:<10} {magnitude[k]:12.4e} {unit:<4} {f[k]:8.2f}", file=out)
+
+
+def _actuator(arguments, out):
+    system = resolve_system(arguments.system)
+    f = frequency_grid(arguments)
+    design = design_actuator(system, f, torque=arguments.torque, targets=arguments.target,
+                             stroke_limit=arguments.stroke_limit, method=arguments.method)
+    if arguments.plot:
+        _save_figure("design", design, arguments.plot)
+    if arguments.json:
+        _print_json(design.as_dict(), out)
+        return
+    limit = "none" if arguments.stroke_limit is None else f"{arguments.stroke_limit:g} m"
+    print(f"{system.name}: optimal actuator commands minimising {', '.join(design.targets)} "
+          f"under T = {arguments.torque:g} N m, stroke limit {limit}, method {arguments.method}",
+          file=out)
+    header = f"{'f [Hz]':>8}" + "".join(f" {m + ' [mm]':>11} {'phase [deg]':>11}"
+                                        for m in design.actuators) + \
+        "".join(f" {t + ' [dB]':>12}" for t in design.targets)
+    print(header, file=out)
+    for k in np.unique(np.linspace(0, len(f) - 1, min(len(f), 11)).round().astype(int)):
+        row = f"{f[k]:8.2f}" + "".join(f" {1e3 * design.amplitude[i, k]:11.4f} "
+                                       f"{design.phase_deg[i, k]:11.1f}"
+                                       for i in range(len(design.actuators)))
+        row += "".join(f" {design.reduction_db(t)[k]:12.1f}" for t in design.targets)
+        print(row, file=out)
+    print("reduction in dB against the actuators off; what the optimum does elsewhere:", file=out)
+    print(design.coupling_table(), file=out)
 
 
 def _write_csv(response, path):
@@ -157,12 +189,12 @@ def _write_csv(response, path):
         raise ModelError(f"--csv {path}: cannot be written ({error.strerror})") from None
 
 
-def _save_motion_plot(response, path):
+def _save_figure(kind, data, path):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    from .plots import plot_motions
-    figure, _ = plot_motions(response)
+    from .plots import plot_design, plot_motions
+    figure, _ = (plot_motions if kind == "motions" else plot_design)(data)
     try:
         figure.savefig(path, dpi=110)
     except OSError as error:
@@ -200,6 +232,19 @@ def _parser() -> _Parser:
     formats.add_argument("--csv", metavar="FILE", help="write complex amplitudes as CSV")
     sub.add_argument("--plot", metavar="FILE.png", help="save the six motions as a figure")
     sub.set_defaults(run=_frf)
+    sub = commands.add_parser("actuator", help="optimal actuator amplitude and phase against "
+                              "the torque")
+    sub.add_argument("system", help="a built-in name or a system file (TOML)")
+    sub.add_argument("--target", action="append", required=True, metavar="OUTPUT",
+                     help="output to minimise (x..rz, F_<mount>_<axis>, base_Fx..base_Mz, "
+                          "x_<point>...); repeat for several")
+    sub.add_argument("--stroke-limit", type=float, metavar="M",
+                     help="largest actuator displacement amplitude, m")
+    _add_grid_options(sub)
+    sub.add_argument("--method", choices=METHODS, default="modal")
+    sub.add_argument("--json", action="store_true", help="print JSON")
+    sub.add_argument("--plot", metavar="FILE.png", help="save commands and targets as a figure")
+    sub.set_defaults(run=_actuator)
     return parser
 
 

@@ -13,7 +13,7 @@ from .errors import ModelError, ModelTypeError
 from .mounts import AXES
 from .response import HarmonicResponse
 
-__all__ = ["plot_motions", "plot_mount_forces"]
+__all__ = ["plot_motions", "plot_mount_forces", "plot_design", "plot_phase_map"]
 
 _UNITS = {"x": "m", "y": "m", "z": "m", "rx": "rad", "ry": "rad", "rz": "rad"}
 _TITLES = {"x": "X", "y": "Y", "z": "Z", "rx": "θx", "ry": "θy", "rz": "θz"}
@@ -53,11 +53,12 @@ def _styles(responses, styles):
 def _log_plot(ax, frequency, magnitude, **style):
     """A log-magnitude line; exact zeros (a decoupled DOF) are left out and said so."""
     positive = magnitude > 0.0
-    ax.plot(frequency, np.where(positive, magnitude, np.nan), **style)
+    (line,) = ax.plot(frequency, np.where(positive, magnitude, np.nan), **style)
     if positive.any():
         ax.set_yscale("log")
     elif not ax.texts:
         ax.text(0.5, 0.5, "identically 0", ha="center", va="center", transform=ax.transAxes)
+    return line
 
 
 def plot_motions(responses, labels=None, styles=None, phase: bool = False, figure=None):
@@ -171,3 +172,107 @@ def plot_mount_forces(response, system, mounts=None, figure=None):
     for ax in axes[-1]:
         ax.set_xlabel("frequency [Hz]")
     return figure, axes
+
+
+def plot_design(design, figure=None):
+    """An actuator design: amplitude (mm) and phase of each actuator, and the targets off/on.
+
+    Parameters
+    ----------
+    design : ActuatorDesign
+
+    Returns
+    -------
+    figure, axes : Figure and ndarray of 3 Axes (amplitude, phase, targets)
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import pt_active_mount as pam
+    >>> design = pam.design_actuator(pam.example("park-singh-active"), [5.0, 10.0, 20.0])
+    >>> figure, axes = pam.plot_design(design)
+    >>> len(axes)
+    3
+    """
+    import matplotlib.pyplot as plt
+
+    from .actuator import ActuatorDesign
+
+    if not isinstance(design, ActuatorDesign):
+        raise ModelTypeError(f"design = {design!r}: must be an ActuatorDesign")
+    if figure is None:
+        figure = plt.figure(figsize=(8, 9), layout="constrained")
+    axes = figure.subplots(3, 1, sharex=True)
+    f = design.frequency_hz
+    for i, mount in enumerate(design.actuators):
+        axes[0].plot(f, 1e3 * design.amplitude[i], label=f"X_A at {mount}")
+        axes[1].plot(f, design.phase_deg[i], ".", markersize=3, label=f"phase at {mount}")
+    limits = design.stroke_limit[np.isfinite(design.stroke_limit)]
+    for limit in np.unique(limits):
+        axes[0].axhline(1e3 * limit, color="k", linestyle=":", linewidth=1, label="stroke limit")
+    axes[0].set_ylabel("amplitude [mm]")
+    axes[1].set_ylabel("phase vs torque [deg]")
+    axes[1].set_ylim(0, 360)
+    for k, target in enumerate(design.targets):
+        row = design.outputs.index(target)
+        line = _log_plot(axes[2], f, np.abs(design.passive[row]), label=f"{target}, actuators off")
+        _log_plot(axes[2], f, np.abs(design.residual[row]), linestyle="--",
+                  color=line.get_color() if line is not None else None,
+                  label=f"{target}, optimal commands")
+    axes[2].set_ylabel("|target|")
+    axes[2].set_xlabel("frequency [Hz]")
+    for ax in axes:
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize=8)
+    axes[0].set_title(f"{design.system_name}: optimal actuator commands, T = "
+                      f"{design.torque.max():g} N m")
+    return figure, axes
+
+
+def plot_phase_map(phase_map, figure=None):
+    """Contour plot of 20 log10 |y| over frequency x phase, with the optimum phase traced.
+
+    Parameters
+    ----------
+    phase_map : PhaseMap
+
+    Returns
+    -------
+    figure, axes
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import pt_active_mount as pam
+    >>> m = pam.phase_map(pam.example("park-singh-active"), [5.0, 10.0, 20.0], "m1", 1e-3)
+    >>> figure, ax = pam.plot_phase_map(m)
+    >>> ax.get_xlabel()
+    'frequency [Hz]'
+    """
+    import matplotlib.pyplot as plt
+
+    from .actuator import PhaseMap
+
+    if not isinstance(phase_map, PhaseMap):
+        raise ModelTypeError(f"phase_map = {phase_map!r}: must be a PhaseMap")
+    if figure is None:
+        figure = plt.figure(figsize=(8, 5), layout="constrained")
+    ax = figure.subplots()
+    level = 20 * np.log10(np.maximum(phase_map.magnitude, 1e-300))
+    if len(phase_map.frequency_hz) > 1:
+        contour = ax.contourf(phase_map.frequency_hz, phase_map.phases_deg, level.T, levels=30,
+                              cmap="viridis")
+        figure.colorbar(contour, ax=ax, label=f"20 log10 |{phase_map.output}| [dB]")
+    else:
+        ax.plot(np.full_like(phase_map.phases_deg, phase_map.frequency_hz[0]),
+                phase_map.phases_deg)
+    ax.plot(phase_map.frequency_hz, phase_map.optimum_phase_deg, "w.", markersize=3,
+            label="optimum phase")
+    ax.set_xlabel("frequency [Hz]")
+    ax.set_ylabel(f"phase of x_A at {phase_map.mount} vs torque [deg]")
+    ax.set_title(f"|{phase_map.output}| with X_A = {phase_map.amplitude * 1e3:g} mm")
+    ax.set_ylim(phase_map.phases_deg.min(), phase_map.phases_deg.max())
+    ax.legend(loc="upper right")
+    return figure, ax

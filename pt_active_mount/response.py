@@ -142,15 +142,33 @@ def _state_space(system, s, inputs, outputs):
 _IMPLEMENTATIONS = {"modal": _modal, "direct": _direct, "state-space": _state_space}
 
 
+def _base_load(system, forces) -> np.ndarray:
+    """Load into the base from the element forces (axis 1 of ``forces``): ``-sum_j G_j^T F_j``."""
+    return -np.einsum("ek,fe...->fk...", system.element_kinematics(), forces)
+
+
 def _evaluate(system, f_hz, inputs, outputs, method):
+    """(f, inputs, outputs, data[frequency, output, input]); the base load is derived from forces."""
     if method not in METHODS:
         raise ModelError(f"method = {method!r}: must be one of {METHODS}")
     f = _frequencies(f_hz)
     inputs = _select("inputs", inputs, system.input_names)
-    outputs = _select("outputs", outputs, system.output_names)
+    if outputs is None:
+        outputs = list(system.output_names)
+    outputs = _select("outputs", outputs, system.output_names + BASE_LOAD_NAMES)
     if method != "direct":
         system._require_transfer_functions(f"method={method!r}")
-    return f, inputs, outputs, _IMPLEMENTATIONS[method](system, 2j * np.pi * f, inputs, outputs)
+    needed = [o for o in outputs if o not in BASE_LOAD_NAMES]
+    wants_base = len(needed) < len(outputs)
+    if wants_base:
+        needed += [n for n in system.force_output_names if n not in needed]
+    data = _IMPLEMENTATIONS[method](system, 2j * np.pi * f, inputs, needed)
+    if wants_base:
+        rows = {name: data[:, i] for i, name in enumerate(needed)}
+        forces = data[:, [needed.index(n) for n in system.force_output_names]]
+        rows.update(zip(BASE_LOAD_NAMES, np.moveaxis(_base_load(system, forces), 1, 0)))
+        data = np.stack([rows[o] for o in outputs], axis=1)
+    return f, inputs, outputs, data
 
 
 def frequency_response(system, f_hz, inputs=None, outputs=None,
@@ -164,7 +182,8 @@ def frequency_response(system, f_hz, inputs=None, outputs=None,
         Frequencies in Hz (finite, >= 0).
     inputs, outputs : list of str, optional
         Signal names (default all): inputs ``T``, ``Fx``..``Mz``, ``xa_<mount>``;
-        outputs ``x``..``rz``, ``F_<mount>_<axis>`` and ``x_<point>``...
+        outputs ``x``..``rz``, ``F_<mount>_<axis>``, ``x_<point>``... (default),
+        and on request the load into the base, `BASE_LOAD_NAMES`.
     method : {"modal", "direct", "state-space"}
         Method II (modal expansion, Eq. 33), Method I (direct inversion with
         the elements' K(j w), the only one that takes measured tables and
@@ -268,7 +287,7 @@ class HarmonicResponse:
         `BASE_LOAD_NAMES`.
         """
         forces = np.array([self[name] for name in system.force_output_names])
-        return -system.element_kinematics().T @ forces
+        return _base_load(system, forces[None])[0]
 
     def mount_forces(self, system, frame: str = "principal") -> dict:
         """Transmitted force of every mount: mount -> (3, frequencies) complex, N.
@@ -300,7 +319,7 @@ class HarmonicResponse:
 
 
 def harmonic_response(system, f_hz, torque: float = 100.0, actuators=None,
-                      method: str = "modal") -> HarmonicResponse:
+                      method: str = "modal", outputs=None) -> HarmonicResponse:
     """Response to ``T_eng e^{j w t}`` plus ``X_A e^{j (w t + phi_A)}`` at each active mount.
 
     Parameters
@@ -313,6 +332,8 @@ def harmonic_response(system, f_hz, torque: float = 100.0, actuators=None,
     actuators : dict, optional
         ``{mount: (amplitude_m, phase_deg)}``; phases relative to the torque.
     method : {"modal", "direct", "state-space"}
+    outputs : list of str, optional
+        Default: every output of the system; `BASE_LOAD_NAMES` may be added.
 
     Returns
     -------
@@ -331,7 +352,7 @@ def harmonic_response(system, f_hz, torque: float = 100.0, actuators=None,
     torque = real_number("torque", torque)
     commands = _actuator_commands(system, actuators)
     inputs = ["T"] + [f"xa_{m}" for m in commands]
-    f, _, outputs, data = _evaluate(system, f_hz, inputs, None, method)
+    f, _, outputs, data = _evaluate(system, f_hz, inputs, outputs, method)
     amplitude = np.array([torque] + [a * np.exp(1j * np.radians(p))
                                      for a, p in commands.values()])
     return HarmonicResponse(system.name, f, tuple(outputs), (data @ amplitude).T, torque,
@@ -353,7 +374,4 @@ def transmissibility(system, f_hz, inputs=None, method: str = "modal") \
     >>> round(float(abs(frd.frdata[2, 0, 0])), 9)   # static: the base carries the whole load
     1.0
     """
-    f, inputs, _, data = _evaluate(system, f_hz, inputs, system.force_output_names, method)
-    load = -np.einsum("ek,fei->kif", system.element_kinematics(), data)
-    return control.FrequencyResponseData(load, 2 * np.pi * f, inputs=inputs,
-                                         outputs=list(BASE_LOAD_NAMES), name=system.name)
+    return frequency_response(system, f_hz, inputs, list(BASE_LOAD_NAMES), method)

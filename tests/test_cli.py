@@ -139,3 +139,42 @@ def test_frf_bad_input(argv, message, capsys):
     status, _ = run(*argv)
     err = capsys.readouterr().err
     assert status == 2 and message in err and err.count("\n") == 1
+
+
+def test_actuator_json_contract(tmp_path):
+    png = tmp_path / "design.png"
+    status, text = run("actuator", "park-singh-active", "--target", "rx", "--target", "base_Fz",
+                       "--stroke-limit", "1e-3", "--points", "20", "--json", "--plot", str(png))
+    assert status == 0 and png.stat().st_size > 10000
+    document = json.loads(text)
+    assert list(document) == ["system", "targets", "stroke_limit", "frequency_hz", "actuators",
+                              "residual", "reduction_db"]
+    assert document["targets"] == ["rx", "base_Fz"] and document["stroke_limit"] == 1e-3
+    np.testing.assert_allclose(document["frequency_hz"], np.linspace(1, 50, 20))
+    assert list(document["actuators"]) == ["m1"]
+    assert max(document["actuators"]["m1"]["amplitude"]) <= 1e-3 * (1 + 1e-10)
+    expected = pam.design_actuator(pam.example("park-singh-active"), np.linspace(1, 50, 20),
+                                   targets=["rx", "base_Fz"], stroke_limit=1e-3)
+    np.testing.assert_allclose(document["actuators"]["m1"]["phase_deg"], expected.phase_deg[0])
+    assert set(document["residual"]) == set(document["reduction_db"]) == set(expected.outputs)
+
+
+def test_actuator_text_and_null_limit():
+    status, text = run("actuator", "park-singh-active", "--target", "rx", "--points", "11")
+    assert status == 0 and "stroke limit none" in text and "max ampl. [dB]" in text
+    status, text = run("actuator", "park-singh-active", "--target", "rx", "--points", "3",
+                       "--json")
+    assert json.loads(text)["stroke_limit"] is None
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["actuator", "park-singh-active"], "the following arguments are required: --target"),
+    (["actuator", "park-singh-passive", "--target", "rx"], "has no active mount"),
+    (["actuator", "park-singh-active", "--target", "roll"], "targets ['roll']: unknown"),
+    (["actuator", "park-singh-active", "--target", "rx", "--stroke-limit", "0"], "must be > 0"),
+    (["actuator", "park-singh-active", "--target", "rx", "--points", "-1"], "positive number"),
+])
+def test_actuator_bad_input(argv, message, capsys):
+    status, _ = run(*argv)
+    err = capsys.readouterr().err
+    assert status == 2 and message in err and err.count("\n") == 1
