@@ -18,11 +18,13 @@ from .geometry import (euler_angles, point_displacement_matrix, principal_kinema
 from .measured import FrequencyDomainElement, MeasuredStiffness, StructuralDamping
 from .modal import (DOMINANT_FRACTION, Mode, ModeSet, complex_modes, kinetic_energy_fractions,
                     real_modes)
+from .modeshapes import animate_mode, equivalent_box, plot_mode_sheet, plot_mode_shape
 from .mounts import AXES, Mount, rubber_mount
 from .system import EXTERNAL_INPUTS, ExtendedMatrices, FirstOrderForm, MountingSystem
 from .plots import plot_design, plot_motions, plot_mount_forces, plot_phase_map
 from .response import (BASE_LOAD_NAMES, METHODS, HarmonicResponse, frequency_response,
                        harmonic_response, transmissibility)
+from .static import STANDARD_GRAVITY, StaticResult, static_analysis
 from .sysfile import ELEMENT_TYPES, FORMAT_VERSION, dumps, load, loads, save
 
 __version__ = "0.1.0"

@@ -18,6 +18,7 @@ from .actuator import design_actuator
 from .catalog import example, example_names
 from .errors import ModelError, ModelTypeError
 from .response import METHODS, harmonic_response
+from .static import static_analysis
 from .sysfile import dumps, load
 
 __all__ = ["main"]
@@ -174,6 +175,21 @@ def _actuator(arguments, out):
     print(design.coupling_table(), file=out)
 
 
+def _static(arguments, out):
+    system = resolve_system(arguments.system)
+    result = static_analysis(system, torque=arguments.torque, gear_ratio=arguments.gear_ratio,
+                             deflection_limit=arguments.deflection_limit,
+                             gravity=None if arguments.no_gravity else
+                             (0.0, 0.0, -arguments.g))
+    if arguments.json:
+        _print_json(result.as_dict(), out)
+        return
+    gravity = "no gravity" if arguments.no_gravity else f"g = {arguments.g:g} m/s^2 along -Z"
+    print(f"{system.name}: static equilibrium under {gravity}, mean torque "
+          f"{arguments.torque:g} N m (static stiffness K(0) of every element)", file=out)
+    print(result.table(), file=out)
+
+
 def _write_csv(response, path):
     try:
         with open(path, "w", newline="", encoding="utf-8") as handle:
@@ -245,6 +261,19 @@ def _parser() -> _Parser:
     sub.add_argument("--json", action="store_true", help="print JSON")
     sub.add_argument("--plot", metavar="FILE.png", help="save commands and targets as a figure")
     sub.set_defaults(run=_actuator)
+    sub = commands.add_parser("static", help="static sag and mount loads (K(0))")
+    sub.add_argument("system", help="a built-in name or a system file (TOML)")
+    sub.add_argument("--torque", type=float, default=0.0, metavar="NM",
+                     help="mean engine torque about the crank axis, N m (default 0)")
+    sub.add_argument("--gear-ratio", type=float, metavar="I",
+                     help="the powertrain carries I times the torque (gearbox reaction)")
+    sub.add_argument("--g", type=float, default=9.80665, metavar="M/S2",
+                     help="gravitational acceleration along -Z (default 9.80665)")
+    sub.add_argument("--no-gravity", action="store_true", help="leave the weight out")
+    sub.add_argument("--deflection-limit", type=float, metavar="M",
+                     help="flag elements deflected more than this, m")
+    sub.add_argument("--json", action="store_true", help="print JSON")
+    sub.set_defaults(run=_static)
     return parser
 
 

@@ -178,3 +178,24 @@ def test_actuator_bad_input(argv, message, capsys):
     status, _ = run(*argv)
     err = capsys.readouterr().err
     assert status == 2 and message in err and err.count("\n") == 1
+
+
+def test_static_command():
+    status, text = run("static", "park-singh-passive", "--json")
+    document = json.loads(text)
+    assert status == 0 and list(document) == ["system", "displacement", "elements",
+                                              "mount_forces", "load_share", "in_tension",
+                                              "over_limit"]
+    np.testing.assert_allclose(document["displacement"]["z"],
+                               -100.5 * 9.80665 / (4 * 280e3))
+    status, text = run("static", "park-singh-active", "--torque", "300", "--gear-ratio", "2",
+                       "--deflection-limit", "2e-3")
+    assert status == 0 and "in tension:" in text and "beyond the deflection limit:" in text
+    status, text = run("static", "park-singh-active", "--no-gravity", "--torque", "100")
+    assert status == 0 and "no gravity" in text
+
+
+def test_static_bad_input(capsys):
+    status, _ = run("static", "park-singh-active", "--gear-ratio", "-2")
+    err = capsys.readouterr().err
+    assert status == 2 and "gear_ratio = -2.0: must be > 0" in err
