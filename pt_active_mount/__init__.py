@@ -20,24 +20,41 @@ from .modal import (DOMINANT_FRACTION, Mode, ModeSet, complex_modes, kinetic_ene
                     real_modes)
 from .modeshapes import animate_mode, equivalent_box, plot_mode_sheet, plot_mode_shape
 from .mounts import AXES, Mount, rubber_mount
-from .system import EXTERNAL_INPUTS, ExtendedMatrices, FirstOrderForm, MountingSystem
 from .plots import plot_design, plot_motions, plot_mount_forces, plot_phase_map
 from .response import (BASE_LOAD_NAMES, METHODS, HarmonicResponse, frequency_response,
                        harmonic_response, transmissibility)
 from .static import STANDARD_GRAVITY, StaticResult, static_analysis
 from .sysfile import ELEMENT_TYPES, FORMAT_VERSION, dumps, load, loads, save
+from .system import EXTERNAL_INPUTS, ExtendedMatrices, FirstOrderForm, MountingSystem
 
 __version__ = "0.1.0"
 
 __all__ = [
-    "ActuatorDesign", "OrderTracking", "PhaseMap", "design_actuator", "engine_order",
-    "order_tracking", "phase_map", "phase_sweep",
-    "DOF_NAMES", "RigidBody", "example", "example_names", "ActiveElement", "ActiveHydraulic",
-    "ActiveHydraulicCoefficients", "Element", "Hydraulic", "HydraulicCoefficients",
-    "ParallelActive", "Rational", "Rubber", "as_element", "ModelError", "ModelTypeError",
-    "SystemFileError", "euler_angles", "point_displacement_matrix", "principal_kinematics",
-    "rotation_matrix", "skew", "DOMINANT_FRACTION", "Mode", "ModeSet", "complex_modes",
-    "kinetic_energy_fractions", "real_modes", "AXES", "Mount", "rubber_mount",
-    "EXTERNAL_INPUTS", "ExtendedMatrices", "FirstOrderForm", "MountingSystem",
-    "FrequencyDomainElement", "MeasuredStiffness", "StructuralDamping", "ELEMENT_TYPES", "FORMAT_VERSION", "dumps", "load", "loads", "save",
+    # model
+    "RigidBody", "DOF_NAMES", "Mount", "rubber_mount", "AXES", "MountingSystem",
+    "EXTERNAL_INPUTS", "FirstOrderForm", "ExtendedMatrices", "example", "example_names",
+    # elements
+    "Element", "ActiveElement", "Rubber", "Rational", "Hydraulic", "HydraulicCoefficients",
+    "ActiveHydraulic", "ActiveHydraulicCoefficients", "ParallelActive", "as_element",
+    "FrequencyDomainElement", "MeasuredStiffness", "StructuralDamping",
+    # geometry
+    "rotation_matrix", "euler_angles", "skew", "point_displacement_matrix",
+    "principal_kinematics",
+    # modes
+    "Mode", "ModeSet", "complex_modes", "real_modes", "kinetic_energy_fractions",
+    "DOMINANT_FRACTION",
+    # responses
+    "frequency_response", "harmonic_response", "transmissibility", "HarmonicResponse",
+    "METHODS", "BASE_LOAD_NAMES",
+    # actuator design
+    "design_actuator", "ActuatorDesign", "phase_map", "phase_sweep", "PhaseMap",
+    "engine_order", "order_tracking", "OrderTracking",
+    # statics
+    "static_analysis", "StaticResult", "STANDARD_GRAVITY",
+    # figures
+    "plot_motions", "plot_mount_forces", "plot_design", "plot_phase_map", "plot_mode_shape",
+    "plot_mode_sheet", "animate_mode", "equivalent_box",
+    # files and errors
+    "load", "loads", "save", "dumps", "FORMAT_VERSION", "ELEMENT_TYPES",
+    "ModelError", "ModelTypeError", "SystemFileError",
 ]

@@ -103,9 +103,12 @@ def random_system(seed, allow_high_order=True, mounts=None):
                                   crank_axis=axis / np.linalg.norm(axis), name=f"random-{seed}")
 
 
-@pytest.fixture(params=pam.example_names())
-def paper_system(request):
-    return pam.example(request.param)
+@pytest.fixture
+def close_figures():
+    """Close every matplotlib figure a test made."""
+    yield
+    import matplotlib.pyplot as plt
+    plt.close("all")
 
 
 def actuator_only_poles(system):
