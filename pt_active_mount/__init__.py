@@ -20,11 +20,14 @@ from .modal import (DOMINANT_FRACTION, Mode, ModeSet, complex_modes, kinetic_ene
                     real_modes)
 from .modeshapes import animate_mode, equivalent_box, plot_mode_sheet, plot_mode_shape
 from .mounts import AXES, Mount, rubber_mount
-from .plots import plot_design, plot_motions, plot_mount_forces, plot_phase_map
+from .plots import (plot_design, plot_motions, plot_mount_forces, plot_phase_map,
+                    plot_rpm_order_map, plot_time_response)
 from .response import (BASE_LOAD_NAMES, METHODS, HarmonicResponse, frequency_response,
                        harmonic_response, transmissibility)
 from .static import STANDARD_GRAVITY, StaticResult, static_analysis
 from .sysfile import ELEMENT_TYPES, FORMAT_VERSION, dumps, load, loads, save
+from .timedomain import (crank_angle, engine_torque, firing_orders, harmonic_command, rpm_order_map,
+                         rpm_ramp, simulate, start_stop, time_grid)
 from .system import EXTERNAL_INPUTS, ExtendedMatrices, FirstOrderForm, MountingSystem
 
 __version__ = "0.1.0"
@@ -51,8 +54,12 @@ __all__ = [
     "engine_order", "order_tracking", "OrderTracking",
     # statics
     "static_analysis", "StaticResult", "STANDARD_GRAVITY",
+    # time domain
+    "simulate", "engine_torque", "firing_orders", "crank_angle", "rpm_ramp", "start_stop",
+    "harmonic_command", "rpm_order_map", "time_grid",
     # figures
-    "plot_motions", "plot_mount_forces", "plot_design", "plot_phase_map", "plot_mode_shape",
+    "plot_motions", "plot_mount_forces", "plot_design", "plot_phase_map", "plot_time_response",
+    "plot_rpm_order_map", "plot_mode_shape",
     "plot_mode_sheet", "animate_mode", "equivalent_box",
     # files and errors
     "load", "loads", "save", "dumps", "FORMAT_VERSION", "ELEMENT_TYPES",

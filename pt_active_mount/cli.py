@@ -14,11 +14,12 @@ import sys
 
 import numpy as np
 
-from .actuator import design_actuator
+from .actuator import design_actuator, engine_order
 from .catalog import example, example_names
 from .errors import ModelError, ModelTypeError
 from .response import METHODS, harmonic_response
 from .static import static_analysis
+from .timedomain import engine_torque, harmonic_command, rpm_order_map, rpm_ramp, simulate
 from .sysfile import dumps, load
 
 __all__ = ["main"]
@@ -190,6 +191,59 @@ def _static(arguments, out):
     print(result.table(), file=out)
 
 
+def _simulate(arguments, out):
+    system = resolve_system(arguments.system)
+    if len(arguments.rpm) > 2:
+        raise ModelError(f"--rpm {' '.join(map(str, arguments.rpm))}: give one speed, or a start "
+                         "and an end speed for a run-up")
+    if min(arguments.rpm) <= 0:
+        raise ModelError(f"--rpm {' '.join(map(str, arguments.rpm))}: speeds must be > 0")
+    if not arguments.duration > 0 or not arguments.dt > 0 or arguments.dt >= arguments.duration:
+        raise ModelError(f"--duration {arguments.duration} --dt {arguments.dt}: both must be > 0 "
+                         "and dt < duration")
+    order = arguments.order if arguments.order is not None else \
+        engine_order(arguments.cylinders, arguments.strokes)
+    steps = int(round(arguments.duration / arguments.dt))
+    t = np.linspace(0.0, steps * arguments.dt, steps + 1)
+    rpm = rpm_ramp(t, arguments.rpm[0], arguments.rpm[-1])
+    torque = engine_torque(t, rpm, {order: (arguments.torque, 0.0)}, mean=arguments.mean_torque)
+    actuators = {}
+    for text in arguments.actuator:
+        mount, amplitude, phase = parse_actuator(text)
+        actuators[mount] = harmonic_command(t, rpm, order, amplitude, phase)
+    response = simulate(system, t, torque=torque, actuators=actuators)
+    if arguments.plot:
+        _save_figure("time", response, arguments.plot)
+    if arguments.order_map:
+        if len(arguments.rpm) != 2:
+            raise ModelError("--order-map needs a run-up: --rpm START END")
+        _save_figure("order-map", rpm_order_map(response, rpm, "rx"), arguments.order_map)
+    if arguments.csv:
+        _write_time_csv(response, rpm, arguments.csv)
+    speed = f"{arguments.rpm[0]:g} rpm" if len(arguments.rpm) == 1 else \
+        f"run-up {arguments.rpm[0]:g} -> {arguments.rpm[-1]:g} rpm"
+    print(f"{system.name}: {speed}, order {order:g} of {arguments.torque:g} N m (mean "
+          f"{arguments.mean_torque:g} N m), {t[-1]:g} s in steps of {arguments.dt:g} s", file=out)
+    print(f"{'output':<10} {'peak':>12} {'at [s]':>8}", file=out)
+    for name, y in zip(response.output_labels, response.outputs):
+        k = int(np.argmax(np.abs(y)))
+        print(f"{name:<10} {abs(y[k]):12.4e} {t[k]:8.3f}", file=out)
+
+
+def _write_time_csv(response, rpm, path):
+    try:
+        with open(path, "w", newline="", encoding="utf-8") as handle:
+            writer = csv.writer(handle)
+            writer.writerow(["time_s", "rpm"] + list(response.input_labels)
+                            + list(response.output_labels))
+            for k, time in enumerate(response.time):
+                writer.writerow([repr(float(time)), repr(float(rpm[k]))]
+                                + [repr(float(v)) for v in response.inputs[:, k]]
+                                + [repr(float(v)) for v in response.outputs[:, k]])
+    except OSError as error:
+        raise ModelError(f"--csv {path}: cannot be written ({error.strerror})") from None
+
+
 def _write_csv(response, path):
     try:
         with open(path, "w", newline="", encoding="utf-8") as handle:
@@ -209,8 +263,12 @@ def _save_figure(kind, data, path):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    from .plots import plot_design, plot_motions
-    figure, _ = (plot_motions if kind == "motions" else plot_design)(data)
+    from .plots import plot_design, plot_motions, plot_rpm_order_map, plot_time_response
+    if kind == "order-map":
+        figure, _ = plot_rpm_order_map(*data)
+    else:
+        plot = {"motions": plot_motions, "design": plot_design, "time": plot_time_response}[kind]
+        figure, _ = plot(data)
     try:
         figure.savefig(path, dpi=110)
     except OSError as error:
@@ -274,6 +332,29 @@ def _parser() -> _Parser:
                      help="flag elements deflected more than this, m")
     sub.add_argument("--json", action="store_true", help="print JSON")
     sub.set_defaults(run=_static)
+    sub = commands.add_parser("simulate", help="time response to the engine torque pulsation")
+    sub.add_argument("system", help="a built-in name or a system file (TOML)")
+    sub.add_argument("--rpm", type=float, nargs="+", required=True, metavar="RPM",
+                     help="engine speed, or START END for a linear run-up over the duration")
+    sub.add_argument("--duration", type=float, default=2.0, metavar="S",
+                     help="simulated time, s (default 2)")
+    sub.add_argument("--dt", type=float, default=2.5e-4, metavar="S",
+                     help="time step, s (default 2.5e-4)")
+    sub.add_argument("--cylinders", type=int, default=4, help="cylinders (default 4)")
+    sub.add_argument("--strokes", type=int, default=4, choices=(2, 4))
+    sub.add_argument("--order", type=float, help="torque order (default: the firing order)")
+    sub.add_argument("--torque", type=float, default=100.0, metavar="NM",
+                     help="amplitude of the torque order, N m (default 100)")
+    sub.add_argument("--mean-torque", type=float, default=0.0, metavar="NM",
+                     help="mean engine torque, N m (default 0)")
+    sub.add_argument("--actuator", action="append", default=[],
+                     metavar="MOUNT=AMPLITUDE_M@PHASE_DEG",
+                     help="actuator displacement locked to the torque order; repeatable")
+    sub.add_argument("--csv", metavar="FILE", help="write time, rpm, inputs and outputs as CSV")
+    sub.add_argument("--plot", metavar="FILE.png", help="save the six motions over time")
+    sub.add_argument("--order-map", metavar="FILE.png",
+                     help="with a run-up: save the rpm-order map of the roll")
+    sub.set_defaults(run=_simulate)
     return parser
 
 

@@ -13,7 +13,8 @@ from .errors import ModelError, ModelTypeError
 from .mounts import AXES
 from .response import HarmonicResponse
 
-__all__ = ["plot_motions", "plot_mount_forces", "plot_design", "plot_phase_map"]
+__all__ = ["plot_motions", "plot_mount_forces", "plot_design", "plot_phase_map",
+           "plot_time_response", "plot_rpm_order_map"]
 
 _UNITS = {"x": "m", "y": "m", "z": "m", "rx": "rad", "ry": "rad", "rz": "rad"}
 _TITLES = {"x": "X", "y": "Y", "z": "Z", "rx": "θx", "ry": "θy", "rz": "θz"}
@@ -275,4 +276,76 @@ def plot_phase_map(phase_map, figure=None):
     ax.set_title(f"|{phase_map.output}| with X_A = {phase_map.amplitude * 1e3:g} mm")
     ax.set_ylim(phase_map.phases_deg.min(), phase_map.phases_deg.max())
     ax.legend(loc="upper right")
+    return figure, ax
+
+
+def plot_time_response(response, outputs=None, figure=None):
+    """Time histories: the six CG motions (default) or any outputs, one axes each.
+
+    Parameters
+    ----------
+    response : control.TimeResponseData
+        From `simulate`.
+    outputs : sequence of str, optional
+        Default ``x``..``rz``; e.g. the ``F_<mount>_<axis>`` for mount forces.
+
+    Returns
+    -------
+    figure, axes
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import numpy as np
+    >>> import pt_active_mount as pam
+    >>> t = np.linspace(0, 0.5, 501)
+    >>> r = pam.simulate(pam.example("park-singh-passive"), t, torque=100 * np.sin(60 * t))
+    >>> figure, axes = pam.plot_time_response(r)
+    >>> axes.shape
+    (2, 3)
+    """
+    import matplotlib.pyplot as plt
+
+    outputs = list(DOF_NAMES) if outputs is None else list(outputs)
+    unknown = [o for o in outputs if o not in response.output_labels]
+    if unknown:
+        raise ModelError(f"outputs {unknown}: unknown; the response has {response.output_labels}")
+    columns = 3 if len(outputs) >= 3 else len(outputs)
+    rows = -(-len(outputs) // columns)
+    if figure is None:
+        figure = plt.figure(figsize=(4 * columns, 2.8 * rows), layout="constrained")
+    axes = figure.subplots(rows, columns, squeeze=False, sharex=True)
+    for ax, name in zip(axes.flat, outputs):
+        ax.plot(response.time, response.outputs[response.output_labels.index(name)],
+                linewidth=0.8)
+        unit = _UNITS.get(name, "N" if name.startswith("F_") else "m")
+        ax.set_title(name)
+        ax.set_ylabel(f"{name} [{unit}]")
+        ax.grid(True, alpha=0.3)
+    for ax in axes[-1]:
+        ax.set_xlabel("time [s]")
+    for ax in list(axes.flat)[len(outputs):]:
+        ax.set_visible(False)
+    return figure, axes
+
+
+def plot_rpm_order_map(rpm_axis, order_axis, magnitude, output="rx", figure=None):
+    """The order content of an output during a run-up (from `rpm_order_map`), in dB.
+
+    Returns ``(figure, axes)``.
+    """
+    import matplotlib.pyplot as plt
+
+    if figure is None:
+        figure = plt.figure(figsize=(8, 5), layout="constrained")
+    ax = figure.subplots()
+    level = 20 * np.log10(np.maximum(np.asarray(magnitude), 1e-30))
+    top = level.max()
+    mesh = ax.pcolormesh(rpm_axis, order_axis, level.T, shading="nearest", cmap="magma",
+                         vmin=top - 80, vmax=top)
+    figure.colorbar(mesh, ax=ax, label=f"20 log10 |{output}| [dB]")
+    ax.set_xlabel("engine speed [rpm]")
+    ax.set_ylabel("engine order")
+    ax.set_title(f"{output} during the run-up")
     return figure, ax

@@ -199,3 +199,37 @@ def test_static_bad_input(capsys):
     status, _ = run("static", "park-singh-active", "--gear-ratio", "-2")
     err = capsys.readouterr().err
     assert status == 2 and "gear_ratio = -2.0: must be > 0" in err
+
+
+def test_simulate_command(tmp_path):
+    csv_path, png, order_map = tmp_path / "sim.csv", tmp_path / "sim.png", tmp_path / "map.png"
+    status, text = run("simulate", "park-singh-active", "--rpm", "900", "2100", "--duration", "1",
+                       "--dt", "5e-4", "--actuator", "m1=1e-3@180", "--csv", str(csv_path),
+                       "--plot", str(png), "--order-map", str(order_map))
+    assert status == 0 and "run-up 900 -> 2100 rpm" in text
+    assert png.stat().st_size > 10000 and order_map.stat().st_size > 10000
+    data = np.loadtxt(csv_path, delimiter=",", skiprows=1)
+    header = csv_path.read_text().splitlines()[0].split(",")
+    assert header[:3] == ["time_s", "rpm", "T"] and "F_m1_z" in header
+    assert data.shape == (2001, len(header))
+    np.testing.assert_allclose(data[[0, -1], 1], [900.0, 2100.0])
+    t = data[:, 0]
+    theta = pam.crank_angle(t, data[:, 1])
+    np.testing.assert_allclose(data[:, header.index("T")], 100 * np.cos(2 * theta), atol=1e-9)
+    np.testing.assert_allclose(data[:, header.index("xa_m1")], 1e-3 * np.cos(2 * theta + np.pi),
+                               atol=1e-15)
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["simulate", "park-singh-active"], "the following arguments are required: --rpm"),
+    (["simulate", "park-singh-active", "--rpm", "1", "2", "3"], "give one speed, or a start"),
+    (["simulate", "park-singh-active", "--rpm", "-100"], "speeds must be > 0"),
+    (["simulate", "park-singh-active", "--rpm", "1000", "--dt", "0"], "both must be > 0"),
+    (["simulate", "park-singh-active", "--rpm", "1000", "--cylinders", "0"], "cylinders = 0"),
+    (["simulate", "park-singh-active", "--rpm", "1000", "--order-map", "m.png"], "needs a run-up"),
+    (["simulate", "park-singh-active", "--rpm", "1000", "--actuator", "m1=1@"], "must be MOUNT="),
+])
+def test_simulate_bad_input(argv, message, capsys):
+    status, _ = run(*argv)
+    err = capsys.readouterr().err
+    assert status == 2 and message in err and err.count("\n") == 1

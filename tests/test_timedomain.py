@@ -1,0 +1,115 @@
+"""Time domain: steady state equals the frequency response, energy decays, errors."""
+
+import re
+
+import numpy as np
+import pytest
+
+import pt_active_mount as pam
+
+
+def steady_state_initial_state(system, f_hz, torque, commands):
+    """The state at t = 0 of the steady harmonic response (so no transient is excited)."""
+    ss = system.state_space()
+    u = np.zeros(ss.ninputs, dtype=complex)
+    u[0] = torque
+    for mount, (amplitude, phase) in commands.items():
+        u[ss.input_labels.index(f"xa_{mount}")] = amplitude * np.exp(1j * np.radians(phase))
+    X = np.linalg.solve(2j * np.pi * f_hz * np.eye(ss.nstates) - ss.A, ss.B @ u)
+    return X.real
+
+
+@pytest.mark.parametrize("name, rpm, commands", [
+    ("park-singh-active", 1200.0, {"m1": (1.0e-3, 90.0)}),   # order 2 at 40 Hz
+    ("park-singh-coupled", 555.0, {"m1": (0.5e-3, 200.0)}),  # 18.5 Hz
+])
+def test_harmonic_steady_state_matches_the_frequency_response(name, rpm, commands):
+    system = pam.example(name)
+    f = 2.0 * rpm / 60.0
+    t = np.linspace(0.0, 10.0 / f, 20001)  # ten whole periods
+    torque = pam.engine_torque(t, rpm, {2.0: (100.0, 0.0)})
+    actuators = {m: pam.harmonic_command(t, rpm, 2.0, a, p) for m, (a, p) in commands.items()}
+    x0 = steady_state_initial_state(system, f, 100.0, commands)
+    response = pam.simulate(system, t, torque=torque, actuators=actuators, x0=x0)
+    expected = pam.harmonic_response(system, [f], 100.0, commands, method="direct")
+    for output in ("x", "z", "rx", "ry", "F_m1_z", "F_m3_y"):
+        y = response.outputs[response.output_labels.index(output)]
+        reference = np.real(expected[output][0] * np.exp(2j * np.pi * f * t))
+        scale = np.abs(expected[output][0])
+        assert np.max(np.abs(y - reference)) <= 1e-5 * scale, output
+        # amplitude and phase by projection on the harmonic
+        fitted = 2 * np.mean(y[:-1] * np.exp(-2j * np.pi * f * t[:-1]))
+        np.testing.assert_allclose(abs(fitted), scale, rtol=1e-4)
+        np.testing.assert_allclose(np.angle(fitted / expected[output][0]), 0.0, atol=1e-4)
+
+
+def test_free_response_energy_of_a_passive_system_decays():
+    system = pam.example("park-singh-passive")
+    ss = system.state_space()
+    x0 = np.zeros(ss.nstates)
+    x0[:6] = [1e-3, -5e-4, 2e-3, 0.01, -0.005, 0.004]  # displaced, at rest
+    t = np.linspace(0.0, 5.0, 10001)
+    response = pam.simulate(system, t, x0=x0)
+    q, v = response.states[:6], response.states[6:12]
+    energy = 0.5 * np.einsum("it,ij,jt->t", v, system.mass_matrix(), v) + \
+        0.5 * np.einsum("it,ij,jt->t", q, system.static_stiffness(), q)
+    assert np.all(np.diff(energy) <= 1e-9 * energy[0])
+    assert energy[-1] < 0.5 * energy[0]
+
+
+def test_zero_input_gives_zero_response():
+    response = pam.simulate(pam.example("park-singh-active"), np.linspace(0.0, 1.0, 101))
+    assert not np.any(response.outputs) and not np.any(response.states)
+
+
+def test_run_up_torque_crank_angle_and_order_map():
+    t = np.linspace(0.0, 4.0, 16001)
+    rpm = pam.rpm_ramp(t, 900.0, 2700.0)
+    theta = pam.crank_angle(t, rpm)
+    np.testing.assert_allclose(theta, 2 * np.pi / 60 * (900.0 * t + 0.5 * 450.0 * t**2),
+                               rtol=1e-12, atol=1e-9)  # trapezoids are exact for a ramp
+    orders = pam.firing_orders(4, amplitudes=(100.0, 20.0))
+    torque = pam.engine_torque(t, rpm, orders, mean=50.0)
+    np.testing.assert_allclose(torque, 50 + 100 * np.cos(2 * theta) + 20 * np.cos(4 * theta))
+    response = pam.simulate(pam.example("park-singh-active"), t, torque=torque - 50.0)
+    rpm_axis, order_axis, magnitude = pam.rpm_order_map(response, rpm, "rx", window=0.5)
+    assert rpm_axis.min() > 900 and rpm_axis.max() < 2700
+    # early on, the lightly damped roll mode (28.8 Hz, excited as order 2 sweeps through it
+    # at 864 rpm) rings at a falling order; later the second order dominates, at the
+    # quasi-steady amplitude of the frequency response
+    late = rpm_axis > 2100
+    dominant = order_axis[np.argmax(magnitude, axis=1)]
+    assert np.all(np.abs(dominant[late] - 2.0) < 0.06)
+    expected = pam.harmonic_response(pam.example("park-singh-active"), 2 * rpm_axis[late] / 60,
+                                     100.0).magnitude("rx")
+    at_order_2 = magnitude[late][:, np.argmin(np.abs(order_axis - 2.0))]
+    np.testing.assert_allclose(at_order_2, expected, rtol=0.05)
+
+
+def test_start_stop_profile_and_loads():
+    t = np.linspace(0.0, 3.0, 301)
+    rpm = pam.start_stop(t, 800.0, 0.5, stop_time=2.0)
+    assert rpm[0] == 0.0 and rpm[100] == pytest.approx(800.0) and rpm[-1] == pytest.approx(0.0)
+    response = pam.simulate(pam.example("park-singh-passive"), t, loads={"Fz": np.full(301, -10.0)})
+    assert response.outputs[2, -1] < 0.0
+
+
+@pytest.mark.parametrize("call, message", [
+    (lambda s: pam.simulate(s, [0.0]), "at least 2 times"),
+    (lambda s: pam.simulate(s, [0.0, 0.1, 0.15]), "must be equally spaced"),
+    (lambda s: pam.simulate(s, [0.0, 0.1, 0.1]), "strictly increasing"),
+    (lambda s: pam.simulate(s, [0.0, np.nan]), "times must be finite"),
+    (lambda s: pam.simulate(s, "0 to 1 s"), "must be a 1-D array of times"),
+    (lambda s: pam.simulate(s, [0.0, 0.1], torque=[1.0, 2.0, 3.0]), "one value per time point"),
+    (lambda s: pam.simulate(s, [0.0, 0.1], actuators={"m2": [0.0, 0.0]}), "not an active mount"),
+    (lambda s: pam.simulate(s, [0.0, 0.1], loads={"Fw": [0.0, 0.0]}), "loads['Fw']: unknown"),
+    (lambda s: pam.simulate(s, [0.0, 0.1], x0=[0.0]), "x0: must be 14 finite numbers"),
+    (lambda s: pam.engine_torque([0.0, 0.1], 1000.0, {}), "must be a dict order"),
+    (lambda s: pam.engine_torque([0.0, 0.1], -5.0, {2.0: (1.0, 0.0)}), "must be >= 0"),
+    (lambda s: pam.engine_torque([0.0, 0.1], 800.0, {2.0: 5.0}), "(amplitude_Nm, phase_deg)"),
+    (lambda s: pam.rpm_ramp([0.0, 1.0], 800, 900, t_start=1.0, t_end=0.5), "must be after"),
+    (lambda s: pam.firing_orders(4, amplitudes=(1.0,), phases_deg=(0.0, 1.0)), "2 phases for 1"),
+])
+def test_bad_time_domain_input(call, message):
+    with pytest.raises((pam.ModelError, pam.ModelTypeError), match=re.escape(message)):
+        call(pam.example("park-singh-active"))
