@@ -9,6 +9,9 @@ from .actuator import (ActuatorDesign, OrderTracking, PhaseMap, design_actuator,
                        order_tracking, phase_map, phase_sweep)
 from .body import DOF_NAMES, RigidBody
 from .catalog import example, example_names
+from .decoupling import (Axis, Condition, DecouplingReport, ElasticAxes, decoupling_conditions,
+                         decoupling_report, elastic_axes, elastic_centre, elastic_roll_axis,
+                         response_decoupling_index, roll_purity, torque_roll_axis)
 from .elements import (ActiveElement, ActiveHydraulic, ActiveHydraulicCoefficients, Element,
                        Hydraulic, HydraulicCoefficients, ParallelActive, Rational, Rubber,
                        as_element)
@@ -18,12 +21,15 @@ from .geometry import (euler_angles, point_displacement_matrix, principal_kinema
 from .measured import FrequencyDomainElement, MeasuredStiffness, StructuralDamping
 from .modal import (DOMINANT_FRACTION, Mode, ModeSet, complex_modes, kinetic_energy_fractions,
                     real_modes)
-from .modeshapes import animate_mode, equivalent_box, plot_mode_sheet, plot_mode_shape
+from .modeshapes import animate_mode, equivalent_box, plot_axes, plot_mode_sheet, plot_mode_shape
 from .mounts import AXES, Mount, rubber_mount
-from .plots import (plot_design, plot_motions, plot_mount_forces, plot_phase_map,
-                    plot_rpm_order_map, plot_time_response)
+from .optimise import LayoutOptimisation, layout_objective, optimise_layout
+from .parameters import get_parameter, parameter_names, scale_element, with_parameters
+from .plots import (plot_design, plot_energy_matrix, plot_motions, plot_mount_forces,
+                    plot_optimisation, plot_phase_map, plot_rpm_order_map, plot_time_response)
 from .response import (BASE_LOAD_NAMES, METHODS, HarmonicResponse, frequency_response,
                        harmonic_response, transmissibility)
+from .robustness import ToleranceStudy, tolerance_study
 from .static import STANDARD_GRAVITY, StaticResult, static_analysis
 from .sysfile import ELEMENT_TYPES, FORMAT_VERSION, dumps, load, loads, save
 from .timedomain import (crank_angle, engine_torque, firing_orders, harmonic_command, rpm_order_map,
@@ -52,6 +58,12 @@ __all__ = [
     # actuator design
     "design_actuator", "ActuatorDesign", "phase_map", "phase_sweep", "PhaseMap",
     "engine_order", "order_tracking", "OrderTracking",
+    # decoupling
+    "torque_roll_axis", "elastic_centre", "elastic_axes", "elastic_roll_axis", "roll_purity",
+    "response_decoupling_index", "decoupling_conditions", "decoupling_report", "Axis",
+    "ElasticAxes", "Condition", "DecouplingReport",
+    "optimise_layout", "layout_objective", "LayoutOptimisation", "tolerance_study",
+    "ToleranceStudy",
     # statics
     "static_analysis", "StaticResult", "STANDARD_GRAVITY",
     # time domain
@@ -59,8 +71,11 @@ __all__ = [
     "harmonic_command", "rpm_order_map", "time_grid",
     # figures
     "plot_motions", "plot_mount_forces", "plot_design", "plot_phase_map", "plot_time_response",
-    "plot_rpm_order_map", "plot_mode_shape",
+    "plot_rpm_order_map", "plot_energy_matrix", "plot_optimisation", "plot_axes",
+    "plot_mode_shape",
     "plot_mode_sheet", "animate_mode", "equivalent_box",
+    # parameters
+    "parameter_names", "get_parameter", "with_parameters", "scale_element",
     # files and errors
     "load", "loads", "save", "dumps", "FORMAT_VERSION", "ELEMENT_TYPES",
     "ModelError", "ModelTypeError", "SystemFileError",

@@ -16,11 +16,13 @@ import numpy as np
 
 from .actuator import design_actuator, engine_order
 from .catalog import example, example_names
+from .decoupling import decoupling_report
+from .optimise import optimise_layout
 from .errors import ModelError, ModelTypeError
 from .response import METHODS, harmonic_response
 from .static import static_analysis
 from .timedomain import engine_torque, harmonic_command, rpm_order_map, rpm_ramp, simulate
-from .sysfile import dumps, load
+from .sysfile import dumps, load, save
 
 __all__ = ["main"]
 
@@ -244,6 +246,69 @@ def _write_time_csv(response, rpm, path):
         raise ModelError(f"--csv {path}: cannot be written ({error.strerror})") from None
 
 
+def _tra(arguments, out):
+    system = resolve_system(arguments.system)
+    band = None
+    if arguments.band:
+        low, high = arguments.band
+        if not 0 <= low < high:
+            raise ModelError(f"--band {low:g} {high:g}: must be 0 <= FMIN < FMAX")
+        band = np.linspace(low, high, arguments.points)
+    report = decoupling_report(system, threshold=arguments.threshold, band_hz=band,
+                               frequencies_hz=arguments.check_frequency or (),
+                               tolerance=arguments.tolerance,
+                               stiffness_frequency_hz=arguments.stiffness_frequency)
+    if arguments.plot:
+        _save_figure("energy", report, arguments.plot)
+    if arguments.json:
+        _print_json(report.as_dict(), out)
+        return
+    print(report.table(), file=out)
+
+
+_RANGE = re.compile(r"^(?P<name>[^=]+)=(?P<low>[^:]+):(?P<high>[^:]+)$")
+
+
+def _bounds(text, option):
+    match = _RANGE.match(text)
+    if not match:
+        raise ModelError(f"{option} {text!r}: must be NAME=LOW:HIGH, e.g. m1.location.z=-0.1:0.05")
+    try:
+        return match["name"].strip(), (float(match["low"]), float(match["high"]))
+    except ValueError:
+        raise ModelError(f"{option} {text!r}: LOW and HIGH must be numbers (SI, degrees for "
+                         "angles)") from None
+
+
+def _optimise(arguments, out):
+    system = resolve_system(arguments.system)
+    variables = dict(_bounds(text, "--vary") for text in arguments.vary)
+    window = None
+    if arguments.window:
+        _, window = _bounds(f"window={arguments.window}", "--window")
+    result = optimise_layout(system, variables, frequency_window=window,
+                             min_separation_hz=arguments.separation, method=arguments.method,
+                             maxiter=arguments.maxiter)
+    try:
+        save(result.system, arguments.out)
+    except OSError as error:
+        raise ModelError(f"--out {arguments.out}: cannot be written ({error.strerror})") from None
+    if arguments.plot:
+        _save_figure("optimisation", result, arguments.plot)
+    if arguments.json:
+        _print_json(result.as_dict(), out)
+        return
+    print(f"{system.name}: objective {result.objective_before:.6g} -> "
+          f"{result.objective_after:.6g} in {result.evaluations} evaluations "
+          f"({result.message})", file=out)
+    for name, value in result.values.items():
+        low, high = result.bounds[name]
+        print(f"  {name} = {value:.6g} (start {result.start[name]:.6g}, bounds {low:g}..{high:g})",
+              file=out)
+    print(f"roll purity {result.before.purity:.6f} -> {result.after.purity:.6f}; wrote "
+          f"{arguments.out}", file=out)
+
+
 def _write_csv(response, path):
     try:
         with open(path, "w", newline="", encoding="utf-8") as handle:
@@ -263,11 +328,13 @@ def _save_figure(kind, data, path):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    from .plots import plot_design, plot_motions, plot_rpm_order_map, plot_time_response
+    from .plots import (plot_design, plot_energy_matrix, plot_motions, plot_optimisation,
+                        plot_rpm_order_map, plot_time_response)
     if kind == "order-map":
         figure, _ = plot_rpm_order_map(*data)
     else:
-        plot = {"motions": plot_motions, "design": plot_design, "time": plot_time_response}[kind]
+        plot = {"motions": plot_motions, "design": plot_design, "time": plot_time_response,
+                "energy": plot_energy_matrix, "optimisation": plot_optimisation}[kind]
         figure, _ = plot(data)
     try:
         figure.savefig(path, dpi=110)
@@ -355,6 +422,37 @@ def _parser() -> _Parser:
     sub.add_argument("--order-map", metavar="FILE.png",
                      help="with a run-up: save the rpm-order map of the roll")
     sub.set_defaults(run=_simulate)
+    sub = commands.add_parser("tra", help="torque roll axis, elastic axes, decoupling verdict")
+    sub.add_argument("system", help="a built-in name or a system file (TOML)")
+    sub.add_argument("--threshold", type=float, default=0.95,
+                     help="roll-mode purity needed for 'decoupled' (default 0.95)")
+    sub.add_argument("--band", type=float, nargs=2, metavar=("FMIN", "FMAX"),
+                     help="band for the response-based index, Hz")
+    sub.add_argument("--points", type=int, default=99, help="points in the band (default 99)")
+    sub.add_argument("--check-frequency", type=float, action="append", metavar="HZ",
+                     help="also check the conditions with K(j w) at this frequency; repeatable")
+    sub.add_argument("--tolerance", type=float, default=1e-6,
+                     help="relative tolerance of the decoupling conditions (default 1e-6)")
+    sub.add_argument("--stiffness-frequency", type=float, metavar="HZ",
+                     help="elastic axes from Re K(j w) at this frequency (default K(0))")
+    sub.add_argument("--json", action="store_true", help="print JSON")
+    sub.add_argument("--plot", metavar="FILE.png", help="save the kinetic-energy matrix")
+    sub.set_defaults(run=_tra)
+    sub = commands.add_parser("optimise", help="optimise the layout for TRA decoupling")
+    sub.add_argument("system", help="a built-in name or a system file (TOML)")
+    sub.add_argument("--vary", action="append", required=True, metavar="NAME=LOW:HIGH",
+                     help="a parameter and its bounds (SI; degrees for angles), e.g. "
+                          "m1.angles.x=-30:30; repeatable")
+    sub.add_argument("--window", metavar="FLOW:FHIGH", help="body modes within this band, Hz")
+    sub.add_argument("--separation", type=float, metavar="HZ",
+                     help="least gap between neighbouring body modes, Hz")
+    sub.add_argument("--method", default="L-BFGS-B",
+                     choices=("L-BFGS-B", "Powell", "Nelder-Mead", "differential_evolution"))
+    sub.add_argument("--maxiter", type=int, default=200)
+    sub.add_argument("--out", required=True, metavar="NEW.toml", help="the optimised system")
+    sub.add_argument("--json", action="store_true", help="print JSON")
+    sub.add_argument("--plot", metavar="FILE.png", help="save before/after figures")
+    sub.set_defaults(run=_optimise)
     return parser
 
 

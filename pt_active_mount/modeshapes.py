@@ -17,7 +17,7 @@ from .errors import ModelError, ModelTypeError
 from .geometry import point_displacement_matrix
 from .modal import Mode
 
-__all__ = ["equivalent_box", "plot_mode_shape", "plot_mode_sheet", "animate_mode"]
+__all__ = ["equivalent_box", "plot_mode_shape", "plot_mode_sheet", "animate_mode", "plot_axes"]
 
 _EDGES = [(i, j) for i, j in itertools.combinations(range(8), 2)
           if bin(i ^ j).count("1") == 1]
@@ -234,3 +234,56 @@ def animate_mode(system, mode, path, frames: int = 24, fps: int = 12, scale=None
     finally:
         plt.close(figure)
     return path
+
+
+def plot_axes(system, figure=None):
+    """The powertrain's equivalent box, the crank axis, the TRA, the elastic roll axis and mounts.
+
+    Returns
+    -------
+    figure, axes
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import pt_active_mount as pam
+    >>> figure, ax = pam.plot_axes(pam.example("park-singh-coupled"))
+    >>> [line.get_label() for line in ax.get_lines()][:3]
+    ['crank axis', 'torque roll axis', 'elastic roll axis']
+    """
+    import matplotlib.pyplot as plt
+
+    from .decoupling import elastic_roll_axis, torque_roll_axis
+
+    if figure is None:
+        figure = plt.figure(figsize=(6.5, 6), layout="constrained")
+    ax = figure.add_subplot(projection="3d")
+    corners = _box_corners(system.body)
+    length = np.abs(corners).max() * 1.4
+    lines = [("crank axis", np.zeros(3), np.array(system.crank_axis), "k", ":"),
+             ("torque roll axis", np.zeros(3), torque_roll_axis(system).direction, "tab:green",
+              "-")]
+    elastic = elastic_roll_axis(system)
+    lines.append(("elastic roll axis", elastic.point, elastic.direction, "tab:purple", "--"))
+    for label, point, direction, color, style in lines:
+        ends = np.array([point - length * direction, point + length * direction])
+        ax.plot(*ends.T, color=color, linestyle=style, linewidth=1.8, label=label)
+    for i, j in _EDGES:
+        ax.plot(*zip(corners[i], corners[j]), color="0.6", linewidth=0.8)
+    locations = np.array([m.location for m in system.mounts])
+    ax.scatter(*locations.T, color="tab:red", marker="^", s=40, label="mounts")
+    for mount, point in zip(system.mounts, locations):
+        axis = mount.rotation[:, 2] * 0.25 * length
+        ax.plot(*zip(point, point - axis), color="tab:red", linewidth=1.0)
+        ax.text(*(point - 1.15 * axis), mount.name, fontsize=7)
+    span = max(length, np.abs(locations).max() * 1.2)
+    for setter in (ax.set_xlim, ax.set_ylim, ax.set_zlim):
+        setter(-span, span)
+    ax.set_xlabel("X [m]")
+    ax.set_ylabel("Y [m]")
+    ax.set_zlabel("Z [m]")
+    ax.set_title(f"{system.name}: TRA {torque_roll_axis(system).angle_deg:.2f} deg from the "
+                 f"crank axis, elastic axis {elastic.angle_deg:.2f} deg from the TRA", fontsize=9)
+    ax.legend(fontsize=7, loc="upper left")
+    return figure, ax

@@ -14,7 +14,7 @@ from .mounts import AXES
 from .response import HarmonicResponse
 
 __all__ = ["plot_motions", "plot_mount_forces", "plot_design", "plot_phase_map",
-           "plot_time_response", "plot_rpm_order_map"]
+           "plot_time_response", "plot_rpm_order_map", "plot_energy_matrix", "plot_optimisation"]
 
 _UNITS = {"x": "m", "y": "m", "z": "m", "rx": "rad", "ry": "rad", "rz": "rad"}
 _TITLES = {"x": "X", "y": "Y", "z": "Z", "rx": "θx", "ry": "θy", "rz": "θz"}
@@ -349,3 +349,77 @@ def plot_rpm_order_map(rpm_axis, order_axis, magnitude, output="rx", figure=None
     ax.set_ylabel("engine order")
     ax.set_title(f"{output} during the run-up")
     return figure, ax
+
+
+def plot_energy_matrix(modes, figure=None):
+    """The kinetic-energy distribution matrix as an annotated heat map (modes x DOFs, %).
+
+    Parameters
+    ----------
+    modes : ModeSet or DecouplingReport
+
+    Returns
+    -------
+    figure, axes
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import pt_active_mount as pam
+    >>> figure, ax = pam.plot_energy_matrix(pam.example("park-singh-coupled").modes())
+    >>> len(ax.texts)
+    48
+    """
+    import matplotlib.pyplot as plt
+
+    energy = 100 * np.asarray(modes.energy if hasattr(modes, "energy") else modes.kinetic_energy)
+    frequencies = np.asarray(modes.frequencies_hz)
+    if figure is None:
+        figure = plt.figure(figsize=(7, 0.45 * len(energy) + 1.8), layout="constrained")
+    ax = figure.subplots()
+    image = ax.imshow(energy, cmap="Blues", vmin=0, vmax=100, aspect="auto")
+    for (i, j), value in np.ndenumerate(energy):
+        ax.text(j, i, f"{value:.1f}", ha="center", va="center", fontsize=8,
+                color="white" if value > 60 else "black")
+    ax.set_xticks(range(6), DOF_NAMES)
+    ax.set_yticks(range(len(energy)), [f"{f:.2f} Hz" for f in frequencies])
+    ax.set_xlabel("DOF")
+    ax.set_title("kinetic energy distribution [%]")
+    figure.colorbar(image, ax=ax, label="%")
+    return figure, ax
+
+
+def plot_optimisation(result, figure=None):
+    """Before/after of a layout optimisation: body-mode frequencies, roll purity, objective.
+
+    Parameters
+    ----------
+    result : LayoutOptimisation
+
+    Returns
+    -------
+    figure, axes : Figure and 3 Axes
+    """
+    import matplotlib.pyplot as plt
+
+    if figure is None:
+        figure = plt.figure(figsize=(12, 3.8), layout="constrained")
+    axes = figure.subplots(1, 3)
+    for report, label, marker in ((result.before, "before", "o"), (result.after, "after", "s")):
+        body = [f for f, k in zip(report.frequencies_hz, report.kinds) if k == "body"]
+        axes[0].plot(range(1, len(body) + 1), body, marker, label=label)
+    axes[0].set_xlabel("body mode")
+    axes[0].set_ylabel("frequency [Hz]")
+    axes[0].legend()
+    axes[1].bar(["before", "after"], [result.before.purity, result.after.purity],
+                color=["0.6", "tab:blue"])
+    axes[1].set_ylim(min(result.before.purity, result.after.purity) * 0.98, 1.0)
+    axes[1].set_ylabel("roll-mode purity")
+    axes[2].semilogy(np.maximum(result.history, 1e-300))
+    axes[2].set_xlabel("evaluation")
+    axes[2].set_ylabel("objective")
+    for ax in axes:
+        ax.grid(True, which="both", alpha=0.3)
+    figure.suptitle(f"{result.system.name}: layout optimisation")
+    return figure, axes

@@ -233,3 +233,45 @@ def test_simulate_bad_input(argv, message, capsys):
     status, _ = run(*argv)
     err = capsys.readouterr().err
     assert status == 2 and message in err and err.count("\n") == 1
+
+
+def test_tra_command(tmp_path):
+    status, text = run("tra", "park-singh-decoupled", "--json", "--band", "1", "50",
+                       "--check-frequency", "20", "--plot", str(tmp_path / "energy.png"))
+    document = json.loads(text)
+    assert status == 0 and document["decoupled"] is True and document["purity"] > 1 - 1e-12
+    assert document["tra"]["angle_deg"] == 0.0 and len(document["modes"]) == 8
+    assert all(c["satisfied"] for c in document["conditions"])
+    assert document["response_index_max"] < 1e-12
+    assert (tmp_path / "energy.png").stat().st_size > 10000
+    status, text = run("tra", "park-singh-coupled")
+    assert status == 0 and "COUPLED" in text and "violated: static stiffness: force y'" in text
+
+
+def test_optimise_command(tmp_path):
+    out = tmp_path / "new.toml"
+    status, text = run("optimise", "park-singh-coupled", "--vary", "m1.location.z=-0.1:0.05",
+                       "--vary", "m1.angles.x=-30:30", "--out", str(out), "--json")
+    document = json.loads(text)
+    assert status == 0 and document["purity_after"] > 1 - 1e-9
+    optimised = pam.load(out)
+    assert optimised.name == "park-singh-coupled-optimised"
+    np.testing.assert_allclose(pam.get_parameter(optimised, "m1.angles.x"),
+                               document["values"]["m1.angles.x"])
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["optimise", "park-singh-coupled", "--out", "x.toml"], "required: --vary"),
+    (["optimise", "park-singh-coupled", "--vary", "m1.angles.x", "--out", "x.toml"],
+     "must be NAME=LOW:HIGH"),
+    (["optimise", "park-singh-coupled", "--vary", "m1.angles.x=a:b", "--out", "x.toml"],
+     "LOW and HIGH must be numbers"),
+    (["optimise", "park-singh-coupled", "--vary", "m1.angles.x=-30:30", "--window", "40:10",
+      "--out", "x.toml"], "low must be < high"),
+    (["tra", "park-singh-coupled", "--band", "10", "5"], "must be 0 <= FMIN < FMAX"),
+    (["tra", "park-singh-coupled", "--threshold", "2"], "a purity is at most 1"),
+])
+def test_tra_and_optimise_bad_input(argv, message, capsys):
+    status, _ = run(*argv)
+    err = capsys.readouterr().err
+    assert status == 2 and message in err and err.count("\n") == 1

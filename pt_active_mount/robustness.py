@@ -1,0 +1,151 @@
+"""Robustness of the modes to mount stiffness tolerances: all corners or Monte Carlo."""
+
+from __future__ import annotations
+
+import itertools
+from dataclasses import dataclass
+
+import numpy as np
+
+from ._validate import real_number
+from .decoupling import roll_purity
+from .errors import ModelError
+from .mounts import AXES
+from .parameters import scale_element
+
+__all__ = ["tolerance_study", "ToleranceStudy"]
+
+# "auto" studies every corner up to this many elements, Monte Carlo beyond
+_MAX_CORNER_ELEMENTS = 10
+
+
+@dataclass(frozen=True)
+class ToleranceStudy:
+    """Frequencies and roll purities of toleranced variants of a layout.
+
+    Attributes
+    ----------
+    elements : tuple of str
+        ``<mount>_<axis>`` of the toleranced elements (columns of `factors`).
+    factors : ndarray, shape (variants, elements)
+        Stiffness factors of each variant.
+    frequencies_hz : ndarray, shape (variants, 6)
+        Body-mode frequencies of each variant, ascending.
+    purities : ndarray, shape (variants,)
+        Roll-mode purity of each variant.
+    nominal_frequencies_hz, nominal_purity
+        Of the untoleranced layout.
+    study : str
+        ``"corners"`` or ``"monte-carlo"``.
+    tolerance : float
+    seed : int or None
+    """
+
+    elements: tuple
+    factors: np.ndarray
+    frequencies_hz: np.ndarray
+    purities: np.ndarray
+    nominal_frequencies_hz: np.ndarray
+    nominal_purity: float
+    study: str
+    tolerance: float
+    seed: int | None
+
+    def summary(self) -> str:
+        """Per body mode: nominal, min, max and standard deviation; then the purity."""
+        lines = [f"{self.study} study, {len(self.factors)} variants, stiffness +-"
+                 f"{100 * self.tolerance:g} % on {len(self.elements)} elements",
+                 f"{'mode':>4} {'nominal':>9} {'min':>9} {'max':>9} {'std':>8}  [Hz]"]
+        for k in range(self.frequencies_hz.shape[1]):
+            column = self.frequencies_hz[:, k]
+            lines.append(f"{k + 1:>4} {self.nominal_frequencies_hz[k]:9.3f} {column.min():9.3f} "
+                         f"{column.max():9.3f} {column.std():8.3f}")
+        lines.append(f"roll purity: nominal {self.nominal_purity:.6f}, min "
+                     f"{self.purities.min():.6f}, mean {self.purities.mean():.6f}")
+        return "\n".join(lines)
+
+
+def _body_frequencies(system):
+    modes = system.modes()
+    return np.sort([m.frequency_hz for m in modes if m.kind == "body"]), roll_purity(system,
+                                                                                      modes)[1]
+
+
+def tolerance_study(system, tolerance: float = 0.1, elements=None, study: str = "auto",
+                    samples: int = 1000, seed: int | None = 0, progress=None) -> ToleranceStudy:
+    """Stiffness tolerances: every corner (small counts) or Monte Carlo (larger ones).
+
+    Parameters
+    ----------
+    tolerance : float
+        Each element's dynamic stiffness varies by ``+-tolerance`` (a fraction,
+        0.1 = 10 %), storage and loss together (`scale_element`).
+    elements : sequence of str, optional
+        ``<mount>_<axis>`` labels (default every element).
+    study : {"auto", "corners", "monte-carlo"}
+        ``"corners"``: all ``2^n`` combinations of ``1 +- tolerance``;
+        ``"monte-carlo"``: ``samples`` uniform draws; ``"auto"``: corners up to
+        10 elements.
+    seed : int, optional
+        Seed of the Monte Carlo draws (repeatable results).
+    progress : bool, optional
+        Show a tqdm progress bar (default: for more than 256 variants).
+
+    Returns
+    -------
+    ToleranceStudy
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> study = pam.tolerance_study(pam.example("park-singh-decoupled"), 0.1,
+    ...                             elements=["m1_z", "m2_z"], progress=False)
+    >>> study.study, study.factors.shape
+    ('corners', (4, 2))
+    """
+    tolerance = real_number("tolerance", tolerance, minimum=0.0)
+    if tolerance >= 1.0:
+        raise ModelError(f"tolerance = {tolerance!r}: must be < 1 (a fraction: 0.1 is 10 %)")
+    slots = [(m.name, axis) for m in system.mounts for axis, e in zip(AXES, m.elements)
+             if e is not None]
+    labels = [f"{m}_{a}" for m, a in slots]
+    if elements is None:
+        chosen = labels
+    else:
+        chosen = [elements] if isinstance(elements, str) else list(elements)
+        unknown = [e for e in chosen if e not in labels]
+        if unknown or not chosen:
+            raise ModelError(f"elements {chosen}: must be element labels of {system.name!r}: "
+                             f"{labels}")
+    if study not in ("auto", "corners", "monte-carlo"):
+        raise ModelError(f"study = {study!r}: must be 'auto', 'corners' or 'monte-carlo'")
+    if study == "auto":
+        study = "corners" if len(chosen) <= _MAX_CORNER_ELEMENTS else "monte-carlo"
+    if study == "corners":
+        factors = np.array(list(itertools.product((1 - tolerance, 1 + tolerance),
+                                                  repeat=len(chosen))))
+    else:
+        if isinstance(samples, bool) or not isinstance(samples, int) or samples < 1:
+            raise ModelError(f"samples = {samples!r}: must be a whole number >= 1")
+        rng = np.random.default_rng(seed)
+        factors = rng.uniform(1 - tolerance, 1 + tolerance, size=(samples, len(chosen)))
+    iterator = range(len(factors))
+    if progress or (progress is None and len(factors) > 256):
+        from tqdm import tqdm
+        iterator = tqdm(iterator, desc=f"{study} study", unit="variant")
+    mounts = {m.name: m for m in system.mounts}
+    frequencies, purities = np.zeros((len(factors), 6)), np.zeros(len(factors))
+    for k in iterator:  # one variant per step: each needs its own eigensolution
+        changed = dict(mounts)
+        for (name, axis), factor in zip((slots[labels.index(c)] for c in chosen), factors[k]):
+            mount = changed[name]
+            changed[name] = type(mount)(mount.name, mount.location,
+                                        **{a: (scale_element(e, factor) if a == axis else e)
+                                           for a, e in zip(AXES, mount.elements)},
+                                        angles_deg=mount.angles_deg)
+        variant = system.replace(mounts=[changed[m.name] for m in system.mounts])
+        frequencies[k], purities[k] = _body_frequencies(variant)
+    nominal_frequencies, nominal_purity = _body_frequencies(system)
+    return ToleranceStudy(tuple(chosen), factors, frequencies, purities, nominal_frequencies,
+                          nominal_purity, study, tolerance, seed if study == "monte-carlo"
+                          else None)
