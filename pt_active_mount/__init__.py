@@ -16,16 +16,18 @@ from .elements import (ActiveElement, ActiveHydraulic, ActiveHydraulicCoefficien
                        Hydraulic, HydraulicCoefficients, ParallelActive, Rational, Rubber,
                        as_element)
 from .errors import ModelError, ModelTypeError, SystemFileError
+from .fitting import CANDIDATE_ORDERS, StiffnessFit, fit_dynamic_stiffness
 from .geometry import (euler_angles, point_displacement_matrix, principal_kinematics,
                        rotation_matrix, skew)
 from .measured import FrequencyDomainElement, MeasuredStiffness, StructuralDamping
+from .measurements import SAMPLES, parse_measurement, read_measurement, sample_data
 from .modal import (DOMINANT_FRACTION, Mode, ModeSet, complex_modes, kinetic_energy_fractions,
                     real_modes)
 from .modeshapes import animate_mode, equivalent_box, plot_axes, plot_mode_sheet, plot_mode_shape
 from .mounts import AXES, Mount, rubber_mount
 from .optimise import LayoutOptimisation, layout_objective, optimise_layout
 from .parameters import get_parameter, parameter_names, scale_element, with_parameters
-from .plots import (plot_design, plot_energy_matrix, plot_motions, plot_mount_forces,
+from .plots import (plot_design, plot_energy_matrix, plot_fit, plot_motions, plot_mount_forces,
                     plot_optimisation, plot_phase_map, plot_rpm_order_map, plot_time_response)
 from .response import (BASE_LOAD_NAMES, METHODS, HarmonicResponse, frequency_response,
                        harmonic_response, transmissibility)
@@ -71,11 +73,14 @@ __all__ = [
     "harmonic_command", "rpm_order_map", "time_grid",
     # figures
     "plot_motions", "plot_mount_forces", "plot_design", "plot_phase_map", "plot_time_response",
-    "plot_rpm_order_map", "plot_energy_matrix", "plot_optimisation", "plot_axes",
+    "plot_rpm_order_map", "plot_energy_matrix", "plot_optimisation", "plot_axes", "plot_fit",
     "plot_mode_shape",
     "plot_mode_sheet", "animate_mode", "equivalent_box",
     # parameters
     "parameter_names", "get_parameter", "with_parameters", "scale_element",
+    # measured data
+    "read_measurement", "parse_measurement", "sample_data", "SAMPLES", "fit_dynamic_stiffness",
+    "StiffnessFit", "CANDIDATE_ORDERS",
     # files and errors
     "load", "loads", "save", "dumps", "FORMAT_VERSION", "ELEMENT_TYPES",
     "ModelError", "ModelTypeError", "SystemFileError",

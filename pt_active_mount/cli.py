@@ -17,6 +17,8 @@ import numpy as np
 from .actuator import design_actuator, engine_order
 from .catalog import example, example_names
 from .decoupling import decoupling_report
+from .fitting import fit_dynamic_stiffness
+from .measurements import read_measurement
 from .optimise import optimise_layout
 from .errors import ModelError, ModelTypeError
 from .response import METHODS, harmonic_response
@@ -309,6 +311,49 @@ def _optimise(arguments, out):
           f"{arguments.out}", file=out)
 
 
+def _fit(arguments, out):
+    if arguments.orders == "auto":
+        orders = "auto"
+    else:
+        match = re.match(r"^(\d+)/(\d+)$", arguments.orders)
+        if not match:
+            raise ModelError(f"--orders {arguments.orders!r}: must be B/A (numerator/denominator "
+                             "orders, e.g. 3/2) or auto")
+        orders = (int(match[1]), int(match[2]))
+    if any(v is not None for v in (arguments.into, arguments.mount, arguments.axis,
+                                   arguments.out)) and \
+            not all(v is not None for v in (arguments.into, arguments.mount, arguments.axis,
+                                            arguments.out)):
+        raise ModelError("--into, --mount, --axis and --out go together: the system, the mount "
+                         "and axis to replace, and the new system file")
+    fit = fit_dynamic_stiffness(read_measurement(arguments.data), orders,
+                                passive=arguments.passive)
+    if arguments.plot:
+        _save_figure("fit", fit, arguments.plot)
+    if arguments.into:
+        import dataclasses
+        system = resolve_system(arguments.into)
+        mounts = {m.name: m for m in system.mounts}
+        if arguments.mount not in mounts:
+            raise ModelError(f"--mount {arguments.mount!r}: {system.name!r} has mounts "
+                             f"{list(mounts)}")
+        mounts[arguments.mount] = dataclasses.replace(mounts[arguments.mount],
+                                                      **{arguments.axis: fit.element})
+        try:
+            save(system.replace(mounts=[mounts[m.name] for m in system.mounts]), arguments.out)
+        except OSError as error:
+            raise ModelError(f"--out {arguments.out}: cannot be written ({error.strerror})") \
+                from None
+    if arguments.json:
+        _print_json(fit.as_dict(), out)
+        return
+    print(f"{arguments.data}: {len(fit.frequency_hz)} points, {fit.frequency_hz[0]:g}-"
+          f"{fit.frequency_hz[-1]:g} Hz", file=out)
+    print(fit.table(), file=out)
+    if arguments.into:
+        print(f"wrote {arguments.out}: {arguments.mount}.{arguments.axis} is the fit", file=out)
+
+
 def _write_csv(response, path):
     try:
         with open(path, "w", newline="", encoding="utf-8") as handle:
@@ -328,13 +373,14 @@ def _save_figure(kind, data, path):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    from .plots import (plot_design, plot_energy_matrix, plot_motions, plot_optimisation,
-                        plot_rpm_order_map, plot_time_response)
+    from .plots import (plot_design, plot_energy_matrix, plot_fit, plot_motions,
+                        plot_optimisation, plot_rpm_order_map, plot_time_response)
     if kind == "order-map":
         figure, _ = plot_rpm_order_map(*data)
     else:
         plot = {"motions": plot_motions, "design": plot_design, "time": plot_time_response,
-                "energy": plot_energy_matrix, "optimisation": plot_optimisation}[kind]
+                "energy": plot_energy_matrix, "optimisation": plot_optimisation,
+                "fit": plot_fit}[kind]
         figure, _ = plot(data)
     try:
         figure.savefig(path, dpi=110)
@@ -453,6 +499,20 @@ def _parser() -> _Parser:
     sub.add_argument("--json", action="store_true", help="print JSON")
     sub.add_argument("--plot", metavar="FILE.png", help="save before/after figures")
     sub.set_defaults(run=_optimise)
+    sub = commands.add_parser("fit", help="fit a transfer function to a measured dynamic "
+                              "stiffness (CSV)")
+    sub.add_argument("data", help="measurement CSV: frequency [Hz] and k, c or |K|, loss angle "
+                                  "or K', K'' with units")
+    sub.add_argument("--orders", default="auto", metavar="B/A",
+                     help="numerator/denominator orders, e.g. 1/0 (rubber) or 3/2; default auto")
+    sub.add_argument("--passive", action="store_true", help="constrain c(w) >= 0 over the band")
+    sub.add_argument("--json", action="store_true", help="print JSON")
+    sub.add_argument("--plot", metavar="FILE.png", help="save measured vs fitted k and c")
+    sub.add_argument("--into", metavar="SYSTEM", help="a system to put the fitted element in")
+    sub.add_argument("--mount", help="with --into: the mount")
+    sub.add_argument("--axis", choices=("x", "y", "z"), help="with --into: the axis")
+    sub.add_argument("--out", metavar="NEW.toml", help="with --into: the new system file")
+    sub.set_defaults(run=_fit)
     return parser
 
 

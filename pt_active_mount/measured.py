@@ -111,9 +111,11 @@ class MeasuredStiffness(FrequencyDomainElement):
     k, c : sequence of float, optional
         Stiffness (N/m; it may be negative in a band, as a hydraulic mount's
         storage stiffness near its fluid resonance) and viscous damping
-        (N s/m, >= 0) at each point.
+        (N s/m) at each point.  Measured values are taken as they are: a
+        slightly negative damping from noise is kept (a passive mount has
+        ``c >= 0``; `fit_dynamic_stiffness` can enforce that on its fit).
     magnitude, loss_angle_deg : sequence of float, optional
-        ``|K|`` (N/m) and the loss angle in degrees, in [0, 180].
+        ``|K|`` (N/m, >= 0) and the loss angle in degrees, in (-180, 180].
     extrapolate : bool, optional
         ``False`` (default): a frequency outside the table is an error.
         ``True``: outside the table K' and K'' keep their end values.
@@ -164,18 +166,16 @@ class MeasuredStiffness(FrequencyDomainElement):
             column = real_vector(name, getattr(self, name))
             if len(column) != len(f):
                 raise ModelError(f"{name}: has {len(column)} values for {len(f)} frequencies")
-            if name in ("c", "magnitude") and min(column) < 0.0:
-                raise ModelError(f"{name} = {list(column)!r}: must be >= 0 (a passive element "
-                                 "dissipates energy)")
+            if name == "magnitude" and min(column) < 0.0:
+                raise ModelError(f"magnitude = {list(column)!r}: |K| must be >= 0")
             object.__setattr__(self, name, column)
             values.append(np.array(column))
         omega = 2 * np.pi * np.array(f)
         if pair_kc:
             storage, loss = values[0], omega * values[1]
         else:
-            if min(values[1]) < 0.0 or max(values[1]) > 180.0:
-                raise ModelError(f"loss_angle_deg = {list(values[1])!r}: must be in [0, 180] "
-                                 "(a passive element dissipates energy)")
+            if min(values[1]) <= -180.0 or max(values[1]) > 180.0:
+                raise ModelError(f"loss_angle_deg = {list(values[1])!r}: must be in (-180, 180]")
             phi = np.radians(values[1])
             storage, loss = values[0] * np.cos(phi), values[0] * np.sin(phi)
         if not isinstance(self.extrapolate, bool):

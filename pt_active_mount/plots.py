@@ -14,7 +14,8 @@ from .mounts import AXES
 from .response import HarmonicResponse
 
 __all__ = ["plot_motions", "plot_mount_forces", "plot_design", "plot_phase_map",
-           "plot_time_response", "plot_rpm_order_map", "plot_energy_matrix", "plot_optimisation"]
+           "plot_time_response", "plot_rpm_order_map", "plot_energy_matrix", "plot_optimisation",
+           "plot_fit"]
 
 _UNITS = {"x": "m", "y": "m", "z": "m", "rx": "rad", "ry": "rad", "rz": "rad"}
 _TITLES = {"x": "X", "y": "Y", "z": "Z", "rx": "θx", "ry": "θy", "rz": "θz"}
@@ -422,4 +423,50 @@ def plot_optimisation(result, figure=None):
     for ax in axes:
         ax.grid(True, which="both", alpha=0.3)
     figure.suptitle(f"{result.system.name}: layout optimisation")
+    return figure, axes
+
+
+def plot_fit(fit, figure=None):
+    """Measured against fitted stiffness k(w) and damping c(w), like the paper's Fig. 2.
+
+    Parameters
+    ----------
+    fit : StiffnessFit
+
+    Returns
+    -------
+    figure, axes : Figure and 2 Axes
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import pt_active_mount as pam
+    >>> fit = pam.fit_dynamic_stiffness(pam.read_measurement(pam.sample_data("rubber")), (1, 0))
+    >>> figure, axes = pam.plot_fit(fit)
+    >>> axes[0].get_ylabel()
+    'k [N/mm]'
+    """
+    import matplotlib.pyplot as plt
+
+    if figure is None:
+        figure = plt.figure(figsize=(10, 4), layout="constrained")
+    axes = figure.subplots(1, 2)
+    f = fit.frequency_hz
+    dense = np.geomspace(max(f[f > 0].min(), 1e-3), f.max(), 400)
+    model = fit.element.dynamic_stiffness(2j * np.pi * dense)
+    omega = 2 * np.pi * f
+    with np.errstate(divide="ignore", invalid="ignore"):
+        measured_c = np.where(omega > 0, fit.measured.imag / omega, np.nan)
+    axes[0].plot(f, fit.measured.real / 1e3, "*", label="measured")
+    axes[0].plot(dense, model.real / 1e3, "-", label=f"TF, orders {fit.orders[0]}/{fit.orders[1]}")
+    axes[1].plot(f, measured_c, "*", label="measured")
+    axes[1].plot(dense, model.imag / (2 * np.pi * dense), "-", label="TF")
+    axes[0].set_ylabel("k [N/mm]")
+    axes[1].set_ylabel("c [N s/m]")
+    for ax, title in zip(axes, ("(a) stiffness k(w) = Re K", "(b) damping c(w) = Im K / w")):
+        ax.set_xlabel("frequency [Hz]")
+        ax.set_title(title)
+        ax.grid(True, alpha=0.3)
+        ax.legend()
     return figure, axes

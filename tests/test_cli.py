@@ -275,3 +275,33 @@ def test_tra_and_optimise_bad_input(argv, message, capsys):
     status, _ = run(*argv)
     err = capsys.readouterr().err
     assert status == 2 and message in err and err.count("\n") == 1
+
+
+def test_fit_command(tmp_path):
+    data = str(pam.sample_data("hydraulic"))
+    png, new = tmp_path / "fit.png", tmp_path / "fitted.toml"
+    status, text = run("fit", data, "--orders", "3/2", "--json", "--plot", str(png),
+                       "--into", "park-singh-passive", "--mount", "m2", "--axis", "z",
+                       "--out", str(new))
+    document = json.loads(text)
+    assert status == 0 and document["orders"] == [3, 2] and document["passive"] is True
+    assert document["rms_k"] < 0.015 and png.stat().st_size > 10000
+    system = pam.load(new)
+    np.testing.assert_allclose(system.mounts[1].z.numerator, document["numerator"])
+    status, text = run("fit", str(pam.sample_data("rubber")))
+    assert status == 0 and "fit of orders 1/0" in text
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["fit", "missing.csv"], "missing.csv: cannot be read"),
+    (["fit", "SAMPLE", "--orders", "3"], "must be B/A"),
+    (["fit", "SAMPLE", "--orders", "5/1"], "at most two more powers of s"),
+    (["fit", "SAMPLE", "--into", "park-singh-passive"], "go together"),
+    (["fit", "SAMPLE", "--into", "park-singh-passive", "--mount", "m9", "--axis", "z", "--out",
+      "x.toml"], "--mount 'm9'"),
+])
+def test_fit_bad_input(argv, message, capsys):
+    argv = [str(pam.sample_data("rubber")) if a == "SAMPLE" else a for a in argv]
+    status, _ = run(*argv)
+    err = capsys.readouterr().err
+    assert status == 2 and message in err and err.count("\n") == 1

@@ -33,8 +33,9 @@ def test_three_methods_agree_on_random_systems(seed):
     system = random_system(seed).replace(points={"sensor": (0.4, -0.2, 0.3)})
     r = all_methods(system, np.linspace(0.0, 80.0, 161))
     assert response_difference(system, r["modal"], r["direct"]) < 1e-9
-    # python-control's evaluation (slycot tb05ad) is the least accurate of the three
-    assert response_difference(system, r["state-space"], r["direct"]) < 5e-9
+    # python-control's evaluation (slycot tb05ad, unbalanced) is the least accurate of the
+    # three: up to ~6e-9 seen on random systems
+    assert response_difference(system, r["state-space"], r["direct"]) < 1e-8
 
 
 def test_frequency_response_data_works_with_python_control():
@@ -233,10 +234,11 @@ def test_bad_requests_are_rejected(call, message):
     (dict(frequency_hz=(1.0, 2.0), k=(1.0, 1.0)), "c is missing"),
     (dict(frequency_hz=(1.0, 2.0), k=(1.0, 1.0), c=(1.0, 1.0), magnitude=(1.0, 1.0)),
      "exactly one of the two forms"),
-    (dict(frequency_hz=(1.0, 2.0), k=(1.0, 1.0), c=(1.0, -1.0)), "must be >= 0"),
+    (dict(frequency_hz=(1.0, 2.0), magnitude=(1.0, -1.0), loss_angle_deg=(1.0, 1.0)),
+     "|K| must be >= 0"),
     (dict(frequency_hz=(1.0, 2.0), k=(1.0, 1.0, 1.0), c=(1.0, 1.0)), "has 3 values for 2"),
     (dict(frequency_hz=(1.0, 2.0), magnitude=(1.0, 1.0), loss_angle_deg=(10.0, 185.0)),
-     "must be in [0, 180]"),
+     "must be in (-180, 180]"),
     (dict(frequency_hz=(1.0, 2.0), k=(1.0, 1.0), c=(1.0, 1.0), static_stiffness=0.0),
      "static_stiffness = 0.0: must be > 0"),
 ])

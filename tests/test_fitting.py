@@ -1,0 +1,162 @@
+"""Measured data: reading CSV files, fitting Eq. (2), passivity and stability, sample data."""
+
+import re
+
+import numpy as np
+import pytest
+
+import pt_active_mount as pam
+from pt_active_mount.measurements import _synthetic_measurement
+
+F = np.geomspace(0.5, 60.0, 60)
+
+
+def table_of(element, f=F, noise=0.0, seed=0):
+    K = element.dynamic_stiffness(2j * np.pi * f)
+    if noise:
+        rng = np.random.default_rng(seed)
+        K = K * (1 + noise * (rng.normal(size=f.size) + 1j * rng.normal(size=f.size)) / np.sqrt(2))
+    return pam.MeasuredStiffness(tuple(f), k=tuple(K.real), c=tuple(K.imag / (2 * np.pi * f)))
+
+
+KNOWN = {
+    (1, 0): pam.Rubber(280e3, 300.0),
+    (2, 2): pam.HydraulicCoefficients((16.2, 103.0, 2590.0), (2.12e-7, 1.36e-6, 8.18e-4),
+                                      A_r=4123e-6, k_r=127.4e3),
+    (3, 2): pam.Hydraulic(k_r=150e3, A_r=4.5e-3, C_1=3e-11, C_2=6e-10, I_i=2.5e6, R_i=2e8,
+                          c_r=150.0),
+}
+
+
+@pytest.mark.parametrize("orders", list(KNOWN))
+def test_noise_free_data_are_recovered(orders):
+    element = KNOWN[orders]
+    fit = pam.fit_dynamic_stiffness(table_of(element), orders)
+    assert fit.orders == orders and fit.rms_k < 1e-8 and fit.rms_c < 1e-8
+    # the same transfer function: coefficients normalised by the denominator's constant term
+    expected_num = np.array(element.numerator) / element.denominator[-1]
+    expected_den = np.array(element.denominator) / element.denominator[-1]
+    np.testing.assert_allclose(fit.element.numerator, expected_num, rtol=1e-6)
+    np.testing.assert_allclose(fit.element.denominator, expected_den, rtol=1e-6)
+    dense = 2j * np.pi * np.geomspace(0.5, 60.0, 500)
+    np.testing.assert_allclose(fit.element.dynamic_stiffness(dense), element.dynamic_stiffness(dense),
+                               rtol=1e-7)
+
+
+@pytest.mark.parametrize("orders", [(1, 0), (3, 2)])
+def test_noisy_data_give_errors_at_the_noise_level(orders):
+    fit = pam.fit_dynamic_stiffness(table_of(KNOWN[orders], noise=0.01, seed=4), orders)
+    # 1 % complex noise is 0.71 % RMS on each of k and w c relative to |K|
+    for value in (fit.rms_k, fit.rms_c):
+        assert 0.004 < value < 0.011
+    assert fit.passive
+
+
+def test_shipped_samples_are_the_documented_synthetic_data():
+    for name in pam.SAMPLES:
+        assert pam.sample_data(name).read_text() == _synthetic_measurement(name)
+    rubber = pam.fit_dynamic_stiffness(pam.read_measurement(pam.sample_data("rubber")), "auto")
+    hydraulic = pam.fit_dynamic_stiffness(pam.read_measurement(pam.sample_data("hydraulic")),
+                                          "auto")
+    assert rubber.orders == (1, 0) and hydraulic.orders == (3, 2)
+    np.testing.assert_allclose(rubber.element.numerator, [300.0, 280e3], rtol=0.02)
+
+
+def test_unstable_poles_are_reflected():
+    # data from a stable element seen through a fit that has to place a pole where the data
+    # say "unstable": K = k (s - p) / (s + p) measured -> refit with (1, 1) mirrors the zero
+    f = np.geomspace(1, 50, 40)
+    s = 2j * np.pi * f
+    K = 1e5 * (1 + s / 80.0) / (1 - s / 150.0)  # an unstable pole at +150 rad/s
+    data = pam.MeasuredStiffness(tuple(f), k=tuple(K.real), c=tuple(np.abs(K.imag) / (2 * np.pi * f)))
+    fit = pam.fit_dynamic_stiffness(data, (1, 1))
+    assert fit.reflected_poles == 1
+    assert np.all(np.roots(fit.element.denominator).real < 0)
+
+
+def phase_lag_data():
+    """A phase-lag element: negative damping, so no passive mount has it."""
+    f = np.geomspace(1, 50, 40)
+    s = 2j * np.pi * f
+    K = 2e5 * (1 + s / 400.0) / (1 + s / 60.0)
+    return pam.MeasuredStiffness(tuple(f), k=tuple(K.real), c=tuple(K.imag / (2 * np.pi * f)))
+
+
+def test_non_passive_fits_are_reported_or_constrained():
+    free = pam.fit_dynamic_stiffness(phase_lag_data(), (1, 1))
+    assert not free.passive and free.min_damping < 0 and free.rms_k < 1e-8
+    constrained = pam.fit_dynamic_stiffness(phase_lag_data(), (1, 1), passive=True)
+    assert constrained.passive and constrained.min_damping >= -1e-9 * 2e5
+    # the best passive (1, 1) fit puts its zero on its pole: a constant stiffness remains
+    assert constrained.orders == (0, 0)
+    assert constrained.rms_k + constrained.rms_c > free.rms_k + free.rms_c  # it costs accuracy
+
+
+def test_impossible_passive_fit_is_refused():
+    with pytest.raises(pam.ModelError, match="no passive fit"):
+        pam.fit_dynamic_stiffness(phase_lag_data(), (0, 1), passive=True)
+
+
+def test_measured_file_is_a_method_i_element(tmp_path):
+    table = pam.read_measurement(pam.sample_data("rubber"), extrapolate=True,
+                                 static_stiffness=280e3)
+    base = pam.example("park-singh-passive")
+    mounts = [pam.Mount(m.name, m.location, x=m.x, y=m.y, z=table) for m in base.mounts]
+    measured = base.replace(mounts=mounts)
+    f = np.linspace(2, 45, 10)
+    a = pam.frequency_response(measured, f, inputs=["Fz"], outputs=["z"], method="direct").frdata
+    b = pam.frequency_response(base.replace(mounts=[pam.Mount(m.name, m.location, x=m.x, y=m.y,
+                                                              z=pam.Rubber(280e3, 300.0))
+                                                    for m in base.mounts]), f, inputs=["Fz"],
+                               outputs=["z"], method="direct").frdata
+    np.testing.assert_allclose(np.abs(a), np.abs(b), rtol=0.05)
+
+
+@pytest.mark.parametrize("text, message", [
+    ("", "no header row"),
+    ("frequency, k, c\n1, 2, 3\n", "must be a name with its unit in brackets"),
+    ("frequency [Hz], k [N/mm]\n1, 2\n", "header has 2 columns"),
+    ("speed [rpm], k [N/mm], c [N*s/m]\n1, 2, 3\n", "it must be 'frequency [Hz]'"),
+    ("frequency [Hz], k [N/mm], phase [deg]\n1, 2, 3\n", "expected one of"),
+    ("frequency [Hz], k [N/mm], c [N*s/m]\n1, 2, 3\n", "needs at least two data rows"),
+    ("frequency [Hz], k [N/mm], c [N*s/m]\n1, 2, 3\n1, 2, 3\n", "duplicate frequency 1 Hz"),
+    ("frequency [Hz], k [N/mm], c [N*s/m]\n2, 2, 3\n1, 2, 3\n", "frequencies must increase"),
+    ("frequency [Hz], k [N/mm], c [N*s/m]\n1, 2, 3\n2, nan, 3\n", "'nan' is not finite"),
+    ("frequency [Hz], k [N/mm], c [N*s/m]\n1, 2, 3\n2, two, 3\n", "'two' is not a number"),
+    ("frequency [Hz], k [N], c [N*s/m]\n1, 2, 3\n2, 2, 3\n", "expected that of N/m"),
+    ("frequency [s], k [N/mm], c [N*s/m]\n1, 2, 3\n2, 2, 3\n", "expected that of Hz"),
+    ("frequency [Hz], k [N/mm], c [N*s/m]\n1, 2, 3\n2, 2\n", "has 2 values, expected 3"),
+    ("frequency [Hz], |K| [N/mm], loss angle [deg]\n1, 2, -3\n2, -2, 3\n", "must be >= 0"),
+    ("frequency [Hz], K' [N/mm], K'' [N/mm]\n0, 2, 3\n2, 2, 3\n", "K'' = 3000 N/m at 0 Hz"),
+])
+def test_bad_measurement_files(text, message):
+    with pytest.raises(pam.SystemFileError, match=re.escape(message)):
+        pam.parse_measurement(text, "bad.csv")
+
+
+def test_the_three_column_forms_agree():
+    f = np.array([2.0, 10.0, 30.0])
+    K = KNOWN[(3, 2)].dynamic_stiffness(2j * np.pi * f)
+    f, K = f.tolist(), K.tolist()
+    kc = "frequency [Hz], k [N/m], c [N*s/m]\n" + "".join(
+        f"{a!r}, {b.real!r}, {b.imag / (2 * np.pi * a)!r}\n" for a, b in zip(f, K))
+    polar = "frequency [Hz], |K| [kN/m], loss angle [deg]\n" + "".join(
+        f"{a!r}, {abs(b) / 1e3!r}, {float(np.degrees(np.angle(b)))!r}\n" for a, b in zip(f, K))
+    storage = "frequency [Hz], K' [N/mm], K'' [N/mm]\n" + "".join(
+        f"{a!r}, {b.real / 1e3!r}, {b.imag / 1e3!r}\n" for a, b in zip(f, K))
+    f, K = np.array(f), np.array(K)
+    for text in (kc, polar, storage):
+        table = pam.parse_measurement(text)
+        np.testing.assert_allclose(table.dynamic_stiffness(2j * np.pi * f), K, rtol=1e-12)
+
+
+@pytest.mark.parametrize("kwargs, message", [
+    (dict(orders=(3, 0)), "at most two more powers of s"),
+    (dict(orders=(1, -1)), "must be two whole numbers >= 0"),
+    (dict(orders="best"), "must be (b, a) or 'auto'"),
+    (dict(orders=(60, 60)), "is not determined"),
+    (dict(weights=[1.0]), "weights: must be 60 finite numbers"),
+])
+def test_bad_fit_requests(kwargs, message):
+    with pytest.raises(pam.ModelError, match=re.escape(message)):
+        pam.fit_dynamic_stiffness(table_of(KNOWN[(1, 0)]), **kwargs)
