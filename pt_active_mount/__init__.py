@@ -33,6 +33,7 @@ from .response import (BASE_LOAD_NAMES, METHODS, HarmonicResponse, frequency_res
                        harmonic_response, transmissibility)
 from .robustness import ToleranceStudy, tolerance_study
 from .static import STANDARD_GRAVITY, StaticResult, static_analysis
+from .sweep import SweepResult, sweep
 from .sysfile import ELEMENT_TYPES, FORMAT_VERSION, dumps, load, loads, save
 from .timedomain import (crank_angle, engine_torque, firing_orders, harmonic_command, rpm_order_map,
                          rpm_ramp, simulate, start_stop, time_grid)
@@ -78,6 +79,8 @@ __all__ = [
     "plot_mode_sheet", "animate_mode", "equivalent_box",
     # parameters
     "parameter_names", "get_parameter", "with_parameters", "scale_element",
+    # sweeps
+    "sweep", "SweepResult",
     # measured data
     "read_measurement", "parse_measurement", "sample_data", "SAMPLES", "fit_dynamic_stiffness",
     "StiffnessFit", "CANDIDATE_ORDERS",

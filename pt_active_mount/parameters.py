@@ -147,15 +147,22 @@ def with_parameters(system, values: dict):
             vector["xyz".index(field)] = value
             mounts[owner] = dataclasses.replace(mount, **{key: tuple(vector)})
         else:
-            element = getattr(mount, part)
-            if index is None:
-                changed = dataclasses.replace(element, **{field: value})
-            else:
-                vector = list(getattr(element, field))
-                vector[index] = value
-                changed = dataclasses.replace(element, **{field: tuple(vector)})
+            changed = element_with(getattr(mount, part), {(field, index): value})
             mounts[owner] = dataclasses.replace(mount, **{part: changed})
     return system.replace(body=body, mounts=[mounts[m.name] for m in system.mounts])
+
+
+def element_with(element, changes: dict):
+    """The element with fields changed: ``{(field, index or None): value}``."""
+    fields = {}
+    for (field, index), value in changes.items():
+        if index is None:
+            fields[field] = value
+        else:
+            vector = list(fields.get(field, getattr(element, field)))
+            vector[index] = value
+            fields[field] = tuple(vector)
+    return dataclasses.replace(element, **fields)
 
 
 def scale_element(element, factor: float):

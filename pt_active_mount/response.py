@@ -117,17 +117,18 @@ def _modal(system, s, inputs, outputs):
     residues = np.einsum("or,ri->roi", left, projected).reshape(len(lam), -1)
     residues_rate = np.einsum("or,ri->roi", left_rate, projected).reshape(len(lam), -1)
     has_rate = bool(np.any(residues_rate))
-    result = np.empty((len(s), len(outputs), len(inputs)), dtype=complex)
-    feedthrough = form.feedthrough[np.ix_(out_rows, in_cols)]
+    result = np.empty((len(s), len(outputs) * len(inputs)), dtype=complex)
+    feedthrough = form.feedthrough[np.ix_(out_rows, in_cols)].ravel()
     for start in range(0, len(s), _CHUNK):
         block = s[start:start + _CHUNK]
         weights = 1.0 / (block[:, None] - lam[None, :])        # (nf, n)
-        values = weights @ residues
+        values = result[start:start + _CHUNK]
+        np.matmul(weights, residues, out=values)
         if has_rate:
             values += block[:, None] * (weights @ residues_rate)
-        result[start:start + _CHUNK] = values.reshape(len(block), len(outputs), len(inputs)) \
-            + feedthrough
-    return result
+        if feedthrough.any():
+            values += feedthrough
+    return result.reshape(len(s), len(outputs), len(inputs))
 
 
 def _state_space(system, s, inputs, outputs):

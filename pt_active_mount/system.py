@@ -219,6 +219,14 @@ class MountingSystem:
                 self._points) == (other._name, other._description, other._body, other._mounts,
                                   other._crank_axis, other._points)
 
+    def __getstate__(self):
+        # pickle only the model (for process pools); caches are rebuilt on demand
+        return {k: v for k, v in self.__dict__.items() if k in
+                ("_body", "_mounts", "_crank_axis", "_points", "_name", "_description")}
+
+    def __setstate__(self, state):
+        self.__dict__.update(state)
+
     def __hash__(self):
         return hash((self._name, self._body, self._mounts, self._crank_axis))
 

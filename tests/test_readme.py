@@ -1,7 +1,8 @@
-"""The Python snippets of the README and of docs/ run as written."""
+"""The Python snippets of the README and of docs/ run as written (each page's in order)."""
 
 import pathlib
 import re
+import textwrap
 
 import matplotlib
 import pytest
@@ -10,19 +11,28 @@ matplotlib.use("Agg")
 
 ROOT = pathlib.Path(__file__).parent.parent
 PAGES = [ROOT / "README.md"] + sorted((ROOT / "docs").glob("*.md"))
-SNIPPETS = [(page.name, code) for page in PAGES
-            for code in re.findall(r"```python\n(.*?)```", page.read_text(encoding="utf-8"),
-                                   flags=re.S)]
+
+
+def snippets(page):
+    return [textwrap.dedent(code) for code in
+            re.findall(r"^[ ]*```python\n(.*?)^[ ]*```", page.read_text(encoding="utf-8"),
+                       flags=re.S | re.M)]
 
 
 def test_readme_has_python_snippets():
-    assert sum(1 for page, _ in SNIPPETS if page == "README.md") >= 2
+    assert len(snippets(ROOT / "README.md")) >= 2
 
 
-@pytest.mark.parametrize("page, code", SNIPPETS, ids=[f"{p}-{i}" for i, (p, _) in
-                                                       enumerate(SNIPPETS)])
-def test_snippet_runs(page, code, tmp_path, monkeypatch):
+@pytest.mark.parametrize("page", [p for p in PAGES if snippets(p)], ids=lambda p: p.name)
+def test_snippets_run(page, tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
-    exec(compile(code, page, "exec"), {})
+    namespace = {}
+    for index, code in enumerate(snippets(page)):
+        if "dask" in code:  # the optional extra
+            try:
+                import distributed  # noqa: F401
+            except ImportError:
+                continue
+        exec(compile(code, f"{page.name} snippet {index}", "exec"), namespace)
     import matplotlib.pyplot as plt
     plt.close("all")

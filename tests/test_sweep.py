@@ -1,0 +1,118 @@
+"""Batched sweeps: equal to the one-at-a-time path, any chunking, executors, errors."""
+
+import re
+from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
+
+import numpy as np
+import pytest
+from conftest import random_system
+
+import pt_active_mount as pam
+
+
+def check_against_single_path(system, result, every=1):
+    for k in range(0, len(result.values), every):
+        modes = result.variant(system, k).modes()
+        count = len(modes)
+        np.testing.assert_allclose(result.frequencies_hz[k, :count], modes.frequencies_hz,
+                                   rtol=1e-9)
+        np.testing.assert_allclose(result.damping_ratios[k, :count], modes.damping_ratios,
+                                   rtol=1e-8, atol=1e-12)
+        np.testing.assert_allclose(result.kinetic_energy[k, :count], modes.kinetic_energy,
+                                   atol=1e-9)
+        assert list(result.is_body[k, :count]) == [m.kind == "body" for m in modes]
+
+
+def test_grid_of_geometry_and_stiffness_equals_the_single_path():
+    system = pam.example("park-singh-coupled")
+    parameters = {"m1.angles.x": np.linspace(-20, 30, 6), "m1.location.z": [-0.08, -0.02, 0.01],
+                  "m3.z.k": [2.5e5, 3.1e5], "m1.z.k_r": [1.1e5, 1.4e5]}
+    result = pam.sweep(system, parameters)
+    assert result.grid_shape == (6, 3, 2, 2) and result.values.shape == (72, 4)
+    check_against_single_path(system, result, every=5)
+    reshaped = result.frequencies_hz.reshape(result.grid_shape + (-1,))
+    assert reshaped.shape == (6, 3, 2, 2, result.frequencies_hz.shape[1])
+
+
+@pytest.mark.parametrize("seed", [2, 13])
+def test_random_samples_on_random_systems(seed):
+    system = random_system(seed)
+    rng = np.random.default_rng(seed)
+    names = [n for n in pam.parameter_names(system) if ".location." in n or ".angles." in n][:4]
+    names += ["body.mass", "body.Ixx"]
+    samples = {}
+    for name in names:
+        nominal = pam.get_parameter(system, name)
+        spread = 5.0 if ".angles." in name else 0.02 if ".location." in name else 0.05 * nominal
+        samples[name] = nominal + spread * rng.uniform(-1, 1, 12)
+    result = pam.sweep(system, samples, grid=False)
+    assert result.grid_shape is None and result.values.shape == (12, len(names))
+    check_against_single_path(system, result)
+
+
+def test_repeated_eigenvalues_follow_the_single_path():
+    system = pam.example("park-singh-decoupled")  # x and y share an eigenvalue
+    result = pam.sweep(system, {"m3.z.k": [2.8e5, 3.0e5]})
+    check_against_single_path(system, result)
+
+
+@pytest.mark.parametrize("chunk_size", [1, 7, 1000])
+def test_chunking_gives_identical_results(chunk_size):
+    system = pam.example("park-singh-active")
+    parameters = {"m1.angles.y": np.linspace(-10, 10, 5), "m2.z.c": [10.0, 30.0, 90.0]}
+    reference = pam.sweep(system, parameters, chunk_size=2000, f_hz=[5.0, 20.0])
+    chunked = pam.sweep(system, parameters, chunk_size=chunk_size, f_hz=[5.0, 20.0])
+    np.testing.assert_array_equal(chunked.frequencies_hz, reference.frequencies_hz)
+    np.testing.assert_array_equal(chunked.kinetic_energy, reference.kinetic_energy)
+    np.testing.assert_array_equal(chunked.response, reference.response)
+
+
+def test_responses_equal_the_direct_method():
+    system = pam.example("park-singh-active")
+    f = np.array([3.0, 11.0, 29.0])
+    result = pam.sweep(system, {"m1.location.x": [0.3, 0.318, 0.34]}, f_hz=f,
+                       inputs=["T", "xa_m1"])
+    assert result.response.shape == (3, 3, 6, 2)
+    for k in range(3):
+        frd = pam.frequency_response(result.variant(system, k), f, inputs=["T", "xa_m1"],
+                                     outputs=list(pam.DOF_NAMES), method="direct")
+        np.testing.assert_allclose(np.moveaxis(result.response[k], 0, 2), frd.frdata, rtol=1e-10)
+
+
+@pytest.mark.parametrize("executor_type", [ThreadPoolExecutor, ProcessPoolExecutor])
+def test_executor_path_equals_the_serial_path(executor_type):
+    system = pam.example("park-singh-active")
+    parameters = {"m1.angles.x": np.linspace(0, 20, 6), "m4.z.k": [2.5e5, 3e5]}
+    serial = pam.sweep(system, parameters, chunk_size=3)
+    with executor_type(max_workers=2) as executor:
+        parallel = pam.sweep(system, parameters, chunk_size=3, executor=executor)
+    np.testing.assert_array_equal(parallel.frequencies_hz, serial.frequencies_hz)
+    np.testing.assert_array_equal(parallel.kinetic_energy, serial.kinetic_energy)
+
+
+def test_dask_distributed_executor_if_installed():
+    distributed = pytest.importorskip("distributed")
+    system = pam.example("park-singh-active")
+    parameters = {"m1.angles.x": np.linspace(0, 20, 4)}
+    with distributed.Client(processes=False, n_workers=1, dashboard_address=None) as client:
+        result = pam.sweep(system, parameters, chunk_size=2, executor=client.get_executor())
+    np.testing.assert_array_equal(result.frequencies_hz,
+                                  pam.sweep(system, parameters).frequencies_hz)
+
+
+@pytest.mark.parametrize("kwargs, message", [
+    (dict(parameters={}), "at least one"),
+    (dict(parameters={"m1.angles.w": [1.0]}), "is not a parameter"),
+    (dict(parameters={"m1.angles.x": [[1.0, 2.0]]}), "non-empty 1-D array"),
+    (dict(parameters={"m1.angles.x": []}), "non-empty 1-D array"),
+    (dict(parameters={"m1.angles.x": [1.0, np.inf]}), "finite numbers"),
+    (dict(parameters={"m1.angles.x": "0:30"}), "must be numbers"),
+    (dict(parameters={"m1.angles.x": [0.0, 1.0], "m1.angles.y": [1.0]}, grid=False),
+     "samples need equal lengths"),
+    (dict(parameters={"m1.angles.x": [0.0]}, chunk_size=0), "chunk_size = 0"),
+    (dict(parameters={"m1.angles.x": [0.0]}, f_hz=[1.0], inputs=["Tq"]), "must be inputs"),
+    (dict(parameters={"m1.angles.x": [0.0]}, executor="pool"), "must be a concurrent"),
+])
+def test_bad_sweeps(kwargs, message):
+    with pytest.raises((pam.ModelError, pam.ModelTypeError), match=re.escape(message)):
+        pam.sweep(pam.example("park-singh-active"), **kwargs)
