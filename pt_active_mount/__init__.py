@@ -29,6 +29,7 @@ from .optimise import LayoutOptimisation, layout_objective, optimise_layout
 from .parameters import get_parameter, parameter_names, scale_element, with_parameters
 from .plots import (plot_design, plot_energy_matrix, plot_fit, plot_motions, plot_mount_forces,
                     plot_optimisation, plot_phase_map, plot_rpm_order_map, plot_time_response)
+from .report import write_report
 from .response import (BASE_LOAD_NAMES, METHODS, HarmonicResponse, frequency_response,
                        harmonic_response, transmissibility)
 from .robustness import ToleranceStudy, tolerance_study
@@ -84,6 +85,8 @@ __all__ = [
     # measured data
     "read_measurement", "parse_measurement", "sample_data", "SAMPLES", "fit_dynamic_stiffness",
     "StiffnessFit", "CANDIDATE_ORDERS",
+    # report
+    "write_report",
     # files and errors
     "load", "loads", "save", "dumps", "FORMAT_VERSION", "ELEMENT_TYPES",
     "ModelError", "ModelTypeError", "SystemFileError",

@@ -203,6 +203,13 @@ class ActuatorDesign:
     residual, passive : ndarray, complex, shape (outputs, n)
         Complex amplitudes with the optimal commands and with the actuators off.
     method : str
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> design = pam.design_actuator(pam.example("park-singh-active"), [10.0, 20.0])
+    >>> design.actuators, design.commands.shape
+    (('m1',), (1, 2))
     """
 
     system_name: str
@@ -392,6 +399,13 @@ class PhaseMap:
         ``|y|`` with the actuator off.
     output, mount : str
     amplitude : float
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> m = pam.phase_map(pam.example("park-singh-active"), [20.0], "m1", 1e-3)
+    >>> m.mount, m.magnitude.shape
+    ('m1', (1, 361))
     """
 
     frequency_hz: np.ndarray
@@ -489,7 +503,15 @@ def engine_order(cylinders: int, strokes: int = 4) -> float:
 
 @dataclass(frozen=True)
 class OrderTracking:
-    """An actuator design along an engine run: rpm, the order and the design at its frequency."""
+    """An actuator design along an engine run: rpm, the order and the design at its frequency.
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> run = pam.order_tracking(pam.example("park-singh-active"), [1200.0], cylinders=4)
+    >>> run.order, run.frequency_hz.tolist()
+    (2.0, [40.0])
+    """
 
     rpm: np.ndarray
     order: float

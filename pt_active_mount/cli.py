@@ -354,6 +354,16 @@ def _fit(arguments, out):
         print(f"wrote {arguments.out}: {arguments.mount}.{arguments.axis} is the fit", file=out)
 
 
+def _report(arguments, out):
+    from .report import write_report
+    system = resolve_system(arguments.system)
+    if arguments.stroke_limit is not None and not arguments.stroke_limit > 0:
+        raise ModelError(f"--stroke-limit {arguments.stroke_limit}: must be > 0")
+    path = write_report(system, arguments.out, f_hz=frequency_grid(arguments),
+                        torque=arguments.torque, stroke_limit=arguments.stroke_limit)
+    print(f"wrote {path} and {path.with_suffix('.md')} (figures beside them)", file=out)
+
+
 def _write_csv(response, path):
     try:
         with open(path, "w", newline="", encoding="utf-8") as handle:
@@ -513,6 +523,15 @@ def _parser() -> _Parser:
     sub.add_argument("--axis", choices=("x", "y", "z"), help="with --into: the axis")
     sub.add_argument("--out", metavar="NEW.toml", help="with --into: the new system file")
     sub.set_defaults(run=_fit)
+    sub = commands.add_parser("report", help="write an HTML (and Markdown) report of a system")
+    sub.add_argument("system", nargs="?", default="park-singh-active",
+                     help="a built-in name or a system file (default park-singh-active)")
+    sub.add_argument("--out", default="report", metavar="DIR",
+                     help="folder for report.html, report.md and the figures (default report)")
+    _add_grid_options(sub)
+    sub.add_argument("--stroke-limit", type=float, default=1e-3, metavar="M",
+                     help="actuator stroke limit of the actuator section, m (default 1e-3)")
+    sub.set_defaults(run=_report)
     return parser
 
 

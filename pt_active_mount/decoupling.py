@@ -28,6 +28,13 @@ class Axis:
 
     ``angle_deg`` is its angle to the reference axis it was compared with
     (the crank axis, or the TRA), in [0, 90] degrees.
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> axis = pam.torque_roll_axis(pam.example("park-singh-passive"))
+    >>> axis.direction.tolist(), axis.angle_deg
+    ([1.0, 0.0, 0.0], 0.0)
     """
 
     direction: np.ndarray
@@ -124,6 +131,13 @@ class ElasticAxes:
         ``||K_tr + K_tt skew(r)|| / ||K_tt||`` at the centre, m (0 when focalised).
     stiffness : str
         Which stiffness was used.
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> axes = pam.elastic_axes(pam.example("park-singh-passive"))
+    >>> axes.stiffness
+    'static K(0)'
     """
 
     centre: np.ndarray
@@ -256,6 +270,13 @@ class Condition:
     ``value`` is the coupling (N/rad for a force, N m/rad for a moment; N s/rad
     and N m s/rad for damping), ``relative`` it over the roll stiffness (or
     damping) of the TRA, forces times the mount radius.
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> condition = pam.decoupling_conditions(pam.example("park-singh-decoupled"))[0]
+    >>> condition.name, condition.satisfied
+    ("static stiffness: force x'", True)
     """
 
     name: str
@@ -359,6 +380,13 @@ class DecouplingReport:
     response_index : ndarray or None
         `response_decoupling_index` over the band, if one was given.
     band_hz : ndarray or None
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> report = pam.decoupling_report(pam.example("park-singh-decoupled"))
+    >>> report.decoupled, report.kinds.count("body")
+    (True, 6)
     """
 
     system_name: str

@@ -144,7 +144,14 @@ def _split(num, den):
 
 @dataclass(frozen=True)
 class Element:
-    """Base class of all mount elements (passive); subclasses fill `numerator` / `denominator`."""
+    """Base class of all mount elements (passive); subclasses fill `numerator` / `denominator`.
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> isinstance(pam.Rubber(1e5, 10.0), pam.Element)
+    True
+    """
 
     kind: ClassVar[str] = ""
     #: SI unit of each scalar parameter, used by system files; ``None`` marks a coefficient list.
@@ -192,7 +199,16 @@ class Element:
 
 @dataclass(frozen=True)
 class ActiveElement(Element):
-    """Base class of active elements: a passive path K_TP and an actuator path K_TA."""
+    """Base class of active elements: a passive path K_TP and an actuator path K_TA.
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> element = pam.ActiveHydraulicCoefficients((16.2, 103, 2590), (2.12e-7, 1.36e-6, 8.18e-4),
+    ...                                         A_r=4123e-6, A_A=1662e-6, k_r=127.4e3)
+    >>> isinstance(element, pam.ActiveElement), element.actuator_tf.input_labels
+    (True, ['x_A'])
+    """
 
     is_active: ClassVar[bool] = True
 
@@ -614,6 +630,13 @@ def as_element(value, name: str = "element"):
 
     Accepted: any `Element`, a `FrequencyDomainElement` (measured table,
     structural damping) or a SISO `control.TransferFunction`.
+
+    Examples
+    --------
+    >>> import control
+    >>> import pt_active_mount as pam
+    >>> pam.as_element(control.tf([30.0, 280e3], [1.0]))
+    Rational(numerator=(30.0, 280000.0), denominator=(1.0,))
     """
     from .measured import FrequencyDomainElement
     if isinstance(value, (Element, FrequencyDomainElement)):

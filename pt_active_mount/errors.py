@@ -8,12 +8,42 @@ __all__ = ["ModelError", "ModelTypeError", "SystemFileError"]
 
 
 class ModelError(ValueError):
-    """A model parameter has a value that breaks a rule of the physics or the format."""
+    """A model parameter has a value that breaks a rule of the physics or the format.
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> try:
+    ...     pam.Rubber(-1.0, 0.0)
+    ... except pam.ModelError as error:
+    ...     print(error)
+    k = -1.0: must be >= 0
+    """
 
 
 class ModelTypeError(TypeError):
-    """A model parameter has the wrong type (for example a string where a mount is expected)."""
+    """A model parameter has the wrong type (for example a string where a mount is expected).
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> try:
+    ...     pam.Rubber("stiff")
+    ... except pam.ModelTypeError as error:
+    ...     print(error)
+    k = 'stiff': must be a real number, not str
+    """
 
 
 class SystemFileError(ModelError):
-    """A system file (TOML) cannot be read: bad syntax, unknown or missing keys, wrong units."""
+    """A system file (TOML) cannot be read: bad syntax, unknown or missing keys, wrong units.
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> try:
+    ...     pam.loads('format = 1')
+    ... except pam.SystemFileError as error:
+    ...     print(error)
+    <string>: file: missing key(s) ['name', 'body', 'mount']
+    """

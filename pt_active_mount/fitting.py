@@ -65,6 +65,13 @@ class StiffnessFit:
         Smallest ``c(w)`` over the band, N s/m.
     aic : float
         Akaike information criterion of the fit (used by ``orders="auto"``).
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> fit = pam.fit_dynamic_stiffness(pam.read_measurement(pam.sample_data("rubber")), (1, 0))
+    >>> fit.orders, fit.passive
+    ((1, 0), True)
     """
 
     element: Rational

@@ -69,7 +69,15 @@ def euler_angles(rotation) -> tuple[float, float, float]:
 
 
 def skew(vector) -> np.ndarray:
-    """The cross-product matrix: ``skew(r) @ v == np.cross(r, v)``."""
+    """The cross-product matrix: ``skew(r) @ v == np.cross(r, v)``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from pt_active_mount import skew
+    >>> bool(np.allclose(skew([1, 2, 3]) @ [4, 5, 6], np.cross([1, 2, 3], [4, 5, 6])))
+    True
+    """
     x, y, z = vector
     return np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
 
@@ -97,5 +105,11 @@ def principal_kinematics(location, angles_deg) -> np.ndarray:
     principal axis ``j`` (local x, y, z) for body motion ``q``; ``G.T`` maps
     forces along the principal axes to the generalised force on the body
     (Eq. 19).
+
+    Examples
+    --------
+    >>> from pt_active_mount import principal_kinematics
+    >>> principal_kinematics([0.3, 0.0, 0.0], [0, 0, 0])[2].tolist()   # local z at (0.3, 0, 0)
+    [0.0, 0.0, 1.0, 0.0, -0.3, 0.0]
     """
     return rotation_matrix(angles_deg).T @ point_displacement_matrix(location)

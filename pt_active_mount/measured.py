@@ -22,7 +22,14 @@ __all__ = ["FrequencyDomainElement", "MeasuredStiffness", "StructuralDamping"]
 
 @dataclass(frozen=True)
 class FrequencyDomainElement:
-    """Base class of elements known only on the imaginary axis ``s = j w``."""
+    """Base class of elements known only on the imaginary axis ``s = j w``.
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> isinstance(pam.StructuralDamping(1e5, 0.1), pam.FrequencyDomainElement)
+    True
+    """
 
     kind: ClassVar[str] = ""
     units: ClassVar[dict] = {}

@@ -125,6 +125,13 @@ def read_measurement(path, extrapolate: bool = False, static_stiffness=None
 
     The result is a Method I element as it stands (`frequency_response(...,
     method="direct")`), and the input of `fit_dynamic_stiffness`.
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> table = pam.read_measurement(pam.sample_data("hydraulic"))
+    >>> len(table.frequency_hz)
+    40
     """
     try:
         with open(path, encoding="utf-8") as handle:

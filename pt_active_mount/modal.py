@@ -46,6 +46,13 @@ class Mode:
     body_participation : float
         Share of the body states in the mode (participation factors; 1 for a
         pure body mode, 0 for a pure mount mode).
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> mode = pam.example("park-singh-passive").modes()[2]
+    >>> mode.kind, mode.dominant
+    ('body', ('z',))
     """
 
     eigenvalue: complex
@@ -79,6 +86,13 @@ class ModeSet(tuple):
         bi-orthonormal: ``left.T @ A @ right == I`` (complex modes only).
     stiffness : str
         For real modes, which stiffness was used.
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> modes = pam.example("park-singh-passive").modes()
+    >>> modes.method, modes.kinetic_energy.shape
+    ('complex', (6, 6))
     """
 
     def __new__(cls, modes, **attributes):

@@ -207,6 +207,16 @@ def animate_mode(system, mode, path, frames: int = 24, fps: int = 12, scale=None
     Returns
     -------
     pathlib.Path
+
+    Examples
+    --------
+    >>> import tempfile, pathlib, matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import pt_active_mount as pam
+    >>> path = pam.animate_mode(pam.example("park-singh-passive"), 2,
+    ...                         pathlib.Path(tempfile.mkdtemp()) / "bounce.gif", frames=4)
+    >>> path.suffix
+    '.gif'
     """
     import pathlib
 

@@ -75,6 +75,14 @@ class LayoutOptimisation:
     success : bool
     message : str
     evaluations : int
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> result = pam.optimise_layout(pam.example("park-singh-coupled"), {"m1.angles.x": (-30, 30)},
+    ...                              maxiter=3)
+    >>> list(result.values)
+    ['m1.angles.x']
     """
 
     system: object

@@ -64,7 +64,7 @@ def _log_plot(ax, frequency, magnitude, **style):
 
 
 def plot_motions(responses, labels=None, styles=None, phase: bool = False, figure=None):
-    """The six CG motions |x|..|rz| against frequency in a 2x3 grid (paper Fig. 8).
+    """The six CG motions ``|x|``..``|rz|`` against frequency in a 2x3 grid (paper Fig. 8).
 
     Parameters
     ----------
@@ -123,7 +123,7 @@ def plot_motions(responses, labels=None, styles=None, phase: bool = False, figur
 
 
 def plot_mount_forces(response, system, mounts=None, figure=None):
-    """|F_T| of every element of the chosen mounts, one row per mount, one column per axis.
+    """``|F_T|`` of every element of the chosen mounts, one row per mount, one column per axis.
 
     Parameters
     ----------
@@ -233,7 +233,7 @@ def plot_design(design, figure=None):
 
 
 def plot_phase_map(phase_map, figure=None):
-    """Contour plot of 20 log10 |y| over frequency x phase, with the optimum phase traced.
+    """Contour plot of ``20 log10 |y|`` over frequency x phase, with the optimum phase traced.
 
     Parameters
     ----------
@@ -335,6 +335,16 @@ def plot_rpm_order_map(rpm_axis, order_axis, magnitude, output="rx", figure=None
     """The order content of an output during a run-up (from `rpm_order_map`), in dB.
 
     Returns ``(figure, axes)``.
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import numpy as np
+    >>> import pt_active_mount as pam
+    >>> figure, ax = pam.plot_rpm_order_map([1000.0, 1500.0], [1.0, 2.0], np.ones((2, 2)))
+    >>> ax.get_ylabel()
+    'engine order'
     """
     import matplotlib.pyplot as plt
 
@@ -401,6 +411,17 @@ def plot_optimisation(result, figure=None):
     Returns
     -------
     figure, axes : Figure and 3 Axes
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import pt_active_mount as pam
+    >>> result = pam.optimise_layout(pam.example("park-singh-coupled"), {"m1.angles.x": (-30, 30)},
+    ...                              maxiter=3)
+    >>> figure, axes = pam.plot_optimisation(result)
+    >>> len(axes)
+    3
     """
     import matplotlib.pyplot as plt
 

@@ -256,6 +256,13 @@ class HarmonicResponse:
     actuators : dict
         mount -> (amplitude m, phase deg).
     method : str
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> response = pam.harmonic_response(pam.example("park-singh-active"), [10.0, 20.0])
+    >>> response.amplitudes.shape, response.outputs[3]
+    ((18, 2), 'rx')
     """
 
     system_name: str

@@ -39,6 +39,14 @@ class ToleranceStudy:
         ``"corners"`` or ``"monte-carlo"``.
     tolerance : float
     seed : int or None
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> study = pam.tolerance_study(pam.example("park-singh-passive"), 0.1, elements=["m1_z"],
+    ...                             progress=False)
+    >>> study.frequencies_hz.shape
+    (2, 6)
     """
 
     elements: tuple

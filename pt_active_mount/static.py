@@ -47,6 +47,13 @@ class StaticResult:
         Mounts whose compressive (local z) element is pulled (force < 0).
     over_limit : tuple of str
         Elements whose ``|deflection|`` exceeds the deflection limit.
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> result = pam.static_analysis(pam.example("park-singh-passive"))
+    >>> result.elements[:3]
+    ('m1_x', 'm1_y', 'm1_z')
     """
 
     system_name: str
@@ -67,7 +74,7 @@ class StaticResult:
             for i, (d, v) in enumerate(zip(DOF_NAMES, self.displacement)))]
         lines.append(f"{'element':<10} {'deflection [mm]':>16} {'force [N]':>11}")
         for name, c, F in zip(self.elements, self.deflection, self.force):
-            lines.append(f"{name:<10} {1e3 * c:16.4f} {F:11.2f}")
+            lines.append(f"{name:<10} {round(1e3 * c, 4) + 0.0:16.4f} {round(F, 2) + 0.0:11.2f}")
         if self.load_share:
             lines.append("load share along gravity: " + ", ".join(
                 f"{m} {100 * s:.1f} %" for m, s in self.load_share.items()))

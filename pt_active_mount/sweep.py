@@ -50,6 +50,13 @@ class SweepResult:
         Frequency response of the CG motions (direct method), if requested.
     response_frequency_hz : ndarray or None
     response_inputs : tuple of str
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> result = pam.sweep(pam.example("park-singh-passive"), {"m1.z.k": [2.5e5, 3e5]})
+    >>> result.names, result.body_frequencies_hz().shape
+    (('m1.z.k',), (2, 6))
     """
 
     names: tuple

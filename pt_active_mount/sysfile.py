@@ -179,6 +179,15 @@ def load(path) -> MountingSystem:
     ------
     SystemFileError
         With the file name, the key, the value and the rule it breaks.
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> import pt_active_mount as pam
+    >>> path = pathlib.Path(tempfile.mkdtemp()) / "system.toml"
+    >>> pam.save(pam.example("park-singh-coupled"), path)
+    >>> pam.load(path) == pam.example("park-singh-coupled")
+    True
     """
     try:
         with open(path, "rb") as handle:
@@ -253,7 +262,17 @@ def dumps(system: MountingSystem) -> str:
 
 
 def save(system: MountingSystem, path) -> None:
-    """Write a system file (TOML) that `load` reads back to an identical system."""
+    """Write a system file (TOML) that `load` reads back to an identical system.
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> import pt_active_mount as pam
+    >>> path = pathlib.Path(tempfile.mkdtemp()) / "system.toml"
+    >>> pam.save(pam.example("park-singh-passive"), path)
+    >>> path.read_text().splitlines()[1]
+    'format = 1'
+    """
     text = dumps(system)
     with open(path, "w", encoding="utf-8") as handle:
         handle.write(text)

@@ -31,6 +31,13 @@ class FirstOrderForm(NamedTuple):
     `MountingSystem.output_names` are
     ``y = output_matrix @ p + output_rate_matrix @ dp/dt + feedthrough @ u``
     (the rate term carries the force of mass-like ``s^2`` element terms).
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> form = pam.example("park-singh-active").first_order_form()
+    >>> form.A.shape, form.state_names[:2]
+    ((14, 14), ('vx', 'vy'))
     """
 
     A: np.ndarray
@@ -48,6 +55,13 @@ class ExtendedMatrices(NamedTuple):
     ``q_e = [q, f_1, ..., f_n]`` where ``f_j`` is the force (N) of each element
     whose K_TP(s) has a non-constant denominator (``coordinates`` names them
     ``f_<mount>_<axis>``).
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> extended = pam.example("park-singh-active").extended_matrices()
+    >>> extended.M.shape, extended.coordinates[-1]
+    ((7, 7), 'f_m1_z')
     """
 
     M: np.ndarray

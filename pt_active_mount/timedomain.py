@@ -61,7 +61,15 @@ def _profile(name, values, t) -> np.ndarray:
 
 
 def crank_angle(t, rpm) -> np.ndarray:
-    """Crank angle (rad) from the engine speed, ``2 pi * integral(rpm / 60)`` (trapezoids)."""
+    """Crank angle (rad) from the engine speed, ``2 pi * integral(rpm / 60)`` (trapezoids).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from pt_active_mount import crank_angle
+    >>> round(float(crank_angle(np.linspace(0, 1, 11), 60.0)[-1] / (2 * np.pi)), 12)  # one turn
+    1.0
+    """
     t = time_grid(t)
     speed = _profile("rpm", rpm, t)
     if np.any(speed < 0):
@@ -132,6 +140,13 @@ def rpm_ramp(t, start: float, end: float, t_start=None, t_end=None) -> np.ndarra
     """Engine speed ramping linearly from ``start`` to ``end`` rpm (a run-up or run-down).
 
     Constant before ``t_start`` and after ``t_end`` (default: the ends of ``t``).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from pt_active_mount import rpm_ramp
+    >>> rpm_ramp(np.linspace(0, 2, 5), 1000, 3000).tolist()
+    [1000.0, 1500.0, 2000.0, 2500.0, 3000.0]
     """
     t = time_grid(t)
     start = real_number("start", start, minimum=0.0)
@@ -148,6 +163,13 @@ def start_stop(t, idle_rpm: float, ramp_time: float, stop_time=None) -> np.ndarr
 
     The speed follows ``(1 - cos)/2`` ramps: up from ``t[0]``, and down from
     ``stop_time`` over ``ramp_time`` if given.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from pt_active_mount import start_stop
+    >>> start_stop(np.linspace(0, 1, 3), 800.0, 0.5).tolist()
+    [0.0, 800.0, 800.0]
     """
     t = time_grid(t)
     idle = real_number("idle_rpm", idle_rpm, minimum=0.0, strict=True)
@@ -165,6 +187,13 @@ def harmonic_command(t, rpm, order: float, amplitude: float, phase_deg: float,
 
     ``phase_deg`` is relative to the torque order, whose own phase is
     ``reference_phase_deg``, as in `harmonic_response`.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from pt_active_mount import harmonic_command
+    >>> round(float(harmonic_command([0.0, 0.01], 600.0, 2.0, 1e-3, 180.0)[0]), 12)
+    -0.001
     """
     theta = crank_angle(t, rpm)
     order = real_number("order", order, minimum=0.0, strict=True)
@@ -244,6 +273,18 @@ def rpm_order_map(response, rpm, output: str = "rx", window: float = 0.5, orders
     order_axis : ndarray, shape (orders,)
     magnitude : ndarray, shape (segments, orders)
         Amplitude of the output at each (rpm, order), in the output's unit.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import pt_active_mount as pam
+    >>> t = np.linspace(0.0, 2.0, 4001)
+    >>> rpm = pam.rpm_ramp(t, 1200.0, 1800.0)
+    >>> response = pam.simulate(pam.example("park-singh-passive"), t,
+    ...                         torque=pam.engine_torque(t, rpm, {2.0: (100.0, 0.0)}))
+    >>> rpm_axis, orders, magnitude = pam.rpm_order_map(response, rpm, "rx", window=0.5)
+    >>> magnitude.shape == (len(rpm_axis), len(orders))
+    True
     """
     from scipy.signal import stft
 

@@ -17,12 +17,8 @@ def test_every_module_all_is_in_the_namespace():
     assert all(hasattr(pam, name) for name in pam.__all__)
 
 
-def test_public_functions_and_classes_have_docstrings():
-    lacking = []
-    for name in pam.__all__:
-        obj = getattr(pam, name)
-        if callable(obj) and not name[0].isupper() or isinstance(obj, type):
-            doc = obj.__doc__ or ""
-            if not doc.strip():
-                lacking.append(name)
+def test_public_functions_and_classes_have_numpydoc_examples():
+    """Every public function and class documents itself with a runnable Examples section."""
+    lacking = [name for name in pam.__all__ if callable(getattr(pam, name))
+               and "Examples\n    --------" not in (getattr(pam, name).__doc__ or "")]
     assert not lacking, lacking

@@ -1,0 +1,49 @@
+"""The report: HTML and Markdown with every section, figures beside, numbers from the API."""
+
+import base64
+import re
+
+import numpy as np
+import pytest
+
+import pt_active_mount as pam
+from pt_active_mount.cli import main
+
+pytestmark = pytest.mark.usefixtures("close_figures")
+
+
+@pytest.mark.parametrize("name", ["park-singh-active", "park-singh-passive"])
+def test_report_has_every_section(name, tmp_path):
+    system = pam.example(name)
+    path = pam.write_report(system, tmp_path / "out", f_hz=np.linspace(1, 50, 50))
+    html = path.read_text()
+    markdown = (tmp_path / "out" / "report.md").read_text()
+    sections = ["System", "Static sag and mount loads", "Modes", "Response to the harmonic torque",
+                "Torque roll axis and decoupling"]
+    if system.active_mounts:
+        sections.append("Actuator design against the torque")
+    for section in sections:
+        assert f"<h2>{section}</h2>" in html and f"## {section}" in markdown
+    assert ("Actuator design" in html) == bool(system.active_mounts)
+    # the modes table carries the API's numbers
+    for mode in system.modes():
+        assert f"{mode.frequency_hz:.3f}" in markdown
+    # figures: beside the report, and embedded in the HTML (a file that stands alone)
+    pictures = re.findall(r"!\[[^\]]*\]\(([^)]+\.png)\)", markdown)
+    assert len(pictures) == (5 if system.active_mounts else 4)
+    for picture in pictures:
+        data = (tmp_path / "out" / picture).read_bytes()
+        assert data[:8] == b"\x89PNG\r\n\x1a\n"
+        assert base64.b64encode(data).decode() in html
+    assert "src=\"data:image/png;base64," in html and "<img src=\"" not in html
+
+
+def test_report_command_is_the_readme_main_job(tmp_path, capsys):
+    import io
+    out = io.StringIO()
+    status = main(["report", "--out", str(tmp_path / "r"), "--points", "40"], out=out)
+    assert status == 0 and "report.html" in out.getvalue()
+    assert "park-singh-active" in (tmp_path / "r" / "report.html").read_text()
+    status = main(["report", "park-singh-active", "--out", str(tmp_path / "x"),
+                   "--stroke-limit", "0"], out=io.StringIO())
+    assert status == 2 and "--stroke-limit 0.0: must be > 0" in capsys.readouterr().err
