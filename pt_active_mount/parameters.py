@@ -8,6 +8,9 @@ Names:
 - ``<mount>.<axis>.<field>`` for a scalar field of the element on that axis
   (``m1.z.k``, ``m1.z.k_r``, ...) and ``<mount>.<axis>.<field>[i]`` for a
   coefficient (``m1.z.alpha[2]``);
+- ``<mount>.<axis>.scale``: a factor on that element's dynamic stiffness
+  (storage and loss together, `scale_element`), relative to the element as it
+  is: it reads 1 and setting it scales the element (tolerance studies);
 - ``<mount>.L_k``: the compressive-to-shear stiffness ratio ``k_z / k_x`` of a
   mount with rubber elements on x, y and z (setting it sets ``k_x = k_y = k_z / L_k``).
 
@@ -52,6 +55,7 @@ def parameter_names(system) -> list:
         for axis, element in zip(AXES, mount.elements):
             if element is None:
                 continue
+            names.append(f"{mount.name}.{axis}.scale")
             for field, value in element.parameters().items():
                 if isinstance(value, bool) or value is None:
                     continue
@@ -105,6 +109,8 @@ def get_parameter(system, name: str) -> float:
         return mount.z.k / mount.x.k
     if part in ("location", "angles"):
         return getattr(mount, part if part == "location" else "angles_deg")["xyz".index(field)]
+    if field == "scale":
+        return 1.0
     value = getattr(getattr(mount, part), field)
     return float(value if index is None else value[index])
 
@@ -146,6 +152,9 @@ def with_parameters(system, values: dict):
             vector = list(getattr(mount, key))
             vector["xyz".index(field)] = value
             mounts[owner] = dataclasses.replace(mount, **{key: tuple(vector)})
+        elif field == "scale":
+            mounts[owner] = dataclasses.replace(mount, **{part: scale_element(getattr(mount, part),
+                                                                              value)})
         else:
             changed = element_with(getattr(mount, part), {(field, index): value})
             mounts[owner] = dataclasses.replace(mount, **{part: changed})

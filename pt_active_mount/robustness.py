@@ -11,12 +11,11 @@ from ._validate import real_number
 from .decoupling import roll_purity
 from .errors import ModelError
 from .mounts import AXES
-from .parameters import scale_element
 
 __all__ = ["tolerance_study", "ToleranceStudy"]
 
 # "auto" studies every corner up to this many elements, Monte Carlo beyond
-_MAX_CORNER_ELEMENTS = 10
+_MAX_CORNER_ELEMENTS = 12
 
 
 @dataclass(frozen=True)
@@ -93,11 +92,13 @@ def tolerance_study(system, tolerance: float = 0.1, elements=None, study: str = 
     study : {"auto", "corners", "monte-carlo"}
         ``"corners"``: all ``2^n`` combinations of ``1 +- tolerance``;
         ``"monte-carlo"``: ``samples`` uniform draws; ``"auto"``: corners up to
-        10 elements.
+        12 elements (4096 variants).
     seed : int, optional
         Seed of the Monte Carlo draws (repeatable results).
     progress : bool, optional
-        Show a tqdm progress bar (default: for more than 256 variants).
+        Show a tqdm progress bar over the batched chunks (default: for more
+        than 20000 variants).  The variants are evaluated in batches by
+        `sweep` (no system is built per variant).
 
     Returns
     -------
@@ -137,22 +138,12 @@ def tolerance_study(system, tolerance: float = 0.1, elements=None, study: str = 
             raise ModelError(f"samples = {samples!r}: must be a whole number >= 1")
         rng = np.random.default_rng(seed)
         factors = rng.uniform(1 - tolerance, 1 + tolerance, size=(samples, len(chosen)))
-    iterator = range(len(factors))
-    if progress or (progress is None and len(factors) > 256):
-        from tqdm import tqdm
-        iterator = tqdm(iterator, desc=f"{study} study", unit="variant")
-    mounts = {m.name: m for m in system.mounts}
-    frequencies, purities = np.zeros((len(factors), 6)), np.zeros(len(factors))
-    for k in iterator:  # one variant per step: each needs its own eigensolution
-        changed = dict(mounts)
-        for (name, axis), factor in zip((slots[labels.index(c)] for c in chosen), factors[k]):
-            mount = changed[name]
-            changed[name] = type(mount)(mount.name, mount.location,
-                                        **{a: (scale_element(e, factor) if a == axis else e)
-                                           for a, e in zip(AXES, mount.elements)},
-                                        angles_deg=mount.angles_deg)
-        variant = system.replace(mounts=[changed[m.name] for m in system.mounts])
-        frequencies[k], purities[k] = _body_frequencies(variant)
+    from .sweep import sweep
+    result = sweep(system, {f"{label.rsplit('_', 1)[0]}.{label.rsplit('_', 1)[1]}.scale":
+                            factors[:, k] for k, label in enumerate(chosen)},
+                   grid=False, progress=progress if progress is not None
+                   else (True if len(factors) > 20000 else False))
+    frequencies, purities = result.body_frequencies_hz(), result.roll_purity
     nominal_frequencies, nominal_purity = _body_frequencies(system)
     return ToleranceStudy(tuple(chosen), factors, frequencies, purities, nominal_frequencies,
                           nominal_purity, study, tolerance, seed if study == "monte-carlo"

@@ -46,6 +46,8 @@ class SweepResult:
         ``kind == "body"`` (as in `complex_modes`).
     kinetic_energy : ndarray, shape (variants, modes, 6)
         Kinetic-energy fractions over x..rz (full mass matrix).
+    roll_purity : ndarray, shape (variants,)
+        Roll-mode purity (`roll_purity`) of every variant.
     response : ndarray or None, shape (variants, frequencies, 6, inputs)
         Frequency response of the CG motions (direct method), if requested.
     response_frequency_hz : ndarray or None
@@ -66,6 +68,7 @@ class SweepResult:
     damping_ratios: np.ndarray
     is_body: np.ndarray
     kinetic_energy: np.ndarray
+    roll_purity: np.ndarray
     response: np.ndarray | None
     response_frequency_hz: np.ndarray | None
     response_inputs: tuple
@@ -170,13 +173,17 @@ def _assemble(system, names, values):
             if element is None:
                 continue
             own = [nm for nm in mount_names if nm.split(".")[1] in (axis, "L_k")]
-            if own and isinstance(element, Rubber) and all(
+            scale_name = f"{mount.name}.{axis}.scale"
+            factor = column.get(scale_name, np.ones(n))
+            own = [nm for nm in own if nm != scale_name]
+            if isinstance(element, Rubber) and all(
                     nm.split(".")[-1] in ("k", "c", "L_k") for nm in own):
                 # rubber k + c s: the realisation is its coefficients, vectorised
                 k = current(f"{mount.name}.{axis}.k")
                 if axis != "z" and f"{mount.name}.L_k" in column:
                     k = current(f"{mount.name}.z.k") / column[f"{mount.name}.L_k"]
                 c = current(f"{mount.name}.{axis}.c")
+                k, c = k * factor, c * factor
                 if np.any(k < 0) or np.any(c < 0) or np.any((k == 0) & (c == 0)):
                     raise ModelError(f"element {mount.name}_{axis}: the swept k and c must be "
                                      ">= 0 and not both 0")
@@ -212,16 +219,20 @@ def _assemble(system, names, values):
             if len(sizes) != 1:
                 raise ModelError(f"element {mount.name}_{axis}: its order changes across the "
                                  "variants; sweep within one element order")
+            # a stiffness factor scales the passive path: its polynomial part and its input
+            B = _stack(realizations, index, "B").copy()
+            B[:, :, 0] *= factor[:, None]
             slots.append({
                 "label": f"{mount.name}_{axis}", "G": G[:, j, :], "elements": elements,
-                "index": index, "polynomial": _stack(realizations, index, "polynomial"),
-                "A": _stack(realizations, index, "A"), "B": _stack(realizations, index, "B"),
+                "index": index, "factor": factor,
+                "polynomial": _stack(realizations, index, "polynomial") * factor[:, None],
+                "A": _stack(realizations, index, "A"), "B": B,
                 "C": _stack(realizations, index, "C"), "d_a": _stack(realizations, index, "d_a"),
                 "active": element.is_active, "mount": mount.name})
     return mass, slots
 
 
-def _modes(mass, slots):
+def _modes(mass, slots, crank_axis):
     """Stacked complex modes of the first-order form (as `complex_modes`, without shapes)."""
     n = len(mass)
     sizes = [s["A"].shape[1] for s in slots]
@@ -272,6 +283,14 @@ def _modes(mass, slots):
     is_body_sorted = (before < 12) & np.take_along_axis(valid, by_body, axis=1)
     is_body = np.zeros_like(is_body_sorted)
     np.put_along_axis(is_body, by_body, is_body_sorted, axis=1)
+    # roll purity: mass-weighted alignment of each body mode with a rotation about the TRA
+    tra = np.linalg.solve(mass[:, 3:, 3:], np.broadcast_to(crank_axis, (n, 3))[..., None])[..., 0]
+    q_tra = np.concatenate([np.zeros((n, 3)), tra / np.linalg.norm(tra, axis=1, keepdims=True)],
+                           axis=1)
+    cross = np.einsum("nk,nkl,nwl->nw", q_tra, mass, u)
+    own = np.real(np.einsum("nwk,nwk->nw", np.conj(u), Mu))
+    alignment = np.abs(cross) ** 2 / (own * np.einsum("nk,nkl,nl->n", q_tra, mass, q_tra)[:, None])
+    purity = np.max(np.where(is_body & valid, alignment, -np.inf), axis=1)
     frequency = np.where(valid, np.abs(lam) / (2 * np.pi), np.nan)
     zeta = np.where(valid, -lam.real / np.maximum(np.abs(lam), 1e-300), np.nan)
     energy = np.where(valid[:, :, None], energy, np.nan)
@@ -279,7 +298,7 @@ def _modes(mass, slots):
     gaps = np.abs(np.diff(sorted_lam, axis=1)) <= _REPEATED * np.maximum(np.abs(sorted_lam[:, 1:]),
                                                                            1.0)
     repeated = np.any(gaps & np.isfinite(sorted_lam[:, 1:]), axis=1)
-    return frequency, zeta, is_body & valid, energy, repeated
+    return frequency, zeta, is_body & valid, energy, purity, repeated
 
 
 def _polyval(coefficients, s):
@@ -313,7 +332,7 @@ def _responses(system, mass, slots, f_hz, inputs):
         else:
             num = _padded([e.numerator for e in slot["elements"]])[slot["index"]]
             den = _padded([e.denominator for e in slot["elements"]])[slot["index"]]
-            K = _polyval(num, s) / _polyval(den, s)  # (n, f)
+            K = slot["factor"][:, None] * _polyval(num, s) / _polyval(den, s)  # (n, f)
         GG = np.einsum("ni,nj->nij", slot["G"], slot["G"])
         impedance = impedance + K[:, :, None, None] * GG[:, None]
         if slot["active"] and f"xa_{slot['mount']}" in inputs:
@@ -327,17 +346,21 @@ def _responses(system, mass, slots, f_hz, inputs):
 
 def _chunk(system, names, values, f_hz, inputs):
     """One chunk of variants (top level, so that process pools can run it)."""
+    from .decoupling import roll_purity
     mass, slots = _assemble(system, names, values)
-    frequency, zeta, is_body, energy, repeated = _modes(mass, slots)
+    frequency, zeta, is_body, energy, purity, repeated = _modes(mass, slots,
+                                                                np.array(system.crank_axis))
     for k in np.flatnonzero(repeated):  # a repeated eigenvalue: the single path picks the basis
-        modes = with_parameters(system, dict(zip(names, map(float, values[k])))).modes()
+        variant = with_parameters(system, dict(zip(names, map(float, values[k]))))
+        modes = variant.modes()
         count = len(modes)
         frequency[k, :count] = modes.frequencies_hz
         zeta[k, :count] = modes.damping_ratios
         energy[k, :count] = modes.kinetic_energy
         is_body[k, :count] = [m.kind == "body" for m in modes]
+        purity[k] = roll_purity(variant, modes)[1]
     response = None if f_hz is None else _responses(system, mass, slots, f_hz, inputs)
-    return frequency, zeta, is_body, energy, response
+    return frequency, zeta, is_body, energy, purity, response
 
 
 def sweep(system, parameters: dict, grid: bool = True, f_hz=None, inputs=("T",),
@@ -417,7 +440,8 @@ def sweep(system, parameters: dict, grid: bool = True, f_hz=None, inputs=("T",),
             pieces.append(array)
         return np.concatenate(pieces)
 
-    response = np.concatenate([p[4] for p in parts]) if f_hz is not None else None
+    response = np.concatenate([p[5] for p in parts]) if f_hz is not None else None
     return SweepResult(names, values, shape, joined(0, np.nan), joined(1, np.nan),
-                       joined(2, False), joined(3, np.nan), response, f_hz,
+                       joined(2, False), joined(3, np.nan), np.concatenate([p[4] for p in parts]),
+                       response, f_hz,
                        tuple(inputs) if f_hz is not None else ())

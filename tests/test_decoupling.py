@@ -141,6 +141,13 @@ def test_tolerance_studies_are_reproducible_and_bracket_the_nominal():
     assert np.all(corners.frequencies_hz.min(axis=0) <= corners.nominal_frequencies_hz + 1e-9)
     assert np.all(corners.frequencies_hz.max(axis=0) >= corners.nominal_frequencies_hz - 1e-9)
     assert "corners study, 8 variants" in corners.summary()
+    # every variant is the system with those elements scaled
+    for k in (0, 5, 7):
+        variant = pam.with_parameters(system, {f"{e.replace('_', '.')}.scale": f for e, f in
+                                               zip(corners.elements, corners.factors[k])})
+        body = sorted(m.frequency_hz for m in variant.modes() if m.kind == "body")
+        np.testing.assert_allclose(corners.frequencies_hz[k], body, rtol=1e-9)
+        np.testing.assert_allclose(corners.purities[k], pam.roll_purity(variant)[1], rtol=1e-9)
 
 
 def test_uniform_stiffness_scaling_scales_frequencies_by_its_square_root():

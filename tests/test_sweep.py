@@ -12,7 +12,10 @@ import pt_active_mount as pam
 
 def check_against_single_path(system, result, every=1):
     for k in range(0, len(result.values), every):
-        modes = result.variant(system, k).modes()
+        variant = result.variant(system, k)
+        modes = variant.modes()
+        np.testing.assert_allclose(result.roll_purity[k], pam.roll_purity(variant, modes)[1],
+                                   rtol=1e-9)
         count = len(modes)
         np.testing.assert_allclose(result.frequencies_hz[k, :count], modes.frequencies_hz,
                                    rtol=1e-9)
@@ -48,6 +51,21 @@ def test_random_samples_on_random_systems(seed):
     result = pam.sweep(system, samples, grid=False)
     assert result.grid_shape is None and result.values.shape == (12, len(names))
     check_against_single_path(system, result)
+
+
+def test_stiffness_scale_factors_equal_scaled_elements():
+    system = pam.example("park-singh-active")
+    rng = np.random.default_rng(5)
+    samples = {f"{m}.{a}.scale": rng.uniform(0.9, 1.1, 6) for m in ("m1", "m2") for a in "xz"}
+    result = pam.sweep(system, samples, grid=False, f_hz=[4.0, 17.0], inputs=["T", "xa_m1"])
+    check_against_single_path(system, result)
+    variant = result.variant(system, 3)
+    np.testing.assert_allclose(variant.mounts[0].z.static_stiffness,
+                               samples["m1.z.scale"][3] * system.mounts[0].z.static_stiffness)
+    frd = pam.frequency_response(variant, [4.0, 17.0], inputs=["T", "xa_m1"],
+                                 outputs=list(pam.DOF_NAMES), method="direct")
+    np.testing.assert_allclose(np.moveaxis(result.response[3], 0, 2), frd.frdata, rtol=1e-10)
+    assert pam.get_parameter(variant, "m1.z.scale") == 1.0  # relative to the element as it is
 
 
 def test_repeated_eigenvalues_follow_the_single_path():
