@@ -172,13 +172,14 @@ def test_extended_matrices_have_the_structure_of_eq_27():
 
 
 def test_extended_form_refuses_high_order_elements():
-    system = random_system(0)
-    high = [m for m in system.mounts for e in m.elements
-            if e is not None and (len(e.numerator) > 3 or len(e.denominator) > 3)]
-    if not high:
-        pytest.skip("seed without a high-order element")
+    base = pam.example("park-singh-passive")
+    third_order = pam.Rational((1.0, 3e3, 2.5e6, 3e8), (1e-6, 3e-3, 2.0, 1e3))
+    system = base.replace(mounts=[pam.Mount("m1", base.mounts[0].location, x=base.mounts[0].x,
+                                            y=base.mounts[0].y, z=third_order),
+                                  *base.mounts[1:]])
     with pytest.raises(pam.ModelError, match="extended form of Eq. \\(27\\) needs at most 2"):
         system.extended_matrices()
+    assert system.state_space().nstates == 15  # the state space takes any order
 
 
 @pytest.mark.parametrize("build, message", [
