@@ -85,6 +85,69 @@ def _element_summary(element) -> str:
     return label
 
 
+def _modes_section(doc, system, **options):
+    from scipy.optimize import linear_sum_assignment
+
+    from .modeshapes import plot_mode_sheet
+    modes = system.modes()
+    real = system.real_modes()
+    doc.paragraph("Complex eigensolution with the spectrally-varying mounts (Eqs. 31-32); "
+                  "kinetic energy in % of each mode, full mass matrix.")
+    doc.table(["#", "f [Hz]", "zeta [%]", "kind", "dominant"] + list(DOF_NAMES),
+              [[i + 1, f"{m.frequency_hz:.3f}", f"{100 * m.damping_ratio:.3f}", m.kind,
+                ",".join(m.dominant)] + [f"{round(100 * e, 1) + 0.0:.1f}"
+                                         for e in m.kinetic_energy]
+               for i, m in enumerate(modes)])
+    body_modes = [m for m in modes if m.kind == "body"]
+    # pair each real mode with the complex body mode of the most similar energy distribution
+    overlap = np.array([[r.kinetic_energy @ c.kinetic_energy for c in body_modes] for r in real])
+    _, partner = linear_sum_assignment(-overlap)
+    doc.paragraph(f"Real eigensolution ({real.stiffness}, undamped) against the body modes "
+                  "of the complex one, paired by kinetic-energy distribution:")
+    doc.table(["#", "real f [Hz]", "dominant", "complex f [Hz]", "dominant", "difference [%]"],
+              [[i + 1, f"{r.frequency_hz:.3f}", ",".join(r.dominant),
+                f"{body_modes[j].frequency_hz:.3f}", ",".join(body_modes[j].dominant),
+                f"{100 * (body_modes[j].frequency_hz - r.frequency_hz) / r.frequency_hz:+.2f}"]
+               for i, (r, j) in enumerate(zip(real, partner))])
+    doc.figure(plot_mode_sheet(system)[0], "mode_shapes", "Mode shapes (equivalent box, mounts)")
+
+
+def _response_section(doc, system, f, torque, method, **options):
+    from .plots import plot_motions
+    response = harmonic_response(system, f, torque=torque, method=method)
+    doc.figure(plot_motions(response, labels=[f"T = {torque:g} N m"])[0], "frf",
+               f"CG motions under T = {torque:g} N m, {f[0]:g}-{f[-1]:g} Hz")
+
+
+def _decoupling_section(doc, system, f, threshold, **options):
+    from .modeshapes import plot_axes
+    from .plots import plot_energy_matrix
+    report = decoupling_report(system, threshold=threshold, band_hz=f)
+    doc.preformatted(report.table())
+    doc.figure(plot_energy_matrix(report)[0], "energy", "Kinetic-energy distribution")
+    doc.figure(plot_axes(system)[0], "axes", "Crank axis, torque roll axis, elastic roll axis")
+
+
+def _actuator_section(doc, system, f, torque, stroke_limit, method, **options):
+    from .plots import plot_design
+    design = design_actuator(system, f, torque=torque, targets=["rx"],
+                             stroke_limit=stroke_limit, method=method)
+    limit = "no stroke limit" if stroke_limit is None else \
+        f"stroke limit {1e3 * stroke_limit:g} mm"
+    doc.paragraph(f"Commands of {', '.join(design.actuators)} minimising the roll rx, "
+                  f"{limit}: median reduction {np.median(design.reduction_db('rx')):.1f} dB; "
+                  f"limit active at {100 * design.at_limit.mean():.0f} % of the band.")
+    picks = np.unique(np.linspace(0, len(f) - 1, min(len(f), 11)).round().astype(int))
+    doc.table(["f [Hz]"] + [f"{m} [mm]" for m in design.actuators]
+              + [f"{m} phase [deg]" for m in design.actuators] + ["rx reduction [dB]"],
+              [[f"{f[k]:.2f}"] + [f"{1e3 * a:.3f}" for a in design.amplitude[:, k]]
+               + [f"{p:.1f}" for p in design.phase_deg[:, k]]
+               + [f"{design.reduction_db('rx')[k]:.1f}"] for k in picks])
+    doc.paragraph("What the optimum does to the other DOFs:")
+    doc.preformatted(design.coupling_table())
+    doc.figure(plot_design(design)[0], "actuator", "Optimal actuator commands")
+
+
 def write_report(system, out_dir, f_hz=None, torque: float = 100.0,
                  stroke_limit: float | None = 1e-3, threshold: float = 0.95) -> pathlib.Path:
     """Write ``report.html`` and ``report.md`` with their PNG figures into ``out_dir``.
@@ -120,9 +183,6 @@ def write_report(system, out_dir, f_hz=None, torque: float = 100.0,
     import matplotlib
     matplotlib.use("Agg")
 
-    from .modeshapes import plot_axes, plot_mode_sheet
-    from .plots import plot_design, plot_energy_matrix, plot_motions
-
     folder = pathlib.Path(out_dir)
     try:
         folder.mkdir(parents=True, exist_ok=True)
@@ -152,59 +212,20 @@ def write_report(system, out_dir, f_hz=None, torque: float = 100.0,
     except ModelError as error:
         doc.paragraph(f"Not available: {error}")
 
-    doc.heading("Modes")
-    modes = system.modes()
-    real = system.real_modes()
-    doc.paragraph("Complex eigensolution with the spectrally-varying mounts (Eqs. 31-32); "
-                  "kinetic energy in % of each mode, full mass matrix.")
-    doc.table(["#", "f [Hz]", "zeta [%]", "kind", "dominant"] + list(DOF_NAMES),
-              [[i + 1, f"{m.frequency_hz:.3f}", f"{100 * m.damping_ratio:.3f}", m.kind,
-                ",".join(m.dominant)] + [f"{round(100 * e, 1) + 0.0:.1f}"
-                                         for e in m.kinetic_energy]
-               for i, m in enumerate(modes)])
-    body_modes = [m for m in modes if m.kind == "body"]
-    # pair each real mode with the complex body mode of the most similar energy distribution
-    from scipy.optimize import linear_sum_assignment
-    overlap = np.array([[r.kinetic_energy @ c.kinetic_energy for c in body_modes] for r in real])
-    _, partner = linear_sum_assignment(-overlap)
-    doc.paragraph(f"Real eigensolution ({real.stiffness}, undamped) against the body modes "
-                  "of the complex one, paired by kinetic-energy distribution:")
-    doc.table(["#", "real f [Hz]", "dominant", "complex f [Hz]", "dominant", "difference [%]"],
-              [[i + 1, f"{r.frequency_hz:.3f}", ",".join(r.dominant),
-                f"{body_modes[j].frequency_hz:.3f}", ",".join(body_modes[j].dominant),
-                f"{100 * (body_modes[j].frequency_hz - r.frequency_hz) / r.frequency_hz:+.2f}"]
-               for i, (r, j) in enumerate(zip(real, partner))])
-    doc.figure(plot_mode_sheet(system)[0], "mode_shapes", "Mode shapes (equivalent box, mounts)")
-
-    doc.heading("Response to the harmonic torque")
-    response = harmonic_response(system, f, torque=torque)
-    doc.figure(plot_motions(response, labels=[f"T = {torque:g} N m"])[0], "frf",
-               f"CG motions under T = {torque:g} N m, {f[0]:g}-{f[-1]:g} Hz")
-
-    doc.heading("Torque roll axis and decoupling")
-    report = decoupling_report(system, threshold=threshold, band_hz=f)
-    doc.preformatted(report.table())
-    doc.figure(plot_energy_matrix(report)[0], "energy", "Kinetic-energy distribution")
-    doc.figure(plot_axes(system)[0], "axes", "Crank axis, torque roll axis, elastic roll axis")
-
+    transfer_functions = all(e.has_transfer_function for m in system.mounts
+                             for e in m.elements if e is not None)
+    sections = [("Modes", _modes_section), ("Response to the harmonic torque", _response_section),
+                ("Torque roll axis and decoupling", _decoupling_section)]
     if system.active_mounts:
-        doc.heading("Actuator design against the torque")
-        design = design_actuator(system, f, torque=torque, targets=["rx"],
-                                 stroke_limit=stroke_limit)
-        limit = "no stroke limit" if stroke_limit is None else \
-            f"stroke limit {1e3 * stroke_limit:g} mm"
-        doc.paragraph(f"Commands of {', '.join(design.actuators)} minimising the roll rx, "
-                      f"{limit}: median reduction {np.median(design.reduction_db('rx')):.1f} dB; "
-                      f"limit active at {100 * design.at_limit.mean():.0f} % of the band.")
-        picks = np.unique(np.linspace(0, len(f) - 1, min(len(f), 11)).round().astype(int))
-        doc.table(["f [Hz]"] + [f"{m} [mm]" for m in design.actuators]
-                  + [f"{m} phase [deg]" for m in design.actuators] + ["rx reduction [dB]"],
-                  [[f"{f[k]:.2f}"] + [f"{1e3 * a:.3f}" for a in design.amplitude[:, k]]
-                   + [f"{p:.1f}" for p in design.phase_deg[:, k]]
-                   + [f"{design.reduction_db('rx')[k]:.1f}"] for k in picks])
-        doc.paragraph("What the optimum does to the other DOFs:")
-        doc.preformatted(design.coupling_table())
-        doc.figure(plot_design(design)[0], "actuator", "Optimal actuator commands")
+        sections.append(("Actuator design against the torque", _actuator_section))
+    options = dict(f=f, torque=torque, stroke_limit=stroke_limit, threshold=threshold,
+                   method="modal" if transfer_functions else "direct")
+    for title, section in sections:
+        doc.heading(title)
+        try:
+            section(doc, system, **options)
+        except ModelError as error:  # e.g. measured tables: no modes, no state space
+            doc.paragraph(f"Not available for this system: {error}")
 
     page = (f"<!DOCTYPE html><html><head><meta charset='utf-8'><title>{html.escape(system.name)}"
             f"</title><style>{_STYLE}</style></head><body>{''.join(doc.html)}</body></html>")

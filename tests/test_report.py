@@ -47,3 +47,14 @@ def test_report_command_is_the_readme_main_job(tmp_path, capsys):
     status = main(["report", "park-singh-active", "--out", str(tmp_path / "x"),
                    "--stroke-limit", "0"], out=io.StringIO())
     assert status == 2 and "--stroke-limit 0.0: must be > 0" in capsys.readouterr().err
+
+
+def test_report_of_a_system_with_measured_tables(tmp_path):
+    base = pam.example("park-singh-passive")
+    table = pam.read_measurement(pam.sample_data("rubber"), extrapolate=True,
+                                 static_stiffness=280e3)
+    system = base.replace(mounts=[pam.Mount(m.name, m.location, x=m.x, y=m.y, z=table)
+                                  for m in base.mounts], name="measured")
+    html = pam.write_report(system, tmp_path, f_hz=np.linspace(1, 50, 30)).read_text()
+    assert "<h2>Response to the harmonic torque</h2>" in html and "CG motions under" in html
+    assert html.count("Not available for this system") == 2  # modes, decoupling
