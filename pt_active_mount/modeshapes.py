@@ -94,6 +94,17 @@ def _title(mode: Mode, index=None) -> str:
             f"{mode.kind} {','.join(mode.dominant)}")
 
 
+def _draw_mounts(ax, system, length):
+    """Each mount at its location with its local z axis (``length`` m) and name."""
+    locations = np.array([m.location for m in system.mounts])
+    ax.scatter(*locations.T, color="tab:red", marker="^", s=40, label="mounts")
+    for mount, point in zip(system.mounts, locations):
+        axis = mount.rotation[:, 2] * length
+        ax.plot(*zip(point, point - axis), color="tab:red", linewidth=1.0)
+        ax.text(*(point - 1.15 * axis), mount.name, fontsize=7)
+    return locations
+
+
 def _draw(ax, system, mode, scale, index=None):
     corners = _box_corners(system.body)
     moved, scale = deformed_points(system, mode, corners, scale)
@@ -102,13 +113,8 @@ def _draw(ax, system, mode, scale, index=None):
         ax.plot(*zip(moved[i], moved[j]), color="tab:blue", linewidth=1.5)
     locations = np.array([m.location for m in system.mounts])
     moved_mounts, _ = deformed_points(system, mode, locations, scale)
-    ax.scatter(*locations.T, color="tab:red", marker="^", s=40, label="mounts")
+    _draw_mounts(ax, system, 0.25 * equivalent_box(system.body)[0].max())
     ax.scatter(*moved_mounts.T, color="tab:orange", marker="^", s=25, label="mounts, moved")
-    length = 0.25 * equivalent_box(system.body)[0].max()
-    for mount, point in zip(system.mounts, locations):
-        axis = mount.rotation[:, 2] * length
-        ax.plot(*zip(point, point - axis), color="tab:red", linewidth=1.0)
-        ax.text(*(point - 1.15 * axis), mount.name, fontsize=7)
     ax.scatter([0.0], [0.0], [0.0], color="k", marker="o", s=20, label="CG")
     span = np.abs(np.vstack([corners, moved, locations])).max() * 1.1
     ax.set_xlim(-span, span)
@@ -281,12 +287,7 @@ def plot_axes(system, figure=None):
         ax.plot(*ends.T, color=color, linestyle=style, linewidth=1.8, label=label)
     for i, j in _EDGES:
         ax.plot(*zip(corners[i], corners[j]), color="0.6", linewidth=0.8)
-    locations = np.array([m.location for m in system.mounts])
-    ax.scatter(*locations.T, color="tab:red", marker="^", s=40, label="mounts")
-    for mount, point in zip(system.mounts, locations):
-        axis = mount.rotation[:, 2] * 0.25 * length
-        ax.plot(*zip(point, point - axis), color="tab:red", linewidth=1.0)
-        ax.text(*(point - 1.15 * axis), mount.name, fontsize=7)
+    locations = _draw_mounts(ax, system, 0.25 * length)
     span = max(length, np.abs(locations).max() * 1.2)
     for setter in (ax.set_xlim, ax.set_ylim, ax.set_zlim):
         setter(-span, span)
