@@ -2,7 +2,7 @@
 
 Times, in one run and on the same model, the modal expansion (Method II) and
 the direct inversion (Method I) of `pt_active_mount.frequency_response`
-against `control.frequency_response` on `system.state_space()`, for all inputs
+against `control.frequency_response` on `pam.state_space(system)`, for all inputs
 and outputs, and prints the speed ratios and the largest relative difference
 (per channel, relative to the channel's largest value).
 
@@ -38,7 +38,7 @@ def main(argv=None):
     system = pam.example(args.system)
     f = np.linspace(0.5, 100.0, args.points)
     omega = 2 * np.pi * f
-    ss = system.state_space()
+    ss = pam.state_space(system)
 
     def reference():
         return control.frequency_response(ss, omega).frdata

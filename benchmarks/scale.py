@@ -31,7 +31,7 @@ def timed(function, repeat=1):
 
 
 def frf_rows(system):
-    ss = system.state_space()
+    ss = pam.state_space(system)
     rows = []
     for points in (10_000, 100_000):
         f = np.linspace(0.5, 100.0, points)
@@ -49,7 +49,7 @@ def sweep_rows(system, variants, loop_sample):
     rng = np.random.default_rng(0)
     parameters = {"m1.angles.x": rng.uniform(-30, 30, variants),
                   "m1.location.z": rng.uniform(-0.1, 0.02, variants),
-                  "m3.z.k": rng.uniform(2.2e5, 3.4e5, variants)}
+                  "m3_z.k": rng.uniform(2.2e5, 3.4e5, variants)}
     tracemalloc.start()
     t_batch, result = timed(lambda: pam.sweep(system, parameters, grid=False, progress=False))
     _, peak = tracemalloc.get_traced_memory()
@@ -59,7 +59,7 @@ def sweep_rows(system, variants, loop_sample):
         frequencies = []
         for k in range(loop_sample):
             variant = pam.with_parameters(system, {n: float(v[k]) for n, v in parameters.items()})
-            poles = variant.state_space().poles()
+            poles = pam.state_space(variant).poles()
             kept = poles[(poles.imag > 0) | (np.abs(poles.imag) <= 1e-12 * np.abs(poles))]
             frequencies.append(np.sort(np.abs(kept)) / (2 * np.pi))
         return np.array(frequencies)

@@ -24,7 +24,7 @@ def main(output_dir="."):
     fig, ax = plt.subplots(figsize=(7, 4))
     for name, marker in (("park-singh-passive", "o"), ("park-singh-active", "s")):
         system = pam.example(name)
-        complex_modes, real_modes = system.modes(), system.real_modes()
+        complex_modes, real_modes = pam.complex_modes(system), pam.real_modes(system)
         print(f"{name}: complex eigensolution")
         print(complex_modes.table())
         print(f"{name}: real eigensolution ({real_modes.stiffness})")

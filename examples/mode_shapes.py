@@ -27,7 +27,7 @@ def main(output_dir="."):
     sheet = output / "mode_shapes.png"
     figure.savefig(sheet, dpi=90)
     plt.close(figure)
-    roll = next(i for i, m in enumerate(system.modes()) if m.kind == "body"
+    roll = next(i for i, m in enumerate(pam.complex_modes(system)) if m.kind == "body"
                 and m.dominant[0] == "rx")
     animation = pam.animate_mode(system, roll, output / "roll_mode.gif", frames=16)
     for path in (sheet, animation):

@@ -1,93 +1,39 @@
 """pt_active_mount: 6-DOF powertrain mounting systems with spectrally-varying passive and
 active mounts, built on the Python Control Systems Library.
 
-Everything public is importable from this namespace; see ``docs/`` for the
-theory and the sign conventions.
+The package is layered; data flows one way, and each layer imports only from
+the layers before it (a test keeps it so):
+
+1. `pt_active_mount.elements`: mount elements, K(s) = force / compression;
+2. `pt_active_mount.model`: body, mounts, kinematics, the system and its arrays;
+3. `pt_active_mount.formulations`: first-order form, extended matrices, state space;
+4. `pt_active_mount.analyses`: modes, responses, statics, decoupling, actuator, time domain;
+5. `pt_active_mount.studies`: sweeps, layout optimisation, tolerance studies;
+6. `pt_active_mount.io`: units, system files, measurement files, built-in examples;
+7. `pt_active_mount.presentation`: figures, the report, the command line.
+
+Everything public is importable from this namespace; see ``docs/architecture.md``
+for the map from the paper's equations to the functions and ``docs/conventions.md``
+for the sign conventions.
 """
 
-from .actuator import (ActuatorDesign, OrderTracking, PhaseMap, design_actuator, engine_order,
-                       order_tracking, phase_map, phase_sweep)
-from .body import DOF_NAMES, RigidBody
-from .catalog import example, example_names
-from .decoupling import (Axis, Condition, DecouplingReport, ElasticAxes, decoupling_conditions,
-                         decoupling_report, elastic_axes, elastic_centre, elastic_roll_axis,
-                         response_decoupling_index, roll_purity, torque_roll_axis)
-from .elements import (ActiveElement, ActiveHydraulic, ActiveHydraulicCoefficients, Element,
-                       Hydraulic, HydraulicCoefficients, ParallelActive, Rational, Rubber,
-                       as_element)
-from .errors import ModelError, ModelTypeError, SystemFileError
-from .fitting import CANDIDATE_ORDERS, StiffnessFit, fit_dynamic_stiffness
-from .geometry import (euler_angles, point_displacement_matrix, principal_kinematics,
-                       rotation_matrix, skew)
-from .measured import FrequencyDomainElement, MeasuredStiffness, StructuralDamping
-from .measurements import SAMPLES, parse_measurement, read_measurement, sample_data
-from .modal import (DOMINANT_FRACTION, Mode, ModeSet, complex_modes, kinetic_energy_fractions,
-                    real_modes)
-from .modeshapes import animate_mode, equivalent_box, plot_axes, plot_mode_sheet, plot_mode_shape
-from .mounts import AXES, Mount, rubber_mount
-from .optimise import LayoutOptimisation, layout_objective, optimise_layout
-from .parameters import get_parameter, parameter_names, scale_element, with_parameters
-from .plots import (plot_design, plot_energy_matrix, plot_fit, plot_motions, plot_mount_forces,
-                    plot_optimisation, plot_phase_map, plot_rpm_order_map, plot_time_response)
-from .report import write_report
-from .response import (BASE_LOAD_NAMES, METHODS, HarmonicResponse, frequency_response,
-                       harmonic_response, transmissibility)
-from .robustness import ToleranceStudy, tolerance_study
-from .static import STANDARD_GRAVITY, StaticResult, static_analysis
-from .sweep import SweepResult, sweep
-from .sysfile import ELEMENT_TYPES, FORMAT_VERSION, dumps, load, loads, save
-from .timedomain import (crank_angle, engine_torque, firing_orders, harmonic_command, rpm_order_map,
-                         rpm_ramp, simulate, start_stop, time_grid)
-from .system import EXTERNAL_INPUTS, ExtendedMatrices, FirstOrderForm, MountingSystem
+from importlib.metadata import PackageNotFoundError, version as _version
 
-__version__ = "0.1.0"
+from .errors import *  # noqa: F401,F403
+from .elements import *  # noqa: F401,F403
+from .model import *  # noqa: F401,F403
+from .formulations import *  # noqa: F401,F403
+from .analyses import *  # noqa: F401,F403
+from .studies import *  # noqa: F401,F403
+from .io import *  # noqa: F401,F403
+from .presentation import *  # noqa: F401,F403
 
-__all__ = [
-    # model
-    "RigidBody", "DOF_NAMES", "Mount", "rubber_mount", "AXES", "MountingSystem",
-    "EXTERNAL_INPUTS", "FirstOrderForm", "ExtendedMatrices", "example", "example_names",
-    # elements
-    "Element", "ActiveElement", "Rubber", "Rational", "Hydraulic", "HydraulicCoefficients",
-    "ActiveHydraulic", "ActiveHydraulicCoefficients", "ParallelActive", "as_element",
-    "FrequencyDomainElement", "MeasuredStiffness", "StructuralDamping",
-    # geometry
-    "rotation_matrix", "euler_angles", "skew", "point_displacement_matrix",
-    "principal_kinematics",
-    # modes
-    "Mode", "ModeSet", "complex_modes", "real_modes", "kinetic_energy_fractions",
-    "DOMINANT_FRACTION",
-    # responses
-    "frequency_response", "harmonic_response", "transmissibility", "HarmonicResponse",
-    "METHODS", "BASE_LOAD_NAMES",
-    # actuator design
-    "design_actuator", "ActuatorDesign", "phase_map", "phase_sweep", "PhaseMap",
-    "engine_order", "order_tracking", "OrderTracking",
-    # decoupling
-    "torque_roll_axis", "elastic_centre", "elastic_axes", "elastic_roll_axis", "roll_purity",
-    "response_decoupling_index", "decoupling_conditions", "decoupling_report", "Axis",
-    "ElasticAxes", "Condition", "DecouplingReport",
-    "optimise_layout", "layout_objective", "LayoutOptimisation", "tolerance_study",
-    "ToleranceStudy",
-    # statics
-    "static_analysis", "StaticResult", "STANDARD_GRAVITY",
-    # time domain
-    "simulate", "engine_torque", "firing_orders", "crank_angle", "rpm_ramp", "start_stop",
-    "harmonic_command", "rpm_order_map", "time_grid",
-    # figures
-    "plot_motions", "plot_mount_forces", "plot_design", "plot_phase_map", "plot_time_response",
-    "plot_rpm_order_map", "plot_energy_matrix", "plot_optimisation", "plot_axes", "plot_fit",
-    "plot_mode_shape",
-    "plot_mode_sheet", "animate_mode", "equivalent_box",
-    # parameters
-    "parameter_names", "get_parameter", "with_parameters", "scale_element",
-    # sweeps
-    "sweep", "SweepResult",
-    # measured data
-    "read_measurement", "parse_measurement", "sample_data", "SAMPLES", "fit_dynamic_stiffness",
-    "StiffnessFit", "CANDIDATE_ORDERS",
-    # report
-    "write_report",
-    # files and errors
-    "load", "loads", "save", "dumps", "FORMAT_VERSION", "ELEMENT_TYPES",
-    "ModelError", "ModelTypeError", "SystemFileError",
-]
+from . import analyses, elements, errors, formulations, io, model, presentation, studies
+
+try:
+    __version__ = _version("pt_active_mount")
+except PackageNotFoundError:  # running from a source tree that is not installed
+    __version__ = "0.0.0+unknown"
+
+__all__ = (errors.__all__ + elements.__all__ + model.__all__ + formulations.__all__
+           + analyses.__all__ + studies.__all__ + io.__all__ + presentation.__all__)

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import pt_active_mount as pam
-from pt_active_mount.cli import main
+from pt_active_mount.presentation.cli import main
 
 
 def run(*argv):
@@ -35,7 +35,7 @@ def test_modes_json_contract():
         assert sum(mode["kinetic_energy"].values()) == pytest.approx(1.0, abs=1e-12)
     frequencies = [m["frequency_hz"] for m in modes]
     assert frequencies == sorted(frequencies)
-    np.testing.assert_allclose(frequencies, pam.example("park-singh-active").modes().frequencies_hz)
+    np.testing.assert_allclose(frequencies, pam.complex_modes(pam.example("park-singh-active")).frequencies_hz)
     assert [m["kind"] for m in modes].count("mount") == 1
 
 

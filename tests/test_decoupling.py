@@ -86,7 +86,7 @@ def test_coupled_example_fails_the_conditions_it_should():
 def test_roll_purity_is_the_mass_weighted_alignment_with_the_tra():
     system = pam.example("park-singh-active")
     index, purity = pam.roll_purity(system)
-    mode = system.modes()[index]
+    mode = pam.complex_modes(system)[index]
     # for a diagonal mass matrix and the TRA along X it is the rx kinetic-energy share
     np.testing.assert_allclose(purity, mode.kinetic_energy[3], rtol=1e-12)
 
@@ -143,9 +143,9 @@ def test_tolerance_studies_are_reproducible_and_bracket_the_nominal():
     assert "corners study, 8 variants" in corners.summary()
     # every variant is the system with those elements scaled
     for k in (0, 5, 7):
-        variant = pam.with_parameters(system, {f"{e.replace('_', '.')}.scale": f for e, f in
+        variant = pam.with_parameters(system, {f"{e}.scale": f for e, f in
                                                zip(corners.elements, corners.factors[k])})
-        body = sorted(m.frequency_hz for m in variant.modes() if m.kind == "body")
+        body = sorted(m.frequency_hz for m in pam.complex_modes(variant) if m.kind == "body")
         np.testing.assert_allclose(corners.frequencies_hz[k], body, rtol=1e-9)
         np.testing.assert_allclose(corners.purities[k], pam.roll_purity(variant)[1], rtol=1e-9)
 
@@ -155,12 +155,12 @@ def test_uniform_stiffness_scaling_scales_frequencies_by_its_square_root():
     study = pam.tolerance_study(system, 0.21, study="corners",
                                 elements=[f"m{i}_{a}" for i in range(1, 5) for a in "xyz"][:1],
                                 progress=False)
-    everything = pam.with_parameters(system, {f"m{i}.{a}.k": 1.21 * pam.get_parameter(
-        system, f"m{i}.{a}.k") for i in range(1, 5) for a in "xyz"})
-    everything = pam.with_parameters(everything, {f"m{i}.{a}.c": 1.21 * pam.get_parameter(
-        system, f"m{i}.{a}.c") for i in range(1, 5) for a in "xyz"})
-    np.testing.assert_allclose(everything.modes().frequencies_hz,
-                               1.1 * system.modes().frequencies_hz, rtol=1e-9)
+    everything = pam.with_parameters(system, {f"m{i}_{a}.k": 1.21 * pam.get_parameter(
+        system, f"m{i}_{a}.k") for i in range(1, 5) for a in "xyz"})
+    everything = pam.with_parameters(everything, {f"m{i}_{a}.c": 1.21 * pam.get_parameter(
+        system, f"m{i}_{a}.c") for i in range(1, 5) for a in "xyz"})
+    np.testing.assert_allclose(pam.complex_modes(everything).frequencies_hz,
+                               1.1 * pam.complex_modes(system).frequencies_hz, rtol=1e-9)
     assert study.factors.shape == (2, 1)
 
 
@@ -181,7 +181,7 @@ def test_uniform_stiffness_scaling_scales_frequencies_by_its_square_root():
     (lambda s: pam.tolerance_study(s, 0.1, elements=["m1_w"]), "must be element labels"),
     (lambda s: pam.tolerance_study(s, 0.1, study="grid"), "study = 'grid'"),
     (lambda s: pam.with_parameters(s, {"m1.L_k": 3.0}), "no such parameter"),
-    (lambda s: pam.get_parameter(s, "m7.location.x"), "no mount 'm7'"),
+    (lambda s: pam.get_parameter(s, "m7.location.x"), "no mount or element 'm7'"),
     (lambda s: pam.get_parameter(s, "nonsense"), "not a parameter name"),
 ])
 def test_bad_decoupling_requests(call, message):

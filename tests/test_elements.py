@@ -89,8 +89,8 @@ def test_rubber_is_a_named_transfer_function():
     pam.ParallelActive(pam.Rubber(2e5, 50.0), (3e5,), (1 / 600.0, 1.0)),
     pam.ParallelActive(pam.Hydraulic(**PHYSICAL), (3e5, 1e8), (1.0, 300.0, 4e4)),
 ])
-def test_realization_reproduces_the_transfer_functions(element):
-    r = element.realization()
+def test_realisation_reproduces_the_transfer_functions(element):
+    r = element.realisation()
     s = FREQUENCIES[1:]
     p0, p1, p2 = r.polynomial
     rest = np.array([(r.C @ np.linalg.solve(z * np.eye(len(r.A)) - r.A, r.B)).ravel()
@@ -105,7 +105,7 @@ def test_realization_reproduces_the_transfer_functions(element):
 
 
 def test_active_hydraulic_paths_share_their_states():
-    r = pam.ActiveHydraulicCoefficients(A_A=1662e-6, **PAPER).realization()
+    r = pam.ActiveHydraulicCoefficients(A_A=1662e-6, **PAPER).realisation()
     assert r.A.shape == (2, 2) and r.B.shape == (2, 2)
 
 

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 import pt_active_mount as pam
-from pt_active_mount.measurements import _synthetic_measurement
+from pt_active_mount.io.measurements import _synthetic_measurement
 
 F = np.geomspace(0.5, 60.0, 60)
 

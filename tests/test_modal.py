@@ -25,35 +25,35 @@ def test_bounce_mode_equals_the_one_dof_mass_on_four_mounts(element):
     characteristic = np.polyadd(np.polymul([80.0, 0.0, 0.0], element.denominator),
                                 4 * np.asarray(element.numerator))
     roots = np.roots(characteristic)
-    eigenvalues = system.modes().eigenvalues
+    eigenvalues = pam.complex_modes(system).eigenvalues
     for root in roots:
         assert np.min(np.abs(eigenvalues - root)) < 1e-9 * abs(root)
-    bounce = [m for m in system.modes() if m.dominant == ("z",) and m.kind == "body"]
+    bounce = [m for m in pam.complex_modes(system) if m.dominant == ("z",) and m.kind == "body"]
     assert len(bounce) == 1
     np.testing.assert_allclose(bounce[0].kinetic_energy, [0, 0, 1, 0, 0, 0], atol=1e-12)
 
 
 def test_rubber_bounce_frequency_and_damping_are_the_textbook_ones():
     k, c, m = 2.5e5, 120.0, 80.0
-    bounce = [x for x in symmetric_system(pam.Rubber(k, c), m).modes() if x.dominant == ("z",)][0]
+    bounce = [x for x in pam.complex_modes(symmetric_system(pam.Rubber(k, c), m)) if x.dominant == ("z",)][0]
     omega_n = np.sqrt(4 * k / m)
     np.testing.assert_allclose(bounce.frequency_hz, omega_n / (2 * np.pi), rtol=1e-12)
     np.testing.assert_allclose(bounce.damping_ratio, 4 * c / (2 * m * omega_n), rtol=1e-10)
 
 
 def test_decoupled_example_roll_mode_is_pure():
-    modes = pam.example("park-singh-decoupled").modes()
+    modes = pam.complex_modes(pam.example("park-singh-decoupled"))
     roll = [m for m in modes if m.kind == "body" and m.dominant == ("rx",)]
     assert len(roll) == 1
     np.testing.assert_allclose(roll[0].kinetic_energy[[0, 1, 2, 4, 5]], 0.0, atol=1e-14)
-    coupled = [m for m in pam.example("park-singh-coupled").modes()
+    coupled = [m for m in pam.complex_modes(pam.example("park-singh-coupled"))
                if m.kind == "body" and m.dominant[0] == "rx"]
     assert len(coupled) == 1 and coupled[0].kinetic_energy[3] < 0.99  # inclined mount #1 couples
 
 
 def test_repeated_eigenvalues_get_pure_biorthonormal_vectors():
     """In the decoupled example x and y share one eigenvalue (same shear on a symmetric layout)."""
-    modes = pam.example("park-singh-decoupled").modes()
+    modes = pam.complex_modes(pam.example("park-singh-decoupled"))
     x, y = [m for m in modes if m.dominant in (("x",), ("y",))]
     np.testing.assert_allclose(x.eigenvalue, y.eigenvalue, rtol=1e-12)
     np.testing.assert_allclose(x.kinetic_energy + y.kinetic_energy, [1, 1, 0, 0, 0, 0], atol=1e-12)
@@ -64,7 +64,7 @@ def test_repeated_eigenvalues_get_pure_biorthonormal_vectors():
 
 @pytest.mark.parametrize("system", [pam.example("park-singh-active"), random_system(8)])
 def test_right_and_left_vectors_solve_eqs_31_and_32(system):
-    modes = system.modes()
+    modes = pam.complex_modes(system)
     A, B = modes.first_order_form.A, modes.first_order_form.B
     lam, U, V = modes.eigenvalues, modes.right, modes.left
     scale = np.abs(B).max()
@@ -91,7 +91,7 @@ def test_kinetic_energy_uses_the_full_mass_matrix():
                                                ("park-singh-decoupled", 2),
                                                ("park-singh-coupled", 2)])
 def test_paper_examples_have_six_body_modes_and_the_mount_modes(name, mount_modes):
-    modes = pam.example(name).modes()
+    modes = pam.complex_modes(pam.example(name))
     kinds = [m.kind for m in modes]
     assert kinds.count("body") == 6 and kinds.count("mount") == mount_modes
     assert list(modes.frequencies_hz) == sorted(modes.frequencies_hz)
@@ -106,27 +106,27 @@ def test_undamped_complex_modes_equal_real_modes():
     mounts = [pam.rubber_mount(m.name, m.location, 280e3, 1e-12) for m in
               pam.example("park-singh-passive").mounts]
     system = pam.example("park-singh-passive").replace(mounts=mounts)
-    np.testing.assert_allclose(system.modes().frequencies_hz, system.real_modes().frequencies_hz,
+    np.testing.assert_allclose(pam.complex_modes(system).frequencies_hz, pam.real_modes(system).frequencies_hz,
                                rtol=1e-10)
 
 
 def test_real_modes_stiffness_choice():
     passive = pam.example("park-singh-passive")
-    np.testing.assert_allclose(passive.real_modes(35.0).frequencies_hz,
-                               passive.real_modes().frequencies_hz, rtol=1e-13)
+    np.testing.assert_allclose(pam.real_modes(passive, 35.0).frequencies_hz,
+                               pam.real_modes(passive).frequencies_hz, rtol=1e-13)
     active = pam.example("park-singh-active")
-    static, dynamic = active.real_modes(), active.real_modes(30.0)
+    static, dynamic = pam.real_modes(active), pam.real_modes(active, 30.0)
     assert "30 Hz" in dynamic.stiffness and static.stiffness == "static K(0)"
     assert not np.allclose(static.frequencies_hz, dynamic.frequencies_hz)
     M = active.mass_matrix()
     for m in static:  # mass-normalised shapes
         np.testing.assert_allclose(m.shape @ M @ m.shape, 1.0)
     with pytest.raises(pam.ModelError, match="frequency_hz = -1.0: must be >= 0"):
-        active.real_modes(-1.0)
+        pam.real_modes(active, -1.0)
 
 
 def test_mode_table_and_dict():
-    modes = pam.example("park-singh-active").modes()
+    modes = pam.complex_modes(pam.example("park-singh-active"))
     table = modes.table()
     assert "f [Hz]" in table and "mount" in table and len(table.splitlines()) == 2 + len(modes)
     entry = modes[0].as_dict()

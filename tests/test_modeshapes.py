@@ -10,7 +10,7 @@ import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 
 import pt_active_mount as pam  # noqa: E402
-from pt_active_mount.modeshapes import deformed_points  # noqa: E402
+from pt_active_mount.presentation.mode_shapes import deformed_points  # noqa: E402
 
 
 pytestmark = pytest.mark.usefixtures("close_figures")
@@ -31,8 +31,8 @@ def test_mode_picture_geometry_matches_the_system():
     offsets = [np.array(c._offsets3d).T for c in ax.collections]
     assert any(o.shape == mounts.shape and np.allclose(o, mounts) for o in offsets)
     assert any(o.shape == (1, 3) and np.allclose(o, 0.0) for o in offsets)  # the CG
-    moved, scale = deformed_points(system, system.modes()[5], mounts)
-    shape = np.real(system.modes()[5].shape)
+    moved, scale = deformed_points(system, pam.complex_modes(system)[5], mounts)
+    shape = np.real(pam.complex_modes(system)[5].shape)
     expected = mounts + scale * (shape[:3] + np.cross(shape[3:], mounts))
     np.testing.assert_allclose(moved, expected)
     assert any(o.shape == mounts.shape and np.allclose(o, moved) for o in offsets)
@@ -42,9 +42,9 @@ def test_mode_picture_geometry_matches_the_system():
 def test_mode_sheet_and_real_modes():
     system = pam.example("park-singh-decoupled")
     figure, axes = pam.plot_mode_sheet(system)
-    assert len(axes) == len(system.modes()) == 8
+    assert len(axes) == len(pam.complex_modes(system)) == 8
     assert axes[0].get_title().startswith("#1: ")
-    figure, axes = pam.plot_mode_sheet(system, system.real_modes())
+    figure, axes = pam.plot_mode_sheet(system, pam.real_modes(system))
     assert len(axes) == 6
 
 

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import pt_active_mount as pam
-from pt_active_mount.cli import main
+from pt_active_mount.presentation.cli import main
 
 pytestmark = pytest.mark.usefixtures("close_figures")
 
@@ -26,7 +26,7 @@ def test_report_has_every_section(name, tmp_path):
         assert f"<h2>{section}</h2>" in html and f"## {section}" in markdown
     assert ("Actuator design" in html) == bool(system.active_mounts)
     # the modes table carries the API's numbers
-    for mode in system.modes():
+    for mode in pam.complex_modes(system):
         assert f"{mode.frequency_hz:.3f}" in markdown
     # figures: beside the report, and embedded in the HTML (a file that stands alone)
     pictures = re.findall(r"!\[[^\]]*\]\(([^)]+\.png)\)", markdown)

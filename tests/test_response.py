@@ -44,7 +44,7 @@ def test_frequency_response_data_works_with_python_control():
     assert isinstance(frd, control.FrequencyResponseData)
     assert frd.input_labels == ["T", "xa_m1"] and frd.output_labels == ["rx", "F_m1_z"]
     np.testing.assert_allclose(frd.omega, 2 * np.pi * F_HZ[1:])
-    reference = control.frequency_response(system.state_space()[["rx"], ["T"]], frd.omega)
+    reference = control.frequency_response(pam.state_space(system)[["rx"], ["T"]], frd.omega)
     np.testing.assert_allclose(frd.frdata[0, 0], reference.frdata[0, 0], rtol=1e-9)
     import matplotlib.pyplot as plt
     control.bode_plot(frd)
@@ -142,7 +142,7 @@ def test_point_displacement_is_eq_16():
     expected = pam.point_displacement_matrix((0.5, 0.1, 0.2)) @ q
     np.testing.assert_allclose([response["x_p"], response["y_p"], response["z_p"]], expected,
                                rtol=1e-12)
-    assert system.state_space().output_labels[-3:] == ["x_p", "y_p", "z_p"]
+    assert pam.state_space(system).output_labels[-3:] == ["x_p", "y_p", "z_p"]
 
 
 def tabulated(system, f_hz, form):
@@ -195,7 +195,7 @@ def test_structural_damping_matches_an_equivalent_viscous_element_at_one_frequen
     b = pam.frequency_response(system, [f0], method="direct").frdata
     np.testing.assert_allclose(a, b, rtol=1e-12)
     with pytest.raises(pam.ModelError, match="needs transfer-function elements"):
-        structural.modes()
+        pam.complex_modes(structural)
 
 
 def test_measured_table_extrapolation_holds_the_end_values():

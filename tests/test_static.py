@@ -45,7 +45,7 @@ def test_loads_balance_the_weight_and_match_k0_inverse(system):
     np.testing.assert_allclose(total, -expected_load, atol=1e-9 * np.abs(expected_load).max())
     np.testing.assert_allclose(sum(result.load_share.values()), 1.0)
     # and the static force is the zero-frequency mount force of the state space
-    gain = system.state_space().dcgain()
+    gain = pam.state_space(system).dcgain()
     columns = [system.input_names.index(n) for n in ("Fx", "Fy", "Fz", "Mx", "My", "Mz")]
     forces = gain[6:6 + len(result.elements)][:, columns] @ expected_load
     np.testing.assert_allclose(result.force, forces, rtol=1e-8, atol=1e-8 * np.abs(forces).max())

@@ -13,7 +13,7 @@ import pt_active_mount as pam
 def check_against_single_path(system, result, every=1):
     for k in range(0, len(result.values), every):
         variant = result.variant(system, k)
-        modes = variant.modes()
+        modes = pam.complex_modes(variant)
         np.testing.assert_allclose(result.roll_purity[k], pam.roll_purity(variant, modes)[1],
                                    rtol=1e-9)
         count = len(modes)
@@ -29,7 +29,7 @@ def check_against_single_path(system, result, every=1):
 def test_grid_of_geometry_and_stiffness_equals_the_single_path():
     system = pam.example("park-singh-coupled")
     parameters = {"m1.angles.x": np.linspace(-20, 30, 6), "m1.location.z": [-0.08, -0.02, 0.01],
-                  "m3.z.k": [2.5e5, 3.1e5], "m1.z.k_r": [1.1e5, 1.4e5]}
+                  "m3_z.k": [2.5e5, 3.1e5], "m1_z.k_r": [1.1e5, 1.4e5]}
     result = pam.sweep(system, parameters)
     assert result.grid_shape == (6, 3, 2, 2) and result.values.shape == (72, 4)
     check_against_single_path(system, result, every=5)
@@ -56,28 +56,28 @@ def test_random_samples_on_random_systems(seed):
 def test_stiffness_scale_factors_equal_scaled_elements():
     system = pam.example("park-singh-active")
     rng = np.random.default_rng(5)
-    samples = {f"{m}.{a}.scale": rng.uniform(0.9, 1.1, 6) for m in ("m1", "m2") for a in "xz"}
+    samples = {f"{m}_{a}.scale": rng.uniform(0.9, 1.1, 6) for m in ("m1", "m2") for a in "xz"}
     result = pam.sweep(system, samples, grid=False, f_hz=[4.0, 17.0], inputs=["T", "xa_m1"])
     check_against_single_path(system, result)
     variant = result.variant(system, 3)
     np.testing.assert_allclose(variant.mounts[0].z.static_stiffness,
-                               samples["m1.z.scale"][3] * system.mounts[0].z.static_stiffness)
+                               samples["m1_z.scale"][3] * system.mounts[0].z.static_stiffness)
     frd = pam.frequency_response(variant, [4.0, 17.0], inputs=["T", "xa_m1"],
                                  outputs=list(pam.DOF_NAMES), method="direct")
     np.testing.assert_allclose(np.moveaxis(result.response[3], 0, 2), frd.frdata, rtol=1e-10)
-    assert pam.get_parameter(variant, "m1.z.scale") == 1.0  # relative to the element as it is
+    assert pam.get_parameter(variant, "m1_z.scale") == 1.0  # relative to the element as it is
 
 
 def test_repeated_eigenvalues_follow_the_single_path():
     system = pam.example("park-singh-decoupled")  # x and y share an eigenvalue
-    result = pam.sweep(system, {"m3.z.k": [2.8e5, 3.0e5]})
+    result = pam.sweep(system, {"m3_z.k": [2.8e5, 3.0e5]})
     check_against_single_path(system, result)
 
 
 @pytest.mark.parametrize("chunk_size", [1, 7, 1000])
 def test_chunking_gives_identical_results(chunk_size):
     system = pam.example("park-singh-active")
-    parameters = {"m1.angles.y": np.linspace(-10, 10, 5), "m2.z.c": [10.0, 30.0, 90.0]}
+    parameters = {"m1.angles.y": np.linspace(-10, 10, 5), "m2_z.c": [10.0, 30.0, 90.0]}
     reference = pam.sweep(system, parameters, chunk_size=2000, f_hz=[5.0, 20.0])
     chunked = pam.sweep(system, parameters, chunk_size=chunk_size, f_hz=[5.0, 20.0])
     np.testing.assert_array_equal(chunked.frequencies_hz, reference.frequencies_hz)
@@ -100,7 +100,7 @@ def test_responses_equal_the_direct_method():
 @pytest.mark.parametrize("executor_type", [ThreadPoolExecutor, ProcessPoolExecutor])
 def test_executor_path_equals_the_serial_path(executor_type):
     system = pam.example("park-singh-active")
-    parameters = {"m1.angles.x": np.linspace(0, 20, 6), "m4.z.k": [2.5e5, 3e5]}
+    parameters = {"m1.angles.x": np.linspace(0, 20, 6), "m4_z.k": [2.5e5, 3e5]}
     serial = pam.sweep(system, parameters, chunk_size=3)
     with executor_type(max_workers=2) as executor:
         parallel = pam.sweep(system, parameters, chunk_size=3, executor=executor)

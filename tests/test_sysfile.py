@@ -104,7 +104,7 @@ def test_round_trip_is_identical(system, tmp_path):
     pam.save(system, path)
     again = pam.load(path)
     assert again == system
-    np.testing.assert_array_equal(again.state_space().A, system.state_space().A)
+    np.testing.assert_array_equal(pam.state_space(again).A, pam.state_space(system).A)
 
 
 def test_round_trip_of_a_file_with_units():

@@ -36,17 +36,17 @@ def pbh_minimal(ss):
 
 def test_signal_names_are_exactly_the_documented_ones():
     system = pam.example("park-singh-active")
-    ss = system.state_space()
+    ss = pam.state_space(system)
     assert ss.input_labels == ["T", "Fx", "Fy", "Fz", "Mx", "My", "Mz", "xa_m1"]
     forces = [f"F_m{i}_{a}" for i in range(1, 5) for a in "xyz"]
     assert ss.output_labels == ["x", "y", "z", "rx", "ry", "rz"] + forces
     assert ss.state_labels == ([f"body_{d}" for d in pam.DOF_NAMES]
                                + [f"body_v{d}" for d in pam.DOF_NAMES] + ["m1_z_xi0", "m1_z_xi1"])
-    assert isinstance(ss, control.StateSpace) and ss is system.state_space()
+    assert isinstance(ss, control.StateSpace) and ss is pam.state_space(system)
 
 
 def test_names_survive_standard_tools():
-    ss = pam.example("park-singh-active").state_space()
+    ss = pam.state_space(pam.example("park-singh-active"))
     response = control.frequency_response(ss, [10.0])
     assert response.input_labels[-1] == "xa_m1" and response.output_labels[3] == "rx"
 
@@ -54,19 +54,19 @@ def test_names_survive_standard_tools():
 @pytest.mark.parametrize("name", pam.example_names())
 def test_paper_examples_are_minimal_and_the_three_eigen_formulations_agree(name):
     system = pam.example(name)
-    ss = system.state_space()
+    ss = pam.state_space(system)
     assert ss.nstates == 12 + element_state_count(system)
     assert pbh_minimal(ss)
     poles = ss.poles()
-    assert match_eigenvalues(poles, system.modes().eigenvalues) < 1e-12
-    assert match_eigenvalues(poles, system.extended_matrices().eigenvalues()) < 1e-9
+    assert match_eigenvalues(poles, pam.complex_modes(system).eigenvalues) < 1e-12
+    assert match_eigenvalues(poles, pam.extended_matrices(system).eigenvalues()) < 1e-9
 
 
 def test_separately_realised_actuator_path_would_not_be_minimal():
     """The check above can fail: duplicating the fluid states breaks the PBH test."""
     system = pam.example("park-singh-active")
     element = system.mounts[0].z
-    r = element.realization()
+    r = element.realisation()
     A = np.block([[r.A, np.zeros((2, 2))], [np.zeros((2, 2)), r.A]])
     B = np.block([[r.B[:, :1], np.zeros((2, 1))], [np.zeros((2, 1)), r.B[:, 1:]]])
     C = np.hstack([r.C, r.C])
@@ -79,20 +79,20 @@ def test_separately_realised_actuator_path_would_not_be_minimal():
 @given(seed=st.integers(0, 2**31 - 1), second_order=st.booleans())
 def test_random_systems_three_formulations_agree(seed, second_order):
     system = random_system(seed, allow_high_order=not second_order)
-    ss = system.state_space()
+    ss = pam.state_space(system)
     poles = ss.poles()
     assert ss.nstates == 12 + element_state_count(system)
     assert poles.real.max() < 0.0  # passive mounts on a rigid body: asymptotically stable
-    assert match_eigenvalues(poles, system.modes().eigenvalues) < 1e-9
+    assert match_eigenvalues(poles, pam.complex_modes(system).eigenvalues) < 1e-9
     if second_order:
-        extended = system.extended_matrices().eigenvalues()
+        extended = pam.extended_matrices(system).eigenvalues()
         assert match_eigenvalues(poles, np.concatenate([extended, actuator_only_poles(system)])) \
             < 1e-8
 
 
 def test_zero_frequency_gain_is_the_static_solution():
     system = pam.example("park-singh-active")
-    gain = system.state_space().dcgain()
+    gain = pam.state_space(system).dcgain()
     np.testing.assert_allclose(gain[:6, :7], np.linalg.solve(system.static_stiffness(),
                                                              system.input_matrix()), rtol=1e-10)
 
@@ -102,7 +102,7 @@ def test_static_sag_sign_convention():
     mounts = [pam.rubber_mount(f"m{i}", (x, y, 0.0), k_a=2e5, c_a=10.0)
               for i, (x, y) in enumerate([(0.3, 0.2), (0.3, -0.2), (-0.3, 0.2), (-0.3, -0.2)])]
     system = pam.MountingSystem(pam.RigidBody(100.0, np.diag([2.0, 3.0, 3.5])), mounts)
-    gain = system.state_space().dcgain()
+    gain = pam.state_space(system).dcgain()
     weight = 100.0 * 9.80665
     fz = system.input_names.index("Fz")
     response = gain[:, fz] * -weight
@@ -116,7 +116,7 @@ def test_actuator_force_sign_convention():
     """F_T = K_TP c + K_TA x_A and the body receives +F_T along the principal axis."""
     system = pam.example("park-singh-active")
     element = system.mounts[0].z
-    gain = system.state_space().dcgain()
+    gain = pam.state_space(system).dcgain()
     xa = system.input_names.index("xa_m1")
     G = system.mounts[0].kinematics()[2]
     q = np.linalg.solve(system.static_stiffness(), G * element.actuator_stiffness(0.0).real)
@@ -132,7 +132,7 @@ def test_actuator_force_sign_convention():
 def test_fig_9_out_of_phase_actuator_reduces_roll_and_in_phase_amplifies_it():
     system = pam.example("park-singh-active")
     s = 2j * np.pi * np.linspace(1.0, 50.0, 491)
-    H = system.state_space()(s)
+    H = pam.state_space(system)(s)
     T, xa, rx = system.input_names.index("T"), system.input_names.index("xa_m1"), 3
     passive = np.abs(100.0 * H[rx, T])
     out_of_phase = np.abs(100.0 * H[rx, T] + 1.5e-3 * np.exp(1j * np.pi) * H[rx, xa])
@@ -153,14 +153,14 @@ def rotated(system, R):
 @pytest.mark.parametrize("system", [pam.example("park-singh-coupled"), random_system(5)])
 def test_whole_system_rotation_leaves_the_modes_unchanged(system, angles):
     R = pam.rotation_matrix(angles)
-    before, after = system.modes(), rotated(system, R).modes()
+    before, after = pam.complex_modes(system), pam.complex_modes(rotated(system, R))
     np.testing.assert_allclose(after.frequencies_hz, before.frequencies_hz, rtol=1e-10)
     np.testing.assert_allclose(after.damping_ratios, before.damping_ratios, rtol=1e-8)
 
 
 def test_extended_matrices_have_the_structure_of_eq_27():
     system = pam.example("park-singh-active")
-    ext = system.extended_matrices()
+    ext = pam.extended_matrices(system)
     assert ext.coordinates == pam.DOF_NAMES + ("f_m1_z",)
     G = system.mounts[0].kinematics()[2]
     np.testing.assert_allclose(ext.K[:6, 6], -G)
@@ -178,8 +178,8 @@ def test_extended_form_refuses_high_order_elements():
                                             y=base.mounts[0].y, z=third_order),
                                   *base.mounts[1:]])
     with pytest.raises(pam.ModelError, match="extended form of Eq. \\(27\\) needs at most 2"):
-        system.extended_matrices()
-    assert system.state_space().nstates == 15  # the state space takes any order
+        pam.extended_matrices(system)
+    assert pam.state_space(system).nstates == 15  # the state space takes any order
 
 
 @pytest.mark.parametrize("build, message", [

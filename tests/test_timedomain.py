@@ -10,7 +10,7 @@ import pt_active_mount as pam
 
 def steady_state_initial_state(system, f_hz, torque, commands):
     """The state at t = 0 of the steady harmonic response (so no transient is excited)."""
-    ss = system.state_space()
+    ss = pam.state_space(system)
     u = np.zeros(ss.ninputs, dtype=complex)
     u[0] = torque
     for mount, (amplitude, phase) in commands.items():
@@ -45,7 +45,7 @@ def test_harmonic_steady_state_matches_the_frequency_response(name, rpm, command
 
 def test_free_response_energy_of_a_passive_system_decays():
     system = pam.example("park-singh-passive")
-    ss = system.state_space()
+    ss = pam.state_space(system)
     x0 = np.zeros(ss.nstates)
     x0[:6] = [1e-3, -5e-4, 2e-3, 0.01, -0.005, 0.004]  # displaced, at rest
     t = np.linspace(0.0, 5.0, 10001)

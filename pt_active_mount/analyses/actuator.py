@@ -1,0 +1,540 @@
+"""Designing the actuator commands against the engine torque.
+
+For each frequency, the complex actuator displacements ``X_A`` (one per
+active mount, amplitude in m, phase relative to the torque) that minimise the
+weighted sum of squared output magnitudes
+
+    J(X) = sum_k w_k |y_k|^2,   y = T_eng H_T + H_A X,
+
+exactly: the least-squares solution without a stroke limit, and with
+``|X_i| <= X_max,i`` the exact optimum of that convex problem (not a clipped
+unconstrained one), found by a semismooth Newton iteration on the Lagrange
+multipliers, vectorised over frequency.  Also: phase sweeps and maps for a
+fixed amplitude, the coupling of the optimum into the other DOFs, and engine
+order tracking against rpm.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..validation import real_number
+from ..model.body import DOF_NAMES
+from ..errors import ModelError, ModelTypeError
+from ..validation import frequency_grid
+from .engine import engine_order
+from .responses import BASE_LOAD_NAMES, evaluate_response
+
+__all__ = ["design_actuator", "ActuatorDesign", "phase_sweep", "phase_map", "PhaseMap",
+           "order_tracking", "OrderTracking"]
+
+# relative accuracy of the stroke-limited optimum (the limit is met to this)
+_TOLERANCE = 1e-12
+_MAX_ITERATIONS = 200
+# relative singular value below which actuator combinations count as having no effect
+_RANK_TOLERANCE = 1e-9
+
+
+def _disk_least_squares(A, b, limits):
+    """Minimise ||A X + b||^2 subject to |X_i| <= limits[i], for a stack of problems.
+
+    ``A`` (n, m, k) complex, ``b`` (n, m), ``limits`` (k,) with ``inf`` for no
+    limit.  The unconstrained solution is the minimum-norm least-squares one:
+    combinations of actuators whose effect on the targets is below
+    `_RANK_TOLERANCE` of the strongest (such as the symmetric combination of two
+    mirrored actuators on an antisymmetric target) are treated as having none.
+
+    Where it violates a limit, the problem is solved through its Lagrange
+    dual, ``max_{mu >= 0} D(mu) = Re(g^H X(mu)) - sum mu_i R_i^2`` with
+    ``X(mu) = -(Q + diag(mu))^-1 g`` (``Q = A^H A``, ``g = A^H b``), which is
+    smooth and concave: projected Newton steps with a backtracking line
+    search, all problems at once, until the KKT conditions hold to
+    `_TOLERANCE` (``|X_i| = R_i`` where ``mu_i > 0``, ``|X_i| <= R_i`` elsewhere).
+    """
+    X = -np.einsum("nkm,nm->nk", np.linalg.pinv(A, rcond=_RANK_TOLERANCE), b)
+    violated = np.any(np.abs(X) > limits * (1 + _TOLERANCE), axis=1)
+    if not violated.any():
+        return X, np.zeros(X.shape, bool)
+    A_v, b_v = A[violated], b[violated]
+    Q = np.einsum("nmi,nmj->nij", A_v.conj(), A_v)
+    g = np.einsum("nmi,nm->ni", A_v.conj(), b_v)
+    limited = np.isfinite(limits)
+    R2 = np.where(limited, limits, 0.0) ** 2
+    eye = np.eye(Q.shape[1])
+
+    def solve(mu):
+        P = np.linalg.inv(Q + mu[:, :, None] * eye)
+        Xm = -np.einsum("nij,nj->ni", P, g)
+        return P, Xm, np.real(np.sum(g.conj() * Xm, axis=1)) - mu @ R2
+
+    mu = np.zeros(g.shape)
+    P, Xv, D = solve(mu)
+    for _ in range(_MAX_ITERATIONS):
+        gradient = np.where(limited, np.abs(Xv) ** 2 - R2, -np.inf)
+        projected = np.where(mu > 0.0, gradient, np.maximum(gradient, 0.0))
+        done = np.all(np.abs(np.where(limited, projected, 0.0)) <= _TOLERANCE * R2, axis=1)
+        if done.all():
+            break
+        free = limited & ((mu > 0.0) | (gradient > 0.0)) & ~done[:, None]
+        hessian = -2.0 * np.real(Xv.conj()[:, :, None] * P * Xv[:, None, :])
+        hessian = np.where(free[:, :, None] & free[:, None, :], hessian, -eye)
+        hessian -= 1e-14 * np.abs(hessian).max(axis=(1, 2), keepdims=True) * eye
+        step = np.where(free, np.linalg.solve(hessian, -np.where(free, gradient, 0.0)[:, :, None])
+                        [:, :, 0], 0.0)
+        t = np.ones(len(mu))
+        pending = ~done
+        for _ in range(60):  # backtracking: accept where the dual rises enough
+            trial = np.where(pending[:, None], np.maximum(mu + t[:, None] * step, 0.0), mu)
+            P_t, X_t, D_t = solve(trial)
+            rise = np.sum(np.where(free, gradient, 0.0) * (trial - mu), axis=1)
+            # near the optimum the predicted rise is below the resolution of D:
+            # there the full Newton step is taken (quadratic convergence)
+            accept = pending & ((D_t >= D + 1e-4 * rise) | (np.abs(rise) <= 1e-12 * np.abs(D)))
+            mu[accept], P[accept], Xv[accept], D[accept] = trial[accept], P_t[accept], \
+                X_t[accept], D_t[accept]
+            pending &= ~accept
+            if not pending.any():
+                break
+            t = np.where(pending, t / 2, t)
+    else:
+        raise ModelError("stroke-limited actuator design did not converge; the actuators may "
+                         "have no effect on the targets at some frequency")
+    X[violated] = Xv
+    at_limit = np.zeros(X.shape, bool)
+    at_limit[violated] = mu > 0.0
+    return X, at_limit
+
+
+def _weights(targets, weights) -> np.ndarray:
+    if weights is None:
+        return np.ones(len(targets))
+    if isinstance(weights, dict):
+        unknown = [t for t in weights if t not in targets]
+        if unknown:
+            raise ModelError(f"weights {unknown}: not among the targets {list(targets)}")
+        values = [weights.get(t, 1.0) for t in targets]
+    else:
+        values = list(weights)
+        if len(values) != len(targets):
+            raise ModelError(f"weights = {weights!r}: {len(values)} weights for "
+                             f"{len(targets)} targets")
+    values = np.array([real_number(f"weights[{t!r}]", v, minimum=0.0)
+                       for t, v in zip(targets, values)])
+    if not values.any():
+        raise ModelError(f"weights = {weights!r}: at least one weight must be > 0")
+    return values
+
+
+def _limits(stroke_limit, actuators) -> np.ndarray:
+    if stroke_limit is None:
+        return np.full(len(actuators), np.inf)
+    if isinstance(stroke_limit, dict):
+        unknown = [m for m in stroke_limit if m not in actuators]
+        if unknown:
+            raise ModelError(f"stroke_limit {unknown}: not among the actuators {list(actuators)}")
+        values = [stroke_limit.get(m, np.inf) for m in actuators]
+    else:
+        values = [stroke_limit] * len(actuators)
+    return np.array([np.inf if v == np.inf else
+                     real_number(f"stroke_limit[{m!r}]", v, minimum=0.0, strict=True)
+                     for m, v in zip(actuators, values)])
+
+
+def _actuators(system, actuators) -> tuple:
+    if not system.active_mounts:
+        raise ModelError(f"system {system.name!r} has no active mount; nothing to design")
+    if actuators is None:
+        return system.active_mounts
+    if isinstance(actuators, str):
+        actuators = [actuators]
+    actuators = tuple(actuators)
+    unknown = [m for m in actuators if m not in system.active_mounts]
+    if unknown or not actuators:
+        raise ModelError(f"actuators {list(actuators)}: must be active mounts of "
+                         f"{system.name!r}: {list(system.active_mounts)}")
+    return actuators
+
+
+def _torque(torque, count) -> np.ndarray:
+    try:
+        values = None if isinstance(torque, (str, bytes)) else \
+            np.atleast_1d(np.asarray(torque, dtype=float))
+    except (TypeError, ValueError):
+        values = None
+    if values is None or values.ndim != 1 or values.size not in (1, count):
+        raise ModelTypeError(f"torque = {torque!r}: must be a number or one value per "
+                             "frequency (N m)")
+    if not np.all(np.isfinite(values)):
+        raise ModelError(f"torque = {torque!r}: must be finite")
+    return np.broadcast_to(values, (count,)).copy()
+
+
+def _db(passive, active) -> np.ndarray:
+    """20 log10(|passive| / |active|), clamped to +-400 dB where a side is exactly 0."""
+    a, b = np.abs(passive), np.abs(active)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        value = 20.0 * np.log10(a / b)
+    value = np.where((a == 0.0) & (b == 0.0), 0.0, value)
+    return np.clip(np.nan_to_num(value, nan=0.0, posinf=400.0, neginf=-400.0), -400.0, 400.0)
+
+
+@dataclass(frozen=True)
+class ActuatorDesign:
+    """The optimal actuator commands and what they do to every output.
+
+    Attributes
+    ----------
+    system_name : str
+    frequency_hz : ndarray, shape (n,)
+    actuators : tuple of str
+        Active mounts used, in the order of `commands`.
+    commands : ndarray, complex, shape (actuators, n)
+        ``X_A e^{j phi_A}`` in m, phase relative to the torque.
+    at_limit : ndarray, bool, shape (actuators, n)
+        Where the stroke limit is active (``|X_A| = X_max``).
+    targets : tuple of str
+    weights : ndarray
+    stroke_limit : ndarray
+        Per actuator, m (``inf``: none).
+    torque : ndarray
+        T_eng per frequency, N m.
+    outputs : tuple of str
+        Every output (system outputs and the base load).
+    residual, passive : ndarray, complex, shape (outputs, n)
+        Complex amplitudes with the optimal commands and with the actuators off.
+    method : str
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> design = pam.design_actuator(pam.example("park-singh-active"), [10.0, 20.0])
+    >>> design.actuators, design.commands.shape
+    (('m1',), (1, 2))
+    """
+
+    system_name: str
+    frequency_hz: np.ndarray
+    actuators: tuple
+    commands: np.ndarray
+    at_limit: np.ndarray
+    targets: tuple
+    weights: np.ndarray
+    stroke_limit: np.ndarray
+    torque: np.ndarray
+    outputs: tuple
+    residual: np.ndarray
+    passive: np.ndarray
+    method: str
+
+    @property
+    def amplitude(self) -> np.ndarray:
+        """``|X_A|`` per actuator and frequency, m."""
+        return np.abs(self.commands)
+
+    @property
+    def phase_deg(self) -> np.ndarray:
+        """Phase of ``X_A`` relative to the torque, degrees in [0, 360)."""
+        return np.mod(np.degrees(np.angle(self.commands)), 360.0)
+
+    def _rows(self, names):
+        return [self.outputs.index(n) for n in names]
+
+    def cost(self, which: str = "residual") -> np.ndarray:
+        """The weighted cost ``sum_k w_k |y_k|^2`` per frequency (``"residual"`` or ``"passive"``)."""
+        values = self.residual if which == "residual" else self.passive
+        return self.weights @ np.abs(values[self._rows(self.targets)]) ** 2
+
+    def reduction_db(self, output: str) -> np.ndarray:
+        """``20 log10(|y_off| / |y_opt|)``: positive where the actuators reduce the output."""
+        if output not in self.outputs:
+            raise ModelError(f"output {output!r}: unknown; the outputs are {list(self.outputs)}")
+        k = self.outputs.index(output)
+        return _db(self.passive[k], self.residual[k])
+
+    def coupling(self) -> dict:
+        """What the optimum does to the non-target DOFs.
+
+        For each of ``x``..``rz`` that is not a target: the largest
+        amplification in dB (``-reduction``) and where, and the share of the
+        band where it is amplified; the paper notes that the active force
+        couples z, rx and ry even in a decoupled layout.  Frequencies where a
+        DOF moves less than 1e-12 of the largest motion of its kind
+        (translation or rotation) count as not moving: round-off is not
+        coupling.
+        """
+        report = {}
+        for dof in DOF_NAMES:
+            if dof in self.targets:
+                continue
+            k = self.outputs.index(dof)
+            change = -self.reduction_db(dof)
+            kind = [self.outputs.index(d) for d in (DOF_NAMES[:3] if dof in DOF_NAMES[:3]
+                                                    else DOF_NAMES[3:])]
+            scale = max(np.abs(self.passive[kind]).max(), np.abs(self.residual[kind]).max())
+            meaningful = np.maximum(np.abs(self.passive[k]), np.abs(self.residual[k])) > \
+                1e-12 * scale
+            worst = int(np.argmax(np.where(meaningful, change, -np.inf))) if meaningful.any() \
+                else 0
+            report[dof] = {"max_amplification_db": float(change[worst]) if meaningful.any()
+                           else 0.0,
+                           "at_hz": float(self.frequency_hz[worst]),
+                           "amplified_fraction": float(np.mean(change[meaningful] > 0.0))
+                           if meaningful.any() else 0.0,
+                           "peak_passive": float(np.abs(self.passive[k]).max()),
+                           "peak_residual": float(np.abs(self.residual[k]).max())}
+        return report
+
+    def coupling_table(self) -> str:
+        """`coupling` as a readable table."""
+        lines = [f"{'DOF':<4} {'peak off':>11} {'peak on':>11} {'max ampl. [dB]':>15} "
+                 f"{'at [Hz]':>8} {'amplified':>9}"]
+        for dof, row in self.coupling().items():
+            lines.append(f"{dof:<4} {row['peak_passive']:11.3e} {row['peak_residual']:11.3e} "
+                         f"{row['max_amplification_db']:15.1f} {row['at_hz']:8.2f} "
+                         f"{100 * row['amplified_fraction']:8.0f}%")
+        return "\n".join(lines)
+
+    def as_dict(self) -> dict:
+        """The JSON form of ``pt-active-mount actuator --json``."""
+        limits = [None if not np.isfinite(v) else float(v) for v in self.stroke_limit]
+        stroke = limits[0] if len(set(limits)) == 1 else dict(zip(self.actuators, limits))
+        return {"system": self.system_name, "targets": list(self.targets),
+                "stroke_limit": stroke, "frequency_hz": self.frequency_hz.tolist(),
+                "actuators": {m: {"amplitude": self.amplitude[i].tolist(),
+                                  "phase_deg": self.phase_deg[i].tolist()}
+                              for i, m in enumerate(self.actuators)},
+                "residual": {o: {"real": self.residual[k].real.tolist(),
+                                 "imag": self.residual[k].imag.tolist()}
+                             for k, o in enumerate(self.outputs)},
+                "reduction_db": {o: self.reduction_db(o).tolist() for o in self.outputs}}
+
+
+def _system_response(system, f_hz, actuators, method):
+    outputs = list(system.output_names) + list(BASE_LOAD_NAMES)
+    inputs = ["T"] + [f"xa_{m}" for m in actuators]
+    f, _, outputs, data = evaluate_response(system, f_hz, inputs, outputs, method)
+    return f, tuple(outputs), data
+
+
+def design_actuator(system, f_hz, torque=100.0, targets=("rx",), weights=None,
+                    stroke_limit=None, actuators=None, method: str = "modal") -> ActuatorDesign:
+    """Optimal actuator commands against a harmonic engine torque, per frequency.
+
+    Parameters
+    ----------
+    system : MountingSystem
+    f_hz : array_like
+        Frequencies, Hz.
+    torque : float or array_like
+        ``T_eng``, N m (one value, or one per frequency).
+    targets : sequence of str
+        Outputs to quieten: ``x``..``rz``, ``F_<mount>_<axis>``, the base load
+        ``base_Fx``..``base_Mz``, or a named point's ``x_<point>``...
+    weights : dict or sequence of float, optional
+        ``w_k >= 0`` per target (default 1).  Targets in different units
+        (m, rad, N) are summed as given: choose the weights accordingly.
+    stroke_limit : float or dict, optional
+        ``X_max`` in m, for all actuators or per mount; the result is the
+        exact constrained optimum.
+    actuators : sequence of str, optional
+        The active mounts to use (default all).
+    method : {"modal", "direct", "state-space"}
+        The frequency-response method underneath.
+
+    Returns
+    -------
+    ActuatorDesign
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> design = pam.design_actuator(pam.example("park-singh-active"), [20.0], targets=["rx"])
+    >>> bool(design.reduction_db("rx")[0] > 100)   # one actuator cancels one target
+    True
+    >>> limited = pam.design_actuator(pam.example("park-singh-active"), [20.0], targets=["rx"],
+    ...                               stroke_limit=0.1e-3)
+    >>> round(float(limited.amplitude[0, 0]), 12), bool(limited.at_limit[0, 0])
+    (0.0001, True)
+    """
+    actuators = _actuators(system, actuators)
+    if isinstance(targets, str):
+        targets = [targets]
+    targets = tuple(targets)
+    if not targets:
+        raise ModelError("targets = (): choose at least one output to minimise")
+    available = system.output_names + BASE_LOAD_NAMES
+    unknown = [t for t in targets if t not in available]
+    if unknown:
+        raise ModelError(f"targets {unknown}: unknown outputs; choose from {list(available)}")
+    w = _weights(targets, weights)
+    limits = _limits(stroke_limit, actuators)
+    f = frequency_grid(f_hz)
+    T = _torque(torque, len(f))
+    f, outputs, H = _system_response(system, f, actuators, method)
+    rows = [outputs.index(t) for t in targets]
+    root = np.sqrt(w)
+    y0 = T[:, None] * H[:, rows, 0]                       # (n, targets)
+    A = root[None, :, None] * H[:, rows, 1:]              # (n, targets, actuators)
+    X, at_limit = _disk_least_squares(A, root * y0, limits)
+    passive = T[:, None] * H[:, :, 0]
+    residual = passive + np.einsum("noa,na->no", H[:, :, 1:], X)
+    return ActuatorDesign(system.name, f, actuators, X.T, at_limit.T, targets, w, limits, T,
+                          outputs, residual.T, passive.T, method)
+
+
+@dataclass(frozen=True)
+class PhaseMap:
+    """``|y|`` of one output over frequency x actuator phase, at a fixed amplitude.
+
+    Attributes
+    ----------
+    frequency_hz : ndarray, shape (n,)
+    phases_deg : ndarray, shape (p,)
+    magnitude : ndarray, shape (n, p)
+    optimum_phase_deg : ndarray, shape (n,)
+        The exact minimising phase at each frequency (not the grid's best);
+        `plot_phase_map` draws it on the map.
+    optimum_magnitude : ndarray, shape (n,)
+    passive_magnitude : ndarray, shape (n,)
+        ``|y|`` with the actuator off.
+    output, mount : str
+    amplitude : float
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> m = pam.phase_map(pam.example("park-singh-active"), [20.0], "m1", 1e-3)
+    >>> m.mount, m.magnitude.shape
+    ('m1', (1, 361))
+    """
+
+    frequency_hz: np.ndarray
+    phases_deg: np.ndarray
+    magnitude: np.ndarray
+    optimum_phase_deg: np.ndarray
+    optimum_magnitude: np.ndarray
+    passive_magnitude: np.ndarray
+    output: str
+    mount: str
+    amplitude: float
+
+
+def _phases(phases_deg):
+    if phases_deg is None:
+        return np.linspace(0.0, 360.0, 361)
+    phases = np.asarray(phases_deg, dtype=float)
+    if phases.ndim != 1 or phases.size == 0 or not np.all(np.isfinite(phases)):
+        raise ModelError(f"phases_deg = {phases_deg!r}: must be a non-empty 1-D array of "
+                         "finite angles (deg)")
+    return phases
+
+
+def phase_map(system, f_hz, mount: str, amplitude: float, output: str = "rx",
+              phases_deg=None, torque: float = 100.0, method: str = "modal") -> PhaseMap:
+    """``|y|`` of one output for a fixed actuator amplitude over frequency x phase.
+
+    The exact optimum phase of ``y = y_0 + X_A e^{j phi} h`` is
+    ``phi* = arg(-y_0 / h)``, traced by `plot_phase_map`.
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> m = pam.phase_map(pam.example("park-singh-active"), [10.0, 20.0], "m1", 1e-3)
+    >>> m.magnitude.shape
+    (2, 361)
+    >>> bool((m.optimum_magnitude <= m.magnitude.min(axis=1) + 1e-15).all())
+    True
+    """
+    actuators = _actuators(system, [mount])
+    amplitude = real_number("amplitude", amplitude, minimum=0.0)
+    torque = real_number("torque", torque)
+    if output not in system.output_names + BASE_LOAD_NAMES:
+        raise ModelError(f"output {output!r}: unknown; choose from "
+                         f"{list(system.output_names + BASE_LOAD_NAMES)}")
+    phases = _phases(phases_deg)
+    f, outputs, H = _system_response(system, f_hz, actuators, method)
+    k = outputs.index(output)
+    y0, h = torque * H[:, k, 0], H[:, k, 1]
+    magnitude = np.abs(y0[:, None] + amplitude * np.exp(1j * np.radians(phases))[None, :]
+                       * h[:, None])
+    with np.errstate(divide="ignore", invalid="ignore"):
+        best = np.where(h != 0, np.angle(-y0 / np.where(h != 0, h, 1.0)), 0.0)
+    optimum = np.abs(y0 + amplitude * np.exp(1j * best) * h)
+    return PhaseMap(f, phases, magnitude, np.mod(np.degrees(best), 360.0), optimum,
+                    np.abs(y0), output, actuators[0], amplitude)
+
+
+def phase_sweep(system, f_hz: float, mount: str, amplitude: float, output: str = "rx",
+                phases_deg=None, torque: float = 100.0, method: str = "modal") -> PhaseMap:
+    """`phase_map` at a single frequency: ``|y|`` against the actuator phase.
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> sweep = pam.phase_sweep(pam.example("park-singh-active"), 20.0, "m1", 1e-3)
+    >>> sweep.magnitude.shape
+    (1, 361)
+    """
+    if np.ndim(f_hz) != 0:
+        raise ModelError(f"f_hz = {f_hz!r}: a phase sweep is at one frequency; use phase_map "
+                         "for several")
+    return phase_map(system, [f_hz], mount, amplitude, output, phases_deg, torque, method)
+
+
+@dataclass(frozen=True)
+class OrderTracking:
+    """An actuator design along an engine run: rpm, the order and the design at its frequency.
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> run = pam.order_tracking(pam.example("park-singh-active"), [1200.0], cylinders=4)
+    >>> run.order, run.frequency_hz.tolist()
+    (2.0, [40.0])
+    """
+
+    rpm: np.ndarray
+    order: float
+    design: ActuatorDesign
+
+    @property
+    def frequency_hz(self) -> np.ndarray:
+        """The order's frequency at each rpm, ``order * rpm / 60``."""
+        return self.design.frequency_hz
+
+
+def order_tracking(system, rpm, cylinders: int = 4, strokes: int = 4, order=None,
+                   torque=100.0, targets=("rx",), weights=None, stroke_limit=None,
+                   actuators=None, method: str = "modal") -> OrderTracking:
+    """The optimal actuator command and residual against rpm for one engine order.
+
+    Parameters
+    ----------
+    rpm : array_like
+        Engine speeds, rev/min (> 0).
+    cylinders, strokes : int
+        Define the firing order (`engine_order`) unless ``order`` is given.
+    order : float, optional
+        The torque order to track (e.g. 1.5 for a three-cylinder four-stroke).
+    torque : float or array_like
+        Order amplitude, N m, or one per rpm.
+
+    Other parameters are those of `design_actuator`.
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> run = pam.order_tracking(pam.example("park-singh-active"), [600, 1500, 3000])
+    >>> run.frequency_hz.tolist()
+    [20.0, 50.0, 100.0]
+    """
+    order = engine_order(cylinders, strokes) if order is None else \
+        real_number("order", order, minimum=0.0, strict=True)
+    speeds = frequency_grid(rpm)
+    if np.any(speeds <= 0.0):
+        raise ModelError(f"rpm = {rpm!r}: engine speeds must be > 0")
+    design = design_actuator(system, order * speeds / 60.0, torque, targets, weights,
+                             stroke_limit, actuators, method)
+    return OrderTracking(speeds, order, design)

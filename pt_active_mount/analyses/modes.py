@@ -1,0 +1,469 @@
+"""Complex (Eqs. 31-32) and real eigensolutions, with kinetic-energy distributions."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import NamedTuple
+
+import numpy as np
+import scipy.linalg
+
+from ..validation import real_number
+from ..errors import ModelError
+from ..formulations.first_order import first_order_form
+from ..model.body import DOF_NAMES
+
+__all__ = ["Mode", "ModeSet", "ModalSolution", "solve_modes", "complex_modes", "real_modes",
+           "kinetic_energy_fractions", "DOMINANT_FRACTION"]
+
+#: A DOF is *dominant* in a mode when it holds at least this fraction of the kinetic energy.
+DOMINANT_FRACTION = 0.2
+
+# eigenvalues closer than this (relative) are treated as one repeated eigenvalue
+_REPEATED = 1e-9
+
+
+@dataclass(frozen=True)
+class Mode:
+    """One mode: a complex-conjugate eigenvalue pair (or one real eigenvalue).
+
+    Attributes
+    ----------
+    eigenvalue : complex
+        ``lambda`` with ``Im >= 0`` (1/s).
+    frequency_hz : float
+        ``|lambda| / 2 pi``.
+    damping_ratio : float
+        ``-Re(lambda) / |lambda|`` (a fraction; 0 for real modes).
+    kind : str
+        ``"body"`` or ``"mount"`` (see `complex_modes`).
+    kinetic_energy : ndarray, shape (6,)
+        Fractions of the body's kinetic energy in x, y, z, rx, ry, rz; sum 1.
+    dominant : tuple of str
+        DOFs holding at least `DOMINANT_FRACTION` of the energy, largest first.
+    shape : ndarray, shape (6,)
+        Right mode shape ``u`` (body coordinates), scaled so that its largest
+        component is 1.
+    left_shape : ndarray, shape (6,)
+        Adjoint (left) mode shape ``v``, scaled likewise.
+    body_participation : float
+        Share of the body states in the mode (participation factors; 1 for a
+        pure body mode, 0 for a pure mount mode).
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> mode = pam.complex_modes(pam.example("park-singh-passive"))[2]
+    >>> mode.kind, mode.dominant
+    ('body', ('z',))
+    """
+
+    eigenvalue: complex
+    frequency_hz: float
+    damping_ratio: float
+    kind: str
+    kinetic_energy: np.ndarray
+    dominant: tuple
+    shape: np.ndarray
+    left_shape: np.ndarray
+    body_participation: float
+
+    def as_dict(self) -> dict:
+        """The JSON form used by the command line."""
+        return {"frequency_hz": self.frequency_hz, "damping_ratio": self.damping_ratio,
+                "kind": self.kind, "dominant": list(self.dominant),
+                "kinetic_energy": dict(zip(DOF_NAMES, map(float, self.kinetic_energy)))}
+
+
+class ModeSet(tuple):
+    """A tuple of `Mode`, sorted by frequency, with the full eigensolution attached.
+
+    Attributes
+    ----------
+    method : str
+        ``"complex"`` or ``"real"``.
+    eigenvalues : ndarray
+        Every eigenvalue (both members of each pair), sorted like `right`.
+    right, left : ndarray
+        Right and left eigenvectors of the first-order form (columns),
+        bi-orthonormal: ``left.T @ A @ right == I`` (complex modes only).
+    stiffness : str
+        For real modes, which stiffness was used.
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> modes = pam.complex_modes(pam.example("park-singh-passive"))
+    >>> modes.method, modes.kinetic_energy.shape
+    ('complex', (6, 6))
+    """
+
+    def __new__(cls, modes, **attributes):
+        self = super().__new__(cls, modes)
+        for key, value in attributes.items():
+            setattr(self, key, value)
+        return self
+
+    @property
+    def frequencies_hz(self) -> np.ndarray:
+        """Natural frequencies, Hz."""
+        return np.array([m.frequency_hz for m in self])
+
+    @property
+    def damping_ratios(self) -> np.ndarray:
+        """Damping ratios (fractions)."""
+        return np.array([m.damping_ratio for m in self])
+
+    @property
+    def kinetic_energy(self) -> np.ndarray:
+        """Kinetic-energy distribution matrix: rows modes, columns x, y, z, rx, ry, rz."""
+        return np.array([m.kinetic_energy for m in self]).reshape(len(self), 6)
+
+    def table(self) -> str:
+        """A readable table: frequency, damping, kind, dominant DOFs, kinetic energy in %."""
+        header = (f"{'#':>2} {'f [Hz]':>9} {'zeta [%]':>9}  {'kind':<5} {'dominant':<12}"
+                  + "".join(f"{d:>7}" for d in DOF_NAMES))
+        lines = [header, "-" * len(header)]
+        for i, m in enumerate(self, 1):
+            lines.append(f"{i:>2} {m.frequency_hz:9.3f} {100 * m.damping_ratio:9.3f}  "
+                         f"{m.kind:<5} {','.join(m.dominant):<12}"
+                         + "".join(f"{round(100 * e, 1) + 0.0:7.1f}" for e in m.kinetic_energy))
+        return "\n".join(lines)
+
+
+def kinetic_energy_fractions(shape, mass_matrix) -> np.ndarray:
+    """Kinetic-energy fractions of (complex) mode shapes over the six DOFs.
+
+    ``e_i = Re(conj(u_i) (M u)_i) / (u^H M u)``, with the full mass matrix
+    (products of inertia included), so the fractions sum to 1.  With products
+    of inertia a small fraction can be negative.  Batched: ``shape`` (..., 6)
+    and ``mass_matrix`` (..., 6, 6) broadcast; a zero shape gives zeros.
+
+    Parameters
+    ----------
+    shape : array_like, shape (..., 6)
+        Mode shapes in body coordinates.
+    mass_matrix : array_like, shape (..., 6, 6)
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from pt_active_mount import kinetic_energy_fractions
+    >>> kinetic_energy_fractions([1, 0, 0, 0.5, 0, 0], np.diag([2, 2, 2, 8, 1, 1]))
+    array([0.5, 0. , 0. , 0.5, 0. , 0. ])
+    """
+    u = np.asarray(shape)
+    mass = np.asarray(mass_matrix, dtype=float)
+    parts = np.real(np.conj(u) * np.einsum("...ij,...j->...i", mass, u))
+    total = parts.sum(axis=-1, keepdims=True)
+    positive = total > 0.0
+    return np.where(positive, parts / np.where(positive, total, 1.0), 0.0)
+
+
+def _dominant(energy) -> tuple:
+    order = np.argsort(-energy, kind="stable")
+    chosen = [DOF_NAMES[i] for i in order if energy[i] >= DOMINANT_FRACTION]
+    return tuple(chosen) or (DOF_NAMES[order[0]],)
+
+
+def _scaled(vector):
+    k = np.argmax(np.abs(vector))
+    return vector / vector[k] if vector[k] != 0 else vector
+
+
+def _clusters(values):
+    """Index groups of (numerically) equal eigenvalues, the order of ``values`` kept."""
+    groups, used = [], np.zeros(len(values), bool)
+    for i, value in enumerate(values):
+        if used[i]:
+            continue
+        close = np.flatnonzero(~used & (np.abs(values - value) <= _REPEATED * max(abs(value), 1.0)))
+        used[close] = True
+        groups.append(close)
+    return groups
+
+
+def _purest_basis(values, right, left, A):
+    """Within each repeated eigenvalue, the eigenvector basis that is purest in the body coordinates.
+
+    For a repeated eigenvalue the eigenvectors are any basis of its
+    eigenspace; the basis is chosen so that each vector is as pure as
+    possible in the body coordinates (QR with column pivoting), and the left
+    vectors are solved from the cluster's Gram matrix so that ``V^T A U = I``
+    still holds, never by dividing by a near-zero diagonal.
+    """
+    right, left = right.copy(), left.copy()
+    for group in _clusters(values):
+        if len(group) < 2:
+            continue
+        U, V = right[:, group], left[:, group]
+        body = U[6:12]
+        if np.linalg.matrix_rank(body) == len(group):
+            _, _, pivots = scipy.linalg.qr(body.T, pivoting=True)
+            U = U @ np.linalg.inv(body[pivots[:len(group)]])
+        gram = V.T @ A @ U
+        if np.linalg.cond(gram) > 1e12:
+            raise ModelError(f"eigenvalue {values[group[0]]:.6g} is defective (repeated "
+                             "without a full set of eigenvectors); the modal expansion does "
+                             "not exist for this system")
+        right[:, group] = U
+        left[:, group] = V @ np.linalg.inv(gram).T
+    return right, left
+
+
+class ModalSolution(NamedTuple):
+    """The complex eigensolution of N first-order systems (Eqs. 31-32), as arrays.
+
+    Attributes
+    ----------
+    eigenvalues : ndarray, shape (N, n)
+        Every eigenvalue, sorted by modulus, then imaginary part.
+    right, left : ndarray, shape (N, n, n) or None
+        Right and left eigenvectors (columns), ``left^T A right = I``;
+        ``None`` when only the eigenvalues were asked for.
+    picked : ndarray of int, shape (N, W)
+        Index of each mode (one per conjugate pair or real eigenvalue) into
+        ``eigenvalues``, modes in order, padded where ``valid`` is False.
+    valid : ndarray of bool, shape (N, W)
+    is_body : ndarray of bool, shape (N, W)
+        The body modes: those with the largest body participation that
+        together hold the body's 12 eigenvalues.
+    participation : ndarray, shape (N, W)
+        Body participation of each mode (share of ``V_r^T A U_r = 1`` in the body rows).
+    shapes, left_shapes : ndarray, complex, shape (N, W, 6) or None
+        Body coordinates of the right and left vectors.
+    kinetic_energy : ndarray, shape (N, W, 6) or None
+        Kinetic-energy fractions (NaN where not valid).
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> form = pam.first_order_form(pam.example("park-singh-active"))
+    >>> solution = pam.solve_modes(form.A[None], form.B[None], form.A[None, :6, :6])
+    >>> solution.valid.shape, int(solution.is_body.sum())
+    ((1, 7), 6)
+    """
+
+    eigenvalues: np.ndarray
+    right: np.ndarray | None
+    left: np.ndarray | None
+    picked: np.ndarray
+    valid: np.ndarray
+    is_body: np.ndarray
+    participation: np.ndarray | None
+    shapes: np.ndarray | None
+    left_shapes: np.ndarray | None
+    kinetic_energy: np.ndarray | None
+
+    @property
+    def modal_eigenvalues(self) -> np.ndarray:
+        """One eigenvalue per mode (``Im >= 0``), shape (N, W), ``nan`` padded."""
+        values = np.take_along_axis(self.eigenvalues, self.picked, axis=1)
+        return np.where(self.valid, values, np.nan)
+
+    @property
+    def frequencies_hz(self) -> np.ndarray:
+        """Natural frequencies ``|lambda| / 2 pi``, Hz, shape (N, W), NaN padded."""
+        return np.abs(self.modal_eigenvalues) / (2 * np.pi)
+
+    @property
+    def damping_ratios(self) -> np.ndarray:
+        """``-Re(lambda) / |lambda|``, shape (N, W), NaN padded."""
+        lam = self.modal_eigenvalues
+        return -lam.real / np.maximum(np.abs(lam), 1e-300)
+
+
+def _modes_of(values):
+    """One entry per conjugate pair or real eigenvalue: (picked, valid, weights)."""
+    real = np.abs(values.imag) <= 1e-12 * np.maximum(np.abs(values), 1e-300)
+    keep = real | (values.imag > 0)
+    counts = keep.sum(axis=1)
+    width = int(counts.max())
+    # eigenvalues are sorted; keep their order, the kept ones first
+    picked = np.argsort(~keep, axis=1, kind="stable")[:, :width]
+    valid = np.arange(width)[None, :] < counts[:, None]
+    weights = np.where(np.take_along_axis(real, picked, axis=1), 1, 2) * valid
+    return picked, valid, weights
+
+
+def _body_modes(participation, valid, weights):
+    """The modes with the largest body participation holding 12 eigenvalues (the body's)."""
+    by_body = np.argsort(-np.where(valid, participation, -np.inf), axis=1, kind="stable")
+    ordered = np.take_along_axis(weights, by_body, axis=1)
+    before = np.cumsum(ordered, axis=1) - ordered
+    is_body_sorted = (before < 12) & np.take_along_axis(valid, by_body, axis=1)
+    is_body = np.zeros_like(is_body_sorted)
+    np.put_along_axis(is_body, by_body, is_body_sorted, axis=1)
+    return is_body
+
+
+def _repeated(values) -> np.ndarray:
+    """Variants with (numerically) repeated eigenvalues, shape (N,)."""
+    gaps = np.abs(values[:, :, None] - values[:, None, :])
+    size = np.maximum(np.abs(values), 1.0)
+    close = gaps <= _REPEATED * np.maximum(size[:, :, None], size[:, None, :])
+    return (close.sum(axis=(1, 2)) > values.shape[1])
+
+
+def solve_modes(A, B, mass, vectors: bool = True) -> ModalSolution:
+    """The complex eigensolution of ``lambda A U + B U = 0`` and its adjoint, for N systems at once.
+
+    The one implementation of Eqs. (31)-(32) and of the classification of the
+    modes: `complex_modes` is its single-system case and `sweep` calls it on
+    stacks of variants.  ``A`` is block diagonal and well conditioned, so the
+    standard problem for ``S = -A^-1 B`` is solved (LAPACK balances it: body
+    states in m, mount states in N); its left vectors follow from
+    ``W^T = U^-1`` as ``V = A^-T W``, so that ``V^T A U = I`` exactly.  Within
+    repeated eigenvalues the purest body basis is chosen.
+
+    Parameters
+    ----------
+    A, B : ndarray, shape (N, n, n)
+        The first-order matrices (`first_order_matrices`).
+    mass : ndarray, shape (N, 6, 6)
+        Body mass matrices, for the kinetic energies.
+    vectors : bool
+        ``False``: eigenvalues and the modes' frequencies and damping only
+        (no vectors, no kinds, no energies: the fastest path).
+
+    Returns
+    -------
+    ModalSolution
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> form = pam.first_order_form(pam.example("park-singh-passive"))
+    >>> solution = pam.solve_modes(form.A[None], form.B[None], form.A[None, :6, :6])
+    >>> solution.frequencies_hz.shape, int(solution.is_body.sum())
+    ((1, 6), 6)
+    """
+    A, B, mass = np.asarray(A), np.asarray(B), np.asarray(mass)
+    S = -np.linalg.solve(A, B)
+    if not vectors:
+        values = np.linalg.eigvals(S)
+        order = np.lexsort((values.imag, np.abs(values)), axis=-1)
+        values = np.take_along_axis(values, order, axis=1)
+        picked, valid, _ = _modes_of(values)
+        return ModalSolution(values, None, None, picked, valid, np.zeros_like(valid), None,
+                             None, None, None)
+    values, right = np.linalg.eig(S)
+    order = np.lexsort((values.imag, np.abs(values)), axis=-1)
+    values = np.take_along_axis(values, order, axis=1)
+    right = np.take_along_axis(right, order[:, None, :], axis=2)
+    condition = np.linalg.cond(right)
+    if np.any(~np.isfinite(condition) | (condition > 1e14)):
+        k = int(np.argmax(np.where(np.isfinite(condition), condition, np.inf)))
+        raise ModelError(f"the eigenvectors of variant {k} are (numerically) dependent "
+                         f"(condition number {condition[k]:.3g}): a defective eigenvalue, the "
+                         "modal expansion does not exist there")
+    left = np.linalg.solve(np.swapaxes(A, 1, 2), np.swapaxes(np.linalg.inv(right), 1, 2))
+    for k in np.flatnonzero(_repeated(values)):
+        right[k], left[k] = _purest_basis(values[k], right[k], left[k], A[k])
+    participation_all = np.real(np.einsum("nrk,nrk->nk", left[:, :12], (A @ right)[:, :12]))
+    picked, valid, weights = _modes_of(values)
+    participation = np.take_along_axis(participation_all, picked, axis=1)
+    is_body = _body_modes(participation, valid, weights)
+    columns = picked[:, None, :]
+    shapes = np.swapaxes(np.take_along_axis(right[:, 6:12], columns, axis=2), 1, 2)
+    left_shapes = np.swapaxes(np.take_along_axis(left[:, 6:12], columns, axis=2), 1, 2)
+    energy = kinetic_energy_fractions(shapes, mass[:, None])
+    energy = np.where(valid[:, :, None], energy, np.nan)
+    return ModalSolution(values, right, left, picked, valid, is_body & valid, participation,
+                         shapes, left_shapes, energy)
+
+
+def complex_modes(system) -> ModeSet:
+    """The complex eigensolution of the whole system (Eqs. 31 and 32), computed once per system.
+
+    Solves ``lambda A U + B U = 0`` and its adjoint ``lambda A^T V + B^T V = 0``
+    on `first_order_form`, bi-orthonormalises ``V^T A U = I``
+    and returns one `Mode` per complex-conjugate pair (or real eigenvalue),
+    sorted by natural frequency (`solve_modes` with N = 1).
+
+    Each mode's *body participation* is the part of ``V_r^T A U_r = 1`` carried
+    by the body rows (participation factors, independent of how the states
+    are scaled).  The body has 12 states, so the modes with the largest body
+    participation that together hold 12 eigenvalues are ``kind="body"``; the
+    others are the ``"mount"`` modes that the mounts' internal dynamics add.
+
+    Parameters
+    ----------
+    system : MountingSystem
+        With transfer-function elements only.
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> modes = pam.complex_modes(pam.example("park-singh-active"))
+    >>> len(modes), sorted({m.kind for m in modes})
+    (7, ['body', 'mount'])
+    >>> round(float(sum(modes[0].kinetic_energy)), 12)
+    1.0
+    """
+    return system.cached("complex_modes", _complex_modes)
+
+
+def _complex_modes(system) -> ModeSet:
+    form = first_order_form(system)
+    solution = solve_modes(form.A[None], form.B[None], system.mass_matrix()[None])
+    modes = []
+    for k in range(int(solution.valid[0].sum())):
+        i = solution.picked[0, k]
+        lam = complex(solution.eigenvalues[0, i])
+        energy = solution.kinetic_energy[0, k]
+        modes.append(Mode(lam, abs(lam) / (2 * np.pi), -lam.real / abs(lam),
+                          "body" if solution.is_body[0, k] else "mount", energy,
+                          _dominant(energy), _scaled(solution.shapes[0, k]),
+                          _scaled(solution.left_shapes[0, k]),
+                          float(solution.participation[0, k])))
+    values, right, left = solution.eigenvalues[0], solution.right[0], solution.left[0]
+    for array in (values, right, left):
+        array.setflags(write=False)  # shared by every caller of the cached modes
+    return ModeSet(modes, method="complex", eigenvalues=values, right=right, left=left,
+                   first_order_form=form, stiffness="spectrally varying K(s)")
+
+
+def real_modes(system, frequency_hz: float | None = None) -> ModeSet:
+    """The classical undamped real eigensolution, ``K phi = omega^2 M phi``.
+
+    Parameters
+    ----------
+    system : MountingSystem
+    frequency_hz : float, optional
+        ``None`` (default) uses the static stiffness ``K(0)`` of every element;
+        a frequency uses the storage stiffness ``Re K(j 2 pi f)`` at that
+        frequency.  Damping is ignored either way.
+
+    Returns
+    -------
+    ModeSet
+        Six body modes sorted by frequency; ``shape`` is mass-normalised
+        (``phi^T M phi = 1``, with any mount added mass in M).
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> modes = pam.real_modes(pam.example("park-singh-passive"))
+    >>> modes.stiffness
+    'static K(0)'
+    """
+    if frequency_hz is None:
+        stiffness, label = system.static_stiffness(), "static K(0)"
+    else:
+        frequency_hz = real_number("frequency_hz", frequency_hz, minimum=0.0)
+        stiffness = system.stiffness_matrix(2j * np.pi * frequency_hz).real
+        label = f"storage stiffness Re K(j w) at {frequency_hz:g} Hz"
+    mass = system.mass_matrix() + system.added_mass_matrix()
+    omega2, shapes = scipy.linalg.eigh(stiffness, mass)
+    if omega2[0] <= 0.0:
+        raise ModelError(f"real modes with the {label}: the stiffness is not positive "
+                         f"definite (smallest eigenvalue {omega2[0]:.3g})")
+    modes = []
+    for r in range(6):
+        energy = kinetic_energy_fractions(shapes[:, r], system.mass_matrix())
+        omega = np.sqrt(omega2[r])
+        modes.append(Mode(complex(0.0, omega), omega / (2 * np.pi), 0.0, "body", energy,
+                          _dominant(energy), shapes[:, r], shapes[:, r], 1.0))
+    return ModeSet(modes, method="real", eigenvalues=np.sqrt(omega2.astype(complex)) * 1j,
+                   right=shapes, left=shapes, stiffness=label)

@@ -1,0 +1,422 @@
+"""Frequency responses three ways, harmonic excitation, transmitted forces (Eqs. 1, 3, 33).
+
+- ``"direct"`` (Method I): at every frequency solve ``[-w^2 M + K(j w)] q = f``
+  with each element's complex dynamic stiffness; the only method that accepts
+  measured tables and structural damping.
+- ``"modal"`` (Method II): the modal expansion of Eq. (33) with the right and
+  left eigenvectors of the first-order form, ``p = U (j w I - Lambda)^-1 V^T g``.
+- ``"state-space"``: `control.frequency_response` on `MountingSystem.state_space`.
+
+All three are vectorised over frequency.  Frequencies are in Hz at the
+interface; ``omega = 2 pi f`` inside.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import control
+import numpy as np
+
+from ..validation import frequency_grid, identifier, real_number
+from ..errors import ModelError, ModelTypeError
+from ..formulations.statespace import state_space
+from ..model.assembly import Assembly
+from ..model.body import DOF_NAMES
+from ..model.mounts import AXES
+from ..model.system import EXTERNAL_INPUTS
+from .modes import complex_modes
+
+__all__ = ["frequency_response", "harmonic_response", "transmissibility", "HarmonicResponse",
+           "METHODS", "BASE_LOAD_NAMES", "input_loads", "direct_motions"]
+
+#: The frequency-response methods.
+METHODS = ("modal", "direct", "state-space")
+
+#: Names of the total load into the base: force (N) and moment about the CG (N m), global frame.
+BASE_LOAD_NAMES = ("base_Fx", "base_Fy", "base_Fz", "base_Mx", "base_My", "base_Mz")
+
+# frequencies per block of the modal evaluation (bounds the memory, not a per-point loop)
+_CHUNK = 8192
+
+
+def select_signals(kind: str, requested, available) -> list:
+    if requested is None:
+        return list(available)
+    if isinstance(requested, str):
+        requested = [requested]
+    requested = list(requested)
+    unknown = [name for name in requested if name not in available]
+    if unknown:
+        raise ModelError(f"{kind} {unknown}: unknown; this system has {kind} {list(available)}")
+    if not requested:
+        raise ModelError(f"{kind} = []: choose at least one")
+    return requested
+
+
+def input_loads(assembly: Assembly, s, inputs) -> np.ndarray:
+    """Generalised force on the body per unit of each input, for N variants: (N, f, 6, inputs).
+
+    ``T`` acts about the crank axis, ``Fx..Mz`` at the CG, and ``xa_<mount>``
+    through the active element as ``G_j^T K_TA(s)`` (Eqs. 4-5, 19).
+
+    Parameters
+    ----------
+    assembly : Assembly
+    s : ndarray, shape (f,)
+        Complex frequencies, 1/s.
+    inputs : sequence of str
+        Input names.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import pt_active_mount as pam
+    >>> loads = pam.input_loads(pam.example("park-singh-active").assembly(), np.array([1j]), ["T"])
+    >>> loads.shape, complex(loads[0, 0, 3, 0])
+    ((1, 1, 6, 1), (1+0j))
+    """
+    loads = np.zeros((assembly.count, len(s), 6, len(inputs)), dtype=complex)
+    for k, name in enumerate(inputs):
+        if name in EXTERNAL_INPUTS:
+            loads[:, :, :, k] = assembly.load_matrix[:, EXTERNAL_INPUTS.index(name)]
+    for slot in assembly.slots:
+        if slot.active and f"xa_{slot.mount}" in inputs:
+            loads[:, :, :, list(inputs).index(f"xa_{slot.mount}")] = \
+                slot.actuator_stiffness(s)[:, :, None] * slot.kinematics[:, None, :]
+    return loads
+
+
+def direct_motions(assembly: Assembly, s, loads) -> np.ndarray:
+    """Method I for N variants: ``q = [s^2 M + K(s)]^-1 f`` (Eq. 3), batched 6x6 solves.
+
+    Parameters
+    ----------
+    assembly : Assembly
+    s : ndarray, shape (f,)
+    loads : ndarray, shape (N, f, 6, m)
+        Generalised forces (`input_loads`).
+
+    Returns
+    -------
+    ndarray, shape (N, f, 6, m)
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import pt_active_mount as pam
+    >>> assembly = pam.example("park-singh-passive").assembly()
+    >>> s = np.array([0.0 + 0j])
+    >>> q = pam.direct_motions(assembly, s, pam.input_loads(assembly, s, ["Fz"]))
+    >>> static = np.linalg.solve(assembly.static_stiffness()[0], [0, 0, 1, 0, 0, 0])
+    >>> bool(np.allclose(q[0, 0, :, 0], static))
+    True
+    """
+    impedance = s[None, :, None, None] ** 2 * assembly.mass[:, None] + assembly.stiffness_matrix(s)
+    return np.linalg.solve(impedance, loads)
+
+
+def _direct(system, s, inputs, outputs):
+    """Method I: [s^2 M + K(s)] q = f at every s at once, then the element forces."""
+    assembly = system.assembly()
+    q = direct_motions(assembly, s, input_loads(assembly, s, inputs))[0]  # (f, 6, inputs)
+    rows = {d: q[:, i, :] for i, d in enumerate(DOF_NAMES)}
+    wanted = set(outputs)
+    for slot in assembly.slots:
+        name = f"F_{slot.label}"
+        if name not in wanted:
+            continue
+        # F_T = K_TP c + K_TA x_A with c = -G q (Eq. 5)
+        force = -slot.stiffness(s)[0][:, None] * np.einsum("k,fki->fi", slot.kinematics[0], q)
+        if slot.active and f"xa_{slot.mount}" in inputs:
+            force[:, list(inputs).index(f"xa_{slot.mount}")] += slot.actuator_stiffness(s)[0]
+        rows[name] = force
+    points = np.einsum("pk,fki->fpi", assembly.point_matrix, q)
+    for i, name in enumerate(system.point_output_names):
+        rows[name] = points[:, i, :]
+    return np.stack([rows[o] for o in outputs], axis=1)  # (nf, n_out, n_in)
+
+
+def _modal(system, s, inputs, outputs):
+    """Method II, Eq. (33): y = (C + s E) U (sI - Lambda)^-1 V^T g u + D u."""
+    modes = complex_modes(system)
+    form = modes.first_order_form
+    out_rows = [system.output_names.index(o) for o in outputs]
+    in_cols = [system.input_names.index(u) for u in inputs]
+    U, V, lam = modes.right, modes.left, modes.eigenvalues
+    projected = V.T @ form.input_matrix[:, in_cols]           # (n, n_in)
+    left = form.output_matrix[out_rows] @ U                    # (n_out, n)
+    left_rate = form.output_rate_matrix[out_rows] @ U
+    # residues R_r = left[:, r] x projected[r, :], as one (n, n_out * n_in) matrix
+    residues = np.einsum("or,ri->roi", left, projected).reshape(len(lam), -1)
+    residues_rate = np.einsum("or,ri->roi", left_rate, projected).reshape(len(lam), -1)
+    has_rate = bool(np.any(residues_rate))
+    result = np.empty((len(s), len(outputs) * len(inputs)), dtype=complex)
+    feedthrough = form.feedthrough[np.ix_(out_rows, in_cols)].ravel()
+    for start in range(0, len(s), _CHUNK):
+        block = s[start:start + _CHUNK]
+        weights = 1.0 / (block[:, None] - lam[None, :])        # (nf, n)
+        values = result[start:start + _CHUNK]
+        np.matmul(weights, residues, out=values)
+        if has_rate:
+            values += block[:, None] * (weights @ residues_rate)
+        if feedthrough.any():
+            values += feedthrough
+    return result.reshape(len(s), len(outputs), len(inputs))
+
+
+def _state_space(system, s, inputs, outputs):
+    ss = state_space(system)
+    omega = np.asarray(s.imag, dtype=float)
+    # python-control sorts the frequencies: evaluate on the sorted grid, give them back in order
+    distinct, back = np.unique(omega, return_inverse=True)
+    response = control.frequency_response(ss, distinct)
+    data = response.frdata  # (outputs, inputs, frequencies), never squeezed
+    rows = [ss.output_labels.index(o) for o in outputs]
+    cols = [ss.input_labels.index(u) for u in inputs]
+    return np.transpose(data[np.ix_(rows, cols)], (2, 0, 1))[np.ravel(back)]
+
+
+_IMPLEMENTATIONS = {"modal": _modal, "direct": _direct, "state-space": _state_space}
+
+
+def base_load(system, forces) -> np.ndarray:
+    """Load into the base from the element forces (axis 1 of ``forces``): ``-sum_j G_j^T F_j``."""
+    return -np.einsum("ek,fe...->fk...", system.element_kinematics(), forces)
+
+
+def evaluate_response(system, f_hz, inputs, outputs, method):
+    """(f, inputs, outputs, data[frequency, output, input]); the base load is derived from forces."""
+    if method not in METHODS:
+        raise ModelError(f"method = {method!r}: must be one of {METHODS}")
+    f = frequency_grid(f_hz)
+    inputs = select_signals("inputs", inputs, system.input_names)
+    if outputs is None:
+        outputs = list(system.output_names)
+    outputs = select_signals("outputs", outputs, system.output_names + BASE_LOAD_NAMES)
+    if method != "direct":
+        system.require_transfer_functions(f"method={method!r}")
+    needed = [o for o in outputs if o not in BASE_LOAD_NAMES]
+    wants_base = len(needed) < len(outputs)
+    if wants_base:
+        needed += [n for n in system.force_output_names if n not in needed]
+    data = _IMPLEMENTATIONS[method](system, 2j * np.pi * f, inputs, needed)
+    if wants_base:
+        rows = {name: data[:, i] for i, name in enumerate(needed)}
+        forces = data[:, [needed.index(n) for n in system.force_output_names]]
+        rows.update(zip(BASE_LOAD_NAMES, np.moveaxis(base_load(system, forces), 1, 0)))
+        data = np.stack([rows[o] for o in outputs], axis=1)
+    return f, inputs, outputs, data
+
+
+def frequency_response(system, f_hz, inputs=None, outputs=None,
+                       method: str = "modal") -> control.FrequencyResponseData:
+    """Frequency response of a mounting system, by any of three methods.
+
+    Parameters
+    ----------
+    system : MountingSystem
+    f_hz : array_like
+        Frequencies in Hz (finite, >= 0).
+    inputs, outputs : list of str, optional
+        Signal names (default all): inputs ``T``, ``Fx``..``Mz``, ``xa_<mount>``;
+        outputs ``x``..``rz``, ``F_<mount>_<axis>``, ``x_<point>``... (default),
+        and on request the load into the base, `BASE_LOAD_NAMES`.
+    method : {"modal", "direct", "state-space"}
+        Method II (modal expansion, Eq. 33), Method I (direct inversion with
+        the elements' K(j w), the only one that takes measured tables and
+        structural damping), or python-control's own evaluation.
+
+    Returns
+    -------
+    control.FrequencyResponseData
+        Shape (outputs, inputs, frequencies), with the signal names, so that
+        `control.bode_plot` and the rest of python-control work on it; its
+        ``omega`` is in rad/s.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import pt_active_mount as pam
+    >>> system = pam.example("park-singh-active")
+    >>> frd = pam.frequency_response(system, [5.0, 20.0], inputs=["T"], outputs=["rx"])
+    >>> frd.frdata.shape, frd.input_labels, frd.output_labels
+    ((1, 1, 2), ['T'], ['rx'])
+    >>> direct = pam.frequency_response(system, [5.0, 20.0], ["T"], ["rx"], method="direct")
+    >>> bool(np.allclose(frd.frdata, direct.frdata, rtol=1e-9))
+    True
+    """
+    f, inputs, outputs, data = evaluate_response(system, f_hz, inputs, outputs, method)
+    return control.FrequencyResponseData(np.transpose(data, (1, 2, 0)), 2 * np.pi * f,
+                                         inputs=inputs, outputs=outputs, name=system.name)
+
+
+def _actuator_commands(system, actuators) -> dict:
+    if actuators is None:
+        return {}
+    if not isinstance(actuators, dict):
+        raise ModelTypeError(f"actuators = {actuators!r}: must be a dict mount -> "
+                             "(amplitude_m, phase_deg)")
+    commands = {}
+    for mount, command in actuators.items():
+        identifier("actuator mount", mount)
+        if mount not in [m.name for m in system.mounts]:
+            raise ModelError(f"actuators[{mount!r}]: unknown mount; {system.name!r} has mounts "
+                             f"{[m.name for m in system.mounts]}")
+        if mount not in system.active_mounts:
+            raise ModelError(f"actuators[{mount!r}]: not an active mount of {system.name!r}; "
+                             f"active mounts are {list(system.active_mounts)}")
+        if isinstance(command, (str, bytes)) or np.ndim(command) != 1 or len(command) != 2:
+            raise ModelError(f"actuators[{mount!r}] = {command!r}: must be "
+                             "(amplitude_m, phase_deg)")
+        amplitude = real_number(f"actuators[{mount!r}] amplitude", command[0], minimum=0.0)
+        phase = real_number(f"actuators[{mount!r}] phase_deg", command[1])
+        commands[mount] = (amplitude, phase)
+    return commands
+
+
+@dataclass(frozen=True)
+class HarmonicResponse:
+    """Complex amplitudes of every output under a harmonic torque and actuator commands.
+
+    ``y(t) = Re(Y e^{j w t})`` for ``T(t) = T_eng e^{j w t}`` and
+    ``x_A(t) = X_A e^{j (w t + phi_A)}``; phases are relative to the torque.
+
+    Attributes
+    ----------
+    system_name : str
+    frequency_hz : ndarray
+    outputs : tuple of str
+    amplitudes : ndarray, complex, shape (outputs, frequencies)
+    torque : float
+        T_eng, N m.
+    actuators : dict
+        mount -> (amplitude m, phase deg).
+    method : str
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> response = pam.harmonic_response(pam.example("park-singh-active"), [10.0, 20.0])
+    >>> response.amplitudes.shape, response.outputs[3]
+    ((18, 2), 'rx')
+    """
+
+    system_name: str
+    frequency_hz: np.ndarray
+    outputs: tuple
+    amplitudes: np.ndarray
+    torque: float
+    actuators: dict
+    method: str
+
+    def __getitem__(self, output: str) -> np.ndarray:
+        """The complex amplitude of one output over frequency."""
+        if output not in self.outputs:
+            raise ModelError(f"output {output!r}: unknown; the outputs are {list(self.outputs)}")
+        return self.amplitudes[self.outputs.index(output)]
+
+    def magnitude(self, output: str) -> np.ndarray:
+        """``|Y|`` of one output."""
+        return np.abs(self[output])
+
+    def phase_deg(self, output: str) -> np.ndarray:
+        """Phase of one output relative to the torque, degrees in (-180, 180]."""
+        return np.degrees(np.angle(self[output]))
+
+    def base_load(self, system) -> np.ndarray:
+        """Total force (N) and moment about the CG (N m) into the base, global frame.
+
+        Each element pushes the base with ``-w F_T`` at its mount point, so the
+        load is ``-sum_j G_j^T F_T,j``; shape (6, frequencies), ordered as
+        `BASE_LOAD_NAMES`.
+        """
+        forces = np.array([self[name] for name in system.force_output_names])
+        return base_load(system, forces[None])[0]
+
+    def mount_forces(self, system, frame: str = "principal") -> dict:
+        """Transmitted force of every mount: mount -> (3, frequencies) complex, N.
+
+        ``frame="principal"``: along the mount's local x, y, z (compression
+        positive, as the outputs); ``"global"``: the force the mount exerts on
+        the body, ``Theta @ F_principal``, in global X, Y, Z.
+        """
+        if frame not in ("principal", "global"):
+            raise ModelError(f"frame = {frame!r}: must be 'principal' or 'global'")
+        result = {}
+        for mount in system.mounts:
+            local = np.zeros((3, len(self.frequency_hz)), dtype=complex)
+            for j, axis in enumerate(AXES):
+                name = f"F_{mount.name}_{axis}"
+                if name in self.outputs:
+                    local[j] = self[name]
+            result[mount.name] = local if frame == "principal" else mount.rotation @ local
+        return result
+
+    def as_dict(self) -> dict:
+        """The JSON form of the command line's ``frf --json``."""
+        return {"system": self.system_name, "method": self.method, "torque": self.torque,
+                "actuators": {m: {"amplitude": a, "phase_deg": p}
+                              for m, (a, p) in self.actuators.items()},
+                "frequency_hz": self.frequency_hz.tolist(),
+                "response": {name: {"real": values.real.tolist(), "imag": values.imag.tolist()}
+                             for name, values in zip(self.outputs, self.amplitudes)}}
+
+
+def harmonic_response(system, f_hz, torque: float = 100.0, actuators=None,
+                      method: str = "modal", outputs=None) -> HarmonicResponse:
+    """Response to ``T_eng e^{j w t}`` plus ``X_A e^{j (w t + phi_A)}`` at each active mount.
+
+    Parameters
+    ----------
+    system : MountingSystem
+    f_hz : array_like
+        Frequencies, Hz.
+    torque : float
+        ``T_eng``, N m (default 100 N m, as in the paper's Figs. 8-12).
+    actuators : dict, optional
+        ``{mount: (amplitude_m, phase_deg)}``; phases relative to the torque.
+    method : {"modal", "direct", "state-space"}
+    outputs : list of str, optional
+        Default: every output of the system; `BASE_LOAD_NAMES` may be added.
+
+    Returns
+    -------
+    HarmonicResponse
+        The complex amplitudes of every output, by superposition.
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> system = pam.example("park-singh-active")
+    >>> off = pam.harmonic_response(system, [20.0])
+    >>> on = pam.harmonic_response(system, [20.0], actuators={"m1": (1.5e-3, 180.0)})
+    >>> bool(on.magnitude("rx")[0] < off.magnitude("rx")[0])
+    True
+    """
+    torque = real_number("torque", torque)
+    commands = _actuator_commands(system, actuators)
+    inputs = ["T"] + [f"xa_{m}" for m in commands]
+    f, _, outputs, data = evaluate_response(system, f_hz, inputs, outputs, method)
+    amplitude = np.array([torque] + [a * np.exp(1j * np.radians(p))
+                                     for a, p in commands.values()])
+    return HarmonicResponse(system.name, f, tuple(outputs), (data @ amplitude).T, torque,
+                            commands, method)
+
+
+def transmissibility(system, f_hz, inputs=None, method: str = "modal") \
+        -> control.FrequencyResponseData:
+    """Load into the base per unit input: force and moment (`BASE_LOAD_NAMES`) over each input.
+
+    For a force input the force rows are the classical (dimensionless) force
+    transmissibility; for the torque ``T`` the moment rows are the torque
+    transmissibility and the force rows are in N per N m.
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> frd = pam.transmissibility(pam.example("park-singh-passive"), [0.0], inputs=["Fz"])
+    >>> round(float(abs(frd.frdata[2, 0, 0])), 9)   # static: the base carries the whole load
+    1.0
+    """
+    return frequency_response(system, f_hz, inputs, list(BASE_LOAD_NAMES), method)

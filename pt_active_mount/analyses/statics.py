@@ -1,0 +1,171 @@
+"""Static sag and mount loads under gravity, a mean engine torque and extra loads.
+
+Uses each element's static stiffness K(0); a measured table must carry a
+static rate (``static_stiffness``), its lowest point is not K(0).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..validation import real_number, real_vector
+from ..model.body import DOF_NAMES
+from ..errors import ModelError
+from ..model.mounts import AXES
+
+__all__ = ["static_analysis", "StaticResult", "STANDARD_GRAVITY"]
+
+#: Standard gravity, m/s^2.
+STANDARD_GRAVITY = 9.80665
+
+
+@dataclass(frozen=True)
+class StaticResult:
+    """The static equilibrium of the powertrain on its mounts.
+
+    Attributes
+    ----------
+    system_name : str
+    displacement : ndarray, shape (6,)
+        ``q = K(0)^-1 f``: CG translations (m) and rotations (rad).
+    load : ndarray, shape (6,)
+        The generalised static load ``f`` at the CG (N, N m).
+    elements : tuple of str
+        ``<mount>_<axis>`` of every element, the order of the per-element arrays.
+    deflection : ndarray
+        Compression of every element along its principal axis, m (``c = -G q``).
+    force : ndarray
+        Static force of every element, ``K(0) c`` (N, compression positive).
+    mount_forces : dict
+        mount -> force the mount exerts on the body, global X, Y, Z (N).
+    load_share : dict
+        mount -> the share of the total load along gravity that the mount
+        carries (the shares sum to 1); empty without gravity.
+    in_tension : tuple of str
+        Mounts whose compressive (local z) element is pulled (force < 0).
+    over_limit : tuple of str
+        Elements whose ``|deflection|`` exceeds the deflection limit.
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> result = pam.static_analysis(pam.example("park-singh-passive"))
+    >>> result.elements[:3]
+    ('m1_x', 'm1_y', 'm1_z')
+    """
+
+    system_name: str
+    displacement: np.ndarray
+    load: np.ndarray
+    elements: tuple
+    deflection: np.ndarray
+    force: np.ndarray
+    mount_forces: dict
+    load_share: dict
+    in_tension: tuple
+    over_limit: tuple
+
+    def table(self) -> str:
+        """A readable report: CG displacement, then every element's deflection and force."""
+        lines = ["CG displacement: " + ", ".join(
+            f"{d} = {v * (1e3 if i < 3 else 1.0):.4g} {'mm' if i < 3 else 'rad'}"
+            for i, (d, v) in enumerate(zip(DOF_NAMES, self.displacement)))]
+        lines.append(f"{'element':<10} {'deflection [mm]':>16} {'force [N]':>11}")
+        for name, c, F in zip(self.elements, self.deflection, self.force):
+            lines.append(f"{name:<10} {round(1e3 * c, 4) + 0.0:16.4f} {round(F, 2) + 0.0:11.2f}")
+        if self.load_share:
+            lines.append("load share along gravity: " + ", ".join(
+                f"{m} {100 * s:.1f} %" for m, s in self.load_share.items()))
+        lines.append("in tension: " + (", ".join(self.in_tension) or "none"))
+        lines.append("beyond the deflection limit: " + (", ".join(self.over_limit) or "none"))
+        return "\n".join(lines)
+
+    def as_dict(self) -> dict:
+        """The JSON form of ``pt-active-mount static --json``."""
+        return {"system": self.system_name,
+                "displacement": dict(zip(DOF_NAMES, map(float, self.displacement))),
+                "elements": {name: {"deflection": float(c), "force": float(F)}
+                             for name, c, F in zip(self.elements, self.deflection, self.force)},
+                "mount_forces": {m: list(map(float, v)) for m, v in self.mount_forces.items()},
+                "load_share": {m: float(v) for m, v in self.load_share.items()},
+                "in_tension": list(self.in_tension), "over_limit": list(self.over_limit)}
+
+
+def static_analysis(system, gravity=(0.0, 0.0, -STANDARD_GRAVITY), torque: float = 0.0,
+                    gear_ratio: float | None = None, force=(0.0, 0.0, 0.0),
+                    moment=(0.0, 0.0, 0.0), deflection_limit: float | None = None
+                    ) -> StaticResult:
+    """Static displacement and mount loads, ``K(0) q = f``.
+
+    Parameters
+    ----------
+    system : MountingSystem
+    gravity : sequence of 3 floats or None
+        Gravitational acceleration in the global frame, m/s^2 (default
+        9.80665 m/s^2 along -Z); ``None`` for no weight.
+    torque : float
+        Mean engine torque about the crank axis, N m (the same sign as the
+        input ``T``).
+    gear_ratio : float, optional
+        With a gear ratio ``i``, the powertrain carries the reaction of the
+        gearbox output torque, ``i * torque``, about the crank axis (a
+        longitudinal powertrain); without it, ``torque`` itself.
+    force, moment : sequence of 3 floats
+        Extra static force (N) and moment (N m) at the CG, global frame.
+    deflection_limit : float, optional
+        Flag elements whose deflection magnitude exceeds it (m).
+
+    Returns
+    -------
+    StaticResult
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> result = pam.static_analysis(pam.example("park-singh-passive"))
+    >>> round(float(1e3 * result.displacement[2]), 4)   # mm of sag: m g / (4 k_a)
+    -0.88
+    >>> round(sum(result.load_share.values()), 12)
+    1.0
+    """
+    load = np.zeros(6)
+    weight = None
+    if gravity is not None:
+        weight = system.body.mass * np.array(real_vector("gravity", gravity, 3))
+        load[:3] += weight
+    torque = real_number("torque", torque)
+    if gear_ratio is not None:
+        torque *= real_number("gear_ratio", gear_ratio, minimum=0.0, strict=True)
+    load[3:] += torque * np.array(system.crank_axis)
+    load[:3] += real_vector("force", force, 3)
+    load[3:] += real_vector("moment", moment, 3)
+    if deflection_limit is not None:
+        deflection_limit = real_number("deflection_limit", deflection_limit, minimum=0.0,
+                                       strict=True)
+    stiffness = system.static_stiffness()
+    q = np.linalg.solve(stiffness, load)
+    slots = system.element_slots()
+    assembly = system.assembly()
+    names = tuple(slot.label for slot in slots)
+    deflections = -system.element_kinematics() @ q  # compression c = -G q
+    forces = np.array([s.static_stiffness()[0] for s in assembly.slots]) * deflections
+    local = {m.name: np.zeros(3) for m in system.mounts}
+    for slot, force in zip(slots, forces):
+        local[slot.mount.name][AXES.index(slot.axis)] = force
+    mount_forces = {m.name: m.rotation @ local[m.name] for m in system.mounts}
+    tension = [slot.mount.name for slot, force in zip(slots, forces)
+               if slot.axis == "z" and force < 0.0]
+    over = [] if deflection_limit is None else [
+        label for label, c in zip(names, deflections) if abs(c) > deflection_limit]
+    share = {}
+    if weight is not None and np.any(weight):
+        up = -weight / np.linalg.norm(weight)
+        carried = {m: float(f @ up) for m, f in mount_forces.items()}
+        total = sum(carried.values())
+        if total == 0.0:
+            raise ModelError("gravity: the mounts carry no load along gravity")
+        share = {m: v / total for m, v in carried.items()}
+    return StaticResult(system.name, q, load, names, deflections, forces, mount_forces, share,
+                        tuple(tension), tuple(over))

@@ -1,0 +1,151 @@
+"""Time domain: engine torque pulsation, run-ups and start-up transients through the state space.
+
+Signals are sampled on a uniform time grid ``t`` (s).  The engine speed may
+vary (a run-up); the crank angle is ``theta(t) = 2 pi * integral(rpm / 60 dt)``
+and a torque order ``k`` contributes ``A_k cos(k theta + phi_k)``, so that at
+constant speed it is the harmonic ``Re(A_k e^{j phi_k} e^{j w t})`` of the
+frequency-domain functions with ``w = 2 pi k rpm / 60``.
+"""
+
+from __future__ import annotations
+
+import control
+import numpy as np
+
+from ..validation import real_number
+from ..formulations.statespace import state_space
+from .engine import crank_angle, engine_torque, profile, time_grid
+from ..errors import ModelError, ModelTypeError
+
+__all__ = ["harmonic_command", "simulate", "rpm_order_map"]
+
+
+def harmonic_command(t, rpm, order: float, amplitude: float, phase_deg: float,
+                     reference_phase_deg: float = 0.0) -> np.ndarray:
+    """An actuator displacement locked to a torque order: ``X cos(k theta + phi_k + phi_A)`` (m).
+
+    ``phase_deg`` is relative to the torque order, whose own phase is
+    ``reference_phase_deg``, as in `harmonic_response`.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from pt_active_mount import harmonic_command
+    >>> round(float(harmonic_command([0.0, 0.01], 600.0, 2.0, 1e-3, 180.0)[0]), 12)
+    -0.001
+    """
+    theta = crank_angle(t, rpm)
+    order = real_number("order", order, minimum=0.0, strict=True)
+    amplitude = real_number("amplitude", amplitude, minimum=0.0)
+    phase = np.radians(real_number("phase_deg", phase_deg)
+                       + real_number("reference_phase_deg", reference_phase_deg))
+    return amplitude * np.cos(order * theta + phase)
+
+
+def simulate(system, t, torque=None, actuators=None, loads=None, x0=None
+             ) -> control.TimeResponseData:
+    """Time response through `control.forced_response` on ``state_space(system)``.
+
+    Parameters
+    ----------
+    system : MountingSystem
+    t : array_like
+        Uniform time grid, s (inputs are linearly interpolated between points).
+    torque : array_like, optional
+        Engine torque ``T(t)``, N m (e.g. `engine_torque`); default zero.
+    actuators : dict, optional
+        ``{mount: x_A(t)}`` actuator displacements, m (e.g. `harmonic_command`).
+    loads : dict, optional
+        ``{"Fx": array, ..., "Mz": array}`` extra force and moment at the CG.
+    x0 : array_like, optional
+        Initial state (``state_space(system).state_labels``); default zero.
+
+    Returns
+    -------
+    control.TimeResponseData
+        With the system's input, output and state names; outputs include every
+        mount's transmitted force ``F_<mount>_<axis>``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import pt_active_mount as pam
+    >>> system = pam.example("park-singh-active")
+    >>> t = np.linspace(0.0, 1.0, 2001)
+    >>> response = pam.simulate(system, t, torque=pam.engine_torque(t, 1200.0, {2.0: (100.0, 0.0)}))
+    >>> response.outputs.shape, response.output_labels[3]
+    ((18, 2001), 'rx')
+    """
+    t = time_grid(t)
+    ss = state_space(system)
+    U = np.zeros((ss.ninputs, t.size))
+    if torque is not None:
+        U[0] = profile("torque", torque, t)
+    for mount, signal in (actuators or {}).items():
+        if mount not in system.active_mounts:
+            raise ModelError(f"actuators[{mount!r}]: not an active mount of {system.name!r}; "
+                             f"active mounts are {list(system.active_mounts)}")
+        U[ss.input_labels.index(f"xa_{mount}")] = profile(f"actuators[{mount!r}]", signal, t)
+    for name, signal in (loads or {}).items():
+        if name not in ("Fx", "Fy", "Fz", "Mx", "My", "Mz"):
+            raise ModelError(f"loads[{name!r}]: unknown; use Fx, Fy, Fz, Mx, My, Mz")
+        U[ss.input_labels.index(name)] = profile(f"loads[{name!r}]", signal, t)
+    if x0 is not None:
+        x0 = np.asarray(x0, dtype=float)
+        if x0.shape != (ss.nstates,) or not np.all(np.isfinite(x0)):
+            raise ModelError(f"x0: must be {ss.nstates} finite numbers (the states "
+                             f"{ss.state_labels})")
+    return control.forced_response(ss, T=t, U=U, X0=0.0 if x0 is None else x0)
+
+
+def rpm_order_map(response, rpm, output: str = "rx", window: float = 0.5, orders=None):
+    """Order content of one output during a run-up: ``|Y|`` over rpm x engine order.
+
+    A short-time Fourier transform (flat-top window of ``window`` s, half
+    overlap, so amplitudes are right to about 0.1 dB wherever the order falls
+    between frequency bins) of the output; each segment's frequencies are
+    divided by its mean speed ``rpm / 60`` to give orders.
+
+    Returns
+    -------
+    rpm_axis : ndarray, shape (segments,)
+    order_axis : ndarray, shape (orders,)
+    magnitude : ndarray, shape (segments, orders)
+        Amplitude of the output at each (rpm, order), in the output's unit.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import pt_active_mount as pam
+    >>> t = np.linspace(0.0, 2.0, 4001)
+    >>> rpm = pam.rpm_ramp(t, 1200.0, 1800.0)
+    >>> response = pam.simulate(pam.example("park-singh-passive"), t,
+    ...                         torque=pam.engine_torque(t, rpm, {2.0: (100.0, 0.0)}))
+    >>> rpm_axis, orders, magnitude = pam.rpm_order_map(response, rpm, "rx", window=0.5)
+    >>> magnitude.shape == (len(rpm_axis), len(orders))
+    True
+    """
+    from scipy.signal import stft
+
+    t = time_grid(response.time)
+    if output not in response.output_labels:
+        raise ModelError(f"output {output!r}: unknown; the outputs are {response.output_labels}")
+    speed = profile("rpm", rpm, t)
+    dt = t[1] - t[0]
+    window = real_number("window", window, minimum=0.0, strict=True)
+    segment = int(round(window / dt))
+    if segment < 8 or segment > t.size:
+        raise ModelError(f"window = {window:g} s: must hold between 8 samples and the whole "
+                         f"record ({t.size * dt:g} s)")
+    y = response.outputs[response.output_labels.index(output)]
+    f, times, Z = stft(y, fs=1.0 / dt, window="flattop", nperseg=segment,
+                       noverlap=segment // 2, boundary=None, padded=False)
+    amplitude = 2.0 * np.abs(Z)  # "spectrum" scaling: a sinusoid of amplitude A peaks at A / 2
+    centres = t[0] + times
+    segment_rpm = np.interp(centres, t, speed)
+    order_axis = np.linspace(0.0, 8.0, 161) if orders is None else np.asarray(orders, float)
+    magnitude = np.zeros((len(centres), len(order_axis)))
+    for k, r in enumerate(segment_rpm):  # one interpolation per segment (not per frequency)
+        if r > 0:
+            magnitude[k] = np.interp(order_axis * r / 60.0, f, amplitude[:, k], right=0.0)
+    return segment_rpm, order_axis, magnitude

@@ -1,0 +1,275 @@
+"""Mount element base classes: the dynamic stiffness K(s) = force / compression along one axis.
+
+Every element is an immutable, validated object whose ``tf`` is a SISO
+`control.TransferFunction` (input ``compression``, output ``force``).  Active
+elements also carry the actuator path ``actuator_tf`` = K_TA(s) from the
+actuator displacement ``x_A`` to the transmitted force, so that the force the
+element transmits to the base is ``F_T = K_TP(s) c + K_TA(s) x_A`` (Eqs. 4-5).
+
+Polynomials are given highest power first, as in `control.tf`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, fields
+from typing import ClassVar, NamedTuple
+
+import control
+import numpy as np
+import scipy.linalg
+
+from ..validation import real_number, real_vector
+from ..errors import ModelError, ModelTypeError
+
+__all__ = ["Element", "ActiveElement", "Realisation"]
+
+
+def _trim(poly) -> np.ndarray:
+    """Drop the exact leading zeros of a polynomial we built ourselves."""
+    poly = np.atleast_1d(np.asarray(poly, dtype=float))
+    nonzero = np.flatnonzero(poly)
+    return poly[nonzero[0]:] if nonzero.size else np.zeros(1)
+
+
+def check_polynomial(name: str, poly) -> tuple[float, ...]:
+    coefficients = real_vector(name, poly)
+    if coefficients[0] == 0.0 and len(coefficients) > 1:
+        raise ModelError(f"{name} = {list(coefficients)!r}: the leading coefficient is 0; "
+                         "give the polynomial without leading zeros (highest power first)")
+    if all(c == 0.0 for c in coefficients):
+        raise ModelError(f"{name} = {list(coefficients)!r}: must not be the zero polynomial")
+    return coefficients
+
+
+def check_transfer_function(label: str, numerator, denominator, *, passive: bool):
+    """Validate K(s) = numerator / denominator for use as a mount element path.
+
+    Rejected: non-finite coefficients, leading zeros, a zero numerator or
+    denominator, a denominator with a root in the closed right half plane
+    (a mount whose force grows without bound), a numerator and denominator that
+    share a root (it must be cancelled so that the model stays minimal), more
+    than two powers of s of excess in the numerator (only stiffness, damping
+    and mass terms exist), and for the passive path a negative static stiffness
+    or a negative mass-like term.
+    """
+    num = check_polynomial(f"{label} numerator", numerator)
+    den = check_polynomial(f"{label} denominator", denominator)
+    excess = len(num) - len(den)
+    limit = 2 if passive else 0
+    if excess > limit:
+        rule = ("at most 2 more powers of s in the numerator than in the denominator "
+                "(stiffness + damping s + mass s^2)" if passive else
+                "a proper transfer function (the state space cannot differentiate the "
+                "actuator input)")
+        raise ModelError(f"{label} = ({list(num)!r}) / ({list(den)!r}): must be {rule}")
+    poles = np.roots(den) if len(den) > 1 else np.zeros(0)
+    if np.any(poles.real >= 0.0):
+        raise ModelError(f"{label} denominator = {list(den)!r}: has roots {poles.tolist()} with "
+                         "real part >= 0; the denominator must be stable (all roots Re < 0)")
+    for pole in poles:
+        size = np.polyval(np.abs(num), abs(pole))
+        if abs(np.polyval(num, pole)) <= 1e-10 * size:
+            raise ModelError(f"{label} = ({list(num)!r}) / ({list(den)!r}): numerator and "
+                             f"denominator share the root s = {pole:.6g}; cancel it")
+    if passive:
+        static = num[-1] / den[-1]
+        if static < 0.0:
+            raise ModelError(f"{label}: static stiffness K(0) = {static:g} N/m must be >= 0")
+        if excess == 2 and num[0] / den[0] < 0.0:
+            raise ModelError(f"{label}: the mass-like s^2 term {num[0] / den[0]:g} kg must be >= 0")
+    return num, den
+
+
+class Realisation(NamedTuple):
+    """A minimal state-space form of one element, split as the system needs it.
+
+    The force is ``F = p0 c + p1 dc/dt + p2 d2c/dt2 + C xi + d_a x_A`` with
+    ``dxi/dt = A xi + B[:, 0] c + B[:, 1] x_A`` (the second column exists for
+    active elements only).  ``p0 + p1 s + p2 s^2`` is the polynomial part of
+    K_TP(s); the rest is strictly proper, so that `control.interconnect` can
+    take it.
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> pam.Rubber(280e3, 30.0).realisation().polynomial
+    (280000.0, 30.0, 0.0)
+    """
+
+    polynomial: tuple[float, float, float]
+    A: np.ndarray
+    B: np.ndarray
+    C: np.ndarray
+    d_a: float
+
+
+def _observable_form(remainders, den):
+    """Observable canonical form of strictly proper ``[r_k(s) / den(s)]``, shared denominator, scaled.
+
+    The canonical states have units of force times powers of frequency and
+    span many decades (a poorly conditioned model for frequency evaluation);
+    the state ``k`` is therefore scaled by ``kappa * omega_0**k`` with
+    ``omega_0`` the geometric mean of the pole magnitudes and ``kappa`` a
+    stiffness, so that the entries of A and B are of the order of
+    ``omega_0`` and the states are displacement-like.
+    """
+    den = np.asarray(den, dtype=float)
+    n = len(den) - 1
+    monic = den / den[0]
+    A = np.zeros((n, n))
+    B = np.zeros((n, len(remainders)))
+    C = np.zeros((1, n))
+    if not n:
+        return A, B, C
+    A[:, 0] = -monic[1:]
+    A[np.arange(n - 1), np.arange(1, n)] = 1.0
+    for k, r in enumerate(remainders):
+        r = np.asarray(r, dtype=float) / den[0]
+        B[n - len(r):, k] = r
+    C[0, 0] = 1.0
+    omega = abs(monic[-1]) ** (1.0 / n)
+    powers = omega ** np.arange(n)
+    kappa = np.abs(B / powers[:, None]).max() / omega if B.any() else 1.0
+    scale = kappa * powers
+    return A * scale[None, :] / scale[:, None], B / scale[:, None], C * scale[None, :]
+
+
+def _split(num, den):
+    """Polynomial part (p0, p1, p2) and strictly proper remainder of num / den."""
+    quotient, remainder = np.polydiv(np.asarray(num, float), np.asarray(den, float))
+    quotient = np.atleast_1d(quotient)
+    padded = np.zeros(3)
+    padded[3 - len(quotient):] = quotient
+    remainder = np.atleast_1d(remainder)
+    if len(den) == 1:
+        remainder = np.zeros(0)
+    return (float(padded[2]), float(padded[1]), float(padded[0])), remainder
+
+
+@dataclass(frozen=True)
+class Element:
+    """Base class of all mount elements (passive); subclasses fill `numerator` / `denominator`.
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> isinstance(pam.Rubber(1e5, 10.0), pam.Element)
+    True
+    """
+
+    kind: ClassVar[str] = ""
+    #: SI unit of each scalar parameter, used by system files; ``None`` marks a coefficient list.
+    units: ClassVar[dict] = {}
+
+    is_active: ClassVar[bool] = False
+    has_transfer_function: ClassVar[bool] = True
+
+    # ``numerator`` / ``denominator`` (and ``actuator_numerator`` /
+    # ``actuator_denominator`` for active elements) are set by each subclass's
+    # ``__post_init__``: the coefficients of K_TP(s) and K_TA(s), highest power first.
+
+    def _set_path(self, numerator, denominator):
+        num, den = check_transfer_function(f"{type(self).__name__} K(s)", _trim(numerator),
+                                            _trim(denominator), passive=True)
+        object.__setattr__(self, "numerator", num)
+        object.__setattr__(self, "denominator", den)
+
+    @property
+    def tf(self) -> control.TransferFunction:
+        """K(s) (K_TP(s) for an active element) as a named SISO `control.TransferFunction`."""
+        return control.tf(list(self.numerator), list(self.denominator), name=self.kind,
+                          inputs="compression", outputs="force")
+
+    @property
+    def static_stiffness(self) -> float:
+        """K(0) in N/m."""
+        return self.numerator[-1] / self.denominator[-1]
+
+    def dynamic_stiffness(self, s) -> np.ndarray:
+        """K(s) evaluated at the complex frequencies ``s`` (any shape), vectorised."""
+        s = np.asarray(s, dtype=complex)
+        return np.polyval(self.numerator, s) / np.polyval(self.denominator, s)
+
+    def parameters(self) -> dict:
+        """The constructor arguments, as saved in system files."""
+        return {f.name: getattr(self, f.name) for f in fields(self) if f.init}
+
+    def realisation(self) -> Realisation:
+        """K(s) split into its polynomial part and a minimal realisation of the rest.
+
+        Computed once per element (elements are immutable); the arrays are read-only.
+        """
+        cached = self.__dict__.get("_realisation")
+        if cached is None:
+            cached = self._realise()
+            for array in cached[1:4]:
+                array.setflags(write=False)
+            object.__setattr__(self, "_realisation", cached)
+        return cached
+
+    def _realise(self) -> Realisation:
+        polynomial, remainder = _split(self.numerator, self.denominator)
+        A, B, C = _observable_form([remainder], self.denominator)
+        return Realisation(polynomial, A, B, C, 0.0)
+
+
+@dataclass(frozen=True)
+class ActiveElement(Element):
+    """Base class of active elements: a passive path K_TP and an actuator path K_TA.
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> element = pam.ActiveHydraulicCoefficients((16.2, 103, 2590), (2.12e-7, 1.36e-6, 8.18e-4),
+    ...                                         A_r=4123e-6, A_A=1662e-6, k_r=127.4e3)
+    >>> isinstance(element, pam.ActiveElement), element.actuator_tf.input_labels
+    (True, ['x_A'])
+    """
+
+    is_active: ClassVar[bool] = True
+
+    def _set_actuator_path(self, numerator, denominator):
+        num, den = check_transfer_function(f"{type(self).__name__} K_TA(s)", _trim(numerator),
+                                            _trim(denominator), passive=False)
+        object.__setattr__(self, "actuator_numerator", num)
+        object.__setattr__(self, "actuator_denominator", den)
+
+    @property
+    def actuator_tf(self) -> control.TransferFunction:
+        """K_TA(s) = transmitted force / actuator displacement, a named `control.TransferFunction`."""
+        return control.tf(list(self.actuator_numerator), list(self.actuator_denominator),
+                          name=self.kind + "-actuator", inputs="x_A", outputs="force")
+
+    def actuator_stiffness(self, s) -> np.ndarray:
+        """K_TA(s) evaluated at the complex frequencies ``s``, vectorised."""
+        s = np.asarray(s, dtype=complex)
+        return np.polyval(self.actuator_numerator, s) / np.polyval(self.actuator_denominator, s)
+
+    def _realise(self) -> Realisation:
+        """Joint minimal realisation of [K_TP remainder, K_TA] (shared states when possible).
+
+        A hydraulic active mount has one set of internal states (the chamber
+        pressures) driven by both the compression and the actuator; realising
+        the two paths separately would duplicate them and add non-physical
+        poles, so the paths share states whenever their denominators are equal.
+        """
+        polynomial, remainder = _split(self.numerator, self.denominator)
+        (d_a, _, _), actuator_rem = _split(self.actuator_numerator, self.actuator_denominator)
+        den_p, den_a = np.asarray(self.denominator), np.asarray(self.actuator_denominator)
+        if len(den_p) == len(den_a) and np.allclose(den_p / den_p[0], den_a / den_a[0],
+                                                     rtol=1e-12, atol=0.0):
+            A, B, C = _observable_form([remainder, actuator_rem * den_p[0] / den_a[0]], den_p)
+            return Realisation(polynomial, A, B, C, d_a)
+        Ap, Bp, Cp = _observable_form([remainder], den_p)
+        Aa, Ba, Ca = _observable_form([actuator_rem], den_a)
+        A = scipy.linalg.block_diag(Ap, Aa)
+        B = np.vstack([np.hstack([Bp, np.zeros((len(Ap), 1))]),
+                       np.hstack([np.zeros((len(Aa), 1)), Ba])])
+        C = np.hstack([Cp, Ca])
+        if len(A) and np.linalg.matrix_rank(control.ctrb(A, B)) < len(A):
+            # the two denominators share some roots: remove the duplicated states
+            reduced = control.minreal(control.ss(A, B, C, np.zeros((1, 2))), verbose=False)
+            A, B, C = reduced.A, reduced.B, reduced.C
+        return Realisation(polynomial, A, B, C, d_a)
+
+

@@ -1,0 +1,150 @@
+"""The extended second-order system (paper Eq. 27) and its symmetric first-order form (Eq. 30).
+
+``M_e q_e'' + C_e q_e' + K_e q_e = f_e`` with ``q_e = [q, f_1, ..., f_n]``: the
+force of every element whose K_TP(s) has a non-constant denominator becomes a
+coordinate.  `extended_matrices_batch` builds it for N variants of an
+`Assembly`; `extended_matrices` is the single-system case.
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+import scipy.linalg
+
+from ..errors import ModelError
+from ..model.assembly import Assembly
+from ..model.body import DOF_NAMES
+
+__all__ = ["ExtendedMatrices", "extended_matrices", "extended_matrices_batch"]
+
+
+class ExtendedMatrices(NamedTuple):
+    """The extended second-order system of Eq. (27): ``M_e q_e'' + C_e q_e' + K_e q_e = f_e``.
+
+    ``q_e = [q, f_1, ..., f_n]`` where ``f_j`` is the force (N) of each element
+    whose K_TP(s) has a non-constant denominator (``coordinates`` names them
+    ``f_<mount>_<axis>``).
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> extended = pam.extended_matrices(pam.example("park-singh-active"))
+    >>> extended.M.shape, extended.coordinates[-1]
+    ((7, 7), 'f_m1_z')
+    """
+
+    M: np.ndarray
+    C: np.ndarray
+    K: np.ndarray
+    coordinates: tuple
+
+    def duncan_form(self) -> tuple[np.ndarray, np.ndarray]:
+        """The symmetric-structure first-order matrices of Eq. (30): ``A``, ``B``."""
+        n = len(self.M)
+        zero = np.zeros((n, n))
+        return np.block([[self.M, zero], [zero, -self.K]]), np.block([[self.C, self.K],
+                                                                      [self.K, zero]])
+
+    def eigenvalues(self) -> np.ndarray:
+        """Finite eigenvalues of ``lambda A U + B U = 0`` (Eq. 31) with the Duncan form, by modulus.
+
+        Before the QZ step the problem is balanced, which leaves the eigenvalues
+        unchanged: time is scaled by the body's stiffness-to-mass frequency, the
+        force coordinates by the body stiffness, and each element row by its
+        largest entry.
+        """
+        omega = np.sqrt(np.abs(np.diag(self.K)[:6]).max() / np.abs(np.diag(self.M)[:6]).max())
+        M, C, K = self.M * omega**2, self.C * omega, self.K.copy()
+        force_scale = np.abs(K[:6, :6]).max()
+        M[:, 6:] *= force_scale
+        C[:, 6:] *= force_scale
+        K[:, 6:] *= force_scale
+        rows = np.max(np.abs(np.stack([M[6:], C[6:], K[6:]])), axis=(0, 2))
+        for matrix in (M, C, K):
+            matrix[6:] /= rows[:, None]
+        A, B = ExtendedMatrices(M, C, K, self.coordinates).duncan_form()
+        values = scipy.linalg.eigvals(-B, A) * omega
+        finite = values[np.isfinite(values)]
+        # det(lambda^2 M_e + lambda C_e + K_e) has degree 12 + sum of the element
+        # denominator orders; a singular M_e (first-order denominators) adds infinite
+        # eigenvalues that can come out as huge finite numbers, so keep that many
+        orders = sum(2 if self.M[j, j] != 0.0 else 1 for j in range(6, len(self.M)))
+        return finite[np.argsort(np.abs(finite))][:12 + orders]
+
+
+def extended_matrices_batch(assembly: Assembly) -> tuple:
+    """``M_e, C_e, K_e`` of Eq. (27) for every variant, shapes (N, n, n), and the coordinate slots.
+
+    Parameters
+    ----------
+    assembly : Assembly
+        Every K_TP(s) at most second order over second order.
+
+    Returns
+    -------
+    M, C, K : ndarray
+    dynamic : list of SlotStack
+        The slots whose force is a coordinate, in order.
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> M, C, K, dynamic = pam.extended_matrices_batch(pam.example("park-singh-active").assembly())
+    >>> M.shape, [slot.label for slot in dynamic]
+    ((1, 7, 7), ['m1_z'])
+    """
+    for slot in assembly.slots:
+        if not slot.has_transfer_function:
+            raise ModelError(f"extended_matrices() needs transfer-function elements, but "
+                             f"{slot.label} is frequency-domain only")
+        num, den = slot.numerator.shape[1], slot.denominator.shape[1]
+        if num > 3 or den > 3:
+            raise ModelError(f"element {slot.label}: K_TP(s) has numerator order {num - 1} and "
+                             f"denominator order {den - 1}; the extended form of Eq. (27) needs "
+                             "at most 2 over 2 (use first_order_form() or state_space())")
+    dynamic = [slot for slot in assembly.slots if slot.denominator.shape[1] > 1]
+    count, n = assembly.count, 6 + len(dynamic)
+    M, C, K = np.zeros((count, n, n)), np.zeros((count, n, n)), np.zeros((count, n, n))
+    M[:, :6, :6] = assembly.mass
+    for slot in assembly.slots:
+        num = np.zeros((count, 3))
+        num[:, 3 - slot.numerator.shape[1]:] = slot.numerator
+        den = np.zeros((count, 3))
+        den[:, 3 - slot.denominator.shape[1]:] = slot.denominator
+        G = slot.kinematics
+        if slot not in dynamic:
+            outer = np.einsum("ni,nj->nij", G, G) / den[:, 2, None, None]
+            for matrix, k in ((M, 0), (C, 1), (K, 2)):
+                matrix[:, :6, :6] += num[:, k, None, None] * outer
+            continue
+        j = 6 + dynamic.index(slot)
+        # body: -G^T f_j; element: beta(s) f_j + alpha(s) G q = 0 since c = -G q
+        K[:, :6, j] = -G
+        for matrix, k in ((M, 0), (C, 1), (K, 2)):
+            matrix[:, j, :6] = num[:, k, None] * G
+            matrix[:, j, j] = den[:, k]
+    return M, C, K, dynamic
+
+
+def extended_matrices(system) -> ExtendedMatrices:
+    """The extended matrices ``M_e, C_e, K_e`` of Eq. (27) of a system.
+
+    Elements with a constant denominator go straight into ``M, C, K``; every
+    other element adds its force as a coordinate.  Requires every K_TP(s) to
+    be at most second order over second order (else use `first_order_form`).
+
+    Parameters
+    ----------
+    system : MountingSystem
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> pam.extended_matrices(pam.example("park-singh-passive")).M.shape
+    (6, 6)
+    """
+    system.require_transfer_functions("extended_matrices()")
+    M, C, K, dynamic = extended_matrices_batch(system.assembly())
+    return ExtendedMatrices(M[0], C[0], K[0], DOF_NAMES + tuple(f"f_{s.label}" for s in dynamic))

@@ -1,0 +1,174 @@
+"""The first-order form ``A p' + B p = g u`` (paper Eq. 28), for elements of any order.
+
+The state is ``p = [q', q, xi]``: body velocities, body coordinates and the
+internal states of the mount elements.  `first_order_matrices` builds it for
+N variants at once from an `Assembly`; `first_order_form` is the single-system
+case with the signal names.
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+
+from ..model.assembly import Assembly
+from ..model.body import DOF_NAMES
+from ..model.system import EXTERNAL_INPUTS
+
+__all__ = ["FirstOrderForm", "first_order_form", "first_order_matrices", "first_order_ports"]
+
+
+class FirstOrderForm(NamedTuple):
+    """``A dp/dt + B p = input_matrix @ u`` (Eq. 28), for every element order.
+
+    The state is ``p = [dq/dt, q, xi]``: body velocities, body coordinates
+    and the internal states of the mount elements (``state_names``); ``u`` is
+    ordered as `MountingSystem.input_names`.  The outputs of
+    `MountingSystem.output_names` are
+    ``y = output_matrix @ p + output_rate_matrix @ dp/dt + feedthrough @ u``
+    (the rate term carries the force of mass-like ``s^2`` element terms).
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> form = pam.first_order_form(pam.example("park-singh-active"))
+    >>> form.A.shape, form.state_names[:2]
+    ((14, 14), ('vx', 'vy'))
+    """
+
+    A: np.ndarray
+    B: np.ndarray
+    input_matrix: np.ndarray
+    state_names: tuple
+    output_matrix: np.ndarray
+    output_rate_matrix: np.ndarray
+    feedthrough: np.ndarray
+
+
+def _blocks(assembly: Assembly) -> list:
+    sizes = [slot.order for slot in assembly.slots]
+    starts = 12 + np.concatenate([[0], np.cumsum(sizes)[:-1]]).astype(int)
+    return [slice(int(a), int(a) + n) for a, n in zip(starts, sizes)]
+
+
+def first_order_matrices(assembly: Assembly) -> tuple[np.ndarray, np.ndarray]:
+    """``A`` and ``B`` of Eq. (28) for every variant of an assembly, shapes (N, n, n).
+
+    ``A = diag(M + M_added, I, I)``; ``B`` couples the body to the mount
+    states: the polynomial parts ``p0 + p1 s`` of the elements act on ``q``
+    directly, the strictly proper rests through their states ``xi``.
+
+    Parameters
+    ----------
+    assembly : Assembly
+        From `MountingSystem.assembly` or a sweep; transfer-function elements only.
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> A, B = pam.first_order_matrices(pam.example("park-singh-active").assembly())
+    >>> A.shape, B.shape
+    ((1, 14, 14), (1, 14, 14))
+    """
+    count = assembly.count
+    blocks = _blocks(assembly)
+    n = 12 + sum(slot.order for slot in assembly.slots)
+    stiffness, damping, added = assembly.polynomial_matrices()
+    A = np.zeros((count, n, n))
+    A[:, :6, :6] = assembly.mass + added
+    A[:, 6:, 6:] = np.eye(n - 6)
+    B = np.zeros((count, n, n))
+    B[:, :6, :6] = damping
+    B[:, :6, 6:12] = stiffness
+    B[:, 6:12, :6] = -np.eye(6)
+    for slot, block in zip(assembly.slots, blocks):
+        if not slot.order:
+            continue
+        # F_T = ... + C xi acts on the body as -G^T F_T; dxi/dt = A xi + B c with c = -G q
+        B[:, :6, block] = -np.einsum("ni,nj->nij", slot.kinematics, slot.C[:, 0, :])
+        B[:, block, 6:12] = np.einsum("ni,nj->nij", slot.B[:, :, 0], slot.kinematics)
+        B[:, block, block] = -slot.A
+    return A, B
+
+
+def first_order_ports(assembly: Assembly) -> tuple:
+    """Input and output matrices of Eq. (28) for every variant: ``g, C, E, D``.
+
+    Inputs are ``T, Fx..Mz, xa_<mount>`` (in `Assembly.actuators` order);
+    outputs are ``q``, the element forces and the named points, with
+    ``y = C p + E p' + D u``.
+
+    Parameters
+    ----------
+    assembly : Assembly
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> g, C, E, D = pam.first_order_ports(pam.example("park-singh-active").assembly())
+    >>> g.shape, C.shape
+    ((1, 14, 8), (1, 18, 14))
+    """
+    count = assembly.count
+    blocks = _blocks(assembly)
+    n = 12 + sum(slot.order for slot in assembly.slots)
+    n_in = len(EXTERNAL_INPUTS) + len(assembly.actuators)
+    n_slots = len(assembly.slots)
+    P = assembly.point_matrix
+    n_out = 6 + n_slots + len(P)
+    g = np.zeros((count, n, n_in))
+    g[:, :6, :len(EXTERNAL_INPUTS)] = assembly.load_matrix
+    C = np.zeros((count, n_out, n))
+    C[:, :6, 6:12] = np.eye(6)
+    C[:, 6 + n_slots:, 6:12] = P
+    E = np.zeros((count, n_out, n))
+    D = np.zeros((count, n_out, n_in))
+    for j, (slot, block) in enumerate(zip(assembly.slots, blocks)):
+        G, p = slot.kinematics, slot.polynomial
+        # F_T = p0 c + p1 c' + p2 c'' + C xi + d_a x_A with c = -G q
+        C[:, 6 + j, :6] = -p[:, 1, None] * G
+        C[:, 6 + j, 6:12] = -p[:, 0, None] * G
+        C[:, 6 + j, block] = slot.C[:, 0, :]
+        E[:, 6 + j, :6] = -p[:, 2, None] * G
+        if slot.active:
+            column = len(EXTERNAL_INPUTS) + assembly.actuators.index(slot.mount)
+            g[:, :6, column] = G * slot.d_a[:, None]
+            g[:, block, column] = slot.B[:, :, 1]
+            D[:, 6 + j, column] = slot.d_a
+    return g, C, E, D
+
+
+def first_order_form(system) -> FirstOrderForm:
+    """The first-order form ``A p' + B p = g`` (Eq. 28) of a system, with its state names.
+
+    ``A = diag(M + M_added, I, I)`` and ``p = [q', q, xi]`` with the element
+    states of `state_space`; ``g = input_matrix @ u``.  Computed once per
+    system; the arrays are read-only.
+
+    Parameters
+    ----------
+    system : MountingSystem
+        With transfer-function elements only.
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> form = pam.first_order_form(pam.example("park-singh-passive"))
+    >>> form.state_names[6:8], form.B.shape
+    (('x', 'y'), (12, 12))
+    """
+    def build(system):
+        system.require_transfer_functions("first_order_form()")
+        assembly = system.assembly()
+        A, B = first_order_matrices(assembly)
+        g, C, E, D = first_order_ports(assembly)
+        names = [f"v{d}" for d in DOF_NAMES] + list(DOF_NAMES)
+        for slot in assembly.slots:
+            names += [f"{slot.label}_xi{k}" for k in range(slot.order)]
+        arrays = [A[0], B[0], g[0], C[0], E[0], D[0]]
+        for array in arrays:
+            array.setflags(write=False)
+        A, B, g, C, E, D = arrays
+        return FirstOrderForm(A, B, g, tuple(names), C, E, D)
+    return system.cached("first_order_form", build)

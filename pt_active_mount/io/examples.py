@@ -1,0 +1,103 @@
+"""Built-in systems: the paper's focalized four-mount powertrain (Fig. 6) and its variants.
+
+Mounts ``m1``..``m4`` are the paper's locations #1..#4.  Mass 100.5 kg,
+inertia diag(1.65, 2.43, 2.54) kg m^2; rubber k_a = 280 N/mm, L_k = 2.5,
+c_a = 30 N s/m, L_c = 2.5; the active mount's coefficients as printed, with
+m_r = c_r = 0 (the paper's A_d is A_A).
+"""
+
+from __future__ import annotations
+
+from ..model.body import RigidBody
+from ..elements.analytic import Rubber
+from ..elements.hydraulic import ActiveHydraulicCoefficients, HydraulicCoefficients
+from ..errors import ModelError
+from ..model.mounts import Mount, rubber_mount
+from ..model.system import MountingSystem
+
+__all__ = ["example", "example_names"]
+
+_MM = 1e-3
+_K_A, _C_A, _L_K, _L_C = 280e3, 30.0, 2.5, 2.5
+_ALPHA = (16.2, 103.0, 2590.0)
+_BETA = (2.12e-7, 1.36e-6, 8.18e-4)
+_A_R, _A_A, _K_R = 4123e-6, 1662e-6, 127.4e3
+_XY = ((318, -198), (318, 198), (-318, -198), (-318, 198))
+
+
+def _body() -> RigidBody:
+    return RigidBody(100.5, [[1.65, 0.0, 0.0], [0.0, 2.43, 0.0], [0.0, 0.0, 2.54]])
+
+
+def _location(i: int, z_mm: float) -> tuple:
+    x, y = _XY[i]
+    return (x * _MM, y * _MM, z_mm * _MM)
+
+
+def _fluid_mount(name, location, active: bool, angles_deg=(0.0, 0.0, 0.0)) -> Mount:
+    """A hydraulic mount on local z with the paper's K_TP, rubber shear on x and y."""
+    shear = Rubber(_K_A / _L_K, _C_A / _L_C)
+    if active:
+        z = ActiveHydraulicCoefficients(_ALPHA, _BETA, A_r=_A_R, A_A=_A_A, k_r=_K_R)
+    else:
+        z = HydraulicCoefficients(_ALPHA, _BETA, A_r=_A_R, k_r=_K_R)
+    return Mount(name, location, x=shear, y=shear, z=z, angles_deg=angles_deg)
+
+
+def _rubber(i: int, z_mm: float) -> Mount:
+    return rubber_mount(f"m{i + 1}", _location(i, z_mm), _K_A, _C_A, _L_K, _L_C)
+
+
+def _passive():
+    return [_rubber(i, -94) for i in range(4)]
+
+
+def _active():
+    return [_fluid_mount("m1", _location(0, -94), True)] + [_rubber(i, -94) for i in (1, 2, 3)]
+
+
+def _decoupled(m1_z_mm=0.0, m1_angles=(0.0, 0.0, 0.0)):
+    return [_fluid_mount("m1", _location(0, m1_z_mm), True, m1_angles),
+            _fluid_mount("m2", _location(1, 0.0), False), _rubber(2, 0.0), _rubber(3, 0.0)]
+
+
+_EXAMPLES = {
+    "park-singh-passive": (_passive, "Focalized system (Park & Singh 2009, Fig. 6) on four "
+                           "rubber mounts at r_z = -94 mm."),
+    "park-singh-active": (_active, "Focalized system with the active hydraulic mount (Fig. 5) "
+                          "at #1 and rubber mounts at #2-#4, r_z = -94 mm."),
+    "park-singh-decoupled": (_decoupled, "TRA-decoupled layout (Fig. 11): all mounts at "
+                             "r_z = 0; active mount at #1, passive hydraulic with the same "
+                             "K_TP at #2, rubber at #3 and #4."),
+    "park-singh-coupled": (lambda: _decoupled(-68.0, (15.0, 0.0, 0.0)),
+                           "Coupled layout (Fig. 11): as decoupled, but mount #1 inclined "
+                           "15 deg about X and at r_z = -68 mm."),
+}
+
+
+def example_names() -> tuple:
+    """Names of the built-in systems.
+
+    Examples
+    --------
+    >>> from pt_active_mount import example_names
+    >>> example_names()[0]
+    'park-singh-passive'
+    """
+    return tuple(_EXAMPLES)
+
+
+def example(name: str) -> MountingSystem:
+    """A built-in `MountingSystem` by name (see `example_names`).
+
+    Examples
+    --------
+    >>> from pt_active_mount import example
+    >>> example("park-singh-active").active_mounts
+    ('m1',)
+    """
+    if name not in _EXAMPLES:
+        raise ModelError(f"example name = {name!r}: unknown; the built-ins are "
+                         f"{', '.join(_EXAMPLES)}")
+    build, description = _EXAMPLES[name]
+    return MountingSystem(_body(), build(), name=name, description=description)

@@ -1,0 +1,78 @@
+"""Unit handling at the edges (system files, command line), with pint.
+
+Inside the package every number is SI.  A system file may give a quantity as a
+plain number, taken as already in the SI unit of that key, or as a string with
+units such as ``"280 N/mm"`` or ``"318 mm"``; the string is parsed by pint and
+converted to SI.  Angles are the one exception: their unit is the degree.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+import numbers
+
+from ..errors import SystemFileError
+
+__all__ = ["to_si"]
+
+
+@functools.lru_cache(maxsize=1)
+def _registry():
+    import pint
+    return pint.UnitRegistry()
+
+
+def to_si(key: str, value, unit: str) -> float:
+    """Convert ``value`` (a number in ``unit`` or a string with units) to a float in ``unit``.
+
+    Parameters
+    ----------
+    key : str
+        Where the value comes from, for error messages (e.g. ``"mount m1: z.k"``).
+    value : float, int or str
+        A plain number (already in ``unit``) or a string like ``"280 N/mm"``.
+    unit : str
+        The unit the result is expressed in (SI, or ``"deg"`` for angles).
+
+    Raises
+    ------
+    SystemFileError
+        For anything that is not a finite number or a quantity with the
+        dimension of ``unit``.
+
+    Examples
+    --------
+    >>> from pt_active_mount.io.units import to_si
+    >>> to_si("k", "280 N/mm", "N/m")
+    280000.0
+    >>> to_si("location", 0.318, "m")
+    0.318
+    """
+    if isinstance(value, bool):
+        raise SystemFileError(f"{key} = {value!r}: must be a number or a string with units "
+                              f"of {unit}, not a boolean")
+    if isinstance(value, numbers.Real):
+        result = float(value)
+    elif isinstance(value, str):
+        import pint
+        registry = _registry()
+        try:
+            quantity = registry.Quantity(value)
+        except (pint.errors.PintError, ValueError, TypeError, AttributeError, SyntaxError) as error:
+            raise SystemFileError(f"{key} = {value!r}: cannot be read as a quantity ({error})") \
+                from None
+        if not isinstance(quantity, registry.Quantity) or quantity.unitless:
+            raise SystemFileError(f"{key} = {value!r}: has no unit; give a plain number in "
+                                  f"{unit} or a string with units of {unit}")
+        try:
+            result = float(quantity.to(unit).magnitude)
+        except pint.errors.DimensionalityError:
+            raise SystemFileError(f"{key} = {value!r}: has dimension {quantity.dimensionality}, "
+                                  f"expected that of {unit}") from None
+    else:
+        raise SystemFileError(f"{key} = {value!r}: must be a number or a string with units of "
+                              f"{unit}, not {type(value).__name__}")
+    if not math.isfinite(result):
+        raise SystemFileError(f"{key} = {value!r}: must be finite")
+    return result

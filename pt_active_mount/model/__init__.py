@@ -1,0 +1,15 @@
+"""The model: the rigid body, its mounts, their kinematics (Eqs. 16-22), the system and its arrays.
+
+body, kinematics, mounts, assembly (the system or many variants as arrays),
+system (MountingSystem), parameters (named parameters of a system)."""
+
+from .body import *  # noqa: F401,F403
+from .kinematics import *  # noqa: F401,F403
+from .mounts import *  # noqa: F401,F403
+from .assembly import *  # noqa: F401,F403
+from .system import *  # noqa: F401,F403
+from .parameters import *  # noqa: F401,F403
+
+from . import body, kinematics, mounts, assembly, system, parameters
+
+__all__ = (body.__all__ + kinematics.__all__ + mounts.__all__ + assembly.__all__ + system.__all__ + parameters.__all__)

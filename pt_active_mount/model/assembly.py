@@ -1,0 +1,283 @@
+"""The model as arrays: body mass and element slots of one system or of N design variants.
+
+An `Assembly` is what every formulation and analysis computes from.  It holds,
+for N variants at once (N = 1 for a `MountingSystem`), the body mass matrix,
+the kinematics ``G`` of every element slot (Eqs. 16-22) and each element's
+transfer-function data: K_TP(s) and K_TA(s) as polynomial coefficients and
+their minimal realisation split into a polynomial part ``p0 + p1 s + p2 s^2``
+and a strictly proper rest (`Element.realisation`).  The sweep builds an
+assembly of many variants; `MountingSystem.assembly` is the single case, so
+both go through the same formulas.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import ModelError
+
+__all__ = ["Assembly", "SlotStack", "polynomial_values"]
+
+
+def polynomial_values(coefficients: np.ndarray, s: np.ndarray) -> np.ndarray:
+    """Batched Horner evaluation: coefficients (n, d + 1) highest power first, s (f,) -> (n, f).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from pt_active_mount import polynomial_values
+    >>> polynomial_values(np.array([[1.0, 2.0], [0.0, 3.0]]), np.array([0.0, 1.0]))
+    array([[2.+0.j, 3.+0.j],
+           [3.+0.j, 3.+0.j]])
+    """
+    coefficients = np.asarray(coefficients)
+    result = np.zeros((coefficients.shape[0], np.size(s)), dtype=complex)
+    for k in range(coefficients.shape[1]):  # loop over the polynomial degree only
+        result = result * s[None, :] + coefficients[:, k, None]
+    return result
+
+
+def _padded(polynomials) -> np.ndarray:
+    width = max(len(p) for p in polynomials)
+    return np.array([np.concatenate([np.zeros(width - len(p)), p]) for p in polynomials])
+
+
+def _stacked(arrays, index) -> np.ndarray:
+    return np.stack([np.asarray(a) for a in arrays])[index]
+
+
+@dataclass(frozen=True, eq=False)
+class SlotStack:
+    """One element slot (a mount's axis) across N variants, as arrays.
+
+    Attributes
+    ----------
+    label : str
+        ``<mount>_<axis>``, as in the signal names.
+    mount, axis : str
+    active : bool
+        The element has an actuator path (input ``xa_<mount>``).
+    kinematics : ndarray, shape (N, 6)
+        Row ``G_j`` of the mount's kinematics for this axis (Eq. 22).
+    numerator, denominator : ndarray, shape (N, d) or None
+        K_TP(s), highest power first (leading zeros pad), ``None`` for a
+        frequency-domain element (measured table, structural damping).
+    actuator_numerator, actuator_denominator : ndarray or None
+        K_TA(s) of an active element.
+    polynomial : ndarray, shape (N, 3) or None
+        ``p0, p1, p2`` of the realisation.
+    A, B, C : ndarray or None
+        The strictly proper rest: shapes (N, n, n), (N, n, 1 or 2), (N, 1, n).
+    d_a : ndarray, shape (N,) or None
+        Feedthrough of the actuator path.
+    tables : tuple
+        Frequency-domain elements (distinct), with ``table_index`` (N,) and
+        ``table_factor`` (N,) choosing and scaling one per variant.
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> slot = pam.example("park-singh-active").assembly().slots[-1]
+    >>> slot.label, slot.active, slot.A.shape
+    ('m4_z', False, (1, 0, 0))
+    """
+
+    label: str
+    mount: str
+    axis: str
+    active: bool
+    kinematics: np.ndarray
+    numerator: np.ndarray | None = None
+    denominator: np.ndarray | None = None
+    actuator_numerator: np.ndarray | None = None
+    actuator_denominator: np.ndarray | None = None
+    polynomial: np.ndarray | None = None
+    A: np.ndarray | None = None
+    B: np.ndarray | None = None
+    C: np.ndarray | None = None
+    d_a: np.ndarray | None = None
+    tables: tuple = ()
+    table_index: np.ndarray | None = None
+    table_factor: np.ndarray | None = None
+
+    @classmethod
+    def from_elements(cls, label: str, mount: str, axis: str, kinematics, elements,
+                      index=None, factor=None) -> "SlotStack":
+        """A slot whose variant ``i`` holds ``elements[index[i]]`` scaled by ``factor[i]``.
+
+        ``factor`` scales the passive path K_TP (storage and loss together,
+        the polynomial part and the remainder's input), never the actuator path.
+        """
+        kinematics = np.asarray(kinematics, dtype=float).reshape(-1, 6)
+        n = len(kinematics)
+        index = np.zeros(n, int) if index is None else np.asarray(index)
+        factor = np.ones(n) if factor is None else np.asarray(factor, dtype=float)
+        kinds = {e.has_transfer_function for e in elements}
+        if kinds == {False}:
+            return cls(label, mount, axis, False, kinematics, tables=tuple(elements),
+                       table_index=index, table_factor=factor)
+        if len(kinds) != 1:
+            raise ModelError(f"element {label}: its variants mix transfer-function and "
+                             "frequency-domain elements")
+        active = {e.is_active for e in elements}
+        if len(active) != 1:
+            raise ModelError(f"element {label}: its variants mix active and passive elements")
+        realisations = [e.realisation() for e in elements]
+        if len({len(r.A) for r in realisations}) != 1:
+            raise ModelError(f"element {label}: its order changes across the variants; sweep "
+                             "within one element order")
+        B = _stacked([r.B for r in realisations], index) * 1.0
+        B[:, :, 0] *= factor[:, None]
+        is_active = active.pop()
+        actuator = {}
+        if is_active:
+            actuator = dict(
+                actuator_numerator=_padded([e.actuator_numerator for e in elements])[index],
+                actuator_denominator=_padded([e.actuator_denominator for e in elements])[index])
+        return cls(label, mount, axis, is_active, kinematics,
+                   numerator=_padded([e.numerator for e in elements])[index] * factor[:, None],
+                   denominator=_padded([e.denominator for e in elements])[index],
+                   polynomial=_stacked([r.polynomial for r in realisations], index)
+                   * factor[:, None],
+                   A=_stacked([r.A for r in realisations], index), B=B,
+                   C=_stacked([r.C for r in realisations], index),
+                   d_a=_stacked([r.d_a for r in realisations], index), **actuator)
+
+    @classmethod
+    def from_polynomials(cls, label: str, mount: str, axis: str, kinematics,
+                         numerator) -> "SlotStack":
+        """A slot whose K(s) is a polynomial of degree <= 2 per variant (no internal states).
+
+        ``numerator`` (N, 3) holds ``p2, p1, p0`` (highest first), e.g. the
+        coefficients of `Rubber.coefficients` for many ``k``, ``c`` at once.
+        """
+        kinematics = np.asarray(kinematics, dtype=float).reshape(-1, 6)
+        numerator = np.asarray(numerator, dtype=float).reshape(len(kinematics), 3)
+        n = len(kinematics)
+        return cls(label, mount, axis, False, kinematics, numerator=numerator,
+                   denominator=np.ones((n, 1)), polynomial=numerator[:, ::-1].copy(),
+                   A=np.zeros((n, 0, 0)), B=np.zeros((n, 0, 1)), C=np.zeros((n, 1, 0)),
+                   d_a=np.zeros(n))
+
+    @property
+    def has_transfer_function(self) -> bool:
+        """Whether the element has a rational K(s) (else it is a frequency-domain table)."""
+        return self.numerator is not None
+
+    @property
+    def order(self) -> int:
+        """Number of internal states of the element."""
+        return 0 if self.A is None else self.A.shape[1]
+
+    def stiffness(self, s) -> np.ndarray:
+        """K_TP(s) of every variant, shape (N, len(s))."""
+        s = np.atleast_1d(np.asarray(s, dtype=complex))
+        if self.has_transfer_function:
+            return polynomial_values(self.numerator, s) / polynomial_values(self.denominator, s)
+        values = np.stack([e.dynamic_stiffness(s) for e in self.tables])
+        return self.table_factor[:, None] * values[self.table_index]
+
+    def actuator_stiffness(self, s) -> np.ndarray:
+        """K_TA(s) of every variant, shape (N, len(s)) (zero for a passive element)."""
+        s = np.atleast_1d(np.asarray(s, dtype=complex))
+        if not self.active:
+            return np.zeros((len(self.kinematics), s.size), dtype=complex)
+        return (polynomial_values(self.actuator_numerator, s)
+                / polynomial_values(self.actuator_denominator, s))
+
+    def static_stiffness(self) -> np.ndarray:
+        """K(0) of every variant, shape (N,); a table must state its static rate."""
+        if self.has_transfer_function:
+            return self.numerator[:, -1] / self.denominator[:, -1]
+        statics = [e.static_stiffness for e in self.tables]
+        if any(v is None for v in statics):
+            raise ModelError(f"element {self.label} is a measured table without "
+                             "static_stiffness; its lowest point is not K(0), so give the "
+                             "static rate")
+        return self.table_factor * np.array(statics, dtype=float)[self.table_index]
+
+
+@dataclass(frozen=True, eq=False)
+class Assembly:
+    """Body mass and element slots of N variants: the arrays every formulation uses.
+
+    Attributes
+    ----------
+    mass : ndarray, shape (N, 6, 6)
+        Body mass matrices (without the mass-like ``s^2`` terms of the elements).
+    slots : tuple of SlotStack
+        The element slots, in mount then axis order (as `MountingSystem.element_slots`).
+    load_matrix : ndarray, shape (6, 7)
+        Generalised force per unit ``T, Fx, Fy, Fz, Mx, My, Mz`` (the torque
+        acts about the crank axis).
+    point_matrix : ndarray, shape (3 P, 6)
+        Displacement of the named body points per unit ``q`` (Eq. 16).
+    actuators : tuple of str
+        Mounts with an actuator, in input order (``xa_<mount>``).
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> assembly = pam.example("park-singh-passive").assembly()
+    >>> assembly.count, len(assembly.slots), assembly.kinematics.shape
+    (1, 12, (1, 12, 6))
+    """
+
+    mass: np.ndarray
+    slots: tuple
+    load_matrix: np.ndarray
+    point_matrix: np.ndarray
+    actuators: tuple
+
+    @property
+    def count(self) -> int:
+        """N, the number of variants."""
+        return len(self.mass)
+
+    @property
+    def kinematics(self) -> np.ndarray:
+        """``G`` of every slot, shape (N, slots, 6)."""
+        return np.stack([slot.kinematics for slot in self.slots], axis=1)
+
+    @property
+    def has_transfer_functions(self) -> bool:
+        """Every element has a rational K(s) (modes and state space exist)."""
+        return all(slot.has_transfer_function for slot in self.slots)
+
+    def weighted_sum(self, weights) -> np.ndarray:
+        """``sum_j w_j G_j^T G_j`` for weights (N, slots) or (N, slots, f) -> (N, [f,] 6, 6).
+
+        The one assembly of slot quantities into 6x6 matrices (Eq. 3).
+
+        Parameters
+        ----------
+        weights : ndarray
+            Per-slot weights, shape (N, slots) or (N, slots, f).
+        """
+        G = self.kinematics
+        if weights.ndim == 2:
+            return np.einsum("nsi,ns,nsj->nij", G, weights, G)
+        return np.einsum("nsi,nsf,nsj->nfij", G, weights, G)
+
+    def polynomial_matrices(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Stiffness, damping and mass matrices of the elements' polynomial parts, (N, 6, 6) each."""
+        p = np.stack([slot.polynomial for slot in self.slots], axis=1)  # (N, slots, 3)
+        return self.weighted_sum(p[..., 0]), self.weighted_sum(p[..., 1]), self.weighted_sum(p[..., 2])
+
+    def stiffness_values(self, s) -> np.ndarray:
+        """K_TP(s) of every slot, shape (N, slots, len(s))."""
+        return np.stack([slot.stiffness(s) for slot in self.slots], axis=1)
+
+    def stiffness_matrix(self, s) -> np.ndarray:
+        """``K(s) = sum_j G_j^T K_j(s) G_j`` (Eq. 3), shape (N, len(s), 6, 6)."""
+        return self.weighted_sum(self.stiffness_values(s))
+
+    def static_stiffness(self) -> np.ndarray:
+        """``K(0)``, shape (N, 6, 6)."""
+        return self.weighted_sum(np.stack([slot.static_stiffness() for slot in self.slots], axis=1))
+
+    def added_mass(self) -> np.ndarray:
+        """Mass added by the elements' ``s^2`` terms, shape (N, 6, 6)."""
+        return self.polynomial_matrices()[2]

@@ -1,0 +1,107 @@
+"""The rigid powertrain: mass and inertia tensor at the centre of gravity."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..validation import real_number
+from ..errors import ModelError, ModelTypeError
+
+__all__ = ["RigidBody", "DOF_NAMES"]
+
+#: Names of the six body coordinates, in the order of ``q``.
+DOF_NAMES = ("x", "y", "z", "rx", "ry", "rz")
+
+_CONVENTIONS = ("tensor", "integral")
+
+
+@dataclass(frozen=True)
+class RigidBody:
+    """A rigid body with mass (kg) and inertia tensor (kg m^2) about its centre of gravity.
+
+    Parameters
+    ----------
+    mass : float
+        Mass in kg, > 0.
+    inertia : array_like, shape (3, 3)
+        The inertia tensor ``J`` in the global frame, as it appears in the
+        rotational rows of the equations of motion (paper Eqs. 26d-f):
+        ``J = [[Ixx, Ixy, Ixz], [Ixy, Iyy, Iyz], [Ixz, Iyz, Izz]]`` with the
+        *tensor* products ``Ixy = -integral(x y dm)``.  It must be symmetric,
+        positive definite and its principal moments must satisfy the triangle
+        inequality.  Use `from_cad` to give CAD products of inertia explicitly.
+
+    Examples
+    --------
+    >>> from pt_active_mount import RigidBody
+    >>> body = RigidBody(100.5, [[1.65, 0, 0], [0, 2.43, 0], [0, 0, 2.54]])
+    >>> body.mass_matrix().diagonal()
+    array([100.5 , 100.5 , 100.5 ,   1.65,   2.43,   2.54])
+    """
+
+    mass: float
+    inertia: tuple
+
+    def __post_init__(self):
+        object.__setattr__(self, "mass", real_number("mass", self.mass, minimum=0.0, strict=True))
+        if isinstance(self.inertia, (str, bytes)) or np.shape(self.inertia) != (3, 3):
+            raise ModelTypeError(f"inertia = {self.inertia!r}: must be a 3x3 array (kg m^2)")
+        rows = tuple(tuple(real_number(f"inertia[{i}][{j}]", v) for j, v in enumerate(row))
+                     for i, row in enumerate(self.inertia))
+        tensor = np.array(rows)
+        scale = np.abs(tensor).max()
+        if not np.allclose(tensor, tensor.T, rtol=0.0, atol=1e-12 * scale):
+            raise ModelError(f"inertia = {rows!r}: must be symmetric (J[i][j] == J[j][i])")
+        principal = np.linalg.eigvalsh(tensor)
+        if principal[0] <= 0.0:
+            raise ModelError(f"inertia = {rows!r}: must be positive definite; principal moments "
+                             f"are {principal.tolist()} kg m^2")
+        if principal[0] + principal[1] < principal[2] * (1.0 - 1e-12):
+            raise ModelError(f"inertia = {rows!r}: principal moments {principal.tolist()} break the "
+                             "triangle inequality I1 + I2 >= I3 (no real mass distribution has them)")
+        object.__setattr__(self, "inertia", rows)
+
+    @classmethod
+    def from_cad(cls, mass: float, ixx: float, iyy: float, izz: float, ixy: float, ixz: float,
+                 iyz: float, *, products: str) -> "RigidBody":
+        """Build a body from the six numbers a CAD program reports, with their sign convention.
+
+        Parameters
+        ----------
+        mass : float
+            Mass in kg.
+        ixx, iyy, izz : float
+            Moments of inertia about the CG axes, kg m^2.
+        ixy, ixz, iyz : float
+            Products of inertia, kg m^2, in the convention named by ``products``.
+        products : {"tensor", "integral"}
+            ``"tensor"``: the numbers are the inertia-tensor entries,
+            ``Ixy = -integral(x y dm)`` (CATIA, NX, ADAMS).  ``"integral"``: the
+            numbers are the product integrals ``Pxy = +integral(x y dm)``
+            (SolidWorks "products of inertia"); they are negated into the tensor.
+
+        Examples
+        --------
+        >>> from pt_active_mount import RigidBody
+        >>> RigidBody.from_cad(10, 1, 2, 2.5, 0.1, 0, 0, products="integral").inertia[0]
+        (1.0, -0.1, 0.0)
+        """
+        if products not in _CONVENTIONS:
+            raise ModelError(f"products = {products!r}: must be one of {_CONVENTIONS}")
+        p = [real_number(n, v) for n, v in (("ixy", ixy), ("ixz", ixz), ("iyz", iyz))]
+        xy, xz, yz = p if products == "tensor" else (0.0 - v for v in p)
+        return cls(mass, [[ixx, xy, xz], [xy, iyy, yz], [xz, yz, izz]])
+
+    @property
+    def inertia_tensor(self) -> np.ndarray:
+        """The inertia tensor as a 3x3 array (a copy)."""
+        return np.array(self.inertia)
+
+    def mass_matrix(self) -> np.ndarray:
+        """The 6x6 mass matrix ``M = diag(m, m, m, J)`` for ``q = [x, y, z, rx, ry, rz]``."""
+        matrix = np.zeros((6, 6))
+        matrix[:3, :3] = self.mass * np.eye(3)
+        matrix[3:, 3:] = self.inertia
+        return matrix

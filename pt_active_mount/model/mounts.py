@@ -1,0 +1,131 @@
+"""Tri-axial mounts: a named location, an orientation and one element per principal axis."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..validation import identifier, real_number, real_vector
+from ..elements.base import Element
+from ..elements.analytic import Rubber, as_element
+from ..errors import ModelError
+from .kinematics import principal_kinematics, rotation_matrix
+
+__all__ = ["Mount", "rubber_mount", "AXES"]
+
+#: Names of a mount's principal axes, in the order of ``Mount.elements``.
+AXES = ("x", "y", "z")
+
+
+@dataclass(frozen=True)
+class Mount:
+    """A tri-axial mount between the powertrain and the rigid base.
+
+    Parameters
+    ----------
+    name : str
+        Letters, digits and ``_``; it appears in signal names (``xa_<name>``,
+        ``F_<name>_<axis>``).
+    location : sequence of 3 floats
+        Position of the elastic centre of the mount from the powertrain CG, in
+        the global frame, m.
+    x, y, z : Element, control.TransferFunction or None
+        The element along each principal (local) axis; ``None`` for no
+        stiffness along that axis.  At most one element may be active; its
+        transfer functions act along that axis.
+    angles_deg : sequence of 3 floats, optional
+        Orientation of the principal frame: rotations about global X, then Y,
+        then Z, in degrees (``Theta = Rz Ry Rx``).  Zero angles put the
+        principal axes along the global axes.
+
+    Examples
+    --------
+    >>> from pt_active_mount import Mount, Rubber
+    >>> shear = Rubber(112e3, 12.0)
+    >>> mount = Mount("m1", (0.318, -0.198, -0.094), x=shear, y=shear, z=Rubber(280e3, 30.0))
+    >>> mount.active_axis is None
+    True
+    """
+
+    name: str
+    location: tuple
+    x: Element | None = None
+    y: Element | None = None
+    z: Element | None = None
+    angles_deg: tuple = (0.0, 0.0, 0.0)
+
+    def __post_init__(self):
+        identifier("mount name", self.name)
+        object.__setattr__(self, "location", real_vector(f"mount {self.name}: location",
+                                                         self.location, 3))
+        object.__setattr__(self, "angles_deg", real_vector(f"mount {self.name}: angles_deg",
+                                                           self.angles_deg, 3))
+        for axis in AXES:
+            value = getattr(self, axis)
+            if value is not None:
+                object.__setattr__(self, axis, as_element(value, f"mount {self.name}: {axis}"))
+        if all(getattr(self, axis) is None for axis in AXES):
+            raise ModelError(f"mount {self.name}: x = y = z = None; a mount needs at least one "
+                             "element")
+        active = [axis for axis in AXES if getattr(self, axis) is not None
+                  and getattr(self, axis).is_active]
+        if len(active) > 1:
+            raise ModelError(f"mount {self.name}: active elements on axes {active}; a mount has "
+                             "at most one actuator (one input xa_<mount>)")
+
+    @property
+    def elements(self) -> tuple:
+        """The elements along local (x, y, z); ``None`` where there is none."""
+        return (self.x, self.y, self.z)
+
+    @property
+    def active_axis(self) -> str | None:
+        """The axis carrying the active element, or ``None`` for a passive mount."""
+        for axis, element in zip(AXES, self.elements):
+            if element is not None and element.is_active:
+                return axis
+        return None
+
+    @property
+    def rotation(self) -> np.ndarray:
+        """``Theta``: the principal axes (columns) in global coordinates."""
+        return rotation_matrix(self.angles_deg)
+
+    def kinematics(self) -> np.ndarray:
+        """``G`` (3x6): principal-axis displacement of the mount point for body motion q."""
+        return principal_kinematics(self.location, self.angles_deg)
+
+    def stiffness_matrix(self, s) -> np.ndarray:
+        """The mount's 6x6 contribution ``G^T diag(K_x, K_y, K_z)(s) G`` at frequencies ``s``.
+
+        Returns an array of shape ``np.shape(s) + (6, 6)`` (vectorised over ``s``).
+        """
+        s = np.asarray(s, dtype=complex)
+        G = self.kinematics()
+        diagonal = np.zeros(s.shape + (3,), dtype=complex)
+        for j, element in enumerate(self.elements):
+            if element is not None:
+                diagonal[..., j] = element.dynamic_stiffness(s)
+        return np.einsum("ji,...j,jk->...ik", G, diagonal, G)
+
+
+def rubber_mount(name: str, location, k_a: float, c_a: float, L_k: float = 2.5,
+                 L_c: float = 2.5, angles_deg=(0.0, 0.0, 0.0)) -> Mount:
+    """The paper's tri-axial rubber mount (Fig. 6).
+
+    Compressive stiffness ``k_a`` and damping ``c_a`` on local z, shear
+    ``k_b = k_a / L_k`` and ``c_b = c_a / L_c`` on local x and y.
+
+    Examples
+    --------
+    >>> from pt_active_mount import rubber_mount
+    >>> rubber_mount("m3", (-0.318, -0.198, -0.094), k_a=280e3, c_a=30.0).x
+    Rubber(k=112000.0, c=12.0)
+    """
+    k_a = real_number("k_a", k_a, minimum=0.0, strict=True)
+    c_a = real_number("c_a", c_a, minimum=0.0)
+    L_k = real_number("L_k", L_k, minimum=0.0, strict=True)
+    L_c = real_number("L_c", L_c, minimum=0.0, strict=True)
+    shear = Rubber(k_a / L_k, c_a / L_c)
+    return Mount(name, location, x=shear, y=shear, z=Rubber(k_a, c_a), angles_deg=angles_deg)

@@ -1,0 +1,398 @@
+"""The model: a rigid powertrain on tri-axial mounts, its element slots, names and matrices.
+
+`MountingSystem` describes the physical system and nothing else: the body, the
+mounts, the crank axis and named points, the element slots (one per mount
+axis that carries an element), the signal names, and the matrices that follow
+directly from them (mass, K(s), K(0), the load and point matrices).  The
+first-order and extended forms (`pt_active_mount.formulations`) and every
+analysis are functions of a system; they compute from `MountingSystem.assembly`,
+the same arrays the batched sweeps use.
+"""
+
+from __future__ import annotations
+
+from typing import Any, Callable, NamedTuple
+
+import numpy as np
+
+from ..validation import identifier, real_vector
+from ..errors import ModelError, ModelTypeError
+from .assembly import Assembly, SlotStack
+from .body import DOF_NAMES, RigidBody
+from .kinematics import point_displacement_matrix
+from .mounts import AXES, Mount
+
+__all__ = ["MountingSystem", "ElementSlot", "EXTERNAL_INPUTS"]
+
+#: Inputs every system has: the engine torque about the crank axis, then the
+#: force and moment at the CG in the global frame.
+EXTERNAL_INPUTS = ("T", "Fx", "Fy", "Fz", "Mx", "My", "Mz")
+
+
+class ElementSlot(NamedTuple):
+    """One element of a system: a mount's principal axis that carries an element.
+
+    Attributes
+    ----------
+    mount : Mount
+    axis : str
+        ``"x"``, ``"y"`` or ``"z"`` (the mount's local axes).
+    element : Element or FrequencyDomainElement
+    kinematics : ndarray, shape (6,)
+        Displacement of the mount point along this axis per unit body motion
+        ``q`` (row of Eq. 22); ``compression = -kinematics @ q``.
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> slot = pam.example("park-singh-active").element_slots()[2]
+    >>> slot.label, slot.element.is_active
+    ('m1_z', True)
+    """
+
+    mount: Mount
+    axis: str
+    element: Any
+    kinematics: np.ndarray
+
+    @property
+    def label(self) -> str:
+        """``<mount>_<axis>``: the element's name in signals (``F_m1_z``) and parameters (``m1_z.k``)."""
+        return f"{self.mount.name}_{self.axis}"
+
+
+class MountingSystem:
+    """A 6-DOF rigid powertrain on tri-axial passive and active mounts.
+
+    Parameters
+    ----------
+    body : RigidBody
+        Mass and inertia at the CG.
+    mounts : sequence of Mount
+        The mounts, with unique names.
+    crank_axis : sequence of 3 floats, optional
+        Unit vector of the crankshaft in the global frame (default +X); the
+        input ``T`` is the engine torque about it.
+    points : dict, optional
+        Named body points, ``{name: (x, y, z)}`` from the CG in m, whose
+        displacements (Eq. 16) become outputs ``x_<name>``, ``y_<name>``,
+        ``z_<name>`` (global frame).
+    name : str, optional
+        A label used in reports.
+    description : str, optional
+        Free text.
+
+    Notes
+    -----
+    The model is immutable.  Its formulations and analyses are functions of it
+    (`state_space`, `first_order_form`, `complex_modes`, `frequency_response`, ...);
+    the expensive ones are computed once per system (`cached`).
+
+    Signals of `state_space` (see ``docs/conventions.md``):
+
+    - inputs ``T`` (N m), ``Fx Fy Fz`` (N), ``Mx My Mz`` (N m), then
+      ``xa_<mount>`` (m) for each active mount, in mount order;
+    - outputs ``x y z`` (m), ``rx ry rz`` (rad), then ``F_<mount>_<axis>`` (N)
+      for every element: the force the mount transmits to the base along that
+      principal axis, ``F_T = K_TP(s) c + K_TA(s) x_A``, positive in
+      compression; then ``x_<point> y_<point> z_<point>`` (m) for each point.
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> system = pam.example("park-singh-passive")
+    >>> pam.state_space(system).nstates
+    12
+    >>> system.input_names[:2], system.output_names[6]
+    (('T', 'Fx'), 'F_m1_x')
+    """
+
+    def __init__(self, body: RigidBody, mounts, *, crank_axis=(1.0, 0.0, 0.0),
+                 points=None, name: str = "system", description: str = ""):
+        if not isinstance(body, RigidBody):
+            raise ModelTypeError(f"body = {body!r}: must be a RigidBody")
+        if isinstance(mounts, Mount) or not hasattr(mounts, "__iter__"):
+            raise ModelTypeError(f"mounts = {mounts!r}: must be a sequence of Mount")
+        mounts = tuple(mounts)
+        for i, mount in enumerate(mounts):
+            if not isinstance(mount, Mount):
+                raise ModelTypeError(f"mounts[{i}] = {mount!r}: must be a Mount")
+        if not mounts:
+            raise ModelError("mounts = (): a system needs at least one mount")
+        names = [m.name for m in mounts]
+        duplicated = sorted({n for n in names if names.count(n) > 1})
+        if duplicated:
+            raise ModelError(f"mount names {duplicated}: must be unique")
+        axis = real_vector("crank_axis", crank_axis, 3)
+        if abs(np.linalg.norm(axis) - 1.0) > 1e-9:
+            raise ModelError(f"crank_axis = {axis!r}: must be a unit vector "
+                             f"(its norm is {np.linalg.norm(axis):.12g})")
+        if not isinstance(name, str) or not name:
+            raise ModelTypeError(f"name = {name!r}: must be a non-empty string")
+        if not isinstance(description, str):
+            raise ModelTypeError(f"description = {description!r}: must be a string")
+        self._body = body
+        self._mounts = mounts
+        self._crank_axis = tuple(float(v) for v in axis)
+        self._points = self._check_points(points)
+        self._name = name
+        self._description = description
+        self._cache = {}
+        self._check_restrained()
+
+    @staticmethod
+    def _check_points(points) -> tuple:
+        if points is None:
+            return ()
+        if not isinstance(points, dict):
+            raise ModelTypeError(f"points = {points!r}: must be a dict of name -> location (m)")
+        checked = []
+        for point_name, location in points.items():
+            identifier("point name", point_name)
+            checked.append((point_name, real_vector(f"points[{point_name!r}]", location, 3)))
+        return tuple(checked)
+
+    def _check_restrained(self):
+        # static K(0) for transfer-function elements, a representative storage
+        # stiffness for measured tables (only the rank matters here)
+        weights = np.array([[s.element.static_stiffness if s.element.has_transfer_function
+                             else s.element.reference_stiffness for s in self.element_slots()]])
+        stiffness = self.assembly().weighted_sum(weights)[0]
+        values, vectors = np.linalg.eigh(stiffness)
+        if values[0] <= 1e-12 * max(values[-1], 0.0) or values[-1] <= 0.0:
+            motion = vectors[:, 0]
+            dofs = [DOF_NAMES[i] for i in np.argsort(-np.abs(motion)) if abs(motion[i]) > 0.1]
+            raise ModelError(f"mounts of system {self._name!r}: the static stiffness matrix is "
+                             f"singular (smallest eigenvalue {values[0]:.3g}); the mounts do not "
+                             f"restrain the body in the direction mostly along {dofs}")
+
+    # -- description -----------------------------------------------------------------
+    body = property(lambda self: self._body, doc="The `RigidBody`.")
+    mounts = property(lambda self: self._mounts, doc="The mounts, a tuple of `Mount`.")
+    crank_axis = property(lambda self: self._crank_axis, doc="Unit vector of the crank axis.")
+    name = property(lambda self: self._name, doc="The system's label.")
+    description = property(lambda self: self._description, doc="Free-text description.")
+
+    @property
+    def points(self) -> dict:
+        """Named body points (name -> location from the CG, m) whose displacement is an output."""
+        return dict(self._points)
+
+    def __eq__(self, other):
+        if not isinstance(other, MountingSystem):
+            return NotImplemented
+        return (self._name, self._description, self._body, self._mounts, self._crank_axis,
+                self._points) == (other._name, other._description, other._body, other._mounts,
+                                  other._crank_axis, other._points)
+
+    def __getstate__(self):
+        # pickle only the model (for process pools); caches are rebuilt on demand
+        return {k: v for k, v in self.__dict__.items() if k in
+                ("_body", "_mounts", "_crank_axis", "_points", "_name", "_description")}
+
+    def __setstate__(self, state):
+        self.__dict__.update(state)
+        self._cache = {}
+
+    def __hash__(self):
+        return hash((self._name, self._body, self._mounts, self._crank_axis))
+
+    def __repr__(self):
+        return (f"MountingSystem(name={self._name!r}, mounts={[m.name for m in self._mounts]}, "
+                f"active={list(self.active_mounts)})")
+
+    def replace(self, **changes) -> "MountingSystem":
+        """A copy with some of ``body``, ``mounts``, ``crank_axis``, ``name``, ``description`` changed."""
+        arguments = dict(body=self._body, mounts=self._mounts, crank_axis=self._crank_axis,
+                         points=self.points or None, name=self._name,
+                         description=self._description)
+        unknown = set(changes) - set(arguments)
+        if unknown:
+            raise ModelTypeError(f"replace({sorted(unknown)}): unknown arguments; allowed are "
+                                 f"{sorted(arguments)}")
+        arguments.update(changes)
+        body, mounts = arguments.pop("body"), arguments.pop("mounts")
+        return MountingSystem(body, mounts, **arguments)
+
+    @property
+    def active_mounts(self) -> tuple:
+        """Names of the mounts with an actuator, in mount order."""
+        return tuple(m.name for m in self._mounts if m.active_axis is not None)
+
+    def element_slots(self) -> tuple:
+        """Every element with its mount, axis and kinematics, in mount then axis order.
+
+        Returns
+        -------
+        tuple of ElementSlot
+
+        Examples
+        --------
+        >>> import pt_active_mount as pam
+        >>> [slot.label for slot in pam.example("park-singh-active").element_slots()][:4]
+        ['m1_x', 'm1_y', 'm1_z', 'm2_x']
+        """
+        slots = self._cache.get("element_slots")
+        if slots is None:
+            slots = []
+            for mount in self._mounts:
+                G = mount.kinematics()
+                for j, (axis, element) in enumerate(zip(AXES, mount.elements)):
+                    if element is not None:
+                        G[j].setflags(write=False)
+                        slots.append(ElementSlot(mount, axis, element, G[j]))
+            slots = self._cache["element_slots"] = tuple(slots)
+        return slots
+
+    def slot(self, label: str) -> ElementSlot:
+        """The element slot named ``<mount>_<axis>``.
+
+        Parameters
+        ----------
+        label : str
+
+        Examples
+        --------
+        >>> import pt_active_mount as pam
+        >>> pam.example("park-singh-active").slot("m1_z").element.kind
+        'active-hydraulic-coefficients'
+        """
+        for slot in self.element_slots():
+            if slot.label == label:
+                return slot
+        raise ModelError(f"element {label!r}: unknown; {self._name!r} has elements "
+                         f"{[s.label for s in self.element_slots()]}")
+
+    def cached(self, key: str, compute: Callable[["MountingSystem"], Any]) -> Any:
+        """``compute(self)``, computed once per system and kept (the system is immutable).
+
+        The formulations and analyses keep their expensive results here (the
+        state space, the modes); results are shared, so treat them as read-only.
+
+        Parameters
+        ----------
+        key : str
+            Name of the result.
+        compute : callable
+            Called with the system the first time ``key`` is asked for.
+
+        Examples
+        --------
+        >>> import pt_active_mount as pam
+        >>> system = pam.example("park-singh-passive")
+        >>> system.cached("count", lambda s: len(s.mounts))
+        4
+        """
+        if key not in self._cache:
+            self._cache[key] = compute(self)
+        return self._cache[key]
+
+    def assembly(self) -> Assembly:
+        """The system as arrays (N = 1): what the formulations and analyses compute from.
+
+        Examples
+        --------
+        >>> import pt_active_mount as pam
+        >>> pam.example("park-singh-active").assembly().actuators
+        ('m1',)
+        """
+        def build(system):
+            slots = tuple(SlotStack.from_elements(s.label, s.mount.name, s.axis, s.kinematics,
+                                                  [s.element])
+                          for s in system.element_slots())
+            return Assembly(system.mass_matrix()[None], slots, system.input_matrix(),
+                            system.point_matrix(), system.active_mounts)
+        return self.cached("assembly", build)
+
+    @property
+    def input_names(self) -> tuple:
+        """``('T', 'Fx', 'Fy', 'Fz', 'Mx', 'My', 'Mz', 'xa_<mount>', ...)``."""
+        return self.cached("input_names", lambda s: EXTERNAL_INPUTS + tuple(
+            f"xa_{name}" for name in s.active_mounts))
+
+    @property
+    def force_output_names(self) -> tuple:
+        """``F_<mount>_<axis>`` for every element, in mount then axis order."""
+        return self.cached("force_output_names", lambda s: tuple(
+            f"F_{slot.label}" for slot in s.element_slots()))
+
+    @property
+    def point_output_names(self) -> tuple:
+        """``x_<point>``, ``y_<point>``, ``z_<point>`` for every named point (global frame, m)."""
+        return tuple(f"{axis}_{name}" for name, _ in self._points for axis in "xyz")
+
+    @property
+    def output_names(self) -> tuple:
+        """``x y z rx ry rz``, then `force_output_names`, then `point_output_names`."""
+        return self.cached("output_names", lambda s: DOF_NAMES + s.force_output_names
+                           + s.point_output_names)
+
+    def point_matrix(self) -> np.ndarray:
+        """Rows of `point_output_names`: displacement of each named point per unit q (Eq. 16)."""
+        rows = [point_displacement_matrix(location) for _, location in self._points]
+        return np.vstack(rows) if rows else np.zeros((0, 6))
+
+    def element_kinematics(self) -> np.ndarray:
+        """Rows of `force_output_names`: each element's principal-axis displacement per unit q."""
+        return np.array([s.kinematics for s in self.element_slots()])
+
+    # -- matrices --------------------------------------------------------------------
+    def mass_matrix(self) -> np.ndarray:
+        """The body's 6x6 mass matrix (without mount added mass)."""
+        return self._body.mass_matrix()
+
+    def require_transfer_functions(self, what: str) -> None:
+        """Raise `ModelError` naming the frequency-domain-only elements, if there are any.
+
+        Parameters
+        ----------
+        what : str
+            The operation that needs transfer functions, for the message.
+
+        Examples
+        --------
+        >>> import pt_active_mount as pam
+        >>> pam.example("park-singh-passive").require_transfer_functions("modes")
+        """
+        others = [s.label for s in self.element_slots() if not s.element.has_transfer_function]
+        if others:
+            raise ModelError(f"{what} needs transfer-function elements, but {others} are "
+                             "frequency-domain only (measured tables, structural damping); use "
+                             "frequency_response(..., method='direct')")
+
+    def added_mass_matrix(self) -> np.ndarray:
+        """6x6 mass added by the s^2 terms of the elements (``m_r`` of hydraulic mounts).
+
+        Frequency-domain elements (tables) add none.
+        """
+        assembly = self.assembly()
+        p2 = np.array([[slot.polynomial[0, 2] if slot.has_transfer_function else 0.0
+                        for slot in assembly.slots]])
+        return assembly.weighted_sum(p2)[0]
+
+    def stiffness_matrix(self, s) -> np.ndarray:
+        """The 6x6 dynamic stiffness ``K(s)`` of all mounts (passive paths), vectorised over ``s``.
+
+        Returns shape ``np.shape(s) + (6, 6)``; ``[s^2 M + K(s)] q = f`` (Eq. 3).
+
+        Parameters
+        ----------
+        s : complex or array_like
+            Complex frequencies, 1/s.
+        """
+        s = np.asarray(s, dtype=complex)
+        return self.assembly().stiffness_matrix(s.ravel())[0].reshape(s.shape + (6, 6))
+
+    def static_stiffness(self) -> np.ndarray:
+        """``K(0)``, the static stiffness of all mounts (N/m, N m/rad), real 6x6.
+
+        A measured table contributes its ``static_stiffness`` and must have one.
+        """
+        return self.assembly().static_stiffness()[0]
+
+    def input_matrix(self) -> np.ndarray:
+        """6x7 generalised force per unit ``T, Fx, Fy, Fz, Mx, My, Mz``."""
+        matrix = np.zeros((6, len(EXTERNAL_INPUTS)))
+        matrix[3:, 0] = self._crank_axis
+        matrix[:, 1:] = np.eye(6)
+        return matrix

@@ -1,0 +1,300 @@
+"""Mode shapes you can see: the powertrain drawn in 3-D, undeformed and deformed.
+
+The body is drawn as the uniform box with the same mass and principal
+moments of inertia as the powertrain (its *equivalent box*), centred on the CG
+and aligned with the principal axes of inertia; the mounts are drawn at their
+locations with their principal axes.  Works headless; animations are written
+as GIF with matplotlib's own Pillow writer (no external programs).
+"""
+
+from __future__ import annotations
+
+import itertools
+
+import numpy as np
+
+from ..errors import ModelError, ModelTypeError
+from ..model.kinematics import point_displacement_matrix
+from ..analyses.modes import Mode, complex_modes
+
+__all__ = ["equivalent_box", "plot_mode_shape", "plot_mode_sheet", "animate_mode", "plot_axes"]
+
+_EDGES = [(i, j) for i, j in itertools.combinations(range(8), 2)
+          if bin(i ^ j).count("1") == 1]
+
+
+def equivalent_box(body):
+    """Edge lengths (m) and axes of the uniform box with the body's mass and principal moments.
+
+    For a box with edges ``a, b, c`` along its axes, ``I_1 = m (b^2 + c^2) / 12``
+    and so on, so ``a^2 = 6 (I_2 + I_3 - I_1) / m``.
+
+    Returns
+    -------
+    edges : ndarray, shape (3,)
+    axes : ndarray, shape (3, 3)
+        The principal axes of inertia (columns), global frame.
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> edges, axes = pam.equivalent_box(pam.example("park-singh-active").body)
+    >>> [round(float(e), 3) for e in edges]
+    [0.445, 0.324, 0.303]
+    """
+    moments, axes = np.linalg.eigh(body.inertia_tensor)
+    total = moments.sum()
+    edges = np.sqrt(np.maximum(6.0 * (total - 2.0 * moments) / body.mass, 0.0))
+    return edges, axes
+
+
+def _box_corners(body) -> np.ndarray:
+    edges, axes = equivalent_box(body)
+    signs = np.array(list(itertools.product((-0.5, 0.5), repeat=3)))
+    return (signs * edges) @ axes.T  # (8, 3) global coordinates from the CG
+
+
+def _mode(system, mode) -> Mode:
+    if isinstance(mode, Mode):
+        return mode
+    modes = complex_modes(system)
+    if isinstance(mode, bool) or not isinstance(mode, (int, np.integer)):
+        raise ModelTypeError(f"mode = {mode!r}: must be a Mode or a mode index")
+    if not 0 <= mode < len(modes):
+        raise ModelError(f"mode = {mode}: the system has modes 0..{len(modes) - 1}")
+    return modes[mode]
+
+
+def _real_shape(mode: Mode) -> np.ndarray:
+    """The body motion of the mode at the instant of its largest component (real, 6)."""
+    return np.real(mode.shape)
+
+
+def deformed_points(system, mode, points, scale=None):
+    """Points moved by a mode, scaled so the largest box/mount displacement is 15 % of the box.
+
+    Returns ``(moved points, scale)``.
+    """
+    shape = _real_shape(mode)
+    corners = _box_corners(system.body)
+    reference = np.vstack([corners] + [m.location for m in system.mounts])
+    motion = np.array([point_displacement_matrix(p) @ shape for p in reference])
+    if scale is None:
+        largest = np.abs(motion).max()
+        size = equivalent_box(system.body)[0].max()
+        scale = 0.15 * size / largest if largest > 0 else 1.0
+    moved = np.array([p + scale * (point_displacement_matrix(p) @ shape)
+                      for p in np.atleast_2d(points)])
+    return moved, scale
+
+
+def _title(mode: Mode, index=None) -> str:
+    number = f"#{index + 1}: " if index is not None else ""
+    return (f"{number}{mode.frequency_hz:.2f} Hz, zeta {100 * mode.damping_ratio:.2f} %, "
+            f"{mode.kind} {','.join(mode.dominant)}")
+
+
+def _draw_mounts(ax, system, length):
+    """Each mount at its location with its local z axis (``length`` m) and name."""
+    locations = np.array([m.location for m in system.mounts])
+    ax.scatter(*locations.T, color="tab:red", marker="^", s=40, label="mounts")
+    for mount, point in zip(system.mounts, locations):
+        axis = mount.rotation[:, 2] * length
+        ax.plot(*zip(point, point - axis), color="tab:red", linewidth=1.0)
+        ax.text(*(point - 1.15 * axis), mount.name, fontsize=7)
+    return locations
+
+
+def _draw(ax, system, mode, scale, index=None):
+    corners = _box_corners(system.body)
+    moved, scale = deformed_points(system, mode, corners, scale)
+    for i, j in _EDGES:
+        ax.plot(*zip(corners[i], corners[j]), color="0.6", linestyle="--", linewidth=0.8)
+        ax.plot(*zip(moved[i], moved[j]), color="tab:blue", linewidth=1.5)
+    locations = np.array([m.location for m in system.mounts])
+    moved_mounts, _ = deformed_points(system, mode, locations, scale)
+    _draw_mounts(ax, system, 0.25 * equivalent_box(system.body)[0].max())
+    ax.scatter(*moved_mounts.T, color="tab:orange", marker="^", s=25, label="mounts, moved")
+    ax.scatter([0.0], [0.0], [0.0], color="k", marker="o", s=20, label="CG")
+    span = np.abs(np.vstack([corners, moved, locations])).max() * 1.1
+    ax.set_xlim(-span, span)
+    ax.set_ylim(-span, span)
+    ax.set_zlim(-span, span)
+    ax.set_xlabel("X [m]")
+    ax.set_ylabel("Y [m]")
+    ax.set_zlabel("Z [m]")
+    ax.set_title(_title(mode, index), fontsize=9)
+    return scale
+
+
+def plot_mode_shape(system, mode=0, scale=None, figure=None):
+    """One mode in 3-D: the equivalent box and the mounts, undeformed (dashed) and moved.
+
+    Parameters
+    ----------
+    system : MountingSystem
+    mode : Mode or int
+        A mode of ``complex_modes(system)`` (or of ``real_modes()``) or its index.
+    scale : float, optional
+        Displacement magnification; default so the largest displacement of the
+        box corners and mounts is 15 % of the box.
+
+    Returns
+    -------
+    figure, axes
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import pt_active_mount as pam
+    >>> figure, ax = pam.plot_mode_shape(pam.example("park-singh-active"), 5)
+    >>> ax.get_title()
+    '28.79 Hz, zeta 0.84 %, body rx'
+    """
+    import matplotlib.pyplot as plt
+
+    mode = _mode(system, mode)
+    if figure is None:
+        figure = plt.figure(figsize=(6, 6), layout="constrained")
+    ax = figure.add_subplot(projection="3d")
+    _draw(ax, system, mode, scale)
+    ax.legend(fontsize=7, loc="upper left")
+    return figure, ax
+
+
+def plot_mode_sheet(system, modes=None, figure=None):
+    """All modes on one sheet, each titled with frequency, damping, kind and dominant DOFs.
+
+    Parameters
+    ----------
+    modes : ModeSet, optional
+        Default ``complex_modes(system)``.
+
+    Returns
+    -------
+    figure, axes : Figure and list of 3-D Axes
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import pt_active_mount as pam
+    >>> figure, axes = pam.plot_mode_sheet(pam.example("park-singh-passive"))
+    >>> len(axes)
+    6
+    """
+    import matplotlib.pyplot as plt
+
+    modes = complex_modes(system) if modes is None else modes
+    columns = min(4, len(modes))
+    rows = -(-len(modes) // columns)
+    if figure is None:
+        figure = plt.figure(figsize=(4.2 * columns, 4.2 * rows), layout="constrained")
+    axes = []
+    for index, mode in enumerate(modes):
+        ax = figure.add_subplot(rows, columns, index + 1, projection="3d")
+        _draw(ax, system, mode, None, index)
+        axes.append(ax)
+    figure.suptitle(f"{system.name}: mode shapes ({modes.method} eigensolution)")
+    return figure, axes
+
+
+def animate_mode(system, mode, path, frames: int = 24, fps: int = 12, scale=None):
+    """Write a GIF of one mode oscillating (matplotlib's Pillow writer).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The ``.gif`` file to write.
+    frames : int
+        Frames per period (>= 4).
+
+    Returns
+    -------
+    pathlib.Path
+
+    Examples
+    --------
+    >>> import tempfile, pathlib, matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import pt_active_mount as pam
+    >>> path = pam.animate_mode(pam.example("park-singh-passive"), 2,
+    ...                         pathlib.Path(tempfile.mkdtemp()) / "bounce.gif", frames=4)
+    >>> path.suffix
+    '.gif'
+    """
+    import pathlib
+
+    import matplotlib.pyplot as plt
+    from matplotlib.animation import FuncAnimation, PillowWriter
+
+    mode = _mode(system, mode)
+    if isinstance(frames, bool) or not isinstance(frames, (int, np.integer)) or frames < 4:
+        raise ModelError(f"frames = {frames!r}: must be a whole number >= 4")
+    path = pathlib.Path(path)
+    if path.suffix.lower() != ".gif":
+        raise ModelError(f"path = {str(path)!r}: animations are written as .gif")
+    _, scale = deformed_points(system, mode, np.zeros((1, 3)), scale)
+    figure = plt.figure(figsize=(5, 5))
+    ax = figure.add_subplot(projection="3d")
+
+    def frame(k):
+        ax.clear()
+        phase = np.exp(2j * np.pi * k / frames)
+        _draw(ax, system, Mode(**{**mode.__dict__, "shape": mode.shape * phase}), scale)
+
+    animation = FuncAnimation(figure, frame, frames=frames)
+    try:
+        animation.save(path, writer=PillowWriter(fps=fps))
+    finally:
+        plt.close(figure)
+    return path
+
+
+def plot_axes(system, figure=None):
+    """The powertrain's equivalent box, the crank axis, the TRA, the elastic roll axis and mounts.
+
+    Returns
+    -------
+    figure, axes
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import pt_active_mount as pam
+    >>> figure, ax = pam.plot_axes(pam.example("park-singh-coupled"))
+    >>> [line.get_label() for line in ax.get_lines()][:3]
+    ['crank axis', 'torque roll axis', 'elastic roll axis']
+    """
+    import matplotlib.pyplot as plt
+
+    from ..analyses.decoupling import elastic_roll_axis, torque_roll_axis
+
+    if figure is None:
+        figure = plt.figure(figsize=(6.5, 6), layout="constrained")
+    ax = figure.add_subplot(projection="3d")
+    corners = _box_corners(system.body)
+    length = np.abs(corners).max() * 1.4
+    lines = [("crank axis", np.zeros(3), np.array(system.crank_axis), "k", ":"),
+             ("torque roll axis", np.zeros(3), torque_roll_axis(system).direction, "tab:green",
+              "-")]
+    elastic = elastic_roll_axis(system)
+    lines.append(("elastic roll axis", elastic.point, elastic.direction, "tab:purple", "--"))
+    for label, point, direction, color, style in lines:
+        ends = np.array([point - length * direction, point + length * direction])
+        ax.plot(*ends.T, color=color, linestyle=style, linewidth=1.8, label=label)
+    for i, j in _EDGES:
+        ax.plot(*zip(corners[i], corners[j]), color="0.6", linewidth=0.8)
+    locations = _draw_mounts(ax, system, 0.25 * length)
+    span = max(length, np.abs(locations).max() * 1.2)
+    for setter in (ax.set_xlim, ax.set_ylim, ax.set_zlim):
+        setter(-span, span)
+    ax.set_xlabel("X [m]")
+    ax.set_ylabel("Y [m]")
+    ax.set_zlabel("Z [m]")
+    ax.set_title(f"{system.name}: TRA {torque_roll_axis(system).angle_deg:.2f} deg from the "
+                 f"crank axis, elastic axis {elastic.angle_deg:.2f} deg from the TRA", fontsize=9)
+    ax.legend(fontsize=7, loc="upper left")
+    return figure, ax

@@ -1,0 +1,493 @@
+"""Figures: the six CG motions (like the paper's Fig. 8) and the mount forces.
+
+Every function returns ``(figure, axes)`` and never calls ``plt.show()``, so it
+works headless (select the Agg backend, e.g. ``MPLBACKEND=Agg``, on a server).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..model.body import DOF_NAMES
+from ..errors import ModelError, ModelTypeError
+from ..model.mounts import AXES
+from ..analyses.responses import HarmonicResponse
+
+__all__ = ["plot_motions", "plot_mount_forces", "plot_design", "plot_phase_map",
+           "plot_time_response", "plot_rpm_order_map", "plot_energy_matrix", "plot_optimisation",
+           "plot_fit"]
+
+_UNITS = {"x": "m", "y": "m", "z": "m", "rx": "rad", "ry": "rad", "rz": "rad"}
+_TITLES = {"x": "X", "y": "Y", "z": "Z", "rx": "θx", "ry": "θy", "rz": "θz"}
+
+
+def _as_list(responses):
+    if isinstance(responses, HarmonicResponse):
+        responses = [responses]
+    responses = list(responses)
+    for r in responses:
+        if not isinstance(r, HarmonicResponse):
+            raise ModelTypeError(f"responses: {r!r} is not a HarmonicResponse (use "
+                                 "pam.harmonic_response)")
+    if not responses:
+        raise ModelError("responses = []: give at least one response to plot")
+    return responses
+
+
+def _labels(responses, labels):
+    if labels is None:
+        return [f"{r.system_name} ({r.method})" for r in responses]
+    labels = list(labels)
+    if len(labels) != len(responses):
+        raise ModelError(f"labels: {len(labels)} labels for {len(responses)} responses")
+    return labels
+
+
+def _styles(responses, styles):
+    if styles is None:
+        return [{} for _ in responses]
+    styles = list(styles)
+    if len(styles) != len(responses):
+        raise ModelError(f"styles: {len(styles)} styles for {len(responses)} responses")
+    return styles
+
+
+def _log_plot(ax, frequency, magnitude, **style):
+    """A log-magnitude line; exact zeros (a decoupled DOF) are left out and said so."""
+    positive = magnitude > 0.0
+    (line,) = ax.plot(frequency, np.where(positive, magnitude, np.nan), **style)
+    if positive.any():
+        ax.set_yscale("log")
+    elif not ax.texts:
+        ax.text(0.5, 0.5, "identically 0", ha="center", va="center", transform=ax.transAxes)
+    return line
+
+
+def plot_motions(responses, labels=None, styles=None, phase: bool = False, figure=None):
+    """The six CG motions ``|x|``..``|rz|`` against frequency in a 2x3 grid (paper Fig. 8).
+
+    Parameters
+    ----------
+    responses : HarmonicResponse or sequence of HarmonicResponse
+        Overlaid, e.g. two methods or several actuator cases.
+    labels : sequence of str, optional
+        Legend entries (default: system name and method).
+    styles : sequence of dict, optional
+        Keyword arguments for ``Axes.plot`` per response, e.g.
+        ``[{}, {"linestyle": "none", "marker": "x"}]`` for Fig. 8's markers.
+    phase : bool, optional
+        Add a row of phase plots (degrees, relative to the torque).
+    figure : matplotlib.figure.Figure, optional
+
+    Returns
+    -------
+    figure, axes : Figure and ndarray of Axes, shape (2, 3) or (4, 3) with phase
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import pt_active_mount as pam
+    >>> response = pam.harmonic_response(pam.example("park-singh-active"), [5.0, 10.0, 20.0])
+    >>> figure, axes = pam.plot_motions(response)
+    >>> axes.shape
+    (2, 3)
+    """
+    import matplotlib.pyplot as plt
+
+    responses = _as_list(responses)
+    labels, styles = _labels(responses, labels), _styles(responses, styles)
+    rows = 4 if phase else 2
+    if figure is None:
+        figure = plt.figure(figsize=(12, 3.2 * rows), layout="constrained")
+    axes = figure.subplots(rows, 3, squeeze=False)
+    for k, dof in enumerate(DOF_NAMES):
+        row, col = (2 * (k // 3), k % 3) if phase else (k // 3, k % 3)
+        ax = axes[row, col]
+        for response, label, style in zip(responses, labels, styles):
+            _log_plot(ax, response.frequency_hz, response.magnitude(dof), label=label, **style)
+            if phase:
+                axes[row + 1, col].plot(response.frequency_hz, response.phase_deg(dof),
+                                        label=label, **style)
+        ax.set_title(f"({'abcdef'[k]}) {_TITLES[dof]}")
+        ax.set_ylabel(f"|{dof}| [{_UNITS[dof]}]")
+        ax.grid(True, which="both", alpha=0.3)
+        if phase:
+            axes[row + 1, col].set_ylabel(f"phase {dof} [deg]")
+            axes[row + 1, col].set_ylim(-180, 180)
+            axes[row + 1, col].grid(True, alpha=0.3)
+    for ax in axes[-1]:
+        ax.set_xlabel("frequency [Hz]")
+    axes[0, 0].legend(fontsize=8)
+    return figure, axes
+
+
+def plot_mount_forces(response, system, mounts=None, figure=None):
+    """``|F_T|`` of every element of the chosen mounts, one row per mount, one column per axis.
+
+    Parameters
+    ----------
+    response : HarmonicResponse
+    system : MountingSystem
+        The system the response belongs to.
+    mounts : sequence of str, optional
+        Mount names (default all).
+
+    Returns
+    -------
+    figure, axes : Figure and ndarray of Axes, shape (mounts, 3)
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import pt_active_mount as pam
+    >>> system = pam.example("park-singh-active")
+    >>> figure, axes = pam.plot_mount_forces(pam.harmonic_response(system, [5.0, 20.0]), system)
+    >>> axes.shape
+    (4, 3)
+    """
+    import matplotlib.pyplot as plt
+
+    if not isinstance(response, HarmonicResponse):
+        raise ModelTypeError(f"response = {response!r}: must be a HarmonicResponse")
+    names = [m.name for m in system.mounts]
+    mounts = names if mounts is None else list(mounts)
+    unknown = [m for m in mounts if m not in names]
+    if unknown:
+        raise ModelError(f"mounts {unknown}: unknown; the system has {names}")
+    if figure is None:
+        figure = plt.figure(figsize=(11, 2.6 * len(mounts)), layout="constrained")
+    axes = figure.subplots(len(mounts), 3, squeeze=False)
+    for row, name in enumerate(mounts):
+        for col, axis in enumerate(AXES):
+            ax = axes[row, col]
+            output = f"F_{name}_{axis}"
+            if output in response.outputs:
+                _log_plot(ax, response.frequency_hz, np.abs(response[output]))
+            else:
+                ax.text(0.5, 0.5, "no element", ha="center", va="center",
+                        transform=ax.transAxes)
+            ax.set_title(f"{name}, local {axis}")
+            ax.set_ylabel("|F_T| [N]")
+            ax.grid(True, which="both", alpha=0.3)
+    for ax in axes[-1]:
+        ax.set_xlabel("frequency [Hz]")
+    return figure, axes
+
+
+def plot_design(design, figure=None):
+    """An actuator design: amplitude (mm) and phase of each actuator, and the targets off/on.
+
+    Parameters
+    ----------
+    design : ActuatorDesign
+
+    Returns
+    -------
+    figure, axes : Figure and ndarray of 3 Axes (amplitude, phase, targets)
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import pt_active_mount as pam
+    >>> design = pam.design_actuator(pam.example("park-singh-active"), [5.0, 10.0, 20.0])
+    >>> figure, axes = pam.plot_design(design)
+    >>> len(axes)
+    3
+    """
+    import matplotlib.pyplot as plt
+
+    from ..analyses.actuator import ActuatorDesign
+
+    if not isinstance(design, ActuatorDesign):
+        raise ModelTypeError(f"design = {design!r}: must be an ActuatorDesign")
+    if figure is None:
+        figure = plt.figure(figsize=(8, 9), layout="constrained")
+    axes = figure.subplots(3, 1, sharex=True)
+    f = design.frequency_hz
+    for i, mount in enumerate(design.actuators):
+        axes[0].plot(f, 1e3 * design.amplitude[i], label=f"X_A at {mount}")
+        axes[1].plot(f, design.phase_deg[i], ".", markersize=3, label=f"phase at {mount}")
+    limits = design.stroke_limit[np.isfinite(design.stroke_limit)]
+    for limit in np.unique(limits):
+        axes[0].axhline(1e3 * limit, color="k", linestyle=":", linewidth=1, label="stroke limit")
+    axes[0].set_ylabel("amplitude [mm]")
+    axes[1].set_ylabel("phase vs torque [deg]")
+    axes[1].set_ylim(0, 360)
+    for k, target in enumerate(design.targets):
+        row = design.outputs.index(target)
+        line = _log_plot(axes[2], f, np.abs(design.passive[row]), label=f"{target}, actuators off")
+        _log_plot(axes[2], f, np.abs(design.residual[row]), linestyle="--",
+                  color=line.get_color() if line is not None else None,
+                  label=f"{target}, optimal commands")
+    axes[2].set_ylabel("|target|")
+    axes[2].set_xlabel("frequency [Hz]")
+    for ax in axes:
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize=8)
+    axes[0].set_title(f"{design.system_name}: optimal actuator commands, T = "
+                      f"{design.torque.max():g} N m")
+    return figure, axes
+
+
+def plot_phase_map(phase_map, figure=None):
+    """Contour plot of ``20 log10 |y|`` over frequency x phase, with the optimum phase traced.
+
+    Parameters
+    ----------
+    phase_map : PhaseMap
+
+    Returns
+    -------
+    figure, axes
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import pt_active_mount as pam
+    >>> m = pam.phase_map(pam.example("park-singh-active"), [5.0, 10.0, 20.0], "m1", 1e-3)
+    >>> figure, ax = pam.plot_phase_map(m)
+    >>> ax.get_xlabel()
+    'frequency [Hz]'
+    """
+    import matplotlib.pyplot as plt
+
+    from ..analyses.actuator import PhaseMap
+
+    if not isinstance(phase_map, PhaseMap):
+        raise ModelTypeError(f"phase_map = {phase_map!r}: must be a PhaseMap")
+    if figure is None:
+        figure = plt.figure(figsize=(8, 5), layout="constrained")
+    ax = figure.subplots()
+    level = 20 * np.log10(np.maximum(phase_map.magnitude, 1e-300))
+    if len(phase_map.frequency_hz) > 1:
+        contour = ax.contourf(phase_map.frequency_hz, phase_map.phases_deg, level.T, levels=30,
+                              cmap="viridis")
+        figure.colorbar(contour, ax=ax, label=f"20 log10 |{phase_map.output}| [dB]")
+    else:
+        ax.plot(np.full_like(phase_map.phases_deg, phase_map.frequency_hz[0]),
+                phase_map.phases_deg)
+    ax.plot(phase_map.frequency_hz, phase_map.optimum_phase_deg, "w.", markersize=3,
+            label="optimum phase")
+    ax.set_xlabel("frequency [Hz]")
+    ax.set_ylabel(f"phase of x_A at {phase_map.mount} vs torque [deg]")
+    ax.set_title(f"|{phase_map.output}| with X_A = {phase_map.amplitude * 1e3:g} mm")
+    ax.set_ylim(phase_map.phases_deg.min(), phase_map.phases_deg.max())
+    ax.legend(loc="upper right")
+    return figure, ax
+
+
+def plot_time_response(response, outputs=None, figure=None):
+    """Time histories: the six CG motions (default) or any outputs, one axes each.
+
+    Parameters
+    ----------
+    response : control.TimeResponseData
+        From `simulate`.
+    outputs : sequence of str, optional
+        Default ``x``..``rz``; e.g. the ``F_<mount>_<axis>`` for mount forces.
+
+    Returns
+    -------
+    figure, axes
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import numpy as np
+    >>> import pt_active_mount as pam
+    >>> t = np.linspace(0, 0.5, 501)
+    >>> r = pam.simulate(pam.example("park-singh-passive"), t, torque=100 * np.sin(60 * t))
+    >>> figure, axes = pam.plot_time_response(r)
+    >>> axes.shape
+    (2, 3)
+    """
+    import matplotlib.pyplot as plt
+
+    outputs = list(DOF_NAMES) if outputs is None else list(outputs)
+    unknown = [o for o in outputs if o not in response.output_labels]
+    if unknown:
+        raise ModelError(f"outputs {unknown}: unknown; the response has {response.output_labels}")
+    columns = 3 if len(outputs) >= 3 else len(outputs)
+    rows = -(-len(outputs) // columns)
+    if figure is None:
+        figure = plt.figure(figsize=(4 * columns, 2.8 * rows), layout="constrained")
+    axes = figure.subplots(rows, columns, squeeze=False, sharex=True)
+    for ax, name in zip(axes.flat, outputs):
+        ax.plot(response.time, response.outputs[response.output_labels.index(name)],
+                linewidth=0.8)
+        unit = _UNITS.get(name, "N" if name.startswith("F_") else "m")
+        ax.set_title(name)
+        ax.set_ylabel(f"{name} [{unit}]")
+        ax.grid(True, alpha=0.3)
+    for ax in axes[-1]:
+        ax.set_xlabel("time [s]")
+    for ax in list(axes.flat)[len(outputs):]:
+        ax.set_visible(False)
+    return figure, axes
+
+
+def plot_rpm_order_map(rpm_axis, order_axis, magnitude, output="rx", figure=None):
+    """The order content of an output during a run-up (from `rpm_order_map`), in dB.
+
+    Returns ``(figure, axes)``.
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import numpy as np
+    >>> import pt_active_mount as pam
+    >>> figure, ax = pam.plot_rpm_order_map([1000.0, 1500.0], [1.0, 2.0], np.ones((2, 2)))
+    >>> ax.get_ylabel()
+    'engine order'
+    """
+    import matplotlib.pyplot as plt
+
+    if figure is None:
+        figure = plt.figure(figsize=(8, 5), layout="constrained")
+    ax = figure.subplots()
+    level = 20 * np.log10(np.maximum(np.asarray(magnitude), 1e-30))
+    top = level.max()
+    mesh = ax.pcolormesh(rpm_axis, order_axis, level.T, shading="nearest", cmap="magma",
+                         vmin=top - 80, vmax=top)
+    figure.colorbar(mesh, ax=ax, label=f"20 log10 |{output}| [dB]")
+    ax.set_xlabel("engine speed [rpm]")
+    ax.set_ylabel("engine order")
+    ax.set_title(f"{output} during the run-up")
+    return figure, ax
+
+
+def plot_energy_matrix(modes, figure=None):
+    """The kinetic-energy distribution matrix as an annotated heat map (modes x DOFs, %).
+
+    Parameters
+    ----------
+    modes : ModeSet or DecouplingReport
+
+    Returns
+    -------
+    figure, axes
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import pt_active_mount as pam
+    >>> figure, ax = pam.plot_energy_matrix(pam.complex_modes(pam.example("park-singh-coupled")))
+    >>> len(ax.texts)
+    48
+    """
+    import matplotlib.pyplot as plt
+
+    energy = 100 * np.asarray(modes.energy if hasattr(modes, "energy") else modes.kinetic_energy)
+    frequencies = np.asarray(modes.frequencies_hz)
+    if figure is None:
+        figure = plt.figure(figsize=(7, 0.45 * len(energy) + 1.8), layout="constrained")
+    ax = figure.subplots()
+    image = ax.imshow(energy, cmap="Blues", vmin=0, vmax=100, aspect="auto")
+    for (i, j), value in np.ndenumerate(energy):
+        ax.text(j, i, f"{value:.1f}", ha="center", va="center", fontsize=8,
+                color="white" if value > 60 else "black")
+    ax.set_xticks(range(6), DOF_NAMES)
+    ax.set_yticks(range(len(energy)), [f"{f:.2f} Hz" for f in frequencies])
+    ax.set_xlabel("DOF")
+    ax.set_title("kinetic energy distribution [%]")
+    figure.colorbar(image, ax=ax, label="%")
+    return figure, ax
+
+
+def plot_optimisation(result, figure=None):
+    """Before/after of a layout optimisation: body-mode frequencies, roll purity, objective.
+
+    Parameters
+    ----------
+    result : LayoutOptimisation
+
+    Returns
+    -------
+    figure, axes : Figure and 3 Axes
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import pt_active_mount as pam
+    >>> result = pam.optimise_layout(pam.example("park-singh-coupled"), {"m1.angles.x": (-30, 30)},
+    ...                              maxiter=3)
+    >>> figure, axes = pam.plot_optimisation(result)
+    >>> len(axes)
+    3
+    """
+    import matplotlib.pyplot as plt
+
+    if figure is None:
+        figure = plt.figure(figsize=(12, 3.8), layout="constrained")
+    axes = figure.subplots(1, 3)
+    for report, label, marker in ((result.before, "before", "o"), (result.after, "after", "s")):
+        body = [f for f, k in zip(report.frequencies_hz, report.kinds) if k == "body"]
+        axes[0].plot(range(1, len(body) + 1), body, marker, label=label)
+    axes[0].set_xlabel("body mode")
+    axes[0].set_ylabel("frequency [Hz]")
+    axes[0].legend()
+    axes[1].bar(["before", "after"], [result.before.purity, result.after.purity],
+                color=["0.6", "tab:blue"])
+    axes[1].set_ylim(min(result.before.purity, result.after.purity) * 0.98, 1.0)
+    axes[1].set_ylabel("roll-mode purity")
+    axes[2].semilogy(np.maximum(result.history, 1e-300))
+    axes[2].set_xlabel("evaluation")
+    axes[2].set_ylabel("objective")
+    for ax in axes:
+        ax.grid(True, which="both", alpha=0.3)
+    figure.suptitle(f"{result.system.name}: layout optimisation")
+    return figure, axes
+
+
+def plot_fit(fit, figure=None):
+    """Measured against fitted stiffness k(w) and damping c(w), like the paper's Fig. 2.
+
+    Parameters
+    ----------
+    fit : StiffnessFit
+
+    Returns
+    -------
+    figure, axes : Figure and 2 Axes
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import pt_active_mount as pam
+    >>> fit = pam.fit_dynamic_stiffness(pam.read_measurement(pam.sample_data("rubber")), (1, 0))
+    >>> figure, axes = pam.plot_fit(fit)
+    >>> axes[0].get_ylabel()
+    'k [N/mm]'
+    """
+    import matplotlib.pyplot as plt
+
+    if figure is None:
+        figure = plt.figure(figsize=(10, 4), layout="constrained")
+    axes = figure.subplots(1, 2)
+    f = fit.frequency_hz
+    dense = np.geomspace(max(f[f > 0].min(), 1e-3), f.max(), 400)
+    model = fit.element.dynamic_stiffness(2j * np.pi * dense)
+    omega = 2 * np.pi * f
+    with np.errstate(divide="ignore", invalid="ignore"):
+        measured_c = np.where(omega > 0, fit.measured.imag / omega, np.nan)
+    axes[0].plot(f, fit.measured.real / 1e3, "*", label="measured")
+    axes[0].plot(dense, model.real / 1e3, "-", label=f"TF, orders {fit.orders[0]}/{fit.orders[1]}")
+    axes[1].plot(f, measured_c, "*", label="measured")
+    axes[1].plot(dense, model.imag / (2 * np.pi * dense), "-", label="TF")
+    axes[0].set_ylabel("k [N/mm]")
+    axes[1].set_ylabel("c [N s/m]")
+    for ax, title in zip(axes, ("(a) stiffness k(w) = Re K", "(b) damping c(w) = Im K / w")):
+        ax.set_xlabel("frequency [Hz]")
+        ax.set_title(title)
+        ax.grid(True, alpha=0.3)
+        ax.legend()
+    return figure, axes

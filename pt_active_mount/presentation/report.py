@@ -1,0 +1,236 @@
+"""``pt-active-mount report``: one HTML report (with a Markdown twin) of a system.
+
+Contents: the system, its static sag and mount loads, the complex modes with
+kinetic energies against the real modes, the mode shapes, the response to the
+harmonic torque, the torque roll axis and decoupling verdict, and for active
+systems the optimal actuator amplitude and phase against the torque and what
+it does.  Figures are written as PNG files beside the report and embedded in
+the HTML, so the HTML file stands alone.
+"""
+
+from __future__ import annotations
+
+import base64
+import html
+import pathlib
+
+import numpy as np
+
+from ..analyses.actuator import design_actuator
+from ..analyses.modes import complex_modes, real_modes
+from ..model.body import DOF_NAMES
+from ..analyses.decoupling import decoupling_report
+from ..errors import ModelError
+from ..model.mounts import AXES
+from ..analyses.responses import harmonic_response
+from ..analyses.statics import static_analysis
+
+__all__ = ["write_report"]
+
+_STYLE = """body{font-family:system-ui,sans-serif;max-width:1100px;margin:2em auto;padding:0 1em;
+color:#222}table{border-collapse:collapse;margin:1em 0;font-size:0.9em}td,th{border:1px solid
+#bbb;padding:3px 8px;text-align:right}th{background:#eee}td:first-child{text-align:left}
+img{max-width:100%;border:1px solid #ddd;margin:0.5em 0}pre{background:#f6f6f6;padding:0.8em;
+overflow-x:auto}h2{border-bottom:1px solid #ccc;padding-bottom:0.2em;margin-top:2em}"""
+
+
+class _Document:
+    """Builds the HTML and the Markdown side by side."""
+
+    def __init__(self, folder: pathlib.Path):
+        self.folder = folder
+        self.html, self.markdown = [], []
+
+    def heading(self, text, level=2):
+        self.html.append(f"<h{level}>{html.escape(text)}</h{level}>")
+        self.markdown.append(f"{'#' * level} {text}\n")
+
+    def paragraph(self, text):
+        self.html.append(f"<p>{html.escape(text)}</p>")
+        self.markdown.append(f"{text}\n")
+
+    def preformatted(self, text):
+        self.html.append(f"<pre>{html.escape(text)}</pre>")
+        self.markdown.append(f"```\n{text}\n```\n")
+
+    def table(self, header, rows):
+        cells = "".join(f"<th>{html.escape(str(h))}</th>" for h in header)
+        body = "".join("<tr>" + "".join(f"<td>{html.escape(str(c))}</td>" for c in row)
+                       + "</tr>" for row in rows)
+        self.html.append(f"<table><tr>{cells}</tr>{body}</table>")
+        self.markdown.append("| " + " | ".join(map(str, header)) + " |\n|"
+                             + "---|" * len(header) + "\n"
+                             + "".join("| " + " | ".join(map(str, row)) + " |\n" for row in rows))
+
+    def figure(self, figure, name, caption):
+        import matplotlib.pyplot as plt
+        path = self.folder / f"{name}.png"
+        figure.savefig(path, dpi=90)
+        plt.close(figure)
+        encoded = base64.b64encode(path.read_bytes()).decode("ascii")
+        self.html.append(f'<figure><img alt="{html.escape(caption)}" '
+                         f'src="data:image/png;base64,{encoded}"><figcaption>'
+                         f"{html.escape(caption)}</figcaption></figure>")
+        self.markdown.append(f"![{caption}]({path.name})\n")
+        return path
+
+
+def _element_summary(element) -> str:
+    if element is None:
+        return "-"
+    if type(element).__name__ == "Rubber":
+        return f"rubber {element.k / 1e3:.4g} N/mm, {element.c:.4g} N s/m"
+    label = element.kind
+    if getattr(element, "has_transfer_function", False):
+        label += f", K(0) = {element.static_stiffness / 1e3:.4g} N/mm"
+    return label
+
+
+def _modes_section(doc, system, **options):
+    from scipy.optimize import linear_sum_assignment
+
+    from .mode_shapes import plot_mode_sheet
+    modes = complex_modes(system)
+    real = real_modes(system)
+    doc.paragraph("Complex eigensolution with the spectrally-varying mounts (Eqs. 31-32); "
+                  "kinetic energy in % of each mode, full mass matrix.")
+    doc.table(["#", "f [Hz]", "zeta [%]", "kind", "dominant"] + list(DOF_NAMES),
+              [[i + 1, f"{m.frequency_hz:.3f}", f"{100 * m.damping_ratio:.3f}", m.kind,
+                ",".join(m.dominant)] + [f"{round(100 * e, 1) + 0.0:.1f}"
+                                         for e in m.kinetic_energy]
+               for i, m in enumerate(modes)])
+    body_modes = [m for m in modes if m.kind == "body"]
+    # pair each real mode with the complex body mode of the most similar energy distribution
+    overlap = np.array([[r.kinetic_energy @ c.kinetic_energy for c in body_modes] for r in real])
+    _, partner = linear_sum_assignment(-overlap)
+    doc.paragraph(f"Real eigensolution ({real.stiffness}, undamped) against the body modes "
+                  "of the complex one, paired by kinetic-energy distribution:")
+    doc.table(["#", "real f [Hz]", "dominant", "complex f [Hz]", "dominant", "difference [%]"],
+              [[i + 1, f"{r.frequency_hz:.3f}", ",".join(r.dominant),
+                f"{body_modes[j].frequency_hz:.3f}", ",".join(body_modes[j].dominant),
+                f"{100 * (body_modes[j].frequency_hz - r.frequency_hz) / r.frequency_hz:+.2f}"]
+               for i, (r, j) in enumerate(zip(real, partner))])
+    doc.figure(plot_mode_sheet(system)[0], "mode_shapes", "Mode shapes (equivalent box, mounts)")
+
+
+def _response_section(doc, system, f, torque, method, **options):
+    from .plots import plot_motions
+    response = harmonic_response(system, f, torque=torque, method=method)
+    doc.figure(plot_motions(response, labels=[f"T = {torque:g} N m"])[0], "frf",
+               f"CG motions under T = {torque:g} N m, {f[0]:g}-{f[-1]:g} Hz")
+
+
+def _decoupling_section(doc, system, f, threshold, **options):
+    from .mode_shapes import plot_axes
+    from .plots import plot_energy_matrix
+    report = decoupling_report(system, threshold=threshold, band_hz=f)
+    doc.preformatted(report.table())
+    doc.figure(plot_energy_matrix(report)[0], "energy", "Kinetic-energy distribution")
+    doc.figure(plot_axes(system)[0], "axes", "Crank axis, torque roll axis, elastic roll axis")
+
+
+def _actuator_section(doc, system, f, torque, stroke_limit, method, **options):
+    from .plots import plot_design
+    design = design_actuator(system, f, torque=torque, targets=["rx"],
+                             stroke_limit=stroke_limit, method=method)
+    limit = "no stroke limit" if stroke_limit is None else \
+        f"stroke limit {1e3 * stroke_limit:g} mm"
+    doc.paragraph(f"Commands of {', '.join(design.actuators)} minimising the roll rx, "
+                  f"{limit}: median reduction {np.median(design.reduction_db('rx')):.1f} dB; "
+                  f"limit active at {100 * design.at_limit.mean():.0f} % of the band.")
+    picks = np.unique(np.linspace(0, len(f) - 1, min(len(f), 11)).round().astype(int))
+    doc.table(["f [Hz]"] + [f"{m} [mm]" for m in design.actuators]
+              + [f"{m} phase [deg]" for m in design.actuators] + ["rx reduction [dB]"],
+              [[f"{f[k]:.2f}"] + [f"{1e3 * a:.3f}" for a in design.amplitude[:, k]]
+               + [f"{p:.1f}" for p in design.phase_deg[:, k]]
+               + [f"{design.reduction_db('rx')[k]:.1f}"] for k in picks])
+    doc.paragraph("What the optimum does to the other DOFs:")
+    doc.preformatted(design.coupling_table())
+    doc.figure(plot_design(design)[0], "actuator", "Optimal actuator commands")
+
+
+def write_report(system, out_dir, f_hz=None, torque: float = 100.0,
+                 stroke_limit: float | None = 1e-3, threshold: float = 0.95) -> pathlib.Path:
+    """Write ``report.html`` and ``report.md`` with their PNG figures into ``out_dir``.
+
+    Parameters
+    ----------
+    system : MountingSystem
+    out_dir : str or os.PathLike
+        Created if needed.
+    f_hz : array_like, optional
+        Frequencies of the response sections (default 1-50 Hz, 491 points).
+    torque : float
+        Harmonic torque amplitude, N m.
+    stroke_limit : float or None
+        Actuator stroke limit for the actuator design, m (default 1 mm).
+    threshold : float
+        Roll-purity threshold of the decoupling verdict.
+
+    Returns
+    -------
+    pathlib.Path
+        The HTML file.
+
+    Examples
+    --------
+    >>> import tempfile, matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import pt_active_mount as pam
+    >>> path = pam.write_report(pam.example("park-singh-passive"), tempfile.mkdtemp())
+    >>> path.name, path.with_suffix(".md").exists()
+    ('report.html', True)
+    """
+    import matplotlib
+    matplotlib.use("Agg")
+
+    folder = pathlib.Path(out_dir)
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError as error:
+        raise ModelError(f"out_dir = {str(folder)!r}: cannot be created ({error.strerror})") \
+            from None
+    f = np.linspace(1.0, 50.0, 491) if f_hz is None else np.asarray(f_hz, dtype=float)
+    doc = _Document(folder)
+    doc.heading(f"Mounting system report: {system.name}", 1)
+    if system.description:
+        doc.paragraph(system.description)
+    body = system.body
+    doc.heading("System")
+    doc.paragraph(f"Mass {body.mass:g} kg; inertia tensor (kg m^2) diag "
+                  f"{np.diag(body.inertia_tensor).tolist()}, products "
+                  f"{[body.inertia[0][1], body.inertia[0][2], body.inertia[1][2]]} (tensor "
+                  f"convention); crank axis {list(system.crank_axis)}.")
+    doc.table(["mount", "location [mm]", "angles [deg]"] + [f"local {a}" for a in AXES],
+              [[m.name, ", ".join(f"{1e3 * v:.1f}" for v in m.location),
+                ", ".join(f"{v:g}" for v in m.angles_deg)]
+               + [_element_summary(e) for e in m.elements] for m in system.mounts])
+
+    doc.heading("Static sag and mount loads")
+    try:
+        static = static_analysis(system)
+        doc.preformatted(static.table())
+    except ModelError as error:
+        doc.paragraph(f"Not available: {error}")
+
+    transfer_functions = all(e.has_transfer_function for m in system.mounts
+                             for e in m.elements if e is not None)
+    sections = [("Modes", _modes_section), ("Response to the harmonic torque", _response_section),
+                ("Torque roll axis and decoupling", _decoupling_section)]
+    if system.active_mounts:
+        sections.append(("Actuator design against the torque", _actuator_section))
+    options = dict(f=f, torque=torque, stroke_limit=stroke_limit, threshold=threshold,
+                   method="modal" if transfer_functions else "direct")
+    for title, section in sections:
+        doc.heading(title)
+        try:
+            section(doc, system, **options)
+        except ModelError as error:  # e.g. measured tables: no modes, no state space
+            doc.paragraph(f"Not available for this system: {error}")
+
+    page = (f"<!DOCTYPE html><html><head><meta charset='utf-8'><title>{html.escape(system.name)}"
+            f"</title><style>{_STYLE}</style></head><body>{''.join(doc.html)}</body></html>")
+    (folder / "report.md").write_text("\n".join(doc.markdown), encoding="utf-8")
+    path = folder / "report.html"
+    path.write_text(page, encoding="utf-8")
+    return path

@@ -1,0 +1,221 @@
+"""Layout optimisation for TRA decoupling and frequency placement (scipy.optimize, bounded).
+
+The objective, for the complex modes of the spectrally-varying system, is
+
+    J = w_d (1 - roll purity)
+      + w_w sum over body modes of (distance outside the window / window width)^2
+      + w_s sum over neighbouring body modes of max(0, 1 - gap / separation)^2,
+
+with the chosen parameters (`parameter_names`) inside their bounds; bounds
+on ``<mount>.L_k`` are the manufacturing limits of the stiffness ratio.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import optimize
+
+from ..validation import real_number
+from ..analyses.decoupling import DecouplingReport, decoupling_report, roll_purity
+from ..analyses.modes import complex_modes
+from ..errors import ModelError
+from ..model.parameters import get_parameter, parameter_names, with_parameters
+
+__all__ = ["optimise_layout", "LayoutOptimisation", "layout_objective"]
+
+_METHODS = ("L-BFGS-B", "Powell", "Nelder-Mead", "differential_evolution")
+
+
+def layout_objective(system, frequency_window=None, min_separation_hz=None,
+                     weights=None) -> float:
+    """The objective `optimise_layout` minimises, for one system (see the module docstring).
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> round(pam.layout_objective(pam.example("park-singh-decoupled")), 12)
+    0.0
+    """
+    w = {"decoupling": 1.0, "window": 1.0, "separation": 1.0, **(weights or {})}
+    modes = complex_modes(system)
+    _, purity = roll_purity(system, modes)
+    value = w["decoupling"] * (1.0 - purity)
+    body = np.sort([m.frequency_hz for m in modes if m.kind == "body"])
+    if frequency_window is not None:
+        low, high = frequency_window
+        width = high - low
+        outside = np.maximum(low - body, 0.0) + np.maximum(body - high, 0.0)
+        value += w["window"] * float(np.sum((outside / width) ** 2))
+    if min_separation_hz:
+        gaps = np.diff(body)
+        value += w["separation"] * float(np.sum(np.maximum(0.0, 1.0 - gaps / min_separation_hz)
+                                                ** 2))
+    return float(value)
+
+
+@dataclass(frozen=True)
+class LayoutOptimisation:
+    """The result of `optimise_layout`.
+
+    Attributes
+    ----------
+    system : MountingSystem
+        The optimised layout (a new system).
+    values : dict
+        The optimised parameters.
+    start : dict
+        Their starting values.
+    bounds : dict
+        name -> (low, high).
+    history : ndarray
+        The objective at every evaluation, in order.
+    objective_before, objective_after : float
+    before, after : DecouplingReport
+    success : bool
+    message : str
+    evaluations : int
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> result = pam.optimise_layout(pam.example("park-singh-coupled"), {"m1.angles.x": (-30, 30)},
+    ...                              maxiter=3)
+    >>> list(result.values)
+    ['m1.angles.x']
+    """
+
+    system: object
+    values: dict
+    start: dict
+    bounds: dict
+    history: np.ndarray
+    objective_before: float
+    objective_after: float
+    before: DecouplingReport
+    after: DecouplingReport
+    success: bool
+    message: str
+    evaluations: int
+
+    def as_dict(self) -> dict:
+        """The JSON form of ``pt-active-mount optimise --json``."""
+        return {"system": self.system.name, "values": self.values, "start": self.start,
+                "bounds": {k: list(v) for k, v in self.bounds.items()},
+                "objective_before": self.objective_before,
+                "objective_after": self.objective_after,
+                "purity_before": self.before.purity, "purity_after": self.after.purity,
+                "frequencies_before_hz": self.before.frequencies_hz.tolist(),
+                "frequencies_after_hz": self.after.frequencies_hz.tolist(),
+                "success": self.success, "message": self.message,
+                "evaluations": self.evaluations}
+
+
+def optimise_layout(system, variables: dict, frequency_window=None, min_separation_hz=None,
+                    weights=None, method: str = "L-BFGS-B", maxiter: int = 200,
+                    seed: int | None = 0, name: str | None = None) -> LayoutOptimisation:
+    """Choose mount locations, angles and stiffness rates to decouple the TRA and place modes.
+
+    Parameters
+    ----------
+    system : MountingSystem
+        The starting layout (its parameter values must lie inside the bounds).
+    variables : dict
+        ``{parameter name: (low, high)}``, e.g. ``{"m1.location.z": (-0.1, 0.05),
+        "m1.angles.x": (-30, 30), "m3.L_k": (2.0, 4.0)}``.
+    frequency_window : (float, float), optional
+        Body-mode frequencies should lie in it, Hz.
+    min_separation_hz : float, optional
+        Neighbouring body modes should be at least this far apart, Hz.
+    weights : dict, optional
+        ``{"decoupling": ..., "window": ..., "separation": ...}`` (default 1 each).
+    method : {"L-BFGS-B", "Powell", "Nelder-Mead", "differential_evolution"}
+        Local bounded methods start from the layout; ``differential_evolution``
+        searches the whole box (seeded by ``seed``).
+    maxiter : int
+    name : str, optional
+        Name of the new system (default ``<name>-optimised``).
+
+    Returns
+    -------
+    LayoutOptimisation
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> result = pam.optimise_layout(pam.example("park-singh-coupled"),
+    ...                              {"m1.location.z": (-0.1, 0.05), "m1.angles.x": (-30, 30)})
+    >>> result.after.purity > 1 - 1e-9, result.objective_after < result.objective_before
+    (True, True)
+    """
+    if method not in _METHODS:
+        raise ModelError(f"method = {method!r}: must be one of {_METHODS}")
+    if not isinstance(variables, dict) or not variables:
+        raise ModelError(f"variables = {variables!r}: give at least one parameter with bounds, "
+                         "e.g. {'m1.location.z': (-0.1, 0.05)}")
+    known = parameter_names(system)
+    bounds, start = {}, {}
+    for key, bound in variables.items():
+        if key not in known:
+            raise ModelError(f"variables: {key!r} is not a parameter of {system.name!r}; see "
+                             "parameter_names(system)")
+        if np.ndim(bound) != 1 or len(bound) != 2:
+            raise ModelError(f"variables[{key!r}] = {bound!r}: must be (low, high)")
+        low = real_number(f"variables[{key!r}] low", bound[0])
+        high = real_number(f"variables[{key!r}] high", bound[1])
+        if not low < high:
+            raise ModelError(f"variables[{key!r}] = ({low:g}, {high:g}): low must be < high")
+        value = get_parameter(system, key)
+        if not low <= value <= high:
+            raise ModelError(f"variables[{key!r}]: the start value {value:g} is outside "
+                             f"({low:g}, {high:g})")
+        bounds[key], start[key] = (low, high), value
+    if frequency_window is not None:
+        low, high = (real_number("frequency_window", v, minimum=0.0) for v in frequency_window)
+        if not low < high:
+            raise ModelError(f"frequency_window = {frequency_window!r}: low must be < high")
+        frequency_window = (low, high)
+    if min_separation_hz is not None:
+        min_separation_hz = real_number("min_separation_hz", min_separation_hz, minimum=0.0,
+                                        strict=True)
+    if isinstance(maxiter, bool) or not isinstance(maxiter, int) or maxiter < 1:
+        raise ModelError(f"maxiter = {maxiter!r}: must be a whole number >= 1")
+    keys = list(bounds)
+    low = np.array([bounds[k][0] for k in keys])
+    span = np.array([bounds[k][1] - bounds[k][0] for k in keys])
+    history = []
+
+    def build(unit):
+        return with_parameters(system, dict(zip(keys, low + span * np.clip(unit, 0.0, 1.0))))
+
+    def objective(unit):
+        try:
+            value = layout_objective(build(unit), frequency_window, min_separation_hz, weights)
+        except ModelError:  # e.g. a layout that no longer restrains the body
+            value = 1e6
+        history.append(value)
+        return value
+
+    x0 = (np.array([start[k] for k in keys]) - low) / span
+    objective_before = objective(x0)
+    unit_bounds = [(0.0, 1.0)] * len(keys)
+    if method == "differential_evolution":
+        result = optimize.differential_evolution(objective, unit_bounds, maxiter=maxiter,
+                                                 seed=seed, tol=1e-12, polish=True, x0=x0)
+    else:
+        options = {"maxiter": maxiter}
+        if method == "L-BFGS-B":
+            options.update(ftol=1e-15, gtol=1e-12)
+        elif method == "Nelder-Mead":
+            options.update(xatol=1e-10, fatol=1e-14)
+        result = optimize.minimize(objective, x0, method=method, bounds=unit_bounds,
+                                   options=options)
+    best = np.clip(result.x, 0.0, 1.0)
+    values = dict(zip(keys, (float(v) for v in low + span * best)))
+    optimised = with_parameters(system, values).replace(name=name or f"{system.name}-optimised")
+    return LayoutOptimisation(optimised, values, start, bounds, np.array(history),
+                              objective_before, layout_objective(optimised, frequency_window,
+                                                                 min_separation_hz, weights),
+                              decoupling_report(system), decoupling_report(optimised),
+                              bool(result.success), str(result.message), len(history))

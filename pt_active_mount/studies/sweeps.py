@@ -1,0 +1,305 @@
+"""Batched evaluation of many design variants: modes (and frequency responses) at once.
+
+`sweep` varies named parameters (`parameter_names`) over a grid or a list of
+samples.  It does not build a system or a python-control object per variant:
+element realisations are computed once per distinct parameter set, the
+first-order matrices of all variants are assembled with numpy broadcasting and
+the eigenproblems are solved as one stacked ``numpy.linalg.eig``.  The physics
+is the package's one core: the variants form an `Assembly`, and
+`first_order_matrices`, `solve_modes`, `roll_alignment` and `direct_motions`
+are the same functions a single system uses.  This module only builds the
+variants, chunks them (bounded memory) and hands the chunks to any
+`concurrent.futures.Executor`.
+"""
+
+from __future__ import annotations
+
+import itertools
+from dataclasses import dataclass
+
+import numpy as np
+from tqdm import tqdm
+
+from ..analyses.decoupling import roll_alignment
+from ..analyses.modes import solve_modes
+from ..analyses.responses import direct_motions, input_loads
+from ..elements.analytic import Rubber
+from ..errors import ModelError, ModelTypeError
+from ..formulations.first_order import first_order_matrices
+from ..model.assembly import Assembly, SlotStack
+from ..model.kinematics import mount_kinematics
+from ..model.mounts import AXES
+from ..model.parameters import (element_with, get_parameter, parameter_names,
+                                parse_parameter, with_parameters)
+from ..validation import frequency_grid
+
+__all__ = ["sweep", "SweepResult"]
+
+
+
+@dataclass(frozen=True)
+class SweepResult:
+    """Modes (and optionally responses) of every variant, as arrays with named axes.
+
+    Attributes
+    ----------
+    names : tuple of str
+        The varied parameters.
+    values : ndarray, shape (variants, parameters)
+        Their values per variant (columns in the order of `names`).
+    grid_shape : tuple or None
+        For a grid sweep, the shape to reshape the variant axis into (one axis
+        per parameter, in order); ``None`` for samples.
+    frequencies_hz, damping_ratios : ndarray, shape (variants, modes)
+        Sorted by frequency within each variant, one entry per
+        complex-conjugate pair or real eigenvalue; NaN pads a variant with
+        fewer modes than the others (a mode turned overdamped).
+    is_body : ndarray of bool, shape (variants, modes)
+        ``kind == "body"`` (as in `complex_modes`).
+    kinetic_energy : ndarray, shape (variants, modes, 6)
+        Kinetic-energy fractions over x..rz (full mass matrix).
+    roll_purity : ndarray, shape (variants,)
+        Roll-mode purity (`roll_purity`) of every variant.
+    response : ndarray or None, shape (variants, frequencies, 6, inputs)
+        Frequency response of the CG motions (direct method), if requested.
+    response_frequency_hz : ndarray or None
+    response_inputs : tuple of str
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> result = pam.sweep(pam.example("park-singh-passive"), {"m1_z.k": [2.5e5, 3e5]})
+    >>> result.names, result.body_frequencies_hz().shape
+    (('m1_z.k',), (2, 6))
+    """
+
+    names: tuple
+    values: np.ndarray
+    grid_shape: tuple | None
+    frequencies_hz: np.ndarray
+    damping_ratios: np.ndarray
+    is_body: np.ndarray
+    kinetic_energy: np.ndarray
+    roll_purity: np.ndarray
+    response: np.ndarray | None
+    response_frequency_hz: np.ndarray | None
+    response_inputs: tuple
+
+    def body_frequencies_hz(self) -> np.ndarray:
+        """The six body-mode frequencies of every variant, ascending, shape (variants, 6)."""
+        masked = np.where(self.is_body, self.frequencies_hz, np.inf)
+        return np.sort(masked, axis=1)[:, :6]
+
+    def variant(self, system, index: int):
+        """The `MountingSystem` of one variant (built on request)."""
+        return with_parameters(system, dict(zip(self.names, map(float, self.values[index]))))
+
+
+def _variants(system, parameters, grid):
+    if not isinstance(parameters, dict) or not parameters:
+        raise ModelError(f"parameters = {parameters!r}: a dict name -> values, at least one")
+    known = parameter_names(system)
+    names, columns = [], []
+    for name, values in parameters.items():
+        if name not in known:
+            raise ModelError(f"parameters: {name!r} is not a parameter of {system.name!r}; see "
+                             "parameter_names(system)")
+        if isinstance(values, (str, bytes)):
+            raise ModelTypeError(f"parameters[{name!r}] = {values!r}: must be numbers")
+        try:
+            array = np.asarray(values, dtype=float)
+        except (TypeError, ValueError):
+            raise ModelTypeError(f"parameters[{name!r}]: must be numbers") from None
+        if array.ndim != 1 or array.size == 0 or not np.all(np.isfinite(array)):
+            raise ModelError(f"parameters[{name!r}]: must be a non-empty 1-D array of finite "
+                             f"numbers, has shape {array.shape}")
+        names.append(name)
+        columns.append(array)
+    if grid:
+        shape = tuple(len(c) for c in columns)
+        values = np.array(list(itertools.product(*columns))) if len(columns) > 1 else \
+            columns[0][:, None]
+        return tuple(names), values.reshape(-1, len(columns)), shape
+    lengths = {len(c) for c in columns}
+    if len(lengths) != 1:
+        raise ModelError(f"parameters: samples need equal lengths, got "
+                         f"{dict(zip(names, map(len, columns)))} (use grid=True for a grid)")
+    return tuple(names), np.column_stack(columns), None
+
+
+def _per_variant(values, function):
+    """Evaluate ``function(row)`` once per distinct row of ``values``; returns (results, index)."""
+    unique, inverse = np.unique(values, axis=0, return_inverse=True)
+    return [function(row) for row in unique], np.asarray(inverse).ravel()
+
+
+def _assemble(system, names, values) -> Assembly:
+    """The `Assembly` of every variant: parameters read once, elements built once per distinct set."""
+    n = len(values)
+    column = {name: values[:, k] for k, name in enumerate(names)}
+    nominal = {}
+
+    def current(name):
+        if name in column:
+            return column[name]
+        if name not in nominal:
+            nominal[name] = get_parameter(system, name)
+        return np.full(n, nominal[name])
+
+    body_names = [nm for nm in names if nm.startswith("body.")]
+    if body_names:
+        bodies, index = _per_variant(values[:, [names.index(nm) for nm in body_names]],
+                                     lambda row: with_parameters(system, dict(zip(
+                                         body_names, map(float, row)))).body.mass_matrix())
+        mass = np.stack(bodies)[index]
+    else:
+        mass = np.broadcast_to(system.mass_matrix(), (n, 6, 6))
+    by_owner = {}
+    for name in names:
+        by_owner.setdefault(name.partition(".")[0], []).append(name)
+    kinematics = {}
+    for mount in system.mounts:
+        moved = any(nm in column for nm in (f"{mount.name}.{part}.{a}" for part in
+                                             ("location", "angles") for a in "xyz"))
+        if moved:
+            location = np.column_stack([current(f"{mount.name}.location.{a}") for a in "xyz"])
+            angles = np.column_stack([current(f"{mount.name}.angles.{a}") for a in "xyz"])
+            kinematics[mount.name] = mount_kinematics(location, angles).reshape(n, 3, 6)
+        else:
+            kinematics[mount.name] = np.broadcast_to(mount.kinematics(), (n, 3, 6))
+    slots = []
+    for slot in system.element_slots():
+        mount, axis, element, label = slot.mount, slot.axis, slot.element, slot.label
+        G = kinematics[mount.name][:, AXES.index(axis), :]
+        shear_ratio = column.get(f"{mount.name}.L_k")
+        own = [nm for nm in by_owner.get(label, []) if nm != f"{label}.scale"]
+        factor = column.get(f"{label}.scale", np.ones(n))
+        if shear_ratio is not None and axis != "z":
+            own.append(f"{mount.name}.L_k")
+        if isinstance(element, Rubber) and all(
+                nm.endswith((".k", ".c", ".L_k")) for nm in own):
+            # a rubber element k + c s: its coefficients vectorised over the variants
+            k = current(f"{label}.k")
+            if axis != "z" and shear_ratio is not None:
+                k = current(f"{mount.name}_z.k") / shear_ratio
+            c = current(f"{label}.c")
+            numerator = Rubber.coefficients(k * factor, c * factor, name=label)
+            slots.append(SlotStack.from_polynomials(
+                label, mount.name, axis, G,
+                np.column_stack([np.zeros(n), numerator])))
+            continue
+        if own:
+            fields = [parse_parameter(system, nm) for nm in own]
+
+            def build(row, element=element, fields=fields):
+                return element_with(element, {(p.field, p.index): float(v)
+                                              for p, v in zip(fields, row)})
+            elements, index = _per_variant(
+                np.column_stack([current(nm) for nm in own]), build)
+        else:
+            elements, index = [element], np.zeros(n, int)
+        if not all(e.has_transfer_function for e in elements):
+            raise ModelError(f"element {label}: sweeps need transfer-function elements "
+                             "(measured tables have no modes)")
+        slots.append(SlotStack.from_elements(label, mount.name, axis, G, elements,
+                                             index, factor))
+    return Assembly(np.asarray(mass), tuple(slots), system.input_matrix(), system.point_matrix(),
+                    system.active_mounts)
+
+
+def _chunk(system, names, values, f_hz, inputs):
+    """One chunk of variants (top level, so that process pools can run it)."""
+    assembly = _assemble(system, names, values)
+    A, B = first_order_matrices(assembly)
+    solution = solve_modes(A, B, assembly.mass)
+    alignment = roll_alignment(np.where(solution.valid[:, :, None], solution.shapes, 1.0),
+                               assembly.mass, system.crank_axis)
+    purity = np.max(np.where(solution.is_body, alignment, -np.inf), axis=1)
+    response = None
+    if f_hz is not None:
+        s = 2j * np.pi * f_hz
+        response = direct_motions(assembly, s, input_loads(assembly, s, inputs))
+    return (solution.frequencies_hz, solution.damping_ratios, solution.is_body,
+            solution.kinetic_energy, purity, response)
+
+
+def sweep(system, parameters: dict, grid: bool = True, f_hz=None, inputs=("T",),
+          chunk_size: int = 2000, executor=None, progress=None) -> SweepResult:
+    """Modes of many variants of a system at once; frequency responses on request.
+
+    Parameters
+    ----------
+    system : MountingSystem
+        The nominal system; parameters not varied keep its values.
+    parameters : dict
+        ``{parameter name: values}`` (names from `parameter_names`, SI, angles
+        in degrees).
+    grid : bool
+        ``True``: every combination (the variant axis reshapes to
+        `SweepResult.grid_shape`); ``False``: the i-th values of all
+        parameters make variant i (equal lengths; e.g. Monte Carlo samples).
+    f_hz : array_like, optional
+        Also compute the CG-motion response (direct method) at these frequencies.
+    inputs : sequence of str
+        Inputs of that response (default the torque ``T``).
+    chunk_size : int
+        Variants per chunk: memory is bounded by one chunk's matrices.
+    executor : concurrent.futures.Executor, optional
+        Run the chunks on it (e.g. a ``ProcessPoolExecutor`` or a
+        ``dask.distributed`` client's ``get_executor()``); default serial.
+    progress : bool, optional
+        tqdm progress over chunks (default: when there are more than 4 chunks).
+
+    Returns
+    -------
+    SweepResult
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import pt_active_mount as pam
+    >>> result = pam.sweep(pam.example("park-singh-coupled"),
+    ...                    {"m1.angles.x": np.linspace(0, 30, 4), "m1.location.z": [-0.068, 0.0]})
+    >>> result.grid_shape, result.frequencies_hz.shape
+    ((4, 2), (8, 8))
+    """
+    names, values, shape = _variants(system, parameters, grid)
+    if f_hz is not None:
+        f_hz = frequency_grid(f_hz)
+        inputs = [inputs] if isinstance(inputs, str) else list(inputs)
+        unknown = [u for u in inputs if u not in system.input_names]
+        if unknown or not inputs:
+            raise ModelError(f"inputs {inputs}: must be inputs of {system.name!r}: "
+                             f"{list(system.input_names)}")
+    if isinstance(chunk_size, bool) or not isinstance(chunk_size, int) or chunk_size < 1:
+        raise ModelError(f"chunk_size = {chunk_size!r}: must be a whole number >= 1")
+    chunks = [values[k:k + chunk_size] for k in range(0, len(values), chunk_size)]
+    if executor is None:
+        results = (_chunk(system, names, c, f_hz, inputs) for c in chunks)
+    else:
+        if not hasattr(executor, "map"):
+            raise ModelTypeError(f"executor = {executor!r}: must be a concurrent.futures.Executor")
+        count = len(chunks)
+        results = executor.map(_chunk, [system] * count, [names] * count, chunks,
+                               [f_hz] * count, [inputs] * count)
+    if progress or (progress is None and len(chunks) > 4):
+        results = tqdm(results, total=len(chunks), desc="sweep", unit="chunk")
+    parts = list(results)
+    width = max(p[0].shape[1] for p in parts)
+
+    def joined(k, fill):
+        pieces = []
+        for p in parts:
+            array = p[k]
+            pad = width - array.shape[1]
+            if pad:
+                padding = [(0, 0), (0, pad)] + [(0, 0)] * (array.ndim - 2)
+                array = np.pad(array, padding, constant_values=fill)
+            pieces.append(array)
+        return np.concatenate(pieces)
+
+    response = np.concatenate([p[5] for p in parts]) if f_hz is not None else None
+    return SweepResult(names, values, shape, joined(0, np.nan), joined(1, np.nan),
+                       joined(2, False), joined(3, np.nan), np.concatenate([p[4] for p in parts]),
+                       response, f_hz,
+                       tuple(inputs) if f_hz is not None else ())

@@ -1,0 +1,77 @@
+"""Argument checks shared by every layer: each names the parameter, its value and the rule.
+
+Nothing here is part of the public namespace (`__all__` is empty).
+"""
+
+from __future__ import annotations
+
+import numbers
+import re
+
+import numpy as np
+
+from .errors import ModelError, ModelTypeError
+
+__all__: list[str] = []
+
+_NAME = re.compile(r"^[A-Za-z][A-Za-z0-9_]*$")
+
+
+def real_number(name: str, value, *, minimum: float | None = None,
+                strict: bool = False) -> float:
+    """Return ``value`` as a float after checking it is a finite real number.
+
+    ``minimum`` with ``strict`` requires ``value > minimum``, without it
+    ``value >= minimum``.
+    """
+    if isinstance(value, bool) or not isinstance(value, (numbers.Real, np.floating, np.integer)):
+        raise ModelTypeError(f"{name} = {value!r}: must be a real number, not {type(value).__name__}")
+    value = float(value)
+    if not np.isfinite(value):
+        raise ModelError(f"{name} = {value!r}: must be finite")
+    if minimum is not None:
+        if strict and not value > minimum:
+            raise ModelError(f"{name} = {value!r}: must be > {minimum:g}")
+        if not strict and not value >= minimum:
+            raise ModelError(f"{name} = {value!r}: must be >= {minimum:g}")
+    return value
+
+
+def real_vector(name: str, value, length: int | None = None) -> tuple[float, ...]:
+    """Return ``value`` as a tuple of finite floats (of ``length`` items if given)."""
+    if isinstance(value, (str, bytes)) or np.ndim(value) != 1:
+        raise ModelTypeError(f"{name} = {value!r}: must be a sequence of numbers")
+    items = tuple(real_number(f"{name}[{i}]", v) for i, v in enumerate(value))
+    if length is not None and len(items) != length:
+        raise ModelError(f"{name} = {value!r}: must have {length} items, has {len(items)}")
+    if not items:
+        raise ModelError(f"{name} = {value!r}: must not be empty")
+    return items
+
+
+def identifier(name: str, value) -> str:
+    """Check that ``value`` can be used inside signal names (letters, digits, ``_``)."""
+    if not isinstance(value, str):
+        raise ModelTypeError(f"{name} = {value!r}: must be a string")
+    if not _NAME.match(value):
+        raise ModelError(f"{name} = {value!r}: must start with a letter and contain only "
+                         "letters, digits and '_' (it becomes part of signal names)")
+    return value
+
+
+def frequency_grid(f_hz) -> np.ndarray:
+    """``f_hz`` as a validated 1-D float array: finite, >= 0 Hz, at least one value."""
+    if isinstance(f_hz, (str, bytes)):
+        raise ModelTypeError(f"f_hz = {f_hz!r}: must be a number or a 1-D array of numbers (Hz)")
+    try:
+        f = np.asarray(f_hz, dtype=float)
+    except (TypeError, ValueError):
+        raise ModelTypeError(f"f_hz = {f_hz!r}: must be a number or a 1-D array of numbers "
+                             "(Hz)") from None
+    f = np.atleast_1d(f)
+    if f.ndim != 1 or f.size == 0:
+        raise ModelError(f"f_hz: must be a non-empty 1-D array of frequencies, has shape {f.shape}")
+    if not np.all(np.isfinite(f)) or np.any(f < 0.0):
+        bad = f[~np.isfinite(f) | (f < 0.0)][0]
+        raise ModelError(f"f_hz contains {float(bad)!r}: frequencies must be finite and >= 0 Hz")
+    return f
