@@ -17,18 +17,18 @@ for the map from the paper's equations to the functions and ``docs/conventions.m
 for the sign conventions.
 """
 
-from importlib.metadata import PackageNotFoundError, version as _version
-
-from .errors import *  # noqa: F401,F403
-from .elements import *  # noqa: F401,F403
-from .model import *  # noqa: F401,F403
-from .formulations import *  # noqa: F401,F403
-from .analyses import *  # noqa: F401,F403
-from .studies import *  # noqa: F401,F403
-from .io import *  # noqa: F401,F403
-from .presentation import *  # noqa: F401,F403
+from importlib.metadata import PackageNotFoundError
+from importlib.metadata import version as _version
 
 from . import analyses, elements, errors, formulations, io, model, presentation, studies
+from .analyses import *  # noqa: F401,F403
+from .elements import *  # noqa: F401,F403
+from .errors import *  # noqa: F401,F403
+from .formulations import *  # noqa: F401,F403
+from .io import *  # noqa: F401,F403
+from .model import *  # noqa: F401,F403
+from .presentation import *  # noqa: F401,F403
+from .studies import *  # noqa: F401,F403
 
 try:
     __version__ = _version("pt_active_mount")

@@ -4,7 +4,7 @@ Every message names the parameter, the value it was given and the rule it
 breaks, so that a user can fix the input without reading the source.
 """
 
-__all__ = ["ModelError", "ModelTypeError", "SystemFileError"]
+__all__ = ["ModelError", "ModelTypeError", "SystemFileError", "OutputError"]
 
 
 class ModelError(ValueError):
@@ -46,4 +46,21 @@ class SystemFileError(ModelError):
     ... except pam.SystemFileError as error:
     ...     print(error)
     <string>: file: missing key(s) ['name', 'body', 'mount']
+    """
+
+
+class OutputError(OSError):
+    """A result cannot be written: the folder is missing, the path is a folder, no permission.
+
+    Every write is atomic (a temporary file in the same folder, then a rename), so
+    when this is raised the file that was there before is unchanged.
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> try:
+    ...     pam.save(pam.example("park-singh-passive"), "/no/such/folder/system.toml")
+    ... except pam.OutputError as error:
+    ...     print(error)
+    path = '/no/such/folder/system.toml': the folder '/no/such/folder' does not exist
     """

@@ -154,3 +154,41 @@ def response_difference(system, a, b):
                     worst = max(worst, np.linalg.norm(a[rows, i] - b[rows, i], axis=0).max()
                                 / scale)
     return float(worst)
+
+
+#: Messages of the bad-input cases that are wrong *types* (ModelTypeError); every other
+#: bad-input case in the parametrised tables is a wrong *value* (exactly ModelError).
+TYPE_ERROR_MESSAGES = {
+    "one value per frequency", "must be a number", "must be a 3x3 array",
+    "mass = 'heavy': must be a real number", "must be a MountingSystem or a RigidBody",
+    "must be a real number, not str", "must be a mount element", "must be a Mode or a mode index",
+    "is not a HarmonicResponse", "f_hz = '10 Hz'", "torque = '100': must be a real number",
+    "must be numbers", "must be a concurrent", "body = 'body': must be a RigidBody",
+    "unknown arguments", "must be a 1-D array of times", "must be a dict order",
+}
+
+
+def expect_error(message):
+    """``pytest.raises`` for exactly the error type of a bad-input case, matching its message."""
+    import re
+
+    import pytest
+
+    import pt_active_mount as pam
+
+    expected = pam.ModelTypeError if message in TYPE_ERROR_MESSAGES else pam.ModelError
+    return _Exactly(pytest.raises(expected, match=re.escape(message)), expected)
+
+
+class _Exactly:
+    def __init__(self, context, expected):
+        self.context, self.expected = context, expected
+
+    def __enter__(self):
+        self.info = self.context.__enter__()
+        return self.info
+
+    def __exit__(self, *exc):
+        handled = self.context.__exit__(*exc)
+        assert type(self.info.value) is self.expected, (type(self.info.value), self.expected)
+        return handled

@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 import pt_active_mount as pam
+from conftest import expect_error
 
 F = np.linspace(2.0, 50.0, 25)
 
@@ -41,7 +42,7 @@ def _actuator_columns(design, k):
     key = (id(design), k)
     if key not in _COLUMNS:
         system = design._system
-        frd = pam.frequency_response(system, design.frequency_hz[k:k + 1],
+        frd = pam.frequency_response(system, design.f_hz[k:k + 1],
                                      inputs=[f"xa_{m}" for m in design.actuators],
                                      outputs=list(design.outputs), method=design.method)
         _COLUMNS[key] = np.asarray(frd.frdata)[:, :, 0]
@@ -184,9 +185,9 @@ def test_order_tracking_follows_the_firing_order():
     run = pam.order_tracking(pam.example("park-singh-active"), np.linspace(600, 3000, 9),
                              cylinders=6, torque=np.linspace(50, 150, 9))
     assert run.order == 3.0
-    np.testing.assert_allclose(run.frequency_hz, 3.0 * np.linspace(600, 3000, 9) / 60.0)
+    np.testing.assert_allclose(run.f_hz, 3.0 * np.linspace(600, 3000, 9) / 60.0)
     np.testing.assert_allclose(run.design.torque, np.linspace(50, 150, 9))
-    single = pam.design_actuator(pam.example("park-singh-active"), [run.frequency_hz[4]],
+    single = pam.design_actuator(pam.example("park-singh-active"), [run.f_hz[4]],
                                  torque=100.0)
     np.testing.assert_allclose(run.design.commands[:, 4], single.commands[:, 0], rtol=1e-12)
 
@@ -225,7 +226,7 @@ def test_design_json_form():
     (lambda s: pam.order_tracking(s, [0.0, 1000.0]), "engine speeds must be > 0"),
 ])
 def test_bad_design_requests(call, message):
-    with pytest.raises((pam.ModelError, pam.ModelTypeError), match=re.escape(message)):
+    with expect_error(message):
         call(pam.example("park-singh-active"))
 
 

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 import pt_active_mount as pam
+from conftest import expect_error
 
 
 def test_mass_matrix_uses_the_full_tensor():
@@ -45,7 +46,7 @@ def test_point_mass_tensor_convention():
     ("heavy", np.eye(3), "mass = 'heavy': must be a real number"),
 ])
 def test_bad_bodies_are_rejected(mass, inertia, message):
-    with pytest.raises((pam.ModelError, pam.ModelTypeError), match=re.escape(message)):
+    with expect_error(message):
         pam.RigidBody(mass, inertia)
 
 

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 import pt_active_mount as pam
+from conftest import expect_error
 
 
 def test_tra_of_a_symmetric_body_is_the_crank_axis():
@@ -55,7 +56,7 @@ def test_elastic_roll_axis_is_where_the_body_does_not_move():
 def test_decoupled_example_passes_every_check():
     system = pam.example("park-singh-decoupled")
     report = pam.decoupling_report(system, threshold=0.999999, band_hz=np.linspace(1, 50, 50),
-                                   frequencies_hz=(5.0, 20.0, 45.0))
+                                   f_hz=(5.0, 20.0, 45.0))
     assert report.decoupled and report.purity > 1 - 1e-12
     # static stiffness, then storage stiffness and damping at each of 3 frequencies
     assert all(c.satisfied for c in report.conditions) and len(report.conditions) == 35
@@ -68,7 +69,7 @@ def test_decoupled_example_passes_every_check():
 def test_coupled_example_fails_the_conditions_it_should():
     system = pam.example("park-singh-coupled")
     report = pam.decoupling_report(system, threshold=0.95, band_hz=np.linspace(1, 50, 50),
-                                   frequencies_hz=(20.0,))
+                                   f_hz=(20.0,))
     assert not report.decoupled and report.purity < 0.95
     failed = {c.name for c in report.conditions if not c.satisfied}
     # the inclined, lowered mount #1 couples roll with lateral and vertical motion and yaw
@@ -110,7 +111,7 @@ def test_optimiser_decouples_the_coupled_layout_within_bounds():
 def test_optimiser_places_frequencies_and_respects_stiffness_ratio_bounds():
     start = pam.example("park-singh-passive")
     variables = {f"m{i}.L_k": (2.0, 4.0) for i in range(1, 5)}
-    result = pam.optimise_layout(start, variables, frequency_window=(11.0, 40.0),
+    result = pam.optimise_layout(start, variables, band_hz=(11.0, 40.0),
                                  min_separation_hz=1.0, method="Powell", maxiter=50,
                                  weights={"window": 100.0})
     assert result.objective_after < result.objective_before
@@ -168,14 +169,14 @@ def test_uniform_stiffness_scaling_scales_frequencies_by_its_square_root():
     (lambda s: pam.torque_roll_axis("body"), "must be a MountingSystem or a RigidBody"),
     (lambda s: pam.torque_roll_axis(s.body, crank_axis=(0, 0, 0)), "must be a non-zero"),
     (lambda s: pam.decoupling_report(s, threshold=1.5), "a purity is at most 1"),
-    (lambda s: pam.decoupling_conditions(s, frequencies_hz=(0.0,)), "must be > 0"),
+    (lambda s: pam.decoupling_conditions(s, f_hz=(0.0,)), "must be > 0"),
     (lambda s: pam.optimise_layout(s, {}), "give at least one parameter"),
     (lambda s: pam.optimise_layout(s, {"m1.location.q": (0, 1)}), "not a parameter"),
     (lambda s: pam.optimise_layout(s, {"m1.angles.x": (10, -10)}), "low must be < high"),
     (lambda s: pam.optimise_layout(s, {"m1.angles.x": (20, 30)}), "start value 15 is outside"),
     (lambda s: pam.optimise_layout(s, {"m1.angles.x": (-30, 30)}, method="BFGS"),
      "method = 'BFGS'"),
-    (lambda s: pam.optimise_layout(s, {"m1.angles.x": (-30, 30)}, frequency_window=(50, 10)),
+    (lambda s: pam.optimise_layout(s, {"m1.angles.x": (-30, 30)}, band_hz=(50, 10)),
      "low must be < high"),
     (lambda s: pam.tolerance_study(s, 1.5), "must be < 1"),
     (lambda s: pam.tolerance_study(s, 0.1, elements=["m1_w"]), "must be element labels"),
@@ -185,7 +186,7 @@ def test_uniform_stiffness_scaling_scales_frequencies_by_its_square_root():
     (lambda s: pam.get_parameter(s, "nonsense"), "not a parameter name"),
 ])
 def test_bad_decoupling_requests(call, message):
-    with pytest.raises((pam.ModelError, pam.ModelTypeError), match=re.escape(message)):
+    with expect_error(message):
         call(pam.example("park-singh-coupled"))
 
 

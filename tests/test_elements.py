@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 import pt_active_mount as pam
+from conftest import expect_error
 
 PHYSICAL = dict(k_r=2.1e5, A_r=4.5e-3, C_1=3e-11, C_2=6e-10, I_i=2.5e6, R_i=2e8)
 PAPER = dict(alpha=(16.2, 103.0, 2590.0), beta=(2.12e-7, 1.36e-6, 8.18e-4), A_r=4123e-6,
@@ -145,5 +146,5 @@ def test_parallel_active_from_tf_and_as_element():
     (lambda: pam.Rational.from_tf(control.tf([1.0], [1.0, 1.0], dt=0.1)), "continuous-time"),
 ])
 def test_bad_elements_are_rejected_with_a_clear_message(build, message):
-    with pytest.raises((pam.ModelError, pam.ModelTypeError), match=re.escape(message)):
+    with expect_error(message):
         build()

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 import pt_active_mount as pam
+from conftest import expect_error
 from pt_active_mount.io.measurements import _synthetic_measurement
 
 F = np.geomspace(0.5, 60.0, 60)
@@ -158,5 +159,5 @@ def test_the_three_column_forms_agree():
     (dict(weights=[1.0]), "weights: must be 60 finite numbers"),
 ])
 def test_bad_fit_requests(kwargs, message):
-    with pytest.raises(pam.ModelError, match=re.escape(message)):
+    with expect_error(message):
         pam.fit_dynamic_stiffness(table_of(KNOWN[(1, 0)]), **kwargs)

@@ -9,9 +9,9 @@ matplotlib.use("Agg")
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 
-import pt_active_mount as pam  # noqa: E402
+import pt_active_mount as pam
+from conftest import expect_error  # noqa: E402
 from pt_active_mount.presentation.mode_shapes import deformed_points  # noqa: E402
-
 
 pytestmark = pytest.mark.usefixtures("close_figures")
 
@@ -61,5 +61,5 @@ def test_animation_writes_a_gif(tmp_path):
     (lambda s, p: pam.animate_mode(s, 0, p / "a.gif", frames=2), "frames = 2"),
 ])
 def test_bad_picture_requests(call, message, tmp_path):
-    with pytest.raises((pam.ModelError, pam.ModelTypeError), match=re.escape(message)):
+    with expect_error(message):
         call(pam.example("park-singh-active"), tmp_path)

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 import pt_active_mount as pam
+from conftest import expect_error
 
 ACTIVE = pam.ActiveHydraulicCoefficients((16.2, 103.0, 2590.0), (2.12e-7, 1.36e-6, 8.18e-4),
                                          A_r=4123e-6, A_A=1662e-6, k_r=127.4e3)
@@ -40,5 +41,5 @@ def test_mount_stiffness_matrix_is_the_projected_element_stiffness():
     (dict(name="m1", location=(0, 0, float("inf")), z=pam.Rubber(1.0)), "must be finite"),
 ])
 def test_bad_mounts_are_rejected(kwargs, message):
-    with pytest.raises((pam.ModelError, pam.ModelTypeError), match=re.escape(message)):
+    with expect_error(message):
         pam.Mount(**kwargs)

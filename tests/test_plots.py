@@ -9,8 +9,8 @@ matplotlib.use("Agg")
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 
-import pt_active_mount as pam  # noqa: E402
-
+import pt_active_mount as pam
+from conftest import expect_error  # noqa: E402
 
 pytestmark = pytest.mark.usefixtures("close_figures")
 
@@ -57,5 +57,5 @@ def test_mount_force_grid():
 def test_bad_plot_requests(call, message):
     system = pam.example("park-singh-active")
     response = pam.harmonic_response(system, [5.0])
-    with pytest.raises((pam.ModelError, pam.ModelTypeError), match=re.escape(message)):
+    with expect_error(message):
         call(response, system)

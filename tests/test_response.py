@@ -10,6 +10,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import pt_active_mount as pam
+from conftest import expect_error
 
 F_HZ = np.linspace(0.0, 60.0, 241)
 
@@ -103,7 +104,7 @@ def test_harmonic_response_is_the_superposition():
     response = pam.harmonic_response(system, f, torque=80.0, actuators={"m1": (1e-3, 45.0)})
     expected = 80.0 * frd[:, 0] + 1e-3 * np.exp(1j * np.pi / 4) * frd[:, 1]
     np.testing.assert_allclose(response.amplitudes, expected, rtol=1e-12)
-    np.testing.assert_allclose(response.phase_deg("rx"), np.degrees(np.angle(expected[3])))
+    np.testing.assert_allclose(response.phase_deg("rx"), np.mod(np.degrees(np.angle(expected[3])), 360))
 
 
 @pytest.mark.parametrize("system", [pam.example("park-singh-active"), random_system(9)],
@@ -223,27 +224,27 @@ def test_measured_table_extrapolation_holds_the_end_values():
     (lambda s: pam.harmonic_response(s, [1.0])["phi"], "output 'phi': unknown"),
 ])
 def test_bad_requests_are_rejected(call, message):
-    with pytest.raises((pam.ModelError, pam.ModelTypeError), match=re.escape(message)):
+    with expect_error(message):
         call(pam.example("park-singh-active"))
 
 
 @pytest.mark.parametrize("kwargs, message", [
-    (dict(frequency_hz=(1.0,), k=(1.0,), c=(1.0,)), "at least two points"),
-    (dict(frequency_hz=(2.0, 1.0), k=(1.0, 1.0), c=(1.0, 1.0)), "strictly increasing"),
-    (dict(frequency_hz=(1.0, 1.0), k=(1.0, 1.0), c=(1.0, 1.0)), "no duplicates"),
-    (dict(frequency_hz=(1.0, 2.0), k=(1.0, 1.0)), "c is missing"),
-    (dict(frequency_hz=(1.0, 2.0), k=(1.0, 1.0), c=(1.0, 1.0), magnitude=(1.0, 1.0)),
+    (dict(f_hz=(1.0,), k=(1.0,), c=(1.0,)), "at least two points"),
+    (dict(f_hz=(2.0, 1.0), k=(1.0, 1.0), c=(1.0, 1.0)), "strictly increasing"),
+    (dict(f_hz=(1.0, 1.0), k=(1.0, 1.0), c=(1.0, 1.0)), "no duplicates"),
+    (dict(f_hz=(1.0, 2.0), k=(1.0, 1.0)), "c is missing"),
+    (dict(f_hz=(1.0, 2.0), k=(1.0, 1.0), c=(1.0, 1.0), magnitude=(1.0, 1.0)),
      "exactly one of the two forms"),
-    (dict(frequency_hz=(1.0, 2.0), magnitude=(1.0, -1.0), loss_angle_deg=(1.0, 1.0)),
+    (dict(f_hz=(1.0, 2.0), magnitude=(1.0, -1.0), loss_angle_deg=(1.0, 1.0)),
      "|K| must be >= 0"),
-    (dict(frequency_hz=(1.0, 2.0), k=(1.0, 1.0, 1.0), c=(1.0, 1.0)), "has 3 values for 2"),
-    (dict(frequency_hz=(1.0, 2.0), magnitude=(1.0, 1.0), loss_angle_deg=(10.0, 185.0)),
+    (dict(f_hz=(1.0, 2.0), k=(1.0, 1.0, 1.0), c=(1.0, 1.0)), "has 3 values for 2"),
+    (dict(f_hz=(1.0, 2.0), magnitude=(1.0, 1.0), loss_angle_deg=(10.0, 185.0)),
      "must be in (-180, 180]"),
-    (dict(frequency_hz=(1.0, 2.0), k=(1.0, 1.0), c=(1.0, 1.0), static_stiffness=0.0),
+    (dict(f_hz=(1.0, 2.0), k=(1.0, 1.0), c=(1.0, 1.0), static_stiffness=0.0),
      "static_stiffness = 0.0: must be > 0"),
 ])
 def test_bad_tables_are_rejected(kwargs, message):
-    with pytest.raises(pam.ModelError, match=re.escape(message)):
+    with expect_error(message):
         pam.MeasuredStiffness(**kwargs)
 
 

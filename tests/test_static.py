@@ -7,6 +7,7 @@ import pytest
 from conftest import random_system
 
 import pt_active_mount as pam
+from conftest import expect_error
 
 
 def symmetric(k_z=2.5e5):
@@ -82,5 +83,5 @@ def test_static_needs_static_rates_of_tables():
     (dict(force=(1.0, float("nan"), 0.0)), "force[1] = nan: must be finite"),
 ])
 def test_bad_static_requests(kwargs, message):
-    with pytest.raises((pam.ModelError, pam.ModelTypeError), match=re.escape(message)):
+    with expect_error(message):
         pam.static_analysis(pam.example("park-singh-active"), **kwargs)

@@ -8,6 +8,7 @@ import pytest
 from conftest import random_system
 
 import pt_active_mount as pam
+from conftest import expect_error
 
 
 def check_against_single_path(system, result, every=1):
@@ -132,5 +133,5 @@ def test_dask_distributed_executor_if_installed():
     (dict(parameters={"m1.angles.x": [0.0]}, executor="pool"), "must be a concurrent"),
 ])
 def test_bad_sweeps(kwargs, message):
-    with pytest.raises((pam.ModelError, pam.ModelTypeError), match=re.escape(message)):
+    with expect_error(message):
         pam.sweep(pam.example("park-singh-active"), **kwargs)

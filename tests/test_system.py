@@ -10,6 +10,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import pt_active_mount as pam
+from conftest import expect_error
 
 
 def element_state_count(system):
@@ -196,5 +197,5 @@ def test_extended_form_refuses_high_order_elements():
     (lambda: pam.example("nope"), "example name = 'nope': unknown"),
 ])
 def test_bad_systems_are_rejected(build, message):
-    with pytest.raises((pam.ModelError, pam.ModelTypeError), match=re.escape(message)):
+    with expect_error(message):
         build()

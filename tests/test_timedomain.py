@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 import pt_active_mount as pam
+from conftest import expect_error
 
 
 def steady_state_initial_state(system, f_hz, torque, commands):
@@ -111,5 +112,5 @@ def test_start_stop_profile_and_loads():
     (lambda s: pam.firing_orders(4, amplitudes=(1.0,), phases_deg=(0.0, 1.0)), "2 phases for 1"),
 ])
 def test_bad_time_domain_input(call, message):
-    with pytest.raises((pam.ModelError, pam.ModelTypeError), match=re.escape(message)):
+    with expect_error(message):
         call(pam.example("park-singh-active"))

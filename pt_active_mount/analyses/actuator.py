@@ -20,12 +20,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..validation import real_number
-from ..model.body import DOF_NAMES
 from ..errors import ModelError, ModelTypeError
-from ..validation import frequency_grid
+from ..model.body import DOF_NAMES
+from ..validation import frequency_grid, real_number
 from .engine import engine_order
-from .responses import BASE_LOAD_NAMES, evaluate_response
+from .responses import BASE_LOAD_NAMES, evaluate_response, phase_deg
 
 __all__ = ["design_actuator", "ActuatorDesign", "phase_sweep", "phase_map", "PhaseMap",
            "order_tracking", "OrderTracking"]
@@ -187,7 +186,7 @@ class ActuatorDesign:
     Attributes
     ----------
     system_name : str
-    frequency_hz : ndarray, shape (n,)
+    f_hz : ndarray, shape (n,)
     actuators : tuple of str
         Active mounts used, in the order of `commands`.
     commands : ndarray, complex, shape (actuators, n)
@@ -215,7 +214,7 @@ class ActuatorDesign:
     """
 
     system_name: str
-    frequency_hz: np.ndarray
+    f_hz: np.ndarray
     actuators: tuple
     commands: np.ndarray
     at_limit: np.ndarray
@@ -235,8 +234,8 @@ class ActuatorDesign:
 
     @property
     def phase_deg(self) -> np.ndarray:
-        """Phase of ``X_A`` relative to the torque, degrees in [0, 360)."""
-        return np.mod(np.degrees(np.angle(self.commands)), 360.0)
+        """Phase of ``X_A`` relative to the torque, degrees in [0, 360) (`phase_deg`)."""
+        return phase_deg(self.commands)
 
     def _rows(self, names):
         return [self.outputs.index(n) for n in names]
@@ -279,7 +278,7 @@ class ActuatorDesign:
                 else 0
             report[dof] = {"max_amplification_db": float(change[worst]) if meaningful.any()
                            else 0.0,
-                           "at_hz": float(self.frequency_hz[worst]),
+                           "at_hz": float(self.f_hz[worst]),
                            "amplified_fraction": float(np.mean(change[meaningful] > 0.0))
                            if meaningful.any() else 0.0,
                            "peak_passive": float(np.abs(self.passive[k]).max()),
@@ -301,7 +300,7 @@ class ActuatorDesign:
         limits = [None if not np.isfinite(v) else float(v) for v in self.stroke_limit]
         stroke = limits[0] if len(set(limits)) == 1 else dict(zip(self.actuators, limits))
         return {"system": self.system_name, "targets": list(self.targets),
-                "stroke_limit": stroke, "frequency_hz": self.frequency_hz.tolist(),
+                "stroke_limit": stroke, "frequency_hz": self.f_hz.tolist(),
                 "actuators": {m: {"amplitude": self.amplitude[i].tolist(),
                                   "phase_deg": self.phase_deg[i].tolist()}
                               for i, m in enumerate(self.actuators)},
@@ -390,7 +389,7 @@ class PhaseMap:
 
     Attributes
     ----------
-    frequency_hz : ndarray, shape (n,)
+    f_hz : ndarray, shape (n,)
     phases_deg : ndarray, shape (p,)
     magnitude : ndarray, shape (n, p)
     optimum_phase_deg : ndarray, shape (n,)
@@ -410,7 +409,7 @@ class PhaseMap:
     ('m1', (1, 361))
     """
 
-    frequency_hz: np.ndarray
+    f_hz: np.ndarray
     phases_deg: np.ndarray
     magnitude: np.ndarray
     optimum_phase_deg: np.ndarray
@@ -462,7 +461,7 @@ def phase_map(system, f_hz, mount: str, amplitude: float, output: str = "rx",
     with np.errstate(divide="ignore", invalid="ignore"):
         best = np.where(h != 0, np.angle(-y0 / np.where(h != 0, h, 1.0)), 0.0)
     optimum = np.abs(y0 + amplitude * np.exp(1j * best) * h)
-    return PhaseMap(f, phases, magnitude, np.mod(np.degrees(best), 360.0), optimum,
+    return PhaseMap(f, phases, magnitude, phase_deg(np.exp(1j * best)), optimum,
                     np.abs(y0), output, actuators[0], amplitude)
 
 
@@ -491,7 +490,7 @@ class OrderTracking:
     --------
     >>> import pt_active_mount as pam
     >>> run = pam.order_tracking(pam.example("park-singh-active"), [1200.0], cylinders=4)
-    >>> run.order, run.frequency_hz.tolist()
+    >>> run.order, run.f_hz.tolist()
     (2.0, [40.0])
     """
 
@@ -500,9 +499,9 @@ class OrderTracking:
     design: ActuatorDesign
 
     @property
-    def frequency_hz(self) -> np.ndarray:
+    def f_hz(self) -> np.ndarray:
         """The order's frequency at each rpm, ``order * rpm / 60``."""
-        return self.design.frequency_hz
+        return self.design.f_hz
 
 
 def order_tracking(system, rpm, cylinders: int = 4, strokes: int = 4, order=None,
@@ -527,7 +526,7 @@ def order_tracking(system, rpm, cylinders: int = 4, strokes: int = 4, order=None
     --------
     >>> import pt_active_mount as pam
     >>> run = pam.order_tracking(pam.example("park-singh-active"), [600, 1500, 3000])
-    >>> run.frequency_hz.tolist()
+    >>> run.f_hz.tolist()
     [20.0, 50.0, 100.0]
     """
     order = engine_order(cylinders, strokes) if order is None else \

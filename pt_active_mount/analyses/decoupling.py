@@ -12,10 +12,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..validation import real_number
-from ..model.body import DOF_NAMES, RigidBody
 from ..errors import ModelError, ModelTypeError
+from ..model.body import DOF_NAMES, RigidBody
 from ..model.kinematics import skew
+from ..validation import real_number
 from .modes import complex_modes
 from .responses import frequency_response
 
@@ -341,7 +341,7 @@ def _tra_frame(direction):
     return np.column_stack([direction, second, np.cross(direction, second)])
 
 
-def decoupling_conditions(system, frequencies_hz=(), tolerance: float = 1e-6) -> list:
+def decoupling_conditions(system, f_hz=(), tolerance: float = 1e-6) -> list:
     """The TRA decoupling conditions (Jeong & Singh 2000; Park & Singh 2008) for a layout.
 
     The roll about the TRA is decoupled when a rotation ``q_TRA`` about it is a
@@ -357,7 +357,7 @@ def decoupling_conditions(system, frequencies_hz=(), tolerance: float = 1e-6) ->
 
     Parameters
     ----------
-    frequencies_hz : sequence of float
+    f_hz : sequence of float
         Frequencies at which to check ``Re K(j w)`` and ``Im K(j w) / w``
         besides the static stiffness.
     tolerance : float
@@ -380,8 +380,8 @@ def decoupling_conditions(system, frequencies_hz=(), tolerance: float = 1e-6) ->
     M = system.mass_matrix()
     radius = np.sqrt(np.mean([np.sum(np.square(m.location)) for m in system.mounts]))
     matrices = [("static stiffness", system.static_stiffness())]
-    for f in frequencies_hz:
-        f = real_number("frequencies_hz", f, minimum=0.0, strict=True)
+    for f in f_hz:
+        f = real_number("f_hz", f, minimum=0.0, strict=True)
         K = system.stiffness_matrix(2j * np.pi * f)
         matrices += [(f"storage stiffness at {f:g} Hz", K.real),
                      (f"damping at {f:g} Hz", K.imag / (2 * np.pi * f))]
@@ -499,7 +499,7 @@ class DecouplingReport:
         return "\n".join(lines)
 
 
-def decoupling_report(system, threshold: float = 0.95, band_hz=None, frequencies_hz=(),
+def decoupling_report(system, threshold: float = 0.95, band_hz=None, f_hz=(),
                       tolerance: float = 1e-6, stiffness_frequency_hz=None) -> DecouplingReport:
     """Axes, the energy matrix, roll purity, verdict, conditions and response index in one go.
 
@@ -509,7 +509,7 @@ def decoupling_report(system, threshold: float = 0.95, band_hz=None, frequencies
         The roll mode counts as decoupled when its purity is at least this.
     band_hz : array_like, optional
         Frequencies for the response-based index.
-    frequencies_hz, tolerance
+    f_hz, tolerance
         Passed to `decoupling_conditions`.
     stiffness_frequency_hz : float, optional
         Frequency for the elastic axes (default static stiffness).
@@ -537,4 +537,4 @@ def decoupling_report(system, threshold: float = 0.95, band_hz=None, frequencies
                             modes.frequencies_hz, modes.damping_ratios,
                             tuple(m.kind for m in modes), roll, purity, threshold,
                             purity >= threshold,
-                            decoupling_conditions(system, frequencies_hz, tolerance), index, band)
+                            decoupling_conditions(system, f_hz, tolerance), index, band)

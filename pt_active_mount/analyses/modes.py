@@ -8,10 +8,10 @@ from typing import NamedTuple
 import numpy as np
 import scipy.linalg
 
-from ..validation import real_number
 from ..errors import ModelError
 from ..formulations.first_order import first_order_form
 from ..model.body import DOF_NAMES
+from ..validation import real_number
 
 __all__ = ["Mode", "ModeSet", "ModalSolution", "solve_modes", "complex_modes", "real_modes",
            "kinetic_energy_fractions", "DOMINANT_FRACTION"]

@@ -18,17 +18,17 @@ from dataclasses import dataclass
 import control
 import numpy as np
 
-from ..validation import frequency_grid, identifier, real_number
 from ..errors import ModelError, ModelTypeError
 from ..formulations.statespace import state_space
 from ..model.assembly import Assembly
 from ..model.body import DOF_NAMES
 from ..model.mounts import AXES
 from ..model.system import EXTERNAL_INPUTS
+from ..validation import frequency_grid, identifier, real_number
 from .modes import complex_modes
 
 __all__ = ["frequency_response", "harmonic_response", "transmissibility", "HarmonicResponse",
-           "METHODS", "BASE_LOAD_NAMES", "input_loads", "direct_motions"]
+           "METHODS", "BASE_LOAD_NAMES", "input_loads", "direct_motions", "phase_deg"]
 
 #: The frequency-response methods.
 METHODS = ("modal", "direct", "state-space")
@@ -52,6 +52,24 @@ def select_signals(kind: str, requested, available) -> list:
     if not requested:
         raise ModelError(f"{kind} = []: choose at least one")
     return requested
+
+
+def phase_deg(values) -> np.ndarray:
+    """The phase of complex amplitudes in degrees, in [0, 360): the package's one phase range.
+
+    Phases are relative to the torque (``arg(Y / T)``); 180 means in anti-phase.
+
+    Parameters
+    ----------
+    values : complex or array_like
+
+    Examples
+    --------
+    >>> from pt_active_mount import phase_deg
+    >>> phase_deg([1.0, -1.0, -1j]).tolist()
+    [0.0, 180.0, 270.0]
+    """
+    return np.mod(np.degrees(np.angle(values)), 360.0)
 
 
 def input_loads(assembly: Assembly, s, inputs) -> np.ndarray:
@@ -285,7 +303,7 @@ class HarmonicResponse:
     Attributes
     ----------
     system_name : str
-    frequency_hz : ndarray
+    f_hz : ndarray
     outputs : tuple of str
     amplitudes : ndarray, complex, shape (outputs, frequencies)
     torque : float
@@ -303,7 +321,7 @@ class HarmonicResponse:
     """
 
     system_name: str
-    frequency_hz: np.ndarray
+    f_hz: np.ndarray
     outputs: tuple
     amplitudes: np.ndarray
     torque: float
@@ -321,8 +339,8 @@ class HarmonicResponse:
         return np.abs(self[output])
 
     def phase_deg(self, output: str) -> np.ndarray:
-        """Phase of one output relative to the torque, degrees in (-180, 180]."""
-        return np.degrees(np.angle(self[output]))
+        """Phase of one output relative to the torque, degrees in [0, 360) (`phase_deg`)."""
+        return phase_deg(self[output])
 
     def base_load(self, system) -> np.ndarray:
         """Total force (N) and moment about the CG (N m) into the base, global frame.
@@ -345,7 +363,7 @@ class HarmonicResponse:
             raise ModelError(f"frame = {frame!r}: must be 'principal' or 'global'")
         result = {}
         for mount in system.mounts:
-            local = np.zeros((3, len(self.frequency_hz)), dtype=complex)
+            local = np.zeros((3, len(self.f_hz)), dtype=complex)
             for j, axis in enumerate(AXES):
                 name = f"F_{mount.name}_{axis}"
                 if name in self.outputs:
@@ -358,7 +376,7 @@ class HarmonicResponse:
         return {"system": self.system_name, "method": self.method, "torque": self.torque,
                 "actuators": {m: {"amplitude": a, "phase_deg": p}
                               for m, (a, p) in self.actuators.items()},
-                "frequency_hz": self.frequency_hz.tolist(),
+                "frequency_hz": self.f_hz.tolist(),
                 "response": {name: {"real": values.real.tolist(), "imag": values.imag.tolist()}
                              for name, values in zip(self.outputs, self.amplitudes)}}
 

@@ -10,10 +10,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..validation import real_number, real_vector
-from ..model.body import DOF_NAMES
 from ..errors import ModelError
+from ..model.body import DOF_NAMES
 from ..model.mounts import AXES
+from ..validation import real_number, real_vector
 
 __all__ = ["static_analysis", "StaticResult", "STANDARD_GRAVITY"]
 

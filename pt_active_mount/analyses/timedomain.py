@@ -11,11 +11,12 @@ from __future__ import annotations
 
 import control
 import numpy as np
+from scipy.signal import stft
 
-from ..validation import real_number
+from ..errors import ModelError
 from ..formulations.statespace import state_space
-from .engine import crank_angle, engine_torque, profile, time_grid
-from ..errors import ModelError, ModelTypeError
+from ..validation import real_number
+from .engine import crank_angle, profile, time_grid
 
 __all__ = ["harmonic_command", "simulate", "rpm_order_map"]
 
@@ -125,7 +126,6 @@ def rpm_order_map(response, rpm, output: str = "rx", window: float = 0.5, orders
     >>> magnitude.shape == (len(rpm_axis), len(orders))
     True
     """
-    from scipy.signal import stft
 
     t = time_grid(response.time)
     if output not in response.output_labels:

@@ -4,12 +4,11 @@ base (the element contract), analytic (rubber, rational, parallel active),
 hydraulic (passive and active hydraulic mounts), tables (measured tables,
 structural damping), fitting (rational fits of measured data)."""
 
-from .base import *  # noqa: F401,F403
-from .tables import *  # noqa: F401,F403
+from . import analytic, base, fitting, hydraulic, tables
 from .analytic import *  # noqa: F401,F403
-from .hydraulic import *  # noqa: F401,F403
+from .base import *  # noqa: F401,F403
 from .fitting import *  # noqa: F401,F403
-
-from . import base, tables, analytic, hydraulic, fitting
+from .hydraulic import *  # noqa: F401,F403
+from .tables import *  # noqa: F401,F403
 
 __all__ = (base.__all__ + tables.__all__ + analytic.__all__ + hydraulic.__all__ + fitting.__all__)

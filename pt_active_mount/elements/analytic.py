@@ -9,8 +9,8 @@ from typing import ClassVar
 import control
 import numpy as np
 
-from ..validation import real_number
 from ..errors import ModelError, ModelTypeError
+from ..validation import real_number
 from .base import ActiveElement, Element, check_transfer_function
 from .tables import FrequencyDomainElement
 

@@ -18,8 +18,8 @@ import control
 import numpy as np
 import scipy.linalg
 
-from ..validation import real_number, real_vector
-from ..errors import ModelError, ModelTypeError
+from ..errors import ModelError
+from ..validation import real_vector
 
 __all__ = ["Element", "ActiveElement", "Realisation"]
 
@@ -160,6 +160,8 @@ class Element:
     kind: ClassVar[str] = ""
     #: SI unit of each scalar parameter, used by system files; ``None`` marks a coefficient list.
     units: ClassVar[dict] = {}
+    #: System-file keys that differ from the field names (none here).
+    file_keys: ClassVar[dict] = {}
 
     is_active: ClassVar[bool] = False
     has_transfer_function: ClassVar[bool] = True

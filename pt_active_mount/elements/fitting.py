@@ -27,8 +27,8 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import minimize
 
-from .analytic import Rational
 from ..errors import ModelError
+from .analytic import Rational
 from .tables import MeasuredStiffness
 
 __all__ = ["fit_dynamic_stiffness", "StiffnessFit", "CANDIDATE_ORDERS"]
@@ -48,7 +48,7 @@ class StiffnessFit:
     orders : (int, int)
         (numerator order b, denominator order a) of the result; lower than
         requested when common roots were cancelled.
-    frequency_hz : ndarray
+    f_hz : ndarray
     measured, fitted : ndarray, complex
         ``K(j w)`` measured and fitted at the data frequencies, N/m.
     relative_residuals : ndarray, complex
@@ -76,7 +76,7 @@ class StiffnessFit:
 
     element: Rational
     orders: tuple
-    frequency_hz: np.ndarray
+    f_hz: np.ndarray
     measured: np.ndarray
     fitted: np.ndarray
     relative_residuals: np.ndarray
@@ -98,7 +98,7 @@ class StiffnessFit:
                 "max_c": self.max_c, "iterations": self.iterations,
                 "reflected_poles": self.reflected_poles, "passive": self.passive,
                 "min_damping": self.min_damping, "aic": self.aic,
-                "residuals": {"frequency_hz": self.frequency_hz.tolist(),
+                "residuals": {"frequency_hz": self.f_hz.tolist(),
                               "real": self.relative_residuals.real.tolist(),
                               "imag": self.relative_residuals.imag.tolist()}}
 
@@ -280,7 +280,7 @@ def fit_dynamic_stiffness(data, orders=(1, 0), weights=None, passive: bool = Fal
     """
     if not isinstance(data, MeasuredStiffness):
         raise ModelError(f"data = {data!r}: must be a MeasuredStiffness (see read_measurement)")
-    f = np.array(data.frequency_hz)
+    f = np.array(data.f_hz)
     K = data.dynamic_stiffness(2j * np.pi * f)
     if weights is None:
         weight = 1.0 / np.maximum(np.abs(K), 1e-300)

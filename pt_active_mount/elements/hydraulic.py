@@ -8,8 +8,8 @@ from typing import ClassVar
 
 import numpy as np
 
-from ..validation import real_number
 from ..errors import ModelError
+from ..validation import real_number
 from .base import ActiveElement, Element, check_polynomial
 
 __all__ = ["Hydraulic", "HydraulicCoefficients", "ActiveHydraulic", "ActiveHydraulicCoefficients"]

@@ -14,8 +14,8 @@ from typing import ClassVar
 import numpy as np
 from scipy.interpolate import PchipInterpolator
 
-from ..validation import real_number, real_vector
 from ..errors import ModelError
+from ..validation import real_number, real_vector
 
 __all__ = ["FrequencyDomainElement", "MeasuredStiffness", "StructuralDamping"]
 
@@ -33,6 +33,7 @@ class FrequencyDomainElement:
 
     kind: ClassVar[str] = ""
     units: ClassVar[dict] = {}
+    file_keys: ClassVar[dict] = {}
     is_active: ClassVar[bool] = False
     has_transfer_function: ClassVar[bool] = False
 
@@ -113,7 +114,7 @@ class MeasuredStiffness(FrequencyDomainElement):
 
     Parameters
     ----------
-    frequency_hz : sequence of float
+    f_hz : sequence of float
         Strictly increasing, >= 0, at least two points.
     k, c : sequence of float, optional
         Stiffness (N/m; it may be negative in a band, as a hydraulic mount's
@@ -139,11 +140,13 @@ class MeasuredStiffness(FrequencyDomainElement):
     """
 
     kind: ClassVar[str] = "table"
-    units: ClassVar[dict] = {"frequency_hz": "Hz", "k": "N/m", "c": "N*s/m", "magnitude": "N/m",
+    #: Keys of the system file that differ from the field names (the file keeps ``frequency_hz``).
+    file_keys: ClassVar[dict] = {"f_hz": "frequency_hz"}
+    units: ClassVar[dict] = {"f_hz": "Hz", "k": "N/m", "c": "N*s/m", "magnitude": "N/m",
                              "loss_angle_deg": "deg", "extrapolate": "bool",
                              "static_stiffness": "N/m"}
 
-    frequency_hz: tuple
+    f_hz: tuple
     k: tuple | None = None
     c: tuple | None = None
     magnitude: tuple | None = None
@@ -152,13 +155,13 @@ class MeasuredStiffness(FrequencyDomainElement):
     static_stiffness: float | None = None
 
     def __post_init__(self):
-        f = real_vector("frequency_hz", self.frequency_hz)
+        f = real_vector("f_hz", self.f_hz)
         if len(f) < 2:
-            raise ModelError(f"frequency_hz = {list(f)!r}: a table needs at least two points")
+            raise ModelError(f"f_hz = {list(f)!r}: a table needs at least two points")
         if f[0] < 0.0 or np.any(np.diff(f) <= 0.0):
-            raise ModelError(f"frequency_hz = {list(f)!r}: must be >= 0 and strictly increasing "
+            raise ModelError(f"f_hz = {list(f)!r}: must be >= 0 and strictly increasing "
                              "(no duplicates)")
-        object.__setattr__(self, "frequency_hz", f)
+        object.__setattr__(self, "f_hz", f)
         pair_kc = self.k is not None or self.c is not None
         pair_ml = self.magnitude is not None or self.loss_angle_deg is not None
         if pair_kc == pair_ml:
@@ -196,7 +199,7 @@ class MeasuredStiffness(FrequencyDomainElement):
 
     def dynamic_stiffness(self, s) -> np.ndarray:
         f = self._omega(s) / (2 * np.pi)
-        low, high = self.frequency_hz[0], self.frequency_hz[-1]
+        low, high = self.f_hz[0], self.f_hz[-1]
         outside = (f < low * (1 - 1e-12)) | (f > high * (1 + 1e-12))
         if np.any(outside) and not self.extrapolate:
             bad = f[outside]
@@ -208,4 +211,4 @@ class MeasuredStiffness(FrequencyDomainElement):
     @property
     def reference_stiffness(self) -> float:
         return self.static_stiffness if self.static_stiffness is not None else \
-            float(self._storage(self.frequency_hz[0]))
+            float(self._storage(self.f_hz[0]))

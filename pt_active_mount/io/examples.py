@@ -8,10 +8,10 @@ m_r = c_r = 0 (the paper's A_d is A_A).
 
 from __future__ import annotations
 
-from ..model.body import RigidBody
 from ..elements.analytic import Rubber
 from ..elements.hydraulic import ActiveHydraulicCoefficients, HydraulicCoefficients
 from ..errors import ModelError
+from ..model.body import RigidBody
 from ..model.mounts import Mount, rubber_mount
 from ..model.system import MountingSystem
 

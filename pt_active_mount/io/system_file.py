@@ -12,14 +12,20 @@ import json
 import os
 import tomllib
 
-from ..model.body import RigidBody
-from ..elements.base import Element
 from ..elements.analytic import ParallelActive, Rational, Rubber
-from ..elements.hydraulic import ActiveHydraulic, ActiveHydraulicCoefficients, Hydraulic, HydraulicCoefficients
-from ..errors import ModelError, ModelTypeError, SystemFileError
+from ..elements.base import Element
+from ..elements.hydraulic import (
+    ActiveHydraulic,
+    ActiveHydraulicCoefficients,
+    Hydraulic,
+    HydraulicCoefficients,
+)
 from ..elements.tables import MeasuredStiffness, StructuralDamping
+from ..errors import ModelError, ModelTypeError, SystemFileError
+from ..model.body import RigidBody
 from ..model.mounts import AXES, Mount
 from ..model.system import MountingSystem
+from .files import write_atomic
 from .units import to_si
 
 __all__ = ["load", "loads", "save", "dumps", "FORMAT_VERSION", "ELEMENT_TYPES"]
@@ -76,15 +82,16 @@ def _element(where: str, table) -> Element:
         raise SystemFileError(f"{where}.type = {kind!r}: unknown; known types are "
                               f"{sorted(ELEMENT_TYPES)}")
     cls = ELEMENT_TYPES[kind]
-    parameters = [f for f in dataclasses.fields(cls) if f.init]
-    required = [f.name for f in parameters if f.default is dataclasses.MISSING]
-    _check_keys(where, table, ["type"] + [f.name for f in parameters], required)
+    fields = {cls.file_keys.get(f.name, f.name): f for f in dataclasses.fields(cls) if f.init}
+    required = [key for key, f in fields.items() if f.default is dataclasses.MISSING]
+    _check_keys(where, table, ["type"] + list(fields), required)
     arguments = {}
-    for name, value in table.items():
-        if name == "type":
+    for file_key, value in table.items():
+        if file_key == "type":
             continue
+        name = fields[file_key].name
         unit = cls.units[name]
-        key = f"{where}.{name}"
+        key = f"{where}.{file_key}"
         if unit == "element":
             arguments[name] = _element(key, value)
         elif unit == "bool":
@@ -218,11 +225,12 @@ def _element_lines(element: Element, comments: bool = True) -> list:
         if value is None:  # an optional parameter left out
             continue
         unit = element.units[name]
+        key = element.file_keys.get(name, name)
         if unit == "element":  # an inline table, where TOML allows no comments
-            lines.append(f"{name} = {{ {', '.join(_element_lines(value, False))} }}")
+            lines.append(f"{key} = {{ {', '.join(_element_lines(value, False))} }}")
         else:
             comment = f"  # {unit}" if unit and unit != "bool" and comments else ""
-            lines.append(f"{name} = {_value(value)}{comment}")
+            lines.append(f"{key} = {_value(value)}{comment}")
     return lines
 
 
@@ -265,6 +273,20 @@ def dumps(system: MountingSystem) -> str:
 def save(system: MountingSystem, path) -> None:
     """Write a system file (TOML) that `load` reads back to an identical system.
 
+    The write is atomic: a file that was there stays whole until the new one is
+    complete.
+
+    Parameters
+    ----------
+    system : MountingSystem
+    path : str or os.PathLike
+        The file to write (its folder must exist).
+
+    Raises
+    ------
+    OutputError
+        The file cannot be written (nothing changed).
+
     Examples
     --------
     >>> import tempfile, pathlib
@@ -274,6 +296,4 @@ def save(system: MountingSystem, path) -> None:
     >>> path.read_text().splitlines()[1]
     'format = 1'
     """
-    text = dumps(system)
-    with open(path, "w", encoding="utf-8") as handle:
-        handle.write(text)
+    write_atomic(path, dumps(system))

@@ -3,13 +3,12 @@
 body, kinematics, mounts, assembly (the system or many variants as arrays),
 system (MountingSystem), parameters (named parameters of a system)."""
 
+from . import assembly, body, kinematics, mounts, parameters, system
+from .assembly import *  # noqa: F401,F403
 from .body import *  # noqa: F401,F403
 from .kinematics import *  # noqa: F401,F403
 from .mounts import *  # noqa: F401,F403
-from .assembly import *  # noqa: F401,F403
-from .system import *  # noqa: F401,F403
 from .parameters import *  # noqa: F401,F403
-
-from . import body, kinematics, mounts, assembly, system, parameters
+from .system import *  # noqa: F401,F403
 
 __all__ = (body.__all__ + kinematics.__all__ + mounts.__all__ + assembly.__all__ + system.__all__ + parameters.__all__)

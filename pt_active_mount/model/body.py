@@ -6,8 +6,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..validation import real_number
 from ..errors import ModelError, ModelTypeError
+from ..validation import real_number
 
 __all__ = ["RigidBody", "DOF_NAMES"]
 

@@ -6,10 +6,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..validation import identifier, real_number, real_vector
-from ..elements.base import Element
 from ..elements.analytic import Rubber, as_element
+from ..elements.base import Element
 from ..errors import ModelError
+from ..validation import identifier, real_number, real_vector
 from .kinematics import principal_kinematics, rotation_matrix
 
 __all__ = ["Mount", "rubber_mount", "AXES"]

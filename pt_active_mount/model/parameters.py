@@ -25,10 +25,10 @@ from typing import NamedTuple
 
 import numpy as np
 
-from .body import RigidBody
 from ..elements.analytic import ParallelActive, Rational, Rubber
-from ..errors import ModelError
 from ..elements.tables import MeasuredStiffness, StructuralDamping
+from ..errors import ModelError
+from .body import RigidBody
 
 __all__ = ["parameter_names", "get_parameter", "with_parameters", "scale_element",
            "parse_parameter", "Parameter", "element_with"]

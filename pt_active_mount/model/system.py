@@ -15,8 +15,8 @@ from typing import Any, Callable, NamedTuple
 
 import numpy as np
 
-from ..validation import identifier, real_vector
 from ..errors import ModelError, ModelTypeError
+from ..validation import identifier, real_vector
 from .assembly import Assembly, SlotStack
 from .body import DOF_NAMES, RigidBody
 from .kinematics import point_displacement_matrix

@@ -7,6 +7,8 @@ from __future__ import annotations
 
 import argparse
 import csv
+import dataclasses
+import io
 import json
 import os
 import re
@@ -15,19 +17,19 @@ import sys
 import numpy as np
 
 from ..analyses.actuator import design_actuator
-from ..analyses.engine import engine_order
-from ..analyses.modes import complex_modes, real_modes
-from ..io.examples import example, example_names
 from ..analyses.decoupling import decoupling_report
-from ..elements.fitting import fit_dynamic_stiffness
-from ..io.measurements import read_measurement
-from ..studies.optimisation import optimise_layout
-from ..errors import ModelError, ModelTypeError
+from ..analyses.engine import engine_order, engine_torque, rpm_ramp
+from ..analyses.modes import complex_modes, real_modes
 from ..analyses.responses import METHODS, harmonic_response
 from ..analyses.statics import static_analysis
-from ..analyses.engine import engine_torque, rpm_ramp
 from ..analyses.timedomain import harmonic_command, rpm_order_map, simulate
+from ..elements.fitting import fit_dynamic_stiffness
+from ..errors import ModelError, ModelTypeError, OutputError
+from ..io.files import write_atomic
+from ..io.examples import example, example_names
+from ..io.measurements import read_measurement
 from ..io.system_file import dumps, load, save
+from ..studies.optimisation import optimise_layout
 
 __all__ = ["main"]
 
@@ -237,18 +239,20 @@ def _simulate(arguments, out):
         print(f"{name:<10} {abs(y[k]):12.4e} {t[k]:8.3f}", file=out)
 
 
+def _write_rows(path, header, rows):
+    """A CSV file written atomically (``--csv``)."""
+    text = io.StringIO()
+    writer = csv.writer(text)
+    writer.writerow(header)
+    writer.writerows(rows)
+    write_atomic(path, text.getvalue(), "--csv")
+
+
 def _write_time_csv(response, rpm, path):
-    try:
-        with open(path, "w", newline="", encoding="utf-8") as handle:
-            writer = csv.writer(handle)
-            writer.writerow(["time_s", "rpm"] + list(response.input_labels)
-                            + list(response.output_labels))
-            for k, time in enumerate(response.time):
-                writer.writerow([repr(float(time)), repr(float(rpm[k]))]
-                                + [repr(float(v)) for v in response.inputs[:, k]]
-                                + [repr(float(v)) for v in response.outputs[:, k]])
-    except OSError as error:
-        raise ModelError(f"--csv {path}: cannot be written ({error.strerror})") from None
+    columns = np.vstack([response.time, rpm, response.inputs, response.outputs])
+    _write_rows(path, ["time_s", "rpm"] + list(response.input_labels)
+                + list(response.output_labels),
+                ([repr(float(v)) for v in column] for column in columns.T))
 
 
 def _tra(arguments, out):
@@ -260,7 +264,7 @@ def _tra(arguments, out):
             raise ModelError(f"--band {low:g} {high:g}: must be 0 <= FMIN < FMAX")
         band = np.linspace(low, high, arguments.points)
     report = decoupling_report(system, threshold=arguments.threshold, band_hz=band,
-                               frequencies_hz=arguments.check_frequency or (),
+                               f_hz=arguments.check_frequency or (),
                                tolerance=arguments.tolerance,
                                stiffness_frequency_hz=arguments.stiffness_frequency)
     if arguments.plot:
@@ -291,13 +295,10 @@ def _optimise(arguments, out):
     window = None
     if arguments.window:
         _, window = _bounds(f"window={arguments.window}", "--window")
-    result = optimise_layout(system, variables, frequency_window=window,
+    result = optimise_layout(system, variables, band_hz=window,
                              min_separation_hz=arguments.separation, method=arguments.method,
                              maxiter=arguments.maxiter)
-    try:
-        save(result.system, arguments.out)
-    except OSError as error:
-        raise ModelError(f"--out {arguments.out}: cannot be written ({error.strerror})") from None
+    save(result.system, arguments.out)
     if arguments.plot:
         _save_figure("optimisation", result, arguments.plot)
     if arguments.json:
@@ -334,7 +335,6 @@ def _fit(arguments, out):
     if arguments.plot:
         _save_figure("fit", fit, arguments.plot)
     if arguments.into:
-        import dataclasses
         system = resolve_system(arguments.into)
         mounts = {m.name: m for m in system.mounts}
         if arguments.mount not in mounts:
@@ -342,16 +342,12 @@ def _fit(arguments, out):
                              f"{list(mounts)}")
         mounts[arguments.mount] = dataclasses.replace(mounts[arguments.mount],
                                                       **{arguments.axis: fit.element})
-        try:
-            save(system.replace(mounts=[mounts[m.name] for m in system.mounts]), arguments.out)
-        except OSError as error:
-            raise ModelError(f"--out {arguments.out}: cannot be written ({error.strerror})") \
-                from None
+        save(system.replace(mounts=[mounts[m.name] for m in system.mounts]), arguments.out)
     if arguments.json:
         _print_json(fit.as_dict(), out)
         return
-    print(f"{arguments.data}: {len(fit.frequency_hz)} points, {fit.frequency_hz[0]:g}-"
-          f"{fit.frequency_hz[-1]:g} Hz", file=out)
+    print(f"{arguments.data}: {len(fit.f_hz)} points, {fit.f_hz[0]:g}-"
+          f"{fit.f_hz[-1]:g} Hz", file=out)
     print(fit.table(), file=out)
     if arguments.into:
         print(f"wrote {arguments.out}: {arguments.mount}.{arguments.axis} is the fit", file=out)
@@ -368,26 +364,28 @@ def _report(arguments, out):
 
 
 def _write_csv(response, path):
-    try:
-        with open(path, "w", newline="", encoding="utf-8") as handle:
-            writer = csv.writer(handle)
-            writer.writerow(["frequency_hz"] + [f"{o}_{part}" for o in response.outputs
-                                                for part in ("real", "imag")])
-            for k, frequency in enumerate(response.frequency_hz):
-                row = [repr(float(frequency))]
-                for values in response.amplitudes:
-                    row += [repr(float(values[k].real)), repr(float(values[k].imag))]
-                writer.writerow(row)
-    except OSError as error:
-        raise ModelError(f"--csv {path}: cannot be written ({error.strerror})") from None
+    parts = np.stack([response.amplitudes.real, response.amplitudes.imag], axis=1)
+    columns = np.vstack([response.f_hz[None], parts.reshape(-1, len(response.f_hz))])
+    _write_rows(path, ["frequency_hz"] + [f"{o}_{part}" for o in response.outputs
+                                          for part in ("real", "imag")],
+                ([repr(float(v)) for v in column] for column in columns.T))
 
 
 def _save_figure(kind, data, path):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    from .plots import (plot_design, plot_energy_matrix, plot_fit, plot_motions,
-                        plot_optimisation, plot_rpm_order_map, plot_time_response)
+
+    from .plots import (
+        save_figure,
+        plot_design,
+        plot_energy_matrix,
+        plot_fit,
+        plot_motions,
+        plot_optimisation,
+        plot_rpm_order_map,
+        plot_time_response,
+    )
     if kind == "order-map":
         figure, _ = plot_rpm_order_map(*data)
     else:
@@ -396,9 +394,7 @@ def _save_figure(kind, data, path):
                 "fit": plot_fit}[kind]
         figure, _ = plot(data)
     try:
-        figure.savefig(path, dpi=110)
-    except OSError as error:
-        raise ModelError(f"--plot {path}: cannot be written ({error.strerror})") from None
+        save_figure(figure, path, name="--plot")
     finally:
         plt.close(figure)
 
@@ -544,7 +540,7 @@ def main(argv=None, out=None) -> int:
     try:
         arguments = _parser().parse_args(argv)
         arguments.run(arguments, out)
-    except (_UsageError, ModelError, ModelTypeError) as error:
+    except (_UsageError, ModelError, ModelTypeError, OutputError) as error:
         message = " ".join(str(error).split())
         print(f"{PROG}: error: {message}", file=sys.stderr)
         return 2

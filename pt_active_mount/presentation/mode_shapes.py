@@ -10,12 +10,14 @@ as GIF with matplotlib's own Pillow writer (no external programs).
 from __future__ import annotations
 
 import itertools
+import pathlib
 
 import numpy as np
 
+from ..analyses.decoupling import elastic_roll_axis, torque_roll_axis
+from ..analyses.modes import Mode, complex_modes
 from ..errors import ModelError, ModelTypeError
 from ..model.kinematics import point_displacement_matrix
-from ..analyses.modes import Mode, complex_modes
 
 __all__ = ["equivalent_box", "plot_mode_shape", "plot_mode_sheet", "animate_mode", "plot_axes"]
 
@@ -224,7 +226,6 @@ def animate_mode(system, mode, path, frames: int = 24, fps: int = 12, scale=None
     >>> path.suffix
     '.gif'
     """
-    import pathlib
 
     import matplotlib.pyplot as plt
     from matplotlib.animation import FuncAnimation, PillowWriter
@@ -270,7 +271,6 @@ def plot_axes(system, figure=None):
     """
     import matplotlib.pyplot as plt
 
-    from ..analyses.decoupling import elastic_roll_axis, torque_roll_axis
 
     if figure is None:
         figure = plt.figure(figsize=(6.5, 6), layout="constrained")

@@ -6,19 +6,76 @@ works headless (select the Agg backend, e.g. ``MPLBACKEND=Agg``, on a server).
 
 from __future__ import annotations
 
+import io
+
 import numpy as np
 
-from ..model.body import DOF_NAMES
-from ..errors import ModelError, ModelTypeError
-from ..model.mounts import AXES
+from ..analyses.actuator import ActuatorDesign, PhaseMap
 from ..analyses.responses import HarmonicResponse
+from ..errors import ModelError, ModelTypeError
+from ..io.files import output_path, write_atomic
+from ..model.body import DOF_NAMES
+from ..model.mounts import AXES
 
 __all__ = ["plot_motions", "plot_mount_forces", "plot_design", "plot_phase_map",
            "plot_time_response", "plot_rpm_order_map", "plot_energy_matrix", "plot_optimisation",
-           "plot_fit"]
+           "plot_fit", "figure_bytes", "save_figure"]
 
 _UNITS = {"x": "m", "y": "m", "z": "m", "rx": "rad", "ry": "rad", "rz": "rad"}
 _TITLES = {"x": "X", "y": "Y", "z": "Z", "rx": "θx", "ry": "θy", "rz": "θz"}
+
+
+def figure_bytes(figure, format: str = "png", dpi: int = 110) -> bytes:
+    """The rendered figure as bytes (to be written atomically with `write_atomic`).
+
+    Parameters
+    ----------
+    figure : matplotlib.figure.Figure
+    format : str
+        A matplotlib output format: ``"png"``, ``"pdf"``, ``"svg"``...
+    dpi : int
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import matplotlib.pyplot as plt
+    >>> from pt_active_mount import figure_bytes
+    >>> figure_bytes(plt.figure(figsize=(1, 1)))[:4]
+    b'\x89PNG'
+    """
+    buffer = io.BytesIO()
+    figure.savefig(buffer, format=format, dpi=dpi)
+    return buffer.getvalue()
+
+
+def save_figure(figure, path, dpi: int = 110, name: str = "path"):
+    """Write a figure atomically; the format follows the file's suffix (``.png`` if none).
+
+    Parameters
+    ----------
+    figure : matplotlib.figure.Figure
+    path : str or os.PathLike
+    dpi : int
+    name : str
+        The parameter's name, for the message.
+
+    Examples
+    --------
+    >>> import matplotlib, pathlib, tempfile
+    >>> matplotlib.use("Agg")
+    >>> import matplotlib.pyplot as plt
+    >>> from pt_active_mount import save_figure
+    >>> save_figure(plt.figure(), pathlib.Path(tempfile.mkdtemp()) / "f.svg").suffix
+    '.svg'
+    """
+    target = output_path(path, name)
+    suffix = target.suffix.lstrip(".").lower() or "png"
+    supported = figure.canvas.get_supported_filetypes()
+    if suffix not in supported:
+        raise ModelError(f"{name} = {str(target)!r}: the suffix .{suffix} is not a figure "
+                         f"format; use one of {sorted(supported)}")
+    return write_atomic(target, figure_bytes(figure, suffix, dpi), name)
 
 
 def _as_list(responses):
@@ -105,16 +162,16 @@ def plot_motions(responses, labels=None, styles=None, phase: bool = False, figur
         row, col = (2 * (k // 3), k % 3) if phase else (k // 3, k % 3)
         ax = axes[row, col]
         for response, label, style in zip(responses, labels, styles):
-            _log_plot(ax, response.frequency_hz, response.magnitude(dof), label=label, **style)
+            _log_plot(ax, response.f_hz, response.magnitude(dof), label=label, **style)
             if phase:
-                axes[row + 1, col].plot(response.frequency_hz, response.phase_deg(dof),
+                axes[row + 1, col].plot(response.f_hz, response.phase_deg(dof),
                                         label=label, **style)
         ax.set_title(f"({'abcdef'[k]}) {_TITLES[dof]}")
         ax.set_ylabel(f"|{dof}| [{_UNITS[dof]}]")
         ax.grid(True, which="both", alpha=0.3)
         if phase:
             axes[row + 1, col].set_ylabel(f"phase {dof} [deg]")
-            axes[row + 1, col].set_ylim(-180, 180)
+            axes[row + 1, col].set_ylim(0, 360)
             axes[row + 1, col].grid(True, alpha=0.3)
     for ax in axes[-1]:
         ax.set_xlabel("frequency [Hz]")
@@ -164,7 +221,7 @@ def plot_mount_forces(response, system, mounts=None, figure=None):
             ax = axes[row, col]
             output = f"F_{name}_{axis}"
             if output in response.outputs:
-                _log_plot(ax, response.frequency_hz, np.abs(response[output]))
+                _log_plot(ax, response.f_hz, np.abs(response[output]))
             else:
                 ax.text(0.5, 0.5, "no element", ha="center", va="center",
                         transform=ax.transAxes)
@@ -199,14 +256,13 @@ def plot_design(design, figure=None):
     """
     import matplotlib.pyplot as plt
 
-    from ..analyses.actuator import ActuatorDesign
 
     if not isinstance(design, ActuatorDesign):
         raise ModelTypeError(f"design = {design!r}: must be an ActuatorDesign")
     if figure is None:
         figure = plt.figure(figsize=(8, 9), layout="constrained")
     axes = figure.subplots(3, 1, sharex=True)
-    f = design.frequency_hz
+    f = design.f_hz
     for i, mount in enumerate(design.actuators):
         axes[0].plot(f, 1e3 * design.amplitude[i], label=f"X_A at {mount}")
         axes[1].plot(f, design.phase_deg[i], ".", markersize=3, label=f"phase at {mount}")
@@ -255,7 +311,6 @@ def plot_phase_map(phase_map, figure=None):
     """
     import matplotlib.pyplot as plt
 
-    from ..analyses.actuator import PhaseMap
 
     if not isinstance(phase_map, PhaseMap):
         raise ModelTypeError(f"phase_map = {phase_map!r}: must be a PhaseMap")
@@ -263,14 +318,14 @@ def plot_phase_map(phase_map, figure=None):
         figure = plt.figure(figsize=(8, 5), layout="constrained")
     ax = figure.subplots()
     level = 20 * np.log10(np.maximum(phase_map.magnitude, 1e-300))
-    if len(phase_map.frequency_hz) > 1:
-        contour = ax.contourf(phase_map.frequency_hz, phase_map.phases_deg, level.T, levels=30,
+    if len(phase_map.f_hz) > 1:
+        contour = ax.contourf(phase_map.f_hz, phase_map.phases_deg, level.T, levels=30,
                               cmap="viridis")
         figure.colorbar(contour, ax=ax, label=f"20 log10 |{phase_map.output}| [dB]")
     else:
-        ax.plot(np.full_like(phase_map.phases_deg, phase_map.frequency_hz[0]),
+        ax.plot(np.full_like(phase_map.phases_deg, phase_map.f_hz[0]),
                 phase_map.phases_deg)
-    ax.plot(phase_map.frequency_hz, phase_map.optimum_phase_deg, "w.", markersize=3,
+    ax.plot(phase_map.f_hz, phase_map.optimum_phase_deg, "w.", markersize=3,
             label="optimum phase")
     ax.set_xlabel("frequency [Hz]")
     ax.set_ylabel(f"phase of x_A at {phase_map.mount} vs torque [deg]")
@@ -473,7 +528,7 @@ def plot_fit(fit, figure=None):
     if figure is None:
         figure = plt.figure(figsize=(10, 4), layout="constrained")
     axes = figure.subplots(1, 2)
-    f = fit.frequency_hz
+    f = fit.f_hz
     dense = np.geomspace(max(f[f > 0].min(), 1e-3), f.max(), 400)
     model = fit.element.dynamic_stiffness(2j * np.pi * dense)
     omega = 2 * np.pi * f

@@ -15,15 +15,19 @@ import html
 import pathlib
 
 import numpy as np
+from scipy.optimize import linear_sum_assignment
 
 from ..analyses.actuator import design_actuator
-from ..analyses.modes import complex_modes, real_modes
-from ..model.body import DOF_NAMES
 from ..analyses.decoupling import decoupling_report
-from ..errors import ModelError
-from ..model.mounts import AXES
+from ..analyses.modes import complex_modes, real_modes
 from ..analyses.responses import harmonic_response
 from ..analyses.statics import static_analysis
+from ..errors import ModelError, OutputError
+from ..io.files import write_atomic
+from ..model.body import DOF_NAMES
+from ..model.mounts import AXES
+from .mode_shapes import plot_axes, plot_mode_sheet
+from .plots import figure_bytes, plot_design, plot_energy_matrix, plot_motions
 
 __all__ = ["write_report"]
 
@@ -65,9 +69,10 @@ class _Document:
     def figure(self, figure, name, caption):
         import matplotlib.pyplot as plt
         path = self.folder / f"{name}.png"
-        figure.savefig(path, dpi=90)
+        png = figure_bytes(figure, "png", dpi=90)
         plt.close(figure)
-        encoded = base64.b64encode(path.read_bytes()).decode("ascii")
+        write_atomic(path, png, "out_dir")
+        encoded = base64.b64encode(png).decode("ascii")
         self.html.append(f'<figure><img alt="{html.escape(caption)}" '
                          f'src="data:image/png;base64,{encoded}"><figcaption>'
                          f"{html.escape(caption)}</figcaption></figure>")
@@ -87,9 +92,7 @@ def _element_summary(element) -> str:
 
 
 def _modes_section(doc, system, **options):
-    from scipy.optimize import linear_sum_assignment
 
-    from .mode_shapes import plot_mode_sheet
     modes = complex_modes(system)
     real = real_modes(system)
     doc.paragraph("Complex eigensolution with the spectrally-varying mounts (Eqs. 31-32); "
@@ -114,15 +117,12 @@ def _modes_section(doc, system, **options):
 
 
 def _response_section(doc, system, f, torque, method, **options):
-    from .plots import plot_motions
     response = harmonic_response(system, f, torque=torque, method=method)
     doc.figure(plot_motions(response, labels=[f"T = {torque:g} N m"])[0], "frf",
                f"CG motions under T = {torque:g} N m, {f[0]:g}-{f[-1]:g} Hz")
 
 
 def _decoupling_section(doc, system, f, threshold, **options):
-    from .mode_shapes import plot_axes
-    from .plots import plot_energy_matrix
     report = decoupling_report(system, threshold=threshold, band_hz=f)
     doc.preformatted(report.table())
     doc.figure(plot_energy_matrix(report)[0], "energy", "Kinetic-energy distribution")
@@ -130,7 +130,6 @@ def _decoupling_section(doc, system, f, threshold, **options):
 
 
 def _actuator_section(doc, system, f, torque, stroke_limit, method, **options):
-    from .plots import plot_design
     design = design_actuator(system, f, torque=torque, targets=["rx"],
                              stroke_limit=stroke_limit, method=method)
     limit = "no stroke limit" if stroke_limit is None else \
@@ -188,7 +187,7 @@ def write_report(system, out_dir, f_hz=None, torque: float = 100.0,
     try:
         folder.mkdir(parents=True, exist_ok=True)
     except OSError as error:
-        raise ModelError(f"out_dir = {str(folder)!r}: cannot be created ({error.strerror})") \
+        raise OutputError(f"out_dir = {str(folder)!r}: cannot be created ({error.strerror})") \
             from None
     f = np.linspace(1.0, 50.0, 491) if f_hz is None else np.asarray(f_hz, dtype=float)
     doc = _Document(folder)
@@ -230,7 +229,5 @@ def write_report(system, out_dir, f_hz=None, torque: float = 100.0,
 
     page = (f"<!DOCTYPE html><html><head><meta charset='utf-8'><title>{html.escape(system.name)}"
             f"</title><style>{_STYLE}</style></head><body>{''.join(doc.html)}</body></html>")
-    (folder / "report.md").write_text("\n".join(doc.markdown), encoding="utf-8")
-    path = folder / "report.html"
-    path.write_text(page, encoding="utf-8")
-    return path
+    write_atomic(folder / "report.md", "\n".join(doc.markdown), "out_dir")
+    return write_atomic(folder / "report.html", page, "out_dir")

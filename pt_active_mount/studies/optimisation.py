@@ -17,18 +17,18 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import optimize
 
-from ..validation import real_number
 from ..analyses.decoupling import DecouplingReport, decoupling_report, roll_purity
 from ..analyses.modes import complex_modes
 from ..errors import ModelError
 from ..model.parameters import get_parameter, parameter_names, with_parameters
+from ..validation import real_number
 
 __all__ = ["optimise_layout", "LayoutOptimisation", "layout_objective"]
 
 _METHODS = ("L-BFGS-B", "Powell", "Nelder-Mead", "differential_evolution")
 
 
-def layout_objective(system, frequency_window=None, min_separation_hz=None,
+def layout_objective(system, band_hz=None, min_separation_hz=None,
                      weights=None) -> float:
     """The objective `optimise_layout` minimises, for one system (see the module docstring).
 
@@ -43,8 +43,8 @@ def layout_objective(system, frequency_window=None, min_separation_hz=None,
     _, purity = roll_purity(system, modes)
     value = w["decoupling"] * (1.0 - purity)
     body = np.sort([m.frequency_hz for m in modes if m.kind == "body"])
-    if frequency_window is not None:
-        low, high = frequency_window
+    if band_hz is not None:
+        low, high = band_hz
         width = high - low
         outside = np.maximum(low - body, 0.0) + np.maximum(body - high, 0.0)
         value += w["window"] * float(np.sum((outside / width) ** 2))
@@ -112,7 +112,7 @@ class LayoutOptimisation:
                 "evaluations": self.evaluations}
 
 
-def optimise_layout(system, variables: dict, frequency_window=None, min_separation_hz=None,
+def optimise_layout(system, variables: dict, band_hz=None, min_separation_hz=None,
                     weights=None, method: str = "L-BFGS-B", maxiter: int = 200,
                     seed: int | None = 0, name: str | None = None) -> LayoutOptimisation:
     """Choose mount locations, angles and stiffness rates to decouple the TRA and place modes.
@@ -124,7 +124,7 @@ def optimise_layout(system, variables: dict, frequency_window=None, min_separati
     variables : dict
         ``{parameter name: (low, high)}``, e.g. ``{"m1.location.z": (-0.1, 0.05),
         "m1.angles.x": (-30, 30), "m3.L_k": (2.0, 4.0)}``.
-    frequency_window : (float, float), optional
+    band_hz : (float, float), optional
         Body-mode frequencies should lie in it, Hz.
     min_separation_hz : float, optional
         Neighbouring body modes should be at least this far apart, Hz.
@@ -171,11 +171,11 @@ def optimise_layout(system, variables: dict, frequency_window=None, min_separati
             raise ModelError(f"variables[{key!r}]: the start value {value:g} is outside "
                              f"({low:g}, {high:g})")
         bounds[key], start[key] = (low, high), value
-    if frequency_window is not None:
-        low, high = (real_number("frequency_window", v, minimum=0.0) for v in frequency_window)
+    if band_hz is not None:
+        low, high = (real_number("band_hz", v, minimum=0.0) for v in band_hz)
         if not low < high:
-            raise ModelError(f"frequency_window = {frequency_window!r}: low must be < high")
-        frequency_window = (low, high)
+            raise ModelError(f"band_hz = {band_hz!r}: low must be < high")
+        band_hz = (low, high)
     if min_separation_hz is not None:
         min_separation_hz = real_number("min_separation_hz", min_separation_hz, minimum=0.0,
                                         strict=True)
@@ -191,7 +191,7 @@ def optimise_layout(system, variables: dict, frequency_window=None, min_separati
 
     def objective(unit):
         try:
-            value = layout_objective(build(unit), frequency_window, min_separation_hz, weights)
+            value = layout_objective(build(unit), band_hz, min_separation_hz, weights)
         except ModelError:  # e.g. a layout that no longer restrains the body
             value = 1e6
         history.append(value)
@@ -215,7 +215,7 @@ def optimise_layout(system, variables: dict, frequency_window=None, min_separati
     values = dict(zip(keys, (float(v) for v in low + span * best)))
     optimised = with_parameters(system, values).replace(name=name or f"{system.name}-optimised")
     return LayoutOptimisation(optimised, values, start, bounds, np.array(history),
-                              objective_before, layout_objective(optimised, frequency_window,
+                              objective_before, layout_objective(optimised, band_hz,
                                                                  min_separation_hz, weights),
                               decoupling_report(system), decoupling_report(optimised),
                               bool(result.success), str(result.message), len(history))

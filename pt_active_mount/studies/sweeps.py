@@ -29,8 +29,13 @@ from ..formulations.first_order import first_order_matrices
 from ..model.assembly import Assembly, SlotStack
 from ..model.kinematics import mount_kinematics
 from ..model.mounts import AXES
-from ..model.parameters import (element_with, get_parameter, parameter_names,
-                                parse_parameter, with_parameters)
+from ..model.parameters import (
+    element_with,
+    get_parameter,
+    parameter_names,
+    parse_parameter,
+    with_parameters,
+)
 from ..validation import frequency_grid
 
 __all__ = ["sweep", "SweepResult"]
@@ -62,7 +67,7 @@ class SweepResult:
         Roll-mode purity (`roll_purity`) of every variant.
     response : ndarray or None, shape (variants, frequencies, 6, inputs)
         Frequency response of the CG motions (direct method), if requested.
-    response_frequency_hz : ndarray or None
+    response_f_hz : ndarray or None
     response_inputs : tuple of str
 
     Examples
@@ -82,7 +87,7 @@ class SweepResult:
     kinetic_energy: np.ndarray
     roll_purity: np.ndarray
     response: np.ndarray | None
-    response_frequency_hz: np.ndarray | None
+    response_f_hz: np.ndarray | None
     response_inputs: tuple
 
     def body_frequencies_hz(self) -> np.ndarray:

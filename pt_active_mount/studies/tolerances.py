@@ -7,12 +7,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..validation import real_number
 from ..analyses.decoupling import roll_purity
 from ..analyses.modes import complex_modes
-from .sweeps import sweep
 from ..errors import ModelError
-from ..model.mounts import AXES
+from ..validation import real_number
+from .sweeps import sweep
 
 __all__ = ["tolerance_study", "ToleranceStudy"]
 

@@ -1,0 +1,90 @@
+"""Writing results safely: every file is written atomically, or not at all.
+
+A temporary file is written in the target's folder and renamed over the
+target only when it is complete, so an interrupted or failed write never
+leaves a truncated file, and what was there before stays as it was.
+"""
+
+from __future__ import annotations
+
+import os
+import pathlib
+import tempfile
+
+from ..errors import ModelTypeError, OutputError
+
+__all__ = ["write_atomic", "output_path"]
+
+
+def output_path(path, name: str = "path") -> pathlib.Path:
+    """``path`` as a `pathlib.Path` to write to: a string or path-like, its folder existing.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+    name : str
+        The parameter's name, for the message.
+
+    Examples
+    --------
+    >>> from pt_active_mount import output_path
+    >>> output_path("report.md").name
+    'report.md'
+    """
+    if isinstance(path, bool) or not isinstance(path, (str, os.PathLike)) or path == "":
+        raise ModelTypeError(f"{name} = {path!r}: must be a file path (str or os.PathLike)")
+    path = pathlib.Path(path)
+    if path.is_dir():
+        raise OutputError(f"{name} = {str(path)!r}: is a folder, not a file")
+    folder = path.parent
+    if not folder.is_dir():
+        raise OutputError(f"{name} = {str(path)!r}: the folder {str(folder)!r} does not exist")
+    return path
+
+
+def write_atomic(path, data, name: str = "path") -> pathlib.Path:
+    """Write ``data`` (str as UTF-8, or bytes) to ``path`` atomically; return the path.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+    data : str or bytes
+    name : str
+        The parameter's name, for the message.
+
+    Raises
+    ------
+    OutputError
+        The file cannot be written; nothing was changed.
+
+    Examples
+    --------
+    >>> import pathlib, tempfile
+    >>> from pt_active_mount import write_atomic
+    >>> target = pathlib.Path(tempfile.mkdtemp()) / "note.txt"
+    >>> write_atomic(target, "kept whole").read_text()
+    'kept whole'
+    """
+    path = output_path(path, name)
+    payload = data.encode("utf-8") if isinstance(data, str) else bytes(data)
+    handle, temporary = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    try:
+        with os.fdopen(handle, "wb") as stream:
+            stream.write(payload)
+            stream.flush()
+            os.fsync(stream.fileno())
+        if path.exists():
+            os.chmod(temporary, path.stat().st_mode & 0o777)
+        else:
+            mask = os.umask(0)
+            os.umask(mask)
+            os.chmod(temporary, 0o666 & ~mask)
+        os.replace(temporary, path)
+    except OSError as error:
+        try:
+            os.unlink(temporary)
+        except OSError:
+            pass
+        raise OutputError(f"{name} = {str(path)!r}: cannot be written "
+                          f"({error.strerror or error})") from None
+    return path

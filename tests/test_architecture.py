@@ -1,0 +1,131 @@
+"""The layout is the architecture: data flows one way between the layers, no module reaches
+into another's private names, imports sit at the top of the module."""
+
+import ast
+import pathlib
+
+import pytest
+
+import pt_active_mount as pam
+
+PACKAGE = pathlib.Path(pam.__file__).parent
+
+#: The layers, in the order data flows; a module may import from its own layer and earlier ones.
+LAYERS = ["errors", "validation", "elements", "model", "formulations", "analyses", "studies",
+          "io", "presentation"]
+
+#: Imports allowed inside functions: plotting and slow optional imports, and the command
+#: line, which imports per subcommand to start fast.
+LAZY_MODULES = ("matplotlib", "pint")
+LAZY_FILES = {"presentation/cli.py"}
+
+
+def _modules():
+    return sorted(p for p in PACKAGE.rglob("*.py"))
+
+
+def _name(path: pathlib.Path) -> str:
+    return ".".join(path.relative_to(PACKAGE.parent).with_suffix("").parts)
+
+
+def _layer(module: str):
+    parts = module.split(".")
+    if len(parts) < 2 or parts[1] in ("__init__", "__main__"):
+        return None
+    return LAYERS.index(parts[1])
+
+
+def _resolve(path: pathlib.Path, node: ast.ImportFrom) -> str:
+    package = _name(path).split(".")
+    if path.name != "__init__.py":
+        package = package[:-1]
+    if node.level:
+        base = package[:len(package) - node.level + 1]
+        return ".".join(base + ([node.module] if node.module else []))
+    return node.module or ""
+
+
+def _imports(path):
+    tree = ast.parse(path.read_text(), str(path))
+    for node in ast.walk(tree):
+        if isinstance(node, ast.ImportFrom):
+            yield node, _resolve(path, node)
+        elif isinstance(node, ast.Import):
+            for alias in node.names:
+                yield node, alias.name
+
+
+def test_every_module_belongs_to_a_layer():
+    for path in _modules():
+        module = _name(path)
+        if module.count(".") >= 1 and not module.endswith(("__init__", "__main__")):
+            assert module.split(".")[1] in LAYERS, module
+
+
+@pytest.mark.parametrize("path", _modules(), ids=lambda p: str(p.relative_to(PACKAGE)))
+def test_no_upward_import(path):
+    source = _layer(_name(path))
+    if source is None:
+        return
+    for node, target in _imports(path):
+        if not target.startswith("pt_active_mount."):
+            continue
+        layer = _layer(target + ".x" if target.count(".") == 1 else target)
+        assert layer is None or layer <= source, (
+            f"{_name(path)} (layer {LAYERS[source]}) imports {target} (layer {LAYERS[layer]}), "
+            f"line {node.lineno}")
+
+
+@pytest.mark.parametrize("path", _modules(), ids=lambda p: str(p.relative_to(PACKAGE)))
+def test_imports_are_at_the_top(path):
+    relative = str(path.relative_to(PACKAGE))
+    tree = ast.parse(path.read_text(), str(path))
+    top = {id(node) for node in tree.body}
+    for node in ast.walk(tree):
+        if isinstance(node, (ast.Import, ast.ImportFrom)) and id(node) not in top:
+            names = [node.module or ""] if isinstance(node, ast.ImportFrom) else \
+                [alias.name for alias in node.names]
+            allowed = relative in LAZY_FILES or all(n.startswith(LAZY_MODULES) for n in names)
+            assert allowed, f"{relative}:{node.lineno} imports {names} inside a function"
+
+
+@pytest.mark.parametrize("path", _modules(), ids=lambda p: str(p.relative_to(PACKAGE)))
+def test_no_private_name_of_another_module(path):
+    """``from x import _name`` and ``other._name`` (other than self/cls) are refused."""
+    tree = ast.parse(path.read_text(), str(path))
+    for node in ast.walk(tree):
+        if isinstance(node, ast.ImportFrom):
+            private = [a.name for a in node.names if a.name.startswith("_")
+                       and not a.name.startswith("__")]
+            assert not private, f"{path.name}:{node.lineno} imports private {private}"
+        if isinstance(node, ast.Attribute) and node.attr.startswith("_") \
+                and not node.attr.startswith("__"):
+            owner = node.value
+            own = isinstance(owner, ast.Name) and owner.id in ("self", "cls", "other")
+            assert own, f"{path.name}:{node.lineno} reaches into .{node.attr}"
+
+
+@pytest.mark.parametrize("path", _modules(), ids=lambda p: str(p.relative_to(PACKAGE)))
+def test_every_module_declares_all(path):
+    tree = ast.parse(path.read_text(), str(path))
+    if path.name == "__main__.py":
+        return
+    names = [t.id for node in tree.body if isinstance(node, (ast.Assign, ast.AnnAssign))
+             for t in (node.targets if isinstance(node, ast.Assign) else [node.target])
+             if isinstance(t, ast.Name)]
+    assert "__all__" in names, f"{path.relative_to(PACKAGE)} has no __all__"
+
+
+def test_the_namespace_is_built_from_the_modules():
+    """Every name a module exports is in the package namespace, and nothing else is."""
+    exported = set()
+    for path in _modules():
+        module = _name(path)
+        if path.name in ("__init__.py", "__main__.py") or "cli" in module:
+            continue
+        mod = __import__(module, fromlist=["__all__"])
+        exported |= set(mod.__all__)
+        for name in mod.__all__:
+            assert getattr(pam, name) is getattr(mod, name), (module, name)
+    assert exported == set(pam.__all__)
+    assert len(pam.__all__) == len(set(pam.__all__)), "a name is exported twice"
