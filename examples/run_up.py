@@ -29,7 +29,7 @@ def main(output_dir="."):
     torque = pam.engine_torque(t, rpm, orders)
     off = pam.simulate(system, t, torque=torque)
     on = pam.simulate(system, t, torque=torque,
-                      actuators={"m1": pam.harmonic_command(t, rpm, 2.0, 1e-3, 180.0)})
+                      commands={"m1": pam.harmonic_command(t, rpm, 2.0, 1e-3, 180.0)})
     rx = off.output_labels.index("rx")
     late = t > 2.0
     print(f"RMS roll over the second half: off {np.sqrt(np.mean(off.outputs[rx, late] ** 2)):.3e}"

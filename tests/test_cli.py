@@ -102,7 +102,7 @@ def test_frf_json_contract():
     system = pam.example("park-singh-active")
     assert list(document["response"]) == list(system.output_names)
     expected = pam.harmonic_response(system, np.linspace(1, 50, 491),
-                                     actuators={"m1": (1.5e-3, 180.0)})
+                                     commands={"m1": (1.5e-3, 180.0)})
     rx = document["response"]["rx"]
     np.testing.assert_allclose(np.array(rx["real"]) + 1j * np.array(rx["imag"]), expected["rx"],
                                rtol=1e-12)

@@ -19,7 +19,7 @@ def test_motion_grid_overlays_every_response_with_its_data():
     system = pam.example("park-singh-active")
     f = np.linspace(1.0, 50.0, 50)
     off = pam.harmonic_response(system, f)
-    on = pam.harmonic_response(system, f, actuators={"m1": (1.5e-3, 180.0)})
+    on = pam.harmonic_response(system, f, commands={"m1": (1.5e-3, 180.0)})
     figure, axes = pam.plot_motions([off, on], labels=["X_A = 0", "X_A = 1.5 mm, 180 deg"],
                                     phase=True)
     assert axes.shape == (4, 3)

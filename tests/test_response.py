@@ -76,12 +76,12 @@ def test_decoupled_layout_torque_moves_only_z_rx_ry():
     system = pam.example("park-singh-decoupled")
     f = np.linspace(1.0, 50.0, 99)
     for actuators in (None, {"m1": (1.5e-3, 180.0)}):
-        response = pam.harmonic_response(system, f, actuators=actuators, method="direct")
+        response = pam.harmonic_response(system, f, commands=actuators, method="direct")
         roll = response.magnitude("rx").max()
         for dof in ("x", "y", "rz"):
             assert response.magnitude(dof).max() <= 1e-14 * roll, dof
     passive = pam.harmonic_response(system, f)
-    active = pam.harmonic_response(system, f, actuators={"m1": (1.5e-3, 180.0)})
+    active = pam.harmonic_response(system, f, commands={"m1": (1.5e-3, 180.0)})
     assert passive.magnitude("z").max() < 1e-12 * passive.magnitude("rx").max()
     assert active.magnitude("z").max() > 1e-3 * active.magnitude("rx").max()
     assert active.magnitude("ry").max() > 1e-3 * active.magnitude("rx").max()
@@ -91,8 +91,8 @@ def test_fig_9_actuator_phase_effect_on_roll():
     system = pam.example("park-singh-active")
     f = np.linspace(1.0, 50.0, 491)
     off = pam.harmonic_response(system, f).magnitude("rx")
-    out_of_phase = pam.harmonic_response(system, f, actuators={"m1": (1.5e-3, 180.0)})
-    in_phase = pam.harmonic_response(system, f, actuators={"m1": (1.0e-3, 0.0)})
+    out_of_phase = pam.harmonic_response(system, f, commands={"m1": (1.5e-3, 180.0)})
+    in_phase = pam.harmonic_response(system, f, commands={"m1": (1.0e-3, 0.0)})
     assert np.mean(out_of_phase.magnitude("rx") < off) > 0.7
     assert np.mean(in_phase.magnitude("rx") > off) > 0.7
 
@@ -101,7 +101,7 @@ def test_harmonic_response_is_the_superposition():
     system = pam.example("park-singh-active")
     f = np.array([4.0, 12.0, 33.0])
     frd = np.asarray(pam.frequency_response(system, f, inputs=["T", "xa_m1"]).frdata)
-    response = pam.harmonic_response(system, f, torque=80.0, actuators={"m1": (1e-3, 45.0)})
+    response = pam.harmonic_response(system, f, torque=80.0, commands={"m1": (1e-3, 45.0)})
     expected = 80.0 * frd[:, 0] + 1e-3 * np.exp(1j * np.pi / 4) * frd[:, 1]
     np.testing.assert_allclose(response.amplitudes, expected, rtol=1e-12)
     np.testing.assert_allclose(response.phase_deg("rx"), np.mod(np.degrees(np.angle(expected[3])), 360))
@@ -113,7 +113,7 @@ def test_base_load_balances_the_body_momentum(system):
     """Newton: load into the base = applied load + omega^2 M q (actuator forces are internal)."""
     f = np.array([0.0, 7.0, 26.0])
     actuators = {m: (1e-3, 30.0) for m in system.active_mounts}
-    response = pam.harmonic_response(system, f, torque=100.0, actuators=actuators)
+    response = pam.harmonic_response(system, f, torque=100.0, commands=actuators)
     q = np.array([response[d] for d in pam.DOF_NAMES])
     applied = system.input_matrix()[:, :1] * 100.0
     omega = 2 * np.pi * f
@@ -216,10 +216,10 @@ def test_measured_table_extrapolation_holds_the_end_values():
     (lambda s: pam.frequency_response(s, []), "non-empty 1-D array"),
     (lambda s: pam.frequency_response(s, [[1.0, 2.0]]), "non-empty 1-D array"),
     (lambda s: pam.frequency_response(s, "10 Hz"), "f_hz = '10 Hz'"),
-    (lambda s: pam.harmonic_response(s, [1.0], actuators={"m2": (1e-3, 0.0)}),
-     "actuators['m2']: not an active mount"),
-    (lambda s: pam.harmonic_response(s, [1.0], actuators={"m1": 1e-3}), "(amplitude_m, phase_deg)"),
-    (lambda s: pam.harmonic_response(s, [1.0], actuators={"m1": (-1e-3, 0.0)}), "must be >= 0"),
+    (lambda s: pam.harmonic_response(s, [1.0], commands={"m2": (1e-3, 0.0)}),
+     "commands['m2']: not an active mount"),
+    (lambda s: pam.harmonic_response(s, [1.0], commands={"m1": 1e-3}), "(amplitude_m, phase_deg)"),
+    (lambda s: pam.harmonic_response(s, [1.0], commands={"m1": (-1e-3, 0.0)}), "must be >= 0"),
     (lambda s: pam.harmonic_response(s, [1.0], torque=float("inf")), "torque = inf"),
     (lambda s: pam.harmonic_response(s, [1.0])["phi"], "output 'phi': unknown"),
 ])

@@ -31,7 +31,7 @@ def test_harmonic_steady_state_matches_the_frequency_response(name, rpm, command
     torque = pam.engine_torque(t, rpm, {2.0: (100.0, 0.0)})
     actuators = {m: pam.harmonic_command(t, rpm, 2.0, a, p) for m, (a, p) in commands.items()}
     x0 = steady_state_initial_state(system, f, 100.0, commands)
-    response = pam.simulate(system, t, torque=torque, actuators=actuators, x0=x0)
+    response = pam.simulate(system, t, torque=torque, commands=actuators, x0=x0)
     expected = pam.harmonic_response(system, [f], 100.0, commands, method="direct")
     for output in ("x", "z", "rx", "ry", "F_m1_z", "F_m3_y"):
         y = response.outputs[response.output_labels.index(output)]
@@ -102,7 +102,7 @@ def test_start_stop_profile_and_loads():
     (lambda s: pam.simulate(s, [0.0, np.nan]), "times must be finite"),
     (lambda s: pam.simulate(s, "0 to 1 s"), "must be a 1-D array of times"),
     (lambda s: pam.simulate(s, [0.0, 0.1], torque=[1.0, 2.0, 3.0]), "one value per time point"),
-    (lambda s: pam.simulate(s, [0.0, 0.1], actuators={"m2": [0.0, 0.0]}), "not an active mount"),
+    (lambda s: pam.simulate(s, [0.0, 0.1], commands={"m2": [0.0, 0.0]}), "not an active mount"),
     (lambda s: pam.simulate(s, [0.0, 0.1], loads={"Fw": [0.0, 0.0]}), "loads['Fw']: unknown"),
     (lambda s: pam.simulate(s, [0.0, 0.1], x0=[0.0]), "x0: must be 14 finite numbers"),
     (lambda s: pam.engine_torque([0.0, 0.1], 1000.0, {}), "must be a dict order"),

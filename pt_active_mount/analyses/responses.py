@@ -269,28 +269,28 @@ def frequency_response(system, f_hz, inputs=None, outputs=None,
                                          inputs=inputs, outputs=outputs, name=system.name)
 
 
-def _actuator_commands(system, actuators) -> dict:
-    if actuators is None:
+def _commands(system, commands) -> dict:
+    if commands is None:
         return {}
-    if not isinstance(actuators, dict):
-        raise ModelTypeError(f"actuators = {actuators!r}: must be a dict mount -> "
+    if not isinstance(commands, dict):
+        raise ModelTypeError(f"commands = {commands!r}: must be a dict mount -> "
                              "(amplitude_m, phase_deg)")
-    commands = {}
-    for mount, command in actuators.items():
+    checked = {}
+    for mount, command in commands.items():
         identifier("actuator mount", mount)
         if mount not in [m.name for m in system.mounts]:
-            raise ModelError(f"actuators[{mount!r}]: unknown mount; {system.name!r} has mounts "
+            raise ModelError(f"commands[{mount!r}]: unknown mount; {system.name!r} has mounts "
                              f"{[m.name for m in system.mounts]}")
         if mount not in system.active_mounts:
-            raise ModelError(f"actuators[{mount!r}]: not an active mount of {system.name!r}; "
+            raise ModelError(f"commands[{mount!r}]: not an active mount of {system.name!r}; "
                              f"active mounts are {list(system.active_mounts)}")
         if isinstance(command, (str, bytes)) or np.ndim(command) != 1 or len(command) != 2:
-            raise ModelError(f"actuators[{mount!r}] = {command!r}: must be "
+            raise ModelError(f"commands[{mount!r}] = {command!r}: must be "
                              "(amplitude_m, phase_deg)")
-        amplitude = real_number(f"actuators[{mount!r}] amplitude", command[0], minimum=0.0)
-        phase = real_number(f"actuators[{mount!r}] phase_deg", command[1])
-        commands[mount] = (amplitude, phase)
-    return commands
+        amplitude = real_number(f"commands[{mount!r}] amplitude", command[0], minimum=0.0)
+        phase = real_number(f"commands[{mount!r}] phase_deg", command[1])
+        checked[mount] = (amplitude, phase)
+    return checked
 
 
 @dataclass(frozen=True)
@@ -308,8 +308,8 @@ class HarmonicResponse:
     amplitudes : ndarray, complex, shape (outputs, frequencies)
     torque : float
         T_eng, N m.
-    actuators : dict
-        mount -> (amplitude m, phase deg).
+    commands : dict
+        Actuator commands: mount -> (amplitude m, phase deg).
     method : str
 
     Examples
@@ -325,7 +325,7 @@ class HarmonicResponse:
     outputs: tuple
     amplitudes: np.ndarray
     torque: float
-    actuators: dict
+    commands: dict
     method: str
 
     def __getitem__(self, output: str) -> np.ndarray:
@@ -375,13 +375,13 @@ class HarmonicResponse:
         """The JSON form of the command line's ``frf --json``."""
         return {"system": self.system_name, "method": self.method, "torque": self.torque,
                 "actuators": {m: {"amplitude": a, "phase_deg": p}
-                              for m, (a, p) in self.actuators.items()},
+                              for m, (a, p) in self.commands.items()},
                 "frequency_hz": self.f_hz.tolist(),
                 "response": {name: {"real": values.real.tolist(), "imag": values.imag.tolist()}
                              for name, values in zip(self.outputs, self.amplitudes)}}
 
 
-def harmonic_response(system, f_hz, torque: float = 100.0, actuators=None,
+def harmonic_response(system, f_hz, torque: float = 100.0, commands=None,
                       method: str = "modal", outputs=None) -> HarmonicResponse:
     """Response to ``T_eng e^{j w t}`` plus ``X_A e^{j (w t + phi_A)}`` at each active mount.
 
@@ -392,7 +392,7 @@ def harmonic_response(system, f_hz, torque: float = 100.0, actuators=None,
         Frequencies, Hz.
     torque : float
         ``T_eng``, N m (default 100 N m, as in the paper's Figs. 8-12).
-    actuators : dict, optional
+    commands : dict, optional
         ``{mount: (amplitude_m, phase_deg)}``; phases relative to the torque.
     method : {"modal", "direct", "state-space"}
     outputs : list of str, optional
@@ -408,12 +408,12 @@ def harmonic_response(system, f_hz, torque: float = 100.0, actuators=None,
     >>> import pt_active_mount as pam
     >>> system = pam.example("park-singh-active")
     >>> off = pam.harmonic_response(system, [20.0])
-    >>> on = pam.harmonic_response(system, [20.0], actuators={"m1": (1.5e-3, 180.0)})
+    >>> on = pam.harmonic_response(system, [20.0], commands={"m1": (1.5e-3, 180.0)})
     >>> bool(on.magnitude("rx")[0] < off.magnitude("rx")[0])
     True
     """
     torque = real_number("torque", torque)
-    commands = _actuator_commands(system, actuators)
+    commands = _commands(system, commands)
     inputs = ["T"] + [f"xa_{m}" for m in commands]
     f, _, outputs, data = evaluate_response(system, f_hz, inputs, outputs, method)
     amplitude = np.array([torque] + [a * np.exp(1j * np.radians(p))

@@ -43,7 +43,7 @@ def harmonic_command(t, rpm, order: float, amplitude: float, phase_deg: float,
     return amplitude * np.cos(order * theta + phase)
 
 
-def simulate(system, t, torque=None, actuators=None, loads=None, x0=None
+def simulate(system, t, torque=None, commands=None, loads=None, x0=None
              ) -> control.TimeResponseData:
     """Time response through `control.forced_response` on ``state_space(system)``.
 
@@ -54,7 +54,7 @@ def simulate(system, t, torque=None, actuators=None, loads=None, x0=None
         Uniform time grid, s (inputs are linearly interpolated between points).
     torque : array_like, optional
         Engine torque ``T(t)``, N m (e.g. `engine_torque`); default zero.
-    actuators : dict, optional
+    commands : dict, optional
         ``{mount: x_A(t)}`` actuator displacements, m (e.g. `harmonic_command`).
     loads : dict, optional
         ``{"Fx": array, ..., "Mz": array}`` extra force and moment at the CG.
@@ -82,11 +82,11 @@ def simulate(system, t, torque=None, actuators=None, loads=None, x0=None
     U = np.zeros((ss.ninputs, t.size))
     if torque is not None:
         U[0] = profile("torque", torque, t)
-    for mount, signal in (actuators or {}).items():
+    for mount, signal in (commands or {}).items():
         if mount not in system.active_mounts:
-            raise ModelError(f"actuators[{mount!r}]: not an active mount of {system.name!r}; "
+            raise ModelError(f"commands[{mount!r}]: not an active mount of {system.name!r}; "
                              f"active mounts are {list(system.active_mounts)}")
-        U[ss.input_labels.index(f"xa_{mount}")] = profile(f"actuators[{mount!r}]", signal, t)
+        U[ss.input_labels.index(f"xa_{mount}")] = profile(f"commands[{mount!r}]", signal, t)
     for name, signal in (loads or {}).items():
         if name not in ("Fx", "Fy", "Fz", "Mx", "My", "Mz"):
             raise ModelError(f"loads[{name!r}]: unknown; use Fx, Fy, Fz, Mx, My, Mz")

@@ -136,7 +136,7 @@ def _frf(arguments, out):
         if mount in actuators:
             raise ModelError(f"--xa {text!r}: mount {mount!r} is given twice")
         actuators[mount] = (amplitude, phase)
-    response = harmonic_response(system, f, torque=arguments.torque, actuators=actuators,
+    response = harmonic_response(system, f, torque=arguments.torque, commands=actuators,
                                  method=arguments.method)
     if arguments.plot:
         _save_figure("motions", response, arguments.plot)
@@ -220,7 +220,7 @@ def _simulate(arguments, out):
     for text in arguments.actuator:
         mount, amplitude, phase = parse_actuator(text)
         actuators[mount] = harmonic_command(t, rpm, order, amplitude, phase)
-    response = simulate(system, t, torque=torque, actuators=actuators)
+    response = simulate(system, t, torque=torque, commands=actuators)
     if arguments.plot:
         _save_figure("time", response, arguments.plot)
     if arguments.order_map:
