@@ -33,7 +33,8 @@ def main(output_dir="."):
     for label, response in zip(CASES, responses):
         share = np.mean(response.magnitude("rx") < off)
         print(f"{label:<32} |rx| below the passive case over {100 * share:5.1f} % of 1-50 Hz")
-    figure, _ = pam.plot_motions(responses, labels=list(CASES))
+    plot = pam.plot_motions(responses, labels=list(CASES))
+    figure = plot.figure
     figure.suptitle("park-singh-active: actuator cases, T = 100 N m (Fig. 9)")
     path = output / "fig09_actuator_cases.png"
     figure.savefig(path, dpi=110)

@@ -34,10 +34,11 @@ def main(output_dir="."):
         for dof in group:
             print(f"{dof:>2}: peak {np.abs(modal[dof]).max():.4e}, max |II - I| / largest peak "
                   f"of its kind = {np.abs(check[dof] - direct[dof]).max() / scale:.1e}")
-    figure, _ = pam.plot_motions([modal, direct],
+    plot = pam.plot_motions([modal, direct],
                                  labels=["analytical (modal expansion, Method II)",
                                          "numerical (direct inversion, Method I)"],
                                  styles=[{}, {"linestyle": "none", "marker": "x"}])
+    figure = plot.figure
     figure.suptitle("park-singh-active, T = 100 N m (Fig. 8)")
     path = output / "frf_methods.png"
     figure.savefig(path, dpi=110)

@@ -35,12 +35,12 @@ def main(output_dir="."):
     print(study.summary())
     paths = [output / "optimisation.png", output / "energy_before.png",
              output / "energy_after.png", output / "axes_before.png"]
-    for path, (figure, _) in zip(paths, (pam.plot_optimisation(result),
-                                         pam.plot_energy_matrix(result.before),
-                                         pam.plot_energy_matrix(result.after),
-                                         pam.plot_axes(start))):
-        figure.savefig(path, dpi=100)
-        plt.close(figure)
+    for path, plot in zip(paths, (pam.plot_optimisation(result),
+                                  pam.plot_energy_matrix(result.before),
+                                  pam.plot_energy_matrix(result.after),
+                                  pam.plot_axes(start))):
+        plot.figure.savefig(path, dpi=100)
+        plt.close(plot.figure)
         print(f"saved {path}")
     return paths
 

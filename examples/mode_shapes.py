@@ -23,7 +23,8 @@ def main(output_dir="."):
     output.mkdir(parents=True, exist_ok=True)
     system = pam.example("park-singh-active")
     print(pam.static_analysis(system, torque=150.0, deflection_limit=3e-3).table())
-    figure, _ = pam.plot_mode_sheet(system)
+    plot = pam.plot_mode_sheet(system)
+    figure = plot.figure
     sheet = output / "mode_shapes.png"
     figure.savefig(sheet, dpi=90)
     plt.close(figure)

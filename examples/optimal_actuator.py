@@ -34,13 +34,15 @@ def main(output_dir="."):
           f"roll reduced by {np.median(limited.reduction_db('rx')):.1f} dB (median)")
     print(limited.coupling_table())
     paths = []
-    figure, _ = pam.plot_design(limited)
+    plot = pam.plot_design(limited)
+    figure = plot.figure
     paths.append(output / "optimal_actuator.png")
     figure.savefig(paths[-1], dpi=110)
     plt.close(figure)
 
     phase_map = pam.phase_map(system, f, "m1", 1.0e-3, output="rx")
-    figure, _ = pam.plot_phase_map(phase_map)
+    plot = pam.plot_phase_map(phase_map)
+    figure = plot.figure
     paths.append(output / "phase_map.png")
     figure.savefig(paths[-1], dpi=110)
     plt.close(figure)

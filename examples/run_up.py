@@ -45,7 +45,8 @@ def main(output_dir="."):
     paths = [output / "run_up.png", output / "run_up_order_map.png"]
     figure.savefig(paths[0], dpi=110)
     plt.close(figure)
-    figure, _ = pam.plot_rpm_order_map(*pam.rpm_order_map(off, rpm, "rx"), output="rx")
+    plot = pam.plot_rpm_order_map(*pam.rpm_order_map(off, rpm, "rx"), output="rx")
+    figure = plot.figure
     figure.savefig(paths[1], dpi=110)
     plt.close(figure)
     for path in paths:

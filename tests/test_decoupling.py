@@ -195,13 +195,15 @@ def test_decoupling_figures():
     import matplotlib
     matplotlib.use("Agg")
     report = pam.decoupling_report(pam.example("park-singh-coupled"))
-    figure, ax = pam.plot_energy_matrix(report)
+    plot = pam.plot_energy_matrix(report)
+    ax = plot.axes[0, 0]
     assert len(ax.texts) == 6 * len(report.energy)
     result = pam.optimise_layout(pam.example("park-singh-coupled"), {"m1.angles.x": (-30, 30)},
                                  maxiter=5)
-    figure, axes = pam.plot_optimisation(result)
-    assert len(axes) == 3
-    figure, ax = pam.plot_axes(pam.example("park-singh-coupled"))
+    plot = pam.plot_optimisation(result)
+    assert plot.axes.size == 3 and len(plot.lines.ravel()) == 3
+    plot = pam.plot_axes(pam.example("park-singh-coupled"))
+    ax = plot.axes[0, 0]
     tra = ax.get_lines()[1]
     np.testing.assert_allclose(np.array(tra.get_data_3d())[:, 1] / np.abs(
         np.array(tra.get_data_3d())[0, 1]), [1, 0, 0], atol=1e-12)

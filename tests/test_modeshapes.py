@@ -26,7 +26,7 @@ def test_equivalent_box_has_the_body_inertia():
 
 def test_mode_picture_geometry_matches_the_system():
     system = pam.example("park-singh-active")
-    figure, ax = pam.plot_mode_shape(system, 5)
+    ax = pam.plot_mode_shape(system, 5).axes[0, 0]
     mounts = np.array([m.location for m in system.mounts])
     offsets = [np.array(c._offsets3d).T for c in ax.collections]
     assert any(o.shape == mounts.shape and np.allclose(o, mounts) for o in offsets)
@@ -41,10 +41,12 @@ def test_mode_picture_geometry_matches_the_system():
 
 def test_mode_sheet_and_real_modes():
     system = pam.example("park-singh-decoupled")
-    figure, axes = pam.plot_mode_sheet(system)
+    plot = pam.plot_mode_sheet(system)
+    axes = plot.axes.ravel()
     assert len(axes) == len(pam.complex_modes(system)) == 8
     assert axes[0].get_title().startswith("#1: ")
-    figure, axes = pam.plot_mode_sheet(system, pam.real_modes(system))
+    plot = pam.plot_mode_sheet(system, pam.real_modes(system))
+    axes = plot.axes.ravel()
     assert len(axes) == 6
 
 

@@ -6,6 +6,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 
+import control  # noqa: E402
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
 
@@ -20,8 +21,10 @@ def test_motion_grid_overlays_every_response_with_its_data():
     f = np.linspace(1.0, 50.0, 50)
     off = pam.harmonic_response(system, f)
     on = pam.harmonic_response(system, f, commands={"m1": (1.5e-3, 180.0)})
-    figure, axes = pam.plot_motions([off, on], labels=["X_A = 0", "X_A = 1.5 mm, 180 deg"],
-                                    phase=True)
+    plot = pam.plot_motions([off, on], labels=["X_A = 0", "X_A = 1.5 mm, 180 deg"], phase=True)
+    assert isinstance(plot, control.ControlPlot) and plot.figure is plot.axes[0, 0].figure
+    assert plot.lines[2, 0] == plot.axes[2, 0].get_lines()
+    axes = plot.axes
     assert axes.shape == (4, 3)
     roll = axes[2, 0]  # rx magnitude row in the phase layout
     assert roll.get_title() == "(d) θx" and roll.get_yscale() == "log"
@@ -36,14 +39,16 @@ def test_motion_grid_overlays_every_response_with_its_data():
 def test_identically_zero_motion_is_said_not_log_plotted():
     response = pam.harmonic_response(pam.example("park-singh-decoupled"), [5.0, 10.0],
                                      method="direct")
-    figure, axes = pam.plot_motions(response)
+    plot = pam.plot_motions(response)
+    axes = plot.axes
     assert [t.get_text() for t in axes[0, 0].texts] == ["identically 0"]  # x under a roll torque
 
 
 def test_mount_force_grid():
     system = pam.example("park-singh-active")
     response = pam.harmonic_response(system, [2.0, 20.0])
-    figure, axes = pam.plot_mount_forces(response, system, mounts=["m1", "m3"])
+    plot = pam.plot_mount_forces(response, system, mounts=["m1", "m3"])
+    axes = plot.axes
     assert axes.shape == (2, 3) and axes[0, 2].get_title() == "m1, local z"
     np.testing.assert_allclose(axes[0, 2].get_lines()[0].get_ydata(), response.magnitude("F_m1_z"))
 

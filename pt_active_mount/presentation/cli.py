@@ -387,12 +387,12 @@ def _save_figure(kind, data, path):
         plot_time_response,
     )
     if kind == "order-map":
-        figure, _ = plot_rpm_order_map(*data)
+        figure = plot_rpm_order_map(*data).figure
     else:
         plot = {"motions": plot_motions, "design": plot_design, "time": plot_time_response,
                 "energy": plot_energy_matrix, "optimisation": plot_optimisation,
                 "fit": plot_fit}[kind]
-        figure, _ = plot(data)
+        figure = plot(data).figure
     try:
         save_figure(figure, path, name="--plot")
     finally:

@@ -18,6 +18,7 @@ from ..analyses.decoupling import elastic_roll_axis, torque_roll_axis
 from ..analyses.modes import Mode, complex_modes
 from ..errors import ModelError, ModelTypeError
 from ..model.kinematics import point_displacement_matrix
+from .plots import as_control_plot
 
 __all__ = ["equivalent_box", "plot_mode_shape", "plot_mode_sheet", "animate_mode", "plot_axes"]
 
@@ -150,8 +151,8 @@ def plot_mode_shape(system, mode=0, scale=None, figure=None):
     >>> import matplotlib
     >>> matplotlib.use("Agg")
     >>> import pt_active_mount as pam
-    >>> figure, ax = pam.plot_mode_shape(pam.example("park-singh-active"), 5)
-    >>> ax.get_title()
+    >>> cplt = pam.plot_mode_shape(pam.example("park-singh-active"), 5)
+    >>> cplt.axes[0, 0].get_title()
     '28.79 Hz, zeta 0.84 %, body rx'
     """
     import matplotlib.pyplot as plt
@@ -162,7 +163,7 @@ def plot_mode_shape(system, mode=0, scale=None, figure=None):
     ax = figure.add_subplot(projection="3d")
     _draw(ax, system, mode, scale)
     ax.legend(fontsize=7, loc="upper left")
-    return figure, ax
+    return as_control_plot(figure, ax)
 
 
 def plot_mode_sheet(system, modes=None, figure=None):
@@ -182,8 +183,8 @@ def plot_mode_sheet(system, modes=None, figure=None):
     >>> import matplotlib
     >>> matplotlib.use("Agg")
     >>> import pt_active_mount as pam
-    >>> figure, axes = pam.plot_mode_sheet(pam.example("park-singh-passive"))
-    >>> len(axes)
+    >>> cplt = pam.plot_mode_sheet(pam.example("park-singh-passive"))
+    >>> cplt.axes.size
     6
     """
     import matplotlib.pyplot as plt
@@ -199,7 +200,7 @@ def plot_mode_sheet(system, modes=None, figure=None):
         _draw(ax, system, mode, None, index)
         axes.append(ax)
     figure.suptitle(f"{system.name}: mode shapes ({modes.method} eigensolution)")
-    return figure, axes
+    return as_control_plot(figure, axes)
 
 
 def animate_mode(system, mode, path, frames: int = 24, fps: int = 12, scale=None):
@@ -265,8 +266,8 @@ def plot_axes(system, figure=None):
     >>> import matplotlib
     >>> matplotlib.use("Agg")
     >>> import pt_active_mount as pam
-    >>> figure, ax = pam.plot_axes(pam.example("park-singh-coupled"))
-    >>> [line.get_label() for line in ax.get_lines()][:3]
+    >>> cplt = pam.plot_axes(pam.example("park-singh-coupled"))
+    >>> [line.get_label() for line in cplt.axes[0, 0].get_lines()][:3]
     ['crank axis', 'torque roll axis', 'elastic roll axis']
     """
     import matplotlib.pyplot as plt
@@ -297,4 +298,4 @@ def plot_axes(system, figure=None):
     ax.set_title(f"{system.name}: TRA {torque_roll_axis(system).angle_deg:.2f} deg from the "
                  f"crank axis, elastic axis {elastic.angle_deg:.2f} deg from the TRA", fontsize=9)
     ax.legend(fontsize=7, loc="upper left")
-    return figure, ax
+    return as_control_plot(figure, ax)

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import io
 
+import control
 import numpy as np
 
 from ..analyses.actuator import ActuatorDesign, PhaseMap
@@ -23,6 +24,37 @@ __all__ = ["plot_motions", "plot_mount_forces", "plot_design", "plot_phase_map",
 
 _UNITS = {"x": "m", "y": "m", "z": "m", "rx": "rad", "ry": "rad", "rz": "rad"}
 _TITLES = {"x": "X", "y": "Y", "z": "Z", "rx": "θx", "ry": "θy", "rz": "θz"}
+
+
+def as_control_plot(figure, axes, legend=None) -> control.ControlPlot:
+    """Wrap a figure and its axes as python-control's `control.ControlPlot`.
+
+    ``lines`` has the shape of the axes array (at least 2-D, as python-control
+    makes it), each entry the list of `matplotlib.lines.Line2D` of that axes.
+
+    Parameters
+    ----------
+    figure : matplotlib.figure.Figure
+    axes : matplotlib.axes.Axes or array of them
+    legend : matplotlib.legend.Legend, optional
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import matplotlib.pyplot as plt
+    >>> from pt_active_mount.presentation.plots import as_control_plot
+    >>> figure, ax = plt.subplots()
+    >>> line, = ax.plot([0, 1], [1, 2])
+    >>> cplt = as_control_plot(figure, ax)
+    >>> cplt.axes.shape, cplt.lines[0, 0][0] is line
+    ((1, 1), True)
+    """
+    grid = np.atleast_2d(np.asarray(axes, dtype=object))
+    lines = np.empty(grid.shape, dtype=object)
+    for index, ax in np.ndenumerate(grid):
+        lines[index] = list(ax.get_lines())
+    return control.ControlPlot(lines, grid, figure, legend)
 
 
 def figure_bytes(figure, format: str = "png", dpi: int = 110) -> bytes:
@@ -146,8 +178,8 @@ def plot_motions(responses, labels=None, styles=None, phase: bool = False, figur
     >>> matplotlib.use("Agg")
     >>> import pt_active_mount as pam
     >>> response = pam.harmonic_response(pam.example("park-singh-active"), [5.0, 10.0, 20.0])
-    >>> figure, axes = pam.plot_motions(response)
-    >>> axes.shape
+    >>> cplt = pam.plot_motions(response)
+    >>> cplt.axes.shape
     (2, 3)
     """
     import matplotlib.pyplot as plt
@@ -176,7 +208,7 @@ def plot_motions(responses, labels=None, styles=None, phase: bool = False, figur
     for ax in axes[-1]:
         ax.set_xlabel("frequency [Hz]")
     axes[0, 0].legend(fontsize=8)
-    return figure, axes
+    return as_control_plot(figure, axes)
 
 
 def plot_mount_forces(response, system, mounts=None, figure=None):
@@ -200,8 +232,8 @@ def plot_mount_forces(response, system, mounts=None, figure=None):
     >>> matplotlib.use("Agg")
     >>> import pt_active_mount as pam
     >>> system = pam.example("park-singh-active")
-    >>> figure, axes = pam.plot_mount_forces(pam.harmonic_response(system, [5.0, 20.0]), system)
-    >>> axes.shape
+    >>> cplt = pam.plot_mount_forces(pam.harmonic_response(system, [5.0, 20.0]), system)
+    >>> cplt.axes.shape
     (4, 3)
     """
     import matplotlib.pyplot as plt
@@ -230,7 +262,7 @@ def plot_mount_forces(response, system, mounts=None, figure=None):
             ax.grid(True, which="both", alpha=0.3)
     for ax in axes[-1]:
         ax.set_xlabel("frequency [Hz]")
-    return figure, axes
+    return as_control_plot(figure, axes)
 
 
 def plot_design(design, figure=None):
@@ -250,8 +282,8 @@ def plot_design(design, figure=None):
     >>> matplotlib.use("Agg")
     >>> import pt_active_mount as pam
     >>> design = pam.design_actuator(pam.example("park-singh-active"), [5.0, 10.0, 20.0])
-    >>> figure, axes = pam.plot_design(design)
-    >>> len(axes)
+    >>> cplt = pam.plot_design(design)
+    >>> cplt.axes.size
     3
     """
     import matplotlib.pyplot as plt
@@ -285,7 +317,7 @@ def plot_design(design, figure=None):
         ax.legend(fontsize=8)
     axes[0].set_title(f"{design.system_name}: optimal actuator commands, T = "
                       f"{design.torque.max():g} N m")
-    return figure, axes
+    return as_control_plot(figure, axes)
 
 
 def plot_phase_map(phase_map, figure=None):
@@ -305,8 +337,8 @@ def plot_phase_map(phase_map, figure=None):
     >>> matplotlib.use("Agg")
     >>> import pt_active_mount as pam
     >>> m = pam.phase_map(pam.example("park-singh-active"), [5.0, 10.0, 20.0], "m1", 1e-3)
-    >>> figure, ax = pam.plot_phase_map(m)
-    >>> ax.get_xlabel()
+    >>> cplt = pam.plot_phase_map(m)
+    >>> cplt.axes[0, 0].get_xlabel()
     'frequency [Hz]'
     """
     import matplotlib.pyplot as plt
@@ -332,7 +364,7 @@ def plot_phase_map(phase_map, figure=None):
     ax.set_title(f"|{phase_map.output}| with X_A = {phase_map.amplitude * 1e3:g} mm")
     ax.set_ylim(phase_map.phases_deg.min(), phase_map.phases_deg.max())
     ax.legend(loc="upper right")
-    return figure, ax
+    return as_control_plot(figure, ax)
 
 
 def plot_time_response(response, outputs=None, figure=None):
@@ -357,8 +389,8 @@ def plot_time_response(response, outputs=None, figure=None):
     >>> import pt_active_mount as pam
     >>> t = np.linspace(0, 0.5, 501)
     >>> r = pam.simulate(pam.example("park-singh-passive"), t, torque=100 * np.sin(60 * t))
-    >>> figure, axes = pam.plot_time_response(r)
-    >>> axes.shape
+    >>> cplt = pam.plot_time_response(r)
+    >>> cplt.axes.shape
     (2, 3)
     """
     import matplotlib.pyplot as plt
@@ -383,7 +415,7 @@ def plot_time_response(response, outputs=None, figure=None):
         ax.set_xlabel("time [s]")
     for ax in list(axes.flat)[len(outputs):]:
         ax.set_visible(False)
-    return figure, axes
+    return as_control_plot(figure, axes)
 
 
 def plot_rpm_order_map(rpm_axis, order_axis, magnitude, output="rx", figure=None):
@@ -397,8 +429,8 @@ def plot_rpm_order_map(rpm_axis, order_axis, magnitude, output="rx", figure=None
     >>> matplotlib.use("Agg")
     >>> import numpy as np
     >>> import pt_active_mount as pam
-    >>> figure, ax = pam.plot_rpm_order_map([1000.0, 1500.0], [1.0, 2.0], np.ones((2, 2)))
-    >>> ax.get_ylabel()
+    >>> cplt = pam.plot_rpm_order_map([1000.0, 1500.0], [1.0, 2.0], np.ones((2, 2)))
+    >>> cplt.axes[0, 0].get_ylabel()
     'engine order'
     """
     import matplotlib.pyplot as plt
@@ -414,7 +446,7 @@ def plot_rpm_order_map(rpm_axis, order_axis, magnitude, output="rx", figure=None
     ax.set_xlabel("engine speed [rpm]")
     ax.set_ylabel("engine order")
     ax.set_title(f"{output} during the run-up")
-    return figure, ax
+    return as_control_plot(figure, ax)
 
 
 def plot_energy_matrix(modes, figure=None):
@@ -433,8 +465,8 @@ def plot_energy_matrix(modes, figure=None):
     >>> import matplotlib
     >>> matplotlib.use("Agg")
     >>> import pt_active_mount as pam
-    >>> figure, ax = pam.plot_energy_matrix(pam.complex_modes(pam.example("park-singh-coupled")))
-    >>> len(ax.texts)
+    >>> cplt = pam.plot_energy_matrix(pam.complex_modes(pam.example("park-singh-coupled")))
+    >>> len(cplt.axes[0, 0].texts)
     48
     """
     import matplotlib.pyplot as plt
@@ -453,7 +485,7 @@ def plot_energy_matrix(modes, figure=None):
     ax.set_xlabel("DOF")
     ax.set_title("kinetic energy distribution [%]")
     figure.colorbar(image, ax=ax, label="%")
-    return figure, ax
+    return as_control_plot(figure, ax)
 
 
 def plot_optimisation(result, figure=None):
@@ -474,8 +506,8 @@ def plot_optimisation(result, figure=None):
     >>> import pt_active_mount as pam
     >>> result = pam.optimise_layout(pam.example("park-singh-coupled"), {"m1.angles.x": (-30, 30)},
     ...                              maxiter=3)
-    >>> figure, axes = pam.plot_optimisation(result)
-    >>> len(axes)
+    >>> cplt = pam.plot_optimisation(result)
+    >>> cplt.axes.size
     3
     """
     import matplotlib.pyplot as plt
@@ -499,7 +531,7 @@ def plot_optimisation(result, figure=None):
     for ax in axes:
         ax.grid(True, which="both", alpha=0.3)
     figure.suptitle(f"{result.system.name}: layout optimisation")
-    return figure, axes
+    return as_control_plot(figure, axes)
 
 
 def plot_fit(fit, figure=None):
@@ -519,8 +551,8 @@ def plot_fit(fit, figure=None):
     >>> matplotlib.use("Agg")
     >>> import pt_active_mount as pam
     >>> fit = pam.fit_dynamic_stiffness(pam.read_measurement(pam.sample_data("rubber")), (1, 0))
-    >>> figure, axes = pam.plot_fit(fit)
-    >>> axes[0].get_ylabel()
+    >>> cplt = pam.plot_fit(fit)
+    >>> cplt.axes[0, 0].get_ylabel()
     'k [N/mm]'
     """
     import matplotlib.pyplot as plt
@@ -545,4 +577,4 @@ def plot_fit(fit, figure=None):
         ax.set_title(title)
         ax.grid(True, alpha=0.3)
         ax.legend()
-    return figure, axes
+    return as_control_plot(figure, axes)

@@ -113,20 +113,20 @@ def _modes_section(doc, system, **options):
                 f"{body_modes[j].frequency_hz:.3f}", ",".join(body_modes[j].dominant),
                 f"{100 * (body_modes[j].frequency_hz - r.frequency_hz) / r.frequency_hz:+.2f}"]
                for i, (r, j) in enumerate(zip(real, partner))])
-    doc.figure(plot_mode_sheet(system)[0], "mode_shapes", "Mode shapes (equivalent box, mounts)")
+    doc.figure(plot_mode_sheet(system).figure, "mode_shapes", "Mode shapes (equivalent box, mounts)")
 
 
 def _response_section(doc, system, f, torque, method, **options):
     response = harmonic_response(system, f, torque=torque, method=method)
-    doc.figure(plot_motions(response, labels=[f"T = {torque:g} N m"])[0], "frf",
+    doc.figure(plot_motions(response, labels=[f"T = {torque:g} N m"]).figure, "frf",
                f"CG motions under T = {torque:g} N m, {f[0]:g}-{f[-1]:g} Hz")
 
 
 def _decoupling_section(doc, system, f, threshold, **options):
     report = decoupling_report(system, threshold=threshold, band_hz=f)
     doc.preformatted(report.table())
-    doc.figure(plot_energy_matrix(report)[0], "energy", "Kinetic-energy distribution")
-    doc.figure(plot_axes(system)[0], "axes", "Crank axis, torque roll axis, elastic roll axis")
+    doc.figure(plot_energy_matrix(report).figure, "energy", "Kinetic-energy distribution")
+    doc.figure(plot_axes(system).figure, "axes", "Crank axis, torque roll axis, elastic roll axis")
 
 
 def _actuator_section(doc, system, f, torque, stroke_limit, method, **options):
@@ -145,7 +145,7 @@ def _actuator_section(doc, system, f, torque, stroke_limit, method, **options):
                + [f"{design.reduction_db('rx')[k]:.1f}"] for k in picks])
     doc.paragraph("What the optimum does to the other DOFs:")
     doc.preformatted(design.coupling_table())
-    doc.figure(plot_design(design)[0], "actuator", "Optimal actuator commands")
+    doc.figure(plot_design(design).figure, "actuator", "Optimal actuator commands")
 
 
 def write_report(system, out_dir, f_hz=None, torque: float = 100.0,
