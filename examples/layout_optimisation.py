@@ -32,7 +32,7 @@ def main(output_dir="."):
           f"{result.values['m1.angles.x']:.5f} deg after {result.evaluations} evaluations")
     study = pam.tolerance_study(result.system, 0.1, study="monte-carlo", samples=200, seed=1,
                                 progress=False)
-    print(study.summary())
+    print(study.table())
     paths = [output / "optimisation.png", output / "energy_before.png",
              output / "energy_after.png", output / "axes_before.png"]
     for path, plot in zip(paths, (pam.plot_optimisation(result),

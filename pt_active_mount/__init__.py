@@ -20,7 +20,7 @@ for the sign conventions.
 from importlib.metadata import PackageNotFoundError
 from importlib.metadata import version as _version
 
-from . import analyses, elements, errors, formulations, io, model, presentation, studies
+from . import analyses, elements, errors, formulations, io, model, presentation, results, studies
 from .analyses import *  # noqa: F401,F403
 from .elements import *  # noqa: F401,F403
 from .errors import *  # noqa: F401,F403
@@ -28,6 +28,7 @@ from .formulations import *  # noqa: F401,F403
 from .io import *  # noqa: F401,F403
 from .model import *  # noqa: F401,F403
 from .presentation import *  # noqa: F401,F403
+from .results import *  # noqa: F401,F403
 from .studies import *  # noqa: F401,F403
 
 try:
@@ -35,5 +36,5 @@ try:
 except PackageNotFoundError:  # running from a source tree that is not installed
     __version__ = "0.0.0+unknown"
 
-__all__ = (errors.__all__ + elements.__all__ + model.__all__ + formulations.__all__
+__all__ = (errors.__all__ + results.__all__ + elements.__all__ + model.__all__ + formulations.__all__
            + analyses.__all__ + studies.__all__ + io.__all__ + presentation.__all__)

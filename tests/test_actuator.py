@@ -1,13 +1,12 @@
 """Actuator design: optimality, stroke limits, several actuators, phase maps, order tracking."""
 
 import dataclasses
-import re
 
 import numpy as np
 import pytest
+from conftest import expect_error
 
 import pt_active_mount as pam
-from conftest import expect_error
 
 F = np.linspace(2.0, 50.0, 25)
 

@@ -11,7 +11,7 @@ import pt_active_mount as pam
 PACKAGE = pathlib.Path(pam.__file__).parent
 
 #: The layers, in the order data flows; a module may import from its own layer and earlier ones.
-LAYERS = ["errors", "validation", "elements", "model", "formulations", "analyses", "studies",
+LAYERS = ["errors", "validation", "results", "elements", "model", "formulations", "analyses", "studies",
           "io", "presentation"]
 
 #: Imports allowed inside functions: plotting and slow optional imports, and the command
@@ -45,11 +45,33 @@ def _resolve(path: pathlib.Path, node: ast.ImportFrom) -> str:
     return node.module or ""
 
 
+def _functions(tree):
+    """Map each node id to the name of the function that encloses it (None at module level)."""
+    owner = {}
+
+    def visit(node, function):
+        for child in ast.iter_child_nodes(node):
+            name = child.name if isinstance(child, (ast.FunctionDef, ast.AsyncFunctionDef)) \
+                else function
+            owner[id(child)] = function
+            visit(child, name)
+    visit(tree, None)
+    return owner
+
+
+def _delegates_plot(path, node, owner) -> bool:
+    """A result's ``plot()`` may import the presentation layer lazily (it delegates to it)."""
+    return (isinstance(node, ast.ImportFrom) and owner.get(id(node)) == "plot"
+            and _resolve(path, node).startswith("pt_active_mount.presentation"))
+
+
 def _imports(path):
     tree = ast.parse(path.read_text(), str(path))
+    owner = _functions(tree)
     for node in ast.walk(tree):
         if isinstance(node, ast.ImportFrom):
-            yield node, _resolve(path, node)
+            if not _delegates_plot(path, node, owner):
+                yield node, _resolve(path, node)
         elif isinstance(node, ast.Import):
             for alias in node.names:
                 yield node, alias.name
@@ -81,8 +103,10 @@ def test_imports_are_at_the_top(path):
     relative = str(path.relative_to(PACKAGE))
     tree = ast.parse(path.read_text(), str(path))
     top = {id(node) for node in tree.body}
+    owner = _functions(tree)
     for node in ast.walk(tree):
-        if isinstance(node, (ast.Import, ast.ImportFrom)) and id(node) not in top:
+        if isinstance(node, (ast.Import, ast.ImportFrom)) and id(node) not in top \
+                and not _delegates_plot(path, node, owner):
             names = [node.module or ""] if isinstance(node, ast.ImportFrom) else \
                 [alias.name for alias in node.names]
             allowed = relative in LAZY_FILES or all(n.startswith(LAZY_MODULES) for n in names)
@@ -129,3 +153,15 @@ def test_the_namespace_is_built_from_the_modules():
             assert getattr(pam, name) is getattr(mod, name), (module, name)
     assert exported == set(pam.__all__)
     assert len(pam.__all__) == len(set(pam.__all__)), "a name is exported twice"
+
+
+def test_every_result_prints_its_table_and_plots_itself():
+    results = [name for name in pam.__all__ if isinstance(getattr(pam, name), type)
+               and issubclass(getattr(pam, name), pam.Result) and name != "Result"]
+    assert {"HarmonicResponse", "ActuatorDesign", "PhaseMap", "StiffnessFit", "ModeSet",
+            "DecouplingReport", "StaticResult", "TimeResponse", "OrderTracking",
+            "LayoutOptimisation", "ToleranceStudy", "SweepResult"} <= set(results)
+    for name in results:
+        cls = getattr(pam, name)
+        assert cls.table is not pam.Result.table, name
+        assert callable(getattr(cls, "plot", None)), name

@@ -1,12 +1,11 @@
 """The rigid body: validation and the products-of-inertia convention."""
 
-import re
 
 import numpy as np
 import pytest
+from conftest import expect_error
 
 import pt_active_mount as pam
-from conftest import expect_error
 
 
 def test_mass_matrix_uses_the_full_tensor():

@@ -1,12 +1,11 @@
 """TRA, elastic axes, decoupling checks, layout optimisation, tolerance studies."""
 
-import re
 
 import numpy as np
 import pytest
+from conftest import expect_error
 
 import pt_active_mount as pam
-from conftest import expect_error
 
 
 def test_tra_of_a_symmetric_body_is_the_crank_axis():
@@ -141,7 +140,7 @@ def test_tolerance_studies_are_reproducible_and_bracket_the_nominal():
     # all four vertical stiffnesses up by 10 % raise the bounce by sqrt(1.1) (rubber) or less
     assert np.all(corners.frequencies_hz.min(axis=0) <= corners.nominal_frequencies_hz + 1e-9)
     assert np.all(corners.frequencies_hz.max(axis=0) >= corners.nominal_frequencies_hz - 1e-9)
-    assert "corners study, 8 variants" in corners.summary()
+    assert "corners study, 8 variants" in corners.table()
     # every variant is the system with those elements scaled
     for k in (0, 5, 7):
         variant = pam.with_parameters(system, {f"{e}.scale": f for e, f in

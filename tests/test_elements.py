@@ -1,13 +1,12 @@
 """Mount elements: transfer functions, the Eq. (7)-(10) derivation, validation."""
 
-import re
 
 import control
 import numpy as np
 import pytest
+from conftest import expect_error
 
 import pt_active_mount as pam
-from conftest import expect_error
 
 PHYSICAL = dict(k_r=2.1e5, A_r=4.5e-3, C_1=3e-11, C_2=6e-10, I_i=2.5e6, R_i=2e8)
 PAPER = dict(alpha=(16.2, 103.0, 2590.0), beta=(2.12e-7, 1.36e-6, 8.18e-4), A_r=4123e-6,

@@ -4,9 +4,9 @@ import re
 
 import numpy as np
 import pytest
+from conftest import expect_error
 
 import pt_active_mount as pam
-from conftest import expect_error
 from pt_active_mount.io.measurements import _synthetic_measurement
 
 F = np.geomspace(0.5, 60.0, 60)

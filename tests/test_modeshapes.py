@@ -1,6 +1,5 @@
 """Mode-shape pictures: headless, with the system's geometry."""
 
-import re
 
 import matplotlib
 
@@ -8,9 +7,9 @@ matplotlib.use("Agg")
 
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
+from conftest import expect_error  # noqa: E402
 
 import pt_active_mount as pam
-from conftest import expect_error  # noqa: E402
 from pt_active_mount.presentation.mode_shapes import deformed_points  # noqa: E402
 
 pytestmark = pytest.mark.usefixtures("close_figures")

@@ -1,12 +1,11 @@
 """Tri-axial mounts."""
 
-import re
 
 import numpy as np
 import pytest
+from conftest import expect_error
 
 import pt_active_mount as pam
-from conftest import expect_error
 
 ACTIVE = pam.ActiveHydraulicCoefficients((16.2, 103.0, 2590.0), (2.12e-7, 1.36e-6, 8.18e-4),
                                          A_r=4123e-6, A_A=1662e-6, k_r=127.4e3)

@@ -1,6 +1,5 @@
 """Figures are produced headless, with the data and labels they claim."""
 
-import re
 
 import matplotlib
 
@@ -9,9 +8,9 @@ matplotlib.use("Agg")
 import control  # noqa: E402
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
+from conftest import expect_error  # noqa: E402
 
 import pt_active_mount as pam
-from conftest import expect_error  # noqa: E402
 
 pytestmark = pytest.mark.usefixtures("close_figures")
 

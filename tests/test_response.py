@@ -1,16 +1,14 @@
 """Frequency responses: three methods, analytic limits, reciprocity, decoupling, base loads."""
 
-import re
 
 import control
 import numpy as np
 import pytest
-from conftest import random_system, response_difference
+from conftest import expect_error, random_system, response_difference
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import pt_active_mount as pam
-from conftest import expect_error
 
 F_HZ = np.linspace(0.0, 60.0, 241)
 

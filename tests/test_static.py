@@ -1,13 +1,11 @@
 """Static sag, mount loads, load shares, flags."""
 
-import re
 
 import numpy as np
 import pytest
-from conftest import random_system
+from conftest import expect_error, random_system
 
 import pt_active_mount as pam
-from conftest import expect_error
 
 
 def symmetric(k_z=2.5e5):

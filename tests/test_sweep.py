@@ -1,14 +1,12 @@
 """Batched sweeps: equal to the one-at-a-time path, any chunking, executors, errors."""
 
-import re
 from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
 
 import numpy as np
 import pytest
-from conftest import random_system
+from conftest import expect_error, random_system
 
 import pt_active_mount as pam
-from conftest import expect_error
 
 
 def check_against_single_path(system, result, every=1):

@@ -1,16 +1,14 @@
 """The MIMO state space, the paper's first-order and extended forms, sign conventions."""
 
-import re
 
 import control
 import numpy as np
 import pytest
-from conftest import actuator_only_poles, match_eigenvalues, random_system
+from conftest import actuator_only_poles, expect_error, match_eigenvalues, random_system
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import pt_active_mount as pam
-from conftest import expect_error
 
 
 def element_state_count(system):

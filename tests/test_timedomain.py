@@ -1,12 +1,11 @@
 """Time domain: steady state equals the frequency response, energy decays, errors."""
 
-import re
 
 import numpy as np
 import pytest
+from conftest import expect_error
 
 import pt_active_mount as pam
-from conftest import expect_error
 
 
 def steady_state_initial_state(system, f_hz, torque, commands):

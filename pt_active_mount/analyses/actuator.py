@@ -22,6 +22,7 @@ import numpy as np
 
 from ..errors import ModelError, ModelTypeError
 from ..model.body import DOF_NAMES
+from ..results import Result
 from ..validation import frequency_grid, real_number
 from .engine import engine_order
 from .responses import BASE_LOAD_NAMES, evaluate_response, phase_deg
@@ -180,7 +181,7 @@ def _db(passive, active) -> np.ndarray:
 
 
 @dataclass(frozen=True)
-class ActuatorDesign:
+class ActuatorDesign(Result):
     """The optimal actuator commands and what they do to every output.
 
     Attributes
@@ -285,6 +286,31 @@ class ActuatorDesign:
                            "peak_residual": float(np.abs(self.residual[k]).max())}
         return report
 
+    def table(self, rows: int = 11) -> str:
+        """The commands (mm, degrees) and the target reductions (dB) at up to ``rows`` frequencies.
+
+        Parameters
+        ----------
+        rows : int
+            How many frequencies, evenly spread over the grid (ends included).
+        """
+        f = self.f_hz
+        lines = [f"{'f [Hz]':>8}" + "".join(f" {m + ' [mm]':>11} {'phase [deg]':>11}"
+                                            for m in self.actuators)
+                 + "".join(f" {t + ' [dB]':>12}" for t in self.targets)]
+        for k in np.unique(np.linspace(0, len(f) - 1, min(len(f), rows)).round().astype(int)):
+            row = f"{f[k]:8.2f}" + "".join(f" {1e3 * self.amplitude[i, k]:11.4f} "
+                                           f"{self.phase_deg[i, k]:11.1f}"
+                                           for i in range(len(self.actuators)))
+            row += "".join(f" {self.reduction_db(t)[k]:12.1f}" for t in self.targets)
+            lines.append(row)
+        return "\n".join(lines)
+
+    def plot(self, **options):
+        """Commands and targets over frequency: `plot_design`."""
+        from ..presentation.plots import plot_design
+        return plot_design(self, **options)
+
     def coupling_table(self) -> str:
         """`coupling` as a readable table."""
         lines = [f"{'DOF':<4} {'peak off':>11} {'peak on':>11} {'max ampl. [dB]':>15} "
@@ -384,7 +410,7 @@ def design_actuator(system, f_hz, torque=100.0, targets=("rx",), weights=None,
 
 
 @dataclass(frozen=True)
-class PhaseMap:
+class PhaseMap(Result):
     """``|y|`` of one output over frequency x actuator phase, at a fixed amplitude.
 
     Attributes
@@ -418,6 +444,20 @@ class PhaseMap:
     output: str
     mount: str
     amplitude: float
+
+    def table(self) -> str:
+        """The optimum phase and the residual ``|y|`` there, against the actuator off."""
+        lines = [f"{'f [Hz]':>8} {'optimum phase [deg]':>20} {'|' + self.output + '| off':>14} "
+                 f"{'|' + self.output + '| at optimum':>20}"]
+        for k, f in enumerate(self.f_hz):
+            lines.append(f"{f:8.2f} {self.optimum_phase_deg[k]:20.1f} "
+                         f"{self.passive_magnitude[k]:14.4e} {self.optimum_magnitude[k]:20.4e}")
+        return "\n".join(lines)
+
+    def plot(self, **options):
+        """The magnitude over frequency and phase with the optimum: `plot_phase_map`."""
+        from ..presentation.plots import plot_phase_map
+        return plot_phase_map(self, **options)
 
 
 def _phases(phases_deg):
@@ -483,7 +523,7 @@ def phase_sweep(system, f_hz: float, mount: str, amplitude: float, output: str =
 
 
 @dataclass(frozen=True)
-class OrderTracking:
+class OrderTracking(Result):
     """An actuator design along an engine run: rpm, the order and the design at its frequency.
 
     Examples
@@ -502,6 +542,17 @@ class OrderTracking:
     def f_hz(self) -> np.ndarray:
         """The order's frequency at each rpm, ``order * rpm / 60``."""
         return self.design.f_hz
+
+    def table(self) -> str:
+        """The design along the run, one row per rpm."""
+        rows = self.design.table(rows=len(self.rpm)).split("\n")
+        lines = [f"order {self.order:g}", f"{'rpm':>8} " + rows[0]]
+        lines += [f"{rpm:8.0f} " + row for rpm, row in zip(self.rpm, rows[1:])]
+        return "\n".join(lines)
+
+    def plot(self, **options):
+        """The commands and targets along the run (over the order's frequency): `plot_design`."""
+        return self.design.plot(**options)
 
 
 def order_tracking(system, rpm, cylinders: int = 4, strokes: int = 4, order=None,

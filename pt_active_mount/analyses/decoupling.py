@@ -15,6 +15,7 @@ import numpy as np
 from ..errors import ModelError, ModelTypeError
 from ..model.body import DOF_NAMES, RigidBody
 from ..model.kinematics import skew
+from ..results import Result
 from ..validation import real_number
 from .modes import complex_modes
 from .responses import frequency_response
@@ -401,7 +402,7 @@ def decoupling_conditions(system, f_hz=(), tolerance: float = 1e-6) -> list:
 
 
 @dataclass(frozen=True)
-class DecouplingReport:
+class DecouplingReport(Result):
     """Everything `pt-active-mount tra` prints.
 
     Attributes
@@ -469,6 +470,11 @@ class DecouplingReport:
                                 "satisfied": c.satisfied} for c in self.conditions],
                 "response_index_max": None if self.response_index is None
                 else float(np.max(self.response_index))}
+
+    def plot(self, **options):
+        """The kinetic-energy distribution of the modes: `plot_energy_matrix`."""
+        from ..presentation.plots import plot_energy_matrix
+        return plot_energy_matrix(self, **options)
 
     def table(self) -> str:
         """A readable report."""

@@ -11,6 +11,7 @@ import scipy.linalg
 from ..errors import ModelError
 from ..formulations.first_order import first_order_form
 from ..model.body import DOF_NAMES
+from ..results import Result
 from ..validation import real_number
 
 __all__ = ["Mode", "ModeSet", "ModalSolution", "solve_modes", "complex_modes", "real_modes",
@@ -75,7 +76,7 @@ class Mode:
                 "kinetic_energy": dict(zip(DOF_NAMES, map(float, self.kinetic_energy)))}
 
 
-class ModeSet(tuple):
+class ModeSet(Result, tuple):
     """A tuple of `Mode`, sorted by frequency, with the full eigensolution attached.
 
     Attributes
@@ -118,6 +119,14 @@ class ModeSet(tuple):
     def kinetic_energy(self) -> np.ndarray:
         """Kinetic-energy distribution matrix: rows modes, columns x, y, z, rx, ry, rz."""
         return np.array([m.kinetic_energy for m in self]).reshape(len(self), 6)
+
+    def plot(self, **options):
+        """The kinetic-energy distribution, modes x DOFs: `plot_energy_matrix`.
+
+        For the mode shapes themselves use `plot_mode_sheet` (it needs the system).
+        """
+        from ..presentation.plots import plot_energy_matrix
+        return plot_energy_matrix(self, **options)
 
     def table(self) -> str:
         """A readable table: frequency, damping, kind, dominant DOFs, kinetic energy in %."""

@@ -24,11 +24,12 @@ from ..model.assembly import Assembly
 from ..model.body import DOF_NAMES
 from ..model.mounts import AXES
 from ..model.system import EXTERNAL_INPUTS
+from ..results import Result
 from ..validation import frequency_grid, identifier, real_number
 from .modes import complex_modes
 
 __all__ = ["frequency_response", "harmonic_response", "transmissibility", "HarmonicResponse",
-           "METHODS", "BASE_LOAD_NAMES", "input_loads", "direct_motions", "phase_deg"]
+           "METHODS", "BASE_LOAD_NAMES", "input_loads", "direct_motions", "phase_deg", "signal_unit"]
 
 #: The frequency-response methods.
 METHODS = ("modal", "direct", "state-space")
@@ -52,6 +53,29 @@ def select_signals(kind: str, requested, available) -> list:
     if not requested:
         raise ModelError(f"{kind} = []: choose at least one")
     return requested
+
+
+def signal_unit(name: str) -> str:
+    """The SI unit of a signal: ``m`` for translations and points, ``rad``, ``N``, ``N m``.
+
+    Parameters
+    ----------
+    name : str
+        An input or output name (``"rx"``, ``"F_m1_z"``, ``"base_Mx"``, ``"xa_m1"``, ``"T"``).
+
+    Examples
+    --------
+    >>> from pt_active_mount import signal_unit
+    >>> signal_unit("rx"), signal_unit("F_m1_z"), signal_unit("base_My"), signal_unit("T")
+    ('rad', 'N', 'N m', 'N m')
+    """
+    if name in ("rx", "ry", "rz"):
+        return "rad"
+    if name.startswith(("F_", "base_F")) or name in ("Fx", "Fy", "Fz"):
+        return "N"
+    if name.startswith("base_M") or name in ("T", "Mx", "My", "Mz"):
+        return "N m"
+    return "m"
 
 
 def phase_deg(values) -> np.ndarray:
@@ -294,7 +318,7 @@ def _commands(system, commands) -> dict:
 
 
 @dataclass(frozen=True)
-class HarmonicResponse:
+class HarmonicResponse(Result):
     """Complex amplitudes of every output under a harmonic torque and actuator commands.
 
     ``y(t) = Re(Y e^{j w t})`` for ``T(t) = T_eng e^{j w t}`` and
@@ -370,6 +394,21 @@ class HarmonicResponse:
                     local[j] = self[name]
             result[mount.name] = local if frame == "principal" else mount.rotation @ local
         return result
+
+    def table(self) -> str:
+        """Peak magnitude of every output, its unit and the frequency where it occurs."""
+        lines = [f"{'output':<10} {'peak':>12} {'unit':<4} {'at [Hz]':>8}"]
+        for name, values in zip(self.outputs, self.amplitudes):
+            magnitude = np.abs(values)
+            k = int(np.argmax(magnitude))
+            lines.append(f"{name:<10} {magnitude[k]:12.4e} {signal_unit(name):<4} "
+                         f"{self.f_hz[k]:8.2f}")
+        return "\n".join(lines)
+
+    def plot(self, **options):
+        """The CG motions over frequency: `plot_motions` (its keywords are accepted)."""
+        from ..presentation.plots import plot_motions
+        return plot_motions(self, **options)
 
     def as_dict(self) -> dict:
         """The JSON form of the command line's ``frf --json``."""

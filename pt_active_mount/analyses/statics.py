@@ -13,6 +13,7 @@ import numpy as np
 from ..errors import ModelError
 from ..model.body import DOF_NAMES
 from ..model.mounts import AXES
+from ..results import Result
 from ..validation import real_number, real_vector
 
 __all__ = ["static_analysis", "StaticResult", "STANDARD_GRAVITY"]
@@ -22,7 +23,7 @@ STANDARD_GRAVITY = 9.80665
 
 
 @dataclass(frozen=True)
-class StaticResult:
+class StaticResult(Result):
     """The static equilibrium of the powertrain on its mounts.
 
     Attributes
@@ -66,6 +67,11 @@ class StaticResult:
     load_share: dict
     in_tension: tuple
     over_limit: tuple
+
+    def plot(self, **options):
+        """Deflection and force of every element: `plot_static`."""
+        from ..presentation.plots import plot_static
+        return plot_static(self, **options)
 
     def table(self) -> str:
         """A readable report: CG displacement, then every element's deflection and force."""

@@ -15,10 +15,52 @@ from scipy.signal import stft
 
 from ..errors import ModelError
 from ..formulations.statespace import state_space
+from ..results import Result
 from ..validation import real_number
 from .engine import crank_angle, profile, time_grid
 
-__all__ = ["harmonic_command", "simulate", "rpm_order_map"]
+__all__ = ["TimeResponse", "harmonic_command", "simulate", "rpm_order_map"]
+
+
+class TimeResponse(Result, control.TimeResponseData):
+    """A `control.TimeResponseData` that prints its peaks and plots with `plot_time_response`.
+
+    Everything python-control offers on a time response works on it; `table`
+    lists each output's peak and when it occurs, and `plot` draws the outputs
+    (python-control's own figure is `control.time_response_plot`).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import pt_active_mount as pam
+    >>> t = np.linspace(0.0, 0.5, 501)
+    >>> response = pam.simulate(pam.example("park-singh-active"), t, torque=np.full(501, 10.0))
+    >>> isinstance(response, pam.TimeResponse), response.table().split()[:3]
+    (True, ['output', 'peak', 'at'])
+    """
+
+    @classmethod
+    def of(cls, response: control.TimeResponseData) -> "TimeResponse":
+        """The same response as a `TimeResponse`."""
+        return cls(response.t, response.y, response.x, response.u, issiso=response.issiso,
+                   output_labels=response.output_labels, state_labels=response.state_labels,
+                   input_labels=response.input_labels, title=response.title,
+                   transpose=response.transpose, return_x=response.return_x,
+                   squeeze=response.squeeze, plot_inputs=response.plot_inputs,
+                   sysname=response.sysname)
+
+    def table(self) -> str:
+        """Peak magnitude of every output and the time where it occurs."""
+        lines = [f"{'output':<10} {'peak':>12} {'at [s]':>8}"]
+        for name, y in zip(self.output_labels, np.atleast_2d(self.y)):
+            k = int(np.argmax(np.abs(y)))
+            lines.append(f"{name:<10} {abs(y[k]):12.4e} {self.t[k]:8.3f}")
+        return "\n".join(lines)
+
+    def plot(self, **options):
+        """The outputs over time: `plot_time_response` (its keywords are accepted)."""
+        from ..presentation.plots import plot_time_response
+        return plot_time_response(self, **options)
 
 
 def harmonic_command(t, rpm, order: float, amplitude: float, phase_deg: float,
@@ -44,7 +86,7 @@ def harmonic_command(t, rpm, order: float, amplitude: float, phase_deg: float,
 
 
 def simulate(system, t, torque=None, commands=None, loads=None, x0=None
-             ) -> control.TimeResponseData:
+             ) -> TimeResponse:
     """Time response through `control.forced_response` on ``state_space(system)``.
 
     Parameters
@@ -96,7 +138,8 @@ def simulate(system, t, torque=None, commands=None, loads=None, x0=None
         if x0.shape != (ss.nstates,) or not np.all(np.isfinite(x0)):
             raise ModelError(f"x0: must be {ss.nstates} finite numbers (the states "
                              f"{ss.state_labels})")
-    return control.forced_response(ss, T=t, U=U, X0=0.0 if x0 is None else x0)
+    return TimeResponse.of(control.forced_response(ss, T=t, U=U,
+                                                   X0=0.0 if x0 is None else x0))
 
 
 def rpm_order_map(response, rpm, output: str = "rx", window: float = 0.5, orders=None):

@@ -28,6 +28,7 @@ import numpy as np
 from scipy.optimize import minimize
 
 from ..errors import ModelError
+from ..results import Result
 from .analytic import Rational
 from .tables import MeasuredStiffness
 
@@ -38,7 +39,7 @@ CANDIDATE_ORDERS = ((0, 0), (1, 0), (1, 1), (2, 1), (2, 2), (3, 2), (3, 3), (4, 
 
 
 @dataclass(frozen=True)
-class StiffnessFit:
+class StiffnessFit(Result):
     """A fitted dynamic stiffness and its report.
 
     Attributes
@@ -101,6 +102,11 @@ class StiffnessFit:
                 "residuals": {"frequency_hz": self.f_hz.tolist(),
                               "real": self.relative_residuals.real.tolist(),
                               "imag": self.relative_residuals.imag.tolist()}}
+
+    def plot(self, **options):
+        """Data and fit, storage stiffness and damping: `plot_fit`."""
+        from ..presentation.plots import plot_fit
+        return plot_fit(self, **options)
 
     def table(self) -> str:
         """A readable report."""

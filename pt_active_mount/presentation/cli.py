@@ -25,11 +25,12 @@ from ..analyses.statics import static_analysis
 from ..analyses.timedomain import harmonic_command, rpm_order_map, simulate
 from ..elements.fitting import fit_dynamic_stiffness
 from ..errors import ModelError, ModelTypeError, OutputError
-from ..io.files import write_atomic
 from ..io.examples import example, example_names
+from ..io.files import write_atomic
 from ..io.measurements import read_measurement
 from ..io.system_file import dumps, load, save
 from ..studies.optimisation import optimise_layout
+from .plots import plot_rpm_order_map
 
 __all__ = ["main"]
 
@@ -139,7 +140,7 @@ def _frf(arguments, out):
     response = harmonic_response(system, f, torque=arguments.torque, commands=actuators,
                                  method=arguments.method)
     if arguments.plot:
-        _save_figure("motions", response, arguments.plot)
+        _save_plot(response.plot, arguments.plot)
     if arguments.json:
         _print_json(response.as_dict(), out)
         return
@@ -149,12 +150,7 @@ def _frf(arguments, out):
     print(f"{system.name}: response to T = {arguments.torque:g} N m"
           f"{' with ' + commands if commands else ''}, {f[0]:g}-{f[-1]:g} Hz, "
           f"{len(f)} points, method {arguments.method}", file=out)
-    print(f"{'output':<10} {'peak':>12} {'unit':<4} {'at [Hz]':>8}", file=out)
-    for name in response.outputs:
-        magnitude = response.magnitude(name)
-        k = int(np.argmax(magnitude))
-        unit = "N" if name.startswith("F_") else ("rad" if name in ("rx", "ry", "rz") else "m")
-        print(f"{name:<10} {magnitude[k]:12.4e} {unit:<4} {f[k]:8.2f}", file=out)
+    print(response.table(), file=out)
 
 
 def _actuator(arguments, out):
@@ -163,7 +159,7 @@ def _actuator(arguments, out):
     design = design_actuator(system, f, torque=arguments.torque, targets=arguments.target,
                              stroke_limit=arguments.stroke_limit, method=arguments.method)
     if arguments.plot:
-        _save_figure("design", design, arguments.plot)
+        _save_plot(design.plot, arguments.plot)
     if arguments.json:
         _print_json(design.as_dict(), out)
         return
@@ -171,16 +167,7 @@ def _actuator(arguments, out):
     print(f"{system.name}: optimal actuator commands minimising {', '.join(design.targets)} "
           f"under T = {arguments.torque:g} N m, stroke limit {limit}, method {arguments.method}",
           file=out)
-    header = f"{'f [Hz]':>8}" + "".join(f" {m + ' [mm]':>11} {'phase [deg]':>11}"
-                                        for m in design.actuators) + \
-        "".join(f" {t + ' [dB]':>12}" for t in design.targets)
-    print(header, file=out)
-    for k in np.unique(np.linspace(0, len(f) - 1, min(len(f), 11)).round().astype(int)):
-        row = f"{f[k]:8.2f}" + "".join(f" {1e3 * design.amplitude[i, k]:11.4f} "
-                                       f"{design.phase_deg[i, k]:11.1f}"
-                                       for i in range(len(design.actuators)))
-        row += "".join(f" {design.reduction_db(t)[k]:12.1f}" for t in design.targets)
-        print(row, file=out)
+    print(design.table(), file=out)
     print("reduction in dB against the actuators off; what the optimum does elsewhere:", file=out)
     print(design.coupling_table(), file=out)
 
@@ -222,21 +209,19 @@ def _simulate(arguments, out):
         actuators[mount] = harmonic_command(t, rpm, order, amplitude, phase)
     response = simulate(system, t, torque=torque, commands=actuators)
     if arguments.plot:
-        _save_figure("time", response, arguments.plot)
+        _save_plot(response.plot, arguments.plot)
     if arguments.order_map:
         if len(arguments.rpm) != 2:
             raise ModelError("--order-map needs a run-up: --rpm START END")
-        _save_figure("order-map", rpm_order_map(response, rpm, "rx"), arguments.order_map)
+        _save_plot(lambda: plot_rpm_order_map(*rpm_order_map(response, rpm, "rx"), output="rx"),
+                   arguments.order_map, "--order-map")
     if arguments.csv:
         _write_time_csv(response, rpm, arguments.csv)
     speed = f"{arguments.rpm[0]:g} rpm" if len(arguments.rpm) == 1 else \
         f"run-up {arguments.rpm[0]:g} -> {arguments.rpm[-1]:g} rpm"
     print(f"{system.name}: {speed}, order {order:g} of {arguments.torque:g} N m (mean "
           f"{arguments.mean_torque:g} N m), {t[-1]:g} s in steps of {arguments.dt:g} s", file=out)
-    print(f"{'output':<10} {'peak':>12} {'at [s]':>8}", file=out)
-    for name, y in zip(response.output_labels, response.outputs):
-        k = int(np.argmax(np.abs(y)))
-        print(f"{name:<10} {abs(y[k]):12.4e} {t[k]:8.3f}", file=out)
+    print(response.table(), file=out)
 
 
 def _write_rows(path, header, rows):
@@ -268,7 +253,7 @@ def _tra(arguments, out):
                                tolerance=arguments.tolerance,
                                stiffness_frequency_hz=arguments.stiffness_frequency)
     if arguments.plot:
-        _save_figure("energy", report, arguments.plot)
+        _save_plot(report.plot, arguments.plot)
     if arguments.json:
         _print_json(report.as_dict(), out)
         return
@@ -300,19 +285,12 @@ def _optimise(arguments, out):
                              maxiter=arguments.maxiter)
     save(result.system, arguments.out)
     if arguments.plot:
-        _save_figure("optimisation", result, arguments.plot)
+        _save_plot(result.plot, arguments.plot)
     if arguments.json:
         _print_json(result.as_dict(), out)
         return
-    print(f"{system.name}: objective {result.objective_before:.6g} -> "
-          f"{result.objective_after:.6g} in {result.evaluations} evaluations "
-          f"({result.message})", file=out)
-    for name, value in result.values.items():
-        low, high = result.bounds[name]
-        print(f"  {name} = {value:.6g} (start {result.start[name]:.6g}, bounds {low:g}..{high:g})",
-              file=out)
-    print(f"roll purity {result.before.purity:.6f} -> {result.after.purity:.6f}; wrote "
-          f"{arguments.out}", file=out)
+    print(result.table(), file=out)
+    print(f"wrote {arguments.out}", file=out)
 
 
 def _fit(arguments, out):
@@ -333,7 +311,7 @@ def _fit(arguments, out):
     fit = fit_dynamic_stiffness(read_measurement(arguments.data), orders,
                                 passive=arguments.passive)
     if arguments.plot:
-        _save_figure("fit", fit, arguments.plot)
+        _save_plot(fit.plot, arguments.plot)
     if arguments.into:
         system = resolve_system(arguments.into)
         mounts = {m.name: m for m in system.mounts}
@@ -371,32 +349,18 @@ def _write_csv(response, path):
                 ([repr(float(v)) for v in column] for column in columns.T))
 
 
-def _save_figure(kind, data, path):
+def _save_plot(draw, path, option="--plot"):
+    """Draw headless (``draw()`` returns a ControlPlot), write the figure atomically, close it."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from .plots import (
-        save_figure,
-        plot_design,
-        plot_energy_matrix,
-        plot_fit,
-        plot_motions,
-        plot_optimisation,
-        plot_rpm_order_map,
-        plot_time_response,
-    )
-    if kind == "order-map":
-        figure = plot_rpm_order_map(*data).figure
-    else:
-        plot = {"motions": plot_motions, "design": plot_design, "time": plot_time_response,
-                "energy": plot_energy_matrix, "optimisation": plot_optimisation,
-                "fit": plot_fit}[kind]
-        figure = plot(data).figure
+    from .plots import save_figure
+    plot = draw()
     try:
-        save_figure(figure, path, name="--plot")
+        save_figure(plot.figure, path, name=option)
     finally:
-        plt.close(figure)
+        plt.close(plot.figure)
 
 
 def _parser() -> _Parser:

@@ -144,7 +144,8 @@ def plot_mode_shape(system, mode=0, scale=None, figure=None):
 
     Returns
     -------
-    figure, axes
+    control.ControlPlot
+        ``figure``, ``axes`` (at least 2-D) and ``lines``.
 
     Examples
     --------
@@ -176,7 +177,8 @@ def plot_mode_sheet(system, modes=None, figure=None):
 
     Returns
     -------
-    figure, axes : Figure and list of 3-D Axes
+    control.ControlPlot
+        ``figure``, ``axes`` (list of 3-D Axes; at least 2-D) and ``lines``.
 
     Examples
     --------
@@ -259,7 +261,8 @@ def plot_axes(system, figure=None):
 
     Returns
     -------
-    figure, axes
+    control.ControlPlot
+        ``figure``, ``axes`` (at least 2-D) and ``lines``.
 
     Examples
     --------

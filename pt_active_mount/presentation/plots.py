@@ -1,6 +1,7 @@
 """Figures: the six CG motions (like the paper's Fig. 8) and the mount forces.
 
-Every function returns ``(figure, axes)`` and never calls ``plt.show()``, so it
+Every function returns a `control.ControlPlot` (``figure``, ``axes``, ``lines``) and never
+calls ``plt.show()``, so it
 works headless (select the Agg backend, e.g. ``MPLBACKEND=Agg``, on a server).
 """
 
@@ -20,7 +21,8 @@ from ..model.mounts import AXES
 
 __all__ = ["plot_motions", "plot_mount_forces", "plot_design", "plot_phase_map",
            "plot_time_response", "plot_rpm_order_map", "plot_energy_matrix", "plot_optimisation",
-           "plot_fit", "figure_bytes", "save_figure"]
+           "plot_fit", "plot_static", "plot_tolerance_study", "plot_sweep", "figure_bytes",
+           "save_figure"]
 
 _UNITS = {"x": "m", "y": "m", "z": "m", "rx": "rad", "ry": "rad", "rz": "rad"}
 _TITLES = {"x": "X", "y": "Y", "z": "Z", "rx": "θx", "ry": "θy", "rz": "θz"}
@@ -170,7 +172,8 @@ def plot_motions(responses, labels=None, styles=None, phase: bool = False, figur
 
     Returns
     -------
-    figure, axes : Figure and ndarray of Axes, shape (2, 3) or (4, 3) with phase
+    control.ControlPlot
+        ``figure``, ``axes`` (ndarray of Axes, shape (2, 3) or (4, 3) with phase; at least 2-D) and ``lines``.
 
     Examples
     --------
@@ -224,7 +227,8 @@ def plot_mount_forces(response, system, mounts=None, figure=None):
 
     Returns
     -------
-    figure, axes : Figure and ndarray of Axes, shape (mounts, 3)
+    control.ControlPlot
+        ``figure``, ``axes`` (ndarray of Axes, shape (mounts, 3); at least 2-D) and ``lines``.
 
     Examples
     --------
@@ -274,7 +278,8 @@ def plot_design(design, figure=None):
 
     Returns
     -------
-    figure, axes : Figure and ndarray of 3 Axes (amplitude, phase, targets)
+    control.ControlPlot
+        ``figure``, ``axes`` (ndarray of 3 Axes (amplitude, phase, targets); at least 2-D) and ``lines``.
 
     Examples
     --------
@@ -329,7 +334,8 @@ def plot_phase_map(phase_map, figure=None):
 
     Returns
     -------
-    figure, axes
+    control.ControlPlot
+        ``figure``, ``axes`` (at least 2-D) and ``lines``.
 
     Examples
     --------
@@ -379,7 +385,8 @@ def plot_time_response(response, outputs=None, figure=None):
 
     Returns
     -------
-    figure, axes
+    control.ControlPlot
+        ``figure``, ``axes`` (at least 2-D) and ``lines``.
 
     Examples
     --------
@@ -421,7 +428,7 @@ def plot_time_response(response, outputs=None, figure=None):
 def plot_rpm_order_map(rpm_axis, order_axis, magnitude, output="rx", figure=None):
     """The order content of an output during a run-up (from `rpm_order_map`), in dB.
 
-    Returns ``(figure, axes)``.
+    Returns a `control.ControlPlot`.
 
     Examples
     --------
@@ -458,7 +465,8 @@ def plot_energy_matrix(modes, figure=None):
 
     Returns
     -------
-    figure, axes
+    control.ControlPlot
+        ``figure``, ``axes`` (at least 2-D) and ``lines``.
 
     Examples
     --------
@@ -497,7 +505,8 @@ def plot_optimisation(result, figure=None):
 
     Returns
     -------
-    figure, axes : Figure and 3 Axes
+    control.ControlPlot
+        ``figure``, ``axes`` (3 Axes; at least 2-D) and ``lines``.
 
     Examples
     --------
@@ -543,7 +552,8 @@ def plot_fit(fit, figure=None):
 
     Returns
     -------
-    figure, axes : Figure and 2 Axes
+    control.ControlPlot
+        ``figure``, ``axes`` (2 Axes; at least 2-D) and ``lines``.
 
     Examples
     --------
@@ -578,3 +588,143 @@ def plot_fit(fit, figure=None):
         ax.grid(True, alpha=0.3)
         ax.legend()
     return as_control_plot(figure, axes)
+
+
+def plot_static(result, figure=None) -> control.ControlPlot:
+    """Static deflection (mm, compression positive) and force (N) of every element, as bars.
+
+    Parameters
+    ----------
+    result : StaticResult
+    figure : matplotlib.figure.Figure, optional
+
+    Returns
+    -------
+    control.ControlPlot
+        Two axes: deflections and forces.
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import pt_active_mount as pam
+    >>> cplt = pam.plot_static(pam.static_analysis(pam.example("park-singh-passive")))
+    >>> cplt.axes[0, 0].get_ylabel()
+    'deflection [mm]'
+    """
+    import matplotlib.pyplot as plt
+
+    if figure is None:
+        figure = plt.figure(figsize=(9, 5.5))
+    axes = figure.subplots(2, 1, sharex=True)
+    positions = np.arange(len(result.elements))
+    axes[0].bar(positions, 1e3 * np.asarray(result.deflection), color="tab:blue")
+    axes[0].set_ylabel("deflection [mm]")
+    axes[1].bar(positions, np.asarray(result.force), color="tab:orange")
+    axes[1].set_ylabel("force [N]")
+    axes[1].set_xticks(positions, result.elements, rotation=60, fontsize=8)
+    axes[1].set_xlabel("element (compression positive)")
+    for ax in axes:
+        ax.axhline(0.0, color="black", linewidth=0.6)
+        ax.grid(True, axis="y", alpha=0.3)
+    axes[0].set_title(f"{result.system_name}: static equilibrium")
+    figure.subplots_adjust(left=0.1, right=0.97, top=0.93, bottom=0.2, hspace=0.12)
+    return as_control_plot(figure, axes[:, None])
+
+
+def plot_tolerance_study(study, figure=None) -> control.ControlPlot:
+    """Spread of the body-mode frequencies (box per mode, nominal marked) and of the roll purity.
+
+    Parameters
+    ----------
+    study : ToleranceStudy
+    figure : matplotlib.figure.Figure, optional
+
+    Returns
+    -------
+    control.ControlPlot
+        Two axes: frequencies and roll purity.
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import pt_active_mount as pam
+    >>> study = pam.tolerance_study(pam.example("park-singh-decoupled"), 0.1,
+    ...                             elements=["m1_z", "m2_z"], progress=False)
+    >>> pam.plot_tolerance_study(study).axes.shape
+    (1, 2)
+    """
+    import matplotlib.pyplot as plt
+
+    if figure is None:
+        figure = plt.figure(figsize=(10, 4))
+    axes = figure.subplots(1, 2, gridspec_kw={"width_ratios": [3, 1]})
+    frequencies = np.asarray(study.frequencies_hz)
+    modes = np.arange(1, frequencies.shape[1] + 1)
+    axes[0].boxplot(frequencies, positions=modes, widths=0.5)
+    axes[0].plot(modes, study.nominal_frequencies_hz, "rx", label="nominal")
+    axes[0].set_xlabel("body mode")
+    axes[0].set_ylabel("natural frequency [Hz]")
+    axes[0].legend(fontsize=8)
+    axes[0].set_title(f"{study.study}, {len(study.factors)} variants, "
+                      f"+-{100 * study.tolerance:g} % stiffness")
+    axes[1].hist(study.purities, bins=20, color="tab:green")
+    axes[1].axvline(study.nominal_purity, color="red", label="nominal")
+    axes[1].set_xlabel("roll purity [-]")
+    axes[1].set_ylabel("variants")
+    for ax in axes:
+        ax.grid(True, alpha=0.3)
+    figure.subplots_adjust(left=0.07, right=0.98, top=0.9, bottom=0.14, wspace=0.3)
+    return as_control_plot(figure, axes[None, :])
+
+
+def plot_sweep(result, parameter: str | None = None, figure=None) -> control.ControlPlot:
+    """Body-mode frequencies and roll purity of a sweep against one varied parameter.
+
+    Parameters
+    ----------
+    result : SweepResult
+    parameter : str, optional
+        The varied parameter on the horizontal axis (default the first).
+    figure : matplotlib.figure.Figure, optional
+
+    Returns
+    -------
+    control.ControlPlot
+        Two axes: frequencies (one marker series per body mode) and roll purity.
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import numpy as np
+    >>> import pt_active_mount as pam
+    >>> result = pam.sweep(pam.example("park-singh-passive"), {"m1_z.k": np.linspace(2e5, 4e5, 5)})
+    >>> pam.plot_sweep(result).axes[0, 0].get_xlabel()
+    'm1_z.k'
+    """
+    import matplotlib.pyplot as plt
+
+    name = result.names[0] if parameter is None else parameter
+    if name not in result.names:
+        raise ModelError(f"parameter = {name!r}: not varied in this sweep; it varies "
+                         f"{list(result.names)}")
+    x = result.values[:, result.names.index(name)]
+    order = np.argsort(x, kind="stable")
+    if figure is None:
+        figure = plt.figure(figsize=(8, 6))
+    axes = figure.subplots(2, 1, sharex=True)
+    frequencies = result.body_frequencies_hz()
+    for k in range(frequencies.shape[1]):
+        axes[0].plot(x[order], frequencies[order, k], ".", label=f"body mode {k + 1}")
+    axes[0].set_ylabel("natural frequency [Hz]")
+    axes[0].legend(fontsize=7, ncol=3)
+    axes[1].plot(x[order], result.roll_purity[order], ".", color="tab:green")
+    axes[1].set_ylabel("roll purity [-]")
+    axes[1].set_xlabel(name)
+    axes[0].set_xlabel(name)
+    for ax in axes:
+        ax.grid(True, alpha=0.3)
+    figure.subplots_adjust(left=0.1, right=0.97, top=0.96, bottom=0.1, hspace=0.15)
+    return as_control_plot(figure, axes[:, None])

@@ -27,7 +27,7 @@ from ..io.files import write_atomic
 from ..model.body import DOF_NAMES
 from ..model.mounts import AXES
 from .mode_shapes import plot_axes, plot_mode_sheet
-from .plots import figure_bytes, plot_design, plot_energy_matrix, plot_motions
+from .plots import figure_bytes
 
 __all__ = ["write_report"]
 
@@ -118,14 +118,14 @@ def _modes_section(doc, system, **options):
 
 def _response_section(doc, system, f, torque, method, **options):
     response = harmonic_response(system, f, torque=torque, method=method)
-    doc.figure(plot_motions(response, labels=[f"T = {torque:g} N m"]).figure, "frf",
+    doc.figure(response.plot(labels=[f"T = {torque:g} N m"]).figure, "frf",
                f"CG motions under T = {torque:g} N m, {f[0]:g}-{f[-1]:g} Hz")
 
 
 def _decoupling_section(doc, system, f, threshold, **options):
     report = decoupling_report(system, threshold=threshold, band_hz=f)
     doc.preformatted(report.table())
-    doc.figure(plot_energy_matrix(report).figure, "energy", "Kinetic-energy distribution")
+    doc.figure(report.plot().figure, "energy", "Kinetic-energy distribution")
     doc.figure(plot_axes(system).figure, "axes", "Crank axis, torque roll axis, elastic roll axis")
 
 
@@ -145,7 +145,7 @@ def _actuator_section(doc, system, f, torque, stroke_limit, method, **options):
                + [f"{design.reduction_db('rx')[k]:.1f}"] for k in picks])
     doc.paragraph("What the optimum does to the other DOFs:")
     doc.preformatted(design.coupling_table())
-    doc.figure(plot_design(design).figure, "actuator", "Optimal actuator commands")
+    doc.figure(design.plot().figure, "actuator", "Optimal actuator commands")
 
 
 def write_report(system, out_dir, f_hz=None, torque: float = 100.0,

@@ -21,6 +21,7 @@ from ..analyses.decoupling import DecouplingReport, decoupling_report, roll_puri
 from ..analyses.modes import complex_modes
 from ..errors import ModelError
 from ..model.parameters import get_parameter, parameter_names, with_parameters
+from ..results import Result
 from ..validation import real_number
 
 __all__ = ["optimise_layout", "LayoutOptimisation", "layout_objective"]
@@ -56,7 +57,7 @@ def layout_objective(system, band_hz=None, min_separation_hz=None,
 
 
 @dataclass(frozen=True)
-class LayoutOptimisation:
+class LayoutOptimisation(Result):
     """The result of `optimise_layout`.
 
     Attributes
@@ -98,6 +99,22 @@ class LayoutOptimisation:
     success: bool
     message: str
     evaluations: int
+
+    def table(self) -> str:
+        """Objective and roll purity before and after, and every optimised parameter."""
+        lines = [f"{self.system.name}: objective {self.objective_before:.6g} -> "
+                 f"{self.objective_after:.6g} in {self.evaluations} evaluations ({self.message})"]
+        for name, value in self.values.items():
+            low, high = self.bounds[name]
+            lines.append(f"  {name} = {value:.6g} (start {self.start[name]:.6g}, bounds "
+                         f"{low:g}..{high:g})")
+        lines.append(f"roll purity {self.before.purity:.6f} -> {self.after.purity:.6f}")
+        return "\n".join(lines)
+
+    def plot(self, **options):
+        """The objective history and the energy distributions before and after: `plot_optimisation`."""
+        from ..presentation.plots import plot_optimisation
+        return plot_optimisation(self, **options)
 
     def as_dict(self) -> dict:
         """The JSON form of ``pt-active-mount optimise --json``."""

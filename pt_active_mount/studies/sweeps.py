@@ -36,6 +36,7 @@ from ..model.parameters import (
     parse_parameter,
     with_parameters,
 )
+from ..results import Result
 from ..validation import frequency_grid
 
 __all__ = ["sweep", "SweepResult"]
@@ -43,7 +44,7 @@ __all__ = ["sweep", "SweepResult"]
 
 
 @dataclass(frozen=True)
-class SweepResult:
+class SweepResult(Result):
     """Modes (and optionally responses) of every variant, as arrays with named axes.
 
     Attributes
@@ -94,6 +95,27 @@ class SweepResult:
         """The six body-mode frequencies of every variant, ascending, shape (variants, 6)."""
         masked = np.where(self.is_body, self.frequencies_hz, np.inf)
         return np.sort(masked, axis=1)[:, :6]
+
+    def table(self) -> str:
+        """Range of each varied parameter, then of each body-mode frequency and the roll purity."""
+        lines = [f"{len(self.values)} variants"
+                 + (f" on a {' x '.join(map(str, self.grid_shape))} grid" if self.grid_shape
+                    else " (samples)")]
+        for k, name in enumerate(self.names):
+            lines.append(f"  {name}: {self.values[:, k].min():.6g} .. {self.values[:, k].max():.6g}")
+        frequencies = self.body_frequencies_hz()
+        lines.append(f"{'mode':>4} {'min [Hz]':>10} {'max [Hz]':>10}")
+        for k in range(frequencies.shape[1]):
+            lines.append(f"{k + 1:>4} {np.nanmin(frequencies[:, k]):10.3f} "
+                         f"{np.nanmax(frequencies[:, k]):10.3f}")
+        lines.append(f"roll purity {np.nanmin(self.roll_purity):.6f} .. "
+                     f"{np.nanmax(self.roll_purity):.6f}")
+        return "\n".join(lines)
+
+    def plot(self, **options):
+        """Body-mode frequencies and roll purity over the first varied parameter: `plot_sweep`."""
+        from ..presentation.plots import plot_sweep
+        return plot_sweep(self, **options)
 
     def variant(self, system, index: int):
         """The `MountingSystem` of one variant (built on request)."""

@@ -10,6 +10,7 @@ import numpy as np
 from ..analyses.decoupling import roll_purity
 from ..analyses.modes import complex_modes
 from ..errors import ModelError
+from ..results import Result
 from ..validation import real_number
 from .sweeps import sweep
 
@@ -20,7 +21,7 @@ _MAX_CORNER_ELEMENTS = 12
 
 
 @dataclass(frozen=True)
-class ToleranceStudy:
+class ToleranceStudy(Result):
     """Frequencies and roll purities of toleranced variants of a layout.
 
     Attributes
@@ -59,7 +60,12 @@ class ToleranceStudy:
     tolerance: float
     seed: int | None
 
-    def summary(self) -> str:
+    def plot(self, **options):
+        """The spread of every body-mode frequency and of the roll purity: `plot_tolerance_study`."""
+        from ..presentation.plots import plot_tolerance_study
+        return plot_tolerance_study(self, **options)
+
+    def table(self) -> str:
         """Per body mode: nominal, min, max and standard deviation; then the purity."""
         lines = [f"{self.study} study, {len(self.factors)} variants, stiffness +-"
                  f"{100 * self.tolerance:g} % on {len(self.elements)} elements",

@@ -1,0 +1,34 @@
+"""The habits every result object shares: it prints as its table and plots itself.
+
+A result class defines ``table()`` (the human-readable table, plain text) and
+``plot()`` (a figure, delegating to `pt_active_mount.presentation`); `Result`
+makes ``str(result)``, ``print(result)`` and a notebook's rich display show
+that table.
+"""
+
+from __future__ import annotations
+
+import html
+
+__all__ = ["Result"]
+
+
+class Result:
+    """Mixin for result objects: ``str()`` and the notebook display are ``table()``.
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> modes = pam.complex_modes(pam.example("park-singh-passive"))
+    >>> str(modes) == modes.table()
+    True
+    """
+
+    def table(self) -> str:  # pragma: no cover - every subclass defines it
+        raise NotImplementedError
+
+    def __str__(self) -> str:
+        return self.table()
+
+    def _repr_html_(self) -> str:
+        return f"<pre>{html.escape(self.table())}</pre>"
