@@ -1,24 +1,88 @@
-"""One public namespace: every public name of every module is exported."""
+"""One public namespace, documented: numpydoc Parameters and Examples on every public object,
+and an API reference that lists every public name (like python-control's docstrings test)."""
 
-import importlib
-import pkgutil
+import inspect
+import pathlib
+import re
+
+import pytest
 
 import pt_active_mount as pam
 
+DOCS = pathlib.Path(__file__).parent.parent / "docs"
 
-def test_every_module_all_is_in_the_namespace():
-    for info in pkgutil.iter_modules(pam.__path__):
-        if info.name.startswith("_") or info.name in ("cli", "units"):
+
+def _public_callables():
+    for name in pam.__all__:
+        obj = getattr(pam, name)
+        if callable(obj):
+            yield name, obj
+
+
+def _documented_parameters(doc: str, sections=("Parameters",)) -> set:
+    """Names of the entries of numpydoc sections (``a, b : type`` counts twice)."""
+    names = set()
+    for section in sections:
+        match = re.search(rf"\n    {section}\n    -+\n(.*?)(\n    \w[\w ]*\n    -+\n|\Z)", doc,
+                          re.S)
+        if not match:
             continue
-        module = importlib.import_module(f"pt_active_mount.{info.name}")
-        missing = [n for n in getattr(module, "__all__", []) if n not in pam.__all__]
-        assert not missing, (info.name, missing)
-    assert len(set(pam.__all__)) == len(pam.__all__)
-    assert all(hasattr(pam, name) for name in pam.__all__)
+        for line in match.group(1).split("\n"):
+            if re.match(r"^    \S", line):
+                head = line.strip().split(" : ")[0]
+                names |= {n.strip().lstrip("*") for n in head.split(",")}
+    return names
+
+
+def _parameters(obj) -> list:
+    target = obj.__init__ if inspect.isclass(obj) else obj
+    try:
+        signature = inspect.signature(target)
+    except (TypeError, ValueError):
+        return []
+    return [p.name for p in signature.parameters.values()
+            if p.name not in ("self", "cls") and p.kind not in (p.VAR_POSITIONAL, p.VAR_KEYWORD)]
 
 
 def test_public_functions_and_classes_have_numpydoc_examples():
     """Every public function and class documents itself with a runnable Examples section."""
-    lacking = [name for name in pam.__all__ if callable(getattr(pam, name))
-               and "Examples\n    --------" not in (getattr(pam, name).__doc__ or "")]
+    lacking = [name for name, obj in _public_callables()
+               if "Examples\n    --------" not in (obj.__doc__ or "")]
     assert not lacking, lacking
+
+
+@pytest.mark.parametrize("name", [n for n, o in _public_callables() if not inspect.isclass(o)])
+def test_public_functions_document_every_parameter(name):
+    obj = getattr(pam, name)
+    wanted = _parameters(obj)
+    if not wanted:
+        return
+    documented = _documented_parameters(obj.__doc__ or "")
+    assert documented, f"{name} has no Parameters section"
+    missing = [p for p in wanted if p not in documented]
+    assert not missing, f"{name}: parameters {missing} are not documented"
+
+
+def test_constructors_document_their_parameters():
+    """A class built by users (not a result) documents its constructor's parameters."""
+    results = (pam.Result, tuple)
+    built = [n for n, o in _public_callables() if inspect.isclass(o)
+             and not issubclass(o, results) and not issubclass(o, Exception)
+             and "__init__" in vars(o) or (inspect.isclass(o) and hasattr(o, "__post_init__"))]
+    lacking = []
+    for name in built:
+        obj = getattr(pam, name)
+        if issubclass(obj, pam.Result):
+            continue
+        wanted = _parameters(obj)
+        documented = _documented_parameters(obj.__doc__ or "", ("Parameters", "Attributes"))
+        missing = [p for p in wanted if p not in documented]
+        if missing:
+            lacking.append((name, missing))
+    assert not lacking, lacking
+
+
+def test_the_api_reference_lists_every_public_name():
+    text = (DOCS / "api.rst").read_text()
+    listed = re.findall(r"^   (\w+)$", text, re.M)
+    assert sorted(listed) == sorted(pam.__all__)

@@ -189,7 +189,7 @@ class ActuatorDesign(Result):
     system_name : str
     f_hz : ndarray, shape (n,)
     actuators : tuple of str
-        Active mounts used, in the order of `commands`.
+        Active mounts used, in the order of ``commands``.
     commands : ndarray, complex, shape (actuators, n)
         ``X_A e^{j phi_A}`` in m, phase relative to the torque.
     at_limit : ndarray, bool, shape (actuators, n)
@@ -477,6 +477,25 @@ def phase_map(system, f_hz, mount: str, amplitude: float, output: str = "rx",
     The exact optimum phase of ``y = y_0 + X_A e^{j phi} h`` is
     ``phi* = arg(-y_0 / h)``, traced by `plot_phase_map`.
 
+    Parameters
+    ----------
+    system : MountingSystem
+        The mounting system.
+    f_hz : array_like
+        Frequencies, Hz.
+    mount : str
+        The active mount.
+    amplitude : float
+        Actuator amplitude X_A, m.
+    output : str
+        The output whose magnitude is mapped.
+    phases_deg : array_like, optional
+        Actuator phases, degrees (default 0..360 in 1-degree steps).
+    torque : float
+        Torque amplitude, N m.
+    method : {"modal", "direct", "state-space"}
+        Frequency-response method (see `frequency_response`).
+
     Examples
     --------
     >>> import pt_active_mount as pam
@@ -508,6 +527,25 @@ def phase_map(system, f_hz, mount: str, amplitude: float, output: str = "rx",
 def phase_sweep(system, f_hz: float, mount: str, amplitude: float, output: str = "rx",
                 phases_deg=None, torque: float = 100.0, method: str = "modal") -> PhaseMap:
     """`phase_map` at a single frequency: ``|y|`` against the actuator phase.
+
+    Parameters
+    ----------
+    system : MountingSystem
+        The mounting system.
+    f_hz : float
+        One frequency, Hz.
+    mount : str
+        The active mount.
+    amplitude : float
+        Actuator amplitude X_A, m.
+    output : str
+        The output whose magnitude is mapped.
+    phases_deg : array_like, optional
+        Actuator phases, degrees (default 0..360 in 1-degree steps).
+    torque : float
+        Torque amplitude, N m.
+    method : {"modal", "direct", "state-space"}
+        Frequency-response method (see `frequency_response`).
 
     Examples
     --------
@@ -562,6 +600,8 @@ def order_tracking(system, rpm, cylinders: int = 4, strokes: int = 4, order=None
 
     Parameters
     ----------
+    system : MountingSystem
+        The mounting system.
     rpm : array_like
         Engine speeds, rev/min (> 0).
     cylinders, strokes : int
@@ -570,6 +610,10 @@ def order_tracking(system, rpm, cylinders: int = 4, strokes: int = 4, order=None
         The torque order to track (e.g. 1.5 for a three-cylinder four-stroke).
     torque : float or array_like
         Order amplitude, N m, or one per rpm.
+    targets, weights, stroke_limit, actuators : optional
+        As in `design_actuator`.
+    method : {"modal", "direct", "state-space"}
+        Frequency-response method (see `frequency_response`).
 
     Other parameters are those of `design_actuator`.
 

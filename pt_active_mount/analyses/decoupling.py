@@ -32,6 +32,15 @@ class Axis:
     ``angle_deg`` is its angle to the reference axis it was compared with
     (the crank axis, or the TRA), in [0, 90] degrees.
 
+    Parameters
+    ----------
+    direction : ndarray, shape (3,)
+        Unit vector, global frame.
+    point : ndarray, shape (3,)
+        A point on the axis, m from the CG.
+    angle_deg : float
+        Angle to the crank axis, degrees.
+
     Examples
     --------
     >>> import pt_active_mount as pam
@@ -70,6 +79,12 @@ def torque_roll_axis(system_or_body, crank_axis=None) -> Axis:
 
     A free rigid body under a torque about the crank axis ``e_T`` starts to
     rotate about this axis.  ``angle_deg`` is its angle to the crank axis.
+
+    Parameters
+    ----------
+    system_or_body : MountingSystem or RigidBody
+    crank_axis : sequence of 3 floats, optional
+        Default the system's crank axis (or +X for a body).
 
     Examples
     --------
@@ -154,6 +169,13 @@ def elastic_centre(system, frequency_hz=None) -> np.ndarray:
     stiffness into ``K_tr + K_tt skew(r)``; the elastic centre minimises its
     Frobenius norm (for a focalised layout it vanishes there).
 
+    Parameters
+    ----------
+    system : MountingSystem
+        The mounting system.
+    frequency_hz : float, optional
+        ``None``: the static stiffness ``K(0)``; a frequency: the storage stiffness there.
+
     Examples
     --------
     >>> import numpy as np
@@ -208,6 +230,13 @@ class ElasticAxes:
 def elastic_axes(system, frequency_hz=None) -> ElasticAxes:
     """The elastic centre and the principal elastic axes of the mount stiffness.
 
+    Parameters
+    ----------
+    system : MountingSystem
+        The mounting system.
+    frequency_hz : float, optional
+        ``None``: the static stiffness ``K(0)``; a frequency: the storage stiffness there.
+
     Examples
     --------
     >>> import pt_active_mount as pam
@@ -231,6 +260,13 @@ def elastic_roll_axis(system, frequency_hz=None) -> Axis:
     The body's static displacement under the torque is a rotation ``theta``
     about the line through ``p = theta x u / |theta|^2`` (the points that do
     not translate); ``angle_deg`` is its angle to the torque roll axis.
+
+    Parameters
+    ----------
+    system : MountingSystem
+        The mounting system.
+    frequency_hz : float, optional
+        ``None``: the static stiffness ``K(0)``; a frequency: the storage stiffness there.
 
     Examples
     --------
@@ -264,6 +300,13 @@ def roll_purity(system, modes=None) -> tuple[int, float]:
     ((u^H M u)(q_TRA^T M q_TRA))``; the roll mode is the body mode with the
     largest purity, 1 for a mode that is a pure rotation about the TRA.
 
+    Parameters
+    ----------
+    system : MountingSystem
+        The mounting system.
+    modes : ModeSet, optional
+        Default `complex_modes` of the system.
+
     Returns
     -------
     index, purity : int, float
@@ -291,6 +334,15 @@ def response_decoupling_index(system, f_hz, method: str = "modal") -> np.ndarray
     rotation about the TRA and the rest, the index is
     ``||q - P q||_M / ||P q||_M``: 0 for a perfectly decoupled layout.
 
+    Parameters
+    ----------
+    system : MountingSystem
+        The mounting system.
+    f_hz : array_like
+        Frequencies, Hz.
+    method : {"modal", "direct", "state-space"}
+        Frequency-response method (see `frequency_response`).
+
     Examples
     --------
     >>> import pt_active_mount as pam
@@ -316,6 +368,17 @@ class Condition:
     ``value`` is the coupling (N/rad for a force, N m/rad for a moment; N s/rad
     and N m s/rad for damping), ``relative`` it over the roll stiffness (or
     damping) of the TRA, forces times the mount radius.
+
+    Parameters
+    ----------
+    name : str
+        What the condition requires.
+    value : float
+        Its residual.
+    relative : float
+        The residual relative to the size of the terms.
+    satisfied : bool
+        ``relative`` within the tolerance.
 
     Examples
     --------
@@ -358,6 +421,8 @@ def decoupling_conditions(system, f_hz=(), tolerance: float = 1e-6) -> list:
 
     Parameters
     ----------
+    system : MountingSystem
+        The mounting system.
     f_hz : sequence of float
         Frequencies at which to check ``Re K(j w)`` and ``Im K(j w) / w``
         besides the static stiffness.
@@ -403,7 +468,7 @@ def decoupling_conditions(system, f_hz=(), tolerance: float = 1e-6) -> list:
 
 @dataclass(frozen=True)
 class DecouplingReport(Result):
-    """Everything `pt-active-mount tra` prints.
+    """Everything ``pt-active-mount tra`` prints.
 
     Attributes
     ----------
@@ -511,6 +576,8 @@ def decoupling_report(system, threshold: float = 0.95, band_hz=None, f_hz=(),
 
     Parameters
     ----------
+    system : MountingSystem
+        The mounting system.
     threshold : float
         The roll mode counts as decoupled when its purity is at least this.
     band_hz : array_like, optional

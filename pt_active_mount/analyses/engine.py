@@ -24,6 +24,11 @@ def time_grid(t) -> np.ndarray:
 
     `control.forced_response` needs equally spaced times; the message says so.
 
+    Parameters
+    ----------
+    t : array_like
+        Uniform time grid, s.
+
     Examples
     --------
     >>> from pt_active_mount import time_grid
@@ -65,6 +70,13 @@ def engine_order(cylinders: int, strokes: int = 4) -> float:
     ``cylinders * 2 / strokes``: 2 for a four-cylinder four-stroke, 3 for a
     six-cylinder four-stroke, ``cylinders`` for a two-stroke.
 
+    Parameters
+    ----------
+    cylinders : int
+        Number of cylinders (>= 1).
+    strokes : {2, 4}
+        Two- or four-stroke.
+
     Examples
     --------
     >>> from pt_active_mount import engine_order
@@ -82,6 +94,13 @@ def engine_order(cylinders: int, strokes: int = 4) -> float:
 
 def crank_angle(t, rpm) -> np.ndarray:
     """Crank angle (rad) from the engine speed, ``2 pi * integral(rpm / 60)`` (trapezoids).
+
+    Parameters
+    ----------
+    t : array_like
+        Uniform time grid, s.
+    rpm : float or array_like
+        Engine speed, rev/min (> 0), constant or one value per time.
 
     Examples
     --------
@@ -102,6 +121,16 @@ def firing_orders(cylinders: int, strokes: int = 4, amplitudes=(100.0,), phases_
     """Torque orders of an evenly firing engine: the firing order and its multiples.
 
     ``amplitudes[n]`` (N m) is the amplitude of order ``(n + 1) * cylinders * 2 / strokes``.
+
+    Parameters
+    ----------
+    cylinders : int
+        Number of cylinders.
+    strokes : {2, 4}
+    amplitudes : sequence of float
+        Torque amplitude of the firing order and its harmonics, N m.
+    phases_deg : sequence of float, optional
+        Their phases against the crank angle, degrees (default 0).
 
     Examples
     --------
@@ -161,6 +190,15 @@ def rpm_ramp(t, start: float, end: float, t_start=None, t_end=None) -> np.ndarra
 
     Constant before ``t_start`` and after ``t_end`` (default: the ends of ``t``).
 
+    Parameters
+    ----------
+    t : array_like
+        Uniform time grid, s.
+    start, end : float
+        Speeds at the start and the end of the ramp, rev/min.
+    t_start, t_end : float, optional
+        When the ramp starts and ends (default the grid's ends), s.
+
     Examples
     --------
     >>> import numpy as np
@@ -183,6 +221,17 @@ def start_stop(t, idle_rpm: float, ramp_time: float, stop_time=None) -> np.ndarr
 
     The speed follows ``(1 - cos)/2`` ramps: up from ``t[0]``, and down from
     ``stop_time`` over ``ramp_time`` if given.
+
+    Parameters
+    ----------
+    t : array_like
+        Uniform time grid, s.
+    idle_rpm : float
+        Idle speed, rev/min.
+    ramp_time : float
+        Duration of the start (and stop) ramp, s.
+    stop_time : float, optional
+        When the engine is switched off, s (default: it keeps running).
 
     Examples
     --------

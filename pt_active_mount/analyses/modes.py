@@ -84,7 +84,7 @@ class ModeSet(Result, tuple):
     method : str
         ``"complex"`` or ``"real"``.
     eigenvalues : ndarray
-        Every eigenvalue (both members of each pair), sorted like `right`.
+        Every eigenvalue (both members of each pair), sorted like ``right``.
     right, left : ndarray
         Right and left eigenvectors of the first-order form (columns),
         bi-orthonormal: ``left.T @ A @ right == I`` (complex modes only).

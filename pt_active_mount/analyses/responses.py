@@ -469,6 +469,17 @@ def transmissibility(system, f_hz, inputs=None, method: str = "modal") \
     transmissibility; for the torque ``T`` the moment rows are the torque
     transmissibility and the force rows are in N per N m.
 
+    Parameters
+    ----------
+    system : MountingSystem
+        The mounting system.
+    f_hz : array_like
+        Frequencies, Hz.
+    inputs : list of str, optional
+        Input names (default all).
+    method : {"modal", "direct", "state-space"}
+        Frequency-response method (see `frequency_response`).
+
     Examples
     --------
     >>> import pt_active_mount as pam

@@ -70,6 +70,21 @@ def harmonic_command(t, rpm, order: float, amplitude: float, phase_deg: float,
     ``phase_deg`` is relative to the torque order, whose own phase is
     ``reference_phase_deg``, as in `harmonic_response`.
 
+    Parameters
+    ----------
+    t : array_like
+        Uniform time grid, s.
+    rpm : float or array_like
+        Engine speed, rev/min (> 0), constant or one value per time.
+    order : float
+        The engine order the command follows.
+    amplitude : float
+        Amplitude X_A, m.
+    phase_deg : float
+        Phase against the torque order, degrees.
+    reference_phase_deg : float
+        Phase of the torque order itself, degrees.
+
     Examples
     --------
     >>> import numpy as np
@@ -149,6 +164,19 @@ def rpm_order_map(response, rpm, output: str = "rx", window: float = 0.5, orders
     overlap, so amplitudes are right to about 0.1 dB wherever the order falls
     between frequency bins) of the output; each segment's frequencies are
     divided by its mean speed ``rpm / 60`` to give orders.
+
+    Parameters
+    ----------
+    response : control.TimeResponseData
+        A simulation (`simulate`).
+    rpm : array_like
+        The engine speed at each time, rev/min.
+    output : str
+        The output to analyse.
+    window : float
+        STFT window length, s.
+    orders : array_like, optional
+        Orders to map (default from the spectrum).
 
     Returns
     -------

@@ -184,6 +184,13 @@ def as_element(value, name: str = "element"):
     Accepted: any `Element`, a `FrequencyDomainElement` (measured table,
     structural damping) or a SISO `control.TransferFunction`.
 
+    Parameters
+    ----------
+    value : Element, FrequencyDomainElement or control.TransferFunction
+        The element, or a SISO transfer function K(s) (N/m) to wrap in `Rational`.
+    name : str
+        The parameter's name, for the message.
+
     Examples
     --------
     >>> import control

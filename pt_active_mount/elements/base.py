@@ -148,7 +148,7 @@ def _split(num, den):
 
 @dataclass(frozen=True)
 class Element:
-    """Base class of all mount elements (passive); subclasses fill `numerator` / `denominator`.
+    """Base class of all mount elements (passive); subclasses fill ``numerator`` / ``denominator``.
 
     Examples
     --------

@@ -268,6 +268,10 @@ def fit_dynamic_stiffness(data, orders=(1, 0), weights=None, passive: bool = Fal
         One weight per point (default ``1 / |K|``: relative errors).
     passive : bool
         Constrain ``c(w) >= 0`` over the band (refitting the numerator).
+    max_iterations : int
+        Sanathanan-Koerner iterations at most.
+    tolerance : float
+        Relative change of the coefficients that ends the iteration.
 
     Returns
     -------

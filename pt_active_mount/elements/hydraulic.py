@@ -148,6 +148,15 @@ class HydraulicCoefficients(_HydraulicBase, Element):
     ``K(s) = m_r s^2 + c_r s + k_r + A_r (alpha_2 s^2 + alpha_1 s + alpha_0) /
     (beta_2 s^2 + beta_1 s + beta_0)``; ``beta_1`` already contains R_i.
 
+    Parameters
+    ----------
+    alpha, beta : sequence of float
+        ``alpha_2, alpha_1, alpha_0`` and ``beta_2, beta_1, beta_0`` of the corrected Eq. (11), SI.
+    A_r : float
+        Effective piston area of the rubber, m^2 (> 0).
+    k_r, c_r, m_r : float
+        Rubber stiffness (N/m), damping (N s/m) and mass (kg) of the passive path, >= 0.
+
     Examples
     --------
     >>> from pt_active_mount import HydraulicCoefficients
@@ -185,6 +194,14 @@ class ActiveHydraulic(_HydraulicBase, ActiveElement):
     ----------
     A_A : float
         Actuator piston area, m^2 (the paper prints it as A_d).
+    k_r, c_r, m_r : float
+        Rubber stiffness (N/m), damping (N s/m) and mass (kg), >= 0.
+    A_r, A_A : float
+        Effective areas of the rubber and of the actuator piston, m^2 (> 0).
+    C_1, C_2 : float
+        Compliances of the upper and lower chambers, m^5/N (> 0).
+    I_i, R_i : float
+        Inertance (kg/m^4) and resistance (N s/m^5) of the inertia track (> 0).
 
     Other parameters are those of `Hydraulic`.
 
@@ -223,6 +240,15 @@ class ActiveHydraulicCoefficients(_HydraulicBase, ActiveElement):
     ``K_TA(s) = -A_A alpha(s) / beta(s)``, with ``alpha(s) = alpha_2 s^2 +
     alpha_1 s + alpha_0`` and ``beta(s) = beta_2 s^2 + beta_1 s + beta_0``
     (``beta_1`` already contains R_i).
+
+    Parameters
+    ----------
+    alpha, beta : sequence of float
+        ``alpha_2, alpha_1, alpha_0`` and ``beta_2, beta_1, beta_0`` of the corrected Eq. (11), SI.
+    A_r, A_A : float
+        Effective areas of the rubber and of the actuator piston, m^2 (> 0).
+    k_r, c_r, m_r : float
+        Rubber stiffness (N/m), damping (N s/m) and mass (kg), >= 0.
 
     Examples
     --------

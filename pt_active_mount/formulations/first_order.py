@@ -95,7 +95,7 @@ def first_order_matrices(assembly: Assembly) -> tuple[np.ndarray, np.ndarray]:
 def first_order_ports(assembly: Assembly) -> tuple:
     """Input and output matrices of Eq. (28) for every variant: ``g, C, E, D``.
 
-    Inputs are ``T, Fx..Mz, xa_<mount>`` (in `Assembly.actuators` order);
+    Inputs are ``T, Fx..Mz, xa_<mount>`` (in ``Assembly.actuators`` order);
     outputs are ``q``, the element forces and the named points, with
     ``y = C p + E p' + D u``.
 

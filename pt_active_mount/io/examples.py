@@ -90,6 +90,11 @@ def example_names() -> tuple:
 def example(name: str) -> MountingSystem:
     """A built-in `MountingSystem` by name (see `example_names`).
 
+    Parameters
+    ----------
+    name : str
+        A built-in system (`example_names`).
+
     Examples
     --------
     >>> from pt_active_mount import example

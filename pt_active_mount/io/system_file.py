@@ -142,6 +142,13 @@ def _mount(index: int, table) -> Mount:
 def loads(text: str, source: str = "<string>") -> MountingSystem:
     """Read a system from TOML text.
 
+    Parameters
+    ----------
+    text : str
+        The TOML text of a system file.
+    source : str
+        Where it came from, for messages.
+
     Examples
     --------
     >>> import pt_active_mount as pam
@@ -236,6 +243,11 @@ def _element_lines(element: Element, comments: bool = True) -> list:
 
 def dumps(system: MountingSystem) -> str:
     """The TOML text of a system, in plain SI numbers (angles in degrees).
+
+    Parameters
+    ----------
+    system : MountingSystem
+        The mounting system.
 
     Examples
     --------

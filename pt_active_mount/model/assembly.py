@@ -24,6 +24,13 @@ __all__ = ["Assembly", "SlotStack", "polynomial_values"]
 def polynomial_values(coefficients: np.ndarray, s: np.ndarray) -> np.ndarray:
     """Batched Horner evaluation: coefficients (n, d + 1) highest power first, s (f,) -> (n, f).
 
+    Parameters
+    ----------
+    coefficients : ndarray, shape (n, d + 1)
+        One polynomial per row, highest power first.
+    s : ndarray, shape (f,)
+        Where to evaluate (complex).
+
     Examples
     --------
     >>> import numpy as np
@@ -75,6 +82,11 @@ class SlotStack:
     tables : tuple
         Frequency-domain elements (distinct), with ``table_index`` (N,) and
         ``table_factor`` (N,) choosing and scaling one per variant.
+
+    Parameters
+    ----------
+    table_index, table_factor : ndarray, shape (N,) or None
+        For a frequency-domain element: which of ``tables`` each variant holds, and its scale.
 
     Examples
     --------

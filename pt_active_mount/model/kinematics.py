@@ -108,6 +108,11 @@ def euler_angles(rotation) -> tuple[float, float, float]:
 
     The middle angle is returned in [-90, 90] degrees.
 
+    Parameters
+    ----------
+    rotation : array_like, shape (3, 3)
+        A rotation matrix (columns: the rotated axes in global coordinates).
+
     Examples
     --------
     >>> from pt_active_mount import euler_angles, rotation_matrix
@@ -128,6 +133,10 @@ def euler_angles(rotation) -> tuple[float, float, float]:
 def skew(vector) -> np.ndarray:
     """The cross-product matrix: ``skew(r) @ v == np.cross(r, v)``.
 
+    Parameters
+    ----------
+    vector : sequence of 3 floats
+
     Examples
     --------
     >>> import numpy as np
@@ -146,6 +155,11 @@ def point_displacement_matrix(location) -> np.ndarray:
     transpose maps a force at the point to the force and moment at the CG
     (Eq. 18): ``[f; r x f]``.
 
+    Parameters
+    ----------
+    location : sequence of 3 floats
+        The body point from the CG, global frame, m.
+
     Examples
     --------
     >>> from pt_active_mount import point_displacement_matrix
@@ -162,6 +176,13 @@ def principal_kinematics(location, angles_deg) -> np.ndarray:
     principal axis ``j`` (local x, y, z) for body motion ``q``; ``G.T`` maps
     forces along the principal axes to the generalised force on the body
     (Eq. 19).
+
+    Parameters
+    ----------
+    location : sequence of 3 floats
+        The mount point from the CG, global frame, m.
+    angles_deg : sequence of 3 floats
+        Orientation of the principal frame (see `rotation_matrix`), degrees.
 
     Examples
     --------

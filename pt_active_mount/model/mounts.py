@@ -117,6 +117,19 @@ def rubber_mount(name: str, location, k_a: float, c_a: float, L_k: float = 2.5,
     Compressive stiffness ``k_a`` and damping ``c_a`` on local z, shear
     ``k_b = k_a / L_k`` and ``c_b = c_a / L_c`` on local x and y.
 
+    Parameters
+    ----------
+    name : str
+        The mount's name (letters, digits, ``_``).
+    location : sequence of 3 floats
+        Elastic centre from the CG, global frame, m.
+    k_a, c_a : float
+        Compressive stiffness (N/m, > 0) and damping (N s/m, >= 0) on local z.
+    L_k, L_c : float
+        Compressive-to-shear ratios of stiffness and damping (> 0).
+    angles_deg : sequence of 3 floats
+        Orientation of the principal frame, degrees.
+
     Examples
     --------
     >>> from pt_active_mount import rubber_mount

@@ -149,6 +149,13 @@ def parse_parameter(system, name: str) -> Parameter:
 def get_parameter(system, name: str) -> float:
     """The value of one named parameter (SI; angles in degrees).
 
+    Parameters
+    ----------
+    system : MountingSystem
+        The mounting system.
+    name : str
+        A name of `parameter_names`.
+
     Examples
     --------
     >>> import pt_active_mount as pam
@@ -175,6 +182,13 @@ def get_parameter(system, name: str) -> float:
 
 def with_parameters(system, values: dict):
     """A new system with the named parameters set (every other parameter unchanged).
+
+    Parameters
+    ----------
+    system : MountingSystem
+        The mounting system.
+    values : dict
+        ``{parameter name: value}`` (SI, angles in degrees).
 
     Examples
     --------
@@ -251,6 +265,12 @@ def scale_element(element, factor: float):
     A stiffness tolerance scales storage and loss together: a rubber element's
     ``k`` and ``c``, a rational element's numerator, a table's columns; an
     active element keeps its actuator path.
+
+    Parameters
+    ----------
+    element : Element or FrequencyDomainElement
+    factor : float
+        The factor on the passive dynamic stiffness (> 0).
 
     Examples
     --------

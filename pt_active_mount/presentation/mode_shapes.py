@@ -32,6 +32,10 @@ def equivalent_box(body):
     For a box with edges ``a, b, c`` along its axes, ``I_1 = m (b^2 + c^2) / 12``
     and so on, so ``a^2 = 6 (I_2 + I_3 - I_1) / m``.
 
+    Parameters
+    ----------
+    body : RigidBody
+
     Returns
     -------
     edges : ndarray, shape (3,)
@@ -141,6 +145,8 @@ def plot_mode_shape(system, mode=0, scale=None, figure=None):
     scale : float, optional
         Displacement magnification; default so the largest displacement of the
         box corners and mounts is 15 % of the box.
+    figure : matplotlib.figure.Figure, optional
+        Draw into this figure (default: a new one).
 
     Returns
     -------
@@ -172,8 +178,12 @@ def plot_mode_sheet(system, modes=None, figure=None):
 
     Parameters
     ----------
+    system : MountingSystem
+        The mounting system.
     modes : ModeSet, optional
         Default ``complex_modes(system)``.
+    figure : matplotlib.figure.Figure, optional
+        Draw into this figure (default: a new one).
 
     Returns
     -------
@@ -210,10 +220,18 @@ def animate_mode(system, mode, path, frames: int = 24, fps: int = 12, scale=None
 
     Parameters
     ----------
+    system : MountingSystem
+        The mounting system.
     path : str or os.PathLike
         The ``.gif`` file to write.
     frames : int
         Frames per period (>= 4).
+    mode : Mode or int
+        The mode, or its index in `complex_modes`.
+    fps : int
+        Frames per second of the GIF.
+    scale : float, optional
+        Drawing scale of the motion (default: a readable size).
 
     Returns
     -------
@@ -258,6 +276,13 @@ def animate_mode(system, mode, path, frames: int = 24, fps: int = 12, scale=None
 
 def plot_axes(system, figure=None):
     """The powertrain's equivalent box, the crank axis, the TRA, the elastic roll axis and mounts.
+
+    Parameters
+    ----------
+    system : MountingSystem
+        The mounting system.
+    figure : matplotlib.figure.Figure, optional
+        Draw into this figure (default: a new one).
 
     Returns
     -------

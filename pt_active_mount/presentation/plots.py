@@ -219,11 +219,13 @@ def plot_mount_forces(response, system, mounts=None, figure=None):
 
     Parameters
     ----------
-    response : HarmonicResponse
     system : MountingSystem
         The system the response belongs to.
+    response : HarmonicResponse
     mounts : sequence of str, optional
         Mount names (default all).
+    figure : matplotlib.figure.Figure, optional
+        Draw into this figure (default: a new one).
 
     Returns
     -------
@@ -275,6 +277,8 @@ def plot_design(design, figure=None):
     Parameters
     ----------
     design : ActuatorDesign
+    figure : matplotlib.figure.Figure, optional
+        Draw into this figure (default: a new one).
 
     Returns
     -------
@@ -331,6 +335,8 @@ def plot_phase_map(phase_map, figure=None):
     Parameters
     ----------
     phase_map : PhaseMap
+    figure : matplotlib.figure.Figure, optional
+        Draw into this figure (default: a new one).
 
     Returns
     -------
@@ -382,6 +388,8 @@ def plot_time_response(response, outputs=None, figure=None):
         From `simulate`.
     outputs : sequence of str, optional
         Default ``x``..``rz``; e.g. the ``F_<mount>_<axis>`` for mount forces.
+    figure : matplotlib.figure.Figure, optional
+        Draw into this figure (default: a new one).
 
     Returns
     -------
@@ -430,6 +438,17 @@ def plot_rpm_order_map(rpm_axis, order_axis, magnitude, output="rx", figure=None
 
     Returns a `control.ControlPlot`.
 
+    Parameters
+    ----------
+    rpm_axis, order_axis : array_like
+        The map's speeds (rev/min) and orders.
+    magnitude : array_like, shape (rpm, orders)
+        Order amplitudes (`rpm_order_map`).
+    output : str
+        Name of the output, for the labels.
+    figure : matplotlib.figure.Figure, optional
+        Draw into this figure (default: a new one).
+
     Examples
     --------
     >>> import matplotlib
@@ -462,6 +481,8 @@ def plot_energy_matrix(modes, figure=None):
     Parameters
     ----------
     modes : ModeSet or DecouplingReport
+    figure : matplotlib.figure.Figure, optional
+        Draw into this figure (default: a new one).
 
     Returns
     -------
@@ -502,6 +523,8 @@ def plot_optimisation(result, figure=None):
     Parameters
     ----------
     result : LayoutOptimisation
+    figure : matplotlib.figure.Figure, optional
+        Draw into this figure (default: a new one).
 
     Returns
     -------
@@ -549,6 +572,8 @@ def plot_fit(fit, figure=None):
     Parameters
     ----------
     fit : StiffnessFit
+    figure : matplotlib.figure.Figure, optional
+        Draw into this figure (default: a new one).
 
     Returns
     -------

@@ -33,6 +33,17 @@ def layout_objective(system, band_hz=None, min_separation_hz=None,
                      weights=None) -> float:
     """The objective `optimise_layout` minimises, for one system (see the module docstring).
 
+    Parameters
+    ----------
+    system : MountingSystem
+        The mounting system.
+    band_hz : (float, float), optional
+        Keep the body modes inside this band, Hz.
+    min_separation_hz : float, optional
+        Penalise body modes closer than this, Hz.
+    weights : dict, optional
+        Weights of the terms.
+
     Examples
     --------
     >>> import pt_active_mount as pam
@@ -153,6 +164,8 @@ def optimise_layout(system, variables: dict, band_hz=None, min_separation_hz=Non
     maxiter : int
     name : str, optional
         Name of the new system (default ``<name>-optimised``).
+    seed : int, optional
+        Seed of ``differential_evolution``.
 
     Returns
     -------

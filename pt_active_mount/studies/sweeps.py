@@ -52,7 +52,7 @@ class SweepResult(Result):
     names : tuple of str
         The varied parameters.
     values : ndarray, shape (variants, parameters)
-        Their values per variant (columns in the order of `names`).
+        Their values per variant (columns in the order of ``names``).
     grid_shape : tuple or None
         For a grid sweep, the shape to reshape the variant axis into (one axis
         per parameter, in order); ``None`` for samples.
@@ -263,7 +263,7 @@ def sweep(system, parameters: dict, grid: bool = True, f_hz=None, inputs=("T",),
         in degrees).
     grid : bool
         ``True``: every combination (the variant axis reshapes to
-        `SweepResult.grid_shape`); ``False``: the i-th values of all
+        ``SweepResult.grid_shape``); ``False``: the i-th values of all
         parameters make variant i (equal lengths; e.g. Monte Carlo samples).
     f_hz : array_like, optional
         Also compute the CG-motion response (direct method) at these frequencies.

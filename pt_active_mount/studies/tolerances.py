@@ -27,7 +27,7 @@ class ToleranceStudy(Result):
     Attributes
     ----------
     elements : tuple of str
-        ``<mount>_<axis>`` of the toleranced elements (columns of `factors`).
+        ``<mount>_<axis>`` of the toleranced elements (columns of ``factors``).
     factors : ndarray, shape (variants, elements)
         Stiffness factors of each variant.
     frequencies_hz : ndarray, shape (variants, 6)
@@ -91,6 +91,8 @@ def tolerance_study(system, tolerance: float = 0.1, elements=None, study: str = 
 
     Parameters
     ----------
+    system : MountingSystem
+        The mounting system.
     tolerance : float
         Each element's dynamic stiffness varies by ``+-tolerance`` (a fraction,
         0.1 = 10 %), storage and loss together (`scale_element`).
@@ -106,6 +108,8 @@ def tolerance_study(system, tolerance: float = 0.1, elements=None, study: str = 
         Show a tqdm progress bar over the batched chunks (default: for more
         than 20000 variants).  The variants are evaluated in batches by
         `sweep` (no system is built per variant).
+    samples : int
+        Monte-Carlo variants (ignored for corners).
 
     Returns
     -------
