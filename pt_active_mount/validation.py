@@ -59,16 +59,19 @@ def identifier(name: str, value) -> str:
     return value
 
 
+def float_array(name: str, value, rule: str) -> np.ndarray:
+    """``value`` as a float array, or `ModelTypeError` naming ``name`` and ``rule`` (the type wanted)."""
+    if isinstance(value, (str, bytes)):
+        raise ModelTypeError(f"{name} = {value!r}: {rule}")
+    try:
+        return np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        raise ModelTypeError(f"{name} = {value!r}: {rule}") from None
+
+
 def frequency_grid(f_hz) -> np.ndarray:
     """``f_hz`` as a validated 1-D float array: finite, >= 0 Hz, at least one value."""
-    if isinstance(f_hz, (str, bytes)):
-        raise ModelTypeError(f"f_hz = {f_hz!r}: must be a number or a 1-D array of numbers (Hz)")
-    try:
-        f = np.asarray(f_hz, dtype=float)
-    except (TypeError, ValueError):
-        raise ModelTypeError(f"f_hz = {f_hz!r}: must be a number or a 1-D array of numbers "
-                             "(Hz)") from None
-    f = np.atleast_1d(f)
+    f = np.atleast_1d(float_array("f_hz", f_hz, "must be a number or a 1-D array of numbers (Hz)"))
     if f.ndim != 1 or f.size == 0:
         raise ModelError(f"f_hz: must be a non-empty 1-D array of frequencies, has shape {f.shape}")
     if not np.all(np.isfinite(f)) or np.any(f < 0.0):

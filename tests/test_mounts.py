@@ -17,16 +17,25 @@ def test_paper_rubber_mount_ratios():
     assert mount.x == mount.y == pam.Rubber(112e3, 12.0)
 
 
-def test_mount_stiffness_matrix_is_the_projected_element_stiffness():
+def test_system_stiffness_matrix_is_the_sum_of_projected_element_stiffnesses():
+    """K(s) of the model (batched Assembly) against a hand sum of G_j^T K_j(s) G_j (Eq. 3)."""
     mount = pam.Mount("a", (0.2, -0.1, 0.05), x=pam.Rubber(1e5, 10.0), z=ACTIVE,
                       angles_deg=(15, -5, 30))
-    s = np.array([0.0, 2j * np.pi * 10.0])
-    K = mount.stiffness_matrix(s)
-    G = mount.kinematics()
+    others = [pam.rubber_mount(f"m{i}", location, 2e5, 20.0, angles_deg=(10 * i, 0, 5 * i))
+              for i, location in enumerate([(-0.3, 0.2, -0.1), (0.3, 0.25, -0.05),
+                                            (-0.25, -0.2, 0.0)], 1)]
+    body = pam.RigidBody(120.0, [[3.0, 0.1, 0.0], [0.1, 4.0, 0.2], [0.0, 0.2, 5.0]])
+    system = pam.MountingSystem(body, [mount] + others)
+    s = np.array([0.0, 2j * np.pi * 10.0, 2j * np.pi * 40.0])
+    K = system.stiffness_matrix(s)
     for i, z in enumerate(s):
-        expected = (np.outer(G[0], G[0]) * pam.Rubber(1e5, 10.0).dynamic_stiffness(z)
-                    + np.outer(G[2], G[2]) * ACTIVE.dynamic_stiffness(z))
-        np.testing.assert_allclose(K[i], expected, atol=1e-9)
+        expected = np.zeros((6, 6), dtype=complex)
+        for m in system.mounts:
+            G = pam.principal_kinematics(m.location, m.angles_deg)
+            for j, element in enumerate((m.x, m.y, m.z)):
+                if element is not None:
+                    expected += np.outer(G[j], G[j]) * complex(element.dynamic_stiffness(z))
+        np.testing.assert_allclose(K[i], expected, rtol=1e-13, atol=1e-9)
     assert mount.active_axis == "z"
 
 

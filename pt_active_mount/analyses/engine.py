@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import ModelError, ModelTypeError
-from ..validation import real_number
+from ..validation import float_array, real_number
 
 __all__ = ["time_grid", "engine_order", "crank_angle", "firing_orders", "engine_torque", "rpm_ramp",
            "start_stop"]
@@ -35,12 +35,7 @@ def time_grid(t) -> np.ndarray:
     >>> time_grid([0.0, 0.1, 0.2]).tolist()
     [0.0, 0.1, 0.2]
     """
-    if isinstance(t, (str, bytes)):
-        raise ModelTypeError(f"t = {t!r}: must be a 1-D array of times (s)")
-    try:
-        t = np.asarray(t, dtype=float)
-    except (TypeError, ValueError):
-        raise ModelTypeError(f"t = {t!r}: must be a 1-D array of times (s)") from None
+    t = float_array("t", t, "must be a 1-D array of times (s)")
     if t.ndim != 1 or t.size < 2:
         raise ModelError(f"t: must be a 1-D array of at least 2 times, has shape {t.shape}")
     if not np.all(np.isfinite(t)):

@@ -170,11 +170,13 @@ class Element:
     # ``actuator_denominator`` for active elements) are set by each subclass's
     # ``__post_init__``: the coefficients of K_TP(s) and K_TA(s), highest power first.
 
-    def _set_path(self, numerator, denominator):
-        num, den = check_transfer_function(f"{type(self).__name__} K(s)", _trim(numerator),
-                                            _trim(denominator), passive=True)
-        object.__setattr__(self, "numerator", num)
-        object.__setattr__(self, "denominator", den)
+    def _set_path(self, numerator, denominator, prefix: str = ""):
+        """Check and set K_TP(s) (``prefix=""``) or K_TA(s) (``prefix="actuator_"``)."""
+        label = "K_TA(s)" if prefix else "K(s)"
+        num, den = check_transfer_function(f"{type(self).__name__} {label}", _trim(numerator),
+                                           _trim(denominator), passive=not prefix)
+        object.__setattr__(self, f"{prefix}numerator", num)
+        object.__setattr__(self, f"{prefix}denominator", den)
 
     @property
     def tf(self) -> control.TransferFunction:
@@ -229,12 +231,6 @@ class ActiveElement(Element):
     """
 
     is_active: ClassVar[bool] = True
-
-    def _set_actuator_path(self, numerator, denominator):
-        num, den = check_transfer_function(f"{type(self).__name__} K_TA(s)", _trim(numerator),
-                                            _trim(denominator), passive=False)
-        object.__setattr__(self, "actuator_numerator", num)
-        object.__setattr__(self, "actuator_denominator", den)
 
     @property
     def actuator_tf(self) -> control.TransferFunction:

@@ -76,7 +76,7 @@ class _HydraulicBase:
         self._set_path(*_hydraulic_passive_path(self.k_r, self.c_r, self.m_r, fluid_num, den))
         if getattr(self, "is_active", False):
             # Eq. (11b): the actuator displaces A_A x_A of chamber volume
-            self._set_actuator_path(-np.asarray(alpha, float) * self.A_A, den)
+            self._set_path(-np.asarray(alpha, float) * self.A_A, den, "actuator_")
 
     @property
     def alpha_beta(self):

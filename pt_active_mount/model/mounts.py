@@ -96,19 +96,6 @@ class Mount:
         """``G`` (3x6): principal-axis displacement of the mount point for body motion q."""
         return principal_kinematics(self.location, self.angles_deg)
 
-    def stiffness_matrix(self, s) -> np.ndarray:
-        """The mount's 6x6 contribution ``G^T diag(K_x, K_y, K_z)(s) G`` at frequencies ``s``.
-
-        Returns an array of shape ``np.shape(s) + (6, 6)`` (vectorised over ``s``).
-        """
-        s = np.asarray(s, dtype=complex)
-        G = self.kinematics()
-        diagonal = np.zeros(s.shape + (3,), dtype=complex)
-        for j, element in enumerate(self.elements):
-            if element is not None:
-                diagonal[..., j] = element.dynamic_stiffness(s)
-        return np.einsum("ji,...j,jk->...ik", G, diagonal, G)
-
 
 def rubber_mount(name: str, location, k_a: float, c_a: float, L_k: float = 2.5,
                  L_c: float = 2.5, angles_deg=(0.0, 0.0, 0.0)) -> Mount:

@@ -37,7 +37,7 @@ from ..model.parameters import (
     with_parameters,
 )
 from ..results import Result
-from ..validation import frequency_grid
+from ..validation import float_array, frequency_grid
 
 __all__ = ["sweep", "SweepResult"]
 
@@ -131,12 +131,7 @@ def _variants(system, parameters, grid):
         if name not in known:
             raise ModelError(f"parameters: {name!r} is not a parameter of {system.name!r}; see "
                              "parameter_names(system)")
-        if isinstance(values, (str, bytes)):
-            raise ModelTypeError(f"parameters[{name!r}] = {values!r}: must be numbers")
-        try:
-            array = np.asarray(values, dtype=float)
-        except (TypeError, ValueError):
-            raise ModelTypeError(f"parameters[{name!r}]: must be numbers") from None
+        array = float_array(f"parameters[{name!r}]", values, "must be numbers")
         if array.ndim != 1 or array.size == 0 or not np.all(np.isfinite(array)):
             raise ModelError(f"parameters[{name!r}]: must be a non-empty 1-D array of finite "
                              f"numbers, has shape {array.shape}")
