@@ -25,7 +25,7 @@ from ..model.body import DOF_NAMES
 from ..results import Result
 from ..validation import frequency_grid, real_number
 from .engine import engine_order
-from .responses import BASE_LOAD_NAMES, evaluate_response, phase_deg
+from .responses import BASE_LOAD_NAMES, evaluate_response, phase_deg, without_roundoff
 
 __all__ = ["design_actuator", "ActuatorDesign", "phase_sweep", "phase_map", "PhaseMap",
            "order_tracking", "OrderTracking"]
@@ -269,12 +269,13 @@ class ActuatorDesign(Result):
             if dof in self.targets:
                 continue
             k = self.outputs.index(dof)
-            change = -self.reduction_db(dof)
             kind = [self.outputs.index(d) for d in (DOF_NAMES[:3] if dof in DOF_NAMES[:3]
                                                     else DOF_NAMES[3:])]
             scale = max(np.abs(self.passive[kind]).max(), np.abs(self.residual[kind]).max())
-            meaningful = np.maximum(np.abs(self.passive[k]), np.abs(self.residual[k])) > \
-                1e-12 * scale
+            passive = without_roundoff(self.passive[k], scale)
+            residual = without_roundoff(self.residual[k], scale)
+            change = -_db(passive, residual)
+            meaningful = (passive != 0) | (residual != 0)
             worst = int(np.argmax(np.where(meaningful, change, -np.inf))) if meaningful.any() \
                 else 0
             report[dof] = {"max_amplification_db": float(change[worst]) if meaningful.any()
@@ -282,8 +283,8 @@ class ActuatorDesign(Result):
                            "at_hz": float(self.f_hz[worst]),
                            "amplified_fraction": float(np.mean(change[meaningful] > 0.0))
                            if meaningful.any() else 0.0,
-                           "peak_passive": float(np.abs(self.passive[k]).max()),
-                           "peak_residual": float(np.abs(self.residual[k]).max())}
+                           "peak_passive": float(np.abs(passive).max()),
+                           "peak_residual": float(np.abs(residual).max())}
         return report
 
     def table(self, rows: int = 11) -> str:
@@ -340,7 +341,7 @@ def _system_response(system, f_hz, actuators, method):
     outputs = list(system.output_names) + list(BASE_LOAD_NAMES)
     inputs = ["T"] + [f"xa_{m}" for m in actuators]
     f, _, outputs, data = evaluate_response(system, f_hz, inputs, outputs, method)
-    return f, tuple(outputs), data
+    return f, tuple(outputs), np.moveaxis(data, 2, 0)  # (frequency, output, input) view
 
 
 def design_actuator(system, f_hz, torque=100.0, targets=("rx",), weights=None,

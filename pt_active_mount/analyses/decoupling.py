@@ -327,12 +327,15 @@ def roll_purity(system, modes=None) -> tuple[int, float]:
     return body[best], float(purity[best])
 
 
-def response_decoupling_index(system, f_hz, method: str = "modal") -> np.ndarray:
+def response_decoupling_index(system, f_hz, method: str = "direct") -> np.ndarray:
     """Motion outside the TRA rotation relative to the roll, under the torque, per frequency.
 
     With the response ``q`` to the torque ``T`` split (mass-weighted) into its
     rotation about the TRA and the rest, the index is
-    ``||q - P q||_M / ||P q||_M``: 0 for a perfectly decoupled layout.
+    ``||q - P q||_M / ||P q||_M``: 0 for a perfectly decoupled layout.  The
+    direct method is the default: a quantity that should vanish is measured
+    best without the eigenvector round-off of the modal expansion (about 1e-12
+    of the roll for a layout with repeated eigenvalues, against 1e-15).
 
     Parameters
     ----------

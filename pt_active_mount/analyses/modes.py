@@ -88,6 +88,8 @@ class ModeSet(Result, tuple):
     right, left : ndarray
         Right and left eigenvectors of the first-order form (columns),
         bi-orthonormal: ``left.T @ A @ right == I`` (complex modes only).
+    picked : ndarray of int
+        Index into ``eigenvalues`` of each mode's eigenvalue (``Im >= 0``; complex modes).
     stiffness : str
         For real modes, which stiffness was used.
 
@@ -215,8 +217,11 @@ def _purest_basis(values, right, left, A):
             raise ModelError(f"eigenvalue {values[group[0]]:.6g} is defective (repeated "
                              "without a full set of eigenvectors); the modal expansion does "
                              "not exist for this system")
-        right[:, group] = U
-        left[:, group] = V @ np.linalg.inv(gram).T
+        V = V @ np.linalg.inv(gram).T
+        # a canonical order within the eigenspace: by the dominant body coordinate
+        order = np.argsort(np.argmax(np.abs(U[6:12]), axis=0), kind="stable")
+        right[:, group] = U[:, order]
+        left[:, group] = V[:, order]
     return right, left
 
 
@@ -429,8 +434,10 @@ def _complex_modes(system) -> ModeSet:
     values, right, left = solution.eigenvalues[0], solution.right[0], solution.left[0]
     for array in (values, right, left):
         array.setflags(write=False)  # shared by every caller of the cached modes
+    picked = solution.picked[0, :len(modes)].copy()
+    picked.setflags(write=False)
     return ModeSet(modes, method="complex", eigenvalues=values, right=right, left=left,
-                   first_order_form=form, stiffness="spectrally varying K(s)")
+                   picked=picked, first_order_form=form, stiffness="spectrally varying K(s)")
 
 
 def real_modes(system, frequency_hz: float | None = None) -> ModeSet:

@@ -29,7 +29,8 @@ from ..validation import frequency_grid, identifier, real_number
 from .modes import complex_modes
 
 __all__ = ["frequency_response", "harmonic_response", "transmissibility", "HarmonicResponse",
-           "METHODS", "BASE_LOAD_NAMES", "input_loads", "direct_motions", "phase_deg", "signal_unit"]
+           "METHODS", "BASE_LOAD_NAMES", "input_loads", "direct_motions", "phase_deg", "signal_unit", "ROUNDOFF",
+           "without_roundoff"]
 
 #: The frequency-response methods.
 METHODS = ("modal", "direct", "state-space")
@@ -53,6 +54,31 @@ def select_signals(kind: str, requested, available) -> list:
     if not requested:
         raise ModelError(f"{kind} = []: choose at least one")
     return requested
+
+
+#: A response below this fraction of the largest response of the same unit is round-off
+#: (the arithmetic, not the physics): reports and figures show it as zero.
+ROUNDOFF = 1e-12
+
+
+def without_roundoff(values, scale) -> np.ndarray:
+    """``values`` with the entries below ``ROUNDOFF * scale`` set to exactly 0.
+
+    Parameters
+    ----------
+    values : array_like
+        Complex or real responses.
+    scale : float
+        The largest response of the same kind (same unit).
+
+    Examples
+    --------
+    >>> from pt_active_mount import without_roundoff
+    >>> without_roundoff([1e-3, 2e-19], 1e-3).tolist()
+    [0.001, 0.0]
+    """
+    values = np.asarray(values)
+    return np.where(np.abs(values) > ROUNDOFF * scale, values, 0.0)
 
 
 def signal_unit(name: str) -> str:
@@ -158,77 +184,124 @@ def direct_motions(assembly: Assembly, s, loads) -> np.ndarray:
     return np.linalg.solve(impedance, loads)
 
 
-def _direct(system, s, inputs, outputs):
+def _direct(system, s, inputs, outputs, mix):
     """Method I: [s^2 M + K(s)] q = f at every s at once, then the element forces."""
     assembly = system.assembly()
-    q = direct_motions(assembly, s, input_loads(assembly, s, inputs))[0]  # (f, 6, inputs)
-    rows = {d: q[:, i, :] for i, d in enumerate(DOF_NAMES)}
+    loads = input_loads(assembly, s, inputs)[0]                     # (f, 6, inputs)
+    if mix is not None:
+        loads = loads @ mix
+    q = direct_motions(assembly, s, loads[None])[0]                 # (f, 6, m)
     wanted = set(outputs)
-    for slot in assembly.slots:
-        name = f"F_{slot.label}"
-        if name not in wanted:
-            continue
+    rows = dict(zip(DOF_NAMES, np.moveaxis(q, 0, 2)))               # name -> (m, f)
+    forces = [slot for slot in assembly.slots if f"F_{slot.label}" in wanted]
+    if forces:
+        G = np.stack([slot.kinematics[0] for slot in forces])        # (e, 6)
+        K = np.stack([slot.stiffness(s)[0] for slot in forces])      # (e, f)
         # F_T = K_TP c + K_TA x_A with c = -G q (Eq. 5)
-        force = -slot.stiffness(s)[0][:, None] * np.einsum("k,fki->fi", slot.kinematics[0], q)
-        if slot.active and f"xa_{slot.mount}" in inputs:
-            force[:, list(inputs).index(f"xa_{slot.mount}")] += slot.actuator_stiffness(s)[0]
-        rows[name] = force
-    points = np.einsum("pk,fki->fpi", assembly.point_matrix, q)
-    for i, name in enumerate(system.point_output_names):
-        rows[name] = points[:, i, :]
-    return np.stack([rows[o] for o in outputs], axis=1)  # (nf, n_out, n_in)
+        F = -K[:, None, :] * np.moveaxis(G @ q, 0, 2)                # (e, m, f)
+        for k, slot in enumerate(forces):
+            if slot.active and f"xa_{slot.mount}" in inputs:
+                column = list(inputs).index(f"xa_{slot.mount}")
+                gain = slot.actuator_stiffness(s)[0]
+                if mix is None:
+                    F[k, column] += gain
+                else:
+                    F[k] += mix[column][:, None] * gain[None, :]
+            rows[f"F_{slot.label}"] = F[k]
+    if system.point_output_names:
+        points = np.moveaxis(assembly.point_matrix @ q, 0, 2)       # (3 P, m, f)
+        rows.update(zip(system.point_output_names, points))
+    return np.stack([rows[o] for o in outputs])                      # (outputs, m, f)
 
 
-def _modal(system, s, inputs, outputs):
-    """Method II, Eq. (33): y = (C + s E) U (sI - Lambda)^-1 V^T g u + D u."""
+def _modal(system, s, inputs, outputs, mix):
+    """Method II, Eq. (33): y = (C + s E) U (sI - Lambda)^-1 V^T g u + D u, pairs folded.
+
+    A conjugate pair contributes ``R / (s - lam) + conj(R) / (s - conj(lam)) =
+    (P + s Q) / D`` with ``D = s^2 - 2 Re(lam) s + |lam|^2`` and real ``P, Q``,
+    so the whole response is one real matrix product of the real coefficients
+    with the complex weights ``s^k / D`` (viewed as real), written directly in
+    the (outputs * inputs, frequencies) layout of the result.
+    """
     modes = complex_modes(system)
     form = modes.first_order_form
     out_rows = [system.output_names.index(o) for o in outputs]
     in_cols = [system.input_names.index(u) for u in inputs]
-    U, V, lam = modes.right, modes.left, modes.eigenvalues
-    projected = V.T @ form.input_matrix[:, in_cols]           # (n, n_in)
-    left = form.output_matrix[out_rows] @ U                    # (n_out, n)
-    left_rate = form.output_rate_matrix[out_rows] @ U
-    # residues R_r = left[:, r] x projected[r, :], as one (n, n_out * n_in) matrix
-    residues = np.einsum("or,ri->roi", left, projected).reshape(len(lam), -1)
-    residues_rate = np.einsum("or,ri->roi", left_rate, projected).reshape(len(lam), -1)
-    has_rate = bool(np.any(residues_rate))
-    result = np.empty((len(s), len(outputs) * len(inputs)), dtype=complex)
-    feedthrough = form.feedthrough[np.ix_(out_rows, in_cols)].ravel()
+    g = form.input_matrix[:, in_cols]
+    d = form.feedthrough[np.ix_(out_rows, in_cols)]
+    if mix is not None:
+        g, d = g @ mix, d @ mix
+    picked = modes.picked
+    lam = modes.eigenvalues[picked]
+    U, V = modes.right[:, picked], modes.left[:, picked]
+    projected = V.T @ g                                              # (r, m)
+    residues = np.einsum("pr,rm->rpm", form.output_matrix[out_rows] @ U, projected)
+    residues = residues.reshape(len(lam), -1)
+    rate = np.einsum("pr,rm->rpm", form.output_rate_matrix[out_rows] @ U, projected)
+    rate = rate.reshape(len(lam), -1)
+    has_rate = bool(np.any(rate))
+    real = np.abs(lam.imag) <= 1e-12 * np.maximum(np.abs(lam), 1e-300)
+    pair = ~real
+    # coefficients of s^0, s^1 (and s^2) over the modal denominators
+    P = -2.0 * (residues[pair].real * lam[pair].real[:, None]
+                + residues[pair].imag * lam[pair].imag[:, None])
+    Q = 2.0 * residues[pair].real
+    terms = [P, Q, residues[real].real]
+    powers = [0, 1, 0]
+    if has_rate:
+        terms += [-2.0 * (rate[pair].real * lam[pair].real[:, None]
+                          + rate[pair].imag * lam[pair].imag[:, None]),
+                  2.0 * rate[pair].real, rate[real].real]
+        powers += [1, 2, 1]
+    coefficients = np.ascontiguousarray(np.concatenate(terms).T)     # (channels, K)
+    channels = coefficients.shape[0]
+    result = np.empty((channels, 2 * len(s)))                       # complex, viewed as real
+    a, b = -2.0 * lam[pair].real, np.abs(lam[pair]) ** 2
     for start in range(0, len(s), _CHUNK):
         block = s[start:start + _CHUNK]
-        weights = 1.0 / (block[:, None] - lam[None, :])        # (nf, n)
-        values = result[start:start + _CHUNK]
-        np.matmul(weights, residues, out=values)
-        if has_rate:
-            values += block[:, None] * (weights @ residues_rate)
-        if feedthrough.any():
-            values += feedthrough
-    return result.reshape(len(s), len(outputs), len(inputs))
+        inverse_d = 1.0 / (block[None, :] ** 2 + a[:, None] * block[None, :] + b[:, None])
+        inverse_real = 1.0 / (block[None, :] - lam[real].real[:, None])
+        weights = []
+        for k, power in enumerate(powers):
+            base = inverse_real if k % 3 == 2 else inverse_d
+            weights.append(base * block[None, :] ** power if power else base)
+        stacked = np.ascontiguousarray(np.concatenate(weights)).view(float)  # (K, 2 f)
+        np.matmul(coefficients, stacked, out=result[:, 2 * start:2 * (start + len(block))])
+    response = result.view(complex)                                  # (channels, f)
+    nonzero = np.flatnonzero(d.ravel())
+    if nonzero.size:
+        response[nonzero] += d.ravel()[nonzero, None]
+    return response.reshape(len(outputs), -1, len(s))
 
 
-def _state_space(system, s, inputs, outputs):
+def _state_space(system, s, inputs, outputs, mix):
     ss = state_space(system)
     omega = np.asarray(s.imag, dtype=float)
     # python-control sorts the frequencies: evaluate on the sorted grid, give them back in order
     distinct, back = np.unique(omega, return_inverse=True)
-    response = control.frequency_response(ss, distinct)
-    data = response.frdata  # (outputs, inputs, frequencies), never squeezed
+    data = control.frequency_response(ss, distinct).frdata  # (outputs, inputs, f), unsqueezed
     rows = [ss.output_labels.index(o) for o in outputs]
     cols = [ss.input_labels.index(u) for u in inputs]
-    return np.transpose(data[np.ix_(rows, cols)], (2, 0, 1))[np.ravel(back)]
+    data = data[np.ix_(rows, cols)][:, :, np.ravel(back)]
+    return data if mix is None else np.einsum("pmf,mk->pkf", data, mix)
 
 
 _IMPLEMENTATIONS = {"modal": _modal, "direct": _direct, "state-space": _state_space}
 
 
 def base_load(system, forces) -> np.ndarray:
-    """Load into the base from the element forces (axis 1 of ``forces``): ``-sum_j G_j^T F_j``."""
-    return -np.einsum("ek,fe...->fk...", system.element_kinematics(), forces)
+    """Load into the base from the element forces (axis 0 of ``forces``): ``-sum_j G_j^T F_j``."""
+    G = system.element_kinematics()
+    return -np.tensordot(G.T, forces, axes=(1, 0))
 
 
-def evaluate_response(system, f_hz, inputs, outputs, method):
-    """(f, inputs, outputs, data[frequency, output, input]); the base load is derived from forces."""
+def evaluate_response(system, f_hz, inputs, outputs, method, mix=None):
+    """(f, inputs, outputs, data[output, input, frequency]); the base load comes from the forces.
+
+    ``mix`` (inputs x k), if given, combines the inputs: the data then has ``k``
+    columns, ``data[:, j] = sum_i H[:, i] mix[i, j]`` (e.g. the torque and the
+    actuator commands of a harmonic response in one column).
+    """
     if method not in METHODS:
         raise ModelError(f"method = {method!r}: must be one of {METHODS}")
     f = frequency_grid(f_hz)
@@ -242,12 +315,12 @@ def evaluate_response(system, f_hz, inputs, outputs, method):
     wants_base = len(needed) < len(outputs)
     if wants_base:
         needed += [n for n in system.force_output_names if n not in needed]
-    data = _IMPLEMENTATIONS[method](system, 2j * np.pi * f, inputs, needed)
+    data = _IMPLEMENTATIONS[method](system, 2j * np.pi * f, inputs, needed, mix)
     if wants_base:
-        rows = {name: data[:, i] for i, name in enumerate(needed)}
-        forces = data[:, [needed.index(n) for n in system.force_output_names]]
-        rows.update(zip(BASE_LOAD_NAMES, np.moveaxis(base_load(system, forces), 1, 0)))
-        data = np.stack([rows[o] for o in outputs], axis=1)
+        rows = dict(zip(needed, data))
+        forces = np.stack([rows[n] for n in system.force_output_names])
+        rows.update(zip(BASE_LOAD_NAMES, base_load(system, forces)))
+        data = np.stack([rows[o] for o in outputs])
     return f, inputs, outputs, data
 
 
@@ -289,8 +362,19 @@ def frequency_response(system, f_hz, inputs=None, outputs=None,
     True
     """
     f, inputs, outputs, data = evaluate_response(system, f_hz, inputs, outputs, method)
-    return control.FrequencyResponseData(np.transpose(data, (1, 2, 0)), 2 * np.pi * f,
-                                         inputs=inputs, outputs=outputs, name=system.name)
+    return _frequency_response_data(data, 2 * np.pi * f, inputs, outputs, system.name)
+
+
+def _frequency_response_data(data, omega, inputs, outputs, name):
+    """A named FRD that holds ``data`` itself: python-control's constructor would copy it.
+
+    The FRD is built on a one-frequency placeholder, then given the array and
+    the frequencies (as its copy constructor does with another FRD's arrays).
+    """
+    frd = control.FrequencyResponseData(np.zeros(data.shape[:2] + (1,), dtype=complex),
+                                         omega[:1], inputs=inputs, outputs=outputs, name=name)
+    frd.frdata, frd.omega = data, omega
+    return frd
 
 
 def _commands(system, commands) -> dict:
@@ -362,6 +446,18 @@ class HarmonicResponse(Result):
         """``|Y|`` of one output."""
         return np.abs(self[output])
 
+    def significant_magnitude(self, output: str) -> np.ndarray:
+        """``|Y|`` with round-off as 0: below `ROUNDOFF` of the largest output of the same unit.
+
+        Parameters
+        ----------
+        output : str
+        """
+        unit = signal_unit(output)
+        scale = max(np.abs(values).max() for name, values in zip(self.outputs, self.amplitudes)
+                    if signal_unit(name) == unit)
+        return without_roundoff(self.magnitude(output), scale)
+
     def phase_deg(self, output: str) -> np.ndarray:
         """Phase of one output relative to the torque, degrees in [0, 360) (`phase_deg`)."""
         return phase_deg(self[output])
@@ -374,7 +470,7 @@ class HarmonicResponse(Result):
         `BASE_LOAD_NAMES`.
         """
         forces = np.array([self[name] for name in system.force_output_names])
-        return base_load(system, forces[None])[0]
+        return base_load(system, forces)
 
     def mount_forces(self, system, frame: str = "principal") -> dict:
         """Transmitted force of every mount: mount -> (3, frequencies) complex, N.
@@ -454,11 +550,14 @@ def harmonic_response(system, f_hz, torque: float = 100.0, commands=None,
     torque = real_number("torque", torque)
     commands = _commands(system, commands)
     inputs = ["T"] + [f"xa_{m}" for m in commands]
-    f, _, outputs, data = evaluate_response(system, f_hz, inputs, outputs, method)
     amplitude = np.array([torque] + [a * np.exp(1j * np.radians(p))
                                      for a, p in commands.values()])
-    return HarmonicResponse(system.name, f, tuple(outputs), (data @ amplitude).T, torque,
-                            commands, method)
+    # the amplitudes fold into the residues: two real input combinations (the real and
+    # imaginary parts of the commands), not one response per input
+    mix = np.column_stack([amplitude.real, amplitude.imag])
+    f, _, outputs, data = evaluate_response(system, f_hz, inputs, outputs, method, mix)
+    amplitudes = data[:, 0, :] + 1j * data[:, 1, :]
+    return HarmonicResponse(system.name, f, tuple(outputs), amplitudes, torque, commands, method)
 
 
 def transmissibility(system, f_hz, inputs=None, method: str = "modal") \

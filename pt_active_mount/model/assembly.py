@@ -13,6 +13,7 @@ both go through the same formulas.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -248,7 +249,7 @@ class Assembly:
         """N, the number of variants."""
         return len(self.mass)
 
-    @property
+    @cached_property
     def kinematics(self) -> np.ndarray:
         """``G`` of every slot, shape (N, slots, 6)."""
         return np.stack([slot.kinematics for slot in self.slots], axis=1)
@@ -261,17 +262,25 @@ class Assembly:
     def weighted_sum(self, weights) -> np.ndarray:
         """``sum_j w_j G_j^T G_j`` for weights (N, slots) or (N, slots, f) -> (N, [f,] 6, 6).
 
-        The one assembly of slot quantities into 6x6 matrices (Eq. 3).
+        The one assembly of slot quantities into 6x6 matrices (Eq. 3), as a
+        matrix product with the slots' outer products ``G_j^T G_j``.
 
         Parameters
         ----------
         weights : ndarray
             Per-slot weights, shape (N, slots) or (N, slots, f).
         """
-        G = self.kinematics
+        weights = np.asarray(weights)
+        outer = self.outer_products
         if weights.ndim == 2:
-            return np.einsum("nsi,ns,nsj->nij", G, weights, G)
-        return np.einsum("nsi,nsf,nsj->nfij", G, weights, G)
+            return (weights[:, None, :] @ outer)[:, 0].reshape(-1, 6, 6)
+        return (np.swapaxes(weights, 1, 2) @ outer).reshape(weights.shape[0], -1, 6, 6)
+
+    @cached_property
+    def outer_products(self) -> np.ndarray:
+        """``G_j^T G_j`` of every slot, flattened: shape (N, slots, 36)."""
+        G = self.kinematics
+        return (G[:, :, :, None] * G[:, :, None, :]).reshape(G.shape[0], G.shape[1], 36)
 
     def polynomial_matrices(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Stiffness, damping and mass matrices of the elements' polynomial parts, (N, 6, 6) each."""

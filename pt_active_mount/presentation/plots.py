@@ -197,7 +197,7 @@ def plot_motions(responses, labels=None, styles=None, phase: bool = False, figur
         row, col = (2 * (k // 3), k % 3) if phase else (k // 3, k % 3)
         ax = axes[row, col]
         for response, label, style in zip(responses, labels, styles):
-            _log_plot(ax, response.f_hz, response.magnitude(dof), label=label, **style)
+            _log_plot(ax, response.f_hz, response.significant_magnitude(dof), label=label, **style)
             if phase:
                 axes[row + 1, col].plot(response.f_hz, response.phase_deg(dof),
                                         label=label, **style)
