@@ -118,8 +118,12 @@ def tra_directions(mass, crank_axis) -> np.ndarray:
     >>> pam.tra_directions(np.diag([1, 1, 1, 2, 3, 4.0])[None], [1.0, 0, 0]).tolist()
     [[1.0, 0.0, 0.0]]
     """
+    mass = np.asarray(mass)
     axis = np.broadcast_to(np.asarray(crank_axis, dtype=float), (len(mass), 3))
-    direction = np.linalg.solve(np.asarray(mass)[:, 3:, 3:], axis[..., None])[..., 0]
+    if np.all(mass[:, 3:, 3:] == mass[:1, 3:, 3:]):  # one body for every variant
+        direction = np.broadcast_to(np.linalg.solve(mass[0, 3:, 3:], axis[0]), axis.shape).copy()
+    else:
+        direction = np.linalg.solve(mass[:, 3:, 3:], axis[..., None])[..., 0]
     direction /= np.linalg.norm(direction, axis=1, keepdims=True)
     return np.where(np.sum(direction * axis, axis=1, keepdims=True) < 0, -direction, direction)
 

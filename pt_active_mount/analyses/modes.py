@@ -311,15 +311,38 @@ def _body_modes(participation, valid, weights):
     return is_body
 
 
-def _repeated(values) -> np.ndarray:
-    """Variants with (numerically) repeated eigenvalues, shape (N,)."""
-    gaps = np.abs(values[:, :, None] - values[:, None, :])
-    size = np.maximum(np.abs(values), 1.0)
+def _repeated(values, picked, valid) -> np.ndarray:
+    """Variants with (numerically) repeated eigenvalues, shape (N,).
+
+    Conjugates are not repeats, so comparing the modes' eigenvalues (``Im >= 0``)
+    is enough.
+    """
+    lam = np.where(valid, np.take_along_axis(values, picked, axis=1), np.nan)
+    gaps = np.abs(lam[:, :, None] - lam[:, None, :])
+    size = np.maximum(np.abs(lam), 1.0)
     close = gaps <= _REPEATED * np.maximum(size[:, :, None], size[:, None, :])
-    return (close.sum(axis=(1, 2)) > values.shape[1])
+    return close.sum(axis=(1, 2)) > valid.sum(axis=1)
 
 
-def solve_modes(A, B, mass, vectors: bool = True) -> ModalSolution:
+def _check_defective(right, inverse) -> None:
+    """Refuse (numerically) dependent eigenvectors: the 1-norm condition number of U."""
+    condition = np.abs(right).sum(axis=1).max(axis=1) * np.abs(inverse).sum(axis=1).max(axis=1)
+    if np.any(~np.isfinite(condition) | (condition > 1e14)):
+        k = int(np.argmax(np.where(np.isfinite(condition), condition, np.inf)))
+        raise ModelError(f"the eigenvectors of variant {k} are (numerically) dependent "
+                         f"(condition number {condition[k]:.3g}): a defective eigenvalue, the "
+                         "modal expansion does not exist there")
+
+
+def _solve_inertia(inertia, rhs, transpose: bool = False) -> np.ndarray:
+    """``inertia^-1 rhs`` (or ``inertia^-T rhs``) for stacks; one inverse when all are equal."""
+    if np.all(inertia == inertia[:1]):
+        inverse = np.linalg.inv(inertia[0].T if transpose else inertia[0])
+        return np.moveaxis(np.tensordot(inverse, rhs, axes=(1, 1)), 0, 1)
+    return np.linalg.solve(np.swapaxes(inertia, 1, 2) if transpose else inertia, rhs)
+
+
+def solve_modes(A, B, mass, vectors: bool = True, adjoint: bool = True) -> ModalSolution:
     """The complex eigensolution of ``lambda A U + B U = 0`` and its adjoint, for N systems at once.
 
     The one implementation of Eqs. (31)-(32) and of the classification of the
@@ -339,6 +362,9 @@ def solve_modes(A, B, mass, vectors: bool = True) -> ModalSolution:
     vectors : bool
         ``False``: eigenvalues and the modes' frequencies and damping only
         (no vectors, no kinds, no energies: the fastest path).
+    adjoint : bool
+        ``False``: no full adjoint vectors ``left`` (the participation
+        factors, kinds, shapes and energies are computed all the same).
 
     Returns
     -------
@@ -353,7 +379,10 @@ def solve_modes(A, B, mass, vectors: bool = True) -> ModalSolution:
     ((1, 6), 6)
     """
     A, B, mass = np.asarray(A), np.asarray(B), np.asarray(mass)
-    S = -np.linalg.solve(A, B)
+    # A = diag(M + M_added, I): only the first six rows of S = -A^-1 B need a solve
+    inertia = A[:, :6, :6]
+    S = -B
+    S[:, :6] = -_solve_inertia(inertia, B[:, :6])
     if not vectors:
         values = np.linalg.eigvals(S)
         order = np.lexsort((values.imag, np.abs(values)), axis=-1)
@@ -365,22 +394,29 @@ def solve_modes(A, B, mass, vectors: bool = True) -> ModalSolution:
     order = np.lexsort((values.imag, np.abs(values)), axis=-1)
     values = np.take_along_axis(values, order, axis=1)
     right = np.take_along_axis(right, order[:, None, :], axis=2)
-    condition = np.linalg.cond(right)
-    if np.any(~np.isfinite(condition) | (condition > 1e14)):
-        k = int(np.argmax(np.where(np.isfinite(condition), condition, np.inf)))
-        raise ModelError(f"the eigenvectors of variant {k} are (numerically) dependent "
-                         f"(condition number {condition[k]:.3g}): a defective eigenvalue, the "
-                         "modal expansion does not exist there")
-    left = np.linalg.solve(np.swapaxes(A, 1, 2), np.swapaxes(np.linalg.inv(right), 1, 2))
-    for k in np.flatnonzero(_repeated(values)):
-        right[k], left[k] = _purest_basis(values[k], right[k], left[k], A[k])
-    participation_all = np.real(np.einsum("nrk,nrk->nk", left[:, :12], (A @ right)[:, :12]))
     picked, valid, weights = _modes_of(values)
-    participation = np.take_along_axis(participation_all, picked, axis=1)
-    is_body = _body_modes(participation, valid, weights)
+    repeated = np.flatnonzero(_repeated(values, picked, valid))
+    inverse = np.linalg.inv(right)                                     # rows: W^T, W^T U = I
+    _check_defective(right, inverse)
+    left = None
+    if adjoint or repeated.size:
+        # V = A^-T W (Eq. 32 with V^T A U = I); A^-T is M^-T on the velocity rows only
+        left = np.swapaxes(inverse, 1, 2).copy()
+        left[:, :6] = _solve_inertia(inertia, left[:, :6], transpose=True)
+        for k in repeated:
+            right[k], left[k] = _purest_basis(values[k], right[k], left[k], A[k])
+            inverse[k] = (np.swapaxes(A[k], 0, 1) @ left[k]).T
+        if not adjoint:
+            left = None
+    rows = np.take_along_axis(inverse, picked[:, :, None], axis=1)      # (N, W, n)
+    # participation V_r^T A U_r over the body rows = sum_k<12 W_kr U_kr (A is diag(M, I))
     columns = picked[:, None, :]
-    shapes = np.swapaxes(np.take_along_axis(right[:, 6:12], columns, axis=2), 1, 2)
-    left_shapes = np.swapaxes(np.take_along_axis(left[:, 6:12], columns, axis=2), 1, 2)
+    picked_right = np.take_along_axis(right, columns, axis=2)          # (N, n, W)
+    participation = np.real(np.einsum("nwk,nkw->nw", rows[:, :, :12], picked_right[:, :12]))
+    is_body = _body_modes(participation, valid, weights)
+    shapes = np.swapaxes(picked_right[:, 6:12], 1, 2)
+    # the coordinate rows of V equal those of W (A is the identity there)
+    left_shapes = rows[:, :, 6:12]
     energy = kinetic_energy_fractions(shapes, mass[:, None])
     energy = np.where(valid[:, :, None], energy, np.nan)
     return ModalSolution(values, right, left, picked, valid, is_body & valid, participation,

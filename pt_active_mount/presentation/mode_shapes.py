@@ -115,9 +115,12 @@ def _draw_mounts(ax, system, length):
 def _draw(ax, system, mode, scale, index=None):
     corners = _box_corners(system.body)
     moved, scale = deformed_points(system, mode, corners, scale)
-    for i, j in _EDGES:
-        ax.plot(*zip(corners[i], corners[j]), color="0.6", linestyle="--", linewidth=0.8)
-        ax.plot(*zip(moved[i], moved[j]), color="tab:blue", linewidth=1.5)
+    # the twelve edges as one polyline each (NaN breaks it): two artists, not 24
+    edges = np.array(_EDGES)
+    for points, style in ((corners, dict(color="0.6", linestyle="--", linewidth=0.8)),
+                          (moved, dict(color="tab:blue", linewidth=1.5))):
+        path = np.concatenate([points[edges], np.full((len(edges), 1, 3), np.nan)], axis=1)
+        ax.plot(*path.reshape(-1, 3).T, **style)
     locations = np.array([m.location for m in system.mounts])
     moved_mounts, _ = deformed_points(system, mode, locations, scale)
     _draw_mounts(ax, system, 0.25 * equivalent_box(system.body)[0].max())
@@ -130,7 +133,7 @@ def _draw(ax, system, mode, scale, index=None):
     ax.set_xlabel("X [m]")
     ax.set_ylabel("Y [m]")
     ax.set_zlabel("Z [m]")
-    ax.set_title(_title(mode, index), fontsize=9)
+    ax.set_title(_title(mode, index), fontsize=9, y=1.0, pad=4)
     return scale
 
 
@@ -166,7 +169,7 @@ def plot_mode_shape(system, mode=0, scale=None, figure=None):
 
     mode = _mode(system, mode)
     if figure is None:
-        figure = plt.figure(figsize=(6, 6), layout="constrained")
+        figure = plt.figure(figsize=(6, 6))
     ax = figure.add_subplot(projection="3d")
     _draw(ax, system, mode, scale)
     ax.legend(fontsize=7, loc="upper left")
@@ -205,13 +208,18 @@ def plot_mode_sheet(system, modes=None, figure=None):
     columns = min(4, len(modes))
     rows = -(-len(modes) // columns)
     if figure is None:
-        figure = plt.figure(figsize=(4.2 * columns, 4.2 * rows), layout="constrained")
+        figure = plt.figure(figsize=(3.6 * columns, 3.6 * rows))
     axes = []
     for index, mode in enumerate(modes):
         ax = figure.add_subplot(rows, columns, index + 1, projection="3d")
         _draw(ax, system, mode, None, index)
+        # a sheet shows shapes, not coordinates: the axes keep their names, not their ticks
+        ax.set_xticks([])
+        ax.set_yticks([])
+        ax.set_zticks([])
         axes.append(ax)
     figure.suptitle(f"{system.name}: mode shapes ({modes.method} eigensolution)")
+    figure.subplots_adjust(left=0.02, right=0.98, bottom=0.03, top=0.9, wspace=0.05, hspace=0.12)
     return as_control_plot(figure, axes)
 
 
@@ -302,7 +310,7 @@ def plot_axes(system, figure=None):
 
 
     if figure is None:
-        figure = plt.figure(figsize=(6.5, 6), layout="constrained")
+        figure = plt.figure(figsize=(6.5, 6))
     ax = figure.add_subplot(projection="3d")
     corners = _box_corners(system.body)
     length = np.abs(corners).max() * 1.4
@@ -324,6 +332,6 @@ def plot_axes(system, figure=None):
     ax.set_ylabel("Y [m]")
     ax.set_zlabel("Z [m]")
     ax.set_title(f"{system.name}: TRA {torque_roll_axis(system).angle_deg:.2f} deg from the "
-                 f"crank axis, elastic axis {elastic.angle_deg:.2f} deg from the TRA", fontsize=9)
+                 f"crank axis, elastic axis {elastic.angle_deg:.2f} deg from the TRA", fontsize=9, y=1.0, pad=4)
     ax.legend(fontsize=7, loc="upper left")
     return as_control_plot(figure, ax)

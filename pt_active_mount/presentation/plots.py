@@ -11,6 +11,7 @@ import io
 
 import control
 import numpy as np
+from matplotlib.ticker import LogLocator, NullFormatter
 
 from ..analyses.actuator import ActuatorDesign, PhaseMap
 from ..analyses.responses import HarmonicResponse
@@ -149,8 +150,14 @@ def _log_plot(ax, frequency, magnitude, **style):
     (line,) = ax.plot(frequency, np.where(positive, magnitude, np.nan), **style)
     if positive.any():
         ax.set_yscale("log")
+        values = magnitude[positive]
+        if values.max() >= 10.0 * values.min():  # decades are labelled: minor labels are clutter
+            ax.yaxis.set_minor_locator(LogLocator(subs=(2.0, 5.0)))
+            ax.yaxis.set_minor_formatter(NullFormatter())
     elif not ax.texts:
         ax.text(0.5, 0.5, "identically 0", ha="center", va="center", transform=ax.transAxes)
+        ax.set_xlim(np.min(frequency), np.max(frequency))
+        ax.set_yticks([])
     return line
 
 
@@ -191,8 +198,10 @@ def plot_motions(responses, labels=None, styles=None, phase: bool = False, figur
     labels, styles = _labels(responses, labels), _styles(responses, styles)
     rows = 4 if phase else 2
     if figure is None:
-        figure = plt.figure(figsize=(12, 3.2 * rows), layout="constrained")
+        figure = plt.figure(figsize=(12, 3.2 * rows))
     axes = figure.subplots(rows, 3, squeeze=False)
+    figure.subplots_adjust(left=0.07, right=0.985, bottom=0.09 if rows == 2 else 0.06, top=0.94,
+                           wspace=0.3, hspace=0.42)
     for k, dof in enumerate(DOF_NAMES):
         row, col = (2 * (k // 3), k % 3) if phase else (k // 3, k % 3)
         ax = axes[row, col]
@@ -201,7 +210,7 @@ def plot_motions(responses, labels=None, styles=None, phase: bool = False, figur
             if phase:
                 axes[row + 1, col].plot(response.f_hz, response.phase_deg(dof),
                                         label=label, **style)
-        ax.set_title(f"({'abcdef'[k]}) {_TITLES[dof]}")
+        ax.set_title(f"({'abcdef'[k]}) {_TITLES[dof]}", y=1.0, pad=4)
         ax.set_ylabel(f"|{dof}| [{_UNITS[dof]}]")
         ax.grid(True, which="both", alpha=0.3)
         if phase:
@@ -252,8 +261,10 @@ def plot_mount_forces(response, system, mounts=None, figure=None):
     if unknown:
         raise ModelError(f"mounts {unknown}: unknown; the system has {names}")
     if figure is None:
-        figure = plt.figure(figsize=(11, 2.6 * len(mounts)), layout="constrained")
+        figure = plt.figure(figsize=(11, 2.6 * len(mounts)))
     axes = figure.subplots(len(mounts), 3, squeeze=False)
+    figure.subplots_adjust(left=0.07, right=0.985, bottom=0.35 / len(mounts), top=0.95,
+                           wspace=0.3, hspace=0.5)
     for row, name in enumerate(mounts):
         for col, axis in enumerate(AXES):
             ax = axes[row, col]
@@ -263,7 +274,7 @@ def plot_mount_forces(response, system, mounts=None, figure=None):
             else:
                 ax.text(0.5, 0.5, "no element", ha="center", va="center",
                         transform=ax.transAxes)
-            ax.set_title(f"{name}, local {axis}")
+            ax.set_title(f"{name}, local {axis}", y=1.0, pad=4)
             ax.set_ylabel("|F_T| [N]")
             ax.grid(True, which="both", alpha=0.3)
     for ax in axes[-1]:
@@ -301,8 +312,9 @@ def plot_design(design, figure=None):
     if not isinstance(design, ActuatorDesign):
         raise ModelTypeError(f"design = {design!r}: must be an ActuatorDesign")
     if figure is None:
-        figure = plt.figure(figsize=(8, 9), layout="constrained")
+        figure = plt.figure(figsize=(8, 9))
     axes = figure.subplots(3, 1, sharex=True)
+    figure.subplots_adjust(left=0.12, right=0.97, bottom=0.07, top=0.96, hspace=0.12)
     f = design.f_hz
     for i, mount in enumerate(design.actuators):
         axes[0].plot(f, 1e3 * design.amplitude[i], label=f"X_A at {mount}")
@@ -325,7 +337,7 @@ def plot_design(design, figure=None):
         ax.grid(True, which="both", alpha=0.3)
         ax.legend(fontsize=8)
     axes[0].set_title(f"{design.system_name}: optimal actuator commands, T = "
-                      f"{design.torque.max():g} N m")
+                      f"{design.torque.max():g} N m", y=1.0, pad=4)
     return as_control_plot(figure, axes)
 
 
@@ -359,8 +371,9 @@ def plot_phase_map(phase_map, figure=None):
     if not isinstance(phase_map, PhaseMap):
         raise ModelTypeError(f"phase_map = {phase_map!r}: must be a PhaseMap")
     if figure is None:
-        figure = plt.figure(figsize=(8, 5), layout="constrained")
+        figure = plt.figure(figsize=(8, 5))
     ax = figure.subplots()
+    figure.subplots_adjust(left=0.13, right=0.97, bottom=0.12, top=0.92)
     level = 20 * np.log10(np.maximum(phase_map.magnitude, 1e-300))
     if len(phase_map.f_hz) > 1:
         contour = ax.contourf(phase_map.f_hz, phase_map.phases_deg, level.T, levels=30,
@@ -373,7 +386,7 @@ def plot_phase_map(phase_map, figure=None):
             label="optimum phase")
     ax.set_xlabel("frequency [Hz]")
     ax.set_ylabel(f"phase of x_A at {phase_map.mount} vs torque [deg]")
-    ax.set_title(f"|{phase_map.output}| with X_A = {phase_map.amplitude * 1e3:g} mm")
+    ax.set_title(f"|{phase_map.output}| with X_A = {phase_map.amplitude * 1e3:g} mm", y=1.0, pad=4)
     ax.set_ylim(phase_map.phases_deg.min(), phase_map.phases_deg.max())
     ax.legend(loc="upper right")
     return as_control_plot(figure, ax)
@@ -417,13 +430,14 @@ def plot_time_response(response, outputs=None, figure=None):
     columns = 3 if len(outputs) >= 3 else len(outputs)
     rows = -(-len(outputs) // columns)
     if figure is None:
-        figure = plt.figure(figsize=(4 * columns, 2.8 * rows), layout="constrained")
+        figure = plt.figure(figsize=(4 * columns, 2.8 * rows))
     axes = figure.subplots(rows, columns, squeeze=False, sharex=True)
+    figure.subplots_adjust(left=0.08, right=0.98, bottom=0.1, top=0.95, wspace=0.35, hspace=0.3)
     for ax, name in zip(axes.flat, outputs):
         ax.plot(response.time, response.outputs[response.output_labels.index(name)],
                 linewidth=0.8)
         unit = _UNITS.get(name, "N" if name.startswith("F_") else "m")
-        ax.set_title(name)
+        ax.set_title(name, y=1.0, pad=4)
         ax.set_ylabel(f"{name} [{unit}]")
         ax.grid(True, alpha=0.3)
     for ax in axes[-1]:
@@ -462,8 +476,9 @@ def plot_rpm_order_map(rpm_axis, order_axis, magnitude, output="rx", figure=None
     import matplotlib.pyplot as plt
 
     if figure is None:
-        figure = plt.figure(figsize=(8, 5), layout="constrained")
+        figure = plt.figure(figsize=(8, 5))
     ax = figure.subplots()
+    figure.subplots_adjust(left=0.13, right=0.97, bottom=0.12, top=0.92)
     level = 20 * np.log10(np.maximum(np.asarray(magnitude), 1e-30))
     top = level.max()
     mesh = ax.pcolormesh(rpm_axis, order_axis, level.T, shading="nearest", cmap="magma",
@@ -471,7 +486,7 @@ def plot_rpm_order_map(rpm_axis, order_axis, magnitude, output="rx", figure=None
     figure.colorbar(mesh, ax=ax, label=f"20 log10 |{output}| [dB]")
     ax.set_xlabel("engine speed [rpm]")
     ax.set_ylabel("engine order")
-    ax.set_title(f"{output} during the run-up")
+    ax.set_title(f"{output} during the run-up", y=1.0, pad=4)
     return as_control_plot(figure, ax)
 
 
@@ -503,8 +518,9 @@ def plot_energy_matrix(modes, figure=None):
     energy = 100 * np.asarray(modes.energy if hasattr(modes, "energy") else modes.kinetic_energy)
     frequencies = np.asarray(modes.frequencies_hz)
     if figure is None:
-        figure = plt.figure(figsize=(7, 0.45 * len(energy) + 1.8), layout="constrained")
+        figure = plt.figure(figsize=(7, 0.45 * len(energy) + 1.8))
     ax = figure.subplots()
+    figure.subplots_adjust(left=0.13, right=0.97, bottom=0.12, top=0.92)
     image = ax.imshow(energy, cmap="Blues", vmin=0, vmax=100, aspect="auto")
     for (i, j), value in np.ndenumerate(energy):
         ax.text(j, i, f"{value:.1f}", ha="center", va="center", fontsize=8,
@@ -512,7 +528,7 @@ def plot_energy_matrix(modes, figure=None):
     ax.set_xticks(range(6), DOF_NAMES)
     ax.set_yticks(range(len(energy)), [f"{f:.2f} Hz" for f in frequencies])
     ax.set_xlabel("DOF")
-    ax.set_title("kinetic energy distribution [%]")
+    ax.set_title("kinetic energy distribution [%]", y=1.0, pad=4)
     figure.colorbar(image, ax=ax, label="%")
     return as_control_plot(figure, ax)
 
@@ -545,8 +561,9 @@ def plot_optimisation(result, figure=None):
     import matplotlib.pyplot as plt
 
     if figure is None:
-        figure = plt.figure(figsize=(12, 3.8), layout="constrained")
+        figure = plt.figure(figsize=(12, 3.8))
     axes = figure.subplots(1, 3)
+    figure.subplots_adjust(left=0.06, right=0.98, bottom=0.14, top=0.86, wspace=0.3)
     for report, label, marker in ((result.before, "before", "o"), (result.after, "after", "s")):
         body = [f for f, k in zip(report.frequencies_hz, report.kinds) if k == "body"]
         axes[0].plot(range(1, len(body) + 1), body, marker, label=label)
@@ -593,8 +610,9 @@ def plot_fit(fit, figure=None):
     import matplotlib.pyplot as plt
 
     if figure is None:
-        figure = plt.figure(figsize=(10, 4), layout="constrained")
+        figure = plt.figure(figsize=(10, 4))
     axes = figure.subplots(1, 2)
+    figure.subplots_adjust(left=0.09, right=0.98, bottom=0.13, top=0.92, wspace=0.3)
     f = fit.f_hz
     dense = np.geomspace(max(f[f > 0].min(), 1e-3), f.max(), 400)
     model = fit.element.dynamic_stiffness(2j * np.pi * dense)
@@ -609,7 +627,7 @@ def plot_fit(fit, figure=None):
     axes[1].set_ylabel("c [N s/m]")
     for ax, title in zip(axes, ("(a) stiffness k(w) = Re K", "(b) damping c(w) = Im K / w")):
         ax.set_xlabel("frequency [Hz]")
-        ax.set_title(title)
+        ax.set_title(title, y=1.0, pad=4)
         ax.grid(True, alpha=0.3)
         ax.legend()
     return as_control_plot(figure, axes)
@@ -652,7 +670,7 @@ def plot_static(result, figure=None) -> control.ControlPlot:
     for ax in axes:
         ax.axhline(0.0, color="black", linewidth=0.6)
         ax.grid(True, axis="y", alpha=0.3)
-    axes[0].set_title(f"{result.system_name}: static equilibrium")
+    axes[0].set_title(f"{result.system_name}: static equilibrium", y=1.0, pad=4)
     figure.subplots_adjust(left=0.1, right=0.97, top=0.93, bottom=0.2, hspace=0.12)
     return as_control_plot(figure, axes[:, None])
 
@@ -693,7 +711,7 @@ def plot_tolerance_study(study, figure=None) -> control.ControlPlot:
     axes[0].set_ylabel("natural frequency [Hz]")
     axes[0].legend(fontsize=8)
     axes[0].set_title(f"{study.study}, {len(study.factors)} variants, "
-                      f"+-{100 * study.tolerance:g} % stiffness")
+                      f"+-{100 * study.tolerance:g} % stiffness", y=1.0, pad=4)
     axes[1].hist(study.purities, bins=20, color="tab:green")
     axes[1].axvline(study.nominal_purity, color="red", label="nominal")
     axes[1].set_xlabel("roll purity [-]")

@@ -69,7 +69,7 @@ class _Document:
     def figure(self, figure, name, caption):
         import matplotlib.pyplot as plt
         path = self.folder / f"{name}.png"
-        png = figure_bytes(figure, "png", dpi=90)
+        png = figure_bytes(figure, "png", dpi=80)
         plt.close(figure)
         write_atomic(path, png, "out_dir")
         encoded = base64.b64encode(png).decode("ascii")

@@ -15,6 +15,8 @@ variants, chunks them (bounded memory) and hands the chunks to any
 from __future__ import annotations
 
 import itertools
+import os
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 
 import numpy as np
@@ -233,7 +235,7 @@ def _chunk(system, names, values, f_hz, inputs):
     """One chunk of variants (top level, so that process pools can run it)."""
     assembly = _assemble(system, names, values)
     A, B = first_order_matrices(assembly)
-    solution = solve_modes(A, B, assembly.mass)
+    solution = solve_modes(A, B, assembly.mass, adjoint=False)
     alignment = roll_alignment(np.where(solution.valid[:, :, None], solution.shapes, 1.0),
                                assembly.mass, system.crank_axis)
     purity = np.max(np.where(solution.is_body, alignment, -np.inf), axis=1)
@@ -266,9 +268,12 @@ def sweep(system, parameters: dict, grid: bool = True, f_hz=None, inputs=("T",),
         Inputs of that response (default the torque ``T``).
     chunk_size : int
         Variants per chunk: memory is bounded by one chunk's matrices.
-    executor : concurrent.futures.Executor, optional
+    executor : concurrent.futures.Executor or "serial", optional
         Run the chunks on it (e.g. a ``ProcessPoolExecutor`` or a
-        ``dask.distributed`` client's ``get_executor()``); default serial.
+        ``dask.distributed`` client's ``get_executor()``).  Default: a thread
+        pool with one thread per core (numpy's linear algebra releases the
+        GIL, so the stacked eigenproblems run in parallel), the chunks
+        balanced over the threads; ``"serial"``: in this thread.
     progress : bool, optional
         tqdm progress over chunks (default: when there are more than 4 chunks).
 
@@ -295,8 +300,16 @@ def sweep(system, parameters: dict, grid: bool = True, f_hz=None, inputs=("T",),
                              f"{list(system.input_names)}")
     if isinstance(chunk_size, bool) or not isinstance(chunk_size, int) or chunk_size < 1:
         raise ModelError(f"chunk_size = {chunk_size!r}: must be a whole number >= 1")
-    chunks = [values[k:k + chunk_size] for k in range(0, len(values), chunk_size)]
+    pool = None
     if executor is None:
+        workers = os.cpu_count() or 1
+        count = -(-len(values) // chunk_size)
+        if workers > 1 and len(values) >= 2 * workers:
+            count = -(-max(count, workers) // workers) * workers  # a multiple of the threads
+            chunk_size = -(-len(values) // count)
+            executor = pool = ThreadPoolExecutor(workers)
+    chunks = [values[k:k + chunk_size] for k in range(0, len(values), chunk_size)]
+    if executor is None or executor == "serial":
         results = (_chunk(system, names, c, f_hz, inputs) for c in chunks)
     else:
         if not hasattr(executor, "map"):
@@ -306,7 +319,11 @@ def sweep(system, parameters: dict, grid: bool = True, f_hz=None, inputs=("T",),
                                [f_hz] * count, [inputs] * count)
     if progress or (progress is None and len(chunks) > 4):
         results = tqdm(results, total=len(chunks), desc="sweep", unit="chunk")
-    parts = list(results)
+    try:
+        parts = list(results)
+    finally:
+        if pool is not None:
+            pool.shutdown()
     width = max(p[0].shape[1] for p in parts)
 
     def joined(k, fill):
