@@ -29,7 +29,7 @@ from ..validation import frequency_grid, identifier, real_number
 from .modes import complex_modes
 
 __all__ = ["frequency_response", "harmonic_response", "transmissibility", "HarmonicResponse",
-           "METHODS", "BASE_LOAD_NAMES", "input_loads", "direct_motions", "phase_deg", "signal_unit", "ROUNDOFF",
+           "METHODS", "BASE_LOAD_NAMES", "input_loads", "receptance", "direct_motions", "symmetric_solve", "phase_deg", "signal_unit", "ROUNDOFF",
            "without_roundoff"]
 
 #: The frequency-response methods.
@@ -155,8 +155,123 @@ def input_loads(assembly: Assembly, s, inputs) -> np.ndarray:
     return loads
 
 
+def symmetric_solve(Z, B, out=None) -> np.ndarray:
+    """``x = Z^-1 B`` for stacks of complex symmetric 6x6 matrices, frequencies last.
+
+    A dynamic stiffness ``s^2 M + sum G_j^T K_j(s) G_j`` is complex symmetric,
+    so ``Z = L D L^T``; the factorisation and the two triangular solves run
+    as whole-array operations over the stack (the stack is the last axis),
+    which is faster than one LAPACK call per matrix.  Where the elimination
+    without pivoting is not safe (a pivot below 1e-12 of the matrix or a
+    multiplier above 1e6), those matrices are solved again by LAPACK with
+    partial pivoting.
+
+    Parameters
+    ----------
+    Z : ndarray, complex, shape (6, 6, P)
+        Symmetric matrices (only the lower triangle is read).
+    B : ndarray, shape (6, m, P)
+        Right-hand sides.
+    out : ndarray, complex, shape (6, m, P), optional
+        Where to write the solution; it may be ``B`` itself (solved in place).
+
+    Returns
+    -------
+    ndarray, complex, shape (6, m, P)
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from pt_active_mount import symmetric_solve
+    >>> Z = np.broadcast_to((np.eye(6) * 2.0 + 1.0 + 0.5j)[:, :, None], (6, 6, 3))
+    >>> b = np.ones((6, 1, 3))
+    >>> x = symmetric_solve(Z, b)
+    >>> bool(np.allclose(np.einsum("ijp,jmp->imp", Z, x), b))
+    True
+    """
+    n = Z.shape[0]
+    L = [[None] * n for _ in range(n)]
+    W = [[None] * n for _ in range(n)]
+    D = []
+    scale = np.max(np.abs(Z), axis=(0, 1))
+    unsafe = np.zeros(Z.shape[2:], dtype=bool)
+    for j in range(n):
+        d = np.array(Z[j, j], dtype=complex)
+        for k in range(j):
+            d -= L[j][k] * W[j][k]
+        unsafe |= np.abs(d) <= 1e-12 * scale
+        D.append(np.where(unsafe, 1.0, d))
+        inverse = 1.0 / D[j]
+        for i in range(j + 1, n):
+            v = np.array(Z[i, j], dtype=complex)
+            for k in range(j):
+                v -= L[i][k] * W[j][k]
+            W[i][j] = v                                                 # L_ij D_j
+            L[i][j] = v * inverse
+            unsafe |= np.abs(L[i][j]) > 1e6
+    index = np.flatnonzero(unsafe)
+    saved = np.array(np.asarray(B)[:, :, index]) if index.size else None
+    x = np.empty((n,) + np.shape(B)[1:], dtype=complex) if out is None else out
+    if x is not B:
+        x[:] = B
+    product = np.empty(x.shape[1:], dtype=complex)
+    for i in range(1, n):  # L y = b
+        for k in range(i):
+            np.multiply(L[i][k], x[k], out=product)
+            x[i] -= product
+    for i in range(n):
+        x[i] /= D[i]
+    for i in range(n - 2, -1, -1):  # D L^T x = y
+        for k in range(i + 1, n):
+            np.multiply(L[k][i], x[k], out=product)
+            x[i] -= product
+    if index.size:
+        x[:, :, index] = np.moveaxis(np.linalg.solve(
+            np.moveaxis(Z[:, :, index], 2, 0), np.moveaxis(saved, 2, 0)), 0, 2)
+    return x
+
+
+def _impedance(assembly: Assembly, s, stiffness=None) -> np.ndarray:
+    """``Z = s^2 M + K(s)`` of every variant, frequencies last: shape (6, 6, N f)."""
+    stiffness = assembly.stiffness_values(s) if stiffness is None else stiffness
+    K = np.swapaxes(assembly.outer_products, 1, 2) @ stiffness                     # (N, 36, f)
+    Z = K.reshape(assembly.count, 6, 6, len(s)) + \
+        assembly.mass[:, :, :, None] * (s ** 2)[None, None, None, :]
+    return np.moveaxis(Z, 0, 2).reshape(6, 6, -1)
+
+
+def receptance(assembly: Assembly, s) -> np.ndarray:
+    """Method I for N variants: the receptance ``H(s) = [s^2 M + K(s)]^-1`` (Eq. 3), batched.
+
+    Every element enters with its own complex K(s) (tables and structural
+    damping included); ``q = H f`` for any generalised load ``f``.
+
+    Parameters
+    ----------
+    assembly : Assembly
+    s : ndarray, shape (f,)
+        Complex frequencies, 1/s.
+
+    Returns
+    -------
+    ndarray, shape (N, f, 6, 6)
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import pt_active_mount as pam
+    >>> assembly = pam.example("park-singh-passive").assembly()
+    >>> H = pam.receptance(assembly, np.array([0.0 + 0j]))
+    >>> bool(np.allclose(H[0, 0], np.linalg.inv(assembly.static_stiffness()[0])))
+    True
+    """
+    identity = np.broadcast_to(np.eye(6)[:, :, None], (6, 6, assembly.count * len(s)))
+    H = symmetric_solve(_impedance(assembly, s), identity)             # (6, 6, N f)
+    return np.moveaxis(H.reshape(6, 6, assembly.count, len(s)), (2, 3), (0, 1))
+
+
 def direct_motions(assembly: Assembly, s, loads) -> np.ndarray:
-    """Method I for N variants: ``q = [s^2 M + K(s)]^-1 f`` (Eq. 3), batched 6x6 solves.
+    """Method I for N variants: ``q = [s^2 M + K(s)]^-1 f`` (Eq. 3) for given loads.
 
     Parameters
     ----------
@@ -180,38 +295,53 @@ def direct_motions(assembly: Assembly, s, loads) -> np.ndarray:
     >>> bool(np.allclose(q[0, 0, :, 0], static))
     True
     """
-    impedance = s[None, :, None, None] ** 2 * assembly.mass[:, None] + assembly.stiffness_matrix(s)
-    return np.linalg.solve(impedance, loads)
+    n, f, _, m = loads.shape
+    rhs = np.moveaxis(loads.reshape(n * f, 6, m), 0, 2)                # (6, m, N f)
+    q = symmetric_solve(_impedance(assembly, s), rhs)
+    return np.moveaxis(q, 2, 0).reshape(n, f, 6, m)
 
 
 def _direct(system, s, inputs, outputs, mix):
-    """Method I: [s^2 M + K(s)] q = f at every s at once, then the element forces."""
+    """Method I: ``[s^2 M + K(s)] q = f`` at every s at once, then the element forces.
+
+    The loads of ``T, Fx..Mz`` do not depend on frequency and an actuator's is
+    ``G_j^T K_TA(s)``; the motions are solved for all of them at once and
+    written directly in the (outputs, inputs, frequencies) layout.
+    """
     assembly = system.assembly()
-    loads = input_loads(assembly, s, inputs)[0]                     # (f, 6, inputs)
-    if mix is not None:
-        loads = loads @ mix
-    q = direct_motions(assembly, s, loads[None])[0]                 # (f, 6, m)
-    wanted = set(outputs)
-    rows = dict(zip(DOF_NAMES, np.moveaxis(q, 0, 2)))               # name -> (m, f)
-    forces = [slot for slot in assembly.slots if f"F_{slot.label}" in wanted]
-    if forces:
-        G = np.stack([slot.kinematics[0] for slot in forces])        # (e, 6)
-        K = np.stack([slot.stiffness(s)[0] for slot in forces])      # (e, f)
-        # F_T = K_TP c + K_TA x_A with c = -G q (Eq. 5)
-        F = -K[:, None, :] * np.moveaxis(G @ q, 0, 2)                # (e, m, f)
-        for k, slot in enumerate(forces):
-            if slot.active and f"xa_{slot.mount}" in inputs:
-                column = list(inputs).index(f"xa_{slot.mount}")
-                gain = slot.actuator_stiffness(s)[0]
-                if mix is None:
-                    F[k, column] += gain
-                else:
-                    F[k] += mix[column][:, None] * gain[None, :]
-            rows[f"F_{slot.label}"] = F[k]
-    if system.point_output_names:
-        points = np.moveaxis(assembly.point_matrix @ q, 0, 2)       # (3 P, m, f)
-        rows.update(zip(system.point_output_names, points))
-    return np.stack([rows[o] for o in outputs])                      # (outputs, m, f)
+    inputs = list(inputs)
+    n_f = len(s)
+    weights = np.eye(len(inputs)) if mix is None else np.asarray(mix)
+    constant = np.zeros((6, len(inputs)))
+    for k, name in enumerate(inputs):
+        if name in EXTERNAL_INPUTS:
+            constant[:, k] = assembly.load_matrix[:, EXTERNAL_INPUTS.index(name)]
+    slots = assembly.slots
+    actuated = [(slot, inputs.index(f"xa_{slot.mount}")) for slot in slots
+                if slot.active and f"xa_{slot.mount}" in inputs]
+    gains = {slot.label: slot.actuator_stiffness(s)[0] for slot, _ in actuated}
+    e, points = len(slots), assembly.point_matrix
+    full = np.empty((6 + e + len(points), weights.shape[1], n_f), dtype=complex)
+    q = full[:6]
+    q[:] = (constant @ weights)[:, :, None]                            # the loads, then solved
+    for slot, column in actuated:  # G_j^T K_TA(s) x_A (Eqs. 4-5, 19)
+        for k in np.flatnonzero(weights[column]):
+            q[:, k] += slot.kinematics[0][:, None] * (weights[column, k] * gains[slot.label])
+    stiffness = assembly.stiffness_values(s)                            # (1, slots, f)
+    symmetric_solve(_impedance(assembly, s, stiffness), q, out=q)
+    # F_T = K_TP c + K_TA x_A with c = -G q (Eq. 5)
+    forces = full[6:6 + e]
+    np.matmul(assembly.kinematics[0], q.reshape(6, -1), out=forces.reshape(e, -1))
+    forces *= -stiffness[0][:, None, :]
+    for slot, column in actuated:
+        forces[slots.index(slot)] += weights[column][:, None] * gains[slot.label][None, :]
+    if len(points):
+        np.matmul(points, q.reshape(6, -1), out=full[6 + e:].reshape(len(points), -1))
+    natural = list(DOF_NAMES) + [f"F_{slot.label}" for slot in slots] + \
+        list(system.point_output_names)
+    if list(outputs) == natural:
+        return full
+    return full[[natural.index(o) for o in outputs]]
 
 
 def _modal(system, s, inputs, outputs, mix):
