@@ -250,3 +250,18 @@ def test_table_without_static_rate_has_no_static_stiffness():
     system = tabulated(pam.example("park-singh-passive"), np.linspace(1, 50, 10), "kc")
     with pytest.raises(pam.ModelError, match="measured table without static_stiffness"):
         system.static_stiffness()
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_symmetric_solver_against_lapack_with_and_without_pivoting(seed):
+    """The vectorised LDL^T solve of Method I against numpy's LAPACK solve, also where a
+    leading pivot vanishes (those matrices must fall back to partial pivoting)."""
+    rng = np.random.default_rng(seed)
+    P = 200
+    A = rng.standard_normal((P, 6, 6)) + 1j * rng.standard_normal((P, 6, 6))
+    Z = A + np.swapaxes(A, 1, 2)
+    Z[:10, 0, 0] = 0.0                      # a zero first pivot: LDL^T without pivoting fails
+    Z[10:20, 1, 1] = Z[10:20, 1, 0] ** 2 / Z[10:20, 0, 0]  # a zero second pivot
+    B = rng.standard_normal((P, 6, 3)) + 1j * rng.standard_normal((P, 6, 3))
+    x = pam.symmetric_solve(np.moveaxis(Z, 0, 2), np.moveaxis(B, 0, 2))
+    np.testing.assert_allclose(np.moveaxis(x, 2, 0), np.linalg.solve(Z, B), rtol=1e-9, atol=1e-9)

@@ -133,3 +133,17 @@ def test_dask_distributed_executor_if_installed():
 def test_bad_sweeps(kwargs, message):
     with expect_error(message):
         pam.sweep(pam.example("park-singh-active"), **kwargs)
+
+
+def test_frequencies_only_equal_the_full_solution():
+    """vectors=False (eigenvalues only) gives the same frequencies and damping, every mode."""
+    system = pam.example("park-singh-active")
+    parameters = {"m1.angles.x": np.linspace(-10, 10, 7), "m3_z.k": [2.6e5, 3.0e5]}
+    full = pam.sweep(system, parameters, progress=False)
+    fast = pam.sweep(system, parameters, progress=False, vectors=False)
+    assert fast.is_body is None and fast.kinetic_energy is None and fast.roll_purity is None
+    np.testing.assert_allclose(fast.frequencies_hz, full.frequencies_hz, rtol=1e-12)
+    np.testing.assert_allclose(fast.damping_ratios, full.damping_ratios, rtol=1e-10, atol=1e-14)
+    with pytest.raises(pam.ModelError, match="vectors=False"):
+        fast.body_frequencies_hz()
+    assert "mode" in fast.table()

@@ -39,7 +39,7 @@ METHODS = ("modal", "direct", "state-space")
 BASE_LOAD_NAMES = ("base_Fx", "base_Fy", "base_Fz", "base_Mx", "base_My", "base_Mz")
 
 # frequencies per block of the modal evaluation (bounds the memory, not a per-point loop)
-_CHUNK = 8192
+_CHUNK = 32768
 
 
 def select_signals(kind: str, requested, available) -> list:
@@ -387,16 +387,22 @@ def _modal(system, s, inputs, outputs, mix):
     channels = coefficients.shape[0]
     result = np.empty((channels, 2 * len(s)))                       # complex, viewed as real
     a, b = -2.0 * lam[pair].real, np.abs(lam[pair]) ** 2
+    bounds = np.concatenate([[0], np.cumsum([len(term) for term in terms])])
+    stacked = np.empty((bounds[-1], min(len(s), _CHUNK)), dtype=complex)
     for start in range(0, len(s), _CHUNK):
         block = s[start:start + _CHUNK]
-        inverse_d = 1.0 / (block[None, :] ** 2 + a[:, None] * block[None, :] + b[:, None])
-        inverse_real = 1.0 / (block[None, :] - lam[real].real[:, None])
-        weights = []
+        width = len(block)
+        weights = stacked[:, :width]
+        inverse_d = 1.0 / (block * (block + a[:, None]) + b[:, None])
+        inverse_real = 1.0 / (block - lam[real].real[:, None])
         for k, power in enumerate(powers):
-            base = inverse_real if k % 3 == 2 else inverse_d
-            weights.append(base * block[None, :] ** power if power else base)
-        stacked = np.ascontiguousarray(np.concatenate(weights)).view(float)  # (K, 2 f)
-        np.matmul(coefficients, stacked, out=result[:, 2 * start:2 * (start + len(block))])
+            row = weights[bounds[k]:bounds[k + 1]]
+            row[:] = inverse_real if k % 3 == 2 else inverse_d
+            for _ in range(power):
+                row *= block
+        as_real = weights.view(float) if width == stacked.shape[1] else \
+            np.ascontiguousarray(weights).view(float)                      # (K, 2 f)
+        np.matmul(coefficients, as_real, out=result[:, 2 * start:2 * (start + width)])
     response = result.view(complex)                                  # (channels, f)
     nonzero = np.flatnonzero(d.ravel())
     if nonzero.size:
@@ -686,7 +692,8 @@ def harmonic_response(system, f_hz, torque: float = 100.0, commands=None,
     # imaginary parts of the commands), not one response per input
     mix = np.column_stack([amplitude.real, amplitude.imag])
     f, _, outputs, data = evaluate_response(system, f_hz, inputs, outputs, method, mix)
-    amplitudes = data[:, 0, :] + 1j * data[:, 1, :]
+    amplitudes = data[:, 1, :] * 1j
+    amplitudes += data[:, 0, :]
     return HarmonicResponse(system.name, f, tuple(outputs), amplitudes, torque, commands, method)
 
 

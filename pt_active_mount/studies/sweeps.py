@@ -62,11 +62,11 @@ class SweepResult(Result):
         Sorted by frequency within each variant, one entry per
         complex-conjugate pair or real eigenvalue; NaN pads a variant with
         fewer modes than the others (a mode turned overdamped).
-    is_body : ndarray of bool, shape (variants, modes)
-        ``kind == "body"`` (as in `complex_modes`).
-    kinetic_energy : ndarray, shape (variants, modes, 6)
+    is_body : ndarray of bool, shape (variants, modes), or None
+        ``kind == "body"`` (as in `complex_modes`); ``None`` with ``vectors=False``.
+    kinetic_energy : ndarray, shape (variants, modes, 6), or None
         Kinetic-energy fractions over x..rz (full mass matrix).
-    roll_purity : ndarray, shape (variants,)
+    roll_purity : ndarray, shape (variants,), or None
         Roll-mode purity (`roll_purity`) of every variant.
     response : ndarray or None, shape (variants, frequencies, 6, inputs)
         Frequency response of the CG motions (direct method), if requested.
@@ -95,6 +95,9 @@ class SweepResult(Result):
 
     def body_frequencies_hz(self) -> np.ndarray:
         """The six body-mode frequencies of every variant, ascending, shape (variants, 6)."""
+        if self.is_body is None:
+            raise ModelError("body_frequencies_hz(): this sweep ran with vectors=False, so the "
+                             "modes are not classified; use frequencies_hz (every mode)")
         masked = np.where(self.is_body, self.frequencies_hz, np.inf)
         return np.sort(masked, axis=1)[:, :6]
 
@@ -105,13 +108,16 @@ class SweepResult(Result):
                     else " (samples)")]
         for k, name in enumerate(self.names):
             lines.append(f"  {name}: {self.values[:, k].min():.6g} .. {self.values[:, k].max():.6g}")
-        frequencies = self.body_frequencies_hz()
-        lines.append(f"{'mode':>4} {'min [Hz]':>10} {'max [Hz]':>10}")
+        classified = self.is_body is not None
+        frequencies = self.body_frequencies_hz() if classified else self.frequencies_hz
+        lines.append(f"{'body mode' if classified else 'mode':>9} {'min [Hz]':>10} "
+                     f"{'max [Hz]':>10}")
         for k in range(frequencies.shape[1]):
-            lines.append(f"{k + 1:>4} {np.nanmin(frequencies[:, k]):10.3f} "
+            lines.append(f"{k + 1:>9} {np.nanmin(frequencies[:, k]):10.3f} "
                          f"{np.nanmax(frequencies[:, k]):10.3f}")
-        lines.append(f"roll purity {np.nanmin(self.roll_purity):.6f} .. "
-                     f"{np.nanmax(self.roll_purity):.6f}")
+        if classified:
+            lines.append(f"roll purity {np.nanmin(self.roll_purity):.6f} .. "
+                         f"{np.nanmax(self.roll_purity):.6f}")
         return "\n".join(lines)
 
     def plot(self, **options):
@@ -231,24 +237,27 @@ def _assemble(system, names, values) -> Assembly:
                     system.active_mounts)
 
 
-def _chunk(system, names, values, f_hz, inputs):
+def _chunk(system, names, values, f_hz, inputs, vectors=True):
     """One chunk of variants (top level, so that process pools can run it)."""
     assembly = _assemble(system, names, values)
     A, B = first_order_matrices(assembly)
-    solution = solve_modes(A, B, assembly.mass, adjoint=False)
-    alignment = roll_alignment(np.where(solution.valid[:, :, None], solution.shapes, 1.0),
-                               assembly.mass, system.crank_axis)
-    purity = np.max(np.where(solution.is_body, alignment, -np.inf), axis=1)
+    solution = solve_modes(A, B, assembly.mass, vectors=vectors, adjoint=False)
     response = None
     if f_hz is not None:
         s = 2j * np.pi * f_hz
         response = direct_motions(assembly, s, input_loads(assembly, s, inputs))
+    if not vectors:
+        return solution.frequencies_hz, solution.damping_ratios, None, None, None, response
+    alignment = roll_alignment(np.where(solution.valid[:, :, None], solution.shapes, 1.0),
+                               assembly.mass, system.crank_axis)
+    purity = np.max(np.where(solution.is_body, alignment, -np.inf), axis=1)
     return (solution.frequencies_hz, solution.damping_ratios, solution.is_body,
             solution.kinetic_energy, purity, response)
 
 
 def sweep(system, parameters: dict, grid: bool = True, f_hz=None, inputs=("T",),
-          chunk_size: int = 2000, executor=None, progress=None) -> SweepResult:
+          chunk_size: int = 2000, executor=None, progress=None,
+          vectors: bool = True) -> SweepResult:
     """Modes of many variants of a system at once; frequency responses on request.
 
     Parameters
@@ -276,6 +285,10 @@ def sweep(system, parameters: dict, grid: bool = True, f_hz=None, inputs=("T",),
         balanced over the threads; ``"serial"``: in this thread.
     progress : bool, optional
         tqdm progress over chunks (default: when there are more than 4 chunks).
+    vectors : bool
+        ``False``: natural frequencies and damping ratios only, from the
+        eigenvalues (the fastest path); ``is_body``, ``kinetic_energy`` and
+        ``roll_purity`` are then ``None`` and every mode is listed.
 
     Returns
     -------
@@ -310,13 +323,13 @@ def sweep(system, parameters: dict, grid: bool = True, f_hz=None, inputs=("T",),
             executor = pool = ThreadPoolExecutor(workers)
     chunks = [values[k:k + chunk_size] for k in range(0, len(values), chunk_size)]
     if executor is None or executor == "serial":
-        results = (_chunk(system, names, c, f_hz, inputs) for c in chunks)
+        results = (_chunk(system, names, c, f_hz, inputs, vectors) for c in chunks)
     else:
         if not hasattr(executor, "map"):
             raise ModelTypeError(f"executor = {executor!r}: must be a concurrent.futures.Executor")
         count = len(chunks)
         results = executor.map(_chunk, [system] * count, [names] * count, chunks,
-                               [f_hz] * count, [inputs] * count)
+                               [f_hz] * count, [inputs] * count, [vectors] * count)
     if progress or (progress is None and len(chunks) > 4):
         results = tqdm(results, total=len(chunks), desc="sweep", unit="chunk")
     try:
@@ -327,6 +340,8 @@ def sweep(system, parameters: dict, grid: bool = True, f_hz=None, inputs=("T",),
     width = max(p[0].shape[1] for p in parts)
 
     def joined(k, fill):
+        if parts[0][k] is None:
+            return None
         pieces = []
         for p in parts:
             array = p[k]
@@ -339,6 +354,7 @@ def sweep(system, parameters: dict, grid: bool = True, f_hz=None, inputs=("T",),
 
     response = np.concatenate([p[5] for p in parts]) if f_hz is not None else None
     return SweepResult(names, values, shape, joined(0, np.nan), joined(1, np.nan),
-                       joined(2, False), joined(3, np.nan), np.concatenate([p[4] for p in parts]),
+                       joined(2, False), joined(3, np.nan),
+                       None if not vectors else np.concatenate([p[4] for p in parts]),
                        response, f_hz,
                        tuple(inputs) if f_hz is not None else ())

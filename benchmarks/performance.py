@@ -1,0 +1,225 @@
+"""Benchmark: every speed target in one run, as ratios against python-control on the same model.
+
+Cases (park-singh-active: 8 inputs x 18 outputs, 14 states, unless said):
+
+1. modal FRF (Method II), all channels, as a FrequencyResponseData, against
+   ``control.frequency_response`` on ``pam.state_space(system)``;
+2. direct FRF (Method I), the same;
+3. ``harmonic_response`` (torque + one actuator) against
+   ``control.frequency_response`` of the same two-input channels;
+4. modes of many design variants (`sweep`), against the loop that rebuilds the
+   system and calls ``state_space(system).poles()`` per variant (timed on a
+   sample, scaled); also with ``vectors=False`` (frequencies and damping only);
+5. whole processes: ``pt-active-mount report`` and ``modes --json`` against
+   ``python -c "import control"`` (medians);
+6. growth with the number of mounts (4, 25, 100): ``state_space()``,
+   ``complex_modes``, modal FRF and a sweep;
+7. peak memory of a 10^6-frequency modal FRF against the size of its result.
+
+Every ratio is measured in this run, on this machine.  ``--quick`` runs every
+case at a small size (CI runs it to check that the script works; its numbers
+mean nothing).
+
+    python benchmarks/performance.py [--quick]
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import platform
+import shutil
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+import tracemalloc
+
+import control
+import numpy as np
+
+import pt_active_mount as pam
+
+
+def best(function, repeat):
+    """Best wall time of ``repeat`` calls, and the last result."""
+    times, result = [], None
+    for _ in range(repeat):
+        start = time.perf_counter()
+        result = function()
+        times.append(time.perf_counter() - start)
+    return min(times), result
+
+
+def relative_difference(h, reference):
+    scale = np.abs(reference).max(axis=-1, keepdims=True)
+    scale[scale == 0] = 1.0
+    return float(np.max(np.abs(h - reference) / scale))
+
+
+def frf_rows(system, points, repeat):
+    f = np.linspace(0.5, 100.0, points)
+    ss = pam.state_space(system)
+    pam.complex_modes(system)
+    t_ref, reference = best(lambda: control.frequency_response(ss, 2 * np.pi * f).frdata, repeat)
+    rows = []
+    for method, label in (("modal", "modal FRF"), ("direct", "direct FRF")):
+        t, frd = best(lambda: pam.frequency_response(system, f, method=method), repeat)
+        rows.append((f"{label}, {points:,} frequencies", t, t_ref,
+                     relative_difference(frd.frdata, reference)))
+    sub = ss[list(ss.output_labels), ["T", "xa_m1"]]
+    t_ref, reference = best(lambda: control.frequency_response(sub, 2 * np.pi * f).frdata, repeat)
+    command = 1.5e-3 * np.exp(1j * np.pi)
+    t, response = best(lambda: pam.harmonic_response(system, f, torque=100.0,
+                                                     commands={"m1": (1.5e-3, 180.0)}), repeat)
+    expected = 100.0 * reference[:, 0] + command * reference[:, 1]
+    rows.append((f"harmonic_response, {points:,} frequencies", t, t_ref,
+                 relative_difference(response.amplitudes, expected)))
+    return rows
+
+
+def sweep_rows(system, variants, loop_sample, repeat):
+    rng = np.random.default_rng(2009)
+    parameters = {"m1.angles.x": rng.uniform(-20.0, 20.0, variants),
+                  "m1.location.z": rng.uniform(-0.12, -0.07, variants),
+                  "m3_z.k": rng.uniform(2.5e5, 3.1e5, variants)}
+    t_full, result = best(lambda: pam.sweep(system, parameters, grid=False, progress=False),
+                          repeat)
+    t_fast, fast = best(lambda: pam.sweep(system, parameters, grid=False, progress=False,
+                                          vectors=False), repeat)
+    start = time.perf_counter()
+    difference = 0.0
+    for k in range(loop_sample):
+        variant = pam.with_parameters(system, {n: float(v[k]) for n, v in parameters.items()})
+        poles = pam.state_space(variant).poles()
+        kept = poles[(poles.imag > 0) | (np.abs(poles.imag) <= 1e-12 * np.abs(poles))]
+        reference = np.sort(np.abs(kept)) / (2 * np.pi)
+        mine = np.sort(result.frequencies_hz[k][np.isfinite(result.frequencies_hz[k])])
+        difference = max(difference, float(np.max(np.abs(mine - reference) / reference)))
+    t_loop = (time.perf_counter() - start) * variants / loop_sample
+    return [(f"modes of {variants:,} variants (sweep)", t_full, t_loop, difference),
+            (f"  the same, frequencies and damping only", t_fast, t_loop,
+             float(np.nanmax(np.abs(fast.frequencies_hz - result.frequencies_hz)
+                             / result.frequencies_hz)))]
+
+
+def median_process(command, repeat):
+    times = []
+    for _ in range(repeat):
+        start = time.perf_counter()
+        subprocess.run(command, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        times.append(time.perf_counter() - start)
+    return statistics.median(times)
+
+
+def process_rows(repeat):
+    cli = shutil.which("pt-active-mount") or os.path.join(os.path.dirname(sys.executable),
+                                                           "pt-active-mount")
+    t_import = median_process([sys.executable, "-c", "import control"], repeat)
+    with tempfile.TemporaryDirectory() as folder:
+        def report():
+            target = os.path.join(folder, f"report-{time.perf_counter_ns()}")
+            return [cli, "report", "park-singh-active", "--out", target]
+        times = []
+        for _ in range(repeat):
+            command = report()
+            start = time.perf_counter()
+            subprocess.run(command, check=True, stdout=subprocess.DEVNULL)
+            times.append(time.perf_counter() - start)
+        t_report = statistics.median(times)
+    t_modes = median_process([cli, "modes", "park-singh-active", "--json"], repeat)
+    return t_import, [("report, whole process (median)", t_report, t_import),
+                      ("modes --json, whole process (median)", t_modes, t_import)]
+
+
+def many_mounts(n, seed=0):
+    """A body on n mounts around it: one hydraulic, the rest rubber with random inclinations."""
+    rng = np.random.default_rng(seed)
+    body = pam.RigidBody(150.0, [[6.0, 0.2, 0.1], [0.2, 8.0, 0.3], [0.1, 0.3, 9.0]])
+    mounts = []
+    for i in range(n):
+        angle = 2 * np.pi * i / n
+        location = (0.4 * np.cos(angle), 0.3 * np.sin(angle), rng.uniform(-0.15, 0.05))
+        if i == 0:
+            fluid = pam.HydraulicCoefficients((16.2, 103.0, 2590.0), (2.12e-7, 1.36e-6, 8.18e-4),
+                                              A_r=4123e-6, k_r=127.4e3)
+            mounts.append(pam.Mount(f"m{i}", location, x=pam.Rubber(5e4, 10.0),
+                                    y=pam.Rubber(5e4, 10.0), z=fluid))
+        else:
+            mounts.append(pam.rubber_mount(f"m{i}", location, k_a=1.1e6 / n, c_a=120.0 / n,
+                                           angles_deg=(rng.uniform(-20, 20),
+                                                       rng.uniform(-20, 20), 0.0)))
+    return pam.MountingSystem(body, mounts, name=f"{n}-mounts")
+
+
+def scale_rows(counts, points, variants, repeat):
+    f = np.linspace(1.0, 100.0, points)
+    rows = []
+    for n in counts:
+        systems = [many_mounts(n) for _ in range(repeat)]
+        t_ss = min(best(lambda s=s: pam.state_space(s), 1)[0] for s in systems)
+        systems = [many_mounts(n) for _ in range(repeat)]
+        t_modes = min(best(lambda s=s: pam.complex_modes(s), 1)[0] for s in systems)
+        system = systems[0]
+        t_frf, _ = best(lambda: pam.frequency_response(system, f), repeat)
+        t_sweep, _ = best(lambda: pam.sweep(system, {"m1_z.k": np.linspace(1e4, 2e5, variants)},
+                                            progress=False), repeat)
+        rows.append((n, t_ss, t_modes, t_frf, t_sweep))
+    return rows
+
+
+def memory_row(points):
+    system = pam.example("park-singh-active")
+    pam.complex_modes(system)
+    f = np.linspace(0.5, 100.0, points)
+    tracemalloc.start()
+    frd = pam.frequency_response(system, f)
+    _, peak = tracemalloc.get_traced_memory()
+    tracemalloc.stop()
+    return points, frd.frdata.nbytes, peak
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--quick", action="store_true",
+                        help="every case at a small size (checks that the script runs)")
+    args = parser.parse_args(argv)
+    quick = args.quick
+    repeat = 1 if quick else 5
+    system = pam.example("park-singh-active")
+    print(f"machine: {platform.machine()}, {os.cpu_count()} cores, {platform.platform()}, "
+          f"python {platform.python_version()}, numpy {np.__version__}, "
+          f"control {control.__version__}, pt_active_mount {pam.__version__}")
+    rows = []
+    for points in ((500,) if quick else (10_000, 100_000)):
+        rows += frf_rows(system, points, 1 if points > 10_000 else repeat)
+    rows += sweep_rows(system, 200 if quick else 10_000, 5 if quick else 100,
+                       1 if quick else 3)
+    print(f"\n| case | pam [s] | python-control [s] | speed-up | max rel. diff |")
+    print("| --- | ---: | ---: | ---: | ---: |")
+    for name, t, t_ref, difference in rows:
+        print(f"| {name} | {t:.4f} | {t_ref:.4f} | {t_ref / t:.1f} | {difference:.2e} |")
+    t_import, processes = process_rows(1 if quick else 7)
+    print(f"\n| whole process | median [s] | `python -c \"import control\"` [s] | ratio |")
+    print("| --- | ---: | ---: | ---: |")
+    for name, t, t_ref in processes:
+        print(f"| {name} | {t:.3f} | {t_ref:.3f} | {t / t_ref:.2f} |")
+    counts = (4, 25) if quick else (4, 25, 100)
+    scale = scale_rows(counts, 200 if quick else 2000, 100 if quick else 1000, 1 if quick else 3)
+    print("\n| mounts | state_space() [s] | complex_modes [s] | modal FRF [s] | sweep [s] |")
+    print("| ---: | ---: | ---: | ---: | ---: |")
+    for n, *times in scale:
+        print(f"| {n} | " + " | ".join(f"{t:.4f}" for t in times) + " |")
+    first = scale[0]
+    print("growth per mount from the first row (1.0 = linear): " + ", ".join(
+        f"{n} mounts " + "/".join(f"{(t / t0) / (n / first[0]):.2f}"
+                                  for t, t0 in zip(times, first[1:]))
+        for n, *times in scale[1:]))
+    points, size, peak = memory_row(10_000 if quick else 1_000_000)
+    print(f"\nmodal FRF of {points:,} frequencies: result {size / 2**20:.1f} MiB, peak "
+          f"{peak / 2**20:.1f} MiB ({peak / size:.3f} x the result)")
+
+
+if __name__ == "__main__":
+    main()
