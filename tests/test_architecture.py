@@ -19,6 +19,9 @@ LAYERS = ["errors", "validation", "results", "elements", "model", "formulations"
 LAZY_MODULES = ("matplotlib", "pint")
 LAZY_FILES = {"presentation/cli.py"}
 
+#: Underscore names of the standard library that are its public interface.
+STANDARD_PRIVATE = {("os", "_exit")}
+
 
 def _modules():
     return sorted(p for p in PACKAGE.rglob("*.py"))
@@ -125,7 +128,8 @@ def test_no_private_name_of_another_module(path):
         if isinstance(node, ast.Attribute) and node.attr.startswith("_") \
                 and not node.attr.startswith("__"):
             owner = node.value
-            own = isinstance(owner, ast.Name) and owner.id in ("self", "cls", "other")
+            own = isinstance(owner, ast.Name) and (owner.id in ("self", "cls", "other")
+                                                    or (owner.id, node.attr) in STANDARD_PRIVATE)
             assert own, f"{path.name}:{node.lineno} reaches into .{node.attr}"
 
 

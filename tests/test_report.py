@@ -58,3 +58,16 @@ def test_report_of_a_system_with_measured_tables(tmp_path):
     html = pam.write_report(system, tmp_path, f_hz=np.linspace(1, 50, 30)).read_text()
     assert "<h2>Response to the harmonic torque</h2>" in html and "CG motions under" in html
     assert html.count("Not available for this system") == 2  # modes, decoupling
+
+
+def test_figures_drawn_in_a_forked_child_equal_the_ones_drawn_here():
+    """The report draws every other figure in a child process: the same bytes as drawing all."""
+    import numpy as np
+
+    from pt_active_mount.presentation import report
+
+    system = pam.example("park-singh-passive")
+    response = pam.harmonic_response(system, np.linspace(1.0, 50.0, 60))
+    draws = [lambda: response.plot(), lambda: pam.complex_modes(system).plot(),
+             lambda: pam.plot_axes(system)]
+    assert report._render_all(draws) == [report._png(draw) for draw in draws]

@@ -12,7 +12,9 @@ from __future__ import annotations
 
 import base64
 import html
+import os
 import pathlib
+import pickle
 
 import numpy as np
 from scipy.optimize import linear_sum_assignment
@@ -43,7 +45,7 @@ class _Document:
 
     def __init__(self, folder: pathlib.Path):
         self.folder = folder
-        self.html, self.markdown = [], []
+        self.html, self.markdown, self.figures = [], [], []
 
     def heading(self, text, level=2):
         self.html.append(f"<h{level}>{html.escape(text)}</h{level}>")
@@ -66,18 +68,67 @@ class _Document:
                              + "---|" * len(header) + "\n"
                              + "".join("| " + " | ".join(map(str, row)) + " |\n" for row in rows))
 
-    def figure(self, figure, name, caption):
-        import matplotlib.pyplot as plt
-        path = self.folder / f"{name}.png"
-        png = figure_bytes(figure, "png", dpi=80)
+    def figure(self, draw, name, caption):
+        """A figure drawn later by ``draw()`` (a `control.ControlPlot`), in its place."""
+        self.html.append(None)
+        self.markdown.append(f"![{caption}]({name}.png)\n")
+        self.figures.append((len(self.html) - 1, draw, name, caption))
+
+    def render(self):
+        """Draw every figure (over two processes where the OS can fork), write the PNGs."""
+        pngs = _render_all([draw for _, draw, _, _ in self.figures])
+        for (slot, _, name, caption), png in zip(self.figures, pngs):
+            write_atomic(self.folder / f"{name}.png", png, "out_dir")
+            encoded = base64.b64encode(png).decode("ascii")
+            self.html[slot] = (f'<figure><img alt="{html.escape(caption)}" '
+                               f'src="data:image/png;base64,{encoded}"><figcaption>'
+                               f"{html.escape(caption)}</figcaption></figure>")
+
+
+def _png(draw) -> bytes:
+    import matplotlib.pyplot as plt
+
+    figure = draw().figure
+    try:
+        return figure_bytes(figure, "png", dpi=80)
+    finally:
         plt.close(figure)
-        write_atomic(path, png, "out_dir")
-        encoded = base64.b64encode(png).decode("ascii")
-        self.html.append(f'<figure><img alt="{html.escape(caption)}" '
-                         f'src="data:image/png;base64,{encoded}"><figcaption>'
-                         f"{html.escape(caption)}</figcaption></figure>")
-        self.markdown.append(f"![{caption}]({path.name})\n")
-        return path
+
+
+def _render_all(draws) -> list:
+    """PNG bytes of every figure; a forked child draws every other one (two cores).
+
+    Drawing is pure Python in matplotlib (the GIL allows no threads), so the
+    second core is used by a child process that inherits everything computed
+    so far; where ``fork`` is not available, or the child fails, the parent
+    draws them all.
+    """
+    if len(draws) < 2 or not hasattr(os, "fork") or (os.cpu_count() or 1) < 2:
+        return [_png(draw) for draw in draws]
+    child = list(range(1, len(draws), 2))
+    read, write = os.pipe()
+    pid = os.fork()
+    if pid == 0:  # the child: draw its share, send it back, leave without cleanup
+        status = 0
+        try:
+            with os.fdopen(write, "wb") as stream:
+                os.close(read)
+                pickle.dump([_png(draws[k]) for k in child], stream)
+        except BaseException:  # noqa: BLE001 - the parent redraws whatever is missing
+            status = 1
+        os._exit(status)
+    os.close(write)
+    mine = {k: _png(draws[k]) for k in range(0, len(draws), 2)}
+    with os.fdopen(read, "rb") as stream:
+        try:
+            theirs = pickle.load(stream)
+        except (EOFError, pickle.UnpicklingError):
+            theirs = None
+    _, status = os.waitpid(pid, 0)
+    if theirs is None or status != 0 or len(theirs) != len(child):
+        theirs = [_png(draws[k]) for k in child]
+    mine.update(zip(child, theirs))
+    return [mine[k] for k in range(len(draws))]
 
 
 def _element_summary(element) -> str:
@@ -113,20 +164,20 @@ def _modes_section(doc, system, **options):
                 f"{body_modes[j].frequency_hz:.3f}", ",".join(body_modes[j].dominant),
                 f"{100 * (body_modes[j].frequency_hz - r.frequency_hz) / r.frequency_hz:+.2f}"]
                for i, (r, j) in enumerate(zip(real, partner))])
-    doc.figure(plot_mode_sheet(system).figure, "mode_shapes", "Mode shapes (equivalent box, mounts)")
+    doc.figure(lambda: plot_mode_sheet(system), "mode_shapes", "Mode shapes (equivalent box, mounts)")
 
 
 def _response_section(doc, system, f, torque, method, **options):
     response = harmonic_response(system, f, torque=torque, method=method)
-    doc.figure(response.plot(labels=[f"T = {torque:g} N m"]).figure, "frf",
+    doc.figure(lambda: response.plot(labels=[f"T = {torque:g} N m"]), "frf",
                f"CG motions under T = {torque:g} N m, {f[0]:g}-{f[-1]:g} Hz")
 
 
 def _decoupling_section(doc, system, f, threshold, **options):
     report = decoupling_report(system, threshold=threshold, band_hz=f)
     doc.preformatted(report.table())
-    doc.figure(report.plot().figure, "energy", "Kinetic-energy distribution")
-    doc.figure(plot_axes(system).figure, "axes", "Crank axis, torque roll axis, elastic roll axis")
+    doc.figure(lambda: report.plot(), "energy", "Kinetic-energy distribution")
+    doc.figure(lambda: plot_axes(system), "axes", "Crank axis, torque roll axis, elastic roll axis")
 
 
 def _actuator_section(doc, system, f, torque, stroke_limit, method, **options):
@@ -145,7 +196,7 @@ def _actuator_section(doc, system, f, torque, stroke_limit, method, **options):
                + [f"{design.reduction_db('rx')[k]:.1f}"] for k in picks])
     doc.paragraph("What the optimum does to the other DOFs:")
     doc.preformatted(design.coupling_table())
-    doc.figure(design.plot().figure, "actuator", "Optimal actuator commands")
+    doc.figure(lambda: design.plot(), "actuator", "Optimal actuator commands")
 
 
 def write_report(system, out_dir, f_hz=None, torque: float = 100.0,
@@ -227,6 +278,7 @@ def write_report(system, out_dir, f_hz=None, torque: float = 100.0,
         except ModelError as error:  # e.g. measured tables: no modes, no state space
             doc.paragraph(f"Not available for this system: {error}")
 
+    doc.render()
     page = (f"<!DOCTYPE html><html><head><meta charset='utf-8'><title>{html.escape(system.name)}"
             f"</title><style>{_STYLE}</style></head><body>{''.join(doc.html)}</body></html>")
     write_atomic(folder / "report.md", "\n".join(doc.markdown), "out_dir")
