@@ -393,13 +393,16 @@ def _modal(system, s, inputs, outputs, mix):
         block = s[start:start + _CHUNK]
         width = len(block)
         weights = stacked[:, :width]
-        inverse_d = 1.0 / (block * (block + a[:, None]) + b[:, None])
-        inverse_real = 1.0 / (block - lam[real].real[:, None])
-        for k, power in enumerate(powers):
-            row = weights[bounds[k]:bounds[k + 1]]
-            row[:] = inverse_real if k % 3 == 2 else inverse_d
-            for _ in range(power):
-                row *= block
+        # 1 / D, s / D (and s^2 / D) written straight into their rows, with few passes
+        denominator = np.add(block, a[:, None])
+        denominator *= block
+        denominator += b[:, None]
+        rows = [weights[bounds[k]:bounds[k + 1]] for k in range(len(powers))]
+        np.divide(1.0, denominator, out=rows[0])
+        np.divide(1.0, block - lam[real].real[:, None], out=rows[2])
+        # rows: pair 1/D, pair s/D, real 1/(s - lam) [, pair s/D, pair s^2/D, real s/(s - lam)]
+        for k, base in ((1, 0), (3, 0), (4, 1), (5, 2))[:len(powers) - 2]:
+            np.multiply(rows[base], block, out=rows[k])
         as_real = weights.view(float) if width == stacked.shape[1] else \
             np.ascontiguousarray(weights).view(float)                      # (K, 2 f)
         np.matmul(coefficients, as_real, out=result[:, 2 * start:2 * (start + width)])

@@ -2,8 +2,11 @@
 
 Blocks: ``body`` (states ``x..rz`` and ``vx..vrz``; inputs the external
 forces and one force per element; outputs ``q``, each element's compression
-``c`` and its rate) and one block ``<mount>_<axis>`` per element (inputs
-``c``, ``cdot`` and ``xa`` if active; output ``F``).  An element block is the
+``c`` and its rate), one block ``<mount>_<axis>`` per element with internal
+states or an actuator (inputs ``c``, ``cdot`` and ``xa`` if active; output
+``F``), and one static block ``elements`` for all the others (rubber
+``k + c s`` and any polynomial K(s): inputs ``c_<label>``, ``cdot_<label>``,
+outputs ``F_<label>``).  An element block is the
 polynomial part ``p0 c + p1 dc/dt`` of K_TP(s) plus a minimal realisation of
 the strictly proper rest, with K_TA(s) sharing its states; an ``s^2`` (mass)
 term goes into the body's mass matrix and its force into the output.  So no
@@ -56,7 +59,27 @@ def _build(system) -> control.StateSpace:
     connections = []
     inplist = [f"body.{u}" for u in EXTERNAL_INPUTS]
     outlist = [f"body.{d}" for d in DOF_NAMES]
+    # elements without internal states (rubber k + c s, any polynomial K(s)) share one static
+    # block "elements": fewer subsystems for interconnect, the same signals
+    static = [i for i, slot in enumerate(slots) if not slot.order and not slot.active]
+    if static:
+        D = np.zeros((len(static), 2 * len(static)))
+        for row, i in enumerate(static):
+            D[row, 2 * row:2 * row + 2] = slots[i].polynomial[0, :2]
+        blocks.append(control.ss(np.zeros((0, 0)), np.zeros((0, 2 * len(static))),
+                                 np.zeros((len(static), 0)), D, name="elements",
+                                 inputs=[f"{kind}_{labels[i]}" for i in static
+                                         for kind in ("c", "cdot")],
+                                 outputs=[f"F_{labels[i]}" for i in static]))
+    source = {}
     for i, slot in enumerate(slots):
+        label = slot.label
+        if i in static:
+            connections += [[f"elements.c_{label}", f"body.c_{label}"],
+                            [f"elements.cdot_{label}", f"body.cdot_{label}"],
+                            [f"body.f_{label}", f"elements.F_{label}"]]
+            source[i] = f"elements.F_{label}"
+            continue
         p0, p1, _ = slot.polynomial[0]
         n = slot.order
         Ab, Bs, Cb = slot.A[0], slot.B[0], slot.C[0]
@@ -67,14 +90,15 @@ def _build(system) -> control.StateSpace:
             inputs.append("xa")
             Bb = np.hstack([Bb, Bs[:, 1:2]])
             Db = [[p0, p1, slot.d_a[0]]]
-            inplist.append(f"{slot.label}.xa")
-        blocks.append(control.ss(Ab, Bb, Cb, Db, name=slot.label, inputs=inputs,
+            inplist.append(f"{label}.xa")
+        blocks.append(control.ss(Ab, Bb, Cb, Db, name=label, inputs=inputs,
                                  outputs=["F"], states=[f"xi{k}" for k in range(n)]))
-        connections += [[f"{slot.label}.c", f"body.c_{slot.label}"],
-                        [f"{slot.label}.cdot", f"body.cdot_{slot.label}"],
-                        [f"body.f_{slot.label}", f"{slot.label}.F"]]
-        outlist.append([f"{slot.label}.F", f"body.a_{slot.label}"] if i in massive
-                       else f"{slot.label}.F")
+        connections += [[f"{label}.c", f"body.c_{label}"],
+                        [f"{label}.cdot", f"body.cdot_{label}"],
+                        [f"body.f_{label}", f"{label}.F"]]
+        source[i] = f"{label}.F"
+    for i, slot in enumerate(slots):
+        outlist.append([source[i], f"body.a_{slot.label}"] if i in massive else source[i])
     outlist += [f"body.{name}" for name in system.point_output_names]
     return control.interconnect(blocks, connections=connections, inplist=inplist,
                                 outlist=outlist, inputs=list(system.input_names),
