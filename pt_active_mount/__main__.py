@@ -1,7 +1,7 @@
 """``python -m pt_active_mount``: the same as the ``pt-active-mount`` command."""
 
-import sys
+from .presentation.cli import main_entry
 
-from .presentation.cli import main
+__all__: list[str] = []
 
-sys.exit(main())
+main_entry()

@@ -305,3 +305,21 @@ def test_fit_bad_input(argv, message, capsys):
     status, _ = run(*argv)
     err = capsys.readouterr().err
     assert status == 2 and message in err and err.count("\n") == 1
+
+
+def test_version_and_a_closed_pipe(tmp_path):
+    import subprocess
+    import sys
+
+    result = subprocess.run([sys.executable, "-m", "pt_active_mount", "--version"],
+                            capture_output=True, text=True)
+    assert result.returncode == 0 and result.stdout.strip() == f"pt-active-mount {pam.__version__}"
+    script = ("import sys; from pt_active_mount.presentation.cli import main_entry; "
+              "sys.argv = ['pt-active-mount', 'frf', 'park-singh-active', '--json']; main_entry()")
+    reader = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE,
+                              stderr=subprocess.PIPE)
+    reader.stdout.read(10)
+    reader.stdout.close()  # like `| head -c 10`, long before the ~1 MB of JSON is written
+    error = reader.stderr.read().decode()
+    assert reader.wait(timeout=60) == 1
+    assert "Traceback" not in error and "BrokenPipe" not in error

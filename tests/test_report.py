@@ -71,3 +71,22 @@ def test_figures_drawn_in_a_forked_child_equal_the_ones_drawn_here():
     draws = [lambda: response.plot(), lambda: pam.complex_modes(system).plot(),
              lambda: pam.plot_axes(system)]
     assert report._render_all(draws) == [report._png(draw) for draw in draws]
+
+
+def test_the_report_never_overwrites_a_users_folder(tmp_path, capsys):
+    """A folder with the user's own files is refused (exit 2, nothing changed) unless --force;
+    an earlier report's folder is written again."""
+    own = tmp_path / "mine"
+    own.mkdir()
+    (own / "report.md").write_text("my notes")
+    status = main(["report", "park-singh-passive", "--out", str(own), "--points", "20"])
+    assert status == 2 and "not an earlier report" in capsys.readouterr().err
+    assert (own / "report.md").read_text() == "my notes" and len(list(own.iterdir())) == 1
+    assert main(["report", "park-singh-passive", "--out", str(own), "--points", "20",
+                 "--force"]) == 0
+    assert (own / "report.md").read_text() != "my notes"
+    fresh = tmp_path / "fresh"
+    assert main(["report", "park-singh-passive", "--out", str(fresh), "--points", "20"]) == 0
+    assert main(["report", "park-singh-passive", "--out", str(fresh), "--points", "20"]) == 0
+    with pytest.raises(pam.OutputError, match="is a file"):
+        pam.write_report(pam.example("park-singh-passive"), own / "report.md")

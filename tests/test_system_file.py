@@ -207,3 +207,19 @@ static_stiffness = "110 N/mm"''') + '\n[points]\nhead = ["0.4 m", 0, "200 mm"]\n
     assert system.points == {"head": (0.4, 0.0, 0.2)}
     with pytest.raises(pam.SystemFileError, match=re.escape("extrapolate = 'yes': must be true")):
         pam.loads(text.replace('static_stiffness = "110 N/mm"', 'extrapolate = "yes"'))
+
+
+@pytest.mark.parametrize("text, hz", [
+    ("60 rpm", 1.0), ("600 rpm", 10.0), ("6.283185307179586 rad/s", 1.0), ("360 deg/s", 1.0),
+    ("2 turn/s", 2.0), ("10 Hz", 10.0), ("1.5 kHz", 1500.0), ("120 1/min", 2.0)])
+def test_angular_frequencies_convert_to_hz_without_a_2_pi_error(text, hz):
+    """pint drops the radian: 60 rpm must be 1 Hz (one turn per second), not 2 pi Hz."""
+    from pt_active_mount.io.units import to_si
+
+    np.testing.assert_allclose(to_si("f", text, "Hz"), hz, rtol=1e-12)
+
+
+def test_a_measurement_in_rpm_reads_in_hz():
+    table = pam.parse_measurement("frequency [rpm], k [N/mm], c [N*s/m]\n60, 280, 300\n"
+                                  "600, 285, 290\n")
+    np.testing.assert_allclose(table.f_hz, [1.0, 10.0], rtol=1e-12)

@@ -23,6 +23,22 @@ def _registry():
     return pint.UnitRegistry()
 
 
+#: Pieces of pint's names of angle units (pint treats angles as dimensionless).
+_ANGLES = ("radian", "degree", "turn", "revolution", "arcminute", "arcsecond", "grad")
+
+
+def _frequency_target(quantity, unit: str) -> str:
+    """The unit to convert to: an angular rate (rpm, rad/s, deg/s) reaches Hz as turns per second.
+
+    pint drops the radian, so ``"60 rpm"`` would otherwise become 2 pi Hz; a
+    frequency in Hz is the number of turns (cycles) per second.
+    """
+    if unit == "Hz" and any(piece in name for name, _ in quantity.unit_items()
+                            for piece in _ANGLES):
+        return "turn / second"
+    return unit
+
+
 def to_si(key: str, value, unit: str) -> float:
     """Convert ``value`` (a number in ``unit`` or a string with units) to a float in ``unit``.
 
@@ -48,6 +64,8 @@ def to_si(key: str, value, unit: str) -> float:
     280000.0
     >>> to_si("location", 0.318, "m")
     0.318
+    >>> to_si("frequency", "600 rpm", "Hz"), to_si("frequency", "62.83185307179586 rad/s", "Hz")
+    (10.0, 10.0)
     """
     if isinstance(value, bool):
         raise SystemFileError(f"{key} = {value!r}: must be a number or a string with units "
@@ -66,7 +84,7 @@ def to_si(key: str, value, unit: str) -> float:
             raise SystemFileError(f"{key} = {value!r}: has no unit; give a plain number in "
                                   f"{unit} or a string with units of {unit}")
         try:
-            result = float(quantity.to(unit).magnitude)
+            result = float(quantity.to(_frequency_target(quantity, unit)).magnitude)
         except pint.errors.DimensionalityError:
             raise SystemFileError(f"{key} = {value!r}: has dimension {quantity.dimensionality}, "
                                   f"expected that of {unit}") from None

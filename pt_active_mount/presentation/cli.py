@@ -16,6 +16,7 @@ import sys
 
 import numpy as np
 
+from .. import __version__
 from ..analyses.actuator import design_actuator
 from ..analyses.decoupling import decoupling_report
 from ..analyses.engine import engine_order, engine_torque, rpm_ramp
@@ -337,7 +338,8 @@ def _report(arguments, out):
     if arguments.stroke_limit is not None and not arguments.stroke_limit > 0:
         raise ModelError(f"--stroke-limit {arguments.stroke_limit}: must be > 0")
     path = write_report(system, arguments.out, f_hz=frequency_grid(arguments),
-                        torque=arguments.torque, stroke_limit=arguments.stroke_limit)
+                        torque=arguments.torque, stroke_limit=arguments.stroke_limit,
+                        overwrite=arguments.force)
     print(f"wrote {path} and {path.with_suffix('.md')} (figures beside them)", file=out)
 
 
@@ -366,6 +368,7 @@ def _save_plot(draw, path, option="--plot"):
 def _parser() -> _Parser:
     parser = _Parser(prog=PROG, description="Powertrain mounting systems with active and "
                      "passive mounts (Park & Singh 2009).")
+    parser.add_argument("--version", action="version", version=f"{PROG} {__version__}")
     commands = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
     sub = commands.add_parser("examples", help="list the built-in systems")
     sub.set_defaults(run=_examples)
@@ -494,6 +497,8 @@ def _parser() -> _Parser:
     _add_grid_options(sub)
     sub.add_argument("--stroke-limit", type=float, default=1e-3, metavar="M",
                      help="actuator stroke limit of the actuator section, m (default 1e-3)")
+    sub.add_argument("--force", action="store_true",
+                     help="write into a non-empty folder that is not an earlier report")
     sub.set_defaults(run=_report)
     return parser
 
@@ -516,5 +521,11 @@ if __name__ == "__main__":  # pragma: no cover
 
 
 def main_entry() -> None:
-    """Console-script entry point: exits with `main`'s status."""
-    sys.exit(main())
+    """Console-script entry point: exits with `main`'s status; quietly when the pipe closes."""
+    try:
+        status = main()
+        sys.stdout.flush()
+    except BrokenPipeError:  # e.g. `pt-active-mount modes x | head -3`
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        status = 1
+    sys.exit(status)

@@ -24,14 +24,14 @@ from ..analyses.decoupling import decoupling_report
 from ..analyses.modes import complex_modes, real_modes
 from ..analyses.responses import harmonic_response
 from ..analyses.statics import static_analysis
-from ..errors import ModelError, OutputError
+from ..errors import ModelError, ModelTypeError, OutputError
 from ..io.files import write_atomic
 from ..model.body import DOF_NAMES
 from ..model.mounts import AXES
 from .mode_shapes import plot_axes, plot_mode_sheet
 from .plots import figure_bytes
 
-__all__ = ["write_report"]
+__all__ = ["write_report", "REPORT_MARKER"]
 
 _STYLE = """body{font-family:system-ui,sans-serif;max-width:1100px;margin:2em auto;padding:0 1em;
 color:#222}table{border-collapse:collapse;margin:1em 0;font-size:0.9em}td,th{border:1px solid
@@ -199,15 +199,21 @@ def _actuator_section(doc, system, f, torque, stroke_limit, method, **options):
     doc.figure(lambda: design.plot(), "actuator", "Optimal actuator commands")
 
 
+#: Written into every report folder: a folder with this file holds a report of ours.
+REPORT_MARKER = ".pt-active-mount-report"
+
+
 def write_report(system, out_dir, f_hz=None, torque: float = 100.0,
-                 stroke_limit: float | None = 1e-3, threshold: float = 0.95) -> pathlib.Path:
+                 stroke_limit: float | None = 1e-3, threshold: float = 0.95,
+                 overwrite: bool = False) -> pathlib.Path:
     """Write ``report.html`` and ``report.md`` with their PNG figures into ``out_dir``.
 
     Parameters
     ----------
     system : MountingSystem
     out_dir : str or os.PathLike
-        Created if needed.
+        Created if needed.  A folder that already holds files but no earlier
+        report of ours (marked by `REPORT_MARKER`) is refused, unless ``overwrite``.
     f_hz : array_like, optional
         Frequencies of the response sections (default 1-50 Hz, 491 points).
     torque : float
@@ -216,6 +222,9 @@ def write_report(system, out_dir, f_hz=None, torque: float = 100.0,
         Actuator stroke limit for the actuator design, m (default 1 mm).
     threshold : float
         Roll-purity threshold of the decoupling verdict.
+    overwrite : bool
+        Write into a non-empty folder that is not an earlier report (its
+        ``report.html``, ``report.md`` and figures are replaced).
 
     Returns
     -------
@@ -234,7 +243,17 @@ def write_report(system, out_dir, f_hz=None, torque: float = 100.0,
     import matplotlib
     matplotlib.use("Agg")
 
+    if isinstance(out_dir, bool) or not isinstance(out_dir, (str, os.PathLike)) or out_dir == "":
+        raise ModelTypeError(f"out_dir = {out_dir!r}: must be a folder path (str or os.PathLike)")
     folder = pathlib.Path(out_dir)
+    if folder.exists() and not folder.is_dir():
+        raise OutputError(f"out_dir = {str(folder)!r}: is a file, not a folder")
+    if folder.is_dir() and any(folder.iterdir()) and not (folder / REPORT_MARKER).exists() \
+            and not overwrite:
+        raise OutputError(f"out_dir = {str(folder)!r}: the folder holds files that are not an "
+                          "earlier report; the report would replace report.html, report.md "
+                          "and its figures there (use another folder, or overwrite=True / "
+                          "--force)")
     try:
         folder.mkdir(parents=True, exist_ok=True)
     except OSError as error:
@@ -279,6 +298,7 @@ def write_report(system, out_dir, f_hz=None, torque: float = 100.0,
             doc.paragraph(f"Not available for this system: {error}")
 
     doc.render()
+    write_atomic(folder / REPORT_MARKER, "pt_active_mount report folder\n", "out_dir")
     page = (f"<!DOCTYPE html><html><head><meta charset='utf-8'><title>{html.escape(system.name)}"
             f"</title><style>{_STYLE}</style></head><body>{''.join(doc.html)}</body></html>")
     write_atomic(folder / "report.md", "\n".join(doc.markdown), "out_dir")
