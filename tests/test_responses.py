@@ -265,3 +265,44 @@ def test_symmetric_solver_against_lapack_with_and_without_pivoting(seed):
     B = rng.standard_normal((P, 6, 3)) + 1j * rng.standard_normal((P, 6, 3))
     x = pam.symmetric_solve(np.moveaxis(Z, 0, 2), np.moveaxis(B, 0, 2))
     np.testing.assert_allclose(np.moveaxis(x, 2, 0), np.linalg.solve(Z, B), rtol=1e-9, atol=1e-9)
+
+
+def _undamped_system():
+    body = pam.RigidBody(100.0, [[2.0, 0, 0], [0, 3.0, 0], [0, 0, 4.0]])
+    mounts = [pam.Mount(f"m{i}", (x, y, -0.1), x=pam.Rubber(1e5), y=pam.Rubber(1e5),
+                        z=pam.Rubber(3e5))
+              for i, (x, y) in enumerate([(0.3, -0.2), (0.3, 0.2), (-0.3, -0.2), (-0.3, 0.2)], 1)]
+    return pam.MountingSystem(body, mounts, name="undamped")
+
+
+@pytest.mark.parametrize("method", pam.METHODS)
+def test_a_frequency_at_an_undamped_resonance_is_refused(method):
+    """An undamped system evaluated exactly at a natural frequency has no finite response:
+    the error names the mode instead of returning 1e16."""
+    system = _undamped_system()
+    mode = pam.complex_modes(system)[2]
+    assert mode.damping_ratio == 0.0
+    with pytest.raises(pam.ModelError, match=r"mode 3 .* is undamped"):
+        pam.frequency_response(system, [1.0, mode.frequency_hz], method=method)
+    frd = pam.frequency_response(system, [1.0, 1.001 * mode.frequency_hz], method=method)
+    assert np.all(np.isfinite(frd.frdata))
+
+
+def test_an_unstable_system_has_no_steady_state():
+    """Negative damping makes modes grow: harmonic responses and actuator designs say so."""
+    system = pam.example("park-singh-passive")
+    negative = pam.Rational([-300.0, 280e3], [1.0])   # k - 300 s: negative damping
+    mounts = [m if m.name != "m1" else pam.Mount("m1", m.location, x=m.x, y=m.y, z=negative)
+              for m in system.mounts]
+    unstable = system.replace(mounts=mounts, name="unstable")
+    growing = [m for m in pam.complex_modes(unstable) if m.eigenvalue.real > 0]
+    assert growing
+    with pytest.raises(pam.ModelError, match="is unstable: mode"):
+        pam.harmonic_response(unstable, [5.0, 20.0])
+    formal = pam.harmonic_response(unstable, [5.0, 20.0], allow_unstable=True)
+    direct = pam.frequency_response(unstable, [5.0, 20.0], inputs=["T"], method="direct")
+    expected = 100.0 * direct.frdata[:, 0]
+    units = [pam.signal_unit(name) for name in formal.outputs]
+    scale = {u: max(np.abs(w).max() for w, v in zip(expected, units) if v == u) for u in units}
+    for row, want, unit in zip(formal.amplitudes, expected, units):  # round-off: per unit
+        np.testing.assert_allclose(row, want, rtol=1e-9, atol=1e-12 * scale[unit])

@@ -25,7 +25,8 @@ from ..model.body import DOF_NAMES
 from ..results import Result
 from ..validation import frequency_grid, real_number
 from .engine import engine_order
-from .responses import BASE_LOAD_NAMES, evaluate_response, phase_deg, without_roundoff
+from .responses import (BASE_LOAD_NAMES, evaluate_response, phase_deg, require_stable,
+                        without_roundoff)
 
 __all__ = ["design_actuator", "ActuatorDesign", "phase_sweep", "phase_map", "PhaseMap",
            "order_tracking", "OrderTracking"]
@@ -338,6 +339,7 @@ class ActuatorDesign(Result):
 
 
 def _system_response(system, f_hz, actuators, method):
+    require_stable(system, "the actuator design")
     outputs = list(system.output_names) + list(BASE_LOAD_NAMES)
     inputs = ["T"] + [f"xa_{m}" for m in actuators]
     f, _, outputs, data = evaluate_response(system, f_hz, inputs, outputs, method)

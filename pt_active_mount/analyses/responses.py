@@ -30,7 +30,7 @@ from .modes import complex_modes
 
 __all__ = ["frequency_response", "harmonic_response", "transmissibility", "HarmonicResponse",
            "METHODS", "BASE_LOAD_NAMES", "input_loads", "receptance", "direct_motions", "symmetric_solve", "phase_deg", "signal_unit", "ROUNDOFF",
-           "without_roundoff"]
+           "without_roundoff", "check_frequencies", "require_stable"]
 
 #: The frequency-response methods.
 METHODS = ("modal", "direct", "state-space")
@@ -434,6 +434,60 @@ def base_load(system, forces) -> np.ndarray:
     return -np.tensordot(G.T, forces, axes=(1, 0))
 
 
+def check_frequencies(system, f_hz) -> None:
+    """Refuse a frequency at an undamped resonance: the response is infinite there.
+
+    Parameters
+    ----------
+    system : MountingSystem
+    f_hz : ndarray
+        Frequencies, Hz.
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> pam.check_frequencies(pam.example("park-singh-active"), [10.0, 20.0])
+    """
+    if not system.assembly().has_transfer_functions:
+        return
+    f = np.asarray(f_hz, dtype=float)
+    for number, mode in enumerate(complex_modes(system), 1):
+        lam = mode.eigenvalue
+        if abs(lam.real) <= 1e-12 * abs(lam) and lam.imag > 0:
+            hit = np.abs(f - mode.frequency_hz) <= 1e-9 * mode.frequency_hz
+            if np.any(hit):
+                raise ModelError(f"f_hz contains {float(f[hit][0])!r} Hz: mode {number} "
+                                 f"({mode.frequency_hz:.6g} Hz, {mode.kind}, dominant "
+                                 f"{','.join(mode.dominant)}) is undamped, its response is "
+                                 "infinite at that frequency; leave it out or add damping")
+
+
+def require_stable(system, what: str) -> None:
+    """Refuse a steady state of a system with growing modes (``Re lambda > 0``).
+
+    Parameters
+    ----------
+    system : MountingSystem
+    what : str
+        The operation, for the message.
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> pam.require_stable(pam.example("park-singh-active"), "harmonic_response")
+    """
+    if not system.assembly().has_transfer_functions:
+        return
+    growing = [(k, m) for k, m in enumerate(complex_modes(system), 1)
+               if m.eigenvalue.real > 1e-12 * abs(m.eigenvalue)]
+    if growing:
+        listed = ", ".join(f"mode {k} ({m.frequency_hz:.4g} Hz, damping ratio "
+                           f"{m.damping_ratio:.3g})" for k, m in growing)
+        raise ModelError(f"{what}: system {system.name!r} is unstable: {listed} grow "
+                         "(Re lambda > 0), so no steady state exists (an element with negative "
+                         "damping?); pass allow_unstable=True for the formal response")
+
+
 def evaluate_response(system, f_hz, inputs, outputs, method, mix=None):
     """(f, inputs, outputs, data[output, input, frequency]); the base load comes from the forces.
 
@@ -450,6 +504,7 @@ def evaluate_response(system, f_hz, inputs, outputs, method, mix=None):
     outputs = select_signals("outputs", outputs, system.output_names + BASE_LOAD_NAMES)
     if method != "direct":
         system.require_transfer_functions(f"method={method!r}")
+    check_frequencies(system, f)
     needed = [o for o in outputs if o not in BASE_LOAD_NAMES]
     wants_base = len(needed) < len(outputs)
     if wants_base:
@@ -656,7 +711,8 @@ class HarmonicResponse(Result):
 
 
 def harmonic_response(system, f_hz, torque: float = 100.0, commands=None,
-                      method: str = "modal", outputs=None) -> HarmonicResponse:
+                      method: str = "modal", outputs=None,
+                      allow_unstable: bool = False) -> HarmonicResponse:
     """Response to ``T_eng e^{j w t}`` plus ``X_A e^{j (w t + phi_A)}`` at each active mount.
 
     Parameters
@@ -671,6 +727,9 @@ def harmonic_response(system, f_hz, torque: float = 100.0, commands=None,
     method : {"modal", "direct", "state-space"}
     outputs : list of str, optional
         Default: every output of the system; `BASE_LOAD_NAMES` may be added.
+    allow_unstable : bool
+        A system with growing modes has no steady state and is refused
+        (`require_stable`); ``True`` returns the formal response all the same.
 
     Returns
     -------
@@ -687,6 +746,8 @@ def harmonic_response(system, f_hz, torque: float = 100.0, commands=None,
     True
     """
     torque = real_number("torque", torque)
+    if not allow_unstable:
+        require_stable(system, "harmonic_response()")
     commands = _commands(system, commands)
     inputs = ["T"] + [f"xa_{m}" for m in commands]
     amplitude = np.array([torque] + [a * np.exp(1j * np.radians(p))
