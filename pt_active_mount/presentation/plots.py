@@ -14,7 +14,7 @@ import numpy as np
 from matplotlib.ticker import LogLocator, NullFormatter
 
 from ..analyses.actuator import ActuatorDesign, PhaseMap
-from ..analyses.responses import HarmonicResponse
+from ..analyses.responses import HarmonicResponse, signal_unit
 from ..errors import ModelError, ModelTypeError
 from ..io.files import output_path, write_atomic
 from ..model.body import DOF_NAMES
@@ -23,7 +23,11 @@ from ..model.mounts import AXES
 __all__ = ["plot_motions", "plot_mount_forces", "plot_design", "plot_phase_map",
            "plot_time_response", "plot_rpm_order_map", "plot_energy_matrix", "plot_optimisation",
            "plot_fit", "plot_static", "plot_tolerance_study", "plot_sweep", "figure_bytes",
-           "save_figure"]
+           "save_figure", "DISPLAY_FLOOR"]
+
+#: Figures draw a cancelled response at this fraction of its passive peak: below it is
+#: round-off of the cancellation (1e-18..1e-20), not a level anyone could measure.
+DISPLAY_FLOOR = 1e-6
 
 _UNITS = {"x": "m", "y": "m", "z": "m", "rx": "rad", "ry": "rad", "rz": "rad"}
 _TITLES = {"x": "X", "y": "Y", "z": "Z", "rx": "θx", "ry": "θy", "rz": "θz"}
@@ -325,13 +329,23 @@ def plot_design(design, figure=None):
     axes[0].set_ylabel("amplitude [mm]")
     axes[1].set_ylabel("phase vs torque [deg]")
     axes[1].set_ylim(0, 360)
+    cancelled = False
     for k, target in enumerate(design.targets):
         row = design.outputs.index(target)
-        line = _log_plot(axes[2], f, np.abs(design.passive[row]), label=f"{target}, actuators off")
-        _log_plot(axes[2], f, np.abs(design.residual[row]), linestyle="--",
+        passive = np.abs(design.passive[row])
+        # below DISPLAY_FLOOR of the passive peak a residual is a cancellation, not a level
+        floor = DISPLAY_FLOOR * passive.max()
+        residual = np.abs(design.residual[row])
+        cancelled |= bool(np.any(residual < floor))
+        line = _log_plot(axes[2], f, passive, label=f"{target}, actuators off")
+        _log_plot(axes[2], f, np.maximum(residual, floor), linestyle="--",
                   color=line.get_color() if line is not None else None,
                   label=f"{target}, optimal commands")
-    axes[2].set_ylabel("|target|")
+    if cancelled:
+        axes[2].text(0.01, 0.02, f"cancelled where the residual meets the floor "
+                     f"({DISPLAY_FLOOR:g} of the peak)", transform=axes[2].transAxes,
+                     fontsize=8, color="0.3")
+    axes[2].set_ylabel(f"|{', '.join(design.targets)}| [{signal_unit(design.targets[0])}]")
     axes[2].set_xlabel("frequency [Hz]")
     for ax in axes:
         ax.grid(True, which="both", alpha=0.3)
