@@ -2,6 +2,8 @@
 
 from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
 
+import re
+
 import numpy as np
 import pytest
 from conftest import expect_error, random_system
@@ -29,7 +31,7 @@ def test_grid_of_geometry_and_stiffness_equals_the_single_path():
     system = pam.example("park-singh-coupled")
     parameters = {"m1.angles.x": np.linspace(-20, 30, 6), "m1.location.z": [-0.08, -0.02, 0.01],
                   "m3_z.k": [2.5e5, 3.1e5], "m1_z.k_r": [1.1e5, 1.4e5]}
-    result = pam.sweep(system, parameters)
+    result = pam.sweep(system, parameters, grid=True)
     assert result.grid_shape == (6, 3, 2, 2) and result.values.shape == (72, 4)
     check_against_single_path(system, result, every=5)
     reshaped = result.frequencies_hz.reshape(result.grid_shape + (-1,))
@@ -77,8 +79,8 @@ def test_repeated_eigenvalues_follow_the_single_path():
 def test_chunking_gives_identical_results(chunk_size):
     system = pam.example("park-singh-active")
     parameters = {"m1.angles.y": np.linspace(-10, 10, 5), "m2_z.c": [10.0, 30.0, 90.0]}
-    reference = pam.sweep(system, parameters, chunk_size=2000, f_hz=[5.0, 20.0])
-    chunked = pam.sweep(system, parameters, chunk_size=chunk_size, f_hz=[5.0, 20.0])
+    reference = pam.sweep(system, parameters, grid=True, chunk_size=2000, f_hz=[5.0, 20.0])
+    chunked = pam.sweep(system, parameters, grid=True, chunk_size=chunk_size, f_hz=[5.0, 20.0])
     np.testing.assert_array_equal(chunked.frequencies_hz, reference.frequencies_hz)
     np.testing.assert_array_equal(chunked.kinetic_energy, reference.kinetic_energy)
     np.testing.assert_array_equal(chunked.response, reference.response)
@@ -100,9 +102,9 @@ def test_responses_equal_the_direct_method():
 def test_executor_path_equals_the_serial_path(executor_type):
     system = pam.example("park-singh-active")
     parameters = {"m1.angles.x": np.linspace(0, 20, 6), "m4_z.k": [2.5e5, 3e5]}
-    serial = pam.sweep(system, parameters, chunk_size=3)
+    serial = pam.sweep(system, parameters, grid=True, chunk_size=3)
     with executor_type(max_workers=2) as executor:
-        parallel = pam.sweep(system, parameters, chunk_size=3, executor=executor)
+        parallel = pam.sweep(system, parameters, grid=True, chunk_size=3, executor=executor)
     np.testing.assert_array_equal(parallel.frequencies_hz, serial.frequencies_hz)
     np.testing.assert_array_equal(parallel.kinetic_energy, serial.kinetic_energy)
 
@@ -112,9 +114,10 @@ def test_dask_distributed_executor_if_installed():
     system = pam.example("park-singh-active")
     parameters = {"m1.angles.x": np.linspace(0, 20, 4)}
     with distributed.Client(processes=False, n_workers=1, dashboard_address=None) as client:
-        result = pam.sweep(system, parameters, chunk_size=2, executor=client.get_executor())
+        result = pam.sweep(system, parameters, grid=True, chunk_size=2,
+                           executor=client.get_executor())
     np.testing.assert_array_equal(result.frequencies_hz,
-                                  pam.sweep(system, parameters).frequencies_hz)
+                                  pam.sweep(system, parameters, grid=True).frequencies_hz)
 
 
 @pytest.mark.parametrize("kwargs, message", [
@@ -139,11 +142,25 @@ def test_frequencies_only_equal_the_full_solution():
     """vectors=False (eigenvalues only) gives the same frequencies and damping, every mode."""
     system = pam.example("park-singh-active")
     parameters = {"m1.angles.x": np.linspace(-10, 10, 7), "m3_z.k": [2.6e5, 3.0e5]}
-    full = pam.sweep(system, parameters, progress=False)
-    fast = pam.sweep(system, parameters, progress=False, vectors=False)
+    full = pam.sweep(system, parameters, grid=True, progress=False)
+    fast = pam.sweep(system, parameters, grid=True, progress=False, vectors=False)
     assert fast.is_body is None and fast.kinetic_energy is None and fast.roll_purity is None
     np.testing.assert_allclose(fast.frequencies_hz, full.frequencies_hz, rtol=1e-12)
     np.testing.assert_allclose(fast.damping_ratios, full.damping_ratios, rtol=1e-10, atol=1e-14)
     with pytest.raises(pam.ModelError, match="vectors=False"):
         fast.body_frequencies_hz()
     assert "mode" in fast.table()
+
+
+@pytest.mark.parametrize("kwargs, message", [
+    (dict(parameters={"m1.angles.x": [0.0, 1.0], "m3_z.k": [2.8e5, 3e5]}), "say how they combine"),
+    (dict(parameters={"m1.angles.x": np.zeros(4000), "m3_z.k": np.ones(4000) * 3e5,
+                      "m2_z.k": np.ones(4000) * 3e5}, grid=True), "more than MAX_VARIANTS"),
+    (dict(parameters={"m1.angles.x": [0.0]}, grid="yes"), "grid = 'yes'"),
+])
+def test_a_sweep_says_how_its_parameters_combine(kwargs, message):
+    """Two sample arrays are not silently turned into their grid (4 million variants)."""
+    with pytest.raises((pam.ModelError, pam.ModelTypeError), match=re.escape(message)) as info:
+        pam.sweep(pam.example("park-singh-active"), **kwargs)
+    expected = pam.ModelTypeError if "grid =" in message else pam.ModelError
+    assert type(info.value) is expected

@@ -41,7 +41,10 @@ from ..model.parameters import (
 from ..results import Result
 from ..validation import float_array, frequency_grid
 
-__all__ = ["sweep", "SweepResult"]
+__all__ = ["sweep", "SweepResult", "MAX_VARIANTS"]
+
+#: The most variants one sweep takes (a grid beyond it is refused before it is built).
+MAX_VARIANTS = 10_000_000
 
 
 
@@ -145,8 +148,22 @@ def _variants(system, parameters, grid):
                              f"numbers, has shape {array.shape}")
         names.append(name)
         columns.append(array)
+    if grid is None:
+        if len(columns) > 1:
+            product = int(np.prod([len(c) for c in columns], dtype=float))
+            raise ModelError(f"parameters: {len(columns)} arrays {dict(zip(names, map(len, columns)))}"
+                             f"; say how they combine: grid=True (every combination, {product:,} "
+                             "variants) or grid=False (the i-th values together, equal lengths)")
+        grid = True
+    if not isinstance(grid, bool):
+        raise ModelTypeError(f"grid = {grid!r}: must be True, False or None")
     if grid:
         shape = tuple(len(c) for c in columns)
+        count = int(np.prod(shape, dtype=float))
+        if count > MAX_VARIANTS:
+            raise ModelError(f"parameters: a grid of {' x '.join(map(str, shape))} = {count:,} "
+                             f"variants is more than MAX_VARIANTS = {MAX_VARIANTS:,}; use fewer "
+                             "values, or grid=False for samples")
         values = np.array(list(itertools.product(*columns))) if len(columns) > 1 else \
             columns[0][:, None]
         return tuple(names), values.reshape(-1, len(columns)), shape
@@ -255,7 +272,7 @@ def _chunk(system, names, values, f_hz, inputs, vectors=True):
             solution.kinetic_energy, purity, response)
 
 
-def sweep(system, parameters: dict, grid: bool = True, f_hz=None, inputs=("T",),
+def sweep(system, parameters: dict, grid: bool | None = None, f_hz=None, inputs=("T",),
           chunk_size: int = 2000, executor=None, progress=None,
           vectors: bool = True) -> SweepResult:
     """Modes of many variants of a system at once; frequency responses on request.
@@ -267,10 +284,12 @@ def sweep(system, parameters: dict, grid: bool = True, f_hz=None, inputs=("T",),
     parameters : dict
         ``{parameter name: values}`` (names from `parameter_names`, SI, angles
         in degrees).
-    grid : bool
+    grid : bool, optional
         ``True``: every combination (the variant axis reshapes to
         ``SweepResult.grid_shape``); ``False``: the i-th values of all
         parameters make variant i (equal lengths; e.g. Monte Carlo samples).
+        Required when more than one parameter varies (two 2000-sample arrays
+        are 4 million grid points); at most `MAX_VARIANTS` variants.
     f_hz : array_like, optional
         Also compute the CG-motion response (direct method) at these frequencies.
     inputs : sequence of str
@@ -299,7 +318,8 @@ def sweep(system, parameters: dict, grid: bool = True, f_hz=None, inputs=("T",),
     >>> import numpy as np
     >>> import pt_active_mount as pam
     >>> result = pam.sweep(pam.example("park-singh-coupled"),
-    ...                    {"m1.angles.x": np.linspace(0, 30, 4), "m1.location.z": [-0.068, 0.0]})
+    ...                    {"m1.angles.x": np.linspace(0, 30, 4), "m1.location.z": [-0.068, 0.0]},
+    ...                    grid=True)
     >>> result.grid_shape, result.frequencies_hz.shape
     ((4, 2), (8, 8))
     """
