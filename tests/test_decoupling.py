@@ -206,3 +206,12 @@ def test_decoupling_figures():
     tra = ax.get_lines()[1]
     np.testing.assert_allclose(np.array(tra.get_data_3d())[:, 1] / np.abs(
         np.array(tra.get_data_3d())[0, 1]), [1, 0, 0], atol=1e-12)
+
+
+def test_a_tolerance_study_honours_samples_or_refuses_them():
+    system = pam.example("park-singh-decoupled")
+    with pytest.raises(pam.ModelError, match="a corners study takes all 2"):
+        pam.tolerance_study(system, 0.1, elements=["m1_z", "m2_z"], samples=500, progress=False)
+    study = pam.tolerance_study(system, 0.1, elements=["m1_z", "m2_z"], study="monte-carlo",
+                                samples=50, progress=False)
+    assert study.factors.shape == (50, 2)

@@ -12,7 +12,7 @@ from ..analyses.modes import complex_modes
 from ..errors import ModelError
 from ..results import Result
 from ..validation import real_number
-from .sweeps import sweep
+from .sweeps import MAX_VARIANTS, sweep
 
 __all__ = ["tolerance_study", "ToleranceStudy"]
 
@@ -86,7 +86,8 @@ def _body_frequencies(system):
 
 
 def tolerance_study(system, tolerance: float = 0.1, elements=None, study: str = "auto",
-                    samples: int = 1000, seed: int | None = 0, progress=None) -> ToleranceStudy:
+                    samples: int | None = None, seed: int | None = 0,
+                    progress=None) -> ToleranceStudy:
     """Stiffness tolerances: every corner (small counts) or Monte Carlo (larger ones).
 
     Parameters
@@ -108,8 +109,9 @@ def tolerance_study(system, tolerance: float = 0.1, elements=None, study: str = 
         Show a tqdm progress bar over the batched chunks (default: for more
         than 20000 variants).  The variants are evaluated in batches by
         `sweep` (no system is built per variant).
-    samples : int
-        Monte-Carlo variants (ignored for corners).
+    samples : int, optional
+        Monte-Carlo variants (default 1000, at most `MAX_VARIANTS`); giving it
+        for a corners study is refused (the corners are all ``2^n`` combinations).
 
     Returns
     -------
@@ -140,11 +142,18 @@ def tolerance_study(system, tolerance: float = 0.1, elements=None, study: str = 
     if study == "auto":
         study = "corners" if len(chosen) <= _MAX_CORNER_ELEMENTS else "monte-carlo"
     if study == "corners":
+        if samples is not None:
+            raise ModelError(f"samples = {samples!r}: a corners study takes all "
+                             f"2^{len(chosen)} = {2 ** len(chosen)} corners, not samples; pass "
+                             "study='monte-carlo' for random samples")
         factors = np.array(list(itertools.product((1 - tolerance, 1 + tolerance),
                                                   repeat=len(chosen))))
     else:
-        if isinstance(samples, bool) or not isinstance(samples, int) or samples < 1:
-            raise ModelError(f"samples = {samples!r}: must be a whole number >= 1")
+        samples = 1000 if samples is None else samples
+        if isinstance(samples, bool) or not isinstance(samples, int) or not \
+                1 <= samples <= MAX_VARIANTS:
+            raise ModelError(f"samples = {samples!r}: must be a whole number from 1 to "
+                             f"{MAX_VARIANTS:,}")
         rng = np.random.default_rng(seed)
         factors = rng.uniform(1 - tolerance, 1 + tolerance, size=(samples, len(chosen)))
 
