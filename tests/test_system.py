@@ -197,3 +197,20 @@ def test_extended_form_refuses_high_order_elements():
 def test_bad_systems_are_rejected(build, message):
     with expect_error(message):
         build()
+
+
+def test_a_numerically_rigid_element_is_named_as_such():
+    """One element 1e15 times stiffer than the others is not 'unrestrained': the message says
+    what is wrong."""
+    passive = pam.example("park-singh-passive")
+    mounts = list(passive.mounts)
+    mounts[0] = pam.Mount("m1", mounts[0].location, x=mounts[0].x, y=mounts[0].y,
+                          z=pam.Rubber(1e20, 30.0))
+    with pytest.raises(pam.ModelError, match=r"element m1_z: K\(0\) = 1e\+20 N/m .* numerically rigid"):
+        pam.MountingSystem(passive.body, mounts)
+
+
+def test_a_parallel_active_element_needs_a_transfer_function_passive_path():
+    table = pam.MeasuredStiffness((1.0, 50.0), k=(2.8e5, 3e5), c=(30.0, 30.0))
+    with pytest.raises(pam.ModelTypeError, match="must be a transfer-function element"):
+        pam.ParallelActive(table, (1e5,), (1.0,))

@@ -157,6 +157,10 @@ class ParallelActive(ActiveElement):
 
     def __post_init__(self):
         passive = as_element(self.passive, "passive")
+        if not passive.has_transfer_function:
+            raise ModelTypeError(f"passive = {passive!r}: must be a transfer-function element "
+                                 "(Rubber, Rational, Hydraulic, ...); a measured table or "
+                                 "structural damping has no K(s) for the state space")
         if passive.is_active:
             raise ModelError(f"passive = {passive!r}: must be a passive element")
         object.__setattr__(self, "passive", passive)

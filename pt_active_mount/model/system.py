@@ -160,6 +160,17 @@ class MountingSystem:
         stiffness = self.assembly().weighted_sum(weights)[0]
         values, vectors = np.linalg.eigh(stiffness)
         if values[0] <= 1e-12 * max(values[-1], 0.0) or values[-1] <= 0.0:
+            rates = weights[0]
+            labels = [s.label for s in self.element_slots()]
+            positive = rates > 0
+            if positive.any() and rates.max() > 1e10 * rates[positive].min():
+                stiff, soft = int(np.argmax(rates)), int(np.argmin(np.where(positive, rates,
+                                                                              np.inf)))
+                raise ModelError(f"element {labels[stiff]}: K(0) = {rates[stiff]:.3g} N/m is "
+                                 f"{rates[stiff] / rates[soft]:.2g} times that of {labels[soft]} "
+                                 f"({rates[soft]:.3g} N/m): numerically rigid, double precision "
+                                 "cannot resolve the other directions; use a finite rate (or "
+                                 "model the joint as rigid)")
             motion = vectors[:, 0]
             dofs = [DOF_NAMES[i] for i in np.argsort(-np.abs(motion)) if abs(motion[i]) > 0.1]
             raise ModelError(f"mounts of system {self._name!r}: the static stiffness matrix is "
