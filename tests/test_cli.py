@@ -131,7 +131,7 @@ def test_frf_csv_plot_and_options(tmp_path):
     (["frf", "park-singh-active", "--xa", "m1=1e-3@0", "--xa", "m1=2e-3@0"], "given twice"),
     (["frf", "park-singh-active", "--fmin", "20", "--fmax", "20"], "fmin must be < fmax"),
     (["frf", "park-singh-active", "--fmin", "-1"], "must be >= 0 Hz"),
-    (["frf", "park-singh-active", "--points", "0"], "must be a positive number"),
+    (["frf", "park-singh-active", "--points", "0"], "must be a whole number from 1"),
     (["frf", "park-singh-active", "--method", "fast"], "invalid choice"),
     (["frf", "park-singh-active", "--json", "--csv", "a.csv"], "not allowed with"),
 ])
@@ -172,7 +172,7 @@ def test_actuator_text_and_null_limit():
     (["actuator", "park-singh-passive", "--target", "rx"], "has no active mount"),
     (["actuator", "park-singh-active", "--target", "roll"], "targets ['roll']: unknown"),
     (["actuator", "park-singh-active", "--target", "rx", "--stroke-limit", "0"], "must be > 0"),
-    (["actuator", "park-singh-active", "--target", "rx", "--points", "-1"], "positive number"),
+    (["actuator", "park-singh-active", "--target", "rx", "--points", "-1"], "must be a whole number from 1"),
 ])
 def test_actuator_bad_input(argv, message, capsys):
     status, _ = run(*argv)
@@ -323,3 +323,18 @@ def test_version_and_a_closed_pipe(tmp_path):
     error = reader.stderr.read().decode()
     assert reader.wait(timeout=60) == 1
     assert "Traceback" not in error and "BrokenPipe" not in error
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["frf", "park-singh-active", "--points", "-1"], "--points -1: must be a whole number"),
+    (["frf", "park-singh-active", "--points", "100000000"], "from 1 to 1,000,000"),
+    (["report", "--torque", "nan", "--out", "{tmp}/nan"], "--torque nan: must be a finite"),
+    (["simulate", "park-singh-active", "--rpm", "900", "--duration", "inf"],
+     "--duration inf: must be finite"),
+    (["simulate", "park-singh-active", "--rpm", "900", "--dt", "1e-9"], "time steps is more"),
+])
+def test_sizes_and_non_finite_values_are_refused_up_front(argv, message, tmp_path, capsys):
+    argv = [a.replace("{tmp}", str(tmp_path)) for a in argv]
+    assert main(argv) == 2
+    error = capsys.readouterr().err
+    assert message in error and error.count("\n") == 1 and not (tmp_path / "nan").exists()

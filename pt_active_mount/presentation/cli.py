@@ -37,6 +37,10 @@ __all__ = ["main"]
 
 PROG = "pt-active-mount"
 
+#: Upper bounds of the sizes the command line takes (a typo should not run for an hour).
+MAX_POINTS = 1_000_000
+MAX_STEPS = 10_000_000
+
 
 class _Parser(argparse.ArgumentParser):
     def error(self, message):  # one line, no usage block
@@ -113,8 +117,11 @@ def frequency_grid(arguments) -> np.ndarray:
         raise ModelError(f"--fmin {arguments.fmin}: must be >= 0 Hz")
     if arguments.fmin >= arguments.fmax:
         raise ModelError(f"--fmin {arguments.fmin} --fmax {arguments.fmax}: fmin must be < fmax")
-    if arguments.points <= 0:
-        raise ModelError(f"--points {arguments.points}: must be a positive number of points")
+    if not 1 <= arguments.points <= MAX_POINTS:
+        raise ModelError(f"--points {arguments.points}: must be a whole number from 1 to "
+                         f"{MAX_POINTS:,}")
+    if hasattr(arguments, "torque") and not np.isfinite(arguments.torque):
+        raise ModelError(f"--torque {arguments.torque}: must be a finite torque, N m")
     return np.linspace(arguments.fmin, arguments.fmax, arguments.points)
 
 
@@ -195,6 +202,14 @@ def _simulate(arguments, out):
                          "and an end speed for a run-up")
     if min(arguments.rpm) <= 0:
         raise ModelError(f"--rpm {' '.join(map(str, arguments.rpm))}: speeds must be > 0")
+    for option, value in (("--duration", arguments.duration), ("--dt", arguments.dt),
+                          ("--torque", arguments.torque), ("--mean-torque", arguments.mean_torque)):
+        if not np.isfinite(value):
+            raise ModelError(f"{option} {value}: must be finite")
+    if arguments.dt > 0 and arguments.duration / arguments.dt > MAX_STEPS:
+        raise ModelError(f"--duration {arguments.duration} --dt {arguments.dt}: "
+                         f"{arguments.duration / arguments.dt:.3g} time steps is more than "
+                         f"{MAX_STEPS:,}; use a longer --dt or a shorter --duration")
     if not arguments.duration > 0 or not arguments.dt > 0 or arguments.dt >= arguments.duration:
         raise ModelError(f"--duration {arguments.duration} --dt {arguments.dt}: both must be > 0 "
                          "and dt < duration")
