@@ -164,3 +164,16 @@ def test_a_sweep_says_how_its_parameters_combine(kwargs, message):
         pam.sweep(pam.example("park-singh-active"), **kwargs)
     expected = pam.ModelTypeError if "grid =" in message else pam.ModelError
     assert type(info.value) is expected
+
+
+@pytest.mark.parametrize("values, message", [
+    ([1.0, -0.5], "parameters['m1_z.scale'][1] = -0.5: a stiffness scale must be finite and > 0"),
+    ([1.0, 0.0], "[1] = 0.0: a stiffness scale"),
+    ([1.0, np.inf], "[1] = inf: a stiffness scale"),
+])
+def test_a_bad_scale_is_named_with_its_variant(values, message):
+    """The sweep refuses what with_parameters refuses, naming the variant and the value."""
+    with pytest.raises(pam.ModelError, match=re.escape(message)):
+        pam.sweep(pam.example("park-singh-active"), {"m1_z.scale": values})
+    with pytest.raises(pam.ModelError):
+        pam.with_parameters(pam.example("park-singh-active"), {"m1_z.scale": values[1]})

@@ -143,9 +143,15 @@ def _variants(system, parameters, grid):
             raise ModelError(f"parameters: {name!r} is not a parameter of {system.name!r}; see "
                              "parameter_names(system)")
         array = float_array(f"parameters[{name!r}]", values, "must be numbers")
-        if array.ndim != 1 or array.size == 0 or not np.all(np.isfinite(array)):
+        if array.ndim != 1 or array.size == 0:
             raise ModelError(f"parameters[{name!r}]: must be a non-empty 1-D array of finite "
                              f"numbers, has shape {array.shape}")
+        bad = ~np.isfinite(array) | ((array <= 0) if name.endswith(".scale") else False)
+        if np.any(bad):
+            k = int(np.flatnonzero(bad)[0])
+            rule = "a stiffness scale must be finite and > 0" if name.endswith(".scale") else \
+                "values must be finite numbers"
+            raise ModelError(f"parameters[{name!r}][{k}] = {float(array[k])!r}: {rule}")
         names.append(name)
         columns.append(array)
     if grid is None:
