@@ -258,3 +258,22 @@ def test_disk_constrained_solver_against_an_independent_optimiser(seed):
                              options={"ftol": 1e-14, "maxiter": 500})
         ours = cost(np.concatenate([X[n].real, X[n].imag]))
         assert ours <= reference.fun * (1 + 1e-7)
+
+
+@pytest.mark.parametrize("stroke_limit", [None, 1e-3])
+def test_the_designed_commands_fed_back_reproduce_the_residual(stroke_limit):
+    """An independent witness of the design: its amplitude and phase, given to
+    harmonic_response as commands, reproduce the design's residual (and without a stroke
+    limit cancel the single target)."""
+    system = pam.example("park-singh-active")
+    f = np.array([4.0, 9.0, 17.0, 33.0])
+    design = pam.design_actuator(system, f, targets=["rx"], stroke_limit=stroke_limit)
+    for k, frequency in enumerate(f):
+        commands = {"m1": (float(design.amplitude[0, k]), float(design.phase_deg[0, k]))}
+        response = pam.harmonic_response(system, [frequency], commands=commands,
+                                         method="direct")
+        np.testing.assert_allclose(response["rx"][0], design.residual[design.outputs.index("rx"), k],
+                                   rtol=1e-8, atol=1e-14)
+        if stroke_limit is None:
+            assert abs(response["rx"][0]) < 1e-10 * abs(design.passive[
+                design.outputs.index("rx"), k])

@@ -161,3 +161,13 @@ def test_the_three_column_forms_agree():
 def test_bad_fit_requests(kwargs, message):
     with expect_error(message):
         pam.fit_dynamic_stiffness(table_of(KNOWN[(1, 0)]), **kwargs)
+
+
+def test_the_reported_damping_equals_the_known_damping_of_exact_data():
+    """Exact rubber data k + c s with c = 45 N s/m: the fit reports c = 45, not w c or c / w."""
+    f = np.linspace(1.0, 60.0, 40)
+    table = pam.MeasuredStiffness(tuple(f), k=tuple(np.full(40, 2.5e5)), c=tuple(np.full(40, 45.0)))
+    fit = pam.fit_dynamic_stiffness(table, (1, 0))
+    np.testing.assert_allclose(fit.min_damping, 45.0, rtol=1e-8)
+    np.testing.assert_allclose(fit.element.numerator, [45.0, 2.5e5], rtol=1e-8)
+    assert "min c = 45 N s/m" in fit.table()

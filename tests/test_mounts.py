@@ -51,3 +51,10 @@ def test_system_stiffness_matrix_is_the_sum_of_projected_element_stiffnesses():
 def test_bad_mounts_are_rejected(kwargs, message):
     with expect_error(message):
         pam.Mount(**kwargs)
+
+
+def test_distinct_stiffness_and_damping_ratios_reach_the_shear_elements():
+    """L_k and L_c act on k and c separately (a swapped ratio would pass equal-ratio tests)."""
+    mount = pam.rubber_mount("m", (0.3, 0.2, -0.1), k_a=280e3, c_a=30.0, L_k=2.5, L_c=4.0)
+    assert mount.x == mount.y == pam.Rubber(280e3 / 2.5, 30.0 / 4.0)
+    np.testing.assert_allclose(mount.x.dynamic_stiffness(1j * 100.0), 112e3 + 7.5j * 100.0)

@@ -113,3 +113,13 @@ def test_start_stop_profile_and_loads():
 def test_bad_time_domain_input(call, message):
     with expect_error(message):
         call(pam.example("park-singh-active"))
+
+
+@pytest.mark.parametrize("cylinders, strokes, order", [
+    (1, 4, 0.5), (2, 4, 1.0), (3, 4, 1.5), (4, 4, 2.0), (5, 4, 2.5), (6, 4, 3.0), (8, 4, 4.0),
+    (12, 4, 6.0), (1, 2, 1.0), (3, 2, 3.0), (4, 2, 4.0)])
+def test_engine_orders_of_evenly_firing_engines(cylinders, strokes, order):
+    """A four-stroke fires every other turn per cylinder, a two-stroke every turn."""
+    assert pam.engine_order(cylinders, strokes) == order
+    assert pam.firing_orders(cylinders, strokes, amplitudes=(100.0, 20.0)) == \
+        {order: (100.0, 0.0), 2 * order: (20.0, 0.0)}
