@@ -277,3 +277,13 @@ def test_the_designed_commands_fed_back_reproduce_the_residual(stroke_limit):
         if stroke_limit is None:
             assert abs(response["rx"][0]) < 1e-10 * abs(design.passive[
                 design.outputs.index("rx"), k])
+
+
+def test_the_roll_follows_the_crank_axis():
+    """A transverse engine rolls in ry: designs and phase maps target it by default."""
+    system = pam.example("park-singh-active")
+    transverse = system.replace(crank_axis=(0.0, 1.0, 0.0), name="transverse")
+    assert system.roll_dof == "rx" and transverse.roll_dof == "ry"
+    assert pam.design_actuator(transverse, [20.0]).targets == ("ry",)
+    assert pam.phase_map(transverse, [20.0], "m1", 1e-3).output == "ry"
+    assert pam.order_tracking(transverse, [1200.0]).design.targets == ("ry",)

@@ -346,7 +346,7 @@ def _system_response(system, f_hz, actuators, method):
     return f, tuple(outputs), np.moveaxis(data, 2, 0)  # (frequency, output, input) view
 
 
-def design_actuator(system, f_hz, torque=100.0, targets=("rx",), weights=None,
+def design_actuator(system, f_hz, torque=100.0, targets=None, weights=None,
                     stroke_limit=None, actuators=None, method: str = "modal") -> ActuatorDesign:
     """Optimal actuator commands against a harmonic engine torque, per frequency.
 
@@ -357,9 +357,10 @@ def design_actuator(system, f_hz, torque=100.0, targets=("rx",), weights=None,
         Frequencies, Hz.
     torque : float or array_like
         ``T_eng``, N m (one value, or one per frequency).
-    targets : sequence of str
+    targets : sequence of str, optional
         Outputs to quieten: ``x``..``rz``, ``F_<mount>_<axis>``, the base load
-        ``base_Fx``..``base_Mz``, or a named point's ``x_<point>``...
+        ``base_Fx``..``base_Mz``, or a named point's ``x_<point>``...; default
+        the roll about the crank axis (`MountingSystem.roll_dof`).
     weights : dict or sequence of float, optional
         ``w_k >= 0`` per target (default 1).  Targets in different units
         (m, rad, N) are summed as given: choose the weights accordingly.
@@ -387,6 +388,7 @@ def design_actuator(system, f_hz, torque=100.0, targets=("rx",), weights=None,
     (0.0001, True)
     """
     actuators = _actuators(system, actuators)
+    targets = (system.roll_dof,) if targets is None else targets
     if isinstance(targets, str):
         targets = [targets]
     targets = tuple(targets)
@@ -473,7 +475,7 @@ def _phases(phases_deg):
     return phases
 
 
-def phase_map(system, f_hz, mount: str, amplitude: float, output: str = "rx",
+def phase_map(system, f_hz, mount: str, amplitude: float, output: str | None = None,
               phases_deg=None, torque: float = 100.0, method: str = "modal") -> PhaseMap:
     """``|y|`` of one output for a fixed actuator amplitude over frequency x phase.
 
@@ -490,8 +492,8 @@ def phase_map(system, f_hz, mount: str, amplitude: float, output: str = "rx",
         The active mount.
     amplitude : float
         Actuator amplitude X_A, m.
-    output : str
-        The output whose magnitude is mapped.
+    output : str, optional
+        The output whose magnitude is mapped (default the roll, `MountingSystem.roll_dof`).
     phases_deg : array_like, optional
         Actuator phases, degrees (default 0..360 in 1-degree steps).
     torque : float
@@ -511,6 +513,7 @@ def phase_map(system, f_hz, mount: str, amplitude: float, output: str = "rx",
     actuators = _actuators(system, [mount])
     amplitude = real_number("amplitude", amplitude, minimum=0.0)
     torque = real_number("torque", torque)
+    output = system.roll_dof if output is None else output
     if output not in system.output_names + BASE_LOAD_NAMES:
         raise ModelError(f"output {output!r}: unknown; choose from "
                          f"{list(system.output_names + BASE_LOAD_NAMES)}")
@@ -527,7 +530,7 @@ def phase_map(system, f_hz, mount: str, amplitude: float, output: str = "rx",
                     np.abs(y0), output, actuators[0], amplitude)
 
 
-def phase_sweep(system, f_hz: float, mount: str, amplitude: float, output: str = "rx",
+def phase_sweep(system, f_hz: float, mount: str, amplitude: float, output: str | None = None,
                 phases_deg=None, torque: float = 100.0, method: str = "modal") -> PhaseMap:
     """`phase_map` at a single frequency: ``|y|`` against the actuator phase.
 
@@ -541,8 +544,8 @@ def phase_sweep(system, f_hz: float, mount: str, amplitude: float, output: str =
         The active mount.
     amplitude : float
         Actuator amplitude X_A, m.
-    output : str
-        The output whose magnitude is mapped.
+    output : str, optional
+        The output whose magnitude is mapped (default the roll, `MountingSystem.roll_dof`).
     phases_deg : array_like, optional
         Actuator phases, degrees (default 0..360 in 1-degree steps).
     torque : float
@@ -597,7 +600,7 @@ class OrderTracking(Result):
 
 
 def order_tracking(system, rpm, cylinders: int = 4, strokes: int = 4, order=None,
-                   torque=100.0, targets=("rx",), weights=None, stroke_limit=None,
+                   torque=100.0, targets=None, weights=None, stroke_limit=None,
                    actuators=None, method: str = "modal") -> OrderTracking:
     """The optimal actuator command and residual against rpm for one engine order.
 

@@ -226,6 +226,15 @@ class MountingSystem:
         return MountingSystem(body, mounts, **arguments)
 
     @property
+    def roll_dof(self) -> str:
+        """The body rotation closest to the crank axis: the roll (``"rx"`` for a crank along X).
+
+        A transverse engine (``crank_axis = (0, 1, 0)``) rolls in ``"ry"``; it is the
+        default target of the actuator design, the phase maps and the order maps.
+        """
+        return DOF_NAMES[3 + int(np.argmax(np.abs(self._crank_axis)))]
+
+    @property
     def active_mounts(self) -> tuple:
         """Names of the mounts with an actuator, in mount order."""
         return tuple(m.name for m in self._mounts if m.active_axis is not None)

@@ -229,7 +229,8 @@ def _simulate(arguments, out):
     if arguments.order_map:
         if len(arguments.rpm) != 2:
             raise ModelError("--order-map needs a run-up: --rpm START END")
-        _save_plot(lambda: plot_rpm_order_map(*rpm_order_map(response, rpm, "rx"), output="rx"),
+        roll = system.roll_dof
+        _save_plot(lambda: plot_rpm_order_map(*rpm_order_map(response, rpm, roll), output=roll),
                    arguments.order_map, "--order-map")
     if arguments.csv:
         _write_time_csv(response, rpm, arguments.csv)

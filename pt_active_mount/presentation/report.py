@@ -181,19 +181,21 @@ def _decoupling_section(doc, system, f, threshold, **options):
 
 
 def _actuator_section(doc, system, f, torque, stroke_limit, method, **options):
-    design = design_actuator(system, f, torque=torque, targets=["rx"],
+    roll = system.roll_dof
+    design = design_actuator(system, f, torque=torque, targets=[roll],
                              stroke_limit=stroke_limit, method=method)
     limit = "no stroke limit" if stroke_limit is None else \
         f"stroke limit {1e3 * stroke_limit:g} mm"
-    doc.paragraph(f"Commands of {', '.join(design.actuators)} minimising the roll rx, "
-                  f"{limit}: median reduction {np.median(design.reduction_db('rx')):.1f} dB; "
+    doc.paragraph(f"Commands of {', '.join(design.actuators)} minimising the roll {roll} "
+                  f"(the rotation about the crank axis), {limit}: median reduction "
+                  f"{np.median(design.reduction_db(roll)):.1f} dB; "
                   f"limit active at {100 * design.at_limit.mean():.0f} % of the band.")
     picks = np.unique(np.linspace(0, len(f) - 1, min(len(f), 11)).round().astype(int))
     doc.table(["f [Hz]"] + [f"{m} [mm]" for m in design.actuators]
-              + [f"{m} phase [deg]" for m in design.actuators] + ["rx reduction [dB]"],
+              + [f"{m} phase [deg]" for m in design.actuators] + [f"{roll} reduction [dB]"],
               [[f"{f[k]:.2f}"] + [f"{1e3 * a:.3f}" for a in design.amplitude[:, k]]
                + [f"{p:.1f}" for p in design.phase_deg[:, k]]
-               + [f"{design.reduction_db('rx')[k]:.1f}"] for k in picks])
+               + [f"{design.reduction_db(roll)[k]:.1f}"] for k in picks])
     doc.paragraph("What the optimum does to the other DOFs:")
     doc.preformatted(design.coupling_table())
     doc.figure(lambda: design.plot(), "actuator", "Optimal actuator commands")
