@@ -15,6 +15,7 @@ import html
 import os
 import pathlib
 import pickle
+import threading
 
 import numpy as np
 from scipy.optimize import linear_sum_assignment
@@ -100,10 +101,12 @@ def _render_all(draws) -> list:
 
     Drawing is pure Python in matplotlib (the GIL allows no threads), so the
     second core is used by a child process that inherits everything computed
-    so far; where ``fork`` is not available, or the child fails, the parent
-    draws them all.
+    so far; where ``fork`` is not available, other threads are running, or the
+    child fails, the parent draws them all.
     """
-    if len(draws) < 2 or not hasattr(os, "fork") or (os.cpu_count() or 1) < 2:
+    # a fork copies only this thread: with other threads alive (a locked lock) draw here
+    if len(draws) < 2 or not hasattr(os, "fork") or (os.cpu_count() or 1) < 2 \
+            or threading.active_count() > 1:
         return [_png(draw) for draw in draws]
     child = list(range(1, len(draws), 2))
     read, write = os.pipe()
