@@ -60,31 +60,42 @@ def test_report_of_a_system_with_measured_tables(tmp_path):
     assert html.count("Not available for this system") == 2  # modes, decoupling
 
 
-def test_figures_drawn_in_a_forked_child_equal_the_ones_drawn_here(monkeypatch):
-    """The report draws every other figure in a child process: the same bytes as drawing all."""
+def test_figures_drawn_in_a_forked_child_equal_the_ones_drawn_here():
+    """The report draws every other figure in a child process: the same bytes as drawing all.
+
+    Run in a fresh interpreter: the test session has other threads (tqdm's monitor, dask),
+    and with other threads alive the report rightly draws everything itself.
+    """
     import os
-    import threading
+    import subprocess
+    import sys
 
-    import numpy as np
-
-    from pt_active_mount.presentation import report
-
-    if not hasattr(os, "fork") or (os.cpu_count() or 1) < 2 or threading.active_count() > 1:
-        pytest.skip("no fork here: the report draws serially")
-    forks = []
-    real_fork = os.fork
-
-    def counting_fork():
-        forks.append(1)
-        return real_fork()
-    monkeypatch.setattr(os, "fork", counting_fork)
-
-    system = pam.example("park-singh-passive")
-    response = pam.harmonic_response(system, np.linspace(1.0, 50.0, 60))
-    draws = [lambda: response.plot(), lambda: pam.complex_modes(system).plot(),
-             lambda: pam.plot_axes(system)]
-    assert report._render_all(draws) == [report._png(draw) for draw in draws]
-    assert forks == [1]  # the child really drew its share
+    if not hasattr(os, "fork") or (os.cpu_count() or 1) < 2:
+        pytest.skip("no fork on this machine: the report draws serially")
+    script = """
+import os, matplotlib
+matplotlib.use("Agg")
+import numpy as np
+import pt_active_mount as pam
+from pt_active_mount.presentation import report
+system = pam.example("park-singh-passive")
+response = pam.harmonic_response(system, np.linspace(1.0, 50.0, 60))
+draws = [lambda: response.plot(), lambda: pam.complex_modes(system).plot(),
+         lambda: pam.plot_axes(system)]
+forks, real_fork = [], os.fork
+def counting_fork():
+    forks.append(1)
+    return real_fork()
+os.fork = counting_fork
+parallel = report._render_all(draws)
+assert parallel == [report._png(draw) for draw in draws], "different bytes"
+assert forks == [1], forks
+print("same bytes, one child")
+"""
+    result = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
+                            timeout=300)
+    assert result.returncode == 0, result.stderr
+    assert result.stdout.strip() == "same bytes, one child"
 
 
 def test_the_report_never_overwrites_a_users_folder(tmp_path, capsys):
