@@ -36,5 +36,6 @@ try:
 except PackageNotFoundError:  # running from a source tree that is not installed
     __version__ = "0.0.0+unknown"
 
-__all__ = (errors.__all__ + results.__all__ + elements.__all__ + model.__all__ + formulations.__all__
-           + analyses.__all__ + studies.__all__ + io.__all__ + presentation.__all__)
+__all__ = (errors.__all__ + results.__all__ + elements.__all__ + model.__all__
+           + formulations.__all__ + analyses.__all__ + studies.__all__ + io.__all__
+           + presentation.__all__)

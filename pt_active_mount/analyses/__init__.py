@@ -10,4 +10,5 @@ from .responses import *  # noqa: F401,F403
 from .statics import *  # noqa: F401,F403
 from .timedomain import *  # noqa: F401,F403
 
-__all__ = (modes.__all__ + responses.__all__ + statics.__all__ + decoupling.__all__ + actuator.__all__ + engine.__all__ + timedomain.__all__)
+__all__ = (modes.__all__ + responses.__all__ + statics.__all__ + decoupling.__all__ +
+           actuator.__all__ + engine.__all__ + timedomain.__all__)

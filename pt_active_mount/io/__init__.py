@@ -7,4 +7,5 @@ from .measurements import *  # noqa: F401,F403
 from .system_file import *  # noqa: F401,F403
 from .units import *  # noqa: F401,F403
 
-__all__ = (files.__all__ + units.__all__ + system_file.__all__ + measurements.__all__ + examples.__all__)
+__all__ = (files.__all__ + units.__all__ + system_file.__all__ + measurements.__all__ +
+           examples.__all__)

@@ -11,4 +11,5 @@ from .mounts import *  # noqa: F401,F403
 from .parameters import *  # noqa: F401,F403
 from .system import *  # noqa: F401,F403
 
-__all__ = (body.__all__ + kinematics.__all__ + mounts.__all__ + assembly.__all__ + system.__all__ + parameters.__all__)
+__all__ = (body.__all__ + kinematics.__all__ + mounts.__all__ + assembly.__all__ +
+           system.__all__ + parameters.__all__)
