@@ -331,7 +331,8 @@ def plot_axes(system, figure=None):
     ax.set_xlabel("X [m]")
     ax.set_ylabel("Y [m]")
     ax.set_zlabel("Z [m]")
-    ax.set_title(f"{system.name}: TRA {torque_roll_axis(system).angle_deg:.2f} deg from the "
-                 f"crank axis, elastic axis {elastic.angle_deg:.2f} deg from the TRA", fontsize=9, y=1.0, pad=4)
-    ax.legend(fontsize=7, loc="upper left")
+    figure.suptitle(f"{system.name}: TRA {torque_roll_axis(system).angle_deg:.2f} deg from the "
+                    f"crank axis, elastic axis {elastic.angle_deg:.2f} deg from the TRA",
+                    fontsize=9)
+    ax.legend(fontsize=7, loc="upper right")
     return as_control_plot(figure, ax)
