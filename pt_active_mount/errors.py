@@ -4,7 +4,7 @@ Every message names the parameter, the value it was given and the rule it
 breaks, so that a user can fix the input without reading the source.
 """
 
-__all__ = ["ModelError", "ModelTypeError", "SystemFileError", "OutputError"]
+__all__ = ["ModelError", "ModelTypeError", "SystemFileError", "OutputError", "NonPassiveWarning"]
 
 
 class ModelError(ValueError):
@@ -63,4 +63,24 @@ class OutputError(OSError):
     ... except pam.OutputError as error:
     ...     print(error)
     path = '/no/such/folder/system.toml': the folder '/no/such/folder' does not exist
+    """
+
+
+class NonPassiveWarning(UserWarning):
+    """An element's passive path generates energy: its damping ``Im K(j w) / w`` is negative somewhere.
+
+    Raised as a warning when such an element is built without ``allow_active=True``
+    (a deliberately active path is legitimate; say so and it is labelled active).
+
+    Examples
+    --------
+    >>> import warnings
+    >>> import pt_active_mount as pam
+    >>> with warnings.catch_warnings(record=True) as caught:
+    ...     warnings.simplefilter("always")
+    ...     element = pam.Rational([-30.0, 280e3], [1.0])
+    >>> caught[0].category.__name__
+    'NonPassiveWarning'
+    >>> pam.Rational([-30.0, 280e3], [1.0], allow_active=True).passivity().passive
+    False
     """

@@ -37,6 +37,14 @@ def real_number(name: str, value, *, minimum: float | None = None,
     return value
 
 
+def flag(name: str, value) -> bool:
+    """Check that ``value`` is a boolean (``True``/``False``, not 0/1 or a string)."""
+    if not isinstance(value, (bool, np.bool_)):
+        raise ModelTypeError(f"{name} = {value!r}: must be True or False, not "
+                             f"{type(value).__name__}")
+    return bool(value)
+
+
 def real_vector(name: str, value, length: int | None = None) -> tuple[float, ...]:
     """Return ``value`` as a tuple of finite floats (of ``length`` items if given)."""
     if isinstance(value, (str, bytes)) or np.ndim(value) != 1:

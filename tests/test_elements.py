@@ -1,6 +1,8 @@
 """Mount elements: transfer functions, the Eq. (7)-(10) derivation, validation."""
 
 
+import re
+
 import control
 import numpy as np
 import pytest
@@ -147,3 +149,86 @@ def test_parallel_active_from_tf_and_as_element():
 def test_bad_elements_are_rejected_with_a_clear_message(build, message):
     with expect_error(message):
         build()
+
+
+def _dense_damping(element, f_hz):
+    omega = 2 * np.pi * f_hz
+    return element.dynamic_stiffness(1j * omega).imag / omega
+
+
+# (K(s) numerator, denominator, bands of negative damping in Hz, worked out by hand)
+_LEAD = 2 * np.pi * 10.0
+_BANDS = [
+    ([30.0, 280e3], [1.0], ()),                                        # k + c s
+    ([-30.0, 280e3], [1.0], ((0.0, np.inf),)),                         # negative damping
+    ([280e3 / _LEAD, 280e3], [1.0 / (4 * _LEAD), 1.0], ()),            # lead: passive
+    ([280e3 / (4 * _LEAD), 280e3], [1.0 / _LEAD, 1.0], ((0.0, np.inf),)),  # lag: gives energy
+    ([1.0, 0.0, 1e6], [1.0], ()),                                      # mass + spring, lossless
+]
+
+
+@pytest.mark.parametrize("numerator, denominator, bands", _BANDS)
+def test_passivity_bands_of_simple_laws(numerator, denominator, bands):
+    check = pam.passivity(numerator, denominator)
+    assert check.passive == (not bands)
+    np.testing.assert_allclose(np.array(check.negative_bands_hz).reshape(-1, 2),
+                               np.array(bands).reshape(-1, 2))
+
+
+def _absorber(c_negative):
+    """A damper ``30 s`` with a branch of negative damping near 20 Hz (a finite band)."""
+    w = 2 * np.pi * 20.0
+    branch_num = np.array([-c_negative * 2 * 0.1 * w, 0.0, 0.0])  # -c (2 zeta w) s^2 ...
+    den = np.array([1.0, 2 * 0.1 * w, w ** 2])                    # / (s^2 + 2 zeta w s + w^2)
+    num = np.polyadd(np.polymul([30.0, 280e3], den), branch_num)  # c(w = 20 Hz) = 30 - c_neg
+    return pam.Rational(num, den, allow_active=True)
+
+
+@pytest.mark.parametrize("c_negative", [10.0, 60.0, 300.0, 3000.0])
+def test_passivity_bands_agree_with_a_dense_grid(c_negative):
+    """The root-based check against brute force: c(w) on 10^5 log points and its limits."""
+    element = _absorber(c_negative)
+    f = np.geomspace(1e-3, 1e5, 100_000)
+    damping = _dense_damping(element, f)
+    check = element.passivity()
+    negative = damping < -1e-9 * np.abs(element.dynamic_stiffness(2j * np.pi * f)) / (2 * np.pi * f)
+    assert check.passive == (not negative.any())
+    inside = np.zeros_like(negative)
+    for low, high in check.negative_bands_hz:
+        inside |= (f > low) & (f < high)
+    edges = np.flatnonzero(negative != inside)
+    assert edges.size <= 2 * len(check.negative_bands_hz)  # only at the band edges themselves
+    assert check.min_damping <= damping.min() + 1e-9 * abs(damping.min())
+    np.testing.assert_allclose(check.min_damping, min(damping.min(), 30.0), rtol=1e-3)
+    assert check.passive == (c_negative < 30.0)
+
+
+def test_a_non_passive_element_warns_unless_allowed(recwarn):
+    with pytest.warns(pam.NonPassiveWarning, match=r"negative from 0 to inf Hz.*allow_active"):
+        pam.Rational([-30.0, 280e3], [1.0])
+    element = pam.Rational([-30.0, 280e3], [1.0], allow_active=True)
+    assert not element.is_passive and element.passivity().min_damping == -30.0
+    with pytest.warns(pam.NonPassiveWarning):
+        pam.HydraulicCoefficients(alpha=(16.2, -103, 2590), beta=(2.12e-7, 1.36e-6, 8.18e-4),
+                                  A_r=4123e-6, k_r=127.4e3)
+    # the passive path of a ParallelActive was checked when it was built: no second warning
+    pam.ParallelActive(element, [3e5], [1 / 600.0, 1.0])
+    assert not [w for w in recwarn if w.category is pam.NonPassiveWarning]
+
+
+def test_every_physical_element_is_passive():
+    rng = np.random.default_rng(14)
+    from conftest import random_element
+    for _ in range(40):
+        element = random_element(rng)
+        check = element.passivity()
+        assert check.passive, element
+        f = np.geomspace(1e-2, 1e5, 20_000)
+        assert _dense_damping(element, f).min() >= check.min_damping - 1e-9 * abs(check.min_damping)
+
+
+@pytest.mark.parametrize("value", [1, "yes", None, 1.0])
+def test_allow_active_must_be_a_boolean(value):
+    with pytest.raises(pam.ModelTypeError, match=re.escape(f"allow_active = {value!r}: must be "
+                                                           "True or False")):
+        pam.Rational([30.0, 280e3], [1.0], allow_active=value)

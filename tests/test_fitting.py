@@ -171,3 +171,27 @@ def test_the_reported_damping_equals_the_known_damping_of_exact_data():
     np.testing.assert_allclose(fit.min_damping, 45.0, rtol=1e-8)
     np.testing.assert_allclose(fit.element.numerator, [45.0, 2.5e5], rtol=1e-8)
     assert "min c = 45 N s/m" in fit.table()
+
+
+@pytest.mark.parametrize("orders", [(4, 3), (3, 3), (3, 2), (2, 2)])
+def test_a_passive_fit_is_passive_at_all_frequencies(orders):
+    """Not only over the band: the 4/3 fit once had -580 N s/m above 657 Hz."""
+    data = pam.read_measurement(pam.sample_data("hydraulic"))
+    fit = pam.fit_dynamic_stiffness(data, orders, passive=True)
+    f = np.geomspace(1e-4, 1e8, 200_000)
+    K = fit.element.dynamic_stiffness(2j * np.pi * f)
+    assert np.all(K.imag >= -1e-9 * np.abs(K))  # a brute-force witness of the exact check
+    assert fit.passive and fit.element.passivity().passive
+    assert "passive at all frequencies: yes" in fit.table()
+
+
+def test_the_unconstrained_hydraulic_fit_is_reported_non_passive_beyond_the_band():
+    data = pam.read_measurement(pam.sample_data("hydraulic"))
+    fit = pam.fit_dynamic_stiffness(data, (4, 3))
+    f = np.geomspace(1e-4, 1e8, 200_000)
+    damping = fit.element.dynamic_stiffness(2j * np.pi * f).imag / (2 * np.pi * f)
+    assert not fit.passive and fit.element.allow_active
+    np.testing.assert_allclose(fit.min_damping, damping.min(), rtol=1e-6)
+    low, high = fit.element.passivity().negative_bands_hz[0]
+    assert low > data.f_hz[-1] and high == np.inf  # passive inside the measured band
+    assert "passive at all frequencies: NO" in fit.table()

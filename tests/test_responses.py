@@ -291,7 +291,7 @@ def test_a_frequency_at_an_undamped_resonance_is_refused(method):
 def test_an_unstable_system_has_no_steady_state():
     """Negative damping makes modes grow: harmonic responses and actuator designs say so."""
     system = pam.example("park-singh-passive")
-    negative = pam.Rational([-300.0, 280e3], [1.0])   # k - 300 s: negative damping
+    negative = pam.Rational([-300.0, 280e3], [1.0], allow_active=True)  # k - 300 s
     mounts = [m if m.name != "m1" else pam.Mount("m1", m.location, x=m.x, y=m.y, z=negative)
               for m in system.mounts]
     unstable = system.replace(mounts=mounts, name="unstable")

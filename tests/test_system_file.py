@@ -223,3 +223,18 @@ def test_a_measurement_in_rpm_reads_in_hz():
     table = pam.parse_measurement("frequency [rpm], k [N/mm], c [N*s/m]\n60, 280, 300\n"
                                   "600, 285, 290\n")
     np.testing.assert_allclose(table.f_hz, [1.0, 10.0], rtol=1e-12)
+
+
+def test_an_element_allowed_to_be_active_round_trips_labelled():
+    base = pam.example("park-singh-passive")
+    active = pam.Rational([-30.0, 280e3], [1.0], allow_active=True)
+    mounts = [pam.Mount("m1", base.mounts[0].location, x=base.mounts[0].x, y=base.mounts[0].y,
+                        z=active)] + list(base.mounts[1:])
+    system = base.replace(mounts=mounts)
+    text = pam.dumps(system)
+    assert text.count("allow_active = true") == 1 and "allow_active = false" not in text
+    assert pam.loads(text) == system
+    with pytest.warns(pam.NonPassiveWarning, match="allow_active=True"):
+        pam.loads(text.replace("allow_active = true\n", ""))
+    with pytest.raises(pam.SystemFileError, match="allow_active = 'yes': must be true or false"):
+        pam.loads(text.replace("allow_active = true", 'allow_active = "yes"'))

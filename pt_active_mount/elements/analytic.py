@@ -10,7 +10,7 @@ import control
 import numpy as np
 
 from ..errors import ModelError, ModelTypeError
-from ..validation import real_number
+from ..validation import flag, real_number
 from .base import ActiveElement, Element, check_transfer_function
 from .tables import FrequencyDomainElement
 
@@ -93,6 +93,10 @@ class Rational(Element):
         Coefficients, highest power of s first, in SI units (K in N/m).  See
         `Element` for the rules they must satisfy (stable denominator, no
         common roots, at most two more powers in the numerator, K(0) >= 0).
+    allow_active : bool
+        Accept a K(s) whose damping ``Im K(j w) / w`` is negative somewhere
+        (it generates energy); without it such an element warns
+        (`NonPassiveWarning`).
 
     Examples
     --------
@@ -103,25 +107,25 @@ class Rational(Element):
     """
 
     kind: ClassVar[str] = "rational"
-    units: ClassVar[dict] = {"numerator": None, "denominator": None}
+    units: ClassVar[dict] = {"numerator": None, "denominator": None, "allow_active": "bool"}
 
     numerator: tuple
     denominator: tuple
+    allow_active: bool = False
 
     def __post_init__(self):
-        num, den = check_transfer_function("Rational K(s)", self.numerator, self.denominator,
-                                            passive=True)
-        object.__setattr__(self, "numerator", num)
-        object.__setattr__(self, "denominator", den)
+        object.__setattr__(self, "allow_active", flag("allow_active", self.allow_active))
+        self._set_path(self.numerator, self.denominator, given=True)
 
     @classmethod
-    def from_tf(cls, tf) -> "Rational":
+    def from_tf(cls, tf, allow_active: bool = False) -> "Rational":
         """Wrap a SISO `control.TransferFunction` (continuous time) as an element."""
         if not isinstance(tf, control.TransferFunction):
             raise ModelTypeError(f"tf = {tf!r}: must be a control.TransferFunction")
         if tf.ninputs != 1 or tf.noutputs != 1 or not tf.isctime():
             raise ModelError(f"tf = {tf!r}: must be a SISO continuous-time transfer function")
-        return cls(tuple(np.asarray(tf.num[0][0], float)), tuple(np.asarray(tf.den[0][0], float)))
+        return cls(tuple(np.asarray(tf.num[0][0], float)), tuple(np.asarray(tf.den[0][0], float)),
+                   allow_active)
 
 
 @dataclass(frozen=True)
@@ -164,7 +168,7 @@ class ParallelActive(ActiveElement):
         if passive.is_active:
             raise ModelError(f"passive = {passive!r}: must be a passive element")
         object.__setattr__(self, "passive", passive)
-        self._set_path(passive.numerator, passive.denominator)
+        self._set_path(passive.numerator, passive.denominator, checked=True)
         num, den = check_transfer_function("ParallelActive K_TA(s)", self.actuator_numerator,
                                             self.actuator_denominator, passive=False)
         object.__setattr__(self, "actuator_numerator", num)
@@ -200,7 +204,7 @@ def as_element(value, name: str = "element"):
     >>> import control
     >>> import pt_active_mount as pam
     >>> pam.as_element(control.tf([30.0, 280e3], [1.0]))
-    Rational(numerator=(30.0, 280000.0), denominator=(1.0,))
+    Rational(numerator=(30.0, 280000.0), denominator=(1.0,), allow_active=False)
     """
     if isinstance(value, (Element, FrequencyDomainElement)):
         return value

@@ -11,17 +11,19 @@ Polynomials are given highest power first, as in `control.tf`.
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass, fields
 from typing import ClassVar, NamedTuple
 
 import control
 import numpy as np
 import scipy.linalg
+import scipy.optimize
 
-from ..errors import ModelError
+from ..errors import ModelError, NonPassiveWarning
 from ..validation import real_vector
 
-__all__ = ["Element", "ActiveElement", "Realisation"]
+__all__ = ["Element", "ActiveElement", "Realisation", "Passivity", "passivity"]
 
 
 def _trim(poly) -> np.ndarray:
@@ -78,6 +80,114 @@ def check_transfer_function(label: str, numerator, denominator, *, passive: bool
         if excess == 2 and num[0] / den[0] < 0.0:
             raise ModelError(f"{label}: the mass-like s^2 term {num[0] / den[0]:g} kg must be >= 0")
     return num, den
+
+
+#: Smallest loss factor ``Im K / |K|`` still counted as passive (round-off of the roots).
+PASSIVITY_TOLERANCE = 1e-9
+
+
+class Passivity(NamedTuple):
+    """Where a dynamic stiffness dissipates energy: the sign of its damping ``c(w) = Im K(j w) / w``.
+
+    Attributes
+    ----------
+    passive : bool
+        ``c(w) >= 0`` at every frequency, 0 and infinity included.
+    negative_bands_hz : tuple of (float, float)
+        The frequency bands (Hz) where ``c(w) < 0``; the upper end may be ``inf``.
+    min_damping : float
+        The smallest ``c(w)`` found (N s/m), at ``f_min_damping_hz``.
+    f_min_damping_hz : float
+        Where (Hz); ``inf`` for the high-frequency limit.
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> pam.Rubber(280e3, 30.0).passivity()
+    Passivity(passive=True, negative_bands_hz=(), min_damping=30.0, f_min_damping_hz=0.0)
+    """
+
+    passive: bool
+    negative_bands_hz: tuple
+    min_damping: float
+    f_min_damping_hz: float
+
+
+def _loss_polynomial(numerator, denominator) -> np.ndarray:
+    """``Q(u)``, ascending in ``u = w^2``, with ``Im K(j w) |D(j w)|^2 = w Q(w^2)``.
+
+    ``Im[N(j w) D(-j w)]`` keeps the odd powers ``p_(2m+1)`` of ``P(s) = N(s) D(-s)``,
+    each times ``(-1)^m w^(2m+1)``.
+    """
+    den = np.asarray(denominator, float)
+    n = len(den) - 1
+    P = np.polymul(np.asarray(numerator, float), den * (-1.0) ** (n - np.arange(n + 1)))[::-1]
+    odd = P[1::2]
+    return odd * (-1.0) ** np.arange(len(odd))
+
+
+def passivity(numerator, denominator) -> Passivity:
+    """Check ``c(w) = Im K(j w) / w >= 0`` for ``K = N / D`` at all frequencies, exactly.
+
+    The sign of ``c`` is that of ``Q(w^2)`` (`_loss_polynomial`): it can change
+    only at the positive real roots of ``Q``, so testing one point inside each
+    interval between them (and beyond the last) decides passivity everywhere;
+    a loss factor ``Im K / |K|`` above ``-1e-9`` counts as zero.  The smallest
+    damping is then searched on a dense log grid over all the roots, poles and
+    zeros and at both limits.
+
+    Parameters
+    ----------
+    numerator, denominator : sequence of float
+        K(s), N/m, highest power of s first (denominator stable).
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> check = pam.passivity([-30.0, 280e3], [1.0])
+    >>> check.passive, check.negative_bands_hz, check.min_damping
+    (False, ((0.0, inf),), -30.0)
+    """
+    num, den = np.asarray(numerator, float), np.asarray(denominator, float)
+    q = np.trim_zeros(_loss_polynomial(num, den), "b")
+    if q.size == 0 or not np.any(q):
+        return Passivity(True, (), 0.0, 0.0)
+    roots = np.roots(q[::-1]) if q.size > 1 else np.zeros(0)
+    real = roots[(np.abs(roots.imag) <= 1e-9 * np.abs(roots)) & (roots.real > 0)].real
+    crossings = np.sqrt(np.unique(real))  # rad/s
+    if crossings.size:
+        tests = np.concatenate([[crossings[0] / 2], np.sqrt(crossings[1:] * crossings[:-1]),
+                                [crossings[-1] * 2]])
+    else:
+        tests = np.ones(1)
+    K = np.polyval(num, 1j * tests) / np.polyval(den, 1j * tests)
+    negative = K.imag < -PASSIVITY_TOLERANCE * np.abs(K)
+    edges = np.concatenate([[0.0], crossings, [np.inf]]) / (2 * np.pi)
+    bands = tuple((float(edges[i]), float(edges[i + 1])) for i in np.flatnonzero(negative))
+    scales = np.concatenate([crossings, np.abs(np.roots(den)) if len(den) > 1 else [],
+                             np.abs(np.roots(num)) if len(num) > 1 else []])
+    scales = scales[scales > 0]
+    low, high = (scales.min(), scales.max()) if scales.size else (1.0, 1.0)
+    omega = np.concatenate([np.geomspace(low * 1e-3, high * 1e3, 2000), tests])
+    damping = np.polyval(q[::-1], omega ** 2) / np.abs(np.polyval(den, 1j * omega)) ** 2
+    order, poles = q.size - 1, len(den) - 1
+    limits = {0.0: q[0] / den[-1] ** 2,  # c(0), then c(w -> inf): a constant, 0 or -inf
+              np.inf: q[-1] / den[0] ** 2 if order == poles else
+              0.0 if order < poles or q[-1] > 0 else -np.inf}
+    worst, where = min((float(value), f) for f, value in limits.items())
+    index = int(np.argmin(damping))
+    if damping[index] < worst:
+        # refine the grid's minimum between its neighbours (in log w)
+        grid = np.log(omega[:2000])
+        at = min(max(np.searchsorted(grid, np.log(omega[index])), 1), grid.size - 2)
+        refined = scipy.optimize.minimize_scalar(
+            lambda x: np.polyval(q[::-1], np.exp(2 * x)) / abs(np.polyval(den, 1j * np.exp(x))) ** 2,
+            bounds=(grid[at - 1], grid[at + 1]), method="bounded", options={"xatol": 1e-10})
+        value, f = min((float(damping[index]), float(omega[index])),
+                       (float(refined.fun), float(np.exp(refined.x))))
+        if value < worst:
+            worst, where = value, f / (2 * np.pi)
+    return Passivity(not bands, bands, worst, where)
 
 
 class Realisation(NamedTuple):
@@ -170,13 +280,47 @@ class Element:
     # ``actuator_denominator`` for active elements) are set by each subclass's
     # ``__post_init__``: the coefficients of K_TP(s) and K_TA(s), highest power first.
 
-    def _set_path(self, numerator, denominator, prefix: str = ""):
-        """Check and set K_TP(s) (``prefix=""``) or K_TA(s) (``prefix="actuator_"``)."""
+    def _set_path(self, numerator, denominator, prefix: str = "", checked: bool = False,
+                  given: bool = False):
+        """Check and set K_TP(s) (``prefix=""``) or K_TA(s) (``prefix="actuator_"``).
+
+        Polynomials we built are trimmed of exact leading zeros; those the user
+        ``given`` are checked as they are.
+
+        A passive path that generates energy somewhere warns (`NonPassiveWarning`)
+        unless the element was built with ``allow_active=True`` or the path was
+        ``checked`` already (the passive element of a `ParallelActive`).
+        """
         label = "K_TA(s)" if prefix else "K(s)"
-        num, den = check_transfer_function(f"{type(self).__name__} {label}", _trim(numerator),
-                                           _trim(denominator), passive=not prefix)
+        trim = (lambda poly: poly) if given else _trim
+        num, den = check_transfer_function(f"{type(self).__name__} {label}", trim(numerator),
+                                           trim(denominator), passive=not prefix)
         object.__setattr__(self, f"{prefix}numerator", num)
         object.__setattr__(self, f"{prefix}denominator", den)
+        if prefix or checked or getattr(self, "allow_active", False):
+            return
+        check = self.passivity()
+        if not check.passive:
+            low, high = check.negative_bands_hz[0]
+            warnings.warn(
+                f"{type(self).__name__} K(s) = ({list(num)!r}) / ({list(den)!r}) is not passive: "
+                f"its damping Im K(jw)/w is negative from {low:.4g} to {high:.4g} Hz (down to "
+                f"{check.min_damping:.4g} N s/m at {check.f_min_damping_hz:.4g} Hz); pass "
+                "allow_active=True if the path is meant to be active", NonPassiveWarning,
+                stacklevel=4)
+
+    def passivity(self) -> Passivity:
+        """Where K(s) (K_TP(s) for an active element) dissipates energy: `passivity`, cached."""
+        cached = self.__dict__.get("_passivity")
+        if cached is None:
+            cached = passivity(self.numerator, self.denominator)
+            object.__setattr__(self, "_passivity", cached)
+        return cached
+
+    @property
+    def is_passive(self) -> bool:
+        """``c(w) >= 0`` at all frequencies (see `passivity`)."""
+        return self.passivity().passive
 
     @property
     def tf(self) -> control.TransferFunction:

@@ -11,9 +11,12 @@ weights ``1 / |K_i|`` make the error relative.
   refitted with the denominator fixed (as in vector fitting); the report says
   how many were reflected.
 - With ``passive=True`` the numerator is refitted under the constraints
-  ``c(w) >= 0`` on a dense grid over the band; if no passive fit of those
-  orders exists, the fit is refused.  Without it, a non-passive fit is
-  returned with ``passive=False`` in its report.
+  ``c(w) >= 0`` on a grid three decades beyond the band each side, then at the
+  frequencies where the exact check (`passivity`: the roots of Im K) still
+  finds negative damping, until c(w) >= 0 holds at *all* frequencies, 0 and
+  infinity included; if no such fit of those orders exists, the fit is
+  refused.  Without it, a non-passive fit is returned with ``passive=False``
+  in its report (and its element built with ``allow_active=True``).
 - A root the fit puts in both numerator and denominator (a passive fit can
   end on one) is cancelled: the report's ``orders`` are then lower than asked.
 - ``orders="auto"`` fits the candidate orders and keeps the one with the
@@ -30,6 +33,7 @@ from scipy.optimize import minimize
 from ..errors import ModelError
 from ..results import Result
 from .analytic import Rational
+from .base import passivity
 from .tables import MeasuredStiffness
 
 __all__ = ["fit_dynamic_stiffness", "StiffnessFit", "CANDIDATE_ORDERS"]
@@ -61,9 +65,9 @@ class StiffnessFit(Result):
     reflected_poles : int
         Unstable poles moved into the left half-plane.
     passive : bool
-        ``c(w) >= 0`` over the band (checked on a dense grid).
+        ``c(w) >= 0`` at all frequencies (the exact check `passivity`).
     min_damping : float
-        Smallest ``c(w)`` over the band, N s/m.
+        Smallest ``c(w)`` at any frequency, N s/m.
     aic : float
         Akaike information criterion of the fit (used by ``orders="auto"``).
 
@@ -121,7 +125,7 @@ class StiffnessFit(Result):
                                                              for v in self.element.denominator),
             f"relative error of k: RMS {100 * self.rms_k:.3g} %, max {100 * self.max_k:.3g} %",
             f"relative error of w c: RMS {100 * self.rms_c:.3g} %, max {100 * self.max_c:.3g} %",
-            f"passive over the band: {'yes' if self.passive else 'NO'} "
+            f"passive at all frequencies: {'yes' if self.passive else 'NO'} "
             f"(min c = {self.min_damping:.4g} N s/m)"])
 
 
@@ -140,6 +144,8 @@ def _solve_numerator(S, K, D, weight, b, constraint_grid=None):
         return coefficients
     grid_s, grid_D = constraint_grid
     G = (_basis(grid_s, b) / grid_D[:, None]).imag  # Im K(j w) = G @ n must be >= 0
+    norms = np.linalg.norm(G, axis=1)
+    G = G[norms > 0] / norms[norms > 0, None]  # a positive row scale keeps each constraint
     if np.all(G @ coefficients >= 0):
         return coefficients
     scale = np.linalg.norm(target)
@@ -151,7 +157,7 @@ def _solve_numerator(S, K, D, weight, b, constraint_grid=None):
     trivial = np.linalg.norm(result.x) <= 1e-9 * np.linalg.norm(coefficients)
     if not result.success or trivial or \
             np.any(G @ result.x < -1e-9 * np.abs(G @ result.x).max()):
-        raise ModelError(f"fit of numerator order {b}: no passive fit (c(w) >= 0 over the band) "
+        raise ModelError(f"fit of numerator order {b}: no passive fit (c(w) >= 0 at all frequencies) "
                          "with this denominator; try other orders or passive=False")
     return result.x
 
@@ -210,18 +216,27 @@ def _fit(f, K, weight, b, a, max_iterations, passive, tolerance):
             den = np.real(np.poly(roots))[::-1]
             den = den / den[0]
     D = _basis(S, a) @ den
-    grid = None
-    if passive:
-        band = np.geomspace(max(positive.min() if positive.size else 1.0, 1e-6),
-                            omega.max(), 400) / omega0
-        grid_s = np.concatenate([1j * band, S[omega > 0]])
-        grid = (grid_s, _basis(grid_s, a) @ den)
-    num = _solve_numerator(S, K, D, weight, b, grid)
     scale_num = omega0 ** -np.arange(b + 1.0)
-    scale_den = omega0 ** -np.arange(a + 1.0)
-    numerator = (num * scale_num)[::-1]
-    denominator = (den * scale_den)[::-1]
-    return numerator, denominator, iterations, reflected
+    denominator = (den * omega0 ** -np.arange(a + 1.0))[::-1]
+    if not passive:
+        num = _solve_numerator(S, K, D, weight, b)
+        return (num * scale_num)[::-1], denominator, iterations, reflected
+    # c(w) >= 0 at all frequencies: constraints on a wide grid, then at the frequencies
+    # where the exact check (`passivity`) still finds negative damping, until none is left
+    band = np.geomspace(max(positive.min() if positive.size else 1.0, 1e-6) * 1e-3,
+                        omega.max() * 1e3, 600) / omega0
+    grid_s = np.concatenate([1j * band, S[omega > 0]])
+    for _ in range(20):
+        num = _solve_numerator(S, K, D, weight, b, (grid_s, _basis(grid_s, a) @ den))
+        numerator = (num * scale_num)[::-1]
+        check = passivity(numerator, denominator)
+        if check.passive:
+            return numerator, denominator, iterations, reflected
+        extra = [np.geomspace(max(low, 1e-9), high if np.isfinite(high) else max(low, 1e-9) * 1e8,
+                              50) * 2 * np.pi / omega0 for low, high in check.negative_bands_hz]
+        grid_s = np.concatenate([grid_s, 1j * np.concatenate(extra)])
+    raise ModelError(f"fit of orders {b}/{a}: no numerator found with c(w) >= 0 at all "
+                     "frequencies for this denominator; try other orders or passive=False")
 
 
 def _report(table_f, K, numerator, denominator, orders, iterations, reflected, weight):
@@ -229,7 +244,9 @@ def _report(table_f, K, numerator, denominator, orders, iterations, reflected, w
     if cancelled:
         orders = (len(numerator) - 1, len(denominator) - 1)
     try:
-        element = Rational(tuple(numerator), tuple(denominator))
+        # a fit asked without passive=True may generate energy: its report says so
+        element = Rational(tuple(numerator), tuple(denominator),
+                           allow_active=not passivity(numerator, denominator).passive)
     except ModelError as error:
         raise ModelError(f"fit of orders {orders[0]}/{orders[1]} was rejected as a mount "
                          f"element ({error}); try lower orders") from None
@@ -237,10 +254,7 @@ def _report(table_f, K, numerator, denominator, orders, iterations, reflected, w
     fitted = element.dynamic_stiffness(1j * omega)
     magnitude = np.abs(K)
     residual = (fitted - K) / magnitude
-    band = np.geomspace(max(table_f[table_f > 0].min() if np.any(table_f > 0) else 1.0, 1e-6),
-                        table_f.max(), 400)
-    grid = np.concatenate([band, table_f[table_f > 0]])
-    damping = element.dynamic_stiffness(2j * np.pi * grid).imag / (2 * np.pi * grid)
+    check = element.passivity()
     weighted = np.abs((fitted - K) * weight) ** 2
     n, p = 2 * len(K), orders[0] + orders[1] + 1
     aic = n * np.log(max(weighted.sum() / n, 1e-300)) + 2 * p
@@ -249,8 +263,7 @@ def _report(table_f, K, numerator, denominator, orders, iterations, reflected, w
                         float(np.max(np.abs(residual.real))),
                         float(np.sqrt(np.mean(residual.imag ** 2))),
                         float(np.max(np.abs(residual.imag))), iterations, reflected,
-                        bool(damping.min() >= -1e-9 * np.abs(damping).max()),
-                        float(damping.min()), float(aic))
+                        check.passive, check.min_damping, float(aic))
 
 
 def fit_dynamic_stiffness(data, orders=(1, 0), weights=None, passive: bool = False,
@@ -267,7 +280,7 @@ def fit_dynamic_stiffness(data, orders=(1, 0), weights=None, passive: bool = Fal
     weights : array_like, optional
         One weight per point (default ``1 / |K|``: relative errors).
     passive : bool
-        Constrain ``c(w) >= 0`` over the band (refitting the numerator).
+        Constrain ``c(w) >= 0`` at all frequencies (refitting the numerator).
     max_iterations : int
         Sanathanan-Koerner iterations at most.
     tolerance : float

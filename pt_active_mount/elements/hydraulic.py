@@ -9,7 +9,7 @@ from typing import ClassVar
 import numpy as np
 
 from ..errors import ModelError
-from ..validation import real_number
+from ..validation import flag, real_number
 from .base import ActiveElement, Element, check_polynomial
 
 __all__ = ["Hydraulic", "HydraulicCoefficients", "ActiveHydraulic", "ActiveHydraulicCoefficients"]
@@ -87,7 +87,7 @@ class _HydraulicBase:
 _PHYSICAL_UNITS = {"k_r": "N/m", "c_r": "N*s/m", "m_r": "kg", "A_r": "m^2",
                    "C_1": "m^5/N", "C_2": "m^5/N", "I_i": "kg/m^4", "R_i": "N*s/m^5"}
 _COEFFICIENT_UNITS = {"alpha": None, "beta": None, "A_r": "m^2", "k_r": "N/m",
-                      "c_r": "N*s/m", "m_r": "kg"}
+                      "c_r": "N*s/m", "m_r": "kg", "allow_active": "bool"}
 
 
 @dataclass(frozen=True)
@@ -156,6 +156,9 @@ class HydraulicCoefficients(_HydraulicBase, Element):
         Effective piston area of the rubber, m^2 (> 0).
     k_r, c_r, m_r : float
         Rubber stiffness (N/m), damping (N s/m) and mass (kg) of the passive path, >= 0.
+    allow_active : bool
+        Accept coefficients whose passive path has negative damping somewhere
+        (`NonPassiveWarning` otherwise).
 
     Examples
     --------
@@ -175,8 +178,10 @@ class HydraulicCoefficients(_HydraulicBase, Element):
     k_r: float
     c_r: float = 0.0
     m_r: float = 0.0
+    allow_active: bool = False
 
     def __post_init__(self):
+        object.__setattr__(self, "allow_active", flag("allow_active", self.allow_active))
         self._check_coefficients()
         self._check_rubber()
         self._check_positive("A_r")
@@ -249,6 +254,9 @@ class ActiveHydraulicCoefficients(_HydraulicBase, ActiveElement):
         Effective areas of the rubber and of the actuator piston, m^2 (> 0).
     k_r, c_r, m_r : float
         Rubber stiffness (N/m), damping (N s/m) and mass (kg), >= 0.
+    allow_active : bool
+        Accept coefficients whose passive path has negative damping somewhere
+        (`NonPassiveWarning` otherwise).
 
     Examples
     --------
@@ -269,8 +277,10 @@ class ActiveHydraulicCoefficients(_HydraulicBase, ActiveElement):
     k_r: float
     c_r: float = 0.0
     m_r: float = 0.0
+    allow_active: bool = False
 
     def __post_init__(self):
+        object.__setattr__(self, "allow_active", flag("allow_active", self.allow_active))
         self._check_coefficients()
         self._check_rubber()
         self._check_positive("A_r", "A_A")

@@ -229,9 +229,9 @@ def _value(value) -> str:
 def _element_lines(element: Element, comments: bool = True) -> list:
     lines = [f"type = {_value(element.kind)}"]
     for name, value in element.parameters().items():
-        if value is None:  # an optional parameter left out
-            continue
         unit = element.units[name]
+        if value is None or (unit == "bool" and value is False):  # an option at its default
+            continue
         key = element.file_keys.get(name, name)
         if unit == "element":  # an inline table, where TOML allows no comments
             lines.append(f"{key} = {{ {', '.join(_element_lines(value, False))} }}")

@@ -497,7 +497,7 @@ def _parser() -> _Parser:
                                   "or K', K'' with units")
     sub.add_argument("--orders", default="auto", metavar="B/A",
                      help="numerator/denominator orders, e.g. 1/0 (rubber) or 3/2; default auto")
-    sub.add_argument("--passive", action="store_true", help="constrain c(w) >= 0 over the band")
+    sub.add_argument("--passive", action="store_true", help="constrain c(w) >= 0 at all frequencies")
     sub.add_argument("--json", action="store_true", help="print JSON")
     sub.add_argument("--plot", metavar="FILE.png", help="save measured vs fitted k and c")
     sub.add_argument("--into", metavar="SYSTEM", help="a system to put the fitted element in")
