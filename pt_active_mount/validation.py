@@ -49,7 +49,11 @@ def real_vector(name: str, value, length: int | None = None) -> tuple[float, ...
     """Return ``value`` as a tuple of finite floats (of ``length`` items if given)."""
     if isinstance(value, (str, bytes)) or np.ndim(value) != 1:
         raise ModelTypeError(f"{name} = {value!r}: must be a sequence of numbers")
-    items = tuple(real_number(f"{name}[{i}]", v) for i, v in enumerate(value))
+    array = np.asarray(value)
+    if array.dtype.kind in "fiu" and array.size and np.all(np.isfinite(array)):
+        items = tuple(array.astype(float).tolist())  # the common case, without a loop
+    else:  # the loop names the first bad item
+        items = tuple(real_number(f"{name}[{i}]", v) for i, v in enumerate(value))
     if length is not None and len(items) != length:
         raise ModelError(f"{name} = {value!r}: must have {length} items, has {len(items)}")
     if not items:

@@ -121,7 +121,7 @@ BAD = [
     (replace_line('k = "112 N/mm"', 'k = "112 N"'),
      "mount[0] (front).x.k = '112 N': has dimension [mass] * [length] / [time] ** 2, "
      "expected that of N/m"),
-    (replace_line('k = "112 N/mm"', 'k = "112 Nm/mmm"'), "cannot be read as a quantity"),
+    (replace_line('k = "112 N/mm"', 'k = "112 Nm/mmm"'), "k = '112 Nm/mmm': unknown unit"),
     (replace_line('k = "112 N/mm"', 'k = "112"'), "has no unit"),
     (replace_line('k = "112 N/mm"', "k = nan"), "x.k = nan: must be finite"),
     (replace_line('k = "112 N/mm"', "k = true"), "not a boolean"),

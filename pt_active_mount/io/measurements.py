@@ -15,7 +15,6 @@ from __future__ import annotations
 
 import csv
 import importlib.resources
-import io
 import os
 import re
 
@@ -25,7 +24,7 @@ from ..elements.analytic import Rubber
 from ..elements.hydraulic import Hydraulic
 from ..elements.tables import MeasuredStiffness
 from ..errors import SystemFileError
-from .units import to_si
+from .units import unit_factor
 
 __all__ = ["read_measurement", "parse_measurement", "sample_data", "SAMPLES"]
 
@@ -62,8 +61,9 @@ def parse_measurement(text: str, source: str = "<string>", extrapolate: bool = F
     >>> table.k, table.c
     ((280000.0, 285000.0), (300.0, 290.0))
     """
-    rows = [row for row in csv.reader(io.StringIO(text))
-            if row and not row[0].lstrip().startswith("#") and any(c.strip() for c in row)]
+    lines = [line for line in text.splitlines()
+             if line.strip(", \t") and not line.lstrip().startswith("#")]
+    rows = list(csv.reader(lines))
     if not rows:
         raise SystemFileError(f"{source}: no header row; expected e.g. "
                               "'frequency [Hz], k [N/mm], c [N*s/m]'")
@@ -87,24 +87,33 @@ def parse_measurement(text: str, source: str = "<string>", extrapolate: bool = F
         raise SystemFileError(f"{source}: columns {list(names[1:])}: expected one of "
                               f"{[list(f) for f in _FORMS]}")
     units = ("Hz",) + _FORMS[form]
-    columns = [[] for _ in range(3)]
-    for line, row in enumerate(rows[1:], start=2):
-        if len(row) != 3:
-            raise SystemFileError(f"{source}: data row {line}: has {len(row)} values, expected 3")
-        for j, (cell, (name, unit)) in enumerate(zip(row, header)):
-            try:
-                number = float(cell)
-            except ValueError:
-                raise SystemFileError(f"{source}: data row {line}, column {name!r}: "
-                                      f"{cell.strip()!r} is not a number") from None
-            if not np.isfinite(number):
-                raise SystemFileError(f"{source}: data row {line}, column {name!r}: "
-                                      f"{cell.strip()!r} is not finite")
-            columns[j].append(to_si(f"{source}: column {name!r}", f"{number!r} {unit}",
-                                    units[j]) if unit else number)
-    if len(columns[0]) < 2:
+    data = rows[1:]
+    lengths = np.fromiter((len(row) for row in data), dtype=int, count=len(data))
+    if np.any(lengths != 3):
+        line = int(np.flatnonzero(lengths != 3)[0])
+        raise SystemFileError(f"{source}: data row {line + 2}: has {lengths[line]} values, "
+                              "expected 3")
+    try:  # one conversion for the whole table; the loop below runs only to name a bad cell
+        values = np.array(data, dtype=str).astype(float) if data else np.zeros((0, 3))
+    except ValueError:
+        values = None
+    if values is None or not np.all(np.isfinite(values)):
+        for line, row in enumerate(data, start=2):
+            for cell, (name, _) in zip(row, header):
+                try:
+                    number = float(cell)
+                except ValueError:
+                    raise SystemFileError(f"{source}: data row {line}, column {name!r}: "
+                                          f"{cell.strip()!r} is not a number") from None
+                if not np.isfinite(number):
+                    raise SystemFileError(f"{source}: data row {line}, column {name!r}: "
+                                          f"{cell.strip()!r} is not finite")
+    factors = [unit_factor(f"{source}: column {name!r}", unit, target) if unit else 1.0
+               for (name, unit), target in zip(header, units)]
+    columns = (values * np.array(factors)).T
+    if len(data) < 2:
         raise SystemFileError(f"{source}: needs at least two data rows")
-    f, a, b = (np.array(c) for c in columns)
+    f, a, b = columns
     steps = np.diff(f)
     if np.any(steps == 0):
         raise SystemFileError(f"{source}: duplicate frequency {f[1:][steps == 0][0]:g} Hz")

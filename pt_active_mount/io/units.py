@@ -1,9 +1,16 @@
-"""Unit handling at the edges (system files, command line), with pint.
+"""Unit handling at the edges (system files, measurement files, command line), with pint.
 
 Inside the package every number is SI.  A system file may give a quantity as a
 plain number, taken as already in the SI unit of that key, or as a string with
-units such as ``"280 N/mm"`` or ``"318 mm"``; the string is parsed by pint and
-converted to SI.  Angles are the one exception: their unit is the degree.
+units such as ``"280 N/mm"`` or ``"318 mm"``, converted to SI.  Angles are the
+one exception: their unit is the degree.
+
+A quantity string is **a number and a unit**, nothing else: the number is read
+by a regular expression, and the unit must be names (``N``, ``mm``, ``rpm``,
+``deg``...) joined by ``*``, ``/``, ``·`` or spaces, with parentheses and
+single-digit integer powers (``^2``, ``**-1``).  Only then does pint see the
+unit, so no arithmetic in a file or on the command line is ever evaluated (no
+``"1/0 N"``, no ``"m**99999999"``).
 """
 
 from __future__ import annotations
@@ -11,10 +18,18 @@ from __future__ import annotations
 import functools
 import math
 import numbers
+import re
 
 from ..errors import SystemFileError
 
-__all__ = ["to_si"]
+__all__ = ["to_si", "unit_factor"]
+
+_NUMBER = re.compile(r"^\s*(?P<number>[+-]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d+)?)"
+                     r"\s*(?P<unit>.*?)\s*$")
+_UNIT = re.compile(r"(?:[A-Za-z_\u00b5\u03bc\u00b0\u2126%]+|\s+|[*/\u00b7()]|^1(?=\s*/)"
+                   r"|(?:\^|\*\*)\s*[+-]?[0-9](?![0-9.]))+")
+#: The longest unit string read (longer ones are refused before parsing).
+MAX_UNIT_LENGTH = 64
 
 
 @functools.lru_cache(maxsize=1)
@@ -39,6 +54,67 @@ def _frequency_target(quantity, unit: str) -> str:
     return unit
 
 
+@functools.lru_cache(maxsize=256)
+def _factor(unit: str, target: str) -> float:
+    """SI factor of a checked unit string; raises ValueError with the reason."""
+    import pint
+    registry = _registry()
+    try:
+        parsed = registry.parse_units(unit)
+    except (pint.errors.PintError, ValueError, TypeError, AttributeError, SyntaxError,
+            KeyError) as error:
+        raise ValueError(f"unknown unit ({error})") from None
+    quantity = registry.Quantity(1.0, parsed)
+    if quantity.unitless and not any(piece in name for name, _ in quantity.unit_items()
+                                     for piece in _ANGLES):
+        raise ValueError("has no unit")
+    try:
+        return float(quantity.to(_frequency_target(quantity, target)).magnitude)
+    except pint.errors.DimensionalityError:
+        raise ValueError(f"has dimension {quantity.dimensionality}, expected that of "
+                         f"{target}") from None
+
+
+def _checked_factor(unit: str, target: str) -> float:
+    """`_factor` of a unit string in the accepted form; ValueError with the reason otherwise."""
+    if len(unit) > MAX_UNIT_LENGTH or not _UNIT.fullmatch(unit) or unit.lstrip()[:1] in "*/^·)":
+        raise ValueError("the unit must be names joined by '*', '/' or spaces, with "
+                         "single-digit integer powers (e.g. 'N/mm', 'N*s/m', 'kg*m^2'); "
+                         "arithmetic is not evaluated")
+    return _factor(" ".join(unit.split()), target)
+
+
+def unit_factor(key: str, unit: str, target: str) -> float:
+    """The factor that converts numbers in ``unit`` to ``target`` (one pint call per unit).
+
+    Parameters
+    ----------
+    key : str
+        Where the unit comes from, for error messages (e.g. a column name).
+    unit : str
+        A unit string (see the module docstring for what is accepted).
+    target : str
+        The unit of the result (SI, or ``"deg"`` for angles).
+
+    Raises
+    ------
+    SystemFileError
+        For a unit that is not in the accepted form, unknown, or of another dimension.
+
+    Examples
+    --------
+    >>> from pt_active_mount.io.units import unit_factor
+    >>> unit_factor("k", "N/mm", "N/m"), unit_factor("frequency", "rpm", "Hz")
+    (1000.0, 0.016666666666666666)
+    """
+    if not isinstance(unit, str) or not unit.strip():
+        raise SystemFileError(f"{key}: unit {unit!r}: give a unit of {target}")
+    try:
+        return _checked_factor(unit, target)
+    except ValueError as error:
+        raise SystemFileError(f"{key}: unit {unit[:MAX_UNIT_LENGTH]!r}: {error}") from None
+
+
 def to_si(key: str, value, unit: str) -> float:
     """Convert ``value`` (a number in ``unit`` or a string with units) to a float in ``unit``.
 
@@ -47,7 +123,8 @@ def to_si(key: str, value, unit: str) -> float:
     key : str
         Where the value comes from, for error messages (e.g. ``"mount m1: z.k"``).
     value : float, int or str
-        A plain number (already in ``unit``) or a string like ``"280 N/mm"``.
+        A plain number (already in ``unit``) or a string: a number and a unit,
+        like ``"280 N/mm"`` (see the module docstring).
     unit : str
         The unit the result is expressed in (SI, or ``"deg"`` for angles).
 
@@ -73,21 +150,18 @@ def to_si(key: str, value, unit: str) -> float:
     if isinstance(value, numbers.Real):
         result = float(value)
     elif isinstance(value, str):
-        import pint
-        registry = _registry()
-        try:
-            quantity = registry.Quantity(value)
-        except (pint.errors.PintError, ValueError, TypeError, AttributeError, SyntaxError) as error:
-            raise SystemFileError(f"{key} = {value!r}: cannot be read as a quantity ({error})") \
-                from None
-        if not isinstance(quantity, registry.Quantity) or quantity.unitless:
+        match = _NUMBER.match(value[:MAX_UNIT_LENGTH + 40])
+        if match is None or len(value) > MAX_UNIT_LENGTH + 40:
+            raise SystemFileError(f"{key} = {value[:80]!r}: must be a number followed by a unit "
+                                  f"of {unit}, e.g. '280 N/mm'")
+        if not match["unit"]:
             raise SystemFileError(f"{key} = {value!r}: has no unit; give a plain number in "
                                   f"{unit} or a string with units of {unit}")
         try:
-            result = float(quantity.to(_frequency_target(quantity, unit)).magnitude)
-        except pint.errors.DimensionalityError:
-            raise SystemFileError(f"{key} = {value!r}: has dimension {quantity.dimensionality}, "
-                                  f"expected that of {unit}") from None
+            factor = _checked_factor(match["unit"], unit)
+        except ValueError as error:
+            raise SystemFileError(f"{key} = {value!r}: {error}") from None
+        result = float(match["number"]) * factor
     else:
         raise SystemFileError(f"{key} = {value!r}: must be a number or a string with units of "
                               f"{unit}, not {type(value).__name__}")
