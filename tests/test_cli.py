@@ -62,7 +62,8 @@ def test_examples_and_example_round_trip(tmp_path):
     (["modes", "nowhere.toml"], "SYSTEM = 'nowhere.toml': neither a built-in example"),
     (["example", "park-singh"], "NAME = 'park-singh': unknown"),
     (["modes", "park-singh-active", "--frequency", "10"], "use it with --real"),
-    (["modes", "park-singh-active", "--real", "--frequency", "ten"], "invalid float value"),
+    (["modes", "park-singh-active", "--real", "--frequency", "ten"],
+     "argument --frequency: 'ten': must be a number followed by a unit of Hz"),
     (["modes", "park-singh-active", "--real", "--frequency", "-5"], "must be >= 0"),
     (["launch"], "invalid choice"),
     ([], "the following arguments are required"),
@@ -124,8 +125,11 @@ def test_frf_csv_plot_and_options(tmp_path):
 
 
 @pytest.mark.parametrize("argv, message", [
-    (["frf", "park-singh-active", "--xa", "m1=1e-3"], "must be MOUNT=AMPLITUDE_M@PHASE_DEG"),
-    (["frf", "park-singh-active", "--xa", "m1=big@0"], "amplitude and phase must be numbers"),
+    (["frf", "park-singh-active", "--xa", "m1=1e-3"], "must be MOUNT=AMPLITUDE@PHASE"),
+    (["frf", "park-singh-active", "--xa", "m1=big@0"],
+     "--xa 'm1=big@0': 'big': must be a number followed by a unit of m"),
+    (["frf", "park-singh-active", "--xa", "m1=1 N@0"], "'1 N': has dimension"),
+    (["frf", "park-singh-active", "--xa", "m1=1mm@1/0"], "arithmetic is not evaluated"),
     (["frf", "park-singh-active", "--xa", "m9=1e-3@0"], "unknown mount"),
     (["frf", "park-singh-active", "--xa", "m3=1e-3@0"], "not an active mount"),
     (["frf", "park-singh-active", "--xa", "m1=1e-3@0", "--xa", "m1=2e-3@0"], "given twice"),
@@ -338,3 +342,132 @@ def test_sizes_and_non_finite_values_are_refused_up_front(argv, message, tmp_pat
     assert main(argv) == 2
     error = capsys.readouterr().err
     assert message in error and error.count("\n") == 1 and not (tmp_path / "nan").exists()
+
+
+@pytest.mark.parametrize("command, plain, with_units", [
+    ("frf", ["--torque", "120", "--fmin", "10", "--fmax", "20", "--points", "3"],
+     ["--torque", "0.12 kN*m", "--fmin", "600 rpm", "--fmax", "125.66370614359172 rad/s",
+      "--points", "3"]),
+    ("frf", ["--xa", "m1=0.0015@180", "--points", "3"], ["--xa", "m1=1.5mm@3.14159265358979 rad",
+                                                         "--points", "3"]),
+    ("actuator", ["--target", "rx", "--stroke-limit", "0.0008", "--points", "3"],
+     ["--target", "rx", "--stroke-limit", "0.8 mm", "--points", "3"]),
+    ("static", ["--torque", "150", "--deflection-limit", "0.005", "--g", "9.81"],
+     ["--torque", "150 N*m", "--deflection-limit", "5 mm", "--g", "9810 mm/s^2"]),
+    ("simulate", ["--rpm", "1200", "--duration", "0.2", "--dt", "0.0005"],
+     ["--rpm", "20 Hz", "--duration", "200 ms", "--dt", "0.5 ms"]),
+    ("tra", ["--band", "5", "30", "--points", "5"], ["--band", "300 rpm", "1800 rpm", "--points",
+                                                    "5"]),
+])
+def test_dimensional_flags_take_unit_strings(command, plain, with_units):
+    """The same run with plain SI numbers and with unit strings prints the same JSON."""
+    first = run(command, "park-singh-active", *plain, "--json")
+    second = run(command, "park-singh-active", *with_units, "--json")
+    assert first[0] == second[0] == 0
+    a, b = json.loads(first[1]), json.loads(second[1])
+    a.pop("description", None), b.pop("description", None)
+    _assert_close_documents(a, b)
+
+
+def _assert_close_documents(a, b):
+    if isinstance(a, dict):
+        assert a.keys() == b.keys()
+        for key in a:
+            _assert_close_documents(a[key], b[key])
+    elif isinstance(a, list) and a and not isinstance(a[0], str):
+        for x, y in zip(a, b, strict=True):
+            _assert_close_documents(x, y)
+    elif isinstance(a, float):
+        np.testing.assert_allclose(a, b, rtol=1e-12, atol=1e-300)
+    else:
+        assert a == b
+
+
+def test_standard_input_and_output(tmp_path, monkeypatch):
+    toml = pam.dumps(pam.example("park-singh-active"))
+    monkeypatch.setattr(sys, "stdin", io.StringIO(toml))
+    status, text = run("modes", "-", "--json")
+    assert status == 0 and json.loads(text)["system"] == "park-singh-active"
+    status, text = run("frf", "park-singh-active", "--points", "4", "--csv", "-")
+    rows = text.splitlines()
+    assert status == 0 and rows[0].startswith("frequency_hz,x_real") and len(rows) == 5
+    csv_text = pam.sample_data("rubber").read_text()
+    monkeypatch.setattr(sys, "stdin", io.StringIO(csv_text))
+    status, text = run("fit", "-", "--orders", "1/0", "--json")
+    assert status == 0 and json.loads(text)["orders"] == [1, 0]
+    status, text = run("fit", str(pam.sample_data("rubber")), "--orders", "1/0", "--into",
+                       "park-singh-passive", "--mount", "m2", "--axis", "z", "--out", "-")
+    assert status == 0 and pam.loads(text).mounts[1].z == pam.fit_dynamic_stiffness(
+        pam.read_measurement(pam.sample_data("rubber")), (1, 0)).element
+    binary = io.TextIOWrapper(io.BytesIO())
+    assert main(["tra", "park-singh-active", "--plot", "-"], out=binary) == 0
+    binary.flush()
+    assert binary.buffer.getvalue().startswith(b"\x89PNG")
+
+
+def test_only_one_output_goes_to_standard_output(capsys):
+    status, _ = run("frf", "park-singh-active", "--csv", "-", "--plot", "-")
+    assert status == 2 and "only one output can go to standard output" in capsys.readouterr().err
+
+
+def test_report_simulate_and_examples_print_json(tmp_path):
+    status, text = run("report", "park-singh-passive", "--out", str(tmp_path / "r"), "--points",
+                       "50", "--json")
+    document = json.loads(text)
+    assert status == 0 and document["html"] == str(tmp_path / "r" / "report.html")
+    assert document["figures"] and all((tmp_path / "r" / f).exists() for f in document["figures"])
+    status, text = run("simulate", "park-singh-active", "--rpm", "1200", "--duration", "0.2",
+                       "--json")
+    outputs = json.loads(text)["outputs"]
+    assert status == 0 and set(outputs) >= set(pam.DOF_NAMES)
+    t = np.linspace(0.0, 0.2, 801)
+    rpm = np.full_like(t, 1200.0)
+    torque = pam.engine_torque(t, rpm, {2.0: (100.0, 0.0)})
+    witness = pam.simulate(pam.example("park-singh-active"), t, torque=torque)
+    roll = witness.outputs[list(witness.output_labels).index("rx")]
+    np.testing.assert_allclose(outputs["rx"]["peak"], np.abs(roll).max(), rtol=1e-12)
+    np.testing.assert_allclose(outputs["rx"]["rms"], np.sqrt(np.mean(roll ** 2)), rtol=1e-12)
+    status, text = run("examples", "--json")
+    assert status == 0 and list(json.loads(text)) == list(pam.example_names())
+
+
+@pytest.mark.parametrize("command", ["examples", "example", "modes", "frf", "actuator", "static",
+                                     "simulate", "tra", "optimise", "fit", "report"])
+def test_every_subcommand_help_has_examples(command, capsys):
+    with pytest.raises(SystemExit):
+        main([command, "--help"])
+    text = capsys.readouterr().out
+    assert "examples:\n  pt-active-mount " + command in text and "'1 mm'" in text
+
+
+def test_fit_into_an_active_axis_needs_replace_actuator(tmp_path, capsys):
+    data = str(pam.sample_data("rubber"))
+    out = tmp_path / "fitted.toml"
+    args = ["fit", data, "--orders", "1/0", "--into", "park-singh-active", "--mount", "m1",
+            "--axis", "z", "--out", str(out)]
+    status, _ = run(*args)
+    assert status == 2 and "xa_m1 would disappear" in capsys.readouterr().err
+    assert not out.exists()
+    status, _ = run(*args, "--replace-actuator")
+    assert status == 0 and not pam.load(out).active_mounts
+
+
+def test_outputs_never_overwrite_their_own_input(tmp_path, capsys):
+    source = tmp_path / "system.toml"
+    pam.save(pam.example("park-singh-coupled"), source)
+    before = source.read_bytes()
+    status, _ = run("optimise", str(source), "--vary", "m1.angles.x=-30:30", "--out", str(source))
+    assert status == 2 and "is the input system file" in capsys.readouterr().err
+    status, _ = run("fit", str(pam.sample_data("rubber")), "--orders", "1/0", "--into",
+                    str(source), "--mount", "m2", "--axis", "z", "--out", str(source))
+    assert status == 2 and "is the input system file" in capsys.readouterr().err
+    assert source.read_bytes() == before
+
+
+def test_optimise_bounds_take_units(tmp_path):
+    plain = run("optimise", "park-singh-coupled", "--vary", "m1.location.z=-0.1:0.05",
+                "--maxiter", "3", "--out", str(tmp_path / "a.toml"), "--json")
+    units = run("optimise", "park-singh-coupled", "--vary", "m1.location.z=-100mm:50 mm",
+                "--maxiter", "3", "--out", str(tmp_path / "b.toml"), "--json")
+    assert plain[0] == units[0] == 0
+    assert (tmp_path / "a.toml").read_text() == (tmp_path / "b.toml").read_text()

@@ -49,12 +49,25 @@ class TimeResponse(Result, control.TimeResponseData):
                    squeeze=response.squeeze, plot_inputs=response.plot_inputs,
                    sysname=response.sysname)
 
-    def table(self) -> str:
-        """Peak magnitude of every output and the time where it occurs."""
-        lines = [f"{'output':<10} {'peak':>12} {'at [s]':>8}"]
+    def peaks(self) -> dict:
+        """``{output: (peak magnitude, time of the peak in s, RMS)}``, in the outputs' SI units."""
+        result = {}
         for name, y in zip(self.output_labels, np.atleast_2d(self.y)):
             k = int(np.argmax(np.abs(y)))
-            lines.append(f"{name:<10} {abs(y[k]):12.4e} {self.t[k]:8.3f}")
+            result[name] = (float(abs(y[k])), float(self.t[k]), float(np.sqrt(np.mean(y ** 2))))
+        return result
+
+    def as_dict(self) -> dict:
+        """The JSON form of ``pt-active-mount simulate --json``: peaks and RMS per output."""
+        return {"time_s": [float(self.t[0]), float(self.t[-1])], "steps": int(len(self.t) - 1),
+                "outputs": {name: {"peak": peak, "at_s": at, "rms": rms}
+                            for name, (peak, at, rms) in self.peaks().items()}}
+
+    def table(self) -> str:
+        """Peak magnitude of every output, the time where it occurs, and its RMS."""
+        lines = [f"{'output':<10} {'peak':>12} {'at [s]':>8} {'RMS':>12}"]
+        for name, (peak, at, rms) in self.peaks().items():
+            lines.append(f"{name:<10} {peak:12.4e} {at:8.3f} {rms:12.4e}")
         return "\n".join(lines)
 
     def plot(self, **options):

@@ -153,7 +153,7 @@ def to_si(key: str, value, unit: str) -> float:
         match = _NUMBER.match(value[:MAX_UNIT_LENGTH + 40])
         if match is None or len(value) > MAX_UNIT_LENGTH + 40:
             raise SystemFileError(f"{key} = {value[:80]!r}: must be a number followed by a unit "
-                                  f"of {unit}, e.g. '280 N/mm'")
+                                  f"of {unit}, e.g. '2.5 {unit}'")
         if not match["unit"]:
             raise SystemFileError(f"{key} = {value!r}: has no unit; give a plain number in "
                                   f"{unit} or a string with units of {unit}")

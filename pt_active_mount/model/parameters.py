@@ -31,7 +31,7 @@ from ..errors import ModelError
 from .body import RigidBody
 
 __all__ = ["parameter_names", "get_parameter", "with_parameters", "scale_element",
-           "parse_parameter", "Parameter", "element_with"]
+           "parse_parameter", "Parameter", "element_with", "parameter_unit"]
 
 _INERTIA = {"Ixx": (0, 0), "Iyy": (1, 1), "Izz": (2, 2), "Ixy": (0, 1), "Ixz": (0, 2),
             "Iyz": (1, 2)}
@@ -144,6 +144,37 @@ def parse_parameter(system, name: str) -> Parameter:
         part, index = part[:-1].split("[")
         index = int(index)
     return Parameter(name, owner, mount, axis, part, None, index)
+
+
+def parameter_unit(system, name: str) -> str | None:
+    """The unit of a named parameter's value: SI, ``"deg"`` for angles, ``""`` for ratios.
+
+    ``None`` for a polynomial coefficient (its unit depends on its power of s).
+
+    Parameters
+    ----------
+    system : MountingSystem
+        The mounting system.
+    name : str
+        A name of `parameter_names`.
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> system = pam.example("park-singh-active")
+    >>> [pam.parameter_unit(system, n) for n in ("m1.location.z", "m1.angles.x", "m1_z.k_r",
+    ...                                           "body.Ixx", "m1_z.scale", "m1_z.alpha[0]")]
+    ['m', 'deg', 'N/m', 'kg*m^2', '', None]
+    """
+    p = parse_parameter(system, name)
+    if p.owner == "body":
+        return "kg" if p.field == "mass" else "kg*m^2"
+    if p.field in ("location", "angles"):
+        return "m" if p.field == "location" else "deg"
+    if p.field in ("scale", "L_k"):
+        return ""
+    unit = type(system.slot(p.owner).element).units[p.field]
+    return None if p.index is not None and unit is None else unit
 
 
 def get_parameter(system, name: str) -> float:

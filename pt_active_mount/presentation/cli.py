@@ -25,11 +25,13 @@ from ..analyses.responses import METHODS, harmonic_response
 from ..analyses.statics import static_analysis
 from ..analyses.timedomain import harmonic_command, rpm_order_map, simulate
 from ..elements.fitting import fit_dynamic_stiffness
-from ..errors import ModelError, ModelTypeError, OutputError
+from ..errors import ModelError, ModelTypeError, OutputError, SystemFileError
 from ..io.examples import example, example_names
 from ..io.files import write_atomic
-from ..io.measurements import read_measurement
-from ..io.system_file import dumps, load, save
+from ..io.measurements import parse_measurement, read_measurement
+from ..io.system_file import dumps, load, loads, save
+from ..io.units import to_si
+from ..model.parameters import parameter_unit
 from ..studies.optimisation import optimise_layout
 from .plots import plot_rpm_order_map
 
@@ -51,14 +53,64 @@ class _UsageError(Exception):
     pass
 
 
-def resolve_system(spec: str):
-    """A built-in example by name, or a system file (TOML) by path."""
+#: The file name that means standard input (for a file read) or standard output (written).
+STDIO = "-"
+
+
+def quantity(unit: str):
+    """An argparse ``type``: a plain number in ``unit``, or a number with a unit ("1 mm").
+
+    ``unit`` is the SI unit of the flag (``"deg"`` for angles, ``"rpm"`` for
+    engine speeds, read through Hz so that no 2 pi is lost).
+    """
+    target = "Hz" if unit == "rpm" else unit
+
+    def parse(text: str) -> float:
+        try:
+            return float(text)
+        except ValueError:
+            pass
+        try:
+            value = to_si("value", text, target)
+        except SystemFileError as error:
+            raise argparse.ArgumentTypeError(str(error).removeprefix("value = ")) from None
+        return 60.0 * value if unit == "rpm" else value
+
+    parse.__name__ = f"quantity in {unit}"
+    return parse
+
+
+def resolve_system(spec: str, stdin=None):
+    """A built-in example by name, a system file (TOML) by path, or ``-`` for standard input."""
+    if spec == STDIO:
+        return loads((stdin or sys.stdin).read(), "<stdin>")
     if spec in example_names():
         return example(spec)
     if os.path.exists(spec):
         return load(spec)
     raise ModelError(f"SYSTEM = {spec!r}: neither a built-in example ({', '.join(example_names())})"
-                     " nor an existing file")
+                     " nor an existing file (nor - for standard input)")
+
+
+def _same_file(path, spec) -> bool:
+    """Whether writing ``path`` would overwrite the system file ``spec`` it was read from."""
+    if path == STDIO or spec == STDIO or spec in example_names():
+        return False
+    try:
+        return os.path.exists(path) and os.path.samefile(path, spec)
+    except OSError:
+        return False
+
+
+def _write_system(system, path, option, spec, out):
+    """Save a system file atomically, or print it for ``-``; never over its own input."""
+    if _same_file(path, spec):
+        raise OutputError(f"{option} {path!r}: is the input system file {spec!r}; write the "
+                          "result to another file (the input stays as it is)")
+    if path == STDIO:
+        out.write(dumps(system))
+    else:
+        save(system, path)
 
 
 def _print_json(document, out):
@@ -67,6 +119,9 @@ def _print_json(document, out):
 
 
 def _examples(arguments, out):
+    if arguments.json:
+        _print_json({name: example(name).description for name in example_names()}, out)
+        return
     for name in example_names():
         print(f"{name:<22} {example(name).description}", file=out)
 
@@ -96,16 +151,22 @@ def _modes(arguments, out):
 _XA = re.compile(r"^(?P<mount>[^=@]+)=(?P<amplitude>[^=@]+)@(?P<phase>[^=@]+)$")
 
 
-def parse_actuator(text: str) -> tuple:
-    """``MOUNT=AMPLITUDE_M@PHASE_DEG`` -> (mount, amplitude in m, phase in degrees)."""
+def parse_actuator(text: str, option: str = "--xa") -> tuple:
+    """``MOUNT=AMPLITUDE@PHASE`` -> (mount, amplitude in m, phase in degrees).
+
+    Plain numbers are m and degrees; either may carry a unit (``m1=1.5mm@180deg``).
+    """
     match = _XA.match(text)
     if not match:
-        raise ModelError(f"--xa {text!r}: must be MOUNT=AMPLITUDE_M@PHASE_DEG, e.g. m1=1.5e-3@180")
+        raise ModelError(f"{option} {text!r}: must be MOUNT=AMPLITUDE@PHASE (m and degrees, or "
+                         "with units), e.g. m1=1.5e-3@180 or m1=1.5mm@180deg")
     try:
-        amplitude, phase = float(match["amplitude"]), float(match["phase"])
-    except ValueError:
-        raise ModelError(f"--xa {text!r}: amplitude and phase must be numbers (m and degrees)") \
-            from None
+        amplitude = quantity("m")(match["amplitude"].strip())
+        phase = quantity("deg")(match["phase"].strip())
+    except argparse.ArgumentTypeError as error:
+        raise ModelError(f"{option} {text!r}: {error}") from None
+    if not (np.isfinite(amplitude) and np.isfinite(phase)):
+        raise ModelError(f"{option} {text!r}: amplitude and phase must be finite")
     return match["mount"].strip(), amplitude, phase
 
 
@@ -126,17 +187,19 @@ def frequency_grid(arguments) -> np.ndarray:
 
 
 def _add_grid_options(parser):
-    parser.add_argument("--torque", type=float, default=100.0, metavar="NM",
-                        help="engine torque amplitude, N m (default 100)")
-    parser.add_argument("--fmin", type=float, default=1.0, metavar="HZ",
-                        help="lowest frequency, Hz (default 1)")
-    parser.add_argument("--fmax", type=float, default=50.0, metavar="HZ",
-                        help="highest frequency, Hz (default 50)")
+    parser.add_argument("--torque", type=quantity("N*m"), default=100.0, metavar="NM",
+                        help="engine torque amplitude, N m or with a unit (default 100)")
+    parser.add_argument("--fmin", type=quantity("Hz"), default=1.0, metavar="HZ",
+                        help="lowest frequency, Hz or with a unit, e.g. '600 rpm' (default 1)")
+    parser.add_argument("--fmax", type=quantity("Hz"), default=50.0, metavar="HZ",
+                        help="highest frequency, Hz or with a unit (default 50)")
     parser.add_argument("--points", type=int, default=491, metavar="N",
-                        help="number of frequencies, ends included (default 491)")
+                        help=f"number of frequencies, ends included, at most {MAX_POINTS:,} "
+                             "(default 491)")
 
 
 def _frf(arguments, out):
+    text_out = _stdout_outputs(arguments, out, "csv", "plot")
     system = resolve_system(arguments.system)
     f = frequency_grid(arguments)
     actuators = {}
@@ -148,36 +211,40 @@ def _frf(arguments, out):
     response = harmonic_response(system, f, torque=arguments.torque, commands=actuators,
                                  method=arguments.method)
     if arguments.plot:
-        _save_plot(response.plot, arguments.plot)
+        _save_plot(response.plot, arguments.plot, out=out)
     if arguments.json:
         _print_json(response.as_dict(), out)
         return
     if arguments.csv:
-        _write_csv(response, arguments.csv)
+        _write_csv(response, arguments.csv, out)
     commands = ", ".join(f"{m}: {a:g} m at {p:g} deg" for m, (a, p) in actuators.items())
     print(f"{system.name}: response to T = {arguments.torque:g} N m"
           f"{' with ' + commands if commands else ''}, {f[0]:g}-{f[-1]:g} Hz, "
-          f"{len(f)} points, method {arguments.method}", file=out)
-    print(response.table(), file=out)
+          f"{len(f)} points, method {arguments.method}", file=text_out)
+    print(response.table(), file=text_out)
 
 
 def _actuator(arguments, out):
+    text_out = _stdout_outputs(arguments, out, "plot")
+    if arguments.stroke_limit is not None and not arguments.stroke_limit > 0:
+        raise ModelError(f"--stroke-limit {arguments.stroke_limit}: must be > 0 m")
     system = resolve_system(arguments.system)
     f = frequency_grid(arguments)
     design = design_actuator(system, f, torque=arguments.torque, targets=arguments.target,
                              stroke_limit=arguments.stroke_limit, method=arguments.method)
     if arguments.plot:
-        _save_plot(design.plot, arguments.plot)
+        _save_plot(design.plot, arguments.plot, out=out)
     if arguments.json:
         _print_json(design.as_dict(), out)
         return
     limit = "none" if arguments.stroke_limit is None else f"{arguments.stroke_limit:g} m"
     print(f"{system.name}: optimal actuator commands minimising {', '.join(design.targets)} "
           f"under T = {arguments.torque:g} N m, stroke limit {limit}, method {arguments.method}",
-          file=out)
-    print(design.table(), file=out)
-    print("reduction in dB against the actuators off; what the optimum does elsewhere:", file=out)
-    print(design.coupling_table(), file=out)
+          file=text_out)
+    print(design.table(), file=text_out)
+    print("reduction in dB against the actuators off; what the optimum does elsewhere:",
+          file=text_out)
+    print(design.coupling_table(), file=text_out)
 
 
 def _static(arguments, out):
@@ -196,6 +263,7 @@ def _static(arguments, out):
 
 
 def _simulate(arguments, out):
+    text_out = _stdout_outputs(arguments, out, "csv", "plot", "order_map")
     system = resolve_system(arguments.system)
     if len(arguments.rpm) > 2:
         raise ModelError(f"--rpm {' '.join(map(str, arguments.rpm))}: give one speed, or a start "
@@ -221,43 +289,54 @@ def _simulate(arguments, out):
     torque = engine_torque(t, rpm, {order: (arguments.torque, 0.0)}, mean=arguments.mean_torque)
     actuators = {}
     for text in arguments.actuator:
-        mount, amplitude, phase = parse_actuator(text)
+        mount, amplitude, phase = parse_actuator(text, "--actuator")
         actuators[mount] = harmonic_command(t, rpm, order, amplitude, phase)
+    if arguments.order_map and len(arguments.rpm) != 2:
+        raise ModelError("--order-map needs a run-up: --rpm START END")
     response = simulate(system, t, torque=torque, commands=actuators)
     if arguments.plot:
-        _save_plot(response.plot, arguments.plot)
+        _save_plot(response.plot, arguments.plot, out=out)
     if arguments.order_map:
-        if len(arguments.rpm) != 2:
-            raise ModelError("--order-map needs a run-up: --rpm START END")
         roll = system.roll_dof
         _save_plot(lambda: plot_rpm_order_map(*rpm_order_map(response, rpm, roll), output=roll),
-                   arguments.order_map, "--order-map")
+                   arguments.order_map, "--order-map", out=out)
     if arguments.csv:
-        _write_time_csv(response, rpm, arguments.csv)
+        _write_time_csv(response, rpm, arguments.csv, out)
     speed = f"{arguments.rpm[0]:g} rpm" if len(arguments.rpm) == 1 else \
         f"run-up {arguments.rpm[0]:g} -> {arguments.rpm[-1]:g} rpm"
-    print(f"{system.name}: {speed}, order {order:g} of {arguments.torque:g} N m (mean "
-          f"{arguments.mean_torque:g} N m), {t[-1]:g} s in steps of {arguments.dt:g} s", file=out)
-    print(response.table(), file=out)
+    heading = (f"{system.name}: {speed}, order {order:g} of {arguments.torque:g} N m (mean "
+               f"{arguments.mean_torque:g} N m), {t[-1]:g} s in steps of {arguments.dt:g} s")
+    if arguments.json:
+        _print_json({"system": system.name, "description": heading, "rpm": arguments.rpm,
+                     "order": order, "torque_nm": arguments.torque,
+                     "mean_torque_nm": arguments.mean_torque, "dt_s": arguments.dt,
+                     "duration_s": float(t[-1]), **response.as_dict()}, out)
+        return
+    print(heading, file=text_out)
+    print(response.table(), file=text_out)
 
 
-def _write_rows(path, header, rows):
-    """A CSV file written atomically (``--csv``)."""
+def _write_rows(path, header, rows, out):
+    """A CSV file written atomically (``--csv``), or to ``out`` for ``-``."""
     text = io.StringIO()
-    writer = csv.writer(text)
+    writer = csv.writer(text, lineterminator="\n")
     writer.writerow(header)
     writer.writerows(rows)
-    write_atomic(path, text.getvalue(), "--csv")
+    if path == STDIO:
+        out.write(text.getvalue())
+    else:
+        write_atomic(path, text.getvalue(), "--csv")
 
 
-def _write_time_csv(response, rpm, path):
+def _write_time_csv(response, rpm, path, out):
     columns = np.vstack([response.time, rpm, response.inputs, response.outputs])
     _write_rows(path, ["time_s", "rpm"] + list(response.input_labels)
                 + list(response.output_labels),
-                ([repr(float(v)) for v in column] for column in columns.T))
+                ([repr(float(v)) for v in column] for column in columns.T), out)
 
 
 def _tra(arguments, out):
+    text_out = _stdout_outputs(arguments, out, "plot")
     system = resolve_system(arguments.system)
     band = None
     if arguments.band:
@@ -270,44 +349,69 @@ def _tra(arguments, out):
                                tolerance=arguments.tolerance,
                                stiffness_frequency_hz=arguments.stiffness_frequency)
     if arguments.plot:
-        _save_plot(report.plot, arguments.plot)
+        _save_plot(report.plot, arguments.plot, out=out)
     if arguments.json:
         _print_json(report.as_dict(), out)
         return
-    print(report.table(), file=out)
+    print(report.table(), file=text_out)
 
 
 _RANGE = re.compile(r"^(?P<name>[^=]+)=(?P<low>[^:]+):(?P<high>[^:]+)$")
 
 
-def _bounds(text, option):
+def _bounds(text, option, unit_of):
+    """``NAME=LOW:HIGH`` -> (name, (low, high)); ``unit_of(name)`` is the unit of plain numbers."""
     match = _RANGE.match(text)
     if not match:
-        raise ModelError(f"{option} {text!r}: must be NAME=LOW:HIGH, e.g. m1.location.z=-0.1:0.05")
+        raise ModelError(f"{option} {text!r}: must be NAME=LOW:HIGH, e.g. m1.location.z=-0.1:0.05 "
+                         "or m1.location.z=-100mm:50mm")
+    name = match["name"].strip()
+    unit = unit_of(name)
     try:
-        return match["name"].strip(), (float(match["low"]), float(match["high"]))
-    except ValueError:
+        low, high = (float(match[k]) if unit is None else quantity(unit)(match[k].strip())
+                     for k in ("low", "high"))
+    except (ValueError, argparse.ArgumentTypeError) as error:
         raise ModelError(f"{option} {text!r}: LOW and HIGH must be numbers (SI, degrees for "
-                         "angles)") from None
+                         f"angles) or numbers with units ({error})") from None
+    return name, (low, high)
+
+
+def _stdout_outputs(arguments, out, *options):
+    """The stream for the human-readable text: ``out``, or stderr when a file goes to stdout.
+
+    At most one output can go to standard output (``--json`` or one ``-`` path).
+    """
+    to_stdout = [f"--{name.replace('_', '-')} -" for name in options
+                 if getattr(arguments, name, None) == STDIO]
+    if getattr(arguments, "json", False) and to_stdout:
+        to_stdout.append("--json")
+    if len(to_stdout) > 1:
+        raise ModelError(f"{' and '.join(to_stdout)}: only one output can go to standard output")
+    return sys.stderr if to_stdout and "--json" not in to_stdout else out
 
 
 def _optimise(arguments, out):
+    text_out = _stdout_outputs(arguments, out, "out", "plot")
     system = resolve_system(arguments.system)
-    variables = dict(_bounds(text, "--vary") for text in arguments.vary)
+    if _same_file(arguments.out, arguments.system):  # refused before the optimisation runs
+        _write_system(system, arguments.out, "--out", arguments.system, out)
+    variables = dict(_bounds(text, "--vary", lambda name: parameter_unit(system, name))
+                     for text in arguments.vary)
     window = None
     if arguments.window:
-        _, window = _bounds(f"window={arguments.window}", "--window")
+        _, window = _bounds(f"window={arguments.window}", "--window", lambda name: "Hz")
     result = optimise_layout(system, variables, band_hz=window,
                              min_separation_hz=arguments.separation, method=arguments.method,
                              maxiter=arguments.maxiter)
-    save(result.system, arguments.out)
+    _write_system(result.system, arguments.out, "--out", arguments.system, out)
     if arguments.plot:
-        _save_plot(result.plot, arguments.plot)
+        _save_plot(result.plot, arguments.plot, out=out)
     if arguments.json:
         _print_json(result.as_dict(), out)
         return
-    print(result.table(), file=out)
-    print(f"wrote {arguments.out}", file=out)
+    print(result.table(), file=text_out)
+    if arguments.out != STDIO:
+        print(f"wrote {arguments.out}", file=text_out)
 
 
 def _fit(arguments, out):
@@ -319,33 +423,47 @@ def _fit(arguments, out):
             raise ModelError(f"--orders {arguments.orders!r}: must be B/A (numerator/denominator "
                              "orders, e.g. 3/2) or auto")
         orders = (int(match[1]), int(match[2]))
-    if any(v is not None for v in (arguments.into, arguments.mount, arguments.axis,
-                                   arguments.out)) and \
-            not all(v is not None for v in (arguments.into, arguments.mount, arguments.axis,
-                                            arguments.out)):
+    into = (arguments.into, arguments.mount, arguments.axis, arguments.out)
+    if any(v is not None for v in into) and not all(v is not None for v in into):
         raise ModelError("--into, --mount, --axis and --out go together: the system, the mount "
                          "and axis to replace, and the new system file")
-    fit = fit_dynamic_stiffness(read_measurement(arguments.data), orders,
-                                passive=arguments.passive)
-    if arguments.plot:
-        _save_plot(fit.plot, arguments.plot)
+    if arguments.data == STDIO and arguments.into == STDIO:
+        raise ModelError("DATA - and --into -: only one of them can be read from standard input")
+    text_out = _stdout_outputs(arguments, out, "out", "plot")
+    system = None
     if arguments.into:
         system = resolve_system(arguments.into)
         mounts = {m.name: m for m in system.mounts}
         if arguments.mount not in mounts:
             raise ModelError(f"--mount {arguments.mount!r}: {system.name!r} has mounts "
                              f"{list(mounts)}")
+        present = getattr(mounts[arguments.mount], arguments.axis)
+        if present is not None and present.is_active and not arguments.replace_actuator:
+            raise ModelError(f"--mount {arguments.mount} --axis {arguments.axis}: that element is "
+                             f"active ({type(present).__name__}); the fit is passive, so the "
+                             f"actuator input xa_{arguments.mount} would disappear; pass "
+                             "--replace-actuator to replace it anyway")
+        if _same_file(arguments.out, arguments.into):
+            _write_system(system, arguments.out, "--out", arguments.into, out)
+    data = parse_measurement(sys.stdin.read(), "<stdin>") if arguments.data == STDIO else \
+        read_measurement(arguments.data)
+    fit = fit_dynamic_stiffness(data, orders, passive=arguments.passive)
+    if arguments.plot:
+        _save_plot(fit.plot, arguments.plot, out=out)
+    if system is not None:
         mounts[arguments.mount] = dataclasses.replace(mounts[arguments.mount],
                                                       **{arguments.axis: fit.element})
-        save(system.replace(mounts=[mounts[m.name] for m in system.mounts]), arguments.out)
+        _write_system(system.replace(mounts=[mounts[m.name] for m in system.mounts]),
+                      arguments.out, "--out", arguments.into, out)
     if arguments.json:
         _print_json(fit.as_dict(), out)
         return
     print(f"{arguments.data}: {len(fit.f_hz)} points, {fit.f_hz[0]:g}-"
-          f"{fit.f_hz[-1]:g} Hz", file=out)
-    print(fit.table(), file=out)
-    if arguments.into:
-        print(f"wrote {arguments.out}: {arguments.mount}.{arguments.axis} is the fit", file=out)
+          f"{fit.f_hz[-1]:g} Hz", file=text_out)
+    print(fit.table(), file=text_out)
+    if system is not None and arguments.out != STDIO:
+        print(f"wrote {arguments.out}: {arguments.mount}.{arguments.axis} is the fit",
+              file=text_out)
 
 
 def _report(arguments, out):
@@ -356,165 +474,235 @@ def _report(arguments, out):
     path = write_report(system, arguments.out, f_hz=frequency_grid(arguments),
                         torque=arguments.torque, stroke_limit=arguments.stroke_limit,
                         overwrite=arguments.force)
+    if arguments.json:
+        figures = sorted(p.name for p in path.parent.glob("*.png"))
+        _print_json({"system": system.name, "html": str(path),
+                     "markdown": str(path.with_suffix(".md")), "figures": figures}, out)
+        return
     print(f"wrote {path} and {path.with_suffix('.md')} (figures beside them)", file=out)
 
 
-def _write_csv(response, path):
+def _write_csv(response, path, out):
     parts = np.stack([response.amplitudes.real, response.amplitudes.imag], axis=1)
     columns = np.vstack([response.f_hz[None], parts.reshape(-1, len(response.f_hz))])
     _write_rows(path, ["frequency_hz"] + [f"{o}_{part}" for o in response.outputs
                                           for part in ("real", "imag")],
-                ([repr(float(v)) for v in column] for column in columns.T))
+                ([repr(float(v)) for v in column] for column in columns.T), out)
 
 
-def _save_plot(draw, path, option="--plot"):
-    """Draw headless (``draw()`` returns a ControlPlot), write the figure atomically, close it."""
+def _save_plot(draw, path, option="--plot", out=None):
+    """Draw headless (``draw()`` returns a ControlPlot), write the figure atomically, close it.
+
+    ``-`` writes the PNG bytes to standard output (``out``'s binary buffer).
+    """
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from .plots import save_figure
+    from .plots import figure_bytes, save_figure
     plot = draw()
     try:
-        save_figure(plot.figure, path, name=option)
+        if path == STDIO:
+            stream = out if out is not None else sys.stdout
+            data = figure_bytes(plot.figure, "png")
+            buffer = getattr(stream, "buffer", None)
+            if buffer is None:
+                raise OutputError(f"{option} -: standard output does not take binary data here")
+            stream.flush()
+            buffer.write(data)
+            buffer.flush()
+        else:
+            save_figure(plot.figure, path, name=option)
     finally:
         plt.close(plot.figure)
 
 
+_SYSTEM_HELP = "a built-in name (see 'examples'), a system file (TOML), or - for standard input"
+_UNITS_NOTE = ("Dimensional values are plain SI numbers (degrees for angles, rpm for speeds) or "
+               "a number with a unit: '1 mm', '600 rpm', '0.3 N*s/mm'. FILE - is standard "
+               "output (standard input for a file read).")
+
+#: ``(subcommand, help, examples)``: the examples become each subcommand's epilog.
+_EPILOGS = {
+    "examples": ["examples", "examples --json"],
+    "example": ["example park-singh-active > my_system.toml"],
+    "modes": ["modes park-singh-active", "modes my_system.toml --real --frequency '20 Hz'",
+              "example park-singh-active | pt-active-mount modes - --json"],
+    "frf": ["frf park-singh-active --fmin 5 --fmax 40 --plot frf.png",
+            "frf park-singh-active --xa m1=1.5mm@180deg --torque '120 N*m' --csv frf.csv",
+            "frf park-singh-active --csv - | head"],
+    "actuator": ["actuator park-singh-active --target rx", "actuator park-singh-active --target "
+                 "rx --target F_m1_z --stroke-limit '1 mm' --plot design.png"],
+    "static": ["static park-singh-active --torque '150 N*m' --gear-ratio 3.5",
+               "static my_system.toml --deflection-limit '5 mm' --json"],
+    "simulate": ["simulate park-singh-active --rpm 900 --duration '1 s'",
+                 "simulate park-singh-active --rpm 900 3000 --duration 4 --order-map map.png",
+                 "simulate park-singh-active --rpm 1200 --actuator m1=1mm@90 --csv - > run.csv"],
+    "tra": ["tra park-singh-active", "tra park-singh-coupled --band 5 30 --plot energy.png"],
+    "optimise": ["optimise park-singh-coupled --vary m1.angles.x=-30:30 --vary "
+                 "m1.location.z=-100mm:50mm --out optimised.toml"],
+    "fit": ["fit my_mount.csv --orders 3/2 --passive --plot fit.png",
+            "fit my_mount.csv --into park-singh-passive --mount m2 --axis z --out with_fit.toml",
+            "cat my_mount.csv | pt-active-mount fit - --json"],
+    "report": ["report park-singh-active --out report", "report my_system.toml --out "
+               "my_report --fmax '3000 rpm' --stroke-limit '0.8 mm' --json"],
+}
+
+
+def _command(commands, name, help):
+    epilog = "examples:\n" + "\n".join(f"  {PROG} {line}" for line in _EPILOGS[name]) + \
+        "\n\n" + _UNITS_NOTE
+    return commands.add_parser(name, help=help, description=help[0].upper() + help[1:] + ".",
+                               epilog=epilog, formatter_class=argparse.RawDescriptionHelpFormatter)
+
+
 def _parser() -> _Parser:
     parser = _Parser(prog=PROG, description="Powertrain mounting systems with active and "
-                     "passive mounts (Park & Singh 2009).")
+                     "passive mounts (Park & Singh 2009). " + _UNITS_NOTE,
+                     epilog=f"'{PROG} COMMAND --help' shows each command's options and examples.")
     parser.add_argument("--version", action="version", version=f"{PROG} {__version__}")
     commands = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
-    sub = commands.add_parser("examples", help="list the built-in systems")
+    sub = _command(commands, "examples", "list the built-in systems")
+    sub.add_argument("--json", action="store_true", help="print JSON")
     sub.set_defaults(run=_examples)
-    sub = commands.add_parser("example", help="print a built-in system as TOML")
+    sub = _command(commands, "example", "print a built-in system as TOML")
     sub.add_argument("name")
     sub.set_defaults(run=_example)
-    sub = commands.add_parser("modes", help="natural frequencies, damping and kinetic energies")
-    sub.add_argument("system", help="a built-in name or a system file (TOML)")
+    sub = _command(commands, "modes", "natural frequencies, damping and kinetic energies")
+    sub.add_argument("system", help=_SYSTEM_HELP)
     sub.add_argument("--real", action="store_true",
                      help="the undamped real eigensolution instead of the complex one")
-    sub.add_argument("--frequency", type=float, metavar="HZ",
+    sub.add_argument("--frequency", type=quantity("Hz"), metavar="HZ",
                      help="with --real: use Re K(j 2 pi HZ) instead of the static stiffness")
     sub.add_argument("--json", action="store_true", help="print JSON")
     sub.set_defaults(run=_modes)
-    sub = commands.add_parser("frf", help="response to a harmonic torque and actuator commands")
-    sub.add_argument("system", help="a built-in name or a system file (TOML)")
+    sub = _command(commands, "frf", "response to a harmonic torque and actuator commands")
+    sub.add_argument("system", help=_SYSTEM_HELP)
     _add_grid_options(sub)
-    sub.add_argument("--xa", action="append", default=[], metavar="MOUNT=AMPLITUDE_M@PHASE_DEG",
+    sub.add_argument("--xa", action="append", default=[], metavar="MOUNT=AMPLITUDE@PHASE",
                      help="actuator displacement amplitude (m) and phase against the torque "
-                          "(deg); repeat for several active mounts")
+                          "(deg), e.g. m1=1.5mm@180; repeat for several active mounts")
     sub.add_argument("--method", choices=METHODS, default="modal")
     formats = sub.add_mutually_exclusive_group()
     formats.add_argument("--json", action="store_true", help="print JSON")
     formats.add_argument("--csv", metavar="FILE", help="write complex amplitudes as CSV")
     sub.add_argument("--plot", metavar="FILE.png", help="save the six motions as a figure")
     sub.set_defaults(run=_frf)
-    sub = commands.add_parser("actuator", help="optimal actuator amplitude and phase against "
-                              "the torque")
-    sub.add_argument("system", help="a built-in name or a system file (TOML)")
+    sub = _command(commands, "actuator", "optimal actuator amplitude and phase against the "
+                   "torque")
+    sub.add_argument("system", help=_SYSTEM_HELP)
     sub.add_argument("--target", action="append", required=True, metavar="OUTPUT",
                      help="output to minimise (x..rz, F_<mount>_<axis>, base_Fx..base_Mz, "
                           "x_<point>...); repeat for several")
-    sub.add_argument("--stroke-limit", type=float, metavar="M",
-                     help="largest actuator displacement amplitude, m")
+    sub.add_argument("--stroke-limit", type=quantity("m"), metavar="M",
+                     help="largest actuator displacement amplitude, m or with a unit")
     _add_grid_options(sub)
     sub.add_argument("--method", choices=METHODS, default="modal")
     sub.add_argument("--json", action="store_true", help="print JSON")
     sub.add_argument("--plot", metavar="FILE.png", help="save commands and targets as a figure")
     sub.set_defaults(run=_actuator)
-    sub = commands.add_parser("static", help="static sag and mount loads (K(0))")
-    sub.add_argument("system", help="a built-in name or a system file (TOML)")
-    sub.add_argument("--torque", type=float, default=0.0, metavar="NM",
+    sub = _command(commands, "static", "static sag and mount loads (K(0))")
+    sub.add_argument("system", help=_SYSTEM_HELP)
+    sub.add_argument("--torque", type=quantity("N*m"), default=0.0, metavar="NM",
                      help="mean engine torque about the crank axis, N m (default 0)")
     sub.add_argument("--gear-ratio", type=float, metavar="I",
                      help="the powertrain carries I times the torque (gearbox reaction)")
-    sub.add_argument("--g", type=float, default=9.80665, metavar="M/S2",
+    sub.add_argument("--g", type=quantity("m/s^2"), default=9.80665, metavar="M/S2",
                      help="gravitational acceleration along -Z (default 9.80665)")
     sub.add_argument("--no-gravity", action="store_true", help="leave the weight out")
-    sub.add_argument("--deflection-limit", type=float, metavar="M",
-                     help="flag elements deflected more than this, m")
+    sub.add_argument("--deflection-limit", type=quantity("m"), metavar="M",
+                     help="flag elements deflected more than this, m or with a unit")
     sub.add_argument("--json", action="store_true", help="print JSON")
     sub.set_defaults(run=_static)
-    sub = commands.add_parser("simulate", help="time response to the engine torque pulsation")
-    sub.add_argument("system", help="a built-in name or a system file (TOML)")
-    sub.add_argument("--rpm", type=float, nargs="+", required=True, metavar="RPM",
+    sub = _command(commands, "simulate", "time response to the engine torque pulsation")
+    sub.add_argument("system", help=_SYSTEM_HELP)
+    sub.add_argument("--rpm", type=quantity("rpm"), nargs="+", required=True, metavar="RPM",
                      help="engine speed, or START END for a linear run-up over the duration")
-    sub.add_argument("--duration", type=float, default=2.0, metavar="S",
+    sub.add_argument("--duration", type=quantity("s"), default=2.0, metavar="S",
                      help="simulated time, s (default 2)")
-    sub.add_argument("--dt", type=float, default=2.5e-4, metavar="S",
+    sub.add_argument("--dt", type=quantity("s"), default=2.5e-4, metavar="S",
                      help="time step, s (default 2.5e-4)")
     sub.add_argument("--cylinders", type=int, default=4, help="cylinders (default 4)")
     sub.add_argument("--strokes", type=int, default=4, choices=(2, 4))
     sub.add_argument("--order", type=float, help="torque order (default: the firing order)")
-    sub.add_argument("--torque", type=float, default=100.0, metavar="NM",
+    sub.add_argument("--torque", type=quantity("N*m"), default=100.0, metavar="NM",
                      help="amplitude of the torque order, N m (default 100)")
-    sub.add_argument("--mean-torque", type=float, default=0.0, metavar="NM",
+    sub.add_argument("--mean-torque", type=quantity("N*m"), default=0.0, metavar="NM",
                      help="mean engine torque, N m (default 0)")
     sub.add_argument("--actuator", action="append", default=[],
-                     metavar="MOUNT=AMPLITUDE_M@PHASE_DEG",
-                     help="actuator displacement locked to the torque order; repeatable")
-    sub.add_argument("--csv", metavar="FILE", help="write time, rpm, inputs and outputs as CSV")
+                     metavar="MOUNT=AMPLITUDE@PHASE",
+                     help="actuator displacement locked to the torque order (m, deg); "
+                          "repeatable")
+    formats = sub.add_mutually_exclusive_group()
+    formats.add_argument("--json", action="store_true", help="print peaks and RMS as JSON")
+    formats.add_argument("--csv", metavar="FILE",
+                         help="write time, rpm, inputs and outputs as CSV")
     sub.add_argument("--plot", metavar="FILE.png", help="save the six motions over time")
     sub.add_argument("--order-map", metavar="FILE.png",
                      help="with a run-up: save the rpm-order map of the roll")
     sub.set_defaults(run=_simulate)
-    sub = commands.add_parser("tra", help="torque roll axis, elastic axes, decoupling verdict")
-    sub.add_argument("system", help="a built-in name or a system file (TOML)")
+    sub = _command(commands, "tra", "torque roll axis, elastic axes, decoupling verdict")
+    sub.add_argument("system", help=_SYSTEM_HELP)
     sub.add_argument("--threshold", type=float, default=0.95,
                      help="roll-mode purity needed for 'decoupled' (default 0.95)")
-    sub.add_argument("--band", type=float, nargs=2, metavar=("FMIN", "FMAX"),
+    sub.add_argument("--band", type=quantity("Hz"), nargs=2, metavar=("FMIN", "FMAX"),
                      help="band for the response-based index, Hz")
     sub.add_argument("--points", type=int, default=99, help="points in the band (default 99)")
-    sub.add_argument("--check-frequency", type=float, action="append", metavar="HZ",
+    sub.add_argument("--check-frequency", type=quantity("Hz"), action="append", metavar="HZ",
                      help="also check the conditions with K(j w) at this frequency; repeatable")
     sub.add_argument("--tolerance", type=float, default=1e-6,
                      help="relative tolerance of the decoupling conditions (default 1e-6)")
-    sub.add_argument("--stiffness-frequency", type=float, metavar="HZ",
+    sub.add_argument("--stiffness-frequency", type=quantity("Hz"), metavar="HZ",
                      help="elastic axes from Re K(j w) at this frequency (default K(0))")
     sub.add_argument("--json", action="store_true", help="print JSON")
     sub.add_argument("--plot", metavar="FILE.png", help="save the kinetic-energy matrix")
     sub.set_defaults(run=_tra)
-    sub = commands.add_parser("optimise", help="optimise the layout for TRA decoupling")
-    sub.add_argument("system", help="a built-in name or a system file (TOML)")
+    sub = _command(commands, "optimise", "optimise the layout for TRA decoupling")
+    sub.add_argument("system", help=_SYSTEM_HELP)
     sub.add_argument("--vary", action="append", required=True, metavar="NAME=LOW:HIGH",
-                     help="a parameter and its bounds (SI; degrees for angles), e.g. "
-                          "m1.angles.x=-30:30; repeatable")
+                     help="a parameter and its bounds (SI, degrees for angles, or with units), "
+                          "e.g. m1.angles.x=-30:30 or m1.location.z=-100mm:50mm; repeatable")
     sub.add_argument("--window", metavar="FLOW:FHIGH", help="body modes within this band, Hz")
-    sub.add_argument("--separation", type=float, metavar="HZ",
+    sub.add_argument("--separation", type=quantity("Hz"), metavar="HZ",
                      help="least gap between neighbouring body modes, Hz")
     sub.add_argument("--method", default="L-BFGS-B",
                      choices=("L-BFGS-B", "Powell", "Nelder-Mead", "differential_evolution"))
     sub.add_argument("--maxiter", type=int, default=200)
-    sub.add_argument("--out", required=True, metavar="NEW.toml", help="the optimised system")
+    sub.add_argument("--out", required=True, metavar="NEW.toml",
+                     help="the optimised system (not the input file; - for standard output)")
     sub.add_argument("--json", action="store_true", help="print JSON")
     sub.add_argument("--plot", metavar="FILE.png", help="save before/after figures")
     sub.set_defaults(run=_optimise)
-    sub = commands.add_parser("fit", help="fit a transfer function to a measured dynamic "
-                              "stiffness (CSV)")
+    sub = _command(commands, "fit", "fit a transfer function to a measured dynamic stiffness "
+                   "(CSV)")
     sub.add_argument("data", help="measurement CSV: frequency [Hz] and k, c or |K|, loss angle "
-                                  "or K', K'' with units")
+                                  "or K', K'' with units; - for standard input")
     sub.add_argument("--orders", default="auto", metavar="B/A",
                      help="numerator/denominator orders, e.g. 1/0 (rubber) or 3/2; default auto")
-    sub.add_argument("--passive", action="store_true", help="constrain c(w) >= 0 at all frequencies")
+    sub.add_argument("--passive", action="store_true",
+                     help="constrain c(w) >= 0 at all frequencies")
     sub.add_argument("--json", action="store_true", help="print JSON")
     sub.add_argument("--plot", metavar="FILE.png", help="save measured vs fitted k and c")
     sub.add_argument("--into", metavar="SYSTEM", help="a system to put the fitted element in")
     sub.add_argument("--mount", help="with --into: the mount")
     sub.add_argument("--axis", choices=("x", "y", "z"), help="with --into: the axis")
-    sub.add_argument("--out", metavar="NEW.toml", help="with --into: the new system file")
+    sub.add_argument("--out", metavar="NEW.toml",
+                     help="with --into: the new system file (not the --into file; - for "
+                          "standard output)")
+    sub.add_argument("--replace-actuator", action="store_true",
+                     help="with --into: replace an active element (its actuator input goes)")
     sub.set_defaults(run=_fit)
-    sub = commands.add_parser("report", help="write an HTML (and Markdown) report of a system")
+    sub = _command(commands, "report", "write an HTML (and Markdown) report of a system")
     sub.add_argument("system", nargs="?", default="park-singh-active",
-                     help="a built-in name or a system file (default park-singh-active)")
+                     help=_SYSTEM_HELP + " (default park-singh-active)")
     sub.add_argument("--out", default="report", metavar="DIR",
                      help="folder for report.html, report.md and the figures (default report)")
     _add_grid_options(sub)
-    sub.add_argument("--stroke-limit", type=float, default=1e-3, metavar="M",
+    sub.add_argument("--stroke-limit", type=quantity("m"), default=1e-3, metavar="M",
                      help="actuator stroke limit of the actuator section, m (default 1e-3)")
     sub.add_argument("--force", action="store_true",
                      help="write into a non-empty folder that is not an earlier report")
+    sub.add_argument("--json", action="store_true", help="print the files written as JSON")
     sub.set_defaults(run=_report)
     return parser
 
