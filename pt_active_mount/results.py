@@ -32,3 +32,13 @@ class Result:
 
     def _repr_html_(self) -> str:
         return f"<pre>{html.escape(self.table())}</pre>"
+
+
+#: How a table prints a magnitude that is exactly 0 (or round-off, set to 0): a DOF that a
+#: symmetric layout keeps still.
+ZERO_TEXT = "0 (by symmetry)"
+
+
+def magnitude_text(value: float, spec: str = ".4e", zero: str = ZERO_TEXT) -> str:
+    """A magnitude for a table: ``format(value, spec)``, or ``zero`` for an exact 0."""
+    return zero if value == 0 else format(value, spec)

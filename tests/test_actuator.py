@@ -78,7 +78,10 @@ def test_one_actuator_cancels_one_target_exactly():
     design = pam.design_actuator(pam.example("park-singh-active"), F, targets=["rx"])
     k = design.outputs.index("rx")
     assert np.all(np.abs(design.residual[k]) <= 1e-10 * np.abs(design.passive[k]))
-    assert np.all(design.reduction_db("rx") > 150)
+    # beyond 120 dB a reduction is round-off: it is capped there and reported as cancelled
+    assert np.all(design.reduction_db("rx") == pam.REDUCTION_CAP_DB)
+    assert np.all(design.cancelled("rx")) and "cancelled" in design.table()
+    assert not design.cancelled("x").any() and np.all(design.reduction_db("x") < 120.0)
     # the command that cancels rx is -T H_T / H_A
     frd = np.asarray(pam.frequency_response(pam.example("park-singh-active"), F,
                                             inputs=["T", "xa_m1"], outputs=["rx"]).frdata)
@@ -174,10 +177,12 @@ def test_decoupled_layout_coupling_report():
     assert set(report) == {"x", "y", "z", "ry", "rz"}
     for dof in ("z", "ry"):
         assert report[dof]["peak_passive"] == 0.0 and report[dof]["peak_residual"] > 0.0
-        assert report[dof]["max_amplification_db"] == 400.0
+        assert report[dof]["max_amplification_db"] is None and report[dof]["from_zero"]
     for dof in ("x", "y", "rz"):
         assert report[dof]["peak_residual"] == 0.0 and report[dof]["max_amplification_db"] == 0.0
-    assert "max ampl. [dB]" in design.coupling_table()
+    table = design.coupling_table()
+    assert "max ampl. [dB]" in table and table.count("from 0") == 3  # z, ry and the legend
+    assert "0 (by symmetry)" in table and "e-1" not in table.split("\n")[1]  # x: no round-off
 
 
 def test_order_tracking_follows_the_firing_order():
@@ -196,8 +201,10 @@ def test_design_json_form():
                                  stroke_limit=1e-3)
     document = design.as_dict()
     assert list(document) == ["system", "targets", "stroke_limit", "frequency_hz", "actuators",
-                              "residual", "reduction_db"]
+                              "residual", "reduction_db", "reduction_cap_db", "cancelled"]
     assert document["stroke_limit"] == 1e-3 and document["targets"] == ["rx"]
+    assert document["reduction_cap_db"] == 120.0
+    assert document["cancelled"]["rx"] == design.cancelled("rx").tolist()
     assert set(document["actuators"]["m1"]) == {"amplitude", "phase_deg"}
     assert "base_Fz" in document["residual"] and "x" in document["reduction_db"]
 

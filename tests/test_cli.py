@@ -96,7 +96,7 @@ def test_frf_json_contract():
     assert status == 0
     document = json.loads(text)
     assert list(document) == ["system", "method", "torque", "actuators", "frequency_hz",
-                              "response"]
+                              "response", "zero_by_symmetry", "roundoff"]
     assert document["method"] == "modal" and document["torque"] == 100.0
     assert document["actuators"] == {"m1": {"amplitude": 1.5e-3, "phase_deg": 180.0}}
     np.testing.assert_allclose(document["frequency_hz"], np.linspace(1.0, 50.0, 491))
@@ -152,7 +152,7 @@ def test_actuator_json_contract(tmp_path):
     assert status == 0 and png.stat().st_size > 10000
     document = json.loads(text)
     assert list(document) == ["system", "targets", "stroke_limit", "frequency_hz", "actuators",
-                              "residual", "reduction_db"]
+                              "residual", "reduction_db", "reduction_cap_db", "cancelled"]
     assert document["targets"] == ["rx", "base_Fz"] and document["stroke_limit"] == 1e-3
     np.testing.assert_allclose(document["frequency_hz"], np.linspace(1, 50, 20))
     assert list(document["actuators"]) == ["m1"]

@@ -306,3 +306,26 @@ def test_an_unstable_system_has_no_steady_state():
     scale = {u: max(np.abs(w).max() for w, v in zip(expected, units) if v == u) for u in units}
     for row, want, unit in zip(formal.amplitudes, expected, units):  # round-off: per unit
         np.testing.assert_allclose(row, want, rtol=1e-9, atol=1e-12 * scale[unit])
+
+
+def test_zero_by_symmetry_is_reported_as_zero_not_as_round_off():
+    """The decoupled layout moves only in roll: the table and JSON say 0, not 1e-17."""
+    response = pam.harmonic_response(pam.example("park-singh-decoupled"), np.linspace(1, 50, 50))
+    assert response.zero_outputs() == ("x", "y", "z", "ry", "rz") + tuple(
+        f"F_m{i}_{a}" for i in range(1, 5) for a in "xy")
+    assert np.abs(response["y"]).max() > 0  # the raw amplitude is round-off ...
+    assert not response.significant("y").any()  # ... and reads as exactly 0
+    table = response.table()
+    assert table.count("0 (by symmetry)") == len(response.zero_outputs()) + 1 and "e-17" not in table and "e-16" not in table
+    document = response.as_dict()
+    assert document["zero_by_symmetry"] == list(response.zero_outputs())
+    assert set(document["response"]["y"]["real"]) == {0.0}
+    np.testing.assert_allclose(document["response"]["rx"]["real"], response["rx"].real)
+
+
+def test_roundoff_is_measured_against_motions_of_both_units():
+    outputs = ["y", "rx", "F_m1_z", "base_Mx"]
+    values = np.array([[2e-17], [0.09], [9e3], [1e-13]])
+    assert pam.roundoff_scale(outputs, values, "y") == 0.09
+    assert pam.roundoff_scale(outputs, values, "base_Mx") == 9e3
+    assert pam.without_roundoff(values[0], 0.09)[0] == 0.0

@@ -22,14 +22,14 @@ import numpy as np
 
 from ..errors import ModelError, ModelTypeError
 from ..model.body import DOF_NAMES
-from ..results import Result
+from ..results import ZERO_TEXT, Result, magnitude_text
 from ..validation import frequency_grid, real_number
 from .engine import engine_order
 from .responses import (BASE_LOAD_NAMES, evaluate_response, phase_deg, require_stable,
-                        without_roundoff)
+                        roundoff_scale, without_roundoff)
 
 __all__ = ["design_actuator", "ActuatorDesign", "phase_sweep", "phase_map", "PhaseMap",
-           "order_tracking", "OrderTracking"]
+           "order_tracking", "OrderTracking", "CANCELLATION_FLOOR", "REDUCTION_CAP_DB"]
 
 # relative accuracy of the stroke-limited optimum (the limit is met to this)
 _TOLERANCE = 1e-12
@@ -172,13 +172,32 @@ def _torque(torque, count) -> np.ndarray:
     return np.broadcast_to(values, (count,)).copy()
 
 
+#: A residual below this fraction of the actuators-off response at the same frequency is
+#: a cancellation: what is left is the round-off of the subtraction, not a level.
+CANCELLATION_FLOOR = 1e-6
+#: The largest reduction reported, dB: ``-20 log10(CANCELLATION_FLOOR)``.
+REDUCTION_CAP_DB = 120.0
+
+
 def _db(passive, active) -> np.ndarray:
-    """20 log10(|passive| / |active|), clamped to +-400 dB where a side is exactly 0."""
+    """20 log10(|passive| / |active|) within +-`REDUCTION_CAP_DB` (0 where both are 0).
+
+    A residual at or below `CANCELLATION_FLOOR` of the passive value is a
+    cancellation and reads as the cap; the other way round, an output that was 0
+    and moves is an amplification "from 0", also at the cap.
+    """
     a, b = np.abs(passive), np.abs(active)
     with np.errstate(divide="ignore", invalid="ignore"):
         value = 20.0 * np.log10(a / b)
     value = np.where((a == 0.0) & (b == 0.0), 0.0, value)
-    return np.clip(np.nan_to_num(value, nan=0.0, posinf=400.0, neginf=-400.0), -400.0, 400.0)
+    return np.clip(np.nan_to_num(value, nan=0.0, posinf=REDUCTION_CAP_DB,
+                                 neginf=-REDUCTION_CAP_DB), -REDUCTION_CAP_DB, REDUCTION_CAP_DB)
+
+
+def _db_text(value: float, width: int = 12) -> str:
+    """A reduction for a table: the number, or "cancelled" at the cap."""
+    text = "cancelled" if value >= REDUCTION_CAP_DB else f"{value:.1f}"
+    return f"{text:>{width}}"
 
 
 @dataclass(frozen=True)
@@ -248,11 +267,28 @@ class ActuatorDesign(Result):
         return self.weights @ np.abs(values[self._rows(self.targets)]) ** 2
 
     def reduction_db(self, output: str) -> np.ndarray:
-        """``20 log10(|y_off| / |y_opt|)``: positive where the actuators reduce the output."""
+        """``20 log10(|y_off| / |y_opt|)``: positive where the actuators reduce the output.
+
+        Capped at `REDUCTION_CAP_DB` (120 dB): beyond it the output is
+        `cancelled`, and the number would be round-off.
+        """
+        k = self._output(output)
+        return _db(self.passive[k], self.residual[k])
+
+    def reduction_text(self, output: str) -> list:
+        """`reduction_db` for tables: ``"12.3"`` dB, or ``"cancelled"`` at the cap."""
+        return [_db_text(value, 0) for value in self.reduction_db(output)]
+
+    def cancelled(self, output: str) -> np.ndarray:
+        """Where the residual is at most `CANCELLATION_FLOOR` of the actuators-off response."""
+        k = self._output(output)
+        passive = np.abs(self.passive[k])
+        return (passive > 0) & (np.abs(self.residual[k]) <= CANCELLATION_FLOOR * passive)
+
+    def _output(self, output: str) -> int:
         if output not in self.outputs:
             raise ModelError(f"output {output!r}: unknown; the outputs are {list(self.outputs)}")
-        k = self.outputs.index(output)
-        return _db(self.passive[k], self.residual[k])
+        return self.outputs.index(output)
 
     def coupling(self) -> dict:
         """What the optimum does to the non-target DOFs.
@@ -261,26 +297,28 @@ class ActuatorDesign(Result):
         amplification in dB (``-reduction``) and where, and the share of the
         band where it is amplified; the paper notes that the active force
         couples z, rx and ry even in a decoupled layout.  Frequencies where a
-        DOF moves less than 1e-12 of the largest motion of its kind
-        (translation or rotation) count as not moving: round-off is not
-        coupling.
+        DOF moves less than `ROUNDOFF` of the largest motion (`roundoff_scale`)
+        count as not moving: round-off is not coupling.  A DOF that moves only
+        with the actuators on has ``max_amplification_db = None`` and
+        ``from_zero = True``.
         """
         report = {}
         for dof in DOF_NAMES:
             if dof in self.targets:
                 continue
             k = self.outputs.index(dof)
-            kind = [self.outputs.index(d) for d in (DOF_NAMES[:3] if dof in DOF_NAMES[:3]
-                                                    else DOF_NAMES[3:])]
-            scale = max(np.abs(self.passive[kind]).max(), np.abs(self.residual[kind]).max())
+            scale = max(roundoff_scale(self.outputs, self.passive, dof),
+                        roundoff_scale(self.outputs, self.residual, dof))
             passive = without_roundoff(self.passive[k], scale)
             residual = without_roundoff(self.residual[k], scale)
             change = -_db(passive, residual)
             meaningful = (passive != 0) | (residual != 0)
             worst = int(np.argmax(np.where(meaningful, change, -np.inf))) if meaningful.any() \
                 else 0
-            report[dof] = {"max_amplification_db": float(change[worst]) if meaningful.any()
-                           else 0.0,
+            from_zero = bool(meaningful.any() and passive[worst] == 0)
+            report[dof] = {"max_amplification_db": None if from_zero else
+                           float(change[worst]) if meaningful.any() else 0.0,
+                           "from_zero": from_zero,
                            "at_hz": float(self.f_hz[worst]),
                            "amplified_fraction": float(np.mean(change[meaningful] > 0.0))
                            if meaningful.any() else 0.0,
@@ -304,7 +342,7 @@ class ActuatorDesign(Result):
             row = f"{f[k]:8.2f}" + "".join(f" {1e3 * self.amplitude[i, k]:11.4f} "
                                            f"{self.phase_deg[i, k]:11.1f}"
                                            for i in range(len(self.actuators)))
-            row += "".join(f" {self.reduction_db(t)[k]:12.1f}" for t in self.targets)
+            row += "".join(" " + _db_text(self.reduction_db(t)[k]) for t in self.targets)
             lines.append(row)
         return "\n".join(lines)
 
@@ -315,12 +353,20 @@ class ActuatorDesign(Result):
 
     def coupling_table(self) -> str:
         """`coupling` as a readable table."""
-        lines = [f"{'DOF':<4} {'peak off':>11} {'peak on':>11} {'max ampl. [dB]':>15} "
+        lines = [f"{'DOF':<4} {'peak off':>15} {'peak on':>15} {'max ampl. [dB]':>15} "
                  f"{'at [Hz]':>8} {'amplified':>9}"]
         for dof, row in self.coupling().items():
-            lines.append(f"{dof:<4} {row['peak_passive']:11.3e} {row['peak_residual']:11.3e} "
-                         f"{row['max_amplification_db']:15.1f} {row['at_hz']:8.2f} "
-                         f"{100 * row['amplified_fraction']:8.0f}%")
+            change = "from 0" if row["from_zero"] else \
+                "cancelled" if row["max_amplification_db"] <= -REDUCTION_CAP_DB else \
+                f"{row['max_amplification_db']:.1f}"
+            off = row["peak_passive"]
+            peaks = [magnitude_text(off, ".3e"), magnitude_text(
+                row["peak_residual"], ".3e", ZERO_TEXT if off == 0 else "0 (cancelled)")]
+            lines.append(f"{dof:<4} {peaks[0]:>15} {peaks[1]:>15} {change:>15} "
+                         f"{row['at_hz']:8.2f} {100 * row['amplified_fraction']:8.0f}%")
+        lines.append(f"{ZERO_TEXT}: the DOF does not move, to round-off, with the actuators "
+                     "off or on; 0 (cancelled): the actuators stop it; from 0: it moves only "
+                     "with the actuators on")
         return "\n".join(lines)
 
     def as_dict(self) -> dict:
@@ -335,7 +381,9 @@ class ActuatorDesign(Result):
                 "residual": {o: {"real": self.residual[k].real.tolist(),
                                  "imag": self.residual[k].imag.tolist()}
                              for k, o in enumerate(self.outputs)},
-                "reduction_db": {o: self.reduction_db(o).tolist() for o in self.outputs}}
+                "reduction_db": {o: self.reduction_db(o).tolist() for o in self.outputs},
+                "reduction_cap_db": REDUCTION_CAP_DB,
+                "cancelled": {o: self.cancelled(o).tolist() for o in self.outputs}}
 
 
 def _system_response(system, f_hz, actuators, method):

@@ -24,13 +24,13 @@ from ..model.assembly import Assembly
 from ..model.body import DOF_NAMES
 from ..model.mounts import AXES
 from ..model.system import EXTERNAL_INPUTS
-from ..results import Result
+from ..results import ZERO_TEXT, Result, magnitude_text
 from ..validation import frequency_grid, identifier, real_number
 from .modes import complex_modes
 
 __all__ = ["frequency_response", "harmonic_response", "transmissibility", "HarmonicResponse",
            "METHODS", "BASE_LOAD_NAMES", "input_loads", "receptance", "direct_motions", "symmetric_solve", "phase_deg", "signal_unit", "ROUNDOFF",
-           "without_roundoff", "check_frequencies", "require_stable"]
+           "without_roundoff", "roundoff_scale", "check_frequencies", "require_stable"]
 
 #: The frequency-response methods.
 METHODS = ("modal", "direct", "state-space")
@@ -102,6 +102,36 @@ def signal_unit(name: str) -> str:
     if name.startswith("base_M") or name in ("T", "Mx", "My", "Mz"):
         return "N m"
     return "m"
+
+
+def roundoff_scale(outputs, amplitudes, output: str) -> float:
+    """The magnitude that round-off of ``output`` is measured against (see `without_roundoff`).
+
+    The largest magnitude, over all ``outputs``, of the signals of the same
+    kind: motions (m, and rad on a 1 m arm) or loads (N, and N m on a 1 m arm).
+    A unit alone is not enough: in a symmetric layout every translation can be
+    round-off (1e-17 m) next to a roll of 0.1 rad.
+
+    Parameters
+    ----------
+    outputs : sequence of str
+        Signal names, one per row of ``amplitudes``.
+    amplitudes : array_like, shape (len(outputs), ...)
+    output : str
+        The signal whose scale is wanted.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from pt_active_mount import roundoff_scale
+    >>> float(roundoff_scale(["y", "rx", "F_m1_z"], np.array([[2e-17], [0.09], [9e3]]), "y"))
+    0.09
+    """
+    motion = ("m", "rad")
+    kind = motion if signal_unit(output) in motion else ("N", "N m")
+    magnitudes = np.abs(np.asarray(amplitudes))
+    return float(max((magnitudes[i].max(initial=0.0) for i, name in enumerate(outputs)
+                      if signal_unit(name) in kind), default=0.0))
 
 
 def phase_deg(values) -> np.ndarray:
@@ -641,16 +671,29 @@ class HarmonicResponse(Result):
         return np.abs(self[output])
 
     def significant_magnitude(self, output: str) -> np.ndarray:
-        """``|Y|`` with round-off as 0: below `ROUNDOFF` of the largest output of the same unit.
+        """``|Y|`` with round-off as 0: below `ROUNDOFF` of the largest output of its kind.
+
+        The kind is motion or load (`roundoff_scale`).
 
         Parameters
         ----------
         output : str
         """
-        unit = signal_unit(output)
-        scale = max(np.abs(values).max() for name, values in zip(self.outputs, self.amplitudes)
-                    if signal_unit(name) == unit)
-        return without_roundoff(self.magnitude(output), scale)
+        return np.abs(self.significant(output))
+
+    def significant(self, output: str) -> np.ndarray:
+        """The complex amplitude with round-off as exactly 0 (see `significant_magnitude`).
+
+        Parameters
+        ----------
+        output : str
+        """
+        return without_roundoff(self[output], roundoff_scale(self.outputs, self.amplitudes,
+                                                             output))
+
+    def zero_outputs(self) -> tuple:
+        """The outputs that are 0 at every frequency, to round-off: still by symmetry."""
+        return tuple(name for name in self.outputs if not self.significant(name).any())
 
     def phase_deg(self, output: str) -> np.ndarray:
         """Phase of one output relative to the torque, degrees in [0, 360) (`phase_deg`)."""
@@ -687,12 +730,16 @@ class HarmonicResponse(Result):
 
     def table(self) -> str:
         """Peak magnitude of every output, its unit and the frequency where it occurs."""
-        lines = [f"{'output':<10} {'peak':>12} {'unit':<4} {'at [Hz]':>8}"]
-        for name, values in zip(self.outputs, self.amplitudes):
-            magnitude = np.abs(values)
+        lines = [f"{'output':<10} {'peak':>15} {'unit':<4} {'at [Hz]':>8}"]
+        for name in self.outputs:
+            magnitude = self.significant_magnitude(name)
             k = int(np.argmax(magnitude))
-            lines.append(f"{name:<10} {magnitude[k]:12.4e} {signal_unit(name):<4} "
-                         f"{self.f_hz[k]:8.2f}")
+            at = f"{self.f_hz[k]:8.2f}" if magnitude[k] else f"{'-':>8}"
+            lines.append(f"{name:<10} {magnitude_text(magnitude[k]):>15} {signal_unit(name):<4} "
+                         f"{at}")
+        if self.zero_outputs():
+            lines.append(f"{ZERO_TEXT}: below {ROUNDOFF:g} of the largest motion (or load) at "
+                         "every frequency")
         return "\n".join(lines)
 
     def plot(self, **options):
@@ -701,13 +748,20 @@ class HarmonicResponse(Result):
         return plot_motions(self, **options)
 
     def as_dict(self) -> dict:
-        """The JSON form of the command line's ``frf --json``."""
+        """The JSON form of the command line's ``frf --json``.
+
+        Amplitudes below `ROUNDOFF` of the largest output of their unit are
+        written as exact zeros; ``zero_by_symmetry`` lists the outputs that are
+        zero at every frequency.
+        """
         return {"system": self.system_name, "method": self.method, "torque": self.torque,
                 "actuators": {m: {"amplitude": a, "phase_deg": p}
                               for m, (a, p) in self.commands.items()},
                 "frequency_hz": self.f_hz.tolist(),
                 "response": {name: {"real": values.real.tolist(), "imag": values.imag.tolist()}
-                             for name, values in zip(self.outputs, self.amplitudes)}}
+                             for name, values in ((n, self.significant(n))
+                                                  for n in self.outputs)},
+                "zero_by_symmetry": list(self.zero_outputs()), "roundoff": ROUNDOFF}
 
 
 def harmonic_response(system, f_hz, torque: float = 100.0, commands=None,

@@ -13,7 +13,7 @@ import control
 import numpy as np
 from matplotlib.ticker import LogLocator, NullFormatter
 
-from ..analyses.actuator import ActuatorDesign, PhaseMap
+from ..analyses.actuator import REDUCTION_CAP_DB, ActuatorDesign, PhaseMap
 from ..analyses.responses import HarmonicResponse, signal_unit
 from ..errors import ModelError, ModelTypeError
 from ..io.files import output_path, write_atomic
@@ -388,11 +388,15 @@ def plot_phase_map(phase_map, figure=None):
         figure = plt.figure(figsize=(8, 5))
     ax = figure.subplots()
     figure.subplots_adjust(left=0.13, right=0.97, bottom=0.12, top=0.92)
-    level = 20 * np.log10(np.maximum(phase_map.magnitude, 1e-300))
+    # a cancellation notch is round-off (1e-18 rad, -360 dB): the scale stops REDUCTION_CAP_DB
+    # below the peak, where a reduction is reported as "cancelled"
+    peak = max(float(np.max(phase_map.magnitude)), 1e-300)
+    level = 20 * np.log10(np.maximum(phase_map.magnitude, peak * 10 ** (-REDUCTION_CAP_DB / 20)))
     if len(phase_map.f_hz) > 1:
         contour = ax.contourf(phase_map.f_hz, phase_map.phases_deg, level.T, levels=30,
                               cmap="viridis")
-        figure.colorbar(contour, ax=ax, label=f"20 log10 |{phase_map.output}| [dB]")
+        figure.colorbar(contour, ax=ax, label=f"20 log10 |{phase_map.output}| "
+                                              f"[dB re 1 {signal_unit(phase_map.output)}]")
     else:
         ax.plot(np.full_like(phase_map.phases_deg, phase_map.f_hz[0]),
                 phase_map.phases_deg)
@@ -497,7 +501,7 @@ def plot_rpm_order_map(rpm_axis, order_axis, magnitude, output="rx", figure=None
     top = level.max()
     mesh = ax.pcolormesh(rpm_axis, order_axis, level.T, shading="nearest", cmap="magma",
                          vmin=top - 80, vmax=top)
-    figure.colorbar(mesh, ax=ax, label=f"20 log10 |{output}| [dB]")
+    figure.colorbar(mesh, ax=ax, label=f"20 log10 |{output}| [dB re 1 {signal_unit(output)}]")
     ax.set_xlabel("engine speed [rpm]")
     ax.set_ylabel("engine order")
     ax.set_title(f"{output} during the run-up", y=1.0, pad=4)

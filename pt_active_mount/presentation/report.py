@@ -20,7 +20,7 @@ import threading
 import numpy as np
 from scipy.optimize import linear_sum_assignment
 
-from ..analyses.actuator import design_actuator
+from ..analyses.actuator import REDUCTION_CAP_DB, design_actuator
 from ..analyses.decoupling import decoupling_report
 from ..analyses.modes import complex_modes, real_modes
 from ..analyses.responses import harmonic_response
@@ -189,16 +189,19 @@ def _actuator_section(doc, system, f, torque, stroke_limit, method, **options):
                              stroke_limit=stroke_limit, method=method)
     limit = "no stroke limit" if stroke_limit is None else \
         f"stroke limit {1e3 * stroke_limit:g} mm"
+    median = float(np.median(design.reduction_db(roll)))
+    median = f"{median:.1f} dB" if median < REDUCTION_CAP_DB else \
+        f"cancelled (reductions are capped at {REDUCTION_CAP_DB:g} dB)"
     doc.paragraph(f"Commands of {', '.join(design.actuators)} minimising the roll {roll} "
-                  f"(the rotation about the crank axis), {limit}: median reduction "
-                  f"{np.median(design.reduction_db(roll)):.1f} dB; "
+                  f"(the rotation about the crank axis), {limit}: median reduction {median}; "
+                  f"cancelled at {100 * design.cancelled(roll).mean():.0f} % of the band; "
                   f"limit active at {100 * design.at_limit.mean():.0f} % of the band.")
     picks = np.unique(np.linspace(0, len(f) - 1, min(len(f), 11)).round().astype(int))
     doc.table(["f [Hz]"] + [f"{m} [mm]" for m in design.actuators]
               + [f"{m} phase [deg]" for m in design.actuators] + [f"{roll} reduction [dB]"],
               [[f"{f[k]:.2f}"] + [f"{1e3 * a:.3f}" for a in design.amplitude[:, k]]
                + [f"{p:.1f}" for p in design.phase_deg[:, k]]
-               + [f"{design.reduction_db(roll)[k]:.1f}"] for k in picks])
+               + [design.reduction_text(roll)[k]] for k in picks])
     doc.paragraph("What the optimum does to the other DOFs:")
     doc.preformatted(design.coupling_table())
     doc.figure(lambda: design.plot(), "actuator", "Optimal actuator commands")
