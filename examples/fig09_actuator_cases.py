@@ -1,8 +1,11 @@
 """The paper's Fig. 9: the effect of the actuator displacement on park-singh-active.
 
 Three cases under T = 100 N m: X_A = 0; X_A = 1.0 mm in phase with the torque;
-X_A = 1.5 mm out of phase (180 deg). The out-of-phase command reduces the roll
-over most of 1-50 Hz, the in-phase one amplifies it. Runs headless:
+X_A = 1.5 mm out of phase (180 deg). The paper says the out-of-phase command
+reduces the roll "in overall frequency range" and the in-phase one amplifies it.
+The model reproduces the trends but not "overall": out of phase reduces the roll
+over 78 % of 1-50 Hz, in phase amplifies it over 83 %; the script prints the
+measured shares and band-RMS ratios (docs/reproduction.md). Runs headless:
 
     python examples/fig09_actuator_cases.py [OUTPUT_DIR]
 """
@@ -30,12 +33,25 @@ def main(output_dir="."):
     responses = [pam.harmonic_response(system, f, 100.0, actuators) for actuators in
                  CASES.values()]
     off = responses[0].magnitude("rx")
-    for label, response in zip(CASES, responses):
+    rms = [float(np.sqrt(np.mean(r.magnitude("rx") ** 2))) for r in responses]
+    for label, response, value in zip(CASES, responses, rms):
         share = np.mean(response.magnitude("rx") < off)
-        print(f"{label:<32} |rx| below the passive case over {100 * share:5.1f} % of 1-50 Hz")
+        print(f"{label:<32} |rx| below the passive case over {100 * share:5.1f} % of 1-50 Hz, "
+              f"band RMS {value / rms[0]:.3f} of the passive case")
+    # the paper: roll "significantly reduced in overall frequency range" out of phase,
+    # "amplified by an in-phase actuator input"
+    reduced = 100 * np.mean(responses[2].magnitude("rx") < off)
+    amplified = 100 * np.mean(responses[1].magnitude("rx") > off)
+    verdict = "reproduced" if reduced == 100 else "NOT reproduced over the whole band"
+    print(f"paper: out of phase reduces the roll over the whole band -> {verdict}: reduced over "
+          f"{reduced:.0f} % of 1-50 Hz (band RMS x{rms[2] / rms[0]:.2f})")
+    verdict = "reproduced" if amplified == 100 else "reproduced in part"
+    print(f"paper: in phase amplifies the roll -> {verdict}: amplified over {amplified:.0f} % "
+          f"of 1-50 Hz (band RMS x{rms[1] / rms[0]:.2f})")
     plot = pam.plot_motions(responses, labels=list(CASES))
     figure = plot.figure
-    figure.suptitle("park-singh-active: actuator cases, T = 100 N m (Fig. 9)")
+    figure.suptitle(f"park-singh-active model, actuator cases as in the paper's Fig. 9: "
+                    f"out of phase lowers the roll over {reduced:.0f} % of 1-50 Hz, not all of it")
     path = output / "fig09_actuator_cases.png"
     figure.savefig(path, dpi=110)
     plt.close(figure)

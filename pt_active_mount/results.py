@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import html
 
-__all__ = ["Result"]
+__all__ = ["Result", "magnitude_text", "ZERO_TEXT"]
 
 
 class Result:
@@ -40,5 +40,21 @@ ZERO_TEXT = "0 (by symmetry)"
 
 
 def magnitude_text(value: float, spec: str = ".4e", zero: str = ZERO_TEXT) -> str:
-    """A magnitude for a table: ``format(value, spec)``, or ``zero`` for an exact 0."""
+    """A magnitude for a table: ``format(value, spec)``, or ``zero`` for an exact 0.
+
+    Parameters
+    ----------
+    value : float
+        A magnitude with round-off already set to 0 (`without_roundoff`).
+    spec : str
+        The format of a non-zero value.
+    zero : str
+        The text of an exact 0.
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> pam.magnitude_text(0.0), pam.magnitude_text(0.0942, ".3g")
+    ('0 (by symmetry)', '0.0942')
+    """
     return zero if value == 0 else format(value, spec)

@@ -20,3 +20,51 @@ def test_example_runs_and_saves_its_figure(script, tmp_path):
 
 def test_there_are_examples():
     assert EXAMPLES
+
+
+def _run(name, tmp_path):
+    script = next(p for p in EXAMPLES if p.name == name)
+    result = subprocess.run([sys.executable, str(script), str(tmp_path)], capture_output=True,
+                            text=True, check=True, env={**os.environ, "MPLBACKEND": "Agg"})
+    return result.stdout
+
+
+def test_fig9_states_what_is_and_is_not_reproduced(tmp_path):
+    """The shares printed by the script, against the same shares computed here."""
+    import numpy as np
+
+    import pt_active_mount as pam
+    system = pam.example("park-singh-active")
+    f = np.linspace(1.0, 50.0, 491)
+    off = pam.harmonic_response(system, f).magnitude("rx")
+    out_of_phase = pam.harmonic_response(system, f, commands={"m1": (1.5e-3, 180.0)})
+    in_phase = pam.harmonic_response(system, f, commands={"m1": (1.0e-3, 0.0)})
+    reduced = 100 * np.mean(out_of_phase.magnitude("rx") < off)
+    amplified = 100 * np.mean(in_phase.magnitude("rx") > off)
+    assert 70 < reduced < 100 and 70 < amplified < 100  # the trends, not "overall"
+    text = _run("fig09_actuator_cases.py", tmp_path)
+    assert (f"out of phase reduces the roll over the whole band -> NOT reproduced over the "
+            f"whole band: reduced over {reduced:.0f} % of 1-50 Hz") in text
+    assert f"in phase amplifies the roll -> reproduced in part: amplified over {amplified:.0f} %" \
+        in text
+
+
+def test_fig10_says_its_claim_is_not_reproduced(tmp_path):
+    import dataclasses
+
+    import numpy as np
+
+    import pt_active_mount as pam
+    base = pam.example("park-singh-active")
+    f = np.linspace(1.0, 50.0, 491)
+    command = {"m1": (1.5e-3, 180.0)}
+    vertical = pam.harmonic_response(base, f, commands=command).magnitude("rx")
+    text = _run("fig10_orientation.py", tmp_path)
+    for phi in (30.0, -30.0):
+        m1 = dataclasses.replace(base.mounts[0], angles_deg=(phi, 0.0, 0.0))
+        tilted = pam.harmonic_response(base.replace(mounts=[m1, *base.mounts[1:]]), f,
+                                       commands=command).magnitude("rx")
+        share = 100 * np.mean(vertical < tilted)
+        assert share < 100 and np.sqrt(np.mean(vertical ** 2)) > np.sqrt(np.mean(tilted ** 2))
+        assert f"phi = {phi:+g} deg: the vertical mount gives less roll over {share:.0f} %" in text
+    assert "-> NOT reproduced for either lean direction" in text

@@ -129,8 +129,9 @@ def _loss_polynomial(numerator, denominator) -> np.ndarray:
 def passivity(numerator, denominator) -> Passivity:
     """Check ``c(w) = Im K(j w) / w >= 0`` for ``K = N / D`` at all frequencies, exactly.
 
-    The sign of ``c`` is that of ``Q(w^2)`` (`_loss_polynomial`): it can change
-    only at the positive real roots of ``Q``, so testing one point inside each
+    The sign of ``c`` is that of the real polynomial
+    ``Q(w^2) = Im[N(j w) D(-j w)] / w``: it can change only at the positive
+    real roots of ``Q``, so testing one point inside each
     interval between them (and beyond the last) decides passivity everywhere;
     a loss factor ``Im K / |K|`` above ``-1e-9`` counts as zero.  The smallest
     damping is then searched on a dense log grid over all the roots, poles and
