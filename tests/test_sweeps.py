@@ -177,3 +177,55 @@ def test_a_bad_scale_is_named_with_its_variant(values, message):
         pam.sweep(pam.example("park-singh-active"), {"m1_z.scale": values})
     with pytest.raises(pam.ModelError):
         pam.with_parameters(pam.example("park-singh-active"), {"m1_z.scale": values[1]})
+
+
+BAD_VARIANTS = {"m1_z.k": [2e5, -1e5, 3e5, 2.5e5, 1e5], "body.mass": [100.0, 100.0, 0.0, 90.0,
+                                                                      110.0]}
+
+
+@pytest.mark.parametrize("executor", ["serial", None, ProcessPoolExecutor])
+def test_a_failing_variant_is_named_with_its_parameters(executor):
+    system = pam.example("park-singh-passive")
+    run = executor(2) if isinstance(executor, type) else None
+    try:
+        with pytest.raises(pam.ModelError) as caught:
+            pam.sweep(system, BAD_VARIANTS, grid=False, chunk_size=2,
+                      executor=run or executor)
+    finally:
+        if run is not None:
+            run.shutdown()
+    message = str(caught.value)
+    assert message.startswith("sweep variant 1 (m1_z.k = -100000.0, body.mass = 100.0): element "
+                              "m1_z: k = -100000.0, c = 30.0: k and c must be finite, >= 0")
+    assert "(2 of 5 variants fail); pass on_error='mask'" in message
+
+
+def test_masked_variants_are_nan_and_listed_and_the_others_unchanged():
+    system = pam.example("park-singh-passive")
+    result = pam.sweep(system, BAD_VARIANTS, grid=False, chunk_size=2, executor="serial",
+                       on_error="mask")
+    assert result.failed_variants == (1, 2) and result.failed.tolist() == [False, True, True,
+                                                                           False, False]
+    assert result.failures[1] == "variant 2 (m1_z.k = 300000.0, body.mass = 0.0): mass = 0.0: " \
+                                 "must be > 0"
+    assert np.all(np.isnan(result.body_frequencies_hz()[[1, 2]]))
+    assert np.all(np.isnan(result.roll_purity[[1, 2]]))
+    for i in (0, 3, 4):  # the same as each variant built alone (the second witness)
+        alone = result.variant(system, i)
+        np.testing.assert_allclose(result.body_frequencies_hz()[i],
+                                   np.sort(pam.complex_modes(alone).frequencies_hz)[:6],
+                                   rtol=1e-10)
+    assert "2 variants failed and are NaN" in result.table()
+    # the same values through with_parameters are refused with the same rule
+    with pytest.raises(pam.ModelError, match="must be > 0"):
+        pam.with_parameters(system, {"body.mass": 0.0})
+
+
+def test_every_variant_failing_is_an_error_even_when_masked():
+    with pytest.raises(pam.ModelError, match=r"sweep variant 0 .*\(2 of 2 variants fail\)$"):
+        pam.sweep(pam.example("park-singh-passive"), {"body.mass": [0.0, -1.0]}, on_error="mask")
+
+
+def test_on_error_must_be_raise_or_mask():
+    with pytest.raises(pam.ModelError, match="on_error = 'skip': must be 'raise' or 'mask'"):
+        pam.sweep(pam.example("park-singh-passive"), {"body.mass": [90.0]}, on_error="skip")

@@ -75,9 +75,9 @@ class Rubber(Element):
         bad = ~np.isfinite(k) | ~np.isfinite(c) | (k < 0) | (c < 0) | ((k == 0) & (c == 0))
         if np.any(bad):
             first = np.flatnonzero(np.ravel(bad))[0]
-            raise ModelError(f"element {name}: k = {np.ravel(k)[first]!r}, c = "
-                             f"{np.ravel(c)[first]!r}: k and c must be finite, >= 0 and not "
-                             "both 0")
+            raise ModelError(f"element {name}: k = {float(np.ravel(k)[first])!r}, c = "
+                             f"{float(np.ravel(c)[first])!r}: k and c must be finite, >= 0 and "
+                             "not both 0")
         return np.stack(np.broadcast_arrays(c, k), axis=-1)
 
 

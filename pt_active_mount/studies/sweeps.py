@@ -75,6 +75,11 @@ class SweepResult(Result):
         Frequency response of the CG motions (direct method), if requested.
     response_f_hz : ndarray or None
     response_inputs : tuple of str
+    failures : tuple of str
+        With ``on_error="mask"``: each failed variant, its index, parameter
+        values and the reason (its rows are NaN; see `failed`).
+    failed_variants : tuple of int
+        Their indices.
 
     Examples
     --------
@@ -95,6 +100,15 @@ class SweepResult(Result):
     response: np.ndarray | None
     response_f_hz: np.ndarray | None
     response_inputs: tuple
+    failures: tuple = ()
+    failed_variants: tuple = ()
+
+    @property
+    def failed(self) -> np.ndarray:
+        """Per variant: whether it failed (``on_error="mask"``; its rows are NaN)."""
+        mask = np.zeros(len(self.values), bool)
+        mask[list(self.failed_variants)] = True
+        return mask
 
     def body_frequencies_hz(self) -> np.ndarray:
         """The six body-mode frequencies of every variant, ascending, shape (variants, 6)."""
@@ -102,7 +116,9 @@ class SweepResult(Result):
             raise ModelError("body_frequencies_hz(): this sweep ran with vectors=False, so the "
                              "modes are not classified; use frequencies_hz (every mode)")
         masked = np.where(self.is_body, self.frequencies_hz, np.inf)
-        return np.sort(masked, axis=1)[:, :6]
+        result = np.sort(masked, axis=1)[:, :6]
+        result[self.failed] = np.nan
+        return result
 
     def table(self) -> str:
         """Range of each varied parameter, then of each body-mode frequency and the roll purity."""
@@ -121,6 +137,9 @@ class SweepResult(Result):
         if classified:
             lines.append(f"roll purity {np.nanmin(self.roll_purity):.6f} .. "
                          f"{np.nanmax(self.roll_purity):.6f}")
+        if self.failures:
+            lines.append(f"{len(self.failures)} variants failed and are NaN; the first: "
+                         f"{self.failures[0]}")
         return "\n".join(lines)
 
     def plot(self, **options):
@@ -260,8 +279,8 @@ def _assemble(system, names, values) -> Assembly:
                     system.active_mounts)
 
 
-def _chunk(system, names, values, f_hz, inputs, vectors=True):
-    """One chunk of variants (top level, so that process pools can run it)."""
+def _evaluate(system, names, values, f_hz, inputs, vectors):
+    """Modes (and responses) of a block of variants: the arrays `SweepResult` joins."""
     assembly = _assemble(system, names, values)
     A, B = first_order_matrices(assembly)
     solution = solve_modes(A, B, assembly.mass, vectors=vectors, adjoint=False)
@@ -278,9 +297,53 @@ def _chunk(system, names, values, f_hz, inputs, vectors=True):
             solution.kinetic_energy, purity, response)
 
 
+#: What a variant that cannot be evaluated raises (a parameter value the model refuses).
+_VARIANT_ERRORS = (ModelError, np.linalg.LinAlgError)
+#: The fill of each returned array for a failed variant.
+_FILLS = (np.nan, np.nan, False, np.nan, np.nan, np.nan)
+
+
+def _chunk(system, names, values, f_hz, inputs, vectors=True, start=0):
+    """One chunk of variants (top level, so that process pools can run it).
+
+    Returns ``(arrays, failures)``.  When the chunk fails as a whole, each
+    variant is tried alone to find the failing ones (``failures``: their
+    indices, from ``start``, and messages); the others are evaluated together
+    and the failed rows filled with NaN (False for ``is_body``).
+    """
+    try:
+        return _evaluate(system, names, values, f_hz, inputs, vectors), ()
+    except _VARIANT_ERRORS:
+        pass
+    failures, good = [], []
+    for i, row in enumerate(values):
+        try:
+            _evaluate(system, names, row[None], f_hz, inputs, vectors)
+            good.append(i)
+        except _VARIANT_ERRORS as error:
+            failures.append((start + i, " ".join(str(error).split())))
+    if not good:
+        return None, tuple(failures)
+    arrays = _evaluate(system, names, values[good], f_hz, inputs, vectors)
+    filled = []
+    for array, fill in zip(arrays, _FILLS):
+        if array is None:
+            filled.append(None)
+            continue
+        full = np.full((len(values),) + array.shape[1:], fill, dtype=array.dtype)
+        full[good] = array
+        filled.append(full)
+    return tuple(filled), tuple(failures)
+
+
+def _failure_text(names, values, index, message) -> str:
+    settings = ", ".join(f"{name} = {float(v)!r}" for name, v in zip(names, values[index]))
+    return f"variant {index} ({settings}): {message}"
+
+
 def sweep(system, parameters: dict, grid: bool | None = None, f_hz=None, inputs=("T",),
           chunk_size: int = 2000, executor=None, progress=None,
-          vectors: bool = True) -> SweepResult:
+          vectors: bool = True, on_error: str = "raise") -> SweepResult:
     """Modes of many variants of a system at once; frequency responses on request.
 
     Parameters
@@ -314,6 +377,12 @@ def sweep(system, parameters: dict, grid: bool | None = None, f_hz=None, inputs=
         ``False``: natural frequencies and damping ratios only, from the
         eigenvalues (the fastest path); ``is_body``, ``kinetic_energy`` and
         ``roll_purity`` are then ``None`` and every mode is listed.
+    on_error : {"raise", "mask"}
+        A variant the model refuses (a parameter value `with_parameters` would
+        refuse, e.g. a negative stiffness or a zero mass): ``"raise"`` stops
+        the sweep with a `ModelError` naming the first such variant (index and
+        parameter values) and the rule; ``"mask"`` fills its rows with NaN and
+        lists it in ``SweepResult.failures``.
 
     Returns
     -------
@@ -329,6 +398,8 @@ def sweep(system, parameters: dict, grid: bool | None = None, f_hz=None, inputs=
     >>> result.grid_shape, result.frequencies_hz.shape
     ((4, 2), (8, 8))
     """
+    if on_error not in ("raise", "mask"):
+        raise ModelError(f"on_error = {on_error!r}: must be 'raise' or 'mask'")
     names, values, shape = _variants(system, parameters, grid)
     if f_hz is not None:
         f_hz = frequency_grid(f_hz)
@@ -347,22 +418,32 @@ def sweep(system, parameters: dict, grid: bool | None = None, f_hz=None, inputs=
             count = -(-max(count, workers) // workers) * workers  # a multiple of the threads
             chunk_size = -(-len(values) // count)
             executor = pool = ThreadPoolExecutor(workers)
-    chunks = [values[k:k + chunk_size] for k in range(0, len(values), chunk_size)]
+    starts = list(range(0, len(values), chunk_size))
+    chunks = [values[k:k + chunk_size] for k in starts]
     if executor is None or executor == "serial":
-        results = (_chunk(system, names, c, f_hz, inputs, vectors) for c in chunks)
+        results = (_chunk(system, names, c, f_hz, inputs, vectors, k)
+                   for c, k in zip(chunks, starts))
     else:
         if not hasattr(executor, "map"):
             raise ModelTypeError(f"executor = {executor!r}: must be a concurrent.futures.Executor")
         count = len(chunks)
         results = executor.map(_chunk, [system] * count, [names] * count, chunks,
-                               [f_hz] * count, [inputs] * count, [vectors] * count)
+                               [f_hz] * count, [inputs] * count, [vectors] * count, starts)
     if progress or (progress is None and len(chunks) > 4):
         results = tqdm(results, total=len(chunks), desc="sweep", unit="chunk")
     try:
-        parts = list(results)
+        outcomes = list(results)
     finally:
         if pool is not None:
             pool.shutdown()
+    failures = tuple(f for _, chunk_failures in outcomes for f in chunk_failures)
+    if failures and (on_error == "raise" or len(failures) == len(values)):
+        index, message = failures[0]
+        more = f" ({len(failures)} of {len(values)} variants fail)" if len(failures) > 1 else ""
+        hint = "; pass on_error='mask' to skip failing variants" if on_error == "raise" else ""
+        raise ModelError(f"sweep {_failure_text(names, values, index, message)}{more}{hint}")
+    parts = [arrays if arrays is not None else _empty(len(chunk), vectors, f_hz, inputs)
+             for (arrays, _), chunk in zip(outcomes, chunks)]
     width = max(p[0].shape[1] for p in parts)
 
     def joined(k, fill):
@@ -383,4 +464,16 @@ def sweep(system, parameters: dict, grid: bool | None = None, f_hz=None, inputs=
                        joined(2, False), joined(3, np.nan),
                        None if not vectors else np.concatenate([p[4] for p in parts]),
                        response, f_hz,
-                       tuple(inputs) if f_hz is not None else ())
+                       tuple(inputs) if f_hz is not None else (),
+                       tuple(_failure_text(names, values, i, m) for i, m in failures),
+                       tuple(i for i, _ in failures))
+
+
+def _empty(count, vectors, f_hz, inputs):
+    """The arrays of a chunk whose every variant failed (all NaN, one mode wide)."""
+    frequencies = np.full((count, 1), np.nan)
+    response = None if f_hz is None else np.full((count, len(f_hz), 6, len(inputs)), np.nan + 0j)
+    if not vectors:
+        return frequencies, frequencies.copy(), None, None, None, response
+    return (frequencies, frequencies.copy(), np.zeros((count, 1), bool),
+            np.full((count, 1, 6), np.nan), np.full(count, np.nan), response)
