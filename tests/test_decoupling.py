@@ -215,3 +215,27 @@ def test_a_tolerance_study_honours_samples_or_refuses_them():
     study = pam.tolerance_study(system, 0.1, elements=["m1_z", "m2_z"], study="monte-carlo",
                                 samples=50, progress=False)
     assert study.factors.shape == (50, 2)
+
+
+@pytest.mark.parametrize("fields, expected", [
+    ({"success": False, "message": "ABNORMAL: ", "nit": 4},
+     "The optimiser (L-BFGS-B) stopped without converging: its line search could not lower the "
+     "objective any further; the result is the best layout found"),
+    ({"success": True, "message": "CONVERGENCE: REL_REDUCTION_OF_F_<=_FACTR*EPSMCH", "nit": 9},
+     "The optimiser (L-BFGS-B) converged: the objective stopped decreasing"),
+    ({"success": False, "message": "STOP: TOTAL NO. OF ITERATIONS REACHED LIMIT", "nit": 200},
+     "The optimiser (L-BFGS-B) stopped after 200 iterations without converging"),
+    ({"success": True, "message": "Optimization terminated successfully.", "nit": 3},
+     "The optimiser (L-BFGS-B) converged: optimization terminated successfully."),
+])
+def test_optimiser_messages_are_sentences(fields, expected):
+    from scipy.optimize import OptimizeResult
+    message = pam.optimiser_message(OptimizeResult(**fields), "L-BFGS-B", 200)
+    assert message.startswith(expected) and message.endswith(".") and "ABNORMAL" not in message
+
+
+def test_an_optimisation_reports_in_sentences():
+    result = pam.optimise_layout(pam.example("park-singh-coupled"), {"m1.angles.x": (-30, 30)},
+                                 maxiter=2)
+    assert result.message.startswith("The optimiser (L-BFGS-B) ") and result.message in \
+        result.table() and "(" + result.message not in result.table()

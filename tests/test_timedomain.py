@@ -123,3 +123,29 @@ def test_engine_orders_of_evenly_firing_engines(cylinders, strokes, order):
     assert pam.engine_order(cylinders, strokes) == order
     assert pam.firing_orders(cylinders, strokes, amplitudes=(100.0, 20.0)) == \
         {order: (100.0, 0.0), 2 * order: (20.0, 0.0)}
+
+
+@pytest.mark.parametrize("dt, rpm, order, ok", [
+    (2.5e-4, 6000.0, 2.0, True),      # 200 Hz, Nyquist 2 kHz
+    (5e-3, 6000.0, 2.0, False),       # 200 Hz, Nyquist 100 Hz: would alias to 0 Hz
+    (5e-3, 2999.0, 2.0, True),        # just below
+    (5e-3, 3000.0, 2.0, False),       # exactly at the Nyquist frequency
+])
+def test_an_order_above_the_nyquist_frequency_is_refused(dt, rpm, order, ok):
+    t = np.arange(0.0, 0.5 + dt / 2, dt)
+    calls = [lambda: pam.engine_torque(t, rpm, {order: (100.0, 0.0)}),
+             lambda: pam.harmonic_command(t, rpm, order, 1e-3, 0.0)]
+    for call in calls:
+        if ok:
+            call()
+        else:
+            with pytest.raises(pam.ModelError, match=r"at or above the Nyquist frequency .* it "
+                                                     r"would alias; use dt <"):
+                call()
+
+
+def test_a_run_up_is_checked_at_its_top_speed():
+    t = np.linspace(0.0, 1.0, 501)  # Nyquist 250 Hz
+    pam.engine_torque(t, pam.rpm_ramp(t, 1000.0, 7000.0), {2.0: (100.0, 0.0)})  # 233 Hz
+    with pytest.raises(pam.ModelError, match="torque order 2 at 8000 rpm is 266.667 Hz"):
+        pam.engine_torque(t, pam.rpm_ramp(t, 1000.0, 8000.0), {2.0: (100.0, 0.0)})

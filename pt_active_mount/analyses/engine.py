@@ -16,7 +16,7 @@ from ..errors import ModelError, ModelTypeError
 from ..validation import float_array, real_number
 
 __all__ = ["time_grid", "engine_order", "crank_angle", "firing_orders", "engine_torque", "rpm_ramp",
-           "start_stop"]
+           "start_stop", "check_sampling"]
 
 
 def time_grid(t) -> np.ndarray:
@@ -142,6 +142,42 @@ def firing_orders(cylinders: int, strokes: int = 4, amplitudes=(100.0,), phases_
             for n, (a, p) in enumerate(zip(amplitudes, phases))}
 
 
+def check_sampling(t, rpm, order: float, name: str = "order") -> None:
+    """Refuse an engine order at or above the Nyquist frequency ``1 / (2 dt)`` of ``t``.
+
+    Sampled there, the order would alias to a lower frequency without a word.
+
+    Parameters
+    ----------
+    t : array_like
+        Uniform time grid, s.
+    rpm : float or array_like
+        Engine speed, rev/min, constant or one value per time.
+    order : float
+        The engine order.
+    name : str
+        What the order belongs to, for the message.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import pt_active_mount as pam
+    >>> try:
+    ...     pam.check_sampling(np.linspace(0.0, 1.0, 101), 3000.0, 2.0)
+    ... except pam.ModelError as error:
+    ...     print(str(error).split(":")[0])
+    order 2 at 3000 rpm is 100 Hz, at or above the Nyquist frequency 50 Hz of the time grid (dt = 0.01 s)
+    """
+    t = time_grid(t)
+    speed = float(np.max(profile("rpm", rpm, t)))
+    dt = (t[-1] - t[0]) / (len(t) - 1)
+    frequency, nyquist = order * speed / 60.0, 0.5 / dt
+    if frequency >= nyquist:
+        raise ModelError(f"{name} {order:g} at {speed:g} rpm is {frequency:g} Hz, at or above "
+                         f"the Nyquist frequency {nyquist:g} Hz of the time grid (dt = {dt:g} s):"
+                         f" it would alias; use dt < {0.5 / frequency:.3g} s")
+
+
 def engine_torque(t, rpm, orders, mean=0.0) -> np.ndarray:
     """The engine torque about the crank axis: mean plus harmonic orders, N m.
 
@@ -156,13 +192,18 @@ def engine_torque(t, rpm, orders, mean=0.0) -> np.ndarray:
     mean : float or array_like
         Mean torque, N m (a start-up can give one value per time).
 
+    Raises
+    ------
+    ModelError
+        For an order at or above the grid's Nyquist frequency (`check_sampling`).
+
     Examples
     --------
     >>> import numpy as np
     >>> from pt_active_mount import engine_torque
-    >>> t = np.linspace(0.0, 0.125, 6)   # half periods of 20 Hz
-    >>> np.round(engine_torque(t, 600.0, {2.0: (100.0, 0.0)}), 6).tolist()   # 20 Hz
-    [100.0, -100.0, 100.0, -100.0, 100.0, -100.0]
+    >>> t = np.linspace(0.0, 0.1, 9)   # quarter periods of 20 Hz
+    >>> (np.round(engine_torque(t, 600.0, {2.0: (100.0, 0.0)}), 6) + 0.0).tolist()   # 20 Hz
+    [100.0, 0.0, -100.0, 0.0, 100.0, 0.0, -100.0, 0.0, 100.0]
     """
     t = time_grid(t)
     theta = crank_angle(t, rpm)
@@ -176,6 +217,7 @@ def engine_torque(t, rpm, orders, mean=0.0) -> np.ndarray:
             raise ModelError(f"orders[{order:g}] = {value!r}: must be (amplitude_Nm, phase_deg)")
         amplitude = real_number(f"orders[{order:g}] amplitude", value[0], minimum=0.0)
         phase = np.radians(real_number(f"orders[{order:g}] phase_deg", value[1]))
+        check_sampling(t, rpm, order, "torque order")
         torque += amplitude * np.cos(order * theta + phase)
     return torque
 

@@ -17,7 +17,7 @@ from ..errors import ModelError
 from ..formulations.statespace import state_space
 from ..results import Result
 from ..validation import real_number
-from .engine import crank_angle, profile, time_grid
+from .engine import check_sampling, crank_angle, profile, time_grid
 
 __all__ = ["TimeResponse", "harmonic_command", "simulate", "rpm_order_map"]
 
@@ -107,6 +107,7 @@ def harmonic_command(t, rpm, order: float, amplitude: float, phase_deg: float,
     """
     theta = crank_angle(t, rpm)
     order = real_number("order", order, minimum=0.0, strict=True)
+    check_sampling(t, rpm, order, "command order")
     amplitude = real_number("amplitude", amplitude, minimum=0.0)
     phase = np.radians(real_number("phase_deg", phase_deg)
                        + real_number("reference_phase_deg", reference_phase_deg))

@@ -24,7 +24,7 @@ from ..model.parameters import get_parameter, parameter_names, with_parameters
 from ..results import Result
 from ..validation import real_number
 
-__all__ = ["optimise_layout", "LayoutOptimisation", "layout_objective"]
+__all__ = ["optimise_layout", "LayoutOptimisation", "layout_objective", "optimiser_message"]
 
 _METHODS = ("L-BFGS-B", "Powell", "Nelder-Mead", "differential_evolution")
 
@@ -87,6 +87,7 @@ class LayoutOptimisation(Result):
     before, after : DecouplingReport
     success : bool
     message : str
+        A complete sentence: converged or not, why (`optimiser_message`).
     evaluations : int
 
     Examples
@@ -114,7 +115,8 @@ class LayoutOptimisation(Result):
     def table(self) -> str:
         """Objective and roll purity before and after, and every optimised parameter."""
         lines = [f"{self.system.name}: objective {self.objective_before:.6g} -> "
-                 f"{self.objective_after:.6g} in {self.evaluations} evaluations ({self.message})"]
+                 f"{self.objective_after:.6g} in {self.evaluations} evaluations.",
+                 self.message]
         for name, value in self.values.items():
             low, high = self.bounds[name]
             lines.append(f"  {name} = {value:.6g} (start {self.start[name]:.6g}, bounds "
@@ -248,4 +250,48 @@ def optimise_layout(system, variables: dict, band_hz=None, min_separation_hz=Non
                               objective_before, layout_objective(optimised, band_hz,
                                                                  min_separation_hz, weights),
                               decoupling_report(system), decoupling_report(optimised),
-                              bool(result.success), str(result.message), len(history))
+                              bool(result.success), optimiser_message(result, method, maxiter),
+                              len(history))
+
+
+#: scipy's terse status texts, in words.
+_SCIPY_TEXTS = {
+    "NORM_OF_PROJECTED_GRADIENT": "the projected gradient fell below its tolerance",
+    "REL_REDUCTION_OF_F": "the objective stopped decreasing (its relative change fell below "
+                          "the tolerance)",
+    "ABNORMAL": "its line search could not lower the objective any further",
+}
+
+
+def optimiser_message(result, method: str, maxiter: int) -> str:
+    """A complete sentence for a scipy ``OptimizeResult``: converged or not, why, what to do.
+
+    Parameters
+    ----------
+    result : scipy.optimize.OptimizeResult
+    method : str
+        The method used.
+    maxiter : int
+        The iteration limit given.
+
+    Examples
+    --------
+    >>> from scipy.optimize import OptimizeResult
+    >>> from pt_active_mount import optimiser_message
+    >>> optimiser_message(OptimizeResult(success=False, message="ABNORMAL: ", nit=4),
+    ...                   "L-BFGS-B", 200).split(";")[0]
+    'The optimiser (L-BFGS-B) stopped without converging: its line search could not lower the objective any further'
+    """
+    raw = str(getattr(result, "message", "")).strip()
+    words = next((text for key, text in _SCIPY_TEXTS.items() if key in raw), None)
+    if words is None:
+        words = raw.rstrip(".").strip() or "no reason given"
+        words = words[0].lower() + words[1:]
+    if result.success:
+        return f"The optimiser ({method}) converged: {words}."
+    if "maximum number" in raw.lower() or getattr(result, "nit", 0) >= maxiter:
+        return (f"The optimiser ({method}) stopped after {maxiter} iterations without "
+                "converging; the result is the best layout found (a larger maxiter continues).")
+    return (f"The optimiser ({method}) stopped without converging: {words}; the result is the "
+            "best layout found (another method, e.g. 'Powell' or 'differential_evolution', "
+            "may go further).")
