@@ -238,3 +238,31 @@ def test_an_element_allowed_to_be_active_round_trips_labelled():
         pam.loads(text.replace("allow_active = true\n", ""))
     with pytest.raises(pam.SystemFileError, match="allow_active = 'yes': must be true or false"):
         pam.loads(text.replace("allow_active = true", 'allow_active = "yes"'))
+
+
+from hypothesis import given, settings  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
+
+_TEXT = st.text(st.characters(blacklist_categories=("Cs",)), max_size=40)
+
+
+@settings(max_examples=150, deadline=None)
+@given(name=_TEXT.filter(bool), description=_TEXT)
+def test_any_unicode_name_and_description_round_trip_exactly(name, description):
+    system = pam.example("park-singh-passive").replace(name=name, description=description)
+    again = pam.loads(pam.dumps(system))
+    assert again.name == name and again.description == description
+
+
+@pytest.mark.parametrize("text", ["Motor «V6» – 2.0 l", "😀", 'a"b\\c', "tab\there", "\x7f",
+                                  "\x00", "\u2028", "line\nbreak\r\n"])
+def test_awkward_strings_round_trip_through_a_file(text, tmp_path):
+    system = pam.example("park-singh-passive").replace(name=text, description=text * 2)
+    pam.save(system, tmp_path / "s.toml")
+    again = pam.load(tmp_path / "s.toml")
+    assert (again.name, again.description) == (text, text * 2)
+
+
+def test_a_lone_surrogate_is_refused():
+    with pytest.raises(pam.ModelError, match="lone surrogate"):
+        pam.example("park-singh-passive").replace(name="a\ud800b")

@@ -8,7 +8,6 @@ that ``load(save(system))`` gives back an identical system.
 from __future__ import annotations
 
 import dataclasses
-import json
 import os
 import tomllib
 
@@ -220,10 +219,20 @@ def _value(value) -> str:
     if isinstance(value, bool):
         return "true" if value else "false"
     if isinstance(value, str):
-        return json.dumps(value)
+        return _toml_string(value)
     if isinstance(value, (tuple, list)):
         return "[" + ", ".join(_value(v) for v in value) + "]"
     return repr(float(value))
+
+
+_ESCAPES = {'"': '\\"', "\\": "\\\\", "\b": "\\b", "\t": "\\t", "\n": "\\n",
+            "\f": "\\f", "\r": "\\r"}
+
+
+def _toml_string(value: str) -> str:
+    """A TOML basic string holding exactly ``value`` (any Unicode; control characters escaped)."""
+    return '"' + "".join(_ESCAPES.get(ch) or (f"\\u{ord(ch):04x}" if ord(ch) < 0x20 or
+                                              ord(ch) == 0x7F else ch) for ch in value) + '"'
 
 
 def _element_lines(element: Element, comments: bool = True) -> list:

@@ -12,7 +12,11 @@ from ..errors import ModelError
 from ..validation import identifier, real_number, real_vector
 from .kinematics import principal_kinematics, rotation_matrix
 
-__all__ = ["Mount", "rubber_mount", "AXES"]
+__all__ = ["Mount", "rubber_mount", "AXES", "MAX_ANGLE_DEG"]
+
+#: The largest orientation angle taken, degrees (two turns; a larger one is a typo or
+#: radians given as degrees many times over).
+MAX_ANGLE_DEG = 720.0
 
 #: Names of a mount's principal axes, in the order of ``Mount.elements``.
 AXES = ("x", "y", "z")
@@ -59,8 +63,11 @@ class Mount:
         identifier("mount name", self.name)
         object.__setattr__(self, "location", real_vector(f"mount {self.name}: location",
                                                          self.location, 3))
-        object.__setattr__(self, "angles_deg", real_vector(f"mount {self.name}: angles_deg",
-                                                           self.angles_deg, 3))
+        angles = real_vector(f"mount {self.name}: angles_deg", self.angles_deg, 3)
+        if max(map(abs, angles)) > MAX_ANGLE_DEG:
+            raise ModelError(f"mount {self.name}: angles_deg = {list(angles)!r}: each angle must "
+                             f"be within +-{MAX_ANGLE_DEG:g} degrees")
+        object.__setattr__(self, "angles_deg", angles)
         for axis in AXES:
             value = getattr(self, axis)
             if value is not None:

@@ -131,6 +131,12 @@ class MountingSystem:
             raise ModelTypeError(f"name = {name!r}: must be a non-empty string")
         if not isinstance(description, str):
             raise ModelTypeError(f"description = {description!r}: must be a string")
+        for label, text in (("name", name), ("description", description)):
+            try:
+                text.encode("utf-8")
+            except UnicodeEncodeError:
+                raise ModelError(f"{label} = {text!r}: holds a lone surrogate, which no file "
+                                 "can store (UTF-8); give whole characters") from None
         self._body = body
         self._mounts = mounts
         self._crank_axis = tuple(float(v) for v in axis)

@@ -30,7 +30,7 @@ from ..errors import ModelError, ModelTypeError
 from ..formulations.first_order import first_order_matrices
 from ..model.assembly import Assembly, SlotStack
 from ..model.kinematics import mount_kinematics
-from ..model.mounts import AXES
+from ..model.mounts import AXES, MAX_ANGLE_DEG
 from ..model.parameters import (
     element_with,
     get_parameter,
@@ -165,11 +165,14 @@ def _variants(system, parameters, grid):
         if array.ndim != 1 or array.size == 0:
             raise ModelError(f"parameters[{name!r}]: must be a non-empty 1-D array of finite "
                              f"numbers, has shape {array.shape}")
-        bad = ~np.isfinite(array) | ((array <= 0) if name.endswith(".scale") else False)
+        angle = ".angles." in name
+        bad = ~np.isfinite(array) | ((array <= 0) if name.endswith(".scale") else False) | \
+            ((np.abs(array) > MAX_ANGLE_DEG) if angle else False)
         if np.any(bad):
             k = int(np.flatnonzero(bad)[0])
             rule = "a stiffness scale must be finite and > 0" if name.endswith(".scale") else \
-                "values must be finite numbers"
+                f"an angle must be within +-{MAX_ANGLE_DEG:g} degrees" if angle and \
+                np.isfinite(array[k]) else "values must be finite numbers"
             raise ModelError(f"parameters[{name!r}][{k}] = {float(array[k])!r}: {rule}")
         names.append(name)
         columns.append(array)
