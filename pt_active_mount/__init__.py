@@ -20,7 +20,17 @@ for the sign conventions.
 from importlib.metadata import PackageNotFoundError
 from importlib.metadata import version as _version
 
-from . import analyses, elements, errors, formulations, io, model, presentation, results, studies
+from . import (
+    analyses,
+    elements,
+    errors,
+    formulations,
+    io,
+    model,
+    presentation,
+    results,
+    studies,
+)
 from .analyses import *  # noqa: F401,F403
 from .elements import *  # noqa: F401,F403
 from .errors import *  # noqa: F401,F403

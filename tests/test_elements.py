@@ -232,3 +232,32 @@ def test_allow_active_must_be_a_boolean(value):
     with pytest.raises(pam.ModelTypeError, match=re.escape(f"allow_active = {value!r}: must be "
                                                            "True or False")):
         pam.Rational([30.0, 280e3], [1.0], allow_active=value)
+
+
+def _printed_variants():
+    p = PHYSICAL
+    alpha = [p["C_2"] * p["A_r"] * p["I_i"], p["C_2"] * p["A_r"] * p["R_i"], p["A_r"]]
+    beta = [p["I_i"] * p["C_1"] * p["C_2"], p["C_1"] * p["C_2"] * p["R_i"], p["C_1"] + p["C_2"]]
+    alpha_typo = alpha[:2] + [p["A_r"] ** 2]                       # printed alpha_0 = A_r^2
+    beta_typo = [beta[0], beta[1] * p["R_i"], beta[2]]              # printed beta_1 R_i
+    return {"derived": (alpha, beta), "alpha_0 = A_r^2": (alpha_typo, beta),
+            "beta_1 R_i": (alpha, beta_typo), "both typos": (alpha_typo, beta_typo)}
+
+
+@pytest.mark.parametrize("variant", list(_printed_variants()))
+def test_each_printed_typo_of_eq_11_is_told_apart_by_value(variant):
+    """Every typo alone changes each path by more than 1 % somewhere in 0.5-120 Hz (10^10
+    times the tolerance); the derivation matches Eqs. (7)-(10) to 1e-12 (built with
+    allow_active so that no validation, only the value, decides)."""
+    alpha, beta = _printed_variants()[variant]
+    element = pam.ActiveHydraulicCoefficients(alpha, beta, A_r=PHYSICAL["A_r"], A_A=1.7e-3,
+                                              k_r=PHYSICAL["k_r"], allow_active=True)
+    s = FREQUENCIES[1:]
+    passive = np.array([direct_solution(z, 1.0, 0.0, A_A=1.7e-3, **PHYSICAL) for z in s])
+    active = np.array([direct_solution(z, 0.0, 1.0, A_A=1.7e-3, **PHYSICAL) for z in s])
+    errors = [np.abs(element.dynamic_stiffness(s) - passive) / np.abs(passive),
+              np.abs(element.actuator_stiffness(s) - active) / np.abs(active)]
+    if variant == "derived":
+        assert max(e.max() for e in errors) < 1e-12
+    else:
+        assert min(e.max() for e in errors) > 1e-2

@@ -17,7 +17,8 @@ def table_of(element, f=F, noise=0.0, seed=0):
     if noise:
         rng = np.random.default_rng(seed)
         K = K * (1 + noise * (rng.normal(size=f.size) + 1j * rng.normal(size=f.size)) / np.sqrt(2))
-    return pam.MeasuredStiffness(tuple(f), k=tuple(K.real), c=tuple(K.imag / (2 * np.pi * f)))
+    return pam.MeasuredStiffness(tuple(f), k=tuple(K.real), c=tuple(K.imag / (2 * np.pi * f)),
+                                 allow_active=True)  # noise may make the damping negative
 
 
 KNOWN = {
@@ -80,7 +81,8 @@ def phase_lag_data():
     f = np.geomspace(1, 50, 40)
     s = 2j * np.pi * f
     K = 2e5 * (1 + s / 400.0) / (1 + s / 60.0)
-    return pam.MeasuredStiffness(tuple(f), k=tuple(K.real), c=tuple(K.imag / (2 * np.pi * f)))
+    return pam.MeasuredStiffness(tuple(f), k=tuple(K.real), c=tuple(K.imag / (2 * np.pi * f)),
+                                 allow_active=True)
 
 
 def test_non_passive_fits_are_reported_or_constrained():

@@ -22,11 +22,18 @@ import numpy as np
 
 from ..errors import ModelError, ModelTypeError
 from ..model.body import DOF_NAMES
+from ..model.system import require_system
 from ..results import ZERO_TEXT, Result, magnitude_text
 from ..validation import frequency_grid, real_number
 from .engine import engine_order
-from .responses import (BASE_LOAD_NAMES, evaluate_response, phase_deg, require_stable,
-                        roundoff_scale, without_roundoff)
+from .responses import (
+    BASE_LOAD_NAMES,
+    evaluate_response,
+    phase_deg,
+    require_stable,
+    roundoff_scale,
+    without_roundoff,
+)
 
 __all__ = ["design_actuator", "ActuatorDesign", "phase_sweep", "phase_map", "PhaseMap",
            "order_tracking", "OrderTracking", "CANCELLATION_FLOOR", "REDUCTION_CAP_DB"]
@@ -435,6 +442,7 @@ def design_actuator(system, f_hz, torque=100.0, targets=None, weights=None,
     >>> round(float(limited.amplitude[0, 0]), 12), bool(limited.at_limit[0, 0])
     (0.0001, True)
     """
+    require_system(system)
     actuators = _actuators(system, actuators)
     targets = (system.roll_dof,) if targets is None else targets
     if isinstance(targets, str):
@@ -558,6 +566,7 @@ def phase_map(system, f_hz, mount: str, amplitude: float, output: str | None = N
     >>> bool((m.optimum_magnitude <= m.magnitude.min(axis=1) + 1e-15).all())
     True
     """
+    require_system(system)
     actuators = _actuators(system, [mount])
     amplitude = real_number("amplitude", amplitude, minimum=0.0)
     torque = real_number("torque", torque)
@@ -608,6 +617,7 @@ def phase_sweep(system, f_hz: float, mount: str, amplitude: float, output: str |
     >>> sweep.magnitude.shape
     (1, 361)
     """
+    require_system(system)
     if np.ndim(f_hz) != 0:
         raise ModelError(f"f_hz = {f_hz!r}: a phase sweep is at one frequency; use phase_map "
                          "for several")
@@ -678,6 +688,7 @@ def order_tracking(system, rpm, cylinders: int = 4, strokes: int = 4, order=None
     >>> run.f_hz.tolist()
     [20.0, 50.0, 100.0]
     """
+    require_system(system)
     order = engine_order(cylinders, strokes) if order is None else \
         real_number("order", order, minimum=0.0, strict=True)
     speeds = frequency_grid(rpm)

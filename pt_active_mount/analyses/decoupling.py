@@ -15,6 +15,7 @@ import numpy as np
 from ..errors import ModelError, ModelTypeError
 from ..model.body import DOF_NAMES, RigidBody
 from ..model.kinematics import skew
+from ..model.system import require_system
 from ..results import Result
 from ..validation import real_number
 from .modes import complex_modes
@@ -187,6 +188,7 @@ def elastic_centre(system, frequency_hz=None) -> np.ndarray:
     >>> np.round(pam.elastic_centre(pam.example("park-singh-passive")), 9).tolist()
     [0.0, 0.0, -0.094]
     """
+    require_system(system)
     K, _ = _stiffness(system, frequency_hz)
     Ktt, Ktr = K[:3, :3], K[:3, 3:]
     columns = np.column_stack([(Ktt @ skew(e)).ravel() for e in np.eye(3)])
@@ -248,6 +250,7 @@ def elastic_axes(system, frequency_hz=None) -> ElasticAxes:
     >>> round(axes.residual_coupling, 12)
     0.0
     """
+    require_system(system)
     K, label = _stiffness(system, frequency_hz)
     r = elastic_centre(system, frequency_hz)
     T = np.block([[np.eye(3), skew(r)], [np.zeros((3, 3)), np.eye(3)]])
@@ -278,6 +281,7 @@ def elastic_roll_axis(system, frequency_hz=None) -> Axis:
     >>> round(pam.elastic_roll_axis(pam.example("park-singh-decoupled")).angle_deg, 9)
     0.0
     """
+    require_system(system)
     K, _ = _stiffness(system, frequency_hz)
     load = np.zeros(6)
     load[3:] = system.crank_axis
@@ -323,6 +327,7 @@ def roll_purity(system, modes=None) -> tuple[int, float]:
     >>> index, round(purity, 12)
     (6, 1.0)
     """
+    require_system(system)
     modes = complex_modes(system) if modes is None else modes
     body = [i for i, m in enumerate(modes) if m.kind == "body"]
     shapes = np.array([modes[i].shape for i in body])
@@ -357,6 +362,7 @@ def response_decoupling_index(system, f_hz, method: str = "direct") -> np.ndarra
     >>> bool(index.max() < 1e-12)
     True
     """
+    require_system(system)
     frd = frequency_response(system, f_hz, inputs=["T"], outputs=list(DOF_NAMES), method=method)
     q = np.asarray(frd.frdata)[:, 0, :]  # (6, n)
     M = system.mass_matrix()
@@ -447,6 +453,7 @@ def decoupling_conditions(system, f_hz=(), tolerance: float = 1e-6) -> list:
     >>> len(conditions), [c.name for c in conditions if not c.satisfied][:2]
     (5, ["static stiffness: force y'", "static stiffness: force z'"])
     """
+    require_system(system)
     tolerance = real_number("tolerance", tolerance, minimum=0.0)
     frame = _tra_frame(torque_roll_axis(system).direction)
     q = _tra_motion(system)
@@ -602,6 +609,7 @@ def decoupling_report(system, threshold: float = 0.95, band_hz=None, f_hz=(),
     >>> pam.decoupling_report(pam.example("park-singh-coupled"), threshold=0.99).decoupled
     False
     """
+    require_system(system)
     threshold = real_number("threshold", threshold, minimum=0.0)
     if threshold > 1.0:
         raise ModelError(f"threshold = {threshold!r}: a purity is at most 1")

@@ -11,6 +11,7 @@ import scipy.linalg
 from ..errors import ModelError
 from ..formulations.first_order import first_order_form
 from ..model.body import DOF_NAMES
+from ..model.system import require_system
 from ..results import Result
 from ..validation import real_number
 
@@ -451,6 +452,7 @@ def complex_modes(system) -> ModeSet:
     >>> round(float(sum(modes[0].kinetic_energy)), 12)
     1.0
     """
+    require_system(system)
     return system.cached("complex_modes", _complex_modes)
 
 
@@ -500,6 +502,7 @@ def real_modes(system, frequency_hz: float | None = None) -> ModeSet:
     >>> modes.stiffness
     'static K(0)'
     """
+    require_system(system)
     if frequency_hz is None:
         stiffness, label = system.static_stiffness(), "static K(0)"
     else:

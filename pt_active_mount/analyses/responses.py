@@ -23,7 +23,7 @@ from ..formulations.statespace import state_space
 from ..model.assembly import Assembly
 from ..model.body import DOF_NAMES
 from ..model.mounts import AXES
-from ..model.system import EXTERNAL_INPUTS
+from ..model.system import EXTERNAL_INPUTS, require_system
 from ..results import ZERO_TEXT, Result, magnitude_text
 from ..validation import frequency_grid, identifier, real_number
 from .modes import complex_modes
@@ -478,6 +478,7 @@ def check_frequencies(system, f_hz) -> None:
     >>> import pt_active_mount as pam
     >>> pam.check_frequencies(pam.example("park-singh-active"), [10.0, 20.0])
     """
+    require_system(system)
     if not system.assembly().has_transfer_functions:
         return
     f = np.asarray(f_hz, dtype=float)
@@ -506,6 +507,7 @@ def require_stable(system, what: str) -> None:
     >>> import pt_active_mount as pam
     >>> pam.require_stable(pam.example("park-singh-active"), "harmonic_response")
     """
+    require_system(system)
     if not system.assembly().has_transfer_functions:
         return
     growing = [(k, m) for k, m in enumerate(complex_modes(system), 1)
@@ -585,6 +587,7 @@ def frequency_response(system, f_hz, inputs=None, outputs=None,
     >>> bool(np.allclose(frd.frdata, direct.frdata, rtol=1e-9))
     True
     """
+    require_system(system)
     f, inputs, outputs, data = evaluate_response(system, f_hz, inputs, outputs, method)
     return _frequency_response_data(data, 2 * np.pi * f, inputs, outputs, system.name)
 
@@ -799,6 +802,7 @@ def harmonic_response(system, f_hz, torque: float = 100.0, commands=None,
     >>> bool(on.magnitude("rx")[0] < off.magnitude("rx")[0])
     True
     """
+    require_system(system)
     torque = real_number("torque", torque)
     if not allow_unstable:
         require_stable(system, "harmonic_response()")
@@ -841,4 +845,5 @@ def transmissibility(system, f_hz, inputs=None, method: str = "modal") \
     >>> round(float(abs(frd.frdata[2, 0, 0])), 9)   # static: the base carries the whole load
     1.0
     """
+    require_system(system)
     return frequency_response(system, f_hz, inputs, list(BASE_LOAD_NAMES), method)

@@ -13,6 +13,7 @@ import numpy as np
 from ..errors import ModelError
 from ..model.body import DOF_NAMES
 from ..model.mounts import AXES
+from ..model.system import require_system
 from ..results import Result
 from ..validation import real_number, real_vector
 
@@ -136,6 +137,7 @@ def static_analysis(system, gravity=(0.0, 0.0, -STANDARD_GRAVITY), torque: float
     >>> round(sum(result.load_share.values()), 12)
     1.0
     """
+    require_system(system)
     load = np.zeros(6)
     weight = None
     if gravity is not None:

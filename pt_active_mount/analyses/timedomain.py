@@ -15,6 +15,7 @@ from scipy.signal import stft
 
 from ..errors import ModelError
 from ..formulations.statespace import state_space
+from ..model.system import require_system
 from ..results import Result
 from ..validation import real_number
 from .engine import check_sampling, crank_angle, profile, time_grid
@@ -148,6 +149,7 @@ def simulate(system, t, torque=None, commands=None, loads=None, x0=None
     >>> response.outputs.shape, response.output_labels[3]
     ((18, 2001), 'rx')
     """
+    require_system(system)
     t = time_grid(t)
     ss = state_space(system)
     U = np.zeros((ss.ninputs, t.size))

@@ -150,6 +150,9 @@ def passivity(numerator, denominator) -> Passivity:
     (False, ((0.0, inf),), -30.0)
     """
     num, den = np.asarray(numerator, float), np.asarray(denominator, float)
+    # K / gain has the sign of K: work with coefficients of order 1 (no overflow at 1e200 N/m)
+    gain = np.abs(num).max() / np.abs(den).max()
+    num, den = num / np.abs(num).max(), den / np.abs(den).max()
     q = np.trim_zeros(_loss_polynomial(num, den), "b")
     if q.size == 0 or not np.any(q):
         return Passivity(True, (), 0.0, 0.0)
@@ -169,12 +172,19 @@ def passivity(numerator, denominator) -> Passivity:
                              np.abs(np.roots(num)) if len(num) > 1 else []])
     scales = scales[scales > 0]
     low, high = (scales.min(), scales.max()) if scales.size else (1.0, 1.0)
-    omega = np.concatenate([np.geomspace(low * 1e-3, high * 1e3, 2000), tests])
-    damping = np.polyval(q[::-1], omega ** 2) / np.abs(np.polyval(den, 1j * omega)) ** 2
+    # the grid only locates the smallest damping (the sign is decided above); 1e-9 to 1e12
+    # rad/s covers every frequency of interest without overflowing w^(2n)
+    low, high = np.clip([low, high], 1e-6, 1e9) * [1e-3, 1e3]
+    omega = np.concatenate([np.geomspace(low, max(high, low * 10), 2000), tests])
+    with np.errstate(over="ignore", invalid="ignore"):
+        damping = np.polyval(q[::-1], omega ** 2) / np.abs(np.polyval(den, 1j * omega)) ** 2
+    damping = np.where(np.isfinite(damping), damping, np.inf)
     order, poles = q.size - 1, len(den) - 1
     limits = {0.0: q[0] / den[-1] ** 2,  # c(0), then c(w -> inf): a constant, 0 or -inf
               np.inf: q[-1] / den[0] ** 2 if order == poles else
               0.0 if order < poles or q[-1] > 0 else -np.inf}
+    limits = {f: value * gain for f, value in limits.items()}
+    damping = damping * gain
     worst, where = min((float(value), f) for f, value in limits.items())
     index = int(np.argmin(damping))
     if damping[index] < worst:
@@ -185,7 +195,7 @@ def passivity(numerator, denominator) -> Passivity:
             lambda x: np.polyval(q[::-1], np.exp(2 * x)) / abs(np.polyval(den, 1j * np.exp(x))) ** 2,
             bounds=(grid[at - 1], grid[at + 1]), method="bounded", options={"xatol": 1e-10})
         value, f = min((float(damping[index]), float(omega[index])),
-                       (float(refined.fun), float(np.exp(refined.x))))
+                       (float(refined.fun) * gain, float(np.exp(refined.x))))
         if value < worst:
             worst, where = value, f / (2 * np.pi)
     return Passivity(not bands, bands, worst, where)

@@ -30,7 +30,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import minimize
 
-from ..errors import ModelError
+from ..errors import ModelError, ModelTypeError
 from ..results import Result
 from .analytic import Rational
 from .base import passivity
@@ -302,7 +302,8 @@ def fit_dynamic_stiffness(data, orders=(1, 0), weights=None, passive: bool = Fal
     [300.0, 280000.0]
     """
     if not isinstance(data, MeasuredStiffness):
-        raise ModelError(f"data = {data!r}: must be a MeasuredStiffness (see read_measurement)")
+        raise ModelTypeError(f"data = {data!r}: must be a MeasuredStiffness (see "
+                             "read_measurement)")
     f = np.array(data.f_hz)
     K = data.dynamic_stiffness(2j * np.pi * f)
     if weights is None:

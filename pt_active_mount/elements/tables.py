@@ -8,14 +8,16 @@ with a clear message.
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass, fields
 from typing import ClassVar
 
 import numpy as np
 from scipy.interpolate import PchipInterpolator
 
-from ..errors import ModelError
-from ..validation import real_number, real_vector
+from ..errors import ModelError, NonPassiveWarning
+from ..validation import flag, real_number, real_vector
+from .base import PASSIVITY_TOLERANCE
 
 __all__ = ["FrequencyDomainElement", "MeasuredStiffness", "StructuralDamping"]
 
@@ -102,6 +104,11 @@ class StructuralDamping(FrequencyDomainElement):
         return self.k
 
 
+def _omega_or_one(omega: np.ndarray) -> np.ndarray:
+    """``omega`` with 0 replaced by 1 (a damping ``Im K / w`` at 0 Hz reads as ``Im K``)."""
+    return np.where(omega > 0, omega, 1.0)
+
+
 @dataclass(frozen=True)
 class MeasuredStiffness(FrequencyDomainElement):
     """A measured dynamic stiffness table, interpolated smoothly (Method I only).
@@ -120,8 +127,10 @@ class MeasuredStiffness(FrequencyDomainElement):
         Stiffness (N/m; it may be negative in a band, as a hydraulic mount's
         storage stiffness near its fluid resonance) and viscous damping
         (N s/m) at each point.  Measured values are taken as they are: a
-        slightly negative damping from noise is kept (a passive mount has
-        ``c >= 0``; `fit_dynamic_stiffness` can enforce that on its fit).
+        slightly negative damping from noise is kept, with a
+        `NonPassiveWarning` (a passive mount has ``c >= 0``;
+        `fit_dynamic_stiffness` can enforce that on its fit) unless
+        ``allow_active=True``.
     magnitude, loss_angle_deg : sequence of float, optional
         ``|K|`` (N/m, >= 0) and the loss angle in degrees, in (-180, 180].
     extrapolate : bool, optional
@@ -130,6 +139,8 @@ class MeasuredStiffness(FrequencyDomainElement):
     static_stiffness : float, optional
         K(0) in N/m for static analyses; the lowest table point is not K(0),
         so without it the element has no static stiffness.
+    allow_active : bool, optional
+        Keep negative damping (an active path, or noise) without a warning.
 
     Examples
     --------
@@ -144,7 +155,7 @@ class MeasuredStiffness(FrequencyDomainElement):
     file_keys: ClassVar[dict] = {"f_hz": "frequency_hz"}
     units: ClassVar[dict] = {"f_hz": "Hz", "k": "N/m", "c": "N*s/m", "magnitude": "N/m",
                              "loss_angle_deg": "deg", "extrapolate": "bool",
-                             "static_stiffness": "N/m"}
+                             "static_stiffness": "N/m", "allow_active": "bool"}
 
     f_hz: tuple
     k: tuple | None = None
@@ -153,6 +164,7 @@ class MeasuredStiffness(FrequencyDomainElement):
     loss_angle_deg: tuple | None = None
     extrapolate: bool = False
     static_stiffness: float | None = None
+    allow_active: bool = False
 
     def __post_init__(self):
         f = real_vector("f_hz", self.f_hz)
@@ -193,6 +205,15 @@ class MeasuredStiffness(FrequencyDomainElement):
         if self.static_stiffness is not None:
             object.__setattr__(self, "static_stiffness", real_number(
                 "static_stiffness", self.static_stiffness, minimum=0.0, strict=True))
+        object.__setattr__(self, "allow_active", flag("allow_active", self.allow_active))
+        negative = loss < -PASSIVITY_TOLERANCE * np.hypot(storage, loss)
+        if np.any(negative) and not self.allow_active:
+            k = int(np.argmin(loss / _omega_or_one(omega)))
+            warnings.warn(f"MeasuredStiffness: the damping is negative at {int(negative.sum())} "
+                          f"of {len(f)} points (down to {loss[k] / _omega_or_one(omega)[k]:.4g} "
+                          f"N s/m at {f[k]:g} Hz): not passive (noise?); pass "
+                          "allow_active=True to keep it without this warning",
+                          NonPassiveWarning, stacklevel=3)
         object.__setattr__(self, "_storage", PchipInterpolator(f, storage, extrapolate=False))
         object.__setattr__(self, "_loss", PchipInterpolator(f, loss, extrapolate=False))
         object.__setattr__(self, "_ends", (storage[[0, -1]], loss[[0, -1]]))

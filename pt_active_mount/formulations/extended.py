@@ -16,6 +16,7 @@ import scipy.linalg
 from ..errors import ModelError
 from ..model.assembly import Assembly
 from ..model.body import DOF_NAMES
+from ..model.system import require_system
 
 __all__ = ["ExtendedMatrices", "extended_matrices", "extended_matrices_batch"]
 
@@ -145,6 +146,7 @@ def extended_matrices(system) -> ExtendedMatrices:
     >>> pam.extended_matrices(pam.example("park-singh-passive")).M.shape
     (6, 6)
     """
+    require_system(system)
     system.require_transfer_functions("extended_matrices()")
     M, C, K, dynamic = extended_matrices_batch(system.assembly())
     return ExtendedMatrices(M[0], C[0], K[0], DOF_NAMES + tuple(f"f_{s.label}" for s in dynamic))

@@ -14,7 +14,7 @@ import numpy as np
 
 from ..model.assembly import Assembly
 from ..model.body import DOF_NAMES
-from ..model.system import EXTERNAL_INPUTS
+from ..model.system import EXTERNAL_INPUTS, require_system
 
 __all__ = ["FirstOrderForm", "first_order_form", "first_order_matrices", "first_order_ports"]
 
@@ -158,6 +158,7 @@ def first_order_form(system) -> FirstOrderForm:
     >>> form.state_names[6:8], form.B.shape
     (('x', 'y'), (12, 12))
     """
+    require_system(system)
     def build(system):
         system.require_transfer_functions("first_order_form()")
         assembly = system.assembly()

@@ -20,7 +20,7 @@ import control
 import numpy as np
 
 from ..model.body import DOF_NAMES
-from ..model.system import EXTERNAL_INPUTS
+from ..model.system import EXTERNAL_INPUTS, require_system
 
 __all__ = ["state_space"]
 
@@ -129,4 +129,5 @@ def state_space(system) -> control.StateSpace:
     >>> ss.nstates, ss.input_labels[-1], ss.output_labels[:2]
     (14, 'xa_m1', ['x', 'y'])
     """
+    require_system(system)
     return system.cached("state_space", _build)

@@ -23,7 +23,7 @@ import numpy as np
 from ..elements.analytic import Rubber
 from ..elements.hydraulic import Hydraulic
 from ..elements.tables import MeasuredStiffness
-from ..errors import SystemFileError
+from ..errors import ModelTypeError, SystemFileError
 from .units import unit_factor
 
 __all__ = ["read_measurement", "parse_measurement", "sample_data", "SAMPLES"]
@@ -165,9 +165,14 @@ def read_measurement(path, extrapolate: bool = False, static_stiffness=None
     >>> len(table.f_hz)
     40
     """
+    if isinstance(path, bool) or not isinstance(path, (str, os.PathLike)) or path == "":
+        raise ModelTypeError(f"path = {path!r}: must be a file path (str or os.PathLike)")
     try:
         with open(path, encoding="utf-8") as handle:
             text = handle.read()
+    except IsADirectoryError:
+        raise SystemFileError(f"{os.fspath(path)}: is a folder, not a measurement file") \
+            from None
     except OSError as error:
         raise SystemFileError(f"{os.fspath(path)}: cannot be read ({error.strerror})") from None
     except UnicodeDecodeError as error:

@@ -203,9 +203,13 @@ def load(path) -> MountingSystem:
     >>> pam.load(path) == pam.example("park-singh-coupled")
     True
     """
+    if isinstance(path, bool) or not isinstance(path, (str, os.PathLike)) or path == "":
+        raise ModelTypeError(f"path = {path!r}: must be a file path (str or os.PathLike)")
     try:
         with open(path, "rb") as handle:
             raw = handle.read()
+    except IsADirectoryError:
+        raise SystemFileError(f"{os.fspath(path)}: is a folder, not a system file") from None
     except OSError as error:
         raise SystemFileError(f"{os.fspath(path)}: cannot be read ({error.strerror})") from None
     try:

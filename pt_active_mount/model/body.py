@@ -47,7 +47,9 @@ class RigidBody:
     def __post_init__(self):
         object.__setattr__(self, "mass", real_number("mass", self.mass, minimum=0.0, strict=True))
         if isinstance(self.inertia, (str, bytes)) or np.shape(self.inertia) != (3, 3):
-            raise ModelTypeError(f"inertia = {self.inertia!r}: must be a 3x3 array (kg m^2)")
+            shown = np.asarray(self.inertia).tolist() if isinstance(self.inertia, np.ndarray) \
+                else self.inertia
+            raise ModelTypeError(f"inertia = {shown!r}: must be a 3x3 array (kg m^2)")
         rows = tuple(tuple(real_number(f"inertia[{i}][{j}]", v) for j, v in enumerate(row))
                      for i, row in enumerate(self.inertia))
         tensor = np.array(rows)

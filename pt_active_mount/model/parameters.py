@@ -29,6 +29,7 @@ from ..elements.analytic import ParallelActive, Rational, Rubber
 from ..elements.tables import MeasuredStiffness, StructuralDamping
 from ..errors import ModelError
 from .body import RigidBody
+from .system import require_system
 
 __all__ = ["parameter_names", "get_parameter", "with_parameters", "scale_element",
            "parse_parameter", "Parameter", "element_with", "parameter_unit"]
@@ -52,6 +53,7 @@ def parameter_names(system) -> list:
     >>> names[:3], "m1_z.k" in names, "m1.L_k" in names
     (['body.mass', 'body.Ixx', 'body.Iyy'], True, True)
     """
+    require_system(system)
     return list(system.cached("parameter_names", _names))
 
 
@@ -117,6 +119,7 @@ def parse_parameter(system, name: str) -> Parameter:
     >>> pam.parse_parameter(pam.example("park-singh-active"), "m1_z.alpha[2]").index
     2
     """
+    require_system(system)
     known = system.cached("parameter_name_set", lambda s: frozenset(_names(s)))
     if not isinstance(name, str) or name not in known:
         if not isinstance(name, str) or not _NAME.match(name):
@@ -166,6 +169,7 @@ def parameter_unit(system, name: str) -> str | None:
     ...                                           "body.Ixx", "m1_z.scale", "m1_z.alpha[0]")]
     ['m', 'deg', 'N/m', 'kg*m^2', '', None]
     """
+    require_system(system)
     p = parse_parameter(system, name)
     if p.owner == "body":
         return "kg" if p.field == "mass" else "kg*m^2"
@@ -193,6 +197,7 @@ def get_parameter(system, name: str) -> float:
     >>> pam.get_parameter(pam.example("park-singh-coupled"), "m1.angles.x")
     15.0
     """
+    require_system(system)
     p = parse_parameter(system, name)
     if p.owner == "body":
         if p.field == "mass":
@@ -229,6 +234,7 @@ def with_parameters(system, values: dict):
     >>> round(pam.roll_purity(system)[1], 9)
     1.0
     """
+    require_system(system)
     if not isinstance(values, dict):
         raise ModelError(f"values = {values!r}: must be a dict name -> value")
     body = system.body

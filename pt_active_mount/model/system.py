@@ -22,7 +22,7 @@ from .body import DOF_NAMES, RigidBody
 from .kinematics import point_displacement_matrix
 from .mounts import AXES, Mount
 
-__all__ = ["MountingSystem", "ElementSlot", "EXTERNAL_INPUTS"]
+__all__ = ["MountingSystem", "ElementSlot", "EXTERNAL_INPUTS", "require_system"]
 
 #: Inputs every system has: the engine torque about the crank axis, then the
 #: force and moment at the CG in the global frame.
@@ -422,3 +422,32 @@ class MountingSystem:
         matrix[3:, 0] = self._crank_axis
         matrix[:, 1:] = np.eye(6)
         return matrix
+
+
+def require_system(value, name: str = "system") -> MountingSystem:
+    """``value`` if it is a `MountingSystem`; otherwise a `ModelTypeError` that says what it is.
+
+    Every function that takes a system checks it first, so that a name or a
+    path given by mistake is refused in one line, not deep inside.
+
+    Parameters
+    ----------
+    value : object
+        What was given.
+    name : str
+        The parameter's name, for the message.
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> try:
+    ...     pam.complex_modes("park-singh-active")
+    ... except pam.ModelTypeError as error:
+    ...     print(error)
+    system = 'park-singh-active': must be a MountingSystem (pam.example(name) or pam.load(path) gives one), not str
+    """
+    if not isinstance(value, MountingSystem):
+        raise ModelTypeError(f"{name} = {value!r:.80}: must be a MountingSystem "
+                             "(pam.example(name) or pam.load(path) gives one), not "
+                             f"{type(value).__name__}")
+    return value

@@ -18,6 +18,7 @@ from ..analyses.decoupling import elastic_roll_axis, torque_roll_axis
 from ..analyses.modes import Mode, complex_modes
 from ..errors import ModelError, ModelTypeError
 from ..model.kinematics import point_displacement_matrix
+from ..model.system import require_system
 from .plots import as_control_plot
 
 __all__ = ["equivalent_box", "plot_mode_shape", "plot_mode_sheet", "animate_mode", "plot_axes"]
@@ -82,6 +83,7 @@ def deformed_points(system, mode, points, scale=None):
 
     Returns ``(moved points, scale)``.
     """
+    require_system(system)
     shape = _real_shape(mode)
     corners = _box_corners(system.body)
     reference = np.vstack([corners] + [m.location for m in system.mounts])
@@ -165,6 +167,7 @@ def plot_mode_shape(system, mode=0, scale=None, figure=None):
     >>> cplt.axes[0, 0].get_title()
     '28.79 Hz, zeta 0.84 %, body rx'
     """
+    require_system(system)
     import matplotlib.pyplot as plt
 
     mode = _mode(system, mode)
@@ -202,6 +205,7 @@ def plot_mode_sheet(system, modes=None, figure=None):
     >>> cplt.axes.size
     6
     """
+    require_system(system)
     import matplotlib.pyplot as plt
 
     modes = complex_modes(system) if modes is None else modes
@@ -255,6 +259,7 @@ def animate_mode(system, mode, path, frames: int = 24, fps: int = 12, scale=None
     >>> path.suffix
     '.gif'
     """
+    require_system(system)
 
     import matplotlib.pyplot as plt
     from matplotlib.animation import FuncAnimation, PillowWriter
@@ -306,6 +311,7 @@ def plot_axes(system, figure=None):
     >>> [line.get_label() for line in cplt.axes[0, 0].get_lines()][:3]
     ['crank axis', 'torque roll axis', 'elastic roll axis']
     """
+    require_system(system)
     import matplotlib.pyplot as plt
 
 

@@ -29,6 +29,7 @@ from ..errors import ModelError, ModelTypeError, OutputError
 from ..io.files import write_atomic
 from ..model.body import DOF_NAMES
 from ..model.mounts import AXES
+from ..model.system import require_system
 from .mode_shapes import plot_axes, plot_mode_sheet
 from .plots import figure_bytes
 
@@ -248,6 +249,7 @@ def write_report(system, out_dir, f_hz=None, torque: float = 100.0,
     >>> path.name, path.with_suffix(".md").exists()
     ('report.html', True)
     """
+    require_system(system)
     import matplotlib
     matplotlib.use("Agg")
 

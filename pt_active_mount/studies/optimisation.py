@@ -21,6 +21,7 @@ from ..analyses.decoupling import DecouplingReport, decoupling_report, roll_puri
 from ..analyses.modes import complex_modes
 from ..errors import ModelError
 from ..model.parameters import get_parameter, parameter_names, with_parameters
+from ..model.system import require_system
 from ..results import Result
 from ..validation import real_number
 
@@ -50,6 +51,7 @@ def layout_objective(system, band_hz=None, min_separation_hz=None,
     >>> round(pam.layout_objective(pam.example("park-singh-decoupled")), 12)
     0.0
     """
+    require_system(system)
     w = {"decoupling": 1.0, "window": 1.0, "separation": 1.0, **(weights or {})}
     modes = complex_modes(system)
     _, purity = roll_purity(system, modes)
@@ -181,6 +183,7 @@ def optimise_layout(system, variables: dict, band_hz=None, min_separation_hz=Non
     >>> result.after.purity > 1 - 1e-9, result.objective_after < result.objective_before
     (True, True)
     """
+    require_system(system)
     if method not in _METHODS:
         raise ModelError(f"method = {method!r}: must be one of {_METHODS}")
     if not isinstance(variables, dict) or not variables:

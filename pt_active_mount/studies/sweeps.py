@@ -38,6 +38,7 @@ from ..model.parameters import (
     parse_parameter,
     with_parameters,
 )
+from ..model.system import require_system
 from ..results import Result
 from ..validation import float_array, frequency_grid
 
@@ -401,6 +402,7 @@ def sweep(system, parameters: dict, grid: bool | None = None, f_hz=None, inputs=
     >>> result.grid_shape, result.frequencies_hz.shape
     ((4, 2), (8, 8))
     """
+    require_system(system)
     if on_error not in ("raise", "mask"):
         raise ModelError(f"on_error = {on_error!r}: must be 'raise' or 'mask'")
     names, values, shape = _variants(system, parameters, grid)

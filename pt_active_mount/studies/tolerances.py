@@ -10,6 +10,7 @@ import numpy as np
 from ..analyses.decoupling import roll_purity
 from ..analyses.modes import complex_modes
 from ..errors import ModelError
+from ..model.system import require_system
 from ..results import Result
 from ..validation import real_number
 from .sweeps import MAX_VARIANTS, sweep
@@ -125,6 +126,7 @@ def tolerance_study(system, tolerance: float = 0.1, elements=None, study: str = 
     >>> study.study, study.factors.shape
     ('corners', (4, 2))
     """
+    require_system(system)
     tolerance = real_number("tolerance", tolerance, minimum=0.0)
     if tolerance >= 1.0:
         raise ModelError(f"tolerance = {tolerance!r}: must be < 1 (a fraction: 0.1 is 10 %)")
