@@ -30,6 +30,7 @@ from . import (
     presentation,
     results,
     studies,
+    validation,
 )
 from .analyses import *  # noqa: F401,F403
 from .elements import *  # noqa: F401,F403
@@ -39,6 +40,7 @@ from .io import *  # noqa: F401,F403
 from .model import *  # noqa: F401,F403
 from .presentation import *  # noqa: F401,F403
 from .results import *  # noqa: F401,F403
+from .validation import *  # noqa: F401,F403
 from .studies import *  # noqa: F401,F403
 
 try:
@@ -46,6 +48,6 @@ try:
 except PackageNotFoundError:  # running from a source tree that is not installed
     __version__ = "0.0.0+unknown"
 
-__all__ = (errors.__all__ + results.__all__ + elements.__all__ + model.__all__
-           + formulations.__all__ + analyses.__all__ + studies.__all__ + io.__all__
-           + presentation.__all__)
+__all__ = (errors.__all__ + validation.__all__ + results.__all__ + elements.__all__
+           + model.__all__ + formulations.__all__ + analyses.__all__ + studies.__all__
+           + io.__all__ + presentation.__all__)

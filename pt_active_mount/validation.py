@@ -1,6 +1,7 @@
 """Argument checks shared by every layer: each names the parameter, its value and the rule.
 
-Nothing here is part of the public namespace (`__all__` is empty).
+Only the size limits are public (`MAX_FREQUENCIES`, `MAX_TIME_STEPS`); the checks are
+the package's own.
 """
 
 from __future__ import annotations
@@ -12,7 +13,7 @@ import numpy as np
 
 from .errors import ModelError, ModelTypeError
 
-__all__: list[str] = []
+__all__ = ["MAX_FREQUENCIES", "MAX_TIME_STEPS"]
 
 _NAME = re.compile(r"^[A-Za-z][A-Za-z0-9_]*$")
 
@@ -81,11 +82,21 @@ def float_array(name: str, value, rule: str) -> np.ndarray:
         raise ModelTypeError(f"{name} = {value!r}: {rule}") from None
 
 
+#: The most frequencies one evaluation takes (8 inputs x 18 outputs at 10^6 frequencies are
+#: 2.3 GB of complex amplitudes); more are refused before anything is allocated.
+MAX_FREQUENCIES = 1_000_000
+#: The most time points one simulation takes.
+MAX_TIME_STEPS = 10_000_000
+
+
 def frequency_grid(f_hz) -> np.ndarray:
-    """``f_hz`` as a validated 1-D float array: finite, >= 0 Hz, at least one value."""
+    """``f_hz`` as a validated 1-D float array: finite, >= 0 Hz, 1 to `MAX_FREQUENCIES` values."""
     f = np.atleast_1d(float_array("f_hz", f_hz, "must be a number or a 1-D array of numbers (Hz)"))
     if f.ndim != 1 or f.size == 0:
         raise ModelError(f"f_hz: must be a non-empty 1-D array of frequencies, has shape {f.shape}")
+    if f.size > MAX_FREQUENCIES:
+        raise ModelError(f"f_hz: {f.size:,} frequencies is more than MAX_FREQUENCIES = "
+                         f"{MAX_FREQUENCIES:,}; evaluate the band in pieces")
     if not np.all(np.isfinite(f)) or np.any(f < 0.0):
         bad = f[~np.isfinite(f) | (f < 0.0)][0]
         raise ModelError(f"f_hz contains {float(bad)!r}: frequencies must be finite and >= 0 Hz")

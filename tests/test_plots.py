@@ -63,3 +63,17 @@ def test_bad_plot_requests(call, message):
     response = pam.harmonic_response(system, [5.0])
     with expect_error(message):
         call(response, system)
+
+
+def test_a_line_that_is_zero_by_symmetry_says_so_in_the_legend():
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    f = np.linspace(1.0, 50.0, 30)
+    active = pam.harmonic_response(pam.example("park-singh-decoupled"), f,
+                                   commands={"m1": (1.5e-3, 180.0)})
+    passive = pam.harmonic_response(pam.example("park-singh-decoupled"), f)
+    cplt = pam.plot_motions([active, passive], labels=["on", "off"])
+    labels = [line.get_label() for line in cplt.axes[0, 2].get_lines()]  # the z panel
+    assert labels == ["on", "off: 0 (by symmetry)"]
+    plt.close(cplt.figure)

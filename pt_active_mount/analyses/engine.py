@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import ModelError, ModelTypeError
-from ..validation import float_array, real_number
+from ..validation import MAX_TIME_STEPS, float_array, real_number
 
 __all__ = ["time_grid", "engine_order", "crank_angle", "firing_orders", "engine_torque", "rpm_ramp",
            "start_stop", "check_sampling"]
@@ -38,6 +38,9 @@ def time_grid(t) -> np.ndarray:
     t = float_array("t", t, "must be a 1-D array of times (s)")
     if t.ndim != 1 or t.size < 2:
         raise ModelError(f"t: must be a 1-D array of at least 2 times, has shape {t.shape}")
+    if t.size > MAX_TIME_STEPS + 1:
+        raise ModelError(f"t: {t.size - 1:,} time steps is more than MAX_TIME_STEPS = "
+                         f"{MAX_TIME_STEPS:,}; use a longer step or a shorter time")
     if not np.all(np.isfinite(t)):
         raise ModelError("t: times must be finite")
     steps = np.diff(t)

@@ -33,15 +33,17 @@ from ..io.system_file import dumps, load, loads, save
 from ..io.units import to_si
 from ..model.parameters import parameter_unit
 from ..studies.optimisation import optimise_layout
+from ..validation import MAX_FREQUENCIES, MAX_TIME_STEPS
 from .plots import plot_rpm_order_map
 
 __all__ = ["main"]
 
 PROG = "pt-active-mount"
 
-#: Upper bounds of the sizes the command line takes (a typo should not run for an hour).
-MAX_POINTS = 1_000_000
-MAX_STEPS = 10_000_000
+#: Upper bounds of the sizes the command line takes: those of the API (a typo should not
+#: run for an hour).
+MAX_POINTS = MAX_FREQUENCIES
+MAX_STEPS = MAX_TIME_STEPS
 
 
 class _Parser(argparse.ArgumentParser):

@@ -19,6 +19,7 @@ from ..errors import ModelError, ModelTypeError
 from ..io.files import output_path, write_atomic
 from ..model.body import DOF_NAMES
 from ..model.mounts import AXES
+from ..results import ZERO_TEXT
 
 __all__ = ["plot_motions", "plot_mount_forces", "plot_design", "plot_phase_map",
            "plot_time_response", "plot_rpm_order_map", "plot_energy_matrix", "plot_optimisation",
@@ -151,6 +152,8 @@ def _styles(responses, styles):
 def _log_plot(ax, frequency, magnitude, **style):
     """A log-magnitude line; exact zeros (a decoupled DOF) are left out and said so."""
     positive = magnitude > 0.0
+    if not positive.any() and style.get("label"):  # a legend entry for a line that is not drawn
+        style = {**style, "label": f"{style['label']}: {ZERO_TEXT}"}
     (line,) = ax.plot(frequency, np.where(positive, magnitude, np.nan), **style)
     if positive.any():
         ax.set_yscale("log")

@@ -190,6 +190,11 @@ def _actuator_section(doc, system, f, torque, stroke_limit, method, **options):
                              stroke_limit=stroke_limit, method=method)
     limit = "no stroke limit" if stroke_limit is None else \
         f"stroke limit {1e3 * stroke_limit:g} mm"
+    alignment = float(np.max(np.abs(system.crank_axis)))
+    if alignment < 1.0 - 1e-12:
+        doc.paragraph(f"The crank axis {list(system.crank_axis)} is along no body axis: the roll "
+                      f"is taken as {roll}, which carries {alignment:.3f} of the rotation about "
+                      "the crank axis (cosine of the angle between them).")
     median = float(np.median(design.reduction_db(roll)))
     median = f"{median:.1f} dB" if median < REDUCTION_CAP_DB else \
         f"cancelled (reductions are capped at {REDUCTION_CAP_DB:g} dB)"
