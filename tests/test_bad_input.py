@@ -254,14 +254,6 @@ TOML = [
 ]
 
 
-@pytest.mark.parametrize("text, message", TOML, ids=[f"toml{i}" for i in range(len(TOML))])
-def test_system_file_bad_input(text, message):
-    with pytest.raises(SF) as caught:
-        pam.loads(text)
-    assert type(caught.value) is SF and message in str(caught.value), str(caught.value)
-    assert "\n" not in str(caught.value)
-
-
 HEADER = "frequency [Hz], k [N/mm], c [N*s/m]\n"
 CSV = [
     ("", "no header row"),
@@ -284,10 +276,17 @@ CSV = [
 ]
 
 
-@pytest.mark.parametrize("text, message", CSV, ids=[f"csv{i}" for i in range(len(CSV))])
-def test_measurement_file_bad_input(text, message):
+FILES = [(pam.loads, text, message) for text, message in TOML] + \
+    [(pam.parse_measurement, text, message) for text, message in CSV]
+
+
+@pytest.mark.parametrize("read, text, message", FILES,
+                         ids=[f"toml{i}" for i in range(len(TOML))]
+                         + [f"csv{i}" for i in range(len(CSV))])
+def test_file_bad_input(read, text, message):
+    """A system file (`loads`) or a measurement file (`parse_measurement`) spoiled once."""
     with pytest.raises(SF) as caught:
-        pam.parse_measurement(text)
+        read(text)
     assert type(caught.value) is SF and message in str(caught.value), str(caught.value)
     assert "\n" not in str(caught.value)
 
