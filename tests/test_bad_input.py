@@ -10,7 +10,6 @@ left half-written).
 import hashlib
 import io
 import math
-import pathlib
 import subprocess
 import sys
 
@@ -199,8 +198,8 @@ API = [
     (lambda: pam.parse_measurement("f [Hz], k [N/mm]\n1, 2\n"), SF, "header has 2 columns"),
     (lambda: pam.sample_data("steel"), SF, "sample 'steel': unknown"),
     (lambda: pam.example("v12"), ME, "v12"),
-    (lambda: pam.save(SYSTEM, "/no/such/folder/s.toml"), OE, "the folder '/no/such/folder' does "
-                                                              "not exist"),
+    (lambda: pam.save(SYSTEM, "/no/such/folder/s.toml"), OE,
+     "the folder '/no/such/folder' does not exist"),
     (lambda: pam.save(SYSTEM, None), MT, "path"),
     (lambda: pam.save("system", "s.toml"), MT, "MountingSystem"),
     (lambda: pam.write_report(SYSTEM, 3), MT, "out_dir = 3: must be a folder path"),
@@ -407,7 +406,7 @@ def test_a_failed_save_leaves_the_old_file_whole(tmp_path, monkeypatch):
     path = tmp_path / "s.toml"
     pam.save(PASSIVE, path)
     before = path.read_bytes()
-    import pt_active_mount.io.files as files
+    from pt_active_mount.io import files
 
     def broken(*args, **kwargs):
         raise OSError(28, "No space left on device")

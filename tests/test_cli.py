@@ -471,3 +471,20 @@ def test_optimise_bounds_take_units(tmp_path):
                 "--maxiter", "3", "--out", str(tmp_path / "b.toml"), "--json")
     assert plain[0] == units[0] == 0
     assert (tmp_path / "a.toml").read_text() == (tmp_path / "b.toml").read_text()
+
+
+def _epilog_examples():
+    from pt_active_mount.presentation.cli import _EPILOGS
+    return [line for lines in _EPILOGS.values() for line in lines
+            if "|" not in line and ">" not in line]
+
+
+@pytest.mark.parametrize("line", _epilog_examples())
+def test_every_help_example_runs(line, tmp_path, monkeypatch):
+    """The examples at the end of each subcommand's help work as written."""
+    import shlex
+    monkeypatch.chdir(tmp_path)
+    pam.save(pam.example("park-singh-active"), tmp_path / "my_system.toml")
+    (tmp_path / "my_mount.csv").write_text(pam.sample_data("hydraulic").read_text())
+    status = main(shlex.split(line), out=io.StringIO())
+    assert status == 0, line

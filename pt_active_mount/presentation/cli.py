@@ -82,10 +82,10 @@ def quantity(unit: str):
     return parse
 
 
-def resolve_system(spec: str, stdin=None):
+def resolve_system(spec: str):
     """A built-in example by name, a system file (TOML) by path, or ``-`` for standard input."""
     if spec == STDIO:
-        return loads((stdin or sys.stdin).read(), "<stdin>")
+        return loads(sys.stdin.read(), "<stdin>")
     if spec in example_names():
         return example(spec)
     if os.path.exists(spec):
@@ -533,21 +533,23 @@ _EPILOGS = {
     "frf": ["frf park-singh-active --fmin 5 --fmax 40 --plot frf.png",
             "frf park-singh-active --xa m1=1.5mm@180deg --torque '120 N*m' --csv frf.csv",
             "frf park-singh-active --csv - | head"],
-    "actuator": ["actuator park-singh-active --target rx", "actuator park-singh-active --target "
-                 "rx --target F_m1_z --stroke-limit '1 mm' --plot design.png"],
+    "actuator": ["actuator park-singh-active --target rx",
+                 ("actuator park-singh-active --target rx --target F_m1_z --stroke-limit '1 mm' "
+                  "--plot design.png")],
     "static": ["static park-singh-active --torque '150 N*m' --gear-ratio 3.5",
                "static my_system.toml --deflection-limit '5 mm' --json"],
     "simulate": ["simulate park-singh-active --rpm 900 --duration '1 s'",
                  "simulate park-singh-active --rpm 900 3000 --duration 4 --order-map map.png",
                  "simulate park-singh-active --rpm 1200 --actuator m1=1mm@90 --csv - > run.csv"],
     "tra": ["tra park-singh-active", "tra park-singh-coupled --band 5 30 --plot energy.png"],
-    "optimise": ["optimise park-singh-coupled --vary m1.angles.x=-30:30 --vary "
-                 "m1.location.z=-100mm:50mm --out optimised.toml"],
+    "optimise": [("optimise park-singh-coupled --vary m1.angles.x=-30:30 --vary "
+                  "m1.location.z=-100mm:50mm --out optimised.toml")],
     "fit": ["fit my_mount.csv --orders 3/2 --passive --plot fit.png",
             "fit my_mount.csv --into park-singh-passive --mount m2 --axis z --out with_fit.toml",
             "cat my_mount.csv | pt-active-mount fit - --json"],
-    "report": ["report park-singh-active --out report", "report my_system.toml --out "
-               "my_report --fmax '3000 rpm' --stroke-limit '0.8 mm' --json"],
+    "report": ["report park-singh-active --out report",
+               ("report my_system.toml --out my_report --fmax '3000 rpm' --stroke-limit '0.8 mm' "
+                "--json")],
 }
 
 
