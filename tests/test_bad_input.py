@@ -365,6 +365,11 @@ CLI = [
     ["report", "mine.toml", "--out", "r", "--torque", "nan"],
     ["report", "mine.toml", "--out", "r", "--stroke-limit", "0"],
     ["example", "v12"], ["examples", "--jsn"],
+    ["export", "mine.toml"], ["export", "mine.toml", "--nastran", "frf.csv/x.bdf"],
+    ["export", "mine.toml", "--nastran", "notes"], ["export", "mine.toml", "--units", "inch",
+                                                    "--adams", "a.adm"],
+    ["export", "mine.toml", "--nastran", "a.bdf", "--first-id", "0"],
+    ["export", "mine.toml", "--nastran", "-", "--adams", "-"],
 ]
 
 

@@ -432,7 +432,7 @@ def test_report_simulate_and_examples_print_json(tmp_path):
 
 
 @pytest.mark.parametrize("command", ["examples", "example", "modes", "frf", "actuator", "static",
-                                     "simulate", "tra", "optimise", "fit", "report"])
+                                     "simulate", "tra", "optimise", "fit", "export", "report"])
 def test_every_subcommand_help_has_examples(command, capsys):
     with pytest.raises(SystemExit):
         main([command, "--help"])
@@ -488,3 +488,15 @@ def test_every_help_example_runs(line, tmp_path, monkeypatch):
     (tmp_path / "my_mount.csv").write_text(pam.sample_data("hydraulic").read_text())
     status = main(shlex.split(line), out=io.StringIO())
     assert status == 0, line
+
+
+def test_export_writes_the_same_decks_as_the_api(tmp_path):
+    system = pam.example("park-singh-active")
+    bdf, adm = tmp_path / "m.bdf", tmp_path / "m.adm"
+    status, text = run("export", "park-singh-active", "--nastran", str(bdf), "--adams", str(adm),
+                       "--units", "mm-t-s", "--first-id", "500")
+    assert status == 0 and "wrote" in text and "N, mm, tonne, s" in text
+    assert bdf.read_text() == pam.nastran_deck(system, "mm-t-s", 500)
+    assert adm.read_text() == pam.adams_dataset(system, "mm-t-s")
+    status, text = run("export", "park-singh-active", "--nastran", "-")
+    assert status == 0 and text == pam.nastran_deck(system)

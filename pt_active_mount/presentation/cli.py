@@ -28,7 +28,9 @@ from ..elements.fitting import fit_dynamic_stiffness
 from ..errors import ModelError, ModelTypeError, OutputError, SystemFileError
 from ..io.examples import example, example_names
 from ..io.files import write_atomic
+from ..io.adams import adams_dataset
 from ..io.measurements import parse_measurement, read_measurement
+from ..io.nastran import UNIT_SYSTEMS, nastran_deck
 from ..io.system_file import dumps, load, loads, save
 from ..io.units import to_si
 from ..model.parameters import parameter_unit
@@ -468,6 +470,29 @@ def _fit(arguments, out):
               file=text_out)
 
 
+def _export(arguments, out):
+    if not arguments.nastran and not arguments.adams:
+        raise ModelError("export: give --nastran FILE.bdf and/or --adams FILE.adm")
+    text_out = _stdout_outputs(arguments, out, "nastran", "adams")
+    system = resolve_system(arguments.system)
+    written = []
+    for option, path, build in (("--nastran", arguments.nastran,
+                                 lambda: nastran_deck(system, arguments.units, arguments.first_id)),
+                                ("--adams", arguments.adams,
+                                 lambda: adams_dataset(system, arguments.units))):
+        if path is None:
+            continue
+        text = build()
+        if path == STDIO:
+            out.write(text)
+        else:
+            write_atomic(path, text, option)
+            written.append(path)
+    if written:
+        units = UNIT_SYSTEMS[arguments.units]["names"]
+        print(f"{system.name}: wrote {' and '.join(written)} ({units})", file=text_out)
+
+
 def _report(arguments, out):
     from .report import write_report
     system = resolve_system(arguments.system)
@@ -547,6 +572,8 @@ _EPILOGS = {
     "fit": ["fit my_mount.csv --orders 3/2 --passive --plot fit.png",
             "fit my_mount.csv --into park-singh-passive --mount m2 --axis z --out with_fit.toml",
             "cat my_mount.csv | pt-active-mount fit - --json"],
+    "export": ["export park-singh-active --nastran mounts.bdf --adams mounts.adm",
+               "export my_system.toml --nastran mounts.inc --units mm-t-s --first-id 9000000"],
     "report": ["report park-singh-active --out report",
                ("report my_system.toml --out my_report --fmax '3000 rpm' --stroke-limit '0.8 mm' "
                 "--json")],
@@ -696,6 +723,17 @@ def _parser() -> _Parser:
     sub.add_argument("--replace-actuator", action="store_true",
                      help="with --into: replace an active element (its actuator input goes)")
     sub.set_defaults(run=_fit)
+    sub = _command(commands, "export", "write the system as a Nastran deck and/or an Adams "
+                   "dataset")
+    sub.add_argument("system", help=_SYSTEM_HELP)
+    sub.add_argument("--nastran", metavar="FILE.bdf",
+                     help="bulk-data INCLUDE file: GRID, CONM2, RBE2, CBUSH/PBUSH(T), TABLED1")
+    sub.add_argument("--adams", metavar="FILE.adm", help="Adams/Solver dataset with BUSHINGs")
+    sub.add_argument("--units", choices=tuple(UNIT_SYSTEMS), default="SI",
+                     help="unit system of the numbers written (default SI)")
+    sub.add_argument("--first-id", type=int, default=1, metavar="N",
+                     help="first Nastran id of each kind (default 1)")
+    sub.set_defaults(run=_export)
     sub = _command(commands, "report", "write an HTML (and Markdown) report of a system")
     sub.add_argument("system", nargs="?", default="park-singh-active",
                      help=_SYSTEM_HELP + " (default park-singh-active)")
