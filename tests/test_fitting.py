@@ -117,10 +117,10 @@ def test_measured_file_is_a_method_i_element(tmp_path):
 
 @pytest.mark.parametrize("text, message", [
     ("", "no header row"),
-    ("frequency, k, c\n1, 2, 3\n", "must be a name with its unit in brackets"),
-    ("frequency [Hz], k [N/mm]\n1, 2\n", "header has 2 columns"),
-    ("speed [rpm], k [N/mm], c [N*s/m]\n1, 2, 3\n", "it must be 'frequency [Hz]'"),
-    ("frequency [Hz], k [N/mm], phase [deg]\n1, 2, 3\n", "expected one of"),
+    ("frequency, k, c\n1, 2, 3\n", "column 'frequency' has no unit"),
+    ("frequency [Hz], k [N/mm]\n1, 2\n", "expected one pair of"),
+    ("speed [rpm], k [N/mm], c [N*s/m]\n1, 2, 3\n", "no frequency column in ['speed', 'k', 'c']"),
+    ("frequency [Hz], k [N/mm], colour [-]\n1, 2, 3\n", "expected one pair of"),
     ("frequency [Hz], k [N/mm], c [N*s/m]\n1, 2, 3\n", "needs at least two data rows"),
     ("frequency [Hz], k [N/mm], c [N*s/m]\n1, 2, 3\n1, 2, 3\n", "duplicate frequency 1 Hz"),
     ("frequency [Hz], k [N/mm], c [N*s/m]\n2, 2, 3\n1, 2, 3\n", "frequencies must increase"),

@@ -1,5 +1,6 @@
 """Measurement files (pt_active_mount.io.measurements): vectorised reading, exact conversions."""
 
+import dataclasses
 import time
 
 import numpy as np
@@ -28,11 +29,11 @@ def test_a_large_file_reads_vectorised_to_the_same_numbers():
 
 
 @pytest.mark.parametrize("row, message", [
-    ("2, x, 4", "data row 3, column 'k': 'x' is not a number"),
-    ("2, nan, 4", "data row 3, column 'k': 'nan' is not finite"),
-    ("2, 3, inf", "data row 3, column 'c': 'inf' is not finite"),
-    ("2, 4", "data row 3: has 2 values, expected 3"),
-    ("2, 3, 4, 5", "data row 3: has 4 values, expected 3"),
+    ("2, x, 4", "line 3, column 'k': 'x' is not a number"),
+    ("2, nan, 4", "line 3, column 'k': 'nan' is not finite"),
+    ("2, 3, inf", "line 3, column 'c': 'inf' is not finite"),
+    ("2, 4", "line 3: has 2 values, expected 3"),
+    ("2, 3, 4, 5", "line 3: has 4 values, expected 3"),
 ])
 def test_a_bad_cell_names_its_row_and_column(row, message):
     text = "frequency [Hz], k [N/mm], c [N*s/m]\n1, 2, 3\n" + row + "\n3, 4, 5\n"
@@ -52,3 +53,135 @@ def test_angular_frequency_columns_read_in_hz(header, f_hz):
 def test_a_unit_with_arithmetic_is_refused():
     with pytest.raises(pam.SystemFileError, match="column 'k': unit 'N/mm/0': .*arithmetic is not"):
         pam.parse_measurement("frequency [Hz], k [N/mm/0], c [N*s/m]\n1, 2, 3\n2, 3, 4\n")
+
+
+@pytest.mark.parametrize("name", ["rig-semicolon", "rig-polar"])
+def test_every_sample_layout_loads_to_the_same_numbers(name):
+    reference = pam.read_measurement(pam.sample_data("hydraulic"))
+    table = pam.read_measurement(pam.sample_data(name))
+    np.testing.assert_array_equal(table.f_hz, reference.f_hz)
+    np.testing.assert_allclose(table.k, reference.k, rtol=1e-13)
+    np.testing.assert_allclose(table.c, reference.c, rtol=1e-13)
+
+
+K_TRUE = np.array([2.8e5 + 1j * 2 * np.pi * 1.0 * 300.0, 2.9e5 + 1j * 2 * np.pi * 10.0 * 250.0])
+
+
+def _layouts():
+    f = [1.0, 10.0]
+    k = K_TRUE.real
+    c = K_TRUE.imag / (2 * np.pi * np.array(f))
+    mag, ang = np.abs(K_TRUE), np.degrees(np.angle(K_TRUE))
+    rows = [tuple(map(float, r)) for r in zip(f, k, c, mag, ang, K_TRUE.imag / K_TRUE.real,
+                                             K_TRUE.imag)]
+    yield "k, c; brackets", "Frequency [Hz], k [N/m], c [N*s/m]\n" + "".join(
+        f"{r[0]!r}, {r[1]!r}, {r[2]!r}\n" for r in rows)
+    yield "parentheses, kN, order swapped", "c (N*s/m),freq (Hz),Stiffness (kN/m)\n" + "".join(
+        f"{r[2]!r},{r[0]!r},{r[1] / 1e3!r}\n" for r in rows)
+    yield "semicolon, decimal comma", "Freq [Hz];Kdyn [N/mm];Loss angle [deg]\n" + "".join(
+        f"{r[0]!r};{r[3] / 1e3!r};{r[4]!r}\n".replace(".", ",") for r in rows)
+    yield "tab, tan delta", "# exported\nf (Hz)\t|K*| (N/m)\ttan delta (-)\n" + "".join(
+        f"{r[0]!r}\t{r[3]!r}\t{r[5]!r}\n" for r in rows)
+    yield "spaces, K' K''", "! rig\nfrequency[Hz]   K'[N/mm]   K''[N/mm]\n" + "".join(
+        f"{r[0]!r}   {r[1] / 1e3!r}   {r[6] / 1e3!r}\n" for r in rows)
+    yield "rad/s, phase", "frequency [rad/s], |K| [N/m], phase [rad]\n" + "".join(
+        f"{2 * np.pi * r[0]!r}, {r[3]!r}, {float(np.radians(r[4]))!r}\n" for r in rows)
+
+
+@pytest.mark.parametrize("label, text", list(_layouts()), ids=[x for x, _ in _layouts()])
+def test_rig_layouts_are_read_by_their_headers(label, text):
+    table = pam.parse_measurement(text)
+    np.testing.assert_allclose(table.f_hz, [1.0, 10.0], rtol=1e-14)
+    np.testing.assert_allclose(table.dynamic_stiffness(2j * np.pi * np.array([1.0, 10.0])),
+                               K_TRUE, rtol=1e-12)
+
+
+def test_columns_names_what_the_synonyms_do_not_cover():
+    text = "Hz-Kanal [Hz]; Steifigkeit [N/mm]; Daempfung [N*s/m]\n1;280;300\n10;290;250\n"
+    with pytest.raises(pam.SystemFileError, match="no frequency column"):
+        pam.parse_measurement(text)
+    table = pam.parse_measurement(text, columns={"frequency": "Hz-Kanal", "k": 1,
+                                                 "c": "Daempfung"})
+    np.testing.assert_allclose(table.k, [2.8e5, 2.9e5])
+    np.testing.assert_allclose(table.c, [300.0, 250.0])
+
+
+BLOCKS = ("frequency [Hz], k [N/mm], c [N*s/m]\n"
+          "# amplitude = 0.1 mm\n1, 280, 300\n50, 300, 250\n"
+          "# amplitude = 1 mm\n1, 240, 400\n50, 260, 350\n")
+
+
+def test_amplitude_blocks_by_comment_headers_and_by_a_column_agree():
+    column = ("frequency [Hz], amplitude [mm], k [N/mm], c [N*s/m]\n"
+              "1, 0.1, 280, 300\n50, 0.1, 300, 250\n1, 1, 240, 400\n50, 1, 260, 350\n")
+    a = pam.parse_amplitude_tables(BLOCKS, amplitude_m=0.55e-3)
+    b = pam.parse_amplitude_tables(column, amplitude_m=0.55e-3)
+    assert a == b and a.amplitudes_m == (1e-4, 1e-3)
+    one = pam.parse_measurement(BLOCKS, amplitude_m=1e-3)
+    assert one == a.table_at(1e-3)
+    with pytest.raises(pam.SystemFileError, match="2 blocks at"):
+        pam.parse_measurement(BLOCKS)
+
+
+def test_amplitude_interpolation_reproduces_the_nodes_and_is_monotone_between():
+    element = pam.read_amplitude_tables(pam.sample_data("rig-amplitudes"), amplitude_m=1e-4)
+    s = 2j * np.pi * np.array(element.tables[0].f_hz)
+    for amplitude, table in zip(element.amplitudes_m, element.tables):
+        np.testing.assert_allclose(element.with_operating_point(amplitude).dynamic_stiffness(s),
+                                   table.dynamic_stiffness(s), rtol=1e-14)
+    amplitudes = np.linspace(1e-4, 1e-3, 37)
+    storage = np.array([element.with_operating_point(a).dynamic_stiffness(s).real
+                        for a in amplitudes])
+    steps = np.diff(storage, axis=0)
+    assert np.all((steps <= 1e-9 * np.abs(storage[:-1])) | (steps >= -1e-9 * np.abs(storage[:-1])))
+    for k in range(storage.shape[1]):  # between two nodes the value lies between theirs
+        for low, high in ((0, 1), (1, 2)):
+            inside = (amplitudes >= element.amplitudes_m[low]) & \
+                (amplitudes <= element.amplitudes_m[high])
+            ends = sorted([element.tables[low].dynamic_stiffness(s[k]).real,
+                           element.tables[high].dynamic_stiffness(s[k]).real])
+            assert np.all(storage[inside, k] >= ends[0] - 1e-9 * abs(ends[0]))
+            assert np.all(storage[inside, k] <= ends[1] + 1e-9 * abs(ends[1]))
+
+
+def test_outside_the_measured_amplitudes_is_an_error_unless_asked():
+    element = pam.parse_amplitude_tables(BLOCKS, amplitude_m=2e-3)
+    with pytest.raises(pam.ModelError, match="amplitude_m = 0.002: outside the measured range"):
+        element.dynamic_stiffness(2j * np.pi * 5.0)
+    held = pam.parse_amplitude_tables(BLOCKS, amplitude_m=2e-3, extrapolate=True)
+    np.testing.assert_allclose(held.dynamic_stiffness(2j * np.pi * 5.0),
+                               held.table_at(1e-3).dynamic_stiffness(2j * np.pi * 5.0))
+    with pytest.raises(pam.ModelError, match="no operating amplitude"):
+        pam.parse_amplitude_tables(BLOCKS).dynamic_stiffness(2j * np.pi * 5.0)
+
+
+def test_preload_grid_is_bilinear():
+    text = "frequency [Hz], amplitude [mm], preload [N], k [N/mm], c [N*s/m]\n" + "".join(
+        f"{f}, {a}, {p}, {k + dk}, 300\n" for a, p, dk in
+        ((0.1, 0, 0), (0.1, 1000, 40), (1, 0, -40), (1, 1000, 0)) for f, k in ((1, 280), (50, 300)))
+    element = pam.parse_amplitude_tables(text, amplitude_m=0.55e-3, preload_n=500.0)
+    assert element.preloads_n == (0.0, 1000.0, 0.0, 1000.0)
+    np.testing.assert_allclose(element.dynamic_stiffness(2j * np.pi * 1.0).real, 280e3)
+    moved = element.with_operating_point(amplitude_m=1e-4, preload_n=1000.0)
+    np.testing.assert_allclose(moved.dynamic_stiffness(2j * np.pi * 1.0).real, 320e3)
+
+
+def test_an_amplitude_table_element_in_a_system_file_and_method_i(tmp_path):
+    element = pam.parse_amplitude_tables(BLOCKS, amplitude_m=0.55e-3)
+    base = pam.example("park-singh-passive")
+    statics = [dataclasses.replace(t, static_stiffness=2.7e5) for t in element.tables]
+    element = dataclasses.replace(element, tables=tuple(statics))
+    mounts = [pam.Mount(m.name, m.location, x=m.x, y=m.y, z=element) for m in base.mounts]
+    system = base.replace(mounts=mounts)
+    pam.save(system, tmp_path / "s.toml")
+    assert pam.load(tmp_path / "s.toml") == system
+    response = pam.harmonic_response(system, [5.0, 10.0], method="direct")
+    assert np.all(response.magnitude("rx") > 0)
+
+
+def test_fits_per_amplitude():
+    element = pam.read_amplitude_tables(pam.sample_data("rig-amplitudes"))
+    fits = [pam.fit_dynamic_stiffness(element.table_at(a), (3, 2), passive=True)
+            for a in element.amplitudes_m]
+    statics = [fit.element.static_stiffness for fit in fits]
+    assert statics[0] > statics[1] > statics[2]  # the rubber rate drops 10 % per step

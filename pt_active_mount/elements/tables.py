@@ -8,6 +8,7 @@ with a clear message.
 
 from __future__ import annotations
 
+import dataclasses
 import warnings
 from dataclasses import dataclass, fields
 from typing import ClassVar
@@ -15,11 +16,12 @@ from typing import ClassVar
 import numpy as np
 from scipy.interpolate import PchipInterpolator
 
-from ..errors import ModelError, NonPassiveWarning
+from ..errors import ModelError, ModelTypeError, NonPassiveWarning
 from ..validation import flag, real_number, real_vector
 from .base import PASSIVITY_TOLERANCE
 
-__all__ = ["FrequencyDomainElement", "MeasuredStiffness", "StructuralDamping"]
+__all__ = ["FrequencyDomainElement", "MeasuredStiffness", "StructuralDamping",
+           "AmplitudeDependentStiffness"]
 
 
 @dataclass(frozen=True)
@@ -233,3 +235,151 @@ class MeasuredStiffness(FrequencyDomainElement):
     def reference_stiffness(self) -> float:
         return self.static_stiffness if self.static_stiffness is not None else \
             float(self._storage(self.f_hz[0]))
+
+
+def _grid_weights(nodes: np.ndarray, value: float, name: str, extrapolate: bool):
+    """Indices and weights of linear interpolation at ``value`` between sorted ``nodes``."""
+    if len(nodes) == 1:
+        if value != nodes[0] and not extrapolate:
+            raise ModelError(f"{name} = {value:g}: the tables are measured at {nodes[0]:g} only; "
+                             "choose that value or set extrapolate=True")
+        return (0, 0), (1.0, 0.0)
+    if not nodes[0] <= value <= nodes[-1]:
+        if not extrapolate:
+            raise ModelError(f"{name} = {value:g}: outside the measured range "
+                             f"[{nodes[0]:g}, {nodes[-1]:g}]; set extrapolate=True to hold the "
+                             "nearest table")
+        value = min(max(value, nodes[0]), nodes[-1])
+    k = int(np.clip(np.searchsorted(nodes, value) - 1, 0, len(nodes) - 2))
+    t = (value - nodes[k]) / (nodes[k + 1] - nodes[k])
+    return (k, k + 1), (1.0 - t, t)
+
+
+@dataclass(frozen=True)
+class AmplitudeDependentStiffness(FrequencyDomainElement):
+    """Measured K(f) at several excitation amplitudes (and preloads), at one operating point.
+
+    Each table is a `MeasuredStiffness`; between the measured amplitudes (and
+    preloads) K' and K'' are interpolated linearly, so the result is monotone
+    between the nodes and equals each table at its node.  The element is
+    evaluated at its operating point ``amplitude_m`` (and ``preload_n``), which
+    `with_operating_point` changes (per load case, for instance).  Method I only.
+
+    Parameters
+    ----------
+    tables : sequence of MeasuredStiffness
+        One table per measured amplitude (and preload); with preloads they must
+        form a full grid (every amplitude at every preload).
+    amplitudes_m : sequence of float
+        The displacement amplitude of each table, m (> 0).
+    preloads_n : sequence of float, optional
+        The static preload of each table, N.
+    amplitude_m : float, optional
+        The operating amplitude, m; required before evaluating.
+    preload_n : float, optional
+        The operating preload, N (required when the tables have preloads).
+    extrapolate : bool
+        Outside the measured amplitudes (preloads) hold the nearest table
+        instead of refusing.
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> low = pam.MeasuredStiffness([1.0, 50.0], k=[2.8e5, 3.0e5], c=[300.0, 250.0])
+    >>> high = pam.MeasuredStiffness([1.0, 50.0], k=[2.4e5, 2.6e5], c=[400.0, 350.0])
+    >>> element = pam.AmplitudeDependentStiffness((low, high), (0.1e-3, 1.0e-3),
+    ...                                           amplitude_m=0.55e-3)
+    >>> round(float(element.dynamic_stiffness(2j * 3.141592653589793 * 1.0).real))
+    260000
+    """
+
+    kind: ClassVar[str] = "amplitude-tables"
+    units: ClassVar[dict] = {"tables": "elements", "amplitudes_m": "m", "preloads_n": "N",
+                             "amplitude_m": "m", "preload_n": "N", "extrapolate": "bool"}
+
+    tables: tuple
+    amplitudes_m: tuple
+    preloads_n: tuple | None = None
+    amplitude_m: float | None = None
+    preload_n: float | None = None
+    extrapolate: bool = False
+
+    def __post_init__(self):
+        tables = tuple(self.tables) if isinstance(self.tables, (list, tuple)) else None
+        if not tables or not all(isinstance(t, MeasuredStiffness) for t in tables):
+            raise ModelTypeError(f"tables = {self.tables!r}: must be a sequence of "
+                                 "MeasuredStiffness")
+        object.__setattr__(self, "tables", tables)
+        amplitudes = real_vector("amplitudes_m", self.amplitudes_m, len(tables))
+        if min(amplitudes) <= 0:
+            raise ModelError(f"amplitudes_m = {list(amplitudes)!r}: must be > 0")
+        object.__setattr__(self, "amplitudes_m", amplitudes)
+        keys = list(amplitudes)
+        if self.preloads_n is not None:
+            preloads = real_vector("preloads_n", self.preloads_n, len(tables))
+            object.__setattr__(self, "preloads_n", preloads)
+            keys = list(zip(amplitudes, preloads))
+        if len(set(keys)) != len(keys):
+            raise ModelError("tables: two tables at the same amplitude (and preload)")
+        a_nodes = np.unique(amplitudes)
+        p_nodes = np.unique(self.preloads_n) if self.preloads_n is not None else np.zeros(1)
+        if len(a_nodes) * len(p_nodes) != len(tables):
+            raise ModelError(f"tables: {len(tables)} tables do not form a full grid of "
+                             f"{len(a_nodes)} amplitudes x {len(p_nodes)} preloads")
+        object.__setattr__(self, "extrapolate", flag("extrapolate", self.extrapolate))
+        for name in ("amplitude_m", "preload_n"):
+            value = getattr(self, name)
+            if value is not None:
+                object.__setattr__(self, name, real_number(name, value,
+                                                           minimum=0.0 if name == "amplitude_m"
+                                                           else None))
+        if self.preloads_n is None and self.preload_n is not None:
+            raise ModelError(f"preload_n = {self.preload_n!r}: the tables have no preloads")
+        index = {key: k for k, key in enumerate(keys)}
+        grid = [[index[(a, p) if self.preloads_n is not None else a] for p in p_nodes]
+                for a in a_nodes]
+        object.__setattr__(self, "_grid", (a_nodes, p_nodes, np.array(grid)))
+
+    def with_operating_point(self, amplitude_m=None, preload_n=None):
+        """The same tables at another operating amplitude (m) and preload (N)."""
+        return dataclasses.replace(
+            self, amplitude_m=self.amplitude_m if amplitude_m is None else amplitude_m,
+            preload_n=self.preload_n if preload_n is None else preload_n)
+
+    def table_at(self, amplitude_m: float, preload_n: float | None = None) -> MeasuredStiffness:
+        """The measured table at a node (for fitting per amplitude): exactly that table."""
+        key = amplitude_m if self.preloads_n is None else (amplitude_m, preload_n)
+        keys = list(self.amplitudes_m) if self.preloads_n is None else \
+            list(zip(self.amplitudes_m, self.preloads_n))
+        if key not in keys:
+            raise ModelError(f"amplitude_m = {amplitude_m!r}, preload_n = {preload_n!r}: not a "
+                             f"measured node; the nodes are {keys}")
+        return self.tables[keys.index(key)]
+
+    def _weights(self):
+        a_nodes, p_nodes, grid = self._grid
+        if self.amplitude_m is None:
+            raise ModelError("AmplitudeDependentStiffness: no operating amplitude; use "
+                             "with_operating_point(amplitude_m=...)")
+        if self.preloads_n is not None and self.preload_n is None:
+            raise ModelError("AmplitudeDependentStiffness: no operating preload; use "
+                             "with_operating_point(preload_n=...)")
+        ia, wa = _grid_weights(a_nodes, self.amplitude_m, "amplitude_m", self.extrapolate)
+        ip, wp = _grid_weights(p_nodes, self.preload_n if self.preloads_n is not None else 0.0,
+                               "preload_n", self.extrapolate)
+        return [(grid[i, j], u * v) for i, u in zip(ia, wa) for j, v in zip(ip, wp) if u * v]
+
+    def dynamic_stiffness(self, s) -> np.ndarray:
+        return sum(w * self.tables[k].dynamic_stiffness(s) for k, w in self._weights())
+
+    @property
+    def static_stiffness(self):
+        """K(0) at the operating point: interpolated from the tables' ``static_stiffness``."""
+        statics = [self.tables[k].static_stiffness for k, _ in self._weights()]
+        if any(v is None for v in statics):
+            return None
+        return float(sum(w * v for (_, w), v in zip(self._weights(), statics)))
+
+    @property
+    def reference_stiffness(self) -> float:
+        return float(sum(w * self.tables[k].reference_stiffness for k, w in self._weights()))

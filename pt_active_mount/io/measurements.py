@@ -1,14 +1,21 @@
-"""Reading dynamic-stiffness measurements (CSV) and the sample data shipped with the package.
+"""Reading dynamic-stiffness measurements (CSV, as test rigs write them) and the sample data.
 
-File format (see ``docs/fitting.md``): comma-separated, one header row whose
-column names carry their units in square brackets, then one row per
-frequency.  The first column is the frequency; the other two are one of
+What is read (see ``docs/fitting.md``):
 
-- ``k [N/mm]`` and ``c [N*s/m]`` (stiffness and viscous damping),
-- ``|K| [N/mm]`` and ``loss angle [deg]`` (magnitude and loss angle),
-- ``K' [N/mm]`` and ``K'' [N/mm]`` (storage and loss stiffness),
+- one header row whose column names carry their units in square brackets or
+  parentheses (``Freq [Hz]``, ``Kdyn (N/mm)``), then one row per frequency;
+- the delimiter is sniffed (``,`` ``;`` tab or spaces), and with ``;``, tab or
+  spaces a decimal comma (``280,5``) is read as a decimal point;
+- lines starting with ``#``, ``!``, ``%`` or ``//`` are comments;
+- the columns are found by name, with the usual synonyms (`COLUMN_NAMES`):
+  a frequency and one pair of (k, c), (|K|, loss angle), (|K|, tan delta) or
+  (K', K''), in any units of the right dimension, in any order;
+- several amplitude or preload blocks in one file: an ``amplitude`` or
+  ``preload`` column, or block-header comment lines ``# amplitude = 0.5 mm``
+  (``# preload: 800 N``) before each block's rows;
+- ``columns=`` maps a role to a column name (or 0-based index) for anything else.
 
-in any units of the right dimension.  Lines starting with ``#`` are comments.
+A bad cell is named by its line in the file and its column.
 """
 
 from __future__ import annotations
@@ -22,127 +29,379 @@ import numpy as np
 
 from ..elements.analytic import Rubber
 from ..elements.hydraulic import Hydraulic
-from ..elements.tables import MeasuredStiffness
-from ..errors import ModelTypeError, SystemFileError
+from ..elements.tables import AmplitudeDependentStiffness, MeasuredStiffness
+from ..errors import ModelError, ModelTypeError, SystemFileError
 from .units import unit_factor
 
-__all__ = ["read_measurement", "parse_measurement", "sample_data", "SAMPLES"]
+__all__ = ["read_measurement", "parse_measurement", "read_amplitude_tables",
+           "parse_amplitude_tables", "sample_data", "SAMPLES", "COLUMN_NAMES"]
 
 #: Shipped sample measurements (synthetic, see `sample_data`).
-SAMPLES = ("rubber", "hydraulic", "template")
+SAMPLES = ("rubber", "hydraulic", "template", "rig-semicolon", "rig-polar", "rig-amplitudes")
 
-_HEADER = re.compile(r"^\s*(?P<name>[^\[\]]+?)\s*\[(?P<unit>[^\]]*)\]\s*$")
-_FORMS = {("k", "c"): ("N/m", "N*s/m"), ("|K|", "loss angle"): ("N/m", "deg"),
-          ("K'", "K''"): ("N/m", "N/m")}
-_FREQUENCY = ("frequency", "f")
+#: The names each column role is recognised by (compared without case, spaces, ``_``, ``-``
+#: and ``.``).  A bare ``K`` is the storage stiffness next to ``c`` and the magnitude next to
+#: a loss angle or tan delta.
+COLUMN_NAMES = {
+    "frequency": ("frequency", "freq", "f", "frequenz", "frequencyhz"),
+    "k": ("k", "stiffness", "kstorage"),
+    "c": ("c", "damping", "viscousdamping", "cvisc"),
+    "magnitude": ("|k|", "|k*|", "kdyn", "|kdyn|", "kd", "dynamicstiffness", "k*", "absk",
+                  "dynstiffness"),
+    "loss angle": ("lossangle", "phase", "delta", "\u03b4", "phi", "phaseangle"),
+    "tan delta": ("tandelta", "tan\u03b4", "tan(delta)", "tan(\u03b4)", "lossfactor", "eta"),
+    "storage": ("k'", "storagestiffness", "kreal", "re(k)", "rek"),
+    "loss": ("k''", "k\"", "lossstiffness", "kimag", "im(k)", "imk"),
+    "amplitude": ("amplitude", "amp", "displacementamplitude", "x0", "excitationamplitude"),
+    "preload": ("preload", "staticload", "preloadforce", "f0"),
+}
+_UNITS = {"frequency": "Hz", "k": "N/m", "c": "N*s/m", "magnitude": "N/m", "loss angle": "deg",
+          "tan delta": "", "storage": "N/m", "loss": "N/m", "amplitude": "m", "preload": "N"}
+_PAIRS = (("k", "c"), ("magnitude", "loss angle"), ("magnitude", "tan delta"),
+          ("storage", "loss"))
+_COMMENT = ("#", "!", "%", "//")
+_HEADER = re.compile(r"^\s*(?P<name>.*?)\s*(?:\[(?P<unit>[^\]]*)\]|\((?P<paren>[^()]*)\))?"
+                     r"\s*$")
+_NUMBER = re.compile(r"^\s*[+-]?(?:\d+(?:[.,]\d*)?|[.,]\d+)(?:[eE][+-]?\d+)?")
+_BLOCK = re.compile(r"^\s*(?:#|!|%|//)?\s*\[?\s*(?P<role>amplitude|preload)\s*[=:]\s*"
+                    r"(?P<value>[^\]]+?)\s*\]?\s*$", re.IGNORECASE)
+
+
+def _key(name: str) -> str:
+    return re.sub(r"[\s_\-.]", "", name).lower()
+
+
+_ROLE_OF = {_key(name): role for role, names in COLUMN_NAMES.items() for name in names}
+
+
+def _delimiter(header: str) -> str | None:
+    for delimiter in (";", "\t", ","):
+        if delimiter in header:
+            return delimiter
+    return None  # runs of spaces
+
+
+def _split(line: str, delimiter: str | None) -> list:
+    if delimiter is None:
+        return line.split()
+    return next(csv.reader([line], delimiter=delimiter))
+
+
+def _roles(source, header, columns):
+    """Column index of each role found in the header (or given by ``columns``)."""
+    names = [(_HEADER.match(cell)["name"] or "").strip() for cell in header]
+    found = {}
+    if columns is not None:
+        if not isinstance(columns, dict):
+            raise ModelTypeError(f"columns = {columns!r}: must be a dict role -> column name "
+                                 "or index")
+        for role, column in columns.items():
+            if role not in COLUMN_NAMES:
+                raise ModelError(f"columns: role {role!r} is unknown; the roles are "
+                                 f"{list(COLUMN_NAMES)}")
+            if isinstance(column, int) and not isinstance(column, bool):
+                if not 0 <= column < len(header):
+                    raise SystemFileError(f"{source}: columns[{role!r}] = {column}: the header "
+                                          f"has {len(header)} columns")
+                found[role] = column
+            elif column in names:
+                found[role] = names.index(column)
+            else:
+                raise SystemFileError(f"{source}: columns[{role!r}] = {column!r}: no such "
+                                      f"column; the header has {names}")
+    for i, name in enumerate(names):
+        role = _ROLE_OF.get(_key(name))
+        if role is not None and i not in found.values() and role not in found:
+            found[role] = i
+    if "k" in found and "c" not in found and ("loss angle" in found or "tan delta" in found) \
+            and "magnitude" not in found:
+        found["magnitude"] = found.pop("k")
+    if "frequency" not in found:
+        raise SystemFileError(f"{source}: no frequency column in {names}; name it e.g. "
+                              "'frequency [Hz]' or 'Freq (Hz)', or pass columns=")
+    pair = next((p for p in _PAIRS if p[0] in found and p[1] in found), None)
+    if pair is None:
+        raise SystemFileError(f"{source}: columns {names}: expected one pair of "
+                              f"{[list(p) for p in _PAIRS]} (see COLUMN_NAMES) or columns=")
+    used = ["frequency", *pair] + [r for r in ("amplitude", "preload") if r in found]
+    return names, {role: found[role] for role in used}, pair
+
+
+def _number_block(source, rows, lines, names, roles, decimal_comma):
+    """The table of numbers of the used columns, one conversion; a bad cell is named."""
+    indices = list(roles.values())
+    cells = [[row[i] for i in indices] for row in rows]
+    if decimal_comma:
+        cells = [[cell.replace(",", ".") for cell in row] for row in cells]
+    try:
+        values = np.array(cells, dtype=str).astype(float) if cells else \
+            np.zeros((0, len(indices)))
+    except ValueError:
+        values = None
+    if values is None or not np.all(np.isfinite(values)):
+        for line, row in zip(lines, cells):
+            for cell, i in zip(row, indices):
+                try:
+                    number = float(cell)
+                except ValueError:
+                    raise SystemFileError(f"{source}: line {line}, column {names[i]!r}: "
+                                          f"{cell.strip()!r} is not a number") from None
+                if not np.isfinite(number):
+                    raise SystemFileError(f"{source}: line {line}, column {names[i]!r}: "
+                                          f"{cell.strip()!r} is not finite")
+    return values
+
+
+def _read(text, source, columns):
+    """Rows of (f_hz, K complex, amplitude, preload) in SI, with their line numbers."""
+    if not isinstance(text, str):
+        raise ModelTypeError(f"text = {text!r}: must be the text of a CSV file")
+    header, header_line, rows, lines = None, 0, [], []
+    block = {"amplitude": None, "preload": None}
+    block_values = []
+    for number, raw in enumerate(text.splitlines(), 1):
+        stripped = raw.strip()
+        match = _BLOCK.match(stripped)
+        if match and (header is None or stripped.startswith(_COMMENT) or stripped[0] == "["):
+            role = match["role"].lower()
+            value = match["value"].strip()
+            number_text = _NUMBER.match(value)
+            if number_text is None or not value[number_text.end():].strip():
+                raise SystemFileError(f"{source}: line {number}: {role} = {value!r}: must be a "
+                                      "number with a unit, e.g. '0.5 mm' or '800 N'")
+            block[role] = float(number_text[0].replace(",", ".")) * unit_factor(
+                f"{source}: line {number}: {role}", value[number_text.end():].strip(),
+                _UNITS[role])
+            continue
+        if not stripped.strip(",;\t ") or stripped.startswith(_COMMENT):
+            continue
+        if header is None:
+            delimiter = _delimiter(raw)
+            header, header_line = [c.strip() for c in _split(raw, delimiter)], number
+            continue
+        cells = [c.strip() for c in _split(raw, delimiter)]
+        if cells == header:  # a header repeated before each block
+            continue
+        if len(cells) != len(header):
+            raise SystemFileError(f"{source}: line {number}: has {len(cells)} values, "
+                                  f"expected {len(header)} (as the header on line {header_line})")
+        rows.append(cells)
+        lines.append(number)
+        block_values.append((block["amplitude"], block["preload"]))
+    if header is None:
+        raise SystemFileError(f"{source}: no header row; expected e.g. "
+                              "'frequency [Hz], k [N/mm], c [N*s/m]'")
+    names, roles, pair = _roles(source, header, columns)
+    for role, index in roles.items():
+        match = _HEADER.match(header[index])
+        unit = (match["unit"] if match["unit"] is not None else match["paren"]) or ""
+        if not unit.strip() and _UNITS[role] not in ("", "deg"):
+            raise SystemFileError(f"{source}: column {names[index]!r} has no unit; give it in "
+                                  f"brackets or parentheses, e.g. '{names[index]} "
+                                  f"[{_UNITS[role]}]'")
+        roles[role] = (index, unit.strip())
+    decimal_comma = delimiter != "," and any("," in row[i] for row in rows
+                                             for i, _ in roles.values())
+    values = _number_block(source, rows, lines, names, {r: i for r, (i, _) in roles.items()},
+                           decimal_comma)
+    scaled = {}
+    for k, (role, (index, unit)) in enumerate(roles.items()):
+        factor = unit_factor(f"{source}: column {names[index]!r}", unit, _UNITS[role]) \
+            if unit and unit not in ("-", "1") else 1.0
+        scaled[role] = values[:, k] * factor
+    f = scaled["frequency"]
+    first, second = scaled[pair[0]], scaled[pair[1]]
+    if pair[0] == "magnitude" and np.any(first < 0):
+        row = int(np.flatnonzero(first < 0)[0])
+        raise SystemFileError(f"{source}: line {lines[row]}, column {names[roles[pair[0]][0]]!r}: "
+                              f"|K| = {first[row]:g} N/m must be >= 0")
+    omega = 2 * np.pi * f
+    if pair == ("k", "c"):
+        K = first + 1j * omega * second
+    elif pair == ("storage", "loss"):
+        K = first + 1j * second
+    else:
+        angle = np.radians(second) if pair[1] == "loss angle" else np.arctan(second)
+        K = first * np.exp(1j * angle)
+    amplitude = scaled.get("amplitude", np.array([a for a, _ in block_values], dtype=float)
+                           if any(a is not None for a, _ in block_values) else None)
+    preload = scaled.get("preload", np.array([p for _, p in block_values], dtype=float)
+                         if any(p is not None for _, p in block_values) else None)
+    for name, column in (("amplitude", amplitude), ("preload", preload)):
+        if column is not None and np.any(np.isnan(column)):
+            row = int(np.flatnonzero(np.isnan(column))[0])
+            raise SystemFileError(f"{source}: line {lines[row]}: no {name} for this row (the "
+                                  f"other blocks have one)")
+    return f, K, amplitude, preload, np.array(lines), pair
+
+
+def _table(source, f, K, lines, pair, extrapolate, static_stiffness, allow_active):
+    """One block's `MeasuredStiffness` (k and c), with the frequency checks."""
+    if len(f) < 2:
+        raise SystemFileError(f"{source}: needs at least two data rows")
+    steps = np.diff(f)
+    if np.any(steps == 0):
+        raise SystemFileError(f"{source}: duplicate frequency {f[1:][steps == 0][0]:g} Hz "
+                              f"(line {lines[1:][steps == 0][0]})")
+    if np.any(steps < 0):
+        raise SystemFileError(f"{source}: frequencies must increase (line "
+                              f"{lines[1:][steps < 0][0]} goes down after "
+                              f"{f[:-1][steps < 0][0]:g} Hz)")
+    if f[0] < 0:
+        raise SystemFileError(f"{source}: frequency {f[0]:g} Hz is negative (line {lines[0]})")
+    if f[0] == 0 and K[0].imag != 0:
+        name = "K''" if pair == ("storage", "loss") else "the loss part"
+        raise SystemFileError(f"{source}: {name} = {K[0].imag:g} N/m at 0 Hz (line "
+                              f"{lines[0]}); the loss stiffness of a static test is 0")
+    omega = 2 * np.pi * f
+    c = np.divide(K.imag, omega, out=np.zeros_like(f), where=omega > 0)
+    try:
+        return MeasuredStiffness(tuple(f.tolist()), k=tuple(K.real.tolist()), c=tuple(c.tolist()),
+                                 extrapolate=extrapolate, static_stiffness=static_stiffness,
+                                 allow_active=allow_active)
+    except (ModelError, ModelTypeError) as error:
+        raise SystemFileError(f"{source}: {error}") from None
+
+
+def _blocks(f, amplitude, preload):
+    """Row indices of each (amplitude, preload) block, in the order they appear."""
+    keys = list(zip(amplitude if amplitude is not None else [None] * len(f),
+                    preload if preload is not None else [None] * len(f)))
+    blocks = {}
+    for row, key in enumerate(keys):
+        blocks.setdefault(key, []).append(row)
+    return blocks
 
 
 def parse_measurement(text: str, source: str = "<string>", extrapolate: bool = False,
-                      static_stiffness=None) -> MeasuredStiffness:
+                      static_stiffness=None, columns=None, amplitude_m=None, preload_n=None,
+                      allow_active: bool = False) -> MeasuredStiffness:
     """Read a measurement from CSV text into a `MeasuredStiffness` table (SI inside).
 
     Parameters
     ----------
     text : str
-        CSV text: a header ``frequency [Hz], k [N/mm], c [N*s/m]`` (or ``|K|`` and loss
-        angle, or ``K'`` and ``K''``), then one row per frequency.
+        CSV text (see the module docstring): a header such as
+        ``frequency [Hz], k [N/mm], c [N*s/m]`` or ``Freq [Hz];Kdyn [N/mm];Loss angle [deg]``,
+        then one row per frequency.
     source : str
         Where it came from, for messages.
     extrapolate : bool
         Allow evaluations outside the measured band.
     static_stiffness : float, optional
         K(0), N/m, when known (the table's first point is not K(0)).
+    columns : dict, optional
+        ``{role: column name or 0-based index}`` for headers the synonyms do not
+        cover; roles are the keys of `COLUMN_NAMES`.
+    amplitude_m, preload_n : float, optional
+        The block to read from a file with several amplitude (preload) blocks;
+        `parse_amplitude_tables` reads them all.
+    allow_active : bool
+        Keep negative damping without a `NonPassiveWarning`.
 
     Examples
     --------
     >>> import pt_active_mount as pam
-    >>> table = pam.parse_measurement("frequency [Hz], k [N/mm], c [N*s/m]\\n1, 280, 300\\n"
-    ...                               "10, 285, 290\\n")
-    >>> table.k, table.c
-    ((280000.0, 285000.0), (300.0, 290.0))
+    >>> table = pam.parse_measurement("Freq [Hz];Kdyn [N/mm];Loss angle [deg]\\n"
+    ...                               "1;280,5;3,5\\n10;285;4\\n")
+    >>> round(table.dynamic_stiffness(2j * 3.141592653589793).real)
+    279977
     """
-    lines = [line for line in text.splitlines()
-             if line.strip(", \t") and not line.lstrip().startswith("#")]
-    rows = list(csv.reader(lines))
-    if not rows:
-        raise SystemFileError(f"{source}: no header row; expected e.g. "
-                              "'frequency [Hz], k [N/mm], c [N*s/m]'")
-    header = []
-    for i, cell in enumerate(rows[0]):
-        match = _HEADER.match(cell)
-        if not match:
-            raise SystemFileError(f"{source}: header column {i + 1} = {cell.strip()!r}: must be "
-                                  "a name with its unit in brackets, e.g. 'k [N/mm]'")
-        header.append((match["name"].strip(), match["unit"].strip()))
-    if len(header) != 3:
-        raise SystemFileError(f"{source}: header has {len(header)} columns; expected 3: "
-                              "frequency and one of (k, c), (|K|, loss angle), (K', K'')")
-    names = tuple(n for n, _ in header)
-    if names[0].lower() not in _FREQUENCY:
-        raise SystemFileError(f"{source}: the first column is {names[0]!r}; it must be "
-                              "'frequency [Hz]'")
-    form = next((f for f in _FORMS if tuple(n.lower() for n in names[1:]) ==
-                 tuple(x.lower() for x in f)), None)
-    if form is None:
-        raise SystemFileError(f"{source}: columns {list(names[1:])}: expected one of "
-                              f"{[list(f) for f in _FORMS]}")
-    units = ("Hz",) + _FORMS[form]
-    data = rows[1:]
-    lengths = np.fromiter((len(row) for row in data), dtype=int, count=len(data))
-    if np.any(lengths != 3):
-        line = int(np.flatnonzero(lengths != 3)[0])
-        raise SystemFileError(f"{source}: data row {line + 2}: has {lengths[line]} values, "
-                              "expected 3")
-    try:  # one conversion for the whole table; the loop below runs only to name a bad cell
-        values = np.array(data, dtype=str).astype(float) if data else np.zeros((0, 3))
-    except ValueError:
-        values = None
-    if values is None or not np.all(np.isfinite(values)):
-        for line, row in enumerate(data, start=2):
-            for cell, (name, _) in zip(row, header):
-                try:
-                    number = float(cell)
-                except ValueError:
-                    raise SystemFileError(f"{source}: data row {line}, column {name!r}: "
-                                          f"{cell.strip()!r} is not a number") from None
-                if not np.isfinite(number):
-                    raise SystemFileError(f"{source}: data row {line}, column {name!r}: "
-                                          f"{cell.strip()!r} is not finite")
-    factors = [unit_factor(f"{source}: column {name!r}", unit, target) if unit else 1.0
-               for (name, unit), target in zip(header, units)]
-    columns = (values * np.array(factors)).T
-    if len(data) < 2:
-        raise SystemFileError(f"{source}: needs at least two data rows")
-    f, a, b = columns
-    steps = np.diff(f)
-    if np.any(steps == 0):
-        raise SystemFileError(f"{source}: duplicate frequency {f[1:][steps == 0][0]:g} Hz")
-    if np.any(steps < 0):
-        raise SystemFileError(f"{source}: frequencies must increase (row after "
-                              f"{f[:-1][steps < 0][0]:g} Hz goes down)")
-    if f[0] < 0:
-        raise SystemFileError(f"{source}: frequency {f[0]:g} Hz is negative")
+    f, K, amplitude, preload, lines, pair = _read(text, source, columns)
+    blocks = _blocks(f, amplitude, preload)
+    if len(blocks) > 1 or amplitude_m is not None or preload_n is not None:
+        wanted = (amplitude_m, preload_n)
+        chosen = [rows for key, rows in blocks.items()
+                  if (amplitude_m is None or key[0] == amplitude_m)
+                  and (preload_n is None or key[1] == preload_n)]
+        if len(chosen) != 1:
+            raise SystemFileError(f"{source}: {len(blocks)} blocks at (amplitude m, preload N) "
+                                  f"{list(blocks)}; choose one with amplitude_m= / preload_n= "
+                                  f"(asked {wanted}) or read them all with "
+                                  "parse_amplitude_tables")
+        rows = chosen[0]
+    else:
+        rows = list(range(len(f)))
+    return _table(source, f[rows], K[rows], lines[rows], pair, extrapolate, static_stiffness,
+                  allow_active)
+
+
+def parse_amplitude_tables(text: str, source: str = "<string>", extrapolate: bool = False,
+                           columns=None, amplitude_m=None, preload_n=None,
+                           allow_active: bool = False) -> AmplitudeDependentStiffness:
+    """Read every amplitude (and preload) block of a file into an `AmplitudeDependentStiffness`.
+
+    Parameters
+    ----------
+    text, source, columns, allow_active
+        As for `parse_measurement`.
+    extrapolate : bool
+        Allow evaluations outside the measured band and the measured amplitudes.
+    amplitude_m, preload_n : float, optional
+        The operating point the element starts at.
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> element = pam.read_amplitude_tables(pam.sample_data("rig-amplitudes"), amplitude_m=5e-4)
+    >>> element.amplitudes_m
+    (0.0001, 0.0005, 0.001)
+    """
+    f, K, amplitude, preload, lines, pair = _read(text, source, columns)
+    if amplitude is None:
+        raise SystemFileError(f"{source}: no amplitude column and no '# amplitude = ...' block "
+                              "headers; read a single table with parse_measurement")
+    blocks = _blocks(f, amplitude, preload)
+    tables = [_table(source, f[rows], K[rows], lines[rows], pair, extrapolate, None,
+                     allow_active) for rows in blocks.values()]
+    keys = list(blocks)
     try:
-        if form == ("k", "c"):
-            return MeasuredStiffness(tuple(f), k=tuple(a), c=tuple(b), extrapolate=extrapolate,
-                                     static_stiffness=static_stiffness)
-        if form == ("|K|", "loss angle"):
-            return MeasuredStiffness(tuple(f), magnitude=tuple(a), loss_angle_deg=tuple(b),
-                                     extrapolate=extrapolate, static_stiffness=static_stiffness)
-        if f[0] == 0 and b[0] != 0:
-            raise SystemFileError(f"{source}: K'' = {b[0]:g} N/m at 0 Hz; the loss stiffness "
-                                  "of a static test is 0")
-        omega = 2 * np.pi * f
-        c = np.divide(b, omega, out=np.zeros_like(b), where=omega > 0)
-        return MeasuredStiffness(tuple(f), k=tuple(a), c=tuple(c), extrapolate=extrapolate,
-                                 static_stiffness=static_stiffness)
-    except SystemFileError:
-        raise
-    except ValueError as error:  # the table's own checks (negative damping, ...)
+        return AmplitudeDependentStiffness(
+            tuple(tables), tuple(float(a) for a, _ in keys),
+            None if preload is None else tuple(float(p) for _, p in keys),
+            amplitude_m=amplitude_m, preload_n=preload_n, extrapolate=extrapolate)
+    except (ModelError, ModelTypeError) as error:
         raise SystemFileError(f"{source}: {error}") from None
 
 
-def read_measurement(path, extrapolate: bool = False, static_stiffness=None
+def _file_text(path) -> str:
+    if isinstance(path, bool) or not isinstance(path, (str, os.PathLike)) or path == "":
+        raise ModelTypeError(f"path = {path!r}: must be a file path (str or os.PathLike)")
+    try:
+        with open(path, encoding="utf-8-sig") as handle:
+            return handle.read()
+    except IsADirectoryError:
+        raise SystemFileError(f"{os.fspath(path)}: is a folder, not a measurement file") \
+            from None
+    except OSError as error:
+        raise SystemFileError(f"{os.fspath(path)}: cannot be read ({error.strerror})") from None
+    except UnicodeDecodeError as error:
+        raise SystemFileError(f"{os.fspath(path)}: not UTF-8 text ({error})") from None
+
+
+def read_amplitude_tables(path, extrapolate: bool = False, columns=None, amplitude_m=None,
+                          preload_n=None, allow_active: bool = False
+                          ) -> AmplitudeDependentStiffness:
+    """`parse_amplitude_tables` of a file.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+    extrapolate, columns, amplitude_m, preload_n, allow_active
+        As for `parse_amplitude_tables`.
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> len(pam.read_amplitude_tables(pam.sample_data("rig-amplitudes")).tables)
+    3
+    """
+    return parse_amplitude_tables(_file_text(path), os.fspath(path), extrapolate, columns,
+                                  amplitude_m, preload_n, allow_active)
+
+
+def read_measurement(path, extrapolate: bool = False, static_stiffness=None, columns=None,
+                     amplitude_m=None, preload_n=None, allow_active: bool = False
                      ) -> MeasuredStiffness:
     """Read a measurement CSV file (see the module docstring) into a `MeasuredStiffness`.
 
@@ -153,10 +412,8 @@ def read_measurement(path, extrapolate: bool = False, static_stiffness=None
     ----------
     path : str or os.PathLike
         A CSV file (see the module docstring).
-    extrapolate : bool
-        Allow evaluations outside the measured band.
-    static_stiffness : float, optional
-        K(0), N/m, when known (the table's first point is not K(0)).
+    extrapolate, static_stiffness, columns, amplitude_m, preload_n, allow_active
+        As for `parse_measurement`.
 
     Examples
     --------
@@ -165,34 +422,31 @@ def read_measurement(path, extrapolate: bool = False, static_stiffness=None
     >>> len(table.f_hz)
     40
     """
-    if isinstance(path, bool) or not isinstance(path, (str, os.PathLike)) or path == "":
-        raise ModelTypeError(f"path = {path!r}: must be a file path (str or os.PathLike)")
-    try:
-        with open(path, encoding="utf-8") as handle:
-            text = handle.read()
-    except IsADirectoryError:
-        raise SystemFileError(f"{os.fspath(path)}: is a folder, not a measurement file") \
-            from None
-    except OSError as error:
-        raise SystemFileError(f"{os.fspath(path)}: cannot be read ({error.strerror})") from None
-    except UnicodeDecodeError as error:
-        raise SystemFileError(f"{os.fspath(path)}: not UTF-8 text ({error})") from None
-    return parse_measurement(text, os.fspath(path), extrapolate, static_stiffness)
+    return parse_measurement(_file_text(path), os.fspath(path), extrapolate, static_stiffness,
+                             columns, amplitude_m, preload_n, allow_active)
 
 
 def sample_data(name: str):
-    """Path of a shipped sample measurement: ``"rubber"``, ``"hydraulic"`` or ``"template"``.
+    """Path of a shipped sample measurement (`SAMPLES`).
 
-    The rubber and hydraulic files are **synthetic**: generated by
-    a synthesis from the paper's models (rubber ``k = 280 N/mm``,
-    ``c = 300 N s/m``, Fig. 2; a hydraulic inertia-track mount with rubber
-    damping, orders 3/2) at 40 log-spaced frequencies, 1-50 Hz, with 1 %
-    complex Gaussian noise (seed 2009).  The template is an empty file with
-    the header.
+    All are **synthetic**, generated from the paper's models with 1 % complex
+    Gaussian noise (seed 2009) at 40 log-spaced frequencies, 1-50 Hz:
+
+    - ``"rubber"``: rubber ``k = 280 N/mm``, ``c = 300 N s/m`` (Fig. 2);
+    - ``"hydraulic"``: a hydraulic inertia-track mount with rubber damping
+      (orders 3/2), ``frequency [Hz], k [N/mm], c [N*s/m]``;
+    - ``"rig-semicolon"`` and ``"rig-polar"``: the same hydraulic data as a test
+      rig writes them, ``Freq [Hz];Kdyn [N/mm];Loss angle [deg]`` with decimal
+      commas, and tab-separated ``f (Hz)``, ``|K*| (kN/m)``, ``tan delta (-)``
+      with comments; they load to the numbers of ``"hydraulic"``;
+    - ``"rig-amplitudes"``: the hydraulic mount at 0.1, 0.5 and 1 mm amplitude
+      (rubber rate -10 % and damping +30 % per step), one block per amplitude
+      under ``# amplitude = ... mm`` lines;
+    - ``"template"``: an empty file with the header.
 
     Parameters
     ----------
-    name : {"rubber", "hydraulic", "template"}
+    name : str
         Which sample (`SAMPLES`).
 
     Examples
@@ -206,21 +460,54 @@ def sample_data(name: str):
     return importlib.resources.files("pt_active_mount.io") / "data" / f"{name}_mount.csv"
 
 
+_HYDRAULIC = dict(k_r=150e3, A_r=4.5e-3, C_1=3e-11, C_2=6e-10, I_i=2.5e6, R_i=2e8, c_r=150.0)
+
+
+def _noisy(element, seed: int = 2009):
+    f = np.geomspace(1.0, 50.0, 40)
+    rng = np.random.default_rng(seed)
+    noise = 1.0 + 0.01 * (rng.normal(size=f.size) + 1j * rng.normal(size=f.size)) / np.sqrt(2)
+    return f, element.dynamic_stiffness(2j * np.pi * f) * noise
+
+
+def _kc_lines(f, K) -> list:
+    return [f"{fi:.6g}, {Ki.real / 1e3:.8g}, {Ki.imag / (2 * np.pi * fi):.8g}"
+            for fi, Ki in zip(f, K)]
+
+
 def _synthetic_measurement(name: str) -> str:
     """The text of the shipped synthetic sample files (regenerated by the tests)."""
-
     if name == "template":
         return ("# dynamic stiffness measurement: frequency and one of (k, c), (|K|, loss "
                 "angle), (K', K'')\nfrequency [Hz], k [N/mm], c [N*s/m]\n")
-    element = Rubber(280e3, 300.0) if name == "rubber" else \
-        Hydraulic(k_r=150e3, A_r=4.5e-3, C_1=3e-11, C_2=6e-10, I_i=2.5e6, R_i=2e8, c_r=150.0)
-    f = np.geomspace(1.0, 50.0, 40)
-    omega = 2 * np.pi * f
-    rng = np.random.default_rng(2009)
-    noise = 1.0 + 0.01 * (rng.normal(size=f.size) + 1j * rng.normal(size=f.size)) / np.sqrt(2)
-    K = element.dynamic_stiffness(1j * omega) * noise
-    lines = [f"# SYNTHETIC data: pt_active_mount {element!r} with 1 % complex noise, seed 2009",
-             "frequency [Hz], k [N/mm], c [N*s/m]"]
-    lines += [f"{fi:.6g}, {Ki.real / 1e3:.8g}, {Ki.imag / wi:.8g}"
-              for fi, Ki, wi in zip(f, K, omega)]
+    if name == "rig-amplitudes":
+        lines = ["# SYNTHETIC data: pt_active_mount Hydraulic at three amplitudes (k_r -10 %, "
+                 "c_r +30 % per step), 1 % complex noise, seed 2009",
+                 "frequency [Hz], k [N/mm], c [N*s/m]"]
+        for step, amplitude in enumerate(("0.1", "0.5", "1")):
+            element = Hydraulic(**{**_HYDRAULIC, "k_r": 150e3 * (1 - 0.1 * step),
+                                   "c_r": 150.0 * (1 + 0.3 * step)})
+            lines.append(f"# amplitude = {amplitude} mm")
+            lines += _kc_lines(*_noisy(element, 2009 + step))
+        return "\n".join(lines) + "\n"
+    element = Rubber(280e3, 300.0) if name == "rubber" else Hydraulic(**_HYDRAULIC)
+    f, K = _noisy(element)
+    if name in ("rubber", "hydraulic"):
+        lines = [f"# SYNTHETIC data: pt_active_mount {element!r} with 1 % complex noise, "
+                 "seed 2009", "frequency [Hz], k [N/mm], c [N*s/m]"] + _kc_lines(f, K)
+        return "\n".join(lines) + "\n"
+    # the "hydraulic" file's own numbers, in a test rig's layout
+    table = parse_measurement(_synthetic_measurement("hydraulic"))
+    f = np.array(table.f_hz)
+    K = table.dynamic_stiffness(2j * np.pi * f)
+    if name == "rig-semicolon":
+        lines = ["// rig export, channel 3 (SYNTHETIC: the 'hydraulic' sample)",
+                 "Freq [Hz];Kdyn [N/mm];Loss angle [deg]"]
+        lines += [f"{fi!r};{float(abs(Ki)) / 1e3!r};{float(np.degrees(np.angle(Ki)))!r}"
+                  .replace(".", ",") for fi, Ki in zip(f.tolist(), K)]
+        return "\n".join(lines) + "\n"
+    lines = ["% SYNTHETIC: the 'hydraulic' sample as magnitude and loss factor",
+             "f (Hz)\t|K*| (kN/m)\ttan delta (-)"]
+    lines += [f"{fi!r}\t{float(abs(Ki)) / 1e3!r}\t{float(Ki.imag / Ki.real)!r}"
+              for fi, Ki in zip(f.tolist(), K)]
     return "\n".join(lines) + "\n"

@@ -19,7 +19,7 @@ from ..elements.hydraulic import (
     Hydraulic,
     HydraulicCoefficients,
 )
-from ..elements.tables import MeasuredStiffness, StructuralDamping
+from ..elements.tables import AmplitudeDependentStiffness, MeasuredStiffness, StructuralDamping
 from ..errors import ModelError, ModelTypeError, SystemFileError
 from ..model.body import RigidBody
 from ..model.mounts import AXES, Mount
@@ -35,7 +35,8 @@ FORMAT_VERSION = 1
 #: Element classes by their ``type`` in system files.
 ELEMENT_TYPES = {cls.kind: cls for cls in (Rubber, Rational, Hydraulic, HydraulicCoefficients,
                                            ActiveHydraulic, ActiveHydraulicCoefficients,
-                                           ParallelActive, MeasuredStiffness, StructuralDamping)}
+                                           ParallelActive, MeasuredStiffness, StructuralDamping,
+                                           AmplitudeDependentStiffness)}
 
 _INERTIA_KEYS = ("Ixx", "Iyy", "Izz", "Ixy", "Ixz", "Iyz")
 
@@ -93,6 +94,10 @@ def _element(where: str, table) -> Element:
         key = f"{where}.{file_key}"
         if unit == "element":
             arguments[name] = _element(key, value)
+        elif unit == "elements":
+            if not isinstance(value, list) or not value:
+                raise SystemFileError(f"{key}: must be a non-empty list of element tables")
+            arguments[name] = tuple(_element(f"{key}[{i}]", v) for i, v in enumerate(value))
         elif unit == "bool":
             if not isinstance(value, bool):
                 raise SystemFileError(f"{key} = {value!r}: must be true or false")
@@ -248,6 +253,9 @@ def _element_lines(element: Element, comments: bool = True) -> list:
         key = element.file_keys.get(name, name)
         if unit == "element":  # an inline table, where TOML allows no comments
             lines.append(f"{key} = {{ {', '.join(_element_lines(value, False))} }}")
+        elif unit == "elements":  # an array of inline tables
+            lines.append(f"{key} = [" + ", ".join(
+                f"{{ {', '.join(_element_lines(item, False))} }}" for item in value) + "]")
         else:
             comment = f"  # {unit}" if unit and unit != "bool" and comments else ""
             lines.append(f"{key} = {_value(value)}{comment}")

@@ -71,7 +71,7 @@ def _names(system) -> tuple:
                 continue
             if isinstance(value, (int, float)):
                 names.append(f"{slot.label}.{field}")
-            elif isinstance(value, tuple):
+            elif isinstance(value, tuple) and all(isinstance(v, (int, float)) for v in value):
                 names += [f"{slot.label}.{field}[{i}]" for i in range(len(value))]
     return tuple(names)
 
