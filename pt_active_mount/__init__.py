@@ -40,8 +40,8 @@ from .io import *  # noqa: F401,F403
 from .model import *  # noqa: F401,F403
 from .presentation import *  # noqa: F401,F403
 from .results import *  # noqa: F401,F403
-from .validation import *  # noqa: F401,F403
 from .studies import *  # noqa: F401,F403
+from .validation import *  # noqa: F401,F403
 
 try:
     __version__ = _version("pt_active_mount")

@@ -486,6 +486,7 @@ def test_every_help_example_runs(line, tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     pam.save(pam.example("park-singh-active"), tmp_path / "my_system.toml")
     (tmp_path / "my_mount.csv").write_text(pam.sample_data("hydraulic").read_text())
+    (tmp_path / "cases.toml").write_text('[[case]]\nname = "curb"\n')
     status = main(shlex.split(line), out=io.StringIO())
     assert status == 0, line
 
@@ -500,3 +501,34 @@ def test_export_writes_the_same_decks_as_the_api(tmp_path):
     assert adm.read_text() == pam.adams_dataset(system, "mm-t-s")
     status, text = run("export", "park-singh-active", "--nastran", "-")
     assert status == 0 and text == pam.nastran_deck(system)
+
+
+def test_static_with_a_load_case_file(tmp_path):
+    from test_load_cases import CASE_FILE
+    cases = tmp_path / "cases.toml"
+    cases.write_text(CASE_FILE)
+    status, text = run("static", "park-singh-passive", "--cases", str(cases), "--json")
+    assert status == 0
+    document = json.loads(text)
+    file = pam.read_load_cases(cases)
+    expected = pam.solve_load_cases(pam.example("park-singh-passive"), file.cases, file.curves)
+    assert document == json.loads(json.dumps(expected.as_dict()))
+    status, text = run("static", "park-singh-passive", "--cases", str(cases))
+    assert status == 0 and "load case 'WOT'" in text and "body modes [Hz]" in text
+
+
+def test_static_cases_refuse_the_single_case_flags(tmp_path, capsys):
+    cases = tmp_path / "cases.toml"
+    cases.write_text('[[case]]\nname = "curb"\n')
+    status, _ = run("static", "park-singh-passive", "--cases", str(cases), "--torque", "100")
+    assert status == 2 and "--cases with --torque" in capsys.readouterr().err
+
+
+def test_the_report_takes_load_cases(tmp_path):
+    from test_load_cases import CASE_FILE
+    cases = tmp_path / "cases.toml"
+    cases.write_text(CASE_FILE)
+    status, _ = run("report", "park-singh-passive", "--out", str(tmp_path / "r"), "--points",
+                    "30", "--cases", str(cases))
+    text = (tmp_path / "r" / "report.md").read_text()
+    assert status == 0 and "## Load cases" in text and "load case 'WOT'" in text

@@ -19,7 +19,11 @@ from ..elements.hydraulic import (
     Hydraulic,
     HydraulicCoefficients,
 )
-from ..elements.tables import AmplitudeDependentStiffness, MeasuredStiffness, StructuralDamping
+from ..elements.tables import (
+    AmplitudeDependentStiffness,
+    MeasuredStiffness,
+    StructuralDamping,
+)
 from ..errors import ModelError, ModelTypeError, SystemFileError
 from ..model.body import RigidBody
 from ..model.mounts import AXES, Mount

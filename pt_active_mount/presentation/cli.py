@@ -20,15 +20,17 @@ from .. import __version__
 from ..analyses.actuator import design_actuator
 from ..analyses.decoupling import decoupling_report
 from ..analyses.engine import engine_order, engine_torque, rpm_ramp
+from ..analyses.load_cases import solve_load_cases
 from ..analyses.modes import complex_modes, real_modes
 from ..analyses.responses import METHODS, harmonic_response
 from ..analyses.statics import static_analysis
 from ..analyses.timedomain import harmonic_command, rpm_order_map, simulate
 from ..elements.fitting import fit_dynamic_stiffness
 from ..errors import ModelError, ModelTypeError, OutputError, SystemFileError
+from ..io.adams import adams_dataset
 from ..io.examples import example, example_names
 from ..io.files import write_atomic
-from ..io.adams import adams_dataset
+from ..io.load_case_file import read_load_cases
 from ..io.measurements import parse_measurement, read_measurement
 from ..io.nastran import UNIT_SYSTEMS, nastran_deck
 from ..io.system_file import dumps, load, loads, save
@@ -253,6 +255,23 @@ def _actuator(arguments, out):
 
 def _static(arguments, out):
     system = resolve_system(arguments.system)
+    if arguments.cases is not None:
+        given = [flag for flag, value, default in (
+            ("--torque", arguments.torque, 0.0), ("--gear-ratio", arguments.gear_ratio, None),
+            ("--g", arguments.g, 9.80665), ("--no-gravity", arguments.no_gravity, False))
+            if value != default]
+        if given:
+            raise ModelError(f"--cases with {', '.join(given)}: the load-case file gives every "
+                             "load; put them in its [[case]] tables")
+        file = read_load_cases(arguments.cases)
+        study = solve_load_cases(system, file.cases, file.curves)
+        if arguments.json:
+            _print_json(study.as_dict(), out)
+            return
+        print(f"{system.name}: {len(file.cases)} load cases from {arguments.cases} (nonlinear "
+              f"statics on {len(file.curves)} curves, K(0) elsewhere)", file=out)
+        print(study.table(), file=out)
+        return
     result = static_analysis(system, torque=arguments.torque, gear_ratio=arguments.gear_ratio,
                              deflection_limit=arguments.deflection_limit,
                              gravity=None if arguments.no_gravity else
@@ -498,9 +517,10 @@ def _report(arguments, out):
     system = resolve_system(arguments.system)
     if arguments.stroke_limit is not None and not arguments.stroke_limit > 0:
         raise ModelError(f"--stroke-limit {arguments.stroke_limit}: must be > 0")
+    cases = read_load_cases(arguments.cases) if arguments.cases is not None else None
     path = write_report(system, arguments.out, f_hz=frequency_grid(arguments),
                         torque=arguments.torque, stroke_limit=arguments.stroke_limit,
-                        overwrite=arguments.force)
+                        overwrite=arguments.force, load_cases=cases)
     if arguments.json:
         figures = sorted(p.name for p in path.parent.glob("*.png"))
         _print_json({"system": system.name, "html": str(path),
@@ -562,7 +582,8 @@ _EPILOGS = {
                  ("actuator park-singh-active --target rx --target F_m1_z --stroke-limit '1 mm' "
                   "--plot design.png")],
     "static": ["static park-singh-active --torque '150 N*m' --gear-ratio 3.5",
-               "static my_system.toml --deflection-limit '5 mm' --json"],
+               "static my_system.toml --deflection-limit '5 mm' --json",
+               "static my_system.toml --cases cases.toml"],
     "simulate": ["simulate park-singh-active --rpm 900 --duration '1 s'",
                  "simulate park-singh-active --rpm 900 3000 --duration 4 --order-map map.png",
                  "simulate park-singh-active --rpm 1200 --actuator m1=1mm@90 --csv - > run.csv"],
@@ -643,6 +664,9 @@ def _parser() -> _Parser:
     sub.add_argument("--no-gravity", action="store_true", help="leave the weight out")
     sub.add_argument("--deflection-limit", type=quantity("m"), metavar="M",
                      help="flag elements deflected more than this, m or with a unit")
+    sub.add_argument("--cases", metavar="CASES.toml",
+                     help="a load-case file: nonlinear statics on its curves, one result and "
+                          "linearised modes per case")
     sub.add_argument("--json", action="store_true", help="print JSON")
     sub.set_defaults(run=_static)
     sub = _command(commands, "simulate", "time response to the engine torque pulsation")
@@ -744,6 +768,8 @@ def _parser() -> _Parser:
                      help="actuator stroke limit of the actuator section, m (default 1e-3)")
     sub.add_argument("--force", action="store_true",
                      help="write into a non-empty folder that is not an earlier report")
+    sub.add_argument("--cases", metavar="CASES.toml",
+                     help="a load-case file: a section with each case's equilibrium and modes")
     sub.add_argument("--json", action="store_true", help="print the files written as JSON")
     sub.set_defaults(run=_report)
     return parser

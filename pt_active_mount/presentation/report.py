@@ -22,6 +22,7 @@ from scipy.optimize import linear_sum_assignment
 
 from ..analyses.actuator import REDUCTION_CAP_DB, design_actuator
 from ..analyses.decoupling import decoupling_report
+from ..analyses.load_cases import solve_load_cases
 from ..analyses.modes import complex_modes, real_modes
 from ..analyses.responses import harmonic_response
 from ..analyses.statics import static_analysis
@@ -219,7 +220,7 @@ REPORT_MARKER = ".pt-active-mount-report"
 
 def write_report(system, out_dir, f_hz=None, torque: float = 100.0,
                  stroke_limit: float | None = 1e-3, threshold: float = 0.95,
-                 overwrite: bool = False) -> pathlib.Path:
+                 overwrite: bool = False, load_cases=None) -> pathlib.Path:
     """Write ``report.html`` and ``report.md`` with their PNG figures into ``out_dir``.
 
     Parameters
@@ -239,6 +240,9 @@ def write_report(system, out_dir, f_hz=None, torque: float = 100.0,
     overwrite : bool
         Write into a non-empty folder that is not an earlier report (its
         ``report.html``, ``report.md`` and figures are replaced).
+    load_cases : LoadCaseFile, optional
+        Load cases (`read_load_cases`): a section with each case's equilibrium,
+        contacts and linearised body modes.
 
     Returns
     -------
@@ -296,6 +300,17 @@ def write_report(system, out_dir, f_hz=None, torque: float = 100.0,
         doc.preformatted(static.table())
     except ModelError as error:
         doc.paragraph(f"Not available: {error}")
+    if load_cases is not None:
+        doc.heading("Load cases")
+        doc.paragraph(f"{len(load_cases.cases)} cases, nonlinear statics on "
+                      f"{len(load_cases.curves)} force-deflection curves "
+                      f"({', '.join(load_cases.curves) or 'none'}), K(0) elsewhere; the body "
+                      "modes are those of the model linearised at each operating point.")
+        try:
+            doc.preformatted(solve_load_cases(system, load_cases.cases,
+                                              load_cases.curves).table())
+        except ModelError as error:
+            doc.paragraph(f"Not available: {error}")
 
     transfer_functions = all(e.has_transfer_function for m in system.mounts
                              for e in m.elements if e is not None)
