@@ -1,6 +1,7 @@
 """Nonlinear statics and load cases (pt_active_mount.analyses.load_cases, elements.static_curves,
 io.load_case_file): linear limit, hand solutions, finite differences, linearised models."""
 
+import dataclasses
 import re
 
 import numpy as np
@@ -166,3 +167,37 @@ def test_bad_load_case_files(text, message):
 def test_bad_load_case_requests(call, kind, message):
     with pytest.raises(kind, match=re.escape(message)):
         call()
+
+
+def test_each_case_sets_the_amplitude_and_preload_of_amplitude_tables():
+    text = "frequency [Hz], amplitude [mm], preload [N], k [N/mm], c [N*s/m]\n" + "".join(
+        f"{f}, {a}, {p}, {k + dk}, 300\n" for a, p, dk in
+        ((0.1, 0, 0), (0.1, 1000, 40), (1, 0, -40), (1, 1000, 0)) for f, k in ((0.5, 280), (60, 300)))
+    element = pam.parse_amplitude_tables(text, amplitude_m=1e-4, preload_n=0.0)
+    element = dataclasses.replace(element, tables=tuple(
+        dataclasses.replace(t, static_stiffness=2.8e5) for t in element.tables))
+    mounts = [pam.Mount(m.name, m.location, x=m.x, y=m.y, z=element) for m in PASSIVE.mounts]
+    system = PASSIVE.replace(mounts=mounts)
+    result = pam.solve_load_cases(system, [pam.LoadCase("curb", amplitude_m=0.55e-3)]).results[0]
+    z = result.system.mounts[0].z
+    force = result.force[result.elements.index("m1_z")]
+    assert z.amplitude_m == 0.55e-3 and z.preload_n == pytest.approx(force)
+    assert pam.parse_load_cases('[[case]]\nname = "a"\namplitude = "0.5 mm"\n').cases[0] \
+        .amplitude_m == 5e-4
+
+
+def test_a_stiffened_amplitude_table_is_scaled_as_a_whole():
+    element = pam.parse_amplitude_tables(
+        "frequency [Hz], k [N/mm], c [N*s/m]\n# amplitude = 0.1 mm\n0.5, 280, 300\n60, 300, 250\n"
+        "# amplitude = 1 mm\n0.5, 240, 400\n60, 260, 350\n", amplitude_m=5e-4)
+    element = dataclasses.replace(element, tables=tuple(
+        dataclasses.replace(t, static_stiffness=s) for t, s in zip(element.tables, (2.8e5, 2.4e5))))
+    mounts = [pam.Mount(m.name, m.location, x=m.x, y=m.y, z=element) for m in PASSIVE.mounts]
+    system = PASSIVE.replace(mounts=mounts)
+    curves = {f"m{i}_z": pam.SnubberCurve(2.6e5, 0.2e-3, float("inf"), 1e6) for i in range(1, 5)}
+    result = pam.solve_load_cases(system, [pam.LoadCase("curb")], curves).results[0]
+    z = result.system.mounts[0].z
+    rate = result.tangent_rate[result.elements.index("m1_z")]
+    np.testing.assert_allclose(z.static_stiffness, rate, rtol=1e-12)
+    np.testing.assert_allclose(result.system.static_stiffness(), result.tangent_stiffness,
+                               rtol=1e-12, atol=1e-6)

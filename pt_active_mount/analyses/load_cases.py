@@ -13,7 +13,8 @@ applied load.  At the solution, each element's tangent rate ``k_j`` becomes its
 static rate in the case's dynamic model (`LoadCaseResult.system`): a rubber
 element's ``k`` is replaced by it, any other element is scaled by
 ``k_j / K(0)`` (`scale_element`), and an amplitude/preload table gets the
-element's force as its operating preload.
+case's amplitude (`LoadCase.amplitude_m`) and the element's force as its
+operating point.
 """
 
 from __future__ import annotations
@@ -61,6 +62,9 @@ class LoadCase:
         the inertial load ``-m a``.
     force_n, moment_nm : sequence of 3 floats
         Extra force (N) and moment (N m) at the CG, global frame.
+    amplitude_m : float, optional
+        The vibration amplitude of this case (m): the operating amplitude of every
+        `AmplitudeDependentStiffness` in the case's dynamic model.
 
     Examples
     --------
@@ -77,6 +81,7 @@ class LoadCase:
     acceleration_g: tuple = (0.0, 0.0, 0.0)
     force_n: tuple = (0.0, 0.0, 0.0)
     moment_nm: tuple = (0.0, 0.0, 0.0)
+    amplitude_m: float | None = None
 
     def __post_init__(self):
         if not isinstance(self.name, str) or not self.name.strip():
@@ -89,6 +94,9 @@ class LoadCase:
         if self.gear_ratio is not None:
             object.__setattr__(self, "gear_ratio", real_number(
                 f"{self.name}: gear_ratio", self.gear_ratio, minimum=0.0, strict=True))
+        if self.amplitude_m is not None:
+            object.__setattr__(self, "amplitude_m", real_number(
+                f"{self.name}: amplitude_m", self.amplitude_m, minimum=0.0, strict=True))
 
     def load(self, system) -> np.ndarray:
         """The generalised static load at the CG (N, N m), global frame."""
@@ -287,10 +295,15 @@ def _equilibrium(G, statics, curves, load):
     return q, c, F, k, iterations, float(np.linalg.norm(r) / scale)
 
 
-def _operating_element(element, rate, force):
-    """The element of the dynamic model at an operating point: its static rate set to ``rate``."""
-    if isinstance(element, AmplitudeDependentStiffness) and element.preloads_n is not None:
-        element = element.with_operating_point(preload_n=force)
+def _operating_element(element, rate, force, amplitude_m=None):
+    """The element of the dynamic model at an operating point: its static rate set to ``rate``.
+
+    An amplitude/preload table takes the case's amplitude and its own force as preload.
+    """
+    if isinstance(element, AmplitudeDependentStiffness):
+        element = element.with_operating_point(
+            amplitude_m=amplitude_m,
+            preload_n=float(force) if element.preloads_n is not None else None)
     static = element.static_stiffness
     if static is None or static <= 0:
         return element
@@ -355,7 +368,8 @@ def solve_load_cases(system, cases, curves=None) -> LoadCaseStudy:
             changes = {}
             for slot, rate, force in zip(slots, k, F):
                 if slot.mount.name == mount.name:
-                    changes[slot.axis] = _operating_element(slot.element, rate, force)
+                    changes[slot.axis] = _operating_element(slot.element, rate, force,
+                                                            case.amplitude_m)
             mounts.append(dataclasses.replace(mount, **changes))
         linearised = system.replace(mounts=mounts, name=f"{system.name} @ {case.name}")
         results.append(LoadCaseResult(case, q, load, tuple(s.label for s in slots), c, F, k,

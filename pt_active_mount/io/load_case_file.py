@@ -21,6 +21,7 @@ name = "1st gear WOT"
 torque = "300 N*m"
 gear_ratio = 3.5
 acceleration_g = [0.3, 0, 0]  # also: gravity_g, force (N), moment (N m)
+amplitude = "0.5 mm"          # operating amplitude of amplitude-dependent tables
 ```
 """
 
@@ -41,7 +42,7 @@ _CURVE_KEYS = {"snubber": {"rate": "N/m", "gap_compression": "m", "gap_rebound":
                            "snubber_rate": "N/m"},
                "table": {"deflection": "m", "force": "N"}}
 _CASE_KEYS = {"name": None, "gravity_g": "", "torque": "N*m", "gear_ratio": "",
-              "acceleration_g": "", "force": "N", "moment": "N*m"}
+              "acceleration_g": "", "force": "N", "moment": "N*m", "amplitude": "m"}
 
 
 class LoadCaseFile(NamedTuple):
@@ -115,7 +116,8 @@ def _case(where, table):
     _check_keys(where, table, _CASE_KEYS, ["name"])
     arguments = {"name": table["name"]}
     names = {"gravity_g": "gravity_g", "torque": "torque_nm", "gear_ratio": "gear_ratio",
-             "acceleration_g": "acceleration_g", "force": "force_n", "moment": "moment_nm"}
+             "acceleration_g": "acceleration_g", "force": "force_n", "moment": "moment_nm",
+             "amplitude": "amplitude_m"}
     for key, unit in _CASE_KEYS.items():
         if key == "name" or key not in table:
             continue

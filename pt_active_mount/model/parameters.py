@@ -26,7 +26,7 @@ from typing import NamedTuple
 import numpy as np
 
 from ..elements.analytic import ParallelActive, Rational, Rubber
-from ..elements.tables import MeasuredStiffness, StructuralDamping
+from ..elements.tables import AmplitudeDependentStiffness, MeasuredStiffness, StructuralDamping
 from ..errors import ModelError
 from .body import RigidBody
 from .system import require_system
@@ -327,6 +327,9 @@ def scale_element(element, factor: float):
         if element.static_stiffness is not None:
             columns["static_stiffness"] = element.static_stiffness * factor
         return dataclasses.replace(element, **columns)
+    if isinstance(element, AmplitudeDependentStiffness):
+        return dataclasses.replace(element, tables=tuple(scale_element(t, factor)
+                                                         for t in element.tables))
     passive = Rational(tuple(np.multiply(element.numerator, factor)), element.denominator)
     if element.is_active:
         return ParallelActive(passive, element.actuator_numerator, element.actuator_denominator)
