@@ -487,6 +487,7 @@ def test_every_help_example_runs(line, tmp_path, monkeypatch):
     pam.save(pam.example("park-singh-active"), tmp_path / "my_system.toml")
     (tmp_path / "my_mount.csv").write_text(pam.sample_data("hydraulic").read_text())
     (tmp_path / "cases.toml").write_text('[[case]]\nname = "curb"\n')
+    (tmp_path / "rig.csv").write_text(pam.sample_data("rig-amplitudes").read_text())
     status = main(shlex.split(line), out=io.StringIO())
     assert status == 0, line
 
@@ -532,3 +533,17 @@ def test_the_report_takes_load_cases(tmp_path):
                     "30", "--cases", str(cases))
     text = (tmp_path / "r" / "report.md").read_text()
     assert status == 0 and "## Load cases" in text and "load case 'WOT'" in text
+
+
+def test_fit_per_amplitude_and_one_block():
+    path = str(pam.sample_data("rig-amplitudes"))
+    status, text = run("fit", path, "--per-amplitude", "--orders", "3/2", "--passive", "--json")
+    fits = json.loads(text)["fits"]
+    expected = pam.fit_amplitude_tables(pam.read_amplitude_tables(path), (3, 2), passive=True)
+    assert status == 0 and [f["amplitude_m"] for f in fits] == list(expected)
+    for document, fit in zip(fits, expected.values()):
+        np.testing.assert_allclose(document["numerator"], fit.element.numerator, rtol=1e-12)
+    status, text = run("fit", path, "--amplitude", "0.5 mm", "--orders", "3/2", "--json")
+    one = pam.fit_dynamic_stiffness(pam.read_measurement(path, amplitude_m=5e-4), (3, 2))
+    assert status == 0
+    np.testing.assert_allclose(json.loads(text)["numerator"], one.element.numerator, rtol=1e-12)

@@ -34,9 +34,9 @@ from ..errors import ModelError, ModelTypeError
 from ..results import Result
 from .analytic import Rational
 from .base import passivity
-from .tables import MeasuredStiffness
+from .tables import AmplitudeDependentStiffness, MeasuredStiffness
 
-__all__ = ["fit_dynamic_stiffness", "StiffnessFit", "CANDIDATE_ORDERS"]
+__all__ = ["fit_dynamic_stiffness", "StiffnessFit", "CANDIDATE_ORDERS", "fit_amplitude_tables"]
 
 #: (numerator order, denominator order) tried by ``orders="auto"``.
 CANDIDATE_ORDERS = ((0, 0), (1, 0), (1, 1), (2, 1), (2, 2), (3, 2), (3, 3), (4, 3))
@@ -344,3 +344,37 @@ def fit_dynamic_stiffness(data, orders=(1, 0), weights=None, passive: bool = Fal
     numerator, denominator, iterations, reflected = _fit(f, K, weight, b, a, max_iterations,
                                                          passive, tolerance)
     return _report(f, K, numerator, denominator, (b, a), iterations, reflected, weight)
+
+
+def fit_amplitude_tables(element, orders=(1, 0), passive: bool = False) -> dict:
+    """Fit every table of an `AmplitudeDependentStiffness`: one `StiffnessFit` per node.
+
+    Parameters
+    ----------
+    element : AmplitudeDependentStiffness
+    orders : (int, int) or "auto"
+        As for `fit_dynamic_stiffness`, the same for every table.
+    passive : bool
+        As for `fit_dynamic_stiffness`.
+
+    Returns
+    -------
+    dict
+        ``{amplitude_m: StiffnessFit}``, or ``{(amplitude_m, preload_n): StiffnessFit}``
+        when the tables have preloads, in the order of the tables.
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> fits = pam.fit_amplitude_tables(pam.read_amplitude_tables(pam.sample_data("rig-amplitudes")),
+    ...                                 (3, 2), passive=True)
+    >>> list(fits)
+    [0.0001, 0.0005, 0.001]
+    """
+    if not isinstance(element, AmplitudeDependentStiffness):
+        raise ModelTypeError(f"element = {element!r}: must be an AmplitudeDependentStiffness "
+                             "(see read_amplitude_tables)")
+    keys = list(element.amplitudes_m) if element.preloads_n is None else \
+        list(zip(element.amplitudes_m, element.preloads_n))
+    return {key: fit_dynamic_stiffness(table, orders, passive=passive)
+            for key, table in zip(keys, element.tables)}

@@ -348,13 +348,16 @@ class AmplitudeDependentStiffness(FrequencyDomainElement):
 
     def table_at(self, amplitude_m: float, preload_n: float | None = None) -> MeasuredStiffness:
         """The measured table at a node (for fitting per amplitude): exactly that table."""
-        key = amplitude_m if self.preloads_n is None else (amplitude_m, preload_n)
         keys = list(self.amplitudes_m) if self.preloads_n is None else \
             list(zip(self.amplitudes_m, self.preloads_n))
-        if key not in keys:
-            raise ModelError(f"amplitude_m = {amplitude_m!r}, preload_n = {preload_n!r}: not a "
-                             f"measured node; the nodes are {keys}")
-        return self.tables[keys.index(key)]
+        for k, key in enumerate(keys):
+            a, p = (key, None) if self.preloads_n is None else key
+            if np.isclose(a, amplitude_m, rtol=1e-12, atol=0.0) and (
+                    p is None or (preload_n is not None and np.isclose(p, preload_n, rtol=1e-12,
+                                                                       atol=1e-12))):
+                return self.tables[k]
+        raise ModelError(f"amplitude_m = {amplitude_m!r}, preload_n = {preload_n!r}: not a "
+                         f"measured node; the nodes are {keys}")
 
     def _weights(self):
         a_nodes, p_nodes, grid = self._grid

@@ -311,9 +311,11 @@ def parse_measurement(text: str, source: str = "<string>", extrapolate: bool = F
     blocks = _blocks(f, amplitude, preload)
     if len(blocks) > 1 or amplitude_m is not None or preload_n is not None:
         wanted = (amplitude_m, preload_n)
+        def same(value, wanted):  # block values come through a unit factor: 1e-12 tolerance
+            return wanted is None or (value is not None and np.isclose(value, wanted,
+                                                                       rtol=1e-12, atol=0.0))
         chosen = [rows for key, rows in blocks.items()
-                  if (amplitude_m is None or key[0] == amplitude_m)
-                  and (preload_n is None or key[1] == preload_n)]
+                  if same(key[0], amplitude_m) and same(key[1], preload_n)]
         if len(chosen) != 1:
             raise SystemFileError(f"{source}: {len(blocks)} blocks at (amplitude m, preload N) "
                                   f"{list(blocks)}; choose one with amplitude_m= / preload_n= "

@@ -25,13 +25,18 @@ from ..analyses.modes import complex_modes, real_modes
 from ..analyses.responses import METHODS, harmonic_response
 from ..analyses.statics import static_analysis
 from ..analyses.timedomain import harmonic_command, rpm_order_map, simulate
-from ..elements.fitting import fit_dynamic_stiffness
+from ..elements.fitting import fit_amplitude_tables, fit_dynamic_stiffness
 from ..errors import ModelError, ModelTypeError, OutputError, SystemFileError
 from ..io.adams import adams_dataset
 from ..io.examples import example, example_names
 from ..io.files import write_atomic
 from ..io.load_case_file import read_load_cases
-from ..io.measurements import parse_measurement, read_measurement
+from ..io.measurements import (
+    parse_amplitude_tables,
+    parse_measurement,
+    read_amplitude_tables,
+    read_measurement,
+)
 from ..io.nastran import UNIT_SYSTEMS, nastran_deck
 from ..io.system_file import dumps, load, loads, save
 from ..io.units import to_si
@@ -468,8 +473,28 @@ def _fit(arguments, out):
                              "--replace-actuator to replace it anyway")
         if _same_file(arguments.out, arguments.into):
             _write_system(system, arguments.out, "--out", arguments.into, out)
-    data = parse_measurement(sys.stdin.read(), "<stdin>") if arguments.data == STDIO else \
-        read_measurement(arguments.data)
+    text, source = (sys.stdin.read(), "<stdin>") if arguments.data == STDIO else \
+        (None, arguments.data)
+    if arguments.per_amplitude:
+        if system is not None or arguments.plot or arguments.amplitude is not None:
+            raise ModelError("--per-amplitude fits every block: not with --into, --plot or "
+                             "--amplitude")
+        tables = parse_amplitude_tables(text, source) if text is not None else \
+            read_amplitude_tables(source)
+        fits = fit_amplitude_tables(tables, orders, passive=arguments.passive)
+        if arguments.json:
+            _print_json({"fits": [{"amplitude_m": key if tables.preloads_n is None else key[0],
+                                   "preload_n": None if tables.preloads_n is None else key[1],
+                                   **fit.as_dict()} for key, fit in fits.items()]}, out)
+            return
+        for key, fit in fits.items():
+            print(f"{source}: amplitude {key if tables.preloads_n is None else key[0]:g} m"
+                  + ("" if tables.preloads_n is None else f", preload {key[1]:g} N")
+                  + f", {len(fit.f_hz)} points", file=text_out)
+            print(fit.table(), file=text_out)
+        return
+    data = parse_measurement(text, source, amplitude_m=arguments.amplitude) \
+        if text is not None else read_measurement(source, amplitude_m=arguments.amplitude)
     fit = fit_dynamic_stiffness(data, orders, passive=arguments.passive)
     if arguments.plot:
         _save_plot(fit.plot, arguments.plot, out=out)
@@ -592,7 +617,8 @@ _EPILOGS = {
                   "m1.location.z=-100mm:50mm --out optimised.toml")],
     "fit": ["fit my_mount.csv --orders 3/2 --passive --plot fit.png",
             "fit my_mount.csv --into park-singh-passive --mount m2 --axis z --out with_fit.toml",
-            "cat my_mount.csv | pt-active-mount fit - --json"],
+            "cat my_mount.csv | pt-active-mount fit - --json",
+            "fit rig.csv --per-amplitude --orders 3/2 --passive"],
     "export": ["export park-singh-active --nastran mounts.bdf --adams mounts.adm",
                "export my_system.toml --nastran mounts.inc --units mm-t-s --first-id 9000000"],
     "report": ["report park-singh-active --out report",
@@ -746,6 +772,10 @@ def _parser() -> _Parser:
                           "standard output)")
     sub.add_argument("--replace-actuator", action="store_true",
                      help="with --into: replace an active element (its actuator input goes)")
+    sub.add_argument("--amplitude", type=quantity("m"), metavar="M",
+                     help="the block to fit in a file with several amplitude blocks")
+    sub.add_argument("--per-amplitude", action="store_true",
+                     help="fit every amplitude (preload) block of the file")
     sub.set_defaults(run=_fit)
     sub = _command(commands, "export", "write the system as a Nastran deck and/or an Adams "
                    "dataset")
