@@ -35,7 +35,7 @@ from ..model.system import require_system
 from ..results import Result
 from ..validation import real_number, real_vector
 from .modes import complex_modes
-from .statics import STANDARD_GRAVITY
+from .statics import STANDARD_GRAVITY, displacement_text
 
 __all__ = ["LoadCase", "LoadCaseResult", "LoadCaseStudy", "solve_load_cases",
            "RESIDUAL_TOLERANCE"]
@@ -157,11 +157,7 @@ class LoadCaseResult(Result):
 
     def table(self) -> str:
         """CG displacement, then each element's deflection, force, rate and contact."""
-        scale = max(np.abs(self.displacement[:3]).max(), np.abs(self.displacement[3:]).max())
-        shown = np.where(np.abs(self.displacement) > 1e-12 * scale, self.displacement, 0.0)
-        lines = [f"load case {self.case.name!r}: CG " + ", ".join(
-            f"{d} = {v * (1e3 if i < 3 else 1.0) + 0.0:.4g} {'mm' if i < 3 else 'rad'}"
-            for i, (d, v) in enumerate(zip(DOF_NAMES, shown))),
+        lines = [f"load case {self.case.name!r}: CG " + displacement_text(self.displacement),
             f"{'element':<10} {'deflection [mm]':>16} {'force [N]':>11} {'rate [N/mm]':>12} "
             f"{'contact':>8}"]
         for name, c, F, k, hit in zip(self.elements, self.deflection, self.force,

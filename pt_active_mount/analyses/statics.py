@@ -16,11 +16,36 @@ from ..model.mounts import AXES
 from ..model.system import require_system
 from ..results import Result
 from ..validation import real_number, real_vector
+from .responses import ROUNDOFF
 
-__all__ = ["static_analysis", "StaticResult", "STANDARD_GRAVITY"]
+__all__ = ["static_analysis", "StaticResult", "STANDARD_GRAVITY", "displacement_text"]
 
 #: Standard gravity, m/s^2.
 STANDARD_GRAVITY = 9.80665
+
+
+def displacement_text(q) -> str:
+    """A CG displacement for a table: mm and rad, round-off as 0.
+
+    Entries below `ROUNDOFF` of the largest motion (rotations on a 1 m arm) are
+    round-off of the solve, not a displacement.
+
+    Parameters
+    ----------
+    q : array_like, shape (6,)
+        CG translations (m) and rotations (rad).
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> pam.displacement_text([1.6e-35, 0.0, -9.856e-4, 5.9e-20, 0.0, 0.0])
+    'x = 0 mm, y = 0 mm, z = -0.9856 mm, rx = 0 rad, ry = 0 rad, rz = 0 rad'
+    """
+    q = np.asarray(q, dtype=float)
+    scale = np.abs(q).max()
+    shown = np.where(np.abs(q) > ROUNDOFF * scale, q, 0.0)
+    return ", ".join(f"{d} = {v * (1e3 if i < 3 else 1.0) + 0.0:.4g} {'mm' if i < 3 else 'rad'}"
+                     for i, (d, v) in enumerate(zip(DOF_NAMES, shown)))
 
 
 @dataclass(frozen=True)
@@ -76,9 +101,7 @@ class StaticResult(Result):
 
     def table(self) -> str:
         """A readable report: CG displacement, then every element's deflection and force."""
-        lines = ["CG displacement: " + ", ".join(
-            f"{d} = {v * (1e3 if i < 3 else 1.0):.4g} {'mm' if i < 3 else 'rad'}"
-            for i, (d, v) in enumerate(zip(DOF_NAMES, self.displacement)))]
+        lines = ["CG displacement: " + displacement_text(self.displacement)]
         lines.append(f"{'element':<10} {'deflection [mm]':>16} {'force [N]':>11}")
         for name, c, F in zip(self.elements, self.deflection, self.force):
             lines.append(f"{name:<10} {round(1e3 * c, 4) + 0.0:16.4f} {round(F, 2) + 0.0:11.2f}")
