@@ -1,4 +1,4 @@
-"""Writing results safely: every file is written atomically, or not at all.
+"""Reading input files with clear errors, and writing results safely: atomically, or not at all.
 
 A temporary file is written in the target's folder and renamed over the
 target only when it is complete, so an interrupted or failed write never
@@ -11,9 +11,47 @@ import os
 import pathlib
 import tempfile
 
-from ..errors import ModelTypeError, OutputError
+from ..errors import ModelTypeError, OutputError, SystemFileError
 
-__all__ = ["write_atomic", "output_path"]
+__all__ = ["write_atomic", "output_path", "read_text"]
+
+
+def read_text(path, kind: str = "file") -> str:
+    """The UTF-8 text of ``path`` (a byte-order mark is dropped), or one clear error.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+    kind : str
+        What the file should be, for the messages (``"system file"``, ...).
+
+    Raises
+    ------
+    ModelTypeError
+        ``path`` is not a path.
+    SystemFileError
+        The file is missing, a folder, unreadable or not UTF-8 text.
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> try:
+    ...     pam.read_text("/no/such/cases.toml", "load-case file")
+    ... except pam.SystemFileError as error:
+    ...     print(error)
+    /no/such/cases.toml: cannot be read (No such file or directory)
+    """
+    if isinstance(path, bool) or not isinstance(path, (str, os.PathLike)) or path == "":
+        raise ModelTypeError(f"path = {path!r}: must be a file path (str or os.PathLike)")
+    try:
+        with open(path, encoding="utf-8-sig") as handle:
+            return handle.read()
+    except IsADirectoryError:
+        raise SystemFileError(f"{os.fspath(path)}: is a folder, not a {kind}") from None
+    except OSError as error:
+        raise SystemFileError(f"{os.fspath(path)}: cannot be read ({error.strerror})") from None
+    except UnicodeDecodeError as error:
+        raise SystemFileError(f"{os.fspath(path)}: not UTF-8 text ({error})") from None
 
 
 def output_path(path, name: str = "path") -> pathlib.Path:

@@ -34,6 +34,7 @@ from typing import NamedTuple
 from ..analyses.load_cases import LoadCase
 from ..elements.static_curves import ForceDeflectionTable, SnubberCurve
 from ..errors import ModelError, ModelTypeError, SystemFileError
+from .files import read_text
 from .units import to_si
 
 __all__ = ["parse_load_cases", "read_load_cases", "LoadCaseFile"]
@@ -180,15 +181,5 @@ def read_load_cases(path) -> LoadCaseFile:
     >>> len(pam.read_load_cases(path).cases)
     1
     """
-    if isinstance(path, bool) or not isinstance(path, (str, os.PathLike)) or path == "":
-        raise ModelTypeError(f"path = {path!r}: must be a file path (str or os.PathLike)")
-    try:
-        with open(path, encoding="utf-8") as handle:
-            text = handle.read()
-    except IsADirectoryError:
-        raise SystemFileError(f"{os.fspath(path)}: is a folder, not a load-case file") from None
-    except OSError as error:
-        raise SystemFileError(f"{os.fspath(path)}: cannot be read ({error.strerror})") from None
-    except UnicodeDecodeError as error:
-        raise SystemFileError(f"{os.fspath(path)}: not UTF-8 text ({error})") from None
+    text = read_text(path, "load-case file")
     return parse_load_cases(text, os.fspath(path))

@@ -31,6 +31,7 @@ from ..elements.analytic import Rubber
 from ..elements.hydraulic import Hydraulic
 from ..elements.tables import AmplitudeDependentStiffness, MeasuredStiffness
 from ..errors import ModelError, ModelTypeError, SystemFileError
+from .files import read_text
 from .units import unit_factor
 
 __all__ = ["read_measurement", "parse_measurement", "read_amplitude_tables",
@@ -366,21 +367,6 @@ def parse_amplitude_tables(text: str, source: str = "<string>", extrapolate: boo
         raise SystemFileError(f"{source}: {error}") from None
 
 
-def _file_text(path) -> str:
-    if isinstance(path, bool) or not isinstance(path, (str, os.PathLike)) or path == "":
-        raise ModelTypeError(f"path = {path!r}: must be a file path (str or os.PathLike)")
-    try:
-        with open(path, encoding="utf-8-sig") as handle:
-            return handle.read()
-    except IsADirectoryError:
-        raise SystemFileError(f"{os.fspath(path)}: is a folder, not a measurement file") \
-            from None
-    except OSError as error:
-        raise SystemFileError(f"{os.fspath(path)}: cannot be read ({error.strerror})") from None
-    except UnicodeDecodeError as error:
-        raise SystemFileError(f"{os.fspath(path)}: not UTF-8 text ({error})") from None
-
-
 def read_amplitude_tables(path, extrapolate: bool = False, columns=None, amplitude_m=None,
                           preload_n=None, allow_active: bool = False
                           ) -> AmplitudeDependentStiffness:
@@ -398,8 +384,8 @@ def read_amplitude_tables(path, extrapolate: bool = False, columns=None, amplitu
     >>> len(pam.read_amplitude_tables(pam.sample_data("rig-amplitudes")).tables)
     3
     """
-    return parse_amplitude_tables(_file_text(path), os.fspath(path), extrapolate, columns,
-                                  amplitude_m, preload_n, allow_active)
+    return parse_amplitude_tables(read_text(path, "measurement file"), os.fspath(path),
+                                  extrapolate, columns, amplitude_m, preload_n, allow_active)
 
 
 def read_measurement(path, extrapolate: bool = False, static_stiffness=None, columns=None,
@@ -424,8 +410,8 @@ def read_measurement(path, extrapolate: bool = False, static_stiffness=None, col
     >>> len(table.f_hz)
     40
     """
-    return parse_measurement(_file_text(path), os.fspath(path), extrapolate, static_stiffness,
-                             columns, amplitude_m, preload_n, allow_active)
+    return parse_measurement(read_text(path, "measurement file"), os.fspath(path), extrapolate,
+                             static_stiffness, columns, amplitude_m, preload_n, allow_active)
 
 
 def sample_data(name: str):

@@ -28,7 +28,7 @@ from ..errors import ModelError, ModelTypeError, SystemFileError
 from ..model.body import RigidBody
 from ..model.mounts import AXES, Mount
 from ..model.system import MountingSystem
-from .files import write_atomic
+from .files import read_text, write_atomic
 from .units import to_si
 
 __all__ = ["load", "loads", "save", "dumps", "FORMAT_VERSION", "ELEMENT_TYPES"]
@@ -212,19 +212,7 @@ def load(path) -> MountingSystem:
     >>> pam.load(path) == pam.example("park-singh-coupled")
     True
     """
-    if isinstance(path, bool) or not isinstance(path, (str, os.PathLike)) or path == "":
-        raise ModelTypeError(f"path = {path!r}: must be a file path (str or os.PathLike)")
-    try:
-        with open(path, "rb") as handle:
-            raw = handle.read()
-    except IsADirectoryError:
-        raise SystemFileError(f"{os.fspath(path)}: is a folder, not a system file") from None
-    except OSError as error:
-        raise SystemFileError(f"{os.fspath(path)}: cannot be read ({error.strerror})") from None
-    try:
-        text = raw.decode("utf-8")
-    except UnicodeDecodeError as error:
-        raise SystemFileError(f"{os.fspath(path)}: not UTF-8 text ({error})") from None
+    text = read_text(path, "system file")
     return loads(text, os.fspath(path))
 
 

@@ -26,7 +26,11 @@ from typing import NamedTuple
 import numpy as np
 
 from ..elements.analytic import ParallelActive, Rational, Rubber
-from ..elements.tables import AmplitudeDependentStiffness, MeasuredStiffness, StructuralDamping
+from ..elements.tables import (
+    AmplitudeDependentStiffness,
+    MeasuredStiffness,
+    StructuralDamping,
+)
 from ..errors import ModelError
 from .body import RigidBody
 from .system import require_system
