@@ -126,6 +126,34 @@ def _loss_polynomial(numerator, denominator) -> np.ndarray:
     return odd * (-1.0) ** np.arange(len(odd))
 
 
+def _negative_bands(numerator, denominator):
+    """The exact sign test of `passivity`: ``(num, den, gain, Q, crossings, tests, bands)``.
+
+    Cheap (a few roots and evaluations): elements run it when they are built;
+    the search for the smallest damping is left to `passivity`.
+    """
+    num, den = np.asarray(numerator, float), np.asarray(denominator, float)
+    # K / gain has the sign of K: work with coefficients of order 1 (no overflow at 1e200 N/m)
+    gain = np.abs(num).max() / np.abs(den).max()
+    num, den = num / np.abs(num).max(), den / np.abs(den).max()
+    q = np.trim_zeros(_loss_polynomial(num, den), "b")
+    if q.size == 0 or not np.any(q):
+        return num, den, gain, np.zeros(0), np.zeros(0), np.ones(1), ()
+    roots = np.roots(q[::-1]) if q.size > 1 else np.zeros(0)
+    real = roots[(np.abs(roots.imag) <= 1e-9 * np.abs(roots)) & (roots.real > 0)].real
+    crossings = np.sqrt(np.unique(real))  # rad/s
+    if crossings.size:
+        tests = np.concatenate([[crossings[0] / 2], np.sqrt(crossings[1:] * crossings[:-1]),
+                                [crossings[-1] * 2]])
+    else:
+        tests = np.ones(1)
+    K = np.polyval(num, 1j * tests) / np.polyval(den, 1j * tests)
+    negative = K.imag < -PASSIVITY_TOLERANCE * np.abs(K)
+    edges = np.concatenate([[0.0], crossings, [np.inf]]) / (2 * np.pi)
+    bands = tuple((float(edges[i]), float(edges[i + 1])) for i in np.flatnonzero(negative))
+    return num, den, gain, q, crossings, tests, bands
+
+
 def passivity(numerator, denominator) -> Passivity:
     """Check ``c(w) = Im K(j w) / w >= 0`` for ``K = N / D`` at all frequencies, exactly.
 
@@ -149,25 +177,9 @@ def passivity(numerator, denominator) -> Passivity:
     >>> check.passive, check.negative_bands_hz, check.min_damping
     (False, ((0.0, inf),), -30.0)
     """
-    num, den = np.asarray(numerator, float), np.asarray(denominator, float)
-    # K / gain has the sign of K: work with coefficients of order 1 (no overflow at 1e200 N/m)
-    gain = np.abs(num).max() / np.abs(den).max()
-    num, den = num / np.abs(num).max(), den / np.abs(den).max()
-    q = np.trim_zeros(_loss_polynomial(num, den), "b")
-    if q.size == 0 or not np.any(q):
+    num, den, gain, q, crossings, tests, bands = _negative_bands(numerator, denominator)
+    if q.size == 0:
         return Passivity(True, (), 0.0, 0.0)
-    roots = np.roots(q[::-1]) if q.size > 1 else np.zeros(0)
-    real = roots[(np.abs(roots.imag) <= 1e-9 * np.abs(roots)) & (roots.real > 0)].real
-    crossings = np.sqrt(np.unique(real))  # rad/s
-    if crossings.size:
-        tests = np.concatenate([[crossings[0] / 2], np.sqrt(crossings[1:] * crossings[:-1]),
-                                [crossings[-1] * 2]])
-    else:
-        tests = np.ones(1)
-    K = np.polyval(num, 1j * tests) / np.polyval(den, 1j * tests)
-    negative = K.imag < -PASSIVITY_TOLERANCE * np.abs(K)
-    edges = np.concatenate([[0.0], crossings, [np.inf]]) / (2 * np.pi)
-    bands = tuple((float(edges[i]), float(edges[i + 1])) for i in np.flatnonzero(negative))
     scales = np.concatenate([crossings, np.abs(np.roots(den)) if len(den) > 1 else [],
                              np.abs(np.roots(num)) if len(num) > 1 else []])
     scales = scales[scales > 0]
@@ -309,6 +321,8 @@ class Element:
         object.__setattr__(self, f"{prefix}numerator", num)
         object.__setattr__(self, f"{prefix}denominator", den)
         if prefix or checked or getattr(self, "allow_active", False):
+            return
+        if not _negative_bands(num, den)[-1]:  # the cheap exact test: passive
             return
         check = self.passivity()
         if not check.passive:
