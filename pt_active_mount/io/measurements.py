@@ -131,12 +131,11 @@ def _roles(source, header, columns):
 def _number_block(source, rows, lines, names, roles, decimal_comma):
     """The table of numbers of the used columns, one conversion; a bad cell is named."""
     indices = list(roles.values())
-    cells = [[row[i] for i in indices] for row in rows]
+    cells = np.array(rows, dtype=str)[:, indices] if rows else np.zeros((0, len(indices)), str)
     if decimal_comma:
-        cells = [[cell.replace(",", ".") for cell in row] for row in cells]
+        cells = np.char.replace(cells, ",", ".")
     try:
-        values = np.array(cells, dtype=str).astype(float) if cells else \
-            np.zeros((0, len(indices)))
+        values = cells.astype(float)
     except ValueError:
         values = None
     if values is None or not np.all(np.isfinite(values)):
@@ -153,14 +152,26 @@ def _number_block(source, rows, lines, names, roles, decimal_comma):
     return values
 
 
+#: The first characters of a data row (a number); any other line is looked at one by one.
+_DATA_START = frozenset("0123456789+-.,")
+
+
 def _read(text, source, columns):
-    """Rows of (f_hz, K complex, amplitude, preload) in SI, with their line numbers."""
+    """Rows of (f_hz, K complex, amplitude, preload) in SI, with their line numbers.
+
+    Data rows (lines that start with a number) are split in one pass; only the
+    other lines (header, comments, block headers) are looked at one by one.
+    """
     if not isinstance(text, str):
         raise ModelTypeError(f"text = {text!r}: must be the text of a CSV file")
-    header, header_line, rows, lines = None, 0, [], []
-    block = {"amplitude": None, "preload": None}
-    block_values = []
+    header, header_line, delimiter = None, 0, None
+    data, lines, events = [], [], []  # events: (data rows before it, role, value)
     for number, raw in enumerate(text.splitlines(), 1):
+        first = raw.lstrip()[:1]
+        if header is not None and first and first in _DATA_START:
+            data.append(raw)
+            lines.append(number)
+            continue
         stripped = raw.strip()
         match = _BLOCK.match(stripped)
         if match and (header is None or stripped.startswith(_COMMENT) or stripped[0] == "["):
@@ -170,9 +181,9 @@ def _read(text, source, columns):
             if number_text is None or not value[number_text.end():].strip():
                 raise SystemFileError(f"{source}: line {number}: {role} = {value!r}: must be a "
                                       "number with a unit, e.g. '0.5 mm' or '800 N'")
-            block[role] = float(number_text[0].replace(",", ".")) * unit_factor(
-                f"{source}: line {number}: {role}", value[number_text.end():].strip(),
-                _UNITS[role])
+            events.append((len(data), role, float(number_text[0].replace(",", ".")) *
+                           unit_factor(f"{source}: line {number}: {role}",
+                                       value[number_text.end():].strip(), _UNITS[role])))
             continue
         if not stripped.strip(",;\t ") or stripped.startswith(_COMMENT):
             continue
@@ -180,18 +191,20 @@ def _read(text, source, columns):
             delimiter = _delimiter(raw)
             header, header_line = [c.strip() for c in _split(raw, delimiter)], number
             continue
-        cells = [c.strip() for c in _split(raw, delimiter)]
-        if cells == header:  # a header repeated before each block
+        if [c.strip() for c in _split(raw, delimiter)] == header:  # repeated before a block
             continue
-        if len(cells) != len(header):
-            raise SystemFileError(f"{source}: line {number}: has {len(cells)} values, "
-                                  f"expected {len(header)} (as the header on line {header_line})")
-        rows.append(cells)
+        data.append(raw)  # a row that does not start with a number: its bad cell is named below
         lines.append(number)
-        block_values.append((block["amplitude"], block["preload"]))
     if header is None:
         raise SystemFileError(f"{source}: no header row; expected e.g. "
                               "'frequency [Hz], k [N/mm], c [N*s/m]'")
+    rows = [line.split() for line in data] if delimiter is None else \
+        list(csv.reader(data, delimiter=delimiter))
+    lengths = np.fromiter(map(len, rows), dtype=int, count=len(rows))
+    if np.any(lengths != len(header)):
+        k = int(np.flatnonzero(lengths != len(header))[0])
+        raise SystemFileError(f"{source}: line {lines[k]}: has {lengths[k]} values, "
+                              f"expected {len(header)} (as the header on line {header_line})")
     names, roles, pair = _roles(source, header, columns)
     for role, index in roles.items():
         match = _HEADER.match(header[index])
@@ -224,10 +237,16 @@ def _read(text, source, columns):
     else:
         angle = np.radians(second) if pair[1] == "loss angle" else np.arctan(second)
         K = first * np.exp(1j * angle)
-    amplitude = scaled.get("amplitude", np.array([a for a, _ in block_values], dtype=float)
-                           if any(a is not None for a, _ in block_values) else None)
-    preload = scaled.get("preload", np.array([p for _, p in block_values], dtype=float)
-                         if any(p is not None for _, p in block_values) else None)
+    from_headers = {}
+    for role in ("amplitude", "preload"):
+        changes = [(row, value) for row, r, value in events if r == role]
+        if changes:  # each block header holds until the next one
+            column = np.full(len(f), np.nan)
+            for (row, value), end in zip(changes, [c[0] for c in changes[1:]] + [len(f)]):
+                column[row:end] = value
+            from_headers[role] = column
+    amplitude = scaled.get("amplitude", from_headers.get("amplitude"))
+    preload = scaled.get("preload", from_headers.get("preload"))
     for name, column in (("amplitude", amplitude), ("preload", preload)):
         if column is not None and np.any(np.isnan(column)):
             row = int(np.flatnonzero(np.isnan(column))[0])
@@ -266,12 +285,15 @@ def _table(source, f, K, lines, pair, extrapolate, static_stiffness, allow_activ
 
 def _blocks(f, amplitude, preload):
     """Row indices of each (amplitude, preload) block, in the order they appear."""
-    keys = list(zip(amplitude if amplitude is not None else [None] * len(f),
-                    preload if preload is not None else [None] * len(f)))
-    blocks = {}
-    for row, key in enumerate(keys):
-        blocks.setdefault(key, []).append(row)
-    return blocks
+    if amplitude is None and preload is None:
+        return {(None, None): np.arange(len(f))}
+    keys = np.column_stack([c if c is not None else np.zeros(len(f))
+                            for c in (amplitude, preload)])
+    unique, first, inverse = np.unique(keys, axis=0, return_index=True, return_inverse=True)
+    inverse = np.asarray(inverse).ravel()
+    return {(None if amplitude is None else float(unique[k, 0]),
+             None if preload is None else float(unique[k, 1])): np.flatnonzero(inverse == k)
+            for k in np.argsort(first)}
 
 
 def parse_measurement(text: str, source: str = "<string>", extrapolate: bool = False,
