@@ -14,11 +14,14 @@ from . import (
 from .actuator import *  # noqa: F401,F403
 from .decoupling import *  # noqa: F401,F403
 from .engine import *  # noqa: F401,F403
+from .feedback import *  # noqa: F401,F403
 from .load_cases import *  # noqa: F401,F403
 from .modes import *  # noqa: F401,F403
 from .responses import *  # noqa: F401,F403
+from .secondary import *  # noqa: F401,F403
 from .statics import *  # noqa: F401,F403
 from .timedomain import *  # noqa: F401,F403
 
 __all__ = (modes.__all__ + responses.__all__ + statics.__all__ + decoupling.__all__ +
-           actuator.__all__ + engine.__all__ + timedomain.__all__ + load_cases.__all__)
+           actuator.__all__ + engine.__all__ + timedomain.__all__ + load_cases.__all__ +
+           feedback.__all__ + secondary.__all__)

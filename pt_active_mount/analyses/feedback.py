@@ -1,0 +1,228 @@
+"""Closing feedback loops on the powertrain by signal name, and what they do at the port.
+
+Convention: the controller's outputs are **added** to the plant inputs they
+drive, ``u = r + C y``, so the controller carries its own sign (velocity or
+force feedback that damps is ``C = -g``).  The loop transfer at the port is
+``L = -C P`` (``P`` from the driven inputs to the measured outputs), so that a
+negative-feedback design ``C = -K`` has the textbook ``L = K P``; the
+sensitivity is ``S = (I + L)^-1`` and the complementary sensitivity
+``T = L (I + L)^-1``.
+
+python-control's ``feedback`` drops signal names and ``interconnect`` refuses
+an algebraic loop (a controller with feedthrough on a plant path with
+feedthrough, e.g. a static gain on a mount force); `close_loop` keeps every
+name and closes such a loop by solving it exactly.
+"""
+
+from __future__ import annotations
+
+import control
+import numpy as np
+
+from ..errors import ModelError, ModelTypeError
+from ..validation import frequency_grid
+from .responses import ROUNDOFF
+
+__all__ = ["close_loop", "loop_transfer", "sensitivity", "port_margins"]
+
+
+def _as_lti(controller, measure, drive):
+    if isinstance(controller, (int, float, np.integer, np.floating)) and \
+            not isinstance(controller, bool):
+        controller = control.ss([], [], [], np.full((len(drive), len(measure)),
+                                                    float(controller)))
+    if not isinstance(controller, (control.StateSpace, control.TransferFunction)):
+        raise ModelTypeError(f"controller = {controller!r}: must be a control.StateSpace, "
+                             "control.TransferFunction or a number (a static gain)")
+    ss = control.ss(controller)
+    if not ss.isctime():
+        raise ModelError("controller: must be continuous-time (the plant is); discretise the "
+                         "plant with secondary_path(..., dt=) for a discrete design")
+    if (ss.ninputs, ss.noutputs) != (len(measure), len(drive)):
+        raise ModelError(f"controller: has {ss.ninputs} inputs and {ss.noutputs} outputs; "
+                         f"measure = {list(measure)} and drive = {list(drive)} need "
+                         f"{len(measure)} and {len(drive)}")
+    return ss
+
+
+def _names(plant, measure, drive):
+    if not isinstance(plant, control.StateSpace):
+        raise ModelTypeError(f"plant = {plant!r}: must be a named control.StateSpace (e.g. "
+                             "pam.state_space(system))")
+    measure = [measure] if isinstance(measure, str) else list(measure)
+    drive = [drive] if isinstance(drive, str) else list(drive)
+    for kind, names, available in (("measure", measure, plant.output_labels),
+                                   ("drive", drive, plant.input_labels)):
+        unknown = [n for n in names if n not in available]
+        if unknown or not names or len(set(names)) != len(names):
+            what = "outputs" if kind == "measure" else "inputs"
+            raise ModelError(f"{kind} = {names}: must be distinct {what} of the plant, at "
+                             f"least one; it has {list(available)}")
+    return measure, drive
+
+
+def close_loop(plant, controller, measure, drive, name: str | None = None) -> control.StateSpace:
+    """The plant with ``controller`` from the outputs ``measure`` to the inputs ``drive``.
+
+    Parameters
+    ----------
+    plant : control.StateSpace
+        A named plant, e.g. ``pam.state_space(system)``.
+    controller : control.StateSpace, control.TransferFunction or float
+        ``len(measure)`` inputs, ``len(drive)`` outputs, continuous time; a
+        number is a static gain on every pair.  Its outputs are added to the
+        driven inputs (the module docstring gives the sign convention).
+    measure : str or sequence of str
+        Plant outputs fed to the controller (e.g. ``["F_m1_z"]``).
+    drive : str or sequence of str
+        Plant inputs the controller drives (e.g. ``["xa_m1"]``).
+    name : str, optional
+        The closed loop's name (default ``"<plant>-closed"``).
+
+    Returns
+    -------
+    control.StateSpace
+        Inputs: every plant input, by its name (a driven input is now the
+        reference added to the controller's command); outputs: every plant
+        output, then the commands ``cmd_<drive>``; states: the plant's, then the
+        controller's ``ctrl_<k>``.
+
+    Examples
+    --------
+    >>> import control
+    >>> import pt_active_mount as pam
+    >>> plant = pam.state_space(pam.example("park-singh-active"))
+    >>> loop = pam.close_loop(plant, control.tf([-2e-7], [1 / 300.0, 1]), "F_m1_z", "xa_m1")
+    >>> loop.input_labels == plant.input_labels, loop.output_labels[-1]
+    (True, 'cmd_xa_m1')
+    """
+    measure, drive = _names(plant, measure, drive)
+    C = _as_lti(controller, measure, drive)
+    rows = [plant.output_labels.index(m) for m in measure]
+    cols = [plant.input_labels.index(d) for d in drive]
+    A, B, Cp, D = (np.asarray(M, dtype=float) for M in (plant.A, plant.B, plant.C, plant.D))
+    Ac, Bc, Cc, Dc = (np.asarray(M, dtype=float).reshape(shape) for M, shape in (
+        (C.A, (C.nstates, C.nstates)), (C.B, (C.nstates, C.ninputs)),
+        (C.C, (C.noutputs, C.nstates)), (C.D, (C.noutputs, C.ninputs))))
+    Cm, Dmd, Dm = Cp[rows], D[np.ix_(rows, cols)], D[rows]
+    # u_d = r_d + Cc xc + Dc y_m,  y_m = Cm x + Dm u  ->  solve the algebraic part once
+    loop = np.eye(len(drive)) - Dc @ Dmd
+    if abs(np.linalg.det(loop)) < ROUNDOFF:
+        raise ModelError("close_loop: the loop is algebraic and singular (I - Dc D = 0): the "
+                         "controller's feedthrough cancels the plant's; the loop is ill-posed")
+    # the full input vector u = keep r + replace u_d: the driven channels replaced
+    select = _select(cols, B.shape[1])
+    replace, keep = select.T, np.eye(B.shape[1]) - select.T @ select
+    G = np.linalg.solve(loop, np.hstack([Dc @ Cm, Cc, Dc @ Dm @ keep + select]))
+    n = A.shape[0]
+    gx, gc, gu = G[:, :n], G[:, n:n + C.nstates], G[:, n + C.nstates:]
+    Ux, Uc, Uu = replace @ gx, replace @ gc, keep + replace @ gu     # u = Ux x + Uc xc + Uu r
+    ym_x, ym_c, ym_u = Cm + Dm @ Ux, Dm @ Uc, Dm @ Uu
+    A_cl = np.block([[A + B @ Ux, B @ Uc], [Bc @ ym_x, Ac + Bc @ ym_c]])
+    B_cl = np.vstack([B @ Uu, Bc @ ym_u])
+    C_cl = np.vstack([np.hstack([Cp + D @ Ux, D @ Uc]), np.hstack([gx, gc])])
+    D_cl = np.vstack([D @ Uu, gu - select])  # the command is u_d minus its reference
+    states = list(plant.state_labels) + [f"ctrl_{k}" for k in range(C.nstates)]
+    return control.ss(A_cl, B_cl, C_cl, D_cl, inputs=list(plant.input_labels),
+                      outputs=list(plant.output_labels) + [f"cmd_{d}" for d in drive],
+                      states=states, name=name or f"{plant.name}-closed")
+
+
+def _select(cols, width):
+    """Rows picking the driven channels out of the full input vector."""
+    S = np.zeros((len(cols), width))
+    S[range(len(cols)), cols] = 1.0
+    return S
+
+
+def loop_transfer(plant, controller, measure, drive) -> control.StateSpace:
+    """``L = -C P`` at the port (broken at the driven inputs), a named system.
+
+    Parameters
+    ----------
+    plant, controller, measure, drive
+        As for `close_loop`.
+
+    Examples
+    --------
+    >>> import control
+    >>> import pt_active_mount as pam
+    >>> plant = pam.state_space(pam.example("park-singh-active"))
+    >>> L = pam.loop_transfer(plant, control.tf([-2e-7], [1 / 300.0, 1]), "F_m1_z", "xa_m1")
+    >>> L.input_labels, L.output_labels
+    (['xa_m1'], ['L_xa_m1'])
+    """
+    measure, drive = _names(plant, measure, drive)
+    C = _as_lti(controller, measure, drive)
+    P = control.ss(plant.A, plant.B[:, [plant.input_labels.index(d) for d in drive]],
+                   plant.C[[plant.output_labels.index(m) for m in measure]],
+                   plant.D[np.ix_([plant.output_labels.index(m) for m in measure],
+                                  [plant.input_labels.index(d) for d in drive])])
+    L = control.series(P, -C)
+    return control.ss(L.A, L.B, L.C, L.D, inputs=drive, outputs=[f"L_{d}" for d in drive],
+                      name="loop")
+
+
+def sensitivity(plant, controller, measure, drive, f_hz):
+    """``S = (I + L)^-1`` and ``T = L (I + L)^-1`` at the port, as two FrequencyResponseData.
+
+    Parameters
+    ----------
+    plant, controller, measure, drive
+        As for `close_loop`.
+    f_hz : array_like
+        Frequencies, Hz.
+
+    Examples
+    --------
+    >>> import control, numpy as np
+    >>> import pt_active_mount as pam
+    >>> plant = pam.state_space(pam.example("park-singh-active"))
+    >>> S, T = pam.sensitivity(plant, control.tf([-2e-7], [1 / 300.0, 1]), "F_m1_z",
+    ...                        "xa_m1", [10.0, 20.0])
+    >>> bool(np.allclose(S.frdata + T.frdata, 1.0))
+    True
+    """
+    f = frequency_grid(f_hz)
+    L = loop_transfer(plant, controller, measure, drive)
+    values = np.moveaxis(np.asarray(L(2j * np.pi * f)).reshape(L.noutputs, L.ninputs, len(f)),
+                         2, 0)
+    S = np.linalg.inv(np.eye(L.ninputs) + values)
+    T = values @ S
+    make = lambda data, label: control.frd(np.moveaxis(data, 0, 2), 2 * np.pi * f,  # noqa: E731
+                                           inputs=L.input_labels,
+                                           outputs=[f"{label}_{d}" for d in L.input_labels])
+    return make(S, "S"), make(T, "T")
+
+
+def port_margins(plant, controller, measure, drive) -> dict:
+    """Gain and phase margins of a single-loop port (``control.stability_margins`` of L).
+
+    Parameters
+    ----------
+    plant, controller, measure, drive
+        As for `close_loop`, one measured output and one driven input.
+
+    Returns
+    -------
+    dict
+        ``gain_margin`` (factor, at ``phase_crossover_hz``), ``phase_margin_deg``
+        (at ``gain_crossover_hz``) and ``stability_margin`` (the least distance of
+        L to -1); ``inf``/``nan`` where python-control finds none.
+
+    Examples
+    --------
+    >>> import control
+    >>> import pt_active_mount as pam
+    >>> plant = pam.state_space(pam.example("park-singh-active"))
+    >>> sorted(pam.port_margins(plant, control.tf([-2e-7], [1 / 300.0, 1]), "F_m1_z",
+    ...                         "xa_m1"))
+    ['gain_crossover_hz', 'gain_margin', 'phase_crossover_hz', 'phase_margin_deg', 'stability_margin']
+    """
+    L = loop_transfer(plant, controller, measure, drive)
+    if L.ninputs != 1:
+        raise ModelError("port_margins: one measured output and one driven input (SISO)")
+    gm, pm, sm, wpc, wgc, _ = control.stability_margins(L)
+    return {"gain_margin": float(gm), "phase_margin_deg": float(pm),
+            "stability_margin": float(sm), "phase_crossover_hz": float(wpc) / (2 * np.pi),
+            "gain_crossover_hz": float(wgc) / (2 * np.pi)}
