@@ -12,6 +12,7 @@ from . import (
            timedomain,
 )
 from .actuator import *  # noqa: F401,F403
+from .adaptive import *  # noqa: F401,F403
 from .decoupling import *  # noqa: F401,F403
 from .engine import *  # noqa: F401,F403
 from .feedback import *  # noqa: F401,F403
@@ -24,4 +25,4 @@ from .timedomain import *  # noqa: F401,F403
 
 __all__ = (modes.__all__ + responses.__all__ + statics.__all__ + decoupling.__all__ +
            actuator.__all__ + engine.__all__ + timedomain.__all__ + load_cases.__all__ +
-           feedback.__all__ + secondary.__all__)
+           feedback.__all__ + secondary.__all__ + adaptive.__all__)

@@ -453,7 +453,10 @@ def plot_time_response(response, outputs=None, figure=None):
     if figure is None:
         figure = plt.figure(figsize=(4 * columns, 2.8 * rows))
     axes = figure.subplots(rows, columns, squeeze=False, sharex=True)
-    figure.subplots_adjust(left=0.08, right=0.98, bottom=0.1, top=0.95, wspace=0.35, hspace=0.3)
+    # margins in inches, whatever the number of rows and columns: labels are never cut off
+    height, width = figure.get_figheight(), figure.get_figwidth()
+    figure.subplots_adjust(left=1.1 / width, right=1 - 0.15 / width, bottom=0.5 / height,
+                           top=1 - 0.3 / height, wspace=0.35, hspace=0.3)
     for ax, name in zip(axes.flat, outputs):
         ax.plot(response.time, response.outputs[response.output_labels.index(name)],
                 linewidth=0.8)

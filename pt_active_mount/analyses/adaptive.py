@@ -1,0 +1,386 @@
+"""Adaptive feedforward: a multi-order, multi-actuator, multi-error filtered-x LMS in time.
+
+The references are the engine orders, locked to the crank angle of an rpm
+profile: ``cos(k theta + phi_k)`` and ``sin(k theta + phi_k)`` for each torque
+order ``k``.  Actuator ``a`` is driven by ``u_a = sum_k w_c cos(psi_k) +
+w_s sin(psi_k)`` (a phasor ``U = w_c - j w_s`` against the torque order), and
+each weight follows ``w <- (1 - leak) w - mu_k e r``, with the reference
+filtered by the secondary-path model at the order's frequency
+(``r_c = Re(S e^{j psi})``, ``r_s = Im(S e^{j psi})``; "phase-shift" FxLMS).
+
+The plant is the first-order-hold discretisation of `state_space` (inputs
+linearly interpolated between samples, as `simulate` does), started from the
+periodic steady state of the torque alone.  The step is normalised: order
+``k`` adapts with ``mu_k = step / lambda_max(R_k)``, ``R_k`` the filtered-
+reference correlation, so the averaged iteration is stable for
+``0 < step < 2`` (`STEP_BOUND`); at constant speed and with an exact path the
+weights converge to the least-squares optimum of `design_actuator`.  A run
+whose errors or weights blow up stops and says so (``diverged``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import control
+import numpy as np
+
+from ..errors import ModelError, ModelTypeError
+from ..formulations.statespace import state_space
+from ..model.system import require_system
+from ..results import Result
+from ..validation import real_number
+from .engine import check_sampling, crank_angle, profile, time_grid
+from .responses import phase_deg
+from .timedomain import TimeResponse
+
+__all__ = ["fxlms", "FxlmsResult", "STEP_BOUND", "step_bound"]
+
+#: The normalised step below which the averaged FxLMS iteration is stable.
+STEP_BOUND = 2.0
+#: An error or weight this many times its scale means divergence: the run stops.
+_BLOW_UP = 1e6
+
+
+@dataclass(frozen=True)
+class FxlmsResult(Result):
+    """A filtered-x LMS run: the signals, the weights and their convergence.
+
+    Attributes
+    ----------
+    t : ndarray
+        Times, s.
+    errors : ndarray, shape (errors, t)
+        The error signals (the targets), their SI units.
+    commands : ndarray, shape (actuators, t)
+        Actuator displacements, m.
+    orders : tuple of float
+    actuators, targets : tuple of str
+    weights : ndarray, complex, shape (t, orders, actuators)
+        The phasor ``U = w_c - j w_s`` of every order and actuator over time (m).
+    step : float
+        The normalised step used.
+    step_bound : float
+        The exact stability bound of the step at the mean speed (`step_bound`).
+    step_sizes : ndarray
+        The absolute step of each order, ``step / lambda_max(R_k)``.
+    diverged : bool
+        Whether the run blew up (it stopped there; ``message`` says when).
+    saturated : ndarray of bool, shape (actuators, t)
+        Where the stroke limit clipped the command.
+    message : str
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import pt_active_mount as pam
+    >>> t = np.arange(0.0, 0.5, 2e-4)
+    >>> run = pam.fxlms(pam.example("park-singh-active"), t, 1500.0, {2.0: (100.0, 0.0)})
+    >>> run.weights.shape, run.diverged
+    ((2500, 1, 1), False)
+    """
+
+    t: np.ndarray
+    errors: np.ndarray
+    commands: np.ndarray
+    orders: tuple
+    actuators: tuple
+    targets: tuple
+    weights: np.ndarray
+    step: float
+    step_bound: float
+    step_sizes: np.ndarray
+    diverged: bool
+    saturated: np.ndarray
+    message: str
+
+    def final_commands(self) -> np.ndarray:
+        """The last weights as commands: shape (orders, actuators), complex ``X_A e^{j phi}``."""
+        return self.weights[-1]
+
+    def table(self) -> str:
+        """Per order and actuator: final amplitude and phase; per error: RMS first vs last 10 %."""
+        lines = [f"filtered-x LMS, step {self.step:.4g} (stable below {self.step_bound:.4g}), "
+                 + ("DIVERGED: " + self.message if self.diverged else self.message),
+                 f"{'order':>6} {'actuator':>9} {'amplitude [mm]':>15} {'phase [deg]':>12}"]
+        for i, order in enumerate(self.orders):
+            for j, mount in enumerate(self.actuators):
+                U = self.weights[-1, i, j]
+                lines.append(f"{order:6g} {mount:>9} {1e3 * abs(U):15.4f} "
+                             f"{float(phase_deg(U)):12.1f}")
+        n = max(len(self.t) // 10, 1)
+        for name, e in zip(self.targets, self.errors):
+            first, last = np.sqrt(np.mean(e[:n] ** 2)), np.sqrt(np.mean(e[-n:] ** 2))
+            change = 20 * np.log10(first / last) if last > 0 and first > 0 else float("nan")
+            lines.append(f"error {name}: RMS {first:.4e} -> {last:.4e} ({change:.1f} dB)")
+        return "\n".join(lines)
+
+    def plot(self, **options):
+        """The errors and the commands over time: `plot_time_response` of a TimeResponse."""
+        from ..presentation.plots import plot_time_response
+        response = TimeResponse(self.t, np.vstack([self.errors, self.commands]), issiso=False,
+                                output_labels=list(self.targets)
+                                + [f"xa_{a}" for a in self.actuators])
+        return plot_time_response(response, **{"outputs": response.output_labels, **options})
+
+
+def _path_response(system, f_hz, actuators, targets, dt, model, gain, phase):
+    """S(e^{j w dt}) of the discrete (FOH) path from xa to the targets at each order frequency."""
+    source = system if model is None else require_system(model, "model")
+    full = state_space(source)
+    cols = [full.input_labels.index(f"xa_{a}") for a in actuators]
+    rows = [full.output_labels.index(e) for e in targets]
+    path = control.c2d(control.ss(full.A, full.B[:, cols], full.C[rows],
+                                  full.D[np.ix_(rows, cols)]), dt, method="foh")
+    z = np.exp(2j * np.pi * np.asarray(f_hz) * dt)
+    S = np.asarray(path(z)).reshape(len(rows), len(cols), len(z))
+    return np.moveaxis(S, 2, 0) * gain * np.exp(1j * np.radians(phase))  # (f, errors, actuators)
+
+
+def _iteration_matrix(Ad, Bu, Cd, Du, S, z, lam, step):
+    """The LTI map of plant and modulated weights ``v = W e^{j psi}`` at constant speed.
+
+    ``v_oa <- z_o (v_oa - mu_o sum_e e_e conj(S_oea))``, ``u_a = sum_o Re v_oa``,
+    ``e = C x + D u``, ``x <- A x + B u``: the whole adaptive loop is linear and
+    time-invariant in these states, so its spectral radius decides stability exactly.
+    """
+    n_o, n_e, n_a = S.shape
+    n = Ad.shape[0]
+    m = n_o * n_a
+    Mu = np.zeros((n_a, 2 * m))  # u = Mu [Re v; Im v]
+    for o in range(n_o):
+        for a in range(n_a):
+            Mu[a, o * n_a + a] = 1.0
+    K = np.zeros((m, n_e), dtype=complex)  # v gradient per error
+    for o in range(n_o):
+        K[o * n_a:(o + 1) * n_a] = (step / lam[o]) * S[o].conj().T
+    Z = np.repeat(z, n_a)
+    # v+ = Z (v - K e), e = Cd x + Du Mu vr  (vr = [Re v; Im v])
+    ZK = Z[:, None] * K
+    E_x, E_v = Cd, Du @ Mu
+    V_x = -ZK @ E_x                                       # complex (m, n)
+    V_v = np.hstack([np.diag(Z), 1j * np.diag(Z)]) - ZK @ E_v
+    top = np.hstack([Ad, Bu @ Mu])
+    return np.vstack([top, np.hstack([V_x.real, V_v.real]), np.hstack([V_x.imag, V_v.imag])])
+
+
+def step_bound(system, rpm: float, orders, targets=None, actuators=None, dt: float = 2e-4,
+               model=None, path_gain: float = 1.0, path_phase_deg: float = 0.0) -> float:
+    """The largest normalised step for which `fxlms` is stable at a constant speed, exactly.
+
+    At constant speed the plant and the modulated weights form a linear
+    time-invariant iteration (`fxlms` module docstring); the bound is where its
+    spectral radius reaches 1 (found by bisection).  It is far below the
+    averaging bound `STEP_BOUND` = 2 when the secondary path has slow,
+    lightly damped dynamics, as a mount on a powertrain does.
+
+    Parameters
+    ----------
+    system : MountingSystem
+    rpm : float
+        Engine speed, rev/min.
+    orders : sequence of float
+        The reference orders.
+    targets, actuators, model, path_gain, path_phase_deg
+        As for `fxlms`.
+    dt : float
+        The sample time, s.
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> bound = pam.step_bound(pam.example("park-singh-active"), 1500.0, [2.0])
+    >>> 0.0 < bound < pam.STEP_BOUND
+    True
+    """
+    require_system(system)
+    rpm = real_number("rpm", rpm, minimum=0.0, strict=True)
+    dt = real_number("dt", dt, minimum=0.0, strict=True)
+    orders = [real_number("order", o, minimum=0.0, strict=True) for o in orders]
+    actuators, targets = _channels(system, actuators, targets)
+    Ad, Bd, Cd, Dd = _discrete_plant(system, actuators, targets, dt)
+    S = np.stack([_path_response(system, [o * rpm / 60.0], actuators, targets, dt, model,
+                                 path_gain, path_phase_deg)[0] for o in orders])
+    lam = _normalisers(S)
+    z = np.exp(2j * np.pi * np.array(orders) * rpm / 60.0 * dt)
+
+    def radius(step):
+        return np.abs(np.linalg.eigvals(_iteration_matrix(Ad, Bd[:, 1:], Cd, Dd[:, 1:], S, z,
+                                                          lam, step))).max()
+    low, high = 0.0, STEP_BOUND
+    if radius(high) < 1.0:
+        return float(high)
+    for _ in range(60):
+        middle = 0.5 * (low + high)
+        low, high = (middle, high) if radius(middle) < 1.0 else (low, middle)
+    return float(low)
+
+
+def _normalisers(S):
+    """lambda_max of the filtered-reference correlation ``R = 0.5 S^H S`` of each order."""
+    lam = np.array([np.linalg.eigvalsh(S[o].conj().T @ S[o]).max() / 2 for o in range(len(S))])
+    if np.any(lam <= 0):
+        raise ModelError("fxlms: the secondary path is zero at an order frequency: the "
+                         "actuators cannot reach the targets there")
+    return lam
+
+
+def _channels(system, actuators, targets):
+    actuators = list(system.active_mounts) if actuators is None else list(actuators)
+    if not actuators or any(a not in system.active_mounts for a in actuators):
+        raise ModelError(f"actuators = {actuators}: must be active mounts of {system.name!r}: "
+                         f"{list(system.active_mounts)}")
+    targets = [system.roll_dof] if targets is None else list(targets)
+    if not targets or any(e not in system.output_names for e in targets):
+        raise ModelError(f"targets = {targets}: must be outputs of {system.name!r}")
+    return actuators, targets
+
+
+def _discrete_plant(system, actuators, targets, dt):
+    """The FOH discretisation from [T, xa_...] to the targets: (A, B, C, D)."""
+    full = state_space(system)
+    cols = [full.input_labels.index("T")] + [full.input_labels.index(f"xa_{a}")
+                                             for a in actuators]
+    rows = [full.output_labels.index(e) for e in targets]
+    plant = control.c2d(control.ss(full.A, full.B[:, cols], full.C[rows],
+                                   full.D[np.ix_(rows, cols)]), dt, method="foh")
+    return tuple(np.asarray(M) for M in (plant.A, plant.B, plant.C, plant.D))
+
+
+def fxlms(system, t, rpm, torque_orders: dict, targets=None, actuators=None, step=None,
+          leak: float = 0.0, stroke_limit: float | None = None, model=None,
+          path_gain: float = 1.0, path_phase_deg: float = 0.0) -> FxlmsResult:
+    """Run a filtered-x LMS controller against the discrete plant (see the module docstring).
+
+    Parameters
+    ----------
+    system : MountingSystem
+    t : array_like
+        Uniform time grid, s (the controller's sample time is its step).
+    rpm : float or array_like
+        Engine speed, constant or one value per time (a run-up).
+    torque_orders : dict
+        ``{order: (amplitude_Nm, phase_deg)}`` of the torque; each is a reference.
+    targets : sequence of str, optional
+        The error sensors (outputs; default the roll, `MountingSystem.roll_dof`).
+    actuators : sequence of str, optional
+        Active mounts used (default all).
+    step : float, optional
+        The normalised step (> 0); default a quarter of the exact stability bound
+        `step_bound` at the mean speed.  Above the bound the run diverges: it stops
+        and says so.
+    leak : float
+        Leakage per sample, 0 <= leak < 1.
+    stroke_limit : float, optional
+        Largest actuator displacement, m: commands are clipped to it.
+    model, path_gain, path_phase_deg
+        The secondary-path model the filter uses: a perturbed system, a gain and
+        a phase error (default: exact).
+
+    Returns
+    -------
+    FxlmsResult
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import pt_active_mount as pam
+    >>> t = np.arange(0.0, 10.0, 5e-4)
+    >>> run = pam.fxlms(pam.example("park-singh-active"), t, 1500.0, {2.0: (100.0, 0.0)})
+    >>> bool(np.std(run.errors[0, -2000:]) < 0.1 * np.std(run.errors[0, :2000]))
+    True
+    """
+    require_system(system)
+    t = time_grid(t)
+    speed = profile("rpm", rpm, t)
+    if np.any(speed <= 0):
+        raise ModelError("rpm: engine speeds must be > 0")
+    if not isinstance(torque_orders, dict) or not torque_orders:
+        raise ModelTypeError(f"torque_orders = {torque_orders!r}: must be a dict order -> "
+                             "(amplitude_Nm, phase_deg)")
+    orders, amplitudes, phases = [], [], []
+    for order, value in torque_orders.items():
+        order = real_number("order", order, minimum=0.0, strict=True)
+        if isinstance(value, (str, bytes)) or np.ndim(value) != 1 or len(value) != 2:
+            raise ModelError(f"torque_orders[{order:g}] = {value!r}: must be (amplitude_Nm, "
+                             "phase_deg)")
+        check_sampling(t, speed, order, "torque order")
+        orders.append(order)
+        amplitudes.append(real_number(f"torque_orders[{order:g}] amplitude", value[0],
+                                      minimum=0.0))
+        phases.append(np.radians(real_number(f"torque_orders[{order:g}] phase_deg", value[1])))
+    actuators, targets = _channels(system, actuators, targets)
+    leak = real_number("leak", leak, minimum=0.0)
+    if leak >= 1.0:
+        raise ModelError(f"leak = {leak!r}: must be < 1")
+    limit = np.inf if stroke_limit is None else real_number("stroke_limit", stroke_limit,
+                                                             minimum=0.0, strict=True)
+    path_gain = real_number("path_gain", path_gain, minimum=0.0, strict=True)
+    path_phase_deg = real_number("path_phase_deg", path_phase_deg)
+
+    dt = (t[-1] - t[0]) / (len(t) - 1)
+    Ad, Bd, Cd, Dd = _discrete_plant(system, actuators, targets, dt)
+    bound = step_bound(system, float(np.mean(speed)), orders, targets, actuators, dt, model,
+                       path_gain, path_phase_deg)
+    step = 0.25 * bound if step is None else real_number("step", step, minimum=0.0, strict=True)
+    theta = crank_angle(t, speed)
+    n_o, n_a = len(orders), len(actuators)
+    psi = np.array(orders)[:, None] * theta[None, :] + np.array(phases)[:, None]  # (o, t)
+    torque = (np.array(amplitudes)[:, None] * np.cos(psi)).sum(axis=0)
+    # secondary-path model at each order's instantaneous frequency (on an rpm grid)
+    grid = np.unique(np.round(speed, 6))
+    if grid.size > 400:
+        grid = np.linspace(speed.min(), speed.max(), 400)
+    S_grid = np.stack([_path_response(system, order * grid / 60.0, actuators, targets, dt, model,
+                                      path_gain, path_phase_deg) for order in orders])
+    index = np.clip(np.searchsorted(grid, speed), 0, grid.size - 1)       # (o, f, e, a)
+    # normalisation: lambda_max of R = 0.5 realify(S^H S) at the mean speed, per order
+    mean = int(np.clip(np.searchsorted(grid, speed.mean()), 0, grid.size - 1))
+    mu = step / _normalisers(S_grid[:, mean])
+    # periodic steady state of the torque alone (no start-up transient of the light modes)
+    x = np.zeros(Ad.shape[0])
+    for o in range(n_o):
+        z = np.exp(1j * 2 * np.pi * orders[o] * speed[0] / 60.0 * dt)
+        X = np.linalg.solve(z * np.eye(Ad.shape[0]) - Ad, Bd[:, 0]) * amplitudes[o] \
+            * np.exp(1j * phases[o])
+        x += X.real
+    W = np.zeros((n_o, n_a), dtype=complex)  # U = w_c - j w_s
+    history = np.zeros((len(t), n_o, n_a), dtype=complex)
+    errors = np.zeros((len(targets), len(t)))
+    commands = np.zeros((n_a, len(t)))
+    saturated = np.zeros((n_a, len(t)), dtype=bool)
+    scale_e, scale_w = None, None
+    diverged, message = False, "converging"
+    phasors = np.exp(1j * psi)                                          # (o, t)
+    for k in range(len(t)):  # a sample-by-sample adaptive loop: each step needs the last
+        u = (W * phasors[:, k, None]).real.sum(axis=0)                  # Re(U e^{j psi})
+        clipped = np.clip(u, -limit, limit)
+        saturated[:, k] = clipped != u
+        inputs = np.concatenate([[torque[k]], clipped])
+        e = Cd @ x + Dd @ inputs
+        x = Ad @ x + Bd @ inputs
+        errors[:, k], commands[:, k] = e, clipped
+        S = S_grid[np.arange(n_o), index[k]]                            # (o, e, a)
+        filtered = S * phasors[:, k, None, None]                        # r_c + j r_s
+        gradient = np.einsum("e,oea->oa", e, filtered.real) \
+            - 1j * np.einsum("e,oea->oa", e, filtered.imag)             # dJ/dw_c - j dJ/dw_s
+        W = (1.0 - leak) * W - mu[:, None] * gradient
+        history[k] = W
+        if k == 0:
+            scale_e = max(np.abs(e).max(), 1e-300)
+        scale_w = max(scale_w or 0.0, np.abs(W).max(), 1e-300)
+        if not np.all(np.isfinite(e)) or np.abs(e).max() > _BLOW_UP * scale_e:
+            diverged = True
+            message = (f"diverged at t = {t[k]:.4g} s: the error grew to "
+                       f"{np.abs(e).max():.3g} ({_BLOW_UP:g} x its start); step {step:g} is "
+                       f"{'above' if step >= bound else 'close to'} the stability bound "
+                       f"{bound:.4g} of this loop (step_bound)")
+            errors, commands = errors[:, :k + 1], commands[:, :k + 1]
+            history, saturated = history[:k + 1], saturated[:, :k + 1]
+            t = t[:k + 1]
+            break
+    else:
+        message = "ran to the end" + (f"; the stroke limit clipped {saturated.mean():.0%} of "
+                                      "the samples" if saturated.any() else "")
+    return FxlmsResult(t, errors, commands, tuple(orders), tuple(actuators), tuple(targets),
+                       history, step, bound, mu, diverged, saturated, message)

@@ -1,0 +1,99 @@
+"""Filtered-x LMS (pt_active_mount.analyses.adaptive): it converges to design_actuator's
+optimum, its exact step bound separates convergence from divergence, saturation holds."""
+
+import dataclasses
+import re
+
+import numpy as np
+import pytest
+
+import pt_active_mount as pam
+
+DT, RPM = 5e-4, 1500.0
+ACTIVE = pam.example("park-singh-active")
+
+
+def _two_actuators():
+    m1, m2 = ACTIVE.mounts[0], ACTIVE.mounts[1]
+    return ACTIVE.replace(mounts=[m1, dataclasses.replace(m2, z=m1.z), *ACTIVE.mounts[2:]],
+                          name="two-actuators")
+
+
+def _demodulated(run, order, periods=20):
+    """The error phasor over the last whole periods of an order (lock-in)."""
+    f = order * RPM / 60.0
+    n = int(round(periods / (f * DT)))
+    psi = 2 * np.pi * f * run.t[-n:]
+    return 2 * np.mean(run.errors[:, -n:] * np.exp(-1j * psi), axis=1)
+
+
+@pytest.mark.parametrize("system, orders, targets, duration", [
+    (ACTIVE, {2.0: (100.0, 0.0)}, ["rx"], 14.0),
+    (ACTIVE, {2.0: (100.0, 0.0), 4.0: (30.0, 45.0)}, ["rx"], 14.0),
+    (ACTIVE, {2.0: (100.0, 0.0)}, ["rx", "ry"], 14.0),
+    # two actuators on a nearly collinear pair of paths: the slow direction needs longer
+    (_two_actuators(), {2.0: (100.0, 0.0)}, ["rx", "ry"], 45.0),
+    (_two_actuators(), {2.0: (100.0, 0.0), 4.0: (30.0, -60.0)}, ["rx", "ry"], 90.0),
+], ids=["1 order, 1 actuator", "2 orders", "2 errors", "2 actuators", "2 orders, 2 actuators"])
+def test_converged_commands_equal_the_least_squares_optimum(system, orders, targets, duration):
+    t = np.arange(0.0, duration, DT)
+    bound = pam.step_bound(system, RPM, list(orders), targets, dt=DT)
+    run = pam.fxlms(system, t, RPM, orders, targets=targets, step=0.9 * bound)
+    assert not run.diverged
+    for k, (order, (amplitude, _)) in enumerate(orders.items()):
+        design = pam.design_actuator(system, [order * RPM / 60.0], torque=amplitude,
+                                     targets=targets)
+        expected = design.commands[:, 0]  # both against the torque order's own phase
+        np.testing.assert_allclose(run.final_commands()[k], expected,
+                                   rtol=1e-3, atol=1e-3 * np.abs(expected).max())
+        residual = np.array([design.residual[design.outputs.index(e), 0] for e in targets])
+        scale = max(np.abs([design.passive[design.outputs.index(e), 0] for e in targets]))
+        np.testing.assert_allclose(np.abs(_demodulated(run, order)), np.abs(residual),
+                                   atol=2e-3 * scale)
+
+
+def test_a_step_above_the_bound_diverges_and_says_so():
+    t = np.arange(0.0, 20.0, DT)
+    bound = pam.step_bound(ACTIVE, RPM, [2.0], dt=DT)
+    stable = pam.fxlms(ACTIVE, t, RPM, {2.0: (100.0, 0.0)}, step=0.8 * bound)
+    unstable = pam.fxlms(ACTIVE, t, RPM, {2.0: (100.0, 0.0)}, step=3.0 * bound)
+    assert not stable.diverged and stable.t[-1] == t[-1]
+    assert unstable.diverged and unstable.t[-1] < t[-1]
+    assert "diverged at t =" in unstable.message and "above the stability bound" in \
+        unstable.message and "DIVERGED" in unstable.table()
+    assert np.all(np.isfinite(unstable.errors))
+    assert 0 < bound < pam.STEP_BOUND  # far below the averaging bound: the path is slow
+
+
+def test_the_stroke_limit_is_honoured():
+    t = np.arange(0.0, 4.0, DT)
+    limit = 1e-3  # the optimum needs about 3.2 mm at 50 Hz
+    run = pam.fxlms(ACTIVE, t, RPM, {2.0: (100.0, 0.0)}, stroke_limit=limit, leak=1e-4)
+    assert np.abs(run.commands).max() <= limit and run.saturated.any()
+    assert "stroke limit clipped" in run.message
+
+
+def test_a_run_up_reduces_the_roll():
+    t = np.arange(0.0, 6.0, DT)
+    rpm = pam.rpm_ramp(t, 1400.0, 1600.0)
+    run = pam.fxlms(ACTIVE, t, rpm, {2.0: (100.0, 0.0)})
+    n = len(t) // 10
+    assert not run.diverged
+    assert np.sqrt(np.mean(run.errors[0, -n:] ** 2)) < 0.5 * np.sqrt(np.mean(run.errors[0, :n] ** 2))
+
+
+@pytest.mark.parametrize("kwargs, message", [
+    (dict(torque_orders={}), "must be a dict order"),
+    (dict(torque_orders={2.0: 100.0}), "must be (amplitude_Nm, phase_deg)"),
+    (dict(torque_orders={80.0: (100.0, 0.0)}), "it would alias"),
+    (dict(actuators=["m2"]), "must be active mounts"),
+    (dict(targets=["q"]), "must be outputs"),
+    (dict(step=-1.0), "step = -1.0: must be > 0"),
+    (dict(leak=1.0), "leak = 1.0: must be < 1"),
+    (dict(stroke_limit=0.0), "stroke_limit = 0.0: must be > 0"),
+])
+def test_bad_fxlms_requests(kwargs, message):
+    arguments = dict(torque_orders={2.0: (100.0, 0.0)}, **kwargs) if "torque_orders" not in \
+        kwargs else kwargs
+    with pytest.raises((pam.ModelError, pam.ModelTypeError), match=re.escape(message)):
+        pam.fxlms(ACTIVE, np.arange(0.0, 0.1, DT), RPM, **arguments)
