@@ -149,3 +149,39 @@ def test_a_run_up_is_checked_at_its_top_speed():
     pam.engine_torque(t, pam.rpm_ramp(t, 1000.0, 7000.0), {2.0: (100.0, 0.0)})  # 233 Hz
     with pytest.raises(pam.ModelError, match="torque order 2 at 8000 rpm is 266.667 Hz"):
         pam.engine_torque(t, pam.rpm_ramp(t, 1000.0, 8000.0), {2.0: (100.0, 0.0)})
+
+
+@pytest.mark.parametrize("rpm", [1200.0, "ramp"])
+def test_order_tracking_recovers_a_synthetic_multi_order_signal(rpm):
+    t = np.linspace(0.0, 4.0, 80001)
+    speed = pam.rpm_ramp(t, 900.0, 2700.0) if rpm == "ramp" else np.full_like(t, rpm)
+    theta = pam.crank_angle(t, speed)
+    truth = {1.0: (0.3, -40.0), 2.0: (2.0, 30.0), 4.0: (0.7, 170.0), 6.0: (0.1, 0.0)}
+    y = sum(a * np.cos(k * theta + np.radians(p)) for k, (a, p) in truth.items())
+    track = pam.track_orders(t, y, speed, list(truth), revolutions=8.0)
+    for Y, (a, p) in zip(track.phasors, truth.values()):
+        tolerance = 1e-3 if rpm != "ramp" else 2e-3
+        np.testing.assert_allclose(np.abs(Y), a, rtol=tolerance)
+        np.testing.assert_allclose(np.angle(Y * np.exp(-1j * np.radians(p))), 0.0,
+                                   atol=tolerance)
+
+
+def test_order_tracking_at_constant_speed_matches_the_frf():
+    system = pam.example("park-singh-active")
+    t = np.linspace(0.0, 30.0, 120001)
+    torque = pam.engine_torque(t, 1500.0, {2.0: (100.0, 0.0)})
+    response = pam.simulate(system, t, torque=torque)
+    rx = response.outputs[list(response.output_labels).index("rx")]
+    track = pam.track_orders(t, rx, 1500.0, [2.0], name="rx", unit="rad")
+    late = track.t > 25.0  # the light modes' start-up transient has died out
+    expected = pam.harmonic_response(system, [50.0], torque=100.0)["rx"][0]
+    np.testing.assert_allclose(track.phasors[0, late], expected, rtol=2e-3)
+    assert "order 2" in track.table()
+
+
+def test_bad_order_tracking():
+    t = np.linspace(0.0, 0.1, 1001)
+    with pytest.raises(pam.ModelError, match="covers only"):
+        pam.track_orders(t, np.zeros_like(t), 600.0, [2.0])
+    with pytest.raises(pam.ModelError, match="it would alias"):
+        pam.track_orders(t, np.zeros_like(t), 60000.0, [20.0])

@@ -9,6 +9,8 @@ frequency-domain functions with ``w = 2 pi k rpm / 60``.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import control
 import numpy as np
 from scipy.signal import stft
@@ -19,8 +21,10 @@ from ..model.system import require_system
 from ..results import Result
 from ..validation import real_number
 from .engine import check_sampling, crank_angle, profile, time_grid
+from .responses import phase_deg
 
-__all__ = ["TimeResponse", "harmonic_command", "simulate", "rpm_order_map"]
+__all__ = ["TimeResponse", "harmonic_command", "simulate", "rpm_order_map", "track_orders",
+           "OrderTrack"]
 
 
 class TimeResponse(Result, control.TimeResponseData):
@@ -236,3 +240,123 @@ def rpm_order_map(response, rpm, output: str = "rx", window: float = 0.5, orders
         if r > 0:
             magnitude[k] = np.interp(order_axis * r / 60.0, f, amplitude[:, k], right=0.0)
     return segment_rpm, order_axis, magnitude
+
+
+@dataclass(frozen=True)
+class OrderTrack(Result):
+    """Amplitude and phase of engine orders in a time signal, against time and rpm.
+
+    Attributes
+    ----------
+    t : ndarray
+        Times of the track points, s (the centres of the averaging windows).
+    rpm : ndarray
+        The engine speed there, rev/min.
+    orders : tuple of float
+    phasors : ndarray, complex, shape (orders, points)
+        ``Y`` with ``y ~ Re(Y e^{j k theta})``: amplitude in the signal's unit,
+        phase against the crank angle ``k theta`` (degrees with `phase_deg`).
+    revolutions : float
+        The averaging window, in crank revolutions.
+    name, unit : str
+        What the signal is and its unit (for tables and figures).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import pt_active_mount as pam
+    >>> t = np.linspace(0.0, 2.0, 20001)
+    >>> theta = pam.crank_angle(t, 1200.0)
+    >>> track = pam.track_orders(t, 3.0 * np.cos(2 * theta + 0.5), 1200.0, [2.0])
+    >>> round(float(abs(track.phasors[0, 5])), 6), round(float(np.angle(track.phasors[0, 5])), 6)
+    (3.0, 0.5)
+    """
+
+    t: np.ndarray
+    rpm: np.ndarray
+    orders: tuple
+    phasors: np.ndarray
+    revolutions: float
+    name: str = "signal"
+    unit: str = ""
+
+    def table(self) -> str:
+        """Amplitude and phase of each order at up to 11 points."""
+        lines = [f"{'t [s]':>8} {'rpm':>8}" + "".join(f" {f'order {o:g}':>12} {'phase':>7}"
+                                                     for o in self.orders)]
+        for k in np.unique(np.linspace(0, len(self.t) - 1, min(len(self.t), 11)).astype(int)):
+            lines.append(f"{self.t[k]:8.3f} {self.rpm[k]:8.0f}" + "".join(
+                f" {abs(Y):12.4e} {float(phase_deg(Y)):7.1f}" for Y in self.phasors[:, k]))
+        return "\n".join(lines)
+
+    def plot(self, **options):
+        """Each order's amplitude against rpm: `plot_order_track`."""
+        from ..presentation.plots import plot_order_track
+        return plot_order_track(self, **options)
+
+
+def track_orders(t, signal, rpm, orders, revolutions: float = 8.0, name: str = "signal",
+                 unit: str = "") -> OrderTrack:
+    """Per-order amplitude and phase of a time signal by synchronous demodulation.
+
+    Each order ``k`` is ``Y_k(t) = 2 <y e^{-j k theta}>``, the mean taken over a
+    window of ``revolutions`` crank turns (an integer number of periods of every
+    integer and half order when ``revolutions`` is even), centred on each point;
+    the windows step by a quarter of their length.  At constant speed this is
+    the steady-state phasor (for a torque order of phase 0, the FRF times the
+    torque).
+
+    Parameters
+    ----------
+    t : array_like
+        Uniform time grid, s.
+    signal : array_like
+        The time signal (a simulation output or a measurement), one value per time.
+    rpm : float or array_like
+        Engine speed (the tacho), constant or one value per time.
+    orders : sequence of float
+        Orders to track (> 0).
+    revolutions : float
+        Window length in crank revolutions (> 0).
+    name, unit : str
+        What the signal is and its unit (e.g. ``"rx"``, ``"rad"``).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import pt_active_mount as pam
+    >>> t = np.linspace(0.0, 4.0, 40001)
+    >>> rpm = pam.rpm_ramp(t, 900.0, 2700.0)
+    >>> y = np.cos(2 * pam.crank_angle(t, rpm))
+    >>> bool(np.allclose(abs(pam.track_orders(t, y, rpm, [2.0]).phasors), 1.0, atol=1e-2))
+    True
+    """
+    t = time_grid(t)
+    y = profile("signal", signal, t)
+    speed = profile("rpm", rpm, t)
+    theta = crank_angle(t, speed)
+    orders = tuple(real_number("order", o, minimum=0.0, strict=True) for o in orders)
+    if not orders:
+        raise ModelError("orders: give at least one order to track")
+    revolutions = real_number("revolutions", revolutions, minimum=0.0, strict=True)
+    for order in orders:
+        check_sampling(t, speed, order, "tracked order")
+    turns = theta / (2 * np.pi)
+    half = revolutions / 2
+    if turns[-1] - turns[0] < revolutions:
+        raise ModelError(f"revolutions = {revolutions:g}: the signal covers only "
+                         f"{turns[-1] - turns[0]:.3g} crank turns")
+    centres = np.arange(turns[0] + half, turns[-1] - half + 1e-12, revolutions / 4)
+    # the mean over crank angle of each window is a difference of the cumulative
+    # (trapezoid) integral, interpolated at the window's exact ends in turns
+    demodulated = 2 * y[None, :] * np.exp(-1j * np.array(orders)[:, None] * theta[None, :])
+    steps = np.diff(turns)
+    cumulative = np.concatenate([np.zeros((len(orders), 1)), np.cumsum(
+        0.5 * (demodulated[:, 1:] + demodulated[:, :-1]) * steps, axis=1)], axis=1)
+
+    def integral(at):
+        return np.array([np.interp(at, turns, c.real) + 1j * np.interp(at, turns, c.imag)
+                         for c in cumulative])
+    phasors = (integral(centres + half) - integral(centres - half)) / revolutions
+    at = np.searchsorted(turns, centres).clip(0, len(t) - 1)
+    return OrderTrack(t[at], speed[at], orders, phasors, revolutions, str(name), str(unit))

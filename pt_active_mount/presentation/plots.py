@@ -24,7 +24,7 @@ from ..results import ZERO_TEXT
 __all__ = ["plot_motions", "plot_mount_forces", "plot_design", "plot_phase_map",
            "plot_time_response", "plot_rpm_order_map", "plot_energy_matrix", "plot_optimisation",
            "plot_fit", "plot_static", "plot_tolerance_study", "plot_sweep", "figure_bytes",
-           "save_figure", "DISPLAY_FLOOR"]
+           "save_figure", "DISPLAY_FLOOR", "plot_order_track"]
 
 #: Figures draw a cancelled response at this fraction of its passive peak: below it is
 #: round-off of the cancellation (1e-18..1e-20), not a level anyone could measure.
@@ -511,6 +511,48 @@ def plot_rpm_order_map(rpm_axis, order_axis, magnitude, output="rx", figure=None
     ax.set_xlabel("engine speed [rpm]")
     ax.set_ylabel("engine order")
     ax.set_title(f"{output} during the run-up", y=1.0, pad=4)
+    return as_control_plot(figure, ax)
+
+
+def plot_order_track(track, figure=None) -> control.ControlPlot:
+    """Amplitude of each tracked order against engine speed (from `track_orders`).
+
+    Parameters
+    ----------
+    track : OrderTrack
+    figure : matplotlib.figure.Figure, optional
+        Draw into this figure (default: a new one).
+
+    Returns
+    -------
+    control.ControlPlot
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import numpy as np
+    >>> import pt_active_mount as pam
+    >>> t = np.linspace(0.0, 2.0, 20001)
+    >>> y = np.cos(2 * pam.crank_angle(t, 1200.0))
+    >>> cplt = pam.plot_order_track(pam.track_orders(t, y, 1200.0, [2.0], name="rx", unit="rad"))
+    >>> cplt.axes[0, 0].get_ylabel()
+    '|rx| [rad]'
+    """
+    import matplotlib.pyplot as plt
+
+    if figure is None:
+        figure = plt.figure(figsize=(8, 4.5))
+    ax = figure.subplots()
+    figure.subplots_adjust(left=0.13, right=0.97, bottom=0.13, top=0.92)
+    for order, phasor in zip(track.orders, track.phasors):
+        _log_plot(ax, track.rpm, np.abs(phasor), label=f"order {order:g}")
+    ax.set_xlabel("engine speed [rpm]")
+    ax.set_ylabel(f"|{track.name}| [{track.unit or '-'}]")
+    ax.set_title(f"order tracking of {track.name} ({track.revolutions:g}-revolution windows)",
+                 y=1.0, pad=4)
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(loc="best")
     return as_control_plot(figure, ax)
 
 
