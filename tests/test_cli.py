@@ -547,3 +547,17 @@ def test_fit_per_amplitude_and_one_block():
     one = pam.fit_dynamic_stiffness(pam.read_measurement(path, amplitude_m=5e-4), (3, 2))
     assert status == 0
     np.testing.assert_allclose(json.loads(text)["numerator"], one.element.numerator, rtol=1e-12)
+
+
+def test_control_runs_fxlms_and_summarises_it(tmp_path):
+    png = tmp_path / "control.png"
+    status, text = run("control", "park-singh-active", "--rpm", "1500", "--duration", "8",
+                       "--json", "--plot", str(png))
+    summary = json.loads(text)
+    assert status == 0 and png.stat().st_size > 10000 and not summary["diverged"]
+    t = np.arange(0.0, 8.0, 5e-4)
+    expected = pam.fxlms(pam.example("park-singh-active"), t, np.full_like(t, 1500.0),
+                         {2.0: (100.0, 0.0)})
+    assert summary["step"] == expected.step and summary["step_bound"] == expected.step_bound
+    assert summary["peak_stroke_m"]["m1"] == float(np.abs(expected.commands).max())
+    assert summary["reduction_db"]["rx"]["2"] > 20.0

@@ -18,13 +18,19 @@ import numpy as np
 
 from .. import __version__
 from ..analyses.actuator import design_actuator
+from ..analyses.adaptive import fxlms
 from ..analyses.decoupling import decoupling_report
 from ..analyses.engine import engine_order, engine_torque, rpm_ramp
 from ..analyses.load_cases import solve_load_cases
 from ..analyses.modes import complex_modes, real_modes
 from ..analyses.responses import METHODS, harmonic_response
 from ..analyses.statics import static_analysis
-from ..analyses.timedomain import harmonic_command, rpm_order_map, simulate
+from ..analyses.timedomain import (
+    harmonic_command,
+    rpm_order_map,
+    simulate,
+    track_orders,
+)
 from ..elements.fitting import fit_amplitude_tables, fit_dynamic_stiffness
 from ..errors import ModelError, ModelTypeError, OutputError, SystemFileError
 from ..io.adams import adams_dataset
@@ -514,6 +520,50 @@ def _fit(arguments, out):
               file=text_out)
 
 
+def _control(arguments, out):
+    text_out = _stdout_outputs(arguments, out, "plot")
+    system = resolve_system(arguments.system)
+    if len(arguments.rpm) > 2 or min(arguments.rpm) <= 0:
+        raise ModelError(f"--rpm {' '.join(map(str, arguments.rpm))}: one speed or START END, "
+                         "> 0")
+    if not arguments.duration > 0 or not arguments.dt > 0 or arguments.dt >= arguments.duration \
+            or not np.isfinite(arguments.duration):
+        raise ModelError(f"--duration {arguments.duration} --dt {arguments.dt}: both must be "
+                         "finite and > 0, dt < duration")
+    if arguments.duration / arguments.dt > MAX_STEPS:
+        raise ModelError(f"--duration {arguments.duration} --dt {arguments.dt}: more than "
+                         f"{MAX_STEPS:,} steps")
+    orders = arguments.order or [engine_order(arguments.cylinders, arguments.strokes)]
+    t = np.arange(0.0, arguments.duration, arguments.dt)
+    rpm = rpm_ramp(t, arguments.rpm[0], arguments.rpm[-1])
+    torque = {order: (arguments.torque, 0.0) for order in orders}
+    run = fxlms(system, t, rpm, torque, targets=arguments.target or None, step=arguments.step,
+                stroke_limit=arguments.stroke_limit, leak=arguments.leak)
+    tracks = [track_orders(run.t, e, rpm[:len(run.t)], orders, name=name)
+              for name, e in zip(run.targets, run.errors)] if not run.diverged and \
+        run.t[-1] - run.t[0] > 16 * 60.0 / min(arguments.rpm) else []
+    summary = {"system": system.name, "orders": list(orders), "targets": list(run.targets),
+               "actuators": list(run.actuators), "step": run.step, "step_bound": run.step_bound,
+               "diverged": run.diverged, "message": run.message,
+               "peak_stroke_m": {a: float(np.abs(c).max())
+                                 for a, c in zip(run.actuators, run.commands)},
+               "reduction_db": {name: {f"{o:g}": float(20 * np.log10(abs(track.phasors[k, 0])
+                                                                   / abs(track.phasors[k, -1])))
+                                       for k, o in enumerate(orders)}
+                                for name, track in zip(run.targets, tracks)}}
+    if arguments.plot:
+        _save_plot(run.plot, arguments.plot, out=out)
+    if arguments.json:
+        _print_json(summary, out)
+        return
+    print(f"{system.name}: filtered-x LMS on orders {', '.join(f'{o:g}' for o in orders)}, "
+          f"{run.t[-1]:g} s", file=text_out)
+    print(run.table(), file=text_out)
+    for name, per_order in summary["reduction_db"].items():
+        print(f"{name}: reduction first -> last window " + ", ".join(
+            f"order {o} {db:.1f} dB" for o, db in per_order.items()), file=text_out)
+
+
 def _export(arguments, out):
     if not arguments.nastran and not arguments.adams:
         raise ModelError("export: give --nastran FILE.bdf and/or --adams FILE.adm")
@@ -619,6 +669,8 @@ _EPILOGS = {
             "fit my_mount.csv --into park-singh-passive --mount m2 --axis z --out with_fit.toml",
             "cat my_mount.csv | pt-active-mount fit - --json",
             "fit rig.csv --per-amplitude --orders 3/2 --passive"],
+    "control": ["control park-singh-active --rpm 1500 --duration 10 --plot control.png",
+                "control park-singh-active --rpm 1400 1600 --stroke-limit '2 mm' --json"],
     "export": ["export park-singh-active --nastran mounts.bdf --adams mounts.adm",
                "export my_system.toml --nastran mounts.inc --units mm-t-s --first-id 9000000"],
     "report": ["report park-singh-active --out report",
@@ -777,6 +829,30 @@ def _parser() -> _Parser:
     sub.add_argument("--per-amplitude", action="store_true",
                      help="fit every amplitude (preload) block of the file")
     sub.set_defaults(run=_fit)
+    sub = _command(commands, "control", "run a filtered-x LMS controller against the plant")
+    sub.add_argument("system", help=_SYSTEM_HELP)
+    sub.add_argument("--rpm", type=quantity("rpm"), nargs="+", required=True, metavar="RPM",
+                     help="engine speed, or START END for a run-up over the duration")
+    sub.add_argument("--duration", type=quantity("s"), default=10.0, metavar="S",
+                     help="simulated time, s (default 10)")
+    sub.add_argument("--dt", type=quantity("s"), default=5e-4, metavar="S",
+                     help="controller sample time, s (default 5e-4)")
+    sub.add_argument("--order", type=float, action="append",
+                     help="a torque order to cancel; repeatable (default the firing order)")
+    sub.add_argument("--cylinders", type=int, default=4, help="cylinders (default 4)")
+    sub.add_argument("--strokes", type=int, default=4, choices=(2, 4))
+    sub.add_argument("--torque", type=quantity("N*m"), default=100.0, metavar="NM",
+                     help="amplitude of each torque order, N m (default 100)")
+    sub.add_argument("--target", action="append", metavar="OUTPUT",
+                     help="an error sensor; repeatable (default the roll)")
+    sub.add_argument("--step", type=float, help="normalised step (default a quarter of the "
+                                                "exact stability bound)")
+    sub.add_argument("--leak", type=float, default=0.0, help="leakage per sample (default 0)")
+    sub.add_argument("--stroke-limit", type=quantity("m"), metavar="M",
+                     help="actuator stroke limit, m or with a unit")
+    sub.add_argument("--json", action="store_true", help="print a JSON summary")
+    sub.add_argument("--plot", metavar="FILE.png", help="save the errors and commands")
+    sub.set_defaults(run=_control)
     sub = _command(commands, "export", "write the system as a Nastran deck and/or an Adams "
                    "dataset")
     sub.add_argument("system", help=_SYSTEM_HELP)
