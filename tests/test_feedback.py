@@ -145,3 +145,50 @@ def test_model_errors():
     assert not np.allclose(model, exact)
     with pytest.raises(pam.ModelError, match="has no active mount"):
         pam.secondary_path(pam.example("park-singh-passive"))
+
+
+@pytest.mark.parametrize("drive", ["current", "voltage"])
+def test_the_voice_coil_stroke_is_its_closed_form(drive):
+    coil = pam.VoiceCoilActuator(0.2, 2e5, 20.0, 50.0, resistance=4.0, inductance=1e-3,
+                                 drive=drive)
+    s = 2j * np.pi * np.array([0.5, 10.0, 50.0, 400.0])
+    m, c, k, bl, R, L = 0.2, 20.0, 2e5, 50.0, 4.0, 1e-3
+    mechanics = m * s ** 2 + c * s + k
+    closed = bl / mechanics if drive == "current" else bl / (mechanics * (L * s + R) + bl ** 2 * s)
+    H = np.asarray(coil.system("m1")(s))
+    np.testing.assert_allclose(H[0, 0], closed, rtol=1e-12)
+    current = np.ones_like(s) if drive == "current" else mechanics / (mechanics * (L * s + R)
+                                                                       + bl ** 2 * s)
+    np.testing.assert_allclose(H[1, 0], current, rtol=1e-12)
+    np.testing.assert_allclose(H[2, 0], bl * current, rtol=1e-12)
+
+
+def test_a_stiff_massless_actuator_is_the_ideal_displacement_input():
+    ideal = pam.VoiceCoilActuator(0.0, 50.0, 0.0, 50.0)  # x = Bl / k i = i
+    driven = pam.with_actuators(PLANT, {"m1": ideal})
+    s = 2j * np.pi * np.array([3.0, 28.8, 45.0])
+    np.testing.assert_allclose(np.asarray(driven(s))[:PLANT.noutputs], np.asarray(PLANT(s)),
+                               rtol=1e-12, atol=1e-15)
+    assert driven.input_labels == [n if n != "xa_m1" else "u_m1" for n in PLANT.input_labels]
+
+
+def test_a_dynamic_actuator_is_in_series_with_the_plant():
+    coil = pam.VoiceCoilActuator(0.2, 2e5, 20.0, 50.0)
+    driven = pam.with_actuators(PLANT, {"m1": coil})
+    s = 2j * np.pi * np.array([5.0, 28.8, 80.0])
+    c = PLANT.input_labels.index("xa_m1")
+    expected = np.asarray(PLANT(s))[:, c] * coil.stroke_per_input(s)
+    np.testing.assert_allclose(np.asarray(driven(s))[:PLANT.noutputs, c], expected, rtol=1e-9)
+    assert driven.nstates == PLANT.nstates + 2
+
+
+@pytest.mark.parametrize("call, message", [
+    (lambda: pam.VoiceCoilActuator(0.2, 0.0, 20.0, 50.0), "stiffness = 0.0: must be > 0"),
+    (lambda: pam.VoiceCoilActuator(0.2, 2e5, 20.0, 50.0, drive="pwm"), "drive = 'pwm'"),
+    (lambda: pam.with_actuators(PLANT, {"m2": pam.VoiceCoilActuator(0.2, 2e5, 20.0, 50.0)}),
+     "the plant has no input xa_m2"),
+    (lambda: pam.with_actuators(PLANT, {"m1": 3.0}), "must be an actuator model"),
+])
+def test_bad_actuators(call, message):
+    with pytest.raises((pam.ModelError, pam.ModelTypeError), match=re.escape(message)):
+        call()

@@ -23,7 +23,7 @@ from ..errors import ModelError, ModelTypeError
 from ..validation import frequency_grid
 from .responses import ROUNDOFF
 
-__all__ = ["close_loop", "loop_transfer", "sensitivity", "port_margins"]
+__all__ = ["close_loop", "loop_transfer", "sensitivity", "port_margins", "with_actuators"]
 
 
 def _as_lti(controller, measure, drive):
@@ -226,3 +226,51 @@ def port_margins(plant, controller, measure, drive) -> dict:
     return {"gain_margin": float(gm), "phase_margin_deg": float(pm),
             "stability_margin": float(sm), "phase_crossover_hz": float(wpc) / (2 * np.pi),
             "gain_crossover_hz": float(wgc) / (2 * np.pi)}
+
+
+def with_actuators(plant, actuators: dict, name: str | None = None) -> control.StateSpace:
+    """The plant driven through actuator models: ``xa_<mount>`` replaced by ``u_<mount>``.
+
+    Each actuator's stroke output ``xa_<mount>`` feeds the plant's input of that
+    name (`control.interconnect`, by signal name); the result's inputs are the
+    plant's with ``xa_<mount>`` replaced by the electrical input ``u_<mount>``,
+    its outputs the plant's plus each actuator's current ``i_<mount>`` and force
+    ``Fa_<mount>``.
+
+    Parameters
+    ----------
+    plant : control.StateSpace
+        A named plant, e.g. ``pam.state_space(system)``.
+    actuators : dict
+        ``{mount: VoiceCoilActuator}`` for active mounts of the plant.
+    name : str, optional
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> plant = pam.state_space(pam.example("park-singh-active"))
+    >>> driven = pam.with_actuators(plant, {"m1": pam.VoiceCoilActuator(0.2, 2e5, 20.0, 50.0)})
+    >>> driven.input_labels[-1], driven.output_labels[-2:]
+    ('u_m1', ['i_m1', 'Fa_m1'])
+    """
+    if not isinstance(plant, control.StateSpace):
+        raise ModelTypeError(f"plant = {plant!r}: must be a named control.StateSpace")
+    if not isinstance(actuators, dict) or not actuators:
+        raise ModelTypeError(f"actuators = {actuators!r}: must be a dict mount -> actuator")
+    blocks = []
+    for mount, actuator in actuators.items():
+        if f"xa_{mount}" not in plant.input_labels:
+            raise ModelError(f"actuators[{mount!r}]: the plant has no input xa_{mount}; its "
+                             f"inputs are {list(plant.input_labels)}")
+        if not hasattr(actuator, "system"):
+            raise ModelTypeError(f"actuators[{mount!r}] = {actuator!r}: must be an actuator "
+                                 "model (VoiceCoilActuator)")
+        blocks.append(actuator.system(mount))
+    inputs = [f"u_{n[3:]}" if n.startswith("xa_") and n[3:] in actuators else n
+              for n in plant.input_labels]
+    outputs = list(plant.output_labels) + [f"{kind}_{m}" for m in actuators
+                                           for kind in ("i", "Fa")]
+    driven = control.interconnect([plant, *blocks], inplist=inputs, outlist=outputs,
+                                  inputs=inputs, outputs=outputs)
+    return control.ss(driven.A, driven.B, driven.C, driven.D, inputs=inputs, outputs=outputs,
+                      name=name or f"{plant.name}-with-actuators")
