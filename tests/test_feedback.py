@@ -192,3 +192,28 @@ def test_a_dynamic_actuator_is_in_series_with_the_plant():
 def test_bad_actuators(call, message):
     with pytest.raises((pam.ModelError, pam.ModelTypeError), match=re.escape(message)):
         call()
+
+
+LOADS = ["Fx", "Fy", "Fz", "Mx", "My", "Mz"]
+
+
+@pytest.mark.parametrize("stiffness, damping", [(0.0, 0.0), (4e3, 10.0), (6e4, 40.0)])
+def test_an_inertial_actuator_couples_with_the_body_as_the_hand_solution(stiffness, damping):
+    """F = -m s^2 Bl I / (M + m s^2 Z h), Z = k + c s, M = m s^2 + Z, h = g^T H g."""
+    m, bl = 1.2, 20.0
+    shaker = pam.InertialActuator((0.3, -0.1, 0.1), (0.0, 0.3, 1.0), m, stiffness, damping, bl)
+    driven = pam.with_actuators(PLANT, {"front": shaker})
+    s = 2j * np.pi * np.array([4.0, 10.2, 28.8, 60.0])
+    H = np.asarray(PLANT(s))
+    H_qF = H[:6][:, [PLANT.input_labels.index(n) for n in LOADS]]     # (6, 6, f)
+    g = shaker.kinematics
+    h = np.einsum("i,ijf,j->f", g, H_qF, g)
+    Z, M = stiffness + damping * s, m * s ** 2 + stiffness + damping * s
+    F = -m * s ** 2 * bl / (M + m * s ** 2 * Z * h)
+    q = np.einsum("ijf,j,f->if", H_qF, g, F)
+    ours = np.asarray(driven(s))[:6, driven.input_labels.index("u_front")]
+    np.testing.assert_allclose(ours, q, rtol=1e-9, atol=1e-12 * np.abs(q).max())
+    force = np.asarray(driven(s))[driven.output_labels.index("Fa_front"),
+                                  driven.input_labels.index("u_front")]
+    np.testing.assert_allclose(force, bl)
+    assert driven.input_labels == PLANT.input_labels + ["u_front"]

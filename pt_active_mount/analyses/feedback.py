@@ -19,7 +19,9 @@ from __future__ import annotations
 import control
 import numpy as np
 
+from ..elements.actuators import InertialActuator, VoiceCoilActuator
 from ..errors import ModelError, ModelTypeError
+from ..model.body import DOF_NAMES
 from ..validation import frequency_grid
 from .responses import ROUNDOFF
 
@@ -229,20 +231,22 @@ def port_margins(plant, controller, measure, drive) -> dict:
 
 
 def with_actuators(plant, actuators: dict, name: str | None = None) -> control.StateSpace:
-    """The plant driven through actuator models: ``xa_<mount>`` replaced by ``u_<mount>``.
+    """The plant driven through actuator models, by signal name (`control.interconnect`).
 
-    Each actuator's stroke output ``xa_<mount>`` feeds the plant's input of that
-    name (`control.interconnect`, by signal name); the result's inputs are the
-    plant's with ``xa_<mount>`` replaced by the electrical input ``u_<mount>``,
-    its outputs the plant's plus each actuator's current ``i_<mount>`` and force
-    ``Fa_<mount>``.
+    A `VoiceCoilActuator` on an active mount replaces the input ``xa_<mount>``
+    by its electrical input ``u_<mount>`` (its stroke feeds ``xa_<mount>``) and
+    adds the outputs ``i_<mount>`` and ``Fa_<mount>``.  An `InertialActuator`
+    under any name adds the input ``u_<name>`` and the outputs ``s_<name>``
+    (proof-mass stroke) and ``Fa_<name>``; it reads the body's motion and
+    velocity and pushes back on ``Fx``..``Mz`` (the external loads stay inputs).
 
     Parameters
     ----------
     plant : control.StateSpace
-        A named plant, e.g. ``pam.state_space(system)``.
+        A named plant with the CG motions ``x``..``rz`` and loads ``Fx``..``Mz``,
+        e.g. ``pam.state_space(system)``.
     actuators : dict
-        ``{mount: VoiceCoilActuator}`` for active mounts of the plant.
+        ``{mount or name: VoiceCoilActuator or InertialActuator}``.
     name : str, optional
 
     Examples
@@ -257,20 +261,38 @@ def with_actuators(plant, actuators: dict, name: str | None = None) -> control.S
         raise ModelTypeError(f"plant = {plant!r}: must be a named control.StateSpace")
     if not isinstance(actuators, dict) or not actuators:
         raise ModelTypeError(f"actuators = {actuators!r}: must be a dict mount -> actuator")
-    blocks = []
+    dofs, loads = list(DOF_NAMES), ["Fx", "Fy", "Fz", "Mx", "My", "Mz"]
+    coils = {m: a for m, a in actuators.items() if isinstance(a, VoiceCoilActuator)}
+    shakers = {m: a for m, a in actuators.items() if isinstance(a, InertialActuator)}
     for mount, actuator in actuators.items():
-        if f"xa_{mount}" not in plant.input_labels:
+        if mount not in coils and mount not in shakers:
+            raise ModelTypeError(f"actuators[{mount!r}] = {actuator!r}: must be an actuator "
+                                 "model (VoiceCoilActuator or InertialActuator)")
+        if mount in coils and f"xa_{mount}" not in plant.input_labels:
             raise ModelError(f"actuators[{mount!r}]: the plant has no input xa_{mount}; its "
                              f"inputs are {list(plant.input_labels)}")
-        if not hasattr(actuator, "system"):
-            raise ModelTypeError(f"actuators[{mount!r}] = {actuator!r}: must be an actuator "
-                                 "model (VoiceCoilActuator)")
-        blocks.append(actuator.system(mount))
-    inputs = [f"u_{n[3:]}" if n.startswith("xa_") and n[3:] in actuators else n
-              for n in plant.input_labels]
-    outputs = list(plant.output_labels) + [f"{kind}_{m}" for m in actuators
-                                           for kind in ("i", "Fa")]
-    driven = control.interconnect([plant, *blocks], inplist=inputs, outlist=outputs,
-                                  inputs=inputs, outputs=outputs)
+    blocks, inner = [], list(plant.input_labels)
+    A, B, C, D = (np.asarray(M, dtype=float) for M in (plant.A, plant.B, plant.C, plant.D))
+    outputs_p = list(plant.output_labels)
+    if shakers:
+        missing = [n for n in dofs if n not in outputs_p] + [n for n in loads if n not in inner]
+        if missing:
+            raise ModelError(f"an inertial actuator needs the plant signals {missing}")
+        rows = [outputs_p.index(d) for d in dofs]  # the velocities: d/dt (C x) = C A x + C B u
+        C, D = np.vstack([C, C[rows] @ A]), np.vstack([D, C[rows] @ B])
+        outputs_p += [f"v_{d}" for d in dofs]
+        inner = [f"{n}__plant" if n in loads else n for n in inner]
+        for load in loads:
+            blocks.append(control.summing_junction(
+                inputs=[load] + [f"Fi_{m}_{load}" for m in shakers], output=f"{load}__plant",
+                name=f"sum_{load}"))
+    blocks.insert(0, control.ss(A, B, C, D, inputs=inner, outputs=outputs_p, name="plant"))
+    blocks += [a.system(m) for m, a in {**coils, **shakers}.items()]
+    inputs = [f"u_{n[3:]}" if n.startswith("xa_") and n[3:] in coils else n
+              for n in plant.input_labels] + [f"u_{m}" for m in shakers]
+    outputs = list(plant.output_labels) + [f"{kind}_{m}" for m in coils for kind in ("i", "Fa")] \
+        + [f"{kind}_{m}" for m in shakers for kind in ("s", "Fa")]
+    driven = control.interconnect(blocks, inplist=inputs, outlist=outputs, inputs=inputs,
+                                  outputs=outputs)
     return control.ss(driven.A, driven.B, driven.C, driven.D, inputs=inputs, outputs=outputs,
                       name=name or f"{plant.name}-with-actuators")

@@ -19,9 +19,9 @@ import control
 import numpy as np
 
 from ..errors import ModelError
-from ..validation import real_number
+from ..validation import real_number, real_vector
 
-__all__ = ["VoiceCoilActuator"]
+__all__ = ["VoiceCoilActuator", "InertialActuator"]
 
 
 @dataclass(frozen=True)
@@ -125,3 +125,99 @@ class VoiceCoilActuator:
         stroke_num, _, den, _ = self._polynomials()
         s = np.asarray(s, dtype=complex)
         return np.polyval(stroke_num, s) / np.polyval(den, s)
+
+
+@dataclass(frozen=True)
+class InertialActuator:
+    """A proof-mass (inertial) actuator on the powertrain: a force at a point.
+
+    A mass ``m`` on a suspension ``k, c`` along the unit vector ``direction``
+    at ``location`` (m, from the CG) is pushed by ``Bl i`` against the body;
+    the body feels ``F = k (x_p - u) + c (x_p' - u') - Bl i`` along
+    ``direction``, ``u`` being the body point's displacement there.  The
+    coupling with the body's motion is kept (`with_actuators` connects it).
+
+    Parameters
+    ----------
+    location : sequence of 3 floats
+        Where it is fixed on the body, m from the CG.
+    direction : sequence of 3 floats
+        Its axis (normalised here).
+    moving_mass, stiffness, damping, force_constant : float
+        ``m`` (kg, > 0), ``k`` (N/m, >= 0), ``c`` (N s/m, >= 0), ``Bl`` (N/A, > 0).
+    stroke_limit, force_limit, current_limit : float, optional
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> shaker = pam.InertialActuator((0.3, 0.0, 0.1), (0.0, 0.0, 1.0), 1.0, 4e3, 10.0, 20.0)
+    >>> shaker.system("front").input_labels[:2]
+    ['u_front', 'x']
+    """
+
+    kind: ClassVar[str] = "inertial"
+
+    location: tuple
+    direction: tuple
+    moving_mass: float
+    stiffness: float
+    damping: float
+    force_constant: float
+    stroke_limit: float | None = None
+    force_limit: float | None = None
+    current_limit: float | None = None
+
+    def __post_init__(self):
+        object.__setattr__(self, "location", real_vector("location", self.location, 3))
+        direction = np.array(real_vector("direction", self.direction, 3))
+        if np.linalg.norm(direction) == 0:
+            raise ModelError("direction = (0, 0, 0): must be a non-zero vector")
+        object.__setattr__(self, "direction", tuple((direction / np.linalg.norm(direction))
+                                                    .tolist()))
+        for name, strict in (("moving_mass", True), ("stiffness", False), ("damping", False),
+                             ("force_constant", True)):
+            object.__setattr__(self, name, real_number(name, getattr(self, name), minimum=0.0,
+                                                       strict=strict))
+        for name in ("stroke_limit", "force_limit", "current_limit"):
+            if getattr(self, name) is not None:
+                object.__setattr__(self, name, real_number(name, getattr(self, name),
+                                                           minimum=0.0, strict=True))
+
+    @property
+    def kinematics(self) -> np.ndarray:
+        """``g`` with ``u = g q``: the displacement of the point along the axis per body motion."""
+        r, e = np.array(self.location), np.array(self.direction)
+        return np.concatenate([e, np.cross(r, e)])
+
+    def system(self, name: str) -> control.StateSpace:
+        """The actuator as a named state space between the body and its current.
+
+        Inputs ``u_<name>`` (A), the body motion ``x``..``rz`` and its velocity
+        ``v_x``..``v_rz``; outputs the generalised force on the body
+        ``Fi_<name>_Fx``..``Fi_<name>_Mz`` (N, N m), the proof-mass stroke
+        ``s_<name>`` (m, relative to the body) and the force ``Fa_<name>`` (N).
+
+        Parameters
+        ----------
+        name : str
+            The actuator's name in the signals.
+        """
+        m, k, c, bl = self.moving_mass, self.stiffness, self.damping, self.force_constant
+        g = self.kinematics
+        # states [x_p, v_p]: m x_p'' = -k (x_p - g q) - c (v_p - g q') + Bl i
+        A = np.array([[0.0, 1.0], [-k / m, -c / m]])
+        B = np.zeros((2, 13))
+        B[1, 0] = bl / m
+        B[1, 1:7] = k / m * g
+        B[1, 7:13] = c / m * g
+        force_row_C = np.array([k, c])          # F = k (x_p - u) + c (v_p - u') - Bl i
+        force_row_D = np.concatenate([[-bl], -k * g, -c * g])
+        C = np.vstack([np.outer(g, force_row_C), [1.0, 0.0], np.zeros(2)])
+        D = np.vstack([np.outer(g, force_row_D),
+                       np.concatenate([[0.0], -g, np.zeros(6)]),
+                       np.concatenate([[bl], np.zeros(12)])])
+        dofs = ["x", "y", "z", "rx", "ry", "rz"]
+        loads = ["Fx", "Fy", "Fz", "Mx", "My", "Mz"]
+        return control.ss(A, B, C, D, inputs=[f"u_{name}", *dofs, *[f"v_{d}" for d in dofs]],
+                          outputs=[*[f"Fi_{name}_{n}" for n in loads], f"s_{name}",
+                                   f"Fa_{name}"], name=f"{self.kind}-{name}")
