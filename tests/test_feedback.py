@@ -217,3 +217,18 @@ def test_an_inertial_actuator_couples_with_the_body_as_the_hand_solution(stiffne
                                   driven.input_labels.index("u_front")]
     np.testing.assert_allclose(force, bl)
     assert driven.input_labels == PLANT.input_labels + ["u_front"]
+
+
+def test_the_feedback_design_examples_are_stable_and_lower_the_roll_peak():
+    import importlib.util
+    import pathlib
+    path = pathlib.Path(__file__).parent.parent / "examples" / "feedback_designs.py"
+    spec = importlib.util.spec_from_file_location("feedback_designs", path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    results = module.designs()
+    passive = module.under_torque(results.pop("passive (actuator off)"), "rx").max()
+    assert set(results) == {"skyhook, 400 N s/m", "LQR on xa_m1", "H2 from the roll"}
+    for closed in results.values():
+        assert np.all(closed.poles().real < 0)
+        assert module.under_torque(closed, "rx").max() < 0.8 * passive
