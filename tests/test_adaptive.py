@@ -97,3 +97,30 @@ def test_bad_fxlms_requests(kwargs, message):
         kwargs else kwargs
     with pytest.raises((pam.ModelError, pam.ModelTypeError), match=re.escape(message)):
         pam.fxlms(ACTIVE, np.arange(0.0, 0.1, DT), RPM, **arguments)
+
+
+def test_through_an_actuator_model_it_converges_to_the_same_stroke_and_honours_the_current():
+    coil = pam.VoiceCoilActuator(0.05, 2e5, 20.0, 50.0, stroke_limit=2e-3, force_limit=500.0)
+    t = np.arange(0.0, 14.0, DT)
+    run = pam.fxlms(ACTIVE, t, RPM, {2.0: (100.0, 0.0)}, actuator_models={"m1": coil},
+                    step=0.9 * pam.step_bound(ACTIVE, RPM, [2.0], dt=DT,
+                                              actuator_models={"m1": coil}))
+    optimum = pam.design_actuator(ACTIVE, [50.0], torque=100.0, targets=["rx"]).commands[0, 0]
+    # the converged current times the coil's stroke per ampere is the optimal stroke
+    stroke = run.final_commands()[0, 0] * complex(coil.stroke_per_input(2j * np.pi * 50.0))
+    np.testing.assert_allclose(stroke, optimum, rtol=2e-3)
+    assert run.command_units == ("A",) and set(run.monitors) == {"xa_m1", "i_m1", "Fa_m1"}
+    assert run.limits["xa_m1"]["exceeded"] and "beyond the actuator limits: xa_m1" in run.message
+    limited = pam.fxlms(ACTIVE, t[:4000], RPM, {2.0: (100.0, 0.0)}, actuator_models={
+        "m1": pam.VoiceCoilActuator(0.05, 2e5, 20.0, 50.0, current_limit=4.0)})
+    assert np.abs(limited.commands).max() <= 4.0 and limited.saturated.any()
+    assert isinstance(run.response, pam.TimeResponse) and "cmd_m1" in run.response.output_labels
+
+
+def test_a_step_in_rpm_is_followed():
+    t = np.arange(0.0, 16.0, DT)
+    rpm = np.where(t < 8.0, 1500.0, 1560.0)
+    run = pam.fxlms(ACTIVE, t, rpm, {2.0: (100.0, 0.0)})
+    optimum = pam.design_actuator(ACTIVE, [52.0], torque=100.0, targets=["rx"]).commands[0, 0]
+    np.testing.assert_allclose(run.final_commands()[0, 0], optimum, rtol=2e-2)
+    assert not run.diverged

@@ -25,12 +25,14 @@ from dataclasses import dataclass
 import control
 import numpy as np
 
+from ..elements.actuators import VoiceCoilActuator
 from ..errors import ModelError, ModelTypeError
 from ..formulations.statespace import state_space
 from ..model.system import require_system
 from ..results import Result
 from ..validation import real_number
 from .engine import check_sampling, crank_angle, profile, time_grid
+from .feedback import with_actuators
 from .responses import phase_deg
 from .timedomain import TimeResponse
 
@@ -67,8 +69,14 @@ class FxlmsResult(Result):
     diverged : bool
         Whether the run blew up (it stopped there; ``message`` says when).
     saturated : ndarray of bool, shape (actuators, t)
-        Where the stroke limit clipped the command.
+        Where the stroke (or an actuator model's current) limit clipped the command.
     message : str
+    monitors : dict
+        With actuator models: ``xa_<mount>``, ``i_<mount>``, ``Fa_<mount>`` over time.
+    limits : dict
+        Their peaks against the models' limits: ``{signal: {peak, limit, exceeded}}``.
+    command_units : tuple of str
+        The unit of each actuator's command: ``"m"`` (ideal stroke), ``"A"`` or ``"V"``.
 
     Examples
     --------
@@ -93,6 +101,18 @@ class FxlmsResult(Result):
     diverged: bool
     saturated: np.ndarray
     message: str
+    monitors: dict
+    limits: dict
+    command_units: tuple = ()
+
+    @property
+    def response(self) -> TimeResponse:
+        """The run as a python-control `TimeResponseData` (errors, commands, monitors)."""
+        names = list(self.targets) + [f"cmd_{a}" for a in self.actuators] + list(self.monitors)
+        values = np.vstack([self.errors, self.commands,
+                            *[v[None] for v in self.monitors.values()]])
+        return TimeResponse(self.t, values, issiso=False, output_labels=names,
+                            title="filtered-x LMS")
 
     def final_commands(self) -> np.ndarray:
         """The last weights as commands: shape (orders, actuators), complex ``X_A e^{j phi}``."""
@@ -102,12 +122,19 @@ class FxlmsResult(Result):
         """Per order and actuator: final amplitude and phase; per error: RMS first vs last 10 %."""
         lines = [f"filtered-x LMS, step {self.step:.4g} (stable below {self.step_bound:.4g}), "
                  + ("DIVERGED: " + self.message if self.diverged else self.message),
-                 f"{'order':>6} {'actuator':>9} {'amplitude [mm]':>15} {'phase [deg]':>12}"]
+                 f"{'order':>6} {'actuator':>9} {'amplitude':>12} {'unit':<4} {'phase [deg]':>12}"]
+        units = self.command_units or ("m",) * len(self.actuators)
         for i, order in enumerate(self.orders):
             for j, mount in enumerate(self.actuators):
                 U = self.weights[-1, i, j]
-                lines.append(f"{order:6g} {mount:>9} {1e3 * abs(U):15.4f} "
+                scale, unit = (1e3, "mm") if units[j] == "m" else (1.0, units[j])
+                lines.append(f"{order:6g} {mount:>9} {scale * abs(U):12.4f} {unit:<4} "
                              f"{float(phase_deg(U)):12.1f}")
+        for name, value in self.limits.items():
+            lines.append(f"{name}: peak {value['peak']:.4g}"
+                         + (f" (limit {value['limit']:.4g}"
+                            f"{', EXCEEDED' if value['exceeded'] else ''})"
+                            if value["limit"] is not None else ""))
         n = max(len(self.t) // 10, 1)
         for name, e in zip(self.targets, self.errors):
             first, last = np.sqrt(np.mean(e[:n] ** 2)), np.sqrt(np.mean(e[-n:] ** 2))
@@ -116,19 +143,19 @@ class FxlmsResult(Result):
         return "\n".join(lines)
 
     def plot(self, **options):
-        """The errors and the commands over time: `plot_time_response` of a TimeResponse."""
-        from ..presentation.plots import plot_time_response
-        response = TimeResponse(self.t, np.vstack([self.errors, self.commands]), issiso=False,
-                                output_labels=list(self.targets)
-                                + [f"xa_{a}" for a in self.actuators])
-        return plot_time_response(response, **{"outputs": response.output_labels, **options})
+        """Error spectra before and after, and the convergence of each order: `plot_fxlms`.
+
+        The signals over time are ``self.response.plot()``.
+        """
+        from ..presentation.plots import plot_fxlms
+        return plot_fxlms(self, **options)
 
 
-def _path_response(system, f_hz, actuators, targets, dt, model, gain, phase):
-    """S(e^{j w dt}) of the discrete (FOH) path from xa to the targets at each order frequency."""
+def _path_response(system, f_hz, actuators, targets, dt, model, gain, phase, models=None):
+    """S(e^{j w dt}) of the discrete (FOH) path from the commands to the targets, per frequency."""
     source = system if model is None else require_system(model, "model")
-    full = state_space(source)
-    cols = [full.input_labels.index(f"xa_{a}") for a in actuators]
+    full, names = _plant(source, models)
+    cols = [full.input_labels.index(names[a]) for a in actuators]
     rows = [full.output_labels.index(e) for e in targets]
     path = control.c2d(control.ss(full.A, full.B[:, cols], full.C[rows],
                                   full.D[np.ix_(rows, cols)]), dt, method="foh")
@@ -165,7 +192,8 @@ def _iteration_matrix(Ad, Bu, Cd, Du, S, z, lam, step):
 
 
 def step_bound(system, rpm: float, orders, targets=None, actuators=None, dt: float = 2e-4,
-               model=None, path_gain: float = 1.0, path_phase_deg: float = 0.0) -> float:
+               model=None, path_gain: float = 1.0, path_phase_deg: float = 0.0,
+               actuator_models=None) -> float:
     """The largest normalised step for which `fxlms` is stable at a constant speed, exactly.
 
     At constant speed the plant and the modulated weights form a linear
@@ -181,7 +209,7 @@ def step_bound(system, rpm: float, orders, targets=None, actuators=None, dt: flo
         Engine speed, rev/min.
     orders : sequence of float
         The reference orders.
-    targets, actuators, model, path_gain, path_phase_deg
+    targets, actuators, model, path_gain, path_phase_deg, actuator_models
         As for `fxlms`.
     dt : float
         The sample time, s.
@@ -198,9 +226,11 @@ def step_bound(system, rpm: float, orders, targets=None, actuators=None, dt: flo
     dt = real_number("dt", dt, minimum=0.0, strict=True)
     orders = [real_number("order", o, minimum=0.0, strict=True) for o in orders]
     actuators, targets = _channels(system, actuators, targets)
-    Ad, Bd, Cd, Dd = _discrete_plant(system, actuators, targets, dt)
+    Ad, Bd, Cd, Dd = _discrete_plant(system, actuators, targets, dt, actuator_models)
+    Cd, Dd = Cd[:len(targets)], Dd[:len(targets)]
     S = np.stack([_path_response(system, [o * rpm / 60.0], actuators, targets, dt, model,
-                                 path_gain, path_phase_deg)[0] for o in orders])
+                                 path_gain, path_phase_deg, actuator_models)[0]
+                  for o in orders])
     lam = _normalisers(S)
     z = np.exp(2j * np.pi * np.array(orders) * rpm / 60.0 * dt)
 
@@ -236,12 +266,30 @@ def _channels(system, actuators, targets):
     return actuators, targets
 
 
-def _discrete_plant(system, actuators, targets, dt):
-    """The FOH discretisation from [T, xa_...] to the targets: (A, B, C, D)."""
+def _plant(system, models):
+    """The plant the controller drives: ``state_space(system)``, through actuator models if any.
+
+    Returns the state space and the name of each actuator's input (``xa_`` or ``u_``).
+    """
     full = state_space(system)
-    cols = [full.input_labels.index("T")] + [full.input_labels.index(f"xa_{a}")
+    if models:
+        full = with_actuators(full, models)
+    return full, {a: (f"u_{a}" if models and a in models else f"xa_{a}")
+                  for a in system.active_mounts}
+
+
+def _monitors(models, actuators):
+    """The outputs watched for limits: each model's stroke, current and force."""
+    return [f"{kind}_{a}" for a in actuators if models and a in models
+            for kind in ("xa", "i", "Fa")]
+
+
+def _discrete_plant(system, actuators, targets, dt, models=None):
+    """The FOH discretisation from [T, commands] to the targets (then the monitors)."""
+    full, names = _plant(system, models)
+    cols = [full.input_labels.index("T")] + [full.input_labels.index(names[a])
                                              for a in actuators]
-    rows = [full.output_labels.index(e) for e in targets]
+    rows = [full.output_labels.index(e) for e in targets + _monitors(models, actuators)]
     plant = control.c2d(control.ss(full.A, full.B[:, cols], full.C[rows],
                                    full.D[np.ix_(rows, cols)]), dt, method="foh")
     return tuple(np.asarray(M) for M in (plant.A, plant.B, plant.C, plant.D))
@@ -249,7 +297,8 @@ def _discrete_plant(system, actuators, targets, dt):
 
 def fxlms(system, t, rpm, torque_orders: dict, targets=None, actuators=None, step=None,
           leak: float = 0.0, stroke_limit: float | None = None, model=None,
-          path_gain: float = 1.0, path_phase_deg: float = 0.0) -> FxlmsResult:
+          path_gain: float = 1.0, path_phase_deg: float = 0.0,
+          actuator_models=None) -> FxlmsResult:
     """Run a filtered-x LMS controller against the discrete plant (see the module docstring).
 
     Parameters
@@ -276,6 +325,12 @@ def fxlms(system, t, rpm, torque_orders: dict, targets=None, actuators=None, ste
     model, path_gain, path_phase_deg
         The secondary-path model the filter uses: a perturbed system, a gain and
         a phase error (default: exact).
+    actuator_models : dict, optional
+        ``{mount: VoiceCoilActuator}``: drive those mounts through the actuator
+        (`with_actuators`); the commands are then its electrical input (A or V),
+        clipped to its ``current_limit`` (current drive), and its stroke,
+        current and force are recorded (``monitors``) and checked against its
+        limits (``limits``).  ``stroke_limit`` then does not apply to them.
 
     Returns
     -------
@@ -319,9 +374,15 @@ def fxlms(system, t, rpm, torque_orders: dict, targets=None, actuators=None, ste
     path_phase_deg = real_number("path_phase_deg", path_phase_deg)
 
     dt = (t[-1] - t[0]) / (len(t) - 1)
-    Ad, Bd, Cd, Dd = _discrete_plant(system, actuators, targets, dt)
+    models = {} if actuator_models is None else dict(actuator_models)
+    for mount, actuator in models.items():
+        if mount not in actuators or not isinstance(actuator, VoiceCoilActuator):
+            raise ModelError(f"actuator_models[{mount!r}]: must be a VoiceCoilActuator on one "
+                             f"of the actuators {actuators}")
+    monitors = _monitors(models, actuators)
+    Ad, Bd, Cd, Dd = _discrete_plant(system, actuators, targets, dt, models)
     bound = step_bound(system, float(np.mean(speed)), orders, targets, actuators, dt, model,
-                       path_gain, path_phase_deg)
+                       path_gain, path_phase_deg, models)
     step = 0.25 * bound if step is None else real_number("step", step, minimum=0.0, strict=True)
     theta = crank_angle(t, speed)
     n_o, n_a = len(orders), len(actuators)
@@ -332,7 +393,7 @@ def fxlms(system, t, rpm, torque_orders: dict, targets=None, actuators=None, ste
     if grid.size > 400:
         grid = np.linspace(speed.min(), speed.max(), 400)
     S_grid = np.stack([_path_response(system, order * grid / 60.0, actuators, targets, dt, model,
-                                      path_gain, path_phase_deg) for order in orders])
+                                      path_gain, path_phase_deg, models) for order in orders])
     index = np.clip(np.searchsorted(grid, speed), 0, grid.size - 1)       # (o, f, e, a)
     # normalisation: lambda_max of R = 0.5 realify(S^H S) at the mean speed, per order
     mean = int(np.clip(np.searchsorted(grid, speed.mean()), 0, grid.size - 1))
@@ -344,6 +405,12 @@ def fxlms(system, t, rpm, torque_orders: dict, targets=None, actuators=None, ste
         X = np.linalg.solve(z * np.eye(Ad.shape[0]) - Ad, Bd[:, 0]) * amplitudes[o] \
             * np.exp(1j * phases[o])
         x += X.real
+    # per actuator: the command clip (the stroke for the ideal input, the current of a model)
+    clip = np.array([(models[a].current_limit or np.inf) if a in models and
+                     models[a].drive == "current" else np.inf if a in models else limit
+                     for a in actuators])
+    n_e = len(targets)
+    watched = np.zeros((len(monitors), len(t)))
     W = np.zeros((n_o, n_a), dtype=complex)  # U = w_c - j w_s
     history = np.zeros((len(t), n_o, n_a), dtype=complex)
     errors = np.zeros((len(targets), len(t)))
@@ -354,12 +421,13 @@ def fxlms(system, t, rpm, torque_orders: dict, targets=None, actuators=None, ste
     phasors = np.exp(1j * psi)                                          # (o, t)
     for k in range(len(t)):  # a sample-by-sample adaptive loop: each step needs the last
         u = (W * phasors[:, k, None]).real.sum(axis=0)                  # Re(U e^{j psi})
-        clipped = np.clip(u, -limit, limit)
+        clipped = np.clip(u, -clip, clip)
         saturated[:, k] = clipped != u
         inputs = np.concatenate([[torque[k]], clipped])
-        e = Cd @ x + Dd @ inputs
+        y = Cd @ x + Dd @ inputs
+        e = y[:n_e]
         x = Ad @ x + Bd @ inputs
-        errors[:, k], commands[:, k] = e, clipped
+        errors[:, k], commands[:, k], watched[:, k] = e, clipped, y[n_e:]
         S = S_grid[np.arange(n_o), index[k]]                            # (o, e, a)
         filtered = S * phasors[:, k, None, None]                        # r_c + j r_s
         gradient = np.einsum("e,oea->oa", e, filtered.real) \
@@ -375,12 +443,30 @@ def fxlms(system, t, rpm, torque_orders: dict, targets=None, actuators=None, ste
                        f"{np.abs(e).max():.3g} ({_BLOW_UP:g} x its start); step {step:g} is "
                        f"{'above' if step >= bound else 'close to'} the stability bound "
                        f"{bound:.4g} of this loop (step_bound)")
-            errors, commands = errors[:, :k + 1], commands[:, :k + 1]
+            errors, commands, watched = errors[:, :k + 1], commands[:, :k + 1], \
+                watched[:, :k + 1]
             history, saturated = history[:k + 1], saturated[:, :k + 1]
             t = t[:k + 1]
             break
     else:
-        message = "ran to the end" + (f"; the stroke limit clipped {saturated.mean():.0%} of "
-                                      "the samples" if saturated.any() else "")
+        message = "ran to the end" + (f"; the {'current' if models else 'stroke'} limit clipped "
+                                      f"{saturated.mean():.0%} of the samples"
+                                      if saturated.any() else "")
+    signals = dict(zip(monitors, watched))
+    limits = {}
+    for a in actuators:
+        if a not in models:
+            continue
+        for kind, key in (("xa", "stroke_limit"), ("i", "current_limit"), ("Fa", "force_limit")):
+            peak = float(np.abs(signals[f"{kind}_{a}"]).max())
+            bound_value = getattr(models[a], key)
+            limits[f"{kind}_{a}"] = {"peak": peak, "limit": bound_value,
+                                     "exceeded": bool(bound_value is not None
+                                                      and peak > bound_value)}
+    exceeded = [n for n, v in limits.items() if v["exceeded"]]
+    if exceeded:
+        message += f"; beyond the actuator limits: {', '.join(exceeded)}"
     return FxlmsResult(t, errors, commands, tuple(orders), tuple(actuators), tuple(targets),
-                       history, step, bound, mu, diverged, saturated, message)
+                       history, step, bound, mu, diverged, saturated, message, signals, limits,
+                       tuple("m" if a not in models else "A" if models[a].drive == "current"
+                             else "V" for a in actuators))

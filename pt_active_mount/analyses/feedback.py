@@ -235,7 +235,7 @@ def with_actuators(plant, actuators: dict, name: str | None = None) -> control.S
 
     A `VoiceCoilActuator` on an active mount replaces the input ``xa_<mount>``
     by its electrical input ``u_<mount>`` (its stroke feeds ``xa_<mount>``) and
-    adds the outputs ``i_<mount>`` and ``Fa_<mount>``.  An `InertialActuator`
+    adds the outputs ``xa_<mount>`` (the stroke), ``i_<mount>`` and ``Fa_<mount>``.  An `InertialActuator`
     under any name adds the input ``u_<name>`` and the outputs ``s_<name>``
     (proof-mass stroke) and ``Fa_<name>``; it reads the body's motion and
     velocity and pushes back on ``Fx``..``Mz`` (the external loads stay inputs).
@@ -290,7 +290,8 @@ def with_actuators(plant, actuators: dict, name: str | None = None) -> control.S
     blocks += [a.system(m) for m, a in {**coils, **shakers}.items()]
     inputs = [f"u_{n[3:]}" if n.startswith("xa_") and n[3:] in coils else n
               for n in plant.input_labels] + [f"u_{m}" for m in shakers]
-    outputs = list(plant.output_labels) + [f"{kind}_{m}" for m in coils for kind in ("i", "Fa")] \
+    outputs = list(plant.output_labels) + [f"{kind}_{m}" for m in coils
+                                           for kind in ("xa", "i", "Fa")] \
         + [f"{kind}_{m}" for m in shakers for kind in ("s", "Fa")]
     driven = control.interconnect(blocks, inplist=inputs, outlist=outputs, inputs=inputs,
                                   outputs=outputs)

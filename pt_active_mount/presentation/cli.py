@@ -547,6 +547,7 @@ def _control(arguments, out):
                "diverged": run.diverged, "message": run.message,
                "peak_stroke_m": {a: float(np.abs(c).max())
                                  for a, c in zip(run.actuators, run.commands)},
+               "actuator_limits": run.limits,
                "reduction_db": {name: {f"{o:g}": float(20 * np.log10(abs(track.phasors[k, 0])
                                                                    / abs(track.phasors[k, -1])))
                                        for k, o in enumerate(orders)}

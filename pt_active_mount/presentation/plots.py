@@ -24,7 +24,7 @@ from ..results import ZERO_TEXT
 __all__ = ["plot_motions", "plot_mount_forces", "plot_design", "plot_phase_map",
            "plot_time_response", "plot_rpm_order_map", "plot_energy_matrix", "plot_optimisation",
            "plot_fit", "plot_static", "plot_tolerance_study", "plot_sweep", "figure_bytes",
-           "save_figure", "DISPLAY_FLOOR", "plot_order_track"]
+           "save_figure", "DISPLAY_FLOOR", "plot_order_track", "plot_fxlms"]
 
 #: Figures draw a cancelled response at this fraction of its passive peak: below it is
 #: round-off of the cancellation (1e-18..1e-20), not a level anyone could measure.
@@ -538,6 +538,7 @@ def plot_order_track(track, figure=None) -> control.ControlPlot:
     >>> cplt = pam.plot_order_track(pam.track_orders(t, y, 1200.0, [2.0], name="rx", unit="rad"))
     >>> cplt.axes[0, 0].get_ylabel()
     '|rx| [rad]'
+    >>> matplotlib.pyplot.close(cplt.figure)
     """
     import matplotlib.pyplot as plt
 
@@ -554,6 +555,78 @@ def plot_order_track(track, figure=None) -> control.ControlPlot:
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(loc="best")
     return as_control_plot(figure, ax)
+
+
+def plot_fxlms(run, figure=None) -> control.ControlPlot:
+    """A filtered-x LMS run: error spectra before and after, and each order's convergence.
+
+    Left: the amplitude spectrum of each error over the first and the last 20 %
+    of the run (Hann window, amplitude-corrected), log scale clipped
+    `REDUCTION_CAP_DB` below its peak; right: the command amplitude of each
+    order and actuator over time.
+
+    Parameters
+    ----------
+    run : FxlmsResult
+    figure : matplotlib.figure.Figure, optional
+
+    Returns
+    -------
+    control.ControlPlot
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import numpy as np
+    >>> import pt_active_mount as pam
+    >>> run = pam.fxlms(pam.example("park-singh-active"), np.arange(0.0, 4.0, 5e-4), 1500.0,
+    ...                 {2.0: (100.0, 0.0)})
+    >>> cplt = pam.plot_fxlms(run)
+    >>> cplt.axes[0, 1].get_xlabel()
+    'time [s]'
+    >>> matplotlib.pyplot.close(cplt.figure)
+    """
+    import matplotlib.pyplot as plt
+
+    if figure is None:
+        figure = plt.figure(figsize=(12, 4.5))
+    axes = figure.subplots(1, 2, squeeze=False)
+    figure.subplots_adjust(left=0.08, right=0.98, bottom=0.13, top=0.9, wspace=0.25)
+    n = max(len(run.t) // 5, 8)
+    dt = run.t[1] - run.t[0]
+    window = np.hanning(n)
+    f = np.fft.rfftfreq(n, dt)
+    spectra = []
+    for name, e in zip(run.targets, run.errors):
+        for label, part in (("first 20 %", e[:n]), ("last 20 %", e[-n:])):
+            amplitude = 2 * np.abs(np.fft.rfft(part * window)) / window.sum()
+            spectra.append((f"{name}, {label}", amplitude))
+    peak = max(a.max() for _, a in spectra)
+    floor = peak * 10 ** (-REDUCTION_CAP_DB / 20)
+    for label, amplitude in spectra:
+        axes[0, 0].semilogy(f, np.maximum(amplitude, floor), label=label)
+    units = [signal_unit(name) for name in run.targets]
+    strongest = f[int(np.argmax(spectra[0][1]))]  # the order being cancelled, before
+    axes[0, 0].set_xlim(0, min(f[-1], 3 * max(strongest, f[1])))
+    axes[0, 0].set_xlabel("frequency [Hz]")
+    axes[0, 0].set_ylabel(f"error amplitude [{', '.join(sorted(set(units)))}]")
+    axes[0, 0].set_title("error spectra before and after", y=1.0, pad=4)
+    axes[0, 0].legend(fontsize=8)
+    command_units = run.command_units or ("m",) * len(run.actuators)
+    for i, order in enumerate(run.orders):
+        for j, mount in enumerate(run.actuators):
+            scale = 1e3 if command_units[j] == "m" else 1.0
+            unit = "mm" if command_units[j] == "m" else command_units[j]
+            axes[0, 1].plot(run.t, scale * np.abs(run.weights[:, i, j]),
+                            label=f"order {order:g}, {mount} [{unit}]")
+    axes[0, 1].set_xlabel("time [s]")
+    axes[0, 1].set_ylabel("command amplitude [mm, A or V]")
+    axes[0, 1].set_title("convergence of each order", y=1.0, pad=4)
+    axes[0, 1].legend(fontsize=8)
+    for ax in axes.flat:
+        ax.grid(True, which="both", alpha=0.3)
+    return as_control_plot(figure, axes)
 
 
 def plot_energy_matrix(modes, figure=None):
