@@ -561,3 +561,12 @@ def test_control_runs_fxlms_and_summarises_it(tmp_path):
     assert summary["step"] == expected.step and summary["step_bound"] == expected.step_bound
     assert summary["peak_stroke_m"]["m1"] == float(np.abs(expected.commands).max())
     assert summary["reduction_db"]["rx"]["2"] > 20.0
+
+
+def test_control_through_a_voice_coil_reports_its_current_and_force():
+    status, text = run("control", "park-singh-active", "--rpm", "1500", "--duration", "4",
+                       "--voice-coil", "m1=0.05,2e5,20,50,8", "--json")
+    limits = json.loads(text)["actuator_limits"]
+    assert status == 0 and set(limits) == {"xa_m1", "i_m1", "Fa_m1"}
+    assert limits["i_m1"]["peak"] <= 8.0 and limits["i_m1"]["limit"] == 8.0
+    np.testing.assert_allclose(limits["Fa_m1"]["peak"], 50.0 * limits["i_m1"]["peak"])

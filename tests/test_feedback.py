@@ -232,3 +232,17 @@ def test_the_feedback_design_examples_are_stable_and_lower_the_roll_peak():
     for closed in results.values():
         assert np.all(closed.poles().real < 0)
         assert module.under_torque(closed, "rx").max() < 0.8 * passive
+
+
+def test_velocity_and_accelerometer_outputs_are_the_derivatives():
+    sensed = pam.with_sensors(PLANT, velocities=["z", "F_m1_z"][:1], accelerations=["rx", "z"])
+    s = 2j * np.pi * np.array([3.0, 17.0, 44.0])
+    H = np.asarray(sensed(s))
+    for kind, order in (("v", 1), ("a", 2)):
+        for name in {"v": ["z"], "a": ["rx", "z"]}[kind]:
+            base = H[sensed.output_labels.index(name)]
+            np.testing.assert_allclose(H[sensed.output_labels.index(f"{kind}_{name}")],
+                                       s ** order * base, rtol=1e-9,
+                                       atol=1e-12 * np.abs(s ** order * base).max())
+    with pytest.raises(pam.ModelError, match="feeds through from an input"):
+        pam.with_sensors(PLANT, velocities=["F_m1_z"])  # the force feeds through from xa_m1

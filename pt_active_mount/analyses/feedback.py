@@ -25,7 +25,8 @@ from ..model.body import DOF_NAMES
 from ..validation import frequency_grid
 from .responses import ROUNDOFF
 
-__all__ = ["close_loop", "loop_transfer", "sensitivity", "port_margins", "with_actuators"]
+__all__ = ["close_loop", "loop_transfer", "sensitivity", "port_margins", "with_actuators",
+           "with_sensors"]
 
 
 def _as_lti(controller, measure, drive):
@@ -297,3 +298,50 @@ def with_actuators(plant, actuators: dict, name: str | None = None) -> control.S
                                   outputs=outputs)
     return control.ss(driven.A, driven.B, driven.C, driven.D, inputs=inputs, outputs=outputs,
                       name=name or f"{plant.name}-with-actuators")
+
+
+def with_sensors(plant, velocities=(), accelerations=(), name: str | None = None
+                 ) -> control.StateSpace:
+    """The plant with velocity (``v_<output>``) and accelerometer (``a_<output>``) outputs.
+
+    ``d/dt (C x + D u) = C A x + C B u`` when ``D`` is 0, and again for the
+    acceleration, which also needs ``C B = 0`` (a displacement output: every
+    motion, mount deflection and point of the plant is one).  Mount forces
+    (``F_<mount>_<axis>``) are the force sensors.
+
+    Parameters
+    ----------
+    plant : control.StateSpace
+    velocities, accelerations : sequence of str
+        Outputs to differentiate once or twice (``"z"``, ``"x_sensor"``, ...).
+    name : str, optional
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> plant = pam.state_space(pam.example("park-singh-active"))
+    >>> pam.with_sensors(plant, velocities=["z"], accelerations=["rx"]).output_labels[-2:]
+    ['v_z', 'a_rx']
+    """
+    if not isinstance(plant, control.StateSpace):
+        raise ModelTypeError(f"plant = {plant!r}: must be a named control.StateSpace")
+    A, B, C, D = (np.asarray(M, dtype=float) for M in (plant.A, plant.B, plant.C, plant.D))
+    rows, names = [C], list(plant.output_labels)
+    feed = [D]
+    for kind, outputs, order in (("v", velocities, 1), ("a", accelerations, 2)):
+        for output in ([outputs] if isinstance(outputs, str) else list(outputs)):
+            if output not in plant.output_labels:
+                raise ModelError(f"{kind}_{output}: {output!r} is not an output of the plant")
+            c = C[plant.output_labels.index(output)]
+            d = D[plant.output_labels.index(output)]
+            rate_feed = np.abs(c @ B).max(initial=0.0)  # the velocity's feedthrough
+            if np.abs(d).max(initial=0.0) > 0 or (order == 2 and rate_feed > ROUNDOFF * max(
+                    np.abs(c @ A @ B).max(initial=0.0), 1e-300)):
+                raise ModelError(f"{kind}_{output}: {output!r} feeds through from an input; "
+                                 "its derivative would need the input's derivative")
+            rows.append((c @ np.linalg.matrix_power(A, order))[None])
+            feed.append((c @ (A @ B if order == 2 else B))[None])
+            names.append(f"{kind}_{output}")
+    return control.ss(A, B, np.vstack(rows), np.vstack(feed), inputs=list(plant.input_labels),
+                      outputs=names, states=list(plant.state_labels),
+                      name=name or plant.name)

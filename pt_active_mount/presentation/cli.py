@@ -31,6 +31,7 @@ from ..analyses.timedomain import (
     simulate,
     track_orders,
 )
+from ..elements.actuators import VoiceCoilActuator
 from ..elements.fitting import fit_amplitude_tables, fit_dynamic_stiffness
 from ..errors import ModelError, ModelTypeError, OutputError, SystemFileError
 from ..io.adams import adams_dataset
@@ -533,12 +534,25 @@ def _control(arguments, out):
     if arguments.duration / arguments.dt > MAX_STEPS:
         raise ModelError(f"--duration {arguments.duration} --dt {arguments.dt}: more than "
                          f"{MAX_STEPS:,} steps")
+    models = {}
+    for text in arguments.voice_coil:
+        mount, _, values = text.partition("=")
+        try:
+            numbers = [float(v) for v in values.split(",")]
+        except ValueError:
+            numbers = []
+        if len(numbers) not in (4, 5) or not mount.strip():
+            raise ModelError(f"--voice-coil {text!r}: must be MOUNT=MASS,K,C,BL[,CURRENT_LIMIT] "
+                             "(kg, N/m, N s/m, N/A, A), e.g. m1=0.05,2e5,20,50,8")
+        models[mount.strip()] = VoiceCoilActuator(*numbers[:4], current_limit=numbers[4]
+                                                  if len(numbers) == 5 else None)
     orders = arguments.order or [engine_order(arguments.cylinders, arguments.strokes)]
     t = np.arange(0.0, arguments.duration, arguments.dt)
     rpm = rpm_ramp(t, arguments.rpm[0], arguments.rpm[-1])
     torque = {order: (arguments.torque, 0.0) for order in orders}
     run = fxlms(system, t, rpm, torque, targets=arguments.target or None, step=arguments.step,
-                stroke_limit=arguments.stroke_limit, leak=arguments.leak)
+                stroke_limit=arguments.stroke_limit, leak=arguments.leak,
+                actuator_models=models or None)
     tracks = [track_orders(run.t, e, rpm[:len(run.t)], orders, name=name)
               for name, e in zip(run.targets, run.errors)] if not run.diverged and \
         run.t[-1] - run.t[0] > 16 * 60.0 / min(arguments.rpm) else []
@@ -671,7 +685,8 @@ _EPILOGS = {
             "cat my_mount.csv | pt-active-mount fit - --json",
             "fit rig.csv --per-amplitude --orders 3/2 --passive"],
     "control": ["control park-singh-active --rpm 1500 --duration 10 --plot control.png",
-                "control park-singh-active --rpm 1400 1600 --stroke-limit '2 mm' --json"],
+                "control park-singh-active --rpm 1400 1600 --stroke-limit '2 mm' --json",
+                "control park-singh-active --rpm 1500 --voice-coil m1=0.05,2e5,20,50,8 --json"],
     "export": ["export park-singh-active --nastran mounts.bdf --adams mounts.adm",
                "export my_system.toml --nastran mounts.inc --units mm-t-s --first-id 9000000"],
     "report": ["report park-singh-active --out report",
@@ -851,8 +866,13 @@ def _parser() -> _Parser:
     sub.add_argument("--leak", type=float, default=0.0, help="leakage per sample (default 0)")
     sub.add_argument("--stroke-limit", type=quantity("m"), metavar="M",
                      help="actuator stroke limit, m or with a unit")
+    sub.add_argument("--voice-coil", action="append", default=[],
+                     metavar="MOUNT=MASS,K,C,BL[,IMAX]",
+                     help="drive the mount through a voice-coil actuator (current in): its "
+                          "peak current and force go into the summary; repeatable")
     sub.add_argument("--json", action="store_true", help="print a JSON summary")
-    sub.add_argument("--plot", metavar="FILE.png", help="save the errors and commands")
+    sub.add_argument("--plot", metavar="FILE.png",
+                     help="save the error spectra and the convergence of each order")
     sub.set_defaults(run=_control)
     sub = _command(commands, "export", "write the system as a Nastran deck and/or an Adams "
                    "dataset")
