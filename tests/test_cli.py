@@ -555,7 +555,7 @@ def test_control_runs_fxlms_and_summarises_it(tmp_path):
                        "--json", "--plot", str(png))
     summary = json.loads(text)
     assert status == 0 and png.stat().st_size > 10000 and not summary["diverged"]
-    t = np.arange(0.0, 8.0, 5e-4)
+    t = np.linspace(0.0, 8.0, 16001)  # the command line's grid: both ends
     expected = pam.fxlms(pam.example("park-singh-active"), t, np.full_like(t, 1500.0),
                          {2.0: (100.0, 0.0)})
     assert summary["step"] == expected.step and summary["step_bound"] == expected.step_bound

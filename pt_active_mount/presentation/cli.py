@@ -204,6 +204,44 @@ def frequency_grid(arguments) -> np.ndarray:
     return np.linspace(arguments.fmin, arguments.fmax, arguments.points)
 
 
+def run_grid(arguments) -> tuple:
+    """The ``--rpm``/``--duration``/``--dt`` run: a uniform time grid and the rpm on it."""
+    speeds = " ".join(map(str, arguments.rpm))
+    if len(arguments.rpm) > 2:
+        raise ModelError(f"--rpm {speeds}: give one speed, or a start and an end speed for a "
+                         "run-up")
+    if min(arguments.rpm) <= 0 or not all(np.isfinite(arguments.rpm)):
+        raise ModelError(f"--rpm {speeds}: speeds must be > 0 (and finite)")
+    for option, value in (("--duration", arguments.duration), ("--dt", arguments.dt),
+                          ("--torque", arguments.torque)):
+        if not np.isfinite(value):
+            raise ModelError(f"{option} {value}: must be finite")
+    if arguments.dt > 0 and arguments.duration / arguments.dt > MAX_STEPS:
+        raise ModelError(f"--duration {arguments.duration} --dt {arguments.dt}: "
+                         f"{arguments.duration / arguments.dt:.3g} time steps is more than "
+                         f"{MAX_STEPS:,}; use a longer --dt or a shorter --duration")
+    if not arguments.duration > 0 or not arguments.dt > 0 or arguments.dt >= arguments.duration:
+        raise ModelError(f"--duration {arguments.duration} --dt {arguments.dt}: both must be > 0 "
+                         "and dt < duration")
+    steps = int(round(arguments.duration / arguments.dt))
+    t = np.linspace(0.0, steps * arguments.dt, steps + 1)
+    return t, rpm_ramp(t, arguments.rpm[0], arguments.rpm[-1])
+
+
+def _add_run_options(parser, duration: float, dt: float, torque_help: str):
+    """The engine-run flags of ``simulate`` and ``control``."""
+    parser.add_argument("--rpm", type=quantity("rpm"), nargs="+", required=True, metavar="RPM",
+                        help="engine speed, or START END for a linear run-up over the duration")
+    parser.add_argument("--duration", type=quantity("s"), default=duration, metavar="S",
+                        help=f"simulated time, s (default {duration:g})")
+    parser.add_argument("--dt", type=quantity("s"), default=dt, metavar="S",
+                        help=f"time step, s (default {dt:g})")
+    parser.add_argument("--cylinders", type=int, default=4, help="cylinders (default 4)")
+    parser.add_argument("--strokes", type=int, default=4, choices=(2, 4))
+    parser.add_argument("--torque", type=quantity("N*m"), default=100.0, metavar="NM",
+                        help=f"{torque_help}, N m (default 100)")
+
+
 def _add_grid_options(parser):
     parser.add_argument("--torque", type=quantity("N*m"), default=100.0, metavar="NM",
                         help="engine torque amplitude, N m or with a unit (default 100)")
@@ -300,27 +338,11 @@ def _static(arguments, out):
 def _simulate(arguments, out):
     text_out = _stdout_outputs(arguments, out, "csv", "plot", "order_map")
     system = resolve_system(arguments.system)
-    if len(arguments.rpm) > 2:
-        raise ModelError(f"--rpm {' '.join(map(str, arguments.rpm))}: give one speed, or a start "
-                         "and an end speed for a run-up")
-    if min(arguments.rpm) <= 0:
-        raise ModelError(f"--rpm {' '.join(map(str, arguments.rpm))}: speeds must be > 0")
-    for option, value in (("--duration", arguments.duration), ("--dt", arguments.dt),
-                          ("--torque", arguments.torque), ("--mean-torque", arguments.mean_torque)):
-        if not np.isfinite(value):
-            raise ModelError(f"{option} {value}: must be finite")
-    if arguments.dt > 0 and arguments.duration / arguments.dt > MAX_STEPS:
-        raise ModelError(f"--duration {arguments.duration} --dt {arguments.dt}: "
-                         f"{arguments.duration / arguments.dt:.3g} time steps is more than "
-                         f"{MAX_STEPS:,}; use a longer --dt or a shorter --duration")
-    if not arguments.duration > 0 or not arguments.dt > 0 or arguments.dt >= arguments.duration:
-        raise ModelError(f"--duration {arguments.duration} --dt {arguments.dt}: both must be > 0 "
-                         "and dt < duration")
+    if not np.isfinite(arguments.mean_torque):
+        raise ModelError(f"--mean-torque {arguments.mean_torque}: must be finite")
+    t, rpm = run_grid(arguments)
     order = arguments.order if arguments.order is not None else \
         engine_order(arguments.cylinders, arguments.strokes)
-    steps = int(round(arguments.duration / arguments.dt))
-    t = np.linspace(0.0, steps * arguments.dt, steps + 1)
-    rpm = rpm_ramp(t, arguments.rpm[0], arguments.rpm[-1])
     torque = engine_torque(t, rpm, {order: (arguments.torque, 0.0)}, mean=arguments.mean_torque)
     actuators = {}
     for text in arguments.actuator:
@@ -524,16 +546,7 @@ def _fit(arguments, out):
 def _control(arguments, out):
     text_out = _stdout_outputs(arguments, out, "plot")
     system = resolve_system(arguments.system)
-    if len(arguments.rpm) > 2 or min(arguments.rpm) <= 0:
-        raise ModelError(f"--rpm {' '.join(map(str, arguments.rpm))}: one speed or START END, "
-                         "> 0")
-    if not arguments.duration > 0 or not arguments.dt > 0 or arguments.dt >= arguments.duration \
-            or not np.isfinite(arguments.duration):
-        raise ModelError(f"--duration {arguments.duration} --dt {arguments.dt}: both must be "
-                         "finite and > 0, dt < duration")
-    if arguments.duration / arguments.dt > MAX_STEPS:
-        raise ModelError(f"--duration {arguments.duration} --dt {arguments.dt}: more than "
-                         f"{MAX_STEPS:,} steps")
+    t, rpm = run_grid(arguments)
     models = {}
     for text in arguments.voice_coil:
         mount, _, values = text.partition("=")
@@ -547,8 +560,6 @@ def _control(arguments, out):
         models[mount.strip()] = VoiceCoilActuator(*numbers[:4], current_limit=numbers[4]
                                                   if len(numbers) == 5 else None)
     orders = arguments.order or [engine_order(arguments.cylinders, arguments.strokes)]
-    t = np.arange(0.0, arguments.duration, arguments.dt)
-    rpm = rpm_ramp(t, arguments.rpm[0], arguments.rpm[-1])
     torque = {order: (arguments.torque, 0.0) for order in orders}
     run = fxlms(system, t, rpm, torque, targets=arguments.target or None, step=arguments.step,
                 stroke_limit=arguments.stroke_limit, leak=arguments.leak,
@@ -765,17 +776,8 @@ def _parser() -> _Parser:
     sub.set_defaults(run=_static)
     sub = _command(commands, "simulate", "time response to the engine torque pulsation")
     sub.add_argument("system", help=_SYSTEM_HELP)
-    sub.add_argument("--rpm", type=quantity("rpm"), nargs="+", required=True, metavar="RPM",
-                     help="engine speed, or START END for a linear run-up over the duration")
-    sub.add_argument("--duration", type=quantity("s"), default=2.0, metavar="S",
-                     help="simulated time, s (default 2)")
-    sub.add_argument("--dt", type=quantity("s"), default=2.5e-4, metavar="S",
-                     help="time step, s (default 2.5e-4)")
-    sub.add_argument("--cylinders", type=int, default=4, help="cylinders (default 4)")
-    sub.add_argument("--strokes", type=int, default=4, choices=(2, 4))
+    _add_run_options(sub, 2.0, 2.5e-4, "amplitude of the torque order")
     sub.add_argument("--order", type=float, help="torque order (default: the firing order)")
-    sub.add_argument("--torque", type=quantity("N*m"), default=100.0, metavar="NM",
-                     help="amplitude of the torque order, N m (default 100)")
     sub.add_argument("--mean-torque", type=quantity("N*m"), default=0.0, metavar="NM",
                      help="mean engine torque, N m (default 0)")
     sub.add_argument("--actuator", action="append", default=[],
@@ -847,18 +849,9 @@ def _parser() -> _Parser:
     sub.set_defaults(run=_fit)
     sub = _command(commands, "control", "run a filtered-x LMS controller against the plant")
     sub.add_argument("system", help=_SYSTEM_HELP)
-    sub.add_argument("--rpm", type=quantity("rpm"), nargs="+", required=True, metavar="RPM",
-                     help="engine speed, or START END for a run-up over the duration")
-    sub.add_argument("--duration", type=quantity("s"), default=10.0, metavar="S",
-                     help="simulated time, s (default 10)")
-    sub.add_argument("--dt", type=quantity("s"), default=5e-4, metavar="S",
-                     help="controller sample time, s (default 5e-4)")
+    _add_run_options(sub, 10.0, 5e-4, "amplitude of each torque order")
     sub.add_argument("--order", type=float, action="append",
                      help="a torque order to cancel; repeatable (default the firing order)")
-    sub.add_argument("--cylinders", type=int, default=4, help="cylinders (default 4)")
-    sub.add_argument("--strokes", type=int, default=4, choices=(2, 4))
-    sub.add_argument("--torque", type=quantity("N*m"), default=100.0, metavar="NM",
-                     help="amplitude of each torque order, N m (default 100)")
     sub.add_argument("--target", action="append", metavar="OUTPUT",
                      help="an error sensor; repeatable (default the roll)")
     sub.add_argument("--step", type=float, help="normalised step (default a quarter of the "
