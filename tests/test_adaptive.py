@@ -87,7 +87,7 @@ def test_a_run_up_reduces_the_roll():
     (dict(torque_orders={2.0: 100.0}), "must be (amplitude_Nm, phase_deg)"),
     (dict(torque_orders={80.0: (100.0, 0.0)}), "it would alias"),
     (dict(actuators=["m2"]), "must be active mounts"),
-    (dict(targets=["q"]), "must be outputs"),
+    (dict(targets=["q"]), "targets = ['q']: must be outputs"),
     (dict(step=-1.0), "step = -1.0: must be > 0"),
     (dict(leak=1.0), "leak = 1.0: must be < 1"),
     (dict(stroke_limit=0.0), "stroke_limit = 0.0: must be > 0"),

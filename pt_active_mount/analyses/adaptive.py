@@ -34,6 +34,7 @@ from ..validation import real_number
 from .engine import check_sampling, crank_angle, profile, time_grid
 from .feedback import with_actuators
 from .responses import phase_deg
+from .secondary import path_channels
 from .timedomain import TimeResponse
 
 __all__ = ["fxlms", "FxlmsResult", "STEP_BOUND", "step_bound"]
@@ -172,7 +173,6 @@ def _iteration_matrix(Ad, Bu, Cd, Du, S, z, lam, step):
     time-invariant in these states, so its spectral radius decides stability exactly.
     """
     n_o, n_e, n_a = S.shape
-    n = Ad.shape[0]
     m = n_o * n_a
     Mu = np.zeros((n_a, 2 * m))  # u = Mu [Re v; Im v]
     for o in range(n_o):
@@ -225,7 +225,7 @@ def step_bound(system, rpm: float, orders, targets=None, actuators=None, dt: flo
     rpm = real_number("rpm", rpm, minimum=0.0, strict=True)
     dt = real_number("dt", dt, minimum=0.0, strict=True)
     orders = [real_number("order", o, minimum=0.0, strict=True) for o in orders]
-    actuators, targets = _channels(system, actuators, targets)
+    actuators, targets = path_channels(system, actuators, targets, "targets")
     Ad, Bd, Cd, Dd = _discrete_plant(system, actuators, targets, dt, actuator_models)
     Cd, Dd = Cd[:len(targets)], Dd[:len(targets)]
     S = np.stack([_path_response(system, [o * rpm / 60.0], actuators, targets, dt, model,
@@ -253,17 +253,6 @@ def _normalisers(S):
         raise ModelError("fxlms: the secondary path is zero at an order frequency: the "
                          "actuators cannot reach the targets there")
     return lam
-
-
-def _channels(system, actuators, targets):
-    actuators = list(system.active_mounts) if actuators is None else list(actuators)
-    if not actuators or any(a not in system.active_mounts for a in actuators):
-        raise ModelError(f"actuators = {actuators}: must be active mounts of {system.name!r}: "
-                         f"{list(system.active_mounts)}")
-    targets = [system.roll_dof] if targets is None else list(targets)
-    if not targets or any(e not in system.output_names for e in targets):
-        raise ModelError(f"targets = {targets}: must be outputs of {system.name!r}")
-    return actuators, targets
 
 
 def _plant(system, models):
@@ -364,7 +353,7 @@ def fxlms(system, t, rpm, torque_orders: dict, targets=None, actuators=None, ste
         amplitudes.append(real_number(f"torque_orders[{order:g}] amplitude", value[0],
                                       minimum=0.0))
         phases.append(np.radians(real_number(f"torque_orders[{order:g}] phase_deg", value[1])))
-    actuators, targets = _channels(system, actuators, targets)
+    actuators, targets = path_channels(system, actuators, targets, "targets")
     leak = real_number("leak", leak, minimum=0.0)
     if leak >= 1.0:
         raise ModelError(f"leak = {leak!r}: must be < 1")

@@ -20,7 +20,11 @@ from ..validation import frequency_grid, real_number
 __all__ = ["secondary_path", "secondary_path_fir", "secondary_path_table"]
 
 
-def _channels(system, actuators, sensors):
+def path_channels(system, actuators, sensors, sensor_name: str = "sensors"):
+    """Checked actuators (default all active mounts) and sensors (default the roll).
+
+    ``sensor_name`` is the caller's name of the sensors' parameter, for the message.
+    """
     if not system.active_mounts:
         raise ModelError(f"{system.name!r} has no active mount: there is no secondary path")
     actuators = list(system.active_mounts) if actuators is None else (
@@ -33,7 +37,7 @@ def _channels(system, actuators, sensors):
         [sensors] if isinstance(sensors, str) else list(sensors))
     unknown = [s for s in sensors if s not in system.output_names]
     if unknown or not sensors:
-        raise ModelError(f"sensors = {sensors}: must be outputs of {system.name!r}: "
+        raise ModelError(f"{sensor_name} = {sensors}: must be outputs of {system.name!r}: "
                          f"{list(system.output_names)}")
     return actuators, sensors
 
@@ -65,10 +69,10 @@ def secondary_path(system, actuators=None, sensors=None, dt: float | None = None
     (['xa_m1'], ['rx'], 0.001)
     """
     require_system(system)
-    actuators, sensors = _channels(system, actuators, sensors)
+    actuators, sensors = path_channels(system, actuators, sensors)
     source = system if model is None else require_system(model, "model")
     if model is not None:
-        _channels(source, actuators, sensors)
+        path_channels(source, actuators, sensors)
     gain = real_number("gain", gain, minimum=0.0, strict=True)
     full = state_space(source)
     cols = [full.input_labels.index(f"xa_{a}") for a in actuators]
