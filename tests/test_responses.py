@@ -329,3 +329,132 @@ def test_roundoff_is_measured_against_motions_of_both_units():
     assert pam.roundoff_scale(outputs, values, "y") == 0.09
     assert pam.roundoff_scale(outputs, values, "base_Mx") == 9e3
     assert pam.without_roundoff(values[0], 0.09)[0] == 0.0
+
+
+# -- base motion (docs/ports.md) ------------------------------------------------------------
+
+def symmetric_box(kz=2.0e5, cz=400.0, mass=150.0):
+    """A body on four identical tri-axial rubber mounts at (+-a, +-b, 0): vertical bounce decouples."""
+    shear = pam.Rubber(0.4 * kz, 0.4 * cz)
+    mounts = [pam.Mount(f"m{i}", (sx * 0.3, sy * 0.2, 0.0), x=shear, y=shear,
+                        z=pam.Rubber(kz, cz))
+              for i, (sx, sy) in enumerate([(1, 1), (-1, 1), (-1, -1), (1, -1)], 1)]
+    return pam.MountingSystem(pam.RigidBody(mass, np.diag([8.0, 12.0, 15.0])), mounts)
+
+
+@pytest.mark.parametrize("method", pam.METHODS)
+def test_uniform_base_motion_is_the_textbook_transmissibility(method):
+    kz, cz, mass = 2.0e5, 400.0, 150.0
+    system = symmetric_box(kz, cz, mass)
+    f = np.linspace(0.0, 40.0, 161)
+    frd = pam.base_transmissibility(system, f, ["xb_z"], method=method)
+    s = 2j * np.pi * f
+    stiffness = 4 * (kz + cz * s)
+    bounce = stiffness / (mass * s**2 + stiffness)
+    z = frd.frdata[system.output_names.index("z"), 0]
+    np.testing.assert_allclose(z, bounce, rtol=1e-10, atol=0)
+    # the classical |T| = sqrt((1 + (2 zeta r)^2) / ((1 - r^2)^2 + (2 zeta r)^2))
+    r = f / (np.sqrt(4 * kz / mass) / (2 * np.pi))
+    zeta = 4 * cz / (2 * np.sqrt(4 * kz * mass))
+    textbook = np.sqrt((1 + (2 * zeta * r) ** 2) / ((1 - r**2) ** 2 + (2 * zeta * r) ** 2))
+    np.testing.assert_allclose(np.abs(z), textbook, rtol=1e-10)
+    force = frd.frdata[system.output_names.index("F_m2_z"), 0]
+    np.testing.assert_allclose(force, (kz + cz * s) * (1 - bounce), rtol=1e-9,
+                               atol=1e-12 * kz)
+    others = [system.output_names.index(n) for n in ("x", "y", "rx", "ry", "rz")]
+    assert np.abs(frd.frdata[others]).max() < 1e-12
+
+
+@pytest.mark.parametrize("system", [pam.example("park-singh-active"), random_system(0),
+                                    random_system(3), random_system(9)],
+                         ids=["park-singh-active", "seed0", "seed3", "seed9"])
+def test_three_methods_agree_on_base_motion(system):
+    """Including elements with states, active paths and s^2 terms (ab ports)."""
+    system = system.replace(points={"sensor": (0.4, -0.2, 0.3)})
+    f = np.linspace(0.0, 250.0, 251)
+    inputs = list(system.base_input_names) + list(pam.GROUND_INPUTS)
+    r = {m: pam.frequency_response(system, f, inputs, method=m).frdata for m in pam.METHODS}
+    assert response_difference(system, r["modal"], r["direct"]) < 1e-9
+    assert response_difference(system, r["state-space"], r["direct"]) < 1e-9
+
+
+@pytest.mark.parametrize("name", pam.example_names())
+def test_a_static_ground_translation_carries_the_body_and_compresses_nothing(name):
+    system = pam.example(name)
+    frd = pam.base_transmissibility(system, [0.0], method="direct")
+    np.testing.assert_allclose(frd.frdata[:6, :, 0], np.eye(6)[:, :3], atol=1e-12)
+    stiffness = np.abs(system.static_stiffness()).max()
+    assert np.abs(frd.frdata[6:6 + len(system.force_output_names), :, 0]).max() < 1e-12 * stiffness
+
+
+def test_ground_inputs_are_the_sum_of_the_attachments():
+    system = pam.example("park-singh-coupled")
+    f = np.linspace(1.0, 60.0, 60)
+    one = pam.frequency_response(system, f, ["xb_y"]).frdata[:, 0]
+    each = pam.frequency_response(system, f, [n for n in system.base_input_names
+                                              if n.endswith("_y")]).frdata
+    np.testing.assert_allclose(one, each.sum(axis=1), rtol=1e-9,
+                               atol=1e-12 * np.abs(one).max())
+
+
+def test_base_motion_leaves_the_fixed_ground_results_alone():
+    system = pam.example("park-singh-active")
+    assert system.input_names == ("T", "Fx", "Fy", "Fz", "Mx", "My", "Mz", "xa_m1")
+    assert pam.state_space(system).input_labels == list(system.input_names)
+    moved = pam.state_space(system, base_motion=True)
+    assert moved.input_labels == list(system.input_names) + [
+        name.replace("xb_", f"{port}_", 1) for port in ("xb", "vb")
+        for name in system.base_input_names]
+    np.testing.assert_allclose(moved.A, pam.state_space(system).A)
+    fixed = pam.frequency_response(system, F_HZ).frdata
+    mixed = pam.frequency_response(system, F_HZ, list(system.input_names) + ["xb_z"]).frdata
+    assert response_difference(system, mixed[:, :-1], fixed) < 1e-13
+
+
+def test_harmonic_base_motion_is_the_superposition():
+    system = pam.example("park-singh-active")
+    f = np.linspace(2.0, 50.0, 25)
+    base = {"xb_z": (1e-3, 30.0), "xb_m3_x": (2e-4, -60.0)}
+    response = pam.harmonic_response(system, f, torque=50.0, commands={"m1": (1e-4, 90.0)},
+                                     base=base, method="direct")
+    frd = pam.frequency_response(system, f, ["T", "xa_m1", "xb_z", "xb_m3_x"],
+                                 method="direct").frdata
+    expected = np.einsum("pmf,m->pf", frd, [50.0, 1e-4 * 1j, 1e-3 * np.exp(1j * np.pi / 6),
+                                             2e-4 * np.exp(-1j * np.pi / 3)])
+    np.testing.assert_allclose(response.amplitudes, expected, rtol=1e-12, atol=1e-18)
+    assert response.as_dict()["base"]["xb_z"] == {"amplitude": 1e-3, "phase_deg": 30.0}
+
+
+@pytest.mark.parametrize("method", pam.METHODS)
+def test_base_motion_response_is_reciprocal_with_the_force_on_the_base(method):
+    """Maxwell-Betti: body motion per base motion is the base force per body load."""
+    system = random_system(5)
+    f = np.linspace(0.5, 80.0, 40)
+    inputs = ["Fx", "Fy", "Fz", "Mx", "My", "Mz"]
+    moved = pam.frequency_response(system, f, ["xb_x", "xb_y", "xb_z"], method=method).frdata
+    # force (N) into the ground per unit body load = (body motion per unit ground motion)^T
+    base = pam.frequency_response(system, f, inputs, list(pam.BASE_LOAD_NAMES[:3]),
+                                  method=method).frdata
+    np.testing.assert_allclose(base, np.swapaxes(moved[:6], 0, 1), rtol=1e-8,
+                               atol=1e-9 * np.abs(base).max())
+    static = pam.frequency_response(system, [0.0], inputs, list(pam.BASE_LOAD_NAMES[:3]),
+                                    method=method).frdata[:, :, 0]
+    np.testing.assert_allclose(static[:, :3], np.eye(3), atol=1e-9)   # the ground carries it
+
+
+@pytest.mark.parametrize("call, message", [
+    (lambda s: pam.frequency_response(s, [1.0], ["xb_m9_z"]), "inputs ['xb_m9_z']: unknown"),
+    (lambda s: pam.harmonic_response(s, [1.0], base={"xb_q": (1e-3, 0.0)}),
+     "base['xb_q']: unknown base input"),
+    (lambda s: pam.harmonic_response(s, [1.0], base={"xb_z": (-1e-3, 0.0)}),
+     "base['xb_z'] amplitude = -0.001"),
+    (lambda s: pam.harmonic_response(s, [1.0], base={"xb_z": 1e-3}),
+     "base['xb_z'] = 0.001: must be (amplitude_m, phase_deg)"),
+    (lambda s: pam.harmonic_response(s, [1.0], base=[("xb_z", 1e-3)]),
+     "base = [('xb_z', 0.001)]: must be a dict"),
+    (lambda s: pam.base_transmissibility(s, [1.0], ["T"]), "inputs ['T']: not base motion"),
+    (lambda s: pam.state_space(s, base_motion=1), "base_motion = 1: must be True or False"),
+])
+def test_bad_base_motion_is_refused(call, message):
+    with expect_error(message):
+        call(pam.example("park-singh-active"))

@@ -3,7 +3,7 @@
 
 import numpy as np
 import pytest
-from conftest import expect_error
+from conftest import expect_error, random_system
 
 import pt_active_mount as pam
 
@@ -185,3 +185,38 @@ def test_bad_order_tracking():
         pam.track_orders(t, np.zeros_like(t), 600.0, [2.0])
     with pytest.raises(pam.ModelError, match="it would alias"):
         pam.track_orders(t, np.zeros_like(t), 60000.0, [20.0])
+
+
+@pytest.mark.parametrize("system", [pam.example("park-singh-active"), random_system(0)],
+                         ids=["park-singh-active", "seed0-with-ab-ports"])
+def test_harmonic_base_motion_in_steady_state_equals_the_frequency_domain(system):
+    """Started on the steady state, the simulation stays on harmonic_response(base=...)."""
+    f, t = 9.0, np.arange(0.0, 0.5, 1.0 / 20000.0)
+    motion = {"xb_z": (1e-3, 17.0), f"xb_{system.mounts[1].name}_x": (4e-4, -80.0)}
+    expected = pam.harmonic_response(system, [f], torque=0.0, base=motion, method="direct")
+    ss = pam.state_space(system, base_motion=True)
+    u = np.zeros(ss.ninputs, dtype=complex)
+    s = 2j * np.pi * f
+    for name, (amplitude, phase) in motion.items():
+        moved = [b for b in system.base_input_names if b.endswith(name[2:])] \
+            if name in pam.GROUND_INPUTS else [name]
+        for power, port in enumerate(pam.base_ports(system)):
+            for b in moved:
+                u[ss.input_labels.index(b.replace("xb_", f"{port}_", 1))] += \
+                    amplitude * np.exp(1j * np.radians(phase)) * s**power
+    x0 = np.real(np.linalg.solve(s * np.eye(ss.nstates) - ss.A, ss.B @ u))
+    signals = {name: a * np.cos(2 * np.pi * f * t + np.radians(p)) for name, (a, p) in motion.items()}
+    run = pam.simulate(system, t, base=signals, x0=x0)
+    for output in ("z", "rx", f"F_{system.element_slots()[2].label}", "x"):
+        y = run.outputs[run.output_labels.index(output)]
+        steady = np.real(expected[output][0] * np.exp(2j * np.pi * f * t))
+        # linear interpolation of the inputs and finite-difference rates: ~1e-6 at 2200 steps/period
+        assert np.max(np.abs(y - steady)) < 5e-5 * np.max(np.abs(steady)), output
+
+
+def test_bad_base_signals_are_refused():
+    system, t = pam.example("park-singh-active"), np.linspace(0.0, 0.1, 101)
+    with expect_error("base['xb_m7_z']: unknown base input"):
+        pam.simulate(system, t, base={"xb_m7_z": np.zeros(101)})
+    with expect_error("base = 3: must be a dict input"):
+        pam.simulate(system, t, base=3)

@@ -13,13 +13,14 @@ interface; ``omega = 2 pi f`` inside.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import control
 import numpy as np
 
 from ..errors import ModelError, ModelTypeError
-from ..formulations.statespace import state_space
+from ..formulations.first_order import proper_base_inputs
+from ..formulations.statespace import base_ports, state_space
 from ..model.assembly import Assembly
 from ..model.body import DOF_NAMES
 from ..model.mounts import AXES
@@ -28,12 +29,16 @@ from ..results import ZERO_TEXT, Result, magnitude_text
 from ..validation import frequency_grid, identifier, real_number
 from .modes import complex_modes
 
-__all__ = ["frequency_response", "harmonic_response", "transmissibility", "HarmonicResponse",
-           "METHODS", "BASE_LOAD_NAMES", "input_loads", "receptance", "direct_motions", "symmetric_solve", "phase_deg", "signal_unit", "ROUNDOFF",
+__all__ = ["frequency_response", "harmonic_response", "transmissibility",
+           "base_transmissibility", "HarmonicResponse",
+           "METHODS", "BASE_LOAD_NAMES", "GROUND_INPUTS", "input_loads", "receptance", "direct_motions", "symmetric_solve", "phase_deg", "signal_unit", "ROUNDOFF",
            "without_roundoff", "roundoff_scale", "check_frequencies", "require_stable"]
 
 #: The frequency-response methods.
 METHODS = ("modal", "direct", "state-space")
+
+#: The whole ground translating along a global axis (m): every mount's base moves alike.
+GROUND_INPUTS = ("xb_x", "xb_y", "xb_z")
 
 #: Names of the total load into the base: force (N) and moment about the CG (N m), global frame.
 BASE_LOAD_NAMES = ("base_Fx", "base_Fy", "base_Fz", "base_Mx", "base_My", "base_Mz")
@@ -358,13 +363,21 @@ def _direct(system, s, inputs, outputs, mix):
         for k in np.flatnonzero(weights[column]):
             q[:, k] += slot.kinematics[0][:, None] * (weights[column, k] * gains[slot.label])
     stiffness = assembly.stiffness_values(s)                            # (1, slots, f)
+    # base motion compresses element j by w_j = e_j . x_b: a load G_j^T K_j(s) w_j on the body
+    base = assembly.base_weights(inputs)[0] @ weights                  # (slots, k)
+    moved = np.flatnonzero(np.any(base != 0.0, axis=1))
+    if moved.size:
+        base_forces = base[moved, :, None] * stiffness[0][moved, None, :]     # (moved, k, f)
+        q += np.tensordot(assembly.kinematics[0][moved].T, base_forces, axes=(1, 0))
     symmetric_solve(_impedance(assembly, s, stiffness), q, out=q)
-    # F_T = K_TP c + K_TA x_A with c = -G q (Eq. 5)
+    # F_T = K_TP c + K_TA x_A with c = -G q + e . x_b (Eq. 5)
     forces = full[6:6 + e]
     np.matmul(assembly.kinematics[0], q.reshape(6, -1), out=forces.reshape(e, -1))
     forces *= -stiffness[0][:, None, :]
     for slot, column in actuated:
         forces[slots.index(slot)] += weights[column][:, None] * gains[slot.label][None, :]
+    if moved.size:
+        forces[moved] += base_forces
     if len(points):
         np.matmul(points, q.reshape(6, -1), out=full[6 + e:].reshape(len(points), -1))
     natural = list(DOF_NAMES) + [f"F_{slot.label}" for slot in slots] + \
@@ -386,11 +399,10 @@ def _modal(system, s, inputs, outputs, mix):
     modes = complex_modes(system)
     form = modes.first_order_form
     out_rows = [system.output_names.index(o) for o in outputs]
-    in_cols = [system.input_names.index(u) for u in inputs]
-    g = form.input_matrix[:, in_cols]
-    d = form.feedthrough[np.ix_(out_rows, in_cols)]
+    g, feedthrough = _modal_inputs(system, form, inputs, out_rows)
     if mix is not None:
-        g, d = g @ mix, d @ mix
+        g, feedthrough = g @ mix, feedthrough @ mix
+    d = feedthrough[0]
     picked = modes.picked
     lam = modes.eigenvalues[picked]
     U, V = modes.right[:, picked], modes.left[:, picked]
@@ -437,22 +449,55 @@ def _modal(system, s, inputs, outputs, mix):
             np.ascontiguousarray(weights).view(float)                      # (K, 2 f)
         np.matmul(coefficients, as_real, out=result[:, 2 * start:2 * (start + width)])
     response = result.view(complex)                                  # (channels, f)
-    nonzero = np.flatnonzero(d.ravel())
-    if nonzero.size:
-        response[nonzero] += d.ravel()[nonzero, None]
+    for power, term in enumerate(feedthrough):   # D_0 + s D_1 + s^2 D_2, where non-zero
+        nonzero = np.flatnonzero(term.ravel())
+        if nonzero.size:
+            response[nonzero] += term.ravel()[nonzero, None] * (s ** power)[None, :]
     return response.reshape(len(outputs), -1, len(s))
 
 
+def _modal_inputs(system, form, inputs, out_rows) -> tuple[np.ndarray, np.ndarray]:
+    """The modal method's constant input matrix (n, m) and polynomial feedthrough (3, p, m).
+
+    Loads and actuators come from the first-order form as they are; base
+    motion as `proper_base_inputs` writes it.
+    """
+    names, base_names = system.input_names, system.base_input_names
+    g = np.zeros((form.A.shape[0], len(inputs)))
+    feedthrough = np.zeros((3, len(out_rows), len(inputs)))
+    ordinary = [k for k, u in enumerate(inputs) if u in names]
+    columns = [names.index(inputs[k]) for k in ordinary]
+    g[:, ordinary] = form.input_matrix[:, columns]
+    feedthrough[0][:, ordinary] = form.feedthrough[np.ix_(out_rows, columns)]
+    moved = [k for k, u in enumerate(inputs) if u in base_names]
+    if moved:
+        h, d = system.cached("proper_base_inputs", lambda s: proper_base_inputs(form))
+        columns = [base_names.index(inputs[k]) for k in moved]
+        g[:, moved] = h[:, columns]
+        feedthrough[:, :, moved] = d[:, out_rows][:, :, columns]
+    return g, feedthrough
+
+
 def _state_space(system, s, inputs, outputs, mix):
-    ss = state_space(system)
+    moved = any(u in system.base_input_names for u in inputs)
+    ss = state_space(system, base_motion=moved)
     omega = np.asarray(s.imag, dtype=float)
     # python-control sorts the frequencies: evaluate on the sorted grid, give them back in order
     distinct, back = np.unique(omega, return_inverse=True)
     data = control.frequency_response(ss, distinct).frdata  # (outputs, inputs, f), unsqueezed
     rows = [ss.output_labels.index(o) for o in outputs]
-    cols = [ss.input_labels.index(u) for u in inputs]
-    data = data[np.ix_(rows, cols)][:, :, np.ravel(back)]
-    return data if mix is None else np.einsum("pmf,mk->pkf", data, mix)
+    data = data[rows][:, :, np.ravel(back)]
+    # a base input is its displacement port plus s times its velocity port (s^2 acceleration)
+    ports = base_ports(system) if moved else ()
+    result = np.zeros((len(outputs), len(inputs), len(s)), dtype=complex)
+    for k, name in enumerate(inputs):
+        if name not in system.base_input_names:
+            result[:, k] = data[:, ss.input_labels.index(name)]
+            continue
+        for power, port in enumerate(ports):
+            column = ss.input_labels.index(name.replace("xb_", f"{port}_", 1))
+            result[:, k] += data[:, column] * s ** power
+    return result if mix is None else np.einsum("pmf,mk->pkf", result, mix)
 
 
 _IMPLEMENTATIONS = {"modal": _modal, "direct": _direct, "state-space": _state_space}
@@ -520,6 +565,23 @@ def require_stable(system, what: str) -> None:
                          "damping?); pass allow_unstable=True for the formal response")
 
 
+def _ground_motion(system, inputs, mix):
+    """Inputs to compute and the mix that gives ``inputs``: `GROUND_INPUTS` move every base."""
+    if not any(u in GROUND_INPUTS for u in inputs):
+        return list(inputs), mix
+    computed = [u for u in inputs if u not in GROUND_INPUTS]
+    for u in inputs:
+        if u in GROUND_INPUTS:
+            computed += [b for b in system.base_input_names
+                         if b.endswith(u[2:]) and b not in computed]
+    combine = np.zeros((len(computed), len(inputs)))
+    for k, u in enumerate(inputs):
+        moved = [b for b in system.base_input_names if b.endswith(u[2:])] \
+            if u in GROUND_INPUTS else [u]
+        combine[[computed.index(b) for b in moved], k] = 1.0
+    return computed, combine if mix is None else combine @ np.asarray(mix)
+
+
 def evaluate_response(system, f_hz, inputs, outputs, method, mix=None):
     """(f, inputs, outputs, data[output, input, frequency]); the base load comes from the forces.
 
@@ -530,7 +592,11 @@ def evaluate_response(system, f_hz, inputs, outputs, method, mix=None):
     if method not in METHODS:
         raise ModelError(f"method = {method!r}: must be one of {METHODS}")
     f = frequency_grid(f_hz)
-    inputs = select_signals("inputs", inputs, system.input_names)
+    if inputs is None:
+        inputs = system.input_names
+    inputs = select_signals("inputs", inputs, system.input_names + system.base_input_names
+                            + GROUND_INPUTS)
+    computed, mix = _ground_motion(system, inputs, mix)
     if outputs is None:
         outputs = list(system.output_names)
     outputs = select_signals("outputs", outputs, system.output_names + BASE_LOAD_NAMES)
@@ -541,7 +607,7 @@ def evaluate_response(system, f_hz, inputs, outputs, method, mix=None):
     wants_base = len(needed) < len(outputs)
     if wants_base:
         needed += [n for n in system.force_output_names if n not in needed]
-    data = _IMPLEMENTATIONS[method](system, 2j * np.pi * f, inputs, needed, mix)
+    data = _IMPLEMENTATIONS[method](system, 2j * np.pi * f, computed, needed, mix)
     if wants_base:
         rows = dict(zip(needed, data))
         forces = np.stack([rows[n] for n in system.force_output_names])
@@ -560,13 +626,17 @@ def frequency_response(system, f_hz, inputs=None, outputs=None,
     f_hz : array_like
         Frequencies in Hz (finite, >= 0).
     inputs, outputs : list of str, optional
-        Signal names (default all): inputs ``T``, ``Fx``..``Mz``, ``xa_<mount>``;
-        outputs ``x``..``rz``, ``F_<mount>_<axis>``, ``x_<point>``... (default),
-        and on request the load into the base, `BASE_LOAD_NAMES`.
+        Signal names (default all): inputs ``T``, ``Fx``..``Mz``, ``xa_<mount>``
+        (default), and on request base motion: ``xb_<mount>_<x|y|z>`` and
+        `GROUND_INPUTS` (m, see ``docs/ports.md``); outputs ``x``..``rz``,
+        ``F_<mount>_<axis>``, ``x_<point>``... (default), and on request the
+        load into the base, `BASE_LOAD_NAMES`.
     method : {"modal", "direct", "state-space"}
         Method II (modal expansion, Eq. 33), Method I (direct inversion with
         the elements' K(j w), the only one that takes measured tables and
-        structural damping), or python-control's own evaluation.
+        structural damping), or python-control's own evaluation (base motion
+        through the displacement and rate ports of
+        ``state_space(system, base_motion=True)``).
 
     Returns
     -------
@@ -646,6 +716,9 @@ class HarmonicResponse(Result):
     commands : dict
         Actuator commands: mount -> (amplitude m, phase deg).
     method : str
+    base : dict
+        Base motion: input (``xb_<mount>_<axis>`` or `GROUND_INPUTS`) ->
+        (amplitude m, phase deg); empty on the fixed ground.
 
     Examples
     --------
@@ -662,6 +735,7 @@ class HarmonicResponse(Result):
     torque: float
     commands: dict
     method: str
+    base: dict = field(default_factory=dict)
 
     def __getitem__(self, output: str) -> np.ndarray:
         """The complex amplitude of one output over frequency."""
@@ -757,9 +831,11 @@ class HarmonicResponse(Result):
         written as exact zeros; ``zero_by_symmetry`` lists the outputs that are
         zero at every frequency.
         """
+        moved = {"base": {name: {"amplitude": a, "phase_deg": p}
+                          for name, (a, p) in self.base.items()}} if self.base else {}
         return {"system": self.system_name, "method": self.method, "torque": self.torque,
                 "actuators": {m: {"amplitude": a, "phase_deg": p}
-                              for m, (a, p) in self.commands.items()},
+                              for m, (a, p) in self.commands.items()}, **moved,
                 "frequency_hz": self.f_hz.tolist(),
                 "response": {name: {"real": values.real.tolist(), "imag": values.imag.tolist()}
                              for name, values in ((n, self.significant(n))
@@ -767,10 +843,35 @@ class HarmonicResponse(Result):
                 "zero_by_symmetry": list(self.zero_outputs()), "roundoff": ROUNDOFF}
 
 
+def _base_motion(system, base) -> dict:
+    if base is None:
+        return {}
+    if not isinstance(base, dict):
+        raise ModelTypeError(f"base = {base!r:.80}: must be a dict input -> (amplitude_m, "
+                             "phase_deg), e.g. {'xb_z': (1e-3, 0.0)}")
+    names = system.base_input_names + GROUND_INPUTS
+    checked = {}
+    for name, motion in base.items():
+        if name not in names:
+            mounts = list(dict.fromkeys(slot.mount.name for slot in system.element_slots()))
+            raise ModelError(f"base[{name!r}]: unknown base input; {system.name!r} has "
+                             f"{list(GROUND_INPUTS)} (the whole ground) and "
+                             f"xb_<mount>_<x|y|z> for the mounts {mounts}")
+        if isinstance(motion, (str, bytes)) or np.ndim(motion) != 1 or len(motion) != 2:
+            raise ModelError(f"base[{name!r}] = {motion!r}: must be (amplitude_m, phase_deg)")
+        checked[name] = (real_number(f"base[{name!r}] amplitude", motion[0], minimum=0.0),
+                         real_number(f"base[{name!r}] phase_deg", motion[1]))
+    return checked
+
+
 def harmonic_response(system, f_hz, torque: float = 100.0, commands=None,
                       method: str = "modal", outputs=None,
-                      allow_unstable: bool = False) -> HarmonicResponse:
-    """Response to ``T_eng e^{j w t}`` plus ``X_A e^{j (w t + phi_A)}`` at each active mount.
+                      allow_unstable: bool = False, base=None) -> HarmonicResponse:
+    """Response to ``T_eng e^{j w t}``, actuator commands and base motion, by superposition.
+
+    Each active mount may be driven with ``X_A e^{j (w t + phi_A)}`` and each
+    base attachment moved with ``X_b e^{j (w t + phi_b)}`` (global axes; see
+    ``docs/ports.md``); phases are relative to the torque.
 
     Parameters
     ----------
@@ -787,6 +888,10 @@ def harmonic_response(system, f_hz, torque: float = 100.0, commands=None,
     allow_unstable : bool
         A system with growing modes has no steady state and is refused
         (`require_stable`); ``True`` returns the formal response all the same.
+    base : dict, optional
+        ``{input: (amplitude_m, phase_deg)}`` with inputs
+        ``xb_<mount>_<x|y|z>`` (`MountingSystem.base_input_names`) or
+        `GROUND_INPUTS` (``"xb_z"``: the whole ground, a uniform road input).
 
     Returns
     -------
@@ -801,22 +906,27 @@ def harmonic_response(system, f_hz, torque: float = 100.0, commands=None,
     >>> on = pam.harmonic_response(system, [20.0], commands={"m1": (1.5e-3, 180.0)})
     >>> bool(on.magnitude("rx")[0] < off.magnitude("rx")[0])
     True
+    >>> road = pam.harmonic_response(system, [8.0], torque=0.0, base={"xb_z": (1e-3, 0.0)})
+    >>> round(float(road.magnitude("z")[0] * 1e3), 3)   # mm of bounce per mm of road
+    1.124
     """
     require_system(system)
     torque = real_number("torque", torque)
+    commands = _commands(system, commands)
+    base = _base_motion(system, base)
     if not allow_unstable:
         require_stable(system, "harmonic_response()")
-    commands = _commands(system, commands)
-    inputs = ["T"] + [f"xa_{m}" for m in commands]
+    inputs = ["T"] + [f"xa_{m}" for m in commands] + list(base)
     amplitude = np.array([torque] + [a * np.exp(1j * np.radians(p))
-                                     for a, p in commands.values()])
+                                     for a, p in list(commands.values()) + list(base.values())])
     # the amplitudes fold into the residues: two real input combinations (the real and
     # imaginary parts of the commands), not one response per input
     mix = np.column_stack([amplitude.real, amplitude.imag])
     f, _, outputs, data = evaluate_response(system, f_hz, inputs, outputs, method, mix)
     amplitudes = data[:, 1, :] * 1j
     amplitudes += data[:, 0, :]
-    return HarmonicResponse(system.name, f, tuple(outputs), amplitudes, torque, commands, method)
+    return HarmonicResponse(system.name, f, tuple(outputs), amplitudes, torque, commands, method,
+                            base)
 
 
 def transmissibility(system, f_hz, inputs=None, method: str = "modal") \
@@ -847,3 +957,43 @@ def transmissibility(system, f_hz, inputs=None, method: str = "modal") \
     """
     require_system(system)
     return frequency_response(system, f_hz, inputs, list(BASE_LOAD_NAMES), method)
+
+
+def base_transmissibility(system, f_hz, inputs=GROUND_INPUTS, outputs=None,
+                          method: str = "modal") -> control.FrequencyResponseData:
+    """Response per unit base displacement: motion transmissibility (m/m, rad/m) and forces (N/m).
+
+    With the default inputs the whole ground translates (a uniform road
+    input along x, y, z); ``xb_<mount>_<axis>`` moves one attachment.  At
+    0 Hz a uniform translation carries the body along rigidly (``x/xb_x = 1``)
+    and compresses no element.
+
+    Parameters
+    ----------
+    system : MountingSystem
+    f_hz : array_like
+        Frequencies, Hz.
+    inputs : list of str
+        `GROUND_INPUTS` and/or `MountingSystem.base_input_names`.
+    outputs : list of str, optional
+        Default every output; `BASE_LOAD_NAMES` may be added.
+    method : {"modal", "direct", "state-space"}
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> frd = pam.base_transmissibility(pam.example("park-singh-passive"), [0.0], ["xb_z"], ["z"])
+    >>> round(float(abs(frd.frdata[0, 0, 0])), 9)
+    1.0
+    """
+    require_system(system)
+    if isinstance(inputs, str):
+        inputs = [inputs]
+    inputs = list(inputs)
+    moving = system.base_input_names + GROUND_INPUTS
+    others = [u for u in inputs if u not in moving]
+    if others:
+        raise ModelError(f"inputs {others}: not base motion; base_transmissibility() takes "
+                         f"{list(GROUND_INPUTS)} and xb_<mount>_<x|y|z> (use "
+                         "frequency_response() for loads and actuators)")
+    return frequency_response(system, f_hz, inputs, outputs, method)

@@ -15,13 +15,13 @@ import control
 import numpy as np
 from scipy.signal import stft
 
-from ..errors import ModelError
-from ..formulations.statespace import state_space
+from ..errors import ModelError, ModelTypeError
+from ..formulations.statespace import base_ports, state_space
 from ..model.system import require_system
 from ..results import Result
 from ..validation import real_number
 from .engine import check_sampling, crank_angle, profile, time_grid
-from .responses import phase_deg
+from .responses import GROUND_INPUTS, phase_deg
 
 __all__ = ["TimeResponse", "harmonic_command", "simulate", "rpm_order_map", "track_orders",
            "OrderTrack"]
@@ -119,9 +119,15 @@ def harmonic_command(t, rpm, order: float, amplitude: float, phase_deg: float,
     return amplitude * np.cos(order * theta + phase)
 
 
-def simulate(system, t, torque=None, commands=None, loads=None, x0=None
+def simulate(system, t, torque=None, commands=None, loads=None, x0=None, base=None
              ) -> TimeResponse:
     """Time response through `control.forced_response` on ``state_space(system)``.
+
+    With ``base``, the state space with base-motion ports
+    (``state_space(system, base_motion=True)``) is used; the base velocity
+    (and acceleration, where an element has an ``s^2`` term) are the
+    second-order finite differences of the sampled displacement
+    (`numpy.gradient`), so sample the base motion finely.
 
     Parameters
     ----------
@@ -136,6 +142,10 @@ def simulate(system, t, torque=None, commands=None, loads=None, x0=None
         ``{"Fx": array, ..., "Mz": array}`` extra force and moment at the CG.
     x0 : array_like, optional
         Initial state (``state_space(system).state_labels``); default zero.
+    base : dict, optional
+        ``{input: x_b(t)}`` base displacements, m: ``xb_<mount>_<x|y|z>``
+        (`MountingSystem.base_input_names`) or `GROUND_INPUTS` (the whole
+        ground).
 
     Returns
     -------
@@ -155,8 +165,24 @@ def simulate(system, t, torque=None, commands=None, loads=None, x0=None
     """
     require_system(system)
     t = time_grid(t)
-    ss = state_space(system)
+    if base is not None and not isinstance(base, dict):
+        raise ModelTypeError(f"base = {base!r:.80}: must be a dict input -> x_b(t) (m), e.g. "
+                             "{'xb_z': road}")
+    ss = state_space(system, base_motion=bool(base))
     U = np.zeros((ss.ninputs, t.size))
+    for name, signal in (base or {}).items():
+        if name not in system.base_input_names + GROUND_INPUTS:
+            raise ModelError(f"base[{name!r}]: unknown base input; use {list(GROUND_INPUTS)} "
+                             "or xb_<mount>_<x|y|z> of the system's mounts "
+                             f"({system.base_input_names[0]!r}, ...)")
+        rates = [profile(f"base[{name!r}]", signal, t)]
+        for _ in base_ports(system)[1:]:
+            rates.append(np.gradient(rates[-1], t, edge_order=2))
+        moved = [b for b in system.base_input_names if b.endswith(name[2:])] \
+            if name in GROUND_INPUTS else [name]
+        for port, rate in zip(base_ports(system), rates):
+            for b in moved:
+                U[ss.input_labels.index(b.replace("xb_", f"{port}_", 1))] += rate
     if torque is not None:
         U[0] = profile("torque", torque, t)
     for mount, signal in (commands or {}).items():

@@ -16,7 +16,8 @@ from ..model.assembly import Assembly
 from ..model.body import DOF_NAMES
 from ..model.system import EXTERNAL_INPUTS, require_system
 
-__all__ = ["FirstOrderForm", "first_order_form", "first_order_matrices", "first_order_ports"]
+__all__ = ["FirstOrderForm", "first_order_form", "first_order_matrices", "first_order_ports",
+           "first_order_base_ports", "proper_base_inputs"]
 
 
 class FirstOrderForm(NamedTuple):
@@ -28,6 +29,13 @@ class FirstOrderForm(NamedTuple):
     `MountingSystem.output_names` are
     ``y = output_matrix @ p + output_rate_matrix @ dp/dt + feedthrough @ u``
     (the rate term carries the force of mass-like ``s^2`` element terms).
+
+    Base motion ``x_b`` (`MountingSystem.base_input_names`) enters with its
+    rates, because an element's polynomial part ``p0 + p1 s + p2 s^2`` acts on
+    the compression ``c = -G q + e . x_b``:
+    ``A p' + B p = g_0 x_b + g_1 x_b' + g_2 x_b''`` and
+    ``y = ... + D_0 x_b + D_1 x_b' + D_2 x_b''``, with ``g_k`` =
+    ``base_input_matrices[k]`` and ``D_k`` = ``base_feedthrough[k]``.
 
     Examples
     --------
@@ -44,6 +52,8 @@ class FirstOrderForm(NamedTuple):
     output_matrix: np.ndarray
     output_rate_matrix: np.ndarray
     feedthrough: np.ndarray
+    base_input_matrices: np.ndarray = np.zeros((3, 0, 0))
+    base_feedthrough: np.ndarray = np.zeros((3, 0, 0))
 
 
 def _blocks(assembly: Assembly) -> list:
@@ -139,6 +149,90 @@ def first_order_ports(assembly: Assembly) -> tuple:
     return g, C, E, D
 
 
+def first_order_base_ports(assembly: Assembly) -> tuple[np.ndarray, np.ndarray]:
+    """Base-motion input and feedthrough matrices of Eq. (28) for every variant.
+
+    Columns are `Assembly.base_inputs`.  With ``w_j = e_j . x_b`` the
+    compression of element ``j`` by base motion, the element force gains
+    ``p0 w + p1 w' + p2 w''`` (it acts on the body as ``G_j^T`` of it) and the
+    element states are driven by ``B_j w``.
+
+    Parameters
+    ----------
+    assembly : Assembly
+
+    Returns
+    -------
+    g : ndarray, shape (3, N, n, inputs)
+        ``g_0, g_1, g_2``: the state equation's terms in ``x_b, x_b', x_b''``.
+    D : ndarray, shape (3, N, outputs, inputs)
+        The same for the outputs (the element forces).
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> g, D = pam.first_order_base_ports(pam.example("park-singh-active").assembly())
+    >>> g.shape, D.shape
+    ((3, 1, 14, 12), (3, 1, 18, 12))
+    """
+    count = assembly.count
+    blocks = _blocks(assembly)
+    n = 12 + sum(slot.order for slot in assembly.slots)
+    n_slots = len(assembly.slots)
+    n_out = 6 + n_slots + len(assembly.point_matrix)
+    inputs = assembly.base_inputs
+    weights = assembly.base_weights(inputs)                            # (N, slots, inputs)
+    g = np.zeros((3, count, n, len(inputs)))
+    D = np.zeros((3, count, n_out, len(inputs)))
+    for j, (slot, block) in enumerate(zip(assembly.slots, blocks)):
+        w = weights[:, j, :]                                           # (N, inputs)
+        for k in range(3):
+            g[k, :, :6] += slot.kinematics[:, :, None] * (slot.polynomial[:, k, None, None]
+                                                          * w[:, None, :])
+            D[k, :, 6 + j] = slot.polynomial[:, k, None] * w
+        g[0, :, block] += slot.B[:, :, :1] * w[:, None, :]
+    return g, D
+
+
+def proper_base_inputs(form: FirstOrderForm) -> tuple[np.ndarray, np.ndarray]:
+    """Base motion as a constant input plus a polynomial feedthrough (for the modal expansion).
+
+    With ``X = (s A + B)^-1``, ``s X = A^-1 - X B A^-1`` turns
+    ``X (g_0 + s g_1 + s^2 g_2)`` into ``X h + P_0 + s P_1`` with
+    ``h = g_0 - B A^-1 g_1 + (B A^-1)^2 g_2``, ``P_0 = A^-1 g_1 - A^-1 B A^-1 g_2``
+    and ``P_1 = A^-1 g_2``, so the output
+    ``y = (C + s E) X h + d_0 + s d_1 + s^2 d_2`` is the modal response to a
+    constant input ``h`` plus a polynomial in ``s`` (the dashpot's direct
+    force ``p1 s x_b`` makes it improper: the force of a damper on a moving
+    base has no state-space form with a displacement input alone).
+
+    Parameters
+    ----------
+    form : FirstOrderForm
+
+    Returns
+    -------
+    h : ndarray, shape (n, inputs)
+    d : ndarray, shape (3, outputs, inputs)
+        ``d_0, d_1, d_2``.
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> h, d = pam.proper_base_inputs(pam.first_order_form(pam.example("park-singh-passive")))
+    >>> h.shape, d.shape
+    ((12, 12), (3, 18, 12))
+    """
+    g0, g1, g2 = form.base_input_matrices
+    D0, D1, D2 = form.base_feedthrough
+    BA = form.B @ np.linalg.inv(form.A)
+    h = g0 - BA @ g1 + BA @ (BA @ g2)
+    P1 = np.linalg.solve(form.A, g2)
+    P0 = np.linalg.solve(form.A, g1) - np.linalg.solve(form.A, form.B @ P1)
+    C, E = form.output_matrix, form.output_rate_matrix
+    return h, np.stack([C @ P0 + D0, C @ P1 + E @ P0 + D1, E @ P1 + D2])
+
+
 def first_order_form(system) -> FirstOrderForm:
     """The first-order form ``A p' + B p = g`` (Eq. 28) of a system, with its state names.
 
@@ -164,12 +258,13 @@ def first_order_form(system) -> FirstOrderForm:
         assembly = system.assembly()
         A, B = first_order_matrices(assembly)
         g, C, E, D = first_order_ports(assembly)
+        base_g, base_D = first_order_base_ports(assembly)
         names = [f"v{d}" for d in DOF_NAMES] + list(DOF_NAMES)
         for slot in assembly.slots:
             names += [f"{slot.label}_xi{k}" for k in range(slot.order)]
-        arrays = [A[0], B[0], g[0], C[0], E[0], D[0]]
+        arrays = [A[0], B[0], g[0], C[0], E[0], D[0], base_g[:, 0], base_D[:, 0]]
         for array in arrays:
             array.setflags(write=False)
-        A, B, g, C, E, D = arrays
-        return FirstOrderForm(A, B, g, tuple(names), C, E, D)
+        A, B, g, C, E, D, base_g, base_D = arrays
+        return FirstOrderForm(A, B, g, tuple(names), C, E, D, base_g, base_D)
     return system.cached("first_order_form", build)

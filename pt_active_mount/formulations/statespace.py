@@ -19,13 +19,15 @@ from __future__ import annotations
 import control
 import numpy as np
 
+from ..model.assembly import BASE_PORTS
 from ..model.body import DOF_NAMES
 from ..model.system import EXTERNAL_INPUTS, require_system
+from ..validation import flag
 
-__all__ = ["state_space"]
+__all__ = ["state_space", "base_ports"]
 
 
-def _build(system) -> control.StateSpace:
+def _build(system, base_motion: bool = False) -> control.StateSpace:
     system.require_transfer_functions("state_space()")
     assembly = system.assembly()
     slots = assembly.slots
@@ -33,26 +35,45 @@ def _build(system) -> control.StateSpace:
     inverse_mass = np.linalg.inv(mass)
     labels = [slot.label for slot in slots]
     G = assembly.kinematics[0]
-    force_map = np.column_stack([assembly.load_matrix, G.T])
+    massive = [i for i, slot in enumerate(slots) if slot.polynomial[0, 2] != 0.0]
+    base = assembly.base_inputs if base_motion else ()
+    W = assembly.base_weights(base)[0]                                 # (slots, base inputs)
+    nb = len(base)
+    ports = base_ports(system) if base_motion else ()
+    base_names = [name.replace("xb_", f"{port}_", 1) for port in ports for name in base]
+    # the s^2 part of the compression -p2 G q'' + p2 w x_b'': its q'' term is body mass, its
+    # base-acceleration term a force on the body
+    p2 = np.array([slot.polynomial[0, 2] for slot in slots])
+    force_map = np.column_stack([assembly.load_matrix, G.T, np.zeros((6, 2 * nb))]
+                                + ([G.T @ (p2[:, None] * W)] if "ab" in ports else []))
     n_in = force_map.shape[1]
+    base_columns = {port: slice(n_in - nb * (len(ports) - k), n_in - nb * (len(ports) - k - 1))
+                    for k, port in enumerate(ports)}
 
     A = np.block([[np.zeros((6, 6)), np.eye(6)], [np.zeros((6, 12))]])
     B = np.vstack([np.zeros((6, n_in)), inverse_mass @ force_map])
     C_rows = [np.hstack([np.eye(6), np.zeros((6, 6))]), np.hstack([-G, np.zeros_like(G)]),
               np.hstack([np.zeros_like(G), -G])]
-    D_rows = [np.zeros((6 + 2 * len(slots), n_in))]
+    # compression c = -G q + w x_b and its rate -G q' + w x_b'
+    compression = np.zeros((2 * len(slots), n_in))
+    if base_motion:
+        compression[:len(slots), base_columns["xb"]] = W
+        compression[len(slots):, base_columns["vb"]] = W
+    D_rows = [np.zeros((6, n_in)), compression]
     outputs = list(DOF_NAMES) + [f"c_{l}" for l in labels] + [f"cdot_{l}" for l in labels]
     P = assembly.point_matrix
     C_rows.append(np.hstack([P, np.zeros_like(P)]))
     D_rows.append(np.zeros((len(P), n_in)))
     outputs += list(system.point_output_names)
-    massive = [i for i, slot in enumerate(slots) if slot.polynomial[0, 2] != 0.0]
-    for i in massive:  # p2 * d2c/dt2 = -p2 G q'' = -p2 G M^-1 (force inputs)
+    for i in massive:  # p2 * d2c/dt2 = -p2 G q'' + p2 w x_b'' = -p2 G M^-1 (force inputs) + ...
         C_rows.append(np.zeros((1, 12)))
-        D_rows.append(-slots[i].polynomial[0, 2] * (G[i] @ inverse_mass @ force_map)[None])
+        row = -slots[i].polynomial[0, 2] * (G[i] @ inverse_mass @ force_map)[None]
+        if "ab" in ports:
+            row[0, base_columns["ab"]] += p2[i] * W[i]
+        D_rows.append(row)
         outputs.append(f"a_{labels[i]}")
     body = control.ss(A, B, np.vstack(C_rows), np.vstack(D_rows), name="body",
-                      inputs=list(EXTERNAL_INPUTS) + [f"f_{l}" for l in labels],
+                      inputs=list(EXTERNAL_INPUTS) + [f"f_{l}" for l in labels] + base_names,
                       outputs=outputs, states=list(DOF_NAMES) + [f"v{d}" for d in DOF_NAMES])
 
     blocks = [body]
@@ -97,15 +118,42 @@ def _build(system) -> control.StateSpace:
                         [f"{label}.cdot", f"body.cdot_{label}"],
                         [f"body.f_{label}", f"{label}.F"]]
         source[i] = f"{label}.F"
+    inplist += [f"body.{name}" for name in base_names]
     for i, slot in enumerate(slots):
         outlist.append([source[i], f"body.a_{slot.label}"] if i in massive else source[i])
     outlist += [f"body.{name}" for name in system.point_output_names]
     return control.interconnect(blocks, connections=connections, inplist=inplist,
-                                outlist=outlist, inputs=list(system.input_names),
+                                outlist=outlist, inputs=list(system.input_names) + base_names,
                                 outputs=list(system.output_names), name=system.name)
 
 
-def state_space(system) -> control.StateSpace:
+def base_ports(system) -> tuple:
+    """The base-motion ports of ``state_space(system, base_motion=True)``: ``("xb", "vb"[, "ab"])``.
+
+    A displacement ``xb`` (m) and a velocity ``vb`` (m/s) port per mount and
+    global axis, and an acceleration port ``ab`` (m/s^2) when an element has
+    a mass-like ``s^2`` term: an element's rate terms pass the base rates
+    straight into its force, so with displacement inputs alone the force
+    outputs would be improper.  Feed consistent signals (``vb = d xb/dt``);
+    the frequency-domain functions do it themselves.
+
+    Parameters
+    ----------
+    system : MountingSystem
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> pam.base_ports(pam.example("park-singh-active"))
+    ('xb', 'vb')
+    """
+    require_system(system)
+    system.require_transfer_functions("base_ports()")
+    massive = any(slot.polynomial[0, 2] != 0.0 for slot in system.assembly().slots)
+    return BASE_PORTS if massive else BASE_PORTS[:2]
+
+
+def state_space(system, base_motion: bool = False) -> control.StateSpace:
     """The MIMO state space of a system, built with `control.interconnect` (computed once).
 
     Inputs ``T``, ``Fx``..``Mz``, ``xa_<mount>``; outputs ``x``..``rz``,
@@ -116,6 +164,11 @@ def state_space(system) -> control.StateSpace:
     ----------
     system : MountingSystem
         With transfer-function elements only.
+    base_motion : bool
+        Add the base-motion ports after the inputs above: ``xb_<mount>_<axis>``
+        (m), ``vb_<mount>_<axis>`` (m/s) and, if an element has an ``s^2``
+        term, ``ab_<mount>_<axis>`` (m/s^2), in `base_ports` order (see
+        ``docs/ports.md``).  The states and poles are the same.
 
     Returns
     -------
@@ -128,6 +181,10 @@ def state_space(system) -> control.StateSpace:
     >>> ss = pam.state_space(pam.example("park-singh-active"))
     >>> ss.nstates, ss.input_labels[-1], ss.output_labels[:2]
     (14, 'xa_m1', ['x', 'y'])
+    >>> pam.state_space(pam.example("park-singh-active"), base_motion=True).input_labels[-1]
+    'vb_m4_z'
     """
     require_system(system)
+    if flag("base_motion", base_motion):
+        return system.cached("state_space_base_motion", lambda s: _build(s, base_motion=True))
     return system.cached("state_space", _build)

@@ -19,7 +19,14 @@ import numpy as np
 
 from ..errors import ModelError
 
-__all__ = ["Assembly", "SlotStack", "polynomial_values"]
+__all__ = ["Assembly", "SlotStack", "polynomial_values", "BASE_AXES", "BASE_PORTS"]
+
+#: Global axes of the motion of a mount's base attachment (``xb_<mount>_<axis>``).
+BASE_AXES = ("x", "y", "z")
+
+#: Base-motion ports: displacement (m), and in the state space also velocity (m/s) and
+#: acceleration (m/s^2), because an element's rate terms pass base rates straight through.
+BASE_PORTS = ("xb", "vb", "ab")
 
 
 def polynomial_values(coefficients: np.ndarray, s: np.ndarray) -> np.ndarray:
@@ -253,6 +260,47 @@ class Assembly:
     def kinematics(self) -> np.ndarray:
         """``G`` of every slot, shape (N, slots, 6)."""
         return np.stack([slot.kinematics for slot in self.slots], axis=1)
+
+    @cached_property
+    def base_inputs(self) -> tuple:
+        """``xb_<mount>_<x|y|z>`` of every mount, in mount order: the base-motion inputs."""
+        mounts = list(dict.fromkeys(slot.mount for slot in self.slots))
+        return tuple(f"xb_{mount}_{axis}" for mount in mounts for axis in BASE_AXES)
+
+    def base_weights(self, inputs, port: str = "xb") -> np.ndarray:
+        """Compression of every slot per unit of each input, shape (N, slots, len(inputs)).
+
+        A base displacement ``x_b`` of a mount's attachment (global axes)
+        compresses its element ``j`` by ``e_j . x_b``, ``e_j`` being the
+        element's axis in the global frame, i.e. the translation part of its
+        kinematics row ``G_j`` (Eq. 22): ``c_j = -G_j q + e_j . x_b``.  Inputs
+        that are not ``<port>_<mount>_<axis>`` get zero columns.
+
+        Parameters
+        ----------
+        inputs : sequence of str
+            Input names.
+        port : {"xb", "vb", "ab"}
+            Which base port the names are read as (the weights are the same).
+
+        Examples
+        --------
+        >>> import pt_active_mount as pam
+        >>> assembly = pam.example("park-singh-passive").assembly()
+        >>> assembly.base_weights(["T", "xb_m1_z"])[0, :3].tolist()
+        [[0.0, 0.0], [0.0, 0.0], [0.0, 1.0]]
+        """
+        weights = np.zeros((self.count, len(self.slots), len(inputs)))
+        column = {name.replace("xb_", f"{port}_", 1): k for k, name in enumerate(self.base_inputs)}
+        for k, name in enumerate(inputs):
+            if name not in column:
+                continue
+            mount, axis = name[len(port) + 1:].rsplit("_", 1)
+            a = BASE_AXES.index(axis)
+            for j, slot in enumerate(self.slots):
+                if slot.mount == mount:
+                    weights[:, j, k] = slot.kinematics[:, a]
+        return weights
 
     @property
     def has_transfer_functions(self) -> bool:

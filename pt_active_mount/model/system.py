@@ -337,6 +337,24 @@ class MountingSystem:
             f"xa_{name}" for name in s.active_mounts))
 
     @property
+    def base_input_names(self) -> tuple:
+        """``xb_<mount>_x``, ``xb_<mount>_y``, ``xb_<mount>_z`` of every mount (m, global axes).
+
+        The displacement of each mount's base attachment: zero on the rigid
+        ground (the default), an input of `frequency_response`,
+        `harmonic_response` (``base=``), `simulate` and
+        ``state_space(system, base_motion=True)``.  They are not among
+        `input_names`, so the default responses are those of the fixed ground.
+
+        Examples
+        --------
+        >>> import pt_active_mount as pam
+        >>> pam.example("park-singh-active").base_input_names[:3]
+        ('xb_m1_x', 'xb_m1_y', 'xb_m1_z')
+        """
+        return self.assembly().base_inputs
+
+    @property
     def force_output_names(self) -> tuple:
         """``F_<mount>_<axis>`` for every element, in mount then axis order."""
         return self.cached("force_output_names", lambda s: tuple(
