@@ -331,6 +331,8 @@ CLI = [
     ["frf", "park-singh-active", "--xa", "m1=1 N@0"], ["frf", "park-singh-active", "--xa",
                                                       "m2=1mm@0"],
     ["frf", "park-singh-active", "--xa", "m1=1mm@0", "--xa", "m1=2mm@0"],
+    ["frf", "park-singh-active", "--xb", "xb_z=1mm"], ["frf", "mine.toml", "--xb", "xb_w=1mm@0"],
+    ["frf", "park-singh-active", "--xb", "xb_z=-1mm@0"],
     ["frf", "mine.toml", "--json", "--csv", "frf.csv"],
     ["frf", "mine.toml", "--csv", "-", "--plot", "-"],
     ["frf", "mine.toml", "--points", "3", "--csv", "missing/dir/frf.csv"],

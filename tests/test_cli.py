@@ -124,7 +124,29 @@ def test_frf_csv_plot_and_options(tmp_path):
     np.testing.assert_allclose(values[:, 7] + 1j * values[:, 8], expected["rx"], rtol=1e-9)
 
 
+def test_frf_with_base_motion():
+    status, text = run("frf", "park-singh-active", "--json", "--torque", "0", "--xb",
+                       "xb_z=1mm@0", "--xb", "xb_m2_x=0.2mm@90deg", "--points", "40")
+    assert status == 0
+    document = json.loads(text)
+    assert document["base"] == {"xb_z": {"amplitude": 1e-3, "phase_deg": 0.0},
+                                "xb_m2_x": {"amplitude": 2e-4, "phase_deg": 90.0}}
+    expected = pam.harmonic_response(pam.example("park-singh-active"), np.linspace(1, 50, 40),
+                                     torque=0.0, base={"xb_z": (1e-3, 0.0),
+                                                       "xb_m2_x": (2e-4, 90.0)})
+    z = document["response"]["z"]
+    np.testing.assert_allclose(np.array(z["real"]) + 1j * np.array(z["imag"]), expected["z"],
+                               rtol=1e-12)
+    status, text = run("frf", "park-singh-passive", "--torque", "0", "--xb", "xb_z=1mm@0",
+                       "--points", "5")
+    assert status == 0 and "xb_z: 0.001 m at 0 deg" in text
+
+
 @pytest.mark.parametrize("argv, message", [
+    (["frf", "park-singh-active", "--xb", "xb_z=1mm"], "--xb 'xb_z=1mm': must be"),
+    (["frf", "park-singh-active", "--xb", "xb_m9_z=1mm@0"], "base['xb_m9_z']: unknown base"),
+    (["frf", "park-singh-active", "--xb", "xb_z=1mm@0", "--xb", "xb_z=2mm@0"],
+     "base input 'xb_z' is given twice"),
     (["frf", "park-singh-active", "--xa", "m1=1e-3"], "must be MOUNT=AMPLITUDE@PHASE"),
     (["frf", "park-singh-active", "--xa", "m1=big@0"],
      "--xa 'm1=big@0': 'big': must be a number followed by a unit of m"),

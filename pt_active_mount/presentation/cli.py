@@ -169,15 +169,17 @@ def _modes(arguments, out):
 _XA = re.compile(r"^(?P<mount>[^=@]+)=(?P<amplitude>[^=@]+)@(?P<phase>[^=@]+)$")
 
 
-def parse_actuator(text: str, option: str = "--xa") -> tuple:
+def parse_actuator(text: str, option: str = "--xa", name: str = "MOUNT",
+                   example: str = "m1") -> tuple:
     """``MOUNT=AMPLITUDE@PHASE`` -> (mount, amplitude in m, phase in degrees).
 
     Plain numbers are m and degrees; either may carry a unit (``m1=1.5mm@180deg``).
+    ``name`` and ``example`` say what stands left of ``=`` (``--xb`` takes an input).
     """
     match = _XA.match(text)
     if not match:
-        raise ModelError(f"{option} {text!r}: must be MOUNT=AMPLITUDE@PHASE (m and degrees, or "
-                         "with units), e.g. m1=1.5e-3@180 or m1=1.5mm@180deg")
+        raise ModelError(f"{option} {text!r}: must be {name}=AMPLITUDE@PHASE (m and degrees, "
+                         f"or with units), e.g. {example}=1.5e-3@180 or {example}=1.5mm@180deg")
     try:
         amplitude = quantity("m")(match["amplitude"].strip())
         phase = quantity("deg")(match["phase"].strip())
@@ -264,8 +266,14 @@ def _frf(arguments, out):
         if mount in actuators:
             raise ModelError(f"--xa {text!r}: mount {mount!r} is given twice")
         actuators[mount] = (amplitude, phase)
+    base = {}
+    for text in arguments.xb:
+        name, amplitude, phase = parse_actuator(text, "--xb", "INPUT", "xb_z")
+        if name in base:
+            raise ModelError(f"--xb {text!r}: base input {name!r} is given twice")
+        base[name] = (amplitude, phase)
     response = harmonic_response(system, f, torque=arguments.torque, commands=actuators,
-                                 method=arguments.method)
+                                 method=arguments.method, base=base)
     if arguments.plot:
         _save_plot(response.plot, arguments.plot, out=out)
     if arguments.json:
@@ -273,7 +281,8 @@ def _frf(arguments, out):
         return
     if arguments.csv:
         _write_csv(response, arguments.csv, out)
-    commands = ", ".join(f"{m}: {a:g} m at {p:g} deg" for m, (a, p) in actuators.items())
+    commands = ", ".join(f"{m}: {a:g} m at {p:g} deg" for m, (a, p) in
+                         list(actuators.items()) + list(base.items()))
     print(f"{system.name}: response to T = {arguments.torque:g} N m"
           f"{' with ' + commands if commands else ''}, {f[0]:g}-{f[-1]:g} Hz, "
           f"{len(f)} points, method {arguments.method}", file=text_out)
@@ -678,7 +687,8 @@ _EPILOGS = {
               "example park-singh-active | pt-active-mount modes - --json"],
     "frf": ["frf park-singh-active --fmin 5 --fmax 40 --plot frf.png",
             "frf park-singh-active --xa m1=1.5mm@180deg --torque '120 N*m' --csv frf.csv",
-            "frf park-singh-active --csv - | head"],
+            "frf park-singh-active --csv - | head",
+            "frf park-singh-passive --torque 0 --xb xb_z=1mm@0 --fmax 30"],
     "actuator": ["actuator park-singh-active --target rx",
                  ("actuator park-singh-active --target rx --target F_m1_z --stroke-limit '1 mm' "
                   "--plot design.png")],
@@ -733,12 +743,17 @@ def _parser() -> _Parser:
                      help="with --real: use Re K(j 2 pi HZ) instead of the static stiffness")
     sub.add_argument("--json", action="store_true", help="print JSON")
     sub.set_defaults(run=_modes)
-    sub = _command(commands, "frf", "response to a harmonic torque and actuator commands")
+    sub = _command(commands, "frf", "response to a harmonic torque, actuator commands and "
+                   "base motion")
     sub.add_argument("system", help=_SYSTEM_HELP)
     _add_grid_options(sub)
     sub.add_argument("--xa", action="append", default=[], metavar="MOUNT=AMPLITUDE@PHASE",
                      help="actuator displacement amplitude (m) and phase against the torque "
                           "(deg), e.g. m1=1.5mm@180; repeat for several active mounts")
+    sub.add_argument("--xb", action="append", default=[], metavar="INPUT=AMPLITUDE@PHASE",
+                     help="base motion (m) and its phase against the torque (deg): xb_z=1mm@0 "
+                          "moves the whole ground (xb_x, xb_y, xb_z), xb_m1_z=1mm@0 one mount's "
+                          "base (global axes); repeat for several; see docs/ports.md")
     sub.add_argument("--method", choices=METHODS, default="modal")
     formats = sub.add_mutually_exclusive_group()
     formats.add_argument("--json", action="store_true", help="print JSON")
