@@ -68,3 +68,20 @@ def test_fig10_says_its_claim_is_not_reproduced(tmp_path):
         assert share < 100 and np.sqrt(np.mean(vertical ** 2)) > np.sqrt(np.mean(tilted ** 2))
         assert f"phi = {phi:+g} deg: the vertical mount gives less roll over {share:.0f} %" in text
     assert "-> NOT reproduced for either lean direction" in text
+
+
+def test_road_shake_absorber_against_the_rubber_bounce(tmp_path):
+    """The printed rubber bounce peak is the analytic-free witness: recomputed here directly."""
+    import re
+
+    import numpy as np
+
+    import pt_active_mount as pam
+    text = _run("road_shake.py", tmp_path)
+    rubber = pam.example("park-singh-passive")
+    f = np.linspace(2.0, 40.0, 1901)
+    z = pam.base_transmissibility(rubber, f, ["xb_z"], ["z"], method="direct").frdata[0, 0]
+    assert f"bounce peak {np.abs(z).max():6.2f} mm per mm of road at {f[np.argmax(np.abs(z))]:5.2f}" \
+        in text
+    reduction = float(re.search(r"lowers the bounce peak by ([\d.]+) dB", text)[1])
+    assert reduction > 20.0
