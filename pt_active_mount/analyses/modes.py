@@ -39,18 +39,22 @@ class Mode:
         ``-Re(lambda) / |lambda|`` (a fraction; 0 for real modes).
     kind : str
         ``"body"`` or ``"mount"`` (see `complex_modes`).
-    kinetic_energy : ndarray, shape (6,)
-        Fractions of the body's kinetic energy in x, y, z, rx, ry, rz; sum 1.
+    kinetic_energy : ndarray, shape (d,)
+        Fractions of the kinetic energy in each coordinate (x, y, z, rx, ry,
+        rz, then a receiver's modal coordinates); sum 1.
     dominant : tuple of str
-        DOFs holding at least `DOMINANT_FRACTION` of the energy, largest first.
-    shape : ndarray, shape (6,)
-        Right mode shape ``u`` (body coordinates), scaled so that its largest
+        Coordinates holding at least `DOMINANT_FRACTION` of the energy, largest first.
+    shape : ndarray, shape (d,)
+        Right mode shape ``u`` (the coordinates), scaled so that its largest
         component is 1.
-    left_shape : ndarray, shape (6,)
+    left_shape : ndarray, shape (d,)
         Adjoint (left) mode shape ``v``, scaled likewise.
     body_participation : float
-        Share of the body states in the mode (participation factors; 1 for a
-        pure body mode, 0 for a pure mount mode).
+        Share of the structural states (coordinates and their rates) in the
+        mode (participation factors; 1 for a pure body mode, 0 for a pure
+        mount mode).
+    coordinates : tuple of str
+        Names of the entries of ``kinetic_energy`` and ``shape``.
 
     Examples
     --------
@@ -69,12 +73,13 @@ class Mode:
     shape: np.ndarray
     left_shape: np.ndarray
     body_participation: float
+    coordinates: tuple = DOF_NAMES
 
     def as_dict(self) -> dict:
         """The JSON form used by the command line."""
         return {"frequency_hz": self.frequency_hz, "damping_ratio": self.damping_ratio,
                 "kind": self.kind, "dominant": list(self.dominant),
-                "kinetic_energy": dict(zip(DOF_NAMES, map(float, self.kinetic_energy)))}
+                "kinetic_energy": dict(zip(self.coordinates, map(float, self.kinetic_energy)))}
 
 
 class ModeSet(Result, tuple):
@@ -120,8 +125,13 @@ class ModeSet(Result, tuple):
 
     @property
     def kinetic_energy(self) -> np.ndarray:
-        """Kinetic-energy distribution matrix: rows modes, columns x, y, z, rx, ry, rz."""
-        return np.array([m.kinetic_energy for m in self]).reshape(len(self), 6)
+        """Kinetic-energy distribution matrix: rows modes, columns the coordinates."""
+        return np.array([m.kinetic_energy for m in self]).reshape(len(self), -1)
+
+    @property
+    def coordinates(self) -> tuple:
+        """The coordinates of `kinetic_energy` (``x`` .. ``rz``, then any receiver's modes)."""
+        return self[0].coordinates if len(self) else DOF_NAMES
 
     def plot(self, **options):
         """The kinetic-energy distribution, modes x DOFs: `plot_energy_matrix`.
@@ -134,7 +144,7 @@ class ModeSet(Result, tuple):
     def table(self) -> str:
         """A readable table: frequency, damping, kind, dominant DOFs, kinetic energy in %."""
         header = (f"{'#':>2} {'f [Hz]':>9} {'zeta [%]':>9}  {'kind':<5} {'dominant':<12}"
-                  + "".join(f"{d:>7}" for d in DOF_NAMES))
+                  + "".join(f"{d:>7}" for d in self.coordinates))
         lines = [header, "-" * len(header)]
         for i, m in enumerate(self, 1):
             lines.append(f"{i:>2} {m.frequency_hz:9.3f} {100 * m.damping_ratio:9.3f}  "
@@ -172,10 +182,10 @@ def kinetic_energy_fractions(shape, mass_matrix) -> np.ndarray:
     return np.where(positive, parts / np.where(positive, total, 1.0), 0.0)
 
 
-def _dominant(energy) -> tuple:
+def _dominant(energy, names=DOF_NAMES) -> tuple:
     order = np.argsort(-energy, kind="stable")
-    chosen = [DOF_NAMES[i] for i in order if energy[i] >= DOMINANT_FRACTION]
-    return tuple(chosen) or (DOF_NAMES[order[0]],)
+    chosen = [names[i] for i in order if energy[i] >= DOMINANT_FRACTION]
+    return tuple(chosen) or (names[order[0]],)
 
 
 def _scaled(vector):
@@ -195,7 +205,7 @@ def _clusters(values):
     return groups
 
 
-def _purest_basis(values, right, left, A):
+def _purest_basis(values, right, left, A, d):
     """Within each repeated eigenvalue, the eigenvector basis that is purest in the body coordinates.
 
     For a repeated eigenvalue the eigenvectors are any basis of its
@@ -209,7 +219,7 @@ def _purest_basis(values, right, left, A):
         if len(group) < 2:
             continue
         U, V = right[:, group], left[:, group]
-        body = U[6:12]
+        body = U[d:2 * d]
         if np.linalg.matrix_rank(body) == len(group):
             _, _, pivots = scipy.linalg.qr(body.T, pivoting=True)
             U = U @ np.linalg.inv(body[pivots[:len(group)]])
@@ -220,7 +230,7 @@ def _purest_basis(values, right, left, A):
                              "not exist for this system")
         V = V @ np.linalg.inv(gram).T
         # a canonical order within the eigenspace: by the dominant body coordinate
-        order = np.argsort(np.argmax(np.abs(U[6:12]), axis=0), kind="stable")
+        order = np.argsort(np.argmax(np.abs(U[d:2 * d]), axis=0), kind="stable")
         right[:, group] = U[:, order]
         left[:, group] = V[:, order]
     return right, left
@@ -242,12 +252,12 @@ class ModalSolution(NamedTuple):
     valid : ndarray of bool, shape (N, W)
     is_body : ndarray of bool, shape (N, W)
         The body modes: those with the largest body participation that
-        together hold the body's 12 eigenvalues.
+        together hold the ``2 d`` eigenvalues of the coordinates.
     participation : ndarray, shape (N, W)
         Body participation of each mode (share of ``V_r^T A U_r = 1`` in the body rows).
-    shapes, left_shapes : ndarray, complex, shape (N, W, 6) or None
-        Body coordinates of the right and left vectors.
-    kinetic_energy : ndarray, shape (N, W, 6) or None
+    shapes, left_shapes : ndarray, complex, shape (N, W, d) or None
+        Coordinates of the right and left vectors.
+    kinetic_energy : ndarray, shape (N, W, d) or None
         Kinetic-energy fractions (NaN where not valid).
 
     Examples
@@ -301,12 +311,12 @@ def _modes_of(values):
     return picked, valid, weights
 
 
-def _body_modes(participation, valid, weights):
-    """The modes with the largest body participation holding 12 eigenvalues (the body's)."""
+def _body_modes(participation, valid, weights, d):
+    """The modes with the largest body participation holding 2 d eigenvalues (the coordinates')."""
     by_body = np.argsort(-np.where(valid, participation, -np.inf), axis=1, kind="stable")
     ordered = np.take_along_axis(weights, by_body, axis=1)
     before = np.cumsum(ordered, axis=1) - ordered
-    is_body_sorted = (before < 12) & np.take_along_axis(valid, by_body, axis=1)
+    is_body_sorted = (before < 2 * d) & np.take_along_axis(valid, by_body, axis=1)
     is_body = np.zeros_like(is_body_sorted)
     np.put_along_axis(is_body, by_body, is_body_sorted, axis=1)
     return is_body
@@ -358,8 +368,9 @@ def solve_modes(A, B, mass, vectors: bool = True, adjoint: bool = True) -> Modal
     ----------
     A, B : ndarray, shape (N, n, n)
         The first-order matrices (`first_order_matrices`).
-    mass : ndarray, shape (N, 6, 6)
-        Body mass matrices, for the kinetic energies.
+    mass : ndarray, shape (N, d, d)
+        Mass matrices of the coordinates, for the kinetic energies; ``d``
+        (6 for the body alone) tells the coordinates from the element states.
     vectors : bool
         ``False``: eigenvalues and the modes' frequencies and damping only
         (no vectors, no kinds, no energies: the fastest path).
@@ -380,10 +391,11 @@ def solve_modes(A, B, mass, vectors: bool = True, adjoint: bool = True) -> Modal
     ((1, 6), 6)
     """
     A, B, mass = np.asarray(A), np.asarray(B), np.asarray(mass)
-    # A = diag(M + M_added, I): only the first six rows of S = -A^-1 B need a solve
-    inertia = A[:, :6, :6]
+    d = mass.shape[-1]
+    # A = diag(M + M_added, I): only the first d rows of S = -A^-1 B need a solve
+    inertia = A[:, :d, :d]
     S = -B
-    S[:, :6] = -_solve_inertia(inertia, B[:, :6])
+    S[:, :d] = -_solve_inertia(inertia, B[:, :d])
     if not vectors:
         values = np.linalg.eigvals(S)
         order = np.lexsort((values.imag, np.abs(values)), axis=-1)
@@ -403,21 +415,22 @@ def solve_modes(A, B, mass, vectors: bool = True, adjoint: bool = True) -> Modal
     if adjoint or repeated.size:
         # V = A^-T W (Eq. 32 with V^T A U = I); A^-T is M^-T on the velocity rows only
         left = np.swapaxes(inverse, 1, 2).copy()
-        left[:, :6] = _solve_inertia(inertia, left[:, :6], transpose=True)
+        left[:, :d] = _solve_inertia(inertia, left[:, :d], transpose=True)
         for k in repeated:
-            right[k], left[k] = _purest_basis(values[k], right[k], left[k], A[k])
+            right[k], left[k] = _purest_basis(values[k], right[k], left[k], A[k], d)
             inverse[k] = (np.swapaxes(A[k], 0, 1) @ left[k]).T
         if not adjoint:
             left = None
     rows = np.take_along_axis(inverse, picked[:, :, None], axis=1)      # (N, W, n)
-    # participation V_r^T A U_r over the body rows = sum_k<12 W_kr U_kr (A is diag(M, I))
+    # participation V_r^T A U_r over the body rows = sum_k<2d W_kr U_kr (A is diag(M, I))
     columns = picked[:, None, :]
     picked_right = np.take_along_axis(right, columns, axis=2)          # (N, n, W)
-    participation = np.real(np.einsum("nwk,nkw->nw", rows[:, :, :12], picked_right[:, :12]))
-    is_body = _body_modes(participation, valid, weights)
-    shapes = np.swapaxes(picked_right[:, 6:12], 1, 2)
+    participation = np.real(np.einsum("nwk,nkw->nw", rows[:, :, :2 * d],
+                                      picked_right[:, :2 * d]))
+    is_body = _body_modes(participation, valid, weights, d)
+    shapes = np.swapaxes(picked_right[:, d:2 * d], 1, 2)
     # the coordinate rows of V equal those of W (A is the identity there)
-    left_shapes = rows[:, :, 6:12]
+    left_shapes = rows[:, :, d:2 * d]
     energy = kinetic_energy_fractions(shapes, mass[:, None])
     energy = np.where(valid[:, :, None], energy, np.nan)
     return ModalSolution(values, right, left, picked, valid, is_body & valid, participation,
@@ -434,9 +447,10 @@ def complex_modes(system) -> ModeSet:
 
     Each mode's *body participation* is the part of ``V_r^T A U_r = 1`` carried
     by the body rows (participation factors, independent of how the states
-    are scaled).  The body has 12 states, so the modes with the largest body
-    participation that together hold 12 eigenvalues are ``kind="body"``; the
-    others are the ``"mount"`` modes that the mounts' internal dynamics add.
+    are scaled).  The body has 12 states (with a receiver, ``2 d`` for its
+    ``d`` coordinates), so the modes with the largest body participation that
+    together hold that many eigenvalues are ``kind="body"``; the others are
+    the ``"mount"`` modes that the mounts' internal dynamics add.
 
     Parameters
     ----------
@@ -458,7 +472,9 @@ def complex_modes(system) -> ModeSet:
 
 def _complex_modes(system) -> ModeSet:
     form = first_order_form(system)
-    solution = solve_modes(form.A[None], form.B[None], system.mass_matrix()[None])
+    assembly = system.assembly()
+    solution = solve_modes(form.A[None], form.B[None], assembly.mass)
+    names = assembly.coordinates
     modes = []
     for k in range(int(solution.valid[0].sum())):
         i = solution.picked[0, k]
@@ -466,9 +482,9 @@ def _complex_modes(system) -> ModeSet:
         energy = solution.kinetic_energy[0, k]
         modes.append(Mode(lam, abs(lam) / (2 * np.pi), -lam.real / abs(lam),
                           "body" if solution.is_body[0, k] else "mount", energy,
-                          _dominant(energy), _scaled(solution.shapes[0, k]),
+                          _dominant(energy, names), _scaled(solution.shapes[0, k]),
                           _scaled(solution.left_shapes[0, k]),
-                          float(solution.participation[0, k])))
+                          float(solution.participation[0, k]), names))
     values, right, left = solution.eigenvalues[0], solution.right[0], solution.left[0]
     for array in (values, right, left):
         array.setflags(write=False)  # shared by every caller of the cached modes
@@ -504,21 +520,23 @@ def real_modes(system, frequency_hz: float | None = None) -> ModeSet:
     """
     require_system(system)
     if frequency_hz is None:
-        stiffness, label = system.static_stiffness(), "static K(0)"
+        stiffness, label = system.assembly().static_stiffness()[0], "static K(0)"
     else:
         frequency_hz = real_number("frequency_hz", frequency_hz, minimum=0.0)
-        stiffness = system.stiffness_matrix(2j * np.pi * frequency_hz).real
+        stiffness = system.assembly().stiffness_matrix(2j * np.pi * frequency_hz)[0, 0].real
         label = f"storage stiffness Re K(j w) at {frequency_hz:g} Hz"
-    mass = system.mass_matrix() + system.added_mass_matrix()
+    assembly = system.assembly()
+    mass = assembly.mass[0] + assembly.added_mass()[0]
     omega2, shapes = scipy.linalg.eigh(stiffness, mass)
     if omega2[0] <= 0.0:
         raise ModelError(f"real modes with the {label}: the stiffness is not positive "
                          f"definite (smallest eigenvalue {omega2[0]:.3g})")
     modes = []
-    for r in range(6):
-        energy = kinetic_energy_fractions(shapes[:, r], system.mass_matrix())
+    names = assembly.coordinates
+    for r in range(len(omega2)):
+        energy = kinetic_energy_fractions(shapes[:, r], assembly.mass[0])
         omega = np.sqrt(omega2[r])
         modes.append(Mode(complex(0.0, omega), omega / (2 * np.pi), 0.0, "body", energy,
-                          _dominant(energy), shapes[:, r], shapes[:, r], 1.0))
+                          _dominant(energy, names), shapes[:, r], shapes[:, r], 1.0, names))
     return ModeSet(modes, method="real", eigenvalues=np.sqrt(omega2.astype(complex)) * 1j,
                    right=shapes, left=shapes, stiffness=label)

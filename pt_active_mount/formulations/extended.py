@@ -15,7 +15,6 @@ import scipy.linalg
 
 from ..errors import ModelError
 from ..model.assembly import Assembly
-from ..model.body import DOF_NAMES
 from ..model.system import require_system
 
 __all__ = ["ExtendedMatrices", "extended_matrices", "extended_matrices_batch"]
@@ -40,6 +39,7 @@ class ExtendedMatrices(NamedTuple):
     C: np.ndarray
     K: np.ndarray
     coordinates: tuple
+    dof: int = 6
 
     def duncan_form(self) -> tuple[np.ndarray, np.ndarray]:
         """The symmetric-structure first-order matrices of Eq. (30): ``A``, ``B``."""
@@ -56,23 +56,24 @@ class ExtendedMatrices(NamedTuple):
         force coordinates by the body stiffness, and each element row by its
         largest entry.
         """
+        d = self.dof
         omega = np.sqrt(np.abs(np.diag(self.K)[:6]).max() / np.abs(np.diag(self.M)[:6]).max())
         M, C, K = self.M * omega**2, self.C * omega, self.K.copy()
         force_scale = np.abs(K[:6, :6]).max()
-        M[:, 6:] *= force_scale
-        C[:, 6:] *= force_scale
-        K[:, 6:] *= force_scale
-        rows = np.max(np.abs(np.stack([M[6:], C[6:], K[6:]])), axis=(0, 2))
+        M[:, d:] *= force_scale
+        C[:, d:] *= force_scale
+        K[:, d:] *= force_scale
+        rows = np.max(np.abs(np.stack([M[d:], C[d:], K[d:]])), axis=(0, 2))
         for matrix in (M, C, K):
-            matrix[6:] /= rows[:, None]
-        A, B = ExtendedMatrices(M, C, K, self.coordinates).duncan_form()
+            matrix[d:] /= rows[:, None]
+        A, B = ExtendedMatrices(M, C, K, self.coordinates, d).duncan_form()
         values = scipy.linalg.eigvals(-B, A) * omega
         finite = values[np.isfinite(values)]
-        # det(lambda^2 M_e + lambda C_e + K_e) has degree 12 + sum of the element
+        # det(lambda^2 M_e + lambda C_e + K_e) has degree 2 d + sum of the element
         # denominator orders; a singular M_e (first-order denominators) adds infinite
         # eigenvalues that can come out as huge finite numbers, so keep that many
-        orders = sum(2 if self.M[j, j] != 0.0 else 1 for j in range(6, len(self.M)))
-        return finite[np.argsort(np.abs(finite))][:12 + orders]
+        orders = sum(2 if self.M[j, j] != 0.0 else 1 for j in range(d, len(self.M)))
+        return finite[np.argsort(np.abs(finite))][:2 * d + orders]
 
 
 def extended_matrices_batch(assembly: Assembly) -> tuple:
@@ -106,9 +107,11 @@ def extended_matrices_batch(assembly: Assembly) -> tuple:
                              f"denominator order {den - 1}; the extended form of Eq. (27) needs "
                              "at most 2 over 2 (use first_order_form() or state_space())")
     dynamic = [slot for slot in assembly.slots if slot.denominator.shape[1] > 1]
-    count, n = assembly.count, 6 + len(dynamic)
+    count, d = assembly.count, assembly.dof
+    n = d + len(dynamic)
     M, C, K = np.zeros((count, n, n)), np.zeros((count, n, n)), np.zeros((count, n, n))
-    M[:, :6, :6] = assembly.mass
+    M[:, :d, :d] = assembly.mass
+    K[:, :d, :d], C[:, :d, :d] = assembly.structural()
     for slot in assembly.slots:
         num = np.zeros((count, 3))
         num[:, 3 - slot.numerator.shape[1]:] = slot.numerator
@@ -118,13 +121,13 @@ def extended_matrices_batch(assembly: Assembly) -> tuple:
         if slot not in dynamic:
             outer = np.einsum("ni,nj->nij", G, G) / den[:, 2, None, None]
             for matrix, k in ((M, 0), (C, 1), (K, 2)):
-                matrix[:, :6, :6] += num[:, k, None, None] * outer
+                matrix[:, :d, :d] += num[:, k, None, None] * outer
             continue
-        j = 6 + dynamic.index(slot)
+        j = d + dynamic.index(slot)
         # body: -G^T f_j; element: beta(s) f_j + alpha(s) G q = 0 since c = -G q
-        K[:, :6, j] = -G
+        K[:, :d, j] = -G
         for matrix, k in ((M, 0), (C, 1), (K, 2)):
-            matrix[:, j, :6] = num[:, k, None] * G
+            matrix[:, j, :d] = num[:, k, None] * G
             matrix[:, j, j] = den[:, k]
     return M, C, K, dynamic
 
@@ -148,5 +151,7 @@ def extended_matrices(system) -> ExtendedMatrices:
     """
     require_system(system)
     system.require_transfer_functions("extended_matrices()")
-    M, C, K, dynamic = extended_matrices_batch(system.assembly())
-    return ExtendedMatrices(M[0], C[0], K[0], DOF_NAMES + tuple(f"f_{s.label}" for s in dynamic))
+    assembly = system.assembly()
+    M, C, K, dynamic = extended_matrices_batch(assembly)
+    return ExtendedMatrices(M[0], C[0], K[0], assembly.coordinates
+                            + tuple(f"f_{s.label}" for s in dynamic), assembly.dof)

@@ -13,7 +13,6 @@ from typing import NamedTuple
 import numpy as np
 
 from ..model.assembly import Assembly
-from ..model.body import DOF_NAMES
 from ..model.system import EXTERNAL_INPUTS, require_system
 
 __all__ = ["FirstOrderForm", "first_order_form", "first_order_matrices", "first_order_ports",
@@ -58,7 +57,7 @@ class FirstOrderForm(NamedTuple):
 
 def _blocks(assembly: Assembly) -> list:
     sizes = [slot.order for slot in assembly.slots]
-    starts = 12 + np.concatenate([[0], np.cumsum(sizes)[:-1]]).astype(int)
+    starts = 2 * assembly.dof + np.concatenate([[0], np.cumsum(sizes)[:-1]]).astype(int)
     return [slice(int(a), int(a) + n) for a, n in zip(starts, sizes)]
 
 
@@ -81,23 +80,23 @@ def first_order_matrices(assembly: Assembly) -> tuple[np.ndarray, np.ndarray]:
     >>> A.shape, B.shape
     ((1, 14, 14), (1, 14, 14))
     """
-    count = assembly.count
+    count, d = assembly.count, assembly.dof
     blocks = _blocks(assembly)
-    n = 12 + sum(slot.order for slot in assembly.slots)
+    n = 2 * d + sum(slot.order for slot in assembly.slots)
     stiffness, damping, added = assembly.polynomial_matrices()
     A = np.zeros((count, n, n))
-    A[:, :6, :6] = assembly.mass + added
-    A[:, 6:, 6:] = np.eye(n - 6)
+    A[:, :d, :d] = assembly.mass + added
+    A[:, d:, d:] = np.eye(n - d)
     B = np.zeros((count, n, n))
-    B[:, :6, :6] = damping
-    B[:, :6, 6:12] = stiffness
-    B[:, 6:12, :6] = -np.eye(6)
+    B[:, :d, :d] = damping
+    B[:, :d, d:2 * d] = stiffness
+    B[:, d:2 * d, :d] = -np.eye(d)
     for slot, block in zip(assembly.slots, blocks):
         if not slot.order:
             continue
         # F_T = ... + C xi acts on the body as -G^T F_T; dxi/dt = A xi + B c with c = -G q
-        B[:, :6, block] = -np.einsum("ni,nj->nij", slot.kinematics, slot.C[:, 0, :])
-        B[:, block, 6:12] = np.einsum("ni,nj->nij", slot.B[:, :, 0], slot.kinematics)
+        B[:, :d, block] = -np.einsum("ni,nj->nij", slot.kinematics, slot.C[:, 0, :])
+        B[:, block, d:2 * d] = np.einsum("ni,nj->nij", slot.B[:, :, 0], slot.kinematics)
         B[:, block, block] = -slot.A
     return A, B
 
@@ -120,30 +119,30 @@ def first_order_ports(assembly: Assembly) -> tuple:
     >>> g.shape, C.shape
     ((1, 14, 8), (1, 18, 14))
     """
-    count = assembly.count
+    count, d = assembly.count, assembly.dof
     blocks = _blocks(assembly)
-    n = 12 + sum(slot.order for slot in assembly.slots)
+    n = 2 * d + sum(slot.order for slot in assembly.slots)
     n_in = len(EXTERNAL_INPUTS) + len(assembly.actuators)
     n_slots = len(assembly.slots)
     P = assembly.point_matrix
     n_out = 6 + n_slots + len(P)
     g = np.zeros((count, n, n_in))
-    g[:, :6, :len(EXTERNAL_INPUTS)] = assembly.load_matrix
+    g[:, :d, :len(EXTERNAL_INPUTS)] = assembly.load_matrix
     C = np.zeros((count, n_out, n))
-    C[:, :6, 6:12] = np.eye(6)
-    C[:, 6 + n_slots:, 6:12] = P
+    C[:, :6, d:d + 6] = np.eye(6)
+    C[:, 6 + n_slots:, d:2 * d] = P
     E = np.zeros((count, n_out, n))
     D = np.zeros((count, n_out, n_in))
     for j, (slot, block) in enumerate(zip(assembly.slots, blocks)):
         G, p = slot.kinematics, slot.polynomial
         # F_T = p0 c + p1 c' + p2 c'' + C xi + d_a x_A with c = -G q
-        C[:, 6 + j, :6] = -p[:, 1, None] * G
-        C[:, 6 + j, 6:12] = -p[:, 0, None] * G
+        C[:, 6 + j, :d] = -p[:, 1, None] * G
+        C[:, 6 + j, d:2 * d] = -p[:, 0, None] * G
         C[:, 6 + j, block] = slot.C[:, 0, :]
-        E[:, 6 + j, :6] = -p[:, 2, None] * G
+        E[:, 6 + j, :d] = -p[:, 2, None] * G
         if slot.active:
             column = len(EXTERNAL_INPUTS) + assembly.actuators.index(slot.mount)
-            g[:, :6, column] = G * slot.d_a[:, None]
+            g[:, :d, column] = G * slot.d_a[:, None]
             g[:, block, column] = slot.B[:, :, 1]
             D[:, 6 + j, column] = slot.d_a
     return g, C, E, D
@@ -175,9 +174,9 @@ def first_order_base_ports(assembly: Assembly) -> tuple[np.ndarray, np.ndarray]:
     >>> g.shape, D.shape
     ((3, 1, 14, 12), (3, 1, 18, 12))
     """
-    count = assembly.count
+    count, d = assembly.count, assembly.dof
     blocks = _blocks(assembly)
-    n = 12 + sum(slot.order for slot in assembly.slots)
+    n = 2 * d + sum(slot.order for slot in assembly.slots)
     n_slots = len(assembly.slots)
     n_out = 6 + n_slots + len(assembly.point_matrix)
     inputs = assembly.base_inputs
@@ -187,7 +186,7 @@ def first_order_base_ports(assembly: Assembly) -> tuple[np.ndarray, np.ndarray]:
     for j, (slot, block) in enumerate(zip(assembly.slots, blocks)):
         w = weights[:, j, :]                                           # (N, inputs)
         for k in range(3):
-            g[k, :, :6] += slot.kinematics[:, :, None] * (slot.polynomial[:, k, None, None]
+            g[k, :, :d] += slot.kinematics[:, :, None] * (slot.polynomial[:, k, None, None]
                                                           * w[:, None, :])
             D[k, :, 6 + j] = slot.polynomial[:, k, None] * w
         g[0, :, block] += slot.B[:, :, :1] * w[:, None, :]
@@ -259,7 +258,7 @@ def first_order_form(system) -> FirstOrderForm:
         A, B = first_order_matrices(assembly)
         g, C, E, D = first_order_ports(assembly)
         base_g, base_D = first_order_base_ports(assembly)
-        names = [f"v{d}" for d in DOF_NAMES] + list(DOF_NAMES)
+        names = [f"v{c}" for c in assembly.coordinates] + list(assembly.coordinates)
         for slot in assembly.slots:
             names += [f"{slot.label}_xi{k}" for k in range(slot.order)]
         arrays = [A[0], B[0], g[0], C[0], E[0], D[0], base_g[:, 0], base_D[:, 0]]

@@ -31,8 +31,10 @@ def _build(system, base_motion: bool = False) -> control.StateSpace:
     system.require_transfer_functions("state_space()")
     assembly = system.assembly()
     slots = assembly.slots
-    mass = system.mass_matrix() + assembly.added_mass()[0]
+    d = assembly.dof
+    mass = assembly.mass[0] + assembly.added_mass()[0]
     inverse_mass = np.linalg.inv(mass)
+    structural_stiffness, structural_damping = (m[0] for m in assembly.structural())
     labels = [slot.label for slot in slots]
     G = assembly.kinematics[0]
     massive = [i for i, slot in enumerate(slots) if slot.polynomial[0, 2] != 0.0]
@@ -44,15 +46,17 @@ def _build(system, base_motion: bool = False) -> control.StateSpace:
     # the s^2 part of the compression -p2 G q'' + p2 w x_b'': its q'' term is body mass, its
     # base-acceleration term a force on the body
     p2 = np.array([slot.polynomial[0, 2] for slot in slots])
-    force_map = np.column_stack([assembly.load_matrix, G.T, np.zeros((6, 2 * nb))]
+    force_map = np.column_stack([assembly.load_matrix, G.T, np.zeros((d, 2 * nb))]
                                 + ([G.T @ (p2[:, None] * W)] if "ab" in ports else []))
     n_in = force_map.shape[1]
     base_columns = {port: slice(n_in - nb * (len(ports) - k), n_in - nb * (len(ports) - k - 1))
                     for k, port in enumerate(ports)}
 
-    A = np.block([[np.zeros((6, 6)), np.eye(6)], [np.zeros((6, 12))]])
-    B = np.vstack([np.zeros((6, n_in)), inverse_mass @ force_map])
-    C_rows = [np.hstack([np.eye(6), np.zeros((6, 6))]), np.hstack([-G, np.zeros_like(G)]),
+    # q'' = M^-1 (force inputs - K_s q - C_s q'), K_s and C_s structural (a receiver's modes)
+    structure = -inverse_mass @ np.hstack([structural_stiffness, structural_damping])
+    A = np.block([[np.zeros((d, d)), np.eye(d)], [structure]])
+    B = np.vstack([np.zeros((d, n_in)), inverse_mass @ force_map])
+    C_rows = [np.eye(6, 2 * d), np.hstack([-G, np.zeros_like(G)]),
               np.hstack([np.zeros_like(G), -G])]
     # compression c = -G q + w x_b and its rate -G q' + w x_b'
     compression = np.zeros((2 * len(slots), n_in))
@@ -64,9 +68,9 @@ def _build(system, base_motion: bool = False) -> control.StateSpace:
     P = assembly.point_matrix
     C_rows.append(np.hstack([P, np.zeros_like(P)]))
     D_rows.append(np.zeros((len(P), n_in)))
-    outputs += list(system.point_output_names)
+    outputs += list(system.point_output_names) + list(system.receiver_output_names)
     for i in massive:  # p2 * d2c/dt2 = -p2 G q'' + p2 w x_b'' = -p2 G M^-1 (force inputs) + ...
-        C_rows.append(np.zeros((1, 12)))
+        C_rows.append(-slots[i].polynomial[0, 2] * (G[i] @ structure)[None])
         row = -slots[i].polynomial[0, 2] * (G[i] @ inverse_mass @ force_map)[None]
         if "ab" in ports:
             row[0, base_columns["ab"]] += p2[i] * W[i]
@@ -74,7 +78,8 @@ def _build(system, base_motion: bool = False) -> control.StateSpace:
         outputs.append(f"a_{labels[i]}")
     body = control.ss(A, B, np.vstack(C_rows), np.vstack(D_rows), name="body",
                       inputs=list(EXTERNAL_INPUTS) + [f"f_{l}" for l in labels] + base_names,
-                      outputs=outputs, states=list(DOF_NAMES) + [f"v{d}" for d in DOF_NAMES])
+                      outputs=outputs, states=list(assembly.coordinates)
+                      + [f"v{c}" for c in assembly.coordinates])
 
     blocks = [body]
     connections = []
@@ -121,7 +126,8 @@ def _build(system, base_motion: bool = False) -> control.StateSpace:
     inplist += [f"body.{name}" for name in base_names]
     for i, slot in enumerate(slots):
         outlist.append([source[i], f"body.a_{slot.label}"] if i in massive else source[i])
-    outlist += [f"body.{name}" for name in system.point_output_names]
+    outlist += [f"body.{name}" for name in system.point_output_names
+                + system.receiver_output_names]
     return control.interconnect(blocks, connections=connections, inplist=inplist,
                                 outlist=outlist, inputs=list(system.input_names) + base_names,
                                 outputs=list(system.output_names), name=system.name)

@@ -18,6 +18,7 @@ from functools import cached_property
 import numpy as np
 
 from ..errors import ModelError
+from .body import DOF_NAMES
 
 __all__ = ["Assembly", "SlotStack", "polynomial_values", "BASE_AXES", "BASE_PORTS"]
 
@@ -74,8 +75,9 @@ class SlotStack:
     mount, axis : str
     active : bool
         The element has an actuator path (input ``xa_<mount>``).
-    kinematics : ndarray, shape (N, 6)
-        Row ``G_j`` of the mount's kinematics for this axis (Eq. 22).
+    kinematics : ndarray, shape (N, d)
+        Row ``G_j`` of the mount's kinematics for this axis (Eq. 22), over
+        every coordinate (with a receiver, its base side too).
     numerator, denominator : ndarray, shape (N, d) or None
         K_TP(s), highest power first (leading zeros pad), ``None`` for a
         frequency-domain element (measured table, structural damping).
@@ -130,7 +132,7 @@ class SlotStack:
         ``factor`` scales the passive path K_TP (storage and loss together,
         the polynomial part and the remainder's input), never the actuator path.
         """
-        kinematics = np.asarray(kinematics, dtype=float).reshape(-1, 6)
+        kinematics = np.atleast_2d(np.asarray(kinematics, dtype=float))
         n = len(kinematics)
         index = np.zeros(n, int) if index is None else np.asarray(index)
         factor = np.ones(n) if factor is None else np.asarray(factor, dtype=float)
@@ -173,7 +175,7 @@ class SlotStack:
         ``numerator`` (N, 3) holds ``p2, p1, p0`` (highest first), e.g. the
         coefficients of `Rubber.coefficients` for many ``k``, ``c`` at once.
         """
-        kinematics = np.asarray(kinematics, dtype=float).reshape(-1, 6)
+        kinematics = np.atleast_2d(np.asarray(kinematics, dtype=float))
         numerator = np.asarray(numerator, dtype=float).reshape(len(kinematics), 3)
         n = len(kinematics)
         return cls(label, mount, axis, False, kinematics, numerator=numerator,
@@ -223,19 +225,31 @@ class SlotStack:
 class Assembly:
     """Body mass and element slots of N variants: the arrays every formulation uses.
 
+    The coordinates are the body's ``q`` (6) and, with a flexible receiver,
+    its modal coordinates after them: ``d`` in all (`dof`).
+
     Attributes
     ----------
-    mass : ndarray, shape (N, 6, 6)
-        Body mass matrices (without the mass-like ``s^2`` terms of the elements).
+    mass : ndarray, shape (N, d, d)
+        Mass matrices of the coordinates (without the mass-like ``s^2`` terms
+        of the elements): the body's, and unit modal masses.
     slots : tuple of SlotStack
         The element slots, in mount then axis order (as `MountingSystem.element_slots`).
-    load_matrix : ndarray, shape (6, 7)
+    load_matrix : ndarray, shape (d, 7)
         Generalised force per unit ``T, Fx, Fy, Fz, Mx, My, Mz`` (the torque
         acts about the crank axis).
-    point_matrix : ndarray, shape (3 P, 6)
-        Displacement of the named body points per unit ``q`` (Eq. 16).
+    point_matrix : ndarray, shape (P, d)
+        The displacement outputs after the forces, per unit coordinate: the
+        named body points (Eq. 16), then the receiver's attachments and points.
     actuators : tuple of str
         Mounts with an actuator, in input order (``xa_<mount>``).
+    structural_stiffness, structural_damping : ndarray, shape (N, d, d) or None
+        Stiffness and damping that are not mount elements: a receiver's
+        modal ``w^2`` and ``2 zeta w``; ``None`` on the rigid ground.
+    coordinates : tuple of str
+        Names of the ``d`` coordinates.
+    grounded : tuple of str or None
+        The mounts whose base is the ground (base-motion inputs); ``None``: all.
 
     Examples
     --------
@@ -250,11 +264,26 @@ class Assembly:
     load_matrix: np.ndarray
     point_matrix: np.ndarray
     actuators: tuple
+    structural_stiffness: np.ndarray | None = None
+    structural_damping: np.ndarray | None = None
+    coordinates: tuple = DOF_NAMES
+    grounded: tuple | None = None
 
     @property
     def count(self) -> int:
         """N, the number of variants."""
         return len(self.mass)
+
+    @property
+    def dof(self) -> int:
+        """d, the number of coordinates (6 on the rigid ground)."""
+        return self.mass.shape[-1]
+
+    def structural(self) -> tuple[np.ndarray, np.ndarray]:
+        """`structural_stiffness` and `structural_damping`, zeros where there are none."""
+        zero = np.zeros((self.count, self.dof, self.dof))
+        return (zero if self.structural_stiffness is None else self.structural_stiffness,
+                zero if self.structural_damping is None else self.structural_damping)
 
     @cached_property
     def kinematics(self) -> np.ndarray:
@@ -264,7 +293,8 @@ class Assembly:
     @cached_property
     def base_inputs(self) -> tuple:
         """``xb_<mount>_<x|y|z>`` of every mount, in mount order: the base-motion inputs."""
-        mounts = list(dict.fromkeys(slot.mount for slot in self.slots))
+        mounts = [m for m in dict.fromkeys(slot.mount for slot in self.slots)
+                  if self.grounded is None or m in self.grounded]
         return tuple(f"xb_{mount}_{axis}" for mount in mounts for axis in BASE_AXES)
 
     def base_weights(self, inputs, port: str = "xb") -> np.ndarray:
@@ -319,34 +349,44 @@ class Assembly:
             Per-slot weights, shape (N, slots) or (N, slots, f).
         """
         weights = np.asarray(weights)
-        outer = self.outer_products
+        outer, d = self.outer_products, self.dof
         if weights.ndim == 2:
-            return (weights[:, None, :] @ outer)[:, 0].reshape(-1, 6, 6)
-        return (np.swapaxes(weights, 1, 2) @ outer).reshape(weights.shape[0], -1, 6, 6)
+            return (weights[:, None, :] @ outer)[:, 0].reshape(-1, d, d)
+        return (np.swapaxes(weights, 1, 2) @ outer).reshape(weights.shape[0], -1, d, d)
 
     @cached_property
     def outer_products(self) -> np.ndarray:
-        """``G_j^T G_j`` of every slot, flattened: shape (N, slots, 36)."""
+        """``G_j^T G_j`` of every slot, flattened: shape (N, slots, d^2)."""
         G = self.kinematics
-        return (G[:, :, :, None] * G[:, :, None, :]).reshape(G.shape[0], G.shape[1], 36)
+        return (G[:, :, :, None] * G[:, :, None, :]).reshape(G.shape[0], G.shape[1], -1)
 
     def polynomial_matrices(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Stiffness, damping and mass matrices of the elements' polynomial parts, (N, 6, 6) each."""
+        """Stiffness, damping and mass of the elements' polynomial parts, (N, d, d) each.
+
+        The structural (receiver) stiffness and damping are included: these
+        are the matrices that multiply ``q``, ``q'`` and ``q''`` directly.
+        """
         p = np.stack([slot.polynomial for slot in self.slots], axis=1)  # (N, slots, 3)
-        return self.weighted_sum(p[..., 0]), self.weighted_sum(p[..., 1]), self.weighted_sum(p[..., 2])
+        stiffness, damping = self.structural()
+        return (self.weighted_sum(p[..., 0]) + stiffness, self.weighted_sum(p[..., 1]) + damping,
+                self.weighted_sum(p[..., 2]))
 
     def stiffness_values(self, s) -> np.ndarray:
         """K_TP(s) of every slot, shape (N, slots, len(s))."""
         return np.stack([slot.stiffness(s) for slot in self.slots], axis=1)
 
     def stiffness_matrix(self, s) -> np.ndarray:
-        """``K(s) = sum_j G_j^T K_j(s) G_j`` (Eq. 3), shape (N, len(s), 6, 6)."""
-        return self.weighted_sum(self.stiffness_values(s))
+        """``K(s) = sum_j G_j^T K_j(s) G_j`` (Eq. 3) plus the structural part, (N, len(s), d, d)."""
+        s = np.atleast_1d(np.asarray(s, dtype=complex))
+        stiffness, damping = self.structural()
+        return self.weighted_sum(self.stiffness_values(s)) + stiffness[:, None] + \
+            damping[:, None] * s[None, :, None, None]
 
     def static_stiffness(self) -> np.ndarray:
-        """``K(0)``, shape (N, 6, 6)."""
-        return self.weighted_sum(np.stack([slot.static_stiffness() for slot in self.slots], axis=1))
+        """``K(0)``, shape (N, d, d), the structural stiffness included."""
+        return self.weighted_sum(np.stack([slot.static_stiffness() for slot in self.slots],
+                                          axis=1)) + self.structural()[0]
 
     def added_mass(self) -> np.ndarray:
-        """Mass added by the elements' ``s^2`` terms, shape (N, 6, 6)."""
-        return self.polynomial_matrices()[2]
+        """Mass added by the elements' ``s^2`` terms, shape (N, d, d)."""
+        return self.weighted_sum(np.stack([slot.polynomial[:, 2] for slot in self.slots], axis=1))

@@ -21,6 +21,7 @@ from .assembly import Assembly, SlotStack
 from .body import DOF_NAMES, RigidBody
 from .kinematics import point_displacement_matrix
 from .mounts import AXES, Mount
+from .receivers import ModalReceiver
 
 __all__ = ["MountingSystem", "ElementSlot", "EXTERNAL_INPUTS", "require_system"]
 
@@ -81,6 +82,9 @@ class MountingSystem:
         A label used in reports.
     description : str, optional
         Free text.
+    receiver : ModalReceiver, optional
+        What the mounts it names sit on (a flexible body or subframe); the
+        other mounts stay on the rigid ground, the default (``docs/ports.md``).
 
     Notes
     -----
@@ -95,7 +99,9 @@ class MountingSystem:
     - outputs ``x y z`` (m), ``rx ry rz`` (rad), then ``F_<mount>_<axis>`` (N)
       for every element: the force the mount transmits to the base along that
       principal axis, ``F_T = K_TP(s) c + K_TA(s) x_A``, positive in
-      compression; then ``x_<point> y_<point> z_<point>`` (m) for each point.
+      compression; then ``x_<point> y_<point> z_<point>`` (m) for each point;
+      with a receiver then ``b_<name>_<axis>`` (m), its displacement at each
+      attachment and named point (global frame).
 
     Examples
     --------
@@ -108,7 +114,8 @@ class MountingSystem:
     """
 
     def __init__(self, body: RigidBody, mounts, *, crank_axis=(1.0, 0.0, 0.0),
-                 points=None, name: str = "system", description: str = ""):
+                 points=None, name: str = "system", description: str = "",
+                 receiver: ModalReceiver | None = None):
         if not isinstance(body, RigidBody):
             raise ModelTypeError(f"body = {body!r}: must be a RigidBody")
         if isinstance(mounts, Mount) or not hasattr(mounts, "__iter__"):
@@ -143,8 +150,27 @@ class MountingSystem:
         self._points = self._check_points(points)
         self._name = name
         self._description = description
+        self._receiver = self._check_receiver(receiver, names)
         self._cache = {}
         self._check_restrained()
+
+    @staticmethod
+    def _check_receiver(receiver, names):
+        if receiver is None:
+            return None
+        if not isinstance(receiver, ModalReceiver):
+            raise ModelTypeError(f"receiver = {receiver!r:.80}: must be a ModalReceiver (or "
+                                 "None for the rigid ground)")
+        unknown = [m for m in receiver.mounts if m not in names]
+        if unknown:
+            raise ModelError(f"receiver {receiver.name!r}: shapes for mounts {unknown}, which "
+                             f"the system does not have; its mounts are {names}")
+        clash = [p for p in receiver.points if p in names]
+        if clash:
+            raise ModelError(f"receiver {receiver.name!r}: points {clash} have the names of "
+                             "mounts of the system; the outputs b_<name>_<axis> would be "
+                             "ambiguous")
+        return receiver
 
     @staticmethod
     def _check_points(points) -> tuple:
@@ -163,7 +189,7 @@ class MountingSystem:
         # stiffness for measured tables (only the rank matters here)
         weights = np.array([[s.element.static_stiffness if s.element.has_transfer_function
                              else s.element.reference_stiffness for s in self.element_slots()]])
-        stiffness = self.assembly().weighted_sum(weights)[0]
+        stiffness = self.assembly().weighted_sum(weights)[0][:6, :6]     # on a held base
         values, vectors = np.linalg.eigh(stiffness)
         if values[0] <= 1e-12 * max(values[-1], 0.0) or values[-1] <= 0.0:
             rates = weights[0]
@@ -189,6 +215,13 @@ class MountingSystem:
     crank_axis = property(lambda self: self._crank_axis, doc="Unit vector of the crank axis.")
     name = property(lambda self: self._name, doc="The system's label.")
     description = property(lambda self: self._description, doc="Free-text description.")
+    receiver = property(lambda self: self._receiver,
+                        doc="The `ModalReceiver` the mounts sit on, or ``None`` (rigid ground).")
+
+    @property
+    def coordinate_names(self) -> tuple:
+        """The model's coordinates: ``x y z rx ry rz``, then the receiver's modal coordinates."""
+        return DOF_NAMES + (self._receiver.coordinates if self._receiver else ())
 
     @property
     def points(self) -> dict:
@@ -199,13 +232,15 @@ class MountingSystem:
         if not isinstance(other, MountingSystem):
             return NotImplemented
         return (self._name, self._description, self._body, self._mounts, self._crank_axis,
-                self._points) == (other._name, other._description, other._body, other._mounts,
-                                  other._crank_axis, other._points)
+                self._points, self._receiver) == (other._name, other._description, other._body,
+                                                  other._mounts, other._crank_axis,
+                                                  other._points, other._receiver)
 
     def __getstate__(self):
         # pickle only the model (for process pools); caches are rebuilt on demand
         return {k: v for k, v in self.__dict__.items() if k in
-                ("_body", "_mounts", "_crank_axis", "_points", "_name", "_description")}
+                ("_body", "_mounts", "_crank_axis", "_points", "_name", "_description",
+                 "_receiver")}
 
     def __setstate__(self, state):
         self.__dict__.update(state)
@@ -219,10 +254,11 @@ class MountingSystem:
                 f"active={list(self.active_mounts)})")
 
     def replace(self, **changes) -> "MountingSystem":
-        """A copy with some of ``body``, ``mounts``, ``crank_axis``, ``name``, ``description`` changed."""
+        """A copy with some of ``body``, ``mounts``, ``crank_axis``, ``points``, ``name``,
+        ``description``, ``receiver`` changed."""
         arguments = dict(body=self._body, mounts=self._mounts, crank_axis=self._crank_axis,
                          points=self.points or None, name=self._name,
-                         description=self._description)
+                         description=self._description, receiver=self._receiver)
         unknown = set(changes) - set(arguments)
         if unknown:
             raise ModelTypeError(f"replace({sorted(unknown)}): unknown arguments; allowed are "
@@ -323,12 +359,96 @@ class MountingSystem:
         ('m1',)
         """
         def build(system):
-            slots = tuple(SlotStack.from_elements(s.label, s.mount.name, s.axis, s.kinematics,
+            slots = tuple(SlotStack.from_elements(s.label, s.mount.name, s.axis,
+                                                  system.coupled_kinematics(s.mount.name,
+                                                                            s.kinematics),
                                                   [s.element])
                           for s in system.element_slots())
-            return Assembly(system.mass_matrix()[None], slots, system.input_matrix(),
-                            system.point_matrix(), system.active_mounts)
+            return Assembly(system.coupled_mass(system.mass_matrix())[None], slots,
+                            system.coupled_rows(system.input_matrix().T).T,
+                            system.output_rows(system.point_matrix()), system.active_mounts,
+                            *system.receiver_matrices(), system.coordinate_names,
+                            system.grounded_mounts)
         return self.cached("assembly", build)
+
+    # -- coupling to the receiver (the one place that extends body arrays to all coordinates)
+    @property
+    def grounded_mounts(self) -> tuple:
+        """The mounts on the rigid ground (all of them without a receiver)."""
+        attached = self._receiver.mounts if self._receiver else ()
+        return tuple(m.name for m in self._mounts if m.name not in attached)
+
+    def coupled_kinematics(self, mount: str, kinematics) -> np.ndarray:
+        """A slot's kinematics over every coordinate: ``[G_j, -e_j^T Phi_m]`` (..., d).
+
+        ``kinematics`` (..., 6) is the body-side row ``G_j`` (Eq. 22); its
+        translation part is the element axis ``e_j``, and the base side of a
+        mount on the receiver moves by ``Phi_m eta``, so that
+        ``c_j = -G_j q + e_j . Phi_m eta``.
+
+        Parameters
+        ----------
+        mount : str
+        kinematics : ndarray, shape (..., 6)
+        """
+        kinematics = np.asarray(kinematics, dtype=float)
+        if self._receiver is None:
+            return kinematics
+        shape = self._receiver.shapes.get(mount)
+        base = np.zeros(kinematics.shape[:-1] + (self._receiver.modes,)) if shape is None \
+            else -kinematics[..., :3] @ shape
+        return np.concatenate([kinematics, base], axis=-1)
+
+    def coupled_mass(self, mass) -> np.ndarray:
+        """The body mass (..., 6, 6) with the receiver's unit modal masses: (..., d, d).
+
+        Parameters
+        ----------
+        mass : ndarray, shape (..., 6, 6)
+        """
+        mass = np.asarray(mass, dtype=float)
+        if self._receiver is None:
+            return mass
+        d = 6 + self._receiver.modes
+        full = np.zeros(mass.shape[:-2] + (d, d))
+        full[..., :6, :6] = mass
+        full[..., range(6, d), range(6, d)] = 1.0
+        return full
+
+    def coupled_rows(self, rows) -> np.ndarray:
+        """Rows over the body coordinates (..., 6) padded with zeros to all coordinates (..., d).
+
+        Parameters
+        ----------
+        rows : ndarray, shape (..., 6)
+        """
+        rows = np.asarray(rows, dtype=float)
+        if self._receiver is None:
+            return rows
+        return np.concatenate([rows, np.zeros(rows.shape[:-1] + (self._receiver.modes,))], -1)
+
+    def output_rows(self, point_rows) -> np.ndarray:
+        """The displacement outputs after the forces: body points, then receiver outputs (P, d).
+
+        Parameters
+        ----------
+        point_rows : ndarray, shape (P_body, 6)
+        """
+        rows = self.coupled_rows(point_rows)
+        if self._receiver is None:
+            return rows
+        receiver = self._receiver.output_matrix()
+        return np.vstack([rows, np.hstack([np.zeros((len(receiver), 6)), receiver])])
+
+    def receiver_matrices(self) -> tuple:
+        """The receiver's modal stiffness and damping over all coordinates, (1, d, d) each."""
+        if self._receiver is None:
+            return None, None
+        d = 6 + self._receiver.modes
+        stiffness, damping = np.zeros((1, d, d)), np.zeros((1, d, d))
+        stiffness[0, range(6, d), range(6, d)] = self._receiver.modal_stiffness()
+        damping[0, range(6, d), range(6, d)] = self._receiver.modal_damping()
+        return stiffness, damping
 
     @property
     def input_names(self) -> tuple:
@@ -366,10 +486,16 @@ class MountingSystem:
         return tuple(f"{axis}_{name}" for name, _ in self._points for axis in "xyz")
 
     @property
+    def receiver_output_names(self) -> tuple:
+        """``b_<name>_<axis>``: the receiver's displacement at each attachment and point (m)."""
+        return self._receiver.output_names() if self._receiver else ()
+
+    @property
     def output_names(self) -> tuple:
-        """``x y z rx ry rz``, then `force_output_names`, then `point_output_names`."""
+        """``x y z rx ry rz``, then `force_output_names`, `point_output_names`,
+        `receiver_output_names`."""
         return self.cached("output_names", lambda s: DOF_NAMES + s.force_output_names
-                           + s.point_output_names)
+                           + s.point_output_names + s.receiver_output_names)
 
     def point_matrix(self) -> np.ndarray:
         """Rows of `point_output_names`: displacement of each named point per unit q (Eq. 16)."""
@@ -412,12 +538,14 @@ class MountingSystem:
         assembly = self.assembly()
         p2 = np.array([[slot.polynomial[0, 2] if slot.has_transfer_function else 0.0
                         for slot in assembly.slots]])
-        return assembly.weighted_sum(p2)[0]
+        return assembly.weighted_sum(p2)[0][:6, :6]
 
     def stiffness_matrix(self, s) -> np.ndarray:
         """The 6x6 dynamic stiffness ``K(s)`` of all mounts (passive paths), vectorised over ``s``.
 
         Returns shape ``np.shape(s) + (6, 6)``; ``[s^2 M + K(s)] q = f`` (Eq. 3).
+        With a receiver it is the mounts' stiffness seen by the body with the
+        bases held (the body block of `Assembly.stiffness_matrix`).
 
         Parameters
         ----------
@@ -425,14 +553,16 @@ class MountingSystem:
             Complex frequencies, 1/s.
         """
         s = np.asarray(s, dtype=complex)
-        return self.assembly().stiffness_matrix(s.ravel())[0].reshape(s.shape + (6, 6))
+        return self.assembly().stiffness_matrix(s.ravel())[0][:, :6, :6].reshape(s.shape
+                                                                                  + (6, 6))
 
     def static_stiffness(self) -> np.ndarray:
         """``K(0)``, the static stiffness of all mounts (N/m, N m/rad), real 6x6.
 
         A measured table contributes its ``static_stiffness`` and must have one.
+        With a receiver: the bases held, as `stiffness_matrix`.
         """
-        return self.assembly().static_stiffness()[0]
+        return self.assembly().static_stiffness()[0][:6, :6]
 
     def input_matrix(self) -> np.ndarray:
         """6x7 generalised force per unit ``T, Fx, Fy, Fz, Mx, My, Mz``."""
