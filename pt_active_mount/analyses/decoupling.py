@@ -330,7 +330,7 @@ def roll_purity(system, modes=None) -> tuple[int, float]:
     require_system(system)
     modes = complex_modes(system) if modes is None else modes
     body = [i for i, m in enumerate(modes) if m.kind == "body"]
-    shapes = np.array([modes[i].shape for i in body])
+    shapes = np.array([modes[i].shape[:6] for i in body])
     purity = roll_alignment(shapes[None], system.mass_matrix()[None], system.crank_axis)[0]
     best = int(np.argmax(purity))
     return body[best], float(purity[best])

@@ -38,7 +38,7 @@ class Mode:
     damping_ratio : float
         ``-Re(lambda) / |lambda|`` (a fraction; 0 for real modes).
     kind : str
-        ``"body"`` or ``"mount"`` (see `complex_modes`).
+        ``"body"``, ``"receiver"`` or ``"mount"`` (see `complex_modes`).
     kinetic_energy : ndarray, shape (d,)
         Fractions of the kinetic energy in each coordinate (x, y, z, rx, ry,
         rz, then a receiver's modal coordinates); sum 1.
@@ -143,13 +143,15 @@ class ModeSet(Result, tuple):
 
     def table(self) -> str:
         """A readable table: frequency, damping, kind, dominant DOFs, kinetic energy in %."""
-        header = (f"{'#':>2} {'f [Hz]':>9} {'zeta [%]':>9}  {'kind':<5} {'dominant':<12}"
-                  + "".join(f"{d:>7}" for d in self.coordinates))
+        widths = [max(7, len(d) + 1) for d in self.coordinates]
+        header = (f"{'#':>2} {'f [Hz]':>9} {'zeta [%]':>9}  {'kind':<8} {'dominant':<12}"
+                  + "".join(f"{d:>{w}}" for d, w in zip(self.coordinates, widths)))
         lines = [header, "-" * len(header)]
         for i, m in enumerate(self, 1):
             lines.append(f"{i:>2} {m.frequency_hz:9.3f} {100 * m.damping_ratio:9.3f}  "
-                         f"{m.kind:<5} {','.join(m.dominant):<12}"
-                         + "".join(f"{round(100 * e, 1) + 0.0:7.1f}" for e in m.kinetic_energy))
+                         f"{m.kind:<8} {','.join(m.dominant):<12}"
+                         + "".join(f"{round(100 * e, 1) + 0.0:{w}.1f}"
+                                   for e, w in zip(m.kinetic_energy, widths)))
         return "\n".join(lines)
 
 
@@ -186,6 +188,13 @@ def _dominant(energy, names=DOF_NAMES) -> tuple:
     order = np.argsort(-energy, kind="stable")
     chosen = [names[i] for i in order if energy[i] >= DOMINANT_FRACTION]
     return tuple(chosen) or (names[order[0]],)
+
+
+def _kind(structural: bool, energy) -> str:
+    """``"body"``, ``"receiver"`` (most kinetic energy in a receiver's modes) or ``"mount"``."""
+    if not structural:
+        return "mount"
+    return "receiver" if energy[6:].sum() > energy[:6].sum() else "body"
 
 
 def _scaled(vector):
@@ -449,8 +458,9 @@ def complex_modes(system) -> ModeSet:
     by the body rows (participation factors, independent of how the states
     are scaled).  The body has 12 states (with a receiver, ``2 d`` for its
     ``d`` coordinates), so the modes with the largest body participation that
-    together hold that many eigenvalues are ``kind="body"``; the others are
-    the ``"mount"`` modes that the mounts' internal dynamics add.
+    together hold that many eigenvalues are ``kind="body"`` (``"receiver"``
+    where most of their kinetic energy is in a receiver's modal coordinates);
+    the others are the ``"mount"`` modes that the mounts' internal dynamics add.
 
     Parameters
     ----------
@@ -481,7 +491,7 @@ def _complex_modes(system) -> ModeSet:
         lam = complex(solution.eigenvalues[0, i])
         energy = solution.kinetic_energy[0, k]
         modes.append(Mode(lam, abs(lam) / (2 * np.pi), -lam.real / abs(lam),
-                          "body" if solution.is_body[0, k] else "mount", energy,
+                          _kind(solution.is_body[0, k], energy), energy,
                           _dominant(energy, names), _scaled(solution.shapes[0, k]),
                           _scaled(solution.left_shapes[0, k]),
                           float(solution.participation[0, k]), names))
@@ -536,7 +546,8 @@ def real_modes(system, frequency_hz: float | None = None) -> ModeSet:
     for r in range(len(omega2)):
         energy = kinetic_energy_fractions(shapes[:, r], assembly.mass[0])
         omega = np.sqrt(omega2[r])
-        modes.append(Mode(complex(0.0, omega), omega / (2 * np.pi), 0.0, "body", energy,
+        modes.append(Mode(complex(0.0, omega), omega / (2 * np.pi), 0.0, _kind(True, energy),
+                          energy,
                           _dominant(energy, names), shapes[:, r], shapes[:, r], 1.0, names))
     return ModeSet(modes, method="real", eigenvalues=np.sqrt(omega2.astype(complex)) * 1j,
                    right=shapes, left=shapes, stiffness=label)

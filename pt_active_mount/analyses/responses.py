@@ -158,7 +158,7 @@ def phase_deg(values) -> np.ndarray:
 
 
 def input_loads(assembly: Assembly, s, inputs) -> np.ndarray:
-    """Generalised force on the body per unit of each input, for N variants: (N, f, 6, inputs).
+    """Generalised force per unit of each input, for N variants: (N, f, d, inputs).
 
     ``T`` acts about the crank axis, ``Fx..Mz`` at the CG, and ``xa_<mount>``
     through the active element as ``G_j^T K_TA(s)`` (Eqs. 4-5, 19).
@@ -179,7 +179,7 @@ def input_loads(assembly: Assembly, s, inputs) -> np.ndarray:
     >>> loads.shape, complex(loads[0, 0, 3, 0])
     ((1, 1, 6, 1), (1+0j))
     """
-    loads = np.zeros((assembly.count, len(s), 6, len(inputs)), dtype=complex)
+    loads = np.zeros((assembly.count, len(s), assembly.dof, len(inputs)), dtype=complex)
     for k, name in enumerate(inputs):
         if name in EXTERNAL_INPUTS:
             loads[:, :, :, k] = assembly.load_matrix[:, EXTERNAL_INPUTS.index(name)]
@@ -267,12 +267,16 @@ def symmetric_solve(Z, B, out=None) -> np.ndarray:
 
 
 def _impedance(assembly: Assembly, s, stiffness=None) -> np.ndarray:
-    """``Z = s^2 M + K(s)`` of every variant, frequencies last: shape (6, 6, N f)."""
+    """``Z = s^2 M + K(s)`` of every variant, frequencies last: shape (d, d, N f)."""
     stiffness = assembly.stiffness_values(s) if stiffness is None else stiffness
-    K = np.swapaxes(assembly.outer_products, 1, 2) @ stiffness                     # (N, 36, f)
-    Z = K.reshape(assembly.count, 6, 6, len(s)) + \
+    d = assembly.dof
+    K = np.swapaxes(assembly.outer_products, 1, 2) @ stiffness                     # (N, d^2, f)
+    Z = K.reshape(assembly.count, d, d, len(s)) + \
         assembly.mass[:, :, :, None] * (s ** 2)[None, None, None, :]
-    return np.moveaxis(Z, 0, 2).reshape(6, 6, -1)
+    if assembly.structural_stiffness is not None:
+        structural_stiffness, structural_damping = assembly.structural()
+        Z += structural_stiffness[..., None] + structural_damping[..., None] * s
+    return np.moveaxis(Z, 0, 2).reshape(d, d, -1)
 
 
 def receptance(assembly: Assembly, s) -> np.ndarray:
@@ -289,7 +293,7 @@ def receptance(assembly: Assembly, s) -> np.ndarray:
 
     Returns
     -------
-    ndarray, shape (N, f, 6, 6)
+    ndarray, shape (N, f, d, d)
 
     Examples
     --------
@@ -300,9 +304,10 @@ def receptance(assembly: Assembly, s) -> np.ndarray:
     >>> bool(np.allclose(H[0, 0], np.linalg.inv(assembly.static_stiffness()[0])))
     True
     """
-    identity = np.broadcast_to(np.eye(6)[:, :, None], (6, 6, assembly.count * len(s)))
-    H = symmetric_solve(_impedance(assembly, s), identity)             # (6, 6, N f)
-    return np.moveaxis(H.reshape(6, 6, assembly.count, len(s)), (2, 3), (0, 1))
+    d = assembly.dof
+    identity = np.broadcast_to(np.eye(d)[:, :, None], (d, d, assembly.count * len(s)))
+    H = symmetric_solve(_impedance(assembly, s), identity)             # (d, d, N f)
+    return np.moveaxis(H.reshape(d, d, assembly.count, len(s)), (2, 3), (0, 1))
 
 
 def direct_motions(assembly: Assembly, s, loads) -> np.ndarray:
@@ -312,12 +317,12 @@ def direct_motions(assembly: Assembly, s, loads) -> np.ndarray:
     ----------
     assembly : Assembly
     s : ndarray, shape (f,)
-    loads : ndarray, shape (N, f, 6, m)
+    loads : ndarray, shape (N, f, d, m)
         Generalised forces (`input_loads`).
 
     Returns
     -------
-    ndarray, shape (N, f, 6, m)
+    ndarray, shape (N, f, d, m)
 
     Examples
     --------
@@ -330,10 +335,10 @@ def direct_motions(assembly: Assembly, s, loads) -> np.ndarray:
     >>> bool(np.allclose(q[0, 0, :, 0], static))
     True
     """
-    n, f, _, m = loads.shape
-    rhs = np.moveaxis(loads.reshape(n * f, 6, m), 0, 2)                # (6, m, N f)
+    n, f, d, m = loads.shape
+    rhs = np.moveaxis(loads.reshape(n * f, d, m), 0, 2)                # (d, m, N f)
     q = symmetric_solve(_impedance(assembly, s), rhs)
-    return np.moveaxis(q, 2, 0).reshape(n, f, 6, m)
+    return np.moveaxis(q, 2, 0).reshape(n, f, d, m)
 
 
 def _direct(system, s, inputs, outputs, mix):
@@ -347,7 +352,8 @@ def _direct(system, s, inputs, outputs, mix):
     inputs = list(inputs)
     n_f = len(s)
     weights = np.eye(len(inputs)) if mix is None else np.asarray(mix)
-    constant = np.zeros((6, len(inputs)))
+    d = assembly.dof
+    constant = np.zeros((d, len(inputs)))
     for k, name in enumerate(inputs):
         if name in EXTERNAL_INPUTS:
             constant[:, k] = assembly.load_matrix[:, EXTERNAL_INPUTS.index(name)]
@@ -357,7 +363,8 @@ def _direct(system, s, inputs, outputs, mix):
     gains = {slot.label: slot.actuator_stiffness(s)[0] for slot, _ in actuated}
     e, points = len(slots), assembly.point_matrix
     full = np.empty((6 + e + len(points), weights.shape[1], n_f), dtype=complex)
-    q = full[:6]
+    # the coordinates: the body's are the first outputs; a receiver's need a buffer of their own
+    q = full[:6] if d == 6 else np.empty((d, weights.shape[1], n_f), dtype=complex)
     q[:] = (constant @ weights)[:, :, None]                            # the loads, then solved
     for slot, column in actuated:  # G_j^T K_TA(s) x_A (Eqs. 4-5, 19)
         for k in np.flatnonzero(weights[column]):
@@ -372,16 +379,18 @@ def _direct(system, s, inputs, outputs, mix):
     symmetric_solve(_impedance(assembly, s, stiffness), q, out=q)
     # F_T = K_TP c + K_TA x_A with c = -G q + e . x_b (Eq. 5)
     forces = full[6:6 + e]
-    np.matmul(assembly.kinematics[0], q.reshape(6, -1), out=forces.reshape(e, -1))
+    np.matmul(assembly.kinematics[0], q.reshape(d, -1), out=forces.reshape(e, -1))
     forces *= -stiffness[0][:, None, :]
     for slot, column in actuated:
         forces[slots.index(slot)] += weights[column][:, None] * gains[slot.label][None, :]
     if moved.size:
         forces[moved] += base_forces
     if len(points):
-        np.matmul(points, q.reshape(6, -1), out=full[6 + e:].reshape(len(points), -1))
+        np.matmul(points, q.reshape(d, -1), out=full[6 + e:].reshape(len(points), -1))
+    if d != 6:
+        full[:6] = q[:6]
     natural = list(DOF_NAMES) + [f"F_{slot.label}" for slot in slots] + \
-        list(system.point_output_names)
+        list(system.point_output_names) + list(system.receiver_output_names)
     if list(outputs) == natural:
         return full
     return full[[natural.index(o) for o in outputs]]

@@ -175,12 +175,13 @@ def static_analysis(system, gravity=(0.0, 0.0, -STANDARD_GRAVITY), torque: float
     if deflection_limit is not None:
         deflection_limit = real_number("deflection_limit", deflection_limit, minimum=0.0,
                                        strict=True)
-    stiffness = system.static_stiffness()
-    q = np.linalg.solve(stiffness, load)
-    slots = system.element_slots()
     assembly = system.assembly()
+    # every coordinate: a receiver deflects under the mount forces too
+    coordinates = np.linalg.solve(assembly.static_stiffness()[0], system.coupled_rows(load))
+    q = coordinates[:6]
+    slots = system.element_slots()
     names = tuple(slot.label for slot in slots)
-    deflections = -system.element_kinematics() @ q  # compression c = -G q
+    deflections = -assembly.kinematics[0] @ coordinates  # compression c = -G q
     forces = np.array([s.static_stiffness()[0] for s in assembly.slots]) * deflections
     local = {m.name: np.zeros(3) for m in system.mounts}
     for slot, force in zip(slots, forces):

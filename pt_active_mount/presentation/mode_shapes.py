@@ -75,7 +75,7 @@ def _mode(system, mode) -> Mode:
 
 def _real_shape(mode: Mode) -> np.ndarray:
     """The body motion of the mode at the instant of its largest component (real, 6)."""
-    return np.real(mode.shape)
+    return np.real(mode.shape[:6])
 
 
 def deformed_points(system, mode, points, scale=None):
