@@ -165,7 +165,8 @@ TYPE_ERROR_MESSAGES = {
     "is not a HarmonicResponse", "f_hz = '10 Hz'", "torque = '100': must be a real number",
     "must be numbers", "must be a concurrent", "body = 'body': must be a RigidBody",
     "unknown arguments", "must be a 1-D array of times", "must be a dict order",
-    "base = [('xb_z', 0.001)]: must be a dict", "base = 3: must be a dict input", "base_motion = 1: must be True or False",
+    "base = [('xb_z', 0.001)]: must be a dict", "shapes = [array(",
+    "receiver = 'body': must be a ModalReceiver", "base = 3: must be a dict input", "base_motion = 1: must be True or False",
 }
 
 

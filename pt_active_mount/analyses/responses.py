@@ -24,7 +24,7 @@ from ..formulations.statespace import base_ports, state_space
 from ..model.assembly import Assembly
 from ..model.body import DOF_NAMES
 from ..model.mounts import AXES
-from ..model.system import EXTERNAL_INPUTS, require_system
+from ..model.system import require_system
 from ..results import ZERO_TEXT, Result, magnitude_text
 from ..validation import frequency_grid, identifier, real_number
 from .modes import complex_modes
@@ -181,8 +181,8 @@ def input_loads(assembly: Assembly, s, inputs) -> np.ndarray:
     """
     loads = np.zeros((assembly.count, len(s), assembly.dof, len(inputs)), dtype=complex)
     for k, name in enumerate(inputs):
-        if name in EXTERNAL_INPUTS:
-            loads[:, :, :, k] = assembly.load_matrix[:, EXTERNAL_INPUTS.index(name)]
+        if name in assembly.load_names:
+            loads[:, :, :, k] = assembly.load_matrix[:, assembly.load_names.index(name)]
     for slot in assembly.slots:
         if slot.active and f"xa_{slot.mount}" in inputs:
             loads[:, :, :, list(inputs).index(f"xa_{slot.mount}")] = \
@@ -355,8 +355,8 @@ def _direct(system, s, inputs, outputs, mix):
     d = assembly.dof
     constant = np.zeros((d, len(inputs)))
     for k, name in enumerate(inputs):
-        if name in EXTERNAL_INPUTS:
-            constant[:, k] = assembly.load_matrix[:, EXTERNAL_INPUTS.index(name)]
+        if name in assembly.load_names:
+            constant[:, k] = assembly.load_matrix[:, assembly.load_names.index(name)]
     slots = assembly.slots
     actuated = [(slot, inputs.index(f"xa_{slot.mount}")) for slot in slots
                 if slot.active and f"xa_{slot.mount}" in inputs]

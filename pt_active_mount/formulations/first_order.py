@@ -13,7 +13,7 @@ from typing import NamedTuple
 import numpy as np
 
 from ..model.assembly import Assembly
-from ..model.system import EXTERNAL_INPUTS, require_system
+from ..model.system import require_system
 
 __all__ = ["FirstOrderForm", "first_order_form", "first_order_matrices", "first_order_ports",
            "first_order_base_ports", "proper_base_inputs"]
@@ -122,12 +122,12 @@ def first_order_ports(assembly: Assembly) -> tuple:
     count, d = assembly.count, assembly.dof
     blocks = _blocks(assembly)
     n = 2 * d + sum(slot.order for slot in assembly.slots)
-    n_in = len(EXTERNAL_INPUTS) + len(assembly.actuators)
+    n_in = len(assembly.load_names) + len(assembly.actuators)
     n_slots = len(assembly.slots)
     P = assembly.point_matrix
     n_out = 6 + n_slots + len(P)
     g = np.zeros((count, n, n_in))
-    g[:, :d, :len(EXTERNAL_INPUTS)] = assembly.load_matrix
+    g[:, :d, :len(assembly.load_names)] = assembly.load_matrix
     C = np.zeros((count, n_out, n))
     C[:, :6, d:d + 6] = np.eye(6)
     C[:, 6 + n_slots:, d:2 * d] = P
@@ -141,7 +141,7 @@ def first_order_ports(assembly: Assembly) -> tuple:
         C[:, 6 + j, block] = slot.C[:, 0, :]
         E[:, 6 + j, :d] = -p[:, 2, None] * G
         if slot.active:
-            column = len(EXTERNAL_INPUTS) + assembly.actuators.index(slot.mount)
+            column = len(assembly.load_names) + assembly.actuators.index(slot.mount)
             g[:, :d, column] = G * slot.d_a[:, None]
             g[:, block, column] = slot.B[:, :, 1]
             D[:, 6 + j, column] = slot.d_a

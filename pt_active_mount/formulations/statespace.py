@@ -21,7 +21,7 @@ import numpy as np
 
 from ..model.assembly import BASE_PORTS
 from ..model.body import DOF_NAMES
-from ..model.system import EXTERNAL_INPUTS, require_system
+from ..model.system import require_system
 from ..validation import flag
 
 __all__ = ["state_space", "base_ports"]
@@ -77,13 +77,14 @@ def _build(system, base_motion: bool = False) -> control.StateSpace:
         D_rows.append(row)
         outputs.append(f"a_{labels[i]}")
     body = control.ss(A, B, np.vstack(C_rows), np.vstack(D_rows), name="body",
-                      inputs=list(EXTERNAL_INPUTS) + [f"f_{l}" for l in labels] + base_names,
+                      inputs=list(assembly.load_names) + [f"f_{l}" for l in labels]
+                      + base_names,
                       outputs=outputs, states=list(assembly.coordinates)
                       + [f"v{c}" for c in assembly.coordinates])
 
     blocks = [body]
     connections = []
-    inplist = [f"body.{u}" for u in EXTERNAL_INPUTS]
+    inplist = [f"body.{u}" for u in assembly.load_names]
     outlist = [f"body.{d}" for d in DOF_NAMES]
     # elements without internal states (rubber k + c s, any polynomial K(s)) share one static
     # block "elements": fewer subsystems for interconnect, the same signals

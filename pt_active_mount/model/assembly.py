@@ -20,7 +20,12 @@ import numpy as np
 from ..errors import ModelError
 from .body import DOF_NAMES
 
-__all__ = ["Assembly", "SlotStack", "polynomial_values", "BASE_AXES", "BASE_PORTS"]
+__all__ = ["Assembly", "SlotStack", "polynomial_values", "BASE_AXES", "BASE_PORTS",
+           "EXTERNAL_INPUTS"]
+
+#: Inputs every system has: the engine torque about the crank axis, then the
+#: force and moment at the CG in the global frame.
+EXTERNAL_INPUTS = ("T", "Fx", "Fy", "Fz", "Mx", "My", "Mz")
 
 #: Global axes of the motion of a mount's base attachment (``xb_<mount>_<axis>``).
 BASE_AXES = ("x", "y", "z")
@@ -235,9 +240,10 @@ class Assembly:
         of the elements): the body's, and unit modal masses.
     slots : tuple of SlotStack
         The element slots, in mount then axis order (as `MountingSystem.element_slots`).
-    load_matrix : ndarray, shape (d, 7)
-        Generalised force per unit ``T, Fx, Fy, Fz, Mx, My, Mz`` (the torque
-        acts about the crank axis).
+    load_matrix : ndarray, shape (d, loads)
+        Generalised force per unit of each of `load_names`: ``T, Fx, Fy, Fz,
+        Mx, My, Mz`` (the torque acts about the crank axis), then forces at a
+        receiver's named points.
     point_matrix : ndarray, shape (P, d)
         The displacement outputs after the forces, per unit coordinate: the
         named body points (Eq. 16), then the receiver's attachments and points.
@@ -250,6 +256,8 @@ class Assembly:
         Names of the ``d`` coordinates.
     grounded : tuple of str or None
         The mounts whose base is the ground (base-motion inputs); ``None``: all.
+    load_names : tuple of str
+        The load inputs, the columns of ``load_matrix``.
 
     Examples
     --------
@@ -268,6 +276,7 @@ class Assembly:
     structural_damping: np.ndarray | None = None
     coordinates: tuple = DOF_NAMES
     grounded: tuple | None = None
+    load_names: tuple = EXTERNAL_INPUTS
 
     @property
     def count(self) -> int:

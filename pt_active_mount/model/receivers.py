@@ -95,7 +95,7 @@ class ModalReceiver:
             raise ModelError("frequencies_hz = []: a receiver needs at least one mode")
         if np.any(frequencies <= 0.0):
             k = int(np.argmin(frequencies))
-            raise ModelError(f"frequencies_hz[{k}] = {frequencies[k]!r}: must be > 0 Hz (a "
+            raise ModelError(f"frequencies_hz[{k}] = {float(frequencies[k])!r}: must be > 0 Hz (a "
                              "free receiver's rigid-body modes are not supported: fix it to the "
                              "ground with stiff mounts or leave them out)")
         damping = self._vector("damping_ratios", self.damping_ratios)
@@ -104,7 +104,7 @@ class ModalReceiver:
                              "per mode")
         if np.any((damping < 0.0) | (damping >= 1.0)):
             k = int(np.flatnonzero((damping < 0.0) | (damping >= 1.0))[0])
-            raise ModelError(f"damping_ratios[{k}] = {damping[k]!r}: must be in [0, 1) (negative "
+            raise ModelError(f"damping_ratios[{k}] = {float(damping[k])!r}: must be in [0, 1) (negative "
                              "modal damping is not a passive body)")
         if not self.shapes:
             raise ModelError("shapes = {}: name at least one mount that sits on the receiver")

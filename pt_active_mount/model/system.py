@@ -17,17 +17,13 @@ import numpy as np
 
 from ..errors import ModelError, ModelTypeError
 from ..validation import identifier, real_vector
-from .assembly import Assembly, SlotStack
+from .assembly import EXTERNAL_INPUTS, Assembly, SlotStack
 from .body import DOF_NAMES, RigidBody
 from .kinematics import point_displacement_matrix
 from .mounts import AXES, Mount
 from .receivers import ModalReceiver
 
-__all__ = ["MountingSystem", "ElementSlot", "EXTERNAL_INPUTS", "require_system"]
-
-#: Inputs every system has: the engine torque about the crank axis, then the
-#: force and moment at the CG in the global frame.
-EXTERNAL_INPUTS = ("T", "Fx", "Fy", "Fz", "Mx", "My", "Mz")
+__all__ = ["MountingSystem", "ElementSlot", "require_system"]
 
 
 class ElementSlot(NamedTuple):
@@ -364,11 +360,15 @@ class MountingSystem:
                                                                             s.kinematics),
                                                   [s.element])
                           for s in system.element_slots())
-            return Assembly(system.coupled_mass(system.mass_matrix())[None], slots,
-                            system.coupled_rows(system.input_matrix().T).T,
+            loads = system.coupled_rows(system.input_matrix().T).T
+            if system.receiver is not None and system.receiver.points:
+                # a force F at a receiver point does the work eta^T Phi_p^T F
+                shapes = np.vstack(list(system.receiver.points.values()))      # (3 P, r)
+                loads = np.hstack([loads, np.vstack([np.zeros((6, len(shapes))), shapes.T])])
+            return Assembly(system.coupled_mass(system.mass_matrix())[None], slots, loads,
                             system.output_rows(system.point_matrix()), system.active_mounts,
                             *system.receiver_matrices(), system.coordinate_names,
-                            system.grounded_mounts)
+                            system.grounded_mounts, EXTERNAL_INPUTS + system.receiver_load_names)
         return self.cached("assembly", build)
 
     # -- coupling to the receiver (the one place that extends body arrays to all coordinates)
@@ -453,8 +453,15 @@ class MountingSystem:
     @property
     def input_names(self) -> tuple:
         """``('T', 'Fx', 'Fy', 'Fz', 'Mx', 'My', 'Mz', 'xa_<mount>', ...)``."""
-        return self.cached("input_names", lambda s: EXTERNAL_INPUTS + tuple(
-            f"xa_{name}" for name in s.active_mounts))
+        return self.cached("input_names", lambda s: EXTERNAL_INPUTS + s.receiver_load_names
+                           + tuple(f"xa_{name}" for name in s.active_mounts))
+
+    @property
+    def receiver_load_names(self) -> tuple:
+        """``Fb_<point>_<axis>``: a force (N, global) at each named point of the receiver."""
+        if self._receiver is None:
+            return ()
+        return tuple(f"Fb_{name}_{axis}" for name in self._receiver.points for axis in "xyz")
 
     @property
     def base_input_names(self) -> tuple:
