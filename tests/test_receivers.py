@@ -1,5 +1,6 @@
 """Flexible receivers: coupling, limits, closed forms, reciprocity and bad input."""
 
+import control
 import numpy as np
 import pytest
 from conftest import expect_error, match_eigenvalues, response_difference
@@ -162,5 +163,86 @@ def test_statics_deflect_the_receiver():
     (lambda: ACTIVE.replace(receiver="body"), "receiver = 'body': must be a ModalReceiver"),
 ])
 def test_bad_receivers_are_refused(build, message):
+    with expect_error(message):
+        build()
+
+
+# -- the same receiver coupled three ways ---------------------------------------------------
+
+@pytest.mark.parametrize("system", [ACTIVE, pam.example("park-singh-coupled")],
+                         ids=["active", "coupled"])
+def test_state_space_direct_and_substructured_couplings_agree(system):
+    receiver = receiver_for(system, seed=6)
+    modal = system.replace(receiver=receiver)
+    lti = system.replace(receiver=pam.LTIReceiver(receiver.state_space()))
+    measured = system.replace(receiver=pam.ReceptanceReceiver.from_receiver(receiver, F_HZ))
+    assert lti.input_names == modal.input_names and lti.output_names == modal.output_names
+    reference = pam.frequency_response(modal, F_HZ, method="direct").frdata
+    for coupled, method in ((modal, "modal"), (modal, "state-space"), (lti, "state-space"),
+                            (lti, "direct"), (measured, "direct")):
+        data = pam.frequency_response(coupled, F_HZ, method=method).frdata
+        assert response_difference(modal, data, reference) < 1e-9, (coupled.receiver, method)
+    assert match_eigenvalues(pam.state_space(lti).poles(),
+                             pam.complex_modes(modal).eigenvalues) < 1e-10
+
+
+def test_measured_receptance_is_interpolated_between_its_frequencies():
+    receiver = receiver_for(ACTIVE, seed=7)
+    f = np.linspace(0.0, 80.0, 8001)                  # 0.01 Hz steps
+    measured = ACTIVE.replace(receiver=pam.ReceptanceReceiver.from_receiver(receiver, f))
+    modal = ACTIVE.replace(receiver=receiver)
+    between = np.linspace(0.005, 79.995, 200)
+    exact = pam.frequency_response(modal, between, ["T"], ["rx", "b_seat_rail_z"],
+                                   method="direct").frdata
+    interpolated = pam.frequency_response(measured, between, ["T"], ["rx", "b_seat_rail_z"],
+                                          method="direct").frdata
+    assert np.max(np.abs(interpolated - exact) / np.abs(exact).max(axis=2, keepdims=True)) < 1e-3
+    with expect_error("80.5 Hz is outside its measured range 0-80 Hz"):
+        pam.frequency_response(measured, [80.5], method="direct")
+
+
+def test_harmonic_and_time_responses_on_a_receiver():
+    response = pam.harmonic_response(COUPLED, [12.0, 30.0], commands={"m1": (1e-4, 180.0)})
+    direct = pam.frequency_response(COUPLED, [12.0, 30.0], ["T", "xa_m1"], ["b_seat_rail_z"],
+                                    method="direct").frdata[0]
+    np.testing.assert_allclose(response["b_seat_rail_z"], 100.0 * direct[0] - 1e-4 * direct[1],
+                               rtol=1e-9)
+    t = np.linspace(0.0, 0.2, 401)
+    run = pam.simulate(COUPLED, t, torque=np.full(t.size, 10.0))
+    assert "b_seat_rail_z" in run.output_labels
+
+
+@pytest.mark.parametrize("build, message", [
+    (lambda: pam.LTIReceiver(3), "system = 3: must be a control.StateSpace"),
+    (lambda: pam.LTIReceiver(control.ss([[-1.0]], [[1.0]], [[1.0]], [[0.0]],
+                                        inputs=["F1"], outputs=["b_m1_z"])),
+     "input 'F1': must be named Fb_<name>_<x|y|z>"),
+    (lambda: pam.LTIReceiver(control.ss([[-1.0]], [[1.0]], [[1.0]], [[0.0]],
+                                        inputs=["Fb_m1_z"], outputs=["b_m1_z"])),
+     "inputs: ['Fb_m1_x', 'Fb_m1_y'] are missing"),
+    (lambda: pam.LTIReceiver(control.ss(-np.eye(3), np.eye(3), np.eye(3), np.eye(3) * 1e-9,
+                                        inputs=["Fb_m1_x", "Fb_m1_y", "Fb_m1_z"],
+                                        outputs=["b_m1_x", "b_m1_y", "b_m1_z"])),
+     "D != 0, its displacement responds instantly"),
+    (lambda: ACTIVE.replace(receiver=pam.LTIReceiver(control.ss(
+        -np.eye(3), np.eye(3), np.eye(3), np.zeros((3, 3)),
+        inputs=["Fb_q_x", "Fb_q_y", "Fb_q_z"], outputs=["b_q_x", "b_q_y", "b_q_z"]))),
+     "none of its names ['q'] is a mount of the system"),
+    (lambda: pam.state_space(ACTIVE.replace(receiver=pam.LTIReceiver(control.ss(
+        -np.eye(3), np.eye(3), np.eye(3), np.zeros((3, 3)),
+        inputs=["Fb_m1_x", "Fb_m1_y", "Fb_m1_z"], outputs=["b_m1_x", "b_m1_y", "b_m1_z"],
+        name="firstorder")))), "C B != 0, its velocity responds instantly"),
+    (lambda: pam.ReceptanceReceiver([1.0, 2.0], np.zeros((2, 3, 3)), ["m1", "m2"]),
+     "receptance: has shape (2, 3, 3); must be (2, 6, 6)"),
+    (lambda: pam.ReceptanceReceiver([1.0, 2.0], np.full((2, 3, 3), np.nan), ["m1"]),
+     "receptance[0, 0, 0] = np.float64(nan) at 1 Hz: must be finite"),
+    (lambda: pam.ReceptanceReceiver([2.0, 1.0], np.zeros((2, 3, 3)), ["m1"]),
+     "f_hz = [2.0, 1.0]: must be at least two finite, increasing frequencies"),
+    (lambda: pam.complex_modes(ACTIVE.replace(receiver=pam.ReceptanceReceiver(
+        [1.0, 2.0], np.zeros((2, 3, 3)), ["m1"]))), "sits on ReceptanceReceiver 'receiver'"),
+    (lambda: pam.frequency_response(ACTIVE.replace(receiver=pam.ReceptanceReceiver(
+        [1.0, 2.0], np.zeros((2, 3, 3)), ["m1"])), [1.5]), "method='modal': system"),
+])
+def test_bad_lti_and_measured_receivers_are_refused(build, message):
     with expect_error(message):
         build()

@@ -529,6 +529,7 @@ def real_modes(system, frequency_hz: float | None = None) -> ModeSet:
     'static K(0)'
     """
     require_system(system)
+    system.require_coordinates("real_modes()")
     if frequency_hz is None:
         stiffness, label = system.assembly().static_stiffness()[0], "static K(0)"
     else:

@@ -28,6 +28,7 @@ from ..model.system import require_system
 from ..results import ZERO_TEXT, Result, magnitude_text
 from ..validation import frequency_grid, identifier, real_number
 from .modes import complex_modes
+from .substructuring import substructured_response
 
 __all__ = ["frequency_response", "harmonic_response", "transmissibility",
            "base_transmissibility", "HarmonicResponse",
@@ -509,7 +510,23 @@ def _state_space(system, s, inputs, outputs, mix):
     return result if mix is None else np.einsum("pmf,mk->pkf", result, mix)
 
 
+def _substructured(system, s, inputs, outputs, mix):
+    """Method I on a receiver known by its receptance (`substructured_response`)."""
+    data = substructured_response(system, s, list(inputs), list(outputs),
+                                  lambda held, s, i, o: _direct(held, s, i, o, None))
+    return data if mix is None else np.einsum("pmf,mk->pkf", data, mix)
+
+
 _IMPLEMENTATIONS = {"modal": _modal, "direct": _direct, "state-space": _state_space}
+
+
+def _implementation(system, method: str):
+    """The function of ``method``; Method I on an LTI or measured receiver substructures."""
+    if _has_modes(system):
+        return _IMPLEMENTATIONS[method]
+    if method == "modal":
+        system.require_coordinates("method='modal'")
+    return _substructured if method == "direct" else _IMPLEMENTATIONS[method]
 
 
 def base_load(system, forces) -> np.ndarray:
@@ -533,7 +550,7 @@ def check_frequencies(system, f_hz) -> None:
     >>> pam.check_frequencies(pam.example("park-singh-active"), [10.0, 20.0])
     """
     require_system(system)
-    if not system.assembly().has_transfer_functions:
+    if not system.assembly().has_transfer_functions or not _has_modes(system):
         return
     f = np.asarray(f_hz, dtype=float)
     for number, mode in enumerate(complex_modes(system), 1):
@@ -545,6 +562,24 @@ def check_frequencies(system, f_hz) -> None:
                                  f"({mode.frequency_hz:.6g} Hz, {mode.kind}, dominant "
                                  f"{','.join(mode.dominant)}) is undamped, its response is "
                                  "infinite at that frequency; leave it out or add damping")
+
+
+def _has_modes(system) -> bool:
+    """Whether the system's modes exist in the model (no receiver known by receptance only)."""
+    return system.receiver is None or system.modal_receiver is not None
+
+
+def _require_stable_poles(system, what: str) -> None:
+    """On an `LTIReceiver`, the coupled state space's poles; a measured receptance has none."""
+    if not hasattr(system.receiver, "velocity_system"):
+        return
+    poles = state_space(system).poles()
+    growing = poles[poles.real > 1e-12 * np.abs(poles)]
+    if growing.size:
+        raise ModelError(f"{what}: system {system.name!r} on receiver {system.receiver.name!r} "
+                         f"is unstable: poles {np.round(growing, 6).tolist()} grow "
+                         "(Re lambda > 0), so no steady state exists; pass allow_unstable=True "
+                         "for the formal response")
 
 
 def require_stable(system, what: str) -> None:
@@ -563,6 +598,9 @@ def require_stable(system, what: str) -> None:
     """
     require_system(system)
     if not system.assembly().has_transfer_functions:
+        return
+    if not _has_modes(system):
+        _require_stable_poles(system, what)
         return
     growing = [(k, m) for k, m in enumerate(complex_modes(system), 1)
                if m.eigenvalue.real > 1e-12 * abs(m.eigenvalue)]
@@ -616,7 +654,7 @@ def evaluate_response(system, f_hz, inputs, outputs, method, mix=None):
     wants_base = len(needed) < len(outputs)
     if wants_base:
         needed += [n for n in system.force_output_names if n not in needed]
-    data = _IMPLEMENTATIONS[method](system, 2j * np.pi * f, computed, needed, mix)
+    data = _implementation(system, method)(system, 2j * np.pi * f, computed, needed, mix)
     if wants_base:
         rows = dict(zip(needed, data))
         forces = np.stack([rows[n] for n in system.force_output_names])

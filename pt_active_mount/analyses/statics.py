@@ -161,6 +161,7 @@ def static_analysis(system, gravity=(0.0, 0.0, -STANDARD_GRAVITY), torque: float
     1.0
     """
     require_system(system)
+    system.require_coordinates("static_analysis()")
     load = np.zeros(6)
     weight = None
     if gravity is not None:

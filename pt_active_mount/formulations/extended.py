@@ -151,6 +151,7 @@ def extended_matrices(system) -> ExtendedMatrices:
     """
     require_system(system)
     system.require_transfer_functions("extended_matrices()")
+    system.require_coordinates("extended_matrices()")
     assembly = system.assembly()
     M, C, K, dynamic = extended_matrices_batch(assembly)
     return ExtendedMatrices(M[0], C[0], K[0], assembly.coordinates

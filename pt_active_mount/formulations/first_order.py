@@ -254,6 +254,7 @@ def first_order_form(system) -> FirstOrderForm:
     require_system(system)
     def build(system):
         system.require_transfer_functions("first_order_form()")
+        system.require_coordinates("first_order_form()")
         assembly = system.assembly()
         A, B = first_order_matrices(assembly)
         g, C, E, D = first_order_ports(assembly)

@@ -19,7 +19,8 @@ from __future__ import annotations
 import control
 import numpy as np
 
-from ..model.assembly import BASE_PORTS
+from ..errors import ModelError
+from ..model.assembly import BASE_AXES, BASE_PORTS
 from ..model.body import DOF_NAMES
 from ..model.system import require_system
 from ..validation import flag
@@ -192,6 +193,60 @@ def state_space(system, base_motion: bool = False) -> control.StateSpace:
     'vb_m4_z'
     """
     require_system(system)
-    if flag("base_motion", base_motion):
+    moved = flag("base_motion", base_motion)
+    if system.receiver is not None and system.modal_receiver is None:
+        return system.cached(f"state_space_lti_{moved}", lambda s: _on_receiver(s, moved))
+    if moved:
         return system.cached("state_space_base_motion", lambda s: _build(s, base_motion=True))
     return system.cached("state_space", _build)
+
+
+def _on_receiver(system, base_motion: bool) -> control.StateSpace:
+    """The powertrain on held bases and an `LTIReceiver`, joined by `control.interconnect`.
+
+    The receiver's displacements and velocities drive the base ports of the
+    attached mounts; the mount forces, summed into global forces
+    ``-sum_j e_j F_T,j`` per attachment by a static block, drive the receiver.
+    """
+    receiver = system.receiver
+    if not hasattr(receiver, "velocity_system"):
+        system.require_coordinates("state_space()")
+    system.require_transfer_functions("state_space()")
+    held = system.cached("held_system", lambda s: s.replace(receiver=None))
+    if "ab" in base_ports(held):
+        raise ModelError(f"state_space(): an element of {system.name!r} has an s^2 (mass) term, "
+                         f"which on LTIReceiver {receiver.name!r} would need the receiver's "
+                         "acceleration as an input (an algebraic loop); use "
+                         "frequency_response(..., method='direct')")
+    plant = state_space(held, base_motion=True)
+    plant = control.ss(plant.A, plant.B, plant.C, plant.D, inputs=plant.input_labels,
+                       outputs=plant.output_labels, states=plant.state_labels, name="powertrain")
+    moving = receiver.velocity_system()
+    moving = control.ss(moving.A, moving.B, moving.C, moving.D, inputs=moving.input_labels,
+                        outputs=moving.output_labels, states=moving.state_labels,
+                        name="receiver")
+    attached, points = system.attached_mounts, system.receiver_points
+    base = [f"xb_{m}_{a}" for m in attached for a in BASE_AXES]
+    E = held.assembly().base_weights(base)[0]                          # (slots, 3 attachments)
+    forces = list(held.force_output_names)
+    transfer = control.ss(np.zeros((0, 0)), np.zeros((0, len(forces))),
+                          np.zeros((len(base), 0)), -E.T, inputs=forces,
+                          outputs=[f"Fb_{name[3:]}" for name in base], name="transfer")
+    connections = [[f"transfer.{f}", f"powertrain.{f}"] for f in forces]
+    connections += [[f"receiver.Fb_{name[3:]}", f"transfer.Fb_{name[3:]}"] for name in base]
+    for name in base:   # the base of an attached mount moves with the receiver
+        connections += [[f"powertrain.{name}", f"receiver.b_{name[3:]}"],
+                        [f"powertrain.v{name[1:]}", f"receiver.vb_{name[3:]}"]]
+    inputs = list(system.input_names)
+    inplist = [f"receiver.{u}" if u.startswith("Fb_") else f"powertrain.{u}" for u in inputs]
+    if base_motion:
+        grounded = [name.replace("xb_", f"{port}_", 1) for port in base_ports(held)
+                    for name in system.base_input_names]
+        inputs += grounded
+        inplist += [f"powertrain.{u}" for u in grounded]
+    outlist = [f"powertrain.{o}" for o in held.output_names]
+    outlist += [f"receiver.{o}" for o in system.receiver_output_names]
+    return control.interconnect([plant, moving, transfer], connections=connections,
+                                inplist=inplist, outlist=outlist, inputs=inputs,
+                                outputs=list(system.output_names), name=system.name,
+                                check_unused=False)

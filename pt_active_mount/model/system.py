@@ -21,7 +21,7 @@ from .assembly import EXTERNAL_INPUTS, Assembly, SlotStack
 from .body import DOF_NAMES, RigidBody
 from .kinematics import point_displacement_matrix
 from .mounts import AXES, Mount
-from .receivers import ModalReceiver
+from .receivers import LTIReceiver, ModalReceiver, ReceptanceReceiver, receiver_signal
 
 __all__ = ["MountingSystem", "ElementSlot", "require_system"]
 
@@ -154,18 +154,11 @@ class MountingSystem:
     def _check_receiver(receiver, names):
         if receiver is None:
             return None
-        if not isinstance(receiver, ModalReceiver):
-            raise ModelTypeError(f"receiver = {receiver!r:.80}: must be a ModalReceiver (or "
-                                 "None for the rigid ground)")
-        unknown = [m for m in receiver.mounts if m not in names]
-        if unknown:
-            raise ModelError(f"receiver {receiver.name!r}: shapes for mounts {unknown}, which "
-                             f"the system does not have; its mounts are {names}")
-        clash = [p for p in receiver.points if p in names]
-        if clash:
-            raise ModelError(f"receiver {receiver.name!r}: points {clash} have the names of "
-                             "mounts of the system; the outputs b_<name>_<axis> would be "
-                             "ambiguous")
+        if not isinstance(receiver, (ModalReceiver, LTIReceiver, ReceptanceReceiver)):
+            raise ModelTypeError(f"receiver = {receiver!r:.80}: must be a ModalReceiver, "
+                                 "LTIReceiver or ReceptanceReceiver (or None for the rigid "
+                                 "ground)")
+        receiver.split(names)
         return receiver
 
     @staticmethod
@@ -215,9 +208,47 @@ class MountingSystem:
                         doc="The `ModalReceiver` the mounts sit on, or ``None`` (rigid ground).")
 
     @property
+    def modal_receiver(self):
+        """The receiver if its coordinates join the model (a `ModalReceiver`), else ``None``."""
+        return self._receiver if isinstance(self._receiver, ModalReceiver) else None
+
+    @property
     def coordinate_names(self) -> tuple:
-        """The model's coordinates: ``x y z rx ry rz``, then the receiver's modal coordinates."""
-        return DOF_NAMES + (self._receiver.coordinates if self._receiver else ())
+        """The model's coordinates: ``x y z rx ry rz``, then a `ModalReceiver`'s modal coordinates."""
+        return DOF_NAMES + (self.modal_receiver.coordinates if self.modal_receiver else ())
+
+    @property
+    def attached_mounts(self) -> tuple:
+        """The mounts on the receiver (none without one)."""
+        return self._receiver.split([m.name for m in self._mounts])[0] if self._receiver else ()
+
+    @property
+    def receiver_points(self) -> tuple:
+        """The receiver's named response (and force) points."""
+        return self._receiver.split([m.name for m in self._mounts])[1] if self._receiver else ()
+
+    def require_coordinates(self, what: str) -> None:
+        """Refuse an analysis that needs the receiver's coordinates in the model.
+
+        An `LTIReceiver` couples in the state space and by its receptance, a
+        `ReceptanceReceiver` by its receptance only: the first-order and
+        extended forms, the modes and the statics need a `ModalReceiver`.
+
+        Parameters
+        ----------
+        what : str
+            The operation, for the message.
+        """
+        if self._receiver is not None and self.modal_receiver is None:
+            kind = type(self._receiver).__name__
+            allowed = ("frequency_response(..., method='direct'), harmonic_response and "
+                       "state_space() (whose poles are the coupled eigenvalues)"
+                       if kind == "LTIReceiver" else
+                       "frequency_response(..., method='direct') and harmonic_response(..., "
+                       "method='direct') (frequency-based substructuring)")
+            raise ModelError(f"{what}: system {self._name!r} sits on {kind} "
+                             f"{self._receiver.name!r}, whose coordinates are not in the model; "
+                             f"use {allowed}, or a ModalReceiver")
 
     @property
     def points(self) -> dict:
@@ -361,21 +392,23 @@ class MountingSystem:
                                                   [s.element])
                           for s in system.element_slots())
             loads = system.coupled_rows(system.input_matrix().T).T
-            if system.receiver is not None and system.receiver.points:
+            modal = system.modal_receiver
+            if modal is not None and modal.points:
                 # a force F at a receiver point does the work eta^T Phi_p^T F
-                shapes = np.vstack(list(system.receiver.points.values()))      # (3 P, r)
+                shapes = np.vstack(list(modal.points.values()))                # (3 P, r)
                 loads = np.hstack([loads, np.vstack([np.zeros((6, len(shapes))), shapes.T])])
             return Assembly(system.coupled_mass(system.mass_matrix())[None], slots, loads,
                             system.output_rows(system.point_matrix()), system.active_mounts,
                             *system.receiver_matrices(), system.coordinate_names,
-                            system.grounded_mounts, EXTERNAL_INPUTS + system.receiver_load_names)
+                            system.grounded_mounts,
+                            EXTERNAL_INPUTS + (system.receiver_load_names if modal else ()))
         return self.cached("assembly", build)
 
     # -- coupling to the receiver (the one place that extends body arrays to all coordinates)
     @property
     def grounded_mounts(self) -> tuple:
         """The mounts on the rigid ground (all of them without a receiver)."""
-        attached = self._receiver.mounts if self._receiver else ()
+        attached = self.attached_mounts
         return tuple(m.name for m in self._mounts if m.name not in attached)
 
     def coupled_kinematics(self, mount: str, kinematics) -> np.ndarray:
@@ -392,10 +425,10 @@ class MountingSystem:
         kinematics : ndarray, shape (..., 6)
         """
         kinematics = np.asarray(kinematics, dtype=float)
-        if self._receiver is None:
+        if self.modal_receiver is None:
             return kinematics
-        shape = self._receiver.shapes.get(mount)
-        base = np.zeros(kinematics.shape[:-1] + (self._receiver.modes,)) if shape is None \
+        shape = self.modal_receiver.shapes.get(mount)
+        base = np.zeros(kinematics.shape[:-1] + (self.modal_receiver.modes,)) if shape is None \
             else -kinematics[..., :3] @ shape
         return np.concatenate([kinematics, base], axis=-1)
 
@@ -407,9 +440,9 @@ class MountingSystem:
         mass : ndarray, shape (..., 6, 6)
         """
         mass = np.asarray(mass, dtype=float)
-        if self._receiver is None:
+        if self.modal_receiver is None:
             return mass
-        d = 6 + self._receiver.modes
+        d = 6 + self.modal_receiver.modes
         full = np.zeros(mass.shape[:-2] + (d, d))
         full[..., :6, :6] = mass
         full[..., range(6, d), range(6, d)] = 1.0
@@ -423,9 +456,9 @@ class MountingSystem:
         rows : ndarray, shape (..., 6)
         """
         rows = np.asarray(rows, dtype=float)
-        if self._receiver is None:
+        if self.modal_receiver is None:
             return rows
-        return np.concatenate([rows, np.zeros(rows.shape[:-1] + (self._receiver.modes,))], -1)
+        return np.concatenate([rows, np.zeros(rows.shape[:-1] + (self.modal_receiver.modes,))], -1)
 
     def output_rows(self, point_rows) -> np.ndarray:
         """The displacement outputs after the forces: body points, then receiver outputs (P, d).
@@ -435,19 +468,19 @@ class MountingSystem:
         point_rows : ndarray, shape (P_body, 6)
         """
         rows = self.coupled_rows(point_rows)
-        if self._receiver is None:
+        if self.modal_receiver is None:
             return rows
-        receiver = self._receiver.output_matrix()
+        receiver = self.modal_receiver.output_matrix()
         return np.vstack([rows, np.hstack([np.zeros((len(receiver), 6)), receiver])])
 
     def receiver_matrices(self) -> tuple:
         """The receiver's modal stiffness and damping over all coordinates, (1, d, d) each."""
-        if self._receiver is None:
+        if self.modal_receiver is None:
             return None, None
-        d = 6 + self._receiver.modes
+        d = 6 + self.modal_receiver.modes
         stiffness, damping = np.zeros((1, d, d)), np.zeros((1, d, d))
-        stiffness[0, range(6, d), range(6, d)] = self._receiver.modal_stiffness()
-        damping[0, range(6, d), range(6, d)] = self._receiver.modal_damping()
+        stiffness[0, range(6, d), range(6, d)] = self.modal_receiver.modal_stiffness()
+        damping[0, range(6, d), range(6, d)] = self.modal_receiver.modal_damping()
         return stiffness, damping
 
     @property
@@ -459,9 +492,7 @@ class MountingSystem:
     @property
     def receiver_load_names(self) -> tuple:
         """``Fb_<point>_<axis>``: a force (N, global) at each named point of the receiver."""
-        if self._receiver is None:
-            return ()
-        return tuple(f"Fb_{name}_{axis}" for name in self._receiver.points for axis in "xyz")
+        return tuple(receiver_signal("Fb", self.receiver_points))
 
     @property
     def base_input_names(self) -> tuple:
@@ -495,7 +526,7 @@ class MountingSystem:
     @property
     def receiver_output_names(self) -> tuple:
         """``b_<name>_<axis>``: the receiver's displacement at each attachment and point (m)."""
-        return self._receiver.output_names() if self._receiver else ()
+        return tuple(receiver_signal("b", self.attached_mounts + self.receiver_points))
 
     @property
     def output_names(self) -> tuple:
