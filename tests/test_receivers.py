@@ -246,3 +246,31 @@ def test_harmonic_and_time_responses_on_a_receiver():
 def test_bad_lti_and_measured_receivers_are_refused(build, message):
     with expect_error(message):
         build()
+
+
+def test_seat_rail_acceleration_in_si_and_db():
+    f = np.array([0.0, 10.0, 25.0])
+    response = pam.harmonic_response(COUPLED, f)
+    a = response.acceleration("b_seat_rail_z")
+    np.testing.assert_allclose(a, -(2 * np.pi * f) ** 2 * response["b_seat_rail_z"])
+    level = response.acceleration_db("b_seat_rail_z")
+    np.testing.assert_allclose(level[1:], 20 * np.log10(np.abs(a[1:]) / 1e-6))
+    assert level[0] == -np.inf
+    with expect_error("output 'F_m1_z': is a N signal"):
+        response.acceleration("F_m1_z")
+    with expect_error("acceleration levels in dB re 1e-6 m/s^2 are for translations"):
+        response.acceleration_db("rx")
+
+
+def test_actuator_design_can_quiet_the_seat_rail_instead_of_the_roll():
+    f = np.linspace(5.0, 45.0, 81)
+    rail = pam.design_actuator(COUPLED, f, targets=["b_seat_rail_z"])
+    roll = pam.design_actuator(COUPLED, f, targets=["rx"])
+    k = COUPLED.output_names.index("b_seat_rail_z")
+    assert np.all(np.abs(rail.residual[k]) <= np.abs(roll.residual[k]) * (1 + 1e-9))
+    # one actuator, one target: the seat rail is cancelled (to round-off) at every frequency
+    assert np.all(np.abs(rail.residual[k]) < 1e-9 * np.abs(rail.passive[k]))
+    commanded = pam.harmonic_response(COUPLED, f[:3], commands={
+        "m1": (float(rail.amplitude[0, 0]), float(rail.phase_deg[0, 0]))})
+    np.testing.assert_allclose(commanded["b_seat_rail_z"][0], rail.residual[k, 0],
+                               atol=1e-9 * abs(rail.passive[k, 0]))

@@ -32,11 +32,14 @@ from .substructuring import substructured_response
 
 __all__ = ["frequency_response", "harmonic_response", "transmissibility",
            "base_transmissibility", "HarmonicResponse",
-           "METHODS", "BASE_LOAD_NAMES", "GROUND_INPUTS", "input_loads", "receptance", "direct_motions", "symmetric_solve", "phase_deg", "signal_unit", "ROUNDOFF",
+           "METHODS", "BASE_LOAD_NAMES", "GROUND_INPUTS", "ACCELERATION_REFERENCE", "input_loads", "receptance", "direct_motions", "symmetric_solve", "phase_deg", "signal_unit", "ROUNDOFF",
            "without_roundoff", "roundoff_scale", "check_frequencies", "require_stable"]
 
 #: The frequency-response methods.
 METHODS = ("modal", "direct", "state-space")
+
+#: Reference of acceleration levels, m/s^2 (``dB re 1e-6 m/s^2``).
+ACCELERATION_REFERENCE = 1e-6
 
 #: The whole ground translating along a global axis (m): every mount's base moves alike.
 GROUND_INPUTS = ("xb_x", "xb_y", "xb_z")
@@ -822,6 +825,36 @@ class HarmonicResponse(Result):
     def phase_deg(self, output: str) -> np.ndarray:
         """Phase of one output relative to the torque, degrees in [0, 360) (`phase_deg`)."""
         return phase_deg(self[output])
+
+    def acceleration(self, output: str) -> np.ndarray:
+        """Complex acceleration ``-w^2 Y`` of a motion output: m/s^2 (rad/s^2 for a rotation).
+
+        Parameters
+        ----------
+        output : str
+            A displacement or rotation output (``z``, ``b_seat_rail_z``, ...).
+        """
+        if signal_unit(output) not in ("m", "rad"):
+            raise ModelError(f"output {output!r}: is a {signal_unit(output)} signal; an "
+                             "acceleration exists for motions (m, rad) only")
+        return -(2 * np.pi * self.f_hz) ** 2 * self[output]
+
+    def acceleration_db(self, output: str) -> np.ndarray:
+        """The acceleration level ``20 log10(|a| / 1e-6 m/s^2)``, dB re 1e-6 m/s^2.
+
+        Round-off (`significant`) and 0 Hz are ``-inf`` dB: no acceleration.
+
+        Parameters
+        ----------
+        output : str
+            A translation output (m).
+        """
+        if signal_unit(output) != "m":
+            raise ModelError(f"output {output!r}: acceleration levels in dB re 1e-6 m/s^2 are "
+                             "for translations (m)")
+        magnitude = np.abs(-(2 * np.pi * self.f_hz) ** 2 * self.significant(output))
+        with np.errstate(divide="ignore"):
+            return 20.0 * np.log10(magnitude / ACCELERATION_REFERENCE)
 
     def base_load(self, system) -> np.ndarray:
         """Total force (N) and moment about the CG (N m) into the base, global frame.
