@@ -274,3 +274,22 @@ def test_actuator_design_can_quiet_the_seat_rail_instead_of_the_roll():
         "m1": (float(rail.amplitude[0, 0]), float(rail.phase_deg[0, 0]))})
     np.testing.assert_allclose(commanded["b_seat_rail_z"][0], rail.residual[k, 0],
                                atol=1e-9 * abs(rail.passive[k, 0]))
+
+
+def test_sweeps_over_receiver_parameters_equal_rebuilt_systems():
+    values = {"receiver.frequencies_hz[0]": [24.0, 28.0, 36.0],
+              "receiver.damping_ratios[1]": [0.01, 0.03, 0.05]}
+    result = pam.sweep(COUPLED, values, grid=False, f_hz=[10.0, 30.0], inputs=["T"])
+    for k in range(3):
+        rebuilt = pam.with_parameters(COUPLED, {n: v[k] for n, v in values.items()})
+        modes = pam.complex_modes(rebuilt)
+        np.testing.assert_allclose(result.frequencies_hz[k], modes.frequencies_hz, rtol=1e-10)
+        np.testing.assert_allclose(result.kinetic_energy[k], modes.kinetic_energy, atol=1e-10)
+        np.testing.assert_array_equal(result.is_body[k], [m.kind == "body" for m in modes])
+        response = pam.frequency_response(rebuilt, [10.0, 30.0], ["T"], list(pam.DOF_NAMES),
+                                          method="direct").frdata
+        np.testing.assert_allclose(result.response[k, :, :, 0], response[:, 0].T, rtol=1e-10)
+    assert pam.get_parameter(COUPLED, "receiver.frequencies_hz[1]") == 41.0
+    assert pam.parameter_unit(COUPLED, "receiver.frequencies_hz[1]") == "Hz"
+    assert "receiver.damping_ratios[0]" in pam.parameter_names(COUPLED)
+    assert "receiver.damping_ratios[0]" not in pam.parameter_names(ACTIVE)

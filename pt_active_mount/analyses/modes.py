@@ -190,13 +190,6 @@ def _dominant(energy, names=DOF_NAMES) -> tuple:
     return tuple(chosen) or (names[order[0]],)
 
 
-def _kind(structural: bool, energy) -> str:
-    """``"body"``, ``"receiver"`` (most kinetic energy in a receiver's modes) or ``"mount"``."""
-    if not structural:
-        return "mount"
-    return "receiver" if energy[6:].sum() > energy[:6].sum() else "body"
-
-
 def _scaled(vector):
     k = np.argmax(np.abs(vector))
     return vector / vector[k] if vector[k] != 0 else vector
@@ -261,13 +254,17 @@ class ModalSolution(NamedTuple):
     valid : ndarray of bool, shape (N, W)
     is_body : ndarray of bool, shape (N, W)
         The body modes: those with the largest body participation that
-        together hold the ``2 d`` eigenvalues of the coordinates.
+        together hold the ``2 d`` eigenvalues of the coordinates, less the
+        receiver modes.
     participation : ndarray, shape (N, W)
         Body participation of each mode (share of ``V_r^T A U_r = 1`` in the body rows).
     shapes, left_shapes : ndarray, complex, shape (N, W, d) or None
         Coordinates of the right and left vectors.
     kinetic_energy : ndarray, shape (N, W, d) or None
         Kinetic-energy fractions (NaN where not valid).
+    is_receiver : ndarray of bool, shape (N, W) or None
+        The structural modes whose kinetic energy is mostly in a receiver's
+        modal coordinates (coordinates 6 and up).
 
     Examples
     --------
@@ -288,6 +285,7 @@ class ModalSolution(NamedTuple):
     shapes: np.ndarray | None
     left_shapes: np.ndarray | None
     kinetic_energy: np.ndarray | None
+    is_receiver: np.ndarray | None = None
 
     @property
     def modal_eigenvalues(self) -> np.ndarray:
@@ -441,9 +439,10 @@ def solve_modes(A, B, mass, vectors: bool = True, adjoint: bool = True) -> Modal
     # the coordinate rows of V equal those of W (A is the identity there)
     left_shapes = rows[:, :, d:2 * d]
     energy = kinetic_energy_fractions(shapes, mass[:, None])
+    receiver = is_body & valid & (energy[..., 6:].sum(axis=-1) > energy[..., :6].sum(axis=-1))
     energy = np.where(valid[:, :, None], energy, np.nan)
-    return ModalSolution(values, right, left, picked, valid, is_body & valid, participation,
-                         shapes, left_shapes, energy)
+    return ModalSolution(values, right, left, picked, valid, is_body & valid & ~receiver,
+                         participation, shapes, left_shapes, energy, receiver)
 
 
 def complex_modes(system) -> ModeSet:
@@ -491,7 +490,8 @@ def _complex_modes(system) -> ModeSet:
         lam = complex(solution.eigenvalues[0, i])
         energy = solution.kinetic_energy[0, k]
         modes.append(Mode(lam, abs(lam) / (2 * np.pi), -lam.real / abs(lam),
-                          _kind(solution.is_body[0, k], energy), energy,
+                          "body" if solution.is_body[0, k] else "receiver"
+                          if solution.is_receiver[0, k] else "mount", energy,
                           _dominant(energy, names), _scaled(solution.shapes[0, k]),
                           _scaled(solution.left_shapes[0, k]),
                           float(solution.participation[0, k]), names))
@@ -547,8 +547,8 @@ def real_modes(system, frequency_hz: float | None = None) -> ModeSet:
     for r in range(len(omega2)):
         energy = kinetic_energy_fractions(shapes[:, r], assembly.mass[0])
         omega = np.sqrt(omega2[r])
-        modes.append(Mode(complex(0.0, omega), omega / (2 * np.pi), 0.0, _kind(True, energy),
-                          energy,
+        kind = "receiver" if energy[6:].sum() > energy[:6].sum() else "body"
+        modes.append(Mode(complex(0.0, omega), omega / (2 * np.pi), 0.0, kind, energy,
                           _dominant(energy, names), shapes[:, r], shapes[:, r], 1.0, names))
     return ModeSet(modes, method="real", eigenvalues=np.sqrt(omega2.astype(complex)) * 1j,
                    right=shapes, left=shapes, stiffness=label)

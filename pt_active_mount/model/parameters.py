@@ -12,7 +12,9 @@ Names:
   (storage and loss together, `scale_element`), relative to the element as it
   is: it reads 1 and setting it scales the element (tolerance studies);
 - ``<mount>.L_k``: the compressive-to-shear stiffness ratio ``k_z / k_x`` of a
-  mount with rubber elements on x, y and z (setting it sets ``k_x = k_y = k_z / L_k``).
+  mount with rubber elements on x, y and z (setting it sets ``k_x = k_y = k_z / L_k``);
+- ``receiver.frequencies_hz[k]`` (Hz) and ``receiver.damping_ratios[k]`` of a
+  `ModalReceiver`'s modes.
 
 Systems are immutable: `with_parameters` returns a new one.
 """
@@ -37,6 +39,9 @@ from .system import require_system
 
 __all__ = ["parameter_names", "get_parameter", "with_parameters", "scale_element",
            "parse_parameter", "Parameter", "element_with", "parameter_unit"]
+
+#: The parameters of a `ModalReceiver`, per mode: ``receiver.<field>[k]``.
+RECEIVER_FIELDS = ("frequencies_hz", "damping_ratios")
 
 _INERTIA = {"Ixx": (0, 0), "Iyy": (1, 1), "Izz": (2, 2), "Ixy": (0, 1), "Ixz": (0, 2),
             "Iyz": (1, 2)}
@@ -68,6 +73,9 @@ def _names(system) -> tuple:
         names += [f"{mount.name}.angles.{a}" for a in "xyz"]
         if _shear_ratio_applies(mount):
             names.append(f"{mount.name}.L_k")
+    if system.modal_receiver is not None:
+        for field in RECEIVER_FIELDS:
+            names += [f"receiver.{field}[{k}]" for k in range(system.modal_receiver.modes)]
     for slot in system.element_slots():
         names.append(f"{slot.label}.scale")
         for field, value in slot.element.parameters().items():
@@ -131,7 +139,8 @@ def parse_parameter(system, name: str) -> Parameter:
                              "'m1_z.k' or 'm1.location.x'); see parameter_names(system)")
         owner = name.partition(".")[0]
         owners = {"body"} | {m.name for m in system.mounts} | {
-            s.label for s in system.element_slots()}
+            s.label for s in system.element_slots()} | (
+            {"receiver"} if system.modal_receiver is not None else set())
         if owner not in owners:
             raise ModelError(f"parameter {name!r}: no mount or element {owner!r}; mounts are "
                              f"{[m.name for m in system.mounts]}, elements "
@@ -141,6 +150,9 @@ def parse_parameter(system, name: str) -> Parameter:
     owner, _, rest = name.partition(".")
     if owner == "body":
         return Parameter(name, owner, None, None, rest, None, None)
+    if owner == "receiver" and rest.startswith(RECEIVER_FIELDS):
+        field, _, index = rest[:-1].partition("[")
+        return Parameter(name, owner, None, None, field, None, int(index))
     mounts = {m.name for m in system.mounts}
     part, _, component = rest.partition(".")
     if owner in mounts and part in ("location", "angles", "L_k"):
@@ -177,6 +189,8 @@ def parameter_unit(system, name: str) -> str | None:
     p = parse_parameter(system, name)
     if p.owner == "body":
         return "kg" if p.field == "mass" else "kg*m^2"
+    if p.owner == "receiver":
+        return "Hz" if p.field == "frequencies_hz" else ""
     if p.field in ("location", "angles"):
         return "m" if p.field == "location" else "deg"
     if p.field in ("scale", "L_k"):
@@ -208,6 +222,8 @@ def get_parameter(system, name: str) -> float:
             return system.body.mass
         i, j = _INERTIA[p.field]
         return system.body.inertia[i][j]
+    if p.owner == "receiver":
+        return float(getattr(system.receiver, p.field)[p.index])
     mount = next(m for m in system.mounts if m.name == p.mount)
     if p.field == "L_k":
         return mount.z.k / mount.x.k
@@ -241,10 +257,15 @@ def with_parameters(system, values: dict):
     require_system(system)
     if not isinstance(values, dict):
         raise ModelError(f"values = {values!r}: must be a dict name -> value")
-    body = system.body
+    body, receiver = system.body, system.receiver
     mounts = {m.name: m for m in system.mounts}
     for name, value in values.items():
         p = parse_parameter(system, name)
+        if p.owner == "receiver":
+            vector = list(getattr(receiver, p.field))
+            vector[p.index] = value
+            receiver = dataclasses.replace(receiver, **{p.field: tuple(vector)})
+            continue
         if p.owner == "body":
             inertia = [list(row) for row in body.inertia]
             mass = body.mass
@@ -271,7 +292,8 @@ def with_parameters(system, values: dict):
         else:
             changed = element_with(getattr(mount, p.axis), {(p.field, p.index): value})
             mounts[p.mount] = dataclasses.replace(mount, **{p.axis: changed})
-    return system.replace(body=body, mounts=[mounts[m.name] for m in system.mounts])
+    return system.replace(body=body, mounts=[mounts[m.name] for m in system.mounts],
+                          receiver=receiver)
 
 
 def element_with(element, changes: dict):

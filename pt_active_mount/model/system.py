@@ -391,18 +391,39 @@ class MountingSystem:
                                                                             s.kinematics),
                                                   [s.element])
                           for s in system.element_slots())
-            loads = system.coupled_rows(system.input_matrix().T).T
-            modal = system.modal_receiver
-            if modal is not None and modal.points:
-                # a force F at a receiver point does the work eta^T Phi_p^T F
-                shapes = np.vstack(list(modal.points.values()))                # (3 P, r)
-                loads = np.hstack([loads, np.vstack([np.zeros((6, len(shapes))), shapes.T])])
-            return Assembly(system.coupled_mass(system.mass_matrix())[None], slots, loads,
-                            system.output_rows(system.point_matrix()), system.active_mounts,
-                            *system.receiver_matrices(), system.coordinate_names,
-                            system.grounded_mounts,
-                            EXTERNAL_INPUTS + (system.receiver_load_names if modal else ()))
+            return system.assembly_for(system.mass_matrix()[None], slots)
         return self.cached("assembly", build)
+
+    def assembly_for(self, mass, slots, frequencies_hz=None, damping_ratios=None) -> Assembly:
+        """The `Assembly` of N variants of this system: body masses and slots given.
+
+        The one place where the loads, outputs, receiver and signal names of a
+        system become arrays; `assembly` (N = 1) and the sweeps call it.
+
+        Parameters
+        ----------
+        mass : ndarray, shape (N, 6, 6)
+            Body mass matrices.
+        slots : tuple of SlotStack
+            With kinematics over every coordinate (`coupled_kinematics`).
+        frequencies_hz, damping_ratios : ndarray, shape (N, modes), optional
+            Per-variant modal frequencies and damping of the `ModalReceiver`
+            (default its own); its shapes are the same for all N.
+        """
+        loads = self.coupled_rows(self.input_matrix().T).T
+        modal = self.modal_receiver
+        if modal is not None and modal.points:
+            # a force F at a receiver point does the work eta^T Phi_p^T F
+            shapes = np.vstack(list(modal.points.values()))                    # (3 P, r)
+            loads = np.hstack([loads, np.vstack([np.zeros((6, len(shapes))), shapes.T])])
+        stiffness, damping = self.receiver_matrices(frequencies_hz, damping_ratios)
+        if stiffness is not None:
+            stiffness = np.broadcast_to(stiffness, (len(mass),) + stiffness.shape[1:])
+            damping = np.broadcast_to(damping, stiffness.shape)
+        return Assembly(self.coupled_mass(mass), tuple(slots), loads,
+                        self.output_rows(self.point_matrix()), self.active_mounts,
+                        stiffness, damping, self.coordinate_names, self.grounded_mounts,
+                        EXTERNAL_INPUTS + (self.receiver_load_names if modal else ()))
 
     # -- coupling to the receiver (the one place that extends body arrays to all coordinates)
     @property
@@ -473,14 +494,26 @@ class MountingSystem:
         receiver = self.modal_receiver.output_matrix()
         return np.vstack([rows, np.hstack([np.zeros((len(receiver), 6)), receiver])])
 
-    def receiver_matrices(self) -> tuple:
-        """The receiver's modal stiffness and damping over all coordinates, (1, d, d) each."""
-        if self.modal_receiver is None:
+    def receiver_matrices(self, frequencies_hz=None, damping_ratios=None) -> tuple:
+        """The receiver's modal stiffness and damping over all coordinates, (N, d, d) each.
+
+        ``(None, None)`` without a `ModalReceiver`.
+
+        Parameters
+        ----------
+        frequencies_hz, damping_ratios : ndarray, shape (N, modes), optional
+            Per-variant values (a sweep); default the receiver's own (N = 1).
+        """
+        modal = self.modal_receiver
+        if modal is None:
             return None, None
-        d = 6 + self.modal_receiver.modes
-        stiffness, damping = np.zeros((1, d, d)), np.zeros((1, d, d))
-        stiffness[0, range(6, d), range(6, d)] = self.modal_receiver.modal_stiffness()
-        damping[0, range(6, d), range(6, d)] = self.modal_receiver.modal_damping()
+        f = np.atleast_2d(modal.frequencies_hz if frequencies_hz is None else frequencies_hz)
+        zeta = np.atleast_2d(modal.damping_ratios if damping_ratios is None else damping_ratios)
+        n, d = max(len(f), len(zeta)), 6 + modal.modes
+        omega = 2 * np.pi * np.broadcast_to(f, (n, modal.modes))
+        stiffness, damping = np.zeros((n, d, d)), np.zeros((n, d, d))
+        stiffness[:, range(6, d), range(6, d)] = omega ** 2
+        damping[:, range(6, d), range(6, d)] = 2 * np.broadcast_to(zeta, omega.shape) * omega
         return stiffness, damping
 
     @property

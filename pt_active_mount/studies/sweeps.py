@@ -68,8 +68,9 @@ class SweepResult(Result):
         fewer modes than the others (a mode turned overdamped).
     is_body : ndarray of bool, shape (variants, modes), or None
         ``kind == "body"`` (as in `complex_modes`); ``None`` with ``vectors=False``.
-    kinetic_energy : ndarray, shape (variants, modes, 6), or None
-        Kinetic-energy fractions over x..rz (full mass matrix).
+    kinetic_energy : ndarray, shape (variants, modes, d), or None
+        Kinetic-energy fractions over the coordinates (x..rz, then a
+        `ModalReceiver`'s modes; full mass matrix).
     roll_purity : ndarray, shape (variants,), or None
         Roll-mode purity (`roll_purity`) of every variant.
     response : ndarray or None, shape (variants, frequencies, 6, inputs)
@@ -246,7 +247,7 @@ def _assemble(system, names, values) -> Assembly:
     slots = []
     for slot in system.element_slots():
         mount, axis, element, label = slot.mount, slot.axis, slot.element, slot.label
-        G = kinematics[mount.name][:, AXES.index(axis), :]
+        G = system.coupled_kinematics(mount.name, kinematics[mount.name][:, AXES.index(axis), :])
         shear_ratio = column.get(f"{mount.name}.L_k")
         own = [nm for nm in by_owner.get(label, []) if nm != f"{label}.scale"]
         factor = column.get(f"{label}.scale", np.ones(n))
@@ -279,8 +280,14 @@ def _assemble(system, names, values) -> Assembly:
                              "(measured tables have no modes)")
         slots.append(SlotStack.from_elements(label, mount.name, axis, G, elements,
                                              index, factor))
-    return Assembly(np.asarray(mass), tuple(slots), system.input_matrix(), system.point_matrix(),
-                    system.active_mounts)
+    modal = system.modal_receiver
+    frequencies = damping = None
+    if modal is not None and any(nm.startswith("receiver.") for nm in names):
+        frequencies = np.column_stack([current(f"receiver.frequencies_hz[{k}]")
+                                       for k in range(modal.modes)])
+        damping = np.column_stack([current(f"receiver.damping_ratios[{k}]")
+                                   for k in range(modal.modes)])
+    return system.assembly_for(np.asarray(mass), tuple(slots), frequencies, damping)
 
 
 def _evaluate(system, names, values, f_hz, inputs, vectors):
@@ -291,11 +298,11 @@ def _evaluate(system, names, values, f_hz, inputs, vectors):
     response = None
     if f_hz is not None:
         s = 2j * np.pi * f_hz
-        response = direct_motions(assembly, s, input_loads(assembly, s, inputs))
+        response = direct_motions(assembly, s, input_loads(assembly, s, inputs))[:, :, :6]
     if not vectors:
         return solution.frequencies_hz, solution.damping_ratios, None, None, None, response
-    alignment = roll_alignment(np.where(solution.valid[:, :, None], solution.shapes, 1.0),
-                               assembly.mass, system.crank_axis)
+    alignment = roll_alignment(np.where(solution.valid[:, :, None], solution.shapes[:, :, :6],
+                                        1.0), assembly.mass[:, :6, :6], system.crank_axis)
     purity = np.max(np.where(solution.is_body, alignment, -np.inf), axis=1)
     return (solution.frequencies_hz, solution.damping_ratios, solution.is_body,
             solution.kinetic_energy, purity, response)
@@ -481,4 +488,5 @@ def _empty(count, vectors, f_hz, inputs):
     if not vectors:
         return frequencies, frequencies.copy(), None, None, None, response
     return (frequencies, frequencies.copy(), np.zeros((count, 1), bool),
-            np.full((count, 1, 6), np.nan), np.full(count, np.nan), response)
+            np.full((count, 1, len(system.coordinate_names)), np.nan), np.full(count, np.nan),
+            response)
