@@ -266,3 +266,53 @@ def test_awkward_strings_round_trip_through_a_file(text, tmp_path):
 def test_a_lone_surrogate_is_refused():
     with pytest.raises(pam.ModelError, match="lone surrogate"):
         pam.example("park-singh-passive").replace(name="a\ud800b")
+
+
+# -- receivers ------------------------------------------------------------------------------
+
+def _receivers():
+    from test_receivers import ACTIVE, receiver_for
+    modal = receiver_for(ACTIVE, seed=8)
+    return ACTIVE, [modal, pam.LTIReceiver(modal.state_space(), name="body"),
+                    pam.ReceptanceReceiver.from_receiver(modal, np.linspace(0.0, 60.0, 13))]
+
+
+@pytest.mark.parametrize("kind", ["modal", "state-space", "receptance"])
+def test_receivers_round_trip(kind, tmp_path):
+    system, receivers = _receivers()
+    receiver = receivers[["modal", "state-space", "receptance"].index(kind)]
+    coupled = system.replace(receiver=receiver)
+    path = tmp_path / "car.toml"
+    pam.save(coupled, path)
+    assert f'type = "{kind}"' in path.read_text()
+    back = pam.load(path)
+    assert back == coupled and type(back.receiver) is type(receiver)
+    f = [5.0, 20.0]
+    np.testing.assert_array_equal(pam.frequency_response(back, f, method="direct").frdata,
+                                  pam.frequency_response(coupled, f, method="direct").frdata)
+    if kind == "receptance":
+        assert sorted(p.name for p in tmp_path.iterdir()) == ["car.receptance.npz", "car.toml"]
+        with pytest.raises(pam.ModelError, match="measured receptance, which is not TOML"):
+            pam.dumps(coupled)
+
+
+RECEIVER_BASE = pam.dumps(pam.example("park-singh-passive"))
+
+
+@pytest.mark.parametrize("table, message", [
+    ('[receiver]\ntype = "flexible"', "receiver.type = 'flexible': must be one of"),
+    ('[receiver]\ntype = "modal"\nfrequencies_hz = [30.0]\ndamping_ratios = [0.02]',
+     "receiver: missing key(s) ['shapes']"),
+    ('[receiver]\ntype = "modal"\nfrequencies_hz = [30.0]\ndamping_ratios = [0.02]\n'
+     '[receiver.shapes]\nm1 = [[0.0], [0.0]]', "receiver.shapes.m1: has shape (2, 1); must be (3, 1)"),
+    ('[receiver]\ntype = "modal"\nfrequencies_hz = ["30 Hz"]\ndamping_ratios = [0.02]\n'
+     '[receiver.shapes]\nm9 = [[0.0], [0.0], [0.01]]', "shapes for mounts ['m9']"),
+    ('[receiver]\ntype = "modal"\nfrequencies_hz = [30.0]\ndamping_ratios = [-0.5]\n'
+     '[receiver.shapes]\nm1 = [[0.0], [0.0], [0.01]]', "damping_ratios[0] = -0.5"),
+    ('[receiver]\ntype = "receptance"\nfile = "missing.npz"', "missing.npz: not a readable"),
+    ('[receiver]\ntype = "state-space"\nnames = ["m1"]\nA = [[-1.0]]\nB = [[1.0, 0.0]]\n'
+     'C = [[1.0], [0.0], [0.0]]', "receiver.B: has shape (1, 2); must be (1, 3)"),
+])
+def test_bad_receiver_tables(table, message, tmp_path):
+    with pytest.raises(pam.SystemFileError, match=re.escape(message)):
+        pam.loads(RECEIVER_BASE + "\n" + table + "\n", "car.toml", str(tmp_path))

@@ -11,6 +11,9 @@ import dataclasses
 import os
 import tomllib
 
+import control
+import numpy as np
+
 from ..elements.analytic import ParallelActive, Rational, Rubber
 from ..elements.base import Element
 from ..elements.hydraulic import (
@@ -27,8 +30,10 @@ from ..elements.tables import (
 from ..errors import ModelError, ModelTypeError, SystemFileError
 from ..model.body import RigidBody
 from ..model.mounts import AXES, Mount
+from ..model.receivers import LTIReceiver, ModalReceiver, ReceptanceReceiver, receiver_signal
 from ..model.system import MountingSystem
-from .files import read_text, write_atomic
+from .files import output_path, read_text, write_atomic
+from .receptance_file import read_receptance, write_receptance
 from .units import to_si
 
 __all__ = ["load", "loads", "save", "dumps", "FORMAT_VERSION", "ELEMENT_TYPES"]
@@ -147,7 +152,71 @@ def _mount(index: int, table) -> Mount:
         raise SystemFileError(f"{where}: {error}") from None
 
 
-def loads(text: str, source: str = "<string>") -> MountingSystem:
+def _matrix(where: str, value, rows: int | None = None, columns: int | None = None):
+    if not isinstance(value, list) or not all(isinstance(row, list) for row in value):
+        raise SystemFileError(f"{where}: must be a list of rows (lists of numbers)")
+    table = [_numbers(f"{where}[{i}]", row, None) for i, row in enumerate(value)]
+    widths = {len(row) for row in table}
+    if len(widths) > 1:
+        raise SystemFileError(f"{where}: rows of different lengths {sorted(widths)}")
+    array = np.array(table, dtype=float).reshape(len(table), widths.pop() if widths else 0)
+    if (rows is not None and array.shape[0] != rows) or (columns is not None
+                                                         and array.shape[1] != columns):
+        raise SystemFileError(f"{where}: has shape {array.shape}; must be "
+                              f"({rows if rows is not None else 'any'}, "
+                              f"{columns if columns is not None else 'any'})")
+    return array
+
+
+def _receiver(table, folder: str):
+    kinds = ("modal", "state-space", "receptance")
+    if not isinstance(table, dict) or table.get("type") not in kinds:
+        raise SystemFileError(f"receiver.type = {table.get('type') if isinstance(table, dict) else table!r}: "
+                              f"must be one of {list(kinds)}")
+    name = table.get("name", "receiver")
+    try:
+        if table["type"] == "modal":
+            _check_keys("receiver", table, ("type", "name", "frequencies_hz", "damping_ratios",
+                                            "shapes", "points"),
+                        ("frequencies_hz", "damping_ratios", "shapes"))
+            modes = len(table["frequencies_hz"]) if isinstance(table["frequencies_hz"], list) \
+                else None
+            tables = {}
+            for key in ("shapes", "points"):
+                entries = table.get(key, {})
+                if not isinstance(entries, dict):
+                    raise SystemFileError(f"receiver.{key}: must be a table name = [[x row], "
+                                          "[y row], [z row]]")
+                tables[key] = {n: _matrix(f"receiver.{key}.{n}", v, 3, modes)
+                               for n, v in entries.items()}
+            return ModalReceiver(_numbers("receiver.frequencies_hz", table["frequencies_hz"],
+                                          "Hz"),
+                                 _numbers("receiver.damping_ratios", table["damping_ratios"],
+                                          None),
+                                 tables["shapes"], tables["points"], name=name)
+        if table["type"] == "state-space":
+            _check_keys("receiver", table, ("type", "name", "names", "A", "B", "C"),
+                        ("names", "A", "B", "C"))
+            names = table["names"]
+            if not isinstance(names, list) or not all(isinstance(n, str) for n in names):
+                raise SystemFileError("receiver.names: must be a list of names")
+            A = _matrix("receiver.A", table["A"])
+            B = _matrix("receiver.B", table["B"], len(A), 3 * len(names))
+            C = _matrix("receiver.C", table["C"], 3 * len(names), len(A))
+            ss = control.ss(A, B, C, np.zeros((len(C), B.shape[1])),
+                            inputs=receiver_signal("Fb", names), outputs=receiver_signal("b", names))
+            return LTIReceiver(ss, name=name)
+        _check_keys("receiver", table, ("type", "name", "file"), ("file",))
+        if not isinstance(table["file"], str) or not table["file"]:
+            raise SystemFileError(f"receiver.file = {table['file']!r}: must be a file name")
+        return read_receptance(os.path.join(folder, table["file"]), name)
+    except (ModelError, ModelTypeError) as error:
+        if isinstance(error, SystemFileError):
+            raise
+        raise SystemFileError(f"receiver: {error}") from None
+
+
+def loads(text: str, source: str = "<string>", folder: str = ".") -> MountingSystem:
     """Read a system from TOML text.
 
     Parameters
@@ -156,6 +225,8 @@ def loads(text: str, source: str = "<string>") -> MountingSystem:
         The TOML text of a system file.
     source : str
         Where it came from, for messages.
+    folder : str
+        Where a ``[receiver]``'s measured receptance ``file`` is looked for.
 
     Examples
     --------
@@ -170,7 +241,8 @@ def loads(text: str, source: str = "<string>") -> MountingSystem:
         raise SystemFileError(f"{source}: not valid TOML: {error}") from None
     try:
         _check_keys("file", document, ("format", "name", "description", "crank_axis", "points",
-                                       "body", "mount"), ("format", "name", "body", "mount"))
+                                       "body", "mount", "receiver"),
+                    ("format", "name", "body", "mount"))
         if document["format"] != FORMAT_VERSION:
             raise SystemFileError(f"format = {document['format']!r}: this version reads "
                                   f"format = {FORMAT_VERSION}")
@@ -180,11 +252,13 @@ def loads(text: str, source: str = "<string>") -> MountingSystem:
         body = _body(document["body"])
         mounts = [_mount(i, table) for i, table in enumerate(mounts)]
         crank_axis = _numbers("crank_axis", document.get("crank_axis", [1.0, 0.0, 0.0]), None, 3)
+        receiver = _receiver(document["receiver"], folder) if "receiver" in document else None
         try:
             return MountingSystem(body, mounts, crank_axis=crank_axis,
                                   points=_points(document.get("points", {})) or None,
                                   name=document["name"],
-                                  description=document.get("description", ""))
+                                  description=document.get("description", ""),
+                                  receiver=receiver)
         except (ModelError, ModelTypeError) as error:
             raise SystemFileError(str(error)) from None
     except SystemFileError as error:
@@ -213,7 +287,7 @@ def load(path) -> MountingSystem:
     True
     """
     text = read_text(path, "system file")
-    return loads(text, os.fspath(path))
+    return loads(text, os.fspath(path), os.path.dirname(os.fspath(path)) or ".")
 
 
 def _value(value) -> str:
@@ -254,13 +328,39 @@ def _element_lines(element: Element, comments: bool = True) -> list:
     return lines
 
 
-def dumps(system: MountingSystem) -> str:
+def _receiver_lines(receiver, file: str | None) -> list:
+    rows = lambda matrix: "[" + ", ".join(_value(list(map(float, row))) for row in matrix) + "]"
+    lines = ["", "[receiver]", f"name = {_value(receiver.name)}"]
+    if isinstance(receiver, ModalReceiver):
+        lines += ['type = "modal"', f"frequencies_hz = {_value(receiver.frequencies_hz)}  # Hz",
+                  f"damping_ratios = {_value(receiver.damping_ratios)}"]
+        for key, table in (("shapes", receiver.shapes), ("points", receiver.points)):
+            if table:
+                lines += ["", f"[receiver.{key}]  # global x, y, z rows, one column per mode; "
+                          "mass-normalised, m per unit modal coordinate"]
+                lines += [f"{n} = {rows(v)}" for n, v in table.items()]
+        return lines
+    if isinstance(receiver, LTIReceiver):
+        ss = receiver.system
+        return lines + ['type = "state-space"  # inputs Fb_<name>_<x|y|z> (N), outputs b_... (m)',
+                        f"names = {_value(list(receiver.names))}", f"A = {rows(ss.A)}",
+                        f"B = {rows(ss.B)}", f"C = {rows(ss.C)}"]
+    if file is None:
+        raise ModelError(f"receiver {receiver.name!r} is a measured receptance, which is not "
+                         "TOML: save(system, path) writes it beside the system file")
+    return lines + ['type = "receptance"', f"file = {_value(file)}  # m/N, read_receptance()"]
+
+
+def dumps(system: MountingSystem, receptance_file: str | None = None) -> str:
     """The TOML text of a system, in plain SI numbers (angles in degrees).
 
     Parameters
     ----------
     system : MountingSystem
         The mounting system.
+    receptance_file : str, optional
+        For a `ReceptanceReceiver`: the file the ``[receiver]`` refers to
+        (`save` writes it).
 
     Examples
     --------
@@ -292,6 +392,8 @@ def dumps(system: MountingSystem) -> str:
         for axis, element in zip(AXES, mount.elements):
             if element is not None:
                 lines += ["", f"[mount.{axis}]"] + _element_lines(element)
+    if system.receiver is not None:
+        lines += _receiver_lines(system.receiver, receptance_file)
     return "\n".join(lines) + "\n"
 
 
@@ -299,7 +401,8 @@ def save(system: MountingSystem, path) -> None:
     """Write a system file (TOML) that `load` reads back to an identical system.
 
     The write is atomic: a file that was there stays whole until the new one is
-    complete.
+    complete.  A `ReceptanceReceiver` is written beside it as
+    ``<stem>.receptance.npz`` (first), which the ``[receiver]`` table names.
 
     Parameters
     ----------
@@ -321,4 +424,9 @@ def save(system: MountingSystem, path) -> None:
     >>> path.read_text().splitlines()[1]
     'format = 1'
     """
-    write_atomic(path, dumps(system))
+    receptance_file = None
+    if isinstance(getattr(system, "receiver", None), ReceptanceReceiver):
+        target = output_path(path)
+        receptance_file = f"{target.stem}.receptance.npz"
+        write_receptance(system.receiver, target.parent / receptance_file)
+    write_atomic(path, dumps(system, receptance_file))
