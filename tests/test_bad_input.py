@@ -99,7 +99,7 @@ API = [
     (lambda: SYSTEM.replace(name="a\ud800"), ME, "lone surrogate"),
     (lambda: SYSTEM.replace(description=3), MT, "description = 3: must be a string"),
     (lambda: pam.MountingSystem(SYSTEM.body, [pam.Mount("m1", (0, 0, 0), z=pam.Rubber(1e5))]), ME,
-     "do not restrain the body"),
+     "do not restrain the bodies"),
     # parameters
     (lambda: pam.get_parameter(SYSTEM, "m9.location.x"), ME, "no mount or element 'm9'"),
     (lambda: pam.get_parameter(SYSTEM, "m1.location.w"), ME, "no such parameter"),

@@ -184,7 +184,7 @@ def test_extended_form_refuses_high_order_elements():
 @pytest.mark.parametrize("build, message", [
     (lambda: pam.MountingSystem(pam.RigidBody(1.0, np.eye(3)),
                                 [pam.Mount("a", (0, 0, 0), z=pam.Rubber(1e5))]),
-     "the mounts do not restrain the body"),
+     "the mounts do not restrain the bodies"),
     (lambda: pam.MountingSystem("body", []), "body = 'body': must be a RigidBody"),
     (lambda: pam.MountingSystem(pam.RigidBody(1.0, np.eye(3)), []), "at least one mount"),
     (lambda: pam.example("park-singh-active").replace(

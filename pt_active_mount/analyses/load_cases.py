@@ -346,6 +346,11 @@ def solve_load_cases(system, cases, curves=None) -> LoadCaseStudy:
     names = [c.name for c in cases]
     if len(set(names)) != len(names):
         raise ModelError(f"cases: names {names} must be unique")
+    if len(system.coordinate_names) > 6 or system.receiver is not None:
+        raise ModelError(f"solve_load_cases(): system {system.name!r} has "
+                         f"{'a receiver' if system.receiver is not None else 'several bodies'}; "
+                         "the nonlinear load cases solve one body on the rigid ground (use "
+                         "static_analysis() for the linear statics of the whole system)")
     element_curves = _curves(system, curves)
     slots = system.element_slots()
     G = system.element_kinematics()

@@ -144,12 +144,13 @@ class ModeSet(Result, tuple):
     def table(self) -> str:
         """A readable table: frequency, damping, kind, dominant DOFs, kinetic energy in %."""
         widths = [max(7, len(d) + 1) for d in self.coordinates]
-        header = (f"{'#':>2} {'f [Hz]':>9} {'zeta [%]':>9}  {'kind':<8} {'dominant':<12}"
+        wide = max([12] + [len(",".join(m.dominant)) for m in self])
+        header = (f"{'#':>2} {'f [Hz]':>9} {'zeta [%]':>9}  {'kind':<8} {'dominant':<{wide}}"
                   + "".join(f"{d:>{w}}" for d, w in zip(self.coordinates, widths)))
         lines = [header, "-" * len(header)]
         for i, m in enumerate(self, 1):
             lines.append(f"{i:>2} {m.frequency_hz:9.3f} {100 * m.damping_ratio:9.3f}  "
-                         f"{m.kind:<8} {','.join(m.dominant):<12}"
+                         f"{m.kind:<8} {','.join(m.dominant):<{wide}}"
                          + "".join(f"{round(100 * e, 1) + 0.0:{w}.1f}"
                                    for e, w in zip(m.kinetic_energy, widths)))
         return "\n".join(lines)
@@ -264,7 +265,7 @@ class ModalSolution(NamedTuple):
         Kinetic-energy fractions (NaN where not valid).
     is_receiver : ndarray of bool, shape (N, W) or None
         The structural modes whose kinetic energy is mostly in a receiver's
-        modal coordinates (coordinates 6 and up).
+        modal coordinates (those after the ``rigid`` ones).
 
     Examples
     --------
@@ -360,7 +361,8 @@ def _solve_inertia(inertia, rhs, transpose: bool = False) -> np.ndarray:
     return np.linalg.solve(np.swapaxes(inertia, 1, 2) if transpose else inertia, rhs)
 
 
-def solve_modes(A, B, mass, vectors: bool = True, adjoint: bool = True) -> ModalSolution:
+def solve_modes(A, B, mass, vectors: bool = True, adjoint: bool = True,
+                rigid: int | None = None) -> ModalSolution:
     """The complex eigensolution of ``lambda A U + B U = 0`` and its adjoint, for N systems at once.
 
     The one implementation of Eqs. (31)-(32) and of the classification of the
@@ -384,6 +386,9 @@ def solve_modes(A, B, mass, vectors: bool = True, adjoint: bool = True) -> Modal
     adjoint : bool
         ``False``: no full adjoint vectors ``left`` (the participation
         factors, kinds, shapes and energies are computed all the same).
+    rigid : int, optional
+        How many of the ``d`` coordinates are rigid-body ones (the rest are a
+        receiver's modal coordinates, `Assembly.rigid_coordinates`); default all.
 
     Returns
     -------
@@ -439,7 +444,9 @@ def solve_modes(A, B, mass, vectors: bool = True, adjoint: bool = True) -> Modal
     # the coordinate rows of V equal those of W (A is the identity there)
     left_shapes = rows[:, :, d:2 * d]
     energy = kinetic_energy_fractions(shapes, mass[:, None])
-    receiver = is_body & valid & (energy[..., 6:].sum(axis=-1) > energy[..., :6].sum(axis=-1))
+    rigid = d if rigid is None else rigid
+    receiver = is_body & valid & (energy[..., rigid:].sum(axis=-1)
+                                  > energy[..., :rigid].sum(axis=-1))
     energy = np.where(valid[:, :, None], energy, np.nan)
     return ModalSolution(values, right, left, picked, valid, is_body & valid & ~receiver,
                          participation, shapes, left_shapes, energy, receiver)
@@ -482,7 +489,8 @@ def complex_modes(system) -> ModeSet:
 def _complex_modes(system) -> ModeSet:
     form = first_order_form(system)
     assembly = system.assembly()
-    solution = solve_modes(form.A[None], form.B[None], assembly.mass)
+    solution = solve_modes(form.A[None], form.B[None], assembly.mass,
+                           rigid=assembly.rigid_coordinates)
     names = assembly.coordinates
     modes = []
     for k in range(int(solution.valid[0].sum())):
@@ -547,7 +555,8 @@ def real_modes(system, frequency_hz: float | None = None) -> ModeSet:
     for r in range(len(omega2)):
         energy = kinetic_energy_fractions(shapes[:, r], assembly.mass[0])
         omega = np.sqrt(omega2[r])
-        kind = "receiver" if energy[6:].sum() > energy[:6].sum() else "body"
+        rigid = assembly.rigid_coordinates
+        kind = "receiver" if energy[rigid:].sum() > energy[:rigid].sum() else "body"
         modes.append(Mode(complex(0.0, omega), omega / (2 * np.pi), 0.0, kind, energy,
                           _dominant(energy, names), shapes[:, r], shapes[:, r], 1.0, names))
     return ModeSet(modes, method="real", eigenvalues=np.sqrt(omega2.astype(complex)) * 1j,

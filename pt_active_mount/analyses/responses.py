@@ -394,7 +394,7 @@ def _direct(system, s, inputs, outputs, mix):
     if d != 6:
         full[:6] = q[:6]
     natural = list(DOF_NAMES) + [f"F_{slot.label}" for slot in slots] + \
-        list(system.point_output_names) + list(system.receiver_output_names)
+        list(system.displacement_output_names)
     if list(outputs) == natural:
         return full
     return full[[natural.index(o) for o in outputs]]
@@ -534,7 +534,7 @@ def _implementation(system, method: str):
 
 def base_load(system, forces) -> np.ndarray:
     """Load into the base from the element forces (axis 0 of ``forces``): ``-sum_j G_j^T F_j``."""
-    G = system.element_kinematics()
+    G = system.base_kinematics()
     return -np.tensordot(G.T, forces, axes=(1, 0))
 
 

@@ -6,7 +6,7 @@ static rate (``static_stiffness``), its lowest point is not K(0).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -74,6 +74,8 @@ class StaticResult(Result):
         Mounts whose compressive (local z) element is pulled (force < 0).
     over_limit : tuple of str
         Elements whose ``|deflection|`` exceeds the deflection limit.
+    bodies : dict
+        placed body -> its displacement (6,), like ``displacement``; empty for one body.
 
     Examples
     --------
@@ -93,6 +95,7 @@ class StaticResult(Result):
     load_share: dict
     in_tension: tuple
     over_limit: tuple
+    bodies: dict = field(default_factory=dict)
 
     def plot(self, **options):
         """Deflection and force of every element: `plot_static`."""
@@ -102,6 +105,8 @@ class StaticResult(Result):
     def table(self) -> str:
         """A readable report: CG displacement, then every element's deflection and force."""
         lines = ["CG displacement: " + displacement_text(self.displacement)]
+        lines += [f"{name} displacement: " + displacement_text(q) for name, q in
+                  self.bodies.items()]
         lines.append(f"{'element':<10} {'deflection [mm]':>16} {'force [N]':>11}")
         for name, c, F in zip(self.elements, self.deflection, self.force):
             lines.append(f"{name:<10} {round(1e3 * c, 4) + 0.0:16.4f} {round(F, 2) + 0.0:11.2f}")
@@ -114,8 +119,10 @@ class StaticResult(Result):
 
     def as_dict(self) -> dict:
         """The JSON form of ``pt-active-mount static --json``."""
+        bodies = {"bodies": {name: dict(zip(DOF_NAMES, map(float, q)))
+                             for name, q in self.bodies.items()}} if self.bodies else {}
         return {"system": self.system_name,
-                "displacement": dict(zip(DOF_NAMES, map(float, self.displacement))),
+                "displacement": dict(zip(DOF_NAMES, map(float, self.displacement))), **bodies,
                 "elements": {name: {"deflection": float(c), "force": float(F)}
                              for name, c, F in zip(self.elements, self.deflection, self.force)},
                 "mount_forces": {m: list(map(float, v)) for m, v in self.mount_forces.items()},
@@ -178,7 +185,12 @@ def static_analysis(system, gravity=(0.0, 0.0, -STANDARD_GRAVITY), torque: float
                                        strict=True)
     assembly = system.assembly()
     # every coordinate: a receiver deflects under the mount forces too
-    coordinates = np.linalg.solve(assembly.static_stiffness()[0], system.coupled_rows(load))
+    full = system.coupled_rows(load)
+    for name, placed in system.bodies.items():   # gravity on the placed bodies too
+        k = 6 * system.body_names.index(name)
+        if gravity is not None:
+            full[k:k + 3] += placed.body.mass * np.array(gravity, dtype=float)
+    coordinates = np.linalg.solve(assembly.static_stiffness()[0], full)
     q = coordinates[:6]
     slots = system.element_slots()
     names = tuple(slot.label for slot in slots)
@@ -195,10 +207,14 @@ def static_analysis(system, gravity=(0.0, 0.0, -STANDARD_GRAVITY), torque: float
     share = {}
     if weight is not None and np.any(weight):
         up = -weight / np.linalg.norm(weight)
-        carried = {m: float(f @ up) for m, f in mount_forces.items()}
+        # the mounts on the base carry every body's weight; those between bodies pass it on
+        carried = {m.name: float(mount_forces[m.name] @ up) for m in system.mounts
+                   if m.between[1] == "base"}
         total = sum(carried.values())
         if total == 0.0:
             raise ModelError("gravity: the mounts carry no load along gravity")
         share = {m: v / total for m, v in carried.items()}
+    bodies = {name: coordinates[6 * k:6 * k + 6]
+              for k, name in enumerate(system.body_names[1:], 1)}
     return StaticResult(system.name, q, load, names, deflections, forces, mount_forces, share,
-                        tuple(tension), tuple(over))
+                        tuple(tension), tuple(over), bodies)

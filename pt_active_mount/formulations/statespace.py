@@ -69,7 +69,7 @@ def _build(system, base_motion: bool = False) -> control.StateSpace:
     P = assembly.point_matrix
     C_rows.append(np.hstack([P, np.zeros_like(P)]))
     D_rows.append(np.zeros((len(P), n_in)))
-    outputs += list(system.point_output_names) + list(system.receiver_output_names)
+    outputs += list(system.displacement_output_names)
     for i in massive:  # p2 * d2c/dt2 = -p2 G q'' + p2 w x_b'' = -p2 G M^-1 (force inputs) + ...
         C_rows.append(-slots[i].polynomial[0, 2] * (G[i] @ structure)[None])
         row = -slots[i].polynomial[0, 2] * (G[i] @ inverse_mass @ force_map)[None]
@@ -128,8 +128,7 @@ def _build(system, base_motion: bool = False) -> control.StateSpace:
     inplist += [f"body.{name}" for name in base_names]
     for i, slot in enumerate(slots):
         outlist.append([source[i], f"body.a_{slot.label}"] if i in massive else source[i])
-    outlist += [f"body.{name}" for name in system.point_output_names
-                + system.receiver_output_names]
+    outlist += [f"body.{name}" for name in system.displacement_output_names]
     return control.interconnect(blocks, connections=connections, inplist=inplist,
                                 outlist=outlist, inputs=list(system.input_names) + base_names,
                                 outputs=list(system.output_names), name=system.name)

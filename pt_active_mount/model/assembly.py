@@ -82,7 +82,11 @@ class SlotStack:
         The element has an actuator path (input ``xa_<mount>``).
     kinematics : ndarray, shape (N, d)
         Row ``G_j`` of the mount's kinematics for this axis (Eq. 22), over
-        every coordinate (with a receiver, its base side too).
+        every coordinate: the near end's body, minus the far end's (another
+        body, or a receiver's modes); ``c_j = -G_j q``.
+    direction : ndarray, shape (N, 3)
+        The element's axis ``e_j`` in the global frame (a base moving along it
+        compresses the element).
     numerator, denominator : ndarray, shape (N, d) or None
         K_TP(s), highest power first (leading zeros pad), ``None`` for a
         frequency-domain element (measured table, structural damping).
@@ -116,6 +120,7 @@ class SlotStack:
     axis: str
     active: bool
     kinematics: np.ndarray
+    direction: np.ndarray | None = None
     numerator: np.ndarray | None = None
     denominator: np.ndarray | None = None
     actuator_numerator: np.ndarray | None = None
@@ -130,7 +135,7 @@ class SlotStack:
     table_factor: np.ndarray | None = None
 
     @classmethod
-    def from_elements(cls, label: str, mount: str, axis: str, kinematics, elements,
+    def from_elements(cls, label: str, mount: str, axis: str, kinematics, direction, elements,
                       index=None, factor=None) -> "SlotStack":
         """A slot whose variant ``i`` holds ``elements[index[i]]`` scaled by ``factor[i]``.
 
@@ -138,12 +143,13 @@ class SlotStack:
         the polynomial part and the remainder's input), never the actuator path.
         """
         kinematics = np.atleast_2d(np.asarray(kinematics, dtype=float))
+        direction = np.broadcast_to(np.asarray(direction, dtype=float), (len(kinematics), 3))
         n = len(kinematics)
         index = np.zeros(n, int) if index is None else np.asarray(index)
         factor = np.ones(n) if factor is None else np.asarray(factor, dtype=float)
         kinds = {e.has_transfer_function for e in elements}
         if kinds == {False}:
-            return cls(label, mount, axis, False, kinematics, tables=tuple(elements),
+            return cls(label, mount, axis, False, kinematics, direction, tables=tuple(elements),
                        table_index=index, table_factor=factor)
         if len(kinds) != 1:
             raise ModelError(f"element {label}: its variants mix transfer-function and "
@@ -163,7 +169,7 @@ class SlotStack:
             actuator = dict(
                 actuator_numerator=_padded([e.actuator_numerator for e in elements])[index],
                 actuator_denominator=_padded([e.actuator_denominator for e in elements])[index])
-        return cls(label, mount, axis, is_active, kinematics,
+        return cls(label, mount, axis, is_active, kinematics, direction,
                    numerator=_padded([e.numerator for e in elements])[index] * factor[:, None],
                    denominator=_padded([e.denominator for e in elements])[index],
                    polynomial=_stacked([r.polynomial for r in realisations], index)
@@ -173,7 +179,7 @@ class SlotStack:
                    d_a=_stacked([r.d_a for r in realisations], index), **actuator)
 
     @classmethod
-    def from_polynomials(cls, label: str, mount: str, axis: str, kinematics,
+    def from_polynomials(cls, label: str, mount: str, axis: str, kinematics, direction,
                          numerator) -> "SlotStack":
         """A slot whose K(s) is a polynomial of degree <= 2 per variant (no internal states).
 
@@ -183,7 +189,8 @@ class SlotStack:
         kinematics = np.atleast_2d(np.asarray(kinematics, dtype=float))
         numerator = np.asarray(numerator, dtype=float).reshape(len(kinematics), 3)
         n = len(kinematics)
-        return cls(label, mount, axis, False, kinematics, numerator=numerator,
+        direction = np.broadcast_to(np.asarray(direction, dtype=float), (n, 3))
+        return cls(label, mount, axis, False, kinematics, direction, numerator=numerator,
                    denominator=np.ones((n, 1)), polynomial=numerator[:, ::-1].copy(),
                    A=np.zeros((n, 0, 0)), B=np.zeros((n, 0, 1)), C=np.zeros((n, 1, 0)),
                    d_a=np.zeros(n))
@@ -258,6 +265,9 @@ class Assembly:
         The mounts whose base is the ground (base-motion inputs); ``None``: all.
     load_names : tuple of str
         The load inputs, the columns of ``load_matrix``.
+    rigid : int or None
+        How many coordinates are rigid-body ones (6 per body; a receiver's
+        modal coordinates follow them); ``None``: all.
 
     Examples
     --------
@@ -277,6 +287,7 @@ class Assembly:
     coordinates: tuple = DOF_NAMES
     grounded: tuple | None = None
     load_names: tuple = EXTERNAL_INPUTS
+    rigid: int | None = None
 
     @property
     def count(self) -> int:
@@ -287,6 +298,11 @@ class Assembly:
     def dof(self) -> int:
         """d, the number of coordinates (6 on the rigid ground)."""
         return self.mass.shape[-1]
+
+    @property
+    def rigid_coordinates(self) -> int:
+        """The number of rigid-body coordinates (the first ones; `dof` without a receiver)."""
+        return self.dof if self.rigid is None else self.rigid
 
     def structural(self) -> tuple[np.ndarray, np.ndarray]:
         """`structural_stiffness` and `structural_damping`, zeros where there are none."""
@@ -311,8 +327,8 @@ class Assembly:
 
         A base displacement ``x_b`` of a mount's attachment (global axes)
         compresses its element ``j`` by ``e_j . x_b``, ``e_j`` being the
-        element's axis in the global frame, i.e. the translation part of its
-        kinematics row ``G_j`` (Eq. 22): ``c_j = -G_j q + e_j . x_b``.  Inputs
+        element's axis in the global frame (``direction``):
+        ``c_j = -G_j q + e_j . x_b``.  Inputs
         that are not ``<port>_<mount>_<axis>`` get zero columns.
 
         Parameters
@@ -338,7 +354,7 @@ class Assembly:
             a = BASE_AXES.index(axis)
             for j, slot in enumerate(self.slots):
                 if slot.mount == mount:
-                    weights[:, j, k] = slot.kinematics[:, a]
+                    weights[:, j, k] = slot.direction[:, a]
         return weights
 
     @property

@@ -1,4 +1,5 @@
-"""The rigid powertrain: mass and inertia tensor at the centre of gravity."""
+"""Rigid bodies: the powertrain (mass and inertia tensor at its CG), and further bodies placed
+in its frame (a subframe, a transmission on its own mounts)."""
 
 from __future__ import annotations
 
@@ -9,7 +10,13 @@ import numpy as np
 from ..errors import ModelError, ModelTypeError
 from ..validation import real_number
 
-__all__ = ["RigidBody", "DOF_NAMES"]
+__all__ = ["RigidBody", "PlacedBody", "DOF_NAMES", "MAIN_BODY", "BASE"]
+
+#: The name of the main body (the powertrain, whose CG is the origin) in ``Mount.between``.
+MAIN_BODY = "powertrain"
+
+#: What a mount's far end is by default: the rigid ground, or the receiver it sits on.
+BASE = "base"
 
 #: Names of the six body coordinates, in the order of ``q``.
 DOF_NAMES = ("x", "y", "z", "rx", "ry", "rz")
@@ -107,3 +114,38 @@ class RigidBody:
         matrix[:3, :3] = self.mass * np.eye(3)
         matrix[3:, 3:] = self.inertia
         return matrix
+
+
+@dataclass(frozen=True)
+class PlacedBody:
+    """A further rigid body of the system (subframe, cradle, transmission): body and CG.
+
+    Its coordinates ``<name>_x`` .. ``<name>_rz`` follow the powertrain's: CG
+    translations and small rotations in the global frame.
+
+    Parameters
+    ----------
+    body : RigidBody
+        Mass and inertia tensor about its own CG (global frame).
+    cg : sequence of 3 floats
+        Its CG from the powertrain's CG, global frame, m.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from pt_active_mount import PlacedBody, RigidBody
+    >>> subframe = PlacedBody(RigidBody(30.0, np.diag([1.2, 0.8, 1.8])), (0.0, 0.0, -0.35))
+    >>> subframe.cg
+    (0.0, 0.0, -0.35)
+    """
+
+    body: RigidBody
+    cg: tuple = (0.0, 0.0, 0.0)
+
+    def __post_init__(self):
+        if not isinstance(self.body, RigidBody):
+            raise ModelTypeError(f"body = {self.body!r:.80}: must be a RigidBody")
+        if isinstance(self.cg, (str, bytes)) or np.ndim(self.cg) != 1 or len(self.cg) != 3:
+            raise ModelTypeError(f"cg = {self.cg!r:.80}: must be 3 numbers (m)")
+        object.__setattr__(self, "cg", tuple(real_number(f"cg[{i}]", v)
+                                             for i, v in enumerate(self.cg)))

@@ -8,8 +8,9 @@ import numpy as np
 
 from ..elements.analytic import Rubber, as_element
 from ..elements.base import Element
-from ..errors import ModelError
+from ..errors import ModelError, ModelTypeError
 from ..validation import identifier, real_number, real_vector
+from .body import BASE, MAIN_BODY
 from .kinematics import principal_kinematics, rotation_matrix
 
 __all__ = ["Mount", "rubber_mount", "AXES", "MAX_ANGLE_DEG"]
@@ -42,6 +43,15 @@ class Mount:
         Orientation of the principal frame: rotations about global X, then Y,
         then Z, in degrees (``Theta = Rz Ry Rx``).  Zero angles put the
         principal axes along the global axes.
+    between : pair of str, optional
+        What the mount joins: the body at ``location`` (``"powertrain"``, the
+        default, or a `PlacedBody`'s name) and the far end: ``"base"`` (the
+        default: the rigid ground, or the receiver if it names this mount) or
+        another body.  Its element compresses when the first end moves
+        against the principal axis relative to the second.
+    base_location : sequence of 3 floats, optional
+        The far end's attachment point from the powertrain CG (global frame,
+        m); default ``location`` (a mount of zero length).
 
     Examples
     --------
@@ -58,9 +68,24 @@ class Mount:
     y: Element | None = None
     z: Element | None = None
     angles_deg: tuple = (0.0, 0.0, 0.0)
+    between: tuple = (MAIN_BODY, BASE)
+    base_location: tuple | None = None
 
     def __post_init__(self):
         identifier("mount name", self.name)
+        if isinstance(self.between, (str, bytes)) or np.ndim(self.between) != 1 or \
+                len(self.between) != 2:
+            raise ModelTypeError(f"mount {self.name}: between = {self.between!r}: must be a pair "
+                                 "(body, body or 'base')")
+        near, far = (identifier(f"mount {self.name}: between", v) for v in self.between)
+        if near == BASE or near == far:
+            raise ModelError(f"mount {self.name}: between = {(near, far)!r}: the first end must "
+                             f"be a body ('{MAIN_BODY}' or a placed body's name), different from "
+                             f"the second (a body or '{BASE}')")
+        object.__setattr__(self, "between", (near, far))
+        if self.base_location is not None:
+            object.__setattr__(self, "base_location", real_vector(
+                f"mount {self.name}: base_location", self.base_location, 3))
         object.__setattr__(self, "location", real_vector(f"mount {self.name}: location",
                                                          self.location, 3))
         angles = real_vector(f"mount {self.name}: angles_deg", self.angles_deg, 3)
@@ -100,8 +125,17 @@ class Mount:
         return rotation_matrix(self.angles_deg)
 
     def kinematics(self) -> np.ndarray:
-        """``G`` (3x6): principal-axis displacement of the mount point for body motion q."""
+        """``G`` (3x6): principal-axis displacement of the mount point for body motion q.
+
+        For the body the mount's first end sits on, relative to the powertrain
+        CG (a placed body's own CG offset is applied by the system).
+        """
         return principal_kinematics(self.location, self.angles_deg)
+
+    @property
+    def far_location(self) -> tuple:
+        """The far end's attachment point: ``base_location``, or ``location``."""
+        return self.location if self.base_location is None else self.base_location
 
 
 def rubber_mount(name: str, location, k_a: float, c_a: float, L_k: float = 2.5,

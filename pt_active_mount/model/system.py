@@ -18,8 +18,8 @@ import numpy as np
 from ..errors import ModelError, ModelTypeError
 from ..validation import identifier, real_vector
 from .assembly import EXTERNAL_INPUTS, Assembly, SlotStack
-from .body import DOF_NAMES, RigidBody
-from .kinematics import point_displacement_matrix
+from .body import BASE, DOF_NAMES, MAIN_BODY, PlacedBody, RigidBody
+from .kinematics import mount_kinematics, point_displacement_matrix
 from .mounts import AXES, Mount
 from .receivers import LTIReceiver, ModalReceiver, ReceptanceReceiver, receiver_signal
 
@@ -78,9 +78,14 @@ class MountingSystem:
         A label used in reports.
     description : str, optional
         Free text.
-    receiver : ModalReceiver, optional
+    receiver : ModalReceiver, LTIReceiver or ReceptanceReceiver, optional
         What the mounts it names sit on (a flexible body or subframe); the
         other mounts stay on the rigid ground, the default (``docs/ports.md``).
+    bodies : dict, optional
+        Further rigid bodies ``{name: PlacedBody}`` (a subframe, a
+        transmission), joined to the powertrain, to each other and to the base
+        by mounts with ``between=(...)``; their coordinates ``<name>_x`` ..
+        ``<name>_rz`` follow the powertrain's and are outputs too.
 
     Notes
     -----
@@ -111,7 +116,7 @@ class MountingSystem:
 
     def __init__(self, body: RigidBody, mounts, *, crank_axis=(1.0, 0.0, 0.0),
                  points=None, name: str = "system", description: str = "",
-                 receiver: ModalReceiver | None = None):
+                 receiver=None, bodies=None):
         if not isinstance(body, RigidBody):
             raise ModelTypeError(f"body = {body!r}: must be a RigidBody")
         if isinstance(mounts, Mount) or not hasattr(mounts, "__iter__"):
@@ -146,19 +151,55 @@ class MountingSystem:
         self._points = self._check_points(points)
         self._name = name
         self._description = description
-        self._receiver = self._check_receiver(receiver, names)
+        self._bodies = self._check_bodies(bodies, mounts)
+        self._receiver = self._check_receiver(receiver, mounts)
         self._cache = {}
         self._check_restrained()
 
     @staticmethod
-    def _check_receiver(receiver, names):
+    def _check_bodies(bodies, mounts) -> tuple:
+        if bodies is None:
+            bodies = {}
+        if not isinstance(bodies, dict):
+            raise ModelTypeError(f"bodies = {bodies!r:.80}: must be a dict name -> PlacedBody")
+        checked = []
+        for body_name, placed in bodies.items():
+            identifier("body name", body_name)
+            if body_name in (MAIN_BODY, BASE, "receiver"):
+                raise ModelError(f"bodies[{body_name!r}]: the name is reserved; call it otherwise")
+            if body_name in [m.name for m in mounts]:
+                raise ModelError(f"bodies[{body_name!r}]: a mount has that name")
+            if not isinstance(placed, PlacedBody):
+                raise ModelTypeError(f"bodies[{body_name!r}] = {placed!r:.80}: must be a "
+                                     "PlacedBody(RigidBody, cg)")
+            checked.append((body_name, placed))
+        known = {MAIN_BODY, BASE} | {n for n, _ in checked}
+        for mount in mounts:
+            unknown = [end for end in mount.between if end not in known]
+            if unknown:
+                raise ModelError(f"mount {mount.name}: between = {mount.between!r}: no body "
+                                 f"{unknown[0]!r}; the bodies are {sorted(known - {BASE})} "
+                                 f"(and '{BASE}')")
+        joined = {end for m in mounts for end in m.between}
+        loose = [n for n, _ in checked if n not in joined]
+        if loose:
+            raise ModelError(f"bodies {loose}: no mount holds them (give a mount "
+                             "between=(..., name))")
+        return tuple(checked)
+
+    @staticmethod
+    def _check_receiver(receiver, mounts):
         if receiver is None:
             return None
         if not isinstance(receiver, (ModalReceiver, LTIReceiver, ReceptanceReceiver)):
             raise ModelTypeError(f"receiver = {receiver!r:.80}: must be a ModalReceiver, "
                                  "LTIReceiver or ReceptanceReceiver (or None for the rigid "
                                  "ground)")
-        receiver.split(names)
+        attached, _ = receiver.split([m.name for m in mounts])
+        between = [m.name for m in mounts if m.name in attached and m.between[1] != BASE]
+        if between:
+            raise ModelError(f"receiver {receiver.name!r}: mounts {between} join two bodies; "
+                             f"only a mount whose far end is '{BASE}' can sit on the receiver")
         return receiver
 
     @staticmethod
@@ -178,7 +219,8 @@ class MountingSystem:
         # stiffness for measured tables (only the rank matters here)
         weights = np.array([[s.element.static_stiffness if s.element.has_transfer_function
                              else s.element.reference_stiffness for s in self.element_slots()]])
-        stiffness = self.assembly().weighted_sum(weights)[0][:6, :6]     # on a held base
+        rigid = 6 * len(self.body_names)                                # the bodies, base held
+        stiffness = self.assembly().weighted_sum(weights)[0][:rigid, :rigid]
         values, vectors = np.linalg.eigh(stiffness)
         if values[0] <= 1e-12 * max(values[-1], 0.0) or values[-1] <= 0.0:
             rates = weights[0]
@@ -193,10 +235,11 @@ class MountingSystem:
                                  "cannot resolve the other directions; use a finite rate (or "
                                  "model the joint as rigid)")
             motion = vectors[:, 0]
-            dofs = [DOF_NAMES[i] for i in np.argsort(-np.abs(motion)) if abs(motion[i]) > 0.1]
+            dofs = [self.coordinate_names[i] for i in np.argsort(-np.abs(motion))
+                    if abs(motion[i]) > 0.1]
             raise ModelError(f"mounts of system {self._name!r}: the static stiffness matrix is "
                              f"singular (smallest eigenvalue {values[0]:.3g}); the mounts do not "
-                             f"restrain the body in the direction mostly along {dofs}")
+                             f"restrain the bodies in the direction mostly along {dofs}")
 
     # -- description -----------------------------------------------------------------
     body = property(lambda self: self._body, doc="The `RigidBody`.")
@@ -213,9 +256,26 @@ class MountingSystem:
         return self._receiver if isinstance(self._receiver, ModalReceiver) else None
 
     @property
+    def bodies(self) -> dict:
+        """The further rigid bodies, ``{name: PlacedBody}`` (empty for one body)."""
+        return dict(self._bodies)
+
+    @property
+    def body_names(self) -> tuple:
+        """``"powertrain"``, then the placed bodies, in coordinate order."""
+        return (MAIN_BODY,) + tuple(n for n, _ in self._bodies)
+
+    @property
+    def body_output_names(self) -> tuple:
+        """``<body>_x`` .. ``<body>_rz`` of every placed body: their coordinates as outputs."""
+        return tuple(f"{n}_{d}" for n, _ in self._bodies for d in DOF_NAMES)
+
+    @property
     def coordinate_names(self) -> tuple:
-        """The model's coordinates: ``x y z rx ry rz``, then a `ModalReceiver`'s modal coordinates."""
-        return DOF_NAMES + (self.modal_receiver.coordinates if self.modal_receiver else ())
+        """The model's coordinates: ``x y z rx ry rz``, the placed bodies' (`body_output_names`),
+        then a `ModalReceiver`'s modal coordinates."""
+        return DOF_NAMES + self.body_output_names + (
+            self.modal_receiver.coordinates if self.modal_receiver else ())
 
     @property
     def attached_mounts(self) -> tuple:
@@ -259,15 +319,15 @@ class MountingSystem:
         if not isinstance(other, MountingSystem):
             return NotImplemented
         return (self._name, self._description, self._body, self._mounts, self._crank_axis,
-                self._points, self._receiver) == (other._name, other._description, other._body,
-                                                  other._mounts, other._crank_axis,
-                                                  other._points, other._receiver)
+                self._points, self._receiver, self._bodies) == (
+                    other._name, other._description, other._body, other._mounts,
+                    other._crank_axis, other._points, other._receiver, other._bodies)
 
     def __getstate__(self):
         # pickle only the model (for process pools); caches are rebuilt on demand
         return {k: v for k, v in self.__dict__.items() if k in
                 ("_body", "_mounts", "_crank_axis", "_points", "_name", "_description",
-                 "_receiver")}
+                 "_receiver", "_bodies")}
 
     def __setstate__(self, state):
         self.__dict__.update(state)
@@ -282,10 +342,11 @@ class MountingSystem:
 
     def replace(self, **changes) -> "MountingSystem":
         """A copy with some of ``body``, ``mounts``, ``crank_axis``, ``points``, ``name``,
-        ``description``, ``receiver`` changed."""
+        ``description``, ``receiver``, ``bodies`` changed."""
         arguments = dict(body=self._body, mounts=self._mounts, crank_axis=self._crank_axis,
                          points=self.points or None, name=self._name,
-                         description=self._description, receiver=self._receiver)
+                         description=self._description, receiver=self._receiver,
+                         bodies=self.bodies or None)
         unknown = set(changes) - set(arguments)
         if unknown:
             raise ModelTypeError(f"replace({sorted(unknown)}): unknown arguments; allowed are "
@@ -386,11 +447,11 @@ class MountingSystem:
         ('m1',)
         """
         def build(system):
-            slots = tuple(SlotStack.from_elements(s.label, s.mount.name, s.axis,
-                                                  system.coupled_kinematics(s.mount.name,
-                                                                            s.kinematics),
-                                                  [s.element])
-                          for s in system.element_slots())
+            rows = {m.name: system.slot_kinematics(m) for m in system.mounts}
+            slots = tuple(SlotStack.from_elements(
+                s.label, s.mount.name, s.axis, rows[s.mount.name][0][:, AXES.index(s.axis)],
+                rows[s.mount.name][1][:, AXES.index(s.axis)], [s.element])
+                for s in system.element_slots())
             return system.assembly_for(system.mass_matrix()[None], slots)
         return self.cached("assembly", build)
 
@@ -405,7 +466,7 @@ class MountingSystem:
         mass : ndarray, shape (N, 6, 6)
             Body mass matrices.
         slots : tuple of SlotStack
-            With kinematics over every coordinate (`coupled_kinematics`).
+            With kinematics over every coordinate (`slot_kinematics`).
         frequencies_hz, damping_ratios : ndarray, shape (N, modes), optional
             Per-variant modal frequencies and damping of the `ModalReceiver`
             (default its own); its shapes are the same for all N.
@@ -415,7 +476,8 @@ class MountingSystem:
         if modal is not None and modal.points:
             # a force F at a receiver point does the work eta^T Phi_p^T F
             shapes = np.vstack(list(modal.points.values()))                    # (3 P, r)
-            loads = np.hstack([loads, np.vstack([np.zeros((6, len(shapes))), shapes.T])])
+            loads = np.hstack([loads, np.vstack([np.zeros((self._receiver_offset, len(shapes))),
+                                                 shapes.T])])
         stiffness, damping = self.receiver_matrices(frequencies_hz, damping_ratios)
         if stiffness is not None:
             stiffness = np.broadcast_to(stiffness, (len(mass),) + stiffness.shape[1:])
@@ -423,76 +485,109 @@ class MountingSystem:
         return Assembly(self.coupled_mass(mass), tuple(slots), loads,
                         self.output_rows(self.point_matrix()), self.active_mounts,
                         stiffness, damping, self.coordinate_names, self.grounded_mounts,
-                        EXTERNAL_INPUTS + (self.receiver_load_names if modal else ()))
+                        EXTERNAL_INPUTS + (self.receiver_load_names if modal else ()),
+                        self._receiver_offset)
 
     # -- coupling to the receiver (the one place that extends body arrays to all coordinates)
     @property
     def grounded_mounts(self) -> tuple:
-        """The mounts on the rigid ground (all of them without a receiver)."""
+        """The mounts on the rigid ground: far end ``"base"`` and not on the receiver."""
         attached = self.attached_mounts
-        return tuple(m.name for m in self._mounts if m.name not in attached)
+        return tuple(m.name for m in self._mounts if m.between[1] == BASE
+                     and m.name not in attached)
 
-    def coupled_kinematics(self, mount: str, kinematics) -> np.ndarray:
-        """A slot's kinematics over every coordinate: ``[G_j, -e_j^T Phi_m]`` (..., d).
+    def _offset(self, body: str) -> int:
+        return 6 * self.body_names.index(body)
 
-        ``kinematics`` (..., 6) is the body-side row ``G_j`` (Eq. 22); its
-        translation part is the element axis ``e_j``, and the base side of a
-        mount on the receiver moves by ``Phi_m eta``, so that
-        ``c_j = -G_j q + e_j . Phi_m eta``.
+    def slot_kinematics(self, mount, location=None, angles_deg=None) -> tuple:
+        """A mount's kinematics over every coordinate, and its axes: (N, 3, d) and (N, 3, 3).
+
+        Row ``j`` is local axis ``j``: ``G = Theta^T [I, L]`` (Eq. 22) at the
+        near end on its body, minus the same at the far end on its body (a
+        second body) or ``e_j^T Phi_m`` on a `ModalReceiver`, so that the
+        compression is ``c_j = -G_j q``; the axes ``e_j`` (rows of
+        ``Theta^T``) drive base motion.  ``location`` and ``angles_deg``
+        (N, 3) replace the mount's own for N variants (a sweep); a mount of
+        zero length keeps its far end at ``location``.
 
         Parameters
         ----------
-        mount : str
-        kinematics : ndarray, shape (..., 6)
+        mount : Mount
+        location, angles_deg : array_like, shape (N, 3), optional
         """
-        kinematics = np.asarray(kinematics, dtype=float)
-        if self.modal_receiver is None:
-            return kinematics
-        shape = self.modal_receiver.shapes.get(mount)
-        base = np.zeros(kinematics.shape[:-1] + (self.modal_receiver.modes,)) if shape is None \
-            else -kinematics[..., :3] @ shape
-        return np.concatenate([kinematics, base], axis=-1)
+        near, far = mount.between
+        location = np.atleast_2d(mount.location if location is None else location)
+        angles = np.atleast_2d(mount.angles_deg if angles_deg is None else angles_deg)
+        n = max(len(location), len(angles))
+        location, angles = np.broadcast_to(location, (n, 3)), np.broadcast_to(angles, (n, 3))
+        far_location = location if mount.base_location is None else \
+            np.broadcast_to(mount.base_location, (n, 3))
+        cg = {name: np.array(placed.cg) for name, placed in self._bodies}
+        cg[MAIN_BODY] = np.zeros(3)
+        rows = np.zeros((n, 3, len(self.coordinate_names)))
+        G = mount_kinematics(location - cg[near], angles)                  # (n, 3, 6)
+        rows[:, :, self._offset(near):self._offset(near) + 6] = G
+        axes = G[:, :, :3]
+        if far != BASE:
+            k = self._offset(far)
+            rows[:, :, k:k + 6] -= mount_kinematics(far_location - cg[far], angles)
+        elif self.modal_receiver is not None and mount.name in self.modal_receiver.shapes:
+            rows[:, :, self._receiver_offset:] -= axes @ self.modal_receiver.shapes[mount.name]
+        return rows, axes
+
+    @property
+    def _receiver_offset(self) -> int:
+        return 6 * len(self.body_names)
 
     def coupled_mass(self, mass) -> np.ndarray:
-        """The body mass (..., 6, 6) with the receiver's unit modal masses: (..., d, d).
+        """The powertrain mass (N, 6, 6) with the placed bodies' and unit modal masses: (N, d, d).
 
         Parameters
         ----------
-        mass : ndarray, shape (..., 6, 6)
+        mass : ndarray, shape (N, 6, 6)
         """
-        mass = np.asarray(mass, dtype=float)
-        if self.modal_receiver is None:
+        mass = np.atleast_3d(np.asarray(mass, dtype=float))
+        d = len(self.coordinate_names)
+        if d == 6:
             return mass
-        d = 6 + self.modal_receiver.modes
         full = np.zeros(mass.shape[:-2] + (d, d))
         full[..., :6, :6] = mass
-        full[..., range(6, d), range(6, d)] = 1.0
+        for name, placed in self._bodies:
+            k = self._offset(name)
+            full[..., k:k + 6, k:k + 6] = placed.body.mass_matrix()
+        r0 = self._receiver_offset
+        full[..., range(r0, d), range(r0, d)] = 1.0
         return full
 
     def coupled_rows(self, rows) -> np.ndarray:
-        """Rows over the body coordinates (..., 6) padded with zeros to all coordinates (..., d).
+        """Rows over the powertrain coordinates (..., 6) padded with zeros to all of them (..., d).
 
         Parameters
         ----------
         rows : ndarray, shape (..., 6)
         """
         rows = np.asarray(rows, dtype=float)
-        if self.modal_receiver is None:
+        d = len(self.coordinate_names)
+        if d == 6:
             return rows
-        return np.concatenate([rows, np.zeros(rows.shape[:-1] + (self.modal_receiver.modes,))], -1)
+        return np.concatenate([rows, np.zeros(rows.shape[:-1] + (d - 6,))], -1)
 
     def output_rows(self, point_rows) -> np.ndarray:
-        """The displacement outputs after the forces: body points, then receiver outputs (P, d).
+        """Rows of `displacement_output_names` per unit coordinate, (P, d).
 
         Parameters
         ----------
         point_rows : ndarray, shape (P_body, 6)
+            The powertrain's named points.
         """
-        rows = self.coupled_rows(point_rows)
-        if self.modal_receiver is None:
-            return rows
-        receiver = self.modal_receiver.output_matrix()
-        return np.vstack([rows, np.hstack([np.zeros((len(receiver), 6)), receiver])])
+        rows = [self.coupled_rows(point_rows)]
+        d = len(self.coordinate_names)
+        if self._bodies:
+            rows.append(np.eye(d)[6:self._receiver_offset])
+        if self.modal_receiver is not None:
+            receiver = self.modal_receiver.output_matrix()
+            rows.append(np.hstack([np.zeros((len(receiver), self._receiver_offset)), receiver]))
+        return np.vstack(rows)
 
     def receiver_matrices(self, frequencies_hz=None, damping_ratios=None) -> tuple:
         """The receiver's modal stiffness and damping over all coordinates, (N, d, d) each.
@@ -509,11 +604,11 @@ class MountingSystem:
             return None, None
         f = np.atleast_2d(modal.frequencies_hz if frequencies_hz is None else frequencies_hz)
         zeta = np.atleast_2d(modal.damping_ratios if damping_ratios is None else damping_ratios)
-        n, d = max(len(f), len(zeta)), 6 + modal.modes
+        n, d, r0 = max(len(f), len(zeta)), len(self.coordinate_names), self._receiver_offset
         omega = 2 * np.pi * np.broadcast_to(f, (n, modal.modes))
         stiffness, damping = np.zeros((n, d, d)), np.zeros((n, d, d))
-        stiffness[:, range(6, d), range(6, d)] = omega ** 2
-        damping[:, range(6, d), range(6, d)] = 2 * np.broadcast_to(zeta, omega.shape) * omega
+        stiffness[:, range(r0, d), range(r0, d)] = omega ** 2
+        damping[:, range(r0, d), range(r0, d)] = 2 * np.broadcast_to(zeta, omega.shape) * omega
         return stiffness, damping
 
     @property
@@ -562,11 +657,16 @@ class MountingSystem:
         return tuple(receiver_signal("b", self.attached_mounts + self.receiver_points))
 
     @property
+    def displacement_output_names(self) -> tuple:
+        """The outputs after the forces: `point_output_names`, `body_output_names`,
+        `receiver_output_names` (the rows of `Assembly.point_matrix`)."""
+        return self.point_output_names + self.body_output_names + self.receiver_output_names
+
+    @property
     def output_names(self) -> tuple:
-        """``x y z rx ry rz``, then `force_output_names`, `point_output_names`,
-        `receiver_output_names`."""
+        """``x y z rx ry rz``, then `force_output_names`, then `displacement_output_names`."""
         return self.cached("output_names", lambda s: DOF_NAMES + s.force_output_names
-                           + s.point_output_names + s.receiver_output_names)
+                           + s.displacement_output_names)
 
     def point_matrix(self) -> np.ndarray:
         """Rows of `point_output_names`: displacement of each named point per unit q (Eq. 16)."""
@@ -574,8 +674,28 @@ class MountingSystem:
         return np.vstack(rows) if rows else np.zeros((0, 6))
 
     def element_kinematics(self) -> np.ndarray:
-        """Rows of `force_output_names`: each element's principal-axis displacement per unit q."""
+        """Rows of `force_output_names`: each element's principal-axis displacement per unit q.
+
+        Of the element's near end, for the motion ``q`` of the body it is on.
+        """
         return np.array([s.kinematics for s in self.element_slots()])
+
+    def base_kinematics(self) -> np.ndarray:
+        """Rows of `force_output_names` at the far ends on the base, about the powertrain CG.
+
+        ``G`` (Eq. 22) of the far end's attachment point from the global
+        origin; zero for a mount between two bodies.  The load into the base
+        is ``-sum_j G_j^T F_T,j`` with these rows.
+        """
+        rows = []
+        for slot in self.element_slots():
+            mount = slot.mount
+            if mount.between[1] != BASE:
+                rows.append(np.zeros(6))
+                continue
+            rows.append(mount_kinematics([mount.far_location], [mount.angles_deg])[0][
+                AXES.index(slot.axis)])
+        return np.array(rows)
 
     # -- matrices --------------------------------------------------------------------
     def mass_matrix(self) -> np.ndarray:

@@ -29,7 +29,6 @@ from ..elements.analytic import Rubber
 from ..errors import ModelError, ModelTypeError
 from ..formulations.first_order import first_order_matrices
 from ..model.assembly import Assembly, SlotStack
-from ..model.kinematics import mount_kinematics
 from ..model.mounts import AXES, MAX_ANGLE_DEG
 from ..model.parameters import (
     element_with,
@@ -241,13 +240,16 @@ def _assemble(system, names, values) -> Assembly:
         if moved:
             location = np.column_stack([current(f"{mount.name}.location.{a}") for a in "xyz"])
             angles = np.column_stack([current(f"{mount.name}.angles.{a}") for a in "xyz"])
-            kinematics[mount.name] = mount_kinematics(location, angles).reshape(n, 3, 6)
+            kinematics[mount.name] = system.slot_kinematics(mount, location, angles)
         else:
-            kinematics[mount.name] = np.broadcast_to(mount.kinematics(), (n, 3, 6))
+            rows, axes = system.slot_kinematics(mount)
+            kinematics[mount.name] = (np.broadcast_to(rows, (n,) + rows.shape[1:]),
+                                      np.broadcast_to(axes, (n, 3, 3)))
     slots = []
     for slot in system.element_slots():
         mount, axis, element, label = slot.mount, slot.axis, slot.element, slot.label
-        G = system.coupled_kinematics(mount.name, kinematics[mount.name][:, AXES.index(axis), :])
+        G = kinematics[mount.name][0][:, AXES.index(axis), :]
+        direction = kinematics[mount.name][1][:, AXES.index(axis), :]
         shear_ratio = column.get(f"{mount.name}.L_k")
         own = [nm for nm in by_owner.get(label, []) if nm != f"{label}.scale"]
         factor = column.get(f"{label}.scale", np.ones(n))
@@ -262,7 +264,7 @@ def _assemble(system, names, values) -> Assembly:
             c = current(f"{label}.c")
             numerator = Rubber.coefficients(k * factor, c * factor, name=label)
             slots.append(SlotStack.from_polynomials(
-                label, mount.name, axis, G,
+                label, mount.name, axis, G, direction,
                 np.column_stack([np.zeros(n), numerator])))
             continue
         if own:
@@ -278,7 +280,7 @@ def _assemble(system, names, values) -> Assembly:
         if not all(e.has_transfer_function for e in elements):
             raise ModelError(f"element {label}: sweeps need transfer-function elements "
                              "(measured tables have no modes)")
-        slots.append(SlotStack.from_elements(label, mount.name, axis, G, elements,
+        slots.append(SlotStack.from_elements(label, mount.name, axis, G, direction, elements,
                                              index, factor))
     modal = system.modal_receiver
     frequencies = damping = None
@@ -294,7 +296,8 @@ def _evaluate(system, names, values, f_hz, inputs, vectors):
     """Modes (and responses) of a block of variants: the arrays `SweepResult` joins."""
     assembly = _assemble(system, names, values)
     A, B = first_order_matrices(assembly)
-    solution = solve_modes(A, B, assembly.mass, vectors=vectors, adjoint=False)
+    solution = solve_modes(A, B, assembly.mass, vectors=vectors, adjoint=False,
+                           rigid=assembly.rigid_coordinates)
     response = None
     if f_hz is not None:
         s = 2j * np.pi * f_hz
