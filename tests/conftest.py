@@ -166,7 +166,8 @@ TYPE_ERROR_MESSAGES = {
     "must be numbers", "must be a concurrent", "body = 'body': must be a RigidBody",
     "unknown arguments", "must be a 1-D array of times", "must be a dict order",
     "base = [('xb_z', 0.001)]: must be a dict", "shapes = [array(",
-    "receiver = 'body': must be a ModalReceiver", "system = 3: must be a control.StateSpace", "base = 3: must be a dict input", "base_motion = 1: must be True or False",
+    "receiver = 'body': must be a ModalReceiver", "between = 'base': must be a pair",
+    "bodies['subframe'] = RigidBody(", "cg = (0.0, 0.0): must be 3", "system = 3: must be a control.StateSpace", "base = 3: must be a dict input", "base_motion = 1: must be True or False",
 }
 
 

@@ -316,3 +316,26 @@ RECEIVER_BASE = pam.dumps(pam.example("park-singh-passive"))
 def test_bad_receiver_tables(table, message, tmp_path):
     with pytest.raises(pam.SystemFileError, match=re.escape(message)):
         pam.loads(RECEIVER_BASE + "\n" + table + "\n", "car.toml", str(tmp_path))
+
+
+def test_several_bodies_round_trip(tmp_path):
+    from test_body import TWO
+    system = TWO.replace(mounts=[*TWO.mounts[:-1], pam.Mount(
+        "b4", (0.4, -0.3, -0.35), z=pam.Rubber(1.2e6, 600.0), x=pam.Rubber(6e5, 300.0),
+        y=pam.Rubber(6e5, 300.0), between=("subframe", "base"), base_location=(0.4, -0.3, -0.4))])
+    path = tmp_path / "two.toml"
+    pam.save(system, path)
+    text = path.read_text()
+    assert "[[placed_body]]" in text and 'between = ["subframe", "base"]' in text
+    assert pam.load(path) == system
+
+
+@pytest.mark.parametrize("extra, message", [
+    ('[[placed_body]]\nname = "subframe"\nmass = 30.0\nIxx = 1.0\nIyy = 1.0\nIzz = 1.0',
+     "placed_body[0] (subframe): missing key(s) ['cg']"),
+    ('[[placed_body]]\nname = "subframe"\ncg = [0, 0]\nmass = 30.0\nIxx = 1.0\nIyy = 1.0\n'
+     'Izz = 1.0', "placed_body[0] (subframe).cg = [0, 0]: must have 3 items"),
+])
+def test_bad_placed_bodies(extra, message):
+    with pytest.raises(pam.SystemFileError, match=re.escape(message)):
+        pam.loads(RECEIVER_BASE + "\n" + extra + "\n")

@@ -28,7 +28,7 @@ from ..elements.tables import (
     StructuralDamping,
 )
 from ..errors import ModelError, ModelTypeError, SystemFileError
-from ..model.body import RigidBody
+from ..model.body import BASE, MAIN_BODY, PlacedBody, RigidBody
 from ..model.mounts import AXES, Mount
 from ..model.receivers import LTIReceiver, ModalReceiver, ReceptanceReceiver, receiver_signal
 from ..model.system import MountingSystem
@@ -121,33 +121,60 @@ def _element(where: str, table) -> Element:
         raise SystemFileError(f"{where}: {error}") from None
 
 
-def _body(table) -> RigidBody:
-    keys = ("mass",) + _INERTIA_KEYS + ("products_of_inertia",)
-    _check_keys("body", table, keys, ("mass", "Ixx", "Iyy", "Izz"))
-    mass = to_si("body.mass", table["mass"], "kg")
-    moments = {k: to_si(f"body.{k}", table.get(k, 0.0), "kg*m^2") for k in _INERTIA_KEYS}
+def _body(table, where: str = "body", extra=()) -> RigidBody:
+    keys = ("mass",) + _INERTIA_KEYS + ("products_of_inertia",) + tuple(extra)
+    _check_keys(where, table, keys, ("mass", "Ixx", "Iyy", "Izz") + tuple(extra))
+    mass = to_si(f"{where}.mass", table["mass"], "kg")
+    moments = {k: to_si(f"{where}.{k}", table.get(k, 0.0), "kg*m^2") for k in _INERTIA_KEYS}
     convention = table.get("products_of_inertia")
     if convention is None and any(moments[k] != 0.0 for k in _INERTIA_KEYS[3:]):
-        raise SystemFileError("body: products of inertia are given but products_of_inertia "
+        raise SystemFileError(f"{where}: products of inertia are given but products_of_inertia "
                               "is missing; set it to \"tensor\" (Ixy = -integral(x y dm)) or "
                               "\"integral\" (Pxy = +integral(x y dm))")
     try:
         return RigidBody.from_cad(mass, *(moments[k] for k in _INERTIA_KEYS),
                                   products=convention or "tensor")
     except (ModelError, ModelTypeError) as error:
-        raise SystemFileError(f"body: {error}") from None
+        raise SystemFileError(f"{where}: {error}") from None
+
+
+def _placed_bodies(tables) -> dict:
+    if not isinstance(tables, list):
+        raise SystemFileError("placed_body: must be [[placed_body]] tables")
+    bodies = {}
+    for i, table in enumerate(tables):
+        where = f"placed_body[{i}]"
+        if isinstance(table, dict) and isinstance(table.get("name"), str):
+            where = f"placed_body[{i}] ({table['name']})"
+        body = _body(table, where, ("name", "cg"))
+        cg = _numbers(f"{where}.cg", table["cg"], "m", 3)
+        if table["name"] in bodies:
+            raise SystemFileError(f"{where}: the name is given twice")
+        bodies[table["name"]] = PlacedBody(body, cg)
+    return bodies
 
 
 def _mount(index: int, table) -> Mount:
     where = f"mount[{index}]"
     if isinstance(table, dict) and isinstance(table.get("name"), str):
         where = f"mount[{index}] ({table['name']})"
-    _check_keys(where, table, ("name", "location", "angles_deg") + AXES, ("name", "location"))
+    _check_keys(where, table, ("name", "location", "angles_deg", "between", "base_location")
+                + AXES, ("name", "location"))
     elements = {axis: _element(f"{where}.{axis}", table[axis]) for axis in AXES if axis in table}
     location = _numbers(f"{where}.location", table["location"], "m", 3)
     angles = _numbers(f"{where}.angles_deg", table.get("angles_deg", [0.0, 0.0, 0.0]), "deg", 3)
+    ends = {}
+    if "between" in table:
+        between = table["between"]
+        if not isinstance(between, list) or len(between) != 2 or \
+                not all(isinstance(v, str) for v in between):
+            raise SystemFileError(f"{where}.between = {between!r}: must be two names, e.g. "
+                                  '["powertrain", "subframe"]')
+        ends["between"] = tuple(between)
+    if "base_location" in table:
+        ends["base_location"] = _numbers(f"{where}.base_location", table["base_location"], "m", 3)
     try:
-        return Mount(table["name"], location, angles_deg=angles, **elements)
+        return Mount(table["name"], location, angles_deg=angles, **elements, **ends)
     except (ModelError, ModelTypeError) as error:
         raise SystemFileError(f"{where}: {error}") from None
 
@@ -241,7 +268,7 @@ def loads(text: str, source: str = "<string>", folder: str = ".") -> MountingSys
         raise SystemFileError(f"{source}: not valid TOML: {error}") from None
     try:
         _check_keys("file", document, ("format", "name", "description", "crank_axis", "points",
-                                       "body", "mount", "receiver"),
+                                       "body", "mount", "receiver", "placed_body"),
                     ("format", "name", "body", "mount"))
         if document["format"] != FORMAT_VERSION:
             raise SystemFileError(f"format = {document['format']!r}: this version reads "
@@ -258,7 +285,8 @@ def loads(text: str, source: str = "<string>", folder: str = ".") -> MountingSys
                                   points=_points(document.get("points", {})) or None,
                                   name=document["name"],
                                   description=document.get("description", ""),
-                                  receiver=receiver)
+                                  receiver=receiver,
+                                  bodies=_placed_bodies(document.get("placed_body", [])) or None)
         except (ModelError, ModelTypeError) as error:
             raise SystemFileError(str(error)) from None
     except SystemFileError as error:
@@ -351,6 +379,14 @@ def _receiver_lines(receiver, file: str | None) -> list:
     return lines + ['type = "receptance"', f"file = {_value(file)}  # m/N, read_receptance()"]
 
 
+def _body_lines(body: RigidBody) -> list:
+    J = body.inertia
+    return [f"mass = {_value(body.mass)}  # kg", f"Ixx = {_value(J[0][0])}  # kg m^2",
+            f"Iyy = {_value(J[1][1])}", f"Izz = {_value(J[2][2])}", f"Ixy = {_value(J[0][1])}",
+            f"Ixz = {_value(J[0][2])}", f"Iyz = {_value(J[1][2])}",
+            'products_of_inertia = "tensor"  # Ixy = -integral(x y dm)']
+
+
 def dumps(system: MountingSystem, receptance_file: str | None = None) -> str:
     """The TOML text of a system, in plain SI numbers (angles in degrees).
 
@@ -371,7 +407,6 @@ def dumps(system: MountingSystem, receptance_file: str | None = None) -> str:
     if not isinstance(system, MountingSystem):
         raise ModelTypeError(f"system = {system!r}: must be a MountingSystem")
     body = system.body
-    J = body.inertia
     lines = ["# pt_active_mount system file: SI units (m, kg, N, s), angles in degrees",
              f"format = {FORMAT_VERSION}", f"name = {_value(system.name)}",
              f"description = {_value(system.description)}",
@@ -380,15 +415,18 @@ def dumps(system: MountingSystem, receptance_file: str | None = None) -> str:
         lines += ["[points]  # m, from the CG"]
         lines += [f"{name} = {_value(location)}" for name, location in system.points.items()]
         lines += [""]
-    lines += ["[body]", f"mass = {_value(body.mass)}  # kg",
-              f"Ixx = {_value(J[0][0])}  # kg m^2", f"Iyy = {_value(J[1][1])}",
-              f"Izz = {_value(J[2][2])}", f"Ixy = {_value(J[0][1])}", f"Ixz = {_value(J[0][2])}",
-              f"Iyz = {_value(J[1][2])}",
-              'products_of_inertia = "tensor"  # Ixy = -integral(x y dm)']
+    lines += ["[body]"] + _body_lines(body)
+    for body_name, placed in system.bodies.items():
+        lines += ["", "[[placed_body]]", f"name = {_value(body_name)}",
+                  f"cg = {_value(placed.cg)}  # m, from the powertrain CG"] + _body_lines(placed.body)
     for mount in system.mounts:
         lines += ["", "[[mount]]", f"name = {_value(mount.name)}",
                   f"location = {_value(mount.location)}  # m",
                   f"angles_deg = {_value(mount.angles_deg)}"]
+        if mount.between != (MAIN_BODY, BASE):
+            lines.append(f"between = {_value(list(mount.between))}")
+        if mount.base_location is not None:
+            lines.append(f"base_location = {_value(mount.base_location)}  # m")
         for axis, element in zip(AXES, mount.elements):
             if element is not None:
                 lines += ["", f"[mount.{axis}]"] + _element_lines(element)
