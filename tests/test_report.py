@@ -115,3 +115,19 @@ def test_the_report_never_overwrites_a_users_folder(tmp_path, capsys):
     assert main(["report", "park-singh-passive", "--out", str(fresh), "--points", "20"]) == 0
     with pytest.raises(pam.OutputError, match="is a file"):
         pam.write_report(pam.example("park-singh-passive"), own / "report.md")
+
+
+def test_report_of_a_system_on_a_receiver_and_of_two_bodies(tmp_path):
+    from test_body import TWO
+    from test_receivers import COUPLED
+    pam.write_report(COUPLED, tmp_path / "receiver")
+    text = (tmp_path / "receiver" / "report.md").read_text()
+    assert "## Receiver" in text and "b_seat_rail_z" in text and "body_mode1" in text
+    assert (tmp_path / "receiver" / "receiver.png").stat().st_size > 10000
+    level = pam.harmonic_response(COUPLED, np.linspace(1.0, 50.0, 491)).acceleration_db(
+        "b_seat_rail_z")
+    assert f"{level.max():.1f}" in text
+    pam.write_report(TWO, tmp_path / "two")
+    text = (tmp_path / "two" / "report.md").read_text()
+    assert "Body 'subframe': mass 35 kg" in text and "subframe - base" in text
+    assert "subframe_rz" in text and "Not available" not in text

@@ -24,7 +24,8 @@ from ..results import ZERO_TEXT
 __all__ = ["plot_motions", "plot_mount_forces", "plot_design", "plot_phase_map",
            "plot_time_response", "plot_rpm_order_map", "plot_energy_matrix", "plot_optimisation",
            "plot_fit", "plot_static", "plot_tolerance_study", "plot_sweep", "figure_bytes",
-           "save_figure", "DISPLAY_FLOOR", "plot_order_track", "plot_fxlms"]
+           "save_figure", "DISPLAY_FLOOR", "plot_order_track", "plot_fxlms",
+           "plot_acceleration_levels"]
 
 #: Figures draw a cancelled response at this fraction of its passive peak: below it is
 #: round-off of the cancellation (1e-18..1e-20), not a level anyone could measure.
@@ -469,6 +470,61 @@ def plot_time_response(response, outputs=None, figure=None):
     for ax in list(axes.flat)[len(outputs):]:
         ax.set_visible(False)
     return as_control_plot(figure, axes)
+
+
+def plot_acceleration_levels(responses, outputs, labels=None, figure=None) -> control.ControlPlot:
+    """Acceleration levels in dB re 1e-6 m/s^2 over frequency, one axes per output.
+
+    Parameters
+    ----------
+    responses : HarmonicResponse or sequence of them
+        E.g. a system on a receiver with the actuator off and on.
+    outputs : sequence of str
+        Translation outputs (``b_seat_rail_z``, ``z``, ...).
+    labels : sequence of str, optional
+        One legend entry per response.
+    figure : matplotlib.figure.Figure, optional
+
+    Returns
+    -------
+    control.ControlPlot
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import pt_active_mount as pam
+    >>> r = pam.harmonic_response(pam.example("park-singh-passive"), [5.0, 10.0, 20.0])
+    >>> pam.plot_acceleration_levels(r, ["z"]).axes.shape
+    (1, 1)
+    """
+    import matplotlib.pyplot as plt
+
+    responses = [responses] if hasattr(responses, "acceleration_db") else list(responses)
+    labels = [None] * len(responses) if labels is None else list(labels)
+    outputs = list(outputs)
+    columns = min(3, len(outputs))
+    rows = -(-len(outputs) // columns)
+    if figure is None:
+        figure = plt.figure(figsize=(4 * columns, 2.8 * rows))
+    axes = figure.subplots(rows, columns, squeeze=False, sharex=True)
+    height, width = figure.get_figheight(), figure.get_figwidth()
+    figure.subplots_adjust(left=0.9 / width, right=1 - 0.15 / width, bottom=0.5 / height,
+                           top=1 - 0.3 / height, wspace=0.35, hspace=0.35)
+    for ax, name in zip(axes.flat, outputs):
+        for response, label in zip(responses, labels):
+            level = response.acceleration_db(name)
+            # round-off and 0 Hz are no acceleration: left out, not drawn at -300 dB
+            ax.plot(response.f_hz, np.where(np.isfinite(level), level, np.nan), label=label)
+        ax.set_title(name, y=1.0, pad=4)
+        ax.set_ylabel("dB re 1e-6 m/s²")
+        ax.grid(True, alpha=0.3)
+    for ax in axes[-1]:
+        ax.set_xlabel("frequency [Hz]")
+    for ax in list(axes.flat)[len(outputs):]:
+        ax.set_visible(False)
+    legend = axes.flat[0].legend(fontsize="small") if any(labels) else None
+    return as_control_plot(figure, axes, legend)
 
 
 def plot_rpm_order_map(rpm_axis, order_axis, magnitude, output="rx", figure=None):

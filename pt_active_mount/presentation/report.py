@@ -32,7 +32,7 @@ from ..model.body import DOF_NAMES
 from ..model.mounts import AXES
 from ..model.system import require_system
 from .mode_shapes import plot_axes, plot_mode_sheet
-from .plots import figure_bytes
+from .plots import figure_bytes, plot_acceleration_levels
 
 __all__ = ["write_report", "REPORT_MARKER"]
 
@@ -153,22 +153,22 @@ def _modes_section(doc, system, **options):
     real = real_modes(system)
     doc.paragraph("Complex eigensolution with the spectrally-varying mounts (Eqs. 31-32); "
                   "kinetic energy in % of each mode, full mass matrix.")
-    doc.table(["#", "f [Hz]", "zeta [%]", "kind", "dominant"] + list(DOF_NAMES),
+    doc.table(["#", "f [Hz]", "zeta [%]", "kind", "dominant"] + list(modes.coordinates),
               [[i + 1, f"{m.frequency_hz:.3f}", f"{100 * m.damping_ratio:.3f}", m.kind,
                 ",".join(m.dominant)] + [f"{round(100 * e, 1) + 0.0:.1f}"
                                          for e in m.kinetic_energy]
                for i, m in enumerate(modes)])
-    body_modes = [m for m in modes if m.kind == "body"]
+    body_modes = [m for m in modes if m.kind != "mount"]
     # pair each real mode with the complex body mode of the most similar energy distribution
     overlap = np.array([[r.kinetic_energy @ c.kinetic_energy for c in body_modes] for r in real])
-    _, partner = linear_sum_assignment(-overlap)
+    rows, partner = linear_sum_assignment(-overlap)
     doc.paragraph(f"Real eigensolution ({real.stiffness}, undamped) against the body modes "
                   "of the complex one, paired by kinetic-energy distribution:")
     doc.table(["#", "real f [Hz]", "dominant", "complex f [Hz]", "dominant", "difference [%]"],
               [[i + 1, f"{r.frequency_hz:.3f}", ",".join(r.dominant),
                 f"{body_modes[j].frequency_hz:.3f}", ",".join(body_modes[j].dominant),
                 f"{100 * (body_modes[j].frequency_hz - r.frequency_hz) / r.frequency_hz:+.2f}"]
-               for i, (r, j) in enumerate(zip(real, partner))])
+               for i, (r, j) in enumerate(zip([real[k] for k in rows], partner))])
     doc.figure(lambda: plot_mode_sheet(system), "mode_shapes", "Mode shapes (equivalent box, mounts)")
 
 
@@ -176,6 +176,35 @@ def _response_section(doc, system, f, torque, method, **options):
     response = harmonic_response(system, f, torque=torque, method=method)
     doc.figure(lambda: response.plot(labels=[f"T = {torque:g} N m"]), "frf",
                f"CG motions under T = {torque:g} N m, {f[0]:g}-{f[-1]:g} Hz")
+
+
+def _receiver_section(doc, system, f, torque, method, **options):
+    receiver = system.receiver
+    kind = type(receiver).__name__
+    if system.modal_receiver is not None:
+        doc.paragraph(f"{kind} {receiver.name!r}: {receiver.modes} modes (free, uncoupled) at "
+                      + ", ".join(f"{f_r:g} Hz ({100 * z:g} %)" for f_r, z in
+                                  zip(receiver.frequencies_hz, receiver.damping_ratios))
+                      + f"; mounts on it: {', '.join(system.attached_mounts)}.")
+    else:
+        coupling = "its state space and its receptance" if kind == "LTIReceiver" else \
+            "frequency-based substructuring of its measured receptance"
+        doc.paragraph(f"{kind} {receiver.name!r}, coupled by {coupling}; mounts on it: "
+                      f"{', '.join(system.attached_mounts)}.")
+    response = harmonic_response(system, f, torque=torque, method=method)
+    outputs = list(system.receiver_output_names)
+    rows = []
+    for name in outputs:
+        level = response.acceleration_db(name)
+        k = int(np.argmax(np.where(np.isfinite(level), level, -np.inf)))
+        rows.append([name, f"{level[k]:.1f}" if np.isfinite(level[k]) else "no motion",
+                     f"{f[k]:.2f}" if np.isfinite(level[k]) else "-"])
+    doc.paragraph(f"Receiver acceleration under T = {torque:g} N m: peak level and where it "
+                  "occurs (dB re 1e-6 m/s^2).")
+    doc.table(["output", "peak [dB re 1e-6 m/s^2]", "at [Hz]"], rows)
+    points = [f"b_{p}_{a}" for p in system.receiver_points for a in AXES] or outputs[:3]
+    doc.figure(lambda: plot_acceleration_levels(response, points), "receiver",
+               "Acceleration levels on the receiver (dB re 1e-6 m/s^2)")
 
 
 def _decoupling_section(doc, system, f, threshold, **options):
@@ -289,9 +318,16 @@ def write_report(system, out_dir, f_hz=None, torque: float = 100.0,
                   f"{np.diag(body.inertia_tensor).tolist()}, products "
                   f"{[body.inertia[0][1], body.inertia[0][2], body.inertia[1][2]]} (tensor "
                   f"convention); crank axis {list(system.crank_axis)}.")
-    doc.table(["mount", "location [mm]", "angles [deg]"] + [f"local {a}" for a in AXES],
+    for name, placed in system.bodies.items():
+        doc.paragraph(f"Body {name!r}: mass {placed.body.mass:g} kg, inertia diag "
+                      f"{np.diag(placed.body.inertia_tensor).tolist()} kg m^2, CG "
+                      f"{[1e3 * v for v in placed.cg]} mm from the powertrain CG.")
+    between = bool(system.bodies)
+    doc.table(["mount", "location [mm]", "angles [deg]"] + (["between"] if between else [])
+              + [f"local {a}" for a in AXES],
               [[m.name, ", ".join(f"{1e3 * v:.1f}" for v in m.location),
                 ", ".join(f"{v:g}" for v in m.angles_deg)]
+               + ([" - ".join(m.between)] if between else [])
                + [_element_summary(e) for e in m.elements] for m in system.mounts])
 
     doc.heading("Static sag and mount loads")
@@ -316,10 +352,13 @@ def write_report(system, out_dir, f_hz=None, torque: float = 100.0,
                              for e in m.elements if e is not None)
     sections = [("Modes", _modes_section), ("Response to the harmonic torque", _response_section),
                 ("Torque roll axis and decoupling", _decoupling_section)]
+    if system.receiver is not None:
+        sections.insert(2, ("Receiver", _receiver_section))
     if system.active_mounts:
         sections.append(("Actuator design against the torque", _actuator_section))
+    modal = transfer_functions and (system.receiver is None or system.modal_receiver is not None)
     options = dict(f=f, torque=torque, stroke_limit=stroke_limit, threshold=threshold,
-                   method="modal" if transfer_functions else "direct")
+                   method="modal" if modal else "direct")
     for title, section in sections:
         doc.heading(title)
         try:
