@@ -85,3 +85,19 @@ def test_road_shake_absorber_against_the_rubber_bounce(tmp_path):
         in text
     reduction = float(re.search(r"lowers the bounce peak by ([\d.]+) dB", text)[1])
     assert reduction > 20.0
+
+
+def test_flexible_body_example_numbers_are_the_apis(tmp_path):
+    import sys
+
+    import numpy as np
+
+    import pt_active_mount as pam
+    sys.path.insert(0, str(EXAMPLES[0].parent))
+    from flexible_body import vehicle_body
+    system = pam.example("park-singh-active").replace(receiver=vehicle_body())
+    f = np.linspace(5.0, 50.0, 451)
+    off = pam.harmonic_response(system, f).acceleration_db("b_seat_rail_z")
+    text = _run("flexible_body.py", tmp_path)
+    assert f"seat rail median {np.median(off):6.1f} dB, peak {off.max():5.1f} dB" in text
+    assert "body_mode1" in text and "receiver" in text
