@@ -248,7 +248,7 @@ class Assembly:
     slots : tuple of SlotStack
         The element slots, in mount then axis order (as `MountingSystem.element_slots`).
     load_matrix : ndarray, shape (d, loads)
-        Generalised force per unit of each of `load_names`: ``T, Fx, Fy, Fz,
+        Generalised force per unit of each of ``load_names``: ``T, Fx, Fy, Fz,
         Mx, My, Mz`` (the torque acts about the crank axis), then forces at a
         receiver's named points.
     point_matrix : ndarray, shape (P, d)
@@ -305,7 +305,7 @@ class Assembly:
         return self.dof if self.rigid is None else self.rigid
 
     def structural(self) -> tuple[np.ndarray, np.ndarray]:
-        """`structural_stiffness` and `structural_damping`, zeros where there are none."""
+        """``structural_stiffness`` and ``structural_damping``, zeros where there are none."""
         zero = np.zeros((self.count, self.dof, self.dof))
         return (zero if self.structural_stiffness is None else self.structural_stiffness,
                 zero if self.structural_damping is None else self.structural_damping)

@@ -659,7 +659,7 @@ class MountingSystem:
     @property
     def displacement_output_names(self) -> tuple:
         """The outputs after the forces: `point_output_names`, `body_output_names`,
-        `receiver_output_names` (the rows of `Assembly.point_matrix`)."""
+        `receiver_output_names` (the rows of ``Assembly.point_matrix``)."""
         return self.point_output_names + self.body_output_names + self.receiver_output_names
 
     @property
