@@ -443,33 +443,39 @@ def plot_time_response(response, outputs=None, figure=None):
     >>> cplt.axes.shape
     (2, 3)
     """
-    import matplotlib.pyplot as plt
-
     outputs = list(DOF_NAMES) if outputs is None else list(outputs)
     unknown = [o for o in outputs if o not in response.output_labels]
     if unknown:
         raise ModelError(f"outputs {unknown}: unknown; the response has {response.output_labels}")
-    columns = 3 if len(outputs) >= 3 else len(outputs)
-    rows = -(-len(outputs) // columns)
-    if figure is None:
-        figure = plt.figure(figsize=(4 * columns, 2.8 * rows))
-    axes = figure.subplots(rows, columns, squeeze=False, sharex=True)
-    # margins in inches, whatever the number of rows and columns: labels are never cut off
-    height, width = figure.get_figheight(), figure.get_figwidth()
-    figure.subplots_adjust(left=1.1 / width, right=1 - 0.15 / width, bottom=0.5 / height,
-                           top=1 - 0.3 / height, wspace=0.35, hspace=0.3)
+    figure, axes = _signal_grid(figure, len(outputs), "time [s]", left=1.1)
     for ax, name in zip(axes.flat, outputs):
         ax.plot(response.time, response.outputs[response.output_labels.index(name)],
                 linewidth=0.8)
         unit = _UNITS.get(name, "N" if name.startswith("F_") else "m")
         ax.set_title(name, y=1.0, pad=4)
         ax.set_ylabel(f"{name} [{unit}]")
+    return as_control_plot(figure, axes)
+
+
+def _signal_grid(figure, count: int, xlabel: str, left: float):
+    """Axes for ``count`` signals, three per row, sharing x; margins in inches (never cut off)."""
+    import matplotlib.pyplot as plt
+
+    columns = min(3, count)
+    rows = -(-count // columns)
+    if figure is None:
+        figure = plt.figure(figsize=(4 * columns, 2.8 * rows))
+    axes = figure.subplots(rows, columns, squeeze=False, sharex=True)
+    height, width = figure.get_figheight(), figure.get_figwidth()
+    figure.subplots_adjust(left=left / width, right=1 - 0.15 / width, bottom=0.5 / height,
+                           top=1 - 0.3 / height, wspace=0.35, hspace=0.35)
+    for ax in axes.flat:
         ax.grid(True, alpha=0.3)
     for ax in axes[-1]:
-        ax.set_xlabel("time [s]")
-    for ax in list(axes.flat)[len(outputs):]:
+        ax.set_xlabel(xlabel)
+    for ax in list(axes.flat)[count:]:
         ax.set_visible(False)
-    return as_control_plot(figure, axes)
+    return figure, axes
 
 
 def plot_acceleration_levels(responses, outputs, labels=None, figure=None) -> control.ControlPlot:
@@ -498,19 +504,10 @@ def plot_acceleration_levels(responses, outputs, labels=None, figure=None) -> co
     >>> pam.plot_acceleration_levels(r, ["z"]).axes.shape
     (1, 1)
     """
-    import matplotlib.pyplot as plt
-
     responses = [responses] if hasattr(responses, "acceleration_db") else list(responses)
     labels = [None] * len(responses) if labels is None else list(labels)
     outputs = list(outputs)
-    columns = min(3, len(outputs))
-    rows = -(-len(outputs) // columns)
-    if figure is None:
-        figure = plt.figure(figsize=(4 * columns, 2.8 * rows))
-    axes = figure.subplots(rows, columns, squeeze=False, sharex=True)
-    height, width = figure.get_figheight(), figure.get_figwidth()
-    figure.subplots_adjust(left=0.9 / width, right=1 - 0.15 / width, bottom=0.5 / height,
-                           top=1 - 0.3 / height, wspace=0.35, hspace=0.35)
+    figure, axes = _signal_grid(figure, len(outputs), "frequency [Hz]", left=0.9)
     for ax, name in zip(axes.flat, outputs):
         for response, label in zip(responses, labels):
             level = response.acceleration_db(name)
@@ -518,11 +515,6 @@ def plot_acceleration_levels(responses, outputs, labels=None, figure=None) -> co
             ax.plot(response.f_hz, np.where(np.isfinite(level), level, np.nan), label=label)
         ax.set_title(name, y=1.0, pad=4)
         ax.set_ylabel("dB re 1e-6 m/s²")
-        ax.grid(True, alpha=0.3)
-    for ax in axes[-1]:
-        ax.set_xlabel("frequency [Hz]")
-    for ax in list(axes.flat)[len(outputs):]:
-        ax.set_visible(False)
     legend = axes.flat[0].legend(fontsize="small") if any(labels) else None
     return as_control_plot(figure, axes, legend)
 
