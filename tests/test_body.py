@@ -171,3 +171,12 @@ def test_two_bodies_joined_by_stiff_mounts_behave_as_one():
 def test_bad_bodies_are_refused(build, message):
     with expect_error(message):
         build()
+
+
+def test_decoupling_report_of_two_bodies_shows_both_bodies_energies():
+    report = pam.decoupling_report(TWO)
+    assert report.coordinates == TWO.coordinate_names and report.energy.shape[1] == 12
+    assert "subframe_rz" in report.table()
+    assert set(report.as_dict()["modes"][0]["kinetic_energy"]) == set(TWO.coordinate_names)
+    cplt = report.plot()
+    assert [t.get_text() for t in cplt.axes[0, 0].get_xticklabels()][-1] == "subframe_rz"

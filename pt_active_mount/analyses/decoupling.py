@@ -505,6 +505,9 @@ class DecouplingReport(Result):
     response_index : ndarray or None
         `response_decoupling_index` over the band, if one was given.
     band_hz : ndarray or None
+    coordinates : tuple of str
+        The columns of ``energy`` (``x`` .. ``rz``, then any placed bodies' and
+        receiver's coordinates).
 
     Examples
     --------
@@ -529,6 +532,7 @@ class DecouplingReport(Result):
     conditions: list
     response_index: np.ndarray | None
     band_hz: np.ndarray | None
+    coordinates: tuple = DOF_NAMES
 
     def as_dict(self) -> dict:
         """The JSON form of ``pt-active-mount tra --json``."""
@@ -540,7 +544,7 @@ class DecouplingReport(Result):
                 "principal_elastic_axes": self.axes.rotational_axes.T.tolist(),
                 "principal_rotational_stiffness": self.axes.rotational_stiffness.tolist(),
                 "modes": [{"frequency_hz": float(f), "damping_ratio": float(z), "kind": k,
-                           "kinetic_energy": dict(zip(DOF_NAMES, map(float, e)))}
+                           "kinetic_energy": dict(zip(self.coordinates, map(float, e)))}
                           for f, z, k, e in zip(self.frequencies_hz, self.damping_ratios,
                                                 self.kinds, self.energy)],
                 "roll_mode": self.roll_mode, "purity": self.purity, "threshold": self.threshold,
@@ -565,11 +569,13 @@ class DecouplingReport(Result):
                  "from the TRA",
                  f"elastic centre {fmt(self.axes.centre)} m ({self.axes.stiffness}), residual "
                  f"coupling {self.axes.residual_coupling:.3g} m",
-                 f"{'#':>2} {'f [Hz]':>8} {'kind':<5}" + "".join(f"{d:>7}" for d in DOF_NAMES)]
+                 f"{'#':>2} {'f [Hz]':>8} {'kind':<8}"
+                 + "".join(f"{d:>{max(7, len(d) + 1)}}" for d in self.coordinates)]
         for i, (f, k, e) in enumerate(zip(self.frequencies_hz, self.kinds, self.energy), 1):
             mark = "  <- roll" if i - 1 == self.roll_mode else ""
-            lines.append(f"{i:>2} {f:8.3f} {k:<5}"
-                         + "".join(f"{round(100 * v, 1) + 0.0:7.1f}" for v in e) + mark)
+            lines.append(f"{i:>2} {f:8.3f} {k:<8}"
+                         + "".join(f"{round(100 * v, 1) + 0.0:{max(7, len(d) + 1)}.1f}"
+                                   for v, d in zip(e, self.coordinates)) + mark)
         verdict = "DECOUPLED" if self.decoupled else "COUPLED"
         lines.append(f"roll-mode purity {self.purity:.6f} (threshold {self.threshold:g}): "
                      f"{verdict}")
@@ -625,4 +631,5 @@ def decoupling_report(system, threshold: float = 0.95, band_hz=None, f_hz=(),
                             modes.frequencies_hz, modes.damping_ratios,
                             tuple(m.kind for m in modes), roll, purity, threshold,
                             purity >= threshold,
-                            decoupling_conditions(system, f_hz, tolerance), index, band)
+                            decoupling_conditions(system, f_hz, tolerance), index, band,
+                            modes.coordinates)

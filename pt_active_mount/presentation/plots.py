@@ -704,15 +704,16 @@ def plot_energy_matrix(modes, figure=None):
 
     energy = 100 * np.asarray(modes.energy if hasattr(modes, "energy") else modes.kinetic_energy)
     frequencies = np.asarray(modes.frequencies_hz)
+    names = getattr(modes, "coordinates", DOF_NAMES)
     if figure is None:
-        figure = plt.figure(figsize=(7, 0.45 * len(energy) + 1.8))
+        figure = plt.figure(figsize=(max(7.0, 1.1 * len(names) + 0.5), 0.45 * len(energy) + 1.8))
     ax = figure.subplots()
     figure.subplots_adjust(left=0.13, right=0.97, bottom=0.12, top=0.92)
     image = ax.imshow(energy, cmap="Blues", vmin=0, vmax=100, aspect="auto")
     for (i, j), value in np.ndenumerate(energy):
         ax.text(j, i, f"{value:.1f}", ha="center", va="center", fontsize=8,
                 color="white" if value > 60 else "black")
-    ax.set_xticks(range(6), DOF_NAMES)
+    ax.set_xticks(range(len(names)), names, rotation=30 if len(names) > 6 else 0)
     ax.set_yticks(range(len(energy)), [f"{f:.2f} Hz" for f in frequencies])
     ax.set_xlabel("DOF")
     ax.set_title("kinetic energy distribution [%]", y=1.0, pad=4)
