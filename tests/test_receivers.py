@@ -293,3 +293,12 @@ def test_sweeps_over_receiver_parameters_equal_rebuilt_systems():
     assert pam.parameter_unit(COUPLED, "receiver.frequencies_hz[1]") == "Hz"
     assert "receiver.damping_ratios[0]" in pam.parameter_names(COUPLED)
     assert "receiver.damping_ratios[0]" not in pam.parameter_names(ACTIVE)
+
+
+@pytest.mark.parametrize("which", ["receiver", "two bodies"])
+def test_extended_form_of_coupled_systems_has_the_same_eigenvalues(which):
+    from test_body import TWO
+    system = COUPLED if which == "receiver" else TWO
+    extended = pam.extended_matrices(system)
+    assert extended.coordinates[:len(system.coordinate_names)] == system.coordinate_names
+    assert match_eigenvalues(extended.eigenvalues(), pam.complex_modes(system).eigenvalues) < 1e-9
