@@ -1,8 +1,7 @@
 """Batched sweeps: equal to the one-at-a-time path, any chunking, executors, errors."""
 
-from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
-
 import re
+from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
 
 import numpy as np
 import pytest
@@ -200,10 +199,11 @@ def test_a_failing_variant_is_named_with_its_parameters(executor):
     assert "(2 of 5 variants fail); pass on_error='mask'" in message
 
 
-def test_masked_variants_are_nan_and_listed_and_the_others_unchanged():
+@pytest.mark.parametrize("chunk_size", [1, 2], ids=["whole-chunks-fail", "mixed-chunks"])
+def test_masked_variants_are_nan_and_listed_and_the_others_unchanged(chunk_size):
     system = pam.example("park-singh-passive")
-    result = pam.sweep(system, BAD_VARIANTS, grid=False, chunk_size=2, executor="serial",
-                       on_error="mask")
+    result = pam.sweep(system, BAD_VARIANTS, grid=False, chunk_size=chunk_size,
+                       executor="serial", on_error="mask")
     assert result.failed_variants == (1, 2) and result.failed.tolist() == [False, True, True,
                                                                            False, False]
     assert result.failures[1] == "variant 2 (m1_z.k = 300000.0, body.mass = 0.0): mass = 0.0: " \

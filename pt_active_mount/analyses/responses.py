@@ -32,7 +32,9 @@ from .substructuring import substructured_response
 
 __all__ = ["frequency_response", "harmonic_response", "transmissibility",
            "base_transmissibility", "HarmonicResponse",
-           "METHODS", "BASE_LOAD_NAMES", "GROUND_INPUTS", "ACCELERATION_REFERENCE", "input_loads", "receptance", "direct_motions", "symmetric_solve", "phase_deg", "signal_unit", "ROUNDOFF",
+           "METHODS", "BASE_LOAD_NAMES", "GROUND_INPUTS", "ACCELERATION_REFERENCE",
+           "input_loads", "receptance", "direct_motions", "symmetric_solve", "phase_deg",
+           "signal_unit", "ROUNDOFF",
            "without_roundoff", "roundoff_scale", "check_frequencies", "require_stable"]
 
 #: The frequency-response methods.
@@ -415,7 +417,6 @@ def _modal(system, s, inputs, outputs, mix):
     g, feedthrough = _modal_inputs(system, form, inputs, out_rows)
     if mix is not None:
         g, feedthrough = g @ mix, feedthrough @ mix
-    d = feedthrough[0]
     picked = modes.picked
     lam = modes.eigenvalues[picked]
     U, V = modes.right[:, picked], modes.left[:, picked]

@@ -224,8 +224,7 @@ def _on_receiver(system, base_motion: bool) -> control.StateSpace:
     moving = control.ss(moving.A, moving.B, moving.C, moving.D, inputs=moving.input_labels,
                         outputs=moving.output_labels, states=moving.state_labels,
                         name="receiver")
-    attached, points = system.attached_mounts, system.receiver_points
-    base = [f"xb_{m}_{a}" for m in attached for a in BASE_AXES]
+    base = [f"xb_{m}_{a}" for m in system.attached_mounts for a in BASE_AXES]
     E = held.assembly().base_weights(base)[0]                          # (slots, 3 attachments)
     forces = list(held.force_output_names)
     transfer = control.ss(np.zeros((0, 0)), np.zeros((0, len(forces))),

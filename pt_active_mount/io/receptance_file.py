@@ -33,7 +33,8 @@ RECEPTANCE_COLUMNS = ("frequency_hz", "response", "force", "real", "imag")
 
 def _signal(where: str, text: str, prefix: str) -> tuple:
     head, _, axis = text.strip().rpartition("_")
-    if not head.startswith(prefix + "_") or axis not in RECEIVER_AXES or len(head) <= len(prefix) + 1:
+    if not head.startswith(prefix + "_") or axis not in RECEIVER_AXES or \
+            len(head) <= len(prefix) + 1:
         raise SystemFileError(f"{where}: {text!r} must be {prefix}_<name>_<x|y|z>")
     return head[len(prefix) + 1:], RECEIVER_AXES.index(axis)
 

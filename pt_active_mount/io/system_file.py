@@ -30,7 +30,12 @@ from ..elements.tables import (
 from ..errors import ModelError, ModelTypeError, SystemFileError
 from ..model.body import BASE, MAIN_BODY, PlacedBody, RigidBody
 from ..model.mounts import AXES, Mount
-from ..model.receivers import LTIReceiver, ModalReceiver, ReceptanceReceiver, receiver_signal
+from ..model.receivers import (
+    LTIReceiver,
+    ModalReceiver,
+    ReceptanceReceiver,
+    receiver_signal,
+)
 from ..model.system import MountingSystem
 from .files import output_path, read_text, write_atomic
 from .receptance_file import read_receptance, write_receptance
@@ -198,8 +203,8 @@ def _matrix(where: str, value, rows: int | None = None, columns: int | None = No
 def _receiver(table, folder: str):
     kinds = ("modal", "state-space", "receptance")
     if not isinstance(table, dict) or table.get("type") not in kinds:
-        raise SystemFileError(f"receiver.type = {table.get('type') if isinstance(table, dict) else table!r}: "
-                              f"must be one of {list(kinds)}")
+        given = table.get("type") if isinstance(table, dict) else table
+        raise SystemFileError(f"receiver.type = {given!r}: must be one of {list(kinds)}")
     name = table.get("name", "receiver")
     try:
         if table["type"] == "modal":
@@ -231,7 +236,8 @@ def _receiver(table, folder: str):
             B = _matrix("receiver.B", table["B"], len(A), 3 * len(names))
             C = _matrix("receiver.C", table["C"], 3 * len(names), len(A))
             ss = control.ss(A, B, C, np.zeros((len(C), B.shape[1])),
-                            inputs=receiver_signal("Fb", names), outputs=receiver_signal("b", names))
+                            inputs=receiver_signal("Fb", names),
+                            outputs=receiver_signal("b", names))
             return LTIReceiver(ss, name=name)
         _check_keys("receiver", table, ("type", "name", "file"), ("file",))
         if not isinstance(table["file"], str) or not table["file"]:
@@ -418,7 +424,8 @@ def dumps(system: MountingSystem, receptance_file: str | None = None) -> str:
     lines += ["[body]"] + _body_lines(body)
     for body_name, placed in system.bodies.items():
         lines += ["", "[[placed_body]]", f"name = {_value(body_name)}",
-                  f"cg = {_value(placed.cg)}  # m, from the powertrain CG"] + _body_lines(placed.body)
+                  f"cg = {_value(placed.cg)}  # m, from the powertrain CG"]
+        lines += _body_lines(placed.body)
     for mount in system.mounts:
         lines += ["", "[[mount]]", f"name = {_value(mount.name)}",
                   f"location = {_value(mount.location)}  # m",

@@ -138,8 +138,8 @@ class ModalReceiver:
                              "per mode")
         if np.any((damping < 0.0) | (damping >= 1.0)):
             k = int(np.flatnonzero((damping < 0.0) | (damping >= 1.0))[0])
-            raise ModelError(f"damping_ratios[{k}] = {float(damping[k])!r}: must be in [0, 1) (negative "
-                             "modal damping is not a passive body)")
+            raise ModelError(f"damping_ratios[{k}] = {float(damping[k])!r}: must be in [0, 1) "
+                             "(negative modal damping is not a passive body)")
         if not self.shapes:
             raise ModelError("shapes = {}: name at least one mount that sits on the receiver")
         shapes = _shape_table("shapes", self.shapes, modes)
@@ -429,7 +429,8 @@ class LTIReceiver:
         return hash((self.name, self._names))
 
     def __repr__(self):
-        return f"LTIReceiver(name={self.name!r}, names={list(self._names)}, states={self._ss.nstates})"
+        return (f"LTIReceiver(name={self.name!r}, names={list(self._names)}, "
+                f"states={self._ss.nstates})")
 
 
 class ReceptanceReceiver:

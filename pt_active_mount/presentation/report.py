@@ -28,7 +28,6 @@ from ..analyses.responses import harmonic_response
 from ..analyses.statics import static_analysis
 from ..errors import ModelError, ModelTypeError, OutputError
 from ..io.files import write_atomic
-from ..model.body import DOF_NAMES
 from ..model.mounts import AXES
 from ..model.system import require_system
 from .mode_shapes import plot_axes, plot_mode_sheet

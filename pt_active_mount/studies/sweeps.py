@@ -457,7 +457,8 @@ def sweep(system, parameters: dict, grid: bool | None = None, f_hz=None, inputs=
         more = f" ({len(failures)} of {len(values)} variants fail)" if len(failures) > 1 else ""
         hint = "; pass on_error='mask' to skip failing variants" if on_error == "raise" else ""
         raise ModelError(f"sweep {_failure_text(names, values, index, message)}{more}{hint}")
-    parts = [arrays if arrays is not None else _empty(len(chunk), vectors, f_hz, inputs)
+    parts = [arrays if arrays is not None else _empty(len(chunk), vectors, f_hz, inputs,
+                                                      len(system.coordinate_names))
              for (arrays, _), chunk in zip(outcomes, chunks)]
     width = max(p[0].shape[1] for p in parts)
 
@@ -484,12 +485,12 @@ def sweep(system, parameters: dict, grid: bool | None = None, f_hz=None, inputs=
                        tuple(i for i, _ in failures))
 
 
-def _empty(count, vectors, f_hz, inputs):
+def _empty(count, vectors, f_hz, inputs, coordinates):
     """The arrays of a chunk whose every variant failed (all NaN, one mode wide)."""
     frequencies = np.full((count, 1), np.nan)
     response = None if f_hz is None else np.full((count, len(f_hz), 6, len(inputs)), np.nan + 0j)
     if not vectors:
         return frequencies, frequencies.copy(), None, None, None, response
     return (frequencies, frequencies.copy(), np.zeros((count, 1), bool),
-            np.full((count, 1, len(system.coordinate_names)), np.nan), np.full(count, np.nan),
+            np.full((count, 1, coordinates), np.nan), np.full(count, np.nan),
             response)
