@@ -409,13 +409,22 @@ def _modal(system, s, inputs, outputs, mix):
     (P + s Q) / D`` with ``D = s^2 - 2 Re(lam) s + |lam|^2`` and real ``P, Q``,
     so the whole response is one real matrix product of the real coefficients
     with the complex weights ``s^k / D`` (viewed as real), written directly in
-    the (outputs * inputs, frequencies) layout of the result.
+    the (outputs * inputs, frequencies) layout of the result.  A complex
+    ``mix`` column ``u = u_r + j u_i`` (a harmonic response's commands) makes
+    the coefficients of ``u_r`` and ``u_i`` one complex matrix ``C_r + j C_i``:
+    one complex product with the same weights, the same cost as the real one,
+    and no pass to add the two.
     """
     modes = complex_modes(system)
     form = modes.first_order_form
     out_rows = [system.output_names.index(o) for o in outputs]
     g, feedthrough = _modal_inputs(system, form, inputs, out_rows)
-    if mix is not None:
+    combined = mix is not None and np.iscomplexobj(mix)
+    if combined:
+        feedthrough = feedthrough @ mix
+        mix = np.hstack([mix.real, mix.imag])
+        g = g @ mix
+    elif mix is not None:
         g, feedthrough = g @ mix, feedthrough @ mix
     picked = modes.picked
     lam = modes.eigenvalues[picked]
@@ -440,11 +449,15 @@ def _modal(system, s, inputs, outputs, mix):
                   2.0 * rate[pair].real, rate[real].real]
         powers += [1, 2, 1]
     coefficients = np.ascontiguousarray(np.concatenate(terms).T)     # (channels, K)
-    channels = coefficients.shape[0]
-    result = np.empty((channels, 2 * len(s)))                       # complex, viewed as real
-    a, b = -2.0 * lam[pair].real, np.abs(lam[pair]) ** 2
     bounds = np.concatenate([[0], np.cumsum([len(term) for term in terms])])
-    stacked = np.empty((bounds[-1], min(len(s), _CHUNK)), dtype=complex)
+    K = bounds[-1]
+    if combined:  # C_r + j C_i, (outputs, K)
+        pairs = coefficients.reshape(len(outputs), 2, K)
+        coefficients = pairs[:, 0] + 1j * pairs[:, 1]
+    channels = coefficients.shape[0]
+    result = np.empty((channels, len(s)), dtype=complex)
+    a, b = -2.0 * lam[pair].real, np.abs(lam[pair]) ** 2
+    stacked = np.empty((K, min(len(s), _CHUNK)), dtype=complex)
     for start in range(0, len(s), _CHUNK):
         block = s[start:start + _CHUNK]
         width = len(block)
@@ -459,10 +472,14 @@ def _modal(system, s, inputs, outputs, mix):
         # rows: pair 1/D, pair s/D, real 1/(s - lam) [, pair s/D, pair s^2/D, real s/(s - lam)]
         for k, base in ((1, 0), (3, 0), (4, 1), (5, 2))[:len(powers) - 2]:
             np.multiply(rows[base], block, out=rows[k])
-        as_real = weights.view(float) if width == stacked.shape[1] else \
-            np.ascontiguousarray(weights).view(float)                      # (K, 2 f)
-        np.matmul(coefficients, as_real, out=result[:, 2 * start:2 * (start + width)])
-    response = result.view(complex)                                  # (channels, f)
+        if width < stacked.shape[1]:
+            weights = np.ascontiguousarray(weights)
+        if combined:
+            np.matmul(coefficients, weights, out=result[:, start:start + width])
+        else:   # real coefficients times complex weights viewed as real: (K, 2 f)
+            np.matmul(coefficients, weights.view(float),
+                      out=result[:, start:start + width].view(float))
+    response = result                                                # (channels, f)
     for power, term in enumerate(feedthrough):   # D_0 + s D_1 + s^2 D_2, where non-zero
         nonzero = np.flatnonzero(term.ravel())
         if nonzero.size:
@@ -1000,12 +1017,11 @@ def harmonic_response(system, f_hz, torque: float = 100.0, commands=None,
     inputs = ["T"] + [f"xa_{m}" for m in commands] + list(base)
     amplitude = np.array([torque] + [a * np.exp(1j * np.radians(p))
                                      for a, p in list(commands.values()) + list(base.values())])
-    # the amplitudes fold into the residues: two real input combinations (the real and
-    # imaginary parts of the commands), not one response per input
-    mix = np.column_stack([amplitude.real, amplitude.imag])
-    f, _, outputs, data = evaluate_response(system, f_hz, inputs, outputs, method, mix)
-    amplitudes = data[:, 1, :] * 1j
-    amplitudes += data[:, 0, :]
+    # the amplitudes fold into the residues: one complex input combination, not one
+    # response per input
+    f, _, outputs, data = evaluate_response(system, f_hz, inputs, outputs, method,
+                                            amplitude[:, None])
+    amplitudes = data[:, 0, :]
     return HarmonicResponse(system.name, f, tuple(outputs), amplitudes, torque, commands, method,
                             base)
 
