@@ -69,7 +69,7 @@ def test_a_stiff_heavy_receiver_converges_to_the_rigid_ground():
         flexible = pam.frequency_response(ACTIVE.replace(receiver=receiver), f,
                                           ACTIVE.input_names, ACTIVE.output_names).frdata
         errors.append(response_difference(ACTIVE, flexible, rigid))
-    # 10 x the frequencies and 100 x the modal masses: the difference falls 100 x
+    # each step: 10 x the modal masses and 10 x the squared frequencies; the difference falls 100 x
     assert errors[0] < 1e-4 and errors[1] < errors[0] / 50 and errors[2] < errors[1] / 50
     modes = pam.complex_modes(ACTIVE.replace(receiver=receiver))
     lowest = [m.eigenvalue for m in modes if m.kind != "receiver"]
