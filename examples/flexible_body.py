@@ -45,30 +45,31 @@ def main(output_dir="."):
     passive = pam.harmonic_response(system, f)
     designs = {target: pam.design_actuator(system, f, targets=[target], stroke_limit=2e-3)
                for target in ("rx", "b_seat_rail_z")}
-    responses = {"actuator off": passive.acceleration_db("b_seat_rail_z")}
     k, roll = system.output_names.index("b_seat_rail_z"), system.output_names.index("rx")
+    levels = {"actuator off": passive.acceleration_db("b_seat_rail_z")}
+    rolls = {"actuator off": passive["rx"]}
     for target, design in designs.items():
-        with np.errstate(divide="ignore"):   # a cancelled seat rail is -inf dB: no motion
+        # where the seat rail is cancelled its residual is round-off: no motion (-inf dB)
+        cancelled = design.cancelled("b_seat_rail_z")
+        with np.errstate(divide="ignore"):
             level = 20 * np.log10(np.abs((2 * np.pi * f) ** 2 * design.residual[k]) / 1e-6)
-        responses[f"designed against {target}"] = level
-    for label, level in responses.items():
-        design = designs.get(label.removeprefix("designed against "))
-        roll_peak = (np.abs(design.residual[roll]) if design else passive.magnitude("rx")).max()
-        print(f"{label:<30}: seat rail median {np.median(level):6.1f} dB, peak "
-              f"{level.max():5.1f} dB re 1e-6 m/s^2 (the peak is the stroke-limited roll "
-              f"resonance); roll peak {roll_peak:.3e} rad")
-    rail, rx = responses["designed against b_seat_rail_z"], responses["designed against rx"]
-    roll_ratio = np.abs(designs["b_seat_rail_z"].residual[roll]) / np.maximum(
-        np.abs(designs["rx"].residual[roll]), 1e-300)
-    print(f"the seat-rail design is quieter at the seat rail over "
-          f"{100 * np.mean(rail < rx - 1e-9):.0f} % of {f[0]:g}-{f[-1]:g} Hz, by "
-          f"{np.median(np.minimum(rx - rail, 300.0)):.1f} dB (median), and leaves "
-          f"{np.median(roll_ratio):.3g} times the roll of the roll design (median over the band)")
-    off = responses["actuator off"]
+        levels[f"designed against {target}"] = np.where(cancelled, -np.inf, level)
+        rolls[f"designed against {target}"] = design.residual[roll]
+    for label, level in levels.items():
+        moving = np.isfinite(level)
+        print(f"{label:<30}: seat rail cancelled over {100 * np.mean(~moving):3.0f} % of the "
+              f"band, elsewhere median {np.median(level[moving]):6.1f} dB, peak "
+              f"{level.max():5.1f} dB re 1e-6 m/s^2; roll RMS over the band "
+              f"{np.sqrt(np.mean(np.abs(rolls[label]) ** 2)):.3e} rad")
+    rail, rx = levels["designed against b_seat_rail_z"], levels["designed against rx"]
+    print(f"the seat-rail design is quieter at the seat rail than the roll design over "
+          f"{100 * np.mean(rail < rx - 1e-9):.0f} % of {f[0]:g}-{f[-1]:g} Hz (the peaks are the "
+          "stroke-limited roll resonance, where both designs are at the limit)")
+    off = levels["actuator off"]
     figure, ax = plt.subplots(figsize=(7, 4), layout="constrained")
     ax.plot(f, off, label="actuator off")
-    for label, level in list(responses.items())[1:]:
-        ax.plot(f, np.where(np.isfinite(level), level, np.nan), label=label)
+    for label, level in list(levels.items())[1:]:
+        ax.plot(f, np.where(np.isfinite(level), level, np.nan), label=f"{label} (gaps: cancelled)")
     ax.set(xlabel="frequency [Hz]", ylabel="seat rail z [dB re 1e-6 m/s²]",
            title="Seat-rail vibration under T = 100 N m (2 mm stroke limit)")
     ax.grid(True, alpha=0.3)

@@ -99,5 +99,9 @@ def test_flexible_body_example_numbers_are_the_apis(tmp_path):
     f = np.linspace(5.0, 50.0, 451)
     off = pam.harmonic_response(system, f).acceleration_db("b_seat_rail_z")
     text = _run("flexible_body.py", tmp_path)
-    assert f"seat rail median {np.median(off):6.1f} dB, peak {off.max():5.1f} dB" in text
+    assert (f"actuator off                  : seat rail cancelled over   0 % of the band, "
+            f"elsewhere median {np.median(off):6.1f} dB, peak {off.max():5.1f} dB") in text
+    design = pam.design_actuator(system, f, targets=["b_seat_rail_z"], stroke_limit=2e-3)
+    share = 100 * np.mean(design.cancelled("b_seat_rail_z"))
+    assert f"designed against b_seat_rail_z: seat rail cancelled over {share:3.0f} %" in text
     assert "body_mode1" in text and "receiver" in text
