@@ -265,6 +265,25 @@ def test_symmetric_solver_against_lapack_with_and_without_pivoting(seed):
     B = rng.standard_normal((P, 6, 3)) + 1j * rng.standard_normal((P, 6, 3))
     x = pam.symmetric_solve(np.moveaxis(Z, 0, 2), np.moveaxis(B, 0, 2))
     np.testing.assert_allclose(np.moveaxis(x, 2, 0), np.linalg.solve(Z, B), rtol=1e-9, atol=1e-9)
+    # the inverse from the same factorisation (Method I with more loads than coordinates)
+    H = pam.symmetric_inverse(np.moveaxis(Z, 0, 2))
+    np.testing.assert_allclose(np.moveaxis(H, 2, 0), np.linalg.inv(Z), rtol=1e-9, atol=1e-9)
+    np.testing.assert_array_equal(H, np.swapaxes(H, 0, 1))
+
+
+@pytest.mark.parametrize("inputs", [None, ["T", "Fz"], ["xb_z", "T", "Fx", "Fy", "Fz", "Mx",
+                                                        "My", "Mz", "xa_m1", "xb_m2_x"]],
+                         ids=["all-8-inverse", "2-solve", "10-with-base-inverse"])
+def test_method_i_by_inverse_and_by_solve_agree(inputs):
+    """More load columns than coordinates take the inverse; fewer the solve: the same numbers."""
+    system = pam.example("park-singh-active")
+    f = np.linspace(0.0, 80.0, 161)
+    direct = pam.frequency_response(system, f, inputs, method="direct").frdata
+    modal = pam.frequency_response(system, f, inputs, method="modal").frdata
+    assert response_difference(system, direct, modal) < 1e-10
+    one_by_one = np.concatenate([pam.frequency_response(system, f, [u], method="direct").frdata
+                                 for u in (inputs or system.input_names)], axis=1)
+    assert response_difference(system, direct, one_by_one) < 1e-12
 
 
 def _undamped_system():

@@ -33,7 +33,8 @@ from .substructuring import substructured_response
 __all__ = ["frequency_response", "harmonic_response", "transmissibility",
            "base_transmissibility", "HarmonicResponse",
            "METHODS", "BASE_LOAD_NAMES", "GROUND_INPUTS", "ACCELERATION_REFERENCE",
-           "input_loads", "receptance", "direct_motions", "symmetric_solve", "phase_deg",
+           "input_loads", "receptance", "direct_motions", "symmetric_solve",
+           "symmetric_inverse", "phase_deg",
            "signal_unit", "ROUNDOFF",
            "without_roundoff", "roundoff_scale", "check_frequencies", "require_stable"]
 
@@ -196,6 +197,88 @@ def input_loads(assembly: Assembly, s, inputs) -> np.ndarray:
     return loads
 
 
+def _ldl(Z) -> tuple:
+    """``Z = L D L^T`` of a stack of complex symmetric matrices, frequencies last, unpivoted.
+
+    Returns the strictly lower entries ``L[i][j]`` (i > j), the pivots ``D[j]``
+    and the indices of the matrices where the elimination is not safe (a pivot
+    below 1e-12 of the matrix or a multiplier above 1e6; there ``D`` is 1 and
+    the callers solve with LAPACK instead).
+    """
+    n = Z.shape[0]
+    L = [[None] * n for _ in range(n)]
+    W = [[None] * n for _ in range(n)]
+    D = []
+    scale = np.max(np.abs(Z), axis=(0, 1))
+    unsafe = np.zeros(Z.shape[2:], dtype=bool)
+    for j in range(n):
+        d = np.array(Z[j, j], dtype=complex)
+        for k in range(j):
+            d -= L[j][k] * W[j][k]
+        unsafe |= np.abs(d) <= 1e-12 * scale
+        D.append(np.where(unsafe, 1.0, d))
+        inverse = 1.0 / D[j]
+        for i in range(j + 1, n):
+            v = np.array(Z[i, j], dtype=complex)
+            for k in range(j):
+                v -= L[i][k] * W[j][k]
+            W[i][j] = v                                                 # L_ij D_j
+            L[i][j] = v * inverse
+            unsafe |= np.abs(L[i][j]) > 1e6
+    return L, D, np.flatnonzero(unsafe)
+
+
+def symmetric_inverse(Z) -> np.ndarray:
+    """``Z^-1`` for stacks of complex symmetric matrices, frequencies last (`symmetric_solve`'s
+    factorisation): ``Z^-1 = L^-T D^-1 L^-1``, 21 entries of a 6x6 computed, mirrored.
+
+    Cheaper than `symmetric_solve` when there are more right-hand sides than
+    rows: every operation is on one entry over the stack, not on all the
+    right-hand sides.  Where the elimination is not safe, LAPACK's inverse.
+
+    Parameters
+    ----------
+    Z : ndarray, complex, shape (n, n, P)
+        Symmetric matrices (only the lower triangle is read).
+
+    Returns
+    -------
+    ndarray, complex, shape (n, n, P)
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from pt_active_mount import symmetric_inverse
+    >>> Z = np.broadcast_to((np.eye(6) * 2.0 + 1.0 + 0.5j)[:, :, None], (6, 6, 3))
+    >>> bool(np.allclose(symmetric_inverse(Z)[:, :, 0], np.linalg.inv(Z[:, :, 0])))
+    True
+    """
+    n = Z.shape[0]
+    L, D, index = _ldl(Z)
+    # Y = L^-1 (unit lower triangular), by columns
+    Y = [[None] * n for _ in range(n)]
+    for j in range(n):
+        for i in range(j + 1, n):
+            y = -L[i][j]
+            for k in range(j + 1, i):
+                y = y - L[i][k] * Y[k][j]
+            Y[i][j] = y
+    inverse_D = [1.0 / d for d in D]
+    H = np.empty((n, n) + Z.shape[2:], dtype=complex)
+    for i in range(n):                 # H_ij = sum_{k >= i} Y_ki Y_kj / D_k, i >= j
+        for j in range(i + 1):
+            h = (Y[i][j] if i > j else 1.0) * inverse_D[i]
+            for k in range(i + 1, n):
+                h = h + Y[k][i] * Y[k][j] * inverse_D[k]
+            H[i, j] = h
+            if i != j:
+                H[j, i] = h
+    if index.size:  # LAPACK (pivoting); the inverse of a symmetric matrix is symmetric
+        inverse = np.moveaxis(np.linalg.inv(np.moveaxis(Z[:, :, index], 2, 0)), 0, 2)
+        H[:, :, index] = 0.5 * (inverse + np.swapaxes(inverse, 0, 1))
+    return H
+
+
 def symmetric_solve(Z, B, out=None) -> np.ndarray:
     """``x = Z^-1 B`` for stacks of complex symmetric 6x6 matrices, frequencies last.
 
@@ -231,26 +314,7 @@ def symmetric_solve(Z, B, out=None) -> np.ndarray:
     True
     """
     n = Z.shape[0]
-    L = [[None] * n for _ in range(n)]
-    W = [[None] * n for _ in range(n)]
-    D = []
-    scale = np.max(np.abs(Z), axis=(0, 1))
-    unsafe = np.zeros(Z.shape[2:], dtype=bool)
-    for j in range(n):
-        d = np.array(Z[j, j], dtype=complex)
-        for k in range(j):
-            d -= L[j][k] * W[j][k]
-        unsafe |= np.abs(d) <= 1e-12 * scale
-        D.append(np.where(unsafe, 1.0, d))
-        inverse = 1.0 / D[j]
-        for i in range(j + 1, n):
-            v = np.array(Z[i, j], dtype=complex)
-            for k in range(j):
-                v -= L[i][k] * W[j][k]
-            W[i][j] = v                                                 # L_ij D_j
-            L[i][j] = v * inverse
-            unsafe |= np.abs(L[i][j]) > 1e6
-    index = np.flatnonzero(unsafe)
+    L, D, index = _ldl(Z)
     saved = np.array(np.asarray(B)[:, :, index]) if index.size else None
     x = np.empty((n,) + np.shape(B)[1:], dtype=complex) if out is None else out
     if x is not B:
@@ -370,19 +434,31 @@ def _direct(system, s, inputs, outputs, mix):
     e, points = len(slots), assembly.point_matrix
     full = np.empty((6 + e + len(points), weights.shape[1], n_f), dtype=complex)
     # the coordinates: the body's are the first outputs; a receiver's need a buffer of their own
-    q = full[:6] if d == 6 else np.empty((d, weights.shape[1], n_f), dtype=complex)
-    q[:] = (constant @ weights)[:, :, None]                            # the loads, then solved
+    m = weights.shape[1]
+    q = full[:6] if d == 6 else np.empty((d, m, n_f), dtype=complex)
+    loads = constant @ weights                                          # (d, k), constant
+    varying = {}                                                        # k -> (d, f)
     for slot, column in actuated:  # G_j^T K_TA(s) x_A (Eqs. 4-5, 19)
         for k in np.flatnonzero(weights[column]):
-            q[:, k] += slot.kinematics[0][:, None] * (weights[column, k] * gains[slot.label])
+            term = slot.kinematics[0][:, None] * (weights[column, k] * gains[slot.label])
+            varying[k] = varying[k] + term if k in varying else term
     stiffness = assembly.stiffness_values(s)                            # (1, slots, f)
     # base motion compresses element j by w_j = e_j . x_b: a load G_j^T K_j(s) w_j on the body
     base = assembly.base_weights(inputs)[0] @ weights                  # (slots, k)
     moved = np.flatnonzero(np.any(base != 0.0, axis=1))
     if moved.size:
         base_forces = base[moved, :, None] * stiffness[0][moved, None, :]     # (moved, k, f)
-        q += np.tensordot(assembly.kinematics[0][moved].T, base_forces, axes=(1, 0))
-    symmetric_solve(_impedance(assembly, s, stiffness), q, out=q)
+        through = np.tensordot(assembly.kinematics[0][moved].T, base_forces, axes=(1, 0))
+        for k in np.flatnonzero(np.any(base[moved] != 0.0, axis=0)):
+            varying[k] = varying[k] + through[:, k] if k in varying else through[:, k]
+    impedance = _impedance(assembly, s, stiffness)
+    if m > d:  # more load columns than coordinates: one inverse serves them all
+        _inverse_times(symmetric_inverse(impedance), loads, varying, q)
+    else:
+        q[:] = loads[:, :, None]
+        for k, term in varying.items():
+            q[:, k] += term
+        symmetric_solve(impedance, q, out=q)
     # F_T = K_TP c + K_TA x_A with c = -G q + e . x_b (Eq. 5)
     forces = full[6:6 + e]
     np.matmul(assembly.kinematics[0], q.reshape(d, -1), out=forces.reshape(e, -1))
@@ -400,6 +476,23 @@ def _direct(system, s, inputs, outputs, mix):
     if list(outputs) == natural:
         return full
     return full[[natural.index(o) for o in outputs]]
+
+
+def _inverse_times(H, loads, varying, q) -> None:
+    """``q[:, k] = H (loads[:, k] + varying[k])`` for every column k, in place, entry by entry."""
+    for k in range(loads.shape[1]):
+        target = q[:, k]                                                # (d, f)
+        nonzero = np.flatnonzero(loads[:, k])
+        if nonzero.size:
+            np.multiply(H[:, nonzero[0]], loads[nonzero[0], k], out=target)
+            for j in nonzero[1:]:
+                target += H[:, j] * loads[j, k]
+        else:
+            target[...] = 0.0
+        if k in varying:
+            term = varying[k]
+            for j in range(len(term)):
+                target += H[:, j] * term[j]
 
 
 def _modal(system, s, inputs, outputs, mix):
