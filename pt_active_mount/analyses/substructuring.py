@@ -21,27 +21,7 @@ import numpy as np
 from ..model.assembly import BASE_AXES
 from ..model.system import require_system
 
-__all__ = ["substructured_response", "held_system"]
-
-
-def held_system(system):
-    """The same powertrain with every base held: the system without its receiver (computed once).
-
-    Parameters
-    ----------
-    system : MountingSystem
-
-    Examples
-    --------
-    >>> import numpy as np
-    >>> import pt_active_mount as pam
-    >>> system = pam.example("park-singh-passive")
-    >>> body = pam.ModalReceiver([30.0], [0.02], {"m1": np.full((3, 1), 0.01)})
-    >>> pam.held_system(system.replace(receiver=body)) == system
-    True
-    """
-    require_system(system)
-    return system.cached("held_system", lambda s: s.replace(receiver=None))
+__all__ = ["substructured_response"]
 
 
 def substructured_response(system, s, inputs, outputs, held_response, receptance=None):
@@ -82,7 +62,7 @@ def substructured_response(system, s, inputs, outputs, held_response, receptance
     """
     receiver = system.receiver
     receptance = receiver.receptance if receptance is None else receptance
-    held = held_system(system)
+    held = require_system(system).held()
     attached, points = list(system.attached_mounts), list(system.receiver_points)
     base = [f"xb_{m}_{a}" for m in attached for a in BASE_AXES]
     point_loads = list(system.receiver_load_names)

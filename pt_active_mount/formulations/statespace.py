@@ -211,7 +211,7 @@ def _on_receiver(system, base_motion: bool) -> control.StateSpace:
     if not hasattr(receiver, "velocity_system"):
         system.require_coordinates("state_space()")
     system.require_transfer_functions("state_space()")
-    held = system.cached("held_system", lambda s: s.replace(receiver=None))
+    held = system.held()
     if "ab" in base_ports(held):
         raise ModelError(f"state_space(): an element of {system.name!r} has an s^2 (mass) term, "
                          f"which on LTIReceiver {receiver.name!r} would need the receiver's "

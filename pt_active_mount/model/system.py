@@ -277,6 +277,20 @@ class MountingSystem:
         return DOF_NAMES + self.body_output_names + (
             self.modal_receiver.coordinates if self.modal_receiver else ())
 
+    def held(self) -> "MountingSystem":
+        """The same system with every base held: without its receiver (computed once).
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> import pt_active_mount as pam
+        >>> system = pam.example("park-singh-passive")
+        >>> body = pam.ModalReceiver([30.0], [0.02], {"m1": np.full((3, 1), 0.01)})
+        >>> system.replace(receiver=body).held() == system
+        True
+        """
+        return self.cached("held", lambda s: s.replace(receiver=None))
+
     @property
     def attached_mounts(self) -> tuple:
         """The mounts on the receiver (none without one)."""
