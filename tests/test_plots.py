@@ -77,3 +77,51 @@ def test_a_line_that_is_zero_by_symmetry_says_so_in_the_legend():
     labels = [line.get_label() for line in cplt.axes[0, 2].get_lines()]  # the z panel
     assert labels == ["on", "off: 0 (by symmetry)"]
     plt.close(cplt.figure)
+
+
+@pytest.mark.parametrize("low, high", [(2e-3, 4e-3), (1e-7, 1e-2), (3.0, 4.0e4), (1e-13, 1e-12)])
+def test_log_axes_label_the_same_ticks_as_matplotlib_in_plain_text(low, high):
+    import matplotlib.pyplot as plt
+
+    from pt_active_mount.presentation.plots import _log_y
+
+    figure, (plain, reference) = plt.subplots(1, 2)
+    for ax in (plain, reference):
+        ax.plot([1.0, 2.0], [low, high])
+    _log_y(plain)
+    reference.set_yscale("log")
+    figure.canvas.draw()
+    superscripts = str.maketrans("⁻⁰¹²³⁴⁵⁶⁷⁸⁹×", "-0123456789*")
+    for minor in (False, True):
+        ticks = plain.get_yticks(minor=minor)
+        np.testing.assert_allclose(ticks, reference.get_yticks(minor=minor))
+        texts = [t.get_text() for t in plain.get_yticklabels(minor=minor)]
+        expected = [t.get_text() for t in reference.get_yticklabels(minor=minor)]
+        assert not any("$" in t for t in texts)
+        assert [bool(t) for t in texts] == [bool(t) for t in expected]
+        for tick, text in zip(ticks, texts):
+            if text:  # "2×10⁻³" -> 2*10**-3: the label is the tick's value
+                mantissa, _, exponent = text.translate(superscripts).rpartition("10")
+                value = float(mantissa.rstrip("*") or 1.0) * 10.0 ** int(exponent or 1)
+                np.testing.assert_allclose(value, tick, rtol=1e-12)
+    assert plain.get_yscale() == "log"
+
+
+def test_the_report_figures_need_no_mathtext(monkeypatch):
+    """The mathtext parser costs ~0.2 s to build in each process that draws: none is drawn."""
+    import matplotlib.mathtext
+
+    from pt_active_mount.presentation.plots import figure_bytes
+
+    def refuse(self, text, *args, **kwargs):
+        raise AssertionError(f"mathtext drawn: {text!r}")
+
+    monkeypatch.setattr(matplotlib.mathtext.MathTextParser, "parse", refuse)
+    system = pam.example("park-singh-active")
+    f = np.geomspace(1.0, 200.0, 60)
+    response = pam.harmonic_response(system, f, torque=100.0)
+    design = pam.design_actuator(system, [20.0, 40.0], torque=100.0, actuators=["m1"])
+    for draw in (lambda: response.plot(), lambda: pam.plot_mount_forces(response, system),
+                 design.plot, lambda: pam.decoupling_report(system).plot(),
+                 lambda: pam.plot_mode_sheet(system), lambda: pam.plot_axes(system)):
+        assert figure_bytes(draw().figure, dpi=40)[:4] == b"\x89PNG"

@@ -8,10 +8,12 @@ works headless (select the Agg backend, e.g. ``MPLBACKEND=Agg``, on a server).
 from __future__ import annotations
 
 import io
+import re
 
 import control
 import numpy as np
-from matplotlib.ticker import LogLocator, NullFormatter
+from matplotlib.scale import LogScale
+from matplotlib.ticker import LogFormatterSciNotation, LogLocator, NullFormatter
 
 from ..analyses.actuator import REDUCTION_CAP_DB, ActuatorDesign, PhaseMap
 from ..analyses.responses import HarmonicResponse, signal_unit
@@ -33,6 +35,43 @@ DISPLAY_FLOOR = 1e-6
 
 _UNITS = {"x": "m", "y": "m", "z": "m", "rx": "rad", "ry": "rad", "rz": "rad"}
 _TITLES = {"x": "X", "y": "Y", "z": "Z", "rx": "θx", "ry": "θy", "rz": "θz"}
+
+
+_MATHTEXT = re.compile(r"^\$\\mathdefault\{(?P<body>.*)\}\$$")
+_EXPONENT = re.compile(r"\^\{(?P<exponent>-?\d+)\}")
+_SUPERSCRIPTS = str.maketrans("-0123456789", "⁻⁰¹²³⁴⁵⁶⁷⁸⁹")
+
+
+class _PlainLogFormatter(LogFormatterSciNotation):
+    """Log-axis tick labels as plain Unicode text (``10⁻⁶``, ``2×10⁻³``).
+
+    Matplotlib's log labels are mathtext (``$\\mathdefault{10^{-6}}$``): the first one a
+    process draws builds the mathtext parser, about a tenth of a report's drawing time.
+    These are the same labels on the same ticks, as text.
+    """
+
+    def __call__(self, x, pos=None) -> str:
+        label = super().__call__(x, pos)
+        match = _MATHTEXT.match(label)
+        if match is None:  # "" (an unlabelled minor tick) or anything that is not mathtext
+            return label
+        body = match["body"].replace("\\times", "×")
+        return _EXPONENT.sub(lambda m: m["exponent"].translate(_SUPERSCRIPTS), body)
+
+
+class _PlainLogScale(LogScale):
+    """Matplotlib's base-10 log scale with `_PlainLogFormatter` labels (name ``"log"``)."""
+
+    def set_default_locators_and_formatters(self, axis) -> None:
+        super().set_default_locators_and_formatters(axis)
+        axis.set_major_formatter(_PlainLogFormatter(self.base))
+        axis.set_minor_formatter(_PlainLogFormatter(self.base,
+                                                   labelOnlyBase=self.subs is not None))
+
+
+def _log_y(ax) -> None:
+    """Put the y axis of ``ax`` on a log scale labelled with `_PlainLogFormatter`."""
+    ax.set_yscale(_PlainLogScale(ax.yaxis))
 
 
 def as_control_plot(figure, axes, legend=None) -> control.ControlPlot:
@@ -157,7 +196,7 @@ def _log_plot(ax, frequency, magnitude, **style):
         style = {**style, "label": f"{style['label']}: {ZERO_TEXT}"}
     (line,) = ax.plot(frequency, np.where(positive, magnitude, np.nan), **style)
     if positive.any():
-        ax.set_yscale("log")
+        _log_y(ax)
         values = magnitude[positive]
         if values.max() >= 10.0 * values.min():  # decades are labelled: minor labels are clutter
             ax.yaxis.set_minor_locator(LogLocator(subs=(2.0, 5.0)))
@@ -653,7 +692,8 @@ def plot_fxlms(run, figure=None) -> control.ControlPlot:
     peak = max(a.max() for _, a in spectra)
     floor = peak * 10 ** (-REDUCTION_CAP_DB / 20)
     for label, amplitude in spectra:
-        axes[0, 0].semilogy(f, np.maximum(amplitude, floor), label=label)
+        axes[0, 0].plot(f, np.maximum(amplitude, floor), label=label)
+    _log_y(axes[0, 0])
     units = [signal_unit(name) for name in run.targets]
     strongest = f[int(np.argmax(spectra[0][1]))]  # the order being cancelled, before
     axes[0, 0].set_xlim(0, min(f[-1], 3 * max(strongest, f[1])))
@@ -762,7 +802,8 @@ def plot_optimisation(result, figure=None):
                 color=["0.6", "tab:blue"])
     axes[1].set_ylim(min(result.before.purity, result.after.purity) * 0.98, 1.0)
     axes[1].set_ylabel("roll-mode purity")
-    axes[2].semilogy(np.maximum(result.history, 1e-300))
+    axes[2].plot(np.maximum(result.history, 1e-300))
+    _log_y(axes[2])
     axes[2].set_xlabel("evaluation")
     axes[2].set_ylabel("objective")
     for ax in axes:
