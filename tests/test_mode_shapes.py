@@ -27,7 +27,8 @@ def test_mode_picture_geometry_matches_the_system():
     system = pam.example("park-singh-active")
     ax = pam.plot_mode_shape(system, 5).axes[0, 0]
     mounts = np.array([m.location for m in system.mounts])
-    offsets = [np.array(c._offsets3d).T for c in ax.collections]
+    offsets = [np.array(line.get_data_3d()).T for line in ax.get_lines()
+               if line.get_linestyle() == "None"]
     assert any(o.shape == mounts.shape and np.allclose(o, mounts) for o in offsets)
     assert any(o.shape == (1, 3) and np.allclose(o, 0.0) for o in offsets)  # the CG
     moved, scale = deformed_points(system, pam.complex_modes(system)[5], mounts)

@@ -106,7 +106,9 @@ def _title(mode: Mode, index=None) -> str:
 def _draw_mounts(ax, system, length):
     """Each mount at its location with its local z axis (``length`` m) and name."""
     locations = np.array([m.location for m in system.mounts])
-    ax.scatter(*locations.T, color="tab:red", marker="^", s=40, label="mounts")
+    # markers as lines without a line: a 3-D scatter depth-sorts its points at every draw
+    ax.plot(*locations.T, color="tab:red", marker="^", markersize=6, linestyle="none",
+            label="mounts")
     for mount, point in zip(system.mounts, locations):
         axis = mount.rotation[:, 2] * length
         ax.plot(*zip(point, point - axis), color="tab:red", linewidth=1.0)
@@ -126,8 +128,10 @@ def _draw(ax, system, mode, scale, index=None):
     locations = np.array([m.location for m in system.mounts])
     moved_mounts, _ = deformed_points(system, mode, locations, scale)
     _draw_mounts(ax, system, 0.25 * equivalent_box(system.body)[0].max())
-    ax.scatter(*moved_mounts.T, color="tab:orange", marker="^", s=25, label="mounts, moved")
-    ax.scatter([0.0], [0.0], [0.0], color="k", marker="o", s=20, label="CG")
+    ax.plot(*moved_mounts.T, color="tab:orange", marker="^", markersize=5, linestyle="none",
+            label="mounts, moved")
+    ax.plot([0.0], [0.0], [0.0], color="k", marker="o", markersize=4.5, linestyle="none",
+            label="CG")
     span = np.abs(np.vstack([corners, moved, locations])).max() * 1.1
     ax.set_xlim(-span, span)
     ax.set_ylim(-span, span)
