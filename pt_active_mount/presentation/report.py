@@ -98,41 +98,54 @@ def _png(draw) -> bytes:
 
 
 def _render_all(draws) -> list:
-    """PNG bytes of every figure; a forked child draws every other one (two cores).
+    """PNG bytes of every figure, drawn by this process and a forked child (two cores).
 
     Drawing is pure Python in matplotlib (the GIL allows no threads), so the
     second core is used by a child process that inherits everything computed
-    so far; where ``fork`` is not available, other threads are running, or the
-    child fails, the parent draws them all.
+    so far.  The two take figures in order from one pipe of tickets (a one-byte
+    read from a pipe is atomic), so whichever is free draws the next one: the
+    figures' costs differ by 4x and a fixed share would leave one core idle.
+    Where ``fork`` is not available, other threads are running, or the child
+    fails, this process draws whatever is missing.
     """
     # a fork copies only this thread: with other threads alive (a locked lock) draw here
-    if len(draws) < 2 or not hasattr(os, "fork") or (os.cpu_count() or 1) < 2 \
-            or threading.active_count() > 1:
+    if len(draws) < 2 or len(draws) > 255 or not hasattr(os, "fork") \
+            or (os.cpu_count() or 1) < 2 or threading.active_count() > 1:
         return [_png(draw) for draw in draws]
-    child = list(range(1, len(draws), 2))
+    tickets, issue = os.pipe()
+    os.write(issue, bytes(range(len(draws))))  # under the pipe's 64 KiB: never blocks
+    os.close(issue)  # both ends read to the end of the tickets, then see EOF
     read, write = os.pipe()
     pid = os.fork()
-    if pid == 0:  # the child: draw its share, send it back, leave without cleanup
+    if pid == 0:  # the child: draw what it takes, send it back, leave without cleanup
         status = 0
         try:
+            os.close(read)
             with os.fdopen(write, "wb") as stream:
-                os.close(read)
-                pickle.dump([_png(draws[k]) for k in child], stream)
+                pickle.dump(_take_and_draw(tickets, draws), stream)
         except BaseException:  # noqa: BLE001 - the parent redraws whatever is missing
             status = 1
         os._exit(status)
     os.close(write)
-    mine = {k: _png(draws[k]) for k in range(0, len(draws), 2)}
+    mine = _take_and_draw(tickets, draws)
+    os.close(tickets)
     with os.fdopen(read, "rb") as stream:
         try:
             theirs = pickle.load(stream)
         except (EOFError, pickle.UnpicklingError):
-            theirs = None
+            theirs = {}
     _, status = os.waitpid(pid, 0)
-    if theirs is None or status != 0 or len(theirs) != len(child):
-        theirs = [_png(draws[k]) for k in child]
-    mine.update(zip(child, theirs))
-    return [mine[k] for k in range(len(draws))]
+    if status == 0:
+        mine.update(theirs)
+    return [mine[k] if k in mine else _png(draws[k]) for k in range(len(draws))]
+
+
+def _take_and_draw(tickets: int, draws) -> dict:
+    """Draw figures while the ticket pipe has tickets: {figure index: PNG bytes}."""
+    drawn = {}
+    while ticket := os.read(tickets, 1):
+        drawn[ticket[0]] = _png(draws[ticket[0]])
+    return drawn
 
 
 def _element_summary(element) -> str:
