@@ -104,33 +104,36 @@ def sweep_rows(system, variants, loop_sample, repeat):
                              / result.frequencies_hz)))]
 
 
-def median_process(command, repeat):
-    times = []
-    for _ in range(repeat):
-        start = time.perf_counter()
-        subprocess.run(command, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-        times.append(time.perf_counter() - start)
-    return statistics.median(times)
-
-
 def process_rows(repeat):
+    """Medians of whole processes, the three commands interleaved so drift hits all alike.
+
+    The processes run as an installed copy does: with bytecode (an environment that sets
+    PYTHONDONTWRITEBYTECODE, with an editable install, would compile every module of the
+    package from source in every process; python-control's bytecode was written by pip).
+    One unmeasured warm-up of each command writes it.
+    """
     cli = shutil.which("pt-active-mount") or os.path.join(os.path.dirname(sys.executable),
                                                            "pt-active-mount")
-    t_import = median_process([sys.executable, "-c", "import control"], repeat)
+    environment = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
     with tempfile.TemporaryDirectory() as folder:
-        def report():
-            target = os.path.join(folder, f"report-{time.perf_counter_ns()}")
-            return [cli, "report", "park-singh-active", "--out", target]
-        times = []
-        for _ in range(repeat):
-            command = report()
-            start = time.perf_counter()
-            subprocess.run(command, check=True, stdout=subprocess.DEVNULL)
-            times.append(time.perf_counter() - start)
-        t_report = statistics.median(times)
-    t_modes = median_process([cli, "modes", "park-singh-active", "--json"], repeat)
-    return t_import, [("report, whole process (median)", t_report, t_import),
-                      ("modes --json, whole process (median)", t_modes, t_import)]
+        commands = {"import": lambda: [sys.executable, "-c", "import control"],
+                    "report": lambda: [cli, "report", "park-singh-active", "--out",
+                                       os.path.join(folder, f"r{time.perf_counter_ns()}")],
+                    "modes": lambda: [cli, "modes", "park-singh-active", "--json"]}
+        times = {name: [] for name in commands}
+        for k in range(repeat + 1):
+            for name, command in commands.items():
+                start = time.perf_counter()
+                subprocess.run(command(), check=True, stdout=subprocess.DEVNULL,
+                               env=environment)
+                if k:  # the first round is the warm-up
+                    times[name].append(time.perf_counter() - start)
+    import importlib.util
+    compiled = os.path.exists(importlib.util.cache_from_source(pam.__file__))
+    t_import = statistics.median(times["import"])
+    return t_import, compiled, [
+        ("report, whole process (median)", statistics.median(times["report"]), t_import),
+        ("modes --json, whole process (median)", statistics.median(times["modes"]), t_import)]
 
 
 def many_mounts(n, seed=0):
@@ -200,7 +203,8 @@ def main(argv=None):
     print("| --- | ---: | ---: | ---: | ---: |")
     for name, t, t_ref, difference in rows:
         print(f"| {name} | {t:.4f} | {t_ref:.4f} | {t_ref / t:.1f} | {difference:.2e} |")
-    t_import, processes = process_rows(1 if quick else 7)
+    t_import, compiled, processes = process_rows(1 if quick else 7)
+    print(f"\npt_active_mount loaded from bytecode: {'yes' if compiled else 'NO'}")
     print(f"\n| whole process | median [s] | `python -c \"import control\"` [s] | ratio |")
     print("| --- | ---: | ---: | ---: |")
     for name, t, t_ref in processes:
