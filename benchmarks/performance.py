@@ -99,7 +99,7 @@ def sweep_rows(system, variants, loop_sample, repeat):
         difference = max(difference, float(np.max(np.abs(mine - reference) / reference)))
     t_loop = (time.perf_counter() - start) * variants / loop_sample
     return [(f"modes of {variants:,} variants (sweep)", t_full, t_loop, difference),
-            (f"  the same, frequencies and damping only", t_fast, t_loop,
+            ("  the same, frequencies and damping only", t_fast, t_loop,
              float(np.nanmax(np.abs(fast.frequencies_hz - result.frequencies_hz)
                              / result.frequencies_hz)))]
 
@@ -199,13 +199,13 @@ def main(argv=None):
         rows += frf_rows(system, points, 1 if points > 10_000 else repeat)
     rows += sweep_rows(system, 200 if quick else 10_000, 5 if quick else 100,
                        1 if quick else 3)
-    print(f"\n| case | pam [s] | python-control [s] | speed-up | max rel. diff |")
+    print("\n| case | pam [s] | python-control [s] | speed-up | max rel. diff |")
     print("| --- | ---: | ---: | ---: | ---: |")
     for name, t, t_ref, difference in rows:
         print(f"| {name} | {t:.4f} | {t_ref:.4f} | {t_ref / t:.1f} | {difference:.2e} |")
     t_import, compiled, processes = process_rows(1 if quick else 7)
     print(f"\npt_active_mount loaded from bytecode: {'yes' if compiled else 'NO'}")
-    print(f"\n| whole process | median [s] | `python -c \"import control\"` [s] | ratio |")
+    print("\n| whole process | median [s] | `python -c \"import control\"` [s] | ratio |")
     print("| --- | ---: | ---: | ---: |")
     for name, t, t_ref in processes:
         print(f"| {name} | {t:.3f} | {t_ref:.3f} | {t / t_ref:.2f} |")
