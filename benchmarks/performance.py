@@ -98,10 +98,31 @@ def sweep_rows(system, variants, loop_sample, repeat):
         mine = np.sort(result.frequencies_hz[k][np.isfinite(result.frequencies_hz[k])])
         difference = max(difference, float(np.max(np.abs(mine - reference) / reference)))
     t_loop = (time.perf_counter() - start) * variants / loop_sample
+    t_eig, t_eigvals, n = lapack_floor(system, parameters, repeat)
     return [(f"modes of {variants:,} variants (sweep)", t_full, t_loop, difference),
             ("  the same, frequencies and damping only", t_fast, t_loop,
              float(np.nanmax(np.abs(fast.frequencies_hz - result.frequencies_hz)
-                             / result.frequencies_hz)))]
+                             / result.frequencies_hz))),
+            (f"  floor: LAPACK eig alone, {variants:,} {n}x{n} matrices", t_eig, t_loop, 0.0),
+            ("  floor: LAPACK eigvals alone, the same", t_eigvals, t_loop, 0.0)]
+
+
+def lapack_floor(system, parameters, repeat):
+    """numpy's eig / eigvals alone on the sweep's stack of state matrices, on as many
+    threads as the sweep uses: no sweep can be faster than its eigensolver."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    from pt_active_mount.studies.sweeps import _assemble, _variants
+
+    names, values, _ = _variants(system, parameters, False)
+    A, B = pam.first_order_matrices(_assemble(system, names, values))
+    S = -np.linalg.solve(A, B)
+    workers = os.cpu_count() or 1
+    chunks = np.array_split(S, 2 * workers)
+    with ThreadPoolExecutor(workers) as pool:
+        t_eig, _ = best(lambda: list(pool.map(np.linalg.eig, chunks)), repeat)
+        t_eigvals, _ = best(lambda: list(pool.map(np.linalg.eigvals, chunks)), repeat)
+    return t_eig, t_eigvals, S.shape[-1]
 
 
 def process_rows(repeat):
