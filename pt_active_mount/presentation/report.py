@@ -114,7 +114,7 @@ def _render_all(draws) -> list:
         return [_png(draw) for draw in draws]
     tickets, issue = os.pipe()
     os.write(issue, bytes(range(len(draws))))  # under the pipe's 64 KiB: never blocks
-    os.close(issue)  # both ends read to the end of the tickets, then see EOF
+    os.close(issue)  # when both processes have read every ticket, both see EOF
     read, write = os.pipe()
     pid = os.fork()
     if pid == 0:  # the child: draw what it takes, send it back, leave without cleanup
