@@ -132,3 +132,78 @@ def test_mode_table_and_dict():
     entry = modes[0].as_dict()
     assert set(entry) == {"frequency_hz", "damping_ratio", "kind", "dominant", "kinetic_energy"}
     assert list(entry["kinetic_energy"]) == list(pam.DOF_NAMES)
+
+
+# -- the sweep's route: each mode from its own right vector -------------------------------
+
+def _both_routes(system):
+    from pt_active_mount.analyses.modes import _own_participation, solve_modes
+    assembly = system.assembly()
+    A, B = pam.first_order_matrices(assembly)
+    full = solve_modes(A, B, assembly.mass, rigid=assembly.rigid_coordinates)
+    own = solve_modes(A, B, assembly.mass, adjoint=False, rigid=assembly.rigid_coordinates)
+    lam = np.take_along_axis(full.eigenvalues, full.picked, axis=1)
+    picked_right = np.take_along_axis(full.right, full.picked[:, None, :], axis=2)
+    weights = np.where(np.abs(lam.imag) > 0, 2, 1) * full.valid
+    _, _, exact = _own_participation(lam, picked_right, weights, A, B, assembly.dof)
+    return full, own, exact
+
+
+def _receiver_system():
+    from test_receivers import COUPLED
+    return COUPLED
+
+
+def _two_bodies():
+    from test_body import TWO
+    return TWO
+
+
+@pytest.mark.parametrize("build", [lambda: pam.example("park-singh-active"),
+                                   lambda: pam.example("park-singh-coupled"),
+                                   _receiver_system, _two_bodies]
+                         + [lambda seed=seed: random_system(seed) for seed in range(12)],
+                         ids=["active", "coupled", "receiver", "two-bodies"]
+                         + [f"random-{seed}" for seed in range(12)])
+def test_participation_from_each_right_vector_equals_the_inverse_route(build):
+    """The left vector built from the right one's coordinates (D(lambda) complex symmetric)
+    gives U^-1's participation: the route itself serves the system, no fallback."""
+    full, own, exact = _both_routes(build())
+    assert exact.all()
+    valid = full.valid
+    np.testing.assert_allclose(own.participation[valid], full.participation[valid], atol=1e-10)
+    assert np.array_equal(own.is_body, full.is_body)
+    assert np.array_equal(own.is_receiver, full.is_receiver)
+    np.testing.assert_array_equal(own.kinetic_energy, full.kinetic_energy)
+    assert own.right is None and own.left is None
+
+
+@pytest.mark.parametrize("build", [lambda: pam.example("park-singh-active"), _two_bodies,
+                                   lambda: random_system(2), lambda: random_system(5)],
+                         ids=["active", "two-bodies", "random-2", "random-5"])
+def test_the_own_vector_route_gives_the_condition_number_of_the_eigenvectors(build):
+    """The defectiveness check without U^-1: numpy's cond(U, 1) (which inverts U) is the witness."""
+    from pt_active_mount.analyses.modes import _own_participation
+    assembly = build().assembly()
+    A, B = pam.first_order_matrices(assembly)
+    values, right = np.linalg.eig(-np.linalg.solve(A, B))
+    full = pam.solve_modes(A, B, assembly.mass)
+    picked = full.picked
+    lam = np.take_along_axis(full.eigenvalues, picked, axis=1)
+    order = np.lexsort((values.imag, np.abs(values)), axis=-1)
+    columns = np.take_along_axis(order, picked, axis=1)
+    weights = np.where(np.abs(lam.imag) > 0, 2, 1) * full.valid
+    _, condition, exact = _own_participation(
+        lam, np.take_along_axis(right, columns[:, None, :], axis=2), weights, A, B,
+        assembly.dof)
+    assert exact.all()
+    np.testing.assert_allclose(condition[0], np.linalg.cond(right[0], 1), rtol=1e-6)
+
+
+def test_a_defective_variant_is_refused_with_its_condition_number():
+    from pt_active_mount.analyses.modes import _raise_defective
+    _raise_defective(np.array([1e3, 1e13]))
+    with pytest.raises(pam.ModelError, match=r"variant 1 .*condition number 2e\+14"):
+        _raise_defective(np.array([1e3, 2e14]))
+    with pytest.raises(pam.ModelError, match="variant 0 "):
+        _raise_defective(np.array([np.nan, 2.0]))

@@ -152,9 +152,9 @@ def roll_alignment(shapes, mass, crank_axis) -> np.ndarray:
     mass = np.asarray(mass)
     reference = np.concatenate([np.zeros((len(mass), 3)), tra_directions(mass, crank_axis)],
                                axis=1)
-    Mu = np.einsum("nij,nwj->nwi", mass, shapes)
-    cross = np.einsum("nk,nwk->nw", reference, Mu)
-    own = np.real(np.einsum("nwk,nwk->nw", np.conj(shapes), Mu))
+    Mu = shapes @ np.swapaxes(mass, 1, 2)
+    cross = (Mu @ reference[:, :, None])[..., 0]
+    own = (shapes.real * Mu.real + shapes.imag * Mu.imag).sum(axis=-1)  # Re(u^H M u)
     norm = np.einsum("nk,nkl,nl->n", reference, mass, reference)
     return np.abs(cross) ** 2 / (own * norm[:, None])
 

@@ -179,7 +179,12 @@ def kinetic_energy_fractions(shape, mass_matrix) -> np.ndarray:
     """
     u = np.asarray(shape)
     mass = np.asarray(mass_matrix, dtype=float)
-    parts = np.real(np.conj(u) * np.einsum("...ij,...j->...i", mass, u))
+    return _energy_fractions(u, np.einsum("...ij,...j->...i", mass, u))
+
+
+def _energy_fractions(u, Mu) -> np.ndarray:
+    """`kinetic_energy_fractions` from the shapes and their products ``M u``."""
+    parts = u.real * Mu.real + u.imag * Mu.imag                        # Re(conj(u) M u)
     total = parts.sum(axis=-1, keepdims=True)
     positive = total > 0.0
     return np.where(positive, parts / np.where(positive, total, 1.0), 0.0)
@@ -345,7 +350,12 @@ def _repeated(values, picked, valid) -> np.ndarray:
 
 def _check_defective(right, inverse) -> None:
     """Refuse (numerically) dependent eigenvectors: the 1-norm condition number of U."""
-    condition = np.abs(right).sum(axis=1).max(axis=1) * np.abs(inverse).sum(axis=1).max(axis=1)
+    _raise_defective(np.abs(right).sum(axis=1).max(axis=1)
+                     * np.abs(inverse).sum(axis=1).max(axis=1))
+
+
+def _raise_defective(condition) -> None:
+    """Refuse a variant whose 1-norm condition number of ``U`` is above 1e14 (or not finite)."""
     if np.any(~np.isfinite(condition) | (condition > 1e14)):
         k = int(np.argmax(np.where(np.isfinite(condition), condition, np.inf)))
         raise ModelError(f"the eigenvectors of variant {k} are (numerically) dependent "
@@ -418,14 +428,161 @@ def solve_modes(A, B, mass, vectors: bool = True, adjoint: bool = True,
     values, right = np.linalg.eig(S)
     order = np.lexsort((values.imag, np.abs(values)), axis=-1)
     values = np.take_along_axis(values, order, axis=1)
-    right = np.take_along_axis(right, order[:, None, :], axis=2)
     picked, valid, weights = _modes_of(values)
-    repeated = np.flatnonzero(_repeated(values, picked, valid))
+    repeated = _repeated(values, picked, valid)
+    if adjoint:
+        return _with_adjoint(values, np.take_along_axis(right, order[:, None, :], axis=2),
+                             picked, valid, weights, np.flatnonzero(repeated), A, mass, d,
+                             rigid, adjoint=True)
+    # each mode from its own right vector (no U^-1): the columns of the modes only
+    columns = np.take_along_axis(order, picked, axis=1)
+    picked_right = np.take_along_axis(right, columns[:, None, :], axis=2)       # (N, n, W)
+    lam = np.take_along_axis(values, picked, axis=1)
+    participation, condition, exact = _own_participation(lam, picked_right, weights, A, B, d)
+    _raise_defective(np.where(exact, condition, 0.0))
+    # variants this cannot serve (repeated eigenvalues, an uncoupled element state,
+    # non-symmetric matrices) take the full inverse, as complex_modes does
+    redo = np.flatnonzero(repeated | ~exact)
+    if redo.size:
+        full = np.take_along_axis(right[redo], order[redo][:, None, :], axis=2)
+        again = _with_adjoint(values[redo], full, picked[redo], valid[redo], weights[redo],
+                              np.flatnonzero(repeated[redo]), A[redo], mass[redo], d, rigid,
+                              adjoint=False)
+        participation[redo] = again.participation
+        picked_right[redo] = np.take_along_axis(again.right, picked[redo][:, None, :], axis=2)
+    shapes = np.swapaxes(picked_right[:, d:2 * d], 1, 2)
+    return _classified(values, None, None, picked, valid, weights, participation, shapes,
+                       None, mass, d, rigid)
+
+
+def _own_participation(lam, right, weights, A, B, d):
+    """Body participation of each mode, and the defectiveness check, from its right vector alone.
+
+    The reduced dynamic stiffness ``D(lambda)`` of the coordinates is complex
+    symmetric (``M``, ``C``, ``K`` symmetric; each element acts through
+    ``G_j^T k_j(s) G_j``), so the coordinate rows ``x`` of a right vector are
+    also a left null vector of ``D``, and the left vector of the pencil
+    follows without ``U^-1``: ``v = [x, (lambda M + C) x, v_xi]`` with
+    ``(lambda I + B_xi^T) v_xi = -B_q,xi^T x`` for the element states (block
+    diagonal, one small block per element).  With ``w = A^T v`` the mode's
+    ``w^T u = x^T D'(lambda) x``; its body rows give the participation.  The
+    same ``w`` are the rows of ``U^-1`` up to scale, so the 1-norm condition
+    number of ``U`` is exact too.
+
+    ``right`` holds the modes' columns, (N, n, W).  Returns ``(participation
+    (N, W), condition (N,), exact (N,))``: the 1-norm condition number of
+    ``U``; ``exact`` False marks variants the construction cannot serve
+    (their values are then unused).
+    """
+    mass, damping, stiffness = A[:, :d, :d], B[:, :d, :d], B[:, :d, d:2 * d]
+    symmetric = _symmetric(mass) & _symmetric(damping) & _symmetric(stiffness)
+    u = np.swapaxes(right, 1, 2)                                       # (N, W, n)
+    rates, x, states = u[..., :d], np.ascontiguousarray(u[..., d:2 * d]), u[..., 2 * d:]
+    Mx = _times(mass, x)
+    w_rates = lam[..., None] * Mx + _times(damping, x)
+    body = (Mx * rates).sum(axis=-1) + (w_rates * x).sum(axis=-1)
+    coupling = B[:, 2 * d:, d:2 * d]
+    w_states = _element_left(lam, B[:, 2 * d:, 2 * d:],
+                             _times(np.swapaxes(B[:, :d, 2 * d:], 1, 2), x))
+    # an element state the coordinates do not drive (an actuator's own lag: its row of B
+    # on q is zero) is a mode of its own, eigenvalue -B_jj, whose left vector is e_j
+    states_matrix = B[:, 2 * d:, 2 * d:] != 0
+    for j in np.flatnonzero(~(coupling != 0).any(axis=(0, 2))):
+        if states_matrix[:, j].sum(axis=1).max() > 1 or states_matrix[:, :, j].sum(axis=1).max() > 1:
+            continue  # part of a larger block: left to the full inverse
+        pole = -B[:, 2 * d + j, 2 * d + j]
+        gap = np.where(weights > 0, np.abs(lam - pole[:, None]), np.inf)
+        r = np.argmin(gap, axis=1)
+        k = np.flatnonzero(gap[np.arange(len(r)), r] <= 1e-9 * np.abs(pole))
+        r = r[k]
+        Mx[k, r] = w_rates[k, r] = body[k, r] = w_states[k, r] = 0.0
+        w_states[k, r, j] = 1.0
+    total = body + (w_states * states).sum(axis=-1)
+    counted = weights > 0
+    with np.errstate(divide="ignore", invalid="ignore"):
+        participation = np.real(body / total)
+        # the rows of U^-1 are w^T / (w^T u): the 1-norm of U^-1 is its largest column sum
+        share = np.where(counted, weights / np.abs(total), 0.0)[:, None, :]
+        inverse_norm = np.maximum.reduce([(share @ np.abs(part))[:, 0].max(axis=1)
+                                          for part in (Mx, w_rates, w_states) if part.size])
+    norm = np.where(counted, np.abs(u).sum(axis=-1), 0.0).max(axis=1)
+    usable = symmetric & np.all(~counted | (np.isfinite(total) & (total != 0)), axis=1) \
+        & np.isfinite(inverse_norm)
+    return participation, norm * inverse_norm, usable
+
+
+def _symmetric(matrices) -> np.ndarray:
+    """Which of a stack of matrices (N, k, k) are symmetric (to 1e-12 of their largest entry)."""
+    upper, lower = np.triu_indices(matrices.shape[-1], 1)
+    difference = matrices[:, upper, lower] - matrices[:, lower, upper]
+    exact = ~difference.any(axis=1)
+    if exact.all():
+        return exact
+    scale = np.abs(matrices).max(axis=(1, 2))
+    return exact | (np.abs(difference).max(axis=1) <= 1e-12 * scale)
+
+
+def _times(matrices, vectors) -> np.ndarray:
+    """``matrices[n] @ vectors[n, w]`` for stacks (N, a, b) and (N, W, b) -> (N, W, a).
+
+    One matrix product when every matrix of the stack is the same (a sweep
+    that leaves the body alone).
+    """
+    if len(matrices) > 1 and np.all(matrices == matrices[:1]):
+        flat = vectors.reshape(-1, vectors.shape[-1]) @ matrices[0].T
+        return flat.reshape(vectors.shape[:-1] + (matrices.shape[1],))
+    return vectors @ np.swapaxes(matrices, 1, 2)
+
+
+def _element_left(lam, B_states, forcing):
+    """``v`` of ``(lambda I + B_states^T) v = -forcing`` for each mode, block by block.
+
+    ``B_states`` (N, m, m) is block diagonal (one block per element's states,
+    found from its pattern over all variants); 1x1 and 2x2 blocks in closed
+    form, larger ones solved.  ``forcing`` and the result: (N, W, m).
+    """
+    m = B_states.shape[-1]
+    out = np.empty(forcing.shape, dtype=complex)
+    coupled = (B_states != 0).any(axis=0)
+    coupled |= coupled.T
+    start = 0
+    with np.errstate(divide="ignore", invalid="ignore"):
+        while start < m:
+            stop = start + 1
+            while stop < m and coupled[start:stop, stop:].any():
+                stop += 1
+            if stop - start == 1:
+                out[..., start] = -forcing[..., start] / (lam + B_states[:, start, start, None])
+            elif stop - start == 2:  # Cramer's rule: most elements have two states
+                b = B_states[:, start:stop, start:stop, None]
+                m00, m11 = b[:, 0, 0] + lam, b[:, 1, 1] + lam
+                m01, m10 = b[:, 1, 0], b[:, 0, 1]
+                f0, f1 = forcing[..., start], forcing[..., start + 1]
+                det = m00 * m11 - m01 * m10
+                out[..., start] = (m01 * f1 - m11 * f0) / det
+                out[..., start + 1] = (m10 * f0 - m00 * f1) / det
+            else:
+                size = stop - start
+                matrix = np.swapaxes(B_states[:, start:stop, start:stop], 1, 2)[:, None] \
+                    + lam[:, :, None, None] * np.eye(size)
+                try:
+                    out[..., start:stop] = np.linalg.solve(
+                        matrix, -forcing[..., start:stop, None])[..., 0]
+                except np.linalg.LinAlgError:
+                    out[..., start:stop] = np.nan
+            start = stop
+    return out
+
+
+def _with_adjoint(values, right, picked, valid, weights, repeated, A, mass, d, rigid,
+                  adjoint):
+    """The classical route: ``U^-1`` for the left vectors (``right`` sorted like ``values``)."""
     inverse = np.linalg.inv(right)                                     # rows: W^T, W^T U = I
     _check_defective(right, inverse)
     left = None
     if adjoint or repeated.size:
         # V = A^-T W (Eq. 32 with V^T A U = I); A^-T is M^-T on the velocity rows only
+        inertia = A[:, :d, :d]
         left = np.swapaxes(inverse, 1, 2).copy()
         left[:, :d] = _solve_inertia(inertia, left[:, :d], transpose=True)
         for k in repeated:
@@ -435,15 +592,20 @@ def solve_modes(A, B, mass, vectors: bool = True, adjoint: bool = True,
             left = None
     rows = np.take_along_axis(inverse, picked[:, :, None], axis=1)      # (N, W, n)
     # participation V_r^T A U_r over the body rows = sum_k<2d W_kr U_kr (A is diag(M, I))
-    columns = picked[:, None, :]
-    picked_right = np.take_along_axis(right, columns, axis=2)          # (N, n, W)
+    picked_right = np.take_along_axis(right, picked[:, None, :], axis=2)  # (N, n, W)
     participation = np.real(np.einsum("nwk,nkw->nw", rows[:, :, :2 * d],
                                       picked_right[:, :2 * d]))
-    is_body = _body_modes(participation, valid, weights, d)
     shapes = np.swapaxes(picked_right[:, d:2 * d], 1, 2)
     # the coordinate rows of V equal those of W (A is the identity there)
     left_shapes = rows[:, :, d:2 * d]
-    energy = kinetic_energy_fractions(shapes, mass[:, None])
+    return _classified(values, right, left, picked, valid, weights, participation, shapes,
+                       left_shapes, mass, d, rigid)
+
+
+def _classified(values, right, left, picked, valid, weights, participation, shapes,
+                left_shapes, mass, d, rigid):
+    is_body = _body_modes(participation, valid, weights, d)
+    energy = _energy_fractions(shapes, _times(mass, shapes))
     rigid = d if rigid is None else rigid
     receiver = is_body & valid & (energy[..., rigid:].sum(axis=-1)
                                   > energy[..., :rigid].sum(axis=-1))
