@@ -194,3 +194,89 @@ def test_with_a_residual_the_mean_weights_are_the_optimum_and_a_slow_step_says_i
         slow = pam.fxlms(ACTIVE, t, RPM, {2.0: (100.0, 0.0)}, targets=targets,
                          step=0.1 * bound)
     assert 4.6 * slow.time_constant_s > t[-1]
+
+
+# -- the block-exact recursion against the sample-by-sample loop it replaced --------------
+
+def _loop(Ad, Bd, Cd, Dd, x, torque, phasors, paths, mu, leak, clip, n_e, scale_e):
+    """The filtered-x LMS as it was written first: one sample at a time, complex weights."""
+    n_o, count, _, n_a = paths.shape
+    W = np.zeros((n_o, n_a), dtype=complex)
+    errors, commands = np.zeros((n_e, count)), np.zeros((n_a, count))
+    watched, saturated = np.zeros((len(Cd) - n_e, count)), np.zeros((n_a, count), bool)
+    history = np.zeros((count, n_o, n_a), dtype=complex)
+    for k in range(count):
+        u = (W * phasors[:, k, None]).real.sum(axis=0)
+        clipped = np.clip(u, -clip, clip)
+        saturated[:, k] = clipped != u
+        inputs = np.concatenate([[torque[k]], clipped])
+        y = Cd @ x + Dd @ inputs
+        e = y[:n_e]
+        x = Ad @ x + Bd @ inputs
+        errors[:, k], commands[:, k], watched[:, k] = e, clipped, y[n_e:]
+        filtered = paths[:, k] * phasors[:, k, None, None]
+        gradient = np.einsum("e,oea->oa", e, filtered.real) \
+            - 1j * np.einsum("e,oea->oa", e, filtered.imag)
+        W = (1.0 - leak) * W - mu[:, None] * gradient
+        history[k] = W
+        if not np.all(np.isfinite(e)) or np.abs(e).max() > 1e6 * scale_e:
+            return (errors[:, :k + 1], commands[:, :k + 1], watched[:, :k + 1],
+                    history[:k + 1], saturated[:, :k + 1], k)
+    return errors, commands, watched, history, saturated, None
+
+
+def _random_loop(seed, n_o, n_a, n_e, count, clip, step=0.003, leak=1e-4):
+    """A random stable plant (spectral radius 0.98) in a run-up, with its exact paths.
+
+    The filtered references use the plant's own path at each order's frequency
+    per sample, and the steps are normalised as `fxlms` does: the loop
+    converges for ``step = 0.003`` and blows up for 5 (0.1 is already too much
+    for some of these plants' transients).
+    """
+    rng = np.random.default_rng(seed)
+    n_x, n_m = 9, 2
+    Q, _ = np.linalg.qr(rng.normal(size=(n_x, n_x)))
+    Ad = Q @ np.diag(rng.uniform(0.5, 0.98, n_x)) @ Q.T
+    Bd = rng.normal(size=(n_x, 1 + n_a))
+    Cd, Dd = rng.normal(size=(n_e + n_m, n_x)), 0.1 * rng.normal(size=(n_e + n_m, 1 + n_a))
+    increments = np.linspace(0.05, 0.2, count)
+    orders = rng.uniform(1.0, 3.0, n_o)
+    psi = orders[:, None] * np.cumsum(increments)[None, :] \
+        + rng.uniform(0, 2 * np.pi, n_o)[:, None]
+    torque = np.cos(psi).sum(axis=0)
+    z = np.exp(1j * orders[:, None] * increments[None, :])                 # (o, t)
+    resolvent = np.linalg.solve(z[..., None, None] * np.eye(n_x) - Ad, Bd[:, 1:])
+    paths = Cd[:n_e] @ resolvent + Dd[:n_e, 1:]                            # (o, t, e, a)
+    middle = paths[:, count // 2]
+    lam = np.linalg.eigvalsh(np.conj(np.swapaxes(middle, 1, 2)) @ middle).max(axis=1) / 2
+    return (Ad, Bd, Cd, Dd, np.zeros(n_x), torque, np.exp(1j * psi), paths, step / lam, leak,
+            np.full(n_a, clip), n_e, 1.0)
+
+
+@pytest.mark.parametrize("seed, n_o, n_a, n_e, clip, step", [
+    (0, 1, 1, 1, None, 0.003), (1, 2, 1, 1, None, 0.003), (2, 2, 2, 3, None, 0.003),
+    (3, 1, 1, 1, 0.7, 0.003), (4, 2, 2, 2, 0.8, 0.003), (5, 3, 2, 1, 0.3, 0.003),
+    (6, 1, 1, 2, None, 5.0)],
+    ids=["1 order", "2 orders", "2x2x3", "clipped", "clipped 2x2", "clipped hard",
+         "diverges"])
+def test_the_block_exact_recursion_is_the_sample_by_sample_loop(seed, n_o, n_a, n_e, clip,
+                                                                step):
+    """Across blocks (5000 samples: three blocks of 2048), clipping and divergence alike.
+
+    ``clip``: none, or the quantile of the unclipped run's commands it clips at.
+    """
+    from pt_active_mount.analyses.adaptive import _BLOCK, _adapt
+    arguments = _random_loop(seed, n_o, n_a, n_e, 5000, np.inf, step)
+    if clip is not None:
+        free = np.abs(_loop(*arguments)[1])
+        arguments = arguments[:10] + (np.quantile(free, clip, axis=1),) + arguments[11:]
+    assert 5000 > 2 * _BLOCK
+    fast, slow = _adapt(*arguments), _loop(*arguments)
+    assert fast[5] == slow[5]
+    assert (fast[5] is None) == (step < 1)            # converging runs end, the other blows up
+    for a, b in zip(fast[:4], slow[:4]):
+        assert a.shape == b.shape
+        np.testing.assert_allclose(a, b, rtol=0, atol=1e-12 * np.abs(b).max())
+    np.testing.assert_array_equal(fast[4], slow[4])
+    if clip is not None:
+        assert 0.05 < slow[4].mean() < 0.95           # the clip acted, and not always

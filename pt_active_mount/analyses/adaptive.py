@@ -400,6 +400,161 @@ def _discrete_plant(system, actuators, targets, dt, models=None):
     return tuple(np.asarray(M) for M in (plant.A, plant.B, plant.C, plant.D))
 
 
+#: Samples per block of the exact recursion (its matrices: block x (n + 1)^2 numbers).
+_BLOCK = 2048
+#: Most samples run between two checks of the command clip, when there is one.
+_CLIP_CHECK = 64
+
+
+def _adapt(Ad, Bd, Cd, Dd, x0, torque, phasors, paths, mu, leak, clip, n_e, scale_e,
+           progress=None):
+    """The filtered-x LMS recursion, exactly, as one matrix-vector product per sample.
+
+    Between clips, plant state ``x`` and real weights ``w = [Re U, Im U]``
+    evolve linearly: with ``u_k = P_k w_k`` (``P_k`` from the reference
+    phasors) and ``w_{k+1} = (1 - leak) w_k - G_k e_k`` (``G_k`` from the
+    filtered references and the steps), ``z = [x, w, 1]`` follows
+    ``z_{k+1} = M_k z_k``.  The ``M_k`` of a block of samples are built at
+    once; the loop is one product per sample.  Where a clip acts (checked
+    every `_CLIP_CHECK` samples, and sample by sample after a clip, widening
+    while none acts), the sample is redone with the clipped command and the
+    run goes on from there: the results are those of the sample-by-sample
+    loop.  Signals are recovered from ``z`` afterwards.
+
+    Parameters
+    ----------
+    Ad, Bd, Cd, Dd : ndarray
+        The discrete plant from ``[T, commands]`` to ``[targets, monitors]``.
+    x0 : ndarray
+        Initial plant state.
+    torque : ndarray, shape (t,)
+    phasors : ndarray, complex, shape (o, t)
+        ``exp(j psi)`` of every order.
+    paths : ndarray, complex, shape (o, t, e, a)
+        The secondary-path model at each order's frequency, per sample.
+    mu : ndarray, shape (o,)
+    leak : float
+    clip : ndarray, shape (a,)
+        Command limits (inf: none).
+    n_e : int
+        The first ``n_e`` outputs are the errors.
+    scale_e : float
+        Errors beyond ``_BLOW_UP`` times it (or not finite) stop the run.
+    progress : callable, optional
+        Called with the number of samples done, block by block.
+
+    Returns
+    -------
+    errors, commands, monitors, weights, saturated, stop
+        As `FxlmsResult` holds them, cut after sample ``stop`` (the first
+        diverged sample; ``None`` when the run went to the end).
+    """
+    n_o, count, _, n_a = paths.shape
+    n_x, half = len(Ad), n_o * n_a
+    q = 2 * half
+    n = n_x + q + 1
+    Bt, Bu, Ce = Bd[:, 0], Bd[:, 1:], Cd[:n_e]
+    Dt, Du = Dd[:, 0], Dd[:, 1:]
+    limited = bool(np.isfinite(clip).any())
+    Z = np.empty((count + 1, n))
+    Z[0, :n_x], Z[0, n_x:-1], Z[0, -1] = x0, 0.0, 1.0
+    step = np.repeat(mu, n_a)                                       # of each weight (o, a)
+    dot = np.dot  # with out=: the least overhead per sample (one 20x20 product is ~0.1 us)
+    stop = None
+    with np.errstate(over="ignore", invalid="ignore"):
+        for start in range(0, count, _BLOCK):
+            end = min(start + _BLOCK, count)
+            length = end - start
+            P = _commands_matrix(phasors[:, start:end], n_a)
+            # w <- (1 - leak) w - G e: G from the filtered references S e^{j psi}
+            filtered = paths[:, start:end] * phasors[:, start:end, None, None]  # (o, k, e, a)
+            filtered = np.moveaxis(filtered, 0, 1).transpose(0, 1, 3, 2)       # (k, o, a, e)
+            filtered = filtered.reshape(length, half, n_e) * step[None, :, None]
+            G = np.concatenate([filtered.real, -filtered.imag], axis=1)        # (k, q, e)
+            M = np.zeros((length, n, n))
+            M[:, :n_x, :n_x] = Ad
+            M[:, :n_x, n_x:-1] = np.einsum("xa,kaq->kxq", Bu, P)
+            M[:, :n_x, -1] = torque[start:end, None] * Bt
+            M[:, n_x:-1, :n_x] = -np.einsum("kqe,ex->kqx", G, Ce)
+            GD = np.einsum("kqe,ea->kqa", G, Du[:n_e])
+            M[:, n_x:-1, n_x:-1] = (1.0 - leak) * np.eye(q) - GD @ P
+            M[:, n_x:-1, -1] = -(G @ Dt[:n_e]) * torque[start:end, None]
+            M[:, -1, -1] = 1.0
+            if not limited:
+                for Mk, z, after in zip(M, Z[start:end], Z[start + 1:end + 1]):
+                    dot(Mk, z, out=after)
+            else:
+                _clipped_steps(M, P, Bu, -GD, clip, Z[start:end + 1], n_x)
+            e = Z[start:end, :n_x] @ Ce.T + torque[start:end, None] * Dt[:n_e]
+            w = Z[start:end, n_x:-1]
+            e += np.clip(np.einsum("kaq,kq->ka", P, w), -clip, clip) @ Du[:n_e].T
+            bad = ~np.isfinite(e).all(axis=1) | (np.abs(e).max(axis=1) > _BLOW_UP * scale_e)
+            if progress is not None:
+                progress(length)
+            if bad.any():
+                stop = start + int(np.flatnonzero(bad)[0])
+                break
+    last = count if stop is None else stop + 1
+    x, w = Z[:last, :n_x], Z[:last, n_x:-1]
+    u = np.einsum("kaq,kq->ka", _commands_matrix(phasors[:, :last], n_a), w)
+    clipped = np.clip(u, -clip, clip)
+    y = x @ Cd.T + torque[:last, None] * Dt + clipped @ Du.T
+    after = Z[1:last + 1, n_x:-1]
+    weights = (after[:, :half] + 1j * after[:, half:]).reshape(last, n_o, n_a)
+    return (y[:, :n_e].T.copy(), clipped.T.copy(), y[:, n_e:].T.copy(), weights,
+            (clipped != u).T.copy(), stop)
+
+
+def _clipped_steps(M, P, Bu, GD, clip, Z, n_x) -> None:
+    """The steps ``Z[k + 1] = M_k Z[k]`` of one block, with the command clip.
+
+    A clipped sample is the unclipped step plus the effect of the clip,
+    ``[Bu; -G_k Du] (u_clipped - u)``.  Samples are checked in windows of up
+    to `_CLIP_CHECK`; after a clip, sample by sample until a few pass clean
+    (clips come in runs).
+    """
+    length, dot = len(M), np.dot
+    i, span, clean = 0, _CLIP_CHECK, 0
+    while i < length:
+        if span == 1:
+            z = Z[i]
+            u = P[i] @ z[n_x:-1]
+            dot(M[i], z, out=Z[i + 1])
+            change = np.clip(u, -clip, clip) - u
+            if change.any():
+                Z[i + 1, :n_x] += Bu @ change
+                Z[i + 1, n_x:-1] += GD[i] @ change
+                clean = 0
+            else:
+                clean += 1
+                span = 2 if clean >= 8 else 1
+            i += 1
+            continue
+        last = min(i + span, length)
+        for Mk, z, after in zip(M[i:last], Z[i:last], Z[i + 1:last + 1]):
+            dot(Mk, z, out=after)
+        u = np.einsum("kaq,kq->ka", P[i:last], Z[i:last, n_x:-1])
+        over = np.flatnonzero((np.abs(u) > clip).any(axis=1))
+        if not over.size:
+            i, span = last, min(2 * span, _CLIP_CHECK)
+            continue
+        i, span, clean = i + int(over[0]), 1, 0   # redo from the first clipped sample
+
+
+def _commands_matrix(phasors, n_a) -> np.ndarray:
+    """``P_k`` of ``u_k = P_k w_k`` for every sample, shape (t, a, 2 o a).
+
+    ``u_a = sum_o Re(U_oa e^{j psi_o}) = sum_o Re U_oa cos psi_o - Im U_oa sin psi_o``.
+    """
+    n_o, count = phasors.shape
+    half = n_o * n_a
+    P = np.zeros((count, n_a, 2 * half))
+    actuator, columns = np.tile(np.arange(n_a), n_o), np.arange(half)
+    P[:, actuator, columns] = np.repeat(phasors.real.T, n_a, axis=1)
+    P[:, actuator, half + columns] = -np.repeat(phasors.imag.T, n_a, axis=1)
+    return P
+
+
 def fxlms(system, t, rpm, torque_orders: dict, targets=None, actuators=None, step=None,
           leak: float = 0.0, stroke_limit: float | None = None, model=None,
           path_gain: float = 1.0, path_phase_deg: float = 0.0,
@@ -535,44 +690,20 @@ def fxlms(system, t, rpm, torque_orders: dict, targets=None, actuators=None, ste
                      models[a].drive == "current" else np.inf if a in models else limit
                      for a in actuators])
     n_e = len(targets)
-    watched = np.zeros((len(monitors), len(t)))
-    W = np.zeros((n_o, n_a), dtype=complex)  # U = w_c - j w_s
-    history = np.zeros((len(t), n_o, n_a), dtype=complex)
-    errors = np.zeros((len(targets), len(t)))
-    commands = np.zeros((n_a, len(t)))
-    saturated = np.zeros((n_a, len(t)), dtype=bool)
     scale_e = max(float(reference.max()), 1e-300)
-    diverged, message = False, "converging"
-    phasors = np.exp(1j * psi)                                          # (o, t)
+    paths = S_grid[np.arange(n_o)[:, None], index[None, :]]              # (o, t, e, a)
     progress = tqdm(total=len(t), desc="fxlms", unit="sample", disable=len(t) < _PROGRESS,
                     mininterval=1.0)
-    for k in range(len(t)):  # a sample-by-sample adaptive loop: each step needs the last
-        if k % 20_000 == 0 and k:
-            progress.update(20_000)
-        u = (W * phasors[:, k, None]).real.sum(axis=0)                  # Re(U e^{j psi})
-        clipped = np.clip(u, -clip, clip)
-        saturated[:, k] = clipped != u
-        inputs = np.concatenate([[torque[k]], clipped])
-        y = Cd @ x + Dd @ inputs
-        e = y[:n_e]
-        x = Ad @ x + Bd @ inputs
-        errors[:, k], commands[:, k], watched[:, k] = e, clipped, y[n_e:]
-        S = S_grid[np.arange(n_o), index[k]]                            # (o, e, a)
-        filtered = S * phasors[:, k, None, None]                        # r_c + j r_s
-        gradient = np.einsum("e,oea->oa", e, filtered.real) \
-            - 1j * np.einsum("e,oea->oa", e, filtered.imag)             # dJ/dw_c - j dJ/dw_s
-        W = (1.0 - leak) * W - mu[:, None] * gradient
-        history[k] = W
-        if not np.all(np.isfinite(e)) or np.abs(e).max() > _BLOW_UP * scale_e:
-            diverged = True
-            message = (f"diverged at t = {t[k]:.4g} s: the error grew to "
-                       f"{np.abs(e).max():.3g} ({_BLOW_UP:g} x the uncontrolled error "
-                       f"amplitude {scale_e:.3g}); {verdict}")
-            errors, commands, watched = errors[:, :k + 1], commands[:, :k + 1], \
-                watched[:, :k + 1]
-            history, saturated = history[:k + 1], saturated[:, :k + 1]
-            t = t[:k + 1]
-            break
+    errors, commands, watched, history, saturated, stop = _adapt(
+        Ad, Bd, Cd, Dd, x, torque, np.exp(1j * psi), paths, mu, leak, clip, n_e, scale_e,
+        progress.update)
+    diverged = stop is not None
+    if diverged:
+        e = errors[:, stop]
+        message = (f"diverged at t = {t[stop]:.4g} s: the error grew to "
+                   f"{np.abs(e).max():.3g} ({_BLOW_UP:g} x the uncontrolled error "
+                   f"amplitude {scale_e:.3g}); {verdict}")
+        t = t[:stop + 1]
     else:
         message = "ran to the end" + (f"; the {'current' if models else 'stroke'} limit clipped "
                                       f"{saturated.mean():.0%} of the samples"
