@@ -4,7 +4,8 @@ Every message names the parameter, the value it was given and the rule it
 breaks, so that a user can fix the input without reading the source.
 """
 
-__all__ = ["ModelError", "ModelTypeError", "SystemFileError", "OutputError", "NonPassiveWarning"]
+__all__ = ["ModelError", "ModelTypeError", "SystemFileError", "OutputError", "ExecutorError",
+           "NonPassiveWarning"]
 
 
 class ModelError(ValueError):
@@ -63,6 +64,28 @@ class OutputError(OSError):
     ... except pam.OutputError as error:
     ...     print(error)
     path = '/no/such/folder/system.toml': the folder '/no/such/folder' does not exist
+    """
+
+
+class ExecutorError(RuntimeError):
+    """An executor a study was given lost part of the work (a worker died past its retries).
+
+    The message names the chunk and its variants; nothing partial is returned.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import pt_active_mount as pam
+    >>> from concurrent.futures import ThreadPoolExecutor
+    >>> class Lossy(ThreadPoolExecutor):
+    ...     def map(self, *arguments):
+    ...         raise ConnectionError("worker lost")
+    >>> try:
+    ...     pam.sweep(pam.example("park-singh-passive"), {"m1_z.k": np.linspace(2e5, 3e5, 4)},
+    ...               chunk_size=2, executor=Lossy())
+    ... except pam.ExecutorError as error:
+    ...     print(str(error)[:70])
+    sweep: chunk 0 of 2 (variants 0 to 1) failed on the executor Lossy: Co
     """
 
 

@@ -119,6 +119,94 @@ def test_dask_distributed_executor_if_installed():
                                   pam.sweep(system, parameters, grid=True).frequencies_hz)
 
 
+# -- a real cluster: two worker processes, one of them killed mid-sweep ----------------------
+
+CLUSTER_PARAMETERS = {"m1.angles.x": np.linspace(-20.0, 20.0, 24_000),
+                      "m3_z.k": np.linspace(2.5e5, 3.1e5, 24_000)}
+
+
+class _KillingExecutor:
+    """The client's executor, ending a worker's process (SIGKILL) once ``after`` chunks are in.
+
+    ``killed`` records the pid, and whether the sweep was still running then.
+    """
+
+    def __init__(self, client, after):
+        self.client, self.after, self.killed = client, after, None
+
+    def map(self, function, *iterables):
+        import os
+        import signal
+        for k, result in enumerate(self.client.get_executor().map(function, *iterables)):
+            if k == self.after:
+                pids = self.client.run(os.getpid)            # {worker address: pid}
+                pid = sorted(pids.values())[0]
+                os.kill(pid, signal.SIGKILL)
+                self.killed = pid
+            yield result
+
+
+@pytest.fixture(scope="module")
+def cluster():
+    distributed = optional_import("distributed")
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  dashboard_address=None) as local, \
+            distributed.Client(local) as client:
+        yield client
+
+
+@pytest.mark.slow
+def test_a_cluster_of_two_processes_gives_the_serial_result_bit_for_bit(cluster):
+    system = pam.example("park-singh-active")
+    serial = pam.sweep(system, CLUSTER_PARAMETERS, grid=False, chunk_size=1000,
+                       executor="serial", progress=False)
+    remote = pam.sweep(system, CLUSTER_PARAMETERS, grid=False, chunk_size=1000,
+                       executor=cluster.get_executor(), progress=False)
+    assert len(cluster.scheduler_info()["workers"]) == 2
+    for name in ("frequencies_hz", "damping_ratios", "is_body", "kinetic_energy", "roll_purity"):
+        np.testing.assert_array_equal(getattr(remote, name), getattr(serial, name), err_msg=name)
+
+
+@pytest.mark.slow
+def test_a_worker_killed_mid_sweep_is_retried_and_the_result_is_the_same(cluster):
+    system = pam.example("park-singh-active")
+    serial = pam.sweep(system, CLUSTER_PARAMETERS, grid=False, chunk_size=1000,
+                       executor="serial", progress=False)
+    before = set(cluster.run(__import__("os").getpid).values())
+    killer = _KillingExecutor(cluster, after=3)
+    remote = pam.sweep(system, CLUSTER_PARAMETERS, grid=False, chunk_size=1000,
+                       executor=killer, progress=False)
+    assert killer.killed in before                       # a worker process did end, mid-sweep
+    cluster.wait_for_workers(2, timeout=60)
+    assert killer.killed not in set(cluster.run(__import__("os").getpid).values())
+    for name in ("frequencies_hz", "damping_ratios", "is_body", "kinetic_energy", "roll_purity"):
+        np.testing.assert_array_equal(getattr(remote, name), getattr(serial, name), err_msg=name)
+
+
+@pytest.mark.slow
+def test_a_chunk_lost_past_its_retries_is_an_error_naming_it(cluster):
+    """With no retries allowed, the chunk the killed worker held is lost: a clear error."""
+    system = pam.example("park-singh-active")
+    cluster.run_on_scheduler(_no_retries)
+    try:
+        with pytest.raises(pam.ExecutorError, match=r"sweep: chunk \d+ of 24 \(variants "
+                           r"\d+ to \d+\) failed on the executor _KillingExecutor: "
+                           r"KilledWorker.*no partial result"):
+            pam.sweep(system, CLUSTER_PARAMETERS, grid=False, chunk_size=1000,
+                      executor=_KillingExecutor(cluster, after=3), progress=False)
+    finally:
+        cluster.run_on_scheduler(_retries, 3)
+    cluster.wait_for_workers(2, timeout=60)
+
+
+def _no_retries(dask_scheduler=None):
+    dask_scheduler.allowed_failures = 0
+
+
+def _retries(count, dask_scheduler=None):
+    dask_scheduler.allowed_failures = count
+
+
 @pytest.mark.parametrize("kwargs, message", [
     (dict(parameters={}), "at least one"),
     (dict(parameters={"m1.angles.w": [1.0]}), "is not a parameter"),

@@ -26,7 +26,7 @@ from ..analyses.decoupling import roll_alignment
 from ..analyses.modes import solve_modes
 from ..analyses.responses import direct_motions, input_loads
 from ..elements.analytic import Rubber
-from ..errors import ModelError, ModelTypeError
+from ..errors import ExecutorError, ModelError, ModelTypeError
 from ..formulations.first_order import first_order_matrices
 from ..model.assembly import Assembly, SlotStack
 from ..model.mounts import AXES, MAX_ANGLE_DEG
@@ -442,62 +442,101 @@ def sweep(system, parameters: dict, grid: bool | None = None, f_hz=None, inputs=
             executor = pool = ThreadPoolExecutor(workers)
     starts = list(range(0, len(values), chunk_size))
     chunks = [values[k:k + chunk_size] for k in starts]
-    if executor is None or executor == "serial":
-        results = (_chunk(system, names, c, f_hz, inputs, vectors, k)
-                   for c, k in zip(chunks, starts))
-    else:
-        if not hasattr(executor, "map"):
-            raise ModelTypeError(f"executor = {executor!r}: must be a concurrent.futures.Executor")
-        count = len(chunks)
-        results = executor.map(_chunk, [system] * count, [names] * count, chunks,
-                               [f_hz] * count, [inputs] * count, [vectors] * count, starts)
-    if progress or (progress is None and len(chunks) > 4):
-        results = tqdm(results, total=len(chunks), desc="sweep", unit="chunk")
+    external = executor is not None and executor != "serial" and pool is None
+    if external and not hasattr(executor, "map"):
+        raise ModelTypeError(f"executor = {executor!r}: must be a concurrent.futures.Executor")
+    collected = _Collected(len(values), vectors, f_hz, inputs, len(system.coordinate_names))
+    failures = []
+    done = 0
     try:
-        outcomes = list(results)
+        if executor is None or executor == "serial":
+            results = (_chunk(system, names, c, f_hz, inputs, vectors, k)
+                       for c, k in zip(chunks, starts))
+        else:
+            count = len(chunks)
+            results = executor.map(_chunk, [system] * count, [names] * count, chunks,
+                                   [f_hz] * count, [inputs] * count, [vectors] * count, starts)
+        if progress or (progress is None and len(chunks) > 4):
+            results = tqdm(results, total=len(chunks), desc="sweep", unit="chunk")
+        for arrays, chunk_failures in results:   # streamed: each chunk written, then dropped
+            collected.add(starts[done], len(chunks[done]), arrays)
+            failures += chunk_failures
+            done += 1
+    except Exception as error:
+        if not external or isinstance(error, _VARIANT_ERRORS):
+            raise
+        # the executor lost the chunk (a worker died past its retries)
+        first = starts[done]
+        raise ExecutorError(f"sweep: chunk {done} of {len(chunks)} (variants {first} to "
+                         f"{first + len(chunks[done]) - 1}) failed on the executor "
+                         f"{type(executor).__name__}: {type(error).__name__}: {error}; "
+                         f"{done} chunks had finished, no partial result is returned") \
+            from error
     finally:
         if pool is not None:
             pool.shutdown()
-    failures = tuple(f for _, chunk_failures in outcomes for f in chunk_failures)
+    failures = tuple(failures)
     if failures and (on_error == "raise" or len(failures) == len(values)):
         index, message = failures[0]
         more = f" ({len(failures)} of {len(values)} variants fail)" if len(failures) > 1 else ""
         hint = "; pass on_error='mask' to skip failing variants" if on_error == "raise" else ""
         raise ModelError(f"sweep {_failure_text(names, values, index, message)}{more}{hint}")
-    parts = [arrays if arrays is not None else _empty(len(chunk), vectors, f_hz, inputs,
-                                                      len(system.coordinate_names))
-             for (arrays, _), chunk in zip(outcomes, chunks)]
-    width = max(p[0].shape[1] for p in parts)
-
-    def joined(k, fill):
-        if parts[0][k] is None:
-            return None
-        pieces = []
-        for p in parts:
-            array = p[k]
-            pad = width - array.shape[1]
-            if pad:
-                padding = [(0, 0), (0, pad)] + [(0, 0)] * (array.ndim - 2)
-                array = np.pad(array, padding, constant_values=fill)
-            pieces.append(array)
-        return np.concatenate(pieces)
-
-    response = np.concatenate([p[5] for p in parts]) if f_hz is not None else None
-    return SweepResult(names, values, shape, joined(0, np.nan), joined(1, np.nan),
-                       joined(2, False), joined(3, np.nan),
-                       None if not vectors else np.concatenate([p[4] for p in parts]),
-                       response, f_hz,
+    arrays = collected.arrays()
+    return SweepResult(names, values, shape, *arrays[:5], arrays[5], f_hz,
                        tuple(inputs) if f_hz is not None else (),
                        tuple(_failure_text(names, values, i, m) for i, m in failures),
                        tuple(i for i, _ in failures))
 
 
-def _empty(count, vectors, f_hz, inputs, coordinates):
-    """The arrays of a chunk whose every variant failed (all NaN, one mode wide)."""
-    frequencies = np.full((count, 1), np.nan)
-    response = None if f_hz is None else np.full((count, len(f_hz), 6, len(inputs)), np.nan + 0j)
-    if not vectors:
-        return frequencies, frequencies.copy(), None, None, None, response
-    return (frequencies, frequencies.copy(), np.zeros((count, 1), bool),
-            np.full((count, 1, coordinates), np.nan), np.full(count, np.nan),
-            response)
+class _Collected:
+    """The sweep's result arrays, filled chunk by chunk as the chunks arrive.
+
+    The mode axis is as wide as the widest chunk (NaN pads the others; False
+    for ``is_body``): it starts at the first chunk's width and widens, once
+    per wider chunk, when one arrives.
+    """
+
+    def __init__(self, count, vectors, f_hz, inputs, coordinates):
+        self.count, self.vectors = count, vectors
+        self.width = 0
+        self.modal = None                    # frequencies, damping, is_body, kinetic_energy
+        self.purity = np.full(count, np.nan) if vectors else None
+        self.response = None if f_hz is None else \
+            np.full((count, len(f_hz), 6, len(inputs)), np.nan + 0j)
+        self.coordinates = coordinates
+
+    def add(self, start, length, arrays):
+        if arrays is None:                   # every variant of the chunk failed
+            return
+        frequencies, damping, is_body, energy, purity, response = arrays
+        width = frequencies.shape[1]
+        if self.modal is None or width > self.width:
+            self._widen(width, [frequencies, damping, is_body, energy])
+        rows = slice(start, start + length)
+        for target, part in zip(self.modal, (frequencies, damping, is_body, energy)):
+            if target is not None:
+                target[rows, :width] = part
+        if self.purity is not None:
+            self.purity[rows] = purity
+        if self.response is not None:
+            self.response[rows] = response
+
+    def _widen(self, width, like):
+        fills = (np.nan, np.nan, False, np.nan)
+        modal = []
+        for k, (part, fill) in enumerate(zip(like, fills)):
+            if part is None:
+                modal.append(None)
+                continue
+            array = np.full((self.count, width) + part.shape[2:], fill, dtype=part.dtype)
+            if self.modal is not None:
+                array[:, :self.width] = self.modal[k]
+            modal.append(array)
+        self.modal, self.width = modal, width
+
+    def arrays(self):
+        if self.modal is None:               # nothing arrived: one NaN mode
+            self._widen(1, [np.empty((0, 1)), np.empty((0, 1)),
+                            None if not self.vectors else np.empty((0, 1), bool),
+                            None if not self.vectors else np.empty((0, 1, self.coordinates))])
+        return (*self.modal, self.purity, self.response)
