@@ -10,11 +10,19 @@ Cases (park-singh-active: 8 inputs x 18 outputs, 14 states, unless said):
 4. modes of many design variants (`sweep`), against the loop that rebuilds the
    system and calls ``state_space(system).poles()`` per variant (timed on a
    sample, scaled); also with ``vectors=False`` (frequencies and damping only);
-5. whole processes: ``pt-active-mount report`` and ``modes --json`` against
+   and the target: the sweep's CPU time on one thread against
+   ``numpy.linalg.eig`` alone on the same stack of state matrices (a child
+   process with one BLAS thread; pairs interleaved, median ratio);
+5. filtered-x LMS: 20 s of a 2 kHz controller with two orders on the 14-state
+   plant, against real time;
+6. whole processes: ``pt-active-mount report`` and ``modes --json`` against
    ``python -c "import control"`` (medians);
-6. growth with the number of mounts (4, 25, 100): ``state_space()``,
+7. growth with the number of mounts (4, 25, 100): ``state_space()``,
    ``complex_modes``, modal FRF and a sweep;
-7. peak memory of a 10^6-frequency modal FRF against the size of its result.
+8. peak memory of a 10^6-frequency modal FRF against the size of its result;
+9. with the ``distributed`` extra: a modes-only sweep on a ``LocalCluster`` of
+   two worker processes (10^6 variants; 10^4 with ``--quick``), its time and
+   the peak memory of the client and the workers.
 
 Every ratio is measured in this run, on this machine.  ``--quick`` runs every
 case at a small size (CI runs it to check that the script works; its numbers
@@ -125,6 +133,88 @@ def lapack_floor(system, parameters, repeat):
     return t_eig, t_eigvals, S.shape[-1]
 
 
+ONE_THREAD = """
+import os, sys, time
+import numpy as np
+import pt_active_mount as pam
+from pt_active_mount.studies.sweeps import _assemble, _variants
+variants, repeat = int(sys.argv[1]), int(sys.argv[2])
+system = pam.example("park-singh-active")
+rng = np.random.default_rng(2009)
+parameters = {"m1.angles.x": rng.uniform(-20.0, 20.0, variants),
+              "m1.location.z": rng.uniform(-0.12, -0.07, variants),
+              "m3_z.k": rng.uniform(2.5e5, 3.1e5, variants)}
+names, values, _ = _variants(system, parameters, False)
+A, B = pam.first_order_matrices(_assemble(system, names, values))
+chunks = np.array_split(-np.linalg.solve(A, B), max(1, variants // 2000))
+sweep, eig = [], []
+for _ in range(repeat):
+    start = time.process_time()
+    [np.linalg.eig(c) for c in chunks]
+    eig.append(time.process_time() - start)
+    start = time.process_time()
+    pam.sweep(system, parameters, grid=False, executor="serial", progress=False)
+    sweep.append(time.process_time() - start)
+print(" ".join(f"{a!r},{b!r}" for a, b in zip(sweep, eig)))
+"""
+
+
+def one_thread_row(variants, repeat):
+    """The sweep against ``numpy.linalg.eig`` on its state matrices, CPU time on one thread.
+
+    A child process with one BLAS/OpenMP thread, serial chunks of 2000; each
+    repeat times both, back to back, so a slow spell of the machine hits both.
+    """
+    environment = {**os.environ, "OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1",
+                   "MKL_NUM_THREADS": "1"}
+    output = subprocess.run([sys.executable, "-c", ONE_THREAD, str(variants), str(repeat)],
+                            check=True, capture_output=True, text=True, env=environment).stdout
+    pairs = [tuple(map(float, pair.split(","))) for pair in output.split()]
+    ratios = [a / b for a, b in pairs]
+    return (statistics.median(a for a, _ in pairs), statistics.median(b for _, b in pairs),
+            statistics.median(ratios), min(ratios), max(ratios))
+
+
+def fxlms_row(duration, repeat):
+    """Filtered-x LMS, two orders, 2 kHz, on park-singh-active: time against real time."""
+    import warnings
+    system = pam.example("park-singh-active")
+    t = np.arange(0.0, duration, 5e-4)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)   # a --quick run is too short to converge
+        seconds, run = best(lambda: pam.fxlms(system, t, 1500.0, {2.0: (100.0, 0.0),
+                                                                   4.0: (30.0, 40.0)}), repeat)
+    return len(t), duration, seconds, run.diverged
+
+
+def cluster_row(variants):
+    """A modes-only sweep on a LocalCluster of two worker processes, if dask is installed."""
+    try:
+        from distributed import Client, LocalCluster
+    except ImportError:
+        return None
+    import resource
+    import warnings
+    system = pam.example("park-singh-active")
+    rng = np.random.default_rng(1)
+    parameters = {"m1.angles.x": rng.uniform(-20, 20, variants),
+                  "m1.location.z": rng.uniform(-0.12, -0.07, variants),
+                  "m3_z.k": rng.uniform(2.5e5, 3.1e5, variants)}
+    before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                      dashboard_address=None) as cluster, Client(cluster) as client, \
+            warnings.catch_warnings():
+        warnings.simplefilter("ignore", UserWarning)      # "sending large graph": the values
+        start = time.perf_counter()
+        result = pam.sweep(system, parameters, grid=False, vectors=False, chunk_size=10_000,
+                           executor=client.get_executor(), progress=False)
+        seconds = time.perf_counter() - start
+        workers = client.run(lambda: resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024)
+    client_peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+    size = (result.frequencies_hz.nbytes + result.damping_ratios.nbytes) / 2**20
+    return variants, seconds, size, before, client_peak, sorted(workers.values())
+
+
 def process_rows(repeat):
     """Medians of whole processes, the three commands interleaved so drift hits all alike.
 
@@ -224,6 +314,16 @@ def main(argv=None):
     print("| --- | ---: | ---: | ---: | ---: |")
     for name, t, t_ref, difference in rows:
         print(f"| {name} | {t:.4f} | {t_ref:.4f} | {t_ref / t:.1f} | {difference:.2e} |")
+    variants = 2000 if quick else 10_000
+    t_sweep, t_eig, ratio, low, high = one_thread_row(variants, 2 if quick else 9)
+    print(f"\nmodes of {variants:,} variants on one thread (CPU time, medians of "
+          f"{2 if quick else 9} interleaved pairs): sweep {t_sweep:.3f} s, numpy.linalg.eig "
+          f"alone {t_eig:.3f} s: **{ratio:.2f}x** the eigensolver (pairs {low:.2f}-{high:.2f}; "
+          f"target <= 1.35x)")
+    samples, duration, seconds, diverged = fxlms_row(2.0 if quick else 20.0, 1 if quick else 5)
+    print(f"fxlms, {duration:g} s at 2 kHz ({samples:,} samples), two orders: {seconds:.3f} s, "
+          f"**{duration / seconds:.0f}x** faster than real time ({seconds / samples * 1e6:.2f} "
+          f"us per sample; target >= 50x){' DIVERGED' if diverged else ''}")
     t_import, compiled, processes = process_rows(1 if quick else 7)
     print(f"\npt_active_mount loaded from bytecode: {'yes' if compiled else 'NO'}")
     print("\n| whole process | median [s] | `python -c \"import control\"` [s] | ratio |")
@@ -244,6 +344,16 @@ def main(argv=None):
     points, size, peak = memory_row(10_000 if quick else 1_000_000)
     print(f"\nmodal FRF of {points:,} frequencies: result {size / 2**20:.1f} MiB, peak "
           f"{peak / 2**20:.1f} MiB ({peak / size:.3f} x the result)")
+    cluster = cluster_row(10_000 if quick else 1_000_000)
+    if cluster is None:
+        print("\ncluster: the distributed extra is not installed (pip install "
+              "\"pt_active_mount[distributed]\")")
+    else:
+        variants, seconds, size, before, peak, workers = cluster
+        print(f"\ncluster (LocalCluster, 2 worker processes, 1 thread each): modes only of "
+              f"{variants:,} variants in {seconds:.1f} s ({variants / seconds:,.0f} variants/s); "
+              f"result {size:.0f} MiB; client peak RSS {peak:.0f} MiB (before {before:.0f}); "
+              f"workers' peak RSS {', '.join(f'{w:.0f}' for w in workers)} MiB")
 
 
 if __name__ == "__main__":

@@ -220,3 +220,16 @@ class _Exactly:
         handled = self.context.__exit__(*exc)
         assert type(self.info.value) is self.expected, (type(self.info.value), self.expected)
         return handled
+
+
+def pytest_collection_modifyitems(items):
+    """The example scripts' tests last: their runs, in the background, are done by then."""
+    items.sort(key=lambda item: item.path.name == "test_examples.py")
+
+
+def pytest_collection_finish(session):
+    """Start the example scripts in the background once the session will test them."""
+    for item in session.items:
+        if item.path.name == "test_examples.py":
+            item.module.background_runs()
+            break

@@ -107,6 +107,7 @@ def test_optimiser_decouples_the_coupled_layout_within_bounds():
     assert result.system.name == "park-singh-coupled-optimised"
 
 
+@pytest.mark.slow
 def test_optimiser_places_frequencies_and_respects_stiffness_ratio_bounds():
     start = pam.example("park-singh-passive")
     variables = {f"m{i}.L_k": (2.0, 4.0) for i in range(1, 5)}

@@ -1,35 +1,124 @@
-"""Every script in examples/ runs headless and writes its figure."""
+"""Every script in examples/ runs headless and writes its figure.
 
+Each script runs as ``python script.py folder`` would, in a process of its
+own, in the background as soon as the session knows it will test them (one at
+a time, on the core the single-process test run leaves idle; their tests come
+last).  Where the OS can fork, the processes are forked from one helper that
+has imported the package once (``runpy`` runs the script as ``__main__``,
+``sys.path[0]`` its folder), which saves an interpreter start and the imports
+per script; elsewhere each is a new interpreter.  Each script runs once; the
+tests of what it prints read that run's output.
+"""
+
+import atexit
+import functools
+import json
 import os
 import pathlib
+import shutil
 import subprocess
 import sys
+import tempfile
+import time
 
 import pytest
 
 EXAMPLES = sorted((pathlib.Path(__file__).parent.parent / "examples").glob("*.py"))
 
+HELPER = """
+import json, os, runpy, sys, traceback
+import matplotlib
+matplotlib.use("Agg")
+import pt_active_mount  # noqa: F401 - imported once, inherited by every script's process
+for script, folder in json.loads(sys.argv[1]):
+    if hasattr(os, "fork"):
+        pid = os.fork()
+        if pid == 0:
+            status = 0
+            out = os.open(os.path.join(folder, ".stdout"), os.O_WRONLY | os.O_CREAT)
+            err = os.open(os.path.join(folder, ".stderr"), os.O_WRONLY | os.O_CREAT)
+            os.dup2(out, 1)
+            os.dup2(err, 2)
+            sys.argv = [script, folder]
+            sys.path[0] = os.path.dirname(script)
+            try:
+                runpy.run_path(script, run_name="__main__")
+            except SystemExit as stop:
+                status = stop.code if isinstance(stop.code, int) else (stop.code is not None)
+            except BaseException:
+                traceback.print_exc()
+                status = 1
+            sys.stdout.flush()
+            sys.stderr.flush()
+            os._exit(status)
+        _, status = os.waitpid(pid, 0)
+        code = os.waitstatus_to_exitcode(status)
+    else:
+        import subprocess
+        with open(os.path.join(folder, ".stdout"), "w") as out, \
+                open(os.path.join(folder, ".stderr"), "w") as err:
+            code = subprocess.run([sys.executable, script, folder], stdout=out,
+                                  stderr=err).returncode
+    with open(os.path.join(folder, ".returncode.tmp"), "w") as done:
+        done.write(str(code))
+    os.replace(os.path.join(folder, ".returncode.tmp"), os.path.join(folder, ".returncode"))
+"""
+
+
+@functools.cache
+def background_runs() -> tuple:
+    """The helper process and ``{script name: its output folder}``, started once."""
+    root = pathlib.Path(tempfile.mkdtemp(prefix="pam-examples-"))
+    folders = {}
+    for script in EXAMPLES:
+        folders[script.name] = root / script.stem
+        folders[script.name].mkdir()
+    helper = subprocess.Popen(
+        [sys.executable, "-c", HELPER,
+         json.dumps([[str(s), str(folders[s.name])] for s in EXAMPLES])],
+        env={**os.environ, "MPLBACKEND": "Agg"})
+
+    def stop():
+        helper.kill()
+        helper.wait()
+        shutil.rmtree(root, ignore_errors=True)
+
+    atexit.register(stop)
+    return helper, folders
+
+
+def _finished(name):
+    """The run of one script (waiting for it): (return code, stdout, stderr), its folder."""
+    helper, folders = background_runs()
+    folder = folders[name]
+    done = folder / ".returncode"
+    deadline = time.monotonic() + 900
+    while not done.exists():
+        assert helper.poll() is None or done.exists(), \
+            f"the examples' helper process ended (status {helper.returncode}) before {name}"
+        assert time.monotonic() < deadline, f"{name} did not finish in 15 minutes"
+        time.sleep(0.05)
+    code = int(done.read_text())
+    stdout, stderr = ((folder / f".{k}").read_text() for k in ("stdout", "stderr"))
+    assert code == 0, f"{name} exited with {code}:\n{stderr}"
+    return stdout, folder
+
 
 @pytest.mark.parametrize("script", EXAMPLES, ids=lambda p: p.name)
-def test_example_runs_and_saves_its_figure(script, tmp_path):
-    result = subprocess.run([sys.executable, str(script), str(tmp_path)], capture_output=True,
-                            text=True, check=False, env={**os.environ, "MPLBACKEND": "Agg"})
-    assert result.returncode == 0, result.stderr
-    assert list(tmp_path.glob("*.png"))
+def test_example_runs_and_saves_its_figure(script):
+    _, folder = _finished(script.name)
+    assert list(folder.glob("*.png"))
 
 
 def test_there_are_examples():
     assert EXAMPLES
 
 
-def _run(name, tmp_path):
-    script = next(p for p in EXAMPLES if p.name == name)
-    result = subprocess.run([sys.executable, str(script), str(tmp_path)], capture_output=True,
-                            text=True, check=True, env={**os.environ, "MPLBACKEND": "Agg"})
-    return result.stdout
+def _run(name):
+    return _finished(name)[0]
 
 
-def test_fig9_states_what_is_and_is_not_reproduced(tmp_path):
+def test_fig9_states_what_is_and_is_not_reproduced():
     """The shares printed by the script, against the same shares computed here."""
     import numpy as np
 
@@ -42,14 +131,14 @@ def test_fig9_states_what_is_and_is_not_reproduced(tmp_path):
     reduced = 100 * np.mean(out_of_phase.magnitude("rx") < off)
     amplified = 100 * np.mean(in_phase.magnitude("rx") > off)
     assert 70 < reduced < 100 and 70 < amplified < 100  # the trends, not "overall"
-    text = _run("fig09_actuator_cases.py", tmp_path)
+    text = _run("fig09_actuator_cases.py")
     assert (f"out of phase reduces the roll over the whole band -> NOT reproduced over the "
             f"whole band: reduced over {reduced:.0f} % of 1-50 Hz") in text
     assert f"in phase amplifies the roll -> reproduced in part: amplified over {amplified:.0f} %" \
         in text
 
 
-def test_fig10_says_its_claim_is_not_reproduced(tmp_path):
+def test_fig10_says_its_claim_is_not_reproduced():
     import dataclasses
 
     import numpy as np
@@ -59,7 +148,7 @@ def test_fig10_says_its_claim_is_not_reproduced(tmp_path):
     f = np.linspace(1.0, 50.0, 491)
     command = {"m1": (1.5e-3, 180.0)}
     vertical = pam.harmonic_response(base, f, commands=command).magnitude("rx")
-    text = _run("fig10_orientation.py", tmp_path)
+    text = _run("fig10_orientation.py")
     for phi in (30.0, -30.0):
         m1 = dataclasses.replace(base.mounts[0], angles_deg=(phi, 0.0, 0.0))
         tilted = pam.harmonic_response(base.replace(mounts=[m1, *base.mounts[1:]]), f,
@@ -70,14 +159,14 @@ def test_fig10_says_its_claim_is_not_reproduced(tmp_path):
     assert "-> NOT reproduced for either lean direction" in text
 
 
-def test_road_shake_absorber_against_the_rubber_bounce(tmp_path):
+def test_road_shake_absorber_against_the_rubber_bounce():
     """The printed rubber bounce peak is the analytic-free witness: recomputed here directly."""
     import re
 
     import numpy as np
 
     import pt_active_mount as pam
-    text = _run("road_shake.py", tmp_path)
+    text = _run("road_shake.py")
     rubber = pam.example("park-singh-passive")
     f = np.linspace(2.0, 40.0, 1901)
     z = pam.base_transmissibility(rubber, f, ["xb_z"], ["z"], method="direct").frdata[0, 0]
@@ -87,7 +176,7 @@ def test_road_shake_absorber_against_the_rubber_bounce(tmp_path):
     assert reduction > 20.0
 
 
-def test_flexible_body_example_numbers_are_the_apis(tmp_path):
+def test_flexible_body_example_numbers_are_the_apis():
     import sys
 
     import numpy as np
@@ -98,7 +187,7 @@ def test_flexible_body_example_numbers_are_the_apis(tmp_path):
     system = pam.example("park-singh-active").replace(receiver=vehicle_body())
     f = np.linspace(5.0, 50.0, 451)
     off = pam.harmonic_response(system, f).acceleration_db("b_seat_rail_z")
-    text = _run("flexible_body.py", tmp_path)
+    text = _run("flexible_body.py")
     assert (f"actuator off                  : seat rail cancelled over   0 % of the band, "
             f"elsewhere median {np.median(off):6.1f} dB, peak {off.max():5.1f} dB") in text
     design = pam.design_actuator(system, f, targets=["b_seat_rail_z"], stroke_limit=2e-3)

@@ -110,6 +110,7 @@ def test_log_axes_label_the_same_ticks_as_matplotlib_in_plain_text(low, high):
     assert plain.get_yscale() == "log"
 
 
+@pytest.mark.slow
 def test_the_report_figures_need_no_mathtext(monkeypatch):
     """The mathtext parser costs ~0.2 s to build in each process that draws: none is drawn."""
     import matplotlib.mathtext

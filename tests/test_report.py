@@ -60,6 +60,7 @@ def test_report_of_a_system_with_measured_tables(tmp_path):
     assert html.count("Not available for this system") == 2  # modes, decoupling
 
 
+@pytest.mark.slow
 def test_figures_drawn_in_a_forked_child_equal_the_ones_drawn_here():
     """The report draws every other figure in a child process: the same bytes as drawing all.
 
@@ -98,9 +99,12 @@ print("same bytes, one child")
     assert result.stdout.strip() == "same bytes, one child"
 
 
-def test_the_report_never_overwrites_a_users_folder(tmp_path, capsys):
+def test_the_report_never_overwrites_a_users_folder(tmp_path, capsys, monkeypatch):
     """A folder with the user's own files is refused (exit 2, nothing changed) unless --force;
-    an earlier report's folder is written again."""
+    an earlier report's folder is written again.  (What the figures show is not the point
+    here: each is drawn as an empty PNG.)"""
+    import pt_active_mount.presentation.report as report
+    monkeypatch.setattr(report, "_png", lambda draw: b"\x89PNG\r\n\x1a\n")
     own = tmp_path / "mine"
     own.mkdir()
     (own / "report.md").write_text("my notes")
@@ -117,6 +121,7 @@ def test_the_report_never_overwrites_a_users_folder(tmp_path, capsys):
         pam.write_report(pam.example("park-singh-passive"), own / "report.md")
 
 
+@pytest.mark.slow
 def test_report_of_a_system_on_a_receiver_and_of_two_bodies(tmp_path):
     from test_body import TWO
     from test_receivers import COUPLED

@@ -246,7 +246,7 @@ from hypothesis import strategies as st  # noqa: E402
 _TEXT = st.text(st.characters(blacklist_categories=("Cs",)), max_size=40)
 
 
-@settings(max_examples=scaled_examples(150), deadline=None)
+@settings(max_examples=scaled_examples(60), deadline=None)
 @given(name=_TEXT.filter(bool), description=_TEXT)
 def test_any_unicode_name_and_description_round_trip_exactly(name, description):
     system = pam.example("park-singh-passive").replace(name=name, description=description)

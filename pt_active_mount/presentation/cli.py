@@ -8,6 +8,7 @@ from __future__ import annotations
 import argparse
 import csv
 import dataclasses
+import gc
 import io
 import json
 import os
@@ -1024,4 +1025,7 @@ def main_entry() -> None:
     except BrokenPipeError:  # e.g. `pt-active-mount modes x | head -3`
         os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
         status = 1
+    # the work is done and written: no final collection over the ~10^6 objects that numpy,
+    # scipy, matplotlib and python-control hold (it took 0.3-0.4 s of every run's exit)
+    gc.freeze()
     sys.exit(status)
