@@ -145,7 +145,7 @@ def _both_routes(system):
     lam = np.take_along_axis(full.eigenvalues, full.picked, axis=1)
     picked_right = np.take_along_axis(full.right, full.picked[:, None, :], axis=2)
     weights = np.where(np.abs(lam.imag) > 0, 2, 1) * full.valid
-    _, _, exact = _own_participation(lam, picked_right, weights, A, B, assembly.dof)
+    _, _, exact, _ = _own_participation(lam, picked_right, weights, A, B, assembly.dof)
     return full, own, exact
 
 
@@ -193,7 +193,7 @@ def test_the_own_vector_route_gives_the_condition_number_of_the_eigenvectors(bui
     order = np.lexsort((values.imag, np.abs(values)), axis=-1)
     columns = np.take_along_axis(order, picked, axis=1)
     weights = np.where(np.abs(lam.imag) > 0, 2, 1) * full.valid
-    _, condition, exact = _own_participation(
+    _, condition, exact, _ = _own_participation(
         lam, np.take_along_axis(right, columns[:, None, :], axis=2), weights, A, B,
         assembly.dof)
     assert exact.all()

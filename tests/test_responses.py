@@ -300,7 +300,7 @@ def test_a_frequency_at_an_undamped_resonance_is_refused(method):
     the error names the mode instead of returning 1e16."""
     system = _undamped_system()
     mode = pam.complex_modes(system)[2]
-    assert mode.damping_ratio == 0.0
+    assert mode.damping_ratio < 1e-12      # zero to the eigensolver's round-off
     with pytest.raises(pam.ModelError, match=r"mode 3 .* is undamped"):
         pam.frequency_response(system, [1.0, mode.frequency_hz], method=method)
     frd = pam.frequency_response(system, [1.0, 1.001 * mode.frequency_hz], method=method)

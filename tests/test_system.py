@@ -95,8 +95,9 @@ def test_random_systems_three_formulations_agree(seed, second_order):
 def test_zero_frequency_gain_is_the_static_solution():
     system = pam.example("park-singh-active")
     gain = pam.state_space(system).dcgain()
-    np.testing.assert_allclose(gain[:6, :7], np.linalg.solve(system.static_stiffness(),
-                                                             system.input_matrix()), rtol=1e-10)
+    static = np.linalg.solve(system.static_stiffness(), system.input_matrix())
+    # entries that vanish by symmetry are round-off either way: judged against the scale
+    np.testing.assert_allclose(gain[:6, :7], static, rtol=1e-10, atol=1e-12 * np.abs(static).max())
 
 
 def test_static_sag_sign_convention():
@@ -122,7 +123,7 @@ def test_actuator_force_sign_convention():
     xa = system.input_names.index("xa_m1")
     G = system.mounts[0].kinematics()[2]
     q = np.linalg.solve(system.static_stiffness(), G * element.actuator_stiffness(0.0).real)
-    np.testing.assert_allclose(gain[:6, xa], q, rtol=1e-10)
+    np.testing.assert_allclose(gain[:6, xa], q, rtol=1e-10, atol=1e-12 * np.abs(q).max())
     compression = -G @ q
     np.testing.assert_allclose(gain[system.output_names.index("F_m1_z"), xa],
                                element.static_stiffness * compression

@@ -129,7 +129,7 @@ def tra_directions(mass, crank_axis) -> np.ndarray:
     return np.where(np.sum(direction * axis, axis=1, keepdims=True) < 0, -direction, direction)
 
 
-def roll_alignment(shapes, mass, crank_axis) -> np.ndarray:
+def roll_alignment(shapes, mass, crank_axis, mass_shapes=None) -> np.ndarray:
     """Mass-weighted cos^2 between mode shapes and a unit rotation about the TRA, batched.
 
     ``|u^H M q_TRA|^2 / ((u^H M u)(q_TRA^T M q_TRA))`` with ``q_TRA = [0, 0, 0, a]``.
@@ -140,6 +140,13 @@ def roll_alignment(shapes, mass, crank_axis) -> np.ndarray:
         Mode shapes (body coordinates).
     mass : ndarray, shape (N, 6, 6)
     crank_axis : array_like, shape (3,)
+    mass_shapes : ndarray, shape (N, W, 6), optional
+        ``M u`` of the shapes when already at hand (`ModalSolution.mass_shapes`).
+
+    Returns
+    -------
+    ndarray, shape (N, W)
+        The alignment of each mode, from 0 (orthogonal) to 1 (a pure roll about the TRA).
 
     Examples
     --------
@@ -152,8 +159,8 @@ def roll_alignment(shapes, mass, crank_axis) -> np.ndarray:
     mass = np.asarray(mass)
     reference = np.concatenate([np.zeros((len(mass), 3)), tra_directions(mass, crank_axis)],
                                axis=1)
-    Mu = shapes @ np.swapaxes(mass, 1, 2)
-    cross = (Mu @ reference[:, :, None])[..., 0]
+    Mu = shapes @ np.swapaxes(mass, 1, 2) if mass_shapes is None else mass_shapes
+    cross = (Mu * reference[:, None, :]).sum(axis=-1)
     own = (shapes.real * Mu.real + shapes.imag * Mu.imag).sum(axis=-1)  # Re(u^H M u)
     norm = np.einsum("nk,nkl,nl->n", reference, mass, reference)
     return np.abs(cross) ** 2 / (own * norm[:, None])
@@ -185,7 +192,7 @@ def elastic_centre(system, frequency_hz=None) -> np.ndarray:
     --------
     >>> import numpy as np
     >>> import pt_active_mount as pam
-    >>> np.round(pam.elastic_centre(pam.example("park-singh-passive")), 9).tolist()
+    >>> (np.round(pam.elastic_centre(pam.example("park-singh-passive")), 9) + 0.0).tolist()
     [0.0, 0.0, -0.094]
     """
     require_system(system)

@@ -271,6 +271,9 @@ class ModalSolution(NamedTuple):
     is_receiver : ndarray of bool, shape (N, W) or None
         The structural modes whose kinetic energy is mostly in a receiver's
         modal coordinates (those after the ``rigid`` ones).
+    mass_shapes : ndarray, complex, shape (N, W, d) or None
+        ``M u`` of the shapes (the mass matrix given), for further mass-weighted
+        measures such as `roll_alignment`.
 
     Examples
     --------
@@ -292,6 +295,7 @@ class ModalSolution(NamedTuple):
     left_shapes: np.ndarray | None
     kinetic_energy: np.ndarray | None
     is_receiver: np.ndarray | None = None
+    mass_shapes: np.ndarray | None = None
 
     @property
     def modal_eigenvalues(self) -> np.ndarray:
@@ -438,7 +442,8 @@ def solve_modes(A, B, mass, vectors: bool = True, adjoint: bool = True,
     columns = np.take_along_axis(order, picked, axis=1)
     picked_right = np.take_along_axis(right, columns[:, None, :], axis=2)       # (N, n, W)
     lam = np.take_along_axis(values, picked, axis=1)
-    participation, condition, exact = _own_participation(lam, picked_right, weights, A, B, d)
+    participation, condition, exact, Mx = _own_participation(lam, picked_right, weights, A, B,
+                                                             d)
     _raise_defective(np.where(exact, condition, 0.0))
     # variants this cannot serve (repeated eigenvalues, an uncoupled element state,
     # non-symmetric matrices) take the full inverse, as complex_modes does
@@ -451,8 +456,10 @@ def solve_modes(A, B, mass, vectors: bool = True, adjoint: bool = True,
         participation[redo] = again.participation
         picked_right[redo] = np.take_along_axis(again.right, picked[redo][:, None, :], axis=2)
     shapes = np.swapaxes(picked_right[:, d:2 * d], 1, 2)
+    # the energies need M u: the same product when no element adds mass (and nothing was redone)
+    shared = Mx if not redo.size and np.array_equal(A[:, :d, :d], mass) else None
     return _classified(values, None, None, picked, valid, weights, participation, shapes,
-                       None, mass, d, rigid)
+                       None, mass, d, rigid, shared)
 
 
 def _own_participation(lam, right, weights, A, B, d):
@@ -476,18 +483,20 @@ def _own_participation(lam, right, weights, A, B, d):
     """
     mass, damping, stiffness = A[:, :d, :d], B[:, :d, :d], B[:, :d, d:2 * d]
     symmetric = _symmetric(mass) & _symmetric(damping) & _symmetric(stiffness)
-    u = np.swapaxes(right, 1, 2)                                       # (N, W, n)
-    rates, x, states = u[..., :d], np.ascontiguousarray(u[..., d:2 * d]), u[..., 2 * d:]
+    # the coordinates x and the element states of each mode; the rates rows are lambda x
+    x = np.ascontiguousarray(np.swapaxes(right[:, d:2 * d], 1, 2))        # (N, W, d)
+    states = np.swapaxes(right[:, 2 * d:], 1, 2)                            # (N, W, m)
     Mx = _times(mass, x)
     w_rates = lam[..., None] * Mx + _times(damping, x)
-    body = (Mx * rates).sum(axis=-1) + (w_rates * x).sum(axis=-1)
-    coupling = B[:, 2 * d:, d:2 * d]
+    xMx = (x * Mx).sum(axis=-1)
+    body = lam * xMx + (w_rates * x).sum(axis=-1)            # w^T u over the body rows
     w_states = _element_left(lam, B[:, 2 * d:, 2 * d:],
                              _times(np.swapaxes(B[:, :d, 2 * d:], 1, 2), x))
     # an element state the coordinates do not drive (an actuator's own lag: its row of B
     # on q is zero) is a mode of its own, eigenvalue -B_jj, whose left vector is e_j
+    own_modes = None
     states_matrix = B[:, 2 * d:, 2 * d:] != 0
-    for j in np.flatnonzero(~(coupling != 0).any(axis=(0, 2))):
+    for j in np.flatnonzero(~(B[:, 2 * d:, d:2 * d] != 0).any(axis=(0, 2))):
         if states_matrix[:, j].sum(axis=1).max() > 1 or states_matrix[:, :, j].sum(axis=1).max() > 1:
             continue  # part of a larger block: left to the full inverse
         pole = -B[:, 2 * d + j, 2 * d + j]
@@ -495,31 +504,38 @@ def _own_participation(lam, right, weights, A, B, d):
         r = np.argmin(gap, axis=1)
         k = np.flatnonzero(gap[np.arange(len(r)), r] <= 1e-9 * np.abs(pole))
         r = r[k]
-        Mx[k, r] = w_rates[k, r] = body[k, r] = w_states[k, r] = 0.0
+        if own_modes is None:
+            own_modes = np.zeros(lam.shape, bool)
+        own_modes[k, r] = True
+        body[k, r] = w_states[k, r] = 0.0
         w_states[k, r, j] = 1.0
     total = body + (w_states * states).sum(axis=-1)
     counted = weights > 0
     with np.errstate(divide="ignore", invalid="ignore"):
         participation = np.real(body / total)
         # the rows of U^-1 are w^T / (w^T u): the 1-norm of U^-1 is its largest column sum
-        share = np.where(counted, weights / np.abs(total), 0.0)[:, None, :]
-        inverse_norm = np.maximum.reduce([(share @ np.abs(part))[:, 0].max(axis=1)
-                                          for part in (Mx, w_rates, w_states) if part.size])
-    norm = np.where(counted, np.abs(u).sum(axis=-1), 0.0).max(axis=1)
+        share = np.where(counted, weights / np.abs(total), 0.0)
+        body_share = (share if own_modes is None else np.where(own_modes, 0.0, share))[:, None]
+        inverse_norm = np.maximum.reduce(
+            [(body_share @ np.abs(Mx))[:, 0].max(axis=1),
+             (body_share @ np.abs(w_rates))[:, 0].max(axis=1)]
+            + ([(share[:, None] @ np.abs(w_states))[:, 0].max(axis=1)]
+               if w_states.size else []))
+    # the 1-norm of U: its largest column sum (the rates rows are lambda x)
+    column = (1.0 + np.abs(lam)) * np.abs(x).sum(axis=-1) + np.abs(states).sum(axis=-1)
+    norm = np.where(counted, column, 0.0).max(axis=1)
     usable = symmetric & np.all(~counted | (np.isfinite(total) & (total != 0)), axis=1) \
         & np.isfinite(inverse_norm)
-    return participation, norm * inverse_norm, usable
+    return participation, norm * inverse_norm, usable, Mx
 
 
 def _symmetric(matrices) -> np.ndarray:
     """Which of a stack of matrices (N, k, k) are symmetric (to 1e-12 of their largest entry)."""
-    upper, lower = np.triu_indices(matrices.shape[-1], 1)
-    difference = matrices[:, upper, lower] - matrices[:, lower, upper]
-    exact = ~difference.any(axis=1)
-    if exact.all():
-        return exact
+    transposed = np.swapaxes(matrices, 1, 2)
+    if np.array_equal(matrices, transposed):  # as assembled: exactly symmetric
+        return np.ones(len(matrices), bool)
     scale = np.abs(matrices).max(axis=(1, 2))
-    return exact | (np.abs(difference).max(axis=1) <= 1e-12 * scale)
+    return np.abs(matrices - transposed).max(axis=(1, 2)) <= 1e-12 * scale
 
 
 def _times(matrices, vectors) -> np.ndarray:
@@ -603,15 +619,16 @@ def _with_adjoint(values, right, picked, valid, weights, repeated, A, mass, d, r
 
 
 def _classified(values, right, left, picked, valid, weights, participation, shapes,
-                left_shapes, mass, d, rigid):
+                left_shapes, mass, d, rigid, mass_shapes=None):
     is_body = _body_modes(participation, valid, weights, d)
-    energy = _energy_fractions(shapes, _times(mass, shapes))
+    mass_shapes = _times(mass, shapes) if mass_shapes is None else mass_shapes
+    energy = _energy_fractions(shapes, mass_shapes)
     rigid = d if rigid is None else rigid
     receiver = is_body & valid & (energy[..., rigid:].sum(axis=-1)
                                   > energy[..., :rigid].sum(axis=-1))
     energy = np.where(valid[:, :, None], energy, np.nan)
     return ModalSolution(values, right, left, picked, valid, is_body & valid & ~receiver,
-                         participation, shapes, left_shapes, energy, receiver)
+                         participation, shapes, left_shapes, energy, receiver, mass_shapes)
 
 
 def complex_modes(system) -> ModeSet:

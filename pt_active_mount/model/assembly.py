@@ -374,9 +374,13 @@ class Assembly:
             Per-slot weights, shape (N, slots) or (N, slots, f).
         """
         weights = np.asarray(weights)
+        G = self.kinematics
+        if weights.ndim == 2:  # G^T diag(w) G: no outer products for one weight per slot
+            return (np.swapaxes(G, 1, 2) * weights[:, None, :]) @ G
+        if weights.shape[2] <= 4:  # a few weights per slot: the same, stacked
+            return (np.swapaxes(G, 1, 2)[:, None] * np.swapaxes(weights, 1, 2)[:, :, None, :]) \
+                @ G[:, None]
         outer, d = self.outer_products, self.dof
-        if weights.ndim == 2:
-            return (weights[:, None, :] @ outer)[:, 0].reshape(-1, d, d)
         return (np.swapaxes(weights, 1, 2) @ outer).reshape(weights.shape[0], -1, d, d)
 
     @cached_property
@@ -393,8 +397,8 @@ class Assembly:
         """
         p = np.stack([slot.polynomial for slot in self.slots], axis=1)  # (N, slots, 3)
         stiffness, damping = self.structural()
-        return (self.weighted_sum(p[..., 0]) + stiffness, self.weighted_sum(p[..., 1]) + damping,
-                self.weighted_sum(p[..., 2]))
+        k, c, m = np.moveaxis(self.weighted_sum(p), 1, 0)
+        return k + stiffness, c + damping, m
 
     def stiffness_values(self, s) -> np.ndarray:
         """K_TP(s) of every slot, shape (N, slots, len(s))."""

@@ -298,23 +298,44 @@ def _assemble(system, names, values) -> Assembly:
     return system.assembly_for(np.asarray(mass), tuple(slots), frequencies, damping)
 
 
+#: Variants per eigenproblem block within a chunk: the eigenvectors of a block and their
+#: temporaries (a few MB) are reused from block to block instead of mapped anew.
+_EIGEN_BLOCK = 500
+
+
 def _evaluate(system, names, values, f_hz, inputs, vectors):
-    """Modes (and responses) of a block of variants: the arrays `SweepResult` joins."""
+    """Modes (and responses) of a chunk of variants: the arrays `SweepResult` joins.
+
+    The chunk is assembled once; its eigenproblems are solved in blocks of
+    `_EIGEN_BLOCK` variants.
+    """
     assembly = _assemble(system, names, values)
     A, B = first_order_matrices(assembly)
-    solution = solve_modes(A, B, assembly.mass, vectors=vectors, adjoint=False,
-                           rigid=assembly.rigid_coordinates)
     response = None
     if f_hz is not None:
         s = 2j * np.pi * f_hz
         response = direct_motions(assembly, s, input_loads(assembly, s, inputs))[:, :, :6]
-    if not vectors:
-        return solution.frequencies_hz, solution.damping_ratios, None, None, None, response
-    alignment = roll_alignment(np.where(solution.valid[:, :, None], solution.shapes[:, :, :6],
-                                        1.0), assembly.mass[:, :6, :6], system.crank_axis)
-    purity = np.max(np.where(solution.is_body, alignment, -np.inf), axis=1)
-    return (solution.frequencies_hz, solution.damping_ratios, solution.is_body,
-            solution.kinetic_energy, purity, response)
+    collected = _Collected(len(values), vectors, None, (), assembly.dof)
+    for start in range(0, len(values), _EIGEN_BLOCK):
+        block = slice(start, start + _EIGEN_BLOCK)
+        solution = solve_modes(A[block], B[block], assembly.mass[block], vectors=vectors,
+                               adjoint=False, rigid=assembly.rigid_coordinates)
+        if not vectors:
+            collected.add(start, len(solution.valid), (solution.frequencies_hz,
+                                                       solution.damping_ratios, None, None,
+                                                       None, None))
+            continue
+        valid = solution.valid[:, :, None]   # padding: shapes of ones (M times ones)
+        shared = None if assembly.dof != 6 else np.where(
+            valid, solution.mass_shapes, assembly.mass[block].sum(axis=2)[:, None, :])
+        alignment = roll_alignment(np.where(valid, solution.shapes[:, :, :6], 1.0),
+                                   assembly.mass[block, :6, :6], system.crank_axis,
+                                   mass_shapes=shared)
+        purity = np.max(np.where(solution.is_body, alignment, -np.inf), axis=1)
+        collected.add(start, len(solution.valid), (solution.frequencies_hz,
+                                                   solution.damping_ratios, solution.is_body,
+                                                   solution.kinetic_energy, purity, None))
+    return (*collected.arrays()[:5], response)
 
 
 #: What a variant that cannot be evaluated raises (a parameter value the model refuses).
