@@ -187,32 +187,55 @@ def fxlms_row(duration, repeat):
     return len(t), duration, seconds, run.diverged
 
 
-def cluster_row(variants):
-    """A modes-only sweep on a LocalCluster of two worker processes, if dask is installed."""
-    try:
-        from distributed import Client, LocalCluster
-    except ImportError:
-        return None
-    import resource
-    import warnings
+CLUSTER = """
+import resource, sys, time, warnings
+import numpy as np
+import pt_active_mount as pam
+from distributed import Client, LocalCluster
+
+def peak():
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+
+if __name__ == "__main__":
+    variants = int(sys.argv[1])
     system = pam.example("park-singh-active")
     rng = np.random.default_rng(1)
     parameters = {"m1.angles.x": rng.uniform(-20, 20, variants),
                   "m1.location.z": rng.uniform(-0.12, -0.07, variants),
                   "m3_z.k": rng.uniform(2.5e5, 3.1e5, variants)}
-    before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+    before = peak()
     with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
-                      dashboard_address=None) as cluster, Client(cluster) as client, \
+                      dashboard_address=None) as cluster, Client(cluster) as client, \\
             warnings.catch_warnings():
         warnings.simplefilter("ignore", UserWarning)      # "sending large graph": the values
         start = time.perf_counter()
         result = pam.sweep(system, parameters, grid=False, vectors=False, chunk_size=10_000,
                            executor=client.get_executor(), progress=False)
         seconds = time.perf_counter() - start
-        workers = client.run(lambda: resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024)
-    client_peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+        workers = sorted(client.run(peak).values())
     size = (result.frequencies_hz.nbytes + result.damping_ratios.nbytes) / 2**20
-    return variants, seconds, size, before, client_peak, sorted(workers.values())
+    print(variants, seconds, size, before, peak(), *workers)
+"""
+
+
+def cluster_row(variants):
+    """A modes-only sweep on a LocalCluster of two worker processes, if dask is installed.
+
+    In a process of its own, so that its peak memory (and its workers') is the study's alone.
+    """
+    try:
+        import distributed  # noqa: F401
+    except ImportError:
+        return None
+    with tempfile.TemporaryDirectory() as folder:
+        script = os.path.join(folder, "cluster.py")   # workers may import the main module
+        with open(script, "w") as stream:
+            stream.write(CLUSTER)
+        output = subprocess.run([sys.executable, script, str(variants)], check=True,
+                                capture_output=True, text=True).stdout.split()
+    variants, seconds, size, before, peak, *workers = output
+    return (int(variants), float(seconds), float(size), float(before), float(peak),
+            [float(w) for w in workers])
 
 
 def process_rows(repeat):
