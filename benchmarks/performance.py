@@ -193,8 +193,12 @@ import numpy as np
 import pt_active_mount as pam
 from distributed import Client, LocalCluster
 
-def peak():
-    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+def peak():  # peak resident memory of this process, MiB (VmHWM: ru_maxrss survives exec)
+    try:
+        with open("/proc/self/status") as status:
+            return next(int(line.split()[1]) for line in status if line.startswith("VmHWM")) / 1024
+    except (OSError, StopIteration):
+        return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
 
 if __name__ == "__main__":
     variants = int(sys.argv[1])
