@@ -477,9 +477,10 @@ def _own_participation(lam, right, weights, A, B, d):
     number of ``U`` is exact too.
 
     ``right`` holds the modes' columns, (N, n, W).  Returns ``(participation
-    (N, W), condition (N,), exact (N,))``: the 1-norm condition number of
-    ``U``; ``exact`` False marks variants the construction cannot serve
-    (their values are then unused).
+    (N, W), condition (N,), exact (N,), Mx (N, W, d))``: the 1-norm condition
+    number of ``U``; ``exact`` False marks variants the construction cannot
+    serve (their values are then unused); ``M x`` with the mass block of
+    ``A`` (the kinetic energies reuse it when no element adds mass).
     """
     mass, damping, stiffness = A[:, :d, :d], B[:, :d, :d], B[:, :d, d:2 * d]
     symmetric = _symmetric(mass) & _symmetric(damping) & _symmetric(stiffness)
@@ -497,7 +498,8 @@ def _own_participation(lam, right, weights, A, B, d):
     own_modes = None
     states_matrix = B[:, 2 * d:, 2 * d:] != 0
     for j in np.flatnonzero(~(B[:, 2 * d:, d:2 * d] != 0).any(axis=(0, 2))):
-        if states_matrix[:, j].sum(axis=1).max() > 1 or states_matrix[:, :, j].sum(axis=1).max() > 1:
+        if states_matrix[:, j].sum(axis=1).max() > 1 \
+                or states_matrix[:, :, j].sum(axis=1).max() > 1:
             continue  # part of a larger block: left to the full inverse
         pole = -B[:, 2 * d + j, 2 * d + j]
         gap = np.where(weights > 0, np.abs(lam - pole[:, None]), np.inf)

@@ -489,9 +489,9 @@ def sweep(system, parameters: dict, grid: bool | None = None, f_hz=None, inputs=
         # the executor lost the chunk (a worker died past its retries)
         first = starts[done]
         raise ExecutorError(f"sweep: chunk {done} of {len(chunks)} (variants {first} to "
-                         f"{first + len(chunks[done]) - 1}) failed on the executor "
-                         f"{type(executor).__name__}: {type(error).__name__}: {error}; "
-                         f"{done} chunks had finished, no partial result is returned") \
+                            f"{first + len(chunks[done]) - 1}) failed on the executor "
+                            f"{type(executor).__name__}: {type(error).__name__}: {error}; "
+                            f"{done} chunks had finished, no partial result is returned") \
             from error
     finally:
         if pool is not None:
