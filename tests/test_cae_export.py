@@ -152,10 +152,11 @@ _PYNASTRAN_READ = r'''
 import json, sys
 from pyNastran.bdf.bdf import BDF
 from pyNastran.bdf.mesh_utils.mass_properties import mass_properties
-model = BDF(debug=None)
-model.read_bdf(sys.argv[1], punch=True, xref=True)
-mass, cg, _ = mass_properties(model)   # its inertia mixes sign conventions: not used
-print(json.dumps({
+for path in sys.argv[1:]:   # one process reads every deck: one line of JSON each
+  model = BDF(debug=None)
+  model.read_bdf(path, punch=True, xref=True)
+  mass, cg, _ = mass_properties(model)   # its inertia mixes sign conventions: not used
+  print(json.dumps({
     "grids": {n.nid: list(n.get_position()) for n in model.nodes.values()},
     "conm2": [{"eid": m.eid, "nid": m.Nid(), "mass": m.mass, "offset": list(m.X),
                "cid": m.Cid(), "inertia": [list(r) for r in m.Inertia()]}
@@ -177,7 +178,7 @@ print(json.dumps({
     "spc1": {sid: [{"components": c.components, "nodes": list(c.node_ids)} for c in cards]
              for sid, cards in model.spcs.items()},
     "spcadd": {sid: [list(c.spc_ids) for c in cards] for sid, cards in model.spcadds.items()},
-}))
+  }), flush=True)
 '''
 
 
@@ -191,16 +192,21 @@ def _pynastran_python():
                 "(bash .ci/run makes one)")
 
 
-def _read_with_pynastran(deck, tmp_path):
-    path = tmp_path / "deck.bdf"
-    path.write_text(deck)
-    done = subprocess.run([_pynastran_python(), "-c", _PYNASTRAN_READ, str(path)],
-                          capture_output=True, text=True, timeout=300)
+def _read_with_pynastran(decks, folder):
+    """What pyNastran reads from each deck (one pyNastran process for them all)."""
+    paths = []
+    for k, deck in enumerate(decks):
+        paths.append(folder / f"deck{k}.bdf")
+        paths[-1].write_text(deck)
+    done = subprocess.run([_pynastran_python(), "-c", _PYNASTRAN_READ, *map(str, paths)],
+                          capture_output=True, text=True, timeout=600)
     assert done.returncode == 0, done.stderr[-3000:]
-    read = json.loads(done.stdout.strip().splitlines()[-1])
-    for key in ("grids", "coords", "pbush", "pbusht", "tables", "spc1", "spcadd"):
-        read[key] = {int(k): v for k, v in read[key].items()}
-    return read
+    reads = [json.loads(line) for line in done.stdout.strip().splitlines()[-len(decks):]]
+    assert len(reads) == len(decks)
+    for read in reads:
+        for key in ("grids", "coords", "pbush", "pbusht", "tables", "spc1", "spcadd"):
+            read[key] = {int(k): v for k, v in read[key].items()}
+    return reads
 
 
 def _two_stage_system():
@@ -262,15 +268,32 @@ def _deck_modes_hz(read):
 
 
 _DECK_SYSTEMS = SYSTEMS + [_two_stage_system()]
+_DECK_UNITS = ["SI", "mm-t-s"]
+_DECK_F = np.array([2.0, 10.0, 40.0, 150.0])
+
+
+def _deck(system, units):
+    return pam.nastran_deck(system, units=units, first_id=101, f_hz=_DECK_F)
+
+
+@pytest.fixture(scope="module")
+def pynastran_reads(tmp_path_factory):
+    """Every test deck as pyNastran reads it, ``{(system name, units): (deck, read)}``."""
+    python = _pynastran_python()  # noqa: F841 - skips (or fails in CI) before any work
+    cases = [(system, units) for system in _DECK_SYSTEMS for units in _DECK_UNITS]
+    decks = [_deck(system, units) for system, units in cases]
+    reads = _read_with_pynastran(decks, tmp_path_factory.mktemp("decks"))
+    return {(system.name, units): (deck, read)
+            for (system, units), deck, read in zip(cases, decks, reads)}
 
 
 @pytest.mark.parametrize("system", _DECK_SYSTEMS, ids=lambda s: s.name)
-@pytest.mark.parametrize("units", ["SI", "mm-t-s"])
-def test_pynastran_reads_the_deck_as_the_system(system, units, tmp_path):
+@pytest.mark.parametrize("units", _DECK_UNITS)
+def test_pynastran_reads_the_deck_as_the_system(system, units, pynastran_reads):
     length, mass_scale = (1.0, 1.0) if units == "SI" else (1e3, 1e-3)
-    f = np.array([2.0, 10.0, 40.0, 150.0])
-    read = _read_with_pynastran(pam.nastran_deck(system, units=units, first_id=101, f_hz=f),
-                                tmp_path)
+    f = _DECK_F
+    deck, read = pynastran_reads[(system.name, units)]
+    assert deck == _deck(system, units)            # the deck read is this test's deck
     assert read["others"] == []
     bodies = [(system.body, np.zeros(3))] + [(p.body, np.array(p.cg))
                                               for p in system.bodies.values()]
