@@ -457,6 +457,7 @@ def _adapt(Ad, Bd, Cd, Dd, x0, torque, phasors, paths, mu, leak, clip, n_e, scal
     Dt, Du = Dd[:, 0], Dd[:, 1:]
     limited = bool(np.isfinite(clip).any())
     Z = np.empty((count + 1, n))
+    u, y = np.empty((count, n_a)), np.empty((count, len(Cd)))
     Z[0, :n_x], Z[0, n_x:-1], Z[0, -1] = x0, 0.0, 1.0
     step = np.repeat(mu, n_a)                                       # of each weight (o, a)
     dot = np.dot  # with out=: the least overhead per sample (one 20x20 product is ~0.1 us)
@@ -485,9 +486,11 @@ def _adapt(Ad, Bd, Cd, Dd, x0, torque, phasors, paths, mu, leak, clip, n_e, scal
                     dot(Mk, z, out=after)
             else:
                 _clipped_steps(M, P, Bu, -GD, clip, Z[start:end + 1], n_x)
-            e = Z[start:end, :n_x] @ Ce.T + torque[start:end, None] * Dt[:n_e]
-            w = Z[start:end, n_x:-1]
-            e += np.clip(np.einsum("kaq,kq->ka", P, w), -clip, clip) @ Du[:n_e].T
+            # the block's signals, from its states: commands (before the clip) and outputs
+            u[start:end] = np.einsum("kaq,kq->ka", P, Z[start:end, n_x:-1])
+            y[start:end] = Z[start:end, :n_x] @ Cd.T + torque[start:end, None] * Dt \
+                + np.clip(u[start:end], -clip, clip) @ Du.T
+            e = y[start:end, :n_e]
             bad = ~np.isfinite(e).all(axis=1) | (np.abs(e).max(axis=1) > _BLOW_UP * scale_e)
             if progress is not None:
                 progress(length)
@@ -495,10 +498,8 @@ def _adapt(Ad, Bd, Cd, Dd, x0, torque, phasors, paths, mu, leak, clip, n_e, scal
                 stop = start + int(np.flatnonzero(bad)[0])
                 break
     last = count if stop is None else stop + 1
-    x, w = Z[:last, :n_x], Z[:last, n_x:-1]
-    u = np.einsum("kaq,kq->ka", _commands_matrix(phasors[:, :last], n_a), w)
+    u, y = u[:last], y[:last]
     clipped = np.clip(u, -clip, clip)
-    y = x @ Cd.T + torque[:last, None] * Dt + clipped @ Du.T
     after = Z[1:last + 1, n_x:-1]
     weights = (after[:, :half] + 1j * after[:, half:]).reshape(last, n_o, n_a)
     return (y[:, :n_e].T.copy(), clipped.T.copy(), y[:, n_e:].T.copy(), weights,
