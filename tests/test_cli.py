@@ -211,12 +211,14 @@ def test_static_command():
     document = json.loads(text)
     assert status == 0 and list(document) == ["system", "displacement", "elements",
                                               "mount_forces", "load_share", "in_tension",
-                                              "over_limit"]
+                                              "over_limit", "rods", "torque", "gear_ratio"]
     np.testing.assert_allclose(document["displacement"]["z"],
                                -100.5 * 9.80665 / (4 * 280e3))
     status, text = run("static", "park-singh-active", "--torque", "300", "--gear-ratio", "2",
                        "--deflection-limit", "2e-3")
-    assert status == 0 and "in tension:" in text and "beyond the deflection limit:" in text
+    assert status == 0 and "mounts in tension:" in text and "beyond the deflection limit:" in text
+    assert "mean torque carried: 600 N m about the crank axis (300 N m at the crank x gear " \
+        "ratio 2)" in text
     status, text = run("static", "park-singh-active", "--no-gravity", "--torque", "100")
     assert status == 0 and "no gravity" in text
 

@@ -64,6 +64,44 @@ def test_gear_ratio_tension_and_deflection_flags():
     assert none.load_share == {}
 
 
+def pendulum(rod_axis="x"):
+    """Two mounts on the crank (Y) axis that take no roll and a rod 0.2 m below the CG: the rod
+    alone carries the roll moment, so its axial force is T_carried / 0.2 m by statics alone."""
+    soft = pam.Rubber(1e5, 10.0)
+    ends = [pam.Mount(name, (0.0, y, 0.0), x=soft, y=soft, z=pam.Rubber(3e5, 30.0))
+            for name, y in (("left", 0.4), ("right", -0.4))]
+    # the rod's element on its local z turned onto global -X: the same link, another form
+    element = dict(x=pam.Rubber(6e5, 50.0)) if rod_axis == "x" else \
+        dict(z=pam.Rubber(6e5, 50.0), angles_deg=(0.0, -90.0, 0.0))
+    rod = pam.Mount("rod", (0.0, 0.0, -0.2), **element)
+    return pam.MountingSystem(pam.RigidBody(150.0, np.diag([6.0, 5.0, 6.0])), ends + [rod],
+                              crank_axis=(0.0, 1.0, 0.0))
+
+
+@pytest.mark.parametrize("rod_axis", ["x", "z"])
+@pytest.mark.parametrize("torque", [180.0, -180.0])
+def test_a_torque_rod_carries_the_geared_torque_and_its_tension_is_normal(rod_axis, torque):
+    system = pendulum(rod_axis)
+    assert [m.is_rod for m in system.mounts] == [False, False, True]
+    result = pam.static_analysis(system, torque=torque, gear_ratio=3.9)
+    assert result.torque == pytest.approx(3.9 * torque) and result.gear_ratio == 3.9
+    # the mounts on the Y axis carry no moment about Y: the rod takes 702 N m on a 0.2 m arm
+    axial = result.mount_forces["rod"]
+    np.testing.assert_allclose(abs(axial[0]), 3.9 * abs(torque) / 0.2, rtol=1e-9)
+    np.testing.assert_allclose(abs(result.rods["rod"]), 3.9 * abs(torque) / 0.2, rtol=1e-9)
+    # T about +Y turns the rod's end (0.2 m below) towards -X: a +X element is pushed, a -X
+    # one (local z turned by -90 deg about Y) pulled
+    pulled = result.rods["rod"] < 0
+    assert pulled == (rod_axis == "z") ^ (torque < 0)
+    assert result.in_tension == ()          # a rod is never "a mount in tension"
+    text = result.table()
+    assert text.splitlines()[0] == (f"mean torque carried: {3.9 * torque:g} N m about the crank "
+                                    f"axis ({torque:g} N m at the crank x gear ratio 3.9)")
+    state = "tension (normal for a rod)" if pulled else "compression"
+    assert f"torque rods: rod {3.9 * abs(torque) / 0.2:.1f} N {state}" in text
+    assert result.as_dict()["rods"] == {"rod": pytest.approx(result.rods["rod"])}
+
+
 def test_static_needs_static_rates_of_tables():
     base = pam.example("park-singh-passive")
     table = pam.MeasuredStiffness((1.0, 50.0), k=(2.8e5, 3e5), c=(30.0, 30.0))

@@ -13,9 +13,10 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import ModelError, ModelTypeError
+from ..model.engine import engine_order
 from ..validation import MAX_TIME_STEPS, float_array, real_number
 
-__all__ = ["time_grid", "engine_order", "crank_angle", "firing_orders", "engine_torque", "rpm_ramp",
+__all__ = ["time_grid", "crank_angle", "firing_orders", "engine_torque", "rpm_ramp",
            "start_stop", "check_sampling"]
 
 
@@ -62,34 +63,6 @@ def profile(name, values, t) -> np.ndarray:
     if not np.all(np.isfinite(values)):
         raise ModelError(f"{name}: must be finite")
     return values
-
-
-def engine_order(cylinders: int, strokes: int = 4) -> float:
-    """The firing (dominant torque) order of an evenly firing engine.
-
-    ``cylinders * 2 / strokes``: 2 for a four-cylinder four-stroke, 3 for a
-    six-cylinder four-stroke, ``cylinders`` for a two-stroke.
-
-    Parameters
-    ----------
-    cylinders : int
-        Number of cylinders (>= 1).
-    strokes : {2, 4}
-        Two- or four-stroke.
-
-    Examples
-    --------
-    >>> from pt_active_mount import engine_order
-    >>> engine_order(4), engine_order(6), engine_order(3, strokes=2)
-    (2.0, 3.0, 3.0)
-    """
-    if isinstance(cylinders, bool) or not isinstance(cylinders, (int, np.integer)) \
-            or cylinders < 1:
-        raise ModelError(f"cylinders = {cylinders!r}: must be a whole number >= 1")
-    if strokes not in (2, 4):
-        raise ModelError(f"strokes = {strokes!r}: must be 2 or 4")
-    return cylinders * 2.0 / strokes
-
 
 
 def crank_angle(t, rpm) -> np.ndarray:

@@ -71,11 +71,20 @@ class StaticResult(Result):
         mount -> the share of the total load along gravity that the mount
         carries (the shares sum to 1); empty without gravity.
     in_tension : tuple of str
-        Mounts whose compressive (local z) element is pulled (force < 0).
+        Mounts (not rods) whose compressive (local z) element is pulled
+        (force < 0): a rubber mount pulled off its seat.
+    rods : dict
+        Torque rod (`Mount.is_rod`) -> its axial force, N (positive in
+        compression; a rod in tension is normal).
     over_limit : tuple of str
         Elements whose ``|deflection|`` exceeds the deflection limit.
     bodies : dict
         placed body -> its displacement (6,), like ``displacement``; empty for one body.
+    torque : float
+        The mean torque carried about the crank axis, N m (``gear_ratio`` times
+        the crank torque).
+    gear_ratio : float or None
+        The gear ratio it was carried through.
 
     Examples
     --------
@@ -96,6 +105,9 @@ class StaticResult(Result):
     in_tension: tuple
     over_limit: tuple
     bodies: dict = field(default_factory=dict)
+    rods: dict = field(default_factory=dict)
+    torque: float = 0.0
+    gear_ratio: float | None = None
 
     def plot(self, **options):
         """Deflection and force of every element: `plot_static`."""
@@ -104,7 +116,7 @@ class StaticResult(Result):
 
     def table(self) -> str:
         """A readable report: CG displacement, then every element's deflection and force."""
-        lines = ["CG displacement: " + displacement_text(self.displacement)]
+        lines = [self.torque_text(), "CG displacement: " + displacement_text(self.displacement)]
         lines += [f"{name} displacement: " + displacement_text(q) for name, q in
                   self.bodies.items()]
         lines.append(f"{'element':<10} {'deflection [mm]':>16} {'force [N]':>11}")
@@ -113,9 +125,26 @@ class StaticResult(Result):
         if self.load_share:
             lines.append("load share along gravity: " + ", ".join(
                 f"{m} {100 * s:.1f} %" for m, s in self.load_share.items()))
-        lines.append("in tension: " + (", ".join(self.in_tension) or "none"))
+        lines.append("mounts in tension: " + (", ".join(self.in_tension) or "none"))
+        if self.rods:
+            lines.append("torque rods: " + ", ".join(self.rod_text(name) for name in self.rods))
         lines.append("beyond the deflection limit: " + (", ".join(self.over_limit) or "none"))
         return "\n".join(lines)
+
+    def torque_text(self) -> str:
+        """The torque carried, with the gear ratio it came through."""
+        if self.gear_ratio is None:
+            return f"mean torque carried: {self.torque + 0.0:g} N m about the crank axis"
+        return (f"mean torque carried: {self.torque + 0.0:g} N m about the crank axis "
+                f"({self.torque / self.gear_ratio + 0.0:g} N m at the crank x gear ratio "
+                f"{self.gear_ratio:g})")
+
+    def rod_text(self, name: str) -> str:
+        """A rod's axial force and its state: tension is normal for a rod."""
+        force = self.rods[name]
+        state = "compression" if force > 0 else "tension (normal for a rod)" if force < 0 \
+            else "unloaded"
+        return f"{name} {abs(force):.1f} N {state}"
 
     def as_dict(self) -> dict:
         """The JSON form of ``pt-active-mount static --json``."""
@@ -127,7 +156,9 @@ class StaticResult(Result):
                              for name, c, F in zip(self.elements, self.deflection, self.force)},
                 "mount_forces": {m: list(map(float, v)) for m, v in self.mount_forces.items()},
                 "load_share": {m: float(v) for m, v in self.load_share.items()},
-                "in_tension": list(self.in_tension), "over_limit": list(self.over_limit)}
+                "in_tension": list(self.in_tension), "over_limit": list(self.over_limit),
+                "rods": {m: float(v) for m, v in self.rods.items()},
+                "torque": float(self.torque), "gear_ratio": self.gear_ratio}
 
 
 def static_analysis(system, gravity=(0.0, 0.0, -STANDARD_GRAVITY), torque: float = 0.0,
@@ -176,7 +207,8 @@ def static_analysis(system, gravity=(0.0, 0.0, -STANDARD_GRAVITY), torque: float
         load[:3] += weight
     torque = real_number("torque", torque)
     if gear_ratio is not None:
-        torque *= real_number("gear_ratio", gear_ratio, minimum=0.0, strict=True)
+        gear_ratio = real_number("gear_ratio", gear_ratio, minimum=0.0, strict=True)
+        torque *= gear_ratio
     load[3:] += torque * np.array(system.crank_axis)
     load[:3] += real_vector("force", force, 3)
     load[3:] += real_vector("moment", moment, 3)
@@ -201,7 +233,9 @@ def static_analysis(system, gravity=(0.0, 0.0, -STANDARD_GRAVITY), torque: float
         local[slot.mount.name][AXES.index(slot.axis)] = force
     mount_forces = {m.name: m.rotation @ local[m.name] for m in system.mounts}
     tension = [slot.mount.name for slot, force in zip(slots, forces)
-               if slot.axis == "z" and force < 0.0]
+               if slot.axis == "z" and force < 0.0 and not slot.mount.is_rod]
+    rods = {slot.mount.name: float(force) for slot, force in zip(slots, forces)
+            if slot.mount.is_rod}
     over = [] if deflection_limit is None else [
         label for label, c in zip(names, deflections) if abs(c) > deflection_limit]
     share = {}
@@ -217,4 +251,4 @@ def static_analysis(system, gravity=(0.0, 0.0, -STANDARD_GRAVITY), torque: float
     bodies = {name: coordinates[6 * k:6 * k + 6]
               for k, name in enumerate(system.body_names[1:], 1)}
     return StaticResult(system.name, q, load, names, deflections, forces, mount_forces, share,
-                        tuple(tension), tuple(over), bodies)
+                        tuple(tension), tuple(over), bodies, rods, torque, gear_ratio)

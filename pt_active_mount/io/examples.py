@@ -1,4 +1,5 @@
-"""Built-in systems: the paper's focalized four-mount powertrain (Fig. 6) and its variants.
+"""Built-in systems: the paper's focalized four-mount powertrain (Fig. 6), its variants, and a
+transverse engine with a torque rod.
 
 Mounts ``m1``..``m4`` are the paper's locations #1..#4.  Mass 100.5 kg,
 inertia diag(1.65, 2.43, 2.54) kg m^2; rubber k_a = 280 N/mm, L_k = 2.5,
@@ -12,6 +13,7 @@ from ..elements.analytic import Rubber
 from ..elements.hydraulic import ActiveHydraulicCoefficients, HydraulicCoefficients
 from ..errors import ModelError
 from ..model.body import RigidBody
+from ..model.engine import Engine
 from ..model.mounts import Mount, rubber_mount
 from ..model.system import MountingSystem
 
@@ -75,6 +77,30 @@ _EXAMPLES = {
 }
 
 
+def _transverse() -> MountingSystem:
+    """A transverse four-cylinder on a pendulum layout: two mounts high on the crank axis's
+    ends and a torque rod low at the rear that takes the roll (crank along global Y)."""
+    body = RigidBody(160.0, [[7.5, 0.0, 0.0], [0.0, 5.0, 0.0], [0.0, 0.0, 6.5]])
+    active = ActiveHydraulicCoefficients(_ALPHA, _BETA, A_r=_A_R, A_A=_A_A, k_r=_K_R)
+    shear = Rubber(250e3, 60.0)
+    mounts = [Mount("engine", (0.05, -0.35, 0.15), x=shear, y=Rubber(200e3, 50.0), z=active),
+              Mount("gearbox", (0.0, 0.40, 0.12), x=shear, y=Rubber(200e3, 50.0),
+                    z=Rubber(400e3, 80.0)),
+              # a link: one element along its axis, pulled or pushed by the torque
+              Mount("rod", (-0.25, 0.0, -0.20), x=Rubber(700e3, 150.0),
+                    base_location=(-0.40, 0.0, -0.20))]
+    engine = Engine(cylinders=4, strokes=4, rpm=(800.0, 6000.0), torque=60.0,
+                    mean_torque=180.0, gear_ratio=3.9)
+    return MountingSystem(body, mounts, crank_axis=(0.0, 1.0, 0.0), engine=engine,
+                          name="transverse-rod", description=_DESCRIPTIONS["transverse-rod"])
+
+
+_DESCRIPTIONS = {"transverse-rod": "Transverse four-cylinder (crank along Y, 160 kg) on a "
+                 "pendulum layout: the active hydraulic mount on the engine side, a rubber "
+                 "mount on the gearbox side, a torque rod low at the rear; 800-6000 rpm, "
+                 "firing-order torque 60 N m, 180 N m mean through a 3.9 gear."}
+
+
 def example_names() -> tuple:
     """Names of the built-in systems.
 
@@ -84,7 +110,7 @@ def example_names() -> tuple:
     >>> example_names()[0]
     'park-singh-passive'
     """
-    return tuple(_EXAMPLES)
+    return tuple(_EXAMPLES) + tuple(_DESCRIPTIONS)
 
 
 def example(name: str) -> MountingSystem:
@@ -101,8 +127,10 @@ def example(name: str) -> MountingSystem:
     >>> example("park-singh-active").active_mounts
     ('m1',)
     """
+    if name == "transverse-rod":
+        return _transverse()
     if name not in _EXAMPLES:
         raise ModelError(f"example name = {name!r}: unknown; the built-ins are "
-                         f"{', '.join(_EXAMPLES)}")
+                         f"{', '.join(example_names())}")
     build, description = _EXAMPLES[name]
     return MountingSystem(_body(), build(), name=name, description=description)

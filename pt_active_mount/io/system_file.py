@@ -29,6 +29,7 @@ from ..elements.tables import (
 )
 from ..errors import ModelError, ModelTypeError, OutputError, SystemFileError
 from ..model.body import BASE, MAIN_BODY, PlacedBody, RigidBody
+from ..model.engine import Engine
 from ..model.mounts import AXES, Mount
 from ..model.receivers import (
     LTIReceiver,
@@ -141,6 +142,51 @@ def _body(table, where: str = "body", extra=()) -> RigidBody:
                                   products=convention or "tensor")
     except (ModelError, ModelTypeError) as error:
         raise SystemFileError(f"{where}: {error}") from None
+
+
+_ENGINE_KEYS = ("cylinders", "strokes", "rpm", "torque", "mean_torque", "gear_ratio")
+
+
+def _engine(table) -> Engine:
+    """``[engine]``: speeds in rpm (plain numbers) or with a unit, torques in N m."""
+    _check_keys("engine", table, _ENGINE_KEYS)
+    arguments = {}
+    for key in ("cylinders", "strokes"):
+        if key in table:
+            value = table[key]
+            if isinstance(value, bool) or not isinstance(value, int):
+                raise SystemFileError(f"engine.{key} = {value!r}: must be a whole number")
+            arguments[key] = value
+    if "rpm" in table:
+        speeds = table["rpm"]
+        if not isinstance(speeds, list) or len(speeds) != 2:
+            raise SystemFileError(f"engine.rpm = {speeds!r}: must be [idle, highest], e.g. "
+                                  '["800 rpm", "6000 rpm"] or [800, 6000] (rpm)')
+        # a plain number is rpm; a string with a unit goes through Hz (turns per second)
+        arguments["rpm"] = tuple(to_si(f"engine.rpm[{i}]", v, "Hz") * (60.0 if isinstance(
+            v, str) else 1.0) for i, v in enumerate(speeds))
+    for key in ("torque", "mean_torque"):
+        if key in table:
+            arguments[key] = to_si(f"engine.{key}", table[key], "N*m")
+    if "gear_ratio" in table:
+        ratio = table["gear_ratio"]
+        if isinstance(ratio, bool) or not isinstance(ratio, (int, float)):
+            raise SystemFileError(f"engine.gear_ratio = {ratio!r}: must be a plain number")
+        arguments["gear_ratio"] = float(ratio)
+    try:
+        return Engine(**arguments)
+    except (ModelError, ModelTypeError) as error:
+        raise SystemFileError(f"engine: {error}") from None
+
+
+def _engine_lines(engine: Engine) -> list:
+    lines = ["", "[engine]", f"cylinders = {engine.cylinders}", f"strokes = {engine.strokes}",
+             f"rpm = {_value(engine.rpm)}  # idle, highest", f"torque = {_value(engine.torque)}"
+             "  # N m, firing-order amplitude", f"mean_torque = {_value(engine.mean_torque)}"
+             "  # N m"]
+    if engine.gear_ratio is not None:
+        lines.append(f"gear_ratio = {_value(engine.gear_ratio)}")
+    return lines
 
 
 def _placed_bodies(tables) -> dict:
@@ -280,7 +326,7 @@ def loads(text: str, source: str = "<string>", folder: str = ".") -> MountingSys
                               "to read") from None
     try:
         _check_keys("file", document, ("format", "name", "description", "crank_axis", "points",
-                                       "body", "mount", "receiver", "placed_body"),
+                                       "body", "mount", "receiver", "placed_body", "engine"),
                     ("format", "name", "body", "mount"))
         if document["format"] != FORMAT_VERSION:
             raise SystemFileError(f"format = {document['format']!r}: this version reads "
@@ -298,7 +344,9 @@ def loads(text: str, source: str = "<string>", folder: str = ".") -> MountingSys
                                   name=document["name"],
                                   description=document.get("description", ""),
                                   receiver=receiver,
-                                  bodies=_placed_bodies(document.get("placed_body", [])) or None)
+                                  bodies=_placed_bodies(document.get("placed_body", [])) or None,
+                                  engine=_engine(document["engine"]) if "engine" in document
+                                  else None)
         except (ModelError, ModelTypeError) as error:
             raise SystemFileError(str(error)) from None
     except SystemFileError as error:
@@ -445,6 +493,8 @@ def dumps(system: MountingSystem, receptance_file: str | None = None) -> str:
                 lines += ["", f"[mount.{axis}]"] + _element_lines(element)
     if system.receiver is not None:
         lines += _receiver_lines(system.receiver, receptance_file)
+    if system.engine is not None:
+        lines += _engine_lines(system.engine)
     return "\n".join(lines) + "\n"
 
 

@@ -115,6 +115,15 @@ class Mount:
         return (self.x, self.y, self.z)
 
     @property
+    def is_rod(self) -> bool:
+        """A link (a torque rod): one element along one axis, no stiffness across it.
+
+        Pulled as often as pushed: a rod in tension is normal, a rubber mount
+        whose compressive element is pulled is not.
+        """
+        return sum(element is not None for element in self.elements) == 1
+
+    @property
     def active_axis(self) -> str | None:
         """The axis carrying the active element, or ``None`` for a passive mount."""
         for axis, element in zip(AXES, self.elements):

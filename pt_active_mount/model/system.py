@@ -19,6 +19,7 @@ from ..errors import ModelError, ModelTypeError
 from ..validation import identifier, real_vector
 from .assembly import EXTERNAL_INPUTS, Assembly, SlotStack
 from .body import BASE, DOF_NAMES, MAIN_BODY, PlacedBody, RigidBody
+from .engine import Engine
 from .kinematics import mount_kinematics, point_displacement_matrix
 from .mounts import AXES, Mount
 from .receivers import LTIReceiver, ModalReceiver, ReceptanceReceiver, receiver_signal
@@ -86,6 +87,9 @@ class MountingSystem:
         transmission), joined to the powertrain, to each other and to the base
         by mounts with ``between=(...)``; their coordinates ``<name>_x`` ..
         ``<name>_rz`` follow the powertrain's and are outputs too.
+    engine : Engine, optional
+        The engine the powertrain carries (cylinders, speed range, torques):
+        the report takes its band, harmonic torque and static torque from it.
 
     Notes
     -----
@@ -116,7 +120,7 @@ class MountingSystem:
 
     def __init__(self, body: RigidBody, mounts, *, crank_axis=(1.0, 0.0, 0.0),
                  points=None, name: str = "system", description: str = "",
-                 receiver=None, bodies=None):
+                 receiver=None, bodies=None, engine=None):
         if not isinstance(body, RigidBody):
             raise ModelTypeError(f"body = {body!r}: must be a RigidBody")
         if isinstance(mounts, Mount) or not hasattr(mounts, "__iter__"):
@@ -151,6 +155,9 @@ class MountingSystem:
         self._points = self._check_points(points)
         self._name = name
         self._description = description
+        if engine is not None and not isinstance(engine, Engine):
+            raise ModelTypeError(f"engine = {engine!r:.80}: must be an Engine (or None)")
+        self._engine = engine
         self._bodies = self._check_bodies(bodies, mounts)
         self._receiver = self._check_receiver(receiver, mounts)
         self._cache = {}
@@ -261,6 +268,8 @@ class MountingSystem:
     description = property(lambda self: self._description, doc="Free-text description.")
     receiver = property(lambda self: self._receiver,
                         doc="The `ModalReceiver` the mounts sit on, or ``None`` (rigid ground).")
+    engine = property(lambda self: self._engine,
+                      doc="The `Engine` the powertrain carries, or ``None`` (not named).")
 
     @property
     def modal_receiver(self):
@@ -345,15 +354,16 @@ class MountingSystem:
         if not isinstance(other, MountingSystem):
             return NotImplemented
         return (self._name, self._description, self._body, self._mounts, self._crank_axis,
-                self._points, self._receiver, self._bodies) == (
+                self._points, self._receiver, self._bodies, self._engine) == (
                     other._name, other._description, other._body, other._mounts,
-                    other._crank_axis, other._points, other._receiver, other._bodies)
+                    other._crank_axis, other._points, other._receiver, other._bodies,
+                    other._engine)
 
     def __getstate__(self):
         # pickle only the model (for process pools); caches are rebuilt on demand
         return {k: v for k, v in self.__dict__.items() if k in
                 ("_body", "_mounts", "_crank_axis", "_points", "_name", "_description",
-                 "_receiver", "_bodies")}
+                 "_receiver", "_bodies", "_engine")}
 
     def __setstate__(self, state):
         self.__dict__.update(state)
@@ -368,11 +378,11 @@ class MountingSystem:
 
     def replace(self, **changes) -> "MountingSystem":
         """A copy with some of ``body``, ``mounts``, ``crank_axis``, ``points``, ``name``,
-        ``description``, ``receiver``, ``bodies`` changed."""
+        ``description``, ``receiver``, ``bodies``, ``engine`` changed."""
         arguments = dict(body=self._body, mounts=self._mounts, crank_axis=self._crank_axis,
                          points=self.points or None, name=self._name,
                          description=self._description, receiver=self._receiver,
-                         bodies=self.bodies or None)
+                         bodies=self.bodies or None, engine=self._engine)
         unknown = set(changes) - set(arguments)
         if unknown:
             raise ModelTypeError(f"replace({sorted(unknown)}): unknown arguments; allowed are "

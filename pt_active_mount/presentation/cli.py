@@ -361,8 +361,8 @@ def _static(arguments, out):
         _print_json(result.as_dict(), out)
         return
     gravity = "no gravity" if arguments.no_gravity else f"g = {arguments.g:g} m/s^2 along -Z"
-    print(f"{system.name}: static equilibrium under {gravity}, mean torque "
-          f"{arguments.torque:g} N m (static stiffness K(0) of every element)", file=out)
+    print(f"{system.name}: static equilibrium under {gravity} (static stiffness K(0) of every "
+          "element)", file=out)
     print(result.table(), file=out)
 
 
