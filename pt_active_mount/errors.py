@@ -5,7 +5,7 @@ breaks, so that a user can fix the input without reading the source.
 """
 
 __all__ = ["ModelError", "ModelTypeError", "SystemFileError", "OutputError", "ExecutorError",
-           "NonPassiveWarning"]
+           "NonPassiveWarning", "PlausibilityWarning"]
 
 
 class ModelError(ValueError):
@@ -106,4 +106,25 @@ class NonPassiveWarning(UserWarning):
     'NonPassiveWarning'
     >>> pam.Rational([-30.0, 280e3], [1.0], allow_active=True).passivity().passive
     False
+    """
+
+
+class PlausibilityWarning(UserWarning):
+    """A result that is computed right but describes an implausible design.
+
+    Commands beyond any real actuator's stroke, a target barely reduced while
+    another output rises, a design held at its stroke limit over most of the
+    band: the numbers are exact, the design is not one to build.  The message
+    gives the numbers.
+
+    Examples
+    --------
+    >>> import warnings
+    >>> import pt_active_mount as pam
+    >>> with warnings.catch_warnings(record=True) as caught:
+    ...     warnings.simplefilter("always")
+    ...     design = pam.design_actuator(pam.example("park-singh-active"), [10.0, 20.0],
+    ...                                  stroke_limit=1e-4)
+    >>> caught[0].category.__name__
+    'PlausibilityWarning'
     """

@@ -297,3 +297,57 @@ def test_the_roll_follows_the_crank_axis():
     assert pam.design_actuator(transverse, [20.0]).targets == ("ry",)
     assert pam.phase_map(transverse, [20.0], "m1", 1e-3).output == "ry"
     assert pam.order_tracking(transverse, [1200.0]).design.targets == ("ry",)
+
+
+TRANSVERSE = pam.example("transverse-rod")
+BAND = np.linspace(5.0, 200.0, 196)
+
+
+def _designed(*args, **kwargs):
+    """The design and the PlausibilityWarning messages it raised."""
+    import warnings
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        design = pam.design_actuator(*args, **kwargs)
+    messages = [str(w.message) for w in caught if w.category is pam.PlausibilityWarning]
+    assert [w for w in caught if w.category is not pam.PlausibilityWarning] == []
+    assert len(messages) == len(design.plausibility())
+    return design, messages
+
+
+def test_commands_beyond_any_stroke_warn_with_their_size():
+    """Cancelling the rod force without a stroke limit takes tens of mm: a design, not a
+    product; the warning gives the largest command, where, and what rises."""
+    design, messages = _designed(TRANSVERSE, BAND, torque=60.0, targets=["F_rod_x"])
+    assert design.reduction_db("F_rod_x").min() > 100          # exact: it is cancelled
+    largest = design.amplitude.max()
+    assert largest > 10 * pam.PLAUSIBLE_STROKE
+    [stroke] = [m for m in messages if "plausible stroke" in m]
+    assert f"commands up to {1e3 * largest:.3g} mm (at " \
+        f"{BAND[np.argmax(design.amplitude[0])]:.4g} Hz)" in stroke
+    worst = max(row["max_amplification_db"] for row in design.coupling().values())
+    assert f"rises by up to {worst:.1f} dB" in stroke and "stroke_limit" in stroke
+
+
+def test_a_target_the_actuator_barely_moves_warns_of_little_authority():
+    design, messages = _designed(TRANSVERSE, BAND, torque=60.0, targets=["ry"],
+                                 stroke_limit=0.5e-3)
+    median = np.median(design.reduction_db("ry"))
+    assert median < 1.0
+    [authority] = [m for m in messages if "little authority" in m]
+    assert f"reduced by a median {median:.1f} dB over 5-200 Hz" in authority
+    assert "the actuator at engine has little authority over ry" in authority
+    [limited] = [m for m in messages if "stroke limit" in m]
+    assert f"over {100 * design.at_limit.mean():.0f} % of the band" in limited
+
+
+@pytest.mark.parametrize("stroke_limit, warned", [(1e-3, True), (5e-3, False)])
+def test_a_design_held_at_its_stroke_over_most_of_the_band_warns(stroke_limit, warned):
+    design, messages = _designed(pam.example("park-singh-active"), np.linspace(1.0, 50.0, 200),
+                                 stroke_limit=stroke_limit)
+    assert (design.at_limit.mean() > 0.5) == warned
+    assert bool(messages) == warned
+    if warned:
+        assert messages == [f"park-singh-active: actuator m1: at its stroke limit of 1 mm over "
+                            f"{100 * design.at_limit.mean():.0f} % of the band: the stroke, "
+                            "not the optimum, sets the design there"]

@@ -631,3 +631,12 @@ def test_binary_standard_input_is_one_line_of_error(monkeypatch, capsys):
     assert main(["modes", "-"]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and "<stdin>: not UTF-8 text (byte 0 (0x80))" in err
+
+
+def test_an_implausible_design_warns_on_the_command_line(capsys):
+    status, text = run("actuator", "transverse-rod", "--target", "F_rod_x", "--fmin", "5",
+                       "--fmax", "200", "--points", "60")
+    err = capsys.readouterr().err
+    assert status == 0 and "f [Hz]" in text
+    assert "pt-active-mount: warning: transverse-rod: actuator engine: commands up to" in err
+    assert "beyond a plausible stroke of 3 mm" in err

@@ -129,3 +129,29 @@ def test_the_report_figures_need_no_mathtext(monkeypatch):
                  design.plot, lambda: pam.decoupling_report(system).plot(),
                  lambda: pam.plot_mode_sheet(system), lambda: pam.plot_axes(system)):
         assert figure_bytes(draw().figure, dpi=40)[:4] == b"\x89PNG"
+
+
+@pytest.mark.filterwarnings("ignore::pt_active_mount.PlausibilityWarning")
+def test_the_design_figure_draws_reductions_in_db_and_flat_commands_flat():
+    """The paper's example at a 1 mm stroke: held at the limit over 94 % of the band (the
+    amplitude flat to round-off), a median reduction of a few dB and three cancellations."""
+    design = pam.design_actuator(pam.example("park-singh-active"), np.linspace(1, 50, 491),
+                                 stroke_limit=1e-3)
+    cplt = pam.plot_design(design)
+    amplitude, _, reduction = cplt.axes.ravel()
+    cplt.figure.canvas.draw()
+    # a saturated command: plain mm from 0, no offset text of round-off
+    assert amplitude.yaxis.get_offset_text().get_text() == ""
+    assert amplitude.get_ylim() == pytest.approx((0.0, 1.15))
+    assert all("e" not in t.get_text() for t in amplitude.get_yticklabels())
+    # the reduction in dB against a 0 dB line; cancellations clipped at REDUCTION_SHOWN_DB
+    drawn = reduction.get_lines()[0].get_ydata()
+    expected = np.minimum(design.reduction_db("rx"), pam.REDUCTION_SHOWN_DB)
+    np.testing.assert_allclose(drawn, expected)
+    assert any(np.all(np.asarray(line.get_ydata()) == 0.0) for line in reduction.get_lines())
+    low, high = reduction.get_ylim()
+    assert low < 0.0 < high <= pam.REDUCTION_SHOWN_DB + 2.0
+    median = np.median(design.reduction_db("rx"))
+    assert f"rx median {median:.1f} dB" in [t.get_text() for t in reduction.get_legend().texts]
+    assert "cancellations: 29 of 491 frequencies" in reduction.get_title(loc="left")
+    assert reduction.get_ylabel().startswith("reduction [dB]")

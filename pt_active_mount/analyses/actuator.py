@@ -16,11 +16,12 @@ order tracking against rpm.
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import ModelError, ModelTypeError
+from ..errors import ModelError, ModelTypeError, PlausibilityWarning
 from ..model.body import DOF_NAMES
 from ..model.system import require_system
 from ..results import ZERO_TEXT, Result, magnitude_text
@@ -36,7 +37,8 @@ from .responses import (
 )
 
 __all__ = ["design_actuator", "ActuatorDesign", "phase_sweep", "phase_map", "PhaseMap",
-           "order_tracking", "OrderTracking", "CANCELLATION_FLOOR", "REDUCTION_CAP_DB"]
+           "order_tracking", "OrderTracking", "CANCELLATION_FLOOR", "REDUCTION_CAP_DB",
+           "PLAUSIBLE_STROKE"]
 
 # relative accuracy of the stroke-limited optimum (the limit is met to this)
 _TOLERANCE = 1e-12
@@ -176,6 +178,17 @@ def _torque(torque, count) -> np.ndarray:
 CANCELLATION_FLOOR = 1e-6
 #: The largest reduction reported, dB: ``-20 log10(CANCELLATION_FLOOR)``.
 REDUCTION_CAP_DB = 120.0
+
+
+#: The largest command an active mount's actuator plausibly makes, m: beyond it (with no
+#: stroke limit given) a design warns.  Electromagnetic actuators of active mounts move
+#: about +-1 mm; 3 mm leaves room for a long-stroke one.
+PLAUSIBLE_STROKE = 3e-3
+#: A target reduced by less than 1 dB (median over the band) while another DOF rises by more
+#: than this, dB, is a design with little authority: it warns.
+_LITTLE_AUTHORITY_DB = 6.0
+#: The share of the band beyond which a design held at its stroke limit warns.
+_MOSTLY_LIMITED = 0.5
 
 
 def _db(passive, active) -> np.ndarray:
@@ -368,6 +381,53 @@ class ActuatorDesign(Result):
                      "with the actuators on")
         return "\n".join(lines)
 
+    def plausibility(self) -> tuple:
+        """What makes the design implausible, one message each (empty for a plausible one).
+
+        - without a stroke limit, a command beyond `PLAUSIBLE_STROKE`;
+        - a target whose median reduction is under 1 dB while a non-target DOF is
+          amplified by more than 6 dB (the actuators have little
+          authority over it);
+        - an actuator at its stroke limit over more than half the band.
+
+        `design_actuator` warns each as a `PlausibilityWarning`; the report lists them.
+        """
+        messages = []
+        worst = [(row["max_amplification_db"], dof, row["at_hz"])
+                 for dof, row in self.coupling().items()
+                 if row["max_amplification_db"] is not None and not row["from_zero"]]
+        worst = max(worst, default=None)
+        rises = "" if worst is None or worst[0] <= 0.0 else \
+            f"; {worst[1]} rises by up to {worst[0]:.1f} dB (at {worst[2]:.4g} Hz)"
+        for i, mount in enumerate(self.actuators):
+            largest = float(self.amplitude[i].max())
+            if not np.isfinite(self.stroke_limit[i]) and largest > PLAUSIBLE_STROKE:
+                k = int(np.argmax(self.amplitude[i]))
+                messages.append(
+                    f"actuator {mount}: commands up to {1e3 * largest:.3g} mm (at "
+                    f"{self.f_hz[k]:.4g} Hz), beyond a plausible stroke of "
+                    f"{1e3 * PLAUSIBLE_STROKE:g} mm, with no stroke limit given{rises}; "
+                    "give stroke_limit (--stroke-limit) for a design an actuator can make")
+        for target in self.targets:
+            median = float(np.median(self.reduction_db(target)))
+            if median < 1.0 and worst is not None and worst[0] > _LITTLE_AUTHORITY_DB:
+                messages.append(
+                    f"target {target}: reduced by a median {median:.1f} dB over "
+                    f"{self.f_hz[0]:.4g}-{self.f_hz[-1]:.4g} Hz (under 1 dB) while {worst[1]} "
+                    f"rises by up to {worst[0]:.1f} dB (at {worst[2]:.4g} Hz): "
+                    + ("the actuator at " if len(self.actuators) == 1 else "the actuators at ")
+                    + f"{', '.join(self.actuators)} "
+                    + ("has" if len(self.actuators) == 1 else "have")
+                    + f" little authority over {target}")
+        for i, mount in enumerate(self.actuators):
+            share = float(self.at_limit[i].mean())
+            if share > _MOSTLY_LIMITED:
+                messages.append(
+                    f"actuator {mount}: at its stroke limit of {1e3 * self.stroke_limit[i]:g} mm "
+                    f"over {100 * share:.0f} % of the band: the stroke, not the optimum, sets "
+                    "the design there")
+        return tuple(messages)
+
     def as_dict(self) -> dict:
         """The JSON form of ``pt-active-mount actuator --json``."""
         limits = [None if not np.isfinite(v) else float(v) for v in self.stroke_limit]
@@ -423,6 +483,17 @@ def design_actuator(system, f_hz, torque=100.0, targets=None, weights=None,
     -------
     ActuatorDesign
 
+    Warns
+    -----
+    PlausibilityWarning
+        For each of `ActuatorDesign.plausibility`: commands beyond a
+        plausible stroke, a target the actuators have little authority over, a
+        stroke limit active over most of the band.
+
+    See Also
+    --------
+    ActuatorDesign.plausibility, phase_map, order_tracking
+
     Examples
     --------
     >>> import pt_active_mount as pam
@@ -450,8 +521,11 @@ def design_actuator(system, f_hz, torque=100.0, targets=None, weights=None,
     X, at_limit = _disk_least_squares(A, root * y0, limits)
     passive = T[:, None] * H[:, :, 0]
     residual = passive + np.einsum("noa,na->no", H[:, :, 1:], X)
-    return ActuatorDesign(system.name, f, actuators, X.T, at_limit.T, targets, w, limits, T,
-                          outputs, residual.T, passive.T, method)
+    design = ActuatorDesign(system.name, f, actuators, X.T, at_limit.T, targets, w, limits, T,
+                            outputs, residual.T, passive.T, method)
+    for message in design.plausibility():
+        warnings.warn(f"{system.name}: {message}", PlausibilityWarning, stacklevel=2)
+    return design
 
 
 @dataclass(frozen=True)

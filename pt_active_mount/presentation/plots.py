@@ -26,12 +26,12 @@ from ..results import ZERO_TEXT
 __all__ = ["plot_motions", "plot_mount_forces", "plot_design", "plot_phase_map",
            "plot_time_response", "plot_rpm_order_map", "plot_energy_matrix", "plot_optimisation",
            "plot_fit", "plot_static", "plot_tolerance_study", "plot_sweep", "figure_bytes",
-           "save_figure", "DISPLAY_FLOOR", "plot_order_track", "plot_fxlms",
+           "save_figure", "REDUCTION_SHOWN_DB", "plot_order_track", "plot_fxlms",
            "plot_acceleration_levels"]
 
-#: Figures draw a cancelled response at this fraction of its passive peak: below it is
-#: round-off of the cancellation (1e-18..1e-20), not a level anyone could measure.
-DISPLAY_FLOOR = 1e-6
+#: The actuator figure draws reductions up to this, dB; beyond it is a cancellation (up to
+#: `REDUCTION_CAP_DB`), whose depth would flatten the dB that matter.
+REDUCTION_SHOWN_DB = 40.0
 
 _UNITS = {"x": "m", "y": "m", "z": "m", "rx": "rad", "ry": "rad", "rz": "rad"}
 _TITLES = {"x": "X", "y": "Y", "z": "Z", "rx": "θx", "ry": "θy", "rz": "θz"}
@@ -330,7 +330,11 @@ def plot_mount_forces(response, system, mounts=None, figure=None):
 
 
 def plot_design(design, figure=None):
-    """An actuator design: amplitude (mm) and phase of each actuator, and the targets off/on.
+    """An actuator design: amplitude (mm) and phase of each actuator, and each target's reduction.
+
+    The third panel is ``reduction_db`` of each target against a 0 dB line (above
+    it the commands reduce the target, below they amplify it), cancellations
+    drawn at `REDUCTION_SHOWN_DB`.
 
     Parameters
     ----------
@@ -361,7 +365,7 @@ def plot_design(design, figure=None):
     if figure is None:
         figure = plt.figure(figsize=(8, 9))
     axes = figure.subplots(3, 1, sharex=True)
-    figure.subplots_adjust(left=0.12, right=0.97, bottom=0.07, top=0.96, hspace=0.12)
+    figure.subplots_adjust(left=0.12, right=0.97, bottom=0.07, top=0.96, hspace=0.16)
     f = design.f_hz
     for i, mount in enumerate(design.actuators):
         axes[0].plot(f, 1e3 * design.amplitude[i], label=f"X_A at {mount}")
@@ -372,27 +376,36 @@ def plot_design(design, figure=None):
     axes[0].set_ylabel("amplitude [mm]")
     axes[1].set_ylabel("phase vs torque [deg]")
     axes[1].set_ylim(0, 360)
-    cancelled = False
-    for k, target in enumerate(design.targets):
-        row = design.outputs.index(target)
-        passive = np.abs(design.passive[row])
-        # below DISPLAY_FLOOR of the passive peak a residual is a cancellation, not a level
-        floor = DISPLAY_FLOOR * passive.max()
-        residual = np.abs(design.residual[row])
-        cancelled |= bool(np.any(residual < floor))
-        line = _log_plot(axes[2], f, passive, label=f"{target}, actuators off")
-        _log_plot(axes[2], f, np.maximum(residual, floor), linestyle="--",
-                  color=line.get_color() if line is not None else None,
-                  label=f"{target}, optimal commands")
-    if cancelled:
-        axes[2].text(0.01, 0.02, f"cancelled where the residual meets the floor "
-                     f"({DISPLAY_FLOOR:g} of the peak)", transform=axes[2].transAxes,
-                     fontsize=8, color="0.3")
-    axes[2].set_ylabel(f"|{', '.join(design.targets)}| [{signal_unit(design.targets[0])}]")
+    # an amplitude starts at 0 and reads in plain mm: a saturated (flat) command is drawn flat,
+    # not as round-off on an offset axis
+    top = 1e3 * max(float(design.amplitude.max()), float(limits.max()) if limits.size else 0.0)
+    axes[0].set_ylim(0.0, 1.15 * top if top > 0 else 1.0)
+    axes[0].ticklabel_format(axis="y", style="plain", useOffset=False)
+    # what the commands do, in dB against the actuators off: above 0 reduced, below amplified
+    shown = []
+    for target in design.targets:
+        reduction = design.reduction_db(target)
+        line, = axes[2].plot(f, np.minimum(reduction, REDUCTION_SHOWN_DB),
+                             label=f"{target} reduction")
+        median = float(np.median(reduction))
+        axes[2].axhline(min(median, REDUCTION_SHOWN_DB), color=line.get_color(), linestyle="--",
+                        linewidth=1.0, label=f"{target} median {median:.1f} dB")
+        shown.append(reduction)
+    shown = np.concatenate(shown)
+    axes[2].axhline(0.0, color="k", linewidth=0.8)
+    low = min(-3.0, float(shown.min()) - 2.0)
+    high = max(3.0, min(float(shown.max()), REDUCTION_SHOWN_DB) + 2.0)
+    axes[2].set_ylim(low, high)
+    if np.any(shown > REDUCTION_SHOWN_DB):
+        axes[2].set_title(f"reductions beyond {REDUCTION_SHOWN_DB:g} dB (cancellations: "
+                          f"{int(np.sum(shown > REDUCTION_SHOWN_DB))} of {shown.size} "
+                          f"frequencies) drawn at {REDUCTION_SHOWN_DB:g} dB", fontsize=8,
+                          color="0.3", loc="left", y=1.0, pad=3)
+    axes[2].set_ylabel("reduction [dB]\n(actuators off / optimal)")
     axes[2].set_xlabel("frequency [Hz]")
     for ax in axes:
         ax.grid(True, which="both", alpha=0.3)
-        ax.legend(fontsize=8)
+        ax.legend(fontsize=8, loc="lower right" if ax is axes[2] else "best")
     axes[0].set_title(f"{design.system_name}: optimal actuator commands, T = "
                       f"{design.torque.max():g} N m", y=1.0, pad=4)
     return as_control_plot(figure, axes)
