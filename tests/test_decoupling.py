@@ -105,6 +105,15 @@ def test_optimiser_decouples_the_coupled_layout_within_bounds():
         result.evaluations
     assert np.min(result.history) <= result.objective_after * (1 + 1e-9)
     assert result.system.name == "park-singh-coupled-optimised"
+    # converged by the objective's own tolerance, and it says what it minimised
+    assert result.success and "converged: the objective reached" in result.message
+    assert result.definition == "J = 1 x (1 - roll purity)"
+    np.testing.assert_allclose(result.terms_before["decoupling"],
+                               1.0 - result.before.purity, rtol=1e-12)
+    np.testing.assert_allclose(result.terms_after["decoupling"], 1.0 - result.after.purity,
+                               atol=1e-15)
+    assert "objective minimised: J = 1 x (1 - roll purity); its terms decoupling" \
+        in result.table()
 
 
 @pytest.mark.slow
@@ -228,10 +237,20 @@ def test_a_tolerance_study_honours_samples_or_refuses_them():
      "The optimiser (L-BFGS-B) stopped after 200 iterations without converging"),
     ({"success": True, "message": "Optimization terminated successfully.", "nit": 3},
      "The optimiser (L-BFGS-B) converged: optimization terminated successfully."),
+    # scipy >= 1.15 spells its status with spaces
+    ({"success": True, "message": "CONVERGENCE: NORM OF PROJECTED GRADIENT <= PGTOL", "nit": 9},
+     "The optimiser (L-BFGS-B) converged: the projected gradient fell below its tolerance."),
+    # an objective at its least value, 0, has converged whatever the line search said
+    ({"success": False, "message": "ABNORMAL: ", "nit": 4, "objective": 4.4e-16},
+     "The optimiser (L-BFGS-B) converged: the objective reached 4.4e-16, its least value 0 "
+     "to within 1e-12 (every term met)."),
+    ({"success": False, "message": "ABNORMAL: ", "nit": 4, "objective": 2e-3},
+     "The optimiser (L-BFGS-B) stopped without converging: its line search"),
 ])
 def test_optimiser_messages_are_sentences(fields, expected):
     from scipy.optimize import OptimizeResult
-    message = pam.optimiser_message(OptimizeResult(**fields), "L-BFGS-B", 200)
+    objective = fields.pop("objective", None)
+    message = pam.optimiser_message(OptimizeResult(**fields), "L-BFGS-B", 200, objective)
     assert message.startswith(expected) and message.endswith(".") and "ABNORMAL" not in message
 
 

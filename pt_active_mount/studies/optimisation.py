@@ -29,6 +29,45 @@ __all__ = ["optimise_layout", "LayoutOptimisation", "layout_objective", "optimis
 
 _METHODS = ("L-BFGS-B", "Powell", "Nelder-Mead", "differential_evolution")
 
+#: Every term of the objective is a non-negative penalty, so its least value is 0: an
+#: objective at or below this has converged, whatever the optimiser's own test said.
+_OBJECTIVE_TOLERANCE = 1e-12
+
+_TERMS = {"decoupling": "(1 - roll purity)", "window": "window penalty",
+          "separation": "separation penalty"}
+
+
+def _weights(weights) -> dict:
+    w = {"decoupling": 1.0, "window": 1.0, "separation": 1.0, **(weights or {})}
+    unknown = sorted(set(w) - set(_TERMS))
+    if unknown:
+        raise ModelError(f"weights: unknown term(s) {unknown}; the terms are {list(_TERMS)}")
+    return {k: real_number(f"weights[{k!r}]", v, minimum=0.0) for k, v in w.items()}
+
+
+def _objective_terms(system, band_hz, min_separation_hz, weights) -> dict:
+    """Each weighted term of the objective (the module docstring); their sum is J."""
+    w = _weights(weights)
+    modes = complex_modes(system)
+    _, purity = roll_purity(system, modes)
+    terms = {"decoupling": w["decoupling"] * (1.0 - purity)}
+    body = np.sort([m.frequency_hz for m in modes if m.kind == "body"])
+    if band_hz is not None:
+        low, high = band_hz
+        width = high - low
+        outside = np.maximum(low - body, 0.0) + np.maximum(body - high, 0.0)
+        terms["window"] = w["window"] * float(np.sum((outside / width) ** 2))
+    if min_separation_hz:
+        gaps = np.diff(body)
+        terms["separation"] = w["separation"] * float(np.sum(np.maximum(
+            0.0, 1.0 - gaps / min_separation_hz) ** 2))
+    return terms
+
+
+def _definition(terms: dict, weights) -> str:
+    w = _weights(weights)
+    return "J = " + " + ".join(f"{w[k]:g} x {_TERMS[k]}" for k in terms)
+
 
 def layout_objective(system, band_hz=None, min_separation_hz=None,
                      weights=None) -> float:
@@ -52,21 +91,7 @@ def layout_objective(system, band_hz=None, min_separation_hz=None,
     0.0
     """
     require_system(system)
-    w = {"decoupling": 1.0, "window": 1.0, "separation": 1.0, **(weights or {})}
-    modes = complex_modes(system)
-    _, purity = roll_purity(system, modes)
-    value = w["decoupling"] * (1.0 - purity)
-    body = np.sort([m.frequency_hz for m in modes if m.kind == "body"])
-    if band_hz is not None:
-        low, high = band_hz
-        width = high - low
-        outside = np.maximum(low - body, 0.0) + np.maximum(body - high, 0.0)
-        value += w["window"] * float(np.sum((outside / width) ** 2))
-    if min_separation_hz:
-        gaps = np.diff(body)
-        value += w["separation"] * float(np.sum(np.maximum(0.0, 1.0 - gaps / min_separation_hz)
-                                                ** 2))
-    return float(value)
+    return float(sum(_objective_terms(system, band_hz, min_separation_hz, weights).values()))
 
 
 @dataclass(frozen=True)
@@ -90,6 +115,10 @@ class LayoutOptimisation(Result):
     success : bool
     message : str
         A complete sentence: converged or not, why (`optimiser_message`).
+    definition : str
+        The objective minimised, ``J = w x term + ...`` (the terms the call used).
+    terms_before, terms_after : dict
+        Each weighted term of ``J`` for the start and the result.
     evaluations : int
 
     Examples
@@ -113,12 +142,17 @@ class LayoutOptimisation(Result):
     success: bool
     message: str
     evaluations: int
+    definition: str = ""
+    terms_before: dict | None = None
+    terms_after: dict | None = None
 
     def table(self) -> str:
         """Objective and roll purity before and after, and every optimised parameter."""
         lines = [f"{self.system.name}: objective {self.objective_before:.6g} -> "
                  f"{self.objective_after:.6g} in {self.evaluations} evaluations.",
-                 self.message]
+                 self.message, f"objective minimised: {self.definition}; its terms "
+                 + ", ".join(f"{k} {self.terms_before[k]:.3g} -> {self.terms_after[k]:.3g}"
+                             for k in self.terms_after)]
         for name, value in self.values.items():
             low, high = self.bounds[name]
             lines.append(f"  {name} = {value:.6g} (start {self.start[name]:.6g}, bounds "
@@ -141,7 +175,8 @@ class LayoutOptimisation(Result):
                 "frequencies_before_hz": self.before.frequencies_hz.tolist(),
                 "frequencies_after_hz": self.after.frequencies_hz.tolist(),
                 "success": self.success, "message": self.message,
-                "evaluations": self.evaluations}
+                "evaluations": self.evaluations, "objective": self.definition,
+                "terms_before": self.terms_before, "terms_after": self.terms_after}
 
 
 def optimise_layout(system, variables: dict, band_hz=None, min_separation_hz=None,
@@ -216,6 +251,7 @@ def optimise_layout(system, variables: dict, band_hz=None, min_separation_hz=Non
                                         strict=True)
     if isinstance(maxiter, bool) or not isinstance(maxiter, int) or maxiter < 1:
         raise ModelError(f"maxiter = {maxiter!r}: must be a whole number >= 1")
+    _weights(weights)
     keys = list(bounds)
     low = np.array([bounds[k][0] for k in keys])
     span = np.array([bounds[k][1] - bounds[k][0] for k in keys])
@@ -249,12 +285,16 @@ def optimise_layout(system, variables: dict, band_hz=None, min_separation_hz=Non
     best = np.clip(result.x, 0.0, 1.0)
     values = dict(zip(keys, (float(v) for v in low + span * best)))
     optimised = with_parameters(system, values).replace(name=name or f"{system.name}-optimised")
+    terms_before = _objective_terms(system, band_hz, min_separation_hz, weights)
+    terms_after = _objective_terms(optimised, band_hz, min_separation_hz, weights)
+    after = float(sum(terms_after.values()))
     return LayoutOptimisation(optimised, values, start, bounds, np.array(history),
-                              objective_before, layout_objective(optimised, band_hz,
-                                                                 min_separation_hz, weights),
+                              objective_before, after,
                               decoupling_report(system), decoupling_report(optimised),
-                              bool(result.success), optimiser_message(result, method, maxiter),
-                              len(history))
+                              bool(result.success) or after <= _OBJECTIVE_TOLERANCE,
+                              optimiser_message(result, method, maxiter, after),
+                              len(history), _definition(terms_after, weights), terms_before,
+                              terms_after)
 
 
 #: scipy's terse status texts, in words.
@@ -266,8 +306,12 @@ _SCIPY_TEXTS = {
 }
 
 
-def optimiser_message(result, method: str, maxiter: int) -> str:
+def optimiser_message(result, method: str, maxiter: int, objective: float | None = None) -> str:
     """A complete sentence for a scipy ``OptimizeResult``: converged or not, why, what to do.
+
+    Convergence is judged by the objective's own tolerance first: its least value
+    is 0, so an ``objective`` within 1e-12 of it has converged even where scipy's
+    test (a line search that cannot go lower than 0) says it stopped.
 
     Parameters
     ----------
@@ -276,6 +320,12 @@ def optimiser_message(result, method: str, maxiter: int) -> str:
         The method used.
     maxiter : int
         The iteration limit given.
+    objective : float, optional
+        The objective reached.
+
+    Returns
+    -------
+    str
 
     Examples
     --------
@@ -286,10 +336,15 @@ def optimiser_message(result, method: str, maxiter: int) -> str:
     'The optimiser (L-BFGS-B) stopped without converging: its line search could not lower the objective any further'
     """
     raw = str(getattr(result, "message", "")).strip()
-    words = next((text for key, text in _SCIPY_TEXTS.items() if key in raw), None)
+    if objective is not None and objective <= _OBJECTIVE_TOLERANCE:
+        return (f"The optimiser ({method}) converged: the objective reached {objective:.2g}, "
+                f"its least value 0 to within {_OBJECTIVE_TOLERANCE:g} (every term met).")
+    # scipy spells its status with spaces or underscores, depending on the version
+    key_text = raw.upper().replace(" ", "_")
+    words = next((text for key, text in _SCIPY_TEXTS.items() if key in key_text), None)
     if words is None:
         words = raw.rstrip(".").strip() or "no reason given"
-        words = words[0].lower() + words[1:]
+        words = words.lower() if words.isupper() else words[0].lower() + words[1:]
     if result.success:
         return f"The optimiser ({method}) converged: {words}."
     if "maximum number" in raw.lower() or getattr(result, "nit", 0) >= maxiter:
