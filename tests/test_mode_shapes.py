@@ -82,3 +82,37 @@ def test_a_drawn_instant_says_how_much_of_a_complex_mode_it_leaves_out():
     real = pam.real_modes(system)[0]
     assert out_of_phase(real) == 0.0
     assert "out of phase" not in pam.plot_mode_shape(system, real).axes[0, 0].get_title()
+
+
+def test_the_sheet_has_a_legend_a_stated_scale_and_glyphs_along_each_element():
+    system = pam.example("transverse-rod")
+    plot = pam.plot_mode_sheet(system)
+    labels = [t.get_text() for t in plot.figure.legends[0].texts]
+    assert labels == ["at rest (equivalent box)", "moved by the mode", "mount", "torque rod",
+                      "element axes", "mount points, moved", "CG"]
+    edges, frame = pam.equivalent_box(system.body)
+    box = edges.max()
+    assert f"largest box or mount displacement {150 * box:.0f} mm (15 % of the " \
+        f"{1e3 * box:.0f} mm box)" in plot.figure._suptitle.get_text()
+    # the moved points really are 15 % of the box away at most, in every panel
+    for mode in pam.complex_modes(system):
+        signs = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)])
+        points = np.vstack([(0.5 * signs * edges) @ frame.T, [m.location for m in system.mounts]])
+        moved, _ = deformed_points(system, mode, points)
+        np.testing.assert_allclose(np.linalg.norm(moved - points, axis=1).max(), 0.15 * box,
+                                   rtol=1e-12)
+    # each element a segment along its own axis: the rod's along global X, not vertical
+    ax = plot.axes.ravel()[0]
+    [glyphs] = [line for line in ax.get_lines() if line.get_label() == "element axes"]
+    segments = np.array(glyphs.get_data_3d()).T.reshape(-1, 3, 3)[:, :2]
+    directions = segments[:, 1] - segments[:, 0]
+    directions /= np.linalg.norm(directions, axis=1)[:, None]
+    rod = system.mounts[2]
+    assert rod.is_rod and len(segments) == 3 + 3 + 1
+    np.testing.assert_allclose(segments[-1].mean(axis=0), rod.location, atol=1e-12)
+    np.testing.assert_allclose(np.abs(directions[-1]), [1.0, 0.0, 0.0], atol=1e-12)
+    markers = {line.get_label(): line.get_marker() for line in ax.get_lines()}
+    assert markers["torque rod"] == "s" and markers["mount"] == "^"
+    # mount names once, on the first panel
+    assert {t.get_text() for t in ax.texts} == {"engine", "gearbox", "rod"}
+    assert all(not other.texts for other in plot.axes.ravel()[1:])

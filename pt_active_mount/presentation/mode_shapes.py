@@ -89,7 +89,7 @@ def deformed_points(system, mode, points, scale=None):
     reference = np.vstack([corners] + [m.location for m in system.mounts])
     motion = np.array([point_displacement_matrix(p) @ shape for p in reference])
     if scale is None:
-        largest = np.abs(motion).max()
+        largest = np.linalg.norm(motion, axis=1).max()   # the longest displacement vector
         size = equivalent_box(system.body)[0].max()
         scale = 0.15 * size / largest if largest > 0 else 1.0
     moved = np.array([p + scale * (point_displacement_matrix(p) @ shape)
@@ -113,33 +113,55 @@ def _title(mode: Mode, index=None) -> str:
             f"{mode.kind} {','.join(mode.dominant)}{complex_part}")
 
 
-def _draw_mounts(ax, system, length):
-    """Each mount at its location with its local z axis (``length`` m) and name."""
+def _element_glyphs(system, length) -> np.ndarray:
+    """One segment per element, centred on its mount and along the element's own axis
+    (global frame): a torque rod is drawn along its rod, not as a vertical mount."""
+    segments = [(mount.location - 0.5 * length * mount.rotation[:, k],
+                 mount.location + 0.5 * length * mount.rotation[:, k])
+                for mount in system.mounts for k, element in enumerate(mount.elements)
+                if element is not None]
+    return np.array(segments)
+
+
+def _draw_mounts(ax, system, length, names: bool = True):
+    """Each mount at its location, a segment along each of its elements' axes (``length`` m),
+    rods marked apart, and (with ``names``) the name, set outwards from the CG."""
     locations = np.array([m.location for m in system.mounts])
+    rods = np.array([m.is_rod for m in system.mounts])
     # markers as lines without a line: a 3-D scatter depth-sorts its points at every draw
-    ax.plot(*locations.T, color="tab:red", marker="^", markersize=6, linestyle="none",
-            label="mounts")
-    for mount, point in zip(system.mounts, locations):
-        axis = mount.rotation[:, 2] * length
-        ax.plot(*zip(point, point - axis), color="tab:red", linewidth=1.0)
-        ax.text(*(point - 1.15 * axis), mount.name, fontsize=7)
+    for chosen, marker, label in ((~rods, "^", "mount"), (rods, "s", "torque rod")):
+        if chosen.any():
+            ax.plot(*locations[chosen].T, color="tab:red", marker=marker, markersize=6,
+                    linestyle="none", label=label)
+    segments = _element_glyphs(system, length)
+    path = np.concatenate([segments, np.full((len(segments), 1, 3), np.nan)], axis=1)
+    ax.plot(*path.reshape(-1, 3).T, color="tab:red", linewidth=1.2, label="element axes")
+    if names:
+        for mount, point in zip(system.mounts, locations):
+            outward = np.array([point[0], point[1], 0.0])
+            norm = np.linalg.norm(outward)
+            offset = 0.6 * length * (outward / norm if norm > 0 else np.array([1.0, 0, 0]))
+            offset[2] = 0.6 * length * (1.0 if point[2] >= 0 else -1.0)  # above or below
+            ax.text(*(point + offset), mount.name, fontsize=7, ha="center", va="center")
     return locations
 
 
-def _draw(ax, system, mode, scale, index=None):
+def _draw(ax, system, mode, scale, index=None, names: bool = True):
     corners = _box_corners(system.body)
     moved, scale = deformed_points(system, mode, corners, scale)
     # the twelve edges as one polyline each (NaN breaks it): two artists, not 24
     edges = np.array(_EDGES)
-    for points, style in ((corners, dict(color="0.6", linestyle="--", linewidth=0.8)),
-                          (moved, dict(color="tab:blue", linewidth=1.5))):
+    for points, style in ((corners, dict(color="0.6", linestyle="--", linewidth=0.8,
+                                         label="at rest (equivalent box)")),
+                          (moved, dict(color="tab:blue", linewidth=1.5,
+                                       label="moved by the mode"))):
         path = np.concatenate([points[edges], np.full((len(edges), 1, 3), np.nan)], axis=1)
         ax.plot(*path.reshape(-1, 3).T, **style)
     locations = np.array([m.location for m in system.mounts])
     moved_mounts, _ = deformed_points(system, mode, locations, scale)
-    _draw_mounts(ax, system, 0.25 * equivalent_box(system.body)[0].max())
-    ax.plot(*moved_mounts.T, color="tab:orange", marker="^", markersize=5, linestyle="none",
-            label="mounts, moved")
+    _draw_mounts(ax, system, 0.25 * equivalent_box(system.body)[0].max(), names)
+    ax.plot(*moved_mounts.T, color="tab:orange", marker="o", markersize=4, linestyle="none",
+            label="mount points, moved")
     ax.plot([0.0], [0.0], [0.0], color="k", marker="o", markersize=4.5, linestyle="none",
             label="CG")
     span = np.abs(np.vstack([corners, moved, locations])).max() * 1.1
@@ -149,7 +171,7 @@ def _draw(ax, system, mode, scale, index=None):
     ax.set_xlabel("X [m]")
     ax.set_ylabel("Y [m]")
     ax.set_zlabel("Z [m]")
-    ax.set_title(_title(mode, index), fontsize=9, y=1.0, pad=4)
+    ax.set_title(_title(mode, index), fontsize=8, y=1.0, pad=2)
     return scale
 
 
@@ -230,14 +252,23 @@ def plot_mode_sheet(system, modes=None, figure=None):
     axes = []
     for index, mode in enumerate(modes):
         ax = figure.add_subplot(rows, columns, index + 1, projection="3d")
-        _draw(ax, system, mode, None, index)
-        # a sheet shows shapes, not coordinates: the axes keep their names, not their ticks
-        ax.set_xticks([])
-        ax.set_yticks([])
-        ax.set_zticks([])
+        _draw(ax, system, mode, None, index, names=index == 0)
+        # a sheet shows shapes, not coordinates: no ticks, and the axis names close in
+        for axis in (ax.xaxis, ax.yaxis, ax.zaxis):
+            axis.set_ticks([])
+            axis.labelpad = -12
         axes.append(ax)
-    figure.suptitle(f"{system.name}: mode shapes ({modes.method} eigensolution)")
-    figure.subplots_adjust(left=0.02, right=0.98, bottom=0.03, top=0.9, wspace=0.05, hspace=0.12)
+    box = equivalent_box(system.body)[0]
+    # a mode's amplitude is arbitrary: each is drawn to the same largest displacement
+    figure.suptitle(f"{system.name}: mode shapes ({modes.method} eigensolution)\nscale: each "
+                    "mode drawn with its largest box or mount displacement "
+                    f"{0.15e3 * box.max():.0f} mm (15 % of the {1e3 * box.max():.0f} mm box); "
+                    "mount names in #1", fontsize=10)
+    handles, labels = axes[0].get_legend_handles_labels()
+    figure.legend(handles, labels, loc="lower center", ncol=len(labels), fontsize=8,
+                  frameon=False)
+    figure.subplots_adjust(left=0.01, right=0.99, bottom=0.06, top=0.88, wspace=0.02,
+                           hspace=0.18)
     return as_control_plot(figure, axes)
 
 
