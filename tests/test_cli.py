@@ -556,7 +556,7 @@ def test_the_report_takes_load_cases(tmp_path):
     status, _ = run("report", "park-singh-passive", "--out", str(tmp_path / "r"), "--points",
                     "30", "--cases", str(cases))
     text = (tmp_path / "r" / "report.md").read_text()
-    assert status == 0 and "## Load cases" in text and "load case 'WOT'" in text
+    assert status == 0 and "## Load cases" in text and "| WOT: element | deflection [mm] |" in text
 
 
 def test_fit_per_amplitude_and_one_block():

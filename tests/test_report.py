@@ -18,19 +18,22 @@ def test_report_has_every_section(name, tmp_path):
     path = pam.write_report(system, tmp_path / "out", f_hz=np.linspace(1, 50, 50))
     html = path.read_text()
     markdown = (tmp_path / "out" / "report.md").read_text()
-    sections = ["System", "Static sag and mount loads", "Modes", "Response to the harmonic torque",
-                "Torque roll axis and decoupling"]
+    sections = {"settings": "Settings", "system": "System",
+                "statics": "Static sag and mount loads", "modes": "Modes",
+                "response": "Response to the harmonic torque",
+                "decoupling": "Torque roll axis and decoupling"}
     if system.active_mounts:
-        sections.append("Actuator design against the torque")
-    for section in sections:
-        assert f"<h2>{section}</h2>" in html and f"## {section}" in markdown
+        sections["actuator"] = "Actuator design against the torque"
+    for anchor, section in sections.items():
+        assert f'<h2 id="{anchor}">{section}</h2>' in html and f"## {section}" in markdown
     assert ("Actuator design" in html) == bool(system.active_mounts)
     # the modes table carries the API's numbers
     for mode in pam.complex_modes(system):
         assert f"{mode.frequency_hz:.3f}" in markdown
     # figures: beside the report, and embedded in the HTML (a file that stands alone)
     pictures = re.findall(r"!\[[^\]]*\]\(([^)]+\.png)\)", markdown)
-    assert len(pictures) == (5 if system.active_mounts else 4)
+    assert len(pictures) == (4 if system.active_mounts else 3)
+    assert "<pre" not in html   # every data block is a table
     for picture in pictures:
         data = (tmp_path / "out" / picture).read_bytes()
         assert data[:8] == b"\x89PNG\r\n\x1a\n"
@@ -56,7 +59,8 @@ def test_report_of_a_system_with_measured_tables(tmp_path):
     system = base.replace(mounts=[pam.Mount(m.name, m.location, x=m.x, y=m.y, z=table)
                                   for m in base.mounts], name="measured")
     html = pam.write_report(system, tmp_path, f_hz=np.linspace(1, 50, 30)).read_text()
-    assert "<h2>Response to the harmonic torque</h2>" in html and "CG motions under" in html
+    assert '<h2 id="response">Response to the harmonic torque</h2>' in html
+    assert "CG motions under" in html
     assert html.count("Not available for this system") == 2  # modes, decoupling
 
 
@@ -159,3 +163,130 @@ def test_report_arguments_are_checked_before_anything_is_written(kwargs, message
     with pytest.raises(pam.ModelError, match=re.escape(message)):
         pam.write_report(pam.example("park-singh-passive"), folder, **kwargs)
     assert not folder.exists()
+
+
+class _Tables(__import__("html.parser").parser.HTMLParser):
+    """The report's tables as the standard library's HTML parser reads them: every table's
+    id and rows of cell texts, and the tags of the body's children in order."""
+
+    def __init__(self):
+        super().__init__()
+        self.tables, self.children, self._depth, self._cell = [], [], 0, None
+
+    def handle_starttag(self, tag, attrs):
+        if self._depth == 1:
+            self.children.append((tag, dict(attrs).get("id")))
+        if tag == "body":
+            self._depth = 1
+        elif self._depth:
+            self._depth += 1
+        if tag == "table":
+            self.tables.append((dict(attrs).get("id"), []))
+        elif tag == "tr":
+            self.tables[-1][1].append([])
+        elif tag in ("td", "th"):
+            self._cell = []
+
+    def handle_endtag(self, tag):
+        if self._depth > 1:
+            self._depth -= 1
+        if tag in ("td", "th"):
+            self.tables[-1][1][-1].append("".join(self._cell))
+            self._cell = None
+
+    def handle_data(self, data):
+        if self._cell is not None:
+            self._cell.append(data)
+
+
+def _summary(path):
+    reader = _Tables()
+    reader.feed(path.read_text())
+    return reader, {row[0]: row[1] for row in dict(reader.tables)["summary"][1:]}
+
+
+@pytest.mark.parametrize("name", ["park-singh-active", "transverse-rod"])
+def test_the_report_opens_with_a_summary_whose_numbers_are_the_apis(name, tmp_path):
+    import warnings
+    system = pam.example(name)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        path = pam.write_report(system, tmp_path / "out")
+    reader, summary = _summary(path)
+    # the title, then the summary table: the first content
+    assert reader.children[:2] == [("h1", None), ("table", "summary")]
+    settings = pam.analysis_settings(system)
+    f = settings.f_hz
+    modes = pam.complex_modes(system)
+    for mode in modes:
+        assert f"{mode.frequency_hz:.2f} Hz ({100 * mode.damping_ratio:.2f} %" \
+            in summary["Modes in the band"]
+    report = pam.decoupling_report(system)
+    verdict = "DECOUPLED" if report.decoupled else "COUPLED"
+    assert summary["Decoupling"].startswith(
+        f"roll mode #{report.roll_mode + 1} at {modes[report.roll_mode].frequency_hz:.2f} Hz, "
+        f"purity {report.purity:.3f} (threshold 0.95): {verdict}")
+    assert summary["Torque roll axis"].startswith(f"{report.tra.angle_deg:.2f} deg")
+    roll = system.roll_dof
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", pam.PlausibilityWarning)
+        design = pam.design_actuator(system, f, torque=settings.torque, stroke_limit=1e-3)
+    reduction = design.reduction_db(roll)
+    assert summary[f"Actuator effect on {roll}"].startswith(
+        f"median reduction {np.median(reduction):.1f} dB over {f[0]:g}-{f[-1]:g} Hz; reduced "
+        f"by 1 dB or more at {100 * np.mean(reduction >= 1):.0f} % of the band")
+    worst = max((row["max_amplification_db"], dof) for dof, row in design.coupling().items())
+    assert summary["Worst amplification of another DOF"].startswith(
+        f"{worst[1]} +{worst[0]:.1f} dB at ")
+    mount = system.active_mounts[0]
+    assert summary["Stroke"] == (f"{mount}: largest command {1e3 * design.amplitude.max():.3f} "
+                                 f"mm, limit 1 mm active over "
+                                 f"{100 * design.at_limit.mean():.0f} % of the band")
+    engine = system.engine
+    static = pam.static_analysis(system, torque=engine.mean_torque if engine else 0.0,
+                                 gear_ratio=engine.gear_ratio if engine else None)
+    assert summary["Static sag"].startswith(f"CG z {1e3 * static.displacement[2]:.4g} mm")
+    # the warnings the summary lists are the design's, and write_report raised them too
+    listed = [row[1] for row in dict(reader.tables)["summary"][1:] if row[0] == "Warning"]
+    assert listed == list(design.plausibility()) and listed
+    assert [str(w.message) for w in caught if w.category is pam.PlausibilityWarning] == \
+        [f"{name}: {message}" for message in listed]
+    # every link of the summary leads to a section of the page
+    anchors = set(__import__("re").findall(r'href="#([^"]+)"', path.read_text()))
+    assert anchors <= set(__import__("re").findall(r' id="([^"]+)"', path.read_text()))
+
+
+def test_the_report_takes_its_band_torque_and_static_torque_from_the_engine(tmp_path):
+    system = pam.example("transverse-rod")
+    reader, summary = _summary(pam.write_report(system, tmp_path / "r"))
+    settings = reader.tables[1][1]       # the table after the summary: the settings
+    assert settings[0] == ["setting", "value", "where it came from"]
+    rows = {row[0]: row[1:] for row in settings[1:]}
+    # the firing order (2) at 6000 rpm is 200 Hz: beyond 1.3 x the highest mode
+    assert rows["frequency band"][0] == "1-200 Hz in 1991 points"
+    assert "the firing order (order 2) at 6000 rpm (200.0 Hz)" in rows["frequency band"][1]
+    assert rows["harmonic torque"] == ["60 N m", "the engine's firing-order torque"]
+    assert rows["static load"][0] == "gravity and 180 N m mean torque x gear ratio 3.9 = " \
+                                     "702 N m carried"
+    assert summary["Settings"] == "1-200 Hz (1991 points), T = 60 N m, stroke limit 1 mm"
+    # the rod is judged as a rod; the torque carried is the geared one
+    assert "under 702 N m; mounts in tension: none; rods: rod" in summary["Static sag"]
+    # and everything given overrides the system's
+    reader, summary = _summary(pam.write_report(system, tmp_path / "given", f_hz=[10, 20, 30],
+                                                torque=50.0, stroke_limit=None))
+    rows = {row[0]: row[1:] for row in reader.tables[1][1][1:]}
+    assert rows["frequency band"] == ["10-30 Hz in 3 points", "given"]
+    assert rows["harmonic torque"] == ["50 N m", "given"]
+    assert rows["actuator stroke"] == ["no stroke limit", "given"]
+
+
+def test_the_summary_quoted_in_getting_started_is_the_reports(tmp_path):
+    import pathlib
+    import warnings
+    text = (pathlib.Path(__file__).parents[1] / "docs" / "getting-started.md").read_text()
+    quoted = dict(re.findall(r"^\| ([A-Z][^|]+?) \| ([^|]+?) \|$", text, re.M))
+    quoted.pop("summary")
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", pam.PlausibilityWarning)
+        _, summary = _summary(pam.write_report(pam.example("park-singh-active"), tmp_path))
+    assert len(quoted) == 4 and {k: summary[k] for k in quoted} == quoted

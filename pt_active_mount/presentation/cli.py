@@ -27,6 +27,7 @@ from ..analyses.load_cases import solve_load_cases
 from ..analyses.modes import complex_modes, real_modes
 from ..analyses.responses import METHODS, harmonic_response
 from ..analyses.statics import static_analysis
+from ..analyses.settings import DEFAULT_STROKE, analysis_settings
 from ..analyses.timedomain import (
     harmonic_command,
     rpm_order_map,
@@ -223,7 +224,7 @@ def frequency_grid(arguments) -> np.ndarray:
     if not 1 <= arguments.points <= MAX_POINTS:
         raise ModelError(f"--points {arguments.points}: must be a whole number from 1 to "
                          f"{MAX_POINTS:,}")
-    if hasattr(arguments, "torque") and not np.isfinite(arguments.torque):
+    if getattr(arguments, "torque", None) is not None and not np.isfinite(arguments.torque):
         raise ModelError(f"--torque {arguments.torque}: must be a finite torque, N m")
     return np.linspace(arguments.fmin, arguments.fmax, arguments.points)
 
@@ -700,9 +701,19 @@ def _report(arguments, out):
     if arguments.stroke_limit is not None and not arguments.stroke_limit > 0:
         raise ModelError(f"--stroke-limit {arguments.stroke_limit}: must be > 0")
     cases = read_load_cases(arguments.cases) if arguments.cases is not None else None
-    path = write_report(system, arguments.out, f_hz=frequency_grid(arguments),
-                        torque=arguments.torque, stroke_limit=arguments.stroke_limit,
-                        overwrite=arguments.force, load_cases=cases)
+    f = None
+    if (arguments.fmin, arguments.fmax, arguments.points) != (None, None, None):
+        # what is not given comes from the system's own band
+        band = analysis_settings(system).f_hz
+        for name, value in (("fmin", band[0]), ("fmax", band[-1]), ("points", band.size)):
+            if getattr(arguments, name) is None:
+                setattr(arguments, name, value)
+        f = frequency_grid(arguments)
+    if arguments.torque is not None and not np.isfinite(arguments.torque):
+        raise ModelError(f"--torque {arguments.torque}: must be a finite torque, N m")
+    path = write_report(system, arguments.out, f_hz=f, torque=arguments.torque,
+                        stroke_limit=arguments.stroke_limit, overwrite=arguments.force,
+                        load_cases=cases)
     if arguments.json:
         figures = sorted(p.name for p in path.parent.glob("*.png"))
         _print_json({"system": system.name, "html": str(path),
@@ -981,9 +992,19 @@ def _parser() -> _Parser:
                      help=_SYSTEM_HELP + " (default park-singh-active)")
     sub.add_argument("--out", default="report", metavar="DIR",
                      help="folder for report.html, report.md and the figures (default report)")
-    _add_grid_options(sub)
-    sub.add_argument("--stroke-limit", type=quantity("m"), default=1e-3, metavar="M",
-                     help="actuator stroke limit of the actuator section, m (default 1e-3)")
+    sub.add_argument("--torque", type=quantity("N*m"), metavar="NM",
+                     help="harmonic torque amplitude, N m or with a unit (default: the "
+                          "engine's firing-order torque, else 100)")
+    sub.add_argument("--fmin", type=quantity("Hz"), metavar="HZ",
+                     help="lowest frequency, Hz or with a unit (default: from the modes)")
+    sub.add_argument("--fmax", type=quantity("Hz"), metavar="HZ",
+                     help="highest frequency, Hz or with a unit (default: 1.3 x the highest "
+                          "mode and the engine's firing order at its top speed, rounded up)")
+    sub.add_argument("--points", type=int, metavar="N",
+                     help="number of frequencies, ends included (default: 0.1 Hz steps)")
+    sub.add_argument("--stroke-limit", type=quantity("m"), default=DEFAULT_STROKE, metavar="M",
+                     help="actuator stroke limit of the actuator section, m or with a unit "
+                          f"(default {DEFAULT_STROKE:g})")
     sub.add_argument("--force", action="store_true",
                      help="write into a non-empty folder that is not an earlier report")
     sub.add_argument("--cases", metavar="CASES.toml",

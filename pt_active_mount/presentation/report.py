@@ -1,11 +1,14 @@
 """``pt-active-mount report``: one HTML report (with a Markdown twin) of a system.
 
-Contents: the system, its static sag and mount loads, the complex modes with
-kinetic energies against the real modes, the mode shapes, the response to the
-harmonic torque, the torque roll axis and decoupling verdict, and for active
-systems the optimal actuator amplitude and phase against the torque and what
-it does.  Figures are written as PNG files beside the report and embedded in
-the HTML, so the HTML file stands alone.
+The answer first: a summary table of the numbers an engineer signs off on (the
+modes in the band, the decoupling verdict, the actuator's effect and its stroke,
+the warnings), each linking to its section.  Then the settings used and where
+they came from (`analysis_settings`: the band, torque and stroke from the system
+unless given), the system, its statics, the modes, the response, the torque roll
+axis and decoupling, and for active systems the optimal actuator amplitude and
+phase against the torque and what it does.  Every data block is an HTML table
+with its units; figures are PNG files beside the report, embedded in the HTML so
+that the HTML file stands alone.
 """
 
 from __future__ import annotations
@@ -15,8 +18,10 @@ import html
 import os
 import pathlib
 import pickle
+import re
 import shutil
 import threading
+import warnings
 
 import numpy as np
 from scipy.optimize import linear_sum_assignment
@@ -25,23 +30,63 @@ from ..analyses.actuator import REDUCTION_CAP_DB, design_actuator
 from ..analyses.decoupling import decoupling_report
 from ..analyses.load_cases import solve_load_cases
 from ..analyses.modes import complex_modes, real_modes
-from ..analyses.responses import harmonic_response
+from ..analyses.responses import harmonic_response, signal_unit, without_roundoff
+from ..analyses.settings import DEFAULT_STROKE, analysis_settings
 from ..analyses.statics import static_analysis
-from ..errors import ModelError, ModelTypeError, OutputError
+from ..errors import ModelError, ModelTypeError, OutputError, PlausibilityWarning
 from ..io.files import write_atomic
+from ..model.body import DOF_NAMES
 from ..model.mounts import AXES
 from ..model.system import require_system
-from ..validation import frequency_grid, real_number
+from ..results import ZERO_TEXT, magnitude_text
+from ..validation import real_number
 from .mode_shapes import plot_axes, plot_mode_sheet
 from .plots import figure_bytes, plot_acceleration_levels
 
 __all__ = ["write_report", "REPORT_MARKER"]
 
 _STYLE = """body{font-family:system-ui,sans-serif;max-width:1100px;margin:2em auto;padding:0 1em;
-color:#222}table{border-collapse:collapse;margin:1em 0;font-size:0.9em}td,th{border:1px solid
-#bbb;padding:3px 8px;text-align:right}th{background:#eee}td:first-child{text-align:left}
-img{max-width:100%;border:1px solid #ddd;margin:0.5em 0}pre{background:#f6f6f6;padding:0.8em;
-overflow-x:auto}h2{border-bottom:1px solid #ccc;padding-bottom:0.2em;margin-top:2em}"""
+color:#222}table{border-collapse:collapse;margin:0.6em 0 1em;font-size:0.85em}
+td,th{border:1px solid #bbb;padding:3px 7px;text-align:left;vertical-align:top}
+th{background:#eee}td.n{text-align:right;white-space:nowrap}
+.scroll{max-width:100%;overflow-x:auto}
+table.summary{width:100%;font-size:0.95em}table.summary td{text-align:left;
+overflow-wrap:anywhere}table.summary td:first-child{white-space:nowrap;font-weight:600}
+table.summary td:last-child{white-space:nowrap}
+tr.warning td{background:#fff4e0}
+img{max-width:100%;border:1px solid #ddd;margin:0.5em 0}figure{margin:0}
+figcaption{font-size:0.85em;color:#555}
+h2{border-bottom:1px solid #ccc;padding-bottom:0.2em;margin-top:2em}"""
+
+
+class _Link:
+    """A table cell that links to a section (``#anchor``)."""
+
+    def __init__(self, text: str, anchor: str):
+        self.text, self.anchor = text, anchor
+
+    def html(self) -> str:
+        return f'<a href="#{self.anchor}">{html.escape(self.text)}</a>'
+
+    def markdown(self) -> str:
+        return f"[{self.text}](#{self.anchor})"
+
+
+#: A cell of numbers (right-aligned, as numbers are read); anything else reads from the left.
+_NUMERIC = re.compile(r"^[-+]?(\d[\d.,e+\- ]*|cancelled|from 0|no motion|-)$")
+
+
+def _cell_html(value) -> str:
+    if isinstance(value, _Link):
+        return f"<td>{value.html()}</td>"
+    text = str(value)
+    mark = ' class="n"' if _NUMERIC.match(text) else ""
+    return f"<td{mark}>{html.escape(text)}</td>"
+
+
+def _cell_markdown(value) -> str:
+    text = value.markdown() if isinstance(value, _Link) else str(value)
+    return text.replace("|", "\\|").replace("\n", " ")
 
 
 class _Document:
@@ -50,27 +95,53 @@ class _Document:
     def __init__(self, folder: pathlib.Path):
         self.folder = folder
         self.html, self.markdown, self.figures = [], [], []
+        self.rows, self.warnings = [], []   # of the summary: (order, item, text, anchor)
 
-    def heading(self, text, level=2):
-        self.html.append(f"<h{level}>{html.escape(text)}</h{level}>")
+    def heading(self, text, level=2, anchor=None):
+        ident = f' id="{anchor}"' if anchor else ""
+        self.html.append(f"<h{level}{ident}>{html.escape(text)}</h{level}>")
         self.markdown.append(f"{'#' * level} {text}\n")
+
+    def summarise(self, order: float, item: str, text: str, anchor: str):
+        """A row of the summary table (rows sorted by ``order``), linking to ``anchor``."""
+        self.rows.append((order, item, text, anchor))
+
+    def warn(self, message: str, anchor: str):
+        """A warning: in the summary, and raised by `write_report` once written."""
+        self.warnings.append((message, anchor))
+
+    def summary(self):
+        """The summary table, as the report's first content (after the title)."""
+        rows = [(item, text, anchor) for _, item, text, anchor in sorted(
+            self.rows, key=lambda row: row[0])]
+        rows += [("Warning", message, anchor) for message, anchor in self.warnings]
+        if not self.warnings:
+            rows.append(("Warnings", "none", "summary"))
+        marks = {"Warning": ' class="warning"'}
+        cells = "".join(
+            f"<tr{marks.get(item, '')}><td>{html.escape(item)}</td><td>{html.escape(text)}</td>"
+            f"<td>{_Link('section', anchor).html()}</td></tr>" for item, text, anchor in rows)
+        self.html.insert(1, '<table id="summary" class="summary"><thead><tr><th>summary</th>'
+                         f"<th>result</th><th>see</th></tr></thead><tbody>{cells}</tbody></table>")
+        self.markdown.insert(1, "| summary | result | see |\n|---|---|---|\n" + "".join(
+            f"| {_cell_markdown(item)} | {_cell_markdown(text)} | "
+            f"{_Link('section', anchor).markdown()} |\n" for item, text, anchor in rows))
+        self.figures = [(slot + 1, *rest) for slot, *rest in self.figures]
 
     def paragraph(self, text):
         self.html.append(f"<p>{html.escape(text)}</p>")
         self.markdown.append(f"{text}\n")
 
-    def preformatted(self, text):
-        self.html.append(f"<pre>{html.escape(text)}</pre>")
-        self.markdown.append(f"```\n{text}\n```\n")
-
     def table(self, header, rows):
+        """A data table, its units in the header; wide ones scroll inside their box."""
         cells = "".join(f"<th>{html.escape(str(h))}</th>" for h in header)
-        body = "".join("<tr>" + "".join(f"<td>{html.escape(str(c))}</td>" for c in row)
-                       + "</tr>" for row in rows)
-        self.html.append(f"<table><tr>{cells}</tr>{body}</table>")
-        self.markdown.append("| " + " | ".join(map(str, header)) + " |\n|"
+        body = "".join("<tr>" + "".join(_cell_html(c) for c in row) + "</tr>" for row in rows)
+        self.html.append(f'<div class="scroll"><table><thead><tr>{cells}</tr></thead>'
+                         f"<tbody>{body}</tbody></table></div>")
+        self.markdown.append("| " + " | ".join(map(_cell_markdown, header)) + " |\n|"
                              + "---|" * len(header) + "\n"
-                             + "".join("| " + " | ".join(map(str, row)) + " |\n" for row in rows))
+                             + "".join("| " + " | ".join(map(_cell_markdown, row)) + " |\n"
+                                       for row in rows))
 
     def figure(self, draw, name, caption):
         """A figure drawn later by ``draw()`` (a `control.ControlPlot`), in its place."""
@@ -161,13 +232,117 @@ def _element_summary(element) -> str:
     return label
 
 
-def _modes_section(doc, system, **options):
+def _mm(value: float) -> str:
+    return f"{1e3 * value + 0.0:.4g}"
 
+
+def _settings_section(doc, system, settings, **options):
+    rows = [[name, *settings.sources[key]]
+            for key, name in (("band", "frequency band"), ("torque", "harmonic torque"),
+                              ("stroke", "actuator stroke"), ("statics", "static load"))]
+    doc.table(["setting", "value", "where it came from"], rows)
+    limit = "no stroke limit" if settings.stroke_limit is None else \
+        f"stroke limit {1e3 * settings.stroke_limit:g} mm"
+    doc.summarise(8, "Settings", f"{settings.f_hz[0]:g}-{settings.f_hz[-1]:g} Hz "
+                  f"({settings.f_hz.size} points), T = {settings.torque:g} N m, {limit}",
+                  "settings")
+
+
+def _system_section(doc, system, settings, **options):
+    if system.description:
+        doc.paragraph(system.description)
+    body = system.body
+    J = body.inertia_tensor
+    rows = [["mass [kg]", f"{body.mass:g}"],
+            ["inertia Ixx, Iyy, Izz [kg m^2]", ", ".join(f"{J[i, i]:g}" for i in range(3))],
+            ["products Ixy, Ixz, Iyz [kg m^2] (tensor convention)",
+             ", ".join(f"{J[i, j] + 0.0:g}" for i, j in ((0, 1), (0, 2), (1, 2)))],
+            ["crank axis (global X, Y, Z)", ", ".join(f"{v:g}" for v in system.crank_axis)]]
+    if system.engine is not None:
+        rows.append(["engine", system.engine.describe()])
+    doc.table(["powertrain", "value"], rows)
+    if system.bodies:
+        doc.table(["body", "mass [kg]", "inertia diag [kg m^2]", "CG from the powertrain CG [mm]"],
+                  [[name, f"{placed.body.mass:g}",
+                    ", ".join(f"{v:g}" for v in np.diag(placed.body.inertia_tensor)),
+                    ", ".join(_mm(v) for v in placed.cg)]
+                   for name, placed in system.bodies.items()])
+    between = bool(system.bodies)
+    doc.table(["mount", "kind", "location [mm]", "angles [deg]"]
+              + (["between"] if between else []) + [f"local {a}" for a in AXES],
+              [[m.name, "torque rod" if m.is_rod else "mount",
+                ", ".join(f"{1e3 * v:.1f}" for v in m.location),
+                ", ".join(f"{v:g}" for v in m.angles_deg)]
+               + ([" - ".join(m.between)] if between else [])
+               + [_element_summary(e) for e in m.elements] for m in system.mounts])
+
+
+def _statics_section(doc, system, settings, **options):
+    static = static_analysis(system, torque=settings.static_torque,
+                             gear_ratio=settings.gear_ratio)
+    doc.paragraph(f"Gravity (9.80665 m/s^2 along -Z) and the {static.torque_text()}; static "
+                  "stiffness K(0) of every element; compression positive.")
+    rows = []
+    for name, q in [("powertrain", static.displacement)] + list(static.bodies.items()):
+        # round-off of the solve is not a displacement: rotations on a 1 m arm as lengths
+        shown = without_roundoff(q, np.abs(q).max())
+        rows.append([name] + [_mm(v) for v in shown[:3]] + [_mm(v) for v in shown[3:]])
+    doc.table(["CG displacement", "x [mm]", "y [mm]", "z [mm]", "rx [mrad]", "ry [mrad]",
+               "rz [mrad]"], rows)
+    slots = system.element_slots()
+    states = []
+    for slot, force in zip(slots, static.force):
+        if slot.mount.is_rod:
+            states.append("rod in tension (normal)" if force < 0 else "rod in compression")
+        elif slot.mount.name in static.in_tension and slot.axis == "z":
+            states.append("IN TENSION")
+        else:
+            states.append("")
+    share = static.load_share
+    doc.table(["element", "deflection [mm]", "force [N]", "state", "mount's load share [%]"],
+              [[name, f"{round(1e3 * c, 4) + 0.0:.4f}", f"{round(F, 2) + 0.0:.2f}", state,
+                f"{100 * share[slot.mount.name]:.1f}" if slot.mount.name in share
+                and slot.axis == "z" else ""]
+               for name, c, F, state, slot in zip(static.elements, static.deflection,
+                                                  static.force, states, slots)])
+    tension = ", ".join(static.in_tension) or "none"
+    rods = "; rods: " + ", ".join(static.rod_text(name).replace(" (normal for a rod)", "")
+                                  for name in static.rods) if static.rods else ""
+    q = without_roundoff(static.displacement, np.abs(static.displacement).max())
+    roll = DOF_NAMES.index(system.roll_dof)
+    carried = f" under {static.torque + 0.0:g} N m" if static.torque else ""
+    doc.summarise(5, "Static sag", f"CG z {_mm(q[2])} mm, {system.roll_dof} {_mm(q[roll])} mrad"
+                  f"{carried}; mounts in tension: {tension}{rods}", "statics")
+
+
+def _load_cases_section(doc, system, settings, load_cases, **options):
+    doc.paragraph(f"{len(load_cases.cases)} cases, nonlinear statics on "
+                  f"{len(load_cases.curves)} force-deflection curves "
+                  f"({', '.join(load_cases.curves) or 'none'}), K(0) elsewhere; the body "
+                  "modes are those of the model linearised at each operating point.")
+    study = solve_load_cases(system, load_cases.cases, load_cases.curves)
+    doc.table(["case", "CG x [mm]", "y [mm]", "z [mm]", "rx [mrad]", "ry [mrad]", "rz [mrad]",
+               "contacts", "body modes [Hz]", "residual"],
+              [[r.case.name] + [_mm(v) for v in without_roundoff(
+                  r.displacement, np.abs(r.displacement).max())]
+               + [int(r.contact.sum()), ", ".join(f"{f:.2f}" for f in r.body_modes_hz()),
+                  f"{r.residual:.1e}"] for r in study.results])
+    for r in study.results:
+        doc.table([f"{r.case.name}: element", "deflection [mm]", "force [N]", "rate [N/mm]",
+                   "contact"],
+                  [[name, f"{round(1e3 * c, 4) + 0.0:.4f}", f"{round(F, 2) + 0.0:.2f}",
+                    f"{k / 1e3:.2f}", "yes" if hit else ""]
+                   for name, c, F, k, hit in zip(r.elements, r.deflection, r.force,
+                                                 r.tangent_rate, r.contact)])
+
+
+def _modes_section(doc, system, settings, **options):
     modes = complex_modes(system)
     real = real_modes(system)
     doc.paragraph("Complex eigensolution with the spectrally-varying mounts (Eqs. 31-32); "
                   "kinetic energy in % of each mode, full mass matrix.")
-    doc.table(["#", "f [Hz]", "zeta [%]", "kind", "dominant"] + list(modes.coordinates),
+    doc.table(["#", "f [Hz]", "zeta [%]", "kind", "dominant"]
+              + [f"{c} [% KE]" for c in modes.coordinates],
               [[i + 1, f"{m.frequency_hz:.3f}", f"{100 * m.damping_ratio:.3f}", m.kind,
                 ",".join(m.dominant)] + [f"{round(100 * e, 1) + 0.0:.1f}"
                                          for e in m.kinetic_energy]
@@ -183,16 +358,26 @@ def _modes_section(doc, system, **options):
                 f"{body_modes[j].frequency_hz:.3f}", ",".join(body_modes[j].dominant),
                 f"{100 * (body_modes[j].frequency_hz - r.frequency_hz) / r.frequency_hz:+.2f}"]
                for i, (r, j) in enumerate(zip([real[k] for k in rows], partner))])
-    doc.figure(lambda: plot_mode_sheet(system), "mode_shapes", "Mode shapes (equivalent box, mounts)")
+    doc.figure(lambda: plot_mode_sheet(system), "mode_shapes",
+               "Mode shapes: the equivalent box and the mounts, at rest and moved")
+    f = settings.f_hz
+    inside = [m for m in modes if f[0] <= m.frequency_hz <= f[-1]]
+    doc.summarise(1, "Modes in the band", f"{len(inside)} of {len(modes)} in "
+                  f"{f[0]:g}-{f[-1]:g} Hz: " + "; ".join(
+                      f"{m.frequency_hz:.2f} Hz ({100 * m.damping_ratio:.2f} %, "
+                      f"{'mount ' if m.kind == 'mount' else ''}{','.join(m.dominant)})"
+                      for m in inside), "modes")
 
 
-def _response_section(doc, system, f, torque, method, **options):
+def _response_section(doc, system, settings, method, **options):
+    f, torque = settings.f_hz, settings.torque
     response = harmonic_response(system, f, torque=torque, method=method)
     doc.figure(lambda: response.plot(labels=[f"T = {torque:g} N m"]), "frf",
                f"CG motions under T = {torque:g} N m, {f[0]:g}-{f[-1]:g} Hz")
 
 
-def _receiver_section(doc, system, f, torque, method, **options):
+def _receiver_section(doc, system, settings, method, **options):
+    f, torque = settings.f_hz, settings.torque
     receiver = system.receiver
     kind = type(receiver).__name__
     if system.modal_receiver is not None:
@@ -214,24 +399,64 @@ def _receiver_section(doc, system, f, torque, method, **options):
         rows.append([name, f"{level[k]:.1f}" if np.isfinite(level[k]) else "no motion",
                      f"{f[k]:.2f}" if np.isfinite(level[k]) else "-"])
     doc.paragraph(f"Receiver acceleration under T = {torque:g} N m: peak level and where it "
-                  "occurs (dB re 1e-6 m/s^2).")
+                  "occurs.")
     doc.table(["output", "peak [dB re 1e-6 m/s^2]", "at [Hz]"], rows)
     points = [f"b_{p}_{a}" for p in system.receiver_points for a in AXES] or outputs[:3]
     doc.figure(lambda: plot_acceleration_levels(response, points), "receiver",
                "Acceleration levels on the receiver (dB re 1e-6 m/s^2)")
+    moving = [row for row in rows if row[2] != "-"]
+    if moving:
+        top = max(moving, key=lambda row: float(row[1]))
+        doc.summarise(6, "Receiver", f"loudest {top[0]}: {top[1]} dB re 1e-6 m/s^2 at "
+                      f"{top[2]} Hz", "receiver")
 
 
-def _decoupling_section(doc, system, f, threshold, **options):
-    report = decoupling_report(system, threshold=threshold, band_hz=f)
-    doc.preformatted(report.table())
-    doc.figure(lambda: report.plot(), "energy", "Kinetic-energy distribution")
+def _condition_unit(name: str) -> str:
+    unit = "N m" if "moment" in name else "N"
+    return f"{unit} s/rad" if name.startswith("damping") else f"{unit}/rad"
+
+
+def _decoupling_section(doc, system, settings, threshold, **options):
+    report = decoupling_report(system, threshold=threshold, band_hz=settings.f_hz)
+    vector = lambda v: ", ".join(f"{x + 0.0:+.4f}" for x in v)  # noqa: E731
+    elastic = report.elastic_roll
+    doc.table(["axis", "direction (X, Y, Z)", "through [mm]", "angle [deg]"],
+              [["crank axis", vector(system.crank_axis), "0, 0, 0 (the CG)", "-"],
+               ["torque roll axis (TRA)", vector(report.tra.direction), "0, 0, 0 (the CG)",
+                f"{report.tra.angle_deg:.3f} from the crank axis"],
+               ["elastic roll axis", vector(elastic.direction),
+                ", ".join(_mm(v) for v in elastic.point),
+                f"{elastic.angle_deg:.3f} from the TRA"]])
+    doc.paragraph(f"Elastic centre ({report.axes.stiffness}) at "
+                  f"{', '.join(_mm(v) for v in report.axes.centre)} mm from the CG, residual "
+                  f"coupling {1e3 * report.axes.residual_coupling:.3g} mm.")
+    verdict = "DECOUPLED" if report.decoupled else "COUPLED"
+    roll = report.roll_mode
+    doc.table(["roll mode", "f [Hz]", "roll purity", "threshold", "verdict"],
+              [[roll + 1, f"{report.frequencies_hz[roll]:.3f}", f"{report.purity:.6f}",
+                f"{report.threshold:g}", verdict]])
+    doc.table(["decoupling condition", "value", "unit", "relative", "satisfied"],
+              [[c.name, f"{c.value:.4g}", _condition_unit(c.name), f"{c.relative:.3g}",
+                "yes" if c.satisfied else "no"] for c in report.conditions])
+    if report.response_index is not None:
+        doc.paragraph(f"Response decoupling index over {settings.f_hz[0]:g}-"
+                      f"{settings.f_hz[-1]:g} Hz: max {np.max(report.response_index):.3g}.")
     doc.figure(lambda: plot_axes(system), "axes", "Crank axis, torque roll axis, elastic roll axis")
+    met = sum(c.satisfied for c in report.conditions)
+    doc.summarise(2, "Decoupling", f"roll mode #{roll + 1} at {report.frequencies_hz[roll]:.2f} "
+                  f"Hz, purity {report.purity:.3f} (threshold {report.threshold:g}): {verdict}; "
+                  f"{met} of {len(report.conditions)} conditions met", "decoupling")
+    doc.summarise(3, "Torque roll axis", f"{report.tra.angle_deg:.2f} deg from the crank axis; "
+                  f"elastic roll axis {elastic.angle_deg:.2f} deg from the TRA", "decoupling")
 
 
-def _actuator_section(doc, system, f, torque, stroke_limit, method, **options):
+def _actuator_section(doc, system, settings, method, **options):
+    f, torque, stroke_limit = settings.f_hz, settings.torque, settings.stroke_limit
     roll = system.roll_dof
-    design = design_actuator(system, f, torque=torque, targets=[roll],
-                             stroke_limit=stroke_limit, method=method)
+    with warnings.catch_warnings():   # the report lists them, write_report warns them once
+        warnings.simplefilter("ignore", PlausibilityWarning)
+        design = design_actuator(system, f, torque=torque, targets=[roll],
+                                 stroke_limit=stroke_limit, method=method)
     limit = "no stroke limit" if stroke_limit is None else \
         f"stroke limit {1e3 * stroke_limit:g} mm"
     alignment = float(np.max(np.abs(system.crank_axis)))
@@ -239,32 +464,80 @@ def _actuator_section(doc, system, f, torque, stroke_limit, method, **options):
         doc.paragraph(f"The crank axis {list(system.crank_axis)} is along no body axis: the roll "
                       f"is taken as {roll}, which carries {alignment:.3f} of the rotation about "
                       "the crank axis (cosine of the angle between them).")
-    median = float(np.median(design.reduction_db(roll)))
+    reduction = design.reduction_db(roll)
+    median = float(np.median(reduction))
     median = f"{median:.1f} dB" if median < REDUCTION_CAP_DB else \
         f"cancelled (reductions are capped at {REDUCTION_CAP_DB:g} dB)"
     doc.paragraph(f"Commands of {', '.join(design.actuators)} minimising the roll {roll} "
-                  f"(the rotation about the crank axis), {limit}: median reduction {median}; "
-                  f"cancelled at {100 * design.cancelled(roll).mean():.0f} % of the band; "
-                  f"limit active at {100 * design.at_limit.mean():.0f} % of the band.")
+                  f"(the rotation about the crank axis) under T = {torque:g} N m, {limit}: "
+                  f"median reduction {median}; cancelled at "
+                  f"{100 * design.cancelled(roll).mean():.0f} % of the band; limit active at "
+                  f"{100 * design.at_limit.mean():.0f} % of the band.")
     picks = np.unique(np.linspace(0, len(f) - 1, min(len(f), 11)).round().astype(int))
-    doc.table(["f [Hz]"] + [f"{m} [mm]" for m in design.actuators]
-              + [f"{m} phase [deg]" for m in design.actuators] + [f"{roll} reduction [dB]"],
+    doc.table(["f [Hz]"] + [f"{m} amplitude [mm]" for m in design.actuators]
+              + [f"{m} phase vs torque [deg]" for m in design.actuators]
+              + [f"{roll} reduction [dB]"],
               [[f"{f[k]:.2f}"] + [f"{1e3 * a:.3f}" for a in design.amplitude[:, k]]
                + [f"{p:.1f}" for p in design.phase_deg[:, k]]
                + [design.reduction_text(roll)[k]] for k in picks])
-    doc.paragraph("What the optimum does to the other DOFs:")
-    doc.preformatted(design.coupling_table())
-    doc.figure(lambda: design.plot(), "actuator", "Optimal actuator commands")
+    coupling = design.coupling()
+    doc.paragraph("What the optimum does to the other DOFs (round-off counts as no motion):")
+    rows = []
+    for dof, row in coupling.items():
+        unit = signal_unit(dof)
+        change = "from 0" if row["from_zero"] else \
+            "cancelled" if row["max_amplification_db"] <= -REDUCTION_CAP_DB else \
+            f"{row['max_amplification_db'] + 0.0:+.1f}"
+        off = row["peak_passive"]
+        rows.append([dof, magnitude_text(off, ".3e"),
+                     magnitude_text(row["peak_residual"], ".3e",
+                                    ZERO_TEXT if off == 0 else "0 (cancelled)"),
+                     unit, change, f"{row['at_hz']:.2f}",
+                     f"{100 * row['amplified_fraction']:.0f}"])
+    doc.table(["DOF", "peak, actuators off", "peak, optimal commands", "unit",
+               "largest change [dB]", "at [Hz]", "amplified over [% of band]"], rows)
+    doc.figure(lambda: design.plot(), "actuator",
+               f"Optimal actuator commands and the {roll} reduction in dB")
+    for message in design.plausibility():
+        doc.warn(message, "actuator")
+    doc.summarise(3.5, f"Actuator effect on {roll}",
+                  f"median reduction {median} over {f[0]:g}-{f[-1]:g} Hz; reduced by 1 dB or "
+                  f"more at {100 * np.mean(reduction >= 1.0):.0f} % of the band, cancelled at "
+                  f"{100 * design.cancelled(roll).mean():.0f} %", "actuator")
+    amplified = sorted(((row["max_amplification_db"], dof, row) for dof, row in coupling.items()
+                        if row["max_amplification_db"] is not None and not row["from_zero"]
+                        and row["max_amplification_db"] > 0), reverse=True)
+    if amplified:
+        value, dof, row = amplified[0]
+        others = [d for v, d, _ in amplified[1:] if v > value - 0.05]
+        also = f" (as much: {', '.join(others)})" if others else ""
+        text = (f"{dof} +{value:.1f} dB at {row['at_hz']:.2f} Hz, amplified over "
+                f"{100 * row['amplified_fraction']:.0f} % of the band{also}")
+    else:
+        text = "none: no other DOF rises"
+    doc.summarise(3.6, "Worst amplification of another DOF", text, "actuator")
+    largest = design.amplitude.max(axis=1)
+    doc.summarise(3.7, "Stroke", "; ".join(
+        f"{m}: largest command {1e3 * a:.3f} mm, "
+        + ("no limit" if not np.isfinite(design.stroke_limit[i]) else
+           f"limit {1e3 * design.stroke_limit[i]:g} mm active over "
+           f"{100 * design.at_limit[i].mean():.0f} % of the band")
+        for i, (m, a) in enumerate(zip(design.actuators, largest))), "actuator")
 
 
 #: Written into every report folder: a folder with this file holds a report of ours.
 REPORT_MARKER = ".pt-active-mount-report"
 
 
-def write_report(system, out_dir, f_hz=None, torque: float = 100.0,
-                 stroke_limit: float | None = 1e-3, threshold: float = 0.95,
+def write_report(system, out_dir, f_hz=None, torque: float | None = None,
+                 stroke_limit: float | None = DEFAULT_STROKE, threshold: float = 0.95,
                  overwrite: bool = False, load_cases=None) -> pathlib.Path:
     """Write ``report.html`` and ``report.md`` with their PNG figures into ``out_dir``.
+
+    The report opens with a summary table (modes in the band, the decoupling
+    verdict, the actuator's effect and stroke, warnings), each row linking to
+    its section; the band, torque and stroke not given are the system's
+    (`analysis_settings`), and the report says which it used and why.
 
     Parameters
     ----------
@@ -273,11 +546,14 @@ def write_report(system, out_dir, f_hz=None, torque: float = 100.0,
         Created if needed.  A folder that already holds files but no earlier
         report of ours (marked by `REPORT_MARKER`) is refused, unless ``overwrite``.
     f_hz : array_like, optional
-        Frequencies of the response sections (default 1-50 Hz, 491 points).
-    torque : float
-        Harmonic torque amplitude, N m.
+        Frequencies of the response sections (default: from the modes and the
+        engine, `analysis_settings`).
+    torque : float, optional
+        Harmonic torque amplitude, N m (default: the engine's firing-order
+        torque, else 100 N m).
     stroke_limit : float or None
-        Actuator stroke limit for the actuator design, m (default 1 mm).
+        Actuator stroke limit for the actuator design, m (default
+        `DEFAULT_STROKE`, 1 mm; ``None`` for none).
     threshold : float
         Roll-purity threshold of the decoupling verdict.
     overwrite : bool
@@ -291,6 +567,15 @@ def write_report(system, out_dir, f_hz=None, torque: float = 100.0,
     -------
     pathlib.Path
         The HTML file.
+
+    Warns
+    -----
+    PlausibilityWarning
+        Each warning the summary lists (an implausible actuator design).
+
+    See Also
+    --------
+    analysis_settings, design_actuator, decoupling_report, static_analysis
 
     Examples
     --------
@@ -316,10 +601,7 @@ def write_report(system, out_dir, f_hz=None, torque: float = 100.0,
                           "earlier report; the report would replace report.html, report.md "
                           "and its figures there (use another folder, or overwrite=True / "
                           "--force)")
-    f = np.linspace(1.0, 50.0, 491) if f_hz is None else frequency_grid(f_hz)
-    torque = real_number("torque", torque)
-    if stroke_limit is not None:
-        stroke_limit = real_number("stroke_limit", stroke_limit, minimum=0.0, strict=True)
+    settings = analysis_settings(system, f_hz, torque, stroke_limit)
     threshold = real_number("threshold", threshold, minimum=0.0, strict=True)
     if threshold > 1.0:
         raise ModelError(f"threshold = {threshold!r}: must be in (0, 1] (a roll purity)")
@@ -334,76 +616,49 @@ def write_report(system, out_dir, f_hz=None, torque: float = 100.0,
         raise OutputError(f"out_dir = {str(folder)!r}: cannot be created ({error.strerror})") \
             from None
     try:
-        return _write_sections(system, folder, f, torque, stroke_limit, threshold, load_cases)
+        path, messages = _write_sections(system, folder, settings, threshold, load_cases)
     except BaseException:
         if created is not None:  # a failed report leaves nothing behind in folders it made
             shutil.rmtree(created, ignore_errors=True)
         raise
+    for message in messages:
+        warnings.warn(f"{system.name}: {message}", PlausibilityWarning, stacklevel=2)
+    return path
 
 
-def _write_sections(system, folder, f, torque, stroke_limit, threshold, load_cases):
-    """Every section of the report into ``folder`` (validated arguments)."""
+def _write_sections(system, folder, settings, threshold, load_cases):
+    """Every section of the report into ``folder``: the path and the warnings listed."""
     doc = _Document(folder)
     doc.heading(f"Mounting system report: {system.name}", 1)
-    if system.description:
-        doc.paragraph(system.description)
-    body = system.body
-    doc.heading("System")
-    doc.paragraph(f"Mass {body.mass:g} kg; inertia tensor (kg m^2) diag "
-                  f"{np.diag(body.inertia_tensor).tolist()}, products "
-                  f"{[body.inertia[0][1], body.inertia[0][2], body.inertia[1][2]]} (tensor "
-                  f"convention); crank axis {list(system.crank_axis)}.")
-    for name, placed in system.bodies.items():
-        doc.paragraph(f"Body {name!r}: mass {placed.body.mass:g} kg, inertia diag "
-                      f"{np.diag(placed.body.inertia_tensor).tolist()} kg m^2, CG "
-                      f"{[1e3 * v for v in placed.cg]} mm from the powertrain CG.")
-    between = bool(system.bodies)
-    doc.table(["mount", "location [mm]", "angles [deg]"] + (["between"] if between else [])
-              + [f"local {a}" for a in AXES],
-              [[m.name, ", ".join(f"{1e3 * v:.1f}" for v in m.location),
-                ", ".join(f"{v:g}" for v in m.angles_deg)]
-               + ([" - ".join(m.between)] if between else [])
-               + [_element_summary(e) for e in m.elements] for m in system.mounts])
-
-    doc.heading("Static sag and mount loads")
-    try:
-        static = static_analysis(system)
-        doc.preformatted(static.table())
-    except ModelError as error:
-        doc.paragraph(f"Not available: {error}")
-    if load_cases is not None:
-        doc.heading("Load cases")
-        doc.paragraph(f"{len(load_cases.cases)} cases, nonlinear statics on "
-                      f"{len(load_cases.curves)} force-deflection curves "
-                      f"({', '.join(load_cases.curves) or 'none'}), K(0) elsewhere; the body "
-                      "modes are those of the model linearised at each operating point.")
-        try:
-            doc.preformatted(solve_load_cases(system, load_cases.cases,
-                                              load_cases.curves).table())
-        except ModelError as error:
-            doc.paragraph(f"Not available: {error}")
-
     transfer_functions = all(e.has_transfer_function for m in system.mounts
                              for e in m.elements if e is not None)
-    sections = [("Modes", _modes_section), ("Response to the harmonic torque", _response_section),
-                ("Torque roll axis and decoupling", _decoupling_section)]
-    if system.receiver is not None:
-        sections.insert(2, ("Receiver", _receiver_section))
-    if system.active_mounts:
-        sections.append(("Actuator design against the torque", _actuator_section))
     modal = transfer_functions and (system.receiver is None or system.modal_receiver is not None)
-    options = dict(f=f, torque=torque, stroke_limit=stroke_limit, threshold=threshold,
+    sections = [("Settings", "settings", _settings_section), ("System", "system", _system_section),
+                ("Static sag and mount loads", "statics", _statics_section)]
+    if load_cases is not None:
+        sections.append(("Load cases", "load-cases", _load_cases_section))
+    sections += [("Modes", "modes", _modes_section),
+                 ("Response to the harmonic torque", "response", _response_section)]
+    if system.receiver is not None:
+        sections.append(("Receiver", "receiver", _receiver_section))
+    sections.append(("Torque roll axis and decoupling", "decoupling", _decoupling_section))
+    if system.active_mounts:
+        sections.append(("Actuator design against the torque", "actuator", _actuator_section))
+    options = dict(settings=settings, threshold=threshold, load_cases=load_cases,
                    method="modal" if modal else "direct")
-    for title, section in sections:
-        doc.heading(title)
+    for title, anchor, section in sections:
+        doc.heading(title, anchor=anchor)
         try:
             section(doc, system, **options)
         except ModelError as error:  # e.g. measured tables: no modes, no state space
             doc.paragraph(f"Not available for this system: {error}")
-
+            doc.summarise(9, title, f"not available: {error}", anchor)
+    doc.summary()
     doc.render()
     write_atomic(folder / REPORT_MARKER, "pt_active_mount report folder\n", "out_dir")
-    page = (f"<!DOCTYPE html><html><head><meta charset='utf-8'><title>{html.escape(system.name)}"
-            f"</title><style>{_STYLE}</style></head><body>{''.join(doc.html)}</body></html>")
+    page = (f"<!DOCTYPE html><html><head><meta charset='utf-8'><meta name='viewport' "
+            f"content='width=device-width'><title>{html.escape(system.name)}</title>"
+            f"<style>{_STYLE}</style></head><body>{''.join(doc.html)}</body></html>")
     write_atomic(folder / "report.md", "\n".join(doc.markdown), "out_dir")
-    return write_atomic(folder / "report.html", page, "out_dir")
+    return write_atomic(folder / "report.html", page, "out_dir"), \
+        [message for message, _ in doc.warnings]
