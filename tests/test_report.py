@@ -285,7 +285,6 @@ def test_the_summary_quoted_in_getting_started_is_the_reports(tmp_path):
     import warnings
     text = (pathlib.Path(__file__).parents[1] / "docs" / "getting-started.md").read_text()
     quoted = dict(re.findall(r"^\| ([A-Z][^|]+?) \| ([^|]+?) \|$", text, re.M))
-    quoted.pop("summary")
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", pam.PlausibilityWarning)
         _, summary = _summary(pam.write_report(pam.example("park-singh-active"), tmp_path))
