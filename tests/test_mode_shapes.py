@@ -113,6 +113,20 @@ def test_the_sheet_has_a_legend_a_stated_scale_and_glyphs_along_each_element():
     np.testing.assert_allclose(np.abs(directions[-1]), [1.0, 0.0, 0.0], atol=1e-12)
     markers = {line.get_label(): line.get_marker() for line in ax.get_lines()}
     assert markers["torque rod"] == "s" and markers["mount"] == "^"
-    # mount names once, on the first panel
-    assert {t.get_text() for t in ax.texts} == {"engine", "gearbox", "rod"}
+    # mount names once, on the first panel, none over another as the renderer draws them
+    assert sorted(t.get_text() for t in ax.texts) == ["engine", "gearbox", "rod"]
     assert all(not other.texts for other in plot.axes.ravel()[1:])
+    renderer = plot.figure.canvas.get_renderer()
+    boxes = [t.get_window_extent(renderer) for t in ax.texts]
+    assert not any(a.overlaps(b) for i, a in enumerate(boxes) for b in boxes[i + 1:])
+
+
+@pytest.mark.parametrize("name", ["park-singh-active", "park-singh-coupled", "transverse-rod"])
+def test_mount_names_never_overlap(name):
+    system = pam.example(name)
+    for cplt in (pam.plot_mode_shape(system, 0), pam.plot_axes(system)):
+        ax = cplt.axes[0, 0]
+        renderer = cplt.figure.canvas.get_renderer()
+        boxes = [t.get_window_extent(renderer) for t in ax.texts]
+        assert len(boxes) == len(system.mounts)
+        assert not any(a.overlaps(b) for i, a in enumerate(boxes) for b in boxes[i + 1:])

@@ -123,9 +123,9 @@ def _element_glyphs(system, length) -> np.ndarray:
     return np.array(segments)
 
 
-def _draw_mounts(ax, system, length, names: bool = True):
+def _draw_mounts(ax, system, length):
     """Each mount at its location, a segment along each of its elements' axes (``length`` m),
-    rods marked apart, and (with ``names``) the name, set outwards from the CG."""
+    rods marked apart (`_name_mounts` writes their names once the layout is final)."""
     locations = np.array([m.location for m in system.mounts])
     rods = np.array([m.is_rod for m in system.mounts])
     # markers as lines without a line: a 3-D scatter depth-sorts its points at every draw
@@ -136,17 +136,45 @@ def _draw_mounts(ax, system, length, names: bool = True):
     segments = _element_glyphs(system, length)
     path = np.concatenate([segments, np.full((len(segments), 1, 3), np.nan)], axis=1)
     ax.plot(*path.reshape(-1, 3).T, color="tab:red", linewidth=1.2, label="element axes")
-    if names:
-        for mount, point in zip(system.mounts, locations):
-            outward = np.array([point[0], point[1], 0.0])
-            norm = np.linalg.norm(outward)
-            offset = 0.6 * length * (outward / norm if norm > 0 else np.array([1.0, 0, 0]))
-            offset[2] = 0.6 * length * (1.0 if point[2] >= 0 else -1.0)  # above or below
-            ax.text(*(point + offset), mount.name, fontsize=7, ha="center", va="center")
     return locations
 
 
-def _draw(ax, system, mode, scale, index=None, names: bool = True):
+def _name_mounts(ax, system, fontsize: float = 7.0):
+    """Each mount's name beside it on the drawing, none over another.
+
+    The names are placed on the projected (2-D) picture: a name starts 12 points
+    from its mount, away from the projected CG, and moves down a line until its
+    box clears the names placed before it.  Call once the figure's layout is final.
+    """
+    from mpl_toolkits.mplot3d import proj3d
+
+    figure = ax.figure
+    points_per_pixel = 72.0 / figure.dpi
+    placed = []                                           # boxes (x0, y0, x1, y1), points
+    centre = np.array(ax.transData.transform(proj3d.proj_transform(0, 0, 0, ax.get_proj())[:2]))
+    height = 1.3 * fontsize
+    for mount in system.mounts:
+        x, y, _ = proj3d.proj_transform(*mount.location, ax.get_proj())
+        anchor = np.array(ax.transData.transform((x, y)))
+        away = anchor - centre
+        away = away / np.linalg.norm(away) if np.linalg.norm(away) > 0 else np.array([1.0, 0])
+        offset = 12.0 * away                               # points
+        width = 0.62 * fontsize * len(mount.name)
+        here = anchor * points_per_pixel + offset
+        for _ in range(40):
+            box = (here[0] - width / 2, here[1] - height / 2, here[0] + width / 2,
+                   here[1] + height / 2)
+            if all(box[2] <= b[0] or box[0] >= b[2] or box[3] <= b[1] or box[1] >= b[3]
+                   for b in placed):
+                break
+            here = here + np.array([0.0, -height if away[1] <= 0 else height])
+        placed.append(box)
+        ax.annotate(mount.name, (x, y), xytext=here - anchor * points_per_pixel,
+                    textcoords="offset points", fontsize=fontsize, ha="center", va="center",
+                    annotation_clip=False)
+
+
+def _draw(ax, system, mode, scale, index=None):
     corners = _box_corners(system.body)
     moved, scale = deformed_points(system, mode, corners, scale)
     # the twelve edges as one polyline each (NaN breaks it): two artists, not 24
@@ -159,7 +187,7 @@ def _draw(ax, system, mode, scale, index=None, names: bool = True):
         ax.plot(*path.reshape(-1, 3).T, **style)
     locations = np.array([m.location for m in system.mounts])
     moved_mounts, _ = deformed_points(system, mode, locations, scale)
-    _draw_mounts(ax, system, 0.25 * equivalent_box(system.body)[0].max(), names)
+    _draw_mounts(ax, system, 0.25 * equivalent_box(system.body)[0].max())
     ax.plot(*moved_mounts.T, color="tab:orange", marker="o", markersize=4, linestyle="none",
             label="mount points, moved")
     ax.plot([0.0], [0.0], [0.0], color="k", marker="o", markersize=4.5, linestyle="none",
@@ -212,6 +240,7 @@ def plot_mode_shape(system, mode=0, scale=None, figure=None):
     ax = figure.add_subplot(projection="3d")
     _draw(ax, system, mode, scale)
     ax.legend(fontsize=7, loc="upper left")
+    _name_mounts(ax, system)
     return as_control_plot(figure, ax)
 
 
@@ -252,7 +281,7 @@ def plot_mode_sheet(system, modes=None, figure=None):
     axes = []
     for index, mode in enumerate(modes):
         ax = figure.add_subplot(rows, columns, index + 1, projection="3d")
-        _draw(ax, system, mode, None, index, names=index == 0)
+        _draw(ax, system, mode, None, index)
         # a sheet shows shapes, not coordinates: no ticks, and the axis names close in
         for axis in (ax.xaxis, ax.yaxis, ax.zaxis):
             axis.set_ticks([])
@@ -269,6 +298,7 @@ def plot_mode_sheet(system, modes=None, figure=None):
                   frameon=False)
     figure.subplots_adjust(left=0.01, right=0.99, bottom=0.06, top=0.88, wspace=0.02,
                            hspace=0.18)
+    _name_mounts(axes[0], system)
     return as_control_plot(figure, axes)
 
 
@@ -386,4 +416,5 @@ def plot_axes(system, figure=None):
                     f"crank axis, elastic axis {elastic.angle_deg:.2f} deg from the TRA",
                     fontsize=9)
     ax.legend(fontsize=7, loc="upper right")
+    _name_mounts(ax, system)
     return as_control_plot(figure, ax)
