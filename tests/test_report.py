@@ -133,12 +133,12 @@ def test_report_of_a_system_on_a_receiver_and_of_two_bodies(tmp_path):
     text = (tmp_path / "receiver" / "report.md").read_text()
     assert "## Receiver" in text and "b_seat_rail_z" in text and "body_mode1" in text
     assert (tmp_path / "receiver" / "receiver.png").stat().st_size > 10000
-    level = pam.harmonic_response(COUPLED, np.linspace(1.0, 50.0, 491)).acceleration_db(
+    level = pam.harmonic_response(COUPLED, pam.analysis_settings(COUPLED).f_hz).acceleration_db(
         "b_seat_rail_z")
     assert f"{level.max():.1f}" in text
     pam.write_report(TWO, tmp_path / "two")
     text = (tmp_path / "two" / "report.md").read_text()
-    assert "Body 'subframe': mass 35 kg" in text and "subframe - base" in text
+    assert "| subframe | 35 | 1.5, 1, 2.2 | 20, 0, -300 |" in text and "subframe - base" in text
     assert "subframe_rz" in text and "Not available" not in text
 
 
