@@ -14,8 +14,8 @@ PACKAGE = pathlib.Path(pam.__file__).parent
 LAYERS = ["errors", "validation", "results", "elements", "model", "formulations", "analyses", "studies",
           "io", "presentation"]
 
-#: Imports allowed inside functions: plotting (matplotlib and its mpl_toolkits) and slow optional imports, and the command
-#: line, which imports per subcommand to start fast.
+#: Imports allowed inside functions: plotting (matplotlib and its mpl_toolkits) and slow
+#: optional imports, and the command line, which imports per subcommand to start fast.
 LAZY_MODULES = ("matplotlib", "mpl_toolkits", "pint")
 LAZY_FILES = {"presentation/cli.py"}
 
