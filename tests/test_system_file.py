@@ -356,3 +356,53 @@ def test_saving_never_replaces_another_receptance_beside_the_file(tmp_path):
                                                "receptance"):
         pam.save(coupled.replace(receiver=other), path)
     assert beside.read_bytes() == before and path.read_text() == old_text
+
+
+def test_an_engine_reads_with_units_and_round_trips(tmp_path):
+    import tomllib
+    text = pam.dumps(pam.example("park-singh-passive")) + (
+        '\n[engine]\ncylinders = 6\nstrokes = 4\nrpm = ["700 rpm", "100 Hz"]\n'
+        'torque = "0.09 kN*m"\nmean_torque = 250\ngear_ratio = 4\n')
+    system = pam.loads(text)
+    engine = system.engine
+    assert engine == pam.Engine(cylinders=6, strokes=4, rpm=(700.0, 6000.0), torque=90.0,
+                                mean_torque=250.0, gear_ratio=4.0)
+    # order 3 at 6000 rpm: 300 Hz; the mounts carry 4 x 250 N m
+    assert engine.band_hz[1] == pytest.approx(300.0) and engine.carried_torque == 1000.0
+    path = tmp_path / "six.toml"
+    pam.save(system, path)
+    assert tomllib.loads(path.read_text())["engine"] == {
+        "cylinders": 6, "strokes": 4, "rpm": [700.0, 6000.0], "torque": 90.0,
+        "mean_torque": 250.0, "gear_ratio": 4.0}
+    assert pam.load(path) == system and pam.load(path).engine == engine
+    assert system != system.replace(engine=None)
+
+
+@pytest.mark.parametrize("table, message", [
+    ("cylinders = 4.5", "engine.cylinders = 4.5: must be a whole number"),
+    ("strokes = 3", "engine: strokes = 3: must be 2 or 4"),
+    ("rpm = 800", "engine.rpm = 800: must be [idle, highest]"),
+    ("rpm = [900, 800]", "engine: engine rpm[1] (highest) = 800.0: must be > 900"),
+    ('torque = "60 N"', "engine.torque = '60 N': has dimension"),
+    ("torque = 0", "engine: engine torque = 0.0: must be > 0"),
+    ('gear_ratio = "3.9"', "engine.gear_ratio = '3.9': must be a plain number"),
+    ("idle = 800", "engine: unknown key(s) ['idle']"),
+])
+def test_bad_engine_tables(table, message):
+    text = pam.dumps(pam.example("park-singh-passive")) + f"\n[engine]\n{table}\n"
+    with pytest.raises(pam.SystemFileError, match=re.escape(message)):
+        pam.loads(text)
+
+
+@pytest.mark.parametrize("kwargs, error, message", [
+    (dict(rpm=(800.0,)), pam.ModelTypeError, "engine rpm = (800.0,): must be a pair"),
+    (dict(rpm=(0.0, 100.0)), pam.ModelError, "engine rpm[0] (idle) = 0.0: must be > 0"),
+    (dict(mean_torque=float("nan")), pam.ModelError, "engine mean_torque = nan: must be finite"),
+    (dict(gear_ratio=-1.0), pam.ModelError, "engine gear_ratio = -1.0: must be > 0"),
+    (dict(cylinders=True), pam.ModelError, "cylinders = True: must be a whole number >= 1"),
+])
+def test_an_engine_refuses_what_no_engine_is(kwargs, error, message):
+    with pytest.raises(error, match=re.escape(message)):
+        pam.Engine(**kwargs)
+    with pytest.raises(pam.ModelTypeError, match="engine = 'V6': must be an Engine"):
+        pam.example("park-singh-passive").replace(engine="V6")

@@ -63,21 +63,13 @@ def _decoupled(m1_z_mm=0.0, m1_angles=(0.0, 0.0, 0.0)):
             _fluid_mount("m2", _location(1, 0.0), False), _rubber(2, 0.0), _rubber(3, 0.0)]
 
 
-_EXAMPLES = {
-    "park-singh-passive": (_passive, "Focalized system (Park & Singh 2009, Fig. 6) on four "
-                           "rubber mounts at r_z = -94 mm."),
-    "park-singh-active": (_active, "Focalized system with the active hydraulic mount (Fig. 5) "
-                          "at #1 and rubber mounts at #2-#4, r_z = -94 mm."),
-    "park-singh-decoupled": (_decoupled, "TRA-decoupled layout (Fig. 11): all mounts at "
-                             "r_z = 0; active mount at #1, passive hydraulic with the same "
-                             "K_TP at #2, rubber at #3 and #4."),
-    "park-singh-coupled": (lambda: _decoupled(-68.0, (15.0, 0.0, 0.0)),
-                           "Coupled layout (Fig. 11): as decoupled, but mount #1 inclined "
-                           "15 deg about X and at r_z = -68 mm."),
-}
+def _paper(mounts):
+    """A builder of a system on the paper's body from a builder of its mounts."""
+    return lambda name, description: MountingSystem(_body(), mounts(), name=name,
+                                                    description=description)
 
 
-def _transverse() -> MountingSystem:
+def _transverse(name, description) -> MountingSystem:
     """A transverse four-cylinder on a pendulum layout: two mounts high on the crank axis's
     ends and a torque rod low at the rear that takes the roll (crank along global Y)."""
     body = RigidBody(160.0, [[7.5, 0.0, 0.0], [0.0, 5.0, 0.0], [0.0, 0.0, 6.5]])
@@ -91,14 +83,27 @@ def _transverse() -> MountingSystem:
                     base_location=(-0.40, 0.0, -0.20))]
     engine = Engine(cylinders=4, strokes=4, rpm=(800.0, 6000.0), torque=60.0,
                     mean_torque=180.0, gear_ratio=3.9)
-    return MountingSystem(body, mounts, crank_axis=(0.0, 1.0, 0.0), engine=engine,
-                          name="transverse-rod", description=_DESCRIPTIONS["transverse-rod"])
+    return MountingSystem(body, mounts, crank_axis=(0.0, 1.0, 0.0), engine=engine, name=name,
+                          description=description)
 
 
-_DESCRIPTIONS = {"transverse-rod": "Transverse four-cylinder (crank along Y, 160 kg) on a "
-                 "pendulum layout: the active hydraulic mount on the engine side, a rubber "
-                 "mount on the gearbox side, a torque rod low at the rear; 800-6000 rpm, "
-                 "firing-order torque 60 N m, 180 N m mean through a 3.9 gear."}
+_EXAMPLES = {
+    "park-singh-passive": (_paper(_passive), "Focalized system (Park & Singh 2009, Fig. 6) on "
+                           "four rubber mounts at r_z = -94 mm."),
+    "park-singh-active": (_paper(_active), "Focalized system with the active hydraulic mount "
+                          "(Fig. 5) at #1 and rubber mounts at #2-#4, r_z = -94 mm."),
+    "park-singh-decoupled": (_paper(_decoupled), "TRA-decoupled layout (Fig. 11): all mounts "
+                             "at r_z = 0; active mount at #1, passive hydraulic with the same "
+                             "K_TP at #2, rubber at #3 and #4."),
+    "park-singh-coupled": (_paper(lambda: _decoupled(-68.0, (15.0, 0.0, 0.0))),
+                           "Coupled layout (Fig. 11): as decoupled, but mount #1 inclined "
+                           "15 deg about X and at r_z = -68 mm."),
+    "transverse-rod": (_transverse, "Transverse four-cylinder (crank along Y, 160 kg) on a "
+                       "pendulum layout: the active hydraulic mount on the engine side, a "
+                       "rubber mount on the gearbox side, a torque rod low at the rear; "
+                       "800-6000 rpm, firing-order torque 60 N m, 180 N m mean through a 3.9 "
+                       "gear."),
+}
 
 
 def example_names() -> tuple:
@@ -110,7 +115,7 @@ def example_names() -> tuple:
     >>> example_names()[0]
     'park-singh-passive'
     """
-    return tuple(_EXAMPLES) + tuple(_DESCRIPTIONS)
+    return tuple(_EXAMPLES)
 
 
 def example(name: str) -> MountingSystem:
@@ -127,10 +132,8 @@ def example(name: str) -> MountingSystem:
     >>> example("park-singh-active").active_mounts
     ('m1',)
     """
-    if name == "transverse-rod":
-        return _transverse()
     if name not in _EXAMPLES:
         raise ModelError(f"example name = {name!r}: unknown; the built-ins are "
-                         f"{', '.join(example_names())}")
+                         f"{', '.join(_EXAMPLES)}")
     build, description = _EXAMPLES[name]
-    return MountingSystem(_body(), build(), name=name, description=description)
+    return build(name, description)

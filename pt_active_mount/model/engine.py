@@ -30,6 +30,15 @@ def engine_order(cylinders: int, strokes: int = 4) -> float:
     strokes : {2, 4}
         Two- or four-stroke.
 
+    Returns
+    -------
+    float
+        The order (multiples of the crank speed).
+
+    See Also
+    --------
+    Engine, firing_orders
+
     Examples
     --------
     >>> from pt_active_mount import engine_order
@@ -42,8 +51,6 @@ def engine_order(cylinders: int, strokes: int = 4) -> float:
     if strokes not in (2, 4):
         raise ModelError(f"strokes = {strokes!r}: must be 2 or 4")
     return cylinders * 2.0 / strokes
-
-
 
 
 @dataclass(frozen=True)
