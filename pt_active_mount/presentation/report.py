@@ -89,22 +89,28 @@ def _cell_markdown(value) -> str:
     return text.replace("|", "\\|").replace("\n", " ")
 
 
+#: The summary's rows in the order an engineer reads them: what the system does, whether it
+#: is decoupled, what the actuator achieves and costs, then the statics and the settings.
+_SUMMARY_ORDER = ("modes", "decoupling", "tra", "actuator", "amplification", "stroke",
+                  "statics", "receiver", "settings", "unavailable")
+
+
 class _Document:
     """Builds the HTML and the Markdown side by side."""
 
     def __init__(self, folder: pathlib.Path):
         self.folder = folder
         self.html, self.markdown, self.figures = [], [], []
-        self.rows, self.warnings = [], []   # of the summary: (order, item, text, anchor)
+        self.rows, self.warnings = [], []   # of the summary: (kind, item, text, anchor)
 
     def heading(self, text, level=2, anchor=None):
         ident = f' id="{anchor}"' if anchor else ""
         self.html.append(f"<h{level}{ident}>{html.escape(text)}</h{level}>")
         self.markdown.append(f"{'#' * level} {text}\n")
 
-    def summarise(self, order: float, item: str, text: str, anchor: str):
-        """A row of the summary table (rows sorted by ``order``), linking to ``anchor``."""
-        self.rows.append((order, item, text, anchor))
+    def summarise(self, kind: str, item: str, text: str, anchor: str):
+        """A row of the summary table (placed by its ``kind``), linking to ``anchor``."""
+        self.rows.append((_SUMMARY_ORDER.index(kind), item, text, anchor))
 
     def warn(self, message: str, anchor: str):
         """A warning: in the summary, and raised by `write_report` once written."""
@@ -116,16 +122,17 @@ class _Document:
             self.rows, key=lambda row: row[0])]
         rows += [("Warning", message, anchor) for message, anchor in self.warnings]
         if not self.warnings:
-            rows.append(("Warnings", "none", "summary"))
+            rows.append(("Warnings", "none", None))
         marks = {"Warning": ' class="warning"'}
+        links = [_Link("section", anchor) if anchor else "" for _, _, anchor in rows]
         cells = "".join(
             f"<tr{marks.get(item, '')}><td>{html.escape(item)}</td><td>{html.escape(text)}</td>"
-            f"<td>{_Link('section', anchor).html()}</td></tr>" for item, text, anchor in rows)
+            f"{_cell_html(link)}</tr>" for (item, text, _), link in zip(rows, links))
         self.html.insert(1, '<table id="summary" class="summary"><thead><tr><th>summary</th>'
                          f"<th>result</th><th>see</th></tr></thead><tbody>{cells}</tbody></table>")
         self.markdown.insert(1, "| summary | result | see |\n|---|---|---|\n" + "".join(
-            f"| {_cell_markdown(item)} | {_cell_markdown(text)} | "
-            f"{_Link('section', anchor).markdown()} |\n" for item, text, anchor in rows))
+            f"| {_cell_markdown(item)} | {_cell_markdown(text)} | {_cell_markdown(link)} |\n"
+            for (item, text, _), link in zip(rows, links)))
         self.figures = [(slot + 1, *rest) for slot, *rest in self.figures]
 
     def paragraph(self, text):
@@ -243,7 +250,7 @@ def _settings_section(doc, system, settings, **options):
     doc.table(["setting", "value", "where it came from"], rows)
     limit = "no stroke limit" if settings.stroke_limit is None else \
         f"stroke limit {1e3 * settings.stroke_limit:g} mm"
-    doc.summarise(8, "Settings", f"{settings.f_hz[0]:g}-{settings.f_hz[-1]:g} Hz "
+    doc.summarise("settings", "Settings", f"{settings.f_hz[0]:g}-{settings.f_hz[-1]:g} Hz "
                   f"({settings.f_hz.size} points), T = {settings.torque:g} N m, {limit}",
                   "settings")
 
@@ -311,8 +318,8 @@ def _statics_section(doc, system, settings, **options):
     q = without_roundoff(static.displacement, np.abs(static.displacement).max())
     roll = DOF_NAMES.index(system.roll_dof)
     carried = f" under {static.torque + 0.0:g} N m" if static.torque else ""
-    doc.summarise(5, "Static sag", f"CG z {_mm(q[2])} mm, {system.roll_dof} {_mm(q[roll])} mrad"
-                  f"{carried}; mounts in tension: {tension}{rods}", "statics")
+    doc.summarise("statics", "Static sag", f"CG z {_mm(q[2])} mm, {system.roll_dof} "
+                  f"{_mm(q[roll])} mrad{carried}; mounts in tension: {tension}{rods}", "statics")
 
 
 def _load_cases_section(doc, system, settings, load_cases, **options):
@@ -362,7 +369,7 @@ def _modes_section(doc, system, settings, **options):
                "Mode shapes: the equivalent box and the mounts, at rest and moved")
     f = settings.f_hz
     inside = [m for m in modes if f[0] <= m.frequency_hz <= f[-1]]
-    doc.summarise(1, "Modes in the band", f"{len(inside)} of {len(modes)} in "
+    doc.summarise("modes", "Modes in the band", f"{len(inside)} of {len(modes)} in "
                   f"{f[0]:g}-{f[-1]:g} Hz: " + "; ".join(
                       f"{m.frequency_hz:.2f} Hz ({100 * m.damping_ratio:.2f} %, "
                       f"{'mount ' if m.kind == 'mount' else ''}{','.join(m.dominant)})"
@@ -407,7 +414,7 @@ def _receiver_section(doc, system, settings, method, **options):
     moving = [row for row in rows if row[2] != "-"]
     if moving:
         top = max(moving, key=lambda row: float(row[1]))
-        doc.summarise(6, "Receiver", f"loudest {top[0]}: {top[1]} dB re 1e-6 m/s^2 at "
+        doc.summarise("receiver", "Receiver", f"loudest {top[0]}: {top[1]} dB re 1e-6 m/s^2 at "
                       f"{top[2]} Hz", "receiver")
 
 
@@ -443,10 +450,10 @@ def _decoupling_section(doc, system, settings, threshold, **options):
                       f"{settings.f_hz[-1]:g} Hz: max {np.max(report.response_index):.3g}.")
     doc.figure(lambda: plot_axes(system), "axes", "Crank axis, torque roll axis, elastic roll axis")
     met = sum(c.satisfied for c in report.conditions)
-    doc.summarise(2, "Decoupling", f"roll mode #{roll + 1} at {report.frequencies_hz[roll]:.2f} "
-                  f"Hz, purity {report.purity:.3f} (threshold {report.threshold:g}): {verdict}; "
+    doc.summarise("decoupling", "Decoupling", f"roll mode #{roll + 1} at "
+                  f"{report.frequencies_hz[roll]:.2f} Hz, purity {report.purity:.3f} (threshold {report.threshold:g}): {verdict}; "
                   f"{met} of {len(report.conditions)} conditions met", "decoupling")
-    doc.summarise(3, "Torque roll axis", f"{report.tra.angle_deg:.2f} deg from the crank axis; "
+    doc.summarise("tra", "Torque roll axis", f"{report.tra.angle_deg:.2f} deg from the crank axis; "
                   f"elastic roll axis {elastic.angle_deg:.2f} deg from the TRA", "decoupling")
 
 
@@ -500,7 +507,7 @@ def _actuator_section(doc, system, settings, method, **options):
                f"Optimal actuator commands and the {roll} reduction in dB")
     for message in design.plausibility():
         doc.warn(message, "actuator")
-    doc.summarise(3.5, f"Actuator effect on {roll}",
+    doc.summarise("actuator", f"Actuator effect on {roll}",
                   f"median reduction {median} over {f[0]:g}-{f[-1]:g} Hz; reduced by 1 dB or "
                   f"more at {100 * np.mean(reduction >= 1.0):.0f} % of the band, cancelled at "
                   f"{100 * design.cancelled(roll).mean():.0f} %", "actuator")
@@ -515,9 +522,9 @@ def _actuator_section(doc, system, settings, method, **options):
                 f"{100 * row['amplified_fraction']:.0f} % of the band{also}")
     else:
         text = "none: no other DOF rises"
-    doc.summarise(3.6, "Worst amplification of another DOF", text, "actuator")
+    doc.summarise("amplification", "Worst amplification of another DOF", text, "actuator")
     largest = design.amplitude.max(axis=1)
-    doc.summarise(3.7, "Stroke", "; ".join(
+    doc.summarise("stroke", "Stroke", "; ".join(
         f"{m}: largest command {1e3 * a:.3f} mm, "
         + ("no limit" if not np.isfinite(design.stroke_limit[i]) else
            f"limit {1e3 * design.stroke_limit[i]:g} mm active over "
@@ -652,7 +659,7 @@ def _write_sections(system, folder, settings, threshold, load_cases):
             section(doc, system, **options)
         except ModelError as error:  # e.g. measured tables: no modes, no state space
             doc.paragraph(f"Not available for this system: {error}")
-            doc.summarise(9, title, f"not available: {error}", anchor)
+            doc.summarise("unavailable", title, f"not available: {error}", anchor)
     doc.summary()
     doc.render()
     write_atomic(folder / REPORT_MARKER, "pt_active_mount report folder\n", "out_dir")
