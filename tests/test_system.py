@@ -224,3 +224,32 @@ def test_a_parallel_active_element_needs_a_transfer_function_passive_path():
     table = pam.MeasuredStiffness((1.0, 50.0), k=(2.8e5, 3e5), c=(30.0, 30.0))
     with pytest.raises(pam.ModelTypeError, match="must be a transfer-function element"):
         pam.ParallelActive(table, (1e5,), (1.0,))
+
+
+def test_what_a_system_keeps_cannot_be_changed_by_a_caller():
+    """The cached state space, assembly and modes are read-only; a response handed out is the
+    caller's own: no change of theirs alters a later result of the system."""
+    system = pam.example("park-singh-active")
+    f = np.linspace(1.0, 50.0, 25)
+    before = pam.frequency_response(system, f, method="state-space")
+    direct = pam.frequency_response(system, f, method="direct")
+    ss = pam.state_space(system)
+    for array in (ss.A, ss.B, ss.C, ss.D):
+        with pytest.raises(ValueError, match="read-only"):
+            array[:] *= 2
+    assembly = system.assembly()
+    with pytest.raises(ValueError, match="read-only"):
+        assembly.mass[:] *= 2
+    modes = pam.complex_modes(system)
+    for array in (modes.right, modes.eigenvalues, modes[0].shape, modes[0].kinetic_energy):
+        with pytest.raises(ValueError, match="read-only"):
+            array[...] = 0
+    response = pam.harmonic_response(system, f)
+    kept = response.amplitudes.copy()
+    response.amplitudes[...] = 0                      # the caller's own copy: allowed
+    np.testing.assert_array_equal(pam.harmonic_response(system, f).amplitudes, kept)
+    np.testing.assert_array_equal(pam.frequency_response(system, f, method="state-space").frdata,
+                                  before.frdata)
+    np.testing.assert_array_equal(pam.frequency_response(system, f, method="direct").frdata,
+                                  direct.frdata)
+    assert pam.complex_modes(system).frequencies_hz.tolist() == modes.frequencies_hz.tolist()

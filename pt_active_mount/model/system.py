@@ -11,6 +11,7 @@ the same arrays the batched sweeps use.
 
 from __future__ import annotations
 
+import dataclasses
 from typing import Any, Callable, NamedTuple
 
 import numpy as np
@@ -57,6 +58,43 @@ class ElementSlot(NamedTuple):
     def label(self) -> str:
         """``<mount>_<axis>``: the element's name in signals (``F_m1_z``) and parameters (``m1_z.k``)."""
         return f"{self.mount.name}_{self.axis}"
+
+
+def _read_only(value, _depth: int = 0):
+    """``value`` with every numpy array in it made read-only, and returned.
+
+    Walks arrays, tuples, lists, dicts, dataclasses and objects with a
+    ``__dict__`` (a `control.StateSpace`: ``A``, ``B``, ``C``, ``D``) a few levels
+    deep; a `MountingSystem` inside is left as it is (it keeps its own cache).
+
+    Parameters
+    ----------
+    value : object
+        A result to be shared.
+
+    Returns
+    -------
+    object
+        ``value`` itself.
+    """
+    if isinstance(value, np.ndarray):
+        value.flags.writeable = False
+    elif _depth > 4 or isinstance(value, (MountingSystem, str, bytes, int, float, complex)):
+        pass
+    elif isinstance(value, (tuple, list)):
+        # a tuple with attributes (a ModeSet: its modes and its eigensolution) gives both
+        for item in [*value, *getattr(value, "__dict__", {}).values()]:
+            _read_only(item, _depth + 1)
+    elif isinstance(value, dict):
+        for item in value.values():
+            _read_only(item, _depth + 1)
+    elif dataclasses.is_dataclass(value) and not isinstance(value, type):
+        for field in dataclasses.fields(value):
+            _read_only(getattr(value, field.name), _depth + 1)
+    elif hasattr(value, "__dict__") and not isinstance(value, type):
+        for item in vars(value).values():
+            _read_only(item, _depth + 1)
+    return value
 
 
 class MountingSystem:
@@ -453,7 +491,9 @@ class MountingSystem:
         """``compute(self)``, computed once per system and kept (the system is immutable).
 
         The formulations and analyses keep their expensive results here (the
-        state space, the modes); results are shared, so treat them as read-only.
+        state space, the assembly, the modes).  Every array of a kept result is
+        made read-only, so a caller's ``ss.B[:] *= 2`` raises instead
+        of changing every later result of the system.
 
         Parameters
         ----------
@@ -470,7 +510,7 @@ class MountingSystem:
         4
         """
         if key not in self._cache:
-            self._cache[key] = compute(self)
+            self._cache[key] = _read_only(compute(self))
         return self._cache[key]
 
     def assembly(self) -> Assembly:
