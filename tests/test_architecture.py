@@ -11,7 +11,7 @@ import pt_active_mount as pam
 PACKAGE = pathlib.Path(pam.__file__).parent
 
 #: The layers, in the order data flows; a module may import from its own layer and earlier ones.
-LAYERS = ["errors", "validation", "results", "elements", "model", "formulations", "analyses", "studies",
+LAYERS = ["errors", "units", "validation", "results", "elements", "model", "formulations", "analyses", "studies",
           "io", "presentation"]
 
 #: Imports allowed inside functions: plotting (matplotlib and its mpl_toolkits) and slow

@@ -214,7 +214,7 @@ static_stiffness = "110 N/mm"''') + '\n[points]\nhead = ["0.4 m", 0, "200 mm"]\n
     ("2 turn/s", 2.0), ("10 Hz", 10.0), ("1.5 kHz", 1500.0), ("120 1/min", 2.0)])
 def test_angular_frequencies_convert_to_hz_without_a_2_pi_error(text, hz):
     """pint drops the radian: 60 rpm must be 1 Hz (one turn per second), not 2 pi Hz."""
-    from pt_active_mount.io.units import to_si
+    from pt_active_mount.units import to_si
 
     np.testing.assert_allclose(to_si("f", text, "Hz"), hz, rtol=1e-12)
 

@@ -1,4 +1,4 @@
-"""Unit strings at the edges (pt_active_mount.io.units): a number and a unit, nothing evaluated."""
+"""Unit strings at the edges (pt_active_mount.units): a number and a unit, nothing evaluated."""
 
 import time
 
@@ -9,7 +9,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import pt_active_mount as pam
-from pt_active_mount.io.units import to_si, unit_factor
+from pt_active_mount.units import to_si, unit_factor
 
 
 @pytest.mark.parametrize("text, unit, expected", [

@@ -1,4 +1,4 @@
-"""Input and output: units, system files (TOML), measurement files (CSV), receptance files, built-in
+"""Input and output: system files (TOML), measurement files (CSV), receptance files, built-in
 examples,
 Nastran and Adams decks."""
 
@@ -11,7 +11,6 @@ from . import (
            nastran,
            receptance_file,
            system_file,
-           units,
 )
 from .adams import *  # noqa: F401,F403
 from .examples import *  # noqa: F401,F403
@@ -21,8 +20,7 @@ from .measurements import *  # noqa: F401,F403
 from .nastran import *  # noqa: F401,F403
 from .receptance_file import *  # noqa: F401,F403
 from .system_file import *  # noqa: F401,F403
-from .units import *  # noqa: F401,F403
 
-__all__ = (files.__all__ + units.__all__ + system_file.__all__ + measurements.__all__ +
+__all__ = (files.__all__ + system_file.__all__ + measurements.__all__ +
            examples.__all__ + nastran.__all__ + adams.__all__ + load_case_file.__all__ +
            receptance_file.__all__)

@@ -35,7 +35,7 @@ from ..analyses.load_cases import LoadCase
 from ..elements.static_curves import ForceDeflectionTable, SnubberCurve
 from ..errors import ModelError, ModelTypeError, SystemFileError
 from .files import read_text
-from .units import to_si
+from ..units import to_si
 
 __all__ = ["parse_load_cases", "read_load_cases", "LoadCaseFile"]
 

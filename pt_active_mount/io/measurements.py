@@ -32,7 +32,7 @@ from ..elements.hydraulic import Hydraulic
 from ..elements.tables import AmplitudeDependentStiffness, MeasuredStiffness
 from ..errors import ModelError, ModelTypeError, SystemFileError
 from .files import read_text
-from .units import unit_factor
+from ..units import unit_factor
 
 __all__ = ["read_measurement", "parse_measurement", "read_amplitude_tables",
            "parse_amplitude_tables", "sample_data", "SAMPLES", "COLUMN_NAMES"]

@@ -40,7 +40,7 @@ from ..model.receivers import (
 from ..model.system import MountingSystem
 from .files import output_path, read_text, write_atomic
 from .receptance_file import read_receptance, write_receptance
-from .units import to_si
+from ..units import to_si
 
 __all__ = ["load", "loads", "save", "dumps", "FORMAT_VERSION", "ELEMENT_TYPES"]
 

@@ -50,7 +50,7 @@ from ..io.measurements import (
 )
 from ..io.nastran import UNIT_SYSTEMS, nastran_deck
 from ..io.system_file import dumps, load, loads, save
-from ..io.units import to_si
+from ..units import to_si
 from ..model.parameters import parameter_unit
 from ..studies.optimisation import optimise_layout
 from ..validation import MAX_FREQUENCIES, MAX_TIME_STEPS

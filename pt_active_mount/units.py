@@ -20,7 +20,7 @@ import math
 import numbers
 import re
 
-from ..errors import SystemFileError
+from .errors import ModelError, SystemFileError
 
 __all__ = ["to_si", "unit_factor"]
 
@@ -103,7 +103,7 @@ def unit_factor(key: str, unit: str, target: str) -> float:
 
     Examples
     --------
-    >>> from pt_active_mount.io.units import unit_factor
+    >>> from pt_active_mount.units import unit_factor
     >>> unit_factor("k", "N/mm", "N/m"), unit_factor("frequency", "rpm", "Hz")
     (1000.0, 0.016666666666666666)
     """
@@ -136,7 +136,7 @@ def to_si(key: str, value, unit: str) -> float:
 
     Examples
     --------
-    >>> from pt_active_mount.io.units import to_si
+    >>> from pt_active_mount.units import to_si
     >>> to_si("k", "280 N/mm", "N/m")
     280000.0
     >>> to_si("location", 0.318, "m")
