@@ -29,10 +29,10 @@ class ModelTypeError(TypeError):
     --------
     >>> import pt_active_mount as pam
     >>> try:
-    ...     pam.Rubber("stiff")
+    ...     pam.Rubber([280e3])
     ... except pam.ModelTypeError as error:
     ...     print(error)
-    k = 'stiff': must be a real number, not str
+    k = [280000.0]: must be a real number, not list
     """
 
 

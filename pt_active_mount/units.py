@@ -22,7 +22,7 @@ import re
 
 from .errors import ModelError, SystemFileError
 
-__all__ = ["to_si", "unit_factor"]
+__all__ = ["to_si", "unit_factor", "with_units"]
 
 _NUMBER = re.compile(r"^\s*(?P<number>[+-]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d+)?)"
                      r"\s*(?P<unit>.*?)\s*$")
@@ -30,6 +30,20 @@ _UNIT = re.compile(r"(?:[A-Za-z_\u00b5\u03bc\u00b0\u2126%]+|\s+|[*/\u00b7()]|^1(
                    r"|(?:\^|\*\*)\s*[+-]?[0-9](?![0-9.]))+")
 #: The longest unit string read (longer ones are refused before parsing).
 MAX_UNIT_LENGTH = 64
+
+#: How NVH engineers write some units, and what they mean: ``Nm`` is a newton metre (pint would
+#: read a "nano-metre" of no dimension it knows), ``N.m`` the same with a dot, ``U/min`` (the
+#: German Umdrehungen pro Minute) and ``1/min`` are rpm.
+_ALIASES = ((re.compile(r"(?<![A-Za-z])(k?)N\.?m(?![A-Za-z])"), r"\1N*m"),
+            (re.compile(r"(?<![A-Za-z])U\s*/\s*min(?![A-Za-z])"), "rpm"),
+            (re.compile(r"^\s*1\s*/\s*min\s*$"), "rpm"))
+
+
+def _plain(unit: str) -> str:
+    """``unit`` with the field's spellings (`_ALIASES`) in the names pint knows."""
+    for pattern, name in _ALIASES:
+        unit = pattern.sub(name, unit)
+    return unit
 
 
 @functools.lru_cache(maxsize=1)
@@ -72,11 +86,12 @@ def _factor(unit: str, target: str) -> float:
         return float(quantity.to(_frequency_target(quantity, target)).magnitude)
     except pint.errors.DimensionalityError:
         raise ValueError(f"has dimension {quantity.dimensionality}, expected that of "
-                         f"{target}") from None
+                         f"{target} (write it as e.g. '2.5 {target}')") from None
 
 
 def _checked_factor(unit: str, target: str) -> float:
     """`_factor` of a unit string in the accepted form; ValueError with the reason otherwise."""
+    unit = _plain(unit)
     if len(unit) > MAX_UNIT_LENGTH or not _UNIT.fullmatch(unit) or unit.lstrip()[:1] in "*/^·)":
         raise ValueError("the unit must be names joined by '*', '/' or spaces, with "
                          "single-digit integer powers (e.g. 'N/mm', 'N*s/m', 'kg*m^2'); "
@@ -143,6 +158,10 @@ def to_si(key: str, value, unit: str) -> float:
     0.318
     >>> to_si("frequency", "600 rpm", "Hz"), to_si("frequency", "62.83185307179586 rad/s", "Hz")
     (10.0, 10.0)
+    >>> to_si("torque", "100 Nm", "N*m"), to_si("torque", "0.1 kN.m", "N*m")
+    (100.0, 100.0)
+    >>> to_si("speed", "3000 U/min", "Hz")
+    50.0
     """
     if isinstance(value, bool):
         raise SystemFileError(f"{key} = {value!r}: must be a number or a string with units "
@@ -168,3 +187,52 @@ def to_si(key: str, value, unit: str) -> float:
     if not math.isfinite(result):
         raise SystemFileError(f"{key} = {value!r}: must be finite")
     return result
+
+
+def with_units(where: str, value, unit: str):
+    """``value`` with every string in it read as a quantity in ``unit`` (SI); the rest as given.
+
+    What a constructor does with its arguments: ``Rubber("280 N/mm", "30 N*s/m")``
+    is ``Rubber(280e3, 30.0)``; a sequence is read item by item (``("318 mm",
+    "-198 mm", 0.0)``).  Plain numbers are taken as SI already, as in files.
+
+    Parameters
+    ----------
+    where : str
+        The parameter, for messages (``"Rubber k"``).
+    value : object
+        A number, a string with units, or a (nested) sequence of them.
+    unit : str
+        The SI unit the parameter is in (``"rpm"``: a speed, read through Hz).
+
+    Returns
+    -------
+    object
+        ``value`` with its strings converted to floats.
+
+    Raises
+    ------
+    ModelError
+        For a string that is not a number and a unit of that dimension.
+
+    See Also
+    --------
+    to_si
+
+    Examples
+    --------
+    >>> from pt_active_mount import with_units
+    >>> with_units("location", ("318 mm", "-198 mm", 0.0), "m")
+    (0.318, -0.198, 0.0)
+    """
+    if isinstance(value, str):
+        try:
+            if unit == "rpm":                    # a speed: turns per second, then per minute
+                return 60.0 * to_si(where, value, "Hz")
+            return to_si(where, value, unit)
+        except SystemFileError as error:
+            raise ModelError(str(error)) from None
+    if isinstance(value, (list, tuple)) and any(isinstance(v, (str, list, tuple)) for v in value):
+        converted = [with_units(f"{where}[{i}]", v, unit) for i, v in enumerate(value)]
+        return tuple(converted) if isinstance(value, tuple) else converted
+    return value

@@ -185,7 +185,7 @@ def response_difference(system, a, b):
 #: bad-input case in the parametrised tables is a wrong *value* (exactly ModelError).
 TYPE_ERROR_MESSAGES = {
     "one value per frequency", "must be a number", "must be a 3x3 array",
-    "mass = 'heavy': must be a real number", "must be a MountingSystem or a RigidBody",
+    "must be a MountingSystem or a RigidBody",
     "must be a real number, not str", "must be a mount element", "must be a Mode or a mode index",
     "is not a HarmonicResponse", "f_hz = '10 Hz'", "torque = '100': must be a real number",
     "must be numbers", "must be a concurrent", "body = 'body': must be a RigidBody",

@@ -42,7 +42,8 @@ API = [
     (lambda: pam.Rubber(0.0, 0.0), ME, "k = 0 and c = 0"),
     (lambda: pam.Rubber(math.nan, 1.0), ME, "k = nan: must be finite"),
     (lambda: pam.Rubber(math.inf, 1.0), ME, "k = inf: must be finite"),
-    (lambda: pam.Rubber("stiff"), MT, "k = 'stiff': must be a real number"),
+    (lambda: pam.Rubber("stiff"), ME, "k = 'stiff': must be a number followed by a unit of "
+                                      "N/m, e.g. '2.5 N/m'"),
     (lambda: pam.Rubber(True), MT, "must be a real number, not bool"),
     (lambda: pam.Rubber(None), MT, "must be a real number, not NoneType"),
     (lambda: pam.Rubber(1j), MT, "must be a real number, not complex"),
@@ -83,7 +84,8 @@ API = [
     # body, mounts, system
     (lambda: pam.RigidBody(0.0, np.eye(3)), ME, "mass = 0.0: must be > 0"),
     (lambda: pam.RigidBody(-1.0, np.eye(3)), ME, "mass = -1.0: must be > 0"),
-    (lambda: pam.RigidBody("heavy", np.eye(3)), MT, "mass = 'heavy': must be a real number"),
+    (lambda: pam.RigidBody("heavy", np.eye(3)), ME, "mass = 'heavy': must be a number followed "
+                                                    "by a unit of kg"),
     (lambda: pam.RigidBody(100.0, np.eye(2)), MT, "must be a 3x3 array"),
     (lambda: pam.RigidBody(100.0, -np.eye(3)), ME, "inertia"),
     (lambda: pam.RigidBody(100.0, [[1, 2, 0], [0, 1, 0], [0, 0, 1]]), ME, "symmetric"),

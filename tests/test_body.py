@@ -42,7 +42,7 @@ def test_point_mass_tensor_convention():
     (1.0, np.diag([1.0, 1.0, -1.0]), "must be positive definite"),
     (1.0, np.diag([1.0, 1.0, 3.0]), "triangle inequality"),
     (1.0, [[1, 0, 0], [0, float("nan"), 0], [0, 0, 1]], "inertia[1][1] = nan: must be finite"),
-    ("heavy", np.eye(3), "mass = 'heavy': must be a real number"),
+    ("heavy", np.eye(3), "mass = 'heavy': must be a number followed by a unit of kg"),
 ])
 def test_bad_bodies_are_rejected(mass, inertia, message):
     with expect_error(message):

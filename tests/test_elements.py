@@ -125,7 +125,8 @@ def test_parallel_active_from_tf_and_as_element():
 @pytest.mark.parametrize("build, message", [
     (lambda: pam.Rubber(-1.0, 2.0), "k = -1.0: must be >= 0"),
     (lambda: pam.Rubber(0.0, 0.0), "needs k > 0 or c > 0"),
-    (lambda: pam.Rubber("280 N/mm", 1.0), "must be a real number, not str"),
+    (lambda: pam.Rubber("280 N", 1.0), "k = '280 N': has dimension [mass] * [length] / [time] "
+                                        "** 2, expected that of N/m"),
     (lambda: pam.Rubber(float("nan"), 1.0), "k = nan: must be finite"),
     (lambda: pam.Rational((1.0, 2.0), (1.0, -3.0)), "must be stable"),
     (lambda: pam.Rational((1.0, 2.0), (1.0, 0.0)), "must be stable"),

@@ -1,5 +1,6 @@
 """Unit strings at the edges (pt_active_mount.units): a number and a unit, nothing evaluated."""
 
+import re
 import time
 
 import numpy as np
@@ -67,3 +68,57 @@ def test_unit_factor_is_the_factor_of_to_si():
 def test_any_number_reads_exactly(number, unit):
     name, factor = unit
     assert to_si("k", f"{number!r} {name}", "N/m") == number * factor
+
+
+@pytest.mark.parametrize("text, unit, value", [
+    ("100 Nm", "N*m", 100.0), ("100 N.m", "N*m", 100.0), ("100 N m", "N*m", 100.0),
+    ("0.2 kNm", "N*m", 200.0), ("0.2 kN.m", "N*m", 200.0), ("100 N·m", "N*m", 100.0),
+    ("3000 U/min", "Hz", 50.0), ("600 1/min", "Hz", 10.0), ("600 rpm", "Hz", 10.0),
+    ("5 nm", "m", 5e-9),               # a nanometre stays a nanometre
+    ("280 N/mm", "N/m", 280e3), ("12 Nm/deg", "N*m/rad", 12 * 180 / np.pi),
+])
+def test_units_as_nvh_engineers_write_them(text, unit, value):
+    np.testing.assert_allclose(to_si("q", text, unit), value, rtol=1e-12)
+
+
+@pytest.mark.parametrize("build, same", [
+    (lambda: pam.Rubber("280 N/mm", "30 N*s/m"), lambda: pam.Rubber(280e3, 30.0)),
+    (lambda: pam.Rubber("0.28 kN/mm", 30), lambda: pam.Rubber(280e3, 30.0)),
+    (lambda: pam.RigidBody("180 kg", [["9 kg*m^2", 0, 0], [0, "6e6 kg*mm^2", 0], [0, 0, 8]]),
+     lambda: pam.RigidBody(180.0, np.diag([9.0, 6.0, 8.0]))),
+    (lambda: pam.Mount("m1", ("318 mm", "-0.198 m", -0.094), z=pam.Rubber("280 N/mm", 30),
+                       angles_deg=("0.5 rad", 0, "15 deg")),
+     lambda: pam.Mount("m1", (0.318, -0.198, -0.094), z=pam.Rubber(280e3, 30.0),
+                       angles_deg=(np.degrees(0.5), 0.0, 15.0))),
+    (lambda: pam.PlacedBody(pam.RigidBody(30, np.eye(3)), ("20 mm", 0, "-0.3 m")),
+     lambda: pam.PlacedBody(pam.RigidBody(30, np.eye(3)), (0.02, 0.0, -0.3))),
+    (lambda: pam.Engine(rpm=("800 U/min", "100 Hz"), torque="60 Nm", mean_torque="0.18 kNm"),
+     lambda: pam.Engine(rpm=(800.0, 6000.0), torque=60.0, mean_torque=180.0)),
+])
+def test_constructors_read_unit_strings_as_files_do(build, same):
+    import dataclasses
+
+    def close(a, b):
+        if dataclasses.is_dataclass(a):
+            return type(a) is type(b) and all(close(getattr(a, f.name), getattr(b, f.name))
+                                              for f in dataclasses.fields(a))
+        if a is None or isinstance(a, type) or np.asarray(a).dtype.kind in "UO" and all(
+                isinstance(v, str) for v in np.ravel(np.asarray(a, dtype=object))):
+            return a == b
+        return np.allclose(np.asarray(a, dtype=float), np.asarray(b, dtype=float), rtol=1e-12)
+    assert close(build(), same())
+
+
+@pytest.mark.parametrize("build, message", [
+    (lambda: pam.Rubber("280 N", 30.0),
+     "k = '280 N': has dimension [mass] * [length] / [time] ** 2, expected that of N/m "
+     "(write it as e.g. '2.5 N/m')"),
+    (lambda: pam.Rubber("280", 30.0), "k = '280': has no unit"),
+    (lambda: pam.RigidBody("100 N", np.eye(3)), "mass = '100 N': has dimension"),
+    (lambda: pam.Mount("m", ("1 kg", 0, 0), z=pam.Rubber(1e5, 1.0)),
+     "mount m: location[0] = '1 kg': has dimension [mass], expected that of m"),
+    (lambda: pam.Engine(torque="60 N"), "engine torque = '60 N': has dimension"),
+])
+def test_a_unit_string_of_the_wrong_kind_is_refused_with_how_to_write_it(build, message):
+    with pytest.raises(pam.ModelError, match=re.escape(message)):
+        build()

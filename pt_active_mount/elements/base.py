@@ -21,6 +21,7 @@ import scipy.linalg
 import scipy.optimize
 
 from ..errors import ModelError, NonPassiveWarning
+from ..units import with_units
 from ..validation import real_vector
 
 __all__ = ["Element", "ActiveElement", "Realisation", "Passivity", "passivity"]
@@ -291,6 +292,21 @@ def _split(num, den):
     return (float(padded[2]), float(padded[1]), float(padded[0])), remainder
 
 
+#: The ``units`` entries that are not units: coefficient lists, flags, nested elements.
+_NOT_UNITS = (None, "", "bool", "element", "elements")
+
+
+def _read_quantities(element) -> None:
+    """Each parameter given as a string with units (or a sequence of them) as SI floats."""
+    for name, unit in type(element).units.items():
+        if unit in _NOT_UNITS or not hasattr(element, name):
+            continue
+        value = getattr(element, name)
+        read = with_units(name, value, unit)
+        if read is not value:
+            object.__setattr__(element, name, read)
+
+
 @dataclass(frozen=True)
 class Element:
     """Base class of all mount elements (passive); subclasses fill ``numerator`` / ``denominator``.
@@ -303,13 +319,24 @@ class Element:
     """
 
     kind: ClassVar[str] = ""
-    #: SI unit of each scalar parameter, used by system files; ``None`` marks a coefficient list.
+    #: SI unit of each scalar parameter, used by system files and by the constructors (a
+    #: string such as ``"280 N/mm"`` is read in it); ``None`` marks a coefficient list.
     units: ClassVar[dict] = {}
     #: System-file keys that differ from the field names (none here).
     file_keys: ClassVar[dict] = {}
 
     is_active: ClassVar[bool] = False
     has_transfer_function: ClassVar[bool] = True
+
+    def __init_subclass__(cls, **kwargs):
+        super().__init_subclass__(**kwargs)
+        check = cls.__dict__.get("__post_init__")
+        if check is not None:   # every element reads its quantities before it checks them
+            def __post_init__(self, _check=check):
+                _read_quantities(self)
+                _check(self)
+            __post_init__.__doc__ = check.__doc__
+            cls.__post_init__ = __post_init__
 
     # ``numerator`` / ``denominator`` (and ``actuator_numerator`` /
     # ``actuator_denominator`` for active elements) are set by each subclass's

@@ -8,6 +8,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import ModelError, ModelTypeError
+from ..units import with_units
 from ..validation import real_number
 
 __all__ = ["RigidBody", "PlacedBody", "DOF_NAMES", "MAIN_BODY", "BASE"]
@@ -52,7 +53,10 @@ class RigidBody:
     inertia: tuple
 
     def __post_init__(self):
-        object.__setattr__(self, "mass", real_number("mass", self.mass, minimum=0.0, strict=True))
+        mass = with_units("mass", self.mass, "kg")
+        object.__setattr__(self, "mass", real_number("mass", mass, minimum=0.0, strict=True))
+        if not isinstance(self.inertia, np.ndarray):   # "1.65 kg*m^2" entries read as SI
+            object.__setattr__(self, "inertia", with_units("inertia", self.inertia, "kg*m^2"))
         if isinstance(self.inertia, (str, bytes)) or np.shape(self.inertia) != (3, 3):
             shown = np.asarray(self.inertia).tolist() if isinstance(self.inertia, np.ndarray) \
                 else self.inertia
@@ -145,6 +149,8 @@ class PlacedBody:
     def __post_init__(self):
         if not isinstance(self.body, RigidBody):
             raise ModelTypeError(f"body = {self.body!r:.80}: must be a RigidBody")
+        object.__setattr__(self, "cg", with_units("cg", self.cg, "m")
+                           if not isinstance(self.cg, str) else self.cg)
         if isinstance(self.cg, (str, bytes)) or np.ndim(self.cg) != 1 or len(self.cg) != 3:
             raise ModelTypeError(f"cg = {self.cg!r:.80}: must be 3 numbers (m)")
         object.__setattr__(self, "cg", tuple(real_number(f"cg[{i}]", v)

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import ModelError, ModelTypeError
+from ..units import with_units
 from ..validation import real_number
 
 __all__ = ["Engine", "engine_order"]
@@ -94,6 +95,10 @@ class Engine:
     def __post_init__(self):
         engine_order(self.cylinders, self.strokes)   # checks both
         object.__setattr__(self, "cylinders", int(self.cylinders))
+        for key, unit in (("rpm", "rpm"), ("torque", "N*m"), ("mean_torque", "N*m")):
+            value = getattr(self, key)
+            if key != "rpm" or not isinstance(value, str):
+                object.__setattr__(self, key, with_units(f"engine {key}", value, unit))
         if isinstance(self.rpm, (str, bytes)) or np.ndim(self.rpm) != 1 or len(self.rpm) != 2:
             raise ModelTypeError(f"engine rpm = {self.rpm!r:.80}: must be a pair (idle, "
                                  "highest) in rpm")

@@ -9,6 +9,7 @@ import numpy as np
 from ..elements.analytic import Rubber, as_element
 from ..elements.base import Element
 from ..errors import ModelError, ModelTypeError
+from ..units import with_units
 from ..validation import identifier, real_number, real_vector
 from .body import BASE, MAIN_BODY
 from .kinematics import principal_kinematics, rotation_matrix
@@ -86,12 +87,16 @@ class Mount:
                              f"be a body ('{MAIN_BODY}' or a placed body's name), different from "
                              f"the second (a body or '{BASE}')")
         object.__setattr__(self, "between", (near, far))
+        # lengths and angles may be given with units: ("318 mm", ...), ("0.26 rad", ...)
+        quantity = lambda key, unit: with_units(  # noqa: E731
+            f"mount {self.name}: {key}", getattr(self, key), unit) \
+            if not isinstance(getattr(self, key), str) else getattr(self, key)
         if self.base_location is not None:
             object.__setattr__(self, "base_location", real_vector(
-                f"mount {self.name}: base_location", self.base_location, 3))
+                f"mount {self.name}: base_location", quantity("base_location", "m"), 3))
         object.__setattr__(self, "location", real_vector(f"mount {self.name}: location",
-                                                         self.location, 3))
-        angles = real_vector(f"mount {self.name}: angles_deg", self.angles_deg, 3)
+                                                         quantity("location", "m"), 3))
+        angles = real_vector(f"mount {self.name}: angles_deg", quantity("angles_deg", "deg"), 3)
         if max(map(abs, angles)) > MAX_ANGLE_DEG:
             raise ModelError(f"mount {self.name}: angles_deg = {list(angles)!r}: each angle must "
                              f"be within +-{MAX_ANGLE_DEG:g} degrees")
