@@ -48,10 +48,8 @@ def main(output_dir="."):
     print(f"force feedback: closed loop stable {bool(np.all(loop.poles().real < 0))}, gain "
           f"margin {margins['gain_margin']:.3g}, stability margin "
           f"{margins['stability_margin']:.3g}")
-    figure = run.plot().figure
-    figure.set_figheight(figure.get_figheight() + 0.5)
-    figure.subplots_adjust(top=1 - 0.8 / figure.get_figheight())  # room for the title
-    figure.suptitle("FxLMS on the firing order at 1500 rpm: roll error and actuator command")
+    figure = run.plot(title="FxLMS on the firing order at 1500 rpm: roll error and actuator "
+                            "command").figure
     path = output / "active_controller.png"
     figure.savefig(path, dpi=110)
     plt.close(figure)

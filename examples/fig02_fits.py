@@ -27,9 +27,8 @@ def main(output_dir="."):
                                         passive=True)
         print(f"{name}:")
         print(fit.table())
-        plot = pam.plot_fit(fit)
+        plot = pam.plot_fit(fit, title=f"{name} mount (synthetic data) and its TF fit (Fig. 2)")
         figure = plot.figure
-        figure.suptitle(f"{name} mount (synthetic data) and its TF fit (Fig. 2)")
         paths.append(output / f"fig02_{name}.png")
         figure.savefig(paths[-1], dpi=100)
         plt.close(figure)

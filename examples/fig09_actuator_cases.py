@@ -48,10 +48,11 @@ def main(output_dir="."):
     verdict = "reproduced" if amplified == 100 else "reproduced in part"
     print(f"paper: in phase amplifies the roll -> {verdict}: amplified over {amplified:.0f} % "
           f"of 1-50 Hz (band RMS x{rms[1] / rms[0]:.2f})")
-    plot = pam.plot_motions(responses, labels=list(CASES))
+    plot = pam.plot_motions(responses, labels=list(CASES),
+                            title=f"park-singh-active model, actuator cases as in the paper's "
+                                  f"Fig. 9: out of phase lowers the roll over {reduced:.0f} % of "
+                                  "1-50 Hz, not all of it")
     figure = plot.figure
-    figure.suptitle(f"park-singh-active model, actuator cases as in the paper's Fig. 9: "
-                    f"out of phase lowers the roll over {reduced:.0f} % of 1-50 Hz, not all of it")
     path = output / "fig09_actuator_cases.png"
     figure.savefig(path, dpi=110)
     plt.close(figure)

@@ -36,11 +36,11 @@ def main(output_dir="."):
             print(f"{dof:>2}: peak {peak}, max |II - I| / largest peak "
                   f"of its kind = {np.abs(check[dof] - direct[dof]).max() / scale:.1e}")
     plot = pam.plot_motions([modal, direct],
-                                 labels=["analytical (modal expansion, Method II)",
-                                         "numerical (direct inversion, Method I)"],
-                                 styles=[{}, {"linestyle": "none", "marker": "x"}])
+                            labels=["analytical (modal expansion, Method II)",
+                                    "numerical (direct inversion, Method I)"],
+                            styles=[{}, {"linestyle": "none", "marker": "x"}],
+                            title="park-singh-active, T = 100 N m (Fig. 8)")
     figure = plot.figure
-    figure.suptitle("park-singh-active, T = 100 N m (Fig. 8)")
     path = output / "frf_methods.png"
     figure.savefig(path, dpi=110)
     plt.close(figure)

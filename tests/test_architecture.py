@@ -80,6 +80,29 @@ def _imports(path):
                 yield node, alias.name
 
 
+def _private(path: pathlib.Path) -> bool:
+    """A private sibling module (``_figures.py``): shared inside its subpackage, never exported."""
+    return path.name.startswith("_") and not path.name.startswith("__")
+
+
+@pytest.mark.parametrize("path", _modules(), ids=lambda p: str(p.relative_to(PACKAGE)))
+def test_a_private_module_serves_its_own_subpackage_only(path):
+    """No private module is imported across a subpackage, and nothing of one is in pam.*."""
+    here = _name(path).rsplit(".", 1)[0] if path.name != "__init__.py" else _name(path)
+    for node, target in _imports(path):
+        parts = target.split(".")
+        private = [i for i, part in enumerate(parts) if part.startswith("_")
+                   and not part.startswith("__")]
+        if target.startswith("pt_active_mount.") and private:
+            owner = ".".join(parts[:private[0]])
+            assert owner == here, f"{_name(path)}:{node.lineno} imports {target} of {owner}"
+    if _private(path):
+        module = __import__(_name(path), fromlist=["x"])
+        leaked = [n for n in pam.__all__ if getattr(pam, n) is not None and
+                  getattr(getattr(pam, n), "__module__", None) == module.__name__]
+        assert leaked == [], f"{_name(path)} is private but pam exports {leaked}"
+
+
 def test_every_module_belongs_to_a_layer():
     for path in _modules():
         module = _name(path)
@@ -136,7 +159,7 @@ def test_no_private_name_of_another_module(path):
 @pytest.mark.parametrize("path", _modules(), ids=lambda p: str(p.relative_to(PACKAGE)))
 def test_every_module_declares_all(path):
     tree = ast.parse(path.read_text(), str(path))
-    if path.name == "__main__.py":
+    if path.name == "__main__.py" or _private(path):
         return
     names = [t.id for node in tree.body if isinstance(node, (ast.Assign, ast.AnnAssign))
              for t in (node.targets if isinstance(node, ast.Assign) else [node.target])
@@ -149,7 +172,7 @@ def test_the_namespace_is_built_from_the_modules():
     exported = set()
     for path in _modules():
         module = _name(path)
-        if path.name in ("__init__.py", "__main__.py") or "cli" in module:
+        if path.name in ("__init__.py", "__main__.py") or "cli" in module or _private(path):
             continue
         mod = __import__(module, fromlist=["__all__"])
         exported |= set(mod.__all__)

@@ -155,3 +155,96 @@ def test_the_design_figure_draws_reductions_in_db_and_flat_commands_flat():
     assert f"rx median {median:.1f} dB" in [t.get_text() for t in reduction.get_legend().texts]
     assert "cancellations: 29 of 491 frequencies" in reduction.get_title(loc="left")
     assert reduction.get_ylabel().startswith("reduction [dB]")
+
+
+def _plot_cases():
+    """Every plot function with arguments, the shape of its axes and whether they are 3-D."""
+    import warnings
+    active, passive = pam.example("park-singh-active"), pam.example("park-singh-passive")
+    f = [5.0, 10.0, 20.0]
+    t = np.linspace(0.0, 2.0, 20001)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        run = pam.fxlms(active, np.arange(0.0, 0.5, 5e-4), 1500.0, {2.0: (100.0, 0.0)})
+    return {
+        "plot_motions": (lambda: (pam.harmonic_response(active, f),), (2, 3), False),
+        "plot_mount_forces": (lambda: (pam.harmonic_response(active, f), active), (4, 3), False),
+        "plot_design": (lambda: (pam.design_actuator(active, f),), (3, 1), False),
+        "plot_phase_map": (lambda: (pam.phase_map(active, f, "m1", 1e-3),), (1, 1), False),
+        "plot_time_response": (lambda: (pam.simulate(passive, t[:501] / 4,
+                                                     torque=100 * np.sin(60 * t[:501] / 4)),),
+                               (2, 3), False),
+        "plot_acceleration_levels": (lambda: (pam.harmonic_response(passive, f), ["z", "y"]),
+                                     (1, 2), False),
+        "plot_rpm_order_map": (lambda: ([1000.0, 1500.0], [1.0, 2.0], np.ones((2, 2))), (1, 1),
+                               False),
+        "plot_order_track": (lambda: (pam.track_orders(t, np.cos(2 * pam.crank_angle(t, 1200.0)),
+                                                       1200.0, [2.0], name="rx", unit="rad"),),
+                             (1, 1), False),
+        "plot_fxlms": (lambda: (run,), (1, 2), False),
+        "plot_energy_matrix": (lambda: (pam.complex_modes(passive),), (1, 1), False),
+        "plot_optimisation": (lambda: (pam.optimise_layout(pam.example("park-singh-coupled"),
+                                                           {"m1.angles.x": (-30, 30)},
+                                                           maxiter=2),), (1, 3), False),
+        "plot_fit": (lambda: (pam.fit_dynamic_stiffness(pam.read_measurement(
+            pam.sample_data("rubber")), (1, 0)),), (1, 2), False),
+        "plot_static": (lambda: (pam.static_analysis(passive),), (2, 1), False),
+        "plot_tolerance_study": (lambda: (pam.tolerance_study(
+            pam.example("park-singh-decoupled"), 0.1, elements=["m1_z", "m2_z"],
+            progress=False),), (1, 2), False),
+        "plot_sweep": (lambda: (pam.sweep(passive, {"m1_z.k": np.linspace(2e5, 4e5, 5)}),),
+                       (2, 1), False),
+        "plot_mode_shape": (lambda: (passive, 2), (1, 1), True),
+        "plot_mode_sheet": (lambda: (passive,), (1, 6), True),
+        "plot_axes": (lambda: (passive,), (1, 1), True),
+    }
+
+
+PLOTS = _plot_cases()
+
+
+def test_every_plot_function_is_in_the_composable_set():
+    plots = {name for name in pam.__all__ if name.startswith("plot_")}
+    assert plots == set(PLOTS)
+
+
+@pytest.mark.parametrize("name", sorted(PLOTS))
+def test_every_plot_draws_on_the_callers_axes_with_a_title_and_a_label(name):
+    """``ax=`` (checked for its shape), ``title=`` and ``label=``, as python-control's plots:
+    two calls on the same axes are told apart in the legend."""
+    import matplotlib.pyplot as plt
+    function = getattr(pam, name)
+    build, shape, three_d = PLOTS[name]
+    arguments = build()
+    default = function(*arguments)
+    assert isinstance(default, control.ControlPlot)
+    assert default.axes.shape == (shape if name != "plot_acceleration_levels" else (1, 2))
+    figure = plt.figure()
+    axes = np.array([[figure.add_subplot(*shape, 1 + i * shape[1] + j,
+                                         projection="3d" if three_d else None)
+                      for j in range(shape[1])] for i in range(shape[0])], dtype=object)
+    drawn = function(*arguments, ax=axes, title="my title", label="variant A")
+    assert drawn.figure is figure and drawn.axes.size == axes.size
+    assert all(a is b for a, b in zip(drawn.axes.flat, axes.flat))
+    titles = [ax.get_title() for ax in axes.flat] + [figure._suptitle.get_text()
+                                                     if figure._suptitle else ""]
+    assert any("my title" in text for text in titles), titles
+    lines = [line for ax in axes.flat for line in ax.get_lines()
+             if not line.get_label().startswith("_")]
+    if lines:   # images (the maps) have no lines to name
+        assert all(line.get_label().startswith("variant A") for line in lines)
+        legends = [ax.get_legend() for ax in axes.flat if ax.get_legend()] + figure.legends
+        assert any(text.get_text().startswith("variant A")
+                   for legend in legends for text in legend.texts)
+    # a second call on the same axes keeps the first one's lines and names its own
+    if lines and name not in ("plot_mode_sheet", "plot_mode_shape", "plot_axes"):
+        function(*arguments, ax=axes, label="variant B")
+        names = {line.get_label().split(":")[0] for ax in axes.flat for line in ax.get_lines()
+                 if not line.get_label().startswith("_")}
+        assert {"variant A", "variant B"} <= names
+    # the wrong number of axes is refused, naming the layout
+    wrong = [plt.figure().add_subplot(projection="3d" if three_d else None)
+             for _ in range(axes.size + 1)]
+    with pytest.raises(pam.ModelError, match=re.escape(
+            f"{name}: ax holds {len(wrong)} axes; this plot draws on")):
+        function(*arguments, ax=wrong)

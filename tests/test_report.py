@@ -289,3 +289,30 @@ def test_the_summary_quoted_in_getting_started_is_the_reports(tmp_path):
         warnings.simplefilter("ignore", pam.PlausibilityWarning)
         _, summary = _summary(pam.write_report(pam.example("park-singh-active"), tmp_path))
     assert len(quoted) == 4 and {k: summary[k] for k in quoted} == quoted
+
+
+def test_the_report_leaves_the_callers_backend_and_process_alone(tmp_path):
+    """A notebook user's backend stays theirs, pyplot holds no figure of the report, and the
+    caller's process is not forked (the command line, its own process, draws on two)."""
+    import subprocess
+    import sys
+    script = f"""
+import os, matplotlib
+matplotlib.use("svg")
+import matplotlib.pyplot as plt
+import pt_active_mount as pam
+forks = []
+real_fork = os.fork
+os.fork = lambda: forks.append(1) or real_fork()
+pam.write_report(pam.example("park-singh-passive"), {str(tmp_path / "r")!r},
+                 f_hz=[5.0, 10.0, 20.0])
+assert matplotlib.get_backend() == "svg", matplotlib.get_backend()
+assert plt.get_fignums() == [], plt.get_fignums()
+assert forks == [], forks
+print("untouched")
+"""
+    result = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
+                            timeout=300)
+    assert result.returncode == 0, result.stderr
+    assert result.stdout.strip() == "untouched"
+    assert len(list((tmp_path / "r").glob("*.png"))) == 3

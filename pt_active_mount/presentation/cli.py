@@ -711,9 +711,10 @@ def _report(arguments, out):
         f = frequency_grid(arguments)
     if arguments.torque is not None and not np.isfinite(arguments.torque):
         raise ModelError(f"--torque {arguments.torque}: must be a finite torque, N m")
+    # the command line's own process: the figures are drawn on both cores
     path = write_report(system, arguments.out, f_hz=f, torque=arguments.torque,
                         stroke_limit=arguments.stroke_limit, overwrite=arguments.force,
-                        load_cases=cases)
+                        load_cases=cases, processes=2)
     if arguments.json:
         figures = sorted(p.name for p in path.parent.glob("*.png"))
         _print_json({"system": system.name, "html": str(path),

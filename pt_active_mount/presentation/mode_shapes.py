@@ -19,7 +19,7 @@ from ..analyses.modes import Mode, complex_modes
 from ..errors import ModelError, ModelTypeError
 from ..model.kinematics import point_displacement_matrix
 from ..model.system import require_system
-from .plots import as_control_plot
+from ._figures import Canvas, canvas, new_figure
 
 __all__ = ["equivalent_box", "plot_mode_shape", "plot_mode_sheet", "animate_mode", "plot_axes"]
 
@@ -203,7 +203,8 @@ def _draw(ax, system, mode, scale, index=None):
     return scale
 
 
-def plot_mode_shape(system, mode=0, scale=None, figure=None):
+def plot_mode_shape(system, mode=0, scale=None, figure=None, *, ax=None, title=None,
+                    label=None):
     """One mode in 3-D: the equivalent box and the mounts, undeformed (dashed) and moved.
 
     Parameters
@@ -216,6 +217,13 @@ def plot_mode_shape(system, mode=0, scale=None, figure=None):
         box corners and mounts is 15 % of the box.
     figure : matplotlib.figure.Figure, optional
         Draw into this figure (default: a new one).
+    ax : matplotlib.axes.Axes, optional
+        Draw on these 3-D axes (``projection="3d"``; checked) instead of a new figure.
+    title : str, optional
+        The plot's title (default: frequency, damping, kind, dominant DOFs).
+    label : str, optional
+        Names this call's lines in the legend, so that plots drawn on the same
+        axes are told apart.
 
     Returns
     -------
@@ -232,19 +240,18 @@ def plot_mode_shape(system, mode=0, scale=None, figure=None):
     '28.79 Hz, zeta 0.84 %, body rx, 1 % out of phase'
     """
     require_system(system)
-    import matplotlib.pyplot as plt
-
     mode = _mode(system, mode)
-    if figure is None:
-        figure = plt.figure(figsize=(6, 6))
-    ax = figure.add_subplot(projection="3d")
+    drawn = canvas(ax, figure, (1, 1), (6, 6), "plot_mode_shape", projection="3d")
+    ax = drawn.axes[0, 0]
     _draw(ax, system, mode, scale)
+    if title is not None:
+        ax.set_title(title, fontsize=8, y=1.0, pad=2)
     ax.legend(fontsize=7, loc="upper left")
     _name_mounts(ax, system)
-    return as_control_plot(figure, ax)
+    return drawn.finish(None, label)
 
 
-def plot_mode_sheet(system, modes=None, figure=None):
+def plot_mode_sheet(system, modes=None, figure=None, *, ax=None, title=None, label=None):
     """All modes on one sheet, each titled with frequency, damping, kind and dominant DOFs.
 
     Parameters
@@ -255,6 +262,13 @@ def plot_mode_sheet(system, modes=None, figure=None):
         Default ``complex_modes(system)``.
     figure : matplotlib.figure.Figure, optional
         Draw into this figure (default: a new one).
+    ax : matplotlib.axes.Axes or sequence of Axes, optional
+        Draw on these 3-D axes, one per mode (``projection="3d"``; checked) instead of a new figure.
+    title : str, optional
+        The plot's title (default: the system and the eigensolution).
+    label : str, optional
+        Names this call's lines in the legend, so that plots drawn on the same
+        axes are told apart.
 
     Returns
     -------
@@ -271,35 +285,42 @@ def plot_mode_sheet(system, modes=None, figure=None):
     6
     """
     require_system(system)
-    import matplotlib.pyplot as plt
-
     modes = complex_modes(system) if modes is None else modes
     columns = min(4, len(modes))
     rows = -(-len(modes) // columns)
-    if figure is None:
-        figure = plt.figure(figsize=(3.6 * columns, 3.6 * rows))
-    axes = []
-    for index, mode in enumerate(modes):
-        ax = figure.add_subplot(rows, columns, index + 1, projection="3d")
-        _draw(ax, system, mode, None, index)
+    if ax is not None:              # the caller's 3-D axes, one per mode
+        drawn = canvas(ax, None, (1, len(modes)), (0, 0), "plot_mode_sheet", projection="3d")
+    else:
+        figure = new_figure((3.6 * columns, 3.6 * rows)) if figure is None else figure
+        panels = [figure.add_subplot(rows, columns, k + 1, projection="3d")
+                  for k in range(len(modes))]
+        drawn = Canvas(figure, np.array(panels, dtype=object)[None, :], created=True)
+    figure, axes = drawn.figure, list(drawn.axes.flat)
+    for index, (panel, mode) in enumerate(zip(axes, modes)):
+        _draw(panel, system, mode, None, index)
         # a sheet shows shapes, not coordinates: no ticks, and the axis names close in
-        for axis in (ax.xaxis, ax.yaxis, ax.zaxis):
+        for axis in (panel.xaxis, panel.yaxis, panel.zaxis):
             axis.set_ticks([])
             axis.labelpad = -12
-        axes.append(ax)
     box = equivalent_box(system.body)[0]
     # a mode's amplitude is arbitrary: each is drawn to the same largest displacement
-    figure.suptitle(f"{system.name}: mode shapes ({modes.method} eigensolution)\nscale: each "
-                    "mode drawn with its largest box or mount displacement "
-                    f"{0.15e3 * box.max():.0f} mm (15 % of the {1e3 * box.max():.0f} mm box); "
-                    "mount names in #1", fontsize=10)
-    handles, labels = axes[0].get_legend_handles_labels()
-    figure.legend(handles, labels, loc="lower center", ncol=len(labels), fontsize=8,
-                  frameon=False)
-    figure.subplots_adjust(left=0.01, right=0.99, bottom=0.06, top=0.88, wspace=0.02,
-                           hspace=0.18)
+    heading = f"{system.name}: mode shapes ({modes.method} eigensolution)" if title is None \
+        else title
+    figure.suptitle(f"{heading}\nscale: each mode drawn with its largest box or mount "
+                    f"displacement {0.15e3 * box.max():.0f} mm (15 % of the "
+                    f"{1e3 * box.max():.0f} mm box); mount names in #1", fontsize=10)
+    if drawn.created:
+        figure.subplots_adjust(left=0.01, right=0.99, bottom=0.06, top=0.88, wspace=0.02,
+                               hspace=0.18)
     _name_mounts(axes[0], system)
-    return as_control_plot(figure, axes)
+    result = drawn.finish(None, label)
+    # one legend of the glyphs for the sheet (after the labels are final)
+    handles, names = axes[0].get_legend_handles_labels()
+    if axes[0].get_legend() is not None:
+        axes[0].get_legend().remove()
+    figure.legend(handles, names, loc="lower center", ncol=len(names), fontsize=8,
+                  frameon=False)
+    return result
 
 
 def animate_mode(system, mode, path, frames: int = 24, fps: int = 12, scale=None):
@@ -362,7 +383,7 @@ def animate_mode(system, mode, path, frames: int = 24, fps: int = 12, scale=None
     return path
 
 
-def plot_axes(system, figure=None):
+def plot_axes(system, figure=None, *, ax=None, title=None, label=None):
     """The powertrain's equivalent box, the crank axis, the TRA, the elastic roll axis and mounts.
 
     Parameters
@@ -371,6 +392,13 @@ def plot_axes(system, figure=None):
         The mounting system.
     figure : matplotlib.figure.Figure, optional
         Draw into this figure (default: a new one).
+    ax : matplotlib.axes.Axes, optional
+        Draw on these 3-D axes (``projection="3d"``; checked) instead of a new figure.
+    title : str, optional
+        The plot's title (default: the TRA's and the elastic axis's angles).
+    label : str, optional
+        Names this call's lines in the legend, so that plots drawn on the same
+        axes are told apart.
 
     Returns
     -------
@@ -387,12 +415,8 @@ def plot_axes(system, figure=None):
     ['crank axis', 'torque roll axis', 'elastic roll axis']
     """
     require_system(system)
-    import matplotlib.pyplot as plt
-
-
-    if figure is None:
-        figure = plt.figure(figsize=(6.5, 6))
-    ax = figure.add_subplot(projection="3d")
+    drawn = canvas(ax, figure, (1, 1), (6.5, 6), "plot_axes", projection="3d")
+    figure, ax = drawn.figure, drawn.axes[0, 0]
     corners = _box_corners(system.body)
     length = np.abs(corners).max() * 1.4
     lines = [("crank axis", np.zeros(3), np.array(system.crank_axis), "k", ":"),
@@ -400,9 +424,9 @@ def plot_axes(system, figure=None):
               "-")]
     elastic = elastic_roll_axis(system)
     lines.append(("elastic roll axis", elastic.point, elastic.direction, "tab:purple", "--"))
-    for label, point, direction, color, style in lines:
+    for name, point, direction, color, style in lines:
         ends = np.array([point - length * direction, point + length * direction])
-        ax.plot(*ends.T, color=color, linestyle=style, linewidth=1.8, label=label)
+        ax.plot(*ends.T, color=color, linestyle=style, linewidth=1.8, label=name)
     for i, j in _EDGES:
         ax.plot(*zip(corners[i], corners[j]), color="0.6", linewidth=0.8)
     locations = _draw_mounts(ax, system, 0.25 * length)
@@ -412,9 +436,9 @@ def plot_axes(system, figure=None):
     ax.set_xlabel("X [m]")
     ax.set_ylabel("Y [m]")
     ax.set_zlabel("Z [m]")
-    figure.suptitle(f"{system.name}: TRA {torque_roll_axis(system).angle_deg:.2f} deg from the "
-                    f"crank axis, elastic axis {elastic.angle_deg:.2f} deg from the TRA",
-                    fontsize=9)
+    heading = (f"{system.name}: TRA {torque_roll_axis(system).angle_deg:.2f} deg from the "
+               f"crank axis, elastic axis {elastic.angle_deg:.2f} deg from the TRA")
+    ax.set_title(heading if title is None else title, fontsize=9, y=1.0, pad=4)
     ax.legend(fontsize=7, loc="upper right")
     _name_mounts(ax, system)
-    return as_control_plot(figure, ax)
+    return drawn.finish(None, label)

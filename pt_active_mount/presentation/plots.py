@@ -22,6 +22,7 @@ from ..io.files import output_path, write_atomic
 from ..model.body import DOF_NAMES
 from ..model.mounts import AXES
 from ..results import ZERO_TEXT
+from ._figures import canvas
 
 __all__ = ["plot_motions", "plot_mount_forces", "plot_design", "plot_phase_map",
            "plot_time_response", "plot_rpm_order_map", "plot_energy_matrix", "plot_optimisation",
@@ -72,37 +73,6 @@ class _PlainLogScale(LogScale):
 def _log_y(ax) -> None:
     """Put the y axis of ``ax`` on a log scale labelled with `_PlainLogFormatter`."""
     ax.set_yscale(_PlainLogScale(ax.yaxis))
-
-
-def as_control_plot(figure, axes, legend=None) -> control.ControlPlot:
-    """Wrap a figure and its axes as python-control's `control.ControlPlot`.
-
-    ``lines`` has the shape of the axes array (at least 2-D, as python-control
-    makes it), each entry the list of `matplotlib.lines.Line2D` of that axes.
-
-    Parameters
-    ----------
-    figure : matplotlib.figure.Figure
-    axes : matplotlib.axes.Axes or array of them
-    legend : matplotlib.legend.Legend, optional
-
-    Examples
-    --------
-    >>> import matplotlib
-    >>> matplotlib.use("Agg")
-    >>> import matplotlib.pyplot as plt
-    >>> from pt_active_mount.presentation.plots import as_control_plot
-    >>> figure, ax = plt.subplots()
-    >>> line, = ax.plot([0, 1], [1, 2])
-    >>> cplt = as_control_plot(figure, ax)
-    >>> cplt.axes.shape, cplt.lines[0, 0][0] is line
-    ((1, 1), True)
-    """
-    grid = np.atleast_2d(np.asarray(axes, dtype=object))
-    lines = np.empty(grid.shape, dtype=object)
-    for index, ax in np.ndenumerate(grid):
-        lines[index] = list(ax.get_lines())
-    return control.ControlPlot(lines, grid, figure, legend)
 
 
 def figure_bytes(figure, format: str = "png", dpi: int = 110) -> bytes:
@@ -208,7 +178,8 @@ def _log_plot(ax, frequency, magnitude, **style):
     return line
 
 
-def plot_motions(responses, labels=None, styles=None, phase: bool = False, figure=None):
+def plot_motions(responses, labels=None, styles=None, phase: bool = False, figure=None, *,
+                 ax=None, title=None, label=None):
     """The six CG motions ``|x|``..``|rz|`` against frequency in a 2x3 grid (paper Fig. 8).
 
     Parameters
@@ -223,6 +194,13 @@ def plot_motions(responses, labels=None, styles=None, phase: bool = False, figur
     phase : bool, optional
         Add a row of phase plots (degrees, relative to the torque).
     figure : matplotlib.figure.Figure, optional
+    ax : matplotlib.axes.Axes or array of Axes, optional
+        Draw on these axes (2 x 3, or 4 x 3 with phase; shape-checked) instead of a new figure.
+    title : str, optional
+        The plot's title (default: none; each panel names its DOF).
+    label : str, optional
+        Names this call's lines in the legend, so that plots drawn on the same
+        axes are told apart.
 
     Returns
     -------
@@ -239,38 +217,38 @@ def plot_motions(responses, labels=None, styles=None, phase: bool = False, figur
     >>> cplt.axes.shape
     (2, 3)
     """
-    import matplotlib.pyplot as plt
-
     responses = _as_list(responses)
     labels, styles = _labels(responses, labels), _styles(responses, styles)
     rows = 4 if phase else 2
-    if figure is None:
-        figure = plt.figure(figsize=(12, 3.2 * rows))
-    axes = figure.subplots(rows, 3, squeeze=False)
-    figure.subplots_adjust(left=0.07, right=0.985, bottom=0.09 if rows == 2 else 0.06, top=0.94,
-                           wspace=0.3, hspace=0.42)
+    drawn = canvas(ax, figure, (rows, 3), (12, 3.2 * rows), "plot_motions")
+    figure, axes = drawn.figure, drawn.axes
+    if drawn.created:
+        figure.subplots_adjust(left=0.07, right=0.985, bottom=0.09 if rows == 2 else 0.06,
+                               top=0.94 if title is None else 0.9, wspace=0.3, hspace=0.42)
     for k, dof in enumerate(DOF_NAMES):
         row, col = (2 * (k // 3), k % 3) if phase else (k // 3, k % 3)
-        ax = axes[row, col]
-        for response, label, style in zip(responses, labels, styles):
-            _log_plot(ax, response.f_hz, response.significant_magnitude(dof), label=label, **style)
+        panel = axes[row, col]
+        for response, name, style in zip(responses, labels, styles):
+            _log_plot(panel, response.f_hz, response.significant_magnitude(dof), label=name,
+                      **style)
             if phase:
                 axes[row + 1, col].plot(response.f_hz, response.phase_deg(dof),
-                                        label=label, **style)
-        ax.set_title(f"({'abcdef'[k]}) {_TITLES[dof]}", y=1.0, pad=4)
-        ax.set_ylabel(f"|{dof}| [{_UNITS[dof]}]")
-        ax.grid(True, which="both", alpha=0.3)
+                                        label=name, **style)
+        panel.set_title(f"({'abcdef'[k]}) {_TITLES[dof]}", y=1.0, pad=4)
+        panel.set_ylabel(f"|{dof}| [{_UNITS[dof]}]")
+        panel.grid(True, which="both", alpha=0.3)
         if phase:
             axes[row + 1, col].set_ylabel(f"phase {dof} [deg]")
             axes[row + 1, col].set_ylim(0, 360)
             axes[row + 1, col].grid(True, alpha=0.3)
-    for ax in axes[-1]:
-        ax.set_xlabel("frequency [Hz]")
+    for panel in axes[-1]:
+        panel.set_xlabel("frequency [Hz]")
     axes[0, 0].legend(fontsize=8)
-    return as_control_plot(figure, axes)
+    return drawn.finish(title, label)
 
 
-def plot_mount_forces(response, system, mounts=None, figure=None):
+def plot_mount_forces(response, system, mounts=None, figure=None, *, ax=None, title=None,
+                      label=None):
     """``|F_T|`` of every element of the chosen mounts, one row per mount, one column per axis.
 
     Parameters
@@ -282,6 +260,13 @@ def plot_mount_forces(response, system, mounts=None, figure=None):
         Mount names (default all).
     figure : matplotlib.figure.Figure, optional
         Draw into this figure (default: a new one).
+    ax : matplotlib.axes.Axes or array of Axes, optional
+        Draw on these axes (mounts x 3; shape-checked) instead of a new figure.
+    title : str, optional
+        The plot's title (default: none; each panel names its element).
+    label : str, optional
+        Names this call's lines in the legend, so that plots drawn on the same
+        axes are told apart.
 
     Returns
     -------
@@ -298,8 +283,6 @@ def plot_mount_forces(response, system, mounts=None, figure=None):
     >>> cplt.axes.shape
     (4, 3)
     """
-    import matplotlib.pyplot as plt
-
     if not isinstance(response, HarmonicResponse):
         raise ModelTypeError(f"response = {response!r}: must be a HarmonicResponse")
     names = [m.name for m in system.mounts]
@@ -307,29 +290,29 @@ def plot_mount_forces(response, system, mounts=None, figure=None):
     unknown = [m for m in mounts if m not in names]
     if unknown:
         raise ModelError(f"mounts {unknown}: unknown; the system has {names}")
-    if figure is None:
-        figure = plt.figure(figsize=(11, 2.6 * len(mounts)))
-    axes = figure.subplots(len(mounts), 3, squeeze=False)
-    figure.subplots_adjust(left=0.07, right=0.985, bottom=0.35 / len(mounts), top=0.95,
-                           wspace=0.3, hspace=0.5)
+    drawn = canvas(ax, figure, (len(mounts), 3), (11, 2.6 * len(mounts)), "plot_mount_forces")
+    axes = drawn.axes
+    if drawn.created:
+        drawn.figure.subplots_adjust(left=0.07, right=0.985, bottom=0.35 / len(mounts),
+                                     top=0.95 if title is None else 0.9, wspace=0.3, hspace=0.5)
     for row, name in enumerate(mounts):
         for col, axis in enumerate(AXES):
-            ax = axes[row, col]
+            panel = axes[row, col]
             output = f"F_{name}_{axis}"
             if output in response.outputs:
-                _log_plot(ax, response.f_hz, np.abs(response[output]))
+                _log_plot(panel, response.f_hz, np.abs(response[output]))
             else:
-                ax.text(0.5, 0.5, "no element", ha="center", va="center",
-                        transform=ax.transAxes)
-            ax.set_title(f"{name}, local {axis}", y=1.0, pad=4)
-            ax.set_ylabel("|F_T| [N]")
-            ax.grid(True, which="both", alpha=0.3)
-    for ax in axes[-1]:
-        ax.set_xlabel("frequency [Hz]")
-    return as_control_plot(figure, axes)
+                panel.text(0.5, 0.5, "no element", ha="center", va="center",
+                           transform=panel.transAxes)
+            panel.set_title(f"{name}, local {axis}", y=1.0, pad=4)
+            panel.set_ylabel("|F_T| [N]")
+            panel.grid(True, which="both", alpha=0.3)
+    for panel in axes[-1]:
+        panel.set_xlabel("frequency [Hz]")
+    return drawn.finish(title, label)
 
 
-def plot_design(design, figure=None):
+def plot_design(design, figure=None, *, ax=None, title=None, label=None):
     """An actuator design: amplitude (mm) and phase of each actuator, and each target's reduction.
 
     The third panel is ``reduction_db`` of each target against a 0 dB line (above
@@ -341,6 +324,13 @@ def plot_design(design, figure=None):
     design : ActuatorDesign
     figure : matplotlib.figure.Figure, optional
         Draw into this figure (default: a new one).
+    ax : matplotlib.axes.Axes or array of Axes, optional
+        Draw on these axes (3, amplitude, phase and reduction; shape-checked) instead of a new figure.
+    title : str, optional
+        The plot's title (default: the system and the torque).
+    label : str, optional
+        Names this call's lines in the legend, so that plots drawn on the same
+        axes are told apart.
 
     Returns
     -------
@@ -357,15 +347,12 @@ def plot_design(design, figure=None):
     >>> cplt.axes.size
     3
     """
-    import matplotlib.pyplot as plt
-
-
     if not isinstance(design, ActuatorDesign):
         raise ModelTypeError(f"design = {design!r}: must be an ActuatorDesign")
-    if figure is None:
-        figure = plt.figure(figsize=(8, 9))
-    axes = figure.subplots(3, 1, sharex=True)
-    figure.subplots_adjust(left=0.12, right=0.97, bottom=0.07, top=0.96, hspace=0.16)
+    drawn = canvas(ax, figure, (3, 1), (8, 9), "plot_design", sharex=True)
+    axes = drawn.axes[:, 0]
+    if drawn.created:
+        drawn.figure.subplots_adjust(left=0.12, right=0.97, bottom=0.07, top=0.96, hspace=0.16)
     f = design.f_hz
     for i, mount in enumerate(design.actuators):
         axes[0].plot(f, 1e3 * design.amplitude[i], label=f"X_A at {mount}")
@@ -403,15 +390,16 @@ def plot_design(design, figure=None):
                           color="0.3", loc="left", y=1.0, pad=3)
     axes[2].set_ylabel("reduction [dB]\n(actuators off / optimal)")
     axes[2].set_xlabel("frequency [Hz]")
-    for ax in axes:
-        ax.grid(True, which="both", alpha=0.3)
-        ax.legend(fontsize=8, loc="lower right" if ax is axes[2] else "best")
+    for panel in axes:
+        panel.grid(True, which="both", alpha=0.3)
+        panel.legend(fontsize=8, loc="lower right" if panel is axes[2] else "best")
+    # one axes' title: the panel above the amplitudes, whatever figure it is in
     axes[0].set_title(f"{design.system_name}: optimal actuator commands, T = "
-                      f"{design.torque.max():g} N m", y=1.0, pad=4)
-    return as_control_plot(figure, axes)
+                      f"{design.torque.max():g} N m" if title is None else title, y=1.0, pad=4)
+    return drawn.finish(None, label)
 
 
-def plot_phase_map(phase_map, figure=None):
+def plot_phase_map(phase_map, figure=None, *, ax=None, title=None, label=None):
     """Contour plot of ``20 log10 |y|`` over frequency x phase, with the optimum phase traced.
 
     Parameters
@@ -419,6 +407,13 @@ def plot_phase_map(phase_map, figure=None):
     phase_map : PhaseMap
     figure : matplotlib.figure.Figure, optional
         Draw into this figure (default: a new one).
+    ax : matplotlib.axes.Axes or array of Axes, optional
+        Draw on these axes (one; shape-checked) instead of a new figure.
+    title : str, optional
+        The plot's title (default: the output and the amplitude).
+    label : str, optional
+        Names this call's lines in the legend, so that plots drawn on the same
+        axes are told apart.
 
     Returns
     -------
@@ -435,15 +430,12 @@ def plot_phase_map(phase_map, figure=None):
     >>> cplt.axes[0, 0].get_xlabel()
     'frequency [Hz]'
     """
-    import matplotlib.pyplot as plt
-
-
     if not isinstance(phase_map, PhaseMap):
         raise ModelTypeError(f"phase_map = {phase_map!r}: must be a PhaseMap")
-    if figure is None:
-        figure = plt.figure(figsize=(8, 5))
-    ax = figure.subplots()
-    figure.subplots_adjust(left=0.13, right=0.97, bottom=0.12, top=0.92)
+    drawn = canvas(ax, figure, (1, 1), (8, 5), "plot_phase_map")
+    figure, ax = drawn.figure, drawn.axes[0, 0]
+    if drawn.created:
+        figure.subplots_adjust(left=0.13, right=0.97, bottom=0.12, top=0.92)
     # a cancellation notch is round-off (1e-18 rad, -360 dB): the scale stops REDUCTION_CAP_DB
     # below the peak, where a reduction is reported as "cancelled"
     peak = max(float(np.max(phase_map.magnitude)), 1e-300)
@@ -460,13 +452,14 @@ def plot_phase_map(phase_map, figure=None):
             label="optimum phase")
     ax.set_xlabel("frequency [Hz]")
     ax.set_ylabel(f"phase of x_A at {phase_map.mount} vs torque [deg]")
-    ax.set_title(f"|{phase_map.output}| with X_A = {phase_map.amplitude * 1e3:g} mm", y=1.0, pad=4)
     ax.set_ylim(phase_map.phases_deg.min(), phase_map.phases_deg.max())
     ax.legend(loc="upper right")
-    return as_control_plot(figure, ax)
+    return drawn.finish(title, label, f"|{phase_map.output}| with X_A = "
+                                      f"{phase_map.amplitude * 1e3:g} mm")
 
 
-def plot_time_response(response, outputs=None, figure=None):
+def plot_time_response(response, outputs=None, figure=None, *, ax=None, title=None,
+                       label=None):
     """Time histories: the six CG motions (default) or any outputs, one axes each.
 
     Parameters
@@ -477,6 +470,13 @@ def plot_time_response(response, outputs=None, figure=None):
         Default ``x``..``rz``; e.g. the ``F_<mount>_<axis>`` for mount forces.
     figure : matplotlib.figure.Figure, optional
         Draw into this figure (default: a new one).
+    ax : matplotlib.axes.Axes or array of Axes, optional
+        Draw on these axes (one per output, three per row; shape-checked) instead of a new figure.
+    title : str, optional
+        The plot's title (default: none; each panel names its output).
+    label : str, optional
+        Names this call's lines in the legend, so that plots drawn on the same
+        axes are told apart.
 
     Returns
     -------
@@ -499,38 +499,41 @@ def plot_time_response(response, outputs=None, figure=None):
     unknown = [o for o in outputs if o not in response.output_labels]
     if unknown:
         raise ModelError(f"outputs {unknown}: unknown; the response has {response.output_labels}")
-    figure, axes = _signal_grid(figure, len(outputs), "time [s]", left=1.1)
-    for ax, name in zip(axes.flat, outputs):
-        ax.plot(response.time, response.outputs[response.output_labels.index(name)],
-                linewidth=0.8)
+    drawn = _signal_grid(ax, figure, len(outputs), "time [s]", 1.1, "plot_time_response")
+    for panel, name in zip(drawn.axes.flat, outputs):
+        panel.plot(response.time, response.outputs[response.output_labels.index(name)],
+                   linewidth=0.8)
         unit = _UNITS.get(name, "N" if name.startswith("F_") else "m")
-        ax.set_title(name, y=1.0, pad=4)
-        ax.set_ylabel(f"{name} [{unit}]")
-    return as_control_plot(figure, axes)
+        panel.set_title(name, y=1.0, pad=4)
+        panel.set_ylabel(f"{name} [{unit}]")
+    return drawn.finish(title, label)
 
 
-def _signal_grid(figure, count: int, xlabel: str, left: float):
+def _signal_grid(ax, figure, count: int, xlabel: str, left: float, name: str):
     """Axes for ``count`` signals, three per row, sharing x; margins in inches (never cut off)."""
-    import matplotlib.pyplot as plt
-
     columns = min(3, count)
     rows = -(-count // columns)
-    if figure is None:
-        figure = plt.figure(figsize=(4 * columns, 2.8 * rows))
-    axes = figure.subplots(rows, columns, squeeze=False, sharex=True)
-    height, width = figure.get_figheight(), figure.get_figwidth()
-    figure.subplots_adjust(left=left / width, right=1 - 0.15 / width, bottom=0.5 / height,
-                           top=1 - 0.3 / height, wspace=0.35, hspace=0.35)
-    for ax in axes.flat:
-        ax.grid(True, alpha=0.3)
-    for ax in axes[-1]:
-        ax.set_xlabel(xlabel)
-    for ax in list(axes.flat)[count:]:
-        ax.set_visible(False)
-    return figure, axes
+    if ax is not None:             # the caller's axes: one per signal, laid out as they are
+        rows, columns = 1, count
+    drawn = canvas(ax, figure, (rows, columns), (4 * columns, 2.8 * rows), name,
+                   sharex=True)
+    if drawn.created:
+        height, width = drawn.figure.get_figheight(), drawn.figure.get_figwidth()
+        drawn.figure.subplots_adjust(left=left / width, right=1 - 0.15 / width,
+                                     bottom=0.5 / height, top=1 - 0.3 / height, wspace=0.35,
+                                     hspace=0.35)
+    axes = drawn.axes
+    for panel in axes.flat:
+        panel.grid(True, alpha=0.3)
+    for panel in axes[-1]:
+        panel.set_xlabel(xlabel)
+    for panel in list(axes.flat)[count:]:
+        panel.set_visible(False)
+    return drawn
 
 
-def plot_acceleration_levels(responses, outputs, labels=None, figure=None) -> control.ControlPlot:
+def plot_acceleration_levels(responses, outputs, labels=None, figure=None, *, ax=None,
+                             title=None, label=None) -> control.ControlPlot:
     """Acceleration levels in dB re 1e-6 m/s^2 over frequency, one axes per output.
 
     Parameters
@@ -542,6 +545,13 @@ def plot_acceleration_levels(responses, outputs, labels=None, figure=None) -> co
     labels : sequence of str, optional
         One legend entry per response.
     figure : matplotlib.figure.Figure, optional
+    ax : matplotlib.axes.Axes or array of Axes, optional
+        Draw on these axes (one per output; shape-checked) instead of a new figure.
+    title : str, optional
+        The plot's title (default: none; each panel names its output).
+    label : str, optional
+        Names this call's lines in the legend, so that plots drawn on the same
+        axes are told apart.
 
     Returns
     -------
@@ -559,19 +569,21 @@ def plot_acceleration_levels(responses, outputs, labels=None, figure=None) -> co
     responses = [responses] if hasattr(responses, "acceleration_db") else list(responses)
     labels = [None] * len(responses) if labels is None else list(labels)
     outputs = list(outputs)
-    figure, axes = _signal_grid(figure, len(outputs), "frequency [Hz]", left=0.9)
-    for ax, name in zip(axes.flat, outputs):
-        for response, label in zip(responses, labels):
+    drawn = _signal_grid(ax, figure, len(outputs), "frequency [Hz]", 0.9,
+                         "plot_acceleration_levels")
+    for panel, name in zip(drawn.axes.flat, outputs):
+        for response, entry in zip(responses, labels):
             level = response.acceleration_db(name)
             # round-off and 0 Hz are no acceleration: left out, not drawn at -300 dB
-            ax.plot(response.f_hz, np.where(np.isfinite(level), level, np.nan), label=label)
-        ax.set_title(name, y=1.0, pad=4)
-        ax.set_ylabel("dB re 1e-6 m/s²")
-    legend = axes.flat[0].legend(fontsize="small") if any(labels) else None
-    return as_control_plot(figure, axes, legend)
+            panel.plot(response.f_hz, np.where(np.isfinite(level), level, np.nan), label=entry)
+        panel.set_title(name, y=1.0, pad=4)
+        panel.set_ylabel("dB re 1e-6 m/s²")
+    legend = drawn.axes.flat[0].legend(fontsize="small") if any(labels) else None
+    return drawn.finish(title, label, legend=legend)
 
 
-def plot_rpm_order_map(rpm_axis, order_axis, magnitude, output="rx", figure=None):
+def plot_rpm_order_map(rpm_axis, order_axis, magnitude, output="rx", figure=None, *, ax=None,
+                       title=None, label=None):
     """The order content of an output during a run-up (from `rpm_order_map`), in dB.
 
     Returns a `control.ControlPlot`.
@@ -586,6 +598,13 @@ def plot_rpm_order_map(rpm_axis, order_axis, magnitude, output="rx", figure=None
         Name of the output, for the labels.
     figure : matplotlib.figure.Figure, optional
         Draw into this figure (default: a new one).
+    ax : matplotlib.axes.Axes or array of Axes, optional
+        Draw on these axes (one; shape-checked) instead of a new figure.
+    title : str, optional
+        The plot's title (default: the output during the run-up).
+    label : str, optional
+        Names this call's lines in the legend, so that plots drawn on the same
+        axes are told apart.
 
     Examples
     --------
@@ -597,12 +616,10 @@ def plot_rpm_order_map(rpm_axis, order_axis, magnitude, output="rx", figure=None
     >>> cplt.axes[0, 0].get_ylabel()
     'engine order'
     """
-    import matplotlib.pyplot as plt
-
-    if figure is None:
-        figure = plt.figure(figsize=(8, 5))
-    ax = figure.subplots()
-    figure.subplots_adjust(left=0.13, right=0.97, bottom=0.12, top=0.92)
+    drawn = canvas(ax, figure, (1, 1), (8, 5), "plot_rpm_order_map")
+    figure, ax = drawn.figure, drawn.axes[0, 0]
+    if drawn.created:
+        figure.subplots_adjust(left=0.13, right=0.97, bottom=0.12, top=0.92)
     level = 20 * np.log10(np.maximum(np.asarray(magnitude), 1e-30))
     top = level.max()
     mesh = ax.pcolormesh(rpm_axis, order_axis, level.T, shading="nearest", cmap="magma",
@@ -610,11 +627,11 @@ def plot_rpm_order_map(rpm_axis, order_axis, magnitude, output="rx", figure=None
     figure.colorbar(mesh, ax=ax, label=f"20 log10 |{output}| [dB re 1 {signal_unit(output)}]")
     ax.set_xlabel("engine speed [rpm]")
     ax.set_ylabel("engine order")
-    ax.set_title(f"{output} during the run-up", y=1.0, pad=4)
-    return as_control_plot(figure, ax)
+    return drawn.finish(title, label, f"{output} during the run-up")
 
 
-def plot_order_track(track, figure=None) -> control.ControlPlot:
+def plot_order_track(track, figure=None, *, ax=None, title=None,
+                     label=None) -> control.ControlPlot:
     """Amplitude of each tracked order against engine speed (from `track_orders`).
 
     Parameters
@@ -622,6 +639,13 @@ def plot_order_track(track, figure=None) -> control.ControlPlot:
     track : OrderTrack
     figure : matplotlib.figure.Figure, optional
         Draw into this figure (default: a new one).
+    ax : matplotlib.axes.Axes or array of Axes, optional
+        Draw on these axes (one; shape-checked) instead of a new figure.
+    title : str, optional
+        The plot's title (default: the signal and the window).
+    label : str, optional
+        Names this call's lines in the legend, so that plots drawn on the same
+        axes are told apart.
 
     Returns
     -------
@@ -640,24 +664,21 @@ def plot_order_track(track, figure=None) -> control.ControlPlot:
     '|rx| [rad]'
     >>> matplotlib.pyplot.close(cplt.figure)
     """
-    import matplotlib.pyplot as plt
-
-    if figure is None:
-        figure = plt.figure(figsize=(8, 4.5))
-    ax = figure.subplots()
-    figure.subplots_adjust(left=0.13, right=0.97, bottom=0.13, top=0.92)
+    drawn = canvas(ax, figure, (1, 1), (8, 4.5), "plot_order_track")
+    ax = drawn.axes[0, 0]
+    if drawn.created:
+        drawn.figure.subplots_adjust(left=0.13, right=0.97, bottom=0.13, top=0.92)
     for order, phasor in zip(track.orders, track.phasors):
         _log_plot(ax, track.rpm, np.abs(phasor), label=f"order {order:g}")
     ax.set_xlabel("engine speed [rpm]")
     ax.set_ylabel(f"|{track.name}| [{track.unit or '-'}]")
-    ax.set_title(f"order tracking of {track.name} ({track.revolutions:g}-revolution windows)",
-                 y=1.0, pad=4)
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(loc="best")
-    return as_control_plot(figure, ax)
+    return drawn.finish(title, label, f"order tracking of {track.name} "
+                                      f"({track.revolutions:g}-revolution windows)")
 
 
-def plot_fxlms(run, figure=None) -> control.ControlPlot:
+def plot_fxlms(run, figure=None, *, ax=None, title=None, label=None) -> control.ControlPlot:
     """A filtered-x LMS run: error spectra before and after, and each order's convergence.
 
     Left: the amplitude spectrum of each error over the first and the last 20 %
@@ -669,6 +690,13 @@ def plot_fxlms(run, figure=None) -> control.ControlPlot:
     ----------
     run : FxlmsResult
     figure : matplotlib.figure.Figure, optional
+    ax : matplotlib.axes.Axes or array of Axes, optional
+        Draw on these axes (2, spectra and convergence; shape-checked) instead of a new figure.
+    title : str, optional
+        The plot's title (default: none; each panel says what it shows).
+    label : str, optional
+        Names this call's lines in the legend, so that plots drawn on the same
+        axes are told apart.
 
     Returns
     -------
@@ -687,25 +715,24 @@ def plot_fxlms(run, figure=None) -> control.ControlPlot:
     'time [s]'
     >>> matplotlib.pyplot.close(cplt.figure)
     """
-    import matplotlib.pyplot as plt
-
-    if figure is None:
-        figure = plt.figure(figsize=(12, 4.5))
-    axes = figure.subplots(1, 2, squeeze=False)
-    figure.subplots_adjust(left=0.08, right=0.98, bottom=0.13, top=0.9, wspace=0.25)
+    drawn = canvas(ax, figure, (1, 2), (12, 4.5), "plot_fxlms")
+    axes = drawn.axes
+    if drawn.created:
+        drawn.figure.subplots_adjust(left=0.08, right=0.98, bottom=0.13,
+                                     top=0.9 if title is None else 0.84, wspace=0.25)
     n = max(len(run.t) // 5, 8)
     dt = run.t[1] - run.t[0]
     window = np.hanning(n)
     f = np.fft.rfftfreq(n, dt)
     spectra = []
     for name, e in zip(run.targets, run.errors):
-        for label, part in (("first 20 %", e[:n]), ("last 20 %", e[-n:])):
+        for part_name, part in (("first 20 %", e[:n]), ("last 20 %", e[-n:])):
             amplitude = 2 * np.abs(np.fft.rfft(part * window)) / window.sum()
-            spectra.append((f"{name}, {label}", amplitude))
+            spectra.append((f"{name}, {part_name}", amplitude))
     peak = max(a.max() for _, a in spectra)
     floor = peak * 10 ** (-REDUCTION_CAP_DB / 20)
-    for label, amplitude in spectra:
-        axes[0, 0].plot(f, np.maximum(amplitude, floor), label=label)
+    for entry, amplitude in spectra:
+        axes[0, 0].plot(f, np.maximum(amplitude, floor), label=entry)
     _log_y(axes[0, 0])
     units = [signal_unit(name) for name in run.targets]
     strongest = f[int(np.argmax(spectra[0][1]))]  # the order being cancelled, before
@@ -725,12 +752,12 @@ def plot_fxlms(run, figure=None) -> control.ControlPlot:
     axes[0, 1].set_ylabel("command amplitude [mm, A or V]")
     axes[0, 1].set_title("convergence of each order", y=1.0, pad=4)
     axes[0, 1].legend(fontsize=8)
-    for ax in axes.flat:
-        ax.grid(True, which="both", alpha=0.3)
-    return as_control_plot(figure, axes)
+    for panel in axes.flat:
+        panel.grid(True, which="both", alpha=0.3)
+    return drawn.finish(title, label)
 
 
-def plot_energy_matrix(modes, figure=None):
+def plot_energy_matrix(modes, figure=None, *, ax=None, title=None, label=None):
     """The kinetic-energy distribution matrix as an annotated heat map (modes x DOFs, %).
 
     Parameters
@@ -738,6 +765,13 @@ def plot_energy_matrix(modes, figure=None):
     modes : ModeSet or DecouplingReport
     figure : matplotlib.figure.Figure, optional
         Draw into this figure (default: a new one).
+    ax : matplotlib.axes.Axes or array of Axes, optional
+        Draw on these axes (one; shape-checked) instead of a new figure.
+    title : str, optional
+        The plot's title (default: kinetic energy distribution [%]).
+    label : str, optional
+        Names this call's lines in the legend, so that plots drawn on the same
+        axes are told apart.
 
     Returns
     -------
@@ -753,15 +787,15 @@ def plot_energy_matrix(modes, figure=None):
     >>> len(cplt.axes[0, 0].texts)
     48
     """
-    import matplotlib.pyplot as plt
-
     energy = 100 * np.asarray(modes.energy if hasattr(modes, "energy") else modes.kinetic_energy)
     frequencies = np.asarray(modes.frequencies_hz)
     names = getattr(modes, "coordinates", DOF_NAMES)
-    if figure is None:
-        figure = plt.figure(figsize=(max(7.0, 1.1 * len(names) + 0.5), 0.45 * len(energy) + 1.8))
-    ax = figure.subplots()
-    figure.subplots_adjust(left=0.13, right=0.97, bottom=0.12, top=0.92)
+    drawn = canvas(ax, figure, (1, 1),
+                   (max(7.0, 1.1 * len(names) + 0.5), 0.45 * len(energy) + 1.8),
+                   "plot_energy_matrix")
+    figure, ax = drawn.figure, drawn.axes[0, 0]
+    if drawn.created:
+        figure.subplots_adjust(left=0.13, right=0.97, bottom=0.12, top=0.92)
     image = ax.imshow(energy, cmap="Blues", vmin=0, vmax=100, aspect="auto")
     for (i, j), value in np.ndenumerate(energy):
         ax.text(j, i, f"{value:.1f}", ha="center", va="center", fontsize=8,
@@ -769,12 +803,11 @@ def plot_energy_matrix(modes, figure=None):
     ax.set_xticks(range(len(names)), names, rotation=30 if len(names) > 6 else 0)
     ax.set_yticks(range(len(energy)), [f"{f:.2f} Hz" for f in frequencies])
     ax.set_xlabel("DOF")
-    ax.set_title("kinetic energy distribution [%]", y=1.0, pad=4)
     figure.colorbar(image, ax=ax, label="%")
-    return as_control_plot(figure, ax)
+    return drawn.finish(title, label, "kinetic energy distribution [%]")
 
 
-def plot_optimisation(result, figure=None):
+def plot_optimisation(result, figure=None, *, ax=None, title=None, label=None):
     """Before/after of a layout optimisation: body-mode frequencies, roll purity, objective.
 
     Parameters
@@ -782,6 +815,13 @@ def plot_optimisation(result, figure=None):
     result : LayoutOptimisation
     figure : matplotlib.figure.Figure, optional
         Draw into this figure (default: a new one).
+    ax : matplotlib.axes.Axes or array of Axes, optional
+        Draw on these axes (3: frequencies, purity, objective; shape-checked) instead of a new figure.
+    title : str, optional
+        The plot's title (default: the system's layout optimisation).
+    label : str, optional
+        Names this call's lines in the legend, so that plots drawn on the same
+        axes are told apart.
 
     Returns
     -------
@@ -799,15 +839,13 @@ def plot_optimisation(result, figure=None):
     >>> cplt.axes.size
     3
     """
-    import matplotlib.pyplot as plt
-
-    if figure is None:
-        figure = plt.figure(figsize=(12, 3.8))
-    axes = figure.subplots(1, 3)
-    figure.subplots_adjust(left=0.06, right=0.98, bottom=0.14, top=0.86, wspace=0.3)
-    for report, label, marker in ((result.before, "before", "o"), (result.after, "after", "s")):
+    drawn = canvas(ax, figure, (1, 3), (12, 3.8), "plot_optimisation")
+    axes = drawn.axes[0]
+    if drawn.created:
+        drawn.figure.subplots_adjust(left=0.06, right=0.98, bottom=0.14, top=0.86, wspace=0.3)
+    for report, when, marker in ((result.before, "before", "o"), (result.after, "after", "s")):
         body = [f for f, k in zip(report.frequencies_hz, report.kinds) if k == "body"]
-        axes[0].plot(range(1, len(body) + 1), body, marker, label=label)
+        axes[0].plot(range(1, len(body) + 1), body, marker, label=when)
     axes[0].set_xlabel("body mode")
     axes[0].set_ylabel("frequency [Hz]")
     axes[0].legend()
@@ -819,13 +857,12 @@ def plot_optimisation(result, figure=None):
     _log_y(axes[2])
     axes[2].set_xlabel("evaluation")
     axes[2].set_ylabel("objective")
-    for ax in axes:
-        ax.grid(True, which="both", alpha=0.3)
-    figure.suptitle(f"{result.system.name}: layout optimisation")
-    return as_control_plot(figure, axes)
+    for panel in axes:
+        panel.grid(True, which="both", alpha=0.3)
+    return drawn.finish(title, label, f"{result.system.name}: layout optimisation")
 
 
-def plot_fit(fit, figure=None):
+def plot_fit(fit, figure=None, *, ax=None, title=None, label=None):
     """Measured against fitted stiffness k(w) and damping c(w), like the paper's Fig. 2.
 
     Parameters
@@ -833,6 +870,13 @@ def plot_fit(fit, figure=None):
     fit : StiffnessFit
     figure : matplotlib.figure.Figure, optional
         Draw into this figure (default: a new one).
+    ax : matplotlib.axes.Axes or array of Axes, optional
+        Draw on these axes (2: stiffness and damping; shape-checked) instead of a new figure.
+    title : str, optional
+        The plot's title (default: none; each panel names its quantity).
+    label : str, optional
+        Names this call's lines in the legend, so that plots drawn on the same
+        axes are told apart.
 
     Returns
     -------
@@ -849,12 +893,11 @@ def plot_fit(fit, figure=None):
     >>> cplt.axes[0, 0].get_ylabel()
     'k [N/mm]'
     """
-    import matplotlib.pyplot as plt
-
-    if figure is None:
-        figure = plt.figure(figsize=(10, 4))
-    axes = figure.subplots(1, 2)
-    figure.subplots_adjust(left=0.09, right=0.98, bottom=0.13, top=0.92, wspace=0.3)
+    drawn = canvas(ax, figure, (1, 2), (10, 4), "plot_fit")
+    axes = drawn.axes[0]
+    if drawn.created:
+        drawn.figure.subplots_adjust(left=0.09, right=0.98, bottom=0.13,
+                                     top=0.92 if title is None else 0.84, wspace=0.3)
     f = fit.f_hz
     dense = np.geomspace(max(f[f > 0].min(), 1e-3), f.max(), 400)
     model = fit.element.dynamic_stiffness(2j * np.pi * dense)
@@ -867,21 +910,28 @@ def plot_fit(fit, figure=None):
     axes[1].plot(dense, model.imag / (2 * np.pi * dense), "-", label="TF")
     axes[0].set_ylabel("k [N/mm]")
     axes[1].set_ylabel("c [N s/m]")
-    for ax, title in zip(axes, ("(a) stiffness k(w) = Re K", "(b) damping c(w) = Im K / w")):
-        ax.set_xlabel("frequency [Hz]")
-        ax.set_title(title, y=1.0, pad=4)
-        ax.grid(True, alpha=0.3)
-        ax.legend()
-    return as_control_plot(figure, axes)
+    for panel, name in zip(axes, ("(a) stiffness k(w) = Re K", "(b) damping c(w) = Im K / w")):
+        panel.set_xlabel("frequency [Hz]")
+        panel.set_title(name, y=1.0, pad=4)
+        panel.grid(True, alpha=0.3)
+        panel.legend()
+    return drawn.finish(title, label)
 
 
-def plot_static(result, figure=None) -> control.ControlPlot:
+def plot_static(result, figure=None, *, ax=None, title=None, label=None) -> control.ControlPlot:
     """Static deflection (mm, compression positive) and force (N) of every element, as bars.
 
     Parameters
     ----------
     result : StaticResult
     figure : matplotlib.figure.Figure, optional
+    ax : matplotlib.axes.Axes or array of Axes, optional
+        Draw on these axes (2: deflections and forces; shape-checked) instead of a new figure.
+    title : str, optional
+        The plot's title (default: the system's static equilibrium).
+    label : str, optional
+        Names this call's lines in the legend, so that plots drawn on the same
+        axes are told apart.
 
     Returns
     -------
@@ -897,11 +947,10 @@ def plot_static(result, figure=None) -> control.ControlPlot:
     >>> cplt.axes[0, 0].get_ylabel()
     'deflection [mm]'
     """
-    import matplotlib.pyplot as plt
-
-    if figure is None:
-        figure = plt.figure(figsize=(9, 5.5))
-    axes = figure.subplots(2, 1, sharex=True)
+    drawn = canvas(ax, figure, (2, 1), (9, 5.5), "plot_static", sharex=True)
+    axes = drawn.axes[:, 0]
+    if drawn.created:
+        drawn.figure.subplots_adjust(left=0.1, right=0.97, top=0.93, bottom=0.2, hspace=0.12)
     positions = np.arange(len(result.elements))
     axes[0].bar(positions, 1e3 * np.asarray(result.deflection), color="tab:blue")
     axes[0].set_ylabel("deflection [mm]")
@@ -909,21 +958,29 @@ def plot_static(result, figure=None) -> control.ControlPlot:
     axes[1].set_ylabel("force [N]")
     axes[1].set_xticks(positions, result.elements, rotation=60, fontsize=8)
     axes[1].set_xlabel("element (compression positive)")
-    for ax in axes:
-        ax.axhline(0.0, color="black", linewidth=0.6)
-        ax.grid(True, axis="y", alpha=0.3)
-    axes[0].set_title(f"{result.system_name}: static equilibrium", y=1.0, pad=4)
-    figure.subplots_adjust(left=0.1, right=0.97, top=0.93, bottom=0.2, hspace=0.12)
-    return as_control_plot(figure, axes[:, None])
+    for panel in axes:
+        panel.axhline(0.0, color="black", linewidth=0.6)
+        panel.grid(True, axis="y", alpha=0.3)
+    axes[0].set_title(f"{result.system_name}: static equilibrium" if title is None else title,
+                      y=1.0, pad=4)
+    return drawn.finish(None, label)
 
 
-def plot_tolerance_study(study, figure=None) -> control.ControlPlot:
+def plot_tolerance_study(study, figure=None, *, ax=None, title=None,
+                         label=None) -> control.ControlPlot:
     """Spread of the body-mode frequencies (box per mode, nominal marked) and of the roll purity.
 
     Parameters
     ----------
     study : ToleranceStudy
     figure : matplotlib.figure.Figure, optional
+    ax : matplotlib.axes.Axes or array of Axes, optional
+        Draw on these axes (2: frequencies and purity; shape-checked) instead of a new figure.
+    title : str, optional
+        The plot's title (default: the study, its size and tolerance).
+    label : str, optional
+        Names this call's lines in the legend, so that plots drawn on the same
+        axes are told apart.
 
     Returns
     -------
@@ -940,11 +997,11 @@ def plot_tolerance_study(study, figure=None) -> control.ControlPlot:
     >>> pam.plot_tolerance_study(study).axes.shape
     (1, 2)
     """
-    import matplotlib.pyplot as plt
-
-    if figure is None:
-        figure = plt.figure(figsize=(10, 4))
-    axes = figure.subplots(1, 2, gridspec_kw={"width_ratios": [3, 1]})
+    drawn = canvas(ax, figure, (1, 2), (10, 4), "plot_tolerance_study",
+                   gridspec_kw={"width_ratios": [3, 1]})
+    axes = drawn.axes[0]
+    if drawn.created:
+        drawn.figure.subplots_adjust(left=0.07, right=0.98, top=0.9, bottom=0.14, wspace=0.3)
     frequencies = np.asarray(study.frequencies_hz)
     modes = np.arange(1, frequencies.shape[1] + 1)
     axes[0].boxplot(frequencies, positions=modes, widths=0.5)
@@ -953,18 +1010,19 @@ def plot_tolerance_study(study, figure=None) -> control.ControlPlot:
     axes[0].set_ylabel("natural frequency [Hz]")
     axes[0].legend(fontsize=8)
     axes[0].set_title(f"{study.study}, {len(study.factors)} variants, "
-                      f"+-{100 * study.tolerance:g} % stiffness", y=1.0, pad=4)
+                      f"+-{100 * study.tolerance:g} % stiffness" if title is None else title,
+                      y=1.0, pad=4)
     axes[1].hist(study.purities, bins=20, color="tab:green")
     axes[1].axvline(study.nominal_purity, color="red", label="nominal")
     axes[1].set_xlabel("roll purity [-]")
     axes[1].set_ylabel("variants")
-    for ax in axes:
-        ax.grid(True, alpha=0.3)
-    figure.subplots_adjust(left=0.07, right=0.98, top=0.9, bottom=0.14, wspace=0.3)
-    return as_control_plot(figure, axes[None, :])
+    for panel in axes:
+        panel.grid(True, alpha=0.3)
+    return drawn.finish(None, label)
 
 
-def plot_sweep(result, parameter: str | None = None, figure=None) -> control.ControlPlot:
+def plot_sweep(result, parameter: str | None = None, figure=None, *, ax=None, title=None,
+               label=None) -> control.ControlPlot:
     """Body-mode frequencies and roll purity of a sweep against one varied parameter.
 
     Parameters
@@ -973,6 +1031,13 @@ def plot_sweep(result, parameter: str | None = None, figure=None) -> control.Con
     parameter : str, optional
         The varied parameter on the horizontal axis (default the first).
     figure : matplotlib.figure.Figure, optional
+    ax : matplotlib.axes.Axes or array of Axes, optional
+        Draw on these axes (2: frequencies and purity; shape-checked) instead of a new figure.
+    title : str, optional
+        The plot's title (default: none).
+    label : str, optional
+        Names this call's lines in the legend, so that plots drawn on the same
+        axes are told apart.
 
     Returns
     -------
@@ -989,17 +1054,17 @@ def plot_sweep(result, parameter: str | None = None, figure=None) -> control.Con
     >>> pam.plot_sweep(result).axes[0, 0].get_xlabel()
     'm1_z.k'
     """
-    import matplotlib.pyplot as plt
-
     name = result.names[0] if parameter is None else parameter
     if name not in result.names:
         raise ModelError(f"parameter = {name!r}: not varied in this sweep; it varies "
                          f"{list(result.names)}")
     x = result.values[:, result.names.index(name)]
     order = np.argsort(x, kind="stable")
-    if figure is None:
-        figure = plt.figure(figsize=(8, 6))
-    axes = figure.subplots(2, 1, sharex=True)
+    drawn = canvas(ax, figure, (2, 1), (8, 6), "plot_sweep", sharex=True)
+    axes = drawn.axes[:, 0]
+    if drawn.created:
+        drawn.figure.subplots_adjust(left=0.1, right=0.97, top=0.96 if title is None else 0.92,
+                                     bottom=0.1, hspace=0.15)
     frequencies = result.body_frequencies_hz()
     for k in range(frequencies.shape[1]):
         axes[0].plot(x[order], frequencies[order, k], ".", label=f"body mode {k + 1}")
@@ -1009,7 +1074,6 @@ def plot_sweep(result, parameter: str | None = None, figure=None) -> control.Con
     axes[1].set_ylabel("roll purity [-]")
     axes[1].set_xlabel(name)
     axes[0].set_xlabel(name)
-    for ax in axes:
-        ax.grid(True, alpha=0.3)
-    figure.subplots_adjust(left=0.1, right=0.97, top=0.96, bottom=0.1, hspace=0.15)
-    return as_control_plot(figure, axes[:, None])
+    for panel in axes:
+        panel.grid(True, alpha=0.3)
+    return drawn.finish(title, label)

@@ -41,6 +41,7 @@ from ..model.system import require_system
 from ..results import ZERO_TEXT, magnitude_text
 from ..validation import real_number
 from .mode_shapes import plot_axes, plot_mode_sheet
+from ._figures import offscreen
 from .plots import figure_bytes, plot_acceleration_levels
 
 __all__ = ["write_report", "REPORT_MARKER"]
@@ -156,9 +157,10 @@ class _Document:
         self.markdown.append(f"![{caption}]({name}.png)\n")
         self.figures.append((len(self.html) - 1, draw, name, caption))
 
-    def render(self):
-        """Draw every figure (over two processes where the OS can fork), write the PNGs."""
-        pngs = _render_all([draw for _, draw, _, _ in self.figures])
+    def render(self, processes: int):
+        """Draw every figure (over two processes if asked and the OS can fork), write the PNGs."""
+        draws = [draw for _, draw, _, _ in self.figures]
+        pngs = _render_all(draws) if processes > 1 else [_png(draw) for draw in draws]
         for (slot, _, name, caption), png in zip(self.figures, pngs):
             write_atomic(self.folder / f"{name}.png", png, "out_dir")
             encoded = base64.b64encode(png).decode("ascii")
@@ -168,13 +170,10 @@ class _Document:
 
 
 def _png(draw) -> bytes:
-    import matplotlib.pyplot as plt
-
-    figure = draw().figure
-    try:
-        return figure_bytes(figure, "png", dpi=80)
-    finally:
-        plt.close(figure)
+    """A figure's PNG, drawn on its own Agg canvas: pyplot and the caller's backend untouched."""
+    with offscreen():
+        figure = draw().figure
+    return figure_bytes(figure, "png", dpi=80)
 
 
 def _render_all(draws) -> list:
@@ -538,7 +537,8 @@ REPORT_MARKER = ".pt-active-mount-report"
 
 def write_report(system, out_dir, f_hz=None, torque: float | None = None,
                  stroke_limit: float | None = DEFAULT_STROKE, threshold: float = 0.95,
-                 overwrite: bool = False, load_cases=None) -> pathlib.Path:
+                 overwrite: bool = False, load_cases=None, *,
+                 processes: int = 1) -> pathlib.Path:
     """Write ``report.html`` and ``report.md`` with their PNG figures into ``out_dir``.
 
     The report opens with a summary table (modes in the band, the decoupling
@@ -569,6 +569,12 @@ def write_report(system, out_dir, f_hz=None, torque: float | None = None,
     load_cases : LoadCaseFile, optional
         Load cases (`read_load_cases`): a section with each case's equilibrium,
         contacts and linearised body modes.
+    processes : {1, 2}
+        Draw the figures here (1, the default) or also in a forked child process
+        (2: the command line does, in its own process; where ``fork`` is missing
+        or other threads run, this process draws them all).  The figures are
+        drawn on their own Agg canvases either way: pyplot and the caller's
+        backend are left as they were.
 
     Returns
     -------
@@ -586,17 +592,15 @@ def write_report(system, out_dir, f_hz=None, torque: float | None = None,
 
     Examples
     --------
-    >>> import tempfile, matplotlib
-    >>> matplotlib.use("Agg")
+    >>> import tempfile
     >>> import pt_active_mount as pam
     >>> path = pam.write_report(pam.example("park-singh-passive"), tempfile.mkdtemp())
     >>> path.name, path.with_suffix(".md").exists()
     ('report.html', True)
     """
     require_system(system)
-    import matplotlib
-    matplotlib.use("Agg")
-
+    if processes not in (1, 2):
+        raise ModelError(f"processes = {processes!r}: must be 1 or 2")
     if isinstance(out_dir, bool) or not isinstance(out_dir, (str, os.PathLike)) or out_dir == "":
         raise ModelTypeError(f"out_dir = {out_dir!r}: must be a folder path (str or os.PathLike)")
     folder = pathlib.Path(out_dir)
@@ -623,7 +627,8 @@ def write_report(system, out_dir, f_hz=None, torque: float | None = None,
         raise OutputError(f"out_dir = {str(folder)!r}: cannot be created ({error.strerror})") \
             from None
     try:
-        path, messages = _write_sections(system, folder, settings, threshold, load_cases)
+        path, messages = _write_sections(system, folder, settings, threshold, load_cases,
+                                         processes)
     except BaseException:
         if created is not None:  # a failed report leaves nothing behind in folders it made
             shutil.rmtree(created, ignore_errors=True)
@@ -633,7 +638,7 @@ def write_report(system, out_dir, f_hz=None, torque: float | None = None,
     return path
 
 
-def _write_sections(system, folder, settings, threshold, load_cases):
+def _write_sections(system, folder, settings, threshold, load_cases, processes):
     """Every section of the report into ``folder``: the path and the warnings listed."""
     doc = _Document(folder)
     doc.heading(f"Mounting system report: {system.name}", 1)
@@ -661,7 +666,7 @@ def _write_sections(system, folder, settings, threshold, load_cases):
             doc.paragraph(f"Not available for this system: {error}")
             doc.summarise("unavailable", title, f"not available: {error}", anchor)
     doc.summary()
-    doc.render()
+    doc.render(processes)
     write_atomic(folder / REPORT_MARKER, "pt_active_mount report folder\n", "out_dir")
     page = (f"<!DOCTYPE html><html><head><meta charset='utf-8'><meta name='viewport' "
             f"content='width=device-width'><title>{html.escape(system.name)}</title>"
