@@ -48,7 +48,7 @@ def test_identically_zero_motion_is_said_not_log_plotted():
 def test_mount_force_grid():
     system = pam.example("park-singh-active")
     response = pam.harmonic_response(system, [2.0, 20.0])
-    plot = pam.plot_mount_forces(response, system, mounts=["m1", "m3"])
+    plot = pam.plot_mount_forces(response, mounts=["m1", "m3"])
     axes = plot.axes
     assert axes.shape == (2, 3) and axes[0, 2].get_title() == "m1, local z"
     np.testing.assert_allclose(axes[0, 2].get_lines()[0].get_ydata(), response.magnitude("F_m1_z"))
@@ -58,7 +58,7 @@ def test_mount_force_grid():
     (lambda r, s: pam.plot_motions([]), "give at least one response"),
     (lambda r, s: pam.plot_motions(["rx"]), "is not a HarmonicResponse"),
     (lambda r, s: pam.plot_motions([r], labels=["a", "b"]), "2 labels for 1 responses"),
-    (lambda r, s: pam.plot_mount_forces(r, s, mounts=["m9"]), "mounts ['m9']: unknown"),
+    (lambda r, s: pam.plot_mount_forces(r, mounts=["m9"]), "mounts ['m9']: unknown"),
 ])
 def test_bad_plot_requests(call, message):
     system = pam.example("park-singh-active")
@@ -125,7 +125,7 @@ def test_the_report_figures_need_no_mathtext(monkeypatch):
     f = np.geomspace(1.0, 200.0, 60)
     response = pam.harmonic_response(system, f, torque=100.0)
     design = pam.design_actuator(system, [20.0, 40.0], torque=100.0, actuators=["m1"])
-    for draw in (lambda: response.plot(), lambda: pam.plot_mount_forces(response, system),
+    for draw in (lambda: response.plot(), lambda: pam.plot_mount_forces(response),
                  design.plot, lambda: pam.decoupling_report(system).plot(),
                  lambda: pam.plot_mode_sheet(system), lambda: pam.plot_axes(system)):
         assert figure_bytes(draw().figure, dpi=40)[:4] == b"\x89PNG"
@@ -168,7 +168,7 @@ def _plot_cases():
         run = pam.fxlms(active, np.arange(0.0, 0.5, 5e-4), 1500.0, {2.0: (100.0, 0.0)})
     return {
         "plot_motions": (lambda: (pam.harmonic_response(active, f),), (2, 3), False),
-        "plot_mount_forces": (lambda: (pam.harmonic_response(active, f), active), (4, 3), False),
+        "plot_mount_forces": (lambda: (pam.harmonic_response(active, f),), (4, 3), False),
         "plot_design": (lambda: (pam.design_actuator(active, f),), (3, 1), False),
         "plot_phase_map": (lambda: (pam.phase_map(active, f, "m1", 1e-3),), (1, 1), False),
         "plot_time_response": (lambda: (pam.simulate(passive, t[:501] / 4,

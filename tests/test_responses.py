@@ -1,6 +1,8 @@
 """Frequency responses: three methods, analytic limits, reciprocity, decoupling, base loads."""
 
 
+import re
+
 import control
 import numpy as np
 import pytest
@@ -116,7 +118,7 @@ def test_base_load_balances_the_body_momentum(system):
     applied = system.input_matrix()[:, :1] * 100.0
     omega = 2 * np.pi * f
     expected = applied + omega**2 * (system.mass_matrix() @ q)
-    np.testing.assert_allclose(response.base_load(system), expected, rtol=1e-9,
+    np.testing.assert_allclose(response.base_load(), expected, rtol=1e-9,
                                atol=1e-9 * np.abs(expected).max())
 
 
@@ -128,8 +130,8 @@ def test_transmissibility_and_global_mount_forces():
     np.testing.assert_allclose(frd.frdata[:, 1, 0], [0, 0, 0, 1, 0, 0], atol=1e-12)
     tilted = pam.example("park-singh-coupled")
     response = pam.harmonic_response(tilted, [10.0])
-    local = response.mount_forces(tilted)["m1"]
-    world = response.mount_forces(tilted, frame="global")["m1"]
+    local = response.mount_forces()["m1"]
+    world = response.mount_forces(frame="global")["m1"]
     np.testing.assert_allclose(world, tilted.mounts[0].rotation @ local)
     np.testing.assert_allclose(np.linalg.norm(world), np.linalg.norm(local))
 
@@ -477,3 +479,61 @@ def test_base_motion_response_is_reciprocal_with_the_force_on_the_base(method):
 def test_bad_base_motion_is_refused(call, message):
     with expect_error(message):
         call(pam.example("park-singh-active"))
+
+
+def test_a_response_keeps_its_system_and_takes_its_geometry_from_it():
+    """The base load and the mount forces come from the system the response came from: no
+    system can be passed for another one's response (one was, silently, before)."""
+    active, coupled = pam.example("park-singh-active"), pam.example("park-singh-coupled")
+    f = np.array([5.0, 12.0, 30.0])
+    response = pam.harmonic_response(active, f)
+    assert response.system is active
+    # -sum_j G_j^T F_j from the active system's own kinematics, written out here
+    expected = np.zeros((6, f.size), dtype=complex)
+    for slot in active.element_slots():
+        expected -= np.outer(slot.kinematics[:6], response[f"F_{slot.label}"])
+    np.testing.assert_allclose(response.base_load(), expected, rtol=1e-10,
+                               atol=1e-10 * np.abs(expected).max())
+    assert set(response.mount_forces()) == {m.name for m in active.mounts}
+    with pytest.raises(TypeError):
+        response.base_load(coupled)                      # the old, silent, form
+    built = pam.HarmonicResponse("hand", f, ("x",), np.zeros((1, 3), complex), 100.0, {},
+                                 "direct")
+    with pytest.raises(pam.ModelError, match="keeps no system"):
+        built.mount_forces()
+    for result in (pam.complex_modes(active), pam.real_modes(active),
+                   pam.static_analysis(active), pam.design_actuator(active, f, stroke_limit=0.01)):
+        assert result.system is active
+
+
+@pytest.mark.parametrize("form", ["design", "phasors", "pairs"])
+def test_a_designs_commands_feed_the_harmonic_response(form):
+    """One commands form everywhere: the design itself, its per-frequency phasors, or
+    (amplitude, phase) arrays reproduce the design's residual."""
+    import warnings
+    system = pam.example("park-singh-active")
+    f = np.linspace(2.0, 40.0, 39)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", pam.PlausibilityWarning)
+        design = pam.design_actuator(system, f, targets=["rx", "z"], stroke_limit=1e-3)
+    commands = {"design": design, "phasors": {"m1": design.commands[0]},
+                "pairs": {"m1": (design.amplitude[0], design.phase_deg[0])}}[form]
+    response = pam.harmonic_response(system, f, commands=commands, method="direct")
+    for output in ("rx", "z", "F_m2_z"):
+        expected = design.residual[design.outputs.index(output)]
+        np.testing.assert_allclose(response[output], expected, rtol=1e-9,
+                                   atol=1e-12 * np.abs(expected).max())
+
+
+@pytest.mark.parametrize("commands, message", [
+    ({"m1": np.ones(5, complex)}, "commands['m1']: 5 phasors for 3 frequencies"),
+    ({"m1": (np.ones(4), 0.0)}, "commands['m1'] amplitude: one number or one per frequency (3)"),
+    ({"m1": (np.full(3, -1.0), 0.0)}, "commands['m1'] amplitude: must be >= 0 m"),
+    ({"m1": "1 mm"}, "commands['m1'] = '1 mm': must be (amplitude_m, phase_deg)"),
+    (np.ones(1000), "commands = array([1., 1., 1., 1., 1., 1., 1., 1., 1., 1., 1., 1., 1."),
+])
+def test_bad_commands_are_refused_in_one_short_line(commands, message):
+    with pytest.raises((pam.ModelError, pam.ModelTypeError), match=re.escape(message)) as info:
+        pam.harmonic_response(pam.example("park-singh-active"), [5.0, 10.0, 20.0],
+                              commands=commands)
+    assert len(str(info.value)) < 250

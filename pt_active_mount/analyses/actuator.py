@@ -17,7 +17,8 @@ order tracking against rpm.
 from __future__ import annotations
 
 import warnings
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -237,6 +238,8 @@ class ActuatorDesign(Result):
     residual, passive : ndarray, complex, shape (outputs, n)
         Complex amplitudes with the optimal commands and with the actuators off.
     method : str
+    system : MountingSystem
+        The system it was designed for.
 
     Examples
     --------
@@ -259,6 +262,7 @@ class ActuatorDesign(Result):
     residual: np.ndarray
     passive: np.ndarray
     method: str
+    system: Any = field(default=None, repr=False, compare=False)
 
     @property
     def amplitude(self) -> np.ndarray:
@@ -269,6 +273,22 @@ class ActuatorDesign(Result):
     def phase_deg(self) -> np.ndarray:
         """Phase of ``X_A`` relative to the torque, degrees in [0, 360) (`phase_deg`)."""
         return phase_deg(self.commands)
+
+    def as_commands(self) -> dict:
+        """The optimal commands as ``harmonic_response(commands=...)`` takes them:
+        mount -> complex phasor per frequency, m (``harmonic_response`` also takes the
+        design itself).
+
+        Examples
+        --------
+        >>> import numpy as np, pt_active_mount as pam
+        >>> system = pam.example("park-singh-active")
+        >>> design = pam.design_actuator(system, [10.0, 20.0], stroke_limit=1e-3)
+        >>> response = pam.harmonic_response(system, design.f_hz, commands=design)
+        >>> bool(np.allclose(response["rx"], design.residual[design.outputs.index("rx")]))
+        True
+        """
+        return {mount: np.array(self.commands[i]) for i, mount in enumerate(self.actuators)}
 
     def _rows(self, names):
         return [self.outputs.index(n) for n in names]
@@ -522,7 +542,7 @@ def design_actuator(system, f_hz, torque=100.0, targets=None, weights=None,
     passive = T[:, None] * H[:, :, 0]
     residual = passive + np.einsum("noa,na->no", H[:, :, 1:], X)
     design = ActuatorDesign(system.name, f, actuators, X.T, at_limit.T, targets, w, limits, T,
-                            outputs, residual.T, passive.T, method)
+                            outputs, residual.T, passive.T, method, system)
     for message in design.plausibility():
         warnings.warn(f"{system.name}: {message}", PlausibilityWarning, stacklevel=2)
     return design

@@ -98,6 +98,8 @@ class ModeSet(Result, tuple):
         Index into ``eigenvalues`` of each mode's eigenvalue (``Im >= 0``; complex modes).
     stiffness : str
         For real modes, which stiffness was used.
+    system : MountingSystem
+        The system the modes are of.
 
     Examples
     --------
@@ -690,7 +692,8 @@ def _complex_modes(system) -> ModeSet:
     picked = solution.picked[0, :len(modes)].copy()
     picked.setflags(write=False)
     return ModeSet(modes, method="complex", eigenvalues=values, right=right, left=left,
-                   picked=picked, first_order_form=form, stiffness="spectrally varying K(s)")
+                   picked=picked, first_order_form=form, stiffness="spectrally varying K(s)",
+                   system=system)
 
 
 def real_modes(system, frequency_hz: float | None = None) -> ModeSet:
@@ -741,4 +744,4 @@ def real_modes(system, frequency_hz: float | None = None) -> ModeSet:
         modes.append(Mode(complex(0.0, omega), omega / (2 * np.pi), 0.0, kind, energy,
                           _dominant(energy, names), shapes[:, r], shapes[:, r], 1.0, names))
     return ModeSet(modes, method="real", eigenvalues=np.sqrt(omega2.astype(complex)) * 1j,
-                   right=shapes, left=shapes, stiffness=label)
+                   right=shapes, left=shapes, stiffness=label, system=system)

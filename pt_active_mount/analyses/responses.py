@@ -14,6 +14,7 @@ interface; ``omega = 2 pi f`` inside.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Any
 
 import control
 import numpy as np
@@ -835,28 +836,69 @@ def _frequency_response_data(data, omega, inputs, outputs, name):
     return frd
 
 
-def _commands(system, commands) -> dict:
+def _commands(system, commands, count: int) -> dict:
+    """``{mount: (amplitude_m, phase_deg)}``, each a number or one per frequency (``count``).
+
+    Accepted: ``(amplitude_m, phase_deg)`` pairs; complex phasors ``X_A e^{j phi_A}``
+    (m), one number or one per frequency; an `ActuatorDesign` (its ``as_commands()``).
+    """
     if commands is None:
         return {}
+    if callable(getattr(commands, "as_commands", None)):    # a design: its own commands
+        commands = commands.as_commands()
     if not isinstance(commands, dict):
-        raise ModelTypeError(f"commands = {commands!r}: must be a dict mount -> "
-                             "(amplitude_m, phase_deg)")
+        raise ModelTypeError(f"commands = {commands!r:.80}: must be a dict mount -> "
+                             "(amplitude_m, phase_deg) or -> complex phasors (m), or an "
+                             "ActuatorDesign")
     checked = {}
     for mount, command in commands.items():
         identifier("actuator mount", mount)
+        where = f"commands[{mount!r}]"
         if mount not in [m.name for m in system.mounts]:
-            raise ModelError(f"commands[{mount!r}]: unknown mount; {system.name!r} has mounts "
+            raise ModelError(f"{where}: unknown mount; {system.name!r} has mounts "
                              f"{[m.name for m in system.mounts]}")
         if mount not in system.active_mounts:
-            raise ModelError(f"commands[{mount!r}]: not an active mount of {system.name!r}; "
+            raise ModelError(f"{where}: not an active mount of {system.name!r}; "
                              f"active mounts are {list(system.active_mounts)}")
-        if isinstance(command, (str, bytes)) or np.ndim(command) != 1 or len(command) != 2:
-            raise ModelError(f"commands[{mount!r}] = {command!r}: must be "
-                             "(amplitude_m, phase_deg)")
-        amplitude = real_number(f"commands[{mount!r}] amplitude", command[0], minimum=0.0)
-        phase = real_number(f"commands[{mount!r}] phase_deg", command[1])
-        checked[mount] = (amplitude, phase)
+        checked[mount] = _command(where, command, count)
     return checked
+
+
+def _command(where: str, command, count: int) -> tuple:
+    """One actuator's command as (amplitude, phase): floats, or arrays of ``count``."""
+    if isinstance(command, (str, bytes)):
+        raise ModelTypeError(f"{where} = {command!r:.80}: must be (amplitude_m, phase_deg) or "
+                             "a complex phasor (m)")
+    # (amplitude, phase), each a number or an array; complex values are phasors instead
+    pair = isinstance(command, (tuple, list)) and len(command) == 2 and not any(
+        np.iscomplexobj(v) for v in command)
+    values = None if pair else np.asarray(command)
+    if values is not None and np.iscomplexobj(values) and values.ndim <= 1:   # phasors
+        if values.ndim == 1 and values.size != count:
+            raise ModelError(f"{where}: {values.size} phasors for {count} frequencies; give "
+                             "one phasor, or one per frequency")
+        if not np.all(np.isfinite(values)):
+            raise ModelError(f"{where}: phasors must be finite")
+        if values.ndim == 0:
+            return float(abs(values)), float(np.degrees(np.angle(values)))
+        return np.abs(values), np.degrees(np.angle(values))
+    if pair:
+        amplitude, phase = (np.asarray(v, dtype=float) if np.ndim(v) else v for v in command)
+        if np.ndim(amplitude) == 0 and np.ndim(phase) == 0:
+            return (real_number(f"{where} amplitude", amplitude, minimum=0.0),
+                    real_number(f"{where} phase_deg", phase))
+        for name, part in (("amplitude", amplitude), ("phase_deg", phase)):
+            if np.ndim(part) not in (0, 1) or (np.ndim(part) == 1 and len(part) != count):
+                raise ModelError(f"{where} {name}: one number or one per frequency ({count}), "
+                                 f"not shape {np.shape(part)}")
+            if not np.all(np.isfinite(part)):
+                raise ModelError(f"{where} {name}: must be finite")
+        if np.any(np.asarray(amplitude) < 0):
+            raise ModelError(f"{where} amplitude: must be >= 0 m")
+        return (np.broadcast_to(amplitude, (count,)).astype(float),
+                np.broadcast_to(phase, (count,)).astype(float))
+    raise ModelError(f"{where} = {command!r:.80}: must be (amplitude_m, phase_deg), each a "
+                     "number or one per frequency, or complex phasors X_A e^(j phi_A) in m")
 
 
 @dataclass(frozen=True)
@@ -875,11 +917,15 @@ class HarmonicResponse(Result):
     torque : float
         T_eng, N m.
     commands : dict
-        Actuator commands: mount -> (amplitude m, phase deg).
+        Actuator commands: mount -> (amplitude m, phase deg), each a number or
+        one per frequency.
     method : str
     base : dict
         Base motion: input (``xb_<mount>_<axis>`` or `GROUND_INPUTS`) ->
         (amplitude m, phase deg); empty on the fixed ground.
+    system : MountingSystem
+        The system it came from (`mount_forces`, `base_load` and the plots take
+        its geometry from it).
 
     Examples
     --------
@@ -897,6 +943,7 @@ class HarmonicResponse(Result):
     commands: dict
     method: str
     base: dict = field(default_factory=dict)
+    system: Any = field(default=None, repr=False, compare=False)
 
     def __getitem__(self, output: str) -> np.ndarray:
         """The complex amplitude of one output over frequency."""
@@ -967,27 +1014,35 @@ class HarmonicResponse(Result):
         with np.errstate(divide="ignore"):
             return 20.0 * np.log10(magnitude / ACCELERATION_REFERENCE)
 
-    def base_load(self, system) -> np.ndarray:
+    def _system(self):
+        if self.system is None:
+            raise ModelError(f"this response of {self.system_name!r} keeps no system (it was "
+                             "built by hand); use harmonic_response()")
+        return self.system
+
+    def base_load(self) -> np.ndarray:
         """Total force (N) and moment about the CG (N m) into the base, global frame.
 
         Each element pushes the base with ``-w F_T`` at its mount point, so the
         load is ``-sum_j G_j^T F_T,j``; shape (6, frequencies), ordered as
-        `BASE_LOAD_NAMES`.
+        `BASE_LOAD_NAMES`; from the geometry of the system the response came from.
         """
+        system = self._system()
         forces = np.array([self[name] for name in system.force_output_names])
         return base_load(system, forces)
 
-    def mount_forces(self, system, frame: str = "principal") -> dict:
+    def mount_forces(self, frame: str = "principal") -> dict:
         """Transmitted force of every mount: mount -> (3, frequencies) complex, N.
 
         ``frame="principal"``: along the mount's local x, y, z (compression
         positive, as the outputs); ``"global"``: the force the mount exerts on
-        the body, ``Theta @ F_principal``, in global X, Y, Z.
+        the body, ``Theta @ F_principal``, in global X, Y, Z (the mounts of the
+        system the response came from).
         """
         if frame not in ("principal", "global"):
             raise ModelError(f"frame = {frame!r}: must be 'principal' or 'global'")
         result = {}
-        for mount in system.mounts:
+        for mount in self._system().mounts:
             local = np.zeros((3, len(self.f_hz)), dtype=complex)
             for j, axis in enumerate(AXES):
                 name = f"F_{mount.name}_{axis}"
@@ -1025,7 +1080,8 @@ class HarmonicResponse(Result):
         moved = {"base": {name: {"amplitude": a, "phase_deg": p}
                           for name, (a, p) in self.base.items()}} if self.base else {}
         return {"system": self.system_name, "method": self.method, "torque": self.torque,
-                "actuators": {m: {"amplitude": a, "phase_deg": p}
+                "actuators": {m: {"amplitude": np.asarray(a).tolist(),
+                                  "phase_deg": np.asarray(p).tolist()}
                               for m, (a, p) in self.commands.items()}, **moved,
                 "frequency_hz": self.f_hz.tolist(),
                 "response": {name: {"real": values.real.tolist(), "imag": values.imag.tolist()}
@@ -1071,8 +1127,11 @@ def harmonic_response(system, f_hz, torque: float = 100.0, commands=None,
         Frequencies, Hz.
     torque : float
         ``T_eng``, N m (default 100 N m, as in the paper's Figs. 8-12).
-    commands : dict, optional
-        ``{mount: (amplitude_m, phase_deg)}``; phases relative to the torque.
+    commands : dict or ActuatorDesign, optional
+        ``{mount: (amplitude_m, phase_deg)}`` (each a number or one per
+        frequency), ``{mount: phasor}`` with complex ``X_A e^{j phi_A}`` in m (one,
+        or one per frequency), or an `ActuatorDesign` on the same frequencies
+        (its optimal commands); phases relative to the torque.
     method : {"modal", "direct", "state-space"}
     outputs : list of str, optional
         Default: every output of the system; `BASE_LOAD_NAMES` may be added.
@@ -1103,20 +1162,27 @@ def harmonic_response(system, f_hz, torque: float = 100.0, commands=None,
     """
     require_system(system)
     torque = real_number("torque", torque)
-    commands = _commands(system, commands)
+    f = frequency_grid(f_hz)
+    commands = _commands(system, commands, len(f))
     base = _base_motion(system, base)
     if not allow_unstable:
         require_stable(system, "harmonic_response()")
     inputs = ["T"] + [f"xa_{m}" for m in commands] + list(base)
-    amplitude = np.array([torque] + [a * np.exp(1j * np.radians(p))
-                                     for a, p in list(commands.values()) + list(base.values())])
-    # the amplitudes fold into the residues: one complex input combination, not one
-    # response per input
-    f, _, outputs, data = evaluate_response(system, f_hz, inputs, outputs, method,
-                                            amplitude[:, None])
-    amplitudes = data[:, 0, :]
+    phasors = [np.asarray(a) * np.exp(1j * np.radians(p))
+               for a, p in list(commands.values()) + list(base.values())]
+    if all(np.ndim(v) == 0 for v in phasors):
+        # the amplitudes fold into the residues: one complex input combination, not one
+        # response per input
+        amplitude = np.array([torque] + phasors)
+        f, _, outputs, data = evaluate_response(system, f, inputs, outputs, method,
+                                                amplitude[:, None])
+        amplitudes = data[:, 0, :]
+    else:   # commands per frequency (a design's): each input's response, weighted per f
+        weights = np.array([np.broadcast_to(v, f.shape) for v in [torque] + phasors])
+        f, _, outputs, data = evaluate_response(system, f, inputs, outputs, method)
+        amplitudes = np.einsum("oif,if->of", data, weights)
     return HarmonicResponse(system.name, f, tuple(outputs), amplitudes, torque, commands, method,
-                            base)
+                            base, system)
 
 
 def transmissibility(system, f_hz, inputs=None, method: str = "modal") \

@@ -7,6 +7,7 @@ static rate (``static_stiffness``), its lowest point is not K(0).
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -85,6 +86,8 @@ class StaticResult(Result):
         the crank torque).
     gear_ratio : float or None
         The gear ratio it was carried through.
+    system : MountingSystem
+        The system it is the equilibrium of.
 
     Examples
     --------
@@ -108,6 +111,7 @@ class StaticResult(Result):
     rods: dict = field(default_factory=dict)
     torque: float = 0.0
     gear_ratio: float | None = None
+    system: Any = field(default=None, repr=False, compare=False)
 
     def plot(self, **options):
         """Deflection and force of every element: `plot_static`."""
@@ -251,4 +255,4 @@ def static_analysis(system, gravity=(0.0, 0.0, -STANDARD_GRAVITY), torque: float
     bodies = {name: coordinates[6 * k:6 * k + 6]
               for k, name in enumerate(system.body_names[1:], 1)}
     return StaticResult(system.name, q, load, names, deflections, forces, mount_forces, share,
-                        tuple(tension), tuple(over), bodies, rods, torque, gear_ratio)
+                        tuple(tension), tuple(over), bodies, rods, torque, gear_ratio, system)

@@ -247,15 +247,14 @@ def plot_motions(responses, labels=None, styles=None, phase: bool = False, figur
     return drawn.finish(title, label)
 
 
-def plot_mount_forces(response, system, mounts=None, figure=None, *, ax=None, title=None,
+def plot_mount_forces(response, mounts=None, figure=None, *, ax=None, title=None,
                       label=None):
     """``|F_T|`` of every element of the chosen mounts, one row per mount, one column per axis.
 
     Parameters
     ----------
-    system : MountingSystem
-        The system the response belongs to.
     response : HarmonicResponse
+        Its mounts are those of the system it came from.
     mounts : sequence of str, optional
         Mount names (default all).
     figure : matplotlib.figure.Figure, optional
@@ -279,13 +278,13 @@ def plot_mount_forces(response, system, mounts=None, figure=None, *, ax=None, ti
     >>> matplotlib.use("Agg")
     >>> import pt_active_mount as pam
     >>> system = pam.example("park-singh-active")
-    >>> cplt = pam.plot_mount_forces(pam.harmonic_response(system, [5.0, 20.0]), system)
+    >>> cplt = pam.plot_mount_forces(pam.harmonic_response(system, [5.0, 20.0]))
     >>> cplt.axes.shape
     (4, 3)
     """
     if not isinstance(response, HarmonicResponse):
-        raise ModelTypeError(f"response = {response!r}: must be a HarmonicResponse")
-    names = [m.name for m in system.mounts]
+        raise ModelTypeError(f"response = {response!r:.80}: must be a HarmonicResponse")
+    names = list(response.mount_forces())     # the mounts of the system it came from
     mounts = names if mounts is None else list(mounts)
     unknown = [m for m in mounts if m not in names]
     if unknown:
