@@ -640,3 +640,15 @@ def test_an_implausible_design_warns_on_the_command_line(capsys):
     assert status == 0 and "f [Hz]" in text
     assert "pt-active-mount: warning: transverse-rod: actuator engine: commands up to" in err
     assert "beyond a plausible stroke of 3 mm" in err
+
+
+@pytest.mark.parametrize("argv, guess", [
+    (["reprot"], "did you mean 'report'?"),
+    (["modse", "park-singh-active"], "did you mean 'modes'?"),
+    (["report", "--fmaxx", "30"], "did you mean '--fmax'?"),
+    (["modes", "park-singh-active", "--jsn"], "did you mean '--json'?"),
+])
+def test_a_typo_on_the_command_line_gets_a_did_you_mean(argv, guess, capsys):
+    assert main(argv, out=io.StringIO()) == 2
+    error = capsys.readouterr().err.strip()
+    assert error.endswith(guess) and error.count("\n") == 0

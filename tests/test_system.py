@@ -1,6 +1,8 @@
 """The MIMO state space, the paper's first-order and extended forms, sign conventions."""
 
 
+import re
+
 import control
 import numpy as np
 import pytest
@@ -253,3 +255,15 @@ def test_what_a_system_keeps_cannot_be_changed_by_a_caller():
     np.testing.assert_array_equal(pam.frequency_response(system, f, method="direct").frdata,
                                   direct.frdata)
     assert pam.complex_modes(system).frequencies_hz.tolist() == modes.frequencies_hz.tolist()
+
+
+@pytest.mark.parametrize("name, guess", [
+    ("rod.x.k", "did you mean 'rod_x.k' or 'rod_x.c'?"),
+    ("rod.location.zz", "did you mean 'rod.location.z'"),
+    ("bodyy.mass", "did you mean 'body.mass'?"),
+])
+def test_a_misspelt_parameter_gets_a_did_you_mean(name, guess):
+    with pytest.raises(pam.ModelError, match=re.escape(guess)):
+        pam.get_parameter(pam.example("transverse-rod"), name)
+    with pytest.raises(pam.ModelError, match="did you mean"):
+        pam.with_parameters(pam.example("transverse-rod"), {name: 1.0})

@@ -22,6 +22,7 @@ Systems are immutable: `with_parameters` returns a new one.
 from __future__ import annotations
 
 import dataclasses
+import difflib
 import re
 from typing import NamedTuple
 
@@ -134,19 +135,21 @@ def parse_parameter(system, name: str) -> Parameter:
     require_system(system)
     known = system.cached("parameter_name_set", lambda s: frozenset(_names(s)))
     if not isinstance(name, str) or name not in known:
+        guess = _did_you_mean(name, known)
         if not isinstance(name, str) or not _NAME.match(name):
             raise ModelError(f"parameter {name!r}: not a parameter name (owner.field, e.g. "
-                             "'m1_z.k' or 'm1.location.x'); see parameter_names(system)")
+                             "'m1_z.k' or 'm1.location.x'; see parameter_names(system))"
+                             f"{guess}")
         owner = name.partition(".")[0]
         owners = {"body"} | {m.name for m in system.mounts} | {
             s.label for s in system.element_slots()} | (
             {"receiver"} if system.modal_receiver is not None else set())
         if owner not in owners:
-            raise ModelError(f"parameter {name!r}: no mount or element {owner!r}; mounts are "
-                             f"{[m.name for m in system.mounts]}, elements "
-                             f"{[s.label for s in system.element_slots()]}")
-        raise ModelError(f"parameter {name!r}: this system has no such parameter; see "
-                         "parameter_names(system)")
+            raise ModelError(f"parameter {name!r}: no mount or element {owner!r}; mounts "
+                             f"are {[m.name for m in system.mounts]}, elements "
+                             f"{[s.label for s in system.element_slots()]}{guess}")
+        raise ModelError(f"parameter {name!r}: this system has no such parameter (see "
+                         f"parameter_names(system)){guess}")
     owner, _, rest = name.partition(".")
     if owner == "body":
         return Parameter(name, owner, None, None, rest, None, None)
@@ -197,6 +200,18 @@ def parameter_unit(system, name: str) -> str | None:
         return ""
     unit = type(system.slot(p.owner).element).units[p.field]
     return None if p.index is not None and unit is None else unit
+
+
+def _did_you_mean(name, known) -> str:
+    """``"; did you mean 'rod_x.k'?"`` for the closest parameter names, or ``""``.
+
+    Dots and underscores are compared alike: ``rod.x.k`` is one typo from ``rod_x.k``.
+    """
+    if not isinstance(name, str):
+        return ""
+    plain = {k.replace("_", "."): k for k in known}
+    close = difflib.get_close_matches(name.replace("_", "."), list(plain), n=2, cutoff=0.75)
+    return "; did you mean " + " or ".join(repr(plain[c]) for c in close) + "?" if close else ""
 
 
 def get_parameter(system, name: str) -> float:

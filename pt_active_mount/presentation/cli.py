@@ -8,6 +8,7 @@ from __future__ import annotations
 import argparse
 import csv
 import dataclasses
+import difflib
 import gc
 import io
 import json
@@ -67,8 +68,28 @@ MAX_STEPS = MAX_TIME_STEPS
 
 
 class _Parser(argparse.ArgumentParser):
-    def error(self, message):  # one line, no usage block
-        raise _UsageError(message)
+    #: Every option any parser of the command line takes (the subcommands' too).
+    options: set = set()
+
+    def add_argument(self, *names, **kwargs):
+        _Parser.options.update(name for name in names if name.startswith("-"))
+        return super().add_argument(*names, **kwargs)
+
+    def error(self, message):  # one line, no usage block, and the nearest spelling
+        raise _UsageError(message + self._did_you_mean(message))
+
+    def _did_you_mean(self, message: str) -> str:
+        """A subcommand or an option one typo away: ``; did you mean 'report'?``."""
+        choice = re.search(r"invalid choice: '([^']*)' \(choose from (.*)\)", message)
+        if choice:
+            given, known = choice[1], re.findall(r"'([^']*)'", choice[2])
+        else:
+            unknown = re.search(r"unrecognized arguments: (\S+)", message)
+            if not unknown:
+                return ""
+            given, known = unknown[1].split("=")[0], sorted(_Parser.options)
+        close = difflib.get_close_matches(given, known, n=2, cutoff=0.7)
+        return "; did you mean " + " or ".join(repr(c) for c in close) + "?" if close else ""
 
 
 class _UsageError(Exception):
