@@ -2,15 +2,81 @@
 
 A result class defines ``table()`` (the human-readable table, plain text) and
 ``plot()`` (a figure, delegating to `pt_active_mount.presentation`); `Result`
-makes ``str(result)``, ``print(result)`` and a notebook's rich display show
-that table.
+makes ``str(result)`` and ``print(result)`` show that table.  A result that
+also defines ``tables()`` (its data as `Table` objects, units in the headers)
+shows real HTML tables in a notebook and gives ``to_pandas()``; the report
+prints the same tables.
 """
 
 from __future__ import annotations
 
 import html
+import numbers
+from dataclasses import dataclass
 
-__all__ = ["Result", "magnitude_text", "ZERO_TEXT"]
+__all__ = ["Result", "Table", "magnitude_text", "ZERO_TEXT"]
+
+
+@dataclass(frozen=True)
+class Table:
+    """A table of a result: a caption, a header with units, rows of values, their formats.
+
+    Parameters
+    ----------
+    caption : str
+        What the table shows.
+    header : tuple of str
+        Column names with their units (``"f [Hz]"``).
+    rows : tuple of tuple
+        The values: numbers (kept as numbers for `to_pandas`) or text.
+    formats : tuple of str, optional
+        A format spec per column for its numbers (``".3f"``); ``""`` or a
+        missing entry prints the number as it is.
+
+    Examples
+    --------
+    >>> from pt_active_mount import Table
+    >>> table = Table("modes", ("#", "f [Hz]"), ((1, 6.2134),), ("d", ".2f"))
+    >>> table.cells()
+    [['1', '6.21']]
+    """
+
+    caption: str
+    header: tuple
+    rows: tuple
+    formats: tuple = ()
+
+    def cells(self) -> list:
+        """Every value as the text it prints as (numbers in their column's format)."""
+        def text(value, spec):
+            if value is None:
+                return ""
+            if isinstance(value, numbers.Real) and not isinstance(value, bool):
+                return format(value + 0 if isinstance(value, numbers.Integral) else
+                              float(value) + 0.0, spec)       # + 0.0: no "-0.0"
+            return str(value)
+        specs = list(self.formats) + [""] * len(self.header)
+        return [[text(v, specs[k]) for k, v in enumerate(row)] for row in self.rows]
+
+    def html(self) -> str:
+        """A ``<table>`` with its caption; numbers right-aligned."""
+        head = "".join(f"<th>{html.escape(str(h))}</th>" for h in self.header)
+        body = "".join(
+            "<tr>" + "".join(f'<td style="text-align:right">{html.escape(c)}</td>'
+                             if isinstance(v, numbers.Real) and not isinstance(v, bool)
+                             else f"<td>{html.escape(c)}</td>" for v, c in zip(row, cells))
+            + "</tr>" for row, cells in zip(self.rows, self.cells()))
+        return (f"<table><caption>{html.escape(self.caption)}</caption><thead><tr>{head}"
+                f"</tr></thead><tbody>{body}</tbody></table>")
+
+    def to_pandas(self):
+        """The table as a `pandas.DataFrame` (pandas is optional: ``pip install pandas``)."""
+        try:
+            import pandas
+        except ImportError:
+            raise ImportError("to_pandas() needs pandas, which is not installed: "
+                              "pip install pandas") from None
+        return pandas.DataFrame([list(row) for row in self.rows], columns=list(self.header))
 
 
 class Result:
@@ -30,8 +96,26 @@ class Result:
     def __str__(self) -> str:
         return self.table()
 
+    def tables(self) -> tuple:
+        """The result's data as `Table` objects (results that have them override this)."""
+        return ()
+
     def _repr_html_(self) -> str:
+        tables = self.tables()
+        if tables:
+            return "".join(table.html() for table in tables)
         return f"<pre>{html.escape(self.table())}</pre>"
+
+    def to_pandas(self):
+        """The result's main table (its first `Table`) as a `pandas.DataFrame`.
+
+        pandas is optional (``pip install pandas``), as in python-control.
+        """
+        tables = self.tables()
+        if not tables:
+            raise TypeError(f"{type(self).__name__} has no tables to give pandas; print it "
+                            "or use its attributes")
+        return tables[0].to_pandas()
 
 
 #: How a table prints a magnitude that is exactly 0 (or round-off, set to 0): a DOF that a

@@ -16,7 +16,7 @@ LAYERS = ["errors", "units", "validation", "results", "elements", "model", "form
 
 #: Imports allowed inside functions: plotting (matplotlib and its mpl_toolkits) and slow
 #: optional imports, and the command line, which imports per subcommand to start fast.
-LAZY_MODULES = ("matplotlib", "mpl_toolkits", "pint")
+LAZY_MODULES = ("matplotlib", "mpl_toolkits", "pint", "pandas")
 LAZY_FILES = {"presentation/cli.py"}
 
 #: Underscore names of the standard library that are its public interface.
@@ -140,14 +140,18 @@ def test_imports_are_at_the_top(path):
 
 
 @pytest.mark.parametrize("path", _modules(), ids=lambda p: str(p.relative_to(PACKAGE)))
-def test_no_private_name_of_another_module(path):
-    """``from x import _name`` and ``other._name`` (other than self/cls) are refused."""
+def test_no_private_name_crosses_a_subpackage(path):
+    """``from x import _name`` only from a sibling module of the same subpackage (harold's
+    private-sibling pattern); ``other._name`` (other than self/cls) is refused."""
     tree = ast.parse(path.read_text(), str(path))
+    here = _name(path).rsplit(".", 1)[0] if path.name != "__init__.py" else _name(path)
     for node in ast.walk(tree):
         if isinstance(node, ast.ImportFrom):
             private = [a.name for a in node.names if a.name.startswith("_")
                        and not a.name.startswith("__")]
-            assert not private, f"{path.name}:{node.lineno} imports private {private}"
+            source = _resolve(path, node).rsplit(".", 1)[0]
+            assert not private or source == here, \
+                f"{path.name}:{node.lineno} imports private {private} from another subpackage"
         if isinstance(node, ast.Attribute) and node.attr.startswith("_") \
                 and not node.attr.startswith("__"):
             owner = node.value

@@ -25,7 +25,7 @@ import numpy as np
 from ..errors import ModelError, ModelTypeError, PlausibilityWarning
 from ..model.body import DOF_NAMES
 from ..model.system import require_system
-from ..results import ZERO_TEXT, Result, magnitude_text
+from ..results import ZERO_TEXT, Result, Table, magnitude_text
 from ..validation import frequency_grid, name_selection, real_number
 from .engine import engine_order
 from .responses import (
@@ -34,6 +34,7 @@ from .responses import (
     phase_deg,
     require_stable,
     roundoff_scale,
+    signal_unit,
     without_roundoff,
 )
 
@@ -377,6 +378,37 @@ class ActuatorDesign(Result):
             row += "".join(" " + _db_text(self.reduction_db(t)[k]) for t in self.targets)
             lines.append(row)
         return "\n".join(lines)
+
+    def tables(self, rows: int = 11) -> tuple:
+        """Two `Table` objects: the commands and each target's reduction at up to ``rows``
+        frequencies, and what the optimum does to the other DOFs (`coupling`)."""
+        f = self.f_hz
+        picks = np.unique(np.linspace(0, len(f) - 1, min(len(f), rows)).round().astype(int))
+        commands = Table(
+            "optimal commands (phase relative to the torque) and the targets' reduction",
+            ("f [Hz]",) + tuple(f"{m} amplitude [mm]" for m in self.actuators)
+            + tuple(f"{m} phase vs torque [deg]" for m in self.actuators)
+            + tuple(f"{t} reduction [dB]" for t in self.targets),
+            tuple((f[k],) + tuple(1e3 * self.amplitude[:, k]) + tuple(self.phase_deg[:, k])
+                  + tuple("cancelled" if r >= REDUCTION_CAP_DB else r
+                          for r in (self.reduction_db(t)[k] for t in self.targets))
+                  for k in picks),
+            (".2f",) + (".3f",) * len(self.actuators) + (".1f",) * len(self.actuators)
+            + (".1f",) * len(self.targets))
+        coupling = []
+        for dof, row in self.coupling().items():
+            off = row["peak_passive"]
+            change = "from 0" if row["from_zero"] else "cancelled" \
+                if row["max_amplification_db"] <= -REDUCTION_CAP_DB else \
+                row["max_amplification_db"]
+            coupling.append((dof, magnitude_text(off, ".3e"), magnitude_text(
+                row["peak_residual"], ".3e", ZERO_TEXT if off == 0 else "0 (cancelled)"),
+                signal_unit(dof), change, row["at_hz"], 100 * row["amplified_fraction"]))
+        return commands, Table(
+            "what the optimum does to the other DOFs (round-off counts as no motion)",
+            ("DOF", "peak, actuators off", "peak, optimal commands", "unit",
+             "largest change [dB]", "at [Hz]", "amplified over [% of band]"),
+            tuple(coupling), ("", "", "", "", "+.1f", ".2f", ".0f"))
 
     def plot(self, **options):
         """Commands and targets over frequency: `plot_design`."""

@@ -16,7 +16,7 @@ from ..errors import ModelError, ModelTypeError
 from ..model.body import DOF_NAMES, RigidBody
 from ..model.kinematics import skew
 from ..model.system import require_system
-from ..results import Result
+from ..results import Result, Table
 from ..validation import real_number
 from .modes import complex_modes
 from .responses import frequency_response
@@ -560,6 +560,39 @@ class DecouplingReport(Result):
                                 "satisfied": c.satisfied} for c in self.conditions],
                 "response_index_max": None if self.response_index is None
                 else float(np.max(self.response_index))}
+
+    def tables(self) -> tuple:
+        """Three `Table` objects: the axes (crank, TRA, elastic roll axis), the roll mode's
+        verdict, and the decoupling conditions with their units."""
+        vector = lambda v: ", ".join(f"{x + 0.0:+.4f}" for x in v)  # noqa: E731
+        millimetres = lambda v: ", ".join(f"{1e3 * x + 0.0:.4g}" for x in v)  # noqa: E731
+        axes = Table("the roll axes (directions in the global frame)",
+                     ("axis", "direction (X, Y, Z)", "through [mm]", "angle [deg]",
+                      "angle from"),
+                     (("torque roll axis (TRA)", vector(self.tra.direction), "0, 0, 0 (the CG)",
+                       self.tra.angle_deg, "the crank axis"),
+                      ("elastic roll axis", vector(self.elastic_roll.direction),
+                       millimetres(self.elastic_roll.point), self.elastic_roll.angle_deg,
+                       "the TRA"),
+                      (f"elastic centre ({self.axes.stiffness})", "-",
+                       millimetres(self.axes.centre), None, "")),
+                     ("", "", "", ".3f", ""))
+        roll = self.roll_mode
+        verdict = Table("the roll mode against the threshold",
+                        ("roll mode", "f [Hz]", "roll purity", "threshold", "verdict"),
+                        ((roll + 1, float(self.frequencies_hz[roll]), self.purity,
+                          self.threshold, "DECOUPLED" if self.decoupled else "COUPLED"),),
+                        ("d", ".3f", ".6f", "g", ""))
+
+        def unit(name):
+            base = "N m" if "moment" in name else "N"
+            return f"{base} s/rad" if name.startswith("damping") else f"{base}/rad"
+        conditions = Table("decoupling conditions: coupling terms that must vanish",
+                           ("condition", "value", "unit", "relative", "satisfied"),
+                           tuple((c.name, c.value, unit(c.name), c.relative,
+                                  "yes" if c.satisfied else "no") for c in self.conditions),
+                           ("", ".4g", "", ".3g", ""))
+        return axes, verdict, conditions
 
     def plot(self, **options):
         """The kinetic-energy distribution of the modes: `plot_energy_matrix`."""

@@ -12,7 +12,7 @@ from ..errors import ModelError
 from ..formulations.first_order import first_order_form
 from ..model.body import DOF_NAMES
 from ..model.system import require_system
-from ..results import Result
+from ..results import Result, Table
 from ..validation import real_number
 
 __all__ = ["Mode", "ModeSet", "ModalSolution", "solve_modes", "complex_modes", "real_modes",
@@ -142,6 +142,17 @@ class ModeSet(Result, tuple):
         """
         from ..presentation.plots import plot_energy_matrix
         return plot_energy_matrix(self, **options)
+
+    def tables(self) -> tuple:
+        """The modes as one `Table`: frequency, damping, kind, dominant DOFs, energy in %."""
+        return (Table(f"{self.method} modes; kinetic energy in % of each mode",
+                      ("#", "f [Hz]", "zeta [%]", "kind", "dominant")
+                      + tuple(f"{c} [% KE]" for c in self.coordinates),
+                      tuple((i + 1, m.frequency_hz, 100 * m.damping_ratio, m.kind,
+                             ",".join(m.dominant)) + tuple(round(100 * e, 1)
+                                                           for e in m.kinetic_energy)
+                            for i, m in enumerate(self)),
+                      ("d", ".3f", ".3f", "", "") + (".1f",) * len(self.coordinates)),)
 
     def table(self) -> str:
         """A readable table: frequency, damping, kind, dominant DOFs, kinetic energy in %."""

@@ -15,7 +15,7 @@ from ..errors import ModelError
 from ..model.body import DOF_NAMES
 from ..model.mounts import AXES
 from ..model.system import require_system
-from ..results import Result
+from ..results import Result, Table
 from ..validation import real_number, real_vector
 from .responses import ROUNDOFF
 
@@ -23,6 +23,12 @@ __all__ = ["static_analysis", "StaticResult", "STANDARD_GRAVITY", "displacement_
 
 #: Standard gravity, m/s^2.
 STANDARD_GRAVITY = 9.80665
+
+
+def _shown(q) -> np.ndarray:
+    """A CG displacement with its round-off (below `ROUNDOFF` of the largest entry) as 0."""
+    q = np.asarray(q, dtype=float)
+    return np.where(np.abs(q) > ROUNDOFF * np.abs(q).max(), q, 0.0)
 
 
 def displacement_text(q) -> str:
@@ -42,9 +48,7 @@ def displacement_text(q) -> str:
     >>> pam.displacement_text([1.6e-35, 0.0, -9.856e-4, 5.9e-20, 0.0, 0.0])
     'x = 0 mm, y = 0 mm, z = -0.9856 mm, rx = 0 rad, ry = 0 rad, rz = 0 rad'
     """
-    q = np.asarray(q, dtype=float)
-    scale = np.abs(q).max()
-    shown = np.where(np.abs(q) > ROUNDOFF * scale, q, 0.0)
+    shown = _shown(q)
     return ", ".join(f"{d} = {v * (1e3 if i < 3 else 1.0) + 0.0:.4g} {'mm' if i < 3 else 'rad'}"
                      for i, (d, v) in enumerate(zip(DOF_NAMES, shown)))
 
@@ -134,6 +138,33 @@ class StaticResult(Result):
             lines.append("torque rods: " + ", ".join(self.rod_text(name) for name in self.rods))
         lines.append("beyond the deflection limit: " + (", ".join(self.over_limit) or "none"))
         return "\n".join(lines)
+
+    def tables(self) -> tuple:
+        """Two `Table` objects: the CG displacement of each body, and every element's
+        deflection, force and state (a rod in tension is normal) with the load shares."""
+        displacement = Table(
+            f"CG displacement under gravity and the {self.torque_text()}",
+            ("body", "x [mm]", "y [mm]", "z [mm]", "rx [mrad]", "ry [mrad]", "rz [mrad]"),
+            tuple((name, *(1e3 * _shown(q))) for name, q in
+                  [("powertrain", self.displacement)] + list(self.bodies.items())),
+            ("",) + (".4g",) * 6)
+        mounts = [label.rsplit("_", 1)[0] for label in self.elements]
+        states = []
+        for label, mount, force in zip(self.elements, mounts, self.force):
+            if mount in self.rods:
+                states.append("rod in tension (normal)" if force < 0 else "rod in compression")
+            else:
+                states.append("IN TENSION" if mount in self.in_tension
+                              and label.endswith("_z") else "")
+        shares = [100 * self.load_share[m] if m in self.load_share and label.endswith("_z")
+                  else None for label, m in zip(self.elements, mounts)]
+        elements = Table("every element: compression positive, static stiffness K(0)",
+                         ("element", "deflection [mm]", "force [N]", "state",
+                          "mount's load share [%]"),
+                         tuple(zip(self.elements, (round(1e3 * c, 4) for c in self.deflection),
+                                   (round(F, 2) for F in self.force), states, shares)),
+                         ("", ".4f", ".2f", "", ".1f"))
+        return displacement, elements
 
     def torque_text(self) -> str:
         """The torque carried, with the gear ratio it came through."""

@@ -31,7 +31,7 @@ import numpy as np
 from scipy.optimize import nnls
 
 from ..errors import ModelError, ModelTypeError
-from ..results import Result
+from ..results import Result, Table
 from .analytic import Rational
 from .base import passivity
 from .tables import AmplitudeDependentStiffness, MeasuredStiffness
@@ -111,6 +111,22 @@ class StiffnessFit(Result):
         """Data and fit, storage stiffness and damping: `plot_fit`."""
         from ..presentation.plots import plot_fit
         return plot_fit(self, **options)
+
+    def tables(self) -> tuple:
+        """One `Table`: the coefficients and the errors of the fit."""
+        b, a = self.orders
+        rows = [("orders (numerator/denominator)", f"{b}/{a}"),
+                ("numerator, highest power first", ", ".join(f"{v:.10g}"
+                                                             for v in self.element.numerator)),
+                ("denominator, highest power first",
+                 ", ".join(f"{v:.10g}" for v in self.element.denominator)),
+                ("k error RMS [%]", 100 * self.rms_k), ("k error max [%]", 100 * self.max_k),
+                ("w c error RMS [%]", 100 * self.rms_c), ("w c error max [%]", 100 * self.max_c),
+                ("passive at all frequencies", "yes" if self.passive else "NO"),
+                ("least damping c [N s/m]", self.min_damping),
+                ("iterations", self.iterations)]
+        return (Table("the fitted transfer function and its errors", ("quantity", "value"),
+                      tuple(rows), ("", ".4g")),)
 
     def table(self) -> str:
         """A readable report."""

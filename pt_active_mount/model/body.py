@@ -8,6 +8,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import ModelError, ModelTypeError
+from ..results import Table
 from ..units import with_units
 from ..validation import real_number
 
@@ -111,6 +112,19 @@ class RigidBody:
     def inertia_tensor(self) -> np.ndarray:
         """The inertia tensor as a 3x3 array (a copy)."""
         return np.array(self.inertia)
+
+    def tables(self) -> tuple:
+        """The body as a `Table`: mass, the inertia tensor's moments and products."""
+        J = self.inertia_tensor
+        return (Table("rigid body at its CG", ("quantity", "value"),
+                      (("mass [kg]", f"{self.mass:g}"),
+                       ("inertia Ixx, Iyy, Izz [kg m^2]",
+                        ", ".join(f"{J[i, i]:g}" for i in range(3))),
+                       ("products Ixy, Ixz, Iyz [kg m^2] (tensor convention)",
+                        ", ".join(f"{J[i, j] + 0.0:g}" for i, j in ((0, 1), (0, 2), (1, 2)))))),)
+
+    def _repr_html_(self) -> str:
+        return self.tables()[0].html()
 
     def mass_matrix(self) -> np.ndarray:
         """The 6x6 mass matrix ``M = diag(m, m, m, J)`` for ``q = [x, y, z, rx, ry, rz]``."""

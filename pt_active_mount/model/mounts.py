@@ -9,6 +9,7 @@ import numpy as np
 from ..elements.analytic import Rubber, as_element
 from ..elements.base import Element
 from ..errors import ModelError, ModelTypeError
+from ..results import Table
 from ..units import with_units
 from ..validation import identifier, real_number, real_vector
 from .body import BASE, MAIN_BODY
@@ -22,6 +23,30 @@ MAX_ANGLE_DEG = 720.0
 
 #: Names of a mount's principal axes, in the order of ``Mount.elements``.
 AXES = ("x", "y", "z")
+
+#: The columns of a mount in a table (`_mount_row`).
+_MOUNT_HEADER = ("mount", "kind", "location [mm]", "angles [deg]", "local x", "local y",
+                "local z")
+
+
+def _element_text(element) -> str:
+    """An element in a table cell: a rubber's rates, else its kind and K(0)."""
+    if element is None:
+        return "-"
+    if isinstance(element, Rubber):
+        return f"rubber {element.k / 1e3:.4g} N/mm, {element.c:.4g} N s/m"
+    label = element.kind
+    if getattr(element, "has_transfer_function", False):
+        label += f", K(0) = {element.static_stiffness / 1e3:.4g} N/mm"
+    return label
+
+
+def _mount_row(mount) -> tuple:
+    """A mount as a row of `_MOUNT_HEADER`: name, kind, location (mm), angles, elements."""
+    return ((mount.name, "torque rod" if mount.is_rod else "mount",
+             ", ".join(f"{1e3 * v:.1f}" for v in mount.location),
+             ", ".join(f"{v:g}" for v in mount.angles_deg))
+            + tuple(_element_text(e) for e in mount.elements))
 
 
 @dataclass(frozen=True)
@@ -118,6 +143,13 @@ class Mount:
     def elements(self) -> tuple:
         """The elements along local (x, y, z); ``None`` where there is none."""
         return (self.x, self.y, self.z)
+
+    def tables(self) -> tuple:
+        """The mount as a one-row `Table` (location, angles, each element), as in reports."""
+        return (Table(f"mount {self.name}", _MOUNT_HEADER, (_mount_row(self),)),)
+
+    def _repr_html_(self) -> str:
+        return self.tables()[0].html()
 
     @property
     def is_rod(self) -> bool:

@@ -12,17 +12,19 @@ the same arrays the batched sweeps use.
 from __future__ import annotations
 
 import dataclasses
+import html
 from typing import Any, Callable, NamedTuple
 
 import numpy as np
 
 from ..errors import ModelError, ModelTypeError
+from ..results import Table
 from ..validation import identifier, real_vector
 from .assembly import EXTERNAL_INPUTS, Assembly, SlotStack
 from .body import BASE, DOF_NAMES, MAIN_BODY, PlacedBody, RigidBody
 from .engine import Engine
 from .kinematics import mount_kinematics, point_displacement_matrix
-from .mounts import AXES, Mount
+from .mounts import _MOUNT_HEADER, AXES, Mount, _mount_row
 from .receivers import LTIReceiver, ModalReceiver, ReceptanceReceiver, receiver_signal
 
 __all__ = ["MountingSystem", "ElementSlot", "require_system"]
@@ -413,6 +415,32 @@ class MountingSystem:
     def __repr__(self):
         return (f"MountingSystem(name={self._name!r}, mounts={[m.name for m in self._mounts]}, "
                 f"active={list(self.active_mounts)})")
+
+    def tables(self) -> tuple:
+        """The system as `Table` objects: the powertrain, any placed bodies, the mounts."""
+        body = self._body.tables()[0]
+        rows = body.rows + (("crank axis (global X, Y, Z)",
+                             ", ".join(f"{v:g}" for v in self._crank_axis)),)
+        if self._engine is not None:
+            rows += (("engine", self._engine.describe()),)
+        tables = [Table(f"{self._name}: the powertrain", body.header, rows)]
+        if self._bodies:
+            tables.append(Table("placed bodies", ("body", "mass [kg]", "inertia diag [kg m^2]",
+                                                  "CG from the powertrain CG [mm]"),
+                                tuple((name, f"{p.body.mass:g}", ", ".join(
+                                    f"{v:g}" for v in np.diag(p.body.inertia_tensor)),
+                                       ", ".join(f"{1e3 * v + 0.0:.4g}" for v in p.cg))
+                                      for name, p in self._bodies)))
+        between = bool(self._bodies)
+        header = _MOUNT_HEADER[:4] + (("between",) if between else ()) + _MOUNT_HEADER[4:]
+        tables.append(Table("mounts (elements along each mount's local axes)", header, tuple(
+            _mount_row(m)[:4] + ((" - ".join(m.between),) if between else ()) + _mount_row(m)[4:]
+            for m in self._mounts)))
+        return tuple(tables)
+
+    def _repr_html_(self) -> str:
+        return (f"<p>{html.escape(self._description)}</p>" if self._description else "") + \
+            "".join(table.html() for table in self.tables())
 
     def replace(self, **changes) -> "MountingSystem":
         """A copy with some of ``body``, ``mounts``, ``crank_axis``, ``points``, ``name``,

@@ -438,7 +438,10 @@ def plot_axes(system, figure=None, *, ax=None, title=None, label=None):
     ax.set_zlabel("Z [m]")
     heading = (f"{system.name}: TRA {torque_roll_axis(system).angle_deg:.2f} deg from the "
                f"crank axis, elastic axis {elastic.angle_deg:.2f} deg from the TRA")
-    ax.set_title(heading if title is None else title, fontsize=9, y=1.0, pad=4)
+    if drawn.created:   # its own figure: the title over it, clear of the legend
+        figure.suptitle(heading if title is None else title, fontsize=9)
+    else:
+        ax.set_title(heading if title is None else title, fontsize=9, y=1.0, pad=4)
     ax.legend(fontsize=7, loc="upper right")
     _name_mounts(ax, system)
     return drawn.finish(None, label)

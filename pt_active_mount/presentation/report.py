@@ -30,7 +30,7 @@ from ..analyses.actuator import REDUCTION_CAP_DB, design_actuator
 from ..analyses.decoupling import decoupling_report
 from ..analyses.load_cases import solve_load_cases
 from ..analyses.modes import complex_modes, real_modes
-from ..analyses.responses import harmonic_response, signal_unit, without_roundoff
+from ..analyses.responses import harmonic_response, without_roundoff
 from ..analyses.settings import DEFAULT_STROKE, analysis_settings
 from ..analyses.statics import static_analysis
 from ..errors import ModelError, ModelTypeError, OutputError, PlausibilityWarning
@@ -38,7 +38,6 @@ from ..io.files import write_atomic
 from ..model.body import DOF_NAMES
 from ..model.mounts import AXES
 from ..model.system import require_system
-from ..results import ZERO_TEXT, magnitude_text
 from ..validation import real_number
 from .mode_shapes import plot_axes, plot_mode_sheet
 from ._figures import offscreen
@@ -151,6 +150,10 @@ class _Document:
                              + "".join("| " + " | ".join(map(_cell_markdown, row)) + " |\n"
                                        for row in rows))
 
+    def add(self, table):
+        """A result's `Table` (``result.tables()``): the same table a notebook shows."""
+        self.table(table.header, table.cells())
+
     def figure(self, draw, name, caption):
         """A figure drawn later by ``draw()`` (a `control.ControlPlot`), in its place."""
         self.html.append(None)
@@ -227,17 +230,6 @@ def _take_and_draw(tickets: int, draws) -> dict:
     return drawn
 
 
-def _element_summary(element) -> str:
-    if element is None:
-        return "-"
-    if type(element).__name__ == "Rubber":
-        return f"rubber {element.k / 1e3:.4g} N/mm, {element.c:.4g} N s/m"
-    label = element.kind
-    if getattr(element, "has_transfer_function", False):
-        label += f", K(0) = {element.static_stiffness / 1e3:.4g} N/mm"
-    return label
-
-
 def _mm(value: float) -> str:
     return f"{1e3 * value + 0.0:.4g}"
 
@@ -257,30 +249,8 @@ def _settings_section(doc, system, settings, **options):
 def _system_section(doc, system, settings, **options):
     if system.description:
         doc.paragraph(system.description)
-    body = system.body
-    J = body.inertia_tensor
-    rows = [["mass [kg]", f"{body.mass:g}"],
-            ["inertia Ixx, Iyy, Izz [kg m^2]", ", ".join(f"{J[i, i]:g}" for i in range(3))],
-            ["products Ixy, Ixz, Iyz [kg m^2] (tensor convention)",
-             ", ".join(f"{J[i, j] + 0.0:g}" for i, j in ((0, 1), (0, 2), (1, 2)))],
-            ["crank axis (global X, Y, Z)", ", ".join(f"{v:g}" for v in system.crank_axis)]]
-    if system.engine is not None:
-        rows.append(["engine", system.engine.describe()])
-    doc.table(["powertrain", "value"], rows)
-    if system.bodies:
-        doc.table(["body", "mass [kg]", "inertia diag [kg m^2]", "CG from the powertrain CG [mm]"],
-                  [[name, f"{placed.body.mass:g}",
-                    ", ".join(f"{v:g}" for v in np.diag(placed.body.inertia_tensor)),
-                    ", ".join(_mm(v) for v in placed.cg)]
-                   for name, placed in system.bodies.items()])
-    between = bool(system.bodies)
-    doc.table(["mount", "kind", "location [mm]", "angles [deg]"]
-              + (["between"] if between else []) + [f"local {a}" for a in AXES],
-              [[m.name, "torque rod" if m.is_rod else "mount",
-                ", ".join(f"{1e3 * v:.1f}" for v in m.location),
-                ", ".join(f"{v:g}" for v in m.angles_deg)]
-               + ([" - ".join(m.between)] if between else [])
-               + [_element_summary(e) for e in m.elements] for m in system.mounts])
+    for table in system.tables():
+        doc.add(table)
 
 
 def _statics_section(doc, system, settings, **options):
@@ -288,29 +258,8 @@ def _statics_section(doc, system, settings, **options):
                              gear_ratio=settings.gear_ratio)
     doc.paragraph(f"Gravity (9.80665 m/s^2 along -Z) and the {static.torque_text()}; static "
                   "stiffness K(0) of every element; compression positive.")
-    rows = []
-    for name, q in [("powertrain", static.displacement)] + list(static.bodies.items()):
-        # round-off of the solve is not a displacement: rotations on a 1 m arm as lengths
-        shown = without_roundoff(q, np.abs(q).max())
-        rows.append([name] + [_mm(v) for v in shown[:3]] + [_mm(v) for v in shown[3:]])
-    doc.table(["CG displacement", "x [mm]", "y [mm]", "z [mm]", "rx [mrad]", "ry [mrad]",
-               "rz [mrad]"], rows)
-    slots = system.element_slots()
-    states = []
-    for slot, force in zip(slots, static.force):
-        if slot.mount.is_rod:
-            states.append("rod in tension (normal)" if force < 0 else "rod in compression")
-        elif slot.mount.name in static.in_tension and slot.axis == "z":
-            states.append("IN TENSION")
-        else:
-            states.append("")
-    share = static.load_share
-    doc.table(["element", "deflection [mm]", "force [N]", "state", "mount's load share [%]"],
-              [[name, f"{round(1e3 * c, 4) + 0.0:.4f}", f"{round(F, 2) + 0.0:.2f}", state,
-                f"{100 * share[slot.mount.name]:.1f}" if slot.mount.name in share
-                and slot.axis == "z" else ""]
-               for name, c, F, state, slot in zip(static.elements, static.deflection,
-                                                  static.force, states, slots)])
+    for table in static.tables():
+        doc.add(table)
     tension = ", ".join(static.in_tension) or "none"
     rods = "; rods: " + ", ".join(static.rod_text(name).replace(" (normal for a rod)", "")
                                   for name in static.rods) if static.rods else ""
@@ -347,12 +296,7 @@ def _modes_section(doc, system, settings, **options):
     real = real_modes(system)
     doc.paragraph("Complex eigensolution with the spectrally-varying mounts (Eqs. 31-32); "
                   "kinetic energy in % of each mode, full mass matrix.")
-    doc.table(["#", "f [Hz]", "zeta [%]", "kind", "dominant"]
-              + [f"{c} [% KE]" for c in modes.coordinates],
-              [[i + 1, f"{m.frequency_hz:.3f}", f"{100 * m.damping_ratio:.3f}", m.kind,
-                ",".join(m.dominant)] + [f"{round(100 * e, 1) + 0.0:.1f}"
-                                         for e in m.kinetic_energy]
-               for i, m in enumerate(modes)])
+    doc.add(modes.tables()[0])
     body_modes = [m for m in modes if m.kind != "mount"]
     # pair each real mode with the complex body mode of the most similar energy distribution
     overlap = np.array([[r.kinetic_energy @ c.kinetic_energy for c in body_modes] for r in real])
@@ -417,33 +361,18 @@ def _receiver_section(doc, system, settings, method, **options):
                       f"{top[2]} Hz", "receiver")
 
 
-def _condition_unit(name: str) -> str:
-    unit = "N m" if "moment" in name else "N"
-    return f"{unit} s/rad" if name.startswith("damping") else f"{unit}/rad"
-
-
 def _decoupling_section(doc, system, settings, threshold, **options):
     report = decoupling_report(system, threshold=threshold, band_hz=settings.f_hz)
-    vector = lambda v: ", ".join(f"{x + 0.0:+.4f}" for x in v)  # noqa: E731
     elastic = report.elastic_roll
-    doc.table(["axis", "direction (X, Y, Z)", "through [mm]", "angle [deg]"],
-              [["crank axis", vector(system.crank_axis), "0, 0, 0 (the CG)", "-"],
-               ["torque roll axis (TRA)", vector(report.tra.direction), "0, 0, 0 (the CG)",
-                f"{report.tra.angle_deg:.3f} from the crank axis"],
-               ["elastic roll axis", vector(elastic.direction),
-                ", ".join(_mm(v) for v in elastic.point),
-                f"{elastic.angle_deg:.3f} from the TRA"]])
-    doc.paragraph(f"Elastic centre ({report.axes.stiffness}) at "
-                  f"{', '.join(_mm(v) for v in report.axes.centre)} mm from the CG, residual "
-                  f"coupling {1e3 * report.axes.residual_coupling:.3g} mm.")
+    axes, verdict_table, conditions = report.tables()
+    doc.add(axes)
+    doc.paragraph(f"Crank axis {', '.join(f'{v:g}' for v in system.crank_axis)} (global X, Y, "
+                  f"Z); residual coupling of the elastic axes "
+                  f"{1e3 * report.axes.residual_coupling:.3g} mm.")
+    doc.add(verdict_table)
+    doc.add(conditions)
     verdict = "DECOUPLED" if report.decoupled else "COUPLED"
     roll = report.roll_mode
-    doc.table(["roll mode", "f [Hz]", "roll purity", "threshold", "verdict"],
-              [[roll + 1, f"{report.frequencies_hz[roll]:.3f}", f"{report.purity:.6f}",
-                f"{report.threshold:g}", verdict]])
-    doc.table(["decoupling condition", "value", "unit", "relative", "satisfied"],
-              [[c.name, f"{c.value:.4g}", _condition_unit(c.name), f"{c.relative:.3g}",
-                "yes" if c.satisfied else "no"] for c in report.conditions])
     if report.response_index is not None:
         doc.paragraph(f"Response decoupling index over {settings.f_hz[0]:g}-"
                       f"{settings.f_hz[-1]:g} Hz: max {np.max(report.response_index):.3g}.")
@@ -479,29 +408,11 @@ def _actuator_section(doc, system, settings, method, **options):
                   f"median reduction {median}; cancelled at "
                   f"{100 * design.cancelled(roll).mean():.0f} % of the band; limit active at "
                   f"{100 * design.at_limit.mean():.0f} % of the band.")
-    picks = np.unique(np.linspace(0, len(f) - 1, min(len(f), 11)).round().astype(int))
-    doc.table(["f [Hz]"] + [f"{m} amplitude [mm]" for m in design.actuators]
-              + [f"{m} phase vs torque [deg]" for m in design.actuators]
-              + [f"{roll} reduction [dB]"],
-              [[f"{f[k]:.2f}"] + [f"{1e3 * a:.3f}" for a in design.amplitude[:, k]]
-               + [f"{p:.1f}" for p in design.phase_deg[:, k]]
-               + [design.reduction_text(roll)[k]] for k in picks])
-    coupling = design.coupling()
+    commands, coupling_table = design.tables()
+    doc.add(commands)
     doc.paragraph("What the optimum does to the other DOFs (round-off counts as no motion):")
-    rows = []
-    for dof, row in coupling.items():
-        unit = signal_unit(dof)
-        change = "from 0" if row["from_zero"] else \
-            "cancelled" if row["max_amplification_db"] <= -REDUCTION_CAP_DB else \
-            f"{row['max_amplification_db'] + 0.0:+.1f}"
-        off = row["peak_passive"]
-        rows.append([dof, magnitude_text(off, ".3e"),
-                     magnitude_text(row["peak_residual"], ".3e",
-                                    ZERO_TEXT if off == 0 else "0 (cancelled)"),
-                     unit, change, f"{row['at_hz']:.2f}",
-                     f"{100 * row['amplified_fraction']:.0f}"])
-    doc.table(["DOF", "peak, actuators off", "peak, optimal commands", "unit",
-               "largest change [dB]", "at [Hz]", "amplified over [% of band]"], rows)
+    doc.add(coupling_table)
+    coupling = design.coupling()
     doc.figure(lambda: design.plot(), "actuator",
                f"Optimal actuator commands and the {roll} reduction in dB")
     for message in design.plausibility():
