@@ -406,3 +406,31 @@ def test_an_engine_refuses_what_no_engine_is(kwargs, error, message):
         pam.Engine(**kwargs)
     with pytest.raises(pam.ModelTypeError, match="engine = 'V6': must be an Engine"):
         pam.example("park-singh-passive").replace(engine="V6")
+
+
+def test_a_rubber_mount_in_one_line():
+    """``rates = [...]`` (and ``damping``) is the three rubber elements along x, y, z."""
+    compact = pam.dumps(pam.example("park-singh-passive")).split("[[mount]]")[0] + "\n".join(
+        f'[[mount]]\nname = "{m.name}"\nlocation = {list(m.location)}\n'
+        'rates = ["112 N/mm", "112 N/mm", "280 N/mm"]\ndamping = [12, 12, "30 N*s/m"]\n'
+        for m in pam.example("park-singh-passive").mounts)
+    assert pam.loads(compact).mounts == pam.example("park-singh-passive").mounts
+    rod = pam.loads(compact.replace('rates = ["112 N/mm", "112 N/mm", "280 N/mm"]\ndamping = '
+                                    '[12, 12, "30 N*s/m"]', 'rates = ["700 N/mm", 0, 0]', 1))
+    assert rod.mounts[0].is_rod and rod.mounts[0].x == pam.Rubber(700e3, 0.0)
+
+
+@pytest.mark.parametrize("lines, message", [
+    ('rates = [1e5, 1e5]', "rates = [100000.0, 100000.0]: must have 3 items"),
+    ('rates = ["1 N", 1e5, 1e5]', "rates[0] = '1 N': has dimension"),
+    ('rates = [-1e5, 1e5, 1e5]', "rates (x): k = -100000.0: must be >= 0"),
+    ('damping = [1, 1, 1]', "damping: goes with rates"),
+    ('rates = [1e5, 1e5, 1e5]\n[mount.z]\ntype = "rubber"\nk = 1e5\nc = 1',
+     "rates gives every axis's rubber; it cannot go with [mount.z]"),
+])
+def test_bad_compact_rubber(lines, message):
+    text = pam.dumps(pam.example("park-singh-passive"))
+    head, first, *rest = text.split("[[mount]]")
+    mount = '[[mount]]\nname = "m1"\nlocation = [0.318, -0.198, -0.094]\n' + lines + "\n"
+    with pytest.raises(pam.SystemFileError, match=re.escape(message)):
+        pam.loads(head + mount + "".join("[[mount]]" + r for r in rest))

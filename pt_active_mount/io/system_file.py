@@ -209,9 +209,14 @@ def _mount(index: int, table) -> Mount:
     where = f"mount[{index}]"
     if isinstance(table, dict) and isinstance(table.get("name"), str):
         where = f"mount[{index}] ({table['name']})"
-    _check_keys(where, table, ("name", "location", "angles_deg", "between", "base_location")
-                + AXES, ("name", "location"))
+    _check_keys(where, table, ("name", "location", "angles_deg", "between", "base_location",
+                               "rates", "damping") + AXES, ("name", "location"))
     elements = {axis: _element(f"{where}.{axis}", table[axis]) for axis in AXES if axis in table}
+    if "rates" in table:      # the compact tri-axial rubber: rates (and damping) along x, y, z
+        elements = _rubber_axes(where, table, elements)
+    elif "damping" in table:
+        raise SystemFileError(f"{where}.damping: goes with rates = [k_x, k_y, k_z] (a rubber "
+                              "mount in one line); give the elements' c otherwise")
     location = _numbers(f"{where}.location", table["location"], "m", 3)
     angles = _numbers(f"{where}.angles_deg", table.get("angles_deg", [0.0, 0.0, 0.0]), "deg", 3)
     ends = {}
@@ -228,6 +233,25 @@ def _mount(index: int, table) -> Mount:
         return Mount(table["name"], location, angles_deg=angles, **elements, **ends)
     except (ModelError, ModelTypeError) as error:
         raise SystemFileError(f"{where}: {error}") from None
+
+
+def _rubber_axes(where: str, table, elements: dict) -> dict:
+    """``rates = [k_x, k_y, k_z]`` with optional ``damping = [c_x, c_y, c_z]``: rubber on the
+    three local axes (``0`` rate and damping: no element on that axis)."""
+    given = [axis for axis in AXES if axis in elements]
+    if given:
+        raise SystemFileError(f"{where}: rates gives every axis's rubber; it cannot go with "
+                              f"[mount.{given[0]}] (use one form)")
+    rates = _numbers(f"{where}.rates", table["rates"], "N/m", 3)
+    damping = _numbers(f"{where}.damping", table.get("damping", [0.0, 0.0, 0.0]), "N*s/m", 3)
+    rubber = {}
+    for axis, k, c in zip(AXES, rates, damping):
+        if k or c:
+            try:
+                rubber[axis] = Rubber(k, c)
+            except (ModelError, ModelTypeError) as error:
+                raise SystemFileError(f"{where}.rates ({axis}): {error}") from None
+    return rubber
 
 
 def _matrix(where: str, value, rows: int | None = None, columns: int | None = None):
