@@ -257,13 +257,14 @@ def process_rows(repeat):
         commands = {"import": lambda: [sys.executable, "-c", "import control"],
                     "report": lambda: [cli, "report", "park-singh-active", "--out",
                                        os.path.join(folder, f"r{time.perf_counter_ns()}")],
-                    "modes": lambda: [cli, "modes", "park-singh-active", "--json"]}
+                    "modes": lambda: [cli, "modes", "park-singh-active", "--json"],
+                    "version": lambda: [cli, "--version"]}
         times = {name: [] for name in commands}
         for k in range(repeat + 1):
             for name, command in commands.items():
                 start = time.perf_counter()
                 subprocess.run(command(), check=True, stdout=subprocess.DEVNULL,
-                               env=environment)
+                               stderr=subprocess.DEVNULL, env=environment)
                 if k:  # the first round is the warm-up
                     times[name].append(time.perf_counter() - start)
     import importlib.util
@@ -271,7 +272,9 @@ def process_rows(repeat):
     t_import = statistics.median(times["import"])
     return t_import, compiled, [
         ("report, whole process (median)", statistics.median(times["report"]), t_import),
-        ("modes --json, whole process (median)", statistics.median(times["modes"]), t_import)]
+        ("modes --json, whole process (median)", statistics.median(times["modes"]), t_import),
+        ("--version, whole process (median; target <= 0.3)",
+         statistics.median(times["version"]), t_import)]
 
 
 def many_mounts(n, seed=0):

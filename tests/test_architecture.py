@@ -17,7 +17,7 @@ LAYERS = ["errors", "units", "validation", "results", "elements", "model", "form
 #: Imports allowed inside functions: plotting (matplotlib and its mpl_toolkits) and slow
 #: optional imports, and the command line, which imports per subcommand to start fast.
 LAZY_MODULES = ("matplotlib", "mpl_toolkits", "pint", "pandas")
-LAZY_FILES = {"presentation/cli.py"}
+LAZY_FILES = {"presentation/cli.py", "__main__.py"}
 
 #: Underscore names of the standard library that are its public interface.
 STANDARD_PRIVATE = {("os", "_exit")}

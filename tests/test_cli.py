@@ -652,3 +652,29 @@ def test_a_typo_on_the_command_line_gets_a_did_you_mean(argv, guess, capsys):
     assert main(argv, out=io.StringIO()) == 2
     error = capsys.readouterr().err.strip()
     assert error.endswith(guess) and error.count("\n") == 0
+
+
+def test_version_imports_neither_control_nor_scipy():
+    """``pt-active-mount --version`` answers before the command line is imported: a line,
+    not the 2-3 s of python-control, scipy and matplotlib (its time is in benchmarks/)."""
+    script = """
+import sys
+sys.argv = ["pt-active-mount", "--version"]
+from pt_active_mount.__main__ import main
+try:
+    main()
+except SystemExit as stop:
+    heavy = sorted(m for m in ("control", "scipy", "matplotlib", "numpy") if m in sys.modules)
+    print("exit", stop.code, "heavy", heavy)
+"""
+    result = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
+                            timeout=120)
+    lines = result.stdout.splitlines()
+    assert lines[0] == f"pt-active-mount {pam.__version__}"
+    assert lines[1] == "exit 0 heavy []", result.stderr
+    # and importing the package itself imports none of them (its namespace is lazy)
+    result = subprocess.run([sys.executable, "-c", "import sys, pt_active_mount as pam; "
+                             "print(sorted(m for m in ('control', 'scipy', 'numpy') "
+                             "if m in sys.modules), len(pam.__all__))"], capture_output=True,
+                            text=True, timeout=120)
+    assert result.stdout.split("]")[0] + "]" == "[]", result.stderr
