@@ -70,7 +70,7 @@ class Table:
                 f"</tr></thead><tbody>{body}</tbody></table>")
 
     def to_pandas(self):
-        """The table as a `pandas.DataFrame` (pandas is optional: ``pip install pandas``)."""
+        """The table as a ``pandas.DataFrame`` (pandas is optional: ``pip install pandas``)."""
         try:
             import pandas
         except ImportError:
@@ -107,7 +107,7 @@ class Result:
         return f"<pre>{html.escape(self.table())}</pre>"
 
     def to_pandas(self):
-        """The result's main table (its first `Table`) as a `pandas.DataFrame`.
+        """The result's main table (its first `Table`) as a ``pandas.DataFrame``.
 
         pandas is optional (``pip install pandas``), as in python-control.
         """
