@@ -47,7 +47,7 @@ def main(output_dir="."):
     figure.savefig(paths[-1], dpi=110)
     plt.close(figure)
 
-    run = pam.order_tracking(system, np.linspace(600, 1500, 181), cylinders=4,
+    run = pam.design_along_run(system, np.linspace(600, 1500, 181), cylinders=4,
                              torque=100.0, targets=["rx"], stroke_limit=1e-3)
     figure, axes = plt.subplots(2, 1, sharex=True, figsize=(8, 6), layout="constrained")
     axes[0].plot(run.rpm, 1e3 * run.design.amplitude[0])

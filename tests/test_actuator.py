@@ -186,7 +186,7 @@ def test_decoupled_layout_coupling_report():
 
 
 def test_order_tracking_follows_the_firing_order():
-    run = pam.order_tracking(pam.example("park-singh-active"), np.linspace(600, 3000, 9),
+    run = pam.design_along_run(pam.example("park-singh-active"), np.linspace(600, 3000, 9),
                              cylinders=6, torque=np.linspace(50, 150, 9))
     assert run.order == 3.0
     np.testing.assert_allclose(run.f_hz, 3.0 * np.linspace(600, 3000, 9) / 60.0)
@@ -232,7 +232,7 @@ def test_design_json_form():
     (lambda s: pam.phase_sweep(s, F, "m1", 1e-3), "a phase sweep is at one frequency"),
     (lambda s: pam.engine_order(0), "cylinders = 0"),
     (lambda s: pam.engine_order(4, strokes=3), "strokes = 3: must be 2 or 4"),
-    (lambda s: pam.order_tracking(s, [0.0, 1000.0]), "engine speeds must be > 0"),
+    (lambda s: pam.design_along_run(s, [0.0, 1000.0]), "engine speeds must be > 0"),
 ])
 def test_bad_design_requests(call, message):
     with expect_error(message):
@@ -296,7 +296,7 @@ def test_the_roll_follows_the_crank_axis():
     assert system.roll_dof == "rx" and transverse.roll_dof == "ry"
     assert pam.design_actuator(transverse, [20.0]).targets == ("ry",)
     assert pam.phase_map(transverse, [20.0], "m1", 1e-3).output == "ry"
-    assert pam.order_tracking(transverse, [1200.0]).design.targets == ("ry",)
+    assert pam.design_along_run(transverse, [1200.0]).design.targets == ("ry",)
 
 
 TRANSVERSE = pam.example("transverse-rod")

@@ -190,7 +190,7 @@ def test_every_result_prints_its_table_and_plots_itself():
     results = [name for name in pam.__all__ if isinstance(getattr(pam, name), type)
                and issubclass(getattr(pam, name), pam.Result) and name != "Result"]
     assert {"HarmonicResponse", "ActuatorDesign", "PhaseMap", "StiffnessFit", "ModeSet",
-            "DecouplingReport", "StaticResult", "TimeResponse", "OrderTracking",
+            "DecouplingReport", "StaticResult", "TimeResponse", "RunDesign",
             "LayoutOptimisation", "ToleranceStudy", "SweepResult"} <= set(results)
     for name in results:
         cls = getattr(pam, name)

@@ -148,8 +148,8 @@ API = [
     (lambda: pam.design_actuator(SYSTEM, F, weights=[-1.0], targets=["rx"]), ME, "weights"),
     (lambda: pam.phase_map(SYSTEM, F, "m2", 1e-3), ME, "m2"),
     (lambda: pam.phase_map(SYSTEM, F, "m1", -1e-3), ME, "amplitude"),
-    (lambda: pam.order_tracking(SYSTEM, [0.0, 1000.0]), ME, "rpm"),
-    (lambda: pam.order_tracking(SYSTEM, [1000.0], cylinders=0), ME, "cylinders"),
+    (lambda: pam.design_along_run(SYSTEM, [0.0, 1000.0]), ME, "rpm"),
+    (lambda: pam.design_along_run(SYSTEM, [1000.0], cylinders=0), ME, "cylinders"),
     # modes, statics, decoupling
     (lambda: pam.real_modes(SYSTEM, -5.0), ME, "frequency"),
     (lambda: pam.complex_modes("park-singh-active"), MT, "must be a MountingSystem"),

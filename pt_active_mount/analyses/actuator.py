@@ -39,7 +39,7 @@ from .responses import (
 )
 
 __all__ = ["design_actuator", "ActuatorDesign", "phase_sweep", "phase_map", "PhaseMap",
-           "order_tracking", "OrderTracking", "CANCELLATION_FLOOR", "REDUCTION_CAP_DB",
+           "design_along_run", "RunDesign", "CANCELLATION_FLOOR", "REDUCTION_CAP_DB",
            "PLAUSIBLE_STROKE"]
 
 # relative accuracy of the stroke-limited optimum (the limit is met to this)
@@ -544,7 +544,7 @@ def design_actuator(system, f_hz, torque=100.0, targets=None, weights=None,
 
     See Also
     --------
-    ActuatorDesign.plausibility, phase_map, order_tracking
+    ActuatorDesign.plausibility, phase_map, design_along_run
 
     Examples
     --------
@@ -735,13 +735,13 @@ def phase_sweep(system, f_hz: float, mount: str, amplitude: float, output: str |
 
 
 @dataclass(frozen=True)
-class OrderTracking(Result):
+class RunDesign(Result):
     """An actuator design along an engine run: rpm, the order and the design at its frequency.
 
     Examples
     --------
     >>> import pt_active_mount as pam
-    >>> run = pam.order_tracking(pam.example("park-singh-active"), [1200.0], cylinders=4)
+    >>> run = pam.design_along_run(pam.example("park-singh-active"), [1200.0], cylinders=4)
     >>> run.order, run.f_hz.tolist()
     (2.0, [40.0])
     """
@@ -767,10 +767,13 @@ class OrderTracking(Result):
         return self.design.plot(**options)
 
 
-def order_tracking(system, rpm, cylinders: int = 4, strokes: int = 4, order=None,
-                   torque=100.0, targets=None, weights=None, stroke_limit=None,
-                   actuators=None, method: str = "modal") -> OrderTracking:
-    """The optimal actuator command and residual against rpm for one engine order.
+def design_along_run(system, rpm, cylinders: int = 4, strokes: int = 4, order=None,
+                     torque=100.0, targets=None, weights=None, stroke_limit=None,
+                     actuators=None, method: str = "modal") -> RunDesign:
+    """The actuator design along an engine run: the optimal command at one order, per rpm.
+
+    Not to be confused with `track_orders`, which demodulates a measured or simulated
+    signal into its orders.
 
     Parameters
     ----------
@@ -794,7 +797,7 @@ def order_tracking(system, rpm, cylinders: int = 4, strokes: int = 4, order=None
     Examples
     --------
     >>> import pt_active_mount as pam
-    >>> run = pam.order_tracking(pam.example("park-singh-active"), [600, 1500, 3000])
+    >>> run = pam.design_along_run(pam.example("park-singh-active"), [600, 1500, 3000])
     >>> run.f_hz.tolist()
     [20.0, 50.0, 100.0]
     """
@@ -806,4 +809,4 @@ def order_tracking(system, rpm, cylinders: int = 4, strokes: int = 4, order=None
         raise ModelError(f"rpm = {rpm!r}: engine speeds must be > 0")
     design = design_actuator(system, order * speeds / 60.0, torque, targets, weights,
                              stroke_limit, actuators, method)
-    return OrderTracking(speeds, order, design)
+    return RunDesign(speeds, order, design)

@@ -347,6 +347,15 @@ def track_orders(t, signal, rpm, orders, revolutions: float = 8.0, name: str = "
     name, unit : str
         What the signal is and its unit (e.g. ``"rx"``, ``"rad"``).
 
+    Returns
+    -------
+    OrderTrack
+        Each order's complex amplitude against rpm.
+
+    See Also
+    --------
+    design_along_run : the actuator design along a run (not a signal's orders).
+
     Examples
     --------
     >>> import numpy as np
