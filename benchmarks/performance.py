@@ -123,7 +123,7 @@ def lapack_floor(system, parameters, repeat):
     from pt_active_mount.studies.sweeps import _assemble, _variants
 
     names, values, _ = _variants(system, parameters, False)
-    A, B = pam.first_order_matrices(_assemble(system, names, values))
+    A, B = pam.core.first_order_matrices(_assemble(system, names, values))
     S = -np.linalg.solve(A, B)
     workers = os.cpu_count() or 1
     chunks = np.array_split(S, 2 * workers)
@@ -145,7 +145,7 @@ parameters = {"m1.angles.x": rng.uniform(-20.0, 20.0, variants),
               "m1.location.z": rng.uniform(-0.12, -0.07, variants),
               "m3_z.k": rng.uniform(2.5e5, 3.1e5, variants)}
 names, values, _ = _variants(system, parameters, False)
-A, B = pam.first_order_matrices(_assemble(system, names, values))
+A, B = pam.core.first_order_matrices(_assemble(system, names, values))
 chunks = np.array_split(-np.linalg.solve(A, B), max(1, variants // 2000))
 sweep, eig = [], []
 for _ in range(repeat):

@@ -29,8 +29,7 @@ def main(output_dir="."):
     output.mkdir(parents=True, exist_ok=True)
     system = pam.example("park-singh-active")
     bound = pam.step_bound(system, RPM, [2.0], ["rx"], dt=DT)
-    print(f"secondary path xa_m1 -> rx; exact FxLMS step bound {bound:.3g} "
-          f"(averaging bound {pam.STEP_BOUND:g})")
+    print(f"secondary path xa_m1 -> rx; exact FxLMS step bound {bound:.3g}")
     t = np.arange(0.0, 12.0, DT)
     run = pam.fxlms(system, t, RPM, {2.0: (100.0, 0.0)}, targets=["rx"], step=0.5 * bound)
     optimum = pam.design_actuator(system, [50.0], torque=100.0, targets=["rx"]).commands[0, 0]

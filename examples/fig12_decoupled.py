@@ -28,8 +28,8 @@ def main(output_dir="."):
     on = pam.harmonic_response(system, f, 100.0, {"m1": (1.5e-3, 180.0)}, method="direct")
     for dof in pam.DOF_NAMES:  # round-off (1e-18) is 0: the decoupled layout keeps it still
         peaks = [r.significant_magnitude(dof).max() for r in (off, on)]
-        print(f"{dof:>2}: peak off {pam.magnitude_text(peaks[0], '.3e')}, "
-              f"peak on {pam.magnitude_text(peaks[1], '.3e')}")
+        off_text, on_text = (f"{p:.3e}" if p else "0 (by symmetry)" for p in peaks)
+        print(f"{dof:>2}: peak off {off_text}, peak on {on_text}")
     figure, axes = plt.subplots(1, 3, figsize=(12, 3.8), layout="constrained")
     for ax, dof, title in zip(axes, ("z", "rx", "ry"), ("(a) Z", "(b) θx", "(c) θy")):
         for response, label, style in ((off, "X_A = 0 mm", "-s"),

@@ -32,7 +32,8 @@ def main(output_dir="."):
         # compare with the largest motion of the same kind (rz is exactly 0 here)
         scale = max(np.abs(check[dof]).max() for dof in group)
         for dof in group:
-            peak = pam.magnitude_text(modal.significant_magnitude(dof).max())
+            peak = modal.significant_magnitude(dof).max()
+            peak = f"{peak:.4e}" if peak else "0 (by symmetry)"
             print(f"{dof:>2}: peak {peak}, max |II - I| / largest peak "
                   f"of its kind = {np.abs(check[dof] - direct[dof]).max() / scale:.1e}")
     plot = pam.plot_motions([modal, direct],

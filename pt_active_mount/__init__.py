@@ -28,13 +28,14 @@ except PackageNotFoundError:  # running from a source tree that is not installed
     __version__ = "0.0.0+unknown"
 
 #: The subpackages and top-level modules, imported when first used (``pam.analyses``).
-_SUBPACKAGES = ("analyses", "elements", "errors", "formulations", "io", "model",
+_SUBPACKAGES = ("analyses", "core", "elements", "errors", "formulations", "io", "model",
                 "presentation", "results", "studies", "units", "validation")
 
-#: Every public name and the module that defines it: the namespace loads lazily (SPEC 1),
-#: so that ``import pt_active_mount`` (and ``pt-active-mount --version``) imports neither
-#: python-control nor scipy until a name that needs them is used.  A test keeps this table
-#: equal to the modules' own ``__all__``.
+#: Every name a user calls and the module that defines it: the namespace loads lazily
+#: (SPEC 1), so that ``import pt_active_mount`` (and ``pt-active-mount --version``) imports
+#: neither python-control nor scipy until a name that needs them is used.  The kernels those
+#: who build on the package use are in `pt_active_mount.core`; a module's other public names
+#: are its interface to the rest of the package (a test keeps both rules).
 _EXPORTS = {
     # errors
     "ModelError": "errors",
@@ -46,21 +47,12 @@ _EXPORTS = {
     "PlausibilityWarning": "errors",
     # units
     "to_si": "units",
-    "unit_factor": "units",
-    "with_units": "units",
-    # validation
-    "MAX_FREQUENCIES": "validation",
-    "MAX_TIME_STEPS": "validation",
     # results
     "Result": "results",
     "Table": "results",
-    "magnitude_text": "results",
-    "ZERO_TEXT": "results",
     # elements.base
     "Element": "elements.base",
     "ActiveElement": "elements.base",
-    "Realisation": "elements.base",
-    "Passivity": "elements.base",
     "passivity": "elements.base",
     # elements.tables
     "FrequencyDomainElement": "elements.tables",
@@ -71,7 +63,6 @@ _EXPORTS = {
     "Rubber": "elements.analytic",
     "Rational": "elements.analytic",
     "ParallelActive": "elements.analytic",
-    "as_element": "elements.analytic",
     # elements.hydraulic
     "Hydraulic": "elements.hydraulic",
     "HydraulicCoefficients": "elements.hydraulic",
@@ -80,7 +71,6 @@ _EXPORTS = {
     # elements.fitting
     "fit_dynamic_stiffness": "elements.fitting",
     "StiffnessFit": "elements.fitting",
-    "CANDIDATE_ORDERS": "elements.fitting",
     "fit_amplitude_tables": "elements.fitting",
     # elements.static_curves
     "StaticCurve": "elements.static_curves",
@@ -93,112 +83,45 @@ _EXPORTS = {
     "RigidBody": "model.body",
     "PlacedBody": "model.body",
     "DOF_NAMES": "model.body",
-    "MAIN_BODY": "model.body",
-    "BASE": "model.body",
+    "AXES": "model.body",
     # model.engine
     "Engine": "model.engine",
     "engine_order": "model.engine",
-    # model.kinematics
-    "rotation_matrix": "model.kinematics",
-    "rotation_matrices": "model.kinematics",
-    "euler_angles": "model.kinematics",
-    "skew": "model.kinematics",
-    "point_displacement_matrix": "model.kinematics",
-    "principal_kinematics": "model.kinematics",
-    "mount_kinematics": "model.kinematics",
     # model.mounts
     "Mount": "model.mounts",
     "rubber_mount": "model.mounts",
-    "AXES": "model.mounts",
-    "MAX_ANGLE_DEG": "model.mounts",
-    # model.assembly
-    "Assembly": "model.assembly",
-    "SlotStack": "model.assembly",
-    "polynomial_values": "model.assembly",
-    "BASE_AXES": "model.assembly",
-    "BASE_PORTS": "model.assembly",
-    "EXTERNAL_INPUTS": "model.assembly",
     # model.system
     "MountingSystem": "model.system",
-    "ElementSlot": "model.system",
-    "require_system": "model.system",
     # model.parameters
     "parameter_names": "model.parameters",
     "get_parameter": "model.parameters",
     "with_parameters": "model.parameters",
     "scale_element": "model.parameters",
-    "parse_parameter": "model.parameters",
-    "Parameter": "model.parameters",
-    "element_with": "model.parameters",
-    "parameter_unit": "model.parameters",
     # model.receivers
     "ModalReceiver": "model.receivers",
     "LTIReceiver": "model.receivers",
     "ReceptanceReceiver": "model.receivers",
-    "RECEIVER_AXES": "model.receivers",
-    "receiver_signal": "model.receivers",
-    # formulations.first_order
-    "FirstOrderForm": "formulations.first_order",
-    "first_order_form": "formulations.first_order",
-    "first_order_matrices": "formulations.first_order",
-    "first_order_ports": "formulations.first_order",
-    "first_order_base_ports": "formulations.first_order",
-    "proper_base_inputs": "formulations.first_order",
-    # formulations.extended
-    "ExtendedMatrices": "formulations.extended",
-    "extended_matrices": "formulations.extended",
-    "extended_matrices_batch": "formulations.extended",
     # formulations.statespace
     "state_space": "formulations.statespace",
-    "base_ports": "formulations.statespace",
     # analyses.modes
     "Mode": "analyses.modes",
     "ModeSet": "analyses.modes",
-    "ModalSolution": "analyses.modes",
-    "solve_modes": "analyses.modes",
     "complex_modes": "analyses.modes",
     "real_modes": "analyses.modes",
-    "kinetic_energy_fractions": "analyses.modes",
-    "DOMINANT_FRACTION": "analyses.modes",
-    # analyses.responses
-    "frequency_response": "analyses.responses",
-    "harmonic_response": "analyses.responses",
-    "transmissibility": "analyses.responses",
-    "base_transmissibility": "analyses.responses",
-    "HarmonicResponse": "analyses.responses",
-    "METHODS": "analyses.responses",
-    "BASE_LOAD_NAMES": "analyses.responses",
-    "GROUND_INPUTS": "analyses.responses",
-    "ACCELERATION_REFERENCE": "analyses.responses",
-    "input_loads": "analyses.responses",
-    "receptance": "analyses.responses",
-    "direct_motions": "analyses.responses",
-    "symmetric_solve": "analyses.responses",
-    "symmetric_inverse": "analyses.responses",
-    "phase_deg": "analyses.responses",
-    "signal_unit": "analyses.responses",
-    "ROUNDOFF": "analyses.responses",
-    "without_roundoff": "analyses.responses",
-    "roundoff_scale": "analyses.responses",
-    "check_frequencies": "analyses.responses",
-    "require_stable": "analyses.responses",
+    # analyses.frequency
+    "frequency_response": "analyses.frequency",
+    "transmissibility": "analyses.frequency",
+    "base_transmissibility": "analyses.frequency",
+    # analyses.harmonic
+    "harmonic_response": "analyses.harmonic",
+    "HarmonicResponse": "analyses.harmonic",
     # analyses.statics
     "static_analysis": "analyses.statics",
     "StaticResult": "analyses.statics",
-    "STANDARD_GRAVITY": "analyses.statics",
-    "displacement_text": "analyses.statics",
     # analyses.decoupling
-    "Axis": "analyses.decoupling",
     "torque_roll_axis": "analyses.decoupling",
-    "tra_directions": "analyses.decoupling",
-    "roll_alignment": "analyses.decoupling",
-    "elastic_centre": "analyses.decoupling",
-    "ElasticAxes": "analyses.decoupling",
     "elastic_axes": "analyses.decoupling",
     "elastic_roll_axis": "analyses.decoupling",
-    "roll_purity": "analyses.decoupling",
-    "response_decoupling_index": "analyses.decoupling",
-    "Condition": "analyses.decoupling",
     "decoupling_conditions": "analyses.decoupling",
     "DecouplingReport": "analyses.decoupling",
     "decoupling_report": "analyses.decoupling",
@@ -210,9 +133,6 @@ _EXPORTS = {
     "PhaseMap": "analyses.actuator",
     "design_along_run": "analyses.actuator",
     "RunDesign": "analyses.actuator",
-    "CANCELLATION_FLOOR": "analyses.actuator",
-    "REDUCTION_CAP_DB": "analyses.actuator",
-    "PLAUSIBLE_STROKE": "analyses.actuator",
     # analyses.engine
     "time_grid": "analyses.engine",
     "crank_angle": "analyses.engine",
@@ -220,7 +140,6 @@ _EXPORTS = {
     "engine_torque": "analyses.engine",
     "rpm_ramp": "analyses.engine",
     "start_stop": "analyses.engine",
-    "check_sampling": "analyses.engine",
     # analyses.timedomain
     "TimeResponse": "analyses.timedomain",
     "harmonic_command": "analyses.timedomain",
@@ -233,7 +152,6 @@ _EXPORTS = {
     "LoadCaseResult": "analyses.load_cases",
     "LoadCaseStudy": "analyses.load_cases",
     "solve_load_cases": "analyses.load_cases",
-    "RESIDUAL_TOLERANCE": "analyses.load_cases",
     # analyses.feedback
     "close_loop": "analyses.feedback",
     "loop_transfer": "analyses.feedback",
@@ -248,67 +166,46 @@ _EXPORTS = {
     # analyses.adaptive
     "fxlms": "analyses.adaptive",
     "FxlmsResult": "analyses.adaptive",
-    "STEP_BOUND": "analyses.adaptive",
     "step_bound": "analyses.adaptive",
     # analyses.substructuring
     "substructured_response": "analyses.substructuring",
     # analyses.settings
     "analysis_settings": "analyses.settings",
     "AnalysisSettings": "analyses.settings",
-    "DEFAULT_STROKE": "analyses.settings",
-    "DEFAULT_TORQUE": "analyses.settings",
     # studies.sweeps
     "sweep": "studies.sweeps",
     "SweepResult": "studies.sweeps",
-    "MAX_VARIANTS": "studies.sweeps",
     # studies.optimisation
     "optimise_layout": "studies.optimisation",
     "LayoutOptimisation": "studies.optimisation",
-    "layout_objective": "studies.optimisation",
-    "optimiser_message": "studies.optimisation",
     # studies.tolerances
     "tolerance_study": "studies.tolerances",
     "ToleranceStudy": "studies.tolerances",
-    # io.files
-    "write_atomic": "io.files",
-    "output_path": "io.files",
-    "read_text": "io.files",
     # io.system_file
-    "load": "io.system_file",
-    "loads": "io.system_file",
-    "save": "io.system_file",
-    "dumps": "io.system_file",
-    "FORMAT_VERSION": "io.system_file",
-    "ELEMENT_TYPES": "io.system_file",
+    "read_system": "io.system_file",
+    "parse_system": "io.system_file",
+    "write_system": "io.system_file",
+    "format_system": "io.system_file",
     # io.measurements
     "read_measurement": "io.measurements",
     "parse_measurement": "io.measurements",
     "read_amplitude_tables": "io.measurements",
-    "parse_amplitude_tables": "io.measurements",
     "sample_data": "io.measurements",
-    "SAMPLES": "io.measurements",
-    "COLUMN_NAMES": "io.measurements",
     # io.examples
     "example": "io.examples",
     "example_names": "io.examples",
     # io.nastran
-    "nastran_deck": "io.nastran",
+    "format_nastran": "io.nastran",
     "write_nastran": "io.nastran",
-    "parse_bulk_data": "io.nastran",
-    "BulkCard": "io.nastran",
-    "UNIT_SYSTEMS": "io.nastran",
-    "element_rates": "io.nastran",
     # io.adams
-    "adams_dataset": "io.adams",
+    "format_adams": "io.adams",
     "write_adams": "io.adams",
     # io.load_case_file
-    "parse_load_cases": "io.load_case_file",
     "read_load_cases": "io.load_case_file",
-    "LoadCaseFile": "io.load_case_file",
+    "parse_load_cases": "io.load_case_file",
     # io.receptance_file
     "read_receptance": "io.receptance_file",
     "write_receptance": "io.receptance_file",
-    "RECEPTANCE_COLUMNS": "io.receptance_file",
     # presentation.plots
     "plot_motions": "presentation.plots",
     "plot_mount_forces": "presentation.plots",
@@ -322,21 +219,16 @@ _EXPORTS = {
     "plot_static": "presentation.plots",
     "plot_tolerance_study": "presentation.plots",
     "plot_sweep": "presentation.plots",
-    "figure_bytes": "presentation.plots",
-    "save_figure": "presentation.plots",
-    "REDUCTION_SHOWN_DB": "presentation.plots",
     "plot_order_track": "presentation.plots",
     "plot_fxlms": "presentation.plots",
     "plot_acceleration_levels": "presentation.plots",
     # presentation.mode_shapes
-    "equivalent_box": "presentation.mode_shapes",
     "plot_mode_shape": "presentation.mode_shapes",
     "plot_mode_sheet": "presentation.mode_shapes",
     "animate_mode": "presentation.mode_shapes",
     "plot_axes": "presentation.mode_shapes",
     # presentation.report
     "write_report": "presentation.report",
-    "REPORT_MARKER": "presentation.report",
 }
 
 __all__ = list(_EXPORTS)

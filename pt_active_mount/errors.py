@@ -43,7 +43,7 @@ class SystemFileError(ModelError):
     --------
     >>> import pt_active_mount as pam
     >>> try:
-    ...     pam.loads('format = 1')
+    ...     pam.parse_system('format = 1')
     ... except pam.SystemFileError as error:
     ...     print(error)
     <string>: file: missing key(s) ['name', 'body', 'mount']
@@ -60,7 +60,7 @@ class OutputError(OSError):
     --------
     >>> import pt_active_mount as pam
     >>> try:
-    ...     pam.save(pam.example("park-singh-passive"), "/no/such/folder/system.toml")
+    ...     pam.write_system(pam.example("park-singh-passive"), "/no/such/folder/system.toml")
     ... except pam.OutputError as error:
     ...     print(error)
     path = '/no/such/folder/system.toml': the folder '/no/such/folder' does not exist

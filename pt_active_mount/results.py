@@ -138,7 +138,7 @@ def magnitude_text(value: float, spec: str = ".4e", zero: str = ZERO_TEXT) -> st
     Examples
     --------
     >>> import pt_active_mount as pam
-    >>> pam.magnitude_text(0.0), pam.magnitude_text(0.0942, ".3g")
+    >>> magnitude_text(0.0), magnitude_text(0.0942, ".3g")
     ('0 (by symmetry)', '0.0942')
     """
     return zero if value == 0 else format(value, spec)

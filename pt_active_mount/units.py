@@ -221,7 +221,7 @@ def with_units(where: str, value, unit: str):
 
     Examples
     --------
-    >>> from pt_active_mount import with_units
+    >>> from pt_active_mount.units import with_units
     >>> with_units("location", ("318 mm", "-198 mm", 0.0), "m")
     (0.318, -0.198, 0.0)
     """

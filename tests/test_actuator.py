@@ -7,6 +7,7 @@ import pytest
 from conftest import expect_error
 
 import pt_active_mount as pam
+from pt_active_mount.analyses.actuator import REDUCTION_CAP_DB, _PLAUSIBLE_STROKE
 
 F = np.linspace(2.0, 50.0, 25)
 
@@ -79,7 +80,7 @@ def test_one_actuator_cancels_one_target_exactly():
     k = design.outputs.index("rx")
     assert np.all(np.abs(design.residual[k]) <= 1e-10 * np.abs(design.passive[k]))
     # beyond 120 dB a reduction is round-off: it is capped there and reported as cancelled
-    assert np.all(design.reduction_db("rx") == pam.REDUCTION_CAP_DB)
+    assert np.all(design.reduction_db("rx") == REDUCTION_CAP_DB)
     assert np.all(design.cancelled("rx")) and "cancelled" in design.table()
     assert not design.cancelled("x").any() and np.all(design.reduction_db("x") < 120.0)
     # the command that cancels rx is -T H_T / H_A
@@ -321,7 +322,7 @@ def test_commands_beyond_any_stroke_warn_with_their_size():
     design, messages = _designed(TRANSVERSE, BAND, torque=60.0, targets=["F_rod_x"])
     assert design.reduction_db("F_rod_x").min() > 100          # exact: it is cancelled
     largest = design.amplitude.max()
-    assert largest > 10 * pam.PLAUSIBLE_STROKE
+    assert largest > 10 * _PLAUSIBLE_STROKE
     [stroke] = [m for m in messages if "plausible stroke" in m]
     assert f"commands up to {1e3 * largest:.3g} mm (at " \
         f"{BAND[np.argmax(design.amplitude[0])]:.4g} Hz)" in stroke

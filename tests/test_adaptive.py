@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 import pt_active_mount as pam
+from pt_active_mount.analyses.adaptive import _STEP_BOUND
 
 DT, RPM = 5e-4, 1500.0
 ACTIVE = pam.example("park-singh-active")
@@ -63,7 +64,7 @@ def test_a_step_above_the_bound_diverges_and_says_so():
     assert "diverged at t =" in unstable.message and "the error grows by e every" in \
         unstable.message and "DIVERGED" in unstable.table()
     assert np.all(np.isfinite(unstable.errors))
-    assert 0 < bound < pam.STEP_BOUND  # far below the averaging bound: the path is slow
+    assert 0 < bound < _STEP_BOUND  # far below the averaging bound: the path is slow
 
 
 def test_the_stroke_limit_is_honoured():

@@ -11,13 +11,16 @@ import pt_active_mount as pam
 PACKAGE = pathlib.Path(pam.__file__).parent
 
 #: The layers, in the order data flows; a module may import from its own layer and earlier ones.
-LAYERS = ["errors", "units", "validation", "results", "elements", "model", "formulations", "analyses", "studies",
+LAYERS = ["errors", "units", "validation", "results", "core", "elements", "model", "formulations", "analyses", "studies",
           "io", "presentation"]
 
 #: Imports allowed inside functions: plotting (matplotlib and its mpl_toolkits) and slow
 #: optional imports, and the command line, which imports per subcommand to start fast.
 LAZY_MODULES = ("matplotlib", "mpl_toolkits", "pint", "pandas")
 LAZY_FILES = {"presentation/cli.py", "__main__.py"}
+
+#: Public without being in a namespace: the command line run from Python, ``main(["modes", ...])``.
+ENTRY_POINTS = {"pt_active_mount.presentation.cli.main"}
 
 #: Underscore names of the standard library that are its public interface.
 STANDARD_PRIVATE = {("os", "_exit")}
@@ -171,19 +174,45 @@ def test_every_module_declares_all(path):
     assert "__all__" in names, f"{path.relative_to(PACKAGE)} has no __all__"
 
 
-def test_the_namespace_is_built_from_the_modules():
-    """Every name a module exports is in the package namespace, and nothing else is."""
-    exported = set()
+def _public_modules():
     for path in _modules():
-        module = _name(path)
-        if path.name in ("__init__.py", "__main__.py") or "cli" in module or _private(path):
-            continue
-        mod = __import__(module, fromlist=["__all__"])
-        exported |= set(mod.__all__)
-        for name in mod.__all__:
-            assert getattr(pam, name) is getattr(mod, name), (module, name)
-    assert exported == set(pam.__all__)
-    assert len(pam.__all__) == len(set(pam.__all__)), "a name is exported twice"
+        if path.name not in ("__init__.py", "__main__.py") and not _private(path):
+            yield _name(path), __import__(_name(path), fromlist=["__all__"])
+
+
+@pytest.mark.parametrize("namespace", [pam, pam.core], ids=["pam", "pam.core"])
+def test_a_namespace_holds_names_of_the_modules_that_define_them(namespace):
+    table = namespace._EXPORTS if namespace is pam else namespace._KERNELS
+    assert list(table) == list(namespace.__all__)
+    assert len(set(namespace.__all__)) == len(namespace.__all__), "a name is exported twice"
+    for name, module in table.items():
+        mod = __import__(f"pt_active_mount.{module}", fromlist=["__all__"])
+        assert not name.startswith("_"), name
+        assert name in mod.__all__, (module, name)
+        assert getattr(namespace, name) is getattr(mod, name), (module, name)
+
+
+def test_the_user_namespace_is_small_and_apart_from_the_kernels():
+    """What users call: at most 150 names (issue 26), none of them also a kernel."""
+    assert len(pam.__all__) <= 150, len(pam.__all__)
+    assert not set(pam.__all__) & set(pam.core.__all__)
+
+
+def test_a_public_name_that_is_not_exported_serves_another_subpackage():
+    """A module's ``__all__`` beyond ``pam`` and ``pam.core`` is its interface to the rest of
+    the package: some module of another subpackage imports it; else it must be private."""
+    exported = set(pam.__all__) | set(pam.core.__all__)
+    imported = set()
+    for path in _modules():
+        here = _name(path).split(".")[1] if _name(path).count(".") >= 1 else None
+        for node, target in _imports(path):
+            if isinstance(node, ast.ImportFrom) and target.startswith("pt_active_mount."):
+                if target.split(".")[1] != here:
+                    imported |= {(target, alias.name) for alias in node.names}
+    unused = [f"{module}.{name}" for module, mod in _public_modules() for name in mod.__all__
+              if name not in exported and (module, name) not in imported
+              and f"{module}.{name}" not in ENTRY_POINTS]
+    assert unused == [], f"public but neither exported nor used across subpackages: {unused}"
 
 
 def test_every_result_prints_its_table_and_plots_itself():

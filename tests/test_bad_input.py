@@ -21,6 +21,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import pt_active_mount as pam
+from pt_active_mount.validation import MAX_FREQUENCIES, MAX_TIME_STEPS
+from pt_active_mount.io.nastran import _parse_bulk_data
 from pt_active_mount.presentation.cli import main
 
 SYSTEM = pam.example("park-singh-active")
@@ -80,7 +82,7 @@ API = [
      "c: has 1 values for 2 frequencies"),
     (lambda: pam.MeasuredStiffness((1.0, 2.0), k=(1e5, 1e5), c=(1.0, 1.0), allow_active=1), MT,
      "allow_active = 1: must be True or False"),
-    (lambda: pam.as_element(3.0), MT, "must be a mount element"),
+    (lambda: pam.core.as_element(3.0), MT, "must be a mount element"),
     # body, mounts, system
     (lambda: pam.RigidBody(0.0, np.eye(3)), ME, "mass = 0.0: must be > 0"),
     (lambda: pam.RigidBody(-1.0, np.eye(3)), ME, "mass = -1.0: must be > 0"),
@@ -120,9 +122,9 @@ API = [
     (lambda: pam.frequency_response(SYSTEM, []), ME, "non-empty 1-D array"),
     (lambda: pam.frequency_response(SYSTEM, "10 Hz"), MT, "f_hz = '10 Hz'"),
     (lambda: pam.frequency_response(SYSTEM, [[1.0, 2.0]]), ME, "1-D array"),
-    (lambda: pam.frequency_response(SYSTEM, np.ones(pam.MAX_FREQUENCIES + 1)), ME,
+    (lambda: pam.frequency_response(SYSTEM, np.ones(MAX_FREQUENCIES + 1)), ME,
      "more than MAX_FREQUENCIES = 1,000,000"),
-    (lambda: pam.simulate(SYSTEM, np.arange(pam.MAX_TIME_STEPS + 2) * 1e-6), ME,
+    (lambda: pam.simulate(SYSTEM, np.arange(MAX_TIME_STEPS + 2) * 1e-6), ME,
      "more than MAX_TIME_STEPS = 10,000,000"),
     (lambda: pam.frequency_response(SYSTEM, F, method="fast"), ME, "method = 'fast'"),
     (lambda: pam.frequency_response(SYSTEM, F, inputs=["Q"]), ME, "inputs ['Q']: unknown"),
@@ -183,7 +185,7 @@ API = [
     (lambda: pam.sweep(SYSTEM, {"m1_x.k": [1e5, 2e5], "m2_x.k": [1e5]}, grid=False), ME,
      "equal lengths"),
     (lambda: pam.sweep(SYSTEM, {"m1_x.k": np.ones(4000) * 1e5, "m2_x.k": np.ones(4000) * 1e5},
-                       grid=True), ME, "MAX_VARIANTS"),
+                       grid=True), ME, "10,000,000 a sweep holds"),
     (lambda: pam.sweep(SYSTEM, {"m1_x.k": [-1e5]}), ME, "sweep variant 0 (m1_x.k = -100000.0)"),
     (lambda: pam.sweep(SYSTEM, {"m1_x.k": [1e5]}, chunk_size=0), ME, "chunk_size = 0"),
     (lambda: pam.sweep(SYSTEM, {"m1_x.k": [1e5]}, executor="pool"), MT, "must be a concurrent"),
@@ -197,10 +199,10 @@ API = [
     (lambda: pam.fit_dynamic_stiffness(pam.read_measurement(pam.sample_data("rubber")), (5, 1)),
      ME, "orders"),
     # io
-    (lambda: pam.load("/no/such/file.toml"), SF, "cannot be read"),
-    (lambda: pam.load(3), MT, "path"),
-    (lambda: pam.loads("[[mount]"), SF, "not valid TOML"),
-    (lambda: pam.loads("format = 99"), SF, "missing key"),
+    (lambda: pam.read_system("/no/such/file.toml"), SF, "cannot be read"),
+    (lambda: pam.read_system(3), MT, "path"),
+    (lambda: pam.parse_system("[[mount]"), SF, "not valid TOML"),
+    (lambda: pam.parse_system("format = 99"), SF, "missing key"),
     (lambda: pam.read_measurement("/no/such/file.csv"), SF, "cannot be read"),
     (lambda: pam.parse_measurement("f [Hz], k [N/mm]\n1, 2\n"), SF, "expected one pair of"),
     (lambda: pam.parse_measurement(HEADER + "1, 2, 3\n2, 3, 4\n", columns=["k"]), MT,
@@ -209,10 +211,10 @@ API = [
      "role 'stiff' is unknown"),
     (lambda: pam.sample_data("steel"), SF, "sample 'steel': unknown"),
     (lambda: pam.example("v12"), ME, "v12"),
-    (lambda: pam.save(SYSTEM, "/no/such/folder/s.toml"), OE,
+    (lambda: pam.write_system(SYSTEM, "/no/such/folder/s.toml"), OE,
      "the folder '/no/such/folder' does not exist"),
-    (lambda: pam.save(SYSTEM, None), MT, "path"),
-    (lambda: pam.save("system", "s.toml"), MT, "MountingSystem"),
+    (lambda: pam.write_system(SYSTEM, None), MT, "path"),
+    (lambda: pam.write_system("system", "s.toml"), MT, "MountingSystem"),
     (lambda: pam.write_report(SYSTEM, 3), MT, "out_dir = 3: must be a folder path"),
     # supplier data: an angle outside (-180, 180] is not wrapped; a loss factor has no unit
     (lambda: pam.parse_measurement("f [Hz], |K| [N/mm], loss angle [deg]\n1, 200, 365\n"
@@ -231,7 +233,7 @@ API = [
         bodies={"F_m1": pam.PlacedBody(pam.RigidBody(30.0, np.eye(3)), (0, 0, -0.3))}), ME,
      "the output names ['F_m1_x', 'F_m1_y', 'F_m1_z'] come out twice"),
     # what used to end in a traceback: one line each now
-    (lambda: pam.save(SYSTEM, "/tmp/" + "x" * 300 + ".toml"), OE, "cannot be written"),
+    (lambda: pam.write_system(SYSTEM, "/tmp/" + "x" * 300 + ".toml"), OE, "cannot be written"),
     (lambda: pam.LTIReceiver(control.ss([[np.nan]], [[1.0, 0.0, 0.0]], [[1.0], [0.0], [0.0]],
                                         np.zeros((3, 3)),
                                         inputs=["Fb_m1_x", "Fb_m1_y", "Fb_m1_z"],
@@ -247,9 +249,9 @@ API = [
      "actuator_models = ['m1']: must be a dict"),
     (lambda: pam.step_bound(SYSTEM, 1500.0, []), ME, "orders = []: give at least one"),
     (lambda: pam.step_bound(SYSTEM, 1500.0, [200.0], dt=2e-4), ME, "Nyquist"),
-    (lambda: pam.parse_bulk_data(3), MT, "text = 3: must be the text of a deck"),
-    (lambda: pam.loads(3), MT, "text = 3: must be the text of a system file"),
-    (lambda: pam.loads("a = " + "[" * 10000 + "]" * 10000), SF, "nested too deep"),
+    (lambda: _parse_bulk_data(3), MT, "text = 3: must be the text of a deck"),
+    (lambda: pam.parse_system(3), MT, "text = 3: must be the text of a system file"),
+    (lambda: pam.parse_system("a = " + "[" * 10000 + "]" * 10000), SF, "nested too deep"),
     (lambda: pam.SnubberCurve(1e5, 10**400), ME, "a 401-digit number: must be finite"),
     (lambda: pam.fit_dynamic_stiffness(pam.MeasuredStiffness((1.0, 2.0, 3.0), k=(0.0,) * 3,
                                                              c=(0.0,) * 3), "auto"), ME,
@@ -281,7 +283,7 @@ def test_api_bad_input(call, kind, message):
 
 
 # system files: one key spoiled at a time (SystemFileError naming the key)
-GOOD = pam.dumps(PASSIVE)
+GOOD = pam.format_system(PASSIVE)
 
 
 def _spoil(old, new):
@@ -344,7 +346,7 @@ CSV = [
 ]
 
 
-FILES = [(pam.loads, text, message) for text, message in TOML] + \
+FILES = [(pam.parse_system, text, message) for text, message in TOML] + \
     [(pam.parse_measurement, text, message) for text, message in CSV]
 
 
@@ -363,7 +365,7 @@ def test_file_bad_input(read, text, message):
 def workspace(tmp_path, monkeypatch):
     """A folder of the user's own files: a system, a CSV, a figure, a report folder."""
     monkeypatch.chdir(tmp_path)
-    pam.save(PASSIVE, tmp_path / "mine.toml")
+    pam.write_system(PASSIVE, tmp_path / "mine.toml")
     (tmp_path / "frf.csv").write_text("my own data\n")
     (tmp_path / "frf.png").write_bytes(b"my own picture")
     (tmp_path / "notes").mkdir()
@@ -499,7 +501,7 @@ def test_there_are_at_least_150_cases():
 
 def test_a_failed_save_leaves_the_old_file_whole(tmp_path, monkeypatch):
     path = tmp_path / "s.toml"
-    pam.save(PASSIVE, path)
+    pam.write_system(PASSIVE, path)
     before = path.read_bytes()
     from pt_active_mount.io import files
 
@@ -507,7 +509,7 @@ def test_a_failed_save_leaves_the_old_file_whole(tmp_path, monkeypatch):
         raise OSError(28, "No space left on device")
     monkeypatch.setattr(files.os, "replace", broken)
     with pytest.raises(OE, match="No space left on device"):
-        pam.save(SYSTEM, path)
+        pam.write_system(SYSTEM, path)
     assert path.read_bytes() == before
     assert sorted(p.name for p in tmp_path.iterdir()) == ["s.toml"]  # no temporary file left
 
@@ -516,7 +518,7 @@ def test_a_failed_save_leaves_the_old_file_whole(tmp_path, monkeypatch):
     lambda: pam.MeasuredStiffness((1.0, 2.0), k=(1e5, 1e5), c=(1.0, -1.0)),
     lambda: pam.parse_measurement(HEADER + "1, 2, -3\n2, 3, 4\n"),
     lambda: pam.Rational([-30.0, 280e3], [1.0]),
-    lambda: pam.loads(_spoil('type = "rubber"\nk = 280000.0  # N/m\nc = 30.0  # N*s/m',
+    lambda: pam.parse_system(_spoil('type = "rubber"\nk = 280000.0  # N/m\nc = 30.0  # N*s/m',
                              'type = "rational"\nnumerator = [-30.0, 280000.0]\n'
                              'denominator = [1.0]')),
 ])

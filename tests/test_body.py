@@ -6,6 +6,8 @@ import pytest
 from conftest import expect_error
 
 import pt_active_mount as pam
+from pt_active_mount.analyses.statics import _STANDARD_GRAVITY
+from pt_active_mount.analyses.methods import METHODS
 
 
 def test_mass_matrix_uses_the_full_tensor():
@@ -86,7 +88,7 @@ def test_signals_of_a_two_body_system():
 @pytest.mark.parametrize("inputs", [None, ["xb_z", "xb_b2_x"]], ids=["loads", "base"])
 def test_three_methods_agree_on_two_bodies(inputs):
     f = np.linspace(0.0, 120.0, 241)
-    r = {m: pam.frequency_response(TWO, f, inputs, method=m).frdata for m in pam.METHODS}
+    r = {m: pam.frequency_response(TWO, f, inputs, method=m).frdata for m in METHODS}
     assert response_difference(TWO, r["modal"], r["direct"]) < 1e-9
     assert response_difference(TWO, r["state-space"], r["direct"]) < 1e-9
 
@@ -144,11 +146,11 @@ def test_the_far_point_of_a_mount_does_not_change_the_dynamics():
 
 def test_statics_of_two_bodies_carry_both_weights():
     result = pam.static_analysis(TWO)
-    total = (TWO.body.mass + TWO.bodies["subframe"].body.mass) * pam.STANDARD_GRAVITY
+    total = (TWO.body.mass + TWO.bodies["subframe"].body.mass) * _STANDARD_GRAVITY
     base = sum(result.mount_forces[f"b{i}"][2] for i in range(1, 5))
     upper = sum(result.mount_forces[m][2] for m in ("m1", "m2", "m3", "m4"))
     np.testing.assert_allclose(base, total, rtol=1e-10)
-    np.testing.assert_allclose(upper, TWO.body.mass * pam.STANDARD_GRAVITY, rtol=1e-10)
+    np.testing.assert_allclose(upper, TWO.body.mass * _STANDARD_GRAVITY, rtol=1e-10)
     np.testing.assert_allclose(sum(result.load_share.values()), 1.0)
     assert set(result.load_share) == {"b1", "b2", "b3", "b4"} and "subframe" in result.bodies
 

@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 import pt_active_mount as pam
+from pt_active_mount.io.nastran import _element_rates, _parse_bulk_data
 
 SYSTEMS = [pam.example(n) for n in pam.example_names()]
 
@@ -38,7 +39,7 @@ def _modes_hz(K, M):
 
 
 def _read_deck(text):
-    cards = pam.parse_bulk_data(text)
+    cards = _parse_bulk_data(text)
     by_name = {}
     for card in cards:
         by_name.setdefault(card.name, []).append(card)
@@ -74,14 +75,14 @@ def _read_deck(text):
 @pytest.mark.parametrize("units", ["SI", "mm-t-s"])
 def test_the_nastran_deck_reads_back_to_the_system_and_its_modes(system, units):
     length, mass_scale = (1.0, 1.0) if units == "SI" else (1e3, 1e-3)
-    mass, J, mounts, _ = _read_deck(pam.nastran_deck(system, units=units))
+    mass, J, mounts, _ = _read_deck(pam.format_nastran(system, units=units))
     np.testing.assert_allclose(mass / mass_scale, system.body.mass, rtol=1e-9)
     np.testing.assert_allclose(J / (mass_scale * length ** 2), system.body.inertia_tensor,
                                rtol=1e-9, atol=1e-12)
     for (point, frame, k, b), mount in zip(mounts, system.mounts):
         np.testing.assert_allclose(point / length, mount.location, rtol=1e-9, atol=1e-12)
         np.testing.assert_allclose(frame, mount.rotation, atol=1e-9)
-        expected = [pam.element_rates(e) for e in mount.elements]
+        expected = [_element_rates(e) for e in mount.elements]
         np.testing.assert_allclose(np.array(k) * length, [r[0] for r in expected], rtol=1e-9)
         np.testing.assert_allclose(np.array(b) * length, [r[1] for r in expected], rtol=1e-9)
     # the deck's own mass and stiffness matrices give the undamped modes of real_modes()
@@ -96,7 +97,7 @@ def test_the_nastran_deck_reads_back_to_the_system_and_its_modes(system, units):
 def test_frequency_dependent_mounts_get_their_tables():
     system = pam.example("park-singh-active")
     f = np.array([2.0, 10.0, 40.0])
-    _, _, _, cards = _read_deck(pam.nastran_deck(system, f_hz=f))
+    _, _, _, cards = _read_deck(pam.format_nastran(system, f_hz=f))
     pbusht = cards["PBUSHT"]
     assert len(pbusht) == 1 and int(pbusht[0].fields[0]) == 2  # mount m1, its z axis only
     tables = {int(c.fields[0]): c for c in cards["TABLED1"]}
@@ -113,12 +114,12 @@ def test_frequency_dependent_mounts_get_their_tables():
 
 
 def test_every_line_is_a_strict_large_field_line():
-    deck = pam.nastran_deck(pam.example("park-singh-coupled"), first_id=5000)
+    deck = pam.format_nastran(pam.example("park-singh-coupled"), first_id=5000)
     for line in deck.splitlines():
         if line.startswith("$"):
             continue
         assert len(line) <= 72 and (line[:8].rstrip().endswith("*") or line[:8].strip() == "*")
-    ids = [int(c.fields[0]) for c in pam.parse_bulk_data(deck) if c.name == "GRID"]
+    ids = [int(c.fields[0]) for c in _parse_bulk_data(deck) if c.name == "GRID"]
     assert min(ids) == 5000 and len(set(ids)) == len(ids)
 
 
@@ -129,14 +130,14 @@ def test_every_line_is_a_strict_large_field_line():
 ])
 def test_the_reader_is_strict(text, message):
     with pytest.raises(pam.SystemFileError, match=message):
-        pam.parse_bulk_data(text)
+        _parse_bulk_data(text)
 
 
 @pytest.mark.parametrize("call, message", [
-    (lambda: pam.nastran_deck(pam.example("park-singh-active"), units="inch"), "units = 'inch'"),
-    (lambda: pam.nastran_deck(pam.example("park-singh-active"), first_id=0), "first_id = 0"),
-    (lambda: pam.nastran_deck(pam.example("park-singh-active"), f_hz=[0.0, 1.0]), "> 0 Hz"),
-    (lambda: pam.adams_dataset("park-singh-active"), "must be a MountingSystem"),
+    (lambda: pam.format_nastran(pam.example("park-singh-active"), units="inch"), "units = 'inch'"),
+    (lambda: pam.format_nastran(pam.example("park-singh-active"), first_id=0), "first_id = 0"),
+    (lambda: pam.format_nastran(pam.example("park-singh-active"), f_hz=[0.0, 1.0]), "> 0 Hz"),
+    (lambda: pam.format_adams("park-singh-active"), "must be a MountingSystem"),
     (lambda: pam.write_nastran(pam.example("park-singh-active"), "/no/such/dir/m.bdf"),
      "does not exist"),
 ])
@@ -273,7 +274,7 @@ _DECK_F = np.array([2.0, 10.0, 40.0, 150.0])
 
 
 def _deck(system, units):
-    return pam.nastran_deck(system, units=units, first_id=101, f_hz=_DECK_F)
+    return pam.format_nastran(system, units=units, first_id=101, f_hz=_DECK_F)
 
 
 @pytest.fixture(scope="module")
@@ -500,7 +501,7 @@ def _adams_modes_hz(bodies, bushings):
 @pytest.mark.parametrize("units", ["SI", "mm-t-s"])
 def test_the_adams_dataset_keeps_the_rules_and_has_the_systems_modes(system, units):
     length, mass_scale = (1.0, 1.0) if units == "SI" else (1e3, 1e-3)
-    bodies, bushings = _read_adams(pam.adams_dataset(system, units=units))
+    bodies, bushings = _read_adams(pam.format_adams(system, units=units))
     expected = [(system.body, np.zeros(3))] + [(p.body, np.array(p.cg))
                                                 for p in system.bodies.values()]
     assert sorted(bodies) == list(range(2, 2 + len(expected)))

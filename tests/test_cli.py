@@ -53,7 +53,7 @@ def test_examples_and_example_round_trip(tmp_path):
     status, text = run("example", "park-singh-coupled")
     path = tmp_path / "coupled.toml"
     path.write_text(text)
-    assert pam.load(path) == pam.example("park-singh-coupled")
+    assert pam.read_system(path) == pam.example("park-singh-coupled")
     status, text = run("modes", str(path), "--json")
     assert status == 0 and json.loads(text)["system"] == "park-singh-coupled"
 
@@ -78,7 +78,7 @@ def test_bad_input_is_one_line_on_stderr_and_status_2(argv, message, capsys):
 
 def test_bad_file_reports_the_key(tmp_path, capsys):
     path = tmp_path / "bad.toml"
-    path.write_text(pam.dumps(pam.example("park-singh-passive")).replace(
+    path.write_text(pam.format_system(pam.example("park-singh-passive")).replace(
         "k = 280000.0", 'k = "280 N"', 1))
     status, _ = run("modes", str(path))
     err = capsys.readouterr().err
@@ -282,7 +282,7 @@ def test_optimise_command(tmp_path):
                        "--vary", "m1.angles.x=-30:30", "--out", str(out), "--json")
     document = json.loads(text)
     assert status == 0 and document["purity_after"] > 1 - 1e-9
-    optimised = pam.load(out)
+    optimised = pam.read_system(out)
     assert optimised.name == "park-singh-coupled-optimised"
     np.testing.assert_allclose(pam.get_parameter(optimised, "m1.angles.x"),
                                document["values"]["m1.angles.x"])
@@ -314,7 +314,7 @@ def test_fit_command(tmp_path):
     document = json.loads(text)
     assert status == 0 and document["orders"] == [3, 2] and document["passive"] is True
     assert document["rms_k"] < 0.015 and png.stat().st_size > 10000
-    system = pam.load(new)
+    system = pam.read_system(new)
     np.testing.assert_allclose(system.mounts[1].z.numerator, document["numerator"])
     status, text = run("fit", str(pam.sample_data("rubber")))
     assert status == 0 and "fit of orders 1/0" in text
@@ -408,7 +408,7 @@ def _assert_close_documents(a, b):
 
 
 def test_standard_input_and_output(tmp_path, monkeypatch):
-    toml = pam.dumps(pam.example("park-singh-active"))
+    toml = pam.format_system(pam.example("park-singh-active"))
     monkeypatch.setattr(sys, "stdin", io.StringIO(toml))
     status, text = run("modes", "-", "--json")
     assert status == 0 and json.loads(text)["system"] == "park-singh-active"
@@ -421,7 +421,7 @@ def test_standard_input_and_output(tmp_path, monkeypatch):
     assert status == 0 and json.loads(text)["orders"] == [1, 0]
     status, text = run("fit", str(pam.sample_data("rubber")), "--orders", "1/0", "--into",
                        "park-singh-passive", "--mount", "m2", "--axis", "z", "--out", "-")
-    assert status == 0 and pam.loads(text).mounts[1].z == pam.fit_dynamic_stiffness(
+    assert status == 0 and pam.parse_system(text).mounts[1].z == pam.fit_dynamic_stiffness(
         pam.read_measurement(pam.sample_data("rubber")), (1, 0)).element
     binary = io.TextIOWrapper(io.BytesIO())
     assert main(["tra", "park-singh-active", "--plot", "-"], out=binary) == 0
@@ -473,12 +473,12 @@ def test_fit_into_an_active_axis_needs_replace_actuator(tmp_path, capsys):
     assert status == 2 and "xa_m1 would disappear" in capsys.readouterr().err
     assert not out.exists()
     status, _ = run(*args, "--replace-actuator")
-    assert status == 0 and not pam.load(out).active_mounts
+    assert status == 0 and not pam.read_system(out).active_mounts
 
 
 def test_outputs_never_overwrite_their_own_input(tmp_path, capsys):
     source = tmp_path / "system.toml"
-    pam.save(pam.example("park-singh-coupled"), source)
+    pam.write_system(pam.example("park-singh-coupled"), source)
     before = source.read_bytes()
     status, _ = run("optimise", str(source), "--vary", "m1.angles.x=-30:30", "--out", str(source))
     assert status == 2 and "is the SYSTEM file this command reads" in capsys.readouterr().err
@@ -508,7 +508,7 @@ def test_every_help_example_runs(line, tmp_path, monkeypatch):
     """The examples at the end of each subcommand's help work as written."""
     import shlex
     monkeypatch.chdir(tmp_path)
-    pam.save(pam.example("park-singh-active"), tmp_path / "my_system.toml")
+    pam.write_system(pam.example("park-singh-active"), tmp_path / "my_system.toml")
     (tmp_path / "my_mount.csv").write_text(pam.sample_data("hydraulic").read_text())
     (tmp_path / "cases.toml").write_text('[[case]]\nname = "curb"\n')
     (tmp_path / "rig.csv").write_text(pam.sample_data("rig-amplitudes").read_text())
@@ -522,10 +522,10 @@ def test_export_writes_the_same_decks_as_the_api(tmp_path):
     status, text = run("export", "park-singh-active", "--nastran", str(bdf), "--adams", str(adm),
                        "--units", "mm-t-s", "--first-id", "500")
     assert status == 0 and "wrote" in text and "N, mm, tonne, s" in text
-    assert bdf.read_text() == pam.nastran_deck(system, "mm-t-s", 500)
-    assert adm.read_text() == pam.adams_dataset(system, "mm-t-s")
+    assert bdf.read_text() == pam.format_nastran(system, "mm-t-s", 500)
+    assert adm.read_text() == pam.format_adams(system, "mm-t-s")
     status, text = run("export", "park-singh-active", "--nastran", "-")
-    assert status == 0 and text == pam.nastran_deck(system)
+    assert status == 0 and text == pam.format_nastran(system)
 
 
 def test_static_with_a_load_case_file(tmp_path):

@@ -6,6 +6,7 @@ import pytest
 from conftest import expect_error
 
 import pt_active_mount as pam
+from pt_active_mount.studies.optimisation import _optimiser_message
 
 
 def test_tra_of_a_symmetric_body_is_the_crank_axis():
@@ -85,7 +86,7 @@ def test_coupled_example_fails_the_conditions_it_should():
 
 def test_roll_purity_is_the_mass_weighted_alignment_with_the_tra():
     system = pam.example("park-singh-active")
-    index, purity = pam.roll_purity(system)
+    index, purity = pam.core.roll_purity(system)
     mode = pam.complex_modes(system)[index]
     # for a diagonal mass matrix and the TRA along X it is the rx kinetic-energy share
     np.testing.assert_allclose(purity, mode.kinetic_energy[3], rtol=1e-12)
@@ -157,7 +158,7 @@ def test_tolerance_studies_are_reproducible_and_bracket_the_nominal():
                                                zip(corners.elements, corners.factors[k])})
         body = sorted(m.frequency_hz for m in pam.complex_modes(variant) if m.kind == "body")
         np.testing.assert_allclose(corners.frequencies_hz[k], body, rtol=1e-9)
-        np.testing.assert_allclose(corners.purities[k], pam.roll_purity(variant)[1], rtol=1e-9)
+        np.testing.assert_allclose(corners.purities[k], pam.core.roll_purity(variant)[1], rtol=1e-9)
 
 
 def test_uniform_stiffness_scaling_scales_frequencies_by_its_square_root():
@@ -250,7 +251,7 @@ def test_a_tolerance_study_honours_samples_or_refuses_them():
 def test_optimiser_messages_are_sentences(fields, expected):
     from scipy.optimize import OptimizeResult
     objective = fields.pop("objective", None)
-    message = pam.optimiser_message(OptimizeResult(**fields), "L-BFGS-B", 200, objective)
+    message = _optimiser_message(OptimizeResult(**fields), "L-BFGS-B", 200, objective)
     assert message.startswith(expected) and message.endswith(".") and "ABNORMAL" not in message
 
 

@@ -119,7 +119,7 @@ def test_parallel_active_from_tf_and_as_element():
     element = pam.ParallelActive.from_tf(control.tf([50.0, 2e5], [1.0]), tf)
     assert element.passive == pam.Rational((50.0, 2e5), (1.0,))
     np.testing.assert_allclose(element.actuator_stiffness(0.0), 3e5)
-    assert pam.as_element(control.tf([1.0, 5.0], [1.0])) == pam.Rational((1.0, 5.0), (1.0,))
+    assert pam.core.as_element(control.tf([1.0, 5.0], [1.0])) == pam.Rational((1.0, 5.0), (1.0,))
 
 
 @pytest.mark.parametrize("build, message", [

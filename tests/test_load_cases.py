@@ -8,6 +8,9 @@ import numpy as np
 import pytest
 
 import pt_active_mount as pam
+from pt_active_mount.io.measurements import parse_amplitude_tables
+from pt_active_mount.analyses.statics import _STANDARD_GRAVITY
+from pt_active_mount.analyses.load_cases import _RESIDUAL_TOLERANCE
 
 PASSIVE = pam.example("park-singh-passive")
 CASES = [pam.LoadCase("curb"), pam.LoadCase("bump", (0.0, 0.0, -3.0)),
@@ -27,14 +30,14 @@ def test_linear_curves_give_the_linear_statics_exactly(system):
         study = pam.solve_load_cases(system, CASES, curves)
         for case, result in zip(CASES, study.results):
             torque = case.torque_nm * (case.gear_ratio or 1.0)
-            g = pam.STANDARD_GRAVITY
+            g = _STANDARD_GRAVITY
             linear = pam.static_analysis(
                 system, gravity=tuple(g * (np.array(case.gravity_g) - case.acceleration_g)),
                 torque=torque, force=case.force_n, moment=case.moment_nm)
             np.testing.assert_allclose(result.displacement, linear.displacement, rtol=1e-12,
                                        atol=1e-15)
             np.testing.assert_allclose(result.force, linear.force, rtol=1e-12, atol=1e-9)
-            assert result.residual < pam.RESIDUAL_TOLERANCE and not result.contact.any()
+            assert result.residual < _RESIDUAL_TOLERANCE and not result.contact.any()
 
 
 def test_equilibrium_residuals_are_below_1e_9_of_the_load():
@@ -54,7 +57,7 @@ def test_a_snubber_case_against_a_hand_solution():
     curves = {f"m{i}_z": pam.SnubberCurve(k, gap, float("inf"), ks) for i in range(1, 5)}
     for g, contact in ((0.5, False), (1.0, True), (3.0, True)):
         result = pam.solve_load_cases(PASSIVE, [pam.LoadCase("w", (0, 0, -g))], curves).results[0]
-        share = PASSIVE.body.mass * pam.STANDARD_GRAVITY * g / 4
+        share = PASSIVE.body.mass * _STANDARD_GRAVITY * g / 4
         c = share / k if share <= k * gap else (share + ks * gap) / (k + ks)
         np.testing.assert_allclose(-result.displacement[2], c, rtol=1e-12)
         z = [result.contact[result.elements.index(f"m{i}_z")] for i in range(1, 5)]
@@ -173,7 +176,7 @@ def test_each_case_sets_the_amplitude_and_preload_of_amplitude_tables():
     text = "frequency [Hz], amplitude [mm], preload [N], k [N/mm], c [N*s/m]\n" + "".join(
         f"{f}, {a}, {p}, {k + dk}, 300\n" for a, p, dk in
         ((0.1, 0, 0), (0.1, 1000, 40), (1, 0, -40), (1, 1000, 0)) for f, k in ((0.5, 280), (60, 300)))
-    element = pam.parse_amplitude_tables(text, amplitude_m=1e-4, preload_n=0.0)
+    element = parse_amplitude_tables(text, amplitude_m=1e-4, preload_n=0.0)
     element = dataclasses.replace(element, tables=tuple(
         dataclasses.replace(t, static_stiffness=2.8e5) for t in element.tables))
     mounts = [pam.Mount(m.name, m.location, x=m.x, y=m.y, z=element) for m in PASSIVE.mounts]
@@ -187,7 +190,7 @@ def test_each_case_sets_the_amplitude_and_preload_of_amplitude_tables():
 
 
 def test_a_stiffened_amplitude_table_is_scaled_as_a_whole():
-    element = pam.parse_amplitude_tables(
+    element = parse_amplitude_tables(
         "frequency [Hz], k [N/mm], c [N*s/m]\n# amplitude = 0.1 mm\n0.5, 280, 300\n60, 300, 250\n"
         "# amplitude = 1 mm\n0.5, 240, 400\n60, 260, 350\n", amplitude_m=5e-4)
     element = dataclasses.replace(element, tables=tuple(

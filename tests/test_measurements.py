@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 import pt_active_mount as pam
+from pt_active_mount.io.measurements import parse_amplitude_tables
 
 
 def _table(n, unit="N/mm"):
@@ -114,8 +115,8 @@ BLOCKS = ("frequency [Hz], k [N/mm], c [N*s/m]\n"
 def test_amplitude_blocks_by_comment_headers_and_by_a_column_agree():
     column = ("frequency [Hz], amplitude [mm], k [N/mm], c [N*s/m]\n"
               "1, 0.1, 280, 300\n50, 0.1, 300, 250\n1, 1, 240, 400\n50, 1, 260, 350\n")
-    a = pam.parse_amplitude_tables(BLOCKS, amplitude_m=0.55e-3)
-    b = pam.parse_amplitude_tables(column, amplitude_m=0.55e-3)
+    a = parse_amplitude_tables(BLOCKS, amplitude_m=0.55e-3)
+    b = parse_amplitude_tables(column, amplitude_m=0.55e-3)
     assert a == b and a.amplitudes_m == (1e-4, 1e-3)
     one = pam.parse_measurement(BLOCKS, amplitude_m=1e-3)
     assert one == a.table_at(1e-3)
@@ -145,21 +146,21 @@ def test_amplitude_interpolation_reproduces_the_nodes_and_is_monotone_between():
 
 
 def test_outside_the_measured_amplitudes_is_an_error_unless_asked():
-    element = pam.parse_amplitude_tables(BLOCKS, amplitude_m=2e-3)
+    element = parse_amplitude_tables(BLOCKS, amplitude_m=2e-3)
     with pytest.raises(pam.ModelError, match="amplitude_m = 0.002: outside the measured range"):
         element.dynamic_stiffness(2j * np.pi * 5.0)
-    held = pam.parse_amplitude_tables(BLOCKS, amplitude_m=2e-3, extrapolate=True)
+    held = parse_amplitude_tables(BLOCKS, amplitude_m=2e-3, extrapolate=True)
     np.testing.assert_allclose(held.dynamic_stiffness(2j * np.pi * 5.0),
                                held.table_at(1e-3).dynamic_stiffness(2j * np.pi * 5.0))
     with pytest.raises(pam.ModelError, match="no operating amplitude"):
-        pam.parse_amplitude_tables(BLOCKS).dynamic_stiffness(2j * np.pi * 5.0)
+        parse_amplitude_tables(BLOCKS).dynamic_stiffness(2j * np.pi * 5.0)
 
 
 def test_preload_grid_is_bilinear():
     text = "frequency [Hz], amplitude [mm], preload [N], k [N/mm], c [N*s/m]\n" + "".join(
         f"{f}, {a}, {p}, {k + dk}, 300\n" for a, p, dk in
         ((0.1, 0, 0), (0.1, 1000, 40), (1, 0, -40), (1, 1000, 0)) for f, k in ((1, 280), (50, 300)))
-    element = pam.parse_amplitude_tables(text, amplitude_m=0.55e-3, preload_n=500.0)
+    element = parse_amplitude_tables(text, amplitude_m=0.55e-3, preload_n=500.0)
     assert element.preloads_n == (0.0, 1000.0, 0.0, 1000.0)
     np.testing.assert_allclose(element.dynamic_stiffness(2j * np.pi * 1.0).real, 280e3)
     moved = element.with_operating_point(amplitude_m=1e-4, preload_n=1000.0)
@@ -167,14 +168,14 @@ def test_preload_grid_is_bilinear():
 
 
 def test_an_amplitude_table_element_in_a_system_file_and_method_i(tmp_path):
-    element = pam.parse_amplitude_tables(BLOCKS, amplitude_m=0.55e-3)
+    element = parse_amplitude_tables(BLOCKS, amplitude_m=0.55e-3)
     base = pam.example("park-singh-passive")
     statics = [dataclasses.replace(t, static_stiffness=2.7e5) for t in element.tables]
     element = dataclasses.replace(element, tables=tuple(statics))
     mounts = [pam.Mount(m.name, m.location, x=m.x, y=m.y, z=element) for m in base.mounts]
     system = base.replace(mounts=mounts)
-    pam.save(system, tmp_path / "s.toml")
-    assert pam.load(tmp_path / "s.toml") == system
+    pam.write_system(system, tmp_path / "s.toml")
+    assert pam.read_system(tmp_path / "s.toml") == system
     response = pam.harmonic_response(system, [5.0, 10.0], method="direct")
     assert np.all(response.magnitude("rx") > 0)
 

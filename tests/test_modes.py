@@ -78,7 +78,7 @@ def test_kinetic_energy_uses_the_full_mass_matrix():
     rng = np.random.default_rng(4)
     u = rng.normal(size=6) + 1j * rng.normal(size=6)
     M = pam.RigidBody(50.0, [[2.0, -0.3, 0.1], [-0.3, 2.5, 0.05], [0.1, 0.05, 2.8]]).mass_matrix()
-    energy = pam.kinetic_energy_fractions(u, M)
+    energy = pam.core.kinetic_energy_fractions(u, M)
     np.testing.assert_allclose(energy.sum(), 1.0)
     # the rotational share equals the rotational kinetic energy over the total
     rotational = np.real(np.conj(u[3:]) @ M[3:, 3:] @ u[3:]) / np.real(np.conj(u) @ M @ u)
@@ -139,7 +139,7 @@ def test_mode_table_and_dict():
 def _both_routes(system):
     from pt_active_mount.analyses.modes import _own_participation, solve_modes
     assembly = system.assembly()
-    A, B = pam.first_order_matrices(assembly)
+    A, B = pam.core.first_order_matrices(assembly)
     full = solve_modes(A, B, assembly.mass, rigid=assembly.rigid_coordinates)
     own = solve_modes(A, B, assembly.mass, adjoint=False, rigid=assembly.rigid_coordinates)
     lam = np.take_along_axis(full.eigenvalues, full.picked, axis=1)
@@ -185,9 +185,9 @@ def test_the_own_vector_route_gives_the_condition_number_of_the_eigenvectors(bui
     """The defectiveness check without U^-1: numpy's cond(U, 1) (which inverts U) is the witness."""
     from pt_active_mount.analyses.modes import _own_participation
     assembly = build().assembly()
-    A, B = pam.first_order_matrices(assembly)
+    A, B = pam.core.first_order_matrices(assembly)
     values, right = np.linalg.eig(-np.linalg.solve(A, B))
-    full = pam.solve_modes(A, B, assembly.mass)
+    full = pam.core.solve_modes(A, B, assembly.mass)
     picked = full.picked
     lam = np.take_along_axis(full.eigenvalues, picked, axis=1)
     order = np.lexsort((values.imag, np.abs(values)), axis=-1)

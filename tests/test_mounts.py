@@ -31,7 +31,7 @@ def test_system_stiffness_matrix_is_the_sum_of_projected_element_stiffnesses():
     for i, z in enumerate(s):
         expected = np.zeros((6, 6), dtype=complex)
         for m in system.mounts:
-            G = pam.principal_kinematics(m.location, m.angles_deg)
+            G = pam.core.principal_kinematics(m.location, m.angles_deg)
             for j, element in enumerate((m.x, m.y, m.z)):
                 if element is not None:
                     expected += np.outer(G[j], G[j]) * complex(element.dynamic_stiffness(z))

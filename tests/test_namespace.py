@@ -12,9 +12,14 @@ import pt_active_mount as pam
 DOCS = pathlib.Path(__file__).parent.parent / "docs"
 
 
+def _public(name):
+    """A user name (``harmonic_response``) or a kernel (``core.symmetric_solve``)."""
+    return getattr(pam.core, name[5:]) if name.startswith("core.") else getattr(pam, name)
+
+
 def _public_callables():
-    for name in pam.__all__:
-        obj = getattr(pam, name)
+    for name in list(pam.__all__) + [f"core.{n}" for n in pam.core.__all__]:
+        obj = _public(name)
         if callable(obj):
             yield name, obj
 
@@ -53,7 +58,7 @@ def test_public_functions_and_classes_have_numpydoc_examples():
 
 @pytest.mark.parametrize("name", [n for n, o in _public_callables() if not inspect.isclass(o)])
 def test_public_functions_document_every_parameter(name):
-    obj = getattr(pam, name)
+    obj = _public(name)
     wanted = _parameters(obj)
     if not wanted:
         return
@@ -71,7 +76,7 @@ def test_constructors_document_their_parameters():
              and "__init__" in vars(o) or (inspect.isclass(o) and hasattr(o, "__post_init__"))]
     lacking = []
     for name in built:
-        obj = getattr(pam, name)
+        obj = _public(name)
         if issubclass(obj, pam.Result):
             continue
         wanted = _parameters(obj)
@@ -83,6 +88,7 @@ def test_constructors_document_their_parameters():
 
 
 def test_the_api_reference_lists_every_public_name():
-    text = (DOCS / "api.rst").read_text()
-    listed = re.findall(r"^   (\w+)$", text, re.M)
-    assert sorted(listed) == sorted(pam.__all__)
+    """The user API above ``currentmodule:: pt_active_mount.core``, the kernels below it."""
+    users, kernels = (DOCS / "api.rst").read_text().split(".. currentmodule:: pt_active_mount.core")
+    assert sorted(re.findall(r"^   (\w+)$", users, re.M)) == sorted(pam.__all__)
+    assert sorted(re.findall(r"^   (\w+)$", kernels, re.M)) == sorted(pam.core.__all__)

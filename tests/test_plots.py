@@ -13,6 +13,7 @@ import pytest  # noqa: E402
 from conftest import expect_error  # noqa: E402
 
 import pt_active_mount as pam
+from pt_active_mount.presentation.plots import _REDUCTION_SHOWN_DB
 
 pytestmark = pytest.mark.usefixtures("close_figures")
 
@@ -146,11 +147,11 @@ def test_the_design_figure_draws_reductions_in_db_and_flat_commands_flat():
     assert all("e" not in t.get_text() for t in amplitude.get_yticklabels())
     # the reduction in dB against a 0 dB line; cancellations clipped at REDUCTION_SHOWN_DB
     drawn = reduction.get_lines()[0].get_ydata()
-    expected = np.minimum(design.reduction_db("rx"), pam.REDUCTION_SHOWN_DB)
+    expected = np.minimum(design.reduction_db("rx"), _REDUCTION_SHOWN_DB)
     np.testing.assert_allclose(drawn, expected)
     assert any(np.all(np.asarray(line.get_ydata()) == 0.0) for line in reduction.get_lines())
     low, high = reduction.get_ylim()
-    assert low < 0.0 < high <= pam.REDUCTION_SHOWN_DB + 2.0
+    assert low < 0.0 < high <= _REDUCTION_SHOWN_DB + 2.0
     median = np.median(design.reduction_db("rx"))
     assert f"rx median {median:.1f} dB" in [t.get_text() for t in reduction.get_legend().texts]
     assert "cancellations: 29 of 491 frequencies" in reduction.get_title(loc="left")

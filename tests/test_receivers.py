@@ -7,6 +7,9 @@ from conftest import expect_error, match_eigenvalues, response_difference
 from test_responses import symmetric_box
 
 import pt_active_mount as pam
+from pt_active_mount.model.parameters import parameter_unit
+from pt_active_mount.model.assembly import _EXTERNAL_INPUTS
+from pt_active_mount.analyses.methods import METHODS
 
 
 def receiver_for(system, seed=0, frequencies=(28.0, 41.0), damping=(0.02, 0.03), scale=0.03,
@@ -26,7 +29,7 @@ def test_signals_of_a_coupled_system():
     assert COUPLED.coordinate_names == pam.DOF_NAMES + ("body_mode1", "body_mode2")
     assert COUPLED.output_names[-15:-12] == ("b_m1_x", "b_m1_y", "b_m1_z")
     assert COUPLED.output_names[-3:] == ("b_seat_rail_x", "b_seat_rail_y", "b_seat_rail_z")
-    assert COUPLED.input_names == pam.EXTERNAL_INPUTS + (
+    assert COUPLED.input_names == _EXTERNAL_INPUTS + (
         "Fb_seat_rail_x", "Fb_seat_rail_y", "Fb_seat_rail_z", "xa_m1")
     assert COUPLED.base_input_names == ()   # every mount sits on the receiver
     ss = pam.state_space(COUPLED)
@@ -39,7 +42,7 @@ def test_signals_of_a_coupled_system():
     receiver=receiver_for(pam.example("park-singh-coupled"), seed=3, frequencies=(22.0, 35.0, 60.0),
                           damping=(0.01, 0.04, 0.02)))], ids=["active", "coupled-3-modes"])
 def test_three_methods_agree_on_a_flexible_receiver(system):
-    r = {m: pam.frequency_response(system, F_HZ, method=m).frdata for m in pam.METHODS}
+    r = {m: pam.frequency_response(system, F_HZ, method=m).frdata for m in METHODS}
     assert response_difference(system, r["modal"], r["direct"]) < 1e-9
     assert response_difference(system, r["state-space"], r["direct"]) < 1e-9
 
@@ -84,7 +87,7 @@ def test_a_rigid_ground_is_the_default_and_replace_gives_it_back():
                                   pam.frequency_response(ACTIVE, F_HZ).frdata)
 
 
-@pytest.mark.parametrize("method", pam.METHODS)
+@pytest.mark.parametrize("method", METHODS)
 def test_bounce_on_one_receiver_mode_is_the_two_dof_closed_form(method):
     """A symmetric box on one vertical body mode with equal shapes at the four attachments."""
     kz, cz, mass, a = 2.0e5, 400.0, 150.0, 0.05
@@ -111,7 +114,7 @@ def test_bounce_on_one_receiver_mode_is_the_two_dof_closed_form(method):
     np.testing.assert_allclose(frd.frdata[0, 1], frd.frdata[2, 0], rtol=1e-9)
 
 
-@pytest.mark.parametrize("method", pam.METHODS)
+@pytest.mark.parametrize("method", METHODS)
 def test_receptance_between_powertrain_and_receiver_is_reciprocal(method):
     system = pam.example("park-singh-coupled").replace(
         receiver=receiver_for(pam.example("park-singh-coupled"), seed=4))
@@ -128,7 +131,7 @@ def test_receptance_between_powertrain_and_receiver_is_reciprocal(method):
 def test_receiver_points_move_with_the_modal_coordinates():
     f = np.linspace(1.0, 50.0, 50)
     frd = pam.frequency_response(COUPLED, f, ["T"], method="direct").frdata[:, 0]
-    H = pam.receptance(COUPLED.assembly(), 2j * np.pi * f)[0]        # (f, d, d)
+    H = pam.core.receptance(COUPLED.assembly(), 2j * np.pi * f)[0]        # (f, d, d)
     eta = H[:, 6:, :] @ COUPLED.assembly().load_matrix[:, 0]
     receiver = COUPLED.receiver
     rows = [COUPLED.output_names.index(n) for n in receiver.output_names()]
@@ -290,7 +293,7 @@ def test_sweeps_over_receiver_parameters_equal_rebuilt_systems():
                                           method="direct").frdata
         np.testing.assert_allclose(result.response[k, :, :, 0], response[:, 0].T, rtol=1e-10)
     assert pam.get_parameter(COUPLED, "receiver.frequencies_hz[1]") == 41.0
-    assert pam.parameter_unit(COUPLED, "receiver.frequencies_hz[1]") == "Hz"
+    assert parameter_unit(COUPLED, "receiver.frequencies_hz[1]") == "Hz"
     assert "receiver.damping_ratios[0]" in pam.parameter_names(COUPLED)
     assert "receiver.damping_ratios[0]" not in pam.parameter_names(ACTIVE)
 
@@ -299,7 +302,7 @@ def test_sweeps_over_receiver_parameters_equal_rebuilt_systems():
 def test_extended_form_of_coupled_systems_has_the_same_eigenvalues(which):
     from test_body import TWO
     system = COUPLED if which == "receiver" else TWO
-    extended = pam.extended_matrices(system)
+    extended = pam.core.extended_matrices(system)
     assert extended.coordinates[:len(system.coordinate_names)] == system.coordinate_names
     assert match_eigenvalues(extended.eigenvalues(), pam.complex_modes(system).eigenvalues) < 1e-9
 

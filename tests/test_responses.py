@@ -11,13 +11,15 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import pt_active_mount as pam
+from pt_active_mount.core.signals import roundoff_scale, signal_unit, without_roundoff
+from pt_active_mount.analyses.methods import METHODS, _BASE_LOAD_NAMES, _GROUND_INPUTS
 
 F_HZ = np.linspace(0.0, 60.0, 241)
 
 
 def all_methods(system, f_hz=F_HZ):
     return {m: np.asarray(pam.frequency_response(system, f_hz, method=m).frdata)
-            for m in pam.METHODS}
+            for m in METHODS}
 
 
 @pytest.mark.parametrize("name", pam.example_names())
@@ -62,7 +64,7 @@ def test_zero_frequency_equals_the_static_solution():
 
 @pytest.mark.parametrize("system", [pam.example("park-singh-coupled"), random_system(7)],
                          ids=["coupled", "random"])
-@pytest.mark.parametrize("method", pam.METHODS)
+@pytest.mark.parametrize("method", METHODS)
 def test_force_to_displacement_response_is_reciprocal(system, method):
     inputs = ["Fx", "Fy", "Fz", "Mx", "My", "Mz"]
     H = np.asarray(pam.frequency_response(system, [3.0, 17.0, 45.0], inputs=inputs,
@@ -125,7 +127,7 @@ def test_base_load_balances_the_body_momentum(system):
 def test_transmissibility_and_global_mount_forces():
     system = pam.example("park-singh-passive")
     frd = pam.transmissibility(system, [0.0, 10.0], inputs=["Fz", "T"])
-    assert frd.output_labels == list(pam.BASE_LOAD_NAMES)
+    assert frd.output_labels == list(_BASE_LOAD_NAMES)
     np.testing.assert_allclose(frd.frdata[:, 0, 0], [0, 0, 1, 0, 0, 0], atol=1e-12)
     np.testing.assert_allclose(frd.frdata[:, 1, 0], [0, 0, 0, 1, 0, 0], atol=1e-12)
     tilted = pam.example("park-singh-coupled")
@@ -140,7 +142,7 @@ def test_point_displacement_is_eq_16():
     system = pam.example("park-singh-active").replace(points={"p": (0.5, 0.1, 0.2)})
     response = pam.harmonic_response(system, [8.0, 30.0], method="direct")
     q = np.array([response[d] for d in pam.DOF_NAMES])
-    expected = pam.point_displacement_matrix((0.5, 0.1, 0.2)) @ q
+    expected = pam.core.point_displacement_matrix((0.5, 0.1, 0.2)) @ q
     np.testing.assert_allclose([response["x_p"], response["y_p"], response["z_p"]], expected,
                                rtol=1e-12)
     assert pam.state_space(system).output_labels[-3:] == ["x_p", "y_p", "z_p"]
@@ -265,10 +267,10 @@ def test_symmetric_solver_against_lapack_with_and_without_pivoting(seed):
     Z[:10, 0, 0] = 0.0                      # a zero first pivot: LDL^T without pivoting fails
     Z[10:20, 1, 1] = Z[10:20, 1, 0] ** 2 / Z[10:20, 0, 0]  # a zero second pivot
     B = rng.standard_normal((P, 6, 3)) + 1j * rng.standard_normal((P, 6, 3))
-    x = pam.symmetric_solve(np.moveaxis(Z, 0, 2), np.moveaxis(B, 0, 2))
+    x = pam.core.symmetric_solve(np.moveaxis(Z, 0, 2), np.moveaxis(B, 0, 2))
     np.testing.assert_allclose(np.moveaxis(x, 2, 0), np.linalg.solve(Z, B), rtol=1e-9, atol=1e-9)
     # the inverse from the same factorisation (Method I with more loads than coordinates)
-    H = pam.symmetric_inverse(np.moveaxis(Z, 0, 2))
+    H = pam.core.symmetric_inverse(np.moveaxis(Z, 0, 2))
     np.testing.assert_allclose(np.moveaxis(H, 2, 0), np.linalg.inv(Z), rtol=1e-9, atol=1e-9)
     np.testing.assert_array_equal(H, np.swapaxes(H, 0, 1))
 
@@ -296,7 +298,7 @@ def _undamped_system():
     return pam.MountingSystem(body, mounts, name="undamped")
 
 
-@pytest.mark.parametrize("method", pam.METHODS)
+@pytest.mark.parametrize("method", METHODS)
 def test_a_frequency_at_an_undamped_resonance_is_refused(method):
     """An undamped system evaluated exactly at a natural frequency has no finite response:
     the error names the mode instead of returning 1e16."""
@@ -323,7 +325,7 @@ def test_an_unstable_system_has_no_steady_state():
     formal = pam.harmonic_response(unstable, [5.0, 20.0], allow_unstable=True)
     direct = pam.frequency_response(unstable, [5.0, 20.0], inputs=["T"], method="direct")
     expected = 100.0 * direct.frdata[:, 0]
-    units = [pam.signal_unit(name) for name in formal.outputs]
+    units = [signal_unit(name) for name in formal.outputs]
     scale = {u: max(np.abs(w).max() for w, v in zip(expected, units) if v == u) for u in units}
     for row, want, unit in zip(formal.amplitudes, expected, units):  # round-off: per unit
         np.testing.assert_allclose(row, want, rtol=1e-9, atol=1e-12 * scale[unit])
@@ -347,9 +349,9 @@ def test_zero_by_symmetry_is_reported_as_zero_not_as_round_off():
 def test_roundoff_is_measured_against_motions_of_both_units():
     outputs = ["y", "rx", "F_m1_z", "base_Mx"]
     values = np.array([[2e-17], [0.09], [9e3], [1e-13]])
-    assert pam.roundoff_scale(outputs, values, "y") == 0.09
-    assert pam.roundoff_scale(outputs, values, "base_Mx") == 9e3
-    assert pam.without_roundoff(values[0], 0.09)[0] == 0.0
+    assert roundoff_scale(outputs, values, "y") == 0.09
+    assert roundoff_scale(outputs, values, "base_Mx") == 9e3
+    assert without_roundoff(values[0], 0.09)[0] == 0.0
 
 
 # -- base motion (docs/ports.md) ------------------------------------------------------------
@@ -363,7 +365,7 @@ def symmetric_box(kz=2.0e5, cz=400.0, mass=150.0):
     return pam.MountingSystem(pam.RigidBody(mass, np.diag([8.0, 12.0, 15.0])), mounts)
 
 
-@pytest.mark.parametrize("method", pam.METHODS)
+@pytest.mark.parametrize("method", METHODS)
 def test_uniform_base_motion_is_the_textbook_transmissibility(method):
     kz, cz, mass = 2.0e5, 400.0, 150.0
     system = symmetric_box(kz, cz, mass)
@@ -393,8 +395,8 @@ def test_three_methods_agree_on_base_motion(system):
     """Including elements with states, active paths and s^2 terms (ab ports)."""
     system = system.replace(points={"sensor": (0.4, -0.2, 0.3)})
     f = np.linspace(0.0, 250.0, 251)
-    inputs = list(system.base_input_names) + list(pam.GROUND_INPUTS)
-    r = {m: pam.frequency_response(system, f, inputs, method=m).frdata for m in pam.METHODS}
+    inputs = list(system.base_input_names) + list(_GROUND_INPUTS)
+    r = {m: pam.frequency_response(system, f, inputs, method=m).frdata for m in METHODS}
     assert response_difference(system, r["modal"], r["direct"]) < 1e-9
     assert response_difference(system, r["state-space"], r["direct"]) < 1e-9
 
@@ -446,7 +448,7 @@ def test_harmonic_base_motion_is_the_superposition():
     assert response.as_dict()["base"]["xb_z"] == {"amplitude": 1e-3, "phase_deg": 30.0}
 
 
-@pytest.mark.parametrize("method", pam.METHODS)
+@pytest.mark.parametrize("method", METHODS)
 def test_base_motion_response_is_reciprocal_with_the_force_on_the_base(method):
     """Maxwell-Betti: body motion per base motion is the base force per body load."""
     system = random_system(5)
@@ -454,11 +456,11 @@ def test_base_motion_response_is_reciprocal_with_the_force_on_the_base(method):
     inputs = ["Fx", "Fy", "Fz", "Mx", "My", "Mz"]
     moved = pam.frequency_response(system, f, ["xb_x", "xb_y", "xb_z"], method=method).frdata
     # force (N) into the ground per unit body load = (body motion per unit ground motion)^T
-    base = pam.frequency_response(system, f, inputs, list(pam.BASE_LOAD_NAMES[:3]),
+    base = pam.frequency_response(system, f, inputs, list(_BASE_LOAD_NAMES[:3]),
                                   method=method).frdata
     np.testing.assert_allclose(base, np.swapaxes(moved[:6], 0, 1), rtol=1e-8,
                                atol=1e-9 * np.abs(base).max())
-    static = pam.frequency_response(system, [0.0], inputs, list(pam.BASE_LOAD_NAMES[:3]),
+    static = pam.frequency_response(system, [0.0], inputs, list(_BASE_LOAD_NAMES[:3]),
                                     method=method).frdata[:, :, 0]
     np.testing.assert_allclose(static[:, :3], np.eye(3), atol=1e-9)   # the ground carries it
 

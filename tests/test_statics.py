@@ -6,6 +6,7 @@ import pytest
 from conftest import expect_error, random_system
 
 import pt_active_mount as pam
+from pt_active_mount.analyses.statics import _STANDARD_GRAVITY
 
 
 def symmetric(k_z=2.5e5):
@@ -16,7 +17,7 @@ def symmetric(k_z=2.5e5):
 
 def test_symmetric_sag_is_mg_over_4k_without_rotation():
     result = pam.static_analysis(symmetric())
-    weight = 120.0 * pam.STANDARD_GRAVITY
+    weight = 120.0 * _STANDARD_GRAVITY
     np.testing.assert_allclose(result.displacement[2], -weight / (4 * 2.5e5))
     np.testing.assert_allclose(result.displacement[[0, 1, 3, 4, 5]], 0.0, atol=1e-15)
     for mount in ("m0", "m1", "m2", "m3"):
@@ -30,7 +31,7 @@ def test_symmetric_sag_is_mg_over_4k_without_rotation():
 def test_loads_balance_the_weight_and_match_k0_inverse(system):
     result = pam.static_analysis(system, torque=150.0, force=(10.0, -20.0, 5.0),
                                  moment=(1.0, 2.0, 3.0))
-    expected_load = np.concatenate([system.body.mass * np.array([0, 0, -pam.STANDARD_GRAVITY])
+    expected_load = np.concatenate([system.body.mass * np.array([0, 0, -_STANDARD_GRAVITY])
                                     + [10.0, -20.0, 5.0],
                                     150.0 * np.array(system.crank_axis) + [1.0, 2.0, 3.0]])
     np.testing.assert_allclose(result.load, expected_load)

@@ -14,7 +14,7 @@ def check_against_single_path(system, result, every=1):
     for k in range(0, len(result.values), every):
         variant = result.variant(system, k)
         modes = pam.complex_modes(variant)
-        np.testing.assert_allclose(result.roll_purity[k], pam.roll_purity(variant, modes)[1],
+        np.testing.assert_allclose(result.roll_purity[k], pam.core.roll_purity(variant, modes)[1],
                                    rtol=1e-9)
         count = len(modes)
         np.testing.assert_allclose(result.frequencies_hz[k, :count], modes.frequencies_hz,
@@ -242,7 +242,7 @@ def test_frequencies_only_equal_the_full_solution():
 @pytest.mark.parametrize("kwargs, message", [
     (dict(parameters={"m1.angles.x": [0.0, 1.0], "m3_z.k": [2.8e5, 3e5]}), "say how they combine"),
     (dict(parameters={"m1.angles.x": np.zeros(4000), "m3_z.k": np.ones(4000) * 3e5,
-                      "m2_z.k": np.ones(4000) * 3e5}, grid=True), "more than MAX_VARIANTS"),
+                      "m2_z.k": np.ones(4000) * 3e5}, grid=True), "more than the 10,000,000 a sweep holds"),
     (dict(parameters={"m1.angles.x": [0.0]}, grid="yes"), "grid = 'yes'"),
 ])
 def test_a_sweep_says_how_its_parameters_combine(kwargs, message):

@@ -61,7 +61,7 @@ def test_paper_examples_are_minimal_and_the_three_eigen_formulations_agree(name)
     assert pbh_minimal(ss)
     poles = ss.poles()
     assert match_eigenvalues(poles, pam.complex_modes(system).eigenvalues) < 1e-12
-    assert match_eigenvalues(poles, pam.extended_matrices(system).eigenvalues()) < 1e-9
+    assert match_eigenvalues(poles, pam.core.extended_matrices(system).eigenvalues()) < 1e-9
 
 
 def test_separately_realised_actuator_path_would_not_be_minimal():
@@ -89,7 +89,7 @@ def test_random_systems_three_formulations_agree(seed, second_order):
     assert poles.real.max() < 0.0  # passive mounts on a rigid body: asymptotically stable
     assert match_eigenvalues(poles, pam.complex_modes(system).eigenvalues) < 1e-9
     if second_order:
-        extended = pam.extended_matrices(system).eigenvalues()
+        extended = pam.core.extended_matrices(system).eigenvalues()
         assert match_eigenvalues(poles, np.concatenate([extended, actuator_only_poles(system)])) \
             < 1e-8
 
@@ -148,7 +148,7 @@ def test_fig_9_out_of_phase_actuator_reduces_roll_and_in_phase_amplifies_it():
 
 def rotated(system, R):
     mounts = [pam.Mount(m.name, R @ np.array(m.location), *m.elements,
-                        angles_deg=pam.euler_angles(R @ m.rotation)) for m in system.mounts]
+                        angles_deg=pam.core.euler_angles(R @ m.rotation)) for m in system.mounts]
     J = R @ system.body.inertia_tensor @ R.T
     return pam.MountingSystem(pam.RigidBody(system.body.mass, (J + J.T) / 2), mounts,
                               crank_axis=R @ np.array(system.crank_axis), name="rotated")
@@ -157,7 +157,7 @@ def rotated(system, R):
 @pytest.mark.parametrize("angles", [(90, 0, 0), (12, -35, 71)])
 @pytest.mark.parametrize("system", [pam.example("park-singh-coupled"), random_system(5)])
 def test_whole_system_rotation_leaves_the_modes_unchanged(system, angles):
-    R = pam.rotation_matrix(angles)
+    R = pam.core.rotation_matrix(angles)
     before, after = pam.complex_modes(system), pam.complex_modes(rotated(system, R))
     np.testing.assert_allclose(after.frequencies_hz, before.frequencies_hz, rtol=1e-10)
     np.testing.assert_allclose(after.damping_ratios, before.damping_ratios, rtol=1e-8)
@@ -165,7 +165,7 @@ def test_whole_system_rotation_leaves_the_modes_unchanged(system, angles):
 
 def test_extended_matrices_have_the_structure_of_eq_27():
     system = pam.example("park-singh-active")
-    ext = pam.extended_matrices(system)
+    ext = pam.core.extended_matrices(system)
     assert ext.coordinates == pam.DOF_NAMES + ("f_m1_z",)
     G = system.mounts[0].kinematics()[2]
     np.testing.assert_allclose(ext.K[:6, 6], -G)
@@ -189,7 +189,7 @@ def test_extended_form_refuses_high_order_elements():
                                             y=base.mounts[0].y, z=third_order),
                                   *base.mounts[1:]])
     with pytest.raises(pam.ModelError, match="extended form of Eq. \\(27\\) needs at most 2"):
-        pam.extended_matrices(system)
+        pam.core.extended_matrices(system)
     assert pam.state_space(system).nstates == 15  # the state space takes any order
 
 

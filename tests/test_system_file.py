@@ -83,7 +83,7 @@ m_r = "300 g"
 
 
 def test_units_are_converted_to_si():
-    system = pam.loads(GOOD)
+    system = pam.parse_system(GOOD)
     assert system.crank_axis == (0.0, 1.0, 0.0)
     assert system.body.mass == 150.0
     np.testing.assert_allclose(system.body.inertia_tensor[2, 2], 7.0)
@@ -101,15 +101,15 @@ def test_units_are_converted_to_si():
                          + [random_system(s) for s in (1, 2, 3)], ids=lambda s: s.name)
 def test_round_trip_is_identical(system, tmp_path):
     path = tmp_path / "system.toml"
-    pam.save(system, path)
-    again = pam.load(path)
+    pam.write_system(system, path)
+    again = pam.read_system(path)
     assert again == system
     np.testing.assert_array_equal(pam.state_space(again).A, pam.state_space(system).A)
 
 
 def test_round_trip_of_a_file_with_units():
-    system = pam.loads(GOOD)
-    assert pam.loads(pam.dumps(system)) == system
+    system = pam.parse_system(GOOD)
+    assert pam.parse_system(pam.format_system(system)) == system
 
 
 def replace_line(old, new):
@@ -158,23 +158,23 @@ BAD = [
 @pytest.mark.parametrize("text, message", BAD)
 def test_bad_files_give_one_clear_message(text, message):
     with pytest.raises(pam.SystemFileError, match=re.escape(message)) as info:
-        pam.loads(text, source="bad.toml")
+        pam.parse_system(text, source="bad.toml")
     assert str(info.value).startswith("bad.toml: ")
 
 
 def test_missing_and_non_utf8_files(tmp_path):
     with pytest.raises(pam.SystemFileError, match="nothing.toml: cannot be read"):
-        pam.load(tmp_path / "nothing.toml")
+        pam.read_system(tmp_path / "nothing.toml")
     path = tmp_path / "latin.toml"
     path.write_bytes(b"name = \"\xe9\"")
     with pytest.raises(pam.SystemFileError, match="not UTF-8"):
-        pam.load(path)
+        pam.read_system(path)
 
 
 def test_system_file_errors_are_value_errors():
     assert issubclass(pam.SystemFileError, ValueError)
     with pytest.raises(pam.ModelTypeError, match="must be a MountingSystem"):
-        pam.dumps("park-singh-active")
+        pam.format_system("park-singh-active")
 
 
 def test_tables_structural_damping_and_points_round_trip():
@@ -186,9 +186,9 @@ def test_tables_structural_damping_and_points_round_trip():
     mounts = [pam.Mount("m1", base.mounts[0].location, x=polar, y=pam.StructuralDamping(1e5, 0.1),
                         z=table)] + list(base.mounts[1:])
     system = base.replace(mounts=mounts, points={"sensor": (0.5, 0.0, 0.2)})
-    text = pam.dumps(system)
+    text = pam.format_system(system)
     assert "[points]" in text and "extrapolate = true" in text
-    assert pam.loads(text) == system
+    assert pam.parse_system(text) == system
 
 
 def test_table_with_units_in_a_file():
@@ -201,12 +201,12 @@ frequency_hz = ["1 Hz", 10, 50]
 k = ["112 N/mm", "115 N/mm", "120 N/mm"]
 c = [12, 11, 10]
 static_stiffness = "110 N/mm"''') + '\n[points]\nhead = ["0.4 m", 0, "200 mm"]\n'
-    system = pam.loads(text)
+    system = pam.parse_system(text)
     table = system.mounts[0].x
     assert table.k == (112e3, 115e3, 120e3) and table.static_stiffness == 110e3
     assert system.points == {"head": (0.4, 0.0, 0.2)}
     with pytest.raises(pam.SystemFileError, match=re.escape("extrapolate = 'yes': must be true")):
-        pam.loads(text.replace('static_stiffness = "110 N/mm"', 'extrapolate = "yes"'))
+        pam.parse_system(text.replace('static_stiffness = "110 N/mm"', 'extrapolate = "yes"'))
 
 
 @pytest.mark.parametrize("text, hz", [
@@ -231,13 +231,13 @@ def test_an_element_allowed_to_be_active_round_trips_labelled():
     mounts = [pam.Mount("m1", base.mounts[0].location, x=base.mounts[0].x, y=base.mounts[0].y,
                         z=active)] + list(base.mounts[1:])
     system = base.replace(mounts=mounts)
-    text = pam.dumps(system)
+    text = pam.format_system(system)
     assert text.count("allow_active = true") == 1 and "allow_active = false" not in text
-    assert pam.loads(text) == system
+    assert pam.parse_system(text) == system
     with pytest.warns(pam.NonPassiveWarning, match="allow_active=True"):
-        pam.loads(text.replace("allow_active = true\n", ""))
+        pam.parse_system(text.replace("allow_active = true\n", ""))
     with pytest.raises(pam.SystemFileError, match="allow_active = 'yes': must be true or false"):
-        pam.loads(text.replace("allow_active = true", 'allow_active = "yes"'))
+        pam.parse_system(text.replace("allow_active = true", 'allow_active = "yes"'))
 
 
 from hypothesis import given, settings  # noqa: E402
@@ -250,7 +250,7 @@ _TEXT = st.text(st.characters(blacklist_categories=("Cs",)), max_size=40)
 @given(name=_TEXT.filter(bool), description=_TEXT)
 def test_any_unicode_name_and_description_round_trip_exactly(name, description):
     system = pam.example("park-singh-passive").replace(name=name, description=description)
-    again = pam.loads(pam.dumps(system))
+    again = pam.parse_system(pam.format_system(system))
     assert again.name == name and again.description == description
 
 
@@ -258,8 +258,8 @@ def test_any_unicode_name_and_description_round_trip_exactly(name, description):
                                   "\x00", "\u2028", "line\nbreak\r\n"])
 def test_awkward_strings_round_trip_through_a_file(text, tmp_path):
     system = pam.example("park-singh-passive").replace(name=text, description=text * 2)
-    pam.save(system, tmp_path / "s.toml")
-    again = pam.load(tmp_path / "s.toml")
+    pam.write_system(system, tmp_path / "s.toml")
+    again = pam.read_system(tmp_path / "s.toml")
     assert (again.name, again.description) == (text, text * 2)
 
 
@@ -283,9 +283,9 @@ def test_receivers_round_trip(kind, tmp_path):
     receiver = receivers[["modal", "state-space", "receptance"].index(kind)]
     coupled = system.replace(receiver=receiver)
     path = tmp_path / "car.toml"
-    pam.save(coupled, path)
+    pam.write_system(coupled, path)
     assert f'type = "{kind}"' in path.read_text()
-    back = pam.load(path)
+    back = pam.read_system(path)
     assert back == coupled and type(back.receiver) is type(receiver)
     f = [5.0, 20.0]
     np.testing.assert_array_equal(pam.frequency_response(back, f, method="direct").frdata,
@@ -293,10 +293,10 @@ def test_receivers_round_trip(kind, tmp_path):
     if kind == "receptance":
         assert sorted(p.name for p in tmp_path.iterdir()) == ["car.receptance.npz", "car.toml"]
         with pytest.raises(pam.ModelError, match="measured receptance, which is not TOML"):
-            pam.dumps(coupled)
+            pam.format_system(coupled)
 
 
-RECEIVER_BASE = pam.dumps(pam.example("park-singh-passive"))
+RECEIVER_BASE = pam.format_system(pam.example("park-singh-passive"))
 
 
 @pytest.mark.parametrize("table, message", [
@@ -315,7 +315,7 @@ RECEIVER_BASE = pam.dumps(pam.example("park-singh-passive"))
 ])
 def test_bad_receiver_tables(table, message, tmp_path):
     with pytest.raises(pam.SystemFileError, match=re.escape(message)):
-        pam.loads(RECEIVER_BASE + "\n" + table + "\n", "car.toml", str(tmp_path))
+        pam.parse_system(RECEIVER_BASE + "\n" + table + "\n", "car.toml", str(tmp_path))
 
 
 def test_several_bodies_round_trip(tmp_path):
@@ -324,10 +324,10 @@ def test_several_bodies_round_trip(tmp_path):
         "b4", (0.4, -0.3, -0.35), z=pam.Rubber(1.2e6, 600.0), x=pam.Rubber(6e5, 300.0),
         y=pam.Rubber(6e5, 300.0), between=("subframe", "base"), base_location=(0.4, -0.3, -0.4))])
     path = tmp_path / "two.toml"
-    pam.save(system, path)
+    pam.write_system(system, path)
     text = path.read_text()
     assert "[[placed_body]]" in text and 'between = ["subframe", "base"]' in text
-    assert pam.load(path) == system
+    assert pam.read_system(path) == system
 
 
 @pytest.mark.parametrize("extra, message", [
@@ -338,15 +338,15 @@ def test_several_bodies_round_trip(tmp_path):
 ])
 def test_bad_placed_bodies(extra, message):
     with pytest.raises(pam.SystemFileError, match=re.escape(message)):
-        pam.loads(RECEIVER_BASE + "\n" + extra + "\n")
+        pam.parse_system(RECEIVER_BASE + "\n" + extra + "\n")
 
 
 def test_saving_never_replaces_another_receptance_beside_the_file(tmp_path):
     system, receivers = _receivers()
     coupled = system.replace(receiver=receivers[2])
     path = tmp_path / "car.toml"
-    pam.save(coupled, path)
-    pam.save(coupled, path)            # the same receptance: saved again, nothing refused
+    pam.write_system(coupled, path)
+    pam.write_system(coupled, path)            # the same receptance: saved again, nothing refused
     beside = tmp_path / "car.receptance.npz"
     before = beside.read_bytes()
     other = pam.ReceptanceReceiver(receivers[2].f_hz, receivers[2].matrix * 2.0,
@@ -354,27 +354,27 @@ def test_saving_never_replaces_another_receptance_beside_the_file(tmp_path):
     old_text = path.read_text()
     with pytest.raises(pam.OutputError, match="car.receptance.npz exists and holds another "
                                                "receptance"):
-        pam.save(coupled.replace(receiver=other), path)
+        pam.write_system(coupled.replace(receiver=other), path)
     assert beside.read_bytes() == before and path.read_text() == old_text
 
 
 def test_an_engine_reads_with_units_and_round_trips(tmp_path):
     import tomllib
-    text = pam.dumps(pam.example("park-singh-passive")) + (
+    text = pam.format_system(pam.example("park-singh-passive")) + (
         '\n[engine]\ncylinders = 6\nstrokes = 4\nrpm = ["700 rpm", "100 Hz"]\n'
         'torque = "0.09 kN*m"\nmean_torque = 250\ngear_ratio = 4\n')
-    system = pam.loads(text)
+    system = pam.parse_system(text)
     engine = system.engine
     assert engine == pam.Engine(cylinders=6, strokes=4, rpm=(700.0, 6000.0), torque=90.0,
                                 mean_torque=250.0, gear_ratio=4.0)
     # order 3 at 6000 rpm: 300 Hz; the mounts carry 4 x 250 N m
     assert engine.band_hz[1] == pytest.approx(300.0) and engine.carried_torque == 1000.0
     path = tmp_path / "six.toml"
-    pam.save(system, path)
+    pam.write_system(system, path)
     assert tomllib.loads(path.read_text())["engine"] == {
         "cylinders": 6, "strokes": 4, "rpm": [700.0, 6000.0], "torque": 90.0,
         "mean_torque": 250.0, "gear_ratio": 4.0}
-    assert pam.load(path) == system and pam.load(path).engine == engine
+    assert pam.read_system(path) == system and pam.read_system(path).engine == engine
     assert system != system.replace(engine=None)
 
 
@@ -389,9 +389,9 @@ def test_an_engine_reads_with_units_and_round_trips(tmp_path):
     ("idle = 800", "engine: unknown key(s) ['idle']"),
 ])
 def test_bad_engine_tables(table, message):
-    text = pam.dumps(pam.example("park-singh-passive")) + f"\n[engine]\n{table}\n"
+    text = pam.format_system(pam.example("park-singh-passive")) + f"\n[engine]\n{table}\n"
     with pytest.raises(pam.SystemFileError, match=re.escape(message)):
-        pam.loads(text)
+        pam.parse_system(text)
 
 
 @pytest.mark.parametrize("kwargs, error, message", [
@@ -410,12 +410,12 @@ def test_an_engine_refuses_what_no_engine_is(kwargs, error, message):
 
 def test_a_rubber_mount_in_one_line():
     """``rates = [...]`` (and ``damping``) is the three rubber elements along x, y, z."""
-    compact = pam.dumps(pam.example("park-singh-passive")).split("[[mount]]")[0] + "\n".join(
+    compact = pam.format_system(pam.example("park-singh-passive")).split("[[mount]]")[0] + "\n".join(
         f'[[mount]]\nname = "{m.name}"\nlocation = {list(m.location)}\n'
         'rates = ["112 N/mm", "112 N/mm", "280 N/mm"]\ndamping = [12, 12, "30 N*s/m"]\n'
         for m in pam.example("park-singh-passive").mounts)
-    assert pam.loads(compact).mounts == pam.example("park-singh-passive").mounts
-    rod = pam.loads(compact.replace('rates = ["112 N/mm", "112 N/mm", "280 N/mm"]\ndamping = '
+    assert pam.parse_system(compact).mounts == pam.example("park-singh-passive").mounts
+    rod = pam.parse_system(compact.replace('rates = ["112 N/mm", "112 N/mm", "280 N/mm"]\ndamping = '
                                     '[12, 12, "30 N*s/m"]', 'rates = ["700 N/mm", 0, 0]', 1))
     assert rod.mounts[0].is_rod and rod.mounts[0].x == pam.Rubber(700e3, 0.0)
 
@@ -429,8 +429,8 @@ def test_a_rubber_mount_in_one_line():
      "rates gives every axis's rubber; it cannot go with [mount.z]"),
 ])
 def test_bad_compact_rubber(lines, message):
-    text = pam.dumps(pam.example("park-singh-passive"))
+    text = pam.format_system(pam.example("park-singh-passive"))
     head, first, *rest = text.split("[[mount]]")
     mount = '[[mount]]\nname = "m1"\nlocation = [0.318, -0.198, -0.094]\n' + lines + "\n"
     with pytest.raises(pam.SystemFileError, match=re.escape(message)):
-        pam.loads(head + mount + "".join("[[mount]]" + r for r in rest))
+        pam.parse_system(head + mount + "".join("[[mount]]" + r for r in rest))

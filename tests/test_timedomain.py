@@ -6,6 +6,7 @@ import pytest
 from conftest import expect_error, random_system
 
 import pt_active_mount as pam
+from pt_active_mount.analyses.methods import _GROUND_INPUTS
 
 
 def steady_state_initial_state(system, f_hz, torque, commands):
@@ -199,8 +200,8 @@ def test_harmonic_base_motion_in_steady_state_equals_the_frequency_domain(system
     s = 2j * np.pi * f
     for name, (amplitude, phase) in motion.items():
         moved = [b for b in system.base_input_names if b.endswith(name[2:])] \
-            if name in pam.GROUND_INPUTS else [name]
-        for power, port in enumerate(pam.base_ports(system)):
+            if name in _GROUND_INPUTS else [name]
+        for power, port in enumerate(pam.core.base_ports(system)):
             for b in moved:
                 u[ss.input_labels.index(b.replace("xb_", f"{port}_", 1))] += \
                     amplitude * np.exp(1j * np.radians(phase)) * s**power

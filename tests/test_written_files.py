@@ -51,7 +51,7 @@ def _element_fields(element):
 
 @pytest.mark.parametrize("system", SYSTEMS, ids=lambda s: s.name)
 def test_tomllib_reads_the_system_file_as_the_system(system):
-    document = tomllib.loads(pam.dumps(system))
+    document = tomllib.loads(pam.format_system(system))
     assert document["format"] == 1 and document["name"] == system.name
     assert document["description"] == system.description
     np.testing.assert_allclose(document["crank_axis"], system.crank_axis, rtol=1e-15)
@@ -82,7 +82,7 @@ def test_tomllib_reads_the_system_file_as_the_system(system):
         receiver = document["receiver"]
         assert receiver["type"] == "modal"
         np.testing.assert_array_equal(receiver["frequencies_hz"], system.receiver.frequencies_hz)
-    assert pam.loads(pam.dumps(system)) == system   # and our own reader, last
+    assert pam.parse_system(pam.format_system(system)) == system   # and our own reader, last
 
 
 @pytest.mark.parametrize("method", ["modal", "direct", "state-space"])

@@ -1,33 +1,10 @@
-"""Analyses of a system: modes (Eqs. 31-32), responses (Eqs. 3, 33), statics, load cases,
-decoupling, actuator design, the engine as an excitation, time simulation, and
-frequency-based substructuring onto a receiver, and the settings an analysis takes
-from the system."""
+"""Analyses of a system: modes (Eqs. 31-32), the three frequency-response methods (Eqs. 1, 3,
+33) and harmonic responses, statics, load cases, decoupling, actuator design, the engine as
+an excitation, time simulation, loops and adaptive control, frequency-based substructuring
+onto a receiver, and the settings an analysis takes from the system.
 
-from . import (
-           actuator,
-           decoupling,
-           engine,
-           load_cases,
-           modes,
-           responses,
-           statics,
-           timedomain,
-)
-from .actuator import *  # noqa: F401,F403
-from .adaptive import *  # noqa: F401,F403
-from .decoupling import *  # noqa: F401,F403
-from .engine import *  # noqa: F401,F403
-from .feedback import *  # noqa: F401,F403
-from .load_cases import *  # noqa: F401,F403
-from .modes import *  # noqa: F401,F403
-from .responses import *  # noqa: F401,F403
-from .secondary import *  # noqa: F401,F403
-from .settings import *  # noqa: F401,F403
-from .statics import *  # noqa: F401,F403
-from .substructuring import *  # noqa: F401,F403
-from .timedomain import *  # noqa: F401,F403
+Nothing is imported here: the names users call are in ``pt_active_mount`` (loaded lazily),
+the kernels in ``pt_active_mount.core``; a module is imported when first used.
+"""
 
-__all__ = (modes.__all__ + responses.__all__ + statics.__all__ + decoupling.__all__ +
-           actuator.__all__ + engine.__all__ + timedomain.__all__ + load_cases.__all__ +
-           feedback.__all__ + secondary.__all__ + adaptive.__all__ + substructuring.__all__ +
-           settings.__all__)
+__all__: list[str] = []

@@ -28,19 +28,11 @@ from ..model.system import require_system
 from ..results import ZERO_TEXT, Result, Table, magnitude_text
 from ..validation import frequency_grid, name_selection, real_number
 from .engine import engine_order
-from .responses import (
-    BASE_LOAD_NAMES,
-    evaluate_response,
-    phase_deg,
-    require_stable,
-    roundoff_scale,
-    signal_unit,
-    without_roundoff,
-)
+from ..core.signals import phase_in_degrees, roundoff_scale, signal_unit, without_roundoff
+from .methods import _BASE_LOAD_NAMES, _evaluate_response, _require_stable
 
 __all__ = ["design_actuator", "ActuatorDesign", "phase_sweep", "phase_map", "PhaseMap",
-           "design_along_run", "RunDesign", "CANCELLATION_FLOOR", "REDUCTION_CAP_DB",
-           "PLAUSIBLE_STROKE"]
+           "design_along_run", "RunDesign", "REDUCTION_CAP_DB"]
 
 # relative accuracy of the stroke-limited optimum (the limit is met to this)
 _TOLERANCE = 1e-12
@@ -177,15 +169,15 @@ def _torque(torque, count) -> np.ndarray:
 
 #: A residual below this fraction of the actuators-off response at the same frequency is
 #: a cancellation: what is left is the round-off of the subtraction, not a level.
-CANCELLATION_FLOOR = 1e-6
-#: The largest reduction reported, dB: ``-20 log10(CANCELLATION_FLOOR)``.
+_CANCELLATION_FLOOR = 1e-6
+#: The largest reduction reported, dB: ``-20 log10(_CANCELLATION_FLOOR)``.
 REDUCTION_CAP_DB = 120.0
 
 
 #: The largest command an active mount's actuator plausibly makes, m: beyond it (with no
 #: stroke limit given) a design warns.  Electromagnetic actuators of active mounts move
 #: about +-1 mm; 3 mm leaves room for a long-stroke one.
-PLAUSIBLE_STROKE = 3e-3
+_PLAUSIBLE_STROKE = 3e-3
 #: A target reduced by less than 1 dB (median over the band) while another DOF rises by more
 #: than this, dB, is a design with little authority: it warns.
 _LITTLE_AUTHORITY_DB = 6.0
@@ -196,7 +188,7 @@ _MOSTLY_LIMITED = 0.5
 def _db(passive, active) -> np.ndarray:
     """20 log10(|passive| / |active|) within +-`REDUCTION_CAP_DB` (0 where both are 0).
 
-    A residual at or below `CANCELLATION_FLOOR` of the passive value is a
+    A residual at or below 1e-6 of the passive value is a
     cancellation and reads as the cap; the other way round, an output that was 0
     and moves is an amplification "from 0", also at the cap.
     """
@@ -272,8 +264,8 @@ class ActuatorDesign(Result):
 
     @property
     def phase_deg(self) -> np.ndarray:
-        """Phase of ``X_A`` relative to the torque, degrees in [0, 360) (`phase_deg`)."""
-        return phase_deg(self.commands)
+        """Phase of ``X_A`` relative to the torque, degrees in [0, 360)."""
+        return phase_in_degrees(self.commands)
 
     def as_commands(self) -> dict:
         """The optimal commands as ``harmonic_response(commands=...)`` takes them:
@@ -313,10 +305,10 @@ class ActuatorDesign(Result):
         return [_db_text(value, 0) for value in self.reduction_db(output)]
 
     def cancelled(self, output: str) -> np.ndarray:
-        """Where the residual is at most `CANCELLATION_FLOOR` of the actuators-off response."""
+        """Where the residual is at most 1e-6 of the actuators-off response."""
         k = self._output(output)
         passive = np.abs(self.passive[k])
-        return (passive > 0) & (np.abs(self.residual[k]) <= CANCELLATION_FLOOR * passive)
+        return (passive > 0) & (np.abs(self.residual[k]) <= _CANCELLATION_FLOOR * passive)
 
     def _output(self, output: str) -> int:
         if output not in self.outputs:
@@ -436,7 +428,7 @@ class ActuatorDesign(Result):
     def plausibility(self) -> tuple:
         """What makes the design implausible, one message each (empty for a plausible one).
 
-        - without a stroke limit, a command beyond `PLAUSIBLE_STROKE`;
+        - without a stroke limit, a command beyond 3 mm;
         - a target whose median reduction is under 1 dB while a non-target DOF is
           amplified by more than 6 dB (the actuators have little
           authority over it);
@@ -453,12 +445,12 @@ class ActuatorDesign(Result):
             f"; {worst[1]} rises by up to {worst[0]:.1f} dB (at {worst[2]:.4g} Hz)"
         for i, mount in enumerate(self.actuators):
             largest = float(self.amplitude[i].max())
-            if not np.isfinite(self.stroke_limit[i]) and largest > PLAUSIBLE_STROKE:
+            if not np.isfinite(self.stroke_limit[i]) and largest > _PLAUSIBLE_STROKE:
                 k = int(np.argmax(self.amplitude[i]))
                 messages.append(
                     f"actuator {mount}: commands up to {1e3 * largest:.3g} mm (at "
                     f"{self.f_hz[k]:.4g} Hz), beyond a plausible stroke of "
-                    f"{1e3 * PLAUSIBLE_STROKE:g} mm, with no stroke limit given{rises}; "
+                    f"{1e3 * _PLAUSIBLE_STROKE:g} mm, with no stroke limit given{rises}; "
                     "give stroke_limit (--stroke-limit) for a design an actuator can make")
         for target in self.targets:
             median = float(np.median(self.reduction_db(target)))
@@ -498,10 +490,10 @@ class ActuatorDesign(Result):
 
 
 def _system_response(system, f_hz, actuators, method):
-    require_stable(system, "the actuator design")
-    outputs = list(system.output_names) + list(BASE_LOAD_NAMES)
+    _require_stable(system, "the actuator design")
+    outputs = list(system.output_names) + list(_BASE_LOAD_NAMES)
     inputs = ["T"] + [f"xa_{m}" for m in actuators]
-    f, _, outputs, data = evaluate_response(system, f_hz, inputs, outputs, method)
+    f, _, outputs, data = _evaluate_response(system, f_hz, inputs, outputs, method)
     return f, tuple(outputs), np.moveaxis(data, 2, 0)  # (frequency, output, input) view
 
 
@@ -559,7 +551,7 @@ def design_actuator(system, f_hz, torque=100.0, targets=None, weights=None,
     """
     require_system(system)
     actuators = _actuators(system, actuators)
-    targets = name_selection("targets", targets, system.output_names + BASE_LOAD_NAMES,
+    targets = name_selection("targets", targets, system.output_names + _BASE_LOAD_NAMES,
                              (system.roll_dof,), "outputs")
     w = _weights(targets, weights)
     limits = _limits(stroke_limit, actuators)
@@ -681,9 +673,9 @@ def phase_map(system, f_hz, mount: str, amplitude: float, output: str | None = N
     amplitude = real_number("amplitude", amplitude, minimum=0.0)
     torque = real_number("torque", torque)
     output = system.roll_dof if output is None else output
-    if output not in system.output_names + BASE_LOAD_NAMES:
+    if output not in system.output_names + _BASE_LOAD_NAMES:
         raise ModelError(f"output {output!r}: unknown; choose from "
-                         f"{list(system.output_names + BASE_LOAD_NAMES)}")
+                         f"{list(system.output_names + _BASE_LOAD_NAMES)}")
     phases = _phases(phases_deg)
     f, outputs, H = _system_response(system, f_hz, actuators, method)
     k = outputs.index(output)
@@ -693,7 +685,7 @@ def phase_map(system, f_hz, mount: str, amplitude: float, output: str | None = N
     with np.errstate(divide="ignore", invalid="ignore"):
         best = np.where(h != 0, np.angle(-y0 / np.where(h != 0, h, 1.0)), 0.0)
     optimum = np.abs(y0 + amplitude * np.exp(1j * best) * h)
-    return PhaseMap(f, phases, magnitude, phase_deg(np.exp(1j * best)), optimum,
+    return PhaseMap(f, phases, magnitude, phase_in_degrees(np.exp(1j * best)), optimum,
                     np.abs(y0), output, actuators[0], amplitude)
 
 

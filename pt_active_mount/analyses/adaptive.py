@@ -13,7 +13,7 @@ linearly interpolated between samples, as `simulate` does), started from the
 periodic steady state of the torque alone.  The step is normalised: order
 ``k`` adapts with ``mu_k = step / lambda_max(R_k)``, ``R_k`` the filtered-
 reference correlation, so the averaged iteration is stable for
-``0 < step < 2`` (`STEP_BOUND`); at constant speed and with an exact path the
+``0 < step < 2`` (`_STEP_BOUND`); at constant speed and with an exact path the
 weights converge to the least-squares optimum of `design_actuator` (where a
 residual remains they ripple about it at twice the order frequency:
 `FxlmsResult.final_commands` is their mean, ``weight_ripple`` the swing).  The
@@ -37,16 +37,16 @@ from ..formulations.statespace import state_space
 from ..model.system import require_system
 from ..results import Result
 from ..validation import real_number
-from .engine import check_sampling, crank_angle, profile, time_grid
+from .engine import _check_sampling, crank_angle, profile, time_grid
 from .feedback import with_actuators
-from .responses import phase_deg
+from ..core.signals import phase_in_degrees
 from .secondary import path_channels
 from .timedomain import TimeResponse
 
-__all__ = ["fxlms", "FxlmsResult", "STEP_BOUND", "step_bound"]
+__all__ = ["fxlms", "FxlmsResult", "step_bound"]
 
 #: The normalised step below which the averaged FxLMS iteration is stable.
-STEP_BOUND = 2.0
+_STEP_BOUND = 2.0
 #: An error or weight this many times its scale means divergence: the run stops.
 _BLOW_UP = 1e6
 #: Runs of at least this many samples show a progress bar (tqdm, on standard error).
@@ -177,7 +177,7 @@ class FxlmsResult(Result):
                 U = final[i, j]
                 scale, unit = (1e3, "mm") if units[j] == "m" else (1.0, units[j])
                 lines.append(f"{order:6g} {mount:>9} {scale * abs(U):12.4f} {unit:<4} "
-                             f"{float(phase_deg(U)):12.1f}")
+                             f"{float(phase_in_degrees(U)):12.1f}")
         lines.append(f"(mean over the last revolutions; the weights swing about it by "
                      f"{100 * self.weight_ripple:.2g} %)")
         for name, value in self.limits.items():
@@ -249,7 +249,7 @@ def step_bound(system, rpm: float, orders, targets=None, actuators=None, dt: flo
     At constant speed the plant and the modulated weights form a linear
     time-invariant iteration (`fxlms` module docstring); the bound is where its
     spectral radius reaches 1 (found by bisection).  It is far below the
-    averaging bound `STEP_BOUND` = 2 when the secondary path has slow,
+    averaging bound `_STEP_BOUND` = 2 when the secondary path has slow,
     lightly damped dynamics, as a mount on a powertrain does.
 
     Parameters
@@ -268,7 +268,7 @@ def step_bound(system, rpm: float, orders, targets=None, actuators=None, dt: flo
     --------
     >>> import pt_active_mount as pam
     >>> bound = pam.step_bound(pam.example("park-singh-active"), 1500.0, [2.0])
-    >>> 0.0 < bound < pam.STEP_BOUND
+    >>> 0.0 < bound < _STEP_BOUND
     True
     """
     require_system(system)
@@ -280,7 +280,7 @@ def step_bound(system, rpm: float, orders, targets=None, actuators=None, dt: flo
     if not orders:
         raise ModelError("orders = []: give at least one engine order")
     for order in orders:  # as fxlms: an order at or above Nyquist would alias
-        check_sampling([0.0, dt], rpm, order, "order")
+        _check_sampling([0.0, dt], rpm, order, "order")
     actuators, targets = path_channels(system, actuators, targets, "targets")
     actuator_models = _models(actuator_models, actuators)
     return _ConstantSpeedLoop(system, rpm, orders, targets, actuators, dt, model, path_gain,
@@ -310,13 +310,13 @@ class _ConstantSpeedLoop:
 
     def bound(self) -> float:
         """The largest stable step, by bisection of the spectral radius; refused if none."""
-        low, high = 0.0, STEP_BOUND
+        low, high = 0.0, _STEP_BOUND
         if self.radius(high) < 1.0:
             return float(high)
         for _ in range(60):
             middle = 0.5 * (low + high)
             low, high = (middle, high) if self.radius(middle) < 1.0 else (low, middle)
-        if low <= 1e-12 * STEP_BOUND:
+        if low <= 1e-12 * _STEP_BOUND:
             raise ModelError(f"no stable step: with this secondary-path model every step > 0 "
                              f"makes the loop grow at {self.rpm:g} rpm (the model's phase is off "
                              f"the plant's by up to {self.phase_error_deg():.0f} deg at the "
@@ -620,7 +620,7 @@ def fxlms(system, t, rpm, torque_orders: dict, targets=None, actuators=None, ste
         if isinstance(value, (str, bytes)) or np.ndim(value) != 1 or len(value) != 2:
             raise ModelError(f"torque_orders[{order:g}] = {value!r}: must be (amplitude_Nm, "
                              "phase_deg)")
-        check_sampling(t, speed, order, "torque order")
+        _check_sampling(t, speed, order, "torque order")
         orders.append(order)
         amplitudes.append(real_number(f"torque_orders[{order:g}] amplitude", value[0],
                                       minimum=0.0))

@@ -19,7 +19,7 @@ from ..model.system import require_system
 from ..results import Result, Table
 from ..validation import real_number
 from .modes import complex_modes
-from .responses import frequency_response
+from .frequency import frequency_response
 
 __all__ = ["Axis", "torque_roll_axis", "tra_directions", "roll_alignment", "elastic_centre", "ElasticAxes", "elastic_axes",
            "elastic_roll_axis", "roll_purity", "response_decoupling_index", "Condition",
@@ -116,7 +116,7 @@ def tra_directions(mass, crank_axis) -> np.ndarray:
     --------
     >>> import numpy as np
     >>> import pt_active_mount as pam
-    >>> pam.tra_directions(np.diag([1, 1, 1, 2, 3, 4.0])[None], [1.0, 0, 0]).tolist()
+    >>> pam.core.tra_directions(np.diag([1, 1, 1, 2, 3, 4.0])[None], [1.0, 0, 0]).tolist()
     [[1.0, 0.0, 0.0]]
     """
     mass = np.asarray(mass)
@@ -153,7 +153,7 @@ def roll_alignment(shapes, mass, crank_axis, mass_shapes=None) -> np.ndarray:
     >>> import numpy as np
     >>> import pt_active_mount as pam
     >>> shapes = np.array([[[0, 0, 0, 1.0, 0, 0], [1.0, 0, 0, 0, 0, 0]]])
-    >>> pam.roll_alignment(shapes, np.eye(6)[None], [1.0, 0, 0]).tolist()
+    >>> pam.core.roll_alignment(shapes, np.eye(6)[None], [1.0, 0, 0]).tolist()
     [[1.0, 0.0]]
     """
     mass = np.asarray(mass)
@@ -192,7 +192,7 @@ def elastic_centre(system, frequency_hz=None) -> np.ndarray:
     --------
     >>> import numpy as np
     >>> import pt_active_mount as pam
-    >>> (np.round(pam.elastic_centre(pam.example("park-singh-passive")), 9) + 0.0).tolist()
+    >>> (np.round(pam.core.elastic_centre(pam.example("park-singh-passive")), 9) + 0.0).tolist()
     [0.0, 0.0, -0.094]
     """
     require_system(system)
@@ -330,7 +330,7 @@ def roll_purity(system, modes=None) -> tuple[int, float]:
     Examples
     --------
     >>> import pt_active_mount as pam
-    >>> index, purity = pam.roll_purity(pam.example("park-singh-decoupled"))
+    >>> index, purity = pam.core.roll_purity(pam.example("park-singh-decoupled"))
     >>> index, round(purity, 12)
     (6, 1.0)
     """
@@ -365,7 +365,7 @@ def response_decoupling_index(system, f_hz, method: str = "direct") -> np.ndarra
     Examples
     --------
     >>> import pt_active_mount as pam
-    >>> index = pam.response_decoupling_index(pam.example("park-singh-decoupled"), [5.0, 20.0])
+    >>> index = pam.core.response_decoupling_index(pam.example("park-singh-decoupled"), [5.0, 20.0])
     >>> bool(index.max() < 1e-12)
     True
     """

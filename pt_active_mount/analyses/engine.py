@@ -17,7 +17,7 @@ from ..model.engine import engine_order
 from ..validation import MAX_TIME_STEPS, float_array, real_number
 
 __all__ = ["time_grid", "crank_angle", "firing_orders", "engine_torque", "rpm_ramp",
-           "start_stop", "check_sampling"]
+           "start_stop"]
 
 
 def time_grid(t) -> np.ndarray:
@@ -120,7 +120,7 @@ def firing_orders(cylinders: int, strokes: int = 4, amplitudes=(100.0,), phases_
             for n, (a, p) in enumerate(zip(amplitudes, phases))}
 
 
-def check_sampling(t, rpm, order: float, name: str = "order") -> None:
+def _check_sampling(t, rpm, order: float, name: str = "order") -> None:
     """Refuse an engine order at or above the Nyquist frequency ``1 / (2 dt)`` of ``t``.
 
     Sampled there, the order would alias to a lower frequency without a word.
@@ -141,7 +141,7 @@ def check_sampling(t, rpm, order: float, name: str = "order") -> None:
     >>> import numpy as np
     >>> import pt_active_mount as pam
     >>> try:
-    ...     pam.check_sampling(np.linspace(0.0, 1.0, 101), 3000.0, 2.0)
+    ...     _check_sampling(np.linspace(0.0, 1.0, 101), 3000.0, 2.0)
     ... except pam.ModelError as error:
     ...     print(str(error).split(":")[0])
     order 2 at 3000 rpm is 100 Hz, at or above the Nyquist frequency 50 Hz of the time grid (dt = 0.01 s)
@@ -173,7 +173,7 @@ def engine_torque(t, rpm, orders, mean=0.0) -> np.ndarray:
     Raises
     ------
     ModelError
-        For an order at or above the grid's Nyquist frequency (`check_sampling`).
+        For an order at or above the grid's Nyquist frequency (`_check_sampling`).
 
     Examples
     --------
@@ -195,7 +195,7 @@ def engine_torque(t, rpm, orders, mean=0.0) -> np.ndarray:
             raise ModelError(f"orders[{order:g}] = {value!r}: must be (amplitude_Nm, phase_deg)")
         amplitude = real_number(f"orders[{order:g}] amplitude", value[0], minimum=0.0)
         phase = np.radians(real_number(f"orders[{order:g}] phase_deg", value[1]))
-        check_sampling(t, rpm, order, "torque order")
+        _check_sampling(t, rpm, order, "torque order")
         torque += amplitude * np.cos(order * theta + phase)
     return torque
 

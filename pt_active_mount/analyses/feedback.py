@@ -23,7 +23,7 @@ from ..elements.actuators import InertialActuator, VoiceCoilActuator
 from ..errors import ModelError, ModelTypeError
 from ..model.body import DOF_NAMES
 from ..validation import frequency_grid, label, name_selection
-from .responses import ROUNDOFF
+from ..core.signals import ROUNDOFF
 
 __all__ = ["close_loop", "loop_transfer", "sensitivity", "port_margins", "with_actuators",
            "with_sensors"]

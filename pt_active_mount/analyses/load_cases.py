@@ -35,13 +35,12 @@ from ..model.system import require_system
 from ..results import Result
 from ..validation import real_number, real_vector
 from .modes import complex_modes
-from .statics import STANDARD_GRAVITY, displacement_text
+from .statics import _STANDARD_GRAVITY, _displacement_text
 
-__all__ = ["LoadCase", "LoadCaseResult", "LoadCaseStudy", "solve_load_cases",
-           "RESIDUAL_TOLERANCE"]
+__all__ = ["LoadCase", "LoadCaseResult", "LoadCaseStudy", "solve_load_cases"]
 
 #: The largest equilibrium residual accepted, relative to the applied load.
-RESIDUAL_TOLERANCE = 1e-9
+_RESIDUAL_TOLERANCE = 1e-9
 
 
 @dataclass(frozen=True)
@@ -102,7 +101,7 @@ class LoadCase:
         """The generalised static load at the CG (N, N m), global frame."""
         mass = system.body.mass
         f = np.zeros(6)
-        f[:3] = mass * STANDARD_GRAVITY * (np.array(self.gravity_g)
+        f[:3] = mass * _STANDARD_GRAVITY * (np.array(self.gravity_g)
                                            - np.array(self.acceleration_g))
         f[:3] += self.force_n
         torque = self.torque_nm * (self.gear_ratio if self.gear_ratio is not None else 1.0)
@@ -157,7 +156,7 @@ class LoadCaseResult(Result):
 
     def table(self) -> str:
         """CG displacement, then each element's deflection, force, rate and contact."""
-        lines = [f"load case {self.case.name!r}: CG " + displacement_text(self.displacement),
+        lines = [f"load case {self.case.name!r}: CG " + _displacement_text(self.displacement),
             f"{'element':<10} {'deflection [mm]':>16} {'force [N]':>11} {'rate [N/mm]':>12} "
             f"{'contact':>8}"]
         for name, c, F, k, hit in zip(self.elements, self.deflection, self.force,
@@ -275,7 +274,7 @@ def _equilibrium(G, statics, curves, load):
     q, iterations = result.x, int(result.nfev)
     r, J = residual(q)
     for _ in range(100):  # a damped Newton finish (kinks of snubber curves can stall hybr)
-        if np.linalg.norm(r) <= RESIDUAL_TOLERANCE * scale:
+        if np.linalg.norm(r) <= _RESIDUAL_TOLERANCE * scale:
             break
         step = np.linalg.lstsq(J, -r, rcond=None)[0]
         t = 1.0
@@ -359,7 +358,7 @@ def solve_load_cases(system, cases, curves=None) -> LoadCaseStudy:
     for case in cases:
         load = case.load(system)
         q, c, F, k, iterations, residual = _equilibrium(G, statics, element_curves, load)
-        if residual > RESIDUAL_TOLERANCE:
+        if residual > _RESIDUAL_TOLERANCE:
             raise ModelError(f"load case {case.name!r}: no equilibrium found (residual "
                              f"{residual:.2e} of the load); the curves may not carry it")
         contact = np.array([bool(curve.in_contact(cj)) if curve is not None else False

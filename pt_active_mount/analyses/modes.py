@@ -16,10 +16,10 @@ from ..results import Result, Table
 from ..validation import real_number
 
 __all__ = ["Mode", "ModeSet", "ModalSolution", "solve_modes", "complex_modes", "real_modes",
-           "kinetic_energy_fractions", "DOMINANT_FRACTION"]
+           "kinetic_energy_fractions"]
 
 #: A DOF is *dominant* in a mode when it holds at least this fraction of the kinetic energy.
-DOMINANT_FRACTION = 0.2
+_DOMINANT_FRACTION = 0.2
 
 # eigenvalues closer than this (relative) are treated as one repeated eigenvalue
 _REPEATED = 1e-9
@@ -43,7 +43,7 @@ class Mode:
         Fractions of the kinetic energy in each coordinate (x, y, z, rx, ry,
         rz, then a receiver's modal coordinates); sum 1.
     dominant : tuple of str
-        Coordinates holding at least `DOMINANT_FRACTION` of the energy, largest first.
+        Coordinates holding at least 20 % of the energy, largest first.
     shape : ndarray, shape (d,)
         Right mode shape ``u`` (the coordinates), scaled so that its largest
         component is 1.
@@ -186,7 +186,7 @@ def kinetic_energy_fractions(shape, mass_matrix) -> np.ndarray:
     Examples
     --------
     >>> import numpy as np
-    >>> from pt_active_mount import kinetic_energy_fractions
+    >>> from pt_active_mount.core import kinetic_energy_fractions
     >>> kinetic_energy_fractions([1, 0, 0, 0.5, 0, 0], np.diag([2, 2, 2, 8, 1, 1]))
     array([0.5, 0. , 0. , 0.5, 0. , 0. ])
     """
@@ -205,7 +205,7 @@ def _energy_fractions(u, Mu) -> np.ndarray:
 
 def _dominant(energy, names=DOF_NAMES) -> tuple:
     order = np.argsort(-energy, kind="stable")
-    chosen = [names[i] for i in order if energy[i] >= DOMINANT_FRACTION]
+    chosen = [names[i] for i in order if energy[i] >= _DOMINANT_FRACTION]
     return tuple(chosen) or (names[order[0]],)
 
 
@@ -291,8 +291,8 @@ class ModalSolution(NamedTuple):
     Examples
     --------
     >>> import pt_active_mount as pam
-    >>> form = pam.first_order_form(pam.example("park-singh-active"))
-    >>> solution = pam.solve_modes(form.A[None], form.B[None], form.A[None, :6, :6])
+    >>> form = pam.core.first_order_form(pam.example("park-singh-active"))
+    >>> solution = pam.core.solve_modes(form.A[None], form.B[None], form.A[None, :6, :6])
     >>> solution.valid.shape, int(solution.is_body.sum())
     ((1, 7), 6)
     """
@@ -424,8 +424,8 @@ def solve_modes(A, B, mass, vectors: bool = True, adjoint: bool = True,
     Examples
     --------
     >>> import pt_active_mount as pam
-    >>> form = pam.first_order_form(pam.example("park-singh-passive"))
-    >>> solution = pam.solve_modes(form.A[None], form.B[None], form.A[None, :6, :6])
+    >>> form = pam.core.first_order_form(pam.example("park-singh-passive"))
+    >>> solution = pam.core.solve_modes(form.A[None], form.B[None], form.A[None, :6, :6])
     >>> solution.frequencies_hz.shape, int(solution.is_body.sum())
     ((1, 6), 6)
     """

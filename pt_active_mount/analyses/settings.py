@@ -20,13 +20,13 @@ from ..model.system import require_system
 from ..validation import frequency_grid, real_number
 from .modes import complex_modes
 
-__all__ = ["analysis_settings", "AnalysisSettings", "DEFAULT_STROKE", "DEFAULT_TORQUE"]
+__all__ = ["analysis_settings", "AnalysisSettings", "DEFAULT_STROKE"]
 
 #: The stroke limit an actuator design takes unless told, m: an active mount's
 #: electromagnetic actuator moves about +-1 mm.
 DEFAULT_STROKE = 1e-3
 #: The harmonic torque amplitude without an engine named, N m (the paper's example).
-DEFAULT_TORQUE = 100.0
+_DEFAULT_TORQUE = 100.0
 #: The band's step, Hz, and the most points it takes.
 _STEP_HZ, _MAX_POINTS = 0.1, 4001
 #: The band reaches this factor above the highest mode (its resonance's flank).
@@ -134,7 +134,7 @@ def analysis_settings(system, f_hz=None, torque: float | None = None,
         speed, rounded up, in 0.1 Hz steps).
     torque : float, optional
         Harmonic torque amplitude, N m (default: the engine's firing-order
-        torque, or `DEFAULT_TORQUE` without an engine).
+        torque, or 100 N m without an engine).
     stroke_limit : float or None
         Actuator stroke limit, m (default `DEFAULT_STROKE`; ``None`` for none).
 
@@ -164,7 +164,7 @@ def analysis_settings(system, f_hz=None, torque: float | None = None,
         why = "given"
     band = (f"{f[0]:g}-{f[-1]:g} Hz in {f.size} points", why)
     if torque is None:
-        torque = DEFAULT_TORQUE if engine is None else engine.torque
+        torque = _DEFAULT_TORQUE if engine is None else engine.torque
         why = "the engine's firing-order torque" if engine is not None else \
             "the paper's example, with no engine named"
     else:

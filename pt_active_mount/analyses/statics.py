@@ -13,16 +13,16 @@ import numpy as np
 
 from ..errors import ModelError
 from ..model.body import DOF_NAMES
-from ..model.mounts import AXES
+from ..model.body import AXES
 from ..model.system import require_system
 from ..results import Result, Table
 from ..validation import real_number, real_vector
-from .responses import ROUNDOFF
+from ..core.signals import ROUNDOFF
 
-__all__ = ["static_analysis", "StaticResult", "STANDARD_GRAVITY", "displacement_text"]
+__all__ = ["static_analysis", "StaticResult"]
 
 #: Standard gravity, m/s^2.
-STANDARD_GRAVITY = 9.80665
+_STANDARD_GRAVITY = 9.80665
 
 
 def _shown(q) -> np.ndarray:
@@ -31,7 +31,7 @@ def _shown(q) -> np.ndarray:
     return np.where(np.abs(q) > ROUNDOFF * np.abs(q).max(), q, 0.0)
 
 
-def displacement_text(q) -> str:
+def _displacement_text(q) -> str:
     """A CG displacement for a table: mm and rad, round-off as 0.
 
     Entries below `ROUNDOFF` of the largest motion (rotations on a 1 m arm) are
@@ -45,7 +45,7 @@ def displacement_text(q) -> str:
     Examples
     --------
     >>> import pt_active_mount as pam
-    >>> pam.displacement_text([1.6e-35, 0.0, -9.856e-4, 5.9e-20, 0.0, 0.0])
+    >>> _displacement_text([1.6e-35, 0.0, -9.856e-4, 5.9e-20, 0.0, 0.0])
     'x = 0 mm, y = 0 mm, z = -0.9856 mm, rx = 0 rad, ry = 0 rad, rz = 0 rad'
     """
     shown = _shown(q)
@@ -124,8 +124,8 @@ class StaticResult(Result):
 
     def table(self) -> str:
         """A readable report: CG displacement, then every element's deflection and force."""
-        lines = [self.torque_text(), "CG displacement: " + displacement_text(self.displacement)]
-        lines += [f"{name} displacement: " + displacement_text(q) for name, q in
+        lines = [self.torque_text(), "CG displacement: " + _displacement_text(self.displacement)]
+        lines += [f"{name} displacement: " + _displacement_text(q) for name, q in
                   self.bodies.items()]
         lines.append(f"{'element':<10} {'deflection [mm]':>16} {'force [N]':>11}")
         for name, c, F in zip(self.elements, self.deflection, self.force):
@@ -196,7 +196,7 @@ class StaticResult(Result):
                 "torque": float(self.torque), "gear_ratio": self.gear_ratio}
 
 
-def static_analysis(system, gravity=(0.0, 0.0, -STANDARD_GRAVITY), torque: float = 0.0,
+def static_analysis(system, gravity=(0.0, 0.0, -_STANDARD_GRAVITY), torque: float = 0.0,
                     gear_ratio: float | None = None, force=(0.0, 0.0, 0.0),
                     moment=(0.0, 0.0, 0.0), deflection_limit: float | None = None
                     ) -> StaticResult:

@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..model.assembly import BASE_AXES
+from ..model.body import AXES
 from ..model.system import require_system
 
 __all__ = ["substructured_response"]
@@ -64,7 +64,7 @@ def substructured_response(system, s, inputs, outputs, held_response, receptance
     receptance = receiver.receptance if receptance is None else receptance
     held = require_system(system).held()
     attached, points = list(system.attached_mounts), list(system.receiver_points)
-    base = [f"xb_{m}_{a}" for m in attached for a in BASE_AXES]
+    base = [f"xb_{m}_{a}" for m in attached for a in AXES]
     point_loads = list(system.receiver_load_names)
     ordinary = [u for u in inputs if u not in point_loads]
     held_outputs = list(held.output_names)

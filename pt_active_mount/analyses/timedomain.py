@@ -20,8 +20,9 @@ from ..formulations.statespace import base_ports, state_space
 from ..model.system import require_system
 from ..results import Result
 from ..validation import real_number
-from .engine import check_sampling, crank_angle, profile, time_grid
-from .responses import GROUND_INPUTS, phase_deg
+from .engine import _check_sampling, crank_angle, profile, time_grid
+from ..core.signals import phase_in_degrees
+from .methods import _GROUND_INPUTS
 
 __all__ = ["TimeResponse", "harmonic_command", "simulate", "rpm_order_map", "track_orders",
            "OrderTrack"]
@@ -112,7 +113,7 @@ def harmonic_command(t, rpm, order: float, amplitude: float, phase_deg: float,
     """
     theta = crank_angle(t, rpm)
     order = real_number("order", order, minimum=0.0, strict=True)
-    check_sampling(t, rpm, order, "command order")
+    _check_sampling(t, rpm, order, "command order")
     amplitude = real_number("amplitude", amplitude, minimum=0.0)
     phase = np.radians(real_number("phase_deg", phase_deg)
                        + real_number("reference_phase_deg", reference_phase_deg))
@@ -144,7 +145,7 @@ def simulate(system, t, torque=None, commands=None, loads=None, x0=None, base=No
         Initial state (``state_space(system).state_labels``); default zero.
     base : dict, optional
         ``{input: x_b(t)}`` base displacements, m: ``xb_<mount>_<x|y|z>``
-        (`MountingSystem.base_input_names`) or `GROUND_INPUTS` (the whole
+        (`MountingSystem.base_input_names`) or `_GROUND_INPUTS` (the whole
         ground).
 
     Returns
@@ -171,15 +172,15 @@ def simulate(system, t, torque=None, commands=None, loads=None, x0=None, base=No
     ss = state_space(system, base_motion=bool(base))
     U = np.zeros((ss.ninputs, t.size))
     for name, signal in (base or {}).items():
-        if name not in system.base_input_names + GROUND_INPUTS:
-            raise ModelError(f"base[{name!r}]: unknown base input; use {list(GROUND_INPUTS)} "
+        if name not in system.base_input_names + _GROUND_INPUTS:
+            raise ModelError(f"base[{name!r}]: unknown base input; use {list(_GROUND_INPUTS)} "
                              "or xb_<mount>_<x|y|z> of the system's mounts "
                              f"({system.base_input_names[0]!r}, ...)")
         rates = [profile(f"base[{name!r}]", signal, t)]
         for _ in base_ports(system)[1:]:
             rates.append(np.gradient(rates[-1], t, edge_order=2))
         moved = [b for b in system.base_input_names if b.endswith(name[2:])] \
-            if name in GROUND_INPUTS else [name]
+            if name in _GROUND_INPUTS else [name]
         for port, rate in zip(base_ports(system), rates):
             for b in moved:
                 U[ss.input_labels.index(b.replace("xb_", f"{port}_", 1))] += rate
@@ -281,7 +282,7 @@ class OrderTrack(Result):
     orders : tuple of float
     phasors : ndarray, complex, shape (orders, points)
         ``Y`` with ``y ~ Re(Y e^{j k theta})``: amplitude in the signal's unit,
-        phase against the crank angle ``k theta`` (degrees with `phase_deg`).
+        phase against the crank angle ``k theta`` (in degrees, [0, 360)).
     revolutions : float
         The averaging window, in crank revolutions.
     name, unit : str
@@ -312,7 +313,7 @@ class OrderTrack(Result):
                                                      for o in self.orders)]
         for k in np.unique(np.linspace(0, len(self.t) - 1, min(len(self.t), 11)).astype(int)):
             lines.append(f"{self.t[k]:8.3f} {self.rpm[k]:8.0f}" + "".join(
-                f" {abs(Y):12.4e} {float(phase_deg(Y)):7.1f}" for Y in self.phasors[:, k]))
+                f" {abs(Y):12.4e} {float(phase_in_degrees(Y)):7.1f}" for Y in self.phasors[:, k]))
         return "\n".join(lines)
 
     def plot(self, **options):
@@ -375,7 +376,7 @@ def track_orders(t, signal, rpm, orders, revolutions: float = 8.0, name: str = "
         raise ModelError("orders: give at least one order to track")
     revolutions = real_number("revolutions", revolutions, minimum=0.0, strict=True)
     for order in orders:
-        check_sampling(t, speed, order, "tracked order")
+        _check_sampling(t, speed, order, "tracked order")
     turns = theta / (2 * np.pi)
     half = revolutions / 2
     if turns[-1] - turns[0] < revolutions:

@@ -203,7 +203,7 @@ def as_element(value, name: str = "element"):
     --------
     >>> import control
     >>> import pt_active_mount as pam
-    >>> pam.as_element(control.tf([30.0, 280e3], [1.0]))
+    >>> pam.core.as_element(control.tf([30.0, 280e3], [1.0]))
     Rational(numerator=(30.0, 280000.0), denominator=(1.0,), allow_active=False)
     """
     if isinstance(value, (Element, FrequencyDomainElement)):

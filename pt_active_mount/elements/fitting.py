@@ -36,10 +36,10 @@ from .analytic import Rational
 from .base import passivity
 from .tables import AmplitudeDependentStiffness, MeasuredStiffness
 
-__all__ = ["fit_dynamic_stiffness", "StiffnessFit", "CANDIDATE_ORDERS", "fit_amplitude_tables"]
+__all__ = ["fit_dynamic_stiffness", "StiffnessFit", "fit_amplitude_tables"]
 
 #: (numerator order, denominator order) tried by ``orders="auto"``.
-CANDIDATE_ORDERS = ((0, 0), (1, 0), (1, 1), (2, 1), (2, 2), (3, 2), (3, 3), (4, 3))
+_CANDIDATE_ORDERS = ((0, 0), (1, 0), (1, 1), (2, 1), (2, 2), (3, 2), (3, 3), (4, 3))
 
 
 @dataclass(frozen=True)
@@ -326,7 +326,7 @@ def fit_dynamic_stiffness(data, orders=(1, 0), weights=None, passive: bool = Fal
         From `read_measurement` (or built directly).
     orders : (int, int) or "auto"
         (numerator order b, denominator order a), at most ``b <= a + 2``; or
-        ``"auto"`` to choose among `CANDIDATE_ORDERS` by the Akaike criterion.
+        ``"auto"`` to choose among the orders (0, 0) .. (4, 3) by the Akaike criterion.
     weights : array_like, optional
         One weight per point (default ``1 / |K|``: relative errors).
     passive : bool
@@ -375,7 +375,7 @@ def fit_dynamic_stiffness(data, orders=(1, 0), weights=None, passive: bool = Fal
         if orders != "auto":
             raise ModelError(f"orders = {orders!r}: must be (b, a) or 'auto'")
         fits = []
-        for candidate in CANDIDATE_ORDERS:
+        for candidate in _CANDIDATE_ORDERS:
             if sum(candidate) + 1 > 2 * len(f) - 1:
                 continue
             try:

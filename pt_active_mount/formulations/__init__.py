@@ -1,9 +1,8 @@
 """The paper's formulations of a system: the first-order form (Eq. 28), the extended
-matrices (Eq. 27) and the MIMO state space built with control.interconnect."""
+matrices (Eq. 27) and the MIMO state space built with control.interconnect.
 
-from . import extended, first_order, statespace
-from .extended import *  # noqa: F401,F403
-from .first_order import *  # noqa: F401,F403
-from .statespace import *  # noqa: F401,F403
+Nothing is imported here: the names users call are in ``pt_active_mount`` (loaded lazily),
+the kernels in ``pt_active_mount.core``; a module is imported when first used.
+"""
 
-__all__ = (first_order.__all__ + extended.__all__ + statespace.__all__)
+__all__: list[str] = []

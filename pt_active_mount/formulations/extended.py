@@ -30,7 +30,7 @@ class ExtendedMatrices(NamedTuple):
     Examples
     --------
     >>> import pt_active_mount as pam
-    >>> extended = pam.extended_matrices(pam.example("park-singh-active"))
+    >>> extended = pam.core.extended_matrices(pam.example("park-singh-active"))
     >>> extended.M.shape, extended.coordinates[-1]
     ((7, 7), 'f_m1_z')
     """
@@ -115,7 +115,7 @@ def extended_matrices_batch(assembly: Assembly) -> tuple:
     Examples
     --------
     >>> import pt_active_mount as pam
-    >>> M, C, K, dynamic = pam.extended_matrices_batch(pam.example("park-singh-active").assembly())
+    >>> M, C, K, dynamic = pam.core.extended_matrices_batch(pam.example("park-singh-active").assembly())
     >>> M.shape, [slot.label for slot in dynamic]
     ((1, 7, 7), ['m1_z'])
     """
@@ -168,7 +168,7 @@ def extended_matrices(system) -> ExtendedMatrices:
     Examples
     --------
     >>> import pt_active_mount as pam
-    >>> pam.extended_matrices(pam.example("park-singh-passive")).M.shape
+    >>> pam.core.extended_matrices(pam.example("park-singh-passive")).M.shape
     (6, 6)
     """
     require_system(system)

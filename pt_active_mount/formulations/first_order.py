@@ -39,7 +39,7 @@ class FirstOrderForm(NamedTuple):
     Examples
     --------
     >>> import pt_active_mount as pam
-    >>> form = pam.first_order_form(pam.example("park-singh-active"))
+    >>> form = pam.core.first_order_form(pam.example("park-singh-active"))
     >>> form.A.shape, form.state_names[:2]
     ((14, 14), ('vx', 'vy'))
     """
@@ -76,7 +76,7 @@ def first_order_matrices(assembly: Assembly) -> tuple[np.ndarray, np.ndarray]:
     Examples
     --------
     >>> import pt_active_mount as pam
-    >>> A, B = pam.first_order_matrices(pam.example("park-singh-active").assembly())
+    >>> A, B = pam.core.first_order_matrices(pam.example("park-singh-active").assembly())
     >>> A.shape, B.shape
     ((1, 14, 14), (1, 14, 14))
     """
@@ -115,7 +115,7 @@ def first_order_ports(assembly: Assembly) -> tuple:
     Examples
     --------
     >>> import pt_active_mount as pam
-    >>> g, C, E, D = pam.first_order_ports(pam.example("park-singh-active").assembly())
+    >>> g, C, E, D = pam.core.first_order_ports(pam.example("park-singh-active").assembly())
     >>> g.shape, C.shape
     ((1, 14, 8), (1, 18, 14))
     """
@@ -170,7 +170,7 @@ def first_order_base_ports(assembly: Assembly) -> tuple[np.ndarray, np.ndarray]:
     Examples
     --------
     >>> import pt_active_mount as pam
-    >>> g, D = pam.first_order_base_ports(pam.example("park-singh-active").assembly())
+    >>> g, D = pam.core.first_order_base_ports(pam.example("park-singh-active").assembly())
     >>> g.shape, D.shape
     ((3, 1, 14, 12), (3, 1, 18, 12))
     """
@@ -218,7 +218,7 @@ def proper_base_inputs(form: FirstOrderForm) -> tuple[np.ndarray, np.ndarray]:
     Examples
     --------
     >>> import pt_active_mount as pam
-    >>> h, d = pam.proper_base_inputs(pam.first_order_form(pam.example("park-singh-passive")))
+    >>> h, d = proper_base_inputs(pam.core.first_order_form(pam.example("park-singh-passive")))
     >>> h.shape, d.shape
     ((12, 12), (3, 18, 12))
     """
@@ -247,7 +247,7 @@ def first_order_form(system) -> FirstOrderForm:
     Examples
     --------
     >>> import pt_active_mount as pam
-    >>> form = pam.first_order_form(pam.example("park-singh-passive"))
+    >>> form = pam.core.first_order_form(pam.example("park-singh-passive"))
     >>> form.state_names[6:8], form.B.shape
     (('x', 'y'), (12, 12))
     """

@@ -20,7 +20,8 @@ import control
 import numpy as np
 
 from ..errors import ModelError
-from ..model.assembly import BASE_AXES, BASE_PORTS
+from ..model.assembly import BASE_PORTS
+from ..model.body import AXES
 from ..model.body import DOF_NAMES
 from ..model.system import require_system
 from ..validation import flag
@@ -151,7 +152,7 @@ def base_ports(system) -> tuple:
     Examples
     --------
     >>> import pt_active_mount as pam
-    >>> pam.base_ports(pam.example("park-singh-active"))
+    >>> pam.core.base_ports(pam.example("park-singh-active"))
     ('xb', 'vb')
     """
     require_system(system)
@@ -224,7 +225,7 @@ def _on_receiver(system, base_motion: bool) -> control.StateSpace:
     moving = control.ss(moving.A, moving.B, moving.C, moving.D, inputs=moving.input_labels,
                         outputs=moving.output_labels, states=moving.state_labels,
                         name="receiver")
-    base = [f"xb_{m}_{a}" for m in system.attached_mounts for a in BASE_AXES]
+    base = [f"xb_{m}_{a}" for m in system.attached_mounts for a in AXES]
     E = held.assembly().base_weights(base)[0]                          # (slots, 3 attachments)
     forces = list(held.force_output_names)
     transfer = control.ss(np.zeros((0, 0)), np.zeros((0, len(forces))),

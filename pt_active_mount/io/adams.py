@@ -31,9 +31,9 @@ from ..errors import ModelError
 from ..model.body import BASE, MAIN_BODY
 from ..model.system import require_system
 from .files import one_line, write_atomic
-from .nastran import UNIT_SYSTEMS, element_rates
+from .nastran import UNIT_SYSTEMS, _element_rates
 
-__all__ = ["adams_dataset", "write_adams"]
+__all__ = ["format_adams", "write_adams"]
 
 _UNITS = {"SI": ("NEWTON", "KILOGRAM", "METER", "SECOND"),
           "mm-t-s": ("NEWTON", "TONNE", "MILLIMETER", "SECOND")}
@@ -57,7 +57,7 @@ def _statement(head: str, *arguments: str) -> list:
     return lines + [line]
 
 
-def adams_dataset(system, units: str = "SI") -> str:
+def format_adams(system, units: str = "SI") -> str:
     """The ``.adm`` text of a system: each rigid body a part, one BUSHING per mount.
 
     Parameters
@@ -78,7 +78,7 @@ def adams_dataset(system, units: str = "SI") -> str:
     Examples
     --------
     >>> import pt_active_mount as pam
-    >>> lines = pam.adams_dataset(pam.example("park-singh-passive")).splitlines()
+    >>> lines = pam.format_adams(pam.example("park-singh-passive")).splitlines()
     >>> first = [k for k, line in enumerate(lines) if line.startswith("BUSHING/")][0]
     >>> print("\\n".join(lines[first:first + 2]))
     BUSHING/1, I = 12, J = 13, K = 112000, 112000, 280000, C = 12, 12, 30
@@ -112,7 +112,7 @@ def adams_dataset(system, units: str = "SI") -> str:
         orientation = (f"QP = {_numbers(origin)}",
                        f"ZP = {_numbers(origin + length * axes[:, 2])}",
                        f"XP = {_numbers(origin + length * axes[:, 0])}")
-        rates = [element_rates(e) for e in mount.elements]
+        rates = [_element_rates(e) for e in mount.elements]
         near, far = mount.between
         marker_i, marker_j = first_marker + 2 * i, first_marker + 1 + 2 * i
         where = "ground" if far == BASE else far
@@ -148,4 +148,4 @@ def write_adams(system, path, units: str = "SI"):
     >>> path.read_text().count("BUSHING/")
     4
     """
-    return write_atomic(path, adams_dataset(system, units), "path")
+    return write_atomic(path, format_adams(system, units), "path")

@@ -14,7 +14,7 @@ import tempfile
 
 from ..errors import ModelError, ModelTypeError, OutputError, SystemFileError
 
-__all__ = ["write_atomic", "output_path", "read_text"]
+__all__ = ["write_atomic", "output_path"]
 
 
 def one_line(text: str) -> str:
@@ -77,7 +77,7 @@ def decode_text(data: bytes, source: str, encoding: str = "utf-8") -> str:
     raise SystemFileError(f"{source}: not {names} text ({where}){advice}")
 
 
-def read_text(path, kind: str = "file", encoding: str = "utf-8") -> str:
+def _read_text(path, kind: str = "file", encoding: str = "utf-8") -> str:
     """The text of ``path`` (UTF-8 unless told, a byte-order mark dropped), or one clear error.
 
     Parameters
@@ -99,7 +99,7 @@ def read_text(path, kind: str = "file", encoding: str = "utf-8") -> str:
     --------
     >>> import pt_active_mount as pam
     >>> try:
-    ...     pam.read_text("/no/such/cases.toml", "load-case file")
+    ...     _read_text("/no/such/cases.toml", "load-case file")
     ... except pam.SystemFileError as error:
     ...     print(error)
     /no/such/cases.toml: cannot be read (No such file or directory)
@@ -127,7 +127,7 @@ def output_path(path, name: str = "path") -> pathlib.Path:
 
     Examples
     --------
-    >>> from pt_active_mount import output_path
+    >>> from pt_active_mount.io.files import output_path
     >>> output_path("report.md").name
     'report.md'
     """
@@ -165,7 +165,7 @@ def write_atomic(path, data, name: str = "path") -> pathlib.Path:
     Examples
     --------
     >>> import pathlib, tempfile
-    >>> from pt_active_mount import write_atomic
+    >>> from pt_active_mount.io.files import write_atomic
     >>> target = pathlib.Path(tempfile.mkdtemp()) / "note.txt"
     >>> write_atomic(target, "kept whole").read_text()
     'kept whole'

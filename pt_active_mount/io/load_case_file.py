@@ -34,10 +34,10 @@ from typing import NamedTuple
 from ..analyses.load_cases import LoadCase
 from ..elements.static_curves import ForceDeflectionTable, SnubberCurve
 from ..errors import ModelError, ModelTypeError, SystemFileError
-from .files import read_text
+from .files import _read_text
 from ..units import to_si
 
-__all__ = ["parse_load_cases", "read_load_cases", "LoadCaseFile"]
+__all__ = ["parse_load_cases", "read_load_cases"]
 
 _CURVE_KEYS = {"snubber": {"rate": "N/m", "gap_compression": "m", "gap_rebound": "m",
                            "snubber_rate": "N/m"},
@@ -46,7 +46,7 @@ _CASE_KEYS = {"name": None, "gravity_g": "", "torque": "N*m", "gear_ratio": "",
               "acceleration_g": "", "force": "N", "moment": "N*m", "amplitude": "m"}
 
 
-class LoadCaseFile(NamedTuple):
+class _LoadCaseFile(NamedTuple):
     """What a load-case file holds: the cases, and the curves by element label.
 
     Examples
@@ -132,7 +132,7 @@ def _case(where, table):
         raise SystemFileError(f"{where}: {error}") from None
 
 
-def parse_load_cases(text: str, source: str = "<string>") -> LoadCaseFile:
+def parse_load_cases(text: str, source: str = "<string>") -> _LoadCaseFile:
     """Read a load-case file's text (see the module docstring).
 
     Parameters
@@ -160,12 +160,12 @@ def parse_load_cases(text: str, source: str = "<string>") -> LoadCaseFile:
     cases = document["case"]
     if not isinstance(cases, list) or not cases:
         raise SystemFileError(f"{source}: case must be a non-empty array of tables ([[case]])")
-    return LoadCaseFile(tuple(_case(f"{source}: case[{i}]", c) for i, c in enumerate(cases)),
+    return _LoadCaseFile(tuple(_case(f"{source}: case[{i}]", c) for i, c in enumerate(cases)),
                         {label: _curve(f"{source}: curves.{label}", table)
                          for label, table in curves.items()})
 
 
-def read_load_cases(path) -> LoadCaseFile:
+def read_load_cases(path) -> _LoadCaseFile:
     """Read a load-case file (TOML).
 
     Parameters
@@ -181,5 +181,5 @@ def read_load_cases(path) -> LoadCaseFile:
     >>> len(pam.read_load_cases(path).cases)
     1
     """
-    text = read_text(path, "load-case file")
+    text = _read_text(path, "load-case file")
     return parse_load_cases(text, os.fspath(path))

@@ -31,14 +31,14 @@ from ..elements.analytic import Rubber
 from ..elements.hydraulic import Hydraulic
 from ..elements.tables import AmplitudeDependentStiffness, MeasuredStiffness
 from ..errors import ModelError, ModelTypeError, SystemFileError
-from .files import read_text
+from .files import _read_text
 from ..units import unit_factor
 
 __all__ = ["read_measurement", "parse_measurement", "read_amplitude_tables",
-           "parse_amplitude_tables", "sample_data", "SAMPLES", "COLUMN_NAMES"]
+           "parse_amplitude_tables", "sample_data", "COLUMN_NAMES"]
 
 #: Shipped sample measurements (synthetic, see `sample_data`).
-SAMPLES = ("rubber", "hydraulic", "template", "rig-semicolon", "rig-polar", "rig-amplitudes")
+_SAMPLES = ("rubber", "hydraulic", "template", "rig-semicolon", "rig-polar", "rig-amplitudes")
 
 #: The names each column role is recognised by (compared without case, spaces, ``_``, ``-``
 #: and ``.``).  A bare ``K`` is the storage stiffness next to ``c`` and the magnitude next to
@@ -466,7 +466,7 @@ def read_amplitude_tables(path, extrapolate: bool = False, columns=None, amplitu
     >>> len(pam.read_amplitude_tables(pam.sample_data("rig-amplitudes")).tables)
     3
     """
-    return parse_amplitude_tables(read_text(path, "measurement file", encoding),
+    return parse_amplitude_tables(_read_text(path, "measurement file", encoding),
                                   os.fspath(path), extrapolate, columns, amplitude_m, preload_n,
                                   allow_active, skip_rows)
 
@@ -496,13 +496,13 @@ def read_measurement(path, extrapolate: bool = False, static_stiffness=None, col
     >>> len(table.f_hz)
     40
     """
-    return parse_measurement(read_text(path, "measurement file", encoding), os.fspath(path),
+    return parse_measurement(_read_text(path, "measurement file", encoding), os.fspath(path),
                              extrapolate, static_stiffness, columns, amplitude_m, preload_n,
                              allow_active, skip_rows)
 
 
 def sample_data(name: str):
-    """Path of a shipped sample measurement (`SAMPLES`).
+    """Path of a shipped sample measurement (`_SAMPLES`).
 
     All are **synthetic**, generated from the paper's models with 1 % complex
     Gaussian noise (seed 2009) at 40 log-spaced frequencies, 1-50 Hz:
@@ -522,7 +522,7 @@ def sample_data(name: str):
     Parameters
     ----------
     name : str
-        Which sample (`SAMPLES`).
+        Which sample (`_SAMPLES`).
 
     Examples
     --------
@@ -530,8 +530,8 @@ def sample_data(name: str):
     >>> pam.read_measurement(pam.sample_data("rubber")).f_hz[0]
     1.0
     """
-    if name not in SAMPLES:
-        raise SystemFileError(f"sample {name!r}: unknown; the samples are {list(SAMPLES)}")
+    if name not in _SAMPLES:
+        raise SystemFileError(f"sample {name!r}: unknown; the samples are {list(_SAMPLES)}")
     return importlib.resources.files("pt_active_mount.io") / "data" / f"{name}_mount.csv"
 
 

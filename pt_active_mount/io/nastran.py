@@ -35,13 +35,12 @@ import numpy as np
 from ..elements.analytic import Rubber
 from ..errors import ModelError, ModelTypeError, SystemFileError
 from ..model.body import BASE, MAIN_BODY
-from ..model.mounts import AXES
+from ..model.body import AXES
 from ..model.system import require_system
 from ..validation import frequency_grid
 from .files import one_line, write_atomic
 
-__all__ = ["nastran_deck", "write_nastran", "parse_bulk_data", "BulkCard", "UNIT_SYSTEMS",
-           "element_rates"]
+__all__ = ["format_nastran", "write_nastran", "UNIT_SYSTEMS"]
 
 #: Scale factors from SI of each unit system written: length and mass (force stays N).
 UNIT_SYSTEMS = {"SI": {"length": 1.0, "mass": 1.0, "names": "N, m, kg, s"},
@@ -52,13 +51,13 @@ _WIDTH = 16
 DEFAULT_TABLE_HZ = np.geomspace(1.0, 200.0, 60)
 
 
-class BulkCard(NamedTuple):
+class _BulkCard(NamedTuple):
     """One bulk-data card as read back: its name and its fields (strings, blanks as "").
 
     Examples
     --------
     >>> import pt_active_mount as pam
-    >>> card = pam.parse_bulk_data(pam.nastran_deck(pam.example("park-singh-passive")))[0]
+    >>> card = _parse_bulk_data(pam.format_nastran(pam.example("park-singh-passive")))[0]
     >>> card.name, card.fields[:2]
     ('GRID', ['1', ''])
     """
@@ -99,7 +98,7 @@ def _card(name: str, *fields) -> list:
     return lines
 
 
-def element_rates(element, f_hz=None):
+def _element_rates(element, f_hz=None):
     """``(k, b)``: the static rate K(0) (N/m) and the damping (N s/m) a PBUSH gets.
 
     With ``f_hz``, also ``K(f) = Re K(j 2 pi f)`` and ``B(f) = Im K / w`` on that
@@ -115,7 +114,7 @@ def element_rates(element, f_hz=None):
     Examples
     --------
     >>> import pt_active_mount as pam
-    >>> pam.element_rates(pam.Rubber(280e3, 30.0))
+    >>> _element_rates(pam.Rubber(280e3, 30.0))
     (280000.0, 30.0)
     """
     if element is None:
@@ -140,7 +139,7 @@ def element_rates(element, f_hz=None):
     return float(static), float(damping), tables[0], tables[1]
 
 
-def nastran_deck(system, units: str = "SI", first_id: int = 1, f_hz=None) -> str:
+def format_nastran(system, units: str = "SI", first_id: int = 1, f_hz=None) -> str:
     """The bulk-data deck of a system: an INCLUDE file for a full-vehicle model.
 
     Every rigid body (the powertrain and each `PlacedBody`) gets a GRID at its
@@ -176,8 +175,8 @@ def nastran_deck(system, units: str = "SI", first_id: int = 1, f_hz=None) -> str
     Examples
     --------
     >>> import pt_active_mount as pam
-    >>> deck = pam.nastran_deck(pam.example("park-singh-active"), units="mm-t-s")
-    >>> conm2 = [c for c in pam.parse_bulk_data(deck) if c.name == "CONM2"][0]
+    >>> deck = pam.format_nastran(pam.example("park-singh-active"), units="mm-t-s")
+    >>> conm2 = [c for c in _parse_bulk_data(deck) if c.name == "CONM2"][0]
     >>> conm2.number(4)   # the mass in tonnes
     0.1005
     """
@@ -249,8 +248,8 @@ def nastran_deck(system, units: str = "SI", first_id: int = 1, f_hz=None) -> str
         offset = mount.base_location is not None and mount.base_location != mount.location
         lines += _card("CBUSH", element_id, element_id, near_grid[i], far_grid[i],
                        None, None, None, element_id, *((0.0,) if offset else ()))
-        rates = [element_rates(e, grid) if e is not None and not isinstance(e, Rubber)
-                 else element_rates(e) + (None, None) for e in mount.elements]
+        rates = [_element_rates(e, grid) if e is not None and not isinstance(e, Rubber)
+                 else _element_rates(e) + (None, None) for e in mount.elements]
         k = [r[0] * stiffness for r in rates]
         b = [r[1] * stiffness for r in rates]
         # PBUSH/PBUSHT: each line of the small-field card has 8 fields; the flags K, B sit in
@@ -295,10 +294,10 @@ def write_nastran(system, path, units: str = "SI", first_id: int = 1, f_hz=None)
     >>> path.read_text().count("CBUSH*")
     4
     """
-    return write_atomic(path, nastran_deck(system, units, first_id, f_hz), "path")
+    return write_atomic(path, format_nastran(system, units, first_id, f_hz), "path")
 
 
-def parse_bulk_data(text: str, source: str = "<string>") -> list:
+def _parse_bulk_data(text: str, source: str = "<string>") -> list:
     """Read a large-field bulk-data deck strictly, as written by `nastran_deck`.
 
     Comment lines (``$``) are skipped.  Every card line must be a large-field
@@ -315,12 +314,12 @@ def parse_bulk_data(text: str, source: str = "<string>") -> list:
 
     Returns
     -------
-    list of BulkCard
+    list of _BulkCard
 
     Examples
     --------
     >>> import pt_active_mount as pam
-    >>> cards = pam.parse_bulk_data(pam.nastran_deck(pam.example("park-singh-passive")))
+    >>> cards = _parse_bulk_data(pam.format_nastran(pam.example("park-singh-passive")))
     >>> sorted({c.name for c in cards})
     ['CBUSH', 'CONM2', 'CORD2R', 'GRID', 'PBUSH', 'RBE2', 'SPC1']
     """
@@ -345,7 +344,7 @@ def parse_bulk_data(text: str, source: str = "<string>") -> list:
         if not name.endswith("*") or not name[:-1].isalnum():
             raise SystemFileError(f"{source}: line {number}: {head!r} is not a large-field card "
                                   "name (NAME*)")
-        cards.append(BulkCard(name[:-1], fields))
+        cards.append(_BulkCard(name[:-1], fields))
     for card in cards:
         while card.fields and card.fields[-1] == "":
             card.fields.pop()

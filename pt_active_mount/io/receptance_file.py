@@ -22,21 +22,22 @@ import zipfile
 import numpy as np
 
 from ..errors import ModelError, ModelTypeError, SystemFileError
-from ..model.receivers import RECEIVER_AXES, ReceptanceReceiver
-from .files import read_text, write_atomic
+from ..model.body import AXES
+from ..model.receivers import ReceptanceReceiver
+from .files import _read_text, write_atomic
 
-__all__ = ["read_receptance", "write_receptance", "RECEPTANCE_COLUMNS"]
+__all__ = ["read_receptance", "write_receptance"]
 
 #: The header of a receptance CSV file.
-RECEPTANCE_COLUMNS = ("frequency_hz", "response", "force", "real", "imag")
+_RECEPTANCE_COLUMNS = ("frequency_hz", "response", "force", "real", "imag")
 
 
 def _signal(where: str, text: str, prefix: str) -> tuple:
     head, _, axis = text.strip().rpartition("_")
-    if not head.startswith(prefix + "_") or axis not in RECEIVER_AXES or \
+    if not head.startswith(prefix + "_") or axis not in AXES or \
             len(head) <= len(prefix) + 1:
         raise SystemFileError(f"{where}: {text!r} must be {prefix}_<name>_<x|y|z>")
-    return head[len(prefix) + 1:], RECEIVER_AXES.index(axis)
+    return head[len(prefix) + 1:], AXES.index(axis)
 
 
 def _from_csv(text: str, source: str, name: str) -> ReceptanceReceiver:
@@ -45,16 +46,16 @@ def _from_csv(text: str, source: str, name: str) -> ReceptanceReceiver:
     if not lines:
         raise SystemFileError(f"{source}: no data")
     header = [c.strip() for c in next(csv.reader([lines[0][1]]))]
-    if tuple(header) != RECEPTANCE_COLUMNS:
+    if tuple(header) != _RECEPTANCE_COLUMNS:
         raise SystemFileError(f"{source}, line {lines[0][0]}: header {header}; must be "
-                              f"{','.join(RECEPTANCE_COLUMNS)}")
+                              f"{','.join(_RECEPTANCE_COLUMNS)}")
     entries, names = {}, []
     for number, line in lines[1:]:
         where = f"{source}, line {number}"
         cells = next(csv.reader([line]))
         if len(cells) != 5:
             raise SystemFileError(f"{where}: {len(cells)} columns; must be 5 "
-                                  f"({','.join(RECEPTANCE_COLUMNS)})")
+                                  f"({','.join(_RECEPTANCE_COLUMNS)})")
         try:
             f, real, imag = float(cells[0]), float(cells[3]), float(cells[4])
         except ValueError:
@@ -78,8 +79,8 @@ def _from_csv(text: str, source: str, name: str) -> ReceptanceReceiver:
     missing = np.argwhere(np.isnan(H.real))
     if missing.size:
         k, r, c = missing[0]
-        raise SystemFileError(f"{source}: no value for b_{names[r // 3]}_{RECEIVER_AXES[r % 3]} / "
-                              f"Fb_{names[c // 3]}_{RECEIVER_AXES[c % 3]} at "
+        raise SystemFileError(f"{source}: no value for b_{names[r // 3]}_{AXES[r % 3]} / "
+                              f"Fb_{names[c // 3]}_{AXES[c % 3]} at "
                               f"{frequencies[k]:g} Hz ({len(missing)} entries missing); every "
                               f"frequency needs the whole {size} x {size} matrix")
     return ReceptanceReceiver(np.array(frequencies), H, names, name)
@@ -125,7 +126,7 @@ def read_receptance(path, name: str = "receiver") -> ReceptanceReceiver:
                                               [str(n) for n in data["names"]], name)
             except (OSError, ValueError, zipfile.BadZipFile) as error:
                 raise SystemFileError(f"{source}: not a readable .npz file ({error})") from None
-        return _from_csv(read_text(path, "receptance file"), source, name)
+        return _from_csv(_read_text(path, "receptance file"), source, name)
     except (ModelError, ModelTypeError) as error:
         if isinstance(error, SystemFileError):
             raise
@@ -159,9 +160,9 @@ def write_receptance(receiver: ReceptanceReceiver, path) -> None:
                  names=np.array(receiver.names))
         write_atomic(path, buffer.getvalue())
         return
-    signals = [f"{n}_{a}" for n in receiver.names for a in RECEIVER_AXES]
+    signals = [f"{n}_{a}" for n in receiver.names for a in AXES]
     lines = ["# receptance, m/N: displacement b_<name>_<axis> per force Fb_<name>_<axis>",
-             ",".join(RECEPTANCE_COLUMNS)]
+             ",".join(_RECEPTANCE_COLUMNS)]
     for f, matrix in zip(receiver.f_hz, receiver.matrix):
         for r, row in enumerate(signals):
             lines += [f"{float(f)!r},b_{row},Fb_{column},{float(matrix[r, c].real)!r},"

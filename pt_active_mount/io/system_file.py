@@ -2,7 +2,7 @@
 
 Quantities are plain numbers in SI units or strings with units (``"280 N/mm"``),
 converted with pint; angles are in degrees.  `save` writes plain SI numbers, so
-that ``load(save(system))`` gives back an identical system.
+that ``read_system(write_system(system))`` gives back an identical system.
 """
 
 from __future__ import annotations
@@ -30,7 +30,8 @@ from ..elements.tables import (
 from ..errors import ModelError, ModelTypeError, OutputError, SystemFileError
 from ..model.body import BASE, MAIN_BODY, PlacedBody, RigidBody
 from ..model.engine import Engine
-from ..model.mounts import AXES, Mount
+from ..model.body import AXES
+from ..model.mounts import Mount
 from ..model.receivers import (
     LTIReceiver,
     ModalReceiver,
@@ -38,17 +39,17 @@ from ..model.receivers import (
     receiver_signal,
 )
 from ..model.system import MountingSystem
-from .files import output_path, read_text, write_atomic
+from .files import output_path, _read_text, write_atomic
 from .receptance_file import read_receptance, write_receptance
 from ..units import to_si
 
-__all__ = ["load", "loads", "save", "dumps", "FORMAT_VERSION", "ELEMENT_TYPES"]
+__all__ = ["read_system", "parse_system", "write_system", "format_system"]
 
 #: The version written in (and required of) the ``format`` key.
-FORMAT_VERSION = 1
+_FORMAT_VERSION = 1
 
 #: Element classes by their ``type`` in system files.
-ELEMENT_TYPES = {cls.kind: cls for cls in (Rubber, Rational, Hydraulic, HydraulicCoefficients,
+_ELEMENT_TYPES = {cls.kind: cls for cls in (Rubber, Rational, Hydraulic, HydraulicCoefficients,
                                            ActiveHydraulic, ActiveHydraulicCoefficients,
                                            ParallelActive, MeasuredStiffness, StructuralDamping,
                                            AmplitudeDependentStiffness)}
@@ -91,12 +92,12 @@ def _numbers(where: str, value, unit: str | None, length: int | None = None) -> 
 def _element(where: str, table) -> Element:
     if not isinstance(table, dict) or "type" not in table:
         raise SystemFileError(f"{where}: must be a table with a 'type' key, one of "
-                              f"{sorted(ELEMENT_TYPES)}")
+                              f"{sorted(_ELEMENT_TYPES)}")
     kind = table["type"]
-    if kind not in ELEMENT_TYPES:
+    if kind not in _ELEMENT_TYPES:
         raise SystemFileError(f"{where}.type = {kind!r}: unknown; known types are "
-                              f"{sorted(ELEMENT_TYPES)}")
-    cls = ELEMENT_TYPES[kind]
+                              f"{sorted(_ELEMENT_TYPES)}")
+    cls = _ELEMENT_TYPES[kind]
     fields = {cls.file_keys.get(f.name, f.name): f for f in dataclasses.fields(cls) if f.init}
     required = [key for key, f in fields.items() if f.default is dataclasses.MISSING]
     _check_keys(where, table, ["type"] + list(fields), required)
@@ -319,7 +320,7 @@ def _receiver(table, folder: str):
         raise SystemFileError(f"receiver: {error}") from None
 
 
-def loads(text: str, source: str = "<string>", folder: str = ".") -> MountingSystem:
+def parse_system(text: str, source: str = "<string>", folder: str = ".") -> MountingSystem:
     """Read a system from TOML text.
 
     Parameters
@@ -334,8 +335,8 @@ def loads(text: str, source: str = "<string>", folder: str = ".") -> MountingSys
     Examples
     --------
     >>> import pt_active_mount as pam
-    >>> text = pam.dumps(pam.example("park-singh-passive"))
-    >>> pam.loads(text) == pam.example("park-singh-passive")
+    >>> text = pam.format_system(pam.example("park-singh-passive"))
+    >>> pam.parse_system(text) == pam.example("park-singh-passive")
     True
     """
     if not isinstance(text, str):
@@ -352,9 +353,9 @@ def loads(text: str, source: str = "<string>", folder: str = ".") -> MountingSys
         _check_keys("file", document, ("format", "name", "description", "crank_axis", "points",
                                        "body", "mount", "receiver", "placed_body", "engine"),
                     ("format", "name", "body", "mount"))
-        if document["format"] != FORMAT_VERSION:
+        if document["format"] != _FORMAT_VERSION:
             raise SystemFileError(f"format = {document['format']!r}: this version reads "
-                                  f"format = {FORMAT_VERSION}")
+                                  f"format = {_FORMAT_VERSION}")
         mounts = document["mount"]
         if not isinstance(mounts, list) or not mounts:
             raise SystemFileError("mount: must be one or more [[mount]] tables")
@@ -377,7 +378,7 @@ def loads(text: str, source: str = "<string>", folder: str = ".") -> MountingSys
         raise SystemFileError(f"{source}: {error}") from None
 
 
-def load(path) -> MountingSystem:
+def read_system(path) -> MountingSystem:
     """Read a system file (TOML).
 
     Parameters
@@ -394,12 +395,12 @@ def load(path) -> MountingSystem:
     >>> import tempfile, pathlib
     >>> import pt_active_mount as pam
     >>> path = pathlib.Path(tempfile.mkdtemp()) / "system.toml"
-    >>> pam.save(pam.example("park-singh-coupled"), path)
-    >>> pam.load(path) == pam.example("park-singh-coupled")
+    >>> pam.write_system(pam.example("park-singh-coupled"), path)
+    >>> pam.read_system(path) == pam.example("park-singh-coupled")
     True
     """
-    text = read_text(path, "system file")
-    return loads(text, os.fspath(path), os.path.dirname(os.fspath(path)) or ".")
+    text = _read_text(path, "system file")
+    return parse_system(text, os.fspath(path), os.path.dirname(os.fspath(path)) or ".")
 
 
 def _value(value) -> str:
@@ -459,7 +460,7 @@ def _receiver_lines(receiver, file: str | None) -> list:
                         f"B = {rows(ss.B)}", f"C = {rows(ss.C)}"]
     if file is None:
         raise ModelError(f"receiver {receiver.name!r} is a measured receptance, which is not "
-                         "TOML: save(system, path) writes it beside the system file")
+                         "TOML: write_system(system, path) writes it beside the system file")
     return lines + ['type = "receptance"', f"file = {_value(file)}  # m/N, read_receptance()"]
 
 
@@ -471,7 +472,7 @@ def _body_lines(body: RigidBody) -> list:
             'products_of_inertia = "tensor"  # Ixy = -integral(x y dm)']
 
 
-def dumps(system: MountingSystem, receptance_file: str | None = None) -> str:
+def format_system(system: MountingSystem, receptance_file: str | None = None) -> str:
     """The TOML text of a system, in plain SI numbers (angles in degrees).
 
     Parameters
@@ -485,14 +486,14 @@ def dumps(system: MountingSystem, receptance_file: str | None = None) -> str:
     Examples
     --------
     >>> import pt_active_mount as pam
-    >>> print(pam.dumps(pam.example("park-singh-passive")).splitlines()[1])
+    >>> print(pam.format_system(pam.example("park-singh-passive")).splitlines()[1])
     format = 1
     """
     if not isinstance(system, MountingSystem):
         raise ModelTypeError(f"system = {system!r}: must be a MountingSystem")
     body = system.body
     lines = ["# pt_active_mount system file: SI units (m, kg, N, s), angles in degrees",
-             f"format = {FORMAT_VERSION}", f"name = {_value(system.name)}",
+             f"format = {_FORMAT_VERSION}", f"name = {_value(system.name)}",
              f"description = {_value(system.description)}",
              f"crank_axis = {_value(system.crank_axis)}", ""]
     if system.points:
@@ -522,7 +523,7 @@ def dumps(system: MountingSystem, receptance_file: str | None = None) -> str:
     return "\n".join(lines) + "\n"
 
 
-def save(system: MountingSystem, path) -> None:
+def write_system(system: MountingSystem, path) -> None:
     """Write a system file (TOML) that `load` reads back to an identical system.
 
     The write is atomic: a file that was there stays whole until the new one is
@@ -547,17 +548,17 @@ def save(system: MountingSystem, path) -> None:
     >>> import tempfile, pathlib
     >>> import pt_active_mount as pam
     >>> path = pathlib.Path(tempfile.mkdtemp()) / "system.toml"
-    >>> pam.save(pam.example("park-singh-passive"), path)
+    >>> pam.write_system(pam.example("park-singh-passive"), path)
     >>> path.read_text().splitlines()[1]
     'format = 1'
     """
     receptance_file = None
     if not isinstance(getattr(system, "receiver", None), ReceptanceReceiver):
-        write_atomic(path, dumps(system))
+        write_atomic(path, format_system(system))
         return
     target = output_path(path)
     receptance_file = f"{target.stem}.receptance.npz"
-    text = dumps(system, receptance_file)        # anything refused, refused before a write
+    text = format_system(system, receptance_file)        # anything refused, refused before a write
     beside = target.parent / receptance_file
     if beside.exists():
         try:

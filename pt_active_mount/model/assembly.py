@@ -18,17 +18,15 @@ from functools import cached_property
 import numpy as np
 
 from ..errors import ModelError
-from .body import DOF_NAMES
+from .body import AXES, DOF_NAMES
 
-__all__ = ["Assembly", "SlotStack", "polynomial_values", "BASE_AXES", "BASE_PORTS",
-           "EXTERNAL_INPUTS"]
+__all__ = ["Assembly", "SlotStack", "polynomial_values", "BASE_PORTS"]
 
 #: Inputs every system has: the engine torque about the crank axis, then the
 #: force and moment at the CG in the global frame.
-EXTERNAL_INPUTS = ("T", "Fx", "Fy", "Fz", "Mx", "My", "Mz")
+_EXTERNAL_INPUTS = ("T", "Fx", "Fy", "Fz", "Mx", "My", "Mz")
 
 #: Global axes of the motion of a mount's base attachment (``xb_<mount>_<axis>``).
-BASE_AXES = ("x", "y", "z")
 
 #: Base-motion ports: displacement (m), and in the state space also velocity (m/s) and
 #: acceleration (m/s^2), because an element's rate terms pass base rates straight through.
@@ -48,7 +46,7 @@ def polynomial_values(coefficients: np.ndarray, s: np.ndarray) -> np.ndarray:
     Examples
     --------
     >>> import numpy as np
-    >>> from pt_active_mount import polynomial_values
+    >>> from pt_active_mount.core import polynomial_values
     >>> polynomial_values(np.array([[1.0, 2.0], [0.0, 3.0]]), np.array([0.0, 1.0]))
     array([[2.+0.j, 3.+0.j],
            [3.+0.j, 3.+0.j]])
@@ -286,7 +284,7 @@ class Assembly:
     structural_damping: np.ndarray | None = None
     coordinates: tuple = DOF_NAMES
     grounded: tuple | None = None
-    load_names: tuple = EXTERNAL_INPUTS
+    load_names: tuple = _EXTERNAL_INPUTS
     rigid: int | None = None
 
     @property
@@ -320,7 +318,7 @@ class Assembly:
         """``xb_<mount>_<x|y|z>`` of every mount, in mount order: the base-motion inputs."""
         mounts = [m for m in dict.fromkeys(slot.mount for slot in self.slots)
                   if self.grounded is None or m in self.grounded]
-        return tuple(f"xb_{mount}_{axis}" for mount in mounts for axis in BASE_AXES)
+        return tuple(f"xb_{mount}_{axis}" for mount in mounts for axis in AXES)
 
     def base_weights(self, inputs, port: str = "xb") -> np.ndarray:
         """Compression of every slot per unit of each input, shape (N, slots, len(inputs)).
@@ -351,7 +349,7 @@ class Assembly:
             if name not in column:
                 continue
             mount, axis = name[len(port) + 1:].rsplit("_", 1)
-            a = BASE_AXES.index(axis)
+            a = AXES.index(axis)
             for j, slot in enumerate(self.slots):
                 if slot.mount == mount:
                     weights[:, j, k] = slot.direction[:, a]

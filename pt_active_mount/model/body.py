@@ -12,7 +12,7 @@ from ..results import Table
 from ..units import with_units
 from ..validation import real_number
 
-__all__ = ["RigidBody", "PlacedBody", "DOF_NAMES", "MAIN_BODY", "BASE"]
+__all__ = ["RigidBody", "PlacedBody", "DOF_NAMES", "AXES", "MAIN_BODY", "BASE"]
 
 #: The name of the main body (the powertrain, whose CG is the origin) in ``Mount.between``.
 MAIN_BODY = "powertrain"
@@ -22,6 +22,10 @@ BASE = "base"
 
 #: Names of the six body coordinates, in the order of ``q``.
 DOF_NAMES = ("x", "y", "z", "rx", "ry", "rz")
+
+#: The three axes ``x, y, z``: of a mount's principal frame (the order of ``Mount.elements``),
+#: of the global frame (base motion ``xb_<mount>_<axis>``) and of a receiver point.
+AXES = ("x", "y", "z")
 
 _CONVENTIONS = ("tensor", "integral")
 

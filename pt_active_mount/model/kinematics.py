@@ -34,7 +34,7 @@ def rotation_matrices(angles_deg) -> np.ndarray:
     Examples
     --------
     >>> import numpy as np
-    >>> from pt_active_mount import rotation_matrices
+    >>> from pt_active_mount.core import rotation_matrices
     >>> rotation_matrices(np.zeros((2, 3))).shape
     (2, 3, 3)
     """
@@ -68,7 +68,7 @@ def mount_kinematics(locations, angles_deg) -> np.ndarray:
 
     Examples
     --------
-    >>> from pt_active_mount import mount_kinematics
+    >>> from pt_active_mount.core import mount_kinematics
     >>> mount_kinematics([[0.3, 0.0, 0.0]], [[0.0, 0.0, 0.0]])[0, 2].tolist()
     [0.0, 0.0, 1.0, 0.0, -0.3, 0.0]
     """
@@ -96,7 +96,7 @@ def rotation_matrix(angles_deg) -> np.ndarray:
     Examples
     --------
     >>> import numpy as np
-    >>> from pt_active_mount import rotation_matrix
+    >>> from pt_active_mount.core import rotation_matrix
     >>> np.round(rotation_matrix([90, 0, 0]) @ [0, 0, 1], 12)  # local z after 90 deg about X
     array([ 0., -1.,  0.])
     """
@@ -115,7 +115,7 @@ def euler_angles(rotation) -> tuple[float, float, float]:
 
     Examples
     --------
-    >>> from pt_active_mount import euler_angles, rotation_matrix
+    >>> from pt_active_mount.core import euler_angles, rotation_matrix
     >>> [round(a, 9) for a in euler_angles(rotation_matrix([10, -20, 30]))]
     [10.0, -20.0, 30.0]
     """
@@ -140,7 +140,7 @@ def skew(vector) -> np.ndarray:
     Examples
     --------
     >>> import numpy as np
-    >>> from pt_active_mount import skew
+    >>> from pt_active_mount.core import skew
     >>> bool(np.allclose(skew([1, 2, 3]) @ [4, 5, 6], np.cross([1, 2, 3], [4, 5, 6])))
     True
     """
@@ -162,7 +162,7 @@ def point_displacement_matrix(location) -> np.ndarray:
 
     Examples
     --------
-    >>> from pt_active_mount import point_displacement_matrix
+    >>> from pt_active_mount.core import point_displacement_matrix
     >>> point_displacement_matrix([0.3, 0.0, 0.0]) @ [0, 0, 0, 0, 0, 0.01]  # yaw moves +Y
     array([0.   , 0.003, 0.   ])
     """
@@ -186,7 +186,7 @@ def principal_kinematics(location, angles_deg) -> np.ndarray:
 
     Examples
     --------
-    >>> from pt_active_mount import principal_kinematics
+    >>> from pt_active_mount.core import principal_kinematics
     >>> principal_kinematics([0.3, 0.0, 0.0], [0, 0, 0])[2].tolist()   # local z at (0.3, 0, 0)
     [0.0, 0.0, 1.0, 0.0, -0.3, 0.0]
     """

@@ -12,17 +12,15 @@ from ..errors import ModelError, ModelTypeError
 from ..results import Table
 from ..units import with_units
 from ..validation import identifier, real_number, real_vector
-from .body import BASE, MAIN_BODY
+from .body import AXES, BASE, MAIN_BODY
 from .kinematics import principal_kinematics, rotation_matrix
 
-__all__ = ["Mount", "rubber_mount", "AXES", "MAX_ANGLE_DEG"]
+__all__ = ["Mount", "rubber_mount", "MAX_ANGLE_DEG"]
 
 #: The largest orientation angle taken, degrees (two turns; a larger one is a typo or
 #: radians given as degrees many times over).
 MAX_ANGLE_DEG = 720.0
 
-#: Names of a mount's principal axes, in the order of ``Mount.elements``.
-AXES = ("x", "y", "z")
 
 #: The columns of a mount in a table (`_mount_row`).
 _MOUNT_HEADER = ("mount", "kind", "location [mm]", "angles [deg]", "local x", "local y",

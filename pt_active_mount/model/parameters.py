@@ -104,7 +104,7 @@ class Parameter(NamedTuple):
     Examples
     --------
     >>> import pt_active_mount as pam
-    >>> p = pam.parse_parameter(pam.example("park-singh-passive"), "m1.location.z")
+    >>> p = parse_parameter(pam.example("park-singh-passive"), "m1.location.z")
     >>> p.mount, p.field, p.component
     ('m1', 'location', 'z')
     """
@@ -129,7 +129,7 @@ def parse_parameter(system, name: str) -> Parameter:
     Examples
     --------
     >>> import pt_active_mount as pam
-    >>> pam.parse_parameter(pam.example("park-singh-active"), "m1_z.alpha[2]").index
+    >>> parse_parameter(pam.example("park-singh-active"), "m1_z.alpha[2]").index
     2
     """
     require_system(system)
@@ -184,7 +184,7 @@ def parameter_unit(system, name: str) -> str | None:
     --------
     >>> import pt_active_mount as pam
     >>> system = pam.example("park-singh-active")
-    >>> [pam.parameter_unit(system, n) for n in ("m1.location.z", "m1.angles.x", "m1_z.k_r",
+    >>> [parameter_unit(system, n) for n in ("m1.location.z", "m1.angles.x", "m1_z.k_r",
     ...                                           "body.Ixx", "m1_z.scale", "m1_z.alpha[0]")]
     ['m', 'deg', 'N/m', 'kg*m^2', '', None]
     """
@@ -266,7 +266,7 @@ def with_parameters(system, values: dict):
     >>> import pt_active_mount as pam
     >>> system = pam.with_parameters(pam.example("park-singh-coupled"),
     ...                              {"m1.angles.x": 0.0, "m1.location.z": 0.0})
-    >>> round(pam.roll_purity(system)[1], 9)
+    >>> round(pam.core.roll_purity(system)[1], 9)
     1.0
     """
     require_system(system)
@@ -323,7 +323,7 @@ def element_with(element, changes: dict):
     Examples
     --------
     >>> import pt_active_mount as pam
-    >>> pam.element_with(pam.Rubber(1e5, 20.0), {("k", None): 2e5})
+    >>> element_with(pam.Rubber(1e5, 20.0), {("k", None): 2e5})
     Rubber(k=200000.0, c=20.0)
     """
     fields = {}

@@ -32,19 +32,19 @@ import numpy as np
 
 from ..errors import ModelError, ModelTypeError
 from ..validation import identifier
+from .body import AXES
 
-__all__ = ["ModalReceiver", "LTIReceiver", "ReceptanceReceiver", "RECEIVER_AXES",
+__all__ = ["ModalReceiver", "LTIReceiver", "ReceptanceReceiver",
            "receiver_signal"]
 
 #: Axes of a receiver's displacement at an attachment or point (global frame).
-RECEIVER_AXES = ("x", "y", "z")
 
 
 #: Above this condition number of the eigenvector matrix, a receptance is solved directly.
 _MODAL_CONDITION = 1e8
 
 
-def receiver_signal(prefix: str, names, axes=RECEIVER_AXES) -> list:
+def receiver_signal(prefix: str, names, axes=AXES) -> list:
     """``<prefix>_<name>_<axis>`` for every name and axis, names first.
 
     Parameters
@@ -53,11 +53,11 @@ def receiver_signal(prefix: str, names, axes=RECEIVER_AXES) -> list:
         ``"b"`` (displacement) or ``"Fb"`` (force).
     names : sequence of str
     axes : sequence of str
-        Default `RECEIVER_AXES`.
+        Default `AXES`.
 
     Examples
     --------
-    >>> from pt_active_mount import receiver_signal
+    >>> from pt_active_mount.model.receivers import receiver_signal
     >>> receiver_signal("b", ["m1"])
     ['b_m1_x', 'b_m1_y', 'b_m1_z']
     """
@@ -297,7 +297,7 @@ def _names_of(signals, prefix: str, label: str) -> list:
     names = []
     for signal in signals:
         head, _, axis = signal.rpartition("_")
-        if not head.startswith(prefix + "_") or axis not in RECEIVER_AXES:
+        if not head.startswith(prefix + "_") or axis not in AXES:
             raise ModelError(f"{label} {signal!r}: must be named {prefix}_<name>_<x|y|z>")
         name = head[len(prefix) + 1:]
         if name not in names:

@@ -20,11 +20,12 @@ import numpy as np
 from ..errors import ModelError, ModelTypeError
 from ..results import Table
 from ..validation import identifier, real_vector
-from .assembly import EXTERNAL_INPUTS, Assembly, SlotStack
+from .assembly import _EXTERNAL_INPUTS, Assembly, SlotStack
 from .body import BASE, DOF_NAMES, MAIN_BODY, PlacedBody, RigidBody
 from .engine import Engine
 from .kinematics import mount_kinematics, point_displacement_matrix
-from .mounts import _MOUNT_HEADER, AXES, Mount, _mount_row
+from .body import AXES
+from .mounts import _MOUNT_HEADER, Mount, _mount_row
 from .receivers import LTIReceiver, ModalReceiver, ReceptanceReceiver, receiver_signal
 
 __all__ = ["MountingSystem", "ElementSlot", "require_system"]
@@ -589,7 +590,7 @@ class MountingSystem:
         return Assembly(self.coupled_mass(mass), tuple(slots), loads,
                         self.output_rows(self.point_matrix()), self.active_mounts,
                         stiffness, damping, self.coordinate_names, self.grounded_mounts,
-                        EXTERNAL_INPUTS + (self.receiver_load_names if modal else ()),
+                        _EXTERNAL_INPUTS + (self.receiver_load_names if modal else ()),
                         self._receiver_offset)
 
     # -- coupling to the receiver (the one place that extends body arrays to all coordinates)
@@ -720,7 +721,7 @@ class MountingSystem:
     @property
     def input_names(self) -> tuple:
         """``('T', 'Fx', 'Fy', 'Fz', 'Mx', 'My', 'Mz', 'xa_<mount>', ...)``."""
-        return self.cached("input_names", lambda s: EXTERNAL_INPUTS + s.receiver_load_names
+        return self.cached("input_names", lambda s: _EXTERNAL_INPUTS + s.receiver_load_names
                            + tuple(f"xa_{name}" for name in s.active_mounts))
 
     @property
@@ -864,7 +865,7 @@ class MountingSystem:
 
     def input_matrix(self) -> np.ndarray:
         """6x7 generalised force per unit ``T, Fx, Fy, Fz, Mx, My, Mz``."""
-        matrix = np.zeros((6, len(EXTERNAL_INPUTS)))
+        matrix = np.zeros((6, len(_EXTERNAL_INPUTS)))
         matrix[3:, 0] = self._crank_axis
         matrix[:, 1:] = np.eye(6)
         return matrix
@@ -890,10 +891,10 @@ def require_system(value, name: str = "system") -> MountingSystem:
     ...     pam.complex_modes("park-singh-active")
     ... except pam.ModelTypeError as error:
     ...     print(error)
-    system = 'park-singh-active': must be a MountingSystem (pam.example(name) or pam.load(path) gives one), not str
+    system = 'park-singh-active': must be a MountingSystem (pam.example(name) or pam.read_system(path) gives one), not str
     """
     if not isinstance(value, MountingSystem):
         raise ModelTypeError(f"{name} = {value!r:.80}: must be a MountingSystem "
-                             "(pam.example(name) or pam.load(path) gives one), not "
+                             "(pam.example(name) or pam.read_system(path) gives one), not "
                              f"{type(value).__name__}")
     return value

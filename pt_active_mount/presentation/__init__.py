@@ -1,8 +1,7 @@
-"""Presentation: figures, mode-shape pictures, the report and the command line."""
+"""Presentation: figures, mode-shape pictures, the report and the command line.
 
-from . import mode_shapes, plots, report
-from .mode_shapes import *  # noqa: F401,F403
-from .plots import *  # noqa: F401,F403
-from .report import *  # noqa: F401,F403
+Nothing is imported here: the names users call are in ``pt_active_mount`` (loaded lazily),
+the kernels in ``pt_active_mount.core``; a module is imported when first used.
+"""
 
-__all__ = (plots.__all__ + mode_shapes.__all__ + report.__all__)
+__all__: list[str] = []

@@ -26,7 +26,8 @@ from ..analyses.decoupling import decoupling_report
 from ..analyses.engine import engine_order, engine_torque, rpm_ramp
 from ..analyses.load_cases import solve_load_cases
 from ..analyses.modes import complex_modes, real_modes
-from ..analyses.responses import METHODS, harmonic_response
+from ..analyses.harmonic import harmonic_response
+from ..analyses.methods import METHODS
 from ..analyses.statics import static_analysis
 from ..analyses.settings import DEFAULT_STROKE, analysis_settings
 from ..analyses.timedomain import (
@@ -38,7 +39,7 @@ from ..analyses.timedomain import (
 from ..elements.actuators import VoiceCoilActuator
 from ..elements.fitting import fit_amplitude_tables, fit_dynamic_stiffness
 from ..errors import ModelError, ModelTypeError, OutputError, SystemFileError
-from ..io.adams import adams_dataset
+from ..io.adams import format_adams
 from ..io.examples import example, example_names
 from ..io.files import decode_text, write_atomic
 from ..io.load_case_file import read_load_cases
@@ -49,8 +50,8 @@ from ..io.measurements import (
     read_amplitude_tables,
     read_measurement,
 )
-from ..io.nastran import UNIT_SYSTEMS, nastran_deck
-from ..io.system_file import dumps, load, loads, save
+from ..io.nastran import UNIT_SYSTEMS, format_nastran
+from ..io.system_file import format_system, parse_system, read_system, write_system
 from ..units import to_si
 from ..model.parameters import parameter_unit
 from ..studies.optimisation import optimise_layout
@@ -134,11 +135,11 @@ def _stdin_text(encoding: str = "utf-8") -> str:
 def resolve_system(spec: str):
     """A built-in example by name, a system file (TOML) by path, or ``-`` for standard input."""
     if spec == STDIO:
-        return loads(_stdin_text(), "<stdin>")
+        return parse_system(_stdin_text(), "<stdin>")
     if spec in example_names():
         return example(spec)
     if os.path.exists(spec):
-        return load(spec)
+        return read_system(spec)
     raise ModelError(f"SYSTEM = {spec!r}: neither a built-in example ({', '.join(example_names())})"
                      " nor an existing file (nor - for standard input)")
 
@@ -159,9 +160,9 @@ def _write_system(system, path, option, spec, out):
         raise OutputError(f"{option} {path!r}: is the input system file {spec!r}; write the "
                           "result to another file (the input stays as it is)")
     if path == STDIO:
-        out.write(dumps(system))
+        out.write(format_system(system))
     else:
-        save(system, path)
+        write_system(system, path)
 
 
 def _json_ready(value):
@@ -192,7 +193,7 @@ def _example(arguments, out):
     if arguments.name not in example_names():
         raise ModelError(f"NAME = {arguments.name!r}: unknown; the built-ins are "
                          f"{', '.join(example_names())}")
-    out.write(dumps(example(arguments.name)))
+    out.write(format_system(example(arguments.name)))
 
 
 def _modes(arguments, out):
@@ -700,9 +701,9 @@ def _export(arguments, out):
     system = resolve_system(arguments.system)
     written = []
     for option, path, build in (("--nastran", arguments.nastran,
-                                 lambda: nastran_deck(system, arguments.units, arguments.first_id)),
+                                 lambda: format_nastran(system, arguments.units, arguments.first_id)),
                                 ("--adams", arguments.adams,
-                                 lambda: adams_dataset(system, arguments.units))):
+                                 lambda: format_adams(system, arguments.units))):
         if path is None:
             continue
         text = build()
@@ -761,12 +762,12 @@ def _save_plot(draw, path, option="--plot", out=None):
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from .plots import figure_bytes, save_figure
+    from .plots import _figure_bytes, _save_figure
     plot = draw()
     try:
         if path == STDIO:
             stream = out if out is not None else sys.stdout
-            data = figure_bytes(plot.figure, "png")
+            data = _figure_bytes(plot.figure, "png")
             buffer = getattr(stream, "buffer", None)
             if buffer is None:
                 raise OutputError(f"{option} -: standard output does not take binary data here")
@@ -774,7 +775,7 @@ def _save_plot(draw, path, option="--plot", out=None):
             buffer.write(data)
             buffer.flush()
         else:
-            save_figure(plot.figure, path, name=option)
+            _save_figure(plot.figure, path, name=option)
     finally:
         plt.close(plot.figure)
 

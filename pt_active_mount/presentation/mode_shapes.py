@@ -21,13 +21,13 @@ from ..model.kinematics import point_displacement_matrix
 from ..model.system import require_system
 from ._figures import Canvas, canvas, new_figure
 
-__all__ = ["equivalent_box", "plot_mode_shape", "plot_mode_sheet", "animate_mode", "plot_axes"]
+__all__ = [ "plot_mode_shape", "plot_mode_sheet", "animate_mode", "plot_axes"]
 
 _EDGES = [(i, j) for i, j in itertools.combinations(range(8), 2)
           if bin(i ^ j).count("1") == 1]
 
 
-def equivalent_box(body):
+def _equivalent_box(body):
     """Edge lengths (m) and axes of the uniform box with the body's mass and principal moments.
 
     For a box with edges ``a, b, c`` along its axes, ``I_1 = m (b^2 + c^2) / 12``
@@ -46,7 +46,7 @@ def equivalent_box(body):
     Examples
     --------
     >>> import pt_active_mount as pam
-    >>> edges, axes = pam.equivalent_box(pam.example("park-singh-active").body)
+    >>> edges, axes = _equivalent_box(pam.example("park-singh-active").body)
     >>> [round(float(e), 3) for e in edges]
     [0.445, 0.324, 0.303]
     """
@@ -57,7 +57,7 @@ def equivalent_box(body):
 
 
 def _box_corners(body) -> np.ndarray:
-    edges, axes = equivalent_box(body)
+    edges, axes = _equivalent_box(body)
     signs = np.array(list(itertools.product((-0.5, 0.5), repeat=3)))
     return (signs * edges) @ axes.T  # (8, 3) global coordinates from the CG
 
@@ -90,7 +90,7 @@ def deformed_points(system, mode, points, scale=None):
     motion = np.array([point_displacement_matrix(p) @ shape for p in reference])
     if scale is None:
         largest = np.linalg.norm(motion, axis=1).max()   # the longest displacement vector
-        size = equivalent_box(system.body)[0].max()
+        size = _equivalent_box(system.body)[0].max()
         scale = 0.15 * size / largest if largest > 0 else 1.0
     moved = np.array([p + scale * (point_displacement_matrix(p) @ shape)
                       for p in np.atleast_2d(points)])
@@ -187,7 +187,7 @@ def _draw(ax, system, mode, scale, index=None):
         ax.plot(*path.reshape(-1, 3).T, **style)
     locations = np.array([m.location for m in system.mounts])
     moved_mounts, _ = deformed_points(system, mode, locations, scale)
-    _draw_mounts(ax, system, 0.25 * equivalent_box(system.body)[0].max())
+    _draw_mounts(ax, system, 0.25 * _equivalent_box(system.body)[0].max())
     ax.plot(*moved_mounts.T, color="tab:orange", marker="o", markersize=4, linestyle="none",
             label="mount points, moved")
     ax.plot([0.0], [0.0], [0.0], color="k", marker="o", markersize=4.5, linestyle="none",
@@ -302,7 +302,7 @@ def plot_mode_sheet(system, modes=None, figure=None, *, ax=None, title=None, lab
         for axis in (panel.xaxis, panel.yaxis, panel.zaxis):
             axis.set_ticks([])
             axis.labelpad = -12
-    box = equivalent_box(system.body)[0]
+    box = _equivalent_box(system.body)[0]
     # a mode's amplitude is arbitrary: each is drawn to the same largest displacement
     heading = f"{system.name}: mode shapes ({modes.method} eigensolution)" if title is None \
         else title

@@ -16,23 +16,23 @@ from matplotlib.scale import LogScale
 from matplotlib.ticker import LogFormatterSciNotation, LogLocator, NullFormatter
 
 from ..analyses.actuator import REDUCTION_CAP_DB, ActuatorDesign, PhaseMap
-from ..analyses.responses import HarmonicResponse, signal_unit
+from ..analyses.harmonic import HarmonicResponse
+from ..core.signals import signal_unit
 from ..errors import ModelError, ModelTypeError
 from ..io.files import output_path, write_atomic
 from ..model.body import DOF_NAMES
-from ..model.mounts import AXES
+from ..model.body import AXES
 from ..results import ZERO_TEXT
 from ._figures import canvas
 
 __all__ = ["plot_motions", "plot_mount_forces", "plot_design", "plot_phase_map",
            "plot_time_response", "plot_rpm_order_map", "plot_energy_matrix", "plot_optimisation",
-           "plot_fit", "plot_static", "plot_tolerance_study", "plot_sweep", "figure_bytes",
-           "save_figure", "REDUCTION_SHOWN_DB", "plot_order_track", "plot_fxlms",
+           "plot_fit", "plot_static", "plot_tolerance_study", "plot_sweep", "plot_order_track", "plot_fxlms",
            "plot_acceleration_levels"]
 
 #: The actuator figure draws reductions up to this, dB; beyond it is a cancellation (up to
 #: `REDUCTION_CAP_DB`), whose depth would flatten the dB that matter.
-REDUCTION_SHOWN_DB = 40.0
+_REDUCTION_SHOWN_DB = 40.0
 
 _UNITS = {"x": "m", "y": "m", "z": "m", "rx": "rad", "ry": "rad", "rz": "rad"}
 _TITLES = {"x": "X", "y": "Y", "z": "Z", "rx": "θx", "ry": "θy", "rz": "θz"}
@@ -75,7 +75,7 @@ def _log_y(ax) -> None:
     ax.set_yscale(_PlainLogScale(ax.yaxis))
 
 
-def figure_bytes(figure, format: str = "png", dpi: int = 110) -> bytes:
+def _figure_bytes(figure, format: str = "png", dpi: int = 110) -> bytes:
     """The rendered figure as bytes (to be written atomically with `write_atomic`).
 
     Parameters
@@ -90,8 +90,8 @@ def figure_bytes(figure, format: str = "png", dpi: int = 110) -> bytes:
     >>> import matplotlib
     >>> matplotlib.use("Agg")
     >>> import matplotlib.pyplot as plt
-    >>> from pt_active_mount import figure_bytes
-    >>> figure_bytes(plt.figure(figsize=(1, 1)))[:4]
+    >>> from pt_active_mount.presentation.plots import _figure_bytes
+    >>> _figure_bytes(plt.figure(figsize=(1, 1)))[:4]
     b'\x89PNG'
     """
     buffer = io.BytesIO()
@@ -99,7 +99,7 @@ def figure_bytes(figure, format: str = "png", dpi: int = 110) -> bytes:
     return buffer.getvalue()
 
 
-def save_figure(figure, path, dpi: int = 110, name: str = "path"):
+def _save_figure(figure, path, dpi: int = 110, name: str = "path"):
     """Write a figure atomically; the format follows the file's suffix (``.png`` if none).
 
     Parameters
@@ -115,8 +115,8 @@ def save_figure(figure, path, dpi: int = 110, name: str = "path"):
     >>> import matplotlib, pathlib, tempfile
     >>> matplotlib.use("Agg")
     >>> import matplotlib.pyplot as plt
-    >>> from pt_active_mount import save_figure
-    >>> save_figure(plt.figure(), pathlib.Path(tempfile.mkdtemp()) / "f.svg").suffix
+    >>> from pt_active_mount.presentation.plots import _save_figure
+    >>> _save_figure(plt.figure(), pathlib.Path(tempfile.mkdtemp()) / "f.svg").suffix
     '.svg'
     """
     target = output_path(path, name)
@@ -125,7 +125,7 @@ def save_figure(figure, path, dpi: int = 110, name: str = "path"):
     if suffix not in supported:
         raise ModelError(f"{name} = {str(target)!r}: the suffix .{suffix} is not a figure "
                          f"format; use one of {sorted(supported)}")
-    return write_atomic(target, figure_bytes(figure, suffix, dpi), name)
+    return write_atomic(target, _figure_bytes(figure, suffix, dpi), name)
 
 
 def _as_list(responses):
@@ -316,7 +316,7 @@ def plot_design(design, figure=None, *, ax=None, title=None, label=None):
 
     The third panel is ``reduction_db`` of each target against a 0 dB line (above
     it the commands reduce the target, below they amplify it), cancellations
-    drawn at `REDUCTION_SHOWN_DB`.
+    drawn at 40 dB.
 
     Parameters
     ----------
@@ -371,21 +371,21 @@ def plot_design(design, figure=None, *, ax=None, title=None, label=None):
     shown = []
     for target in design.targets:
         reduction = design.reduction_db(target)
-        line, = axes[2].plot(f, np.minimum(reduction, REDUCTION_SHOWN_DB),
+        line, = axes[2].plot(f, np.minimum(reduction, _REDUCTION_SHOWN_DB),
                              label=f"{target} reduction")
         median = float(np.median(reduction))
-        axes[2].axhline(min(median, REDUCTION_SHOWN_DB), color=line.get_color(), linestyle="--",
+        axes[2].axhline(min(median, _REDUCTION_SHOWN_DB), color=line.get_color(), linestyle="--",
                         linewidth=1.0, label=f"{target} median {median:.1f} dB")
         shown.append(reduction)
     shown = np.concatenate(shown)
     axes[2].axhline(0.0, color="k", linewidth=0.8)
     low = min(-3.0, float(shown.min()) - 2.0)
-    high = max(3.0, min(float(shown.max()), REDUCTION_SHOWN_DB) + 2.0)
+    high = max(3.0, min(float(shown.max()), _REDUCTION_SHOWN_DB) + 2.0)
     axes[2].set_ylim(low, high)
-    if np.any(shown > REDUCTION_SHOWN_DB):
-        axes[2].set_title(f"reductions beyond {REDUCTION_SHOWN_DB:g} dB (cancellations: "
-                          f"{int(np.sum(shown > REDUCTION_SHOWN_DB))} of {shown.size} "
-                          f"frequencies) drawn at {REDUCTION_SHOWN_DB:g} dB", fontsize=8,
+    if np.any(shown > _REDUCTION_SHOWN_DB):
+        axes[2].set_title(f"reductions beyond {_REDUCTION_SHOWN_DB:g} dB (cancellations: "
+                          f"{int(np.sum(shown > _REDUCTION_SHOWN_DB))} of {shown.size} "
+                          f"frequencies) drawn at {_REDUCTION_SHOWN_DB:g} dB", fontsize=8,
                           color="0.3", loc="left", y=1.0, pad=3)
     axes[2].set_ylabel("reduction [dB]\n(actuators off / optimal)")
     axes[2].set_xlabel("frequency [Hz]")

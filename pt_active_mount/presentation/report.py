@@ -30,20 +30,21 @@ from ..analyses.actuator import REDUCTION_CAP_DB, design_actuator
 from ..analyses.decoupling import decoupling_report
 from ..analyses.load_cases import solve_load_cases
 from ..analyses.modes import complex_modes, real_modes
-from ..analyses.responses import harmonic_response, without_roundoff
+from ..analyses.harmonic import harmonic_response
+from ..core.signals import without_roundoff
 from ..analyses.settings import DEFAULT_STROKE, analysis_settings
 from ..analyses.statics import static_analysis
 from ..errors import ModelError, ModelTypeError, OutputError, PlausibilityWarning
 from ..io.files import write_atomic
 from ..model.body import DOF_NAMES
-from ..model.mounts import AXES
+from ..model.body import AXES
 from ..model.system import require_system
 from ..validation import real_number
 from .mode_shapes import plot_axes, plot_mode_sheet
 from ._figures import offscreen
-from .plots import figure_bytes, plot_acceleration_levels
+from .plots import _figure_bytes, plot_acceleration_levels
 
-__all__ = ["write_report", "REPORT_MARKER"]
+__all__ = ["write_report"]
 
 _STYLE = """body{font-family:system-ui,sans-serif;max-width:1100px;margin:2em auto;padding:0 1em;
 color:#222}table{border-collapse:collapse;margin:0.6em 0 1em;font-size:0.85em}
@@ -176,7 +177,7 @@ def _png(draw) -> bytes:
     """A figure's PNG, drawn on its own Agg canvas: pyplot and the caller's backend untouched."""
     with offscreen():
         figure = draw().figure
-    return figure_bytes(figure, "png", dpi=80)
+    return _figure_bytes(figure, "png", dpi=80)
 
 
 def _render_all(draws) -> list:
@@ -443,7 +444,7 @@ def _actuator_section(doc, system, settings, method, **options):
 
 
 #: Written into every report folder: a folder with this file holds a report of ours.
-REPORT_MARKER = ".pt-active-mount-report"
+_REPORT_MARKER = ".pt-active-mount-report"
 
 
 def write_report(system, out_dir, f_hz=None, torque: float | None = None,
@@ -462,7 +463,7 @@ def write_report(system, out_dir, f_hz=None, torque: float | None = None,
     system : MountingSystem
     out_dir : str or os.PathLike
         Created if needed.  A folder that already holds files but no earlier
-        report of ours (marked by `REPORT_MARKER`) is refused, unless ``overwrite``.
+        report of ours (marked by `_REPORT_MARKER`) is refused, unless ``overwrite``.
     f_hz : array_like, optional
         Frequencies of the response sections (default: from the modes and the
         engine, `analysis_settings`).
@@ -517,7 +518,7 @@ def write_report(system, out_dir, f_hz=None, torque: float | None = None,
     folder = pathlib.Path(out_dir)
     if folder.exists() and not folder.is_dir():
         raise OutputError(f"out_dir = {str(folder)!r}: is a file, not a folder")
-    if folder.is_dir() and any(folder.iterdir()) and not (folder / REPORT_MARKER).exists() \
+    if folder.is_dir() and any(folder.iterdir()) and not (folder / _REPORT_MARKER).exists() \
             and not overwrite:
         raise OutputError(f"out_dir = {str(folder)!r}: the folder holds files that are not an "
                           "earlier report; the report would replace report.html, report.md "
@@ -578,7 +579,7 @@ def _write_sections(system, folder, settings, threshold, load_cases, processes):
             doc.summarise("unavailable", title, f"not available: {error}", anchor)
     doc.summary()
     doc.render(processes)
-    write_atomic(folder / REPORT_MARKER, "pt_active_mount report folder\n", "out_dir")
+    write_atomic(folder / _REPORT_MARKER, "pt_active_mount report folder\n", "out_dir")
     page = (f"<!DOCTYPE html><html><head><meta charset='utf-8'><meta name='viewport' "
             f"content='width=device-width'><title>{html.escape(system.name)}</title>"
             f"<style>{_STYLE}</style></head><body>{''.join(doc.html)}</body></html>")

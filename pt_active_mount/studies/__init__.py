@@ -1,8 +1,7 @@
-"""Studies of many variants: batched sweeps, layout optimisation, tolerance studies."""
+"""Studies of many variants: batched sweeps, layout optimisation, tolerance studies.
 
-from . import optimisation, sweeps, tolerances
-from .optimisation import *  # noqa: F401,F403
-from .sweeps import *  # noqa: F401,F403
-from .tolerances import *  # noqa: F401,F403
+Nothing is imported here: the names users call are in ``pt_active_mount`` (loaded lazily),
+the kernels in ``pt_active_mount.core``; a module is imported when first used.
+"""
 
-__all__ = (sweeps.__all__ + optimisation.__all__ + tolerances.__all__)
+__all__: list[str] = []

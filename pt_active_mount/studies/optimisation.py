@@ -25,7 +25,7 @@ from ..model.system import require_system
 from ..results import Result
 from ..validation import real_number
 
-__all__ = ["optimise_layout", "LayoutOptimisation", "layout_objective", "optimiser_message"]
+__all__ = ["optimise_layout", "LayoutOptimisation"]
 
 _METHODS = ("L-BFGS-B", "Powell", "Nelder-Mead", "differential_evolution")
 
@@ -69,7 +69,7 @@ def _definition(terms: dict, weights) -> str:
     return "J = " + " + ".join(f"{w[k]:g} x {_TERMS[k]}" for k in terms)
 
 
-def layout_objective(system, band_hz=None, min_separation_hz=None,
+def _layout_objective(system, band_hz=None, min_separation_hz=None,
                      weights=None) -> float:
     """The objective `optimise_layout` minimises, for one system (see the module docstring).
 
@@ -87,7 +87,7 @@ def layout_objective(system, band_hz=None, min_separation_hz=None,
     Examples
     --------
     >>> import pt_active_mount as pam
-    >>> round(pam.layout_objective(pam.example("park-singh-decoupled")), 12)
+    >>> round(_layout_objective(pam.example("park-singh-decoupled")), 12)
     0.0
     """
     require_system(system)
@@ -114,7 +114,7 @@ class LayoutOptimisation(Result):
     before, after : DecouplingReport
     success : bool
     message : str
-        A complete sentence: converged or not, why (`optimiser_message`).
+        A complete sentence: converged or not, why (`_optimiser_message`).
     definition : str
         The objective minimised, ``J = w x term + ...`` (the terms the call used).
     terms_before, terms_after : dict
@@ -262,7 +262,7 @@ def optimise_layout(system, variables: dict, band_hz=None, min_separation_hz=Non
 
     def objective(unit):
         try:
-            value = layout_objective(build(unit), band_hz, min_separation_hz, weights)
+            value = _layout_objective(build(unit), band_hz, min_separation_hz, weights)
         except ModelError:  # e.g. a layout that no longer restrains the body
             value = 1e6
         history.append(value)
@@ -292,7 +292,7 @@ def optimise_layout(system, variables: dict, band_hz=None, min_separation_hz=Non
                               objective_before, after,
                               decoupling_report(system), decoupling_report(optimised),
                               bool(result.success) or after <= _OBJECTIVE_TOLERANCE,
-                              optimiser_message(result, method, maxiter, after),
+                              _optimiser_message(result, method, maxiter, after),
                               len(history), _definition(terms_after, weights), terms_before,
                               terms_after)
 
@@ -306,7 +306,7 @@ _SCIPY_TEXTS = {
 }
 
 
-def optimiser_message(result, method: str, maxiter: int, objective: float | None = None) -> str:
+def _optimiser_message(result, method: str, maxiter: int, objective: float | None = None) -> str:
     """A complete sentence for a scipy ``OptimizeResult``: converged or not, why, what to do.
 
     Convergence is judged by the objective's own tolerance first: its least value
@@ -330,8 +330,8 @@ def optimiser_message(result, method: str, maxiter: int, objective: float | None
     Examples
     --------
     >>> from scipy.optimize import OptimizeResult
-    >>> from pt_active_mount import optimiser_message
-    >>> optimiser_message(OptimizeResult(success=False, message="ABNORMAL: ", nit=4),
+    >>> from pt_active_mount.studies.optimisation import _optimiser_message
+    >>> _optimiser_message(OptimizeResult(success=False, message="ABNORMAL: ", nit=4),
     ...                   "L-BFGS-B", 200).split(";")[0]
     'The optimiser (L-BFGS-B) stopped without converging: its line search could not lower the objective any further'
     """

@@ -24,12 +24,13 @@ from tqdm import tqdm
 
 from ..analyses.decoupling import roll_alignment
 from ..analyses.modes import solve_modes
-from ..analyses.responses import direct_motions, input_loads
+from ..analyses.methods import direct_motions, input_loads
 from ..elements.analytic import Rubber
 from ..errors import ExecutorError, ModelError, ModelTypeError
 from ..formulations.first_order import first_order_matrices
 from ..model.assembly import Assembly, SlotStack
-from ..model.mounts import AXES, MAX_ANGLE_DEG
+from ..model.body import AXES
+from ..model.mounts import MAX_ANGLE_DEG
 from ..model.parameters import (
     element_with,
     get_parameter,
@@ -41,10 +42,10 @@ from ..model.system import require_system
 from ..results import Result
 from ..validation import float_array, frequency_grid
 
-__all__ = ["sweep", "SweepResult", "MAX_VARIANTS"]
+__all__ = ["sweep", "SweepResult"]
 
 #: The most variants one sweep takes (a grid beyond it is refused before it is built).
-MAX_VARIANTS = 10_000_000
+_MAX_VARIANTS = 10_000_000
 
 
 
@@ -189,9 +190,9 @@ def _variants(system, parameters, grid):
     if grid:
         shape = tuple(len(c) for c in columns)
         count = int(np.prod(shape, dtype=float))
-        if count > MAX_VARIANTS:
+        if count > _MAX_VARIANTS:
             raise ModelError(f"parameters: a grid of {' x '.join(map(str, shape))} = {count:,} "
-                             f"variants is more than MAX_VARIANTS = {MAX_VARIANTS:,}; use fewer "
+                             f"variants is more than the {_MAX_VARIANTS:,} a sweep holds; use fewer "
                              "values, or grid=False for samples")
         values = np.array(list(itertools.product(*columns))) if len(columns) > 1 else \
             columns[0][:, None]
@@ -399,7 +400,7 @@ def sweep(system, parameters: dict, grid: bool | None = None, f_hz=None, inputs=
         ``SweepResult.grid_shape``); ``False``: the i-th values of all
         parameters make variant i (equal lengths; e.g. Monte Carlo samples).
         Required when more than one parameter varies (two 2000-sample arrays
-        are 4 million grid points); at most `MAX_VARIANTS` variants.
+        are 4 million grid points); at most 10,000,000 variants.
     f_hz : array_like, optional
         Also compute the CG-motion response (direct method) at these frequencies.
     inputs : sequence of str

@@ -13,7 +13,7 @@ from ..errors import ModelError
 from ..model.system import require_system
 from ..results import Result
 from ..validation import real_number
-from .sweeps import MAX_VARIANTS, sweep
+from .sweeps import _MAX_VARIANTS, sweep
 
 __all__ = ["tolerance_study", "ToleranceStudy"]
 
@@ -111,7 +111,7 @@ def tolerance_study(system, tolerance: float = 0.1, elements=None, study: str = 
         than 20000 variants).  The variants are evaluated in batches by
         `sweep` (no system is built per variant).
     samples : int, optional
-        Monte-Carlo variants (default 1000, at most `MAX_VARIANTS`); giving it
+        Monte-Carlo variants (default 1000, at most 10,000,000); giving it
         for a corners study is refused (the corners are all ``2^n`` combinations).
 
     Returns
@@ -153,9 +153,9 @@ def tolerance_study(system, tolerance: float = 0.1, elements=None, study: str = 
     else:
         samples = 1000 if samples is None else samples
         if isinstance(samples, bool) or not isinstance(samples, int) or not \
-                1 <= samples <= MAX_VARIANTS:
+                1 <= samples <= _MAX_VARIANTS:
             raise ModelError(f"samples = {samples!r}: must be a whole number from 1 to "
-                             f"{MAX_VARIANTS:,}")
+                             f"{_MAX_VARIANTS:,}")
         rng = np.random.default_rng(seed)
         factors = rng.uniform(1 - tolerance, 1 + tolerance, size=(samples, len(chosen)))
 
