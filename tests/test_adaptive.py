@@ -6,6 +6,7 @@ import re
 
 import numpy as np
 import pytest
+from numpy.testing import assert_allclose
 
 import pt_active_mount as pam
 from pt_active_mount.analyses.adaptive import _STEP_BOUND
@@ -281,3 +282,19 @@ def test_the_block_exact_recursion_is_the_sample_by_sample_loop(seed, n_o, n_a, 
     np.testing.assert_array_equal(fast[4], slow[4])
     if clip is not None:
         assert 0.05 < slow[4].mean() < 0.95           # the clip acted, and not always
+
+
+def test_order_reductions_of_a_run():
+    """dB of the first over the last demodulated window; None without an error; {} too short."""
+    system = pam.example("park-singh-active")
+    t = np.arange(0.0, 2.0, 2e-4)
+    with pytest.warns(RuntimeWarning):
+        run = pam.fxlms(system, t, 1500.0, {2.0: (100.0, 0.0)})
+        quiet = pam.fxlms(system, t, 1500.0, {2.0: (0.0, 0.0)})
+    assert quiet.order_reductions() == {"rx": {2.0: None}}  # no torque: nothing to reduce
+    reductions = run.order_reductions()
+    track = pam.track_orders(run.t, run.errors[0], np.full(len(t), 1500.0), [2.0])
+    first, last = np.abs(track.phasors[0, [0, -1]])
+    assert_allclose(reductions["rx"][2.0], 20 * np.log10(first / last), rtol=1e-12)
+    assert reductions["rx"][2.0] > 5.0
+    assert run.order_reductions(revolutions=30.0) == {}   # two 30-turn windows need 2.4 s

@@ -152,7 +152,9 @@ def test_no_private_name_crosses_a_subpackage(path):
         if isinstance(node, ast.ImportFrom):
             private = [a.name for a in node.names if a.name.startswith("_")
                        and not a.name.startswith("__")]
-            source = _resolve(path, node).rsplit(".", 1)[0]
+            # ``from . import _sibling`` names a module of the package it resolves to
+            source = _resolve(path, node) if node.module is None and node.level \
+                else _resolve(path, node).rsplit(".", 1)[0]
             assert not private or source == here, \
                 f"{path.name}:{node.lineno} imports private {private} from another subpackage"
         if isinstance(node, ast.Attribute) and node.attr.startswith("_") \

@@ -7,7 +7,7 @@ from conftest import expect_error
 
 import pt_active_mount as pam
 from pt_active_mount.analyses.statics import _STANDARD_GRAVITY
-from pt_active_mount.analyses.methods import METHODS
+from pt_active_mount.analyses.methods import _METHODS as METHODS
 
 
 def test_mass_matrix_uses_the_full_tensor():

@@ -470,7 +470,8 @@ def test_fit_into_an_active_axis_needs_replace_actuator(tmp_path, capsys):
     args = ["fit", data, "--orders", "1/0", "--into", "park-singh-active", "--mount", "m1",
             "--axis", "z", "--out", str(out)]
     status, _ = run(*args)
-    assert status == 2 and "xa_m1 would disappear" in capsys.readouterr().err
+    error = capsys.readouterr().err
+    assert status == 2 and "removes the actuator input xa_m1" in error and "--replace-actuator" in error
     assert not out.exists()
     status, _ = run(*args, "--replace-actuator")
     assert status == 0 and not pam.read_system(out).active_mounts
@@ -654,12 +655,14 @@ def test_a_typo_on_the_command_line_gets_a_did_you_mean(argv, guess, capsys):
     assert error.endswith(guess) and error.count("\n") == 0
 
 
-def test_version_imports_neither_control_nor_scipy():
-    """``pt-active-mount --version`` answers before the command line is imported: a line,
-    not the 2-3 s of python-control, scipy and matplotlib (its time is in benchmarks/)."""
-    script = """
+@pytest.mark.parametrize("argv", [["--version"], ["--help"], ["modes", "--help"],
+                                  ["report", "--help"], ["control", "--help"]])
+def test_version_and_help_import_neither_control_nor_scipy(argv):
+    """``pt-active-mount --version`` and every ``--help`` answer from the parser alone: a
+    page, not the 2-3 s of python-control, scipy and matplotlib (times in benchmarks/)."""
+    script = f"""
 import sys
-sys.argv = ["pt-active-mount", "--version"]
+sys.argv = ["pt-active-mount"] + {argv!r}
 from pt_active_mount.__main__ import main
 try:
     main()
@@ -670,8 +673,27 @@ except SystemExit as stop:
     result = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
                             timeout=120)
     lines = result.stdout.splitlines()
-    assert lines[0] == f"pt-active-mount {pam.__version__}"
-    assert lines[1] == "exit 0 heavy []", result.stderr
+    if argv == ["--version"]:
+        assert lines[0] == f"pt-active-mount {pam.__version__}"
+    else:
+        assert lines[0].startswith("usage: pt-active-mount"), result.stdout
+    assert lines[-1] == "exit 0 heavy []", result.stderr
+
+
+def test_the_parser_offers_what_the_api_takes():
+    """The parser writes its choices and defaults out (to start fast); they are the API's."""
+    from pt_active_mount.analyses.methods import _METHODS
+    from pt_active_mount.analyses.settings import DEFAULT_STROKE
+    from pt_active_mount.io.nastran import UNIT_SYSTEMS
+    from pt_active_mount.presentation import cli
+    from pt_active_mount.validation import MAX_FREQUENCIES
+    assert cli._METHODS == _METHODS
+    assert cli._UNIT_SYSTEMS == tuple(UNIT_SYSTEMS)
+    assert cli._DEFAULT_STROKE == DEFAULT_STROKE
+    assert cli._MAX_POINTS == MAX_FREQUENCIES
+
+
+def test_importing_the_package_imports_neither_control_nor_scipy():
     # and importing the package itself imports none of them (its namespace is lazy)
     result = subprocess.run([sys.executable, "-c", "import sys, pt_active_mount as pam; "
                              "print(sorted(m for m in ('control', 'scipy', 'numpy') "

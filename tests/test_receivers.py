@@ -9,7 +9,7 @@ from test_responses import symmetric_box
 import pt_active_mount as pam
 from pt_active_mount.model.parameters import parameter_unit
 from pt_active_mount.model.assembly import _EXTERNAL_INPUTS
-from pt_active_mount.analyses.methods import METHODS
+from pt_active_mount.analyses.methods import _METHODS as METHODS
 
 
 def receiver_for(system, seed=0, frequencies=(28.0, 41.0), damping=(0.02, 0.03), scale=0.03,

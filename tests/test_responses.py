@@ -12,7 +12,8 @@ from hypothesis import strategies as st
 
 import pt_active_mount as pam
 from pt_active_mount.core.signals import roundoff_scale, signal_unit, without_roundoff
-from pt_active_mount.analyses.methods import METHODS, _BASE_LOAD_NAMES, _GROUND_INPUTS
+from pt_active_mount.analyses.methods import _BASE_LOAD_NAMES, _GROUND_INPUTS
+from pt_active_mount.analyses.methods import _METHODS as METHODS
 
 F_HZ = np.linspace(0.0, 60.0, 241)
 

@@ -267,3 +267,29 @@ def test_a_misspelt_parameter_gets_a_did_you_mean(name, guess):
         pam.get_parameter(pam.example("transverse-rod"), name)
     with pytest.raises(pam.ModelError, match="did you mean"):
         pam.with_parameters(pam.example("transverse-rod"), {name: 1.0})
+
+
+def test_with_element_replaces_one_element_and_keeps_the_original():
+    system = pam.example("park-singh-passive")
+    rubber = pam.Rubber("400 N/mm", "0.2 N*s/mm")
+    changed = system.with_element("m2", "z", rubber)
+    assert changed.mounts[1].z is rubber and system.mounts[1].z is not rubber
+    assert [m.name for m in changed.mounts] == [m.name for m in system.mounts]
+    static = [np.abs(pam.frequency_response(s, [0.0], ["Fz"], ["z"]).frdata).item()
+              for s in (system, changed)]
+    assert static[1] < static[0]            # a stiffer mount: less static sag per newton
+
+
+@pytest.mark.parametrize("mount, axis, error", [("m9", "z", "has mounts"),
+                                                ("m2", "w", "must be one of")])
+def test_with_element_names_what_is_wrong(mount, axis, error):
+    with pytest.raises(pam.ModelError, match=error):
+        pam.example("park-singh-passive").with_element(mount, axis, pam.Rubber(1e5, 10.0))
+
+
+def test_with_element_keeps_an_actuator_unless_told():
+    system = pam.example("park-singh-active")
+    with pytest.raises(pam.ModelError, match="replace_actuator=True"):
+        system.with_element("m1", "z", pam.Rubber(2e5, 100.0))
+    passive = system.with_element("m1", "z", pam.Rubber(2e5, 100.0), replace_actuator=True)
+    assert system.active_mounts and not passive.active_mounts

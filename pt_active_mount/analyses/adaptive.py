@@ -13,7 +13,7 @@ linearly interpolated between samples, as `simulate` does), started from the
 periodic steady state of the torque alone.  The step is normalised: order
 ``k`` adapts with ``mu_k = step / lambda_max(R_k)``, ``R_k`` the filtered-
 reference correlation, so the averaged iteration is stable for
-``0 < step < 2`` (`_STEP_BOUND`); at constant speed and with an exact path the
+``0 < step < 2``; at constant speed and with an exact path the
 weights converge to the least-squares optimum of `design_actuator` (where a
 residual remains they ripple about it at twice the order frequency:
 `FxlmsResult.final_commands` is their mean, ``weight_ripple`` the swing).  The
@@ -41,7 +41,7 @@ from .engine import _check_sampling, crank_angle, profile, time_grid
 from .feedback import with_actuators
 from ..core.signals import phase_in_degrees
 from .secondary import path_channels
-from .timedomain import TimeResponse
+from .timedomain import TimeResponse, track_orders
 
 __all__ = ["fxlms", "FxlmsResult", "step_bound"]
 
@@ -126,6 +126,51 @@ class FxlmsResult(Result):
     spectral_radius: float = float("nan")
     time_constant_s: float = float("inf")
     final_rpm: float = float("nan")
+    rpm: np.ndarray | None = None
+
+    def order_reductions(self, revolutions: float = 8.0) -> dict:
+        """How much each error's orders fell from the first to the last window, dB.
+
+        Each error signal is demodulated at every order (`track_orders`, windows of
+        ``revolutions`` crank turns); the reduction is ``20 log10(|Y_first| / |Y_last|)``.
+
+        Parameters
+        ----------
+        revolutions : float
+            The window of `track_orders`, crank revolutions.
+
+        Returns
+        -------
+        dict
+            ``{target: {order: dB}}``; ``None`` for an order with no error to reduce (a zero
+            torque: 0 / 0 is no number); empty when the run diverged or holds fewer than two
+            windows at its lowest speed.
+
+        See Also
+        --------
+        track_orders : the demodulation itself.
+
+        Examples
+        --------
+        >>> import numpy as np
+        >>> import pt_active_mount as pam
+        >>> t = np.arange(0.0, 2.0, 2e-4)
+        >>> run = pam.fxlms(pam.example("park-singh-active"), t, 1500.0, {2.0: (100.0, 0.0)})
+        >>> reduction = run.order_reductions()["rx"][2.0]
+        >>> bool(reduction > 5.0)          # dB over the 2 s (the loop is still converging)
+        True
+        """
+        if self.diverged or self.rpm is None or len(self.t) < 2 or \
+                self.t[-1] - self.t[0] <= 2 * revolutions * 60.0 / float(np.min(self.rpm)):
+            return {}
+        reductions = {}
+        for name, error in zip(self.targets, self.errors):
+            track = track_orders(self.t, error, self.rpm, self.orders, revolutions, name=name)
+            first, last = np.abs(track.phasors[:, 0]), np.abs(track.phasors[:, -1])
+            reductions[name] = {order: None if first[k] == 0.0 or last[k] == 0.0 else
+                                float(20 * np.log10(first[k] / last[k]))
+                                for k, order in enumerate(self.orders)}
+        return reductions
 
     @property
     def response(self) -> TimeResponse:
@@ -728,4 +773,4 @@ def fxlms(system, t, rpm, torque_orders: dict, targets=None, actuators=None, ste
                        history, step, bound, mu, diverged, saturated, message, signals, limits,
                        tuple("m" if a not in models else "A" if models[a].drive == "current"
                              else "V" for a in actuators), radius, float(tau),
-                       float(speed[len(t) - 1]))
+                       float(speed[len(t) - 1]), np.array(speed[:len(t)]))

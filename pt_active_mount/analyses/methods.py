@@ -30,10 +30,10 @@ from ..validation import frequency_grid
 from .modes import complex_modes
 from .substructuring import substructured_response
 
-__all__ = ["METHODS", "input_loads", "receptance", "direct_motions"]
+__all__ = ["input_loads", "receptance", "direct_motions"]
 
 #: The frequency-response methods.
-METHODS = ("modal", "direct", "state-space")
+_METHODS = ("modal", "direct", "state-space")
 
 #: Reference of acceleration levels, m/s^2 (``dB re 1e-6 m/s^2``).
 _ACCELERATION_REFERENCE = 1e-6
@@ -497,8 +497,8 @@ def _evaluate_response(system, f_hz, inputs, outputs, method, mix=None):
     columns, ``data[:, j] = sum_i H[:, i] mix[i, j]`` (e.g. the torque and the
     actuator commands of a harmonic response in one column).
     """
-    if method not in METHODS:
-        raise ModelError(f"method = {method!r}: must be one of {METHODS}")
+    if method not in _METHODS:
+        raise ModelError(f"method = {method!r}: must be one of {_METHODS}")
     f = frequency_grid(f_hz)
     if inputs is None:
         inputs = system.input_names

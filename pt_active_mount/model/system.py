@@ -458,6 +458,55 @@ class MountingSystem:
         body, mounts = arguments.pop("body"), arguments.pop("mounts")
         return MountingSystem(body, mounts, **arguments)
 
+    def with_element(self, mount: str, axis: str, element,
+                     replace_actuator: bool = False) -> "MountingSystem":
+        """A copy with one element of one mount replaced (a fit, a measured table...).
+
+        Parameters
+        ----------
+        mount : str
+            The mount's name.
+        axis : {"x", "y", "z"}
+            The mount's local axis.
+        element : Element or control.TransferFunction
+            The new element, K(s) = force / compression along that axis.
+        replace_actuator : bool
+            An active element is replaced only when asked: a passive element in its place
+            removes the actuator input ``xa_<mount>``.
+
+        Returns
+        -------
+        MountingSystem
+            The system with that element; this one is unchanged.
+
+        See Also
+        --------
+        with_parameters : change numbers (rates, locations, angles) by name.
+        replace : change the body, mounts or other parts whole.
+
+        Examples
+        --------
+        >>> import pt_active_mount as pam
+        >>> system = pam.example("park-singh-passive")
+        >>> stiffer = system.with_element("m2", "z", pam.Rubber("400 N/mm", "0.2 N*s/mm"))
+        >>> round(stiffer.mounts[1].z.k / system.mounts[1].z.k, 3)
+        1.429
+        """
+        mounts = {m.name: m for m in self._mounts}
+        if mount not in mounts:
+            raise ModelError(f"mount = {mount!r}: {self._name!r} has mounts {list(mounts)}")
+        if axis not in AXES:
+            raise ModelError(f"axis = {axis!r}: must be one of {list(AXES)}")
+        present = getattr(mounts[mount], axis)
+        active = getattr(element, "is_active", False)
+        if present is not None and present.is_active and not active and not replace_actuator:
+            raise ModelError(f"mount {mount!r} axis {axis!r}: that element is active "
+                             f"({type(present).__name__}); a passive element in its place "
+                             f"removes the actuator input xa_{mount}; pass "
+                             "replace_actuator=True to replace it anyway")
+        mounts[mount] = dataclasses.replace(mounts[mount], **{axis: element})
+        return self.replace(mounts=[mounts[m.name] for m in self._mounts])
+
     @property
     def roll_dof(self) -> str:
         """The body rotation closest to the crank axis: the roll (``"rx"`` for a crank along X).
