@@ -128,11 +128,13 @@ _EXPORTS = {
     # analyses.actuator
     "design_actuator": "analyses.actuator",
     "ActuatorDesign": "analyses.actuator",
-    "phase_sweep": "analyses.actuator",
-    "phase_map": "analyses.actuator",
-    "PhaseMap": "analyses.actuator",
-    "design_along_run": "analyses.actuator",
-    "RunDesign": "analyses.actuator",
+    # analyses.phase_map
+    "phase_sweep": "analyses.phase_map",
+    "phase_map": "analyses.phase_map",
+    "PhaseMap": "analyses.phase_map",
+    # analyses.run_design
+    "design_along_run": "analyses.run_design",
+    "RunDesign": "analyses.run_design",
     # analyses.engine
     "time_grid": "analyses.engine",
     "crank_angle": "analyses.engine",

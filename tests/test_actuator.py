@@ -245,7 +245,7 @@ def test_disk_constrained_solver_against_an_independent_optimiser(seed):
     """Random stacks of problems with 1-3 actuators, checked against scipy's SLSQP and the KKT."""
     from scipy.optimize import minimize
 
-    from pt_active_mount.analyses.actuator import _disk_least_squares
+    from pt_active_mount.core import disk_least_squares as _disk_least_squares
 
     rng = np.random.default_rng(seed)
     k = 1 + seed % 3

@@ -9,9 +9,10 @@ weighted sum of squared output magnitudes
 exactly: the least-squares solution without a stroke limit, and with
 ``|X_i| <= X_max,i`` the exact optimum of that convex problem (not a clipped
 unconstrained one), found by a semismooth Newton iteration on the Lagrange
-multipliers, vectorised over frequency.  Also: phase sweeps and maps for a
-fixed amplitude, the coupling of the optimum into the other DOFs, and engine
-order tracking against rpm.
+multipliers (`pt_active_mount.core.least_squares`), vectorised over frequency; and the
+coupling of the optimum into the other DOFs.  Phase maps for a fixed amplitude are in
+`pt_active_mount.analyses.phase_map`, the design along an engine run in
+`pt_active_mount.analyses.run_design`.
 """
 
 from __future__ import annotations
@@ -27,88 +28,11 @@ from ..model.body import DOF_NAMES
 from ..model.system import require_system
 from ..results import ZERO_TEXT, Result, Table, magnitude_text
 from ..validation import frequency_grid, name_selection, real_number
-from .engine import engine_order
 from ..core.signals import phase_in_degrees, roundoff_scale, signal_unit, without_roundoff
+from ..core.least_squares import disk_least_squares
 from .methods import _BASE_LOAD_NAMES, _evaluate_response, _require_stable
 
-__all__ = ["design_actuator", "ActuatorDesign", "phase_sweep", "phase_map", "PhaseMap",
-           "design_along_run", "RunDesign", "REDUCTION_CAP_DB"]
-
-# relative accuracy of the stroke-limited optimum (the limit is met to this)
-_TOLERANCE = 1e-12
-_MAX_ITERATIONS = 200
-# relative singular value below which actuator combinations count as having no effect
-_RANK_TOLERANCE = 1e-9
-
-
-def _disk_least_squares(A, b, limits):
-    """Minimise ||A X + b||^2 subject to |X_i| <= limits[i], for a stack of problems.
-
-    ``A`` (n, m, k) complex, ``b`` (n, m), ``limits`` (k,) with ``inf`` for no
-    limit.  The unconstrained solution is the minimum-norm least-squares one:
-    combinations of actuators whose effect on the targets is below
-    `_RANK_TOLERANCE` of the strongest (such as the symmetric combination of two
-    mirrored actuators on an antisymmetric target) are treated as having none.
-
-    Where it violates a limit, the problem is solved through its Lagrange
-    dual, ``max_{mu >= 0} D(mu) = Re(g^H X(mu)) - sum mu_i R_i^2`` with
-    ``X(mu) = -(Q + diag(mu))^-1 g`` (``Q = A^H A``, ``g = A^H b``), which is
-    smooth and concave: projected Newton steps with a backtracking line
-    search, all problems at once, until the KKT conditions hold to
-    `_TOLERANCE` (``|X_i| = R_i`` where ``mu_i > 0``, ``|X_i| <= R_i`` elsewhere).
-    """
-    X = -np.einsum("nkm,nm->nk", np.linalg.pinv(A, rcond=_RANK_TOLERANCE), b)
-    violated = np.any(np.abs(X) > limits * (1 + _TOLERANCE), axis=1)
-    if not violated.any():
-        return X, np.zeros(X.shape, bool)
-    A_v, b_v = A[violated], b[violated]
-    Q = np.einsum("nmi,nmj->nij", A_v.conj(), A_v)
-    g = np.einsum("nmi,nm->ni", A_v.conj(), b_v)
-    limited = np.isfinite(limits)
-    R2 = np.where(limited, limits, 0.0) ** 2
-    eye = np.eye(Q.shape[1])
-
-    def solve(mu):
-        P = np.linalg.inv(Q + mu[:, :, None] * eye)
-        Xm = -np.einsum("nij,nj->ni", P, g)
-        return P, Xm, np.real(np.sum(g.conj() * Xm, axis=1)) - mu @ R2
-
-    mu = np.zeros(g.shape)
-    P, Xv, D = solve(mu)
-    for _ in range(_MAX_ITERATIONS):
-        gradient = np.where(limited, np.abs(Xv) ** 2 - R2, -np.inf)
-        projected = np.where(mu > 0.0, gradient, np.maximum(gradient, 0.0))
-        done = np.all(np.abs(np.where(limited, projected, 0.0)) <= _TOLERANCE * R2, axis=1)
-        if done.all():
-            break
-        free = limited & ((mu > 0.0) | (gradient > 0.0)) & ~done[:, None]
-        hessian = -2.0 * np.real(Xv.conj()[:, :, None] * P * Xv[:, None, :])
-        hessian = np.where(free[:, :, None] & free[:, None, :], hessian, -eye)
-        hessian -= 1e-14 * np.abs(hessian).max(axis=(1, 2), keepdims=True) * eye
-        step = np.where(free, np.linalg.solve(hessian, -np.where(free, gradient, 0.0)[:, :, None])
-                        [:, :, 0], 0.0)
-        t = np.ones(len(mu))
-        pending = ~done
-        for _ in range(60):  # backtracking: accept where the dual rises enough
-            trial = np.where(pending[:, None], np.maximum(mu + t[:, None] * step, 0.0), mu)
-            P_t, X_t, D_t = solve(trial)
-            rise = np.sum(np.where(free, gradient, 0.0) * (trial - mu), axis=1)
-            # near the optimum the predicted rise is below the resolution of D:
-            # there the full Newton step is taken (quadratic convergence)
-            accept = pending & ((D_t >= D + 1e-4 * rise) | (np.abs(rise) <= 1e-12 * np.abs(D)))
-            mu[accept], P[accept], Xv[accept], D[accept] = trial[accept], P_t[accept], \
-                X_t[accept], D_t[accept]
-            pending &= ~accept
-            if not pending.any():
-                break
-            t = np.where(pending, t / 2, t)
-    else:
-        raise ModelError("stroke-limited actuator design did not converge; the actuators may "
-                         "have no effect on the targets at some frequency")
-    X[violated] = Xv
-    at_limit = np.zeros(X.shape, bool)
-    at_limit[violated] = mu > 0.0
-    return X, at_limit
+__all__ = ["design_actuator", "ActuatorDesign", "REDUCTION_CAP_DB"]
 
 
 def _weights(targets, weights) -> np.ndarray:
@@ -562,7 +486,7 @@ def design_actuator(system, f_hz, torque=100.0, targets=None, weights=None,
     root = np.sqrt(w)
     y0 = T[:, None] * H[:, rows, 0]                       # (n, targets)
     A = root[None, :, None] * H[:, rows, 1:]              # (n, targets, actuators)
-    X, at_limit = _disk_least_squares(A, root * y0, limits)
+    X, at_limit = disk_least_squares(A, root * y0, limits)
     passive = T[:, None] * H[:, :, 0]
     residual = passive + np.einsum("noa,na->no", H[:, :, 1:], X)
     design = ActuatorDesign(system.name, f, actuators, X.T, at_limit.T, targets, w, limits, T,
@@ -572,233 +496,3 @@ def design_actuator(system, f_hz, torque=100.0, targets=None, weights=None,
     return design
 
 
-@dataclass(frozen=True)
-class PhaseMap(Result):
-    """``|y|`` of one output over frequency x actuator phase, at a fixed amplitude.
-
-    Attributes
-    ----------
-    f_hz : ndarray, shape (n,)
-    phases_deg : ndarray, shape (p,)
-    magnitude : ndarray, shape (n, p)
-    optimum_phase_deg : ndarray, shape (n,)
-        The exact minimising phase at each frequency (not the grid's best);
-        `plot_phase_map` draws it on the map.
-    optimum_magnitude : ndarray, shape (n,)
-    passive_magnitude : ndarray, shape (n,)
-        ``|y|`` with the actuator off.
-    output, mount : str
-    amplitude : float
-
-    Examples
-    --------
-    >>> import pt_active_mount as pam
-    >>> m = pam.phase_map(pam.example("park-singh-active"), [20.0], "m1", 1e-3)
-    >>> m.mount, m.magnitude.shape
-    ('m1', (1, 361))
-    """
-
-    f_hz: np.ndarray
-    phases_deg: np.ndarray
-    magnitude: np.ndarray
-    optimum_phase_deg: np.ndarray
-    optimum_magnitude: np.ndarray
-    passive_magnitude: np.ndarray
-    output: str
-    mount: str
-    amplitude: float
-
-    def table(self) -> str:
-        """The optimum phase and the residual ``|y|`` there, against the actuator off."""
-        lines = [f"{'f [Hz]':>8} {'optimum phase [deg]':>20} {'|' + self.output + '| off':>14} "
-                 f"{'|' + self.output + '| at optimum':>20}"]
-        for k, f in enumerate(self.f_hz):
-            lines.append(f"{f:8.2f} {self.optimum_phase_deg[k]:20.1f} "
-                         f"{self.passive_magnitude[k]:14.4e} {self.optimum_magnitude[k]:20.4e}")
-        return "\n".join(lines)
-
-    def plot(self, **options):
-        """The magnitude over frequency and phase with the optimum: `plot_phase_map`."""
-        from ..presentation.plots import plot_phase_map
-        return plot_phase_map(self, **options)
-
-
-def _phases(phases_deg):
-    if phases_deg is None:
-        return np.linspace(0.0, 360.0, 361)
-    phases = np.asarray(phases_deg, dtype=float)
-    if phases.ndim != 1 or phases.size == 0 or not np.all(np.isfinite(phases)):
-        raise ModelError(f"phases_deg = {phases_deg!r}: must be a non-empty 1-D array of "
-                         "finite angles (deg)")
-    return phases
-
-
-def phase_map(system, f_hz, mount: str, amplitude: float, output: str | None = None,
-              phases_deg=None, torque: float = 100.0, method: str = "modal") -> PhaseMap:
-    """``|y|`` of one output for a fixed actuator amplitude over frequency x phase.
-
-    The exact optimum phase of ``y = y_0 + X_A e^{j phi} h`` is
-    ``phi* = arg(-y_0 / h)``, traced by `plot_phase_map`.
-
-    Parameters
-    ----------
-    system : MountingSystem
-        The mounting system.
-    f_hz : array_like
-        Frequencies, Hz.
-    mount : str
-        The active mount.
-    amplitude : float
-        Actuator amplitude X_A, m.
-    output : str, optional
-        The output whose magnitude is mapped (default the roll, `MountingSystem.roll_dof`).
-    phases_deg : array_like, optional
-        Actuator phases, degrees (default 0..360 in 1-degree steps).
-    torque : float
-        Torque amplitude, N m.
-    method : {"modal", "direct", "state-space"}
-        Frequency-response method (see `frequency_response`).
-
-    Examples
-    --------
-    >>> import pt_active_mount as pam
-    >>> m = pam.phase_map(pam.example("park-singh-active"), [10.0, 20.0], "m1", 1e-3)
-    >>> m.magnitude.shape
-    (2, 361)
-    >>> bool((m.optimum_magnitude <= m.magnitude.min(axis=1) + 1e-15).all())
-    True
-    """
-    require_system(system)
-    actuators = _actuators(system, [mount])
-    amplitude = real_number("amplitude", amplitude, minimum=0.0)
-    torque = real_number("torque", torque)
-    output = system.roll_dof if output is None else output
-    if output not in system.output_names + _BASE_LOAD_NAMES:
-        raise ModelError(f"output {output!r}: unknown; choose from "
-                         f"{list(system.output_names + _BASE_LOAD_NAMES)}")
-    phases = _phases(phases_deg)
-    f, outputs, H = _system_response(system, f_hz, actuators, method)
-    k = outputs.index(output)
-    y0, h = torque * H[:, k, 0], H[:, k, 1]
-    magnitude = np.abs(y0[:, None] + amplitude * np.exp(1j * np.radians(phases))[None, :]
-                       * h[:, None])
-    with np.errstate(divide="ignore", invalid="ignore"):
-        best = np.where(h != 0, np.angle(-y0 / np.where(h != 0, h, 1.0)), 0.0)
-    optimum = np.abs(y0 + amplitude * np.exp(1j * best) * h)
-    return PhaseMap(f, phases, magnitude, phase_in_degrees(np.exp(1j * best)), optimum,
-                    np.abs(y0), output, actuators[0], amplitude)
-
-
-def phase_sweep(system, f_hz: float, mount: str, amplitude: float, output: str | None = None,
-                phases_deg=None, torque: float = 100.0, method: str = "modal") -> PhaseMap:
-    """`phase_map` at a single frequency: ``|y|`` against the actuator phase.
-
-    Parameters
-    ----------
-    system : MountingSystem
-        The mounting system.
-    f_hz : float
-        One frequency, Hz.
-    mount : str
-        The active mount.
-    amplitude : float
-        Actuator amplitude X_A, m.
-    output : str, optional
-        The output whose magnitude is mapped (default the roll, `MountingSystem.roll_dof`).
-    phases_deg : array_like, optional
-        Actuator phases, degrees (default 0..360 in 1-degree steps).
-    torque : float
-        Torque amplitude, N m.
-    method : {"modal", "direct", "state-space"}
-        Frequency-response method (see `frequency_response`).
-
-    Examples
-    --------
-    >>> import pt_active_mount as pam
-    >>> sweep = pam.phase_sweep(pam.example("park-singh-active"), 20.0, "m1", 1e-3)
-    >>> sweep.magnitude.shape
-    (1, 361)
-    """
-    require_system(system)
-    if np.ndim(f_hz) != 0:
-        raise ModelError(f"f_hz = {f_hz!r}: a phase sweep is at one frequency; use phase_map "
-                         "for several")
-    return phase_map(system, [f_hz], mount, amplitude, output, phases_deg, torque, method)
-
-
-@dataclass(frozen=True)
-class RunDesign(Result):
-    """An actuator design along an engine run: rpm, the order and the design at its frequency.
-
-    Examples
-    --------
-    >>> import pt_active_mount as pam
-    >>> run = pam.design_along_run(pam.example("park-singh-active"), [1200.0], cylinders=4)
-    >>> run.order, run.f_hz.tolist()
-    (2.0, [40.0])
-    """
-
-    rpm: np.ndarray
-    order: float
-    design: ActuatorDesign
-
-    @property
-    def f_hz(self) -> np.ndarray:
-        """The order's frequency at each rpm, ``order * rpm / 60``."""
-        return self.design.f_hz
-
-    def table(self) -> str:
-        """The design along the run, one row per rpm."""
-        rows = self.design.table(rows=len(self.rpm)).split("\n")
-        lines = [f"order {self.order:g}", f"{'rpm':>8} " + rows[0]]
-        lines += [f"{rpm:8.0f} " + row for rpm, row in zip(self.rpm, rows[1:])]
-        return "\n".join(lines)
-
-    def plot(self, **options):
-        """The commands and targets along the run (over the order's frequency): `plot_design`."""
-        return self.design.plot(**options)
-
-
-def design_along_run(system, rpm, cylinders: int = 4, strokes: int = 4, order=None,
-                     torque=100.0, targets=None, weights=None, stroke_limit=None,
-                     actuators=None, method: str = "modal") -> RunDesign:
-    """The actuator design along an engine run: the optimal command at one order, per rpm.
-
-    Not to be confused with `track_orders`, which demodulates a measured or simulated
-    signal into its orders.
-
-    Parameters
-    ----------
-    system : MountingSystem
-        The mounting system.
-    rpm : array_like
-        Engine speeds, rev/min (> 0).
-    cylinders, strokes : int
-        Define the firing order (`engine_order`) unless ``order`` is given.
-    order : float, optional
-        The torque order to track (e.g. 1.5 for a three-cylinder four-stroke).
-    torque : float or array_like
-        Order amplitude, N m, or one per rpm.
-    targets, weights, stroke_limit, actuators : optional
-        As in `design_actuator`.
-    method : {"modal", "direct", "state-space"}
-        Frequency-response method (see `frequency_response`).
-
-    Other parameters are those of `design_actuator`.
-
-    Examples
-    --------
-    >>> import pt_active_mount as pam
-    >>> run = pam.design_along_run(pam.example("park-singh-active"), [600, 1500, 3000])
-    >>> run.f_hz.tolist()
-    [20.0, 50.0, 100.0]
-    """
-    require_system(system)
-    order = engine_order(cylinders, strokes) if order is None else \
-        real_number("order", order, minimum=0.0, strict=True)
-    speeds = frequency_grid(rpm)
-    if np.any(speeds <= 0.0):
-        raise ModelError(f"rpm = {rpm!r}: engine speeds must be > 0")
-    design = design_actuator(system, order * speeds / 60.0, torque, targets, weights,
-                             stroke_limit, actuators, method)
-    return RunDesign(speeds, order, design)

@@ -2,11 +2,13 @@
 
 The user API is ``pt_active_mount`` itself; this namespace holds what it is built from and
 stays public for code that builds on it: the stacked complex-symmetric solver (Method I),
+the magnitude-bounded least squares of the stroke-limited actuator design,
 the kinematics of Eqs. (16-22), the arrays of a system or of many variants (`Assembly`), the
 first-order and extended forms (Eqs. 27-30), the modal solution (Eqs. 31-32), the loads and
 receptances of Method I, and the decoupling measures behind `decoupling_report`.
 
-Its own modules (`pt_active_mount.core.linalg`, `pt_active_mount.core.signals`) are plain
+Its own modules (`pt_active_mount.core.linalg`, `pt_active_mount.core.least_squares`,
+`pt_active_mount.core.signals`) are plain
 numerics at the bottom of the layers (after ``results``); the names gathered from the model,
 formulations and analyses layers load lazily from their modules, as ``pt_active_mount``'s
 do, so the layers stay one-way.
@@ -32,6 +34,8 @@ _KERNELS = {
     # core.linalg
     "symmetric_solve": "core.linalg",
     "symmetric_inverse": "core.linalg",
+    # core.least_squares
+    "disk_least_squares": "core.least_squares",
     # elements.base
     "Realisation": "elements.base",
     "Passivity": "elements.base",

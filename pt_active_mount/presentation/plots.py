@@ -15,7 +15,8 @@ import numpy as np
 from matplotlib.scale import LogScale
 from matplotlib.ticker import LogFormatterSciNotation, LogLocator, NullFormatter
 
-from ..analyses.actuator import REDUCTION_CAP_DB, ActuatorDesign, PhaseMap
+from ..analyses.actuator import REDUCTION_CAP_DB, ActuatorDesign
+from ..analyses.phase_map import PhaseMap
 from ..analyses.harmonic import HarmonicResponse
 from ..core.signals import signal_unit
 from ..errors import ModelError, ModelTypeError
