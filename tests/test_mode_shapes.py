@@ -12,7 +12,6 @@ import pytest  # noqa: E402
 from conftest import expect_error  # noqa: E402
 
 import pt_active_mount as pam
-from pt_active_mount.presentation.mode_shapes import _equivalent_box
 from pt_active_mount.presentation.mode_shapes import deformed_points  # noqa: E402
 
 pytestmark = pytest.mark.usefixtures("close_figures")
@@ -20,7 +19,7 @@ pytestmark = pytest.mark.usefixtures("close_figures")
 
 def test_equivalent_box_has_the_body_inertia():
     body = pam.RigidBody(80.0, [[2.0, -0.2, 0.1], [-0.2, 3.0, 0.0], [0.1, 0.0, 3.5]])
-    edges, axes = _equivalent_box(body)
+    edges, axes = body.equivalent_box()
     a, b, c = edges
     box = np.diag([b * b + c * c, a * a + c * c, a * a + b * b]) * 80.0 / 12.0
     np.testing.assert_allclose(axes @ box @ axes.T, body.inertia_tensor, atol=1e-12)
@@ -91,7 +90,7 @@ def test_the_sheet_has_a_legend_a_stated_scale_and_glyphs_along_each_element():
     labels = [t.get_text() for t in plot.figure.legends[0].texts]
     assert labels == ["at rest (equivalent box)", "moved by the mode", "mount", "torque rod",
                       "element axes", "mount points, moved", "CG"]
-    edges, frame = _equivalent_box(system.body)
+    edges, frame = system.body.equivalent_box()
     box = edges.max()
     assert f"largest box or mount displacement {150 * box:.0f} mm (15 % of the " \
         f"{1e3 * box:.0f} mm box)" in plot.figure._suptitle.get_text()

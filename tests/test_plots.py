@@ -13,7 +13,7 @@ import pytest  # noqa: E402
 from conftest import expect_error  # noqa: E402
 
 import pt_active_mount as pam
-from pt_active_mount.presentation.plots import _REDUCTION_SHOWN_DB
+from pt_active_mount.presentation.actuator_plots import _REDUCTION_SHOWN_DB
 
 pytestmark = pytest.mark.usefixtures("close_figures")
 
@@ -86,7 +86,7 @@ def test_a_line_that_is_zero_by_symmetry_says_so_in_the_legend():
 def test_log_axes_label_the_same_ticks_as_matplotlib_in_plain_text(low, high):
     import matplotlib.pyplot as plt
 
-    from pt_active_mount.presentation.plots import _log_y
+    from pt_active_mount.presentation._figures import _log_y
 
     figure, (plain, reference) = plt.subplots(1, 2)
     for ax in (plain, reference):
@@ -116,7 +116,7 @@ def test_the_report_figures_need_no_mathtext(monkeypatch):
     """The mathtext parser costs ~0.2 s to build in each process that draws: none is drawn."""
     import matplotlib.mathtext
 
-    from pt_active_mount.presentation.plots import figure_bytes
+    from pt_active_mount.presentation._figures import _figure_bytes as figure_bytes
 
     def refuse(self, text, *args, **kwargs):
         raise AssertionError(f"mathtext drawn: {text!r}")

@@ -355,3 +355,19 @@ def test_a_critically_damped_mode_has_its_exact_receptance():
     s = 2j * np.pi * np.array([0.0, 5.0, 25.0, 80.0])
     expected = np.outer(shape, shape)[None] / (s * s + 2 * w * s + w * w)[:, None, None]
     np.testing.assert_allclose(lti.receptance(s), expected, rtol=1e-10, atol=0)
+
+
+def test_every_receiver_says_its_kind():
+    """One protocol: the model asks a receiver its kind, never which attributes it has."""
+    modal = pam.ModalReceiver([25.0], [0.02], {"m1": [[0.0], [0.0], [0.01]]})
+    lti = pam.LTIReceiver(modal.state_space())
+    f = np.linspace(1.0, 100.0, 100)
+    measured = pam.ReceptanceReceiver(f, np.broadcast_to(np.eye(3) * 1e-7, (100, 3, 3)), ["m1"])
+    kinds = [(r.kind, r.in_coordinates) for r in (modal, lti, measured)]
+    assert kinds == [("modal", True), ("lti", False), ("receptance", False)]
+    system = pam.example("park-singh-active")
+    on = {r.kind: system.replace(receiver=r) for r in (modal, lti, measured)}
+    assert on["modal"].modal_receiver is modal
+    assert on["lti"].modal_receiver is None and on["receptance"].modal_receiver is None
+    with pytest.raises(pam.ModelError, match="state_space"):
+        pam.complex_modes(on["lti"])

@@ -328,7 +328,7 @@ class ActuatorDesign(Result):
 
     def plot(self, **options):
         """Commands and targets over frequency: `plot_design`."""
-        from ..presentation.plots import plot_design
+        from ..presentation.actuator_plots import plot_design
         return plot_design(self, **options)
 
     def coupling_table(self) -> str:

@@ -243,7 +243,7 @@ class FxlmsResult(Result):
 
         The signals over time are ``self.response.plot()``.
         """
-        from ..presentation.plots import plot_fxlms
+        from ..presentation.actuator_plots import plot_fxlms
         return plot_fxlms(self, **options)
 
 

@@ -596,7 +596,7 @@ class DecouplingReport(Result):
 
     def plot(self, **options):
         """The kinetic-energy distribution of the modes: `plot_energy_matrix`."""
-        from ..presentation.plots import plot_energy_matrix
+        from ..presentation.model_plots import plot_energy_matrix
         return plot_energy_matrix(self, **options)
 
     def table(self) -> str:

@@ -252,7 +252,7 @@ class HarmonicResponse(Result):
 
     def plot(self, **options):
         """The CG motions over frequency: `plot_motions` (its keywords are accepted)."""
-        from ..presentation.plots import plot_motions
+        from ..presentation.response_plots import plot_motions
         return plot_motions(self, **options)
 
     def as_dict(self) -> dict:

@@ -426,12 +426,12 @@ def _check_frequencies(system, f_hz) -> None:
 
 def _has_modes(system) -> bool:
     """Whether the system's modes exist in the model (no receiver known by receptance only)."""
-    return system.receiver is None or system.modal_receiver is not None
+    return system.receiver is None or system.receiver.in_coordinates
 
 
 def _require_stable_poles(system, what: str) -> None:
     """On an `LTIReceiver`, the coupled state space's poles; a measured receptance has none."""
-    if not hasattr(system.receiver, "velocity_system"):
+    if system.receiver is None or system.receiver.kind != "lti":
         return
     poles = state_space(system).poles()
     growing = poles[poles.real > 1e-12 * np.abs(poles)]

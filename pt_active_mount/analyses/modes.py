@@ -140,7 +140,7 @@ class ModeSet(Result, tuple):
 
         For the mode shapes themselves use `plot_mode_sheet` (it needs the system).
         """
-        from ..presentation.plots import plot_energy_matrix
+        from ..presentation.model_plots import plot_energy_matrix
         return plot_energy_matrix(self, **options)
 
     def tables(self) -> tuple:

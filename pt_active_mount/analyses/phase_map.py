@@ -66,7 +66,7 @@ class PhaseMap(Result):
 
     def plot(self, **options):
         """The magnitude over frequency and phase with the optimum: `plot_phase_map`."""
-        from ..presentation.plots import plot_phase_map
+        from ..presentation.actuator_plots import plot_phase_map
         return plot_phase_map(self, **options)
 
 

@@ -119,7 +119,7 @@ class StaticResult(Result):
 
     def plot(self, **options):
         """Deflection and force of every element: `plot_static`."""
-        from ..presentation.plots import plot_static
+        from ..presentation.model_plots import plot_static
         return plot_static(self, **options)
 
     def table(self) -> str:

@@ -78,7 +78,7 @@ class TimeResponse(Result, control.TimeResponseData):
 
     def plot(self, **options):
         """The outputs over time: `plot_time_response` (its keywords are accepted)."""
-        from ..presentation.plots import plot_time_response
+        from ..presentation.time_plots import plot_time_response
         return plot_time_response(self, **options)
 
 
@@ -318,7 +318,7 @@ class OrderTrack(Result):
 
     def plot(self, **options):
         """Each order's amplitude against rpm: `plot_order_track`."""
-        from ..presentation.plots import plot_order_track
+        from ..presentation.time_plots import plot_order_track
         return plot_order_track(self, **options)
 
 

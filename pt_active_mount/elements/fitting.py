@@ -109,7 +109,7 @@ class StiffnessFit(Result):
 
     def plot(self, **options):
         """Data and fit, storage stiffness and damping: `plot_fit`."""
-        from ..presentation.plots import plot_fit
+        from ..presentation.model_plots import plot_fit
         return plot_fit(self, **options)
 
     def tables(self) -> tuple:

@@ -194,7 +194,7 @@ def state_space(system, base_motion: bool = False) -> control.StateSpace:
     """
     require_system(system)
     moved = flag("base_motion", base_motion)
-    if system.receiver is not None and system.modal_receiver is None:
+    if system.receiver is not None and not system.receiver.in_coordinates:
         return system.cached(f"state_space_lti_{moved}", lambda s: _on_receiver(s, moved))
     if moved:
         return system.cached("state_space_base_motion", lambda s: _build(s, base_motion=True))
@@ -209,7 +209,7 @@ def _on_receiver(system, base_motion: bool) -> control.StateSpace:
     ``-sum_j e_j F_T,j`` per attachment by a static block, drive the receiver.
     """
     receiver = system.receiver
-    if not hasattr(receiver, "velocity_system"):
+    if receiver.kind != "lti":
         system.require_coordinates("state_space()")
     system.require_transfer_functions("state_space()")
     held = system.held()

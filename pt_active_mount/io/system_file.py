@@ -444,7 +444,7 @@ def _element_lines(element: Element, comments: bool = True) -> list:
 def _receiver_lines(receiver, file: str | None) -> list:
     rows = lambda matrix: "[" + ", ".join(_value(list(map(float, row))) for row in matrix) + "]"
     lines = ["", "[receiver]", f"name = {_value(receiver.name)}"]
-    if isinstance(receiver, ModalReceiver):
+    if receiver.kind == "modal":
         lines += ['type = "modal"', f"frequencies_hz = {_value(receiver.frequencies_hz)}  # Hz",
                   f"damping_ratios = {_value(receiver.damping_ratios)}"]
         for key, table in (("shapes", receiver.shapes), ("points", receiver.points)):
@@ -453,7 +453,7 @@ def _receiver_lines(receiver, file: str | None) -> list:
                           "mass-normalised, m per unit modal coordinate"]
                 lines += [f"{n} = {rows(v)}" for n, v in table.items()]
         return lines
-    if isinstance(receiver, LTIReceiver):
+    if receiver.kind == "lti":
         ss = receiver.system
         return lines + ['type = "state-space"  # inputs Fb_<name>_<x|y|z> (N), outputs b_... (m)',
                         f"names = {_value(list(receiver.names))}", f"A = {rows(ss.A)}",

@@ -130,6 +130,30 @@ class RigidBody:
     def _repr_html_(self) -> str:
         return self.tables()[0].html()
 
+    def equivalent_box(self) -> tuple:
+        """Edge lengths (m) and axes of the uniform box with this mass and principal moments.
+
+        For a box with edges ``a, b, c`` along its axes, ``I_1 = m (b^2 + c^2) / 12``
+        and so on, so ``a^2 = 6 (I_2 + I_3 - I_1) / m``: the size the mode pictures draw.
+
+        Returns
+        -------
+        edges : ndarray, shape (3,)
+            Along the principal axes, m (0 where the moments allow no box).
+        axes : ndarray, shape (3, 3)
+            The principal axes of inertia (columns), global frame.
+
+        Examples
+        --------
+        >>> import pt_active_mount as pam
+        >>> edges, axes = pam.example("park-singh-active").body.equivalent_box()
+        >>> [round(float(e), 3) for e in edges]
+        [0.445, 0.324, 0.303]
+        """
+        moments, axes = np.linalg.eigh(self.inertia_tensor)
+        edges = np.sqrt(np.maximum(6.0 * (moments.sum() - 2.0 * moments) / self.mass, 0.0))
+        return edges, axes
+
     def mass_matrix(self) -> np.ndarray:
         """The 6x6 mass matrix ``M = diag(m, m, m, J)`` for ``q = [x, y, z, rx, ry, rz]``."""
         matrix = np.zeros((6, 6))

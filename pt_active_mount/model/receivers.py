@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import re
 from dataclasses import dataclass, field
+from typing import ClassVar
 
 import control
 import numpy as np
@@ -88,8 +89,27 @@ def _shape_table(label: str, table, modes: int) -> tuple:
     return tuple(checked)
 
 
+class _Receiver:
+    """What every receiver tells the model about itself: its ``kind``.
+
+    - ``"modal"`` (`ModalReceiver`): its modes are coordinates of the model, so every
+      method, the modes and the state space see it;
+    - ``"lti"`` (`LTIReceiver`): a state space joined to the powertrain by
+      `control.interconnect` (the state space and Method I);
+    - ``"receptance"`` (`ReceptanceReceiver`): measured FRFs, coupled by frequency-based
+      substructuring in Method I only.
+    """
+
+    kind: str = ""
+
+    @property
+    def in_coordinates(self) -> bool:
+        """Whether the receiver's coordinates are in the model (its modes are the system's)."""
+        return self.kind == "modal"
+
+
 @dataclass(frozen=True, eq=False)
-class ModalReceiver:
+class ModalReceiver(_Receiver):
     """A flexible receiver (vehicle body, subframe) as mass-normalised modes.
 
     Parameters
@@ -124,6 +144,7 @@ class ModalReceiver:
     shapes: dict
     points: dict = field(default_factory=dict)
     name: str = "receiver"
+    kind: ClassVar[str] = "modal"
 
     def __post_init__(self):
         identifier("receiver name", self.name)
@@ -309,7 +330,7 @@ def _names_of(signals, prefix: str, label: str) -> list:
     return names
 
 
-class LTIReceiver:
+class LTIReceiver(_Receiver):
     """A receiver given as any python-control LTI system: forces in, displacements out.
 
     Parameters
@@ -333,6 +354,8 @@ class LTIReceiver:
     >>> pam.LTIReceiver(modal.state_space()).names
     ('m1',)
     """
+
+    kind = "lti"
 
     def __init__(self, system, name: str | None = None):
         if isinstance(system, control.TransferFunction):
@@ -455,7 +478,7 @@ class LTIReceiver:
                 f"states={self._ss.nstates})")
 
 
-class ReceptanceReceiver:
+class ReceptanceReceiver(_Receiver):
     """A receiver known by measured receptance FRFs: coupled in Method I only.
 
     Parameters
@@ -481,6 +504,8 @@ class ReceptanceReceiver:
     >>> pam.ReceptanceReceiver(f, H, ["m1"]).receptance(2j * np.pi * np.array([10.5])).shape
     (1, 3, 3)
     """
+
+    kind = "receptance"
 
     def __init__(self, f_hz, receptance, names, name: str = "receiver"):
         self.name = identifier("receiver name", name)

@@ -20,13 +20,15 @@ import numpy as np
 from ..errors import ModelError, ModelTypeError
 from ..results import Table
 from ..validation import identifier, real_vector
+from ._arrays import _SystemArrays
+from ._signals import _SignalNames
 from .assembly import _EXTERNAL_INPUTS, Assembly, SlotStack
 from .body import BASE, DOF_NAMES, MAIN_BODY, PlacedBody, RigidBody
 from .engine import Engine
-from .kinematics import mount_kinematics, point_displacement_matrix
+from .kinematics import mount_kinematics
 from .body import AXES
 from .mounts import _MOUNT_HEADER, Mount, _mount_row
-from .receivers import LTIReceiver, ModalReceiver, ReceptanceReceiver, receiver_signal
+from .receivers import _Receiver
 
 __all__ = ["MountingSystem", "ElementSlot", "require_system"]
 
@@ -100,7 +102,7 @@ def _read_only(value, _depth: int = 0):
     return value
 
 
-class MountingSystem:
+class MountingSystem(_SignalNames, _SystemArrays):
     """A 6-DOF rigid powertrain on tri-axial passive and active mounts.
 
     Parameters
@@ -251,7 +253,7 @@ class MountingSystem:
     def _check_receiver(receiver, mounts):
         if receiver is None:
             return None
-        if not isinstance(receiver, (ModalReceiver, LTIReceiver, ReceptanceReceiver)):
+        if not isinstance(receiver, _Receiver):
             raise ModelTypeError(f"receiver = {receiver!r:.80}: must be a ModalReceiver, "
                                  "LTIReceiver or ReceptanceReceiver (or None for the rigid "
                                  "ground)")
@@ -315,7 +317,8 @@ class MountingSystem:
     @property
     def modal_receiver(self):
         """The receiver if its coordinates join the model (a `ModalReceiver`), else ``None``."""
-        return self._receiver if isinstance(self._receiver, ModalReceiver) else None
+        return self._receiver if self._receiver is not None and self._receiver.in_coordinates \
+            else None
 
     @property
     def bodies(self) -> dict:
@@ -375,11 +378,11 @@ class MountingSystem:
         what : str
             The operation, for the message.
         """
-        if self._receiver is not None and self.modal_receiver is None:
+        if self._receiver is not None and not self._receiver.in_coordinates:
             kind = type(self._receiver).__name__
             allowed = ("frequency_response(..., method='direct'), harmonic_response and "
                        "state_space() (whose poles are the coupled eigenvalues)"
-                       if kind == "LTIReceiver" else
+                       if self._receiver.kind == "lti" else
                        "frequency_response(..., method='direct') and harmonic_response(..., "
                        "method='direct') (frequency-based substructuring)")
             raise ModelError(f"{what}: system {self._name!r} sits on {kind} "
@@ -766,158 +769,6 @@ class MountingSystem:
         stiffness[:, range(r0, d), range(r0, d)] = omega ** 2
         damping[:, range(r0, d), range(r0, d)] = 2 * np.broadcast_to(zeta, omega.shape) * omega
         return stiffness, damping
-
-    @property
-    def input_names(self) -> tuple:
-        """``('T', 'Fx', 'Fy', 'Fz', 'Mx', 'My', 'Mz', 'xa_<mount>', ...)``."""
-        return self.cached("input_names", lambda s: _EXTERNAL_INPUTS + s.receiver_load_names
-                           + tuple(f"xa_{name}" for name in s.active_mounts))
-
-    @property
-    def receiver_load_names(self) -> tuple:
-        """``Fb_<point>_<axis>``: a force (N, global) at each named point of the receiver."""
-        return tuple(receiver_signal("Fb", self.receiver_points))
-
-    @property
-    def base_input_names(self) -> tuple:
-        """``xb_<mount>_x``, ``xb_<mount>_y``, ``xb_<mount>_z`` of every mount (m, global axes).
-
-        The displacement of each mount's base attachment: zero on the rigid
-        ground (the default), an input of `frequency_response`,
-        `harmonic_response` (``base=``), `simulate` and
-        ``state_space(system, base_motion=True)``.  They are not among
-        `input_names`, so the default responses are those of the fixed ground.
-
-        Examples
-        --------
-        >>> import pt_active_mount as pam
-        >>> pam.example("park-singh-active").base_input_names[:3]
-        ('xb_m1_x', 'xb_m1_y', 'xb_m1_z')
-        """
-        return self.assembly().base_inputs
-
-    @property
-    def force_output_names(self) -> tuple:
-        """``F_<mount>_<axis>`` for every element, in mount then axis order."""
-        return self.cached("force_output_names", lambda s: tuple(
-            f"F_{slot.label}" for slot in s.element_slots()))
-
-    @property
-    def point_output_names(self) -> tuple:
-        """``x_<point>``, ``y_<point>``, ``z_<point>`` for every named point (global frame, m)."""
-        return tuple(f"{axis}_{name}" for name, _ in self._points for axis in "xyz")
-
-    @property
-    def receiver_output_names(self) -> tuple:
-        """``b_<name>_<axis>``: the receiver's displacement at each attachment and point (m)."""
-        return tuple(receiver_signal("b", self.attached_mounts + self.receiver_points))
-
-    @property
-    def displacement_output_names(self) -> tuple:
-        """The outputs after the forces: `point_output_names`, `body_output_names`,
-        `receiver_output_names` (the rows of ``Assembly.point_matrix``)."""
-        return self.point_output_names + self.body_output_names + self.receiver_output_names
-
-    @property
-    def output_names(self) -> tuple:
-        """``x y z rx ry rz``, then `force_output_names`, then `displacement_output_names`."""
-        return self.cached("output_names", lambda s: DOF_NAMES + s.force_output_names
-                           + s.displacement_output_names)
-
-    def point_matrix(self) -> np.ndarray:
-        """Rows of `point_output_names`: displacement of each named point per unit q (Eq. 16)."""
-        rows = [point_displacement_matrix(location) for _, location in self._points]
-        return np.vstack(rows) if rows else np.zeros((0, 6))
-
-    def element_kinematics(self) -> np.ndarray:
-        """Rows of `force_output_names`: each element's principal-axis displacement per unit q.
-
-        Of the element's near end, for the motion ``q`` of the body it is on.
-        """
-        return np.array([s.kinematics for s in self.element_slots()])
-
-    def base_kinematics(self) -> np.ndarray:
-        """Rows of `force_output_names` for the mounts on the base, about the powertrain CG.
-
-        ``G`` (Eq. 22) of the spring point (the mount's ``location``, where the
-        bodies' motions are taken, so the element is in equilibrium) from the
-        global origin; zero for a mount between two bodies.  The load into the
-        base is ``-sum_j G_j^T F_T,j`` with these rows.
-        """
-        rows = []
-        for slot in self.element_slots():
-            mount = slot.mount
-            if mount.between[1] != BASE:
-                rows.append(np.zeros(6))
-                continue
-            rows.append(mount_kinematics([mount.location], [mount.angles_deg])[0][
-                AXES.index(slot.axis)])
-        return np.array(rows)
-
-    # -- matrices --------------------------------------------------------------------
-    def mass_matrix(self) -> np.ndarray:
-        """The body's 6x6 mass matrix (without mount added mass)."""
-        return self._body.mass_matrix()
-
-    def require_transfer_functions(self, what: str) -> None:
-        """Raise `ModelError` naming the frequency-domain-only elements, if there are any.
-
-        Parameters
-        ----------
-        what : str
-            The operation that needs transfer functions, for the message.
-
-        Examples
-        --------
-        >>> import pt_active_mount as pam
-        >>> pam.example("park-singh-passive").require_transfer_functions("modes")
-        """
-        others = [s.label for s in self.element_slots() if not s.element.has_transfer_function]
-        if others:
-            raise ModelError(f"{what} needs transfer-function elements, but {others} are "
-                             "frequency-domain only (measured tables, structural damping); use "
-                             "frequency_response(..., method='direct')")
-
-    def added_mass_matrix(self) -> np.ndarray:
-        """6x6 mass added by the s^2 terms of the elements (``m_r`` of hydraulic mounts).
-
-        Frequency-domain elements (tables) add none.
-        """
-        assembly = self.assembly()
-        p2 = np.array([[slot.polynomial[0, 2] if slot.has_transfer_function else 0.0
-                        for slot in assembly.slots]])
-        return assembly.weighted_sum(p2)[0][:6, :6]
-
-    def stiffness_matrix(self, s) -> np.ndarray:
-        """The 6x6 dynamic stiffness ``K(s)`` of all mounts (passive paths), vectorised over ``s``.
-
-        Returns shape ``np.shape(s) + (6, 6)``; ``[s^2 M + K(s)] q = f`` (Eq. 3).
-        With a receiver it is the mounts' stiffness seen by the body with the
-        bases held (the body block of `Assembly.stiffness_matrix`).
-
-        Parameters
-        ----------
-        s : complex or array_like
-            Complex frequencies, 1/s.
-        """
-        s = np.asarray(s, dtype=complex)
-        return self.assembly().stiffness_matrix(s.ravel())[0][:, :6, :6].reshape(s.shape
-                                                                                  + (6, 6))
-
-    def static_stiffness(self) -> np.ndarray:
-        """``K(0)``, the static stiffness of all mounts (N/m, N m/rad), real 6x6.
-
-        A measured table contributes its ``static_stiffness`` and must have one.
-        With a receiver: the bases held, as `stiffness_matrix`.
-        """
-        return self.assembly().static_stiffness()[0][:6, :6]
-
-    def input_matrix(self) -> np.ndarray:
-        """6x7 generalised force per unit ``T, Fx, Fy, Fz, Mx, My, Mz``."""
-        matrix = np.zeros((6, len(_EXTERNAL_INPUTS)))
-        matrix[3:, 0] = self._crank_axis
-        matrix[:, 1:] = np.eye(6)
-        return matrix
 
 
 def require_system(value, name: str = "system") -> MountingSystem:

@@ -30,7 +30,7 @@ from ..io.nastran import UNIT_SYSTEMS, format_nastran
 from ..io.system_file import format_system
 from ..model.parameters import parameter_unit
 from ..studies.optimisation import optimise_layout
-from .plots import plot_rpm_order_map
+from .time_plots import plot_rpm_order_map
 from .report import write_report
 from ._options import (MAX_POINTS, STDIO, _stdin_text, resolve_system, _write_system, _print_json,
                       parse_actuator, frequency_grid, run_grid, _write_time_csv, _bounds,

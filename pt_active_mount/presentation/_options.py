@@ -22,7 +22,7 @@ from ..io.files import decode_text, write_atomic
 from ..io.measurements import COLUMN_NAMES
 from ..io.system_file import format_system, parse_system, read_system, write_system
 from ..validation import MAX_FREQUENCIES, MAX_TIME_STEPS
-from .plots import _figure_bytes, _save_figure
+from ._figures import _figure_bytes, _save_figure
 
 
 #: Upper bounds of the sizes the command line takes: those of the API (a typo should not

@@ -27,37 +27,8 @@ _EDGES = [(i, j) for i, j in itertools.combinations(range(8), 2)
           if bin(i ^ j).count("1") == 1]
 
 
-def _equivalent_box(body):
-    """Edge lengths (m) and axes of the uniform box with the body's mass and principal moments.
-
-    For a box with edges ``a, b, c`` along its axes, ``I_1 = m (b^2 + c^2) / 12``
-    and so on, so ``a^2 = 6 (I_2 + I_3 - I_1) / m``.
-
-    Parameters
-    ----------
-    body : RigidBody
-
-    Returns
-    -------
-    edges : ndarray, shape (3,)
-    axes : ndarray, shape (3, 3)
-        The principal axes of inertia (columns), global frame.
-
-    Examples
-    --------
-    >>> import pt_active_mount as pam
-    >>> edges, axes = _equivalent_box(pam.example("park-singh-active").body)
-    >>> [round(float(e), 3) for e in edges]
-    [0.445, 0.324, 0.303]
-    """
-    moments, axes = np.linalg.eigh(body.inertia_tensor)
-    total = moments.sum()
-    edges = np.sqrt(np.maximum(6.0 * (total - 2.0 * moments) / body.mass, 0.0))
-    return edges, axes
-
-
 def _box_corners(body) -> np.ndarray:
-    edges, axes = _equivalent_box(body)
+    edges, axes = body.equivalent_box()
     signs = np.array(list(itertools.product((-0.5, 0.5), repeat=3)))
     return (signs * edges) @ axes.T  # (8, 3) global coordinates from the CG
 
@@ -90,7 +61,7 @@ def deformed_points(system, mode, points, scale=None):
     motion = np.array([point_displacement_matrix(p) @ shape for p in reference])
     if scale is None:
         largest = np.linalg.norm(motion, axis=1).max()   # the longest displacement vector
-        size = _equivalent_box(system.body)[0].max()
+        size = system.body.equivalent_box()[0].max()
         scale = 0.15 * size / largest if largest > 0 else 1.0
     moved = np.array([p + scale * (point_displacement_matrix(p) @ shape)
                       for p in np.atleast_2d(points)])
@@ -187,7 +158,7 @@ def _draw(ax, system, mode, scale, index=None):
         ax.plot(*path.reshape(-1, 3).T, **style)
     locations = np.array([m.location for m in system.mounts])
     moved_mounts, _ = deformed_points(system, mode, locations, scale)
-    _draw_mounts(ax, system, 0.25 * _equivalent_box(system.body)[0].max())
+    _draw_mounts(ax, system, 0.25 * system.body.equivalent_box()[0].max())
     ax.plot(*moved_mounts.T, color="tab:orange", marker="o", markersize=4, linestyle="none",
             label="mount points, moved")
     ax.plot([0.0], [0.0], [0.0], color="k", marker="o", markersize=4.5, linestyle="none",
@@ -302,7 +273,7 @@ def plot_mode_sheet(system, modes=None, figure=None, *, ax=None, title=None, lab
         for axis in (panel.xaxis, panel.yaxis, panel.zaxis):
             axis.set_ticks([])
             axis.labelpad = -12
-    box = _equivalent_box(system.body)[0]
+    box = system.body.equivalent_box()[0]
     # a mode's amplitude is arbitrary: each is drawn to the same largest displacement
     heading = f"{system.name}: mode shapes ({modes.method} eigensolution)" if title is None \
         else title

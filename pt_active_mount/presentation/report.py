@@ -42,7 +42,8 @@ from ..model.system import require_system
 from ..validation import real_number
 from .mode_shapes import plot_axes, plot_mode_sheet
 from ._figures import offscreen
-from .plots import _figure_bytes, plot_acceleration_levels
+from ._figures import _figure_bytes
+from .response_plots import plot_acceleration_levels
 
 __all__ = ["write_report"]
 
@@ -556,7 +557,7 @@ def _write_sections(system, folder, settings, threshold, load_cases, processes):
     doc.heading(f"Mounting system report: {system.name}", 1)
     transfer_functions = all(e.has_transfer_function for m in system.mounts
                              for e in m.elements if e is not None)
-    modal = transfer_functions and (system.receiver is None or system.modal_receiver is not None)
+    modal = transfer_functions and (system.receiver is None or system.receiver.in_coordinates)
     sections = [("Settings", "settings", _settings_section), ("System", "system", _system_section),
                 ("Static sag and mount loads", "statics", _statics_section)]
     if load_cases is not None:

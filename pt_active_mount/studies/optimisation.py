@@ -162,7 +162,7 @@ class LayoutOptimisation(Result):
 
     def plot(self, **options):
         """The objective history and the energy distributions before and after: `plot_optimisation`."""
-        from ..presentation.plots import plot_optimisation
+        from ..presentation.study_plots import plot_optimisation
         return plot_optimisation(self, **options)
 
     def as_dict(self) -> dict:

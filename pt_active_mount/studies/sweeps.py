@@ -146,7 +146,7 @@ class SweepResult(Result):
 
     def plot(self, **options):
         """Body-mode frequencies and roll purity over the first varied parameter: `plot_sweep`."""
-        from ..presentation.plots import plot_sweep
+        from ..presentation.study_plots import plot_sweep
         return plot_sweep(self, **options)
 
     def variant(self, system, index: int):

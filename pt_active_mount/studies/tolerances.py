@@ -63,7 +63,7 @@ class ToleranceStudy(Result):
 
     def plot(self, **options):
         """The spread of every body-mode frequency and of the roll purity: `plot_tolerance_study`."""
-        from ..presentation.plots import plot_tolerance_study
+        from ..presentation.study_plots import plot_tolerance_study
         return plot_tolerance_study(self, **options)
 
     def table(self) -> str:
