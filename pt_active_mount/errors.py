@@ -43,7 +43,7 @@ class SystemFileError(ModelError):
     --------
     >>> import pt_active_mount as pam
     >>> try:
-    ...     pam.parse_system('format = 1')
+    ...     pam.parse_system('format = 2')
     ... except pam.SystemFileError as error:
     ...     print(error)
     <string>: file: missing key(s) ['name', 'body', 'mount']

@@ -173,7 +173,7 @@ def test_a_run_shorter_than_the_weakest_direction_needs_warns():
                                             r"spread 3.9"):
         run = pam.fxlms(system, np.arange(0.0, 1.0, DT), RPM, {2.0: (100.0, 0.0)},
                         targets=["rx", "ry"])
-    assert run.time_constant_s > 1.0 / 4.6
+    assert run.time_constant > 1.0 / 4.6
 
 
 def test_with_a_residual_the_mean_weights_are_the_optimum_and_a_slow_step_says_it_is_slow():
@@ -195,7 +195,7 @@ def test_with_a_residual_the_mean_weights_are_the_optimum_and_a_slow_step_says_i
     with pytest.warns(RuntimeWarning, match="shorter than the loop needs"):
         slow = pam.fxlms(ACTIVE, t, RPM, {2.0: (100.0, 0.0)}, targets=targets,
                          step=0.1 * bound)
-    assert 4.6 * slow.time_constant_s > t[-1]
+    assert 4.6 * slow.time_constant > t[-1]
 
 
 # -- the block-exact recursion against the sample-by-sample loop it replaced --------------

@@ -137,7 +137,7 @@ API = [
     (lambda: pam.harmonic_response(SYSTEM, F, commands={"m9": (1e-3, 0.0)}), ME,
      "unknown mount"),
     (lambda: pam.harmonic_response(SYSTEM, F, commands={"m1": 1e-3}), ME,
-     "must be (amplitude_m, phase_deg)"),
+     "must be (amplitude, phase_deg)"),
     (lambda: pam.harmonic_response(SYSTEM, F, commands={"m1": (-1e-3, 0.0)}), ME,
      "amplitude = -0.001: must be >= 0"),
     (lambda: pam.harmonic_response(SYSTEM, F, commands=[("m1", 1e-3)]), MT, "must be a dict"),

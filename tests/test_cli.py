@@ -238,7 +238,7 @@ def test_simulate_command(tmp_path):
     assert png.stat().st_size > 10000 and order_map.stat().st_size > 10000
     data = np.loadtxt(csv_path, delimiter=",", skiprows=1)
     header = csv_path.read_text().splitlines()[0].split(",")
-    assert header[:3] == ["time_s", "rpm", "T"] and "F_m1_z" in header
+    assert header[:3] == ["time", "rpm", "T"] and "F_m1_z" in header
     assert data.shape == (2001, len(header))
     np.testing.assert_allclose(data[[0, -1], 1], [900.0, 2100.0])
     t = data[:, 0]
@@ -565,11 +565,11 @@ def test_fit_per_amplitude_and_one_block():
     status, text = run("fit", path, "--per-amplitude", "--orders", "3/2", "--passive", "--json")
     fits = json.loads(text)["fits"]
     expected = pam.fit_amplitude_tables(pam.read_amplitude_tables(path), (3, 2), passive=True)
-    assert status == 0 and [f["amplitude_m"] for f in fits] == list(expected)
+    assert status == 0 and [f["amplitude"] for f in fits] == list(expected)
     for document, fit in zip(fits, expected.values()):
         np.testing.assert_allclose(document["numerator"], fit.element.numerator, rtol=1e-12)
     status, text = run("fit", path, "--amplitude", "0.5 mm", "--orders", "3/2", "--json")
-    one = pam.fit_dynamic_stiffness(pam.read_measurement(path, amplitude_m=5e-4), (3, 2))
+    one = pam.fit_dynamic_stiffness(pam.read_measurement(path, amplitude=5e-4), (3, 2))
     assert status == 0
     np.testing.assert_allclose(json.loads(text)["numerator"], one.element.numerator, rtol=1e-12)
 
@@ -584,7 +584,7 @@ def test_control_runs_fxlms_and_summarises_it(tmp_path):
     expected = pam.fxlms(pam.example("park-singh-active"), t, np.full_like(t, 1500.0),
                          {2.0: (100.0, 0.0)})
     assert summary["step"] == expected.step and summary["step_bound"] == expected.step_bound
-    assert summary["peak_stroke_m"]["m1"] == float(np.abs(expected.commands).max())
+    assert summary["peak_stroke"]["m1"] == float(np.abs(expected.commands).max())
     assert summary["reduction_db"]["rx"]["2"] > 20.0
 
 

@@ -14,9 +14,9 @@ from pt_active_mount.analyses.load_cases import _RESIDUAL_TOLERANCE
 
 PASSIVE = pam.example("park-singh-passive")
 CASES = [pam.LoadCase("curb"), pam.LoadCase("bump", (0.0, 0.0, -3.0)),
-         pam.LoadCase("WOT", torque_nm=300.0, gear_ratio=3.5, acceleration_g=(0.4, 0.0, 0.0)),
-         pam.LoadCase("braking", acceleration_g=(-0.9, 0.0, 0.0), force_n=(0.0, 200.0, 0.0),
-                      moment_nm=(10.0, 0.0, -20.0))]
+         pam.LoadCase("WOT", torque=300.0, gear_ratio=3.5, acceleration_g=(0.4, 0.0, 0.0)),
+         pam.LoadCase("braking", acceleration_g=(-0.9, 0.0, 0.0), force=(0.0, 200.0, 0.0),
+                      moment=(10.0, 0.0, -20.0))]
 
 
 def _linear_curves(system):
@@ -29,11 +29,11 @@ def test_linear_curves_give_the_linear_statics_exactly(system):
     for curves in (None, _linear_curves(system)):
         study = pam.solve_load_cases(system, CASES, curves)
         for case, result in zip(CASES, study.results):
-            torque = case.torque_nm * (case.gear_ratio or 1.0)
+            torque = case.torque * (case.gear_ratio or 1.0)
             g = _STANDARD_GRAVITY
             linear = pam.static_analysis(
                 system, gravity=tuple(g * (np.array(case.gravity_g) - case.acceleration_g)),
-                torque=torque, force=case.force_n, moment=case.moment_nm)
+                torque=torque, force=case.force, moment=case.moment)
             np.testing.assert_allclose(result.displacement, linear.displacement, rtol=1e-12,
                                        atol=1e-15)
             np.testing.assert_allclose(result.force, linear.force, rtol=1e-12, atol=1e-9)
@@ -128,7 +128,7 @@ acceleration_g = [0.3, 0, 0]
 
 def test_a_load_case_file_reads_to_the_same_objects():
     file = pam.parse_load_cases(CASE_FILE)
-    assert file.cases == (pam.LoadCase("curb"), pam.LoadCase("WOT", torque_nm=300.0,
+    assert file.cases == (pam.LoadCase("curb"), pam.LoadCase("WOT", torque=300.0,
                                                              gear_ratio=3.5,
                                                              acceleration_g=(0.3, 0.0, 0.0)))
     assert file.curves == {"m1_z": pam.SnubberCurve(280e3, 5e-4, float("inf"), 2e6),
@@ -163,7 +163,7 @@ def test_bad_load_case_files(text, message):
      "must be a SnubberCurve or ForceDeflectionTable"),
     (lambda: pam.LoadCase(""), pam.ModelTypeError, "must be a non-empty string"),
     (lambda: pam.LoadCase("a", gear_ratio=0.0), pam.ModelError, "gear_ratio = 0.0: must be > 0"),
-    (lambda: pam.SnubberCurve(0.0), pam.ModelError, "rate_n_per_m = 0.0: must be > 0"),
+    (lambda: pam.SnubberCurve(0.0), pam.ModelError, "rate = 0.0: must be > 0"),
     (lambda: pam.ForceDeflectionTable((0.0, 1.0), (0.0, -1.0)), pam.ModelError,
      "must increase"),
 ])
@@ -176,23 +176,23 @@ def test_each_case_sets_the_amplitude_and_preload_of_amplitude_tables():
     text = "frequency [Hz], amplitude [mm], preload [N], k [N/mm], c [N*s/m]\n" + "".join(
         f"{f}, {a}, {p}, {k + dk}, 300\n" for a, p, dk in
         ((0.1, 0, 0), (0.1, 1000, 40), (1, 0, -40), (1, 1000, 0)) for f, k in ((0.5, 280), (60, 300)))
-    element = parse_amplitude_tables(text, amplitude_m=1e-4, preload_n=0.0)
+    element = parse_amplitude_tables(text, amplitude=1e-4, preload=0.0)
     element = dataclasses.replace(element, tables=tuple(
         dataclasses.replace(t, static_stiffness=2.8e5) for t in element.tables))
     mounts = [pam.Mount(m.name, m.location, x=m.x, y=m.y, z=element) for m in PASSIVE.mounts]
     system = PASSIVE.replace(mounts=mounts)
-    result = pam.solve_load_cases(system, [pam.LoadCase("curb", amplitude_m=0.55e-3)]).results[0]
+    result = pam.solve_load_cases(system, [pam.LoadCase("curb", amplitude=0.55e-3)]).results[0]
     z = result.system.mounts[0].z
     force = result.force[result.elements.index("m1_z")]
-    assert z.amplitude_m == 0.55e-3 and z.preload_n == pytest.approx(force)
+    assert z.amplitude == 0.55e-3 and z.preload == pytest.approx(force)
     assert pam.parse_load_cases('[[case]]\nname = "a"\namplitude = "0.5 mm"\n').cases[0] \
-        .amplitude_m == 5e-4
+        .amplitude == 5e-4
 
 
 def test_a_stiffened_amplitude_table_is_scaled_as_a_whole():
     element = parse_amplitude_tables(
         "frequency [Hz], k [N/mm], c [N*s/m]\n# amplitude = 0.1 mm\n0.5, 280, 300\n60, 300, 250\n"
-        "# amplitude = 1 mm\n0.5, 240, 400\n60, 260, 350\n", amplitude_m=5e-4)
+        "# amplitude = 1 mm\n0.5, 240, 400\n60, 260, 350\n", amplitude=5e-4)
     element = dataclasses.replace(element, tables=tuple(
         dataclasses.replace(t, static_stiffness=s) for t, s in zip(element.tables, (2.8e5, 2.4e5))))
     mounts = [pam.Mount(m.name, m.location, x=m.x, y=m.y, z=element) for m in PASSIVE.mounts]

@@ -115,19 +115,19 @@ BLOCKS = ("frequency [Hz], k [N/mm], c [N*s/m]\n"
 def test_amplitude_blocks_by_comment_headers_and_by_a_column_agree():
     column = ("frequency [Hz], amplitude [mm], k [N/mm], c [N*s/m]\n"
               "1, 0.1, 280, 300\n50, 0.1, 300, 250\n1, 1, 240, 400\n50, 1, 260, 350\n")
-    a = parse_amplitude_tables(BLOCKS, amplitude_m=0.55e-3)
-    b = parse_amplitude_tables(column, amplitude_m=0.55e-3)
-    assert a == b and a.amplitudes_m == (1e-4, 1e-3)
-    one = pam.parse_measurement(BLOCKS, amplitude_m=1e-3)
+    a = parse_amplitude_tables(BLOCKS, amplitude=0.55e-3)
+    b = parse_amplitude_tables(column, amplitude=0.55e-3)
+    assert a == b and a.amplitudes == (1e-4, 1e-3)
+    one = pam.parse_measurement(BLOCKS, amplitude=1e-3)
     assert one == a.table_at(1e-3)
     with pytest.raises(pam.SystemFileError, match="2 blocks at"):
         pam.parse_measurement(BLOCKS)
 
 
 def test_amplitude_interpolation_reproduces_the_nodes_and_is_monotone_between():
-    element = pam.read_amplitude_tables(pam.sample_data("rig-amplitudes"), amplitude_m=1e-4)
+    element = pam.read_amplitude_tables(pam.sample_data("rig-amplitudes"), amplitude=1e-4)
     s = 2j * np.pi * np.array(element.tables[0].f_hz)
-    for amplitude, table in zip(element.amplitudes_m, element.tables):
+    for amplitude, table in zip(element.amplitudes, element.tables):
         np.testing.assert_allclose(element.with_operating_point(amplitude).dynamic_stiffness(s),
                                    table.dynamic_stiffness(s), rtol=1e-14)
     amplitudes = np.linspace(1e-4, 1e-3, 37)
@@ -137,8 +137,8 @@ def test_amplitude_interpolation_reproduces_the_nodes_and_is_monotone_between():
     assert np.all((steps <= 1e-9 * np.abs(storage[:-1])) | (steps >= -1e-9 * np.abs(storage[:-1])))
     for k in range(storage.shape[1]):  # between two nodes the value lies between theirs
         for low, high in ((0, 1), (1, 2)):
-            inside = (amplitudes >= element.amplitudes_m[low]) & \
-                (amplitudes <= element.amplitudes_m[high])
+            inside = (amplitudes >= element.amplitudes[low]) & \
+                (amplitudes <= element.amplitudes[high])
             ends = sorted([element.tables[low].dynamic_stiffness(s[k]).real,
                            element.tables[high].dynamic_stiffness(s[k]).real])
             assert np.all(storage[inside, k] >= ends[0] - 1e-9 * abs(ends[0]))
@@ -146,10 +146,10 @@ def test_amplitude_interpolation_reproduces_the_nodes_and_is_monotone_between():
 
 
 def test_outside_the_measured_amplitudes_is_an_error_unless_asked():
-    element = parse_amplitude_tables(BLOCKS, amplitude_m=2e-3)
-    with pytest.raises(pam.ModelError, match="amplitude_m = 0.002: outside the measured range"):
+    element = parse_amplitude_tables(BLOCKS, amplitude=2e-3)
+    with pytest.raises(pam.ModelError, match="amplitude = 0.002: outside the measured range"):
         element.dynamic_stiffness(2j * np.pi * 5.0)
-    held = parse_amplitude_tables(BLOCKS, amplitude_m=2e-3, extrapolate=True)
+    held = parse_amplitude_tables(BLOCKS, amplitude=2e-3, extrapolate=True)
     np.testing.assert_allclose(held.dynamic_stiffness(2j * np.pi * 5.0),
                                held.table_at(1e-3).dynamic_stiffness(2j * np.pi * 5.0))
     with pytest.raises(pam.ModelError, match="no operating amplitude"):
@@ -160,15 +160,15 @@ def test_preload_grid_is_bilinear():
     text = "frequency [Hz], amplitude [mm], preload [N], k [N/mm], c [N*s/m]\n" + "".join(
         f"{f}, {a}, {p}, {k + dk}, 300\n" for a, p, dk in
         ((0.1, 0, 0), (0.1, 1000, 40), (1, 0, -40), (1, 1000, 0)) for f, k in ((1, 280), (50, 300)))
-    element = parse_amplitude_tables(text, amplitude_m=0.55e-3, preload_n=500.0)
-    assert element.preloads_n == (0.0, 1000.0, 0.0, 1000.0)
+    element = parse_amplitude_tables(text, amplitude=0.55e-3, preload=500.0)
+    assert element.preloads == (0.0, 1000.0, 0.0, 1000.0)
     np.testing.assert_allclose(element.dynamic_stiffness(2j * np.pi * 1.0).real, 280e3)
-    moved = element.with_operating_point(amplitude_m=1e-4, preload_n=1000.0)
+    moved = element.with_operating_point(amplitude=1e-4, preload=1000.0)
     np.testing.assert_allclose(moved.dynamic_stiffness(2j * np.pi * 1.0).real, 320e3)
 
 
 def test_an_amplitude_table_element_in_a_system_file_and_method_i(tmp_path):
-    element = parse_amplitude_tables(BLOCKS, amplitude_m=0.55e-3)
+    element = parse_amplitude_tables(BLOCKS, amplitude=0.55e-3)
     base = pam.example("park-singh-passive")
     statics = [dataclasses.replace(t, static_stiffness=2.7e5) for t in element.tables]
     element = dataclasses.replace(element, tables=tuple(statics))
@@ -183,7 +183,7 @@ def test_an_amplitude_table_element_in_a_system_file_and_method_i(tmp_path):
 def test_fits_per_amplitude():
     element = pam.read_amplitude_tables(pam.sample_data("rig-amplitudes"))
     fits = [pam.fit_dynamic_stiffness(element.table_at(a), (3, 2), passive=True)
-            for a in element.amplitudes_m]
+            for a in element.amplitudes]
     statics = [fit.element.static_stiffness for fit in fits]
     assert statics[0] > statics[1] > statics[2]  # the rubber rate drops 10 % per step
 

@@ -221,7 +221,7 @@ def test_measured_table_extrapolation_holds_the_end_values():
     (lambda s: pam.frequency_response(s, "10 Hz"), "f_hz = '10 Hz'"),
     (lambda s: pam.harmonic_response(s, [1.0], commands={"m2": (1e-3, 0.0)}),
      "commands['m2']: not an active mount"),
-    (lambda s: pam.harmonic_response(s, [1.0], commands={"m1": 1e-3}), "(amplitude_m, phase_deg)"),
+    (lambda s: pam.harmonic_response(s, [1.0], commands={"m1": 1e-3}), "(amplitude, phase_deg)"),
     (lambda s: pam.harmonic_response(s, [1.0], commands={"m1": (-1e-3, 0.0)}), "must be >= 0"),
     (lambda s: pam.harmonic_response(s, [1.0], torque=float("inf")), "torque = inf"),
     (lambda s: pam.harmonic_response(s, [1.0])["phi"], "output 'phi': unknown"),
@@ -473,7 +473,7 @@ def test_base_motion_response_is_reciprocal_with_the_force_on_the_base(method):
     (lambda s: pam.harmonic_response(s, [1.0], base={"xb_z": (-1e-3, 0.0)}),
      "base['xb_z'] amplitude = -0.001"),
     (lambda s: pam.harmonic_response(s, [1.0], base={"xb_z": 1e-3}),
-     "base['xb_z'] = 0.001: must be (amplitude_m, phase_deg)"),
+     "base['xb_z'] = 0.001: must be (amplitude, phase_deg)"),
     (lambda s: pam.harmonic_response(s, [1.0], base=[("xb_z", 1e-3)]),
      "base = [('xb_z', 0.001)]: must be a dict"),
     (lambda s: pam.base_transmissibility(s, [1.0], ["T"]), "inputs ['T']: not base motion"),
@@ -532,7 +532,7 @@ def test_a_designs_commands_feed_the_harmonic_response(form):
     ({"m1": np.ones(5, complex)}, "commands['m1']: 5 phasors for 3 frequencies"),
     ({"m1": (np.ones(4), 0.0)}, "commands['m1'] amplitude: one number or one per frequency (3)"),
     ({"m1": (np.full(3, -1.0), 0.0)}, "commands['m1'] amplitude: must be >= 0 m"),
-    ({"m1": "1 mm"}, "commands['m1'] = '1 mm': must be (amplitude_m, phase_deg)"),
+    ({"m1": "1 mm"}, "commands['m1'] = '1 mm': must be (amplitude, phase_deg)"),
     (np.ones(1000), "commands = array([1., 1., 1., 1., 1., 1., 1., 1., 1., 1., 1., 1., 1."),
 ])
 def test_bad_commands_are_refused_in_one_short_line(commands, message):

@@ -9,7 +9,7 @@ from conftest import random_system, scaled_examples
 import pt_active_mount as pam
 
 GOOD = """
-format = 1
+format = 2
 name = "bench"
 crank_axis = [0.0, 1.0, 0.0]
 
@@ -24,7 +24,7 @@ products_of_inertia = "integral"
 [[mount]]
 name = "front"
 location = ["300 mm", "0 mm", "-0.1 m"]
-angles_deg = [15, "0 deg", "0.5 rad"]
+angles = [15, "0 deg", "0.5 rad"]
 
 [mount.x]
 type = "rubber"
@@ -135,8 +135,10 @@ BAD = [
     (replace_line('mass = "150 kg"', 'mass = "-150 kg"'), "body: mass = -150.0: must be > 0"),
     (replace_line('Izz = "7000000 kg*mm^2"', 'Izz = 60'), "triangle inequality"),
     (replace_line('products_of_inertia = "integral"\n', ''), "products_of_inertia is missing"),
-    (replace_line('format = 1', 'format = 2'), "format = 2: this version reads format = 1"),
-    (replace_line('format = 1\n', ''), "file: missing key(s) ['format']"),
+    (replace_line("format = 2", "format = 3"), "format = 3: this version reads format = 2"),
+    (replace_line("format = 2", "format = 1"),
+     "a format 1 file reads as format 2 once each mount's angles_deg is renamed angles"),
+    (replace_line('format = 2\n', ''), "file: missing key(s) ['format']"),
     (replace_line('location = [-0.3, 0.25, 0.0]', 'location = [-0.3, 0.25]'),
      "location = [-0.3, 0.25]: must have 3 items"),
     (replace_line('name = "left"', 'name = "front"'), "mount names ['front']: must be unique"),
@@ -150,8 +152,8 @@ BAD = [
     (replace_line('[mount.x]\ntype = "rubber"', '[mount.w]\ntype = "rubber"'),
      "unknown key(s) ['w']"),
     (GOOD + "\n[[mount\n", "not valid TOML"),
-    (replace_line("angles_deg = [15,", "angles_deg = [\"15 mm\","),
-     "angles_deg[0] = '15 mm': has dimension [length], expected that of deg"),
+    (replace_line("angles = [15,", "angles = [\"15 mm\","),
+     "angles[0] = '15 mm': has dimension [length], expected that of deg"),
 ]
 
 

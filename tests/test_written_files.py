@@ -52,7 +52,7 @@ def _element_fields(element):
 @pytest.mark.parametrize("system", SYSTEMS, ids=lambda s: s.name)
 def test_tomllib_reads_the_system_file_as_the_system(system):
     document = tomllib.loads(pam.format_system(system))
-    assert document["format"] == 1 and document["name"] == system.name
+    assert document["format"] == 2 and document["name"] == system.name
     assert document["description"] == system.description
     np.testing.assert_allclose(document["crank_axis"], system.crank_axis, rtol=1e-15)
     body = document["body"]
@@ -65,7 +65,7 @@ def test_tomllib_reads_the_system_file_as_the_system(system):
     assert [m["name"] for m in document["mount"]] == [m.name for m in system.mounts]
     for table, mount in zip(document["mount"], system.mounts):
         assert tuple(table["location"]) == mount.location
-        assert tuple(table["angles_deg"]) == mount.angles_deg
+        assert tuple(table["angles"]) == mount.angles_deg
         assert tuple(table.get("between", ("powertrain", "base"))) == mount.between
         for axis, element in zip(AXES, mount.elements):
             if element is None:
@@ -113,7 +113,7 @@ def test_csv_reads_the_simulation_file(tmp_path, capsys):
         reader = csv.reader(handle)
         header = next(reader)
         data = np.array([[float(v) for v in row] for row in reader])
-    assert header[:3] == ["time_s", "rpm", "T"] and len(set(header)) == len(header)
+    assert header[:3] == ["time", "rpm", "T"] and len(set(header)) == len(header)
     np.testing.assert_allclose(data[:, 0], np.arange(201) * 1e-3, rtol=0, atol=1e-15)
     np.testing.assert_allclose(data[:, 1], np.linspace(1200.0, 1800.0, 201), rtol=1e-12)
     # the torque column is the second engine order of 100 N m on the crank angle

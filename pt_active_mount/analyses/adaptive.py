@@ -91,7 +91,7 @@ class FxlmsResult(Result):
         (below 1: the loop converges; the message says so before the run does).
     final_rpm : float
         The engine speed at the last sample, rev/min.
-    time_constant_s : float
+    time_constant : float
         The time constant of the weakest direction of the averaged weights
         (``dt lambda_max / (step lambda_min)``: the eigenvalue spread), s; inf
         if unstable.  The weights settle to 1 % in about 4.6 of them; a shorter
@@ -124,7 +124,7 @@ class FxlmsResult(Result):
     limits: dict
     command_units: tuple = ()
     spectral_radius: float = float("nan")
-    time_constant_s: float = float("inf")
+    time_constant: float = float("inf")
     final_rpm: float = float("nan")
     rpm: np.ndarray | None = None
 

@@ -22,9 +22,9 @@ __all__ = ["harmonic_response", "HarmonicResponse"]
 
 
 def _commands(system, commands, count: int) -> dict:
-    """``{mount: (amplitude_m, phase_deg)}``, each a number or one per frequency (``count``).
+    """``{mount: (amplitude, phase_deg)}``, each a number or one per frequency (``count``).
 
-    Accepted: ``(amplitude_m, phase_deg)`` pairs; complex phasors ``X_A e^{j phi_A}``
+    Accepted: ``(amplitude, phase_deg)`` pairs; complex phasors ``X_A e^{j phi_A}``
     (m), one number or one per frequency; an `ActuatorDesign` (its ``as_commands()``).
     """
     if commands is None:
@@ -33,7 +33,7 @@ def _commands(system, commands, count: int) -> dict:
         commands = commands.as_commands()
     if not isinstance(commands, dict):
         raise ModelTypeError(f"commands = {commands!r:.80}: must be a dict mount -> "
-                             "(amplitude_m, phase_deg) or -> complex phasors (m), or an "
+                             "(amplitude, phase_deg) or -> complex phasors (m), or an "
                              "ActuatorDesign")
     checked = {}
     for mount, command in commands.items():
@@ -52,7 +52,7 @@ def _commands(system, commands, count: int) -> dict:
 def _command(where: str, command, count: int) -> tuple:
     """One actuator's command as (amplitude, phase): floats, or arrays of ``count``."""
     if isinstance(command, (str, bytes)):
-        raise ModelTypeError(f"{where} = {command!r:.80}: must be (amplitude_m, phase_deg) or "
+        raise ModelTypeError(f"{where} = {command!r:.80}: must be (amplitude, phase_deg) or "
                              "a complex phasor (m)")
     # (amplitude, phase), each a number or an array; complex values are phasors instead
     pair = isinstance(command, (tuple, list)) and len(command) == 2 and not any(
@@ -82,7 +82,7 @@ def _command(where: str, command, count: int) -> tuple:
             raise ModelError(f"{where} amplitude: must be >= 0 m")
         return (np.broadcast_to(amplitude, (count,)).astype(float),
                 np.broadcast_to(phase, (count,)).astype(float))
-    raise ModelError(f"{where} = {command!r:.80}: must be (amplitude_m, phase_deg), each a "
+    raise ModelError(f"{where} = {command!r:.80}: must be (amplitude, phase_deg), each a "
                      "number or one per frequency, or complex phasors X_A e^(j phi_A) in m")
 
 
@@ -279,7 +279,7 @@ def _base_motion(system, base) -> dict:
     if base is None:
         return {}
     if not isinstance(base, dict):
-        raise ModelTypeError(f"base = {base!r:.80}: must be a dict input -> (amplitude_m, "
+        raise ModelTypeError(f"base = {base!r:.80}: must be a dict input -> (amplitude, "
                              "phase_deg), e.g. {'xb_z': (1e-3, 0.0)}")
     names = system.base_input_names + _GROUND_INPUTS
     checked = {}
@@ -290,7 +290,7 @@ def _base_motion(system, base) -> dict:
                              f"{list(_GROUND_INPUTS)} (the whole ground) and "
                              f"xb_<mount>_<x|y|z> for the mounts {mounts}")
         if isinstance(motion, (str, bytes)) or np.ndim(motion) != 1 or len(motion) != 2:
-            raise ModelError(f"base[{name!r}] = {motion!r}: must be (amplitude_m, phase_deg)")
+            raise ModelError(f"base[{name!r}] = {motion!r}: must be (amplitude, phase_deg)")
         checked[name] = (real_number(f"base[{name!r}] amplitude", motion[0], minimum=0.0),
                          real_number(f"base[{name!r}] phase_deg", motion[1]))
     return checked
@@ -313,7 +313,7 @@ def harmonic_response(system, f_hz, torque: float = 100.0, commands=None,
     torque : float
         ``T_eng``, N m (default 100 N m, as in the paper's Figs. 8-12).
     commands : dict or ActuatorDesign, optional
-        ``{mount: (amplitude_m, phase_deg)}`` (each a number or one per
+        ``{mount: (amplitude, phase_deg)}`` (each a number or one per
         frequency), ``{mount: phasor}`` with complex ``X_A e^{j phi_A}`` in m (one,
         or one per frequency), or an `ActuatorDesign` on the same frequencies
         (its optimal commands); phases relative to the torque.
@@ -324,7 +324,7 @@ def harmonic_response(system, f_hz, torque: float = 100.0, commands=None,
         A system with growing modes has no steady state and is refused
         (`require_stable`); ``True`` returns the formal response all the same.
     base : dict, optional
-        ``{input: (amplitude_m, phase_deg)}`` with inputs
+        ``{input: (amplitude, phase_deg)}`` with inputs
         ``xb_<mount>_<x|y|z>`` (`MountingSystem.base_input_names`) or
         ``xb_x``, ``xb_y``, ``xb_z`` (``"xb_z"``: the whole ground, a uniform road input).
 

@@ -13,7 +13,7 @@ applied load.  At the solution, each element's tangent rate ``k_j`` becomes its
 static rate in the case's dynamic model (`LoadCaseResult.system`): a rubber
 element's ``k`` is replaced by it, any other element is scaled by
 ``k_j / K(0)`` (`scale_element`), and an amplitude/preload table gets the
-case's amplitude (`LoadCase.amplitude_m`) and the element's force as its
+case's amplitude (`LoadCase.amplitude`) and the element's force as its
 operating point.
 """
 
@@ -52,16 +52,16 @@ class LoadCase:
     name : str
     gravity_g : sequence of 3 floats
         Gravity in g along global X, Y, Z (default ``(0, 0, -1)``).
-    torque_nm : float
+    torque : float
         Mean engine torque about the crank axis, N m.
     gear_ratio : float, optional
-        The powertrain carries ``gear_ratio * torque_nm`` (the gearbox reaction).
+        The powertrain carries ``gear_ratio * torque`` (the gearbox reaction).
     acceleration_g : sequence of 3 floats
         Vehicle acceleration in g (braking is negative X): the powertrain feels
         the inertial load ``-m a``.
-    force_n, moment_nm : sequence of 3 floats
+    force, moment : sequence of 3 floats
         Extra force (N) and moment (N m) at the CG, global frame.
-    amplitude_m : float, optional
+    amplitude : float, optional
         The vibration amplitude of this case (m): the operating amplitude of every
         `AmplitudeDependentStiffness` in the case's dynamic model.
 
@@ -75,27 +75,27 @@ class LoadCase:
 
     name: str
     gravity_g: tuple = (0.0, 0.0, -1.0)
-    torque_nm: float = 0.0
+    torque: float = 0.0
     gear_ratio: float | None = None
     acceleration_g: tuple = (0.0, 0.0, 0.0)
-    force_n: tuple = (0.0, 0.0, 0.0)
-    moment_nm: tuple = (0.0, 0.0, 0.0)
-    amplitude_m: float | None = None
+    force: tuple = (0.0, 0.0, 0.0)
+    moment: tuple = (0.0, 0.0, 0.0)
+    amplitude: float | None = None
 
     def __post_init__(self):
         if not isinstance(self.name, str) or not self.name.strip():
             raise ModelTypeError(f"load case name = {self.name!r}: must be a non-empty string")
-        for field in ("gravity_g", "acceleration_g", "force_n", "moment_nm"):
+        for field in ("gravity_g", "acceleration_g", "force", "moment"):
             object.__setattr__(self, field, real_vector(f"{self.name}: {field}",
                                                         getattr(self, field), 3))
-        object.__setattr__(self, "torque_nm", real_number(f"{self.name}: torque_nm",
-                                                          self.torque_nm))
+        object.__setattr__(self, "torque", real_number(f"{self.name}: torque",
+                                                          self.torque))
         if self.gear_ratio is not None:
             object.__setattr__(self, "gear_ratio", real_number(
                 f"{self.name}: gear_ratio", self.gear_ratio, minimum=0.0, strict=True))
-        if self.amplitude_m is not None:
-            object.__setattr__(self, "amplitude_m", real_number(
-                f"{self.name}: amplitude_m", self.amplitude_m, minimum=0.0, strict=True))
+        if self.amplitude is not None:
+            object.__setattr__(self, "amplitude", real_number(
+                f"{self.name}: amplitude", self.amplitude, minimum=0.0, strict=True))
 
     def load(self, system) -> np.ndarray:
         """The generalised static load at the CG (N, N m), global frame."""
@@ -103,9 +103,9 @@ class LoadCase:
         f = np.zeros(6)
         f[:3] = mass * _STANDARD_GRAVITY * (np.array(self.gravity_g)
                                            - np.array(self.acceleration_g))
-        f[:3] += self.force_n
-        torque = self.torque_nm * (self.gear_ratio if self.gear_ratio is not None else 1.0)
-        f[3:] = torque * np.array(system.crank_axis) + np.array(self.moment_nm)
+        f[:3] += self.force
+        torque = self.torque * (self.gear_ratio if self.gear_ratio is not None else 1.0)
+        f[3:] = torque * np.array(system.crank_axis) + np.array(self.moment)
         return f
 
 
@@ -290,15 +290,15 @@ def _equilibrium(G, statics, curves, load):
     return q, c, F, k, iterations, float(np.linalg.norm(r) / scale)
 
 
-def _operating_element(element, rate, force, amplitude_m=None):
+def _operating_element(element, rate, force, amplitude=None):
     """The element of the dynamic model at an operating point: its static rate set to ``rate``.
 
     An amplitude/preload table takes the case's amplitude and its own force as preload.
     """
     if isinstance(element, AmplitudeDependentStiffness):
         element = element.with_operating_point(
-            amplitude_m=amplitude_m,
-            preload_n=float(force) if element.preloads_n is not None else None)
+            amplitude=amplitude,
+            preload=float(force) if element.preloads is not None else None)
     static = element.static_stiffness
     if static is None or static <= 0:
         return element
@@ -369,7 +369,7 @@ def solve_load_cases(system, cases, curves=None) -> LoadCaseStudy:
             for slot, rate, force in zip(slots, k, F):
                 if slot.mount.name == mount.name:
                     changes[slot.axis] = _operating_element(slot.element, rate, force,
-                                                            case.amplitude_m)
+                                                            case.amplitude)
             mounts.append(dataclasses.replace(mount, **changes))
         linearised = system.replace(mounts=mounts, name=f"{system.name} @ {case.name}")
         results.append(LoadCaseResult(case, q, load, tuple(s.label for s in slots), c, F, k,

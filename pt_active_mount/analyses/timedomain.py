@@ -65,8 +65,8 @@ class TimeResponse(Result, control.TimeResponseData):
 
     def as_dict(self) -> dict:
         """The JSON form of ``pt-active-mount simulate --json``: peaks and RMS per output."""
-        return {"time_s": [float(self.t[0]), float(self.t[-1])], "steps": int(len(self.t) - 1),
-                "outputs": {name: {"peak": peak, "at_s": at, "rms": rms}
+        return {"time": [float(self.t[0]), float(self.t[-1])], "steps": int(len(self.t) - 1),
+                "outputs": {name: {"peak": peak, "at": at, "rms": rms}
                             for name, (peak, at, rms) in self.peaks().items()}}
 
     def table(self) -> str:

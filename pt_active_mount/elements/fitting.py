@@ -416,7 +416,7 @@ def fit_amplitude_tables(element, orders=(1, 0), passive: bool = False) -> dict:
     Returns
     -------
     dict
-        ``{amplitude_m: StiffnessFit}``, or ``{(amplitude_m, preload_n): StiffnessFit}``
+        ``{amplitude: StiffnessFit}``, or ``{(amplitude, preload): StiffnessFit}``
         when the tables have preloads, in the order of the tables.
 
     Examples
@@ -430,7 +430,7 @@ def fit_amplitude_tables(element, orders=(1, 0), passive: bool = False) -> dict:
     if not isinstance(element, AmplitudeDependentStiffness):
         raise ModelTypeError(f"element = {element!r}: must be an AmplitudeDependentStiffness "
                              "(see read_amplitude_tables)")
-    keys = list(element.amplitudes_m) if element.preloads_n is None else \
-        list(zip(element.amplitudes_m, element.preloads_n))
+    keys = list(element.amplitudes) if element.preloads is None else \
+        list(zip(element.amplitudes, element.preloads))
     return {key: fit_dynamic_stiffness(table, orders, passive=passive)
             for key, table in zip(keys, element.tables)}

@@ -53,7 +53,7 @@ class SnubberCurve(StaticCurve):
 
     Parameters
     ----------
-    rate_n_per_m : float
+    linear_rate : float
         The rate ``k`` inside the gaps, N/m (> 0).
     gap_compression, gap_rebound : float
         The free travel before each snubber, m (>= 0; ``inf``: none).
@@ -70,14 +70,14 @@ class SnubberCurve(StaticCurve):
 
     kind: ClassVar[str] = "snubber"
 
-    rate_n_per_m: float
+    linear_rate: float
     gap_compression: float = float("inf")
     gap_rebound: float = float("inf")
     snubber_rate: float = 0.0
 
     def __post_init__(self):
-        object.__setattr__(self, "rate_n_per_m", real_number("rate_n_per_m", self.rate_n_per_m,
-                                                             minimum=0.0, strict=True))
+        object.__setattr__(self, "linear_rate", real_number("linear_rate", self.linear_rate,
+                                                            minimum=0.0, strict=True))
         for name in ("gap_compression", "gap_rebound"):
             value = getattr(self, name)
             if not (isinstance(value, float) and value == float("inf")):
@@ -89,10 +89,10 @@ class SnubberCurve(StaticCurve):
     def force(self, c) -> np.ndarray:
         c = np.asarray(c, dtype=float)
         over = np.maximum(c - self.gap_compression, 0.0) + np.minimum(c + self.gap_rebound, 0.0)
-        return self.rate_n_per_m * c + self.snubber_rate * over
+        return self.linear_rate * c + self.snubber_rate * over
 
     def rate(self, c) -> np.ndarray:
-        return self.rate_n_per_m + self.snubber_rate * self.in_contact(c)
+        return self.linear_rate + self.snubber_rate * self.in_contact(c)
 
     def in_contact(self, c) -> np.ndarray:
         c = np.asarray(c, dtype=float)
@@ -108,9 +108,9 @@ class ForceDeflectionTable(StaticCurve):
 
     Parameters
     ----------
-    deflection_m : sequence of float
+    deflections : sequence of float
         Compressions, m, strictly increasing, at least 2, including 0.
-    force_n : sequence of float
+    forces : sequence of float
         Static forces at them, N, increasing (a mount curve is monotone),
         0 at zero deflection.
 
@@ -124,30 +124,30 @@ class ForceDeflectionTable(StaticCurve):
 
     kind: ClassVar[str] = "table"
 
-    deflection_m: tuple
-    force_n: tuple
+    deflections: tuple
+    forces: tuple
 
     def __post_init__(self):
-        c = real_vector("deflection_m", self.deflection_m)
-        F = real_vector("force_n", self.force_n, len(c))
+        c = real_vector("deflections", self.deflections)
+        F = real_vector("forces", self.forces, len(c))
         if len(c) < 2 or np.any(np.diff(c) <= 0):
-            raise ModelError(f"deflection_m = {list(c)!r}: at least 2 values, strictly "
+            raise ModelError(f"deflections = {list(c)!r}: at least 2 values, strictly "
                              "increasing")
         if 0.0 not in c:
-            raise ModelError(f"deflection_m = {list(c)!r}: must include 0 (the free length)")
+            raise ModelError(f"deflections = {list(c)!r}: must include 0 (the free length)")
         if F[c.index(0.0)] != 0.0:
-            raise ModelError(f"force_n = {list(F)!r}: must be 0 at zero deflection")
+            raise ModelError(f"forces = {list(F)!r}: must be 0 at zero deflection")
         if np.any(np.diff(F) <= 0):
-            raise ModelError(f"force_n = {list(F)!r}: must increase with the deflection (a "
+            raise ModelError(f"forces = {list(F)!r}: must increase with the deflection (a "
                              "mount curve is monotone)")
-        object.__setattr__(self, "deflection_m", c)
-        object.__setattr__(self, "force_n", F)
+        object.__setattr__(self, "deflections", c)
+        object.__setattr__(self, "forces", F)
         curve = PchipInterpolator(c, F, extrapolate=False)
         object.__setattr__(self, "_curve", (curve, curve.derivative()))
 
     def _parts(self, c):
         c = np.asarray(c, dtype=float)
-        low, high = self.deflection_m[0], self.deflection_m[-1]
+        low, high = self.deflections[0], self.deflections[-1]
         return c, np.clip(c, low, high), low, high
 
     def force(self, c) -> np.ndarray:

@@ -262,7 +262,7 @@ class AmplitudeDependentStiffness(FrequencyDomainElement):
     Each table is a `MeasuredStiffness`; between the measured amplitudes (and
     preloads) K' and K'' are interpolated linearly, so the result is monotone
     between the nodes and equals each table at its node.  The element is
-    evaluated at its operating point ``amplitude_m`` (and ``preload_n``), which
+    evaluated at its operating point ``amplitude`` (and ``preload``), which
     `with_operating_point` changes (per load case, for instance).  Method I only.
 
     Parameters
@@ -270,13 +270,13 @@ class AmplitudeDependentStiffness(FrequencyDomainElement):
     tables : sequence of MeasuredStiffness
         One table per measured amplitude (and preload); with preloads they must
         form a full grid (every amplitude at every preload).
-    amplitudes_m : sequence of float
+    amplitudes : sequence of float
         The displacement amplitude of each table, m (> 0).
-    preloads_n : sequence of float, optional
+    preloads : sequence of float, optional
         The static preload of each table, N.
-    amplitude_m : float, optional
+    amplitude : float, optional
         The operating amplitude, m; required before evaluating.
-    preload_n : float, optional
+    preload : float, optional
         The operating preload, N (required when the tables have preloads).
     extrapolate : bool
         Outside the measured amplitudes (preloads) hold the nearest table
@@ -288,20 +288,20 @@ class AmplitudeDependentStiffness(FrequencyDomainElement):
     >>> low = pam.MeasuredStiffness([1.0, 50.0], k=[2.8e5, 3.0e5], c=[300.0, 250.0])
     >>> high = pam.MeasuredStiffness([1.0, 50.0], k=[2.4e5, 2.6e5], c=[400.0, 350.0])
     >>> element = pam.AmplitudeDependentStiffness((low, high), (0.1e-3, 1.0e-3),
-    ...                                           amplitude_m=0.55e-3)
+    ...                                           amplitude=0.55e-3)
     >>> round(float(element.dynamic_stiffness(2j * 3.141592653589793 * 1.0).real))
     260000
     """
 
     kind: ClassVar[str] = "amplitude-tables"
-    units: ClassVar[dict] = {"tables": "elements", "amplitudes_m": "m", "preloads_n": "N",
-                             "amplitude_m": "m", "preload_n": "N", "extrapolate": "bool"}
+    units: ClassVar[dict] = {"tables": "elements", "amplitudes": "m", "preloads": "N",
+                             "amplitude": "m", "preload": "N", "extrapolate": "bool"}
 
     tables: tuple
-    amplitudes_m: tuple
-    preloads_n: tuple | None = None
-    amplitude_m: float | None = None
-    preload_n: float | None = None
+    amplitudes: tuple
+    preloads: tuple | None = None
+    amplitude: float | None = None
+    preload: float | None = None
     extrapolate: bool = False
 
     def __post_init__(self):
@@ -310,66 +310,66 @@ class AmplitudeDependentStiffness(FrequencyDomainElement):
             raise ModelTypeError(f"tables = {self.tables!r}: must be a sequence of "
                                  "MeasuredStiffness")
         object.__setattr__(self, "tables", tables)
-        amplitudes = real_vector("amplitudes_m", self.amplitudes_m, len(tables))
+        amplitudes = real_vector("amplitudes", self.amplitudes, len(tables))
         if min(amplitudes) <= 0:
-            raise ModelError(f"amplitudes_m = {list(amplitudes)!r}: must be > 0")
-        object.__setattr__(self, "amplitudes_m", amplitudes)
+            raise ModelError(f"amplitudes = {list(amplitudes)!r}: must be > 0")
+        object.__setattr__(self, "amplitudes", amplitudes)
         keys = list(amplitudes)
-        if self.preloads_n is not None:
-            preloads = real_vector("preloads_n", self.preloads_n, len(tables))
-            object.__setattr__(self, "preloads_n", preloads)
+        if self.preloads is not None:
+            preloads = real_vector("preloads", self.preloads, len(tables))
+            object.__setattr__(self, "preloads", preloads)
             keys = list(zip(amplitudes, preloads))
         if len(set(keys)) != len(keys):
             raise ModelError("tables: two tables at the same amplitude (and preload)")
         a_nodes = np.unique(amplitudes)
-        p_nodes = np.unique(self.preloads_n) if self.preloads_n is not None else np.zeros(1)
+        p_nodes = np.unique(self.preloads) if self.preloads is not None else np.zeros(1)
         if len(a_nodes) * len(p_nodes) != len(tables):
             raise ModelError(f"tables: {len(tables)} tables do not form a full grid of "
                              f"{len(a_nodes)} amplitudes x {len(p_nodes)} preloads")
         object.__setattr__(self, "extrapolate", flag("extrapolate", self.extrapolate))
-        for name in ("amplitude_m", "preload_n"):
+        for name in ("amplitude", "preload"):
             value = getattr(self, name)
             if value is not None:
                 object.__setattr__(self, name, real_number(name, value,
-                                                           minimum=0.0 if name == "amplitude_m"
+                                                           minimum=0.0 if name == "amplitude"
                                                            else None))
-        if self.preloads_n is None and self.preload_n is not None:
-            raise ModelError(f"preload_n = {self.preload_n!r}: the tables have no preloads")
+        if self.preloads is None and self.preload is not None:
+            raise ModelError(f"preload = {self.preload!r}: the tables have no preloads")
         index = {key: k for k, key in enumerate(keys)}
-        grid = [[index[(a, p) if self.preloads_n is not None else a] for p in p_nodes]
+        grid = [[index[(a, p) if self.preloads is not None else a] for p in p_nodes]
                 for a in a_nodes]
         object.__setattr__(self, "_grid", (a_nodes, p_nodes, np.array(grid)))
 
-    def with_operating_point(self, amplitude_m=None, preload_n=None):
+    def with_operating_point(self, amplitude=None, preload=None):
         """The same tables at another operating amplitude (m) and preload (N)."""
         return dataclasses.replace(
-            self, amplitude_m=self.amplitude_m if amplitude_m is None else amplitude_m,
-            preload_n=self.preload_n if preload_n is None else preload_n)
+            self, amplitude=self.amplitude if amplitude is None else amplitude,
+            preload=self.preload if preload is None else preload)
 
-    def table_at(self, amplitude_m: float, preload_n: float | None = None) -> MeasuredStiffness:
+    def table_at(self, amplitude: float, preload: float | None = None) -> MeasuredStiffness:
         """The measured table at a node (for fitting per amplitude): exactly that table."""
-        keys = list(self.amplitudes_m) if self.preloads_n is None else \
-            list(zip(self.amplitudes_m, self.preloads_n))
+        keys = list(self.amplitudes) if self.preloads is None else \
+            list(zip(self.amplitudes, self.preloads))
         for k, key in enumerate(keys):
-            a, p = (key, None) if self.preloads_n is None else key
-            if np.isclose(a, amplitude_m, rtol=1e-12, atol=0.0) and (
-                    p is None or (preload_n is not None and np.isclose(p, preload_n, rtol=1e-12,
+            a, p = (key, None) if self.preloads is None else key
+            if np.isclose(a, amplitude, rtol=1e-12, atol=0.0) and (
+                    p is None or (preload is not None and np.isclose(p, preload, rtol=1e-12,
                                                                        atol=1e-12))):
                 return self.tables[k]
-        raise ModelError(f"amplitude_m = {amplitude_m!r}, preload_n = {preload_n!r}: not a "
+        raise ModelError(f"amplitude = {amplitude!r}, preload = {preload!r}: not a "
                          f"measured node; the nodes are {keys}")
 
     def _weights(self):
         a_nodes, p_nodes, grid = self._grid
-        if self.amplitude_m is None:
+        if self.amplitude is None:
             raise ModelError("AmplitudeDependentStiffness: no operating amplitude; use "
-                             "with_operating_point(amplitude_m=...)")
-        if self.preloads_n is not None and self.preload_n is None:
+                             "with_operating_point(amplitude=...)")
+        if self.preloads is not None and self.preload is None:
             raise ModelError("AmplitudeDependentStiffness: no operating preload; use "
-                             "with_operating_point(preload_n=...)")
-        ia, wa = _grid_weights(a_nodes, self.amplitude_m, "amplitude_m", self.extrapolate)
-        ip, wp = _grid_weights(p_nodes, self.preload_n if self.preloads_n is not None else 0.0,
-                               "preload_n", self.extrapolate)
+                             "with_operating_point(preload=...)")
+        ia, wa = _grid_weights(a_nodes, self.amplitude, "amplitude", self.extrapolate)
+        ip, wp = _grid_weights(p_nodes, self.preload if self.preloads is not None else 0.0,
+                               "preload", self.extrapolate)
         return [(grid[i, j], u * v) for i, u in zip(ia, wa) for j, v in zip(ip, wp) if u * v]
 
     def dynamic_stiffness(self, s) -> np.ndarray:

@@ -116,9 +116,9 @@ def _curve(where, table):
 def _case(where, table):
     _check_keys(where, table, _CASE_KEYS, ["name"])
     arguments = {"name": table["name"]}
-    names = {"gravity_g": "gravity_g", "torque": "torque_nm", "gear_ratio": "gear_ratio",
-             "acceleration_g": "acceleration_g", "force": "force_n", "moment": "moment_nm",
-             "amplitude": "amplitude_m"}
+    names = {"gravity_g": "gravity_g", "torque": "torque", "gear_ratio": "gear_ratio",
+             "acceleration_g": "acceleration_g", "force": "force", "moment": "moment",
+             "amplitude": "amplitude"}
     for key, unit in _CASE_KEYS.items():
         if key == "name" or key not in table:
             continue
@@ -146,7 +146,7 @@ def parse_load_cases(text: str, source: str = "<string>") -> _LoadCaseFile:
     >>> import pt_active_mount as pam
     >>> file = pam.parse_load_cases('[curves.m1_z]\\ntype = "snubber"\\nrate = "280 N/mm"\\n'
     ...                             '[[case]]\\nname = "bump"\\ngravity_g = [0, 0, -3]\\n')
-    >>> file.curves["m1_z"].rate_n_per_m, file.cases[0].gravity_g
+    >>> file.curves["m1_z"].linear_rate, file.cases[0].gravity_g
     (280000.0, (0.0, 0.0, -3.0))
     """
     try:

@@ -351,7 +351,7 @@ def _blocks(f, amplitude, preload):
 
 
 def parse_measurement(text: str, source: str = "<string>", extrapolate: bool = False,
-                      static_stiffness=None, columns=None, amplitude_m=None, preload_n=None,
+                      static_stiffness=None, columns=None, amplitude=None, preload=None,
                       allow_active: bool = False, skip_rows: int = 0) -> MeasuredStiffness:
     """Read a measurement from CSV text into a `MeasuredStiffness` table (SI inside).
 
@@ -370,7 +370,7 @@ def parse_measurement(text: str, source: str = "<string>", extrapolate: bool = F
     columns : dict, optional
         ``{role: column name or 0-based index}`` for headers the synonyms do not
         cover; roles are the keys of `COLUMN_NAMES`.
-    amplitude_m, preload_n : float, optional
+    amplitude, preload : float, optional
         The block to read from a file with several amplitude (preload) blocks;
         `parse_amplitude_tables` reads them all.
     allow_active : bool
@@ -387,18 +387,18 @@ def parse_measurement(text: str, source: str = "<string>", extrapolate: bool = F
     >>> round(table.dynamic_stiffness(2j * 3.141592653589793).real)
     279977
     """
-    f, K, amplitude, preload, lines, pair = _read(text, source, columns, skip_rows)
-    blocks = _blocks(f, amplitude, preload)
-    if len(blocks) > 1 or amplitude_m is not None or preload_n is not None:
-        wanted = (amplitude_m, preload_n)
+    f, K, amplitudes, preloads, lines, pair = _read(text, source, columns, skip_rows)
+    blocks = _blocks(f, amplitudes, preloads)
+    if len(blocks) > 1 or amplitude is not None or preload is not None:
+        wanted = (amplitude, preload)
         def same(value, wanted):  # block values come through a unit factor: 1e-12 tolerance
             return wanted is None or (value is not None and np.isclose(value, wanted,
                                                                        rtol=1e-12, atol=0.0))
         chosen = [rows for key, rows in blocks.items()
-                  if same(key[0], amplitude_m) and same(key[1], preload_n)]
+                  if same(key[0], amplitude) and same(key[1], preload)]
         if len(chosen) != 1:
             raise SystemFileError(f"{source}: {len(blocks)} blocks at (amplitude m, preload N) "
-                                  f"{list(blocks)}; choose one with amplitude_m= / preload_n= "
+                                  f"{list(blocks)}; choose one with amplitude= / preload= "
                                   f"(asked {wanted}) or read them all with "
                                   "parse_amplitude_tables")
         rows = chosen[0]
@@ -409,7 +409,7 @@ def parse_measurement(text: str, source: str = "<string>", extrapolate: bool = F
 
 
 def parse_amplitude_tables(text: str, source: str = "<string>", extrapolate: bool = False,
-                           columns=None, amplitude_m=None, preload_n=None,
+                           columns=None, amplitude=None, preload=None,
                            allow_active: bool = False, skip_rows: int = 0
                            ) -> AmplitudeDependentStiffness:
     """Read every amplitude (and preload) block of a file into an `AmplitudeDependentStiffness`.
@@ -420,42 +420,42 @@ def parse_amplitude_tables(text: str, source: str = "<string>", extrapolate: boo
         As for `parse_measurement`.
     extrapolate : bool
         Allow evaluations outside the measured band and the measured amplitudes.
-    amplitude_m, preload_n : float, optional
+    amplitude, preload : float, optional
         The operating point the element starts at.
 
     Examples
     --------
     >>> import pt_active_mount as pam
-    >>> element = pam.read_amplitude_tables(pam.sample_data("rig-amplitudes"), amplitude_m=5e-4)
-    >>> element.amplitudes_m
+    >>> element = pam.read_amplitude_tables(pam.sample_data("rig-amplitudes"), amplitude=5e-4)
+    >>> element.amplitudes
     (0.0001, 0.0005, 0.001)
     """
-    f, K, amplitude, preload, lines, pair = _read(text, source, columns, skip_rows)
-    if amplitude is None:
+    f, K, amplitudes, preloads, lines, pair = _read(text, source, columns, skip_rows)
+    if amplitudes is None:
         raise SystemFileError(f"{source}: no amplitude column and no '# amplitude = ...' block "
                               "headers; read a single table with parse_measurement")
-    blocks = _blocks(f, amplitude, preload)
+    blocks = _blocks(f, amplitudes, preloads)
     tables = [_table(source, f[rows], K[rows], lines[rows], pair, extrapolate, None,
                      allow_active) for rows in blocks.values()]
     keys = list(blocks)
     try:
         return AmplitudeDependentStiffness(
             tuple(tables), tuple(float(a) for a, _ in keys),
-            None if preload is None else tuple(float(p) for _, p in keys),
-            amplitude_m=amplitude_m, preload_n=preload_n, extrapolate=extrapolate)
+            None if preloads is None else tuple(float(p) for _, p in keys),
+            amplitude=amplitude, preload=preload, extrapolate=extrapolate)
     except (ModelError, ModelTypeError) as error:
         raise SystemFileError(f"{source}: {error}") from None
 
 
-def read_amplitude_tables(path, extrapolate: bool = False, columns=None, amplitude_m=None,
-                          preload_n=None, allow_active: bool = False, skip_rows: int = 0,
+def read_amplitude_tables(path, extrapolate: bool = False, columns=None, amplitude=None,
+                          preload=None, allow_active: bool = False, skip_rows: int = 0,
                           encoding: str = "auto") -> AmplitudeDependentStiffness:
     """`parse_amplitude_tables` of a file.
 
     Parameters
     ----------
     path : str or os.PathLike
-    extrapolate, columns, amplitude_m, preload_n, allow_active, skip_rows
+    extrapolate, columns, amplitude, preload, allow_active, skip_rows
         As for `parse_amplitude_tables`.
     encoding : str
         As for `read_measurement`.
@@ -467,12 +467,12 @@ def read_amplitude_tables(path, extrapolate: bool = False, columns=None, amplitu
     3
     """
     return parse_amplitude_tables(_read_text(path, "measurement file", encoding),
-                                  os.fspath(path), extrapolate, columns, amplitude_m, preload_n,
+                                  os.fspath(path), extrapolate, columns, amplitude, preload,
                                   allow_active, skip_rows)
 
 
 def read_measurement(path, extrapolate: bool = False, static_stiffness=None, columns=None,
-                     amplitude_m=None, preload_n=None, allow_active: bool = False,
+                     amplitude=None, preload=None, allow_active: bool = False,
                      skip_rows: int = 0, encoding: str = "auto") -> MeasuredStiffness:
     """Read a measurement CSV file (see the module docstring) into a `MeasuredStiffness`.
 
@@ -483,7 +483,7 @@ def read_measurement(path, extrapolate: bool = False, static_stiffness=None, col
     ----------
     path : str or os.PathLike
         A CSV file (see the module docstring).
-    extrapolate, static_stiffness, columns, amplitude_m, preload_n, allow_active, skip_rows
+    extrapolate, static_stiffness, columns, amplitude, preload, allow_active, skip_rows
         As for `parse_measurement`.
     encoding : str
         ``"auto"`` (default): a byte-order mark's UTF-8 or UTF-16, else UTF-8,
@@ -497,7 +497,7 @@ def read_measurement(path, extrapolate: bool = False, static_stiffness=None, col
     40
     """
     return parse_measurement(_read_text(path, "measurement file", encoding), os.fspath(path),
-                             extrapolate, static_stiffness, columns, amplitude_m, preload_n,
+                             extrapolate, static_stiffness, columns, amplitude, preload,
                              allow_active, skip_rows)
 
 

@@ -1,7 +1,7 @@
 """System files: a whole `MountingSystem` in TOML (see ``docs/system-file.md``).
 
 Quantities are plain numbers in SI units or strings with units (``"280 N/mm"``),
-converted with pint; angles are in degrees.  `save` writes plain SI numbers, so
+converted with pint; angles are in degrees.  `write_system` writes plain SI numbers, so
 that ``read_system(write_system(system))`` gives back an identical system.
 """
 
@@ -46,7 +46,7 @@ from ..units import to_si
 __all__ = ["read_system", "parse_system", "write_system", "format_system"]
 
 #: The version written in (and required of) the ``format`` key.
-_FORMAT_VERSION = 1
+_FORMAT_VERSION = 2
 
 #: Element classes by their ``type`` in system files.
 _ELEMENT_TYPES = {cls.kind: cls for cls in (Rubber, Rational, Hydraulic, HydraulicCoefficients,
@@ -210,7 +210,7 @@ def _mount(index: int, table) -> Mount:
     where = f"mount[{index}]"
     if isinstance(table, dict) and isinstance(table.get("name"), str):
         where = f"mount[{index}] ({table['name']})"
-    _check_keys(where, table, ("name", "location", "angles_deg", "between", "base_location",
+    _check_keys(where, table, ("name", "location", "angles", "between", "base_location",
                                "rates", "damping") + AXES, ("name", "location"))
     elements = {axis: _element(f"{where}.{axis}", table[axis]) for axis in AXES if axis in table}
     if "rates" in table:      # the compact tri-axial rubber: rates (and damping) along x, y, z
@@ -219,7 +219,7 @@ def _mount(index: int, table) -> Mount:
         raise SystemFileError(f"{where}.damping: goes with rates = [k_x, k_y, k_z] (a rubber "
                               "mount in one line); give the elements' c otherwise")
     location = _numbers(f"{where}.location", table["location"], "m", 3)
-    angles = _numbers(f"{where}.angles_deg", table.get("angles_deg", [0.0, 0.0, 0.0]), "deg", 3)
+    angles = _numbers(f"{where}.angles", table.get("angles", [0.0, 0.0, 0.0]), "deg", 3)
     ends = {}
     if "between" in table:
         between = table["between"]
@@ -354,8 +354,11 @@ def parse_system(text: str, source: str = "<string>", folder: str = ".") -> Moun
                                        "body", "mount", "receiver", "placed_body", "engine"),
                     ("format", "name", "body", "mount"))
         if document["format"] != _FORMAT_VERSION:
+            # format 1 (pt_active_mount 0.1) named the mount angles angles_deg
+            hint = ("; a format 1 file reads as format 2 once each mount's angles_deg is "
+                    "renamed angles" if document["format"] == 1 else "")
             raise SystemFileError(f"format = {document['format']!r}: this version reads "
-                                  f"format = {_FORMAT_VERSION}")
+                                  f"format = {_FORMAT_VERSION}{hint}")
         mounts = document["mount"]
         if not isinstance(mounts, list) or not mounts:
             raise SystemFileError("mount: must be one or more [[mount]] tables")
@@ -487,7 +490,7 @@ def format_system(system: MountingSystem, receptance_file: str | None = None) ->
     --------
     >>> import pt_active_mount as pam
     >>> print(pam.format_system(pam.example("park-singh-passive")).splitlines()[1])
-    format = 1
+    format = 2
     """
     if not isinstance(system, MountingSystem):
         raise ModelTypeError(f"system = {system!r}: must be a MountingSystem")
@@ -508,7 +511,7 @@ def format_system(system: MountingSystem, receptance_file: str | None = None) ->
     for mount in system.mounts:
         lines += ["", "[[mount]]", f"name = {_value(mount.name)}",
                   f"location = {_value(mount.location)}  # m",
-                  f"angles_deg = {_value(mount.angles_deg)}"]
+                  f"angles = {_value(mount.angles_deg)}  # deg"]
         if mount.between != (MAIN_BODY, BASE):
             lines.append(f"between = {_value(list(mount.between))}")
         if mount.base_location is not None:
@@ -550,7 +553,7 @@ def write_system(system: MountingSystem, path) -> None:
     >>> path = pathlib.Path(tempfile.mkdtemp()) / "system.toml"
     >>> pam.write_system(pam.example("park-singh-passive"), path)
     >>> path.read_text().splitlines()[1]
-    'format = 1'
+    'format = 2'
     """
     receptance_file = None
     if not isinstance(getattr(system, "receiver", None), ReceptanceReceiver):

@@ -185,9 +185,9 @@ def _simulate(arguments, out):
                f"{arguments.mean_torque:g} N m), {t[-1]:g} s in steps of {arguments.dt:g} s")
     if arguments.json:
         _print_json({"system": system.name, "description": heading, "rpm": arguments.rpm,
-                     "order": order, "torque_nm": arguments.torque,
-                     "mean_torque_nm": arguments.mean_torque, "dt_s": arguments.dt,
-                     "duration_s": float(t[-1]), **response.as_dict()}, out)
+                     "order": order, "torque": arguments.torque,
+                     "mean_torque": arguments.mean_torque, "dt": arguments.dt,
+                     "duration": float(t[-1]), **response.as_dict()}, out)
         return
     print(heading, file=text_out)
     print(response.table(), file=text_out)
@@ -273,18 +273,18 @@ def _fit(arguments, out):
             read_amplitude_tables(source, encoding=arguments.encoding, **reading)
         fits = fit_amplitude_tables(tables, orders, passive=arguments.passive)
         if arguments.json:
-            _print_json({"fits": [{"amplitude_m": key if tables.preloads_n is None else key[0],
-                                   "preload_n": None if tables.preloads_n is None else key[1],
+            _print_json({"fits": [{"amplitude": key if tables.preloads is None else key[0],
+                                   "preload": None if tables.preloads is None else key[1],
                                    **fit.as_dict()} for key, fit in fits.items()]}, out)
             return
         for key, fit in fits.items():
-            print(f"{source}: amplitude {key if tables.preloads_n is None else key[0]:g} m"
-                  + ("" if tables.preloads_n is None else f", preload {key[1]:g} N")
+            print(f"{source}: amplitude {key if tables.preloads is None else key[0]:g} m"
+                  + ("" if tables.preloads is None else f", preload {key[1]:g} N")
                   + f", {len(fit.f_hz)} points", file=text_out)
             print(fit.table(), file=text_out)
         return
-    data = parse_measurement(text, source, amplitude_m=arguments.amplitude, **reading) \
-        if text is not None else read_measurement(source, amplitude_m=arguments.amplitude,
+    data = parse_measurement(text, source, amplitude=arguments.amplitude, **reading) \
+        if text is not None else read_measurement(source, amplitude=arguments.amplitude,
                                                   encoding=arguments.encoding, **reading)
     fit = fit_dynamic_stiffness(data, orders, passive=arguments.passive)
     if arguments.plot:
@@ -332,7 +332,7 @@ def _control(arguments, out):
     summary = {"system": system.name, "orders": list(orders), "targets": list(run.targets),
                "actuators": list(run.actuators), "step": run.step, "step_bound": run.step_bound,
                "diverged": run.diverged, "message": run.message,
-               "peak_stroke_m": {a: float(np.abs(c).max())
+               "peak_stroke": {a: float(np.abs(c).max())
                                  for a, c in zip(run.actuators, run.commands)},
                "actuator_limits": run.limits,
                # null where there was no error to reduce (a zero torque): 0 / 0 is no number

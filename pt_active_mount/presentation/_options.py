@@ -172,7 +172,7 @@ def _write_rows(path, header, rows, out):
 
 def _write_time_csv(response, rpm, path, out):
     columns = np.vstack([response.time, rpm, response.inputs, response.outputs])
-    _write_rows(path, ["time_s", "rpm"] + list(response.input_labels)
+    _write_rows(path, ["time", "rpm"] + list(response.input_labels)
                 + list(response.output_labels),
                 ([repr(float(v)) for v in column] for column in columns.T), out)
 
