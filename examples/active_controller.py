@@ -1,10 +1,11 @@
-"""Designing the active mount controller: plant, secondary path, FxLMS, feedback.
+"""Designing the active mount controller: plant, secondary path, FxLMS, feedback
+=============================================================================
 
 park-singh-active at 1500 rpm (the firing order at 50 Hz): the secondary path
 from the actuator to the roll, its exact FxLMS step bound, a filtered-x LMS run
 that converges to design_actuator's optimum, the order tracking of the roll,
 and a force-feedback loop closed by signal name with its margins.  Runs
-headless:
+headless::
 
     python examples/active_controller.py [OUTPUT_DIR]
 """

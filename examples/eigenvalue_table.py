@@ -1,8 +1,9 @@
-"""Table-1-style comparison: modes of the paper's passive and active focalized systems.
+"""Table-1-style comparison: modes of the paper's passive and active focalized systems
+===================================================================================
 
 Prints, for ``park-singh-passive`` and ``park-singh-active``, the complex
 eigensolution (spectrally-varying mounts) next to the real eigensolution with
-static stiffness, and saves a frequency/damping chart.  Runs headless:
+static stiffness, and saves a frequency/damping chart.  Runs headless::
 
     python examples/eigenvalue_table.py [OUTPUT_DIR]
 """

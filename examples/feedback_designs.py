@@ -1,14 +1,17 @@
-"""Feedback designs on the powertrain plant: skyhook damping, LQR and H2 (python-control + slycot).
+"""Feedback designs on the plant: skyhook damping, LQR and H2 (python-control + slycot)
+====================================================================================
 
 park-singh-active:
+
 - skyhook: an inertial actuator at mount 1 pushes against the absolute vertical
   velocity of its point, F = -c_sky v (``with_actuators`` + ``close_loop``);
 - LQR: state feedback on the actuator displacement xa_m1 weighting the roll
   (``control.lqr``);
 - H2: an output-feedback controller from a noisy roll measurement to xa_m1
   (``control.h2syn``, slycot).
+
 Prints the damping of the roll mode and the roll peak under the torque for
-each, and saves the roll FRFs. Runs headless:
+each, and saves the roll FRFs. Runs headless::
 
     python examples/feedback_designs.py [OUTPUT_DIR]
 """

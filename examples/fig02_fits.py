@@ -1,8 +1,9 @@
-"""The paper's Fig. 2: measured k(w), c(w) of a rubber and a hydraulic mount, and their TF fits.
+"""The paper's Fig. 2: measured k(w), c(w) of a rubber and a hydraulic mount, and their TF fits
+============================================================================================
 
 Uses the shipped synthetic measurements (see docs/fitting.md): the rubber
 mount fitted with orders 1/0 (k + c s) and the hydraulic mount with orders
-3/2. Runs headless:
+3/2. Runs headless::
 
     python examples/fig02_fits.py [OUTPUT_DIR]
 """

@@ -1,11 +1,12 @@
-"""The paper's Fig. 9: the effect of the actuator displacement on park-singh-active.
+"""The paper's Fig. 9: the effect of the actuator displacement on park-singh-active
+================================================================================
 
 Three cases under T = 100 N m: X_A = 0; X_A = 1.0 mm in phase with the torque;
 X_A = 1.5 mm out of phase (180 deg). The paper says the out-of-phase command
 reduces the roll "in overall frequency range" and the in-phase one amplifies it.
 The model reproduces the trends but not "overall": out of phase reduces the roll
 over 78 % of 1-50 Hz, in phase amplifies it over 83 %; the script prints the
-measured shares and band-RMS ratios (docs/reproduction.md). Runs headless:
+measured shares and band-RMS ratios (docs/reproduction.md). Runs headless::
 
     python examples/fig09_actuator_cases.py [OUTPUT_DIR]
 """

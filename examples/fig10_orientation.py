@@ -1,4 +1,5 @@
-"""The paper's Fig. 10: orientation of the active mount and the roll response.
+"""The paper's Fig. 10: orientation of the active mount and the roll response
+==========================================================================
 
 park-singh-active with mount #1 inclined 30 deg about X (actuator off and
 1.5 mm at 180 deg) against the vertical mount with the same command.  The
@@ -9,7 +10,7 @@ where the vertical mount gives less roll is printed for each.  The paper's claim
 (the vertical mount gives less roll "in overall frequency range") is NOT
 reproduced for either direction: 44 % (+30 deg) and 58 % (-30 deg) of 1-50 Hz,
 and the vertical case has the larger band RMS both ways (docs/reproduction.md).
-Runs headless:
+Runs headless::
 
     python examples/fig10_orientation.py [OUTPUT_DIR]
 """

@@ -1,8 +1,9 @@
-"""The paper's Fig. 12: the decoupled layout with and without the actuator.
+"""The paper's Fig. 12: the decoupled layout with and without the actuator
+=======================================================================
 
 In park-singh-decoupled a torque about X moves only the roll (x = y = z = ry =
 rz = 0). Switching the actuator on (1.5 mm at 180 deg) couples z and ry, while
-x, y and rz stay exactly zero. Runs headless:
+x, y and rz stay exactly zero. Runs headless::
 
     python examples/fig12_decoupled.py [OUTPUT_DIR]
 """

@@ -1,11 +1,12 @@
-"""Beyond the paper: the active system on a flexible vehicle body, quieting the seat rail.
+"""Beyond the paper: the active system on a flexible vehicle body, quieting the seat rail
+======================================================================================
 
 ``park-singh-active`` sits on a body with two modes, a torsion at 24 Hz and a
 bending at 33 Hz (2 % damping), whose mass-normalised shapes at the four
 mount attachments and at a seat rail are **made up but plausible** (modal
 masses of 100-200 kg at the attachments). The actuator is designed twice:
 against the engine roll, as in the paper, and against the vertical seat-rail
-acceleration. Runs headless:
+acceleration. Runs headless::
 
     python examples/flexible_body.py [OUTPUT_DIR]
 """

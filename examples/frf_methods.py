@@ -1,9 +1,10 @@
-"""The paper's Fig. 8: Method II (modal expansion) against Method I (direct inversion).
+"""The paper's Fig. 8: Method II (modal expansion) against Method I (direct inversion)
+===================================================================================
 
 Frequency response of ``park-singh-active`` to a 100 N m harmonic torque: the
 six CG motions by the modal expansion of Eq. (33) (lines) and by direct
 inversion with each mount's K(j w) (markers), and the largest difference.
-Runs headless:
+Runs headless::
 
     python examples/frf_methods.py [OUTPUT_DIR]
 """

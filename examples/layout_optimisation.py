@@ -1,9 +1,10 @@
-"""Beyond the paper: decoupling the TRA of the coupled layout by optimisation, and tolerances.
+"""Beyond the paper: decoupling the TRA of the coupled layout by optimisation, and tolerances
+==========================================================================================
 
 Starts from park-singh-coupled (mount #1 inclined 15 deg and 68 mm low),
 lets the optimiser choose mount #1's height and inclination, prints the
 before/after decoupling reports, and studies +-10 % stiffness tolerances of
-the result. Runs headless:
+the result. Runs headless::
 
     python examples/layout_optimisation.py [OUTPUT_DIR]
 """

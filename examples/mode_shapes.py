@@ -1,8 +1,9 @@
-"""Static sag and mount loads, and the mode shapes of park-singh-active, drawn in 3-D.
+"""Static sag and mount loads, and the mode shapes of park-singh-active, drawn in 3-D
+==================================================================================
 
 Prints the static equilibrium under gravity and a 150 N m mean torque, saves
 a sheet with all seven complex modes and an animation of the roll mode.
-Runs headless:
+Runs headless::
 
     python examples/mode_shapes.py [OUTPUT_DIR]
 """

@@ -1,10 +1,11 @@
-"""Beyond the paper: the optimal actuator command, with a stroke limit, and its cost.
+"""Beyond the paper: the optimal actuator command, with a stroke limit, and its cost
+=================================================================================
 
 For park-singh-active: the amplitude and phase of x_A that minimise the roll
 (unconstrained and within a 1 mm stroke), the phase map for a fixed 1 mm
 amplitude with the optimum traced on it, what the optimum does to the other
 DOFs, and the command along a four-cylinder run-up (second order). Runs
-headless:
+headless::
 
     python examples/optimal_actuator.py [OUTPUT_DIR]
 """

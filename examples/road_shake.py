@@ -1,4 +1,5 @@
-"""Beyond the paper: road shake, a uniform vertical road input through the mounts.
+"""Beyond the paper: road shake, a uniform vertical road input through the mounts
+==============================================================================
 
 The ground under ``park-singh-passive`` moves 1 mm up and down (``xb_z``). With
 its lightly damped rubber mounts (c = 30 N s/m) the engine bounce resonates;
@@ -6,7 +7,7 @@ four hydraulic mounts of the same static rate, their inertia track tuned near
 the bounce, act as tuned absorbers. The tuning and the track resistance are
 chosen here on a small grid. The hydraulic parameters are made up but
 plausible (upper-chamber compliance 2.1e-10 m^5/N, piston area 41 cm^2).
-Runs headless:
+Runs headless::
 
     python examples/road_shake.py [OUTPUT_DIR]
 """

@@ -1,8 +1,9 @@
-"""Beyond the paper: a four-cylinder run-up in the time domain, actuator off and on.
+"""Beyond the paper: a four-cylinder run-up in the time domain, actuator off and on
+================================================================================
 
 park-singh-active from 900 to 2700 rpm in 4 s under a 100 N m second-order
 torque: the roll over time with the actuator off and with a 1 mm command at
-180 deg locked to the order, and the rpm-order map of the roll. Runs headless:
+180 deg locked to the order, and the rpm-order map of the roll. Runs headless::
 
     python examples/run_up.py [OUTPUT_DIR]
 """

@@ -1,11 +1,12 @@
-"""Beyond the paper: a two-stage layout, powertrain on a subframe on bushings on a flexible body.
+"""Beyond the paper: a two-stage layout, powertrain on a subframe on a flexible body
+=================================================================================
 
 ``park-singh-active``'s four mounts now hold the powertrain on a 35 kg
 subframe, which sits on four bushings on the vehicle body of
 ``flexible_body.py`` (two made-up modes). The force reaching the body and the
 seat-rail vibration are compared with the single-stage layout (the same
 mounts straight on the body). Subframe and bushing data are made up but
-plausible. Runs headless:
+plausible. Runs headless::
 
     python examples/two_stage.py [OUTPUT_DIR]
 """
@@ -21,7 +22,7 @@ import numpy as np  # noqa: E402
 
 import pt_active_mount as pam  # noqa: E402
 
-sys.path.insert(0, str(pathlib.Path(__file__).parent))
+sys.path.insert(0, str(pathlib.Path(sys.argv[0]).resolve().parent))  # flexible_body.py
 from flexible_body import vehicle_body  # noqa: E402
 
 BUSHINGS = {"b1": (0.45, -0.30), "b2": (0.45, 0.30), "b3": (-0.45, -0.30), "b4": (-0.45, 0.30)}

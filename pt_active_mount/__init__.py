@@ -192,6 +192,7 @@ _EXPORTS = {
     "read_measurement": "io.measurements",
     "parse_measurement": "io.measurements",
     "read_amplitude_tables": "io.measurements",
+    "parse_amplitude_tables": "io.measurements",
     "sample_data": "io.measurements",
     # io.examples
     "example": "io.examples",
@@ -204,6 +205,7 @@ _EXPORTS = {
     "write_adams": "io.adams",
     # io.load_case_file
     "read_load_cases": "io.load_case_file",
+    "LoadCaseFile": "io.load_case_file",
     "parse_load_cases": "io.load_case_file",
     # io.receptance_file
     "read_receptance": "io.receptance_file",

@@ -58,6 +58,46 @@ class Table:
         specs = list(self.formats) + [""] * len(self.header)
         return [[text(v, specs[k]) for k, v in enumerate(row)] for row in self.rows]
 
+    def text(self) -> str:
+        """The table as fixed-width text: the caption, the header, a rule, the rows.
+
+        Numbers are right-aligned, text left-aligned; it is what ``print(table)`` shows.
+
+        Returns
+        -------
+        str
+            One line per row, columns padded to their widest cell.
+
+        See Also
+        --------
+        html, to_pandas
+
+        Examples
+        --------
+        >>> from pt_active_mount import Table
+        >>> print(Table("modes", ("#", "f [Hz]"), ((1, 6.2134),), ("d", ".2f")))
+        modes
+        #  f [Hz]
+        ---------
+        1    6.21
+        """
+        cells = self.cells()
+        header = [str(h) for h in self.header]
+        widths = [max([len(h)] + [len(row[k]) for row in cells if k < len(row)])
+                  for k, h in enumerate(header)]
+        numeric = [all(isinstance(row[k], numbers.Real) and not isinstance(row[k], bool)
+                       for row in self.rows if k < len(row) and row[k] is not None)
+                   for k in range(len(header))]
+
+        def line(values):
+            return "  ".join(v.rjust(w) if right else v.ljust(w)
+                             for v, w, right in zip(values, widths, numeric)).rstrip()
+        head = line(header)
+        return "\n".join([self.caption, head, "-" * len(head)] + [line(row) for row in cells])
+
+    def __str__(self) -> str:
+        return self.text()
+
     def html(self) -> str:
         """A ``<table>`` with its caption; numbers right-aligned."""
         head = "".join(f"<th>{html.escape(str(h))}</th>" for h in self.header)

@@ -143,11 +143,21 @@ def to_si(key: str, value, unit: str) -> float:
     unit : str
         The unit the result is expressed in (SI, or ``"deg"`` for angles).
 
+    Returns
+    -------
+    float
+        The value in ``unit``.
+
     Raises
     ------
     SystemFileError
         For anything that is not a finite number or a quantity with the
         dimension of ``unit``.
+
+    See Also
+    --------
+    RigidBody : a constructor that reads unit strings
+    read_system : files read with units
 
     Examples
     --------

@@ -13,6 +13,7 @@ import re
 import numpy as np
 
 from .errors import ModelError, ModelTypeError
+from .units import with_units
 
 __all__ = ["MAX_FREQUENCIES", "MAX_TIME_STEPS"]
 
@@ -20,12 +21,15 @@ _NAME = re.compile(r"^[A-Za-z][A-Za-z0-9_]*$")
 
 
 def real_number(name: str, value, *, minimum: float | None = None,
-                strict: bool = False) -> float:
+                strict: bool = False, unit: str | None = None) -> float:
     """Return ``value`` as a float after checking it is a finite real number.
 
     ``minimum`` with ``strict`` requires ``value > minimum``, without it
-    ``value >= minimum``.
+    ``value >= minimum``.  With ``unit`` (SI), a string with units (``"100 Nm"``) is read
+    as that quantity (`pt_active_mount.units.with_units`).
     """
+    if unit is not None and isinstance(value, str):
+        value = with_units(name, value, unit)
     if isinstance(value, bool) or not isinstance(value, (numbers.Real, np.floating, np.integer)):
         raise ModelTypeError(f"{name} = {value!r:.80}: must be a real number, not "
                              f"{type(value).__name__}")

@@ -225,7 +225,7 @@ def test_design_json_form():
     (lambda s: pam.design_actuator(s, F, targets=["rx", "rx"]), "['rx'] given twice"),
     (lambda s: pam.design_actuator(s, F, targets=["rxx"]), "did you mean 'rx'"),
     (lambda s: pam.design_actuator(s, F, torque=[1.0, 2.0]), "one value per frequency"),
-    (lambda s: pam.design_actuator(s, F, torque="100 Nm"), "must be a number"),
+    (lambda s: pam.design_actuator(s, F, torque="100 kg"), "has dimension [mass]"),
     (lambda s: pam.design_actuator(s, F).reduction_db("q"), "output 'q': unknown"),
     (lambda s: pam.phase_map(s, F, "m1", -1e-3), "amplitude = -0.001: must be >= 0"),
     (lambda s: pam.phase_map(s, F, "m1", 1e-3, output="q"), "output 'q': unknown"),

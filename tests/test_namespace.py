@@ -56,6 +56,23 @@ def test_public_functions_and_classes_have_numpydoc_examples():
     assert not lacking, lacking
 
 
+def _sections(doc: str) -> list:
+    """The numpydoc section titles of a docstring, in order."""
+    return re.findall(r"\n    (\w[\w ]*)\n    -{3,}\n", doc)
+
+
+@pytest.mark.parametrize("name", [n for n, o in _public_callables() if not inspect.isclass(o)])
+def test_public_functions_say_what_they_return_and_where_to_go_next(name):
+    """Returns (or Yields) and See Also on every public function, in numpydoc's order."""
+    sections = _sections(_public(name).__doc__ or "")
+    assert "Returns" in sections or "Yields" in sections, f"{name}: no Returns section"
+    assert "See Also" in sections, f"{name}: no See Also section"
+    order = ["Parameters", "Returns", "Yields", "Raises", "Warns", "See Also", "Notes",
+             "References", "Examples"]
+    known = [s for s in sections if s in order]
+    assert known == sorted(known, key=order.index), f"{name}: sections out of order {sections}"
+
+
 @pytest.mark.parametrize("name", [n for n, o in _public_callables() if not inspect.isclass(o)])
 def test_public_functions_document_every_parameter(name):
     obj = _public(name)

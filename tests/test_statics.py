@@ -114,7 +114,7 @@ def test_static_needs_static_rates_of_tables():
 
 @pytest.mark.parametrize("kwargs, message", [
     (dict(gravity=(0.0, -9.8)), "gravity = (0.0, -9.8): must have 3 items"),
-    (dict(torque="100"), "torque = '100': must be a real number"),
+    (dict(torque="100"), "torque = '100': has no unit"),
     (dict(gear_ratio=0.0), "gear_ratio = 0.0: must be > 0"),
     (dict(deflection_limit=-1.0), "deflection_limit = -1.0: must be > 0"),
     (dict(force=(1.0, float("nan"), 0.0)), "force[1] = nan: must be finite"),

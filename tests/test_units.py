@@ -122,3 +122,22 @@ def test_constructors_read_unit_strings_as_files_do(build, same):
 def test_a_unit_string_of_the_wrong_kind_is_refused_with_how_to_write_it(build, message):
     with pytest.raises(pam.ModelError, match=re.escape(message)):
         build()
+
+
+@pytest.mark.parametrize("call", [
+    lambda s, t, x: pam.harmonic_response(s, [10.0, 30.0], t, {"m1": (x, 180.0)}).magnitude("rx"),
+    lambda s, t, x: pam.design_actuator(s, [10.0, 30.0], t, targets=["rx"],
+                                        stroke_limit=x).amplitude,
+    lambda s, t, x: pam.phase_map(s, [10.0, 30.0], "m1", x, torque=t).magnitude,
+    lambda s, t, x: pam.static_analysis(s, torque=t).displacement,
+], ids=["harmonic_response", "design_actuator", "phase_map", "static_analysis"])
+def test_analysis_functions_read_the_quantities_a_user_types(call):
+    """ "100 Nm" and "0.5 mm" mean 100 N m and 0.5e-3 m, as in files and on the CLI."""
+    system = pam.example("park-singh-active")
+    np.testing.assert_allclose(call(system, "0.1 kN.m", "0.5 mm"), call(system, 100.0, 5e-4),
+                               rtol=1e-14, atol=0)
+
+
+def test_rubber_mount_reads_unit_strings():
+    given = pam.rubber_mount("m1", ("318 mm", "-198 mm", "-94 mm"), "280 N/mm", "30 N s/m")
+    assert given == pam.rubber_mount("m1", (0.318, -0.198, -0.094), 280e3, 30.0)

@@ -66,7 +66,7 @@ def _limits(stroke_limit, actuators) -> np.ndarray:
     else:
         values = [stroke_limit] * len(actuators)
     return np.array([np.inf if v == np.inf else
-                     real_number(f"stroke_limit[{m!r}]", v, minimum=0.0, strict=True)
+                     real_number(f"stroke_limit[{m!r}]", v, minimum=0.0, strict=True, unit="m")
                      for m, v in zip(actuators, values)])
 
 
@@ -78,6 +78,8 @@ def _actuators(system, actuators) -> tuple:
 
 
 def _torque(torque, count) -> np.ndarray:
+    if isinstance(torque, str):
+        torque = real_number("torque", torque, unit="N*m")
     try:
         values = None if isinstance(torque, (str, bytes)) else \
             np.atleast_1d(np.asarray(torque, dtype=float))
@@ -110,7 +112,7 @@ _MOSTLY_LIMITED = 0.5
 
 
 def _db(passive, active) -> np.ndarray:
-    """20 log10(|passive| / |active|) within +-`REDUCTION_CAP_DB` (0 where both are 0).
+    """20 log10(|passive| / |active|) within +-120 dB (0 where both are 0).
 
     A residual at or below 1e-6 of the passive value is a
     cancellation and reads as the cap; the other way round, an output that was 0
@@ -218,7 +220,7 @@ class ActuatorDesign(Result):
     def reduction_db(self, output: str) -> np.ndarray:
         """``20 log10(|y_off| / |y_opt|)``: positive where the actuators reduce the output.
 
-        Capped at `REDUCTION_CAP_DB` (120 dB): beyond it the output is
+        Capped at 120 dB: beyond it the output is
         `cancelled`, and the number would be round-off.
         """
         k = self._output(output)
@@ -246,7 +248,7 @@ class ActuatorDesign(Result):
         amplification in dB (``-reduction``) and where, and the share of the
         band where it is amplified; the paper notes that the active force
         couples z, rx and ry even in a decoupled layout.  Frequencies where a
-        DOF moves less than `ROUNDOFF` of the largest motion (`roundoff_scale`)
+        DOF moves less than ``ROUNDOFF`` (1e-9) of the largest motion of its unit
         count as not moving: round-off is not coupling.  A DOF that moves only
         with the actuators on has ``max_amplification_db = None`` and
         ``from_zero = True``.

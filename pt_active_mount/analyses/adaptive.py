@@ -294,7 +294,7 @@ def step_bound(system, rpm: float, orders, targets=None, actuators=None, dt: flo
     At constant speed the plant and the modulated weights form a linear
     time-invariant iteration (`fxlms` module docstring); the bound is where its
     spectral radius reaches 1 (found by bisection).  It is far below the
-    averaging bound `_STEP_BOUND` = 2 when the secondary path has slow,
+    averaging bound 2 when the secondary path has slow,
     lightly damped dynamics, as a mount on a powertrain does.
 
     Parameters
@@ -308,6 +308,16 @@ def step_bound(system, rpm: float, orders, targets=None, actuators=None, dt: flo
         As for `fxlms`.
     dt : float
         The sample time, s.
+
+    Returns
+    -------
+    float
+        The normalised step ``mu`` at the stability limit (the loop is stable below it).
+
+    See Also
+    --------
+    fxlms : the controller it bounds
+    secondary_path_table : a path with a model error
 
     Examples
     --------
@@ -641,6 +651,12 @@ def fxlms(system, t, rpm, torque_orders: dict, targets=None, actuators=None, ste
     Returns
     -------
     FxlmsResult
+
+    See Also
+    --------
+    step_bound : the exact stability bound of its step
+    secondary_path : the path it filters with
+    plot_fxlms : a run drawn
 
     Examples
     --------

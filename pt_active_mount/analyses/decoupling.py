@@ -87,6 +87,17 @@ def torque_roll_axis(system_or_body, crank_axis=None) -> Axis:
     crank_axis : sequence of 3 floats, optional
         Default the system's crank axis (or +X for a body).
 
+    Returns
+    -------
+    Axis
+        The TRA through the CG: unit direction, point and angle from the crank axis (deg).
+
+    See Also
+    --------
+    elastic_roll_axis : the axis the mounts roll the body about
+    decoupling_report : all decoupling measures in one go
+    tra_directions : the batched kernel
+
     Examples
     --------
     >>> import pt_active_mount as pam
@@ -111,6 +122,15 @@ def tra_directions(mass, crank_axis) -> np.ndarray:
         Mass matrices (the inertia tensor is the lower-right block).
     crank_axis : array_like, shape (3,)
         Unit vector of the crank axis.
+
+    Returns
+    -------
+    ndarray
+        Shape (N, 3), unit vectors.
+
+    See Also
+    --------
+    torque_roll_axis : one system
 
     Examples
     --------
@@ -147,6 +167,11 @@ def roll_alignment(shapes, mass, crank_axis, mass_shapes=None) -> np.ndarray:
     -------
     ndarray, shape (N, W)
         The alignment of each mode, from 0 (orthogonal) to 1 (a pure roll about the TRA).
+
+    See Also
+    --------
+    roll_purity : the roll mode's energy
+    torque_roll_axis : the axis aligned with
 
     Examples
     --------
@@ -187,6 +212,15 @@ def elastic_centre(system, frequency_hz=None) -> np.ndarray:
         The mounting system.
     frequency_hz : float, optional
         ``None``: the static stiffness ``K(0)``; a frequency: the storage stiffness there.
+
+    Returns
+    -------
+    ndarray
+        The point, shape (3,), m from the CG.
+
+    See Also
+    --------
+    elastic_axes : the axes through it
 
     Examples
     --------
@@ -250,6 +284,17 @@ def elastic_axes(system, frequency_hz=None) -> ElasticAxes:
     frequency_hz : float, optional
         ``None``: the static stiffness ``K(0)``; a frequency: the storage stiffness there.
 
+    Returns
+    -------
+    ElasticAxes
+        The elastic centre, the principal translational and rotational rates and their
+        directions, and the residual coupling (m).
+
+    See Also
+    --------
+    elastic_roll_axis : the roll axis of the mounts
+    torque_roll_axis : the axis of the free body
+
     Examples
     --------
     >>> import pt_active_mount as pam
@@ -281,6 +326,17 @@ def elastic_roll_axis(system, frequency_hz=None) -> Axis:
         The mounting system.
     frequency_hz : float, optional
         ``None``: the static stiffness ``K(0)``; a frequency: the storage stiffness there.
+
+    Returns
+    -------
+    Axis
+        The axis through the point of least motion, oriented along the TRA, with its angle
+        from the TRA (deg).
+
+    See Also
+    --------
+    torque_roll_axis : the axis of the free body
+    elastic_axes : the principal elastic axes
 
     Examples
     --------
@@ -327,6 +383,11 @@ def roll_purity(system, modes=None) -> tuple[int, float]:
     index, purity : int, float
         Index into ``modes`` (default `complex_modes`) and the purity.
 
+    See Also
+    --------
+    roll_alignment : the angle to the TRA
+    decoupling_report : the verdict it feeds
+
     Examples
     --------
     >>> import pt_active_mount as pam
@@ -361,6 +422,16 @@ def response_decoupling_index(system, f_hz, method: str = "direct") -> np.ndarra
         Frequencies, Hz.
     method : {"modal", "direct", "state-space"}
         Frequency-response method (see `frequency_response`).
+
+    Returns
+    -------
+    ndarray
+        Per frequency: the energy of the motion outside the TRA rotation over that of the
+        roll (``inf`` where the roll is 0).
+
+    See Also
+    --------
+    decoupling_report : with ``f_hz``, it tabulates this
 
     Examples
     --------
@@ -452,6 +523,11 @@ def decoupling_conditions(system, f_hz=(), tolerance: float = 1e-6) -> list:
     Returns
     -------
     list of Condition
+
+    See Also
+    --------
+    decoupling_report : the conditions with the axes and the roll purity
+    optimise_layout : a layout that meets them
 
     Examples
     --------
@@ -646,6 +722,18 @@ def decoupling_report(system, threshold: float = 0.95, band_hz=None, f_hz=(),
         Passed to `decoupling_conditions`.
     stiffness_frequency_hz : float, optional
         Frequency for the elastic axes (default static stiffness).
+
+    Returns
+    -------
+    DecouplingReport
+        The TRA, the elastic roll axis, the energy matrix of the modes, the roll purity and
+        verdict against ``threshold``, the conditions and (with ``f_hz``) the response index.
+
+    See Also
+    --------
+    torque_roll_axis : the TRA alone
+    decoupling_conditions : the conditions alone
+    optimise_layout : a layout that decouples
 
     Examples
     --------

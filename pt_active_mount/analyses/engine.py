@@ -30,6 +30,16 @@ def time_grid(t) -> np.ndarray:
     t : array_like
         Uniform time grid, s.
 
+    Returns
+    -------
+    ndarray
+        The grid as a float array, s.
+
+    See Also
+    --------
+    rpm_ramp : a speed profile on the grid
+    simulate : runs on such a grid
+
     Examples
     --------
     >>> from pt_active_mount import time_grid
@@ -75,6 +85,16 @@ def crank_angle(t, rpm) -> np.ndarray:
     rpm : float or array_like
         Engine speed, rev/min (> 0), constant or one value per time.
 
+    Returns
+    -------
+    ndarray
+        The crank angle at each time, rad, 0 at ``t[0]``.
+
+    See Also
+    --------
+    engine_torque : the torque orders at this angle
+    harmonic_command : a command locked to an order
+
     Examples
     --------
     >>> import numpy as np
@@ -104,6 +124,16 @@ def firing_orders(cylinders: int, strokes: int = 4, amplitudes=(100.0,), phases_
         Torque amplitude of the firing order and its harmonics, N m.
     phases_deg : sequence of float, optional
         Their phases against the crank angle, degrees (default 0).
+
+    Returns
+    -------
+    dict
+        Order -> ``(amplitude, phase_deg)``: the firing order and its multiples.
+
+    See Also
+    --------
+    engine_torque : the torque of these orders over time
+    engine_order : the firing order of an engine
 
     Examples
     --------
@@ -170,10 +200,21 @@ def engine_torque(t, rpm, orders, mean=0.0) -> np.ndarray:
     mean : float or array_like
         Mean torque, N m (a start-up can give one value per time).
 
+    Returns
+    -------
+    ndarray
+        The torque at each time, N m.
+
     Raises
     ------
     ModelError
-        For an order at or above the grid's Nyquist frequency (`_check_sampling`).
+        For an order at or above the grid's Nyquist frequency.
+
+    See Also
+    --------
+    firing_orders : the orders of an evenly firing engine
+    simulate : the response to this torque
+    crank_angle : the angle the orders follow
 
     Examples
     --------
@@ -214,6 +255,16 @@ def rpm_ramp(t, start: float, end: float, t_start=None, t_end=None) -> np.ndarra
     t_start, t_end : float, optional
         When the ramp starts and ends (default the grid's ends), s.
 
+    Returns
+    -------
+    ndarray
+        The speed at each time, rpm.
+
+    See Also
+    --------
+    start_stop : a start-up profile
+    engine_torque : the torque along the profile
+
     Examples
     --------
     >>> import numpy as np
@@ -247,6 +298,16 @@ def start_stop(t, idle_rpm: float, ramp_time: float, stop_time=None) -> np.ndarr
         Duration of the start (and stop) ramp, s.
     stop_time : float, optional
         When the engine is switched off, s (default: it keeps running).
+
+    Returns
+    -------
+    ndarray
+        The speed at each time, rpm.
+
+    See Also
+    --------
+    rpm_ramp : a linear run-up or run-down
+    engine_torque : the torque along the profile
 
     Examples
     --------

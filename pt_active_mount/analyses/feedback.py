@@ -102,6 +102,12 @@ def close_loop(plant, controller, measure, drive, name: str | None = None) -> co
         output, then the commands ``cmd_<drive>``; states: the plant's, then the
         controller's ``ctrl_<k>``.
 
+    See Also
+    --------
+    loop_transfer : the loop broken at the port
+    port_margins : its gain and phase margins
+    with_actuators : the plant through actuator models
+
     Examples
     --------
     >>> import control
@@ -161,6 +167,17 @@ def loop_transfer(plant, controller, measure, drive) -> control.StateSpace:
     plant, controller, measure, drive
         As for `close_loop`.
 
+    Returns
+    -------
+    control.StateSpace
+        ``L`` with inputs ``drive`` and outputs ``L_<drive>``.
+
+    See Also
+    --------
+    sensitivity : ``S`` and ``T`` at the same port
+    port_margins : its margins
+    close_loop : the loop closed
+
     Examples
     --------
     >>> import control
@@ -191,6 +208,16 @@ def sensitivity(plant, controller, measure, drive, f_hz):
         As for `close_loop`.
     f_hz : array_like
         Frequencies, Hz.
+
+    Returns
+    -------
+    tuple of control.FrequencyResponseData
+        ``(S, T)``, named by the port's signals.
+
+    See Also
+    --------
+    loop_transfer : ``L`` itself
+    close_loop : the loop closed
 
     Examples
     --------
@@ -237,6 +264,11 @@ def port_margins(plant, controller, measure, drive) -> dict:
         loop (a plant with ``dt``) is judged on the unit circle, on 20001
         frequencies up to its Nyquist frequency.
 
+    See Also
+    --------
+    loop_transfer : the loop the margins are of
+    close_loop : the loop closed
+
     Examples
     --------
     >>> import control
@@ -281,6 +313,17 @@ def with_actuators(plant, actuators: dict, name: str | None = None) -> control.S
     actuators : dict
         ``{mount or name: VoiceCoilActuator or InertialActuator}``.
     name : str, optional
+
+    Returns
+    -------
+    control.StateSpace
+        The plant with the actuator models' inputs in place of ``xa_<mount>``, named.
+
+    See Also
+    --------
+    VoiceCoilActuator : a model of the actuator's dynamics
+    close_loop : close a loop on the result
+    with_sensors : add sensor outputs
 
     Examples
     --------
@@ -347,6 +390,16 @@ def with_sensors(plant, velocities=(), accelerations=(), name: str | None = None
     velocities, accelerations : sequence of str
         Outputs to differentiate once or twice (``"z"``, ``"x_sensor"``, ...).
     name : str, optional
+
+    Returns
+    -------
+    control.StateSpace
+        The plant with ``v_<output>`` and ``a_<output>`` added to its outputs.
+
+    See Also
+    --------
+    with_actuators : actuator dynamics at the inputs
+    close_loop : feed the sensors back
 
     Examples
     --------

@@ -47,6 +47,12 @@ def frequency_response(system, f_hz, inputs=None, outputs=None,
         `control.bode_plot` and the rest of python-control work on it; its
         ``omega`` is in rad/s.
 
+    See Also
+    --------
+    harmonic_response : the response to a torque and actuator commands
+    state_space : the model as a control.StateSpace
+    transmissibility : loads into the base per input
+
     Examples
     --------
     >>> import numpy as np
@@ -95,6 +101,16 @@ def transmissibility(system, f_hz, inputs=None, method: str = "modal") \
     method : {"modal", "direct", "state-space"}
         Frequency-response method (see `frequency_response`).
 
+    Returns
+    -------
+    control.FrequencyResponseData
+        Outputs ``base_Fx``..``base_Mz`` over the chosen inputs, named.
+
+    See Also
+    --------
+    base_transmissibility : the response to base motion
+    frequency_response : any outputs over any inputs
+
     Examples
     --------
     >>> import pt_active_mount as pam
@@ -125,6 +141,16 @@ def base_transmissibility(system, f_hz, inputs=_GROUND_INPUTS, outputs=None,
     outputs : list of str, optional
         Default every output; ``base_Fx``..``base_Mz`` may be added.
     method : {"modal", "direct", "state-space"}
+
+    Returns
+    -------
+    control.FrequencyResponseData
+        The chosen outputs over the base displacements, named.
+
+    See Also
+    --------
+    transmissibility : loads into the base per input
+    state_space : ``base_motion=True`` for the time domain
 
     Examples
     --------

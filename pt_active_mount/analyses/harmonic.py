@@ -70,7 +70,7 @@ def _command(where: str, command, count: int) -> tuple:
     if pair:
         amplitude, phase = (np.asarray(v, dtype=float) if np.ndim(v) else v for v in command)
         if np.ndim(amplitude) == 0 and np.ndim(phase) == 0:
-            return (real_number(f"{where} amplitude", amplitude, minimum=0.0),
+            return (real_number(f"{where} amplitude", amplitude, minimum=0.0, unit="m"),
                     real_number(f"{where} phase_deg", phase))
         for name, part in (("amplitude", amplitude), ("phase_deg", phase)):
             if np.ndim(part) not in (0, 1) or (np.ndim(part) == 1 and len(part) != count):
@@ -141,9 +141,9 @@ class HarmonicResponse(Result):
         return np.abs(self[output])
 
     def significant_magnitude(self, output: str) -> np.ndarray:
-        """``|Y|`` with round-off as 0: below `ROUNDOFF` of the largest output of its kind.
+        """``|Y|`` with round-off as 0: below 1e-9 of the largest output of its kind.
 
-        The kind is motion or load (`roundoff_scale`).
+        The kind is motion or load (m and rad share a scale, rotations on a 1 m arm).
 
         Parameters
         ----------
@@ -258,7 +258,7 @@ class HarmonicResponse(Result):
     def as_dict(self) -> dict:
         """The JSON form of the command line's ``frf --json``.
 
-        Amplitudes below `ROUNDOFF` of the largest output of their unit are
+        Amplitudes below 1e-9 of the largest output of their unit are
         written as exact zeros; ``zero_by_symmetry`` lists the outputs that are
         zero at every frequency.
         """
@@ -322,7 +322,7 @@ def harmonic_response(system, f_hz, torque: float = 100.0, commands=None,
         Default: every output of the system; ``base_Fx``..``base_Mz`` may be added.
     allow_unstable : bool
         A system with growing modes has no steady state and is refused
-        (`require_stable`); ``True`` returns the formal response all the same.
+        (an unstable system is refused); ``True`` returns the formal response all the same.
     base : dict, optional
         ``{input: (amplitude, phase_deg)}`` with inputs
         ``xb_<mount>_<x|y|z>`` (`MountingSystem.base_input_names`) or
@@ -332,6 +332,12 @@ def harmonic_response(system, f_hz, torque: float = 100.0, commands=None,
     -------
     HarmonicResponse
         The complex amplitudes of every output, by superposition.
+
+    See Also
+    --------
+    design_actuator : the commands that minimise chosen outputs
+    frequency_response : the transfer functions behind it
+    plot_motions : the six CG motions drawn
 
     Examples
     --------
@@ -346,7 +352,7 @@ def harmonic_response(system, f_hz, torque: float = 100.0, commands=None,
     1.124
     """
     require_system(system)
-    torque = real_number("torque", torque)
+    torque = real_number("torque", torque, unit="N*m")
     f = frequency_grid(f_hz)
     commands = _commands(system, commands, len(f))
     base = _base_motion(system, base)

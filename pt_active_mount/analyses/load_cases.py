@@ -327,6 +327,11 @@ def solve_load_cases(system, cases, curves=None) -> LoadCaseStudy:
     -------
     LoadCaseStudy
 
+    See Also
+    --------
+    static_analysis : linear statics under gravity
+    read_load_cases : cases and curves from a file
+
     Examples
     --------
     >>> import pt_active_mount as pam

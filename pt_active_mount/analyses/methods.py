@@ -62,6 +62,16 @@ def input_loads(assembly: Assembly, s, inputs) -> np.ndarray:
     inputs : sequence of str
         Input names.
 
+    Returns
+    -------
+    ndarray
+        Complex, shape (N, f, d, inputs).
+
+    See Also
+    --------
+    receptance : the motions these loads produce
+    direct_motions : Method I
+
     Examples
     --------
     >>> import numpy as np
@@ -110,6 +120,11 @@ def receptance(assembly: Assembly, s) -> np.ndarray:
     -------
     ndarray, shape (N, f, d, d)
 
+    See Also
+    --------
+    direct_motions : Method I
+    input_loads : the loads it is applied to
+
     Examples
     --------
     >>> import numpy as np
@@ -138,6 +153,11 @@ def direct_motions(assembly: Assembly, s, loads) -> np.ndarray:
     Returns
     -------
     ndarray, shape (N, f, d, m)
+
+    See Also
+    --------
+    receptance : Method II
+    frequency_response : the user-facing result
 
     Examples
     --------

@@ -183,6 +183,15 @@ def kinetic_energy_fractions(shape, mass_matrix) -> np.ndarray:
         Mode shapes in body coordinates.
     mass_matrix : array_like, shape (..., 6, 6)
 
+    Returns
+    -------
+    ndarray
+        The fraction of each mode's kinetic energy per DOF; rows sum to 1.
+
+    See Also
+    --------
+    complex_modes : which tabulates them
+
     Examples
     --------
     >>> import numpy as np
@@ -420,6 +429,11 @@ def solve_modes(A, B, mass, vectors: bool = True, adjoint: bool = True,
     Returns
     -------
     ModalSolution
+
+    See Also
+    --------
+    complex_modes : the modes of one system
+    kinetic_energy_fractions : the energies of the shapes
 
     Examples
     --------
@@ -667,6 +681,18 @@ def complex_modes(system) -> ModeSet:
     system : MountingSystem
         With transfer-function elements only.
 
+    Returns
+    -------
+    ModeSet
+        The modes (eigenvalues, shapes, damping, kinetic energies), lowest frequency first;
+        cached: the same read-only result for every call on this system.
+
+    See Also
+    --------
+    real_modes : the undamped modes at one stiffness
+    plot_mode_sheet : every mode drawn
+    decoupling_report : the roll mode's purity
+
     Examples
     --------
     >>> import pt_active_mount as pam
@@ -723,6 +749,11 @@ def real_modes(system, frequency_hz: float | None = None) -> ModeSet:
     ModeSet
         Six body modes sorted by frequency; ``shape`` is mass-normalised
         (``phi^T M phi = 1``, with any mount added mass in M).
+
+    See Also
+    --------
+    complex_modes : the modes with frequency-dependent mounts
+    plot_mode_shape : one mode drawn
 
     Examples
     --------

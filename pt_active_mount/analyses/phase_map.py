@@ -106,6 +106,18 @@ def phase_map(system, f_hz, mount: str, amplitude: float, output: str | None = N
     method : {"modal", "direct", "state-space"}
         Frequency-response method (see `frequency_response`).
 
+    Returns
+    -------
+    PhaseMap
+        ``|y|`` per frequency and phase, the best phase per frequency and the optimum traced
+        on it.
+
+    See Also
+    --------
+    plot_phase_map : the map drawn
+    phase_sweep : one frequency
+    design_actuator : amplitude and phase both free
+
     Examples
     --------
     >>> import pt_active_mount as pam
@@ -117,8 +129,8 @@ def phase_map(system, f_hz, mount: str, amplitude: float, output: str | None = N
     """
     require_system(system)
     actuators = _actuators(system, [mount])
-    amplitude = real_number("amplitude", amplitude, minimum=0.0)
-    torque = real_number("torque", torque)
+    amplitude = real_number("amplitude", amplitude, minimum=0.0, unit="m")
+    torque = real_number("torque", torque, unit="N*m")
     output = system.roll_dof if output is None else output
     if output not in system.output_names + _BASE_LOAD_NAMES:
         raise ModelError(f"output {output!r}: unknown; choose from "
@@ -158,6 +170,16 @@ def phase_sweep(system, f_hz: float, mount: str, amplitude: float, output: str |
         Torque amplitude, N m.
     method : {"modal", "direct", "state-space"}
         Frequency-response method (see `frequency_response`).
+
+    Returns
+    -------
+    PhaseMap
+        The map at one frequency: ``|y|`` per phase, and the best phase.
+
+    See Also
+    --------
+    phase_map : the same over a band
+    design_actuator : the optimal amplitude and phase
 
     Examples
     --------

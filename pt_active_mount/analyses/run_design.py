@@ -78,6 +78,17 @@ def design_along_run(system, rpm, cylinders: int = 4, strokes: int = 4, order=No
 
     Other parameters are those of `design_actuator`.
 
+    Returns
+    -------
+    RunDesign
+        The speeds, the order and the `ActuatorDesign` at its frequency per speed.
+
+    See Also
+    --------
+    design_actuator : the design over a frequency band
+    fxlms : an adaptive controller along a run
+    track_orders : an order of a simulated run
+
     Examples
     --------
     >>> import pt_active_mount as pam

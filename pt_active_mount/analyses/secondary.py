@@ -53,6 +53,18 @@ def secondary_path(system, actuators=None, sensors=None, dt: float | None = None
         A perturbed system whose path is returned instead (a model error from
         the physics: e.g. ``with_parameters(system, {"m1_z.scale": 1.2})``).
 
+    Returns
+    -------
+    control.StateSpace
+        The path from ``xa_<mount>`` to the sensors, continuous or (with ``dt``) discrete,
+        named.
+
+    See Also
+    --------
+    secondary_path_fir : its impulse response
+    secondary_path_table : its frequency table
+    fxlms : the controller that needs it
+
     Examples
     --------
     >>> import pt_active_mount as pam
@@ -100,6 +112,16 @@ def secondary_path_fir(system, dt: float, taps: int, actuators=None, sensors=Non
     actuators, sensors, gain, model
         As for `secondary_path`.
 
+    Returns
+    -------
+    ndarray
+        Shape ``(sensors, actuators, taps)``, per sample.
+
+    See Also
+    --------
+    secondary_path : the path as a state space
+    fxlms : the controller that filters with it
+
     Examples
     --------
     >>> import pt_active_mount as pam
@@ -134,6 +156,16 @@ def secondary_path_table(system, f_hz, actuators=None, sensors=None, gain: float
         As for `secondary_path`.
     phase_deg : float
         A phase error: the table multiplied by ``exp(j phase)`` (degrees).
+
+    Returns
+    -------
+    control.FrequencyResponseData
+        The path over frequency, with the gain and phase error applied, named.
+
+    See Also
+    --------
+    secondary_path : the model itself
+    step_bound : what a phase error costs the loop
 
     Examples
     --------

@@ -136,7 +136,7 @@ def analysis_settings(system, f_hz=None, torque: float | None = None,
         Harmonic torque amplitude, N m (default: the engine's firing-order
         torque, or 100 N m without an engine).
     stroke_limit : float or None
-        Actuator stroke limit, m (default `DEFAULT_STROKE`; ``None`` for none).
+        Actuator stroke limit, m (default 1 mm; ``None`` for none).
 
     Returns
     -------

@@ -26,7 +26,7 @@ _STANDARD_GRAVITY = 9.80665
 
 
 def _shown(q) -> np.ndarray:
-    """A CG displacement with its round-off (below `ROUNDOFF` of the largest entry) as 0."""
+    """A CG displacement with its round-off (below ``ROUNDOFF`` = 1e-9 of the largest entry) as 0."""
     q = np.asarray(q, dtype=float)
     return np.where(np.abs(q) > ROUNDOFF * np.abs(q).max(), q, 0.0)
 
@@ -34,7 +34,7 @@ def _shown(q) -> np.ndarray:
 def _displacement_text(q) -> str:
     """A CG displacement for a table: mm and rad, round-off as 0.
 
-    Entries below `ROUNDOFF` of the largest motion (rotations on a 1 m arm) are
+    Entries below 1e-9 of the largest motion (rotations on a 1 m arm) are
     round-off of the solve, not a displacement.
 
     Parameters
@@ -224,6 +224,11 @@ def static_analysis(system, gravity=(0.0, 0.0, -_STANDARD_GRAVITY), torque: floa
     -------
     StaticResult
 
+    See Also
+    --------
+    solve_load_cases : nonlinear statics per load case
+    plot_static : the sag and mount loads drawn
+
     Examples
     --------
     >>> import pt_active_mount as pam
@@ -240,7 +245,7 @@ def static_analysis(system, gravity=(0.0, 0.0, -_STANDARD_GRAVITY), torque: floa
     if gravity is not None:
         weight = system.body.mass * np.array(real_vector("gravity", gravity, 3))
         load[:3] += weight
-    torque = real_number("torque", torque)
+    torque = real_number("torque", torque, unit="N*m")
     if gear_ratio is not None:
         gear_ratio = real_number("gear_ratio", gear_ratio, minimum=0.0, strict=True)
         torque *= gear_ratio

@@ -45,6 +45,11 @@ def substructured_response(system, s, inputs, outputs, held_response, receptance
     -------
     ndarray, complex, shape (len(outputs), len(inputs), f)
 
+    See Also
+    --------
+    harmonic_response : the response of one system
+    ReceptanceReceiver : a receiver from measured receptance
+
     Examples
     --------
     >>> import numpy as np

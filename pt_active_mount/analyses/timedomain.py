@@ -104,6 +104,16 @@ def harmonic_command(t, rpm, order: float, amplitude: float, phase_deg: float,
     reference_phase_deg : float
         Phase of the torque order itself, degrees.
 
+    Returns
+    -------
+    ndarray
+        The actuator displacement at each time, m.
+
+    See Also
+    --------
+    design_along_run : the optimal amplitude and phase per speed
+    simulate : feed it as ``commands={mount: x}``
+
     Examples
     --------
     >>> import numpy as np
@@ -145,7 +155,7 @@ def simulate(system, t, torque=None, commands=None, loads=None, x0=None, base=No
         Initial state (``state_space(system).state_labels``); default zero.
     base : dict, optional
         ``{input: x_b(t)}`` base displacements, m: ``xb_<mount>_<x|y|z>``
-        (`MountingSystem.base_input_names`) or `_GROUND_INPUTS` (the whole
+        (`MountingSystem.base_input_names`) or ``xb_x``, ``xb_y``, ``xb_z`` (the whole
         ground).
 
     Returns
@@ -153,6 +163,12 @@ def simulate(system, t, torque=None, commands=None, loads=None, x0=None, base=No
     control.TimeResponseData
         With the system's input, output and state names; outputs include every
         mount's transmitted force ``F_<mount>_<axis>``.
+
+    See Also
+    --------
+    engine_torque : the torque to apply
+    rpm_order_map : the order content of the result
+    plot_time_response : the result drawn
 
     Examples
     --------
@@ -231,6 +247,11 @@ def rpm_order_map(response, rpm, output: str = "rx", window: float = 0.5, orders
     order_axis : ndarray, shape (orders,)
     magnitude : ndarray, shape (segments, orders)
         Amplitude of the output at each (rpm, order), in the output's unit.
+
+    See Also
+    --------
+    plot_rpm_order_map : the map drawn
+    track_orders : chosen orders with exact windows
 
     Examples
     --------

@@ -17,7 +17,7 @@ _RANK_TOLERANCE = 1e-9
 
 
 def disk_least_squares(A, b, limits) -> tuple:
-    """Minimise ||A X + b||^2 subject to |X_i| <= limits[i], for a stack of problems.
+    """Minimise ``||A X + b||^2`` subject to ``|X_i| <= limits[i]``, for a stack of problems.
 
     ``A`` (n, m, k) complex, ``b`` (n, m), ``limits`` (k,) with ``inf`` for no
     limit.  The unconstrained solution is the minimum-norm least-squares one:

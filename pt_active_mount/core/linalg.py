@@ -60,6 +60,10 @@ def symmetric_inverse(Z) -> np.ndarray:
     -------
     ndarray, complex, shape (n, n, P)
 
+    See Also
+    --------
+    symmetric_solve : solve without the inverse
+
     Examples
     --------
     >>> import numpy as np
@@ -117,6 +121,11 @@ def symmetric_solve(Z, B, out=None) -> np.ndarray:
     Returns
     -------
     ndarray, complex, shape (6, m, P)
+
+    See Also
+    --------
+    symmetric_inverse : the inverse itself
+    receptance : a user of it
 
     Examples
     --------

@@ -199,6 +199,17 @@ def as_element(value, name: str = "element"):
     name : str
         The parameter's name, for the message.
 
+    Returns
+    -------
+    Element
+        ``value`` if it is an element already, else a `Rational` wrapping the transfer
+        function.
+
+    See Also
+    --------
+    Rational : the element of any rational ``K(s)``
+    Mount : takes elements or transfer functions
+
     Examples
     --------
     >>> import control

@@ -183,6 +183,17 @@ def passivity(numerator, denominator) -> Passivity:
     numerator, denominator : sequence of float
         K(s), N/m, highest power of s first (denominator stable).
 
+    Returns
+    -------
+    Passivity
+        Whether ``c(w) >= 0`` everywhere, the bands where it is not, the most negative
+        ``c(w)`` and where.
+
+    See Also
+    --------
+    Rational : an element from its polynomials, checked with this
+    scale_element : a passive path scaled
+
     Examples
     --------
     >>> import pt_active_mount as pam

@@ -340,6 +340,12 @@ def fit_dynamic_stiffness(data, orders=(1, 0), weights=None, passive: bool = Fal
     -------
     StiffnessFit
 
+    See Also
+    --------
+    read_measurement : the measured table this fits
+    fit_amplitude_tables : one fit per amplitude
+    plot_fit : the measurement against the fit
+
     Examples
     --------
     >>> import numpy as np
@@ -418,6 +424,11 @@ def fit_amplitude_tables(element, orders=(1, 0), passive: bool = False) -> dict:
     dict
         ``{amplitude: StiffnessFit}``, or ``{(amplitude, preload): StiffnessFit}``
         when the tables have preloads, in the order of the tables.
+
+    See Also
+    --------
+    fit_dynamic_stiffness : the fit of one table
+    read_amplitude_tables : the tables this fits
 
     Examples
     --------

@@ -112,6 +112,10 @@ def extended_matrices_batch(assembly: Assembly) -> tuple:
     dynamic : list of SlotStack
         The slots whose force is a coordinate, in order.
 
+    See Also
+    --------
+    extended_matrices : one system
+
     Examples
     --------
     >>> import pt_active_mount as pam
@@ -164,6 +168,16 @@ def extended_matrices(system) -> ExtendedMatrices:
     Parameters
     ----------
     system : MountingSystem
+
+    Returns
+    -------
+    ExtendedMatrices
+        ``M_e``, ``C_e``, ``K_e`` and the coordinate names.
+
+    See Also
+    --------
+    extended_matrices_batch : batched
+    first_order_form : the same system in first order
 
     Examples
     --------

@@ -73,6 +73,16 @@ def first_order_matrices(assembly: Assembly) -> tuple[np.ndarray, np.ndarray]:
     assembly : Assembly
         From `MountingSystem.assembly` or a sweep; transfer-function elements only.
 
+    Returns
+    -------
+    tuple of ndarray
+        ``(A, B)``, each of shape (N, n, n).
+
+    See Also
+    --------
+    first_order_ports : the input and output matrices
+    first_order_form : one system
+
     Examples
     --------
     >>> import pt_active_mount as pam
@@ -111,6 +121,16 @@ def first_order_ports(assembly: Assembly) -> tuple:
     Parameters
     ----------
     assembly : Assembly
+
+    Returns
+    -------
+    tuple of ndarray
+        ``(g, C, E, D)`` stacked over the variants.
+
+    See Also
+    --------
+    first_order_matrices : ``A`` and ``B``
+    first_order_base_ports : the base-motion ports
 
     Examples
     --------
@@ -166,6 +186,10 @@ def first_order_base_ports(assembly: Assembly) -> tuple[np.ndarray, np.ndarray]:
         ``g_0, g_1, g_2``: the state equation's terms in ``x_b, x_b', x_b''``.
     D : ndarray, shape (3, N, outputs, inputs)
         The same for the outputs (the element forces).
+
+    See Also
+    --------
+    first_order_ports : the load ports
 
     Examples
     --------
@@ -243,6 +267,16 @@ def first_order_form(system) -> FirstOrderForm:
     ----------
     system : MountingSystem
         With transfer-function elements only.
+
+    Returns
+    -------
+    FirstOrderForm
+        ``A``, ``B``, the ports ``g, C, E, D`` and the state names; cached read-only.
+
+    See Also
+    --------
+    first_order_matrices : the batched kernel
+    solve_modes : the eigensolution of this form
 
     Examples
     --------

@@ -149,6 +149,15 @@ def base_ports(system) -> tuple:
     ----------
     system : MountingSystem
 
+    Returns
+    -------
+    tuple of str
+        ``("xb", "vb")``, with ``"ab"`` where an element has mass.
+
+    See Also
+    --------
+    state_space : with ``base_motion=True``
+
     Examples
     --------
     >>> import pt_active_mount as pam
@@ -182,6 +191,12 @@ def state_space(system, base_motion: bool = False) -> control.StateSpace:
     -------
     control.StateSpace
         Minimal: its ``poles()`` are the system eigenvalues.
+
+    See Also
+    --------
+    frequency_response : the frequency response from the same model
+    complex_modes : the eigenvalues its poles equal
+    secondary_path : the path from the actuators to error sensors
 
     Examples
     --------

@@ -73,7 +73,7 @@ def format_adams(system, units: str = "SI") -> str:
     See Also
     --------
     write_adams : the same, written to a file.
-    nastran_deck : the system as a Nastran bulk-data deck (with frequency tables).
+    format_nastran : the system as a Nastran bulk-data deck (with frequency tables).
 
     Examples
     --------
@@ -130,7 +130,7 @@ def format_adams(system, units: str = "SI") -> str:
 
 
 def write_adams(system, path, units: str = "SI"):
-    """Write `adams_dataset` to ``path`` atomically; returns the path.
+    """Write `format_adams` to ``path`` atomically; returns the path.
 
     Parameters
     ----------
@@ -138,6 +138,16 @@ def write_adams(system, path, units: str = "SI"):
     path : str or os.PathLike
         The dataset (``.adm``); its folder must exist.
     units : {"SI", "mm-t-s"}
+
+    Returns
+    -------
+    pathlib.Path
+        The path written (whole or not at all).
+
+    See Also
+    --------
+    format_adams : the dataset's text
+    write_nastran : the Nastran deck
 
     Examples
     --------

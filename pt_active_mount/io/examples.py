@@ -109,6 +109,15 @@ _EXAMPLES = {
 def example_names() -> tuple:
     """Names of the built-in systems.
 
+    Returns
+    -------
+    tuple of str
+        The names `example` takes.
+
+    See Also
+    --------
+    example : a built-in by name
+
     Examples
     --------
     >>> from pt_active_mount import example_names
@@ -125,6 +134,16 @@ def example(name: str) -> MountingSystem:
     ----------
     name : str
         A built-in system (`example_names`).
+
+    Returns
+    -------
+    MountingSystem
+        A new system each call.
+
+    See Also
+    --------
+    example_names : the names
+    read_system : a system from a file
 
     Examples
     --------

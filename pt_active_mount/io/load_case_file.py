@@ -37,7 +37,7 @@ from ..errors import ModelError, ModelTypeError, SystemFileError
 from .files import _read_text
 from ..units import to_si
 
-__all__ = ["parse_load_cases", "read_load_cases"]
+__all__ = ["LoadCaseFile", "parse_load_cases", "read_load_cases"]
 
 _CURVE_KEYS = {"snubber": {"rate": "N/m", "gap_compression": "m", "gap_rebound": "m",
                            "snubber_rate": "N/m"},
@@ -46,8 +46,16 @@ _CASE_KEYS = {"name": None, "gravity_g": "", "torque": "N*m", "gear_ratio": "",
               "acceleration_g": "", "force": "N", "moment": "N*m", "amplitude": "m"}
 
 
-class _LoadCaseFile(NamedTuple):
+class LoadCaseFile(NamedTuple):
     """What a load-case file holds: the cases, and the curves by element label.
+
+    Attributes
+    ----------
+    cases : tuple of LoadCase
+        The ``[[case]]`` tables, in the file's order.
+    curves : dict
+        Element label (``"m1_z"``) -> its static force-deflection curve
+        (`SnubberCurve` or `ForceDeflectionTable`).
 
     Examples
     --------
@@ -132,7 +140,7 @@ def _case(where, table):
         raise SystemFileError(f"{where}: {error}") from None
 
 
-def parse_load_cases(text: str, source: str = "<string>") -> _LoadCaseFile:
+def parse_load_cases(text: str, source: str = "<string>") -> LoadCaseFile:
     """Read a load-case file's text (see the module docstring).
 
     Parameters
@@ -140,6 +148,16 @@ def parse_load_cases(text: str, source: str = "<string>") -> _LoadCaseFile:
     text : str
     source : str
         Where it came from, for messages.
+
+    Returns
+    -------
+    LoadCaseFile
+        The cases and the curves by element label.
+
+    See Also
+    --------
+    read_load_cases : the same from a file
+    solve_load_cases : solve them
 
     Examples
     --------
@@ -160,17 +178,27 @@ def parse_load_cases(text: str, source: str = "<string>") -> _LoadCaseFile:
     cases = document["case"]
     if not isinstance(cases, list) or not cases:
         raise SystemFileError(f"{source}: case must be a non-empty array of tables ([[case]])")
-    return _LoadCaseFile(tuple(_case(f"{source}: case[{i}]", c) for i, c in enumerate(cases)),
+    return LoadCaseFile(tuple(_case(f"{source}: case[{i}]", c) for i, c in enumerate(cases)),
                         {label: _curve(f"{source}: curves.{label}", table)
                          for label, table in curves.items()})
 
 
-def read_load_cases(path) -> _LoadCaseFile:
+def read_load_cases(path) -> LoadCaseFile:
     """Read a load-case file (TOML).
 
     Parameters
     ----------
     path : str or os.PathLike
+
+    Returns
+    -------
+    LoadCaseFile
+        The cases and the curves by element label.
+
+    See Also
+    --------
+    parse_load_cases : the same from text
+    solve_load_cases : solve them
 
     Examples
     --------

@@ -7,7 +7,7 @@ What is read (see ``docs/fitting.md``):
 - the delimiter is sniffed (``,`` ``;`` tab or spaces), and with ``;``, tab or
   spaces a decimal comma (``280,5``) is read as a decimal point;
 - lines starting with ``#``, ``!``, ``%`` or ``//`` are comments;
-- the columns are found by name, with the usual synonyms (`COLUMN_NAMES`):
+- the columns are found by name, with the usual synonyms (``COLUMN_NAMES``):
   a frequency and one pair of (k, c), (|K|, loss angle), (|K|, tan delta) or
   (K', K''), in any units of the right dimension, in any order;
 - several amplitude or preload blocks in one file: an ``amplitude`` or
@@ -369,7 +369,7 @@ def parse_measurement(text: str, source: str = "<string>", extrapolate: bool = F
         K(0), N/m, when known (the table's first point is not K(0)).
     columns : dict, optional
         ``{role: column name or 0-based index}`` for headers the synonyms do not
-        cover; roles are the keys of `COLUMN_NAMES`.
+        cover; roles are the keys of ``COLUMN_NAMES``.
     amplitude, preload : float, optional
         The block to read from a file with several amplitude (preload) blocks;
         `parse_amplitude_tables` reads them all.
@@ -378,6 +378,16 @@ def parse_measurement(text: str, source: str = "<string>", extrapolate: bool = F
     skip_rows : int
         Lines to pass over at the top; lines before the header row (the first
         that names a frequency column) are passed over anyway.
+
+    Returns
+    -------
+    MeasuredStiffness
+        The table of ``K(j w)``, SI.
+
+    See Also
+    --------
+    read_measurement : the same from a file
+    parse_amplitude_tables : several amplitudes in one file
 
     Examples
     --------
@@ -423,6 +433,16 @@ def parse_amplitude_tables(text: str, source: str = "<string>", extrapolate: boo
     amplitude, preload : float, optional
         The operating point the element starts at.
 
+    Returns
+    -------
+    AmplitudeDependentStiffness
+        One table per amplitude (and preload).
+
+    See Also
+    --------
+    read_amplitude_tables : the same from a file
+    parse_measurement : a single table
+
     Examples
     --------
     >>> import pt_active_mount as pam
@@ -460,6 +480,16 @@ def read_amplitude_tables(path, extrapolate: bool = False, columns=None, amplitu
     encoding : str
         As for `read_measurement`.
 
+    Returns
+    -------
+    AmplitudeDependentStiffness
+        One table per amplitude (and preload).
+
+    See Also
+    --------
+    parse_amplitude_tables : the same from text
+    fit_amplitude_tables : a fit of each
+
     Examples
     --------
     >>> import pt_active_mount as pam
@@ -489,6 +519,17 @@ def read_measurement(path, extrapolate: bool = False, static_stiffness=None, col
         ``"auto"`` (default): a byte-order mark's UTF-8 or UTF-16, else UTF-8,
         else cp1252 (Excel's export in Western Europe); or a codec name.
 
+    Returns
+    -------
+    MeasuredStiffness
+        The table of ``K(j w)``, SI.
+
+    See Also
+    --------
+    parse_measurement : the same from text
+    fit_dynamic_stiffness : a rational fit of it
+    sample_data : shipped samples
+
     Examples
     --------
     >>> import pt_active_mount as pam
@@ -502,7 +543,7 @@ def read_measurement(path, extrapolate: bool = False, static_stiffness=None, col
 
 
 def sample_data(name: str):
-    """Path of a shipped sample measurement (`_SAMPLES`).
+    """Path of a shipped sample measurement.
 
     All are **synthetic**, generated from the paper's models with 1 % complex
     Gaussian noise (seed 2009) at 40 log-spaced frequencies, 1-50 Hz:
@@ -522,7 +563,17 @@ def sample_data(name: str):
     Parameters
     ----------
     name : str
-        Which sample (`_SAMPLES`).
+        Which sample: one of those listed above.
+
+    Returns
+    -------
+    importlib.resources.abc.Traversable
+        The shipped file, readable with `read_measurement`.
+
+    See Also
+    --------
+    read_measurement : read it
+    fit_dynamic_stiffness : fit it
 
     Examples
     --------

@@ -155,7 +155,7 @@ def format_nastran(system, units: str = "SI", first_id: int = 1, f_hz=None) -> s
     ----------
     system : MountingSystem
     units : {"SI", "mm-t-s"}
-        The unit system of the numbers written (`UNIT_SYSTEMS`).
+        The unit system of the numbers written (``"SI"`` or ``"mm-t-s"``).
     first_id : int
         The first GRID, element, property, coordinate-system and table id
         (each kind counts up from it), so the deck can join a larger model.
@@ -170,7 +170,7 @@ def format_nastran(system, units: str = "SI", first_id: int = 1, f_hz=None) -> s
     See Also
     --------
     write_nastran : the same, written to a file.
-    adams_dataset : the system as an Adams/Solver dataset.
+    format_adams : the system as an Adams/Solver dataset.
 
     Examples
     --------
@@ -275,7 +275,7 @@ def format_nastran(system, units: str = "SI", first_id: int = 1, f_hz=None) -> s
 
 
 def write_nastran(system, path, units: str = "SI", first_id: int = 1, f_hz=None):
-    """Write `nastran_deck` to ``path`` atomically; returns the path.
+    """Write `format_nastran` to ``path`` atomically; returns the path.
 
     Parameters
     ----------
@@ -283,7 +283,17 @@ def write_nastran(system, path, units: str = "SI", first_id: int = 1, f_hz=None)
     path : str or os.PathLike
         The deck (``.bdf``/``.dat``/``.inc``); its folder must exist.
     units, first_id, f_hz
-        As for `nastran_deck`.
+        As for `format_nastran`.
+
+    Returns
+    -------
+    pathlib.Path
+        The path written (whole or not at all).
+
+    See Also
+    --------
+    format_nastran : the deck's text
+    write_adams : the Adams dataset
 
     Examples
     --------
@@ -298,7 +308,7 @@ def write_nastran(system, path, units: str = "SI", first_id: int = 1, f_hz=None)
 
 
 def _parse_bulk_data(text: str, source: str = "<string>") -> list:
-    """Read a large-field bulk-data deck strictly, as written by `nastran_deck`.
+    """Read a large-field bulk-data deck strictly, as written by `format_nastran`.
 
     Comment lines (``$``) are skipped.  Every card line must be a large-field
     line: an 8-character name field ending in ``*`` (or a ``*`` continuation),

@@ -95,10 +95,20 @@ def read_receptance(path, name: str = "receiver") -> ReceptanceReceiver:
     name : str
         The receiver's name.
 
+    Returns
+    -------
+    ReceptanceReceiver
+        The receiver, ready for ``MountingSystem(receiver=...)``.
+
     Raises
     ------
     SystemFileError
         With the file, the line and what is wrong.
+
+    See Also
+    --------
+    write_receptance : the inverse
+    ReceptanceReceiver : the receiver from arrays
 
     Examples
     --------
@@ -140,6 +150,15 @@ def write_receptance(receiver: ReceptanceReceiver, path) -> None:
     ----------
     receiver : ReceptanceReceiver
     path : str or os.PathLike
+
+    Returns
+    -------
+    None
+        The file is written whole or not at all.
+
+    See Also
+    --------
+    read_receptance : the inverse
 
     Examples
     --------

@@ -332,6 +332,16 @@ def parse_system(text: str, source: str = "<string>", folder: str = ".") -> Moun
     folder : str
         Where a ``[receiver]``'s measured receptance ``file`` is looked for.
 
+    Returns
+    -------
+    MountingSystem
+        The system the text describes.
+
+    See Also
+    --------
+    read_system : the same from a file
+    format_system : the inverse
+
     Examples
     --------
     >>> import pt_active_mount as pam
@@ -388,10 +398,21 @@ def read_system(path) -> MountingSystem:
     ----------
     path : str or os.PathLike
 
+    Returns
+    -------
+    MountingSystem
+        The system the file describes.
+
     Raises
     ------
     SystemFileError
         With the file name, the key, the value and the rule it breaks.
+
+    See Also
+    --------
+    parse_system : the same from text
+    write_system : the inverse
+    example : the built-in systems
 
     Examples
     --------
@@ -484,7 +505,17 @@ def format_system(system: MountingSystem, receptance_file: str | None = None) ->
         The mounting system.
     receptance_file : str, optional
         For a `ReceptanceReceiver`: the file the ``[receiver]`` refers to
-        (`save` writes it).
+        (`write_system` writes it).
+
+    Returns
+    -------
+    str
+        The TOML text.
+
+    See Also
+    --------
+    write_system : the text into a file
+    parse_system : the inverse
 
     Examples
     --------
@@ -527,7 +558,7 @@ def format_system(system: MountingSystem, receptance_file: str | None = None) ->
 
 
 def write_system(system: MountingSystem, path) -> None:
-    """Write a system file (TOML) that `load` reads back to an identical system.
+    """Write a system file (TOML) that `read_system` reads back to an identical system.
 
     The write is atomic: a file that was there stays whole until the new one is
     complete.  A `ReceptanceReceiver` is written beside it as
@@ -541,10 +572,20 @@ def write_system(system: MountingSystem, path) -> None:
     path : str or os.PathLike
         The file to write (its folder must exist).
 
+    Returns
+    -------
+    None
+        The file is written whole or not at all.
+
     Raises
     ------
     OutputError
         The file cannot be written (nothing changed).
+
+    See Also
+    --------
+    format_system : the text it writes
+    read_system : the inverse
 
     Examples
     --------

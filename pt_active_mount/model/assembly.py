@@ -43,6 +43,15 @@ def polynomial_values(coefficients: np.ndarray, s: np.ndarray) -> np.ndarray:
     s : ndarray, shape (f,)
         Where to evaluate (complex).
 
+    Returns
+    -------
+    ndarray
+        Complex, shape (n, f).
+
+    See Also
+    --------
+    Assembly : whose element polynomials it evaluates
+
     Examples
     --------
     >>> import numpy as np

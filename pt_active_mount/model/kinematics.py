@@ -31,6 +31,10 @@ def rotation_matrices(angles_deg) -> np.ndarray:
     -------
     ndarray, shape (n, 3, 3)
 
+    See Also
+    --------
+    rotation_matrix : one rotation
+
     Examples
     --------
     >>> import numpy as np
@@ -66,6 +70,10 @@ def mount_kinematics(locations, angles_deg) -> np.ndarray:
         Row ``j`` of each block maps the body motion ``q`` to the displacement
         of the mount point along the principal axis ``j``.
 
+    See Also
+    --------
+    principal_kinematics : one mount
+
     Examples
     --------
     >>> from pt_active_mount.core import mount_kinematics
@@ -93,6 +101,11 @@ def rotation_matrix(angles_deg) -> np.ndarray:
     ndarray, shape (3, 3)
         Columns are the rotated frame's axes in global coordinates.
 
+    See Also
+    --------
+    euler_angles : the inverse
+    rotation_matrices : batched
+
     Examples
     --------
     >>> import numpy as np
@@ -112,6 +125,15 @@ def euler_angles(rotation) -> tuple[float, float, float]:
     ----------
     rotation : array_like, shape (3, 3)
         A rotation matrix (columns: the rotated axes in global coordinates).
+
+    Returns
+    -------
+    tuple of float
+        The angles about X, Y and Z, degrees.
+
+    See Also
+    --------
+    rotation_matrix : the inverse
 
     Examples
     --------
@@ -137,6 +159,15 @@ def skew(vector) -> np.ndarray:
     ----------
     vector : sequence of 3 floats
 
+    Returns
+    -------
+    ndarray
+        The 3x3 antisymmetric matrix of ``vector``.
+
+    See Also
+    --------
+    point_displacement_matrix : uses it for ``L``
+
     Examples
     --------
     >>> import numpy as np
@@ -159,6 +190,15 @@ def point_displacement_matrix(location) -> np.ndarray:
     ----------
     location : sequence of 3 floats
         The body point from the CG, global frame, m.
+
+    Returns
+    -------
+    ndarray
+        Shape (3, 6): the displacement of the point per CG motion.
+
+    See Also
+    --------
+    principal_kinematics : the same in a mount's principal frame
 
     Examples
     --------
@@ -183,6 +223,16 @@ def principal_kinematics(location, angles_deg) -> np.ndarray:
         The mount point from the CG, global frame, m.
     angles_deg : sequence of 3 floats
         Orientation of the principal frame (see `rotation_matrix`), degrees.
+
+    Returns
+    -------
+    ndarray
+        Shape (3, 6): the principal-frame displacement per CG motion.
+
+    See Also
+    --------
+    mount_kinematics : batched
+    point_displacement_matrix : in the global frame
 
     Examples
     --------

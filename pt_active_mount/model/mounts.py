@@ -198,21 +198,34 @@ def rubber_mount(name: str, location, k_a: float, c_a: float, L_k: float = 2.5,
         The mount's name (letters, digits, ``_``).
     location : sequence of 3 floats
         Elastic centre from the CG, global frame, m.
-    k_a, c_a : float
-        Compressive stiffness (N/m, > 0) and damping (N s/m, >= 0) on local z.
+    k_a, c_a : float or str
+        Compressive stiffness (N/m, > 0) and damping (N s/m, >= 0) on local z; unit
+        strings such as ``"280 N/mm"`` are read.
     L_k, L_c : float
         Compressive-to-shear ratios of stiffness and damping (> 0).
     angles_deg : sequence of 3 floats
         Orientation of the principal frame, degrees.
+
+    Returns
+    -------
+    Mount
+        The mount, with `Rubber` elements on its local x, y and z.
+
+    See Also
+    --------
+    Mount : a mount with any elements
+    Rubber : one rubber element
 
     Examples
     --------
     >>> from pt_active_mount import rubber_mount
     >>> rubber_mount("m3", (-0.318, -0.198, -0.094), k_a=280e3, c_a=30.0).x
     Rubber(k=112000.0, c=12.0)
+    >>> rubber_mount("m3", ("-318 mm", "-198 mm", "-94 mm"), "280 N/mm", "30 N s/m").z
+    Rubber(k=280000.0, c=30.0)
     """
-    k_a = real_number("k_a", k_a, minimum=0.0, strict=True)
-    c_a = real_number("c_a", c_a, minimum=0.0)
+    k_a = real_number("k_a", with_units("k_a", k_a, "N/m"), minimum=0.0, strict=True)
+    c_a = real_number("c_a", with_units("c_a", c_a, "N*s/m"), minimum=0.0)
     L_k = real_number("L_k", L_k, minimum=0.0, strict=True)
     L_c = real_number("L_c", L_c, minimum=0.0, strict=True)
     shear = Rubber(k_a / L_k, c_a / L_c)

@@ -56,6 +56,17 @@ def parameter_names(system) -> list:
     ----------
     system : MountingSystem
 
+    Returns
+    -------
+    list of str
+        The names, mounts in the system's order (``m1_z.k``, ``m1.location.z``, ...).
+
+    See Also
+    --------
+    get_parameter : the value of one
+    with_parameters : a system with some changed
+    sweep : many variants at once
+
     Examples
     --------
     >>> import pt_active_mount as pam
@@ -224,6 +235,16 @@ def get_parameter(system, name: str) -> float:
     name : str
         A name of `parameter_names`.
 
+    Returns
+    -------
+    float
+        The value, SI (angles in degrees).
+
+    See Also
+    --------
+    parameter_names : the names a system has
+    with_parameters : a system with values changed
+
     Examples
     --------
     >>> import pt_active_mount as pam
@@ -260,6 +281,17 @@ def with_parameters(system, values: dict):
         The mounting system.
     values : dict
         ``{parameter name: value}`` (SI, angles in degrees).
+
+    Returns
+    -------
+    MountingSystem
+        A new system; the given one is unchanged.
+
+    See Also
+    --------
+    get_parameter : read one value
+    parameter_names : the names a system has
+    sweep : many variants without building each system
 
     Examples
     --------
@@ -349,6 +381,16 @@ def scale_element(element, factor: float):
     element : Element or FrequencyDomainElement
     factor : float
         The factor on the passive dynamic stiffness (> 0).
+
+    Returns
+    -------
+    Element
+        A new element; an active element keeps its actuator path unscaled.
+
+    See Also
+    --------
+    with_parameters : change named parameters of a system
+    MountingSystem.with_element : put an element into a mount
 
     Examples
     --------

@@ -21,7 +21,7 @@ __all__ = ["plot_design", "plot_phase_map", "plot_fxlms"]
 
 
 #: The actuator figure draws reductions up to this, dB; beyond it is a cancellation (up to
-#: `REDUCTION_CAP_DB`), whose depth would flatten the dB that matter.
+#: ``REDUCTION_CAP_DB``), whose depth would flatten the dB that matter.
 _REDUCTION_SHOWN_DB = 40.0
 
 
@@ -49,6 +49,11 @@ def plot_design(design, figure=None, *, ax=None, title=None, label=None):
     -------
     control.ControlPlot
         ``figure``, ``axes`` (ndarray of 3 Axes (amplitude, phase, targets); at least 2-D) and ``lines``.
+
+    See Also
+    --------
+    design_actuator : the design it draws
+    plot_phase_map : the phase map
 
     Examples
     --------
@@ -133,6 +138,11 @@ def plot_phase_map(phase_map, figure=None, *, ax=None, title=None, label=None):
     control.ControlPlot
         ``figure``, ``axes`` (at least 2-D) and ``lines``.
 
+    See Also
+    --------
+    phase_map : the map it draws
+    plot_design : the optimal design
+
     Examples
     --------
     >>> import matplotlib
@@ -176,7 +186,7 @@ def plot_fxlms(run, figure=None, *, ax=None, title=None, label=None) -> control.
 
     Left: the amplitude spectrum of each error over the first and the last 20 %
     of the run (Hann window, amplitude-corrected), log scale clipped
-    `REDUCTION_CAP_DB` below its peak; right: the command amplitude of each
+    120 dB below its peak; right: the command amplitude of each
     order and actuator over time.
 
     Parameters
@@ -194,6 +204,10 @@ def plot_fxlms(run, figure=None, *, ax=None, title=None, label=None) -> control.
     Returns
     -------
     control.ControlPlot
+
+    See Also
+    --------
+    fxlms : the run it draws
 
     Examples
     --------

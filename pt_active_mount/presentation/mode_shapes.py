@@ -201,6 +201,12 @@ def plot_mode_shape(system, mode=0, scale=None, figure=None, *, ax=None, title=N
     control.ControlPlot
         ``figure``, ``axes`` (at least 2-D) and ``lines``.
 
+    See Also
+    --------
+    plot_mode_sheet : every mode
+    animate_mode : a mode animated
+    complex_modes : the modes
+
     Examples
     --------
     >>> import matplotlib
@@ -245,6 +251,11 @@ def plot_mode_sheet(system, modes=None, figure=None, *, ax=None, title=None, lab
     -------
     control.ControlPlot
         ``figure``, ``axes`` (list of 3-D Axes; at least 2-D) and ``lines``.
+
+    See Also
+    --------
+    plot_mode_shape : one mode
+    complex_modes : the modes
 
     Examples
     --------
@@ -316,6 +327,10 @@ def animate_mode(system, mode, path, frames: int = 24, fps: int = 12, scale=None
     -------
     pathlib.Path
 
+    See Also
+    --------
+    plot_mode_shape : one mode, still
+
     Examples
     --------
     >>> import tempfile, pathlib, matplotlib
@@ -375,6 +390,11 @@ def plot_axes(system, figure=None, *, ax=None, title=None, label=None):
     -------
     control.ControlPlot
         ``figure``, ``axes`` (at least 2-D) and ``lines``.
+
+    See Also
+    --------
+    torque_roll_axis : the TRA drawn
+    elastic_roll_axis : the elastic roll axis drawn
 
     Examples
     --------

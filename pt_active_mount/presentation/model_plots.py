@@ -38,6 +38,11 @@ def plot_energy_matrix(modes, figure=None, *, ax=None, title=None, label=None):
     control.ControlPlot
         ``figure``, ``axes`` (at least 2-D) and ``lines``.
 
+    See Also
+    --------
+    decoupling_report : the energy matrix it draws
+    complex_modes : the modes
+
     Examples
     --------
     >>> import matplotlib
@@ -87,6 +92,10 @@ def plot_fit(fit, figure=None, *, ax=None, title=None, label=None):
     -------
     control.ControlPlot
         ``figure``, ``axes`` (2 Axes; at least 2-D) and ``lines``.
+
+    See Also
+    --------
+    fit_dynamic_stiffness : the fit it draws
 
     Examples
     --------
@@ -142,6 +151,10 @@ def plot_static(result, figure=None, *, ax=None, title=None, label=None) -> cont
     -------
     control.ControlPlot
         Two axes: deflections and forces.
+
+    See Also
+    --------
+    static_analysis : the result it draws
 
     Examples
     --------

@@ -464,7 +464,7 @@ def write_report(system, out_dir, f_hz=None, torque: float | None = None,
     system : MountingSystem
     out_dir : str or os.PathLike
         Created if needed.  A folder that already holds files but no earlier
-        report of ours (marked by `_REPORT_MARKER`) is refused, unless ``overwrite``.
+        report of ours (marked by its ``.pt-active-mount-report`` file) is refused, unless ``overwrite``.
     f_hz : array_like, optional
         Frequencies of the response sections (default: from the modes and the
         engine, `analysis_settings`).
@@ -473,7 +473,7 @@ def write_report(system, out_dir, f_hz=None, torque: float | None = None,
         torque, else 100 N m).
     stroke_limit : float or None
         Actuator stroke limit for the actuator design, m (default
-        `DEFAULT_STROKE`, 1 mm; ``None`` for none).
+        1 mm; ``None`` for none).
     threshold : float
         Roll-purity threshold of the decoupling verdict.
     overwrite : bool

@@ -80,6 +80,11 @@ def plot_motions(responses, labels=None, styles=None, phase: bool = False, figur
     control.ControlPlot
         ``figure``, ``axes`` (ndarray of Axes, shape (2, 3) or (4, 3) with phase; at least 2-D) and ``lines``.
 
+    See Also
+    --------
+    harmonic_response : the responses it draws
+    plot_mount_forces : the mount forces
+
     Examples
     --------
     >>> import matplotlib
@@ -145,6 +150,11 @@ def plot_mount_forces(response, mounts=None, figure=None, *, ax=None, title=None
     control.ControlPlot
         ``figure``, ``axes`` (ndarray of Axes, shape (mounts, 3); at least 2-D) and ``lines``.
 
+    See Also
+    --------
+    HarmonicResponse.mount_forces : the forces drawn
+    plot_motions : the CG motions
+
     Examples
     --------
     >>> import matplotlib
@@ -208,6 +218,11 @@ def plot_acceleration_levels(responses, outputs, labels=None, figure=None, *, ax
     Returns
     -------
     control.ControlPlot
+
+    See Also
+    --------
+    HarmonicResponse.acceleration_db : the levels drawn
+    plot_motions : the motions
 
     Examples
     --------

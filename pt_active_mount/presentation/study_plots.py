@@ -37,6 +37,10 @@ def plot_optimisation(result, figure=None, *, ax=None, title=None, label=None):
     control.ControlPlot
         ``figure``, ``axes`` (3 Axes; at least 2-D) and ``lines``.
 
+    See Also
+    --------
+    optimise_layout : the result it draws
+
     Examples
     --------
     >>> import matplotlib
@@ -91,6 +95,10 @@ def plot_tolerance_study(study, figure=None, *, ax=None, title=None,
     -------
     control.ControlPlot
         Two axes: frequencies and roll purity.
+
+    See Also
+    --------
+    tolerance_study : the study it draws
 
     Examples
     --------
@@ -148,6 +156,10 @@ def plot_sweep(result, parameter: str | None = None, figure=None, *, ax=None, ti
     -------
     control.ControlPlot
         Two axes: frequencies (one marker series per body mode) and roll purity.
+
+    See Also
+    --------
+    sweep : the result it draws
 
     Examples
     --------

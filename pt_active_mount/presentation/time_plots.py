@@ -43,6 +43,11 @@ def plot_time_response(response, outputs=None, figure=None, *, ax=None, title=No
     control.ControlPlot
         ``figure``, ``axes`` (at least 2-D) and ``lines``.
 
+    See Also
+    --------
+    simulate : the run it draws
+    plot_rpm_order_map : its order content
+
     Examples
     --------
     >>> import matplotlib
@@ -93,6 +98,16 @@ def plot_rpm_order_map(rpm_axis, order_axis, magnitude, output="rx", figure=None
         Names this call's lines in the legend, so that plots drawn on the same
         axes are told apart.
 
+    Returns
+    -------
+    control.ControlPlot
+        The figure, its axes and the image.
+
+    See Also
+    --------
+    rpm_order_map : the map it draws
+    plot_order_track : chosen orders
+
     Examples
     --------
     >>> import matplotlib
@@ -137,6 +152,11 @@ def plot_order_track(track, figure=None, *, ax=None, title=None,
     Returns
     -------
     control.ControlPlot
+
+    See Also
+    --------
+    track_orders : the tracks it draws
+    plot_rpm_order_map : the whole map
 
     Examples
     --------

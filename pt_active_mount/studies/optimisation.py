@@ -114,7 +114,7 @@ class LayoutOptimisation(Result):
     before, after : DecouplingReport
     success : bool
     message : str
-        A complete sentence: converged or not, why (`_optimiser_message`).
+        A complete sentence: converged or not, why (scipy's status, as words).
     definition : str
         The objective minimised, ``J = w x term + ...`` (the terms the call used).
     terms_before, terms_after : dict
@@ -209,6 +209,12 @@ def optimise_layout(system, variables: dict, band_hz=None, min_separation_hz=Non
     Returns
     -------
     LayoutOptimisation
+
+    See Also
+    --------
+    decoupling_report : what it improves
+    sweep : the batched evaluation it uses
+    plot_optimisation : before and after drawn
 
     Examples
     --------

@@ -430,6 +430,12 @@ def sweep(system, parameters: dict, grid: bool | None = None, f_hz=None, inputs=
     -------
     SweepResult
 
+    See Also
+    --------
+    with_parameters : one variant as a system
+    tolerance_study : sweeps of tolerances
+    optimise_layout : a search over variants
+
     Examples
     --------
     >>> import numpy as np

@@ -118,6 +118,11 @@ def tolerance_study(system, tolerance: float = 0.1, elements=None, study: str = 
     -------
     ToleranceStudy
 
+    See Also
+    --------
+    sweep : the batched evaluation it uses
+    plot_tolerance_study : the spread drawn
+
     Examples
     --------
     >>> import pt_active_mount as pam
