@@ -29,7 +29,7 @@ except PackageNotFoundError:  # running from a source tree that is not installed
 
 #: The subpackages and top-level modules, imported when first used (``pam.analyses``).
 _SUBPACKAGES = ("analyses", "core", "elements", "errors", "formulations", "io", "model",
-                "presentation", "results", "studies", "units", "validation")
+                "presentation", "results", "rig", "studies", "units", "validation")
 
 #: Every name a user calls and the module that defines it: the namespace loads lazily
 #: (SPEC 1), so that ``import pt_active_mount`` (and ``pt-active-mount --version``) imports

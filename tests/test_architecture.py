@@ -12,11 +12,12 @@ PACKAGE = pathlib.Path(pam.__file__).parent
 
 #: The layers, in the order data flows; a module may import from its own layer and earlier ones.
 LAYERS = ["errors", "units", "validation", "results", "core", "elements", "model", "formulations", "analyses", "studies",
-          "io", "presentation"]
+          "io", "rig", "presentation"]
 
 #: Imports allowed inside functions: plotting (matplotlib and its mpl_toolkits) and slow
-#: optional imports, and the command line, which imports per subcommand to start fast.
-LAZY_MODULES = ("matplotlib", "mpl_toolkits", "pint", "pandas")
+#: optional imports (pint, pandas, pyuff), and the command line, which imports per
+#: subcommand to start fast.
+LAZY_MODULES = ("matplotlib", "mpl_toolkits", "pint", "pandas", "pyuff")
 LAZY_FILES = {"presentation/cli.py", "__main__.py"}
 
 #: Public without being in a namespace: the command line run from Python, ``main(["modes", ...])``.
@@ -182,9 +183,9 @@ def _public_modules():
             yield _name(path), __import__(_name(path), fromlist=["__all__"])
 
 
-@pytest.mark.parametrize("namespace", [pam, pam.core], ids=["pam", "pam.core"])
+@pytest.mark.parametrize("namespace", [pam, pam.core, pam.rig], ids=["pam", "pam.core", "pam.rig"])
 def test_a_namespace_holds_names_of_the_modules_that_define_them(namespace):
-    table = namespace._EXPORTS if namespace is pam else namespace._KERNELS
+    table = namespace._KERNELS if namespace is pam.core else namespace._EXPORTS
     assert list(table) == list(namespace.__all__)
     assert len(set(namespace.__all__)) == len(namespace.__all__), "a name is exported twice"
     for name, module in table.items():
@@ -195,15 +196,18 @@ def test_a_namespace_holds_names_of_the_modules_that_define_them(namespace):
 
 
 def test_the_user_namespace_is_small_and_apart_from_the_kernels():
-    """What users call: at most 150 names (issue 26), none of them also a kernel."""
+    """What users call: at most 150 names (issue 26), none of them also a kernel or a name of
+    the test rig's namespace."""
     assert len(pam.__all__) <= 150, len(pam.__all__)
     assert not set(pam.__all__) & set(pam.core.__all__)
+    assert not set(pam.rig.__all__) & (set(pam.__all__) | set(pam.core.__all__))
 
 
 def test_a_public_name_that_is_not_exported_serves_another_subpackage():
-    """A module's ``__all__`` beyond ``pam`` and ``pam.core`` is its interface to the rest of
-    the package: some module of another subpackage imports it; else it must be private."""
-    exported = set(pam.__all__) | set(pam.core.__all__)
+    """A module's ``__all__`` beyond ``pam``, ``pam.core`` and ``pam.rig`` is its interface to
+    the rest of the package: some module of another subpackage imports it; else it must be
+    private."""
+    exported = set(pam.__all__) | set(pam.core.__all__) | set(pam.rig.__all__)
     imported = set()
     for path in _modules():
         here = _name(path).split(".")[1] if _name(path).count(".") >= 1 else None

@@ -13,12 +13,17 @@ DOCS = pathlib.Path(__file__).parent.parent / "docs"
 
 
 def _public(name):
-    """A user name (``harmonic_response``) or a kernel (``core.symmetric_solve``)."""
-    return getattr(pam.core, name[5:]) if name.startswith("core.") else getattr(pam, name)
+    """A user name (``harmonic_response``), a kernel (``core.symmetric_solve``) or a name of
+    the test rig (``rig.read_uff``)."""
+    space, _, rest = name.partition(".")
+    if rest and space in ("core", "rig"):
+        return getattr(getattr(pam, space), rest)
+    return getattr(pam, name)
 
 
 def _public_callables():
-    for name in list(pam.__all__) + [f"core.{n}" for n in pam.core.__all__]:
+    for name in list(pam.__all__) + [f"core.{n}" for n in pam.core.__all__] + \
+            [f"rig.{n}" for n in pam.rig.__all__]:
         obj = _public(name)
         if callable(obj):
             yield name, obj
@@ -105,7 +110,11 @@ def test_constructors_document_their_parameters():
 
 
 def test_the_api_reference_lists_every_public_name():
-    """The user API above ``currentmodule:: pt_active_mount.core``, the kernels below it."""
-    users, kernels = (DOCS / "api.rst").read_text().split(".. currentmodule:: pt_active_mount.core")
+    """The user API first, then the test rig's (``currentmodule:: pt_active_mount.rig``),
+    then the kernels (``currentmodule:: pt_active_mount.core``)."""
+    text = (DOCS / "api.rst").read_text()
+    users, rest = text.split(".. currentmodule:: pt_active_mount.rig")
+    rig, kernels = rest.split(".. currentmodule:: pt_active_mount.core")
     assert sorted(re.findall(r"^   (\w+)$", users, re.M)) == sorted(pam.__all__)
+    assert sorted(re.findall(r"^   (\w+)$", rig, re.M)) == sorted(pam.rig.__all__)
     assert sorted(re.findall(r"^   (\w+)$", kernels, re.M)) == sorted(pam.core.__all__)

@@ -249,8 +249,20 @@ class FxlmsResult(Result):
 
 def _path_response(system, f_hz, actuators, targets, dt, model, gain, phase, models=None):
     """S(e^{j w dt}) of the discrete (FOH) path from the commands to the targets, per frequency."""
-    source = system if model is None else require_system(model, "model")
-    full, names = _plant(source, models)
+    if isinstance(model, control.StateSpace):       # an identified path (identify_path)
+        full, names = model, _plant(system, models)[1]
+        missing = [names[a] for a in actuators if names[a] not in full.input_labels] + \
+            [e for e in targets if e not in full.output_labels]
+        if missing:
+            raise ModelError(f"model: the state-space model has no signals {missing} (it has "
+                             f"inputs {list(full.input_labels)}, outputs "
+                             f"{list(full.output_labels)}); name them as the plant's")
+        if not full.isctime():
+            raise ModelError("model: must be a continuous-time state space (identify_path "
+                             "returns one); the loop discretises it with its own dt")
+    else:
+        source = system if model is None else require_system(model, "model")
+        full, names = _plant(source, models)
     cols = [full.input_labels.index(names[a]) for a in actuators]
     rows = [full.output_labels.index(e) for e in targets]
     path = control.c2d(control.ss(full.A, full.B[:, cols], full.C[rows],
@@ -639,8 +651,9 @@ def fxlms(system, t, rpm, torque_orders: dict, targets=None, actuators=None, ste
     stroke_limit : float, optional
         Largest actuator displacement, m: commands are clipped to it.
     model, path_gain, path_phase_deg
-        The secondary-path model the filter uses: a perturbed system, a gain and
-        a phase error (default: exact).
+        The secondary-path model the filter uses: a perturbed system, or a measured
+        path identified as a continuous ``control.StateSpace`` (`identify_path`, inputs
+        ``xa_<mount>``, outputs the targets), a gain and a phase error (default: exact).
     actuator_models : dict, optional
         ``{mount: VoiceCoilActuator}``: drive those mounts through the actuator
         (`with_actuators`); the commands are then its electrical input (A or V),

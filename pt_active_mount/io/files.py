@@ -14,7 +14,7 @@ import tempfile
 
 from ..errors import ModelError, ModelTypeError, OutputError, SystemFileError
 
-__all__ = ["write_atomic", "output_path"]
+__all__ = ["write_atomic", "output_path", "read_text"]
 
 
 def one_line(text: str) -> str:
@@ -77,7 +77,7 @@ def decode_text(data: bytes, source: str, encoding: str = "utf-8") -> str:
     raise SystemFileError(f"{source}: not {names} text ({where}){advice}")
 
 
-def _read_text(path, kind: str = "file", encoding: str = "utf-8") -> str:
+def read_text(path, kind: str = "file", encoding: str = "utf-8") -> str:
     """The text of ``path`` (UTF-8 unless told, a byte-order mark dropped), or one clear error.
 
     Parameters
@@ -99,7 +99,7 @@ def _read_text(path, kind: str = "file", encoding: str = "utf-8") -> str:
     --------
     >>> import pt_active_mount as pam
     >>> try:
-    ...     _read_text("/no/such/cases.toml", "load-case file")
+    ...     read_text("/no/such/cases.toml", "load-case file")
     ... except pam.SystemFileError as error:
     ...     print(error)
     /no/such/cases.toml: cannot be read (No such file or directory)

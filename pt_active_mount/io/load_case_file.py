@@ -34,7 +34,7 @@ from typing import NamedTuple
 from ..analyses.load_cases import LoadCase
 from ..elements.static_curves import ForceDeflectionTable, SnubberCurve
 from ..errors import ModelError, ModelTypeError, SystemFileError
-from .files import _read_text
+from .files import read_text
 from ..units import to_si
 
 __all__ = ["LoadCaseFile", "parse_load_cases", "read_load_cases"]
@@ -209,5 +209,5 @@ def read_load_cases(path) -> LoadCaseFile:
     >>> len(pam.read_load_cases(path).cases)
     1
     """
-    text = _read_text(path, "load-case file")
+    text = read_text(path, "load-case file")
     return parse_load_cases(text, os.fspath(path))

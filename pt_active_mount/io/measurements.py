@@ -31,7 +31,7 @@ from ..elements.analytic import Rubber
 from ..elements.hydraulic import Hydraulic
 from ..elements.tables import AmplitudeDependentStiffness, MeasuredStiffness
 from ..errors import ModelError, ModelTypeError, SystemFileError
-from .files import _read_text
+from .files import read_text
 from ..units import unit_factor
 
 __all__ = ["read_measurement", "parse_measurement", "read_amplitude_tables",
@@ -496,7 +496,7 @@ def read_amplitude_tables(path, extrapolate: bool = False, columns=None, amplitu
     >>> len(pam.read_amplitude_tables(pam.sample_data("rig-amplitudes")).tables)
     3
     """
-    return parse_amplitude_tables(_read_text(path, "measurement file", encoding),
+    return parse_amplitude_tables(read_text(path, "measurement file", encoding),
                                   os.fspath(path), extrapolate, columns, amplitude, preload,
                                   allow_active, skip_rows)
 
@@ -537,7 +537,7 @@ def read_measurement(path, extrapolate: bool = False, static_stiffness=None, col
     >>> len(table.f_hz)
     40
     """
-    return parse_measurement(_read_text(path, "measurement file", encoding), os.fspath(path),
+    return parse_measurement(read_text(path, "measurement file", encoding), os.fspath(path),
                              extrapolate, static_stiffness, columns, amplitude, preload,
                              allow_active, skip_rows)
 

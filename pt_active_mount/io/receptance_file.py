@@ -24,7 +24,7 @@ import numpy as np
 from ..errors import ModelError, ModelTypeError, SystemFileError
 from ..model.body import AXES
 from ..model.receivers import ReceptanceReceiver
-from .files import _read_text, write_atomic
+from .files import read_text, write_atomic
 
 __all__ = ["read_receptance", "write_receptance"]
 
@@ -136,7 +136,7 @@ def read_receptance(path, name: str = "receiver") -> ReceptanceReceiver:
                                               [str(n) for n in data["names"]], name)
             except (OSError, ValueError, zipfile.BadZipFile) as error:
                 raise SystemFileError(f"{source}: not a readable .npz file ({error})") from None
-        return _from_csv(_read_text(path, "receptance file"), source, name)
+        return _from_csv(read_text(path, "receptance file"), source, name)
     except (ModelError, ModelTypeError) as error:
         if isinstance(error, SystemFileError):
             raise

@@ -39,7 +39,7 @@ from ..model.receivers import (
     receiver_signal,
 )
 from ..model.system import MountingSystem
-from .files import output_path, _read_text, write_atomic
+from .files import output_path, read_text, write_atomic
 from .receptance_file import read_receptance, write_receptance
 from ..units import to_si
 
@@ -423,7 +423,7 @@ def read_system(path) -> MountingSystem:
     >>> pam.read_system(path) == pam.example("park-singh-coupled")
     True
     """
-    text = _read_text(path, "system file")
+    text = read_text(path, "system file")
     return parse_system(text, os.fspath(path), os.path.dirname(os.fspath(path)) or ".")
 
 

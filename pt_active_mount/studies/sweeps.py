@@ -42,7 +42,7 @@ from ..model.system import require_system
 from ..results import Result
 from ..validation import float_array, frequency_grid
 
-__all__ = ["sweep", "SweepResult"]
+__all__ = ["sweep", "SweepResult", "assemble_variants"]
 
 #: The most variants one sweep takes (a grid beyond it is refused before it is built).
 _MAX_VARIANTS = 10_000_000
@@ -210,7 +210,7 @@ def _per_variant(values, function):
     return [function(row) for row in unique], np.asarray(inverse).ravel()
 
 
-def _assemble(system, names, values) -> Assembly:
+def assemble_variants(system, names, values) -> Assembly:
     """The `Assembly` of every variant: parameters read once, elements built once per distinct set."""
     n = len(values)
     column = {name: values[:, k] for k, name in enumerate(names)}
@@ -310,7 +310,7 @@ def _evaluate(system, names, values, f_hz, inputs, vectors):
     The chunk is assembled once; its eigenproblems are solved in blocks of
     `_EIGEN_BLOCK` variants.
     """
-    assembly = _assemble(system, names, values)
+    assembly = assemble_variants(system, names, values)
     A, B = first_order_matrices(assembly)
     response = None
     if f_hz is not None:

@@ -1,0 +1,246 @@
+"""Figures of the test-rig loop: the MAC matrix, model against measured FRFs, an identified
+path against its measurement, and a channel's rpm x frequency map.
+
+Every function takes ``ax=``, ``title=`` and ``label=``, returns a `control.ControlPlot`
+(``figure``, ``axes``, ``lines``) and never calls ``plt.show()``, so it works headless.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from matplotlib.patches import Rectangle
+
+from ..rig.identification import LMS_PHASE_LIMIT_DEG
+from ._figures import _log_y, canvas
+
+__all__ = ["plot_mac", "plot_frf_correlation", "plot_identification", "plot_rpm_frequency_map"]
+
+
+def plot_mac(correlation, figure=None, *, ax=None, title=None, label=None):
+    """The MAC of model modes (rows) against test modes (columns), annotated, pairs boxed.
+
+    Parameters
+    ----------
+    correlation : ModeCorrelation
+    figure : matplotlib.figure.Figure, optional
+        Draw into this figure (default: a new one).
+    ax : matplotlib.axes.Axes or array of Axes, optional
+        Draw on these axes (one; shape-checked) instead of a new figure.
+    title : str, optional
+        The plot's title (default: the system and the test).
+    label : str, optional
+        Names this call's artists in a legend.
+
+    Returns
+    -------
+    control.ControlPlot
+        ``figure``, ``axes`` (at least 2-D) and ``lines``.
+
+    See Also
+    --------
+    correlate_modes : the correlation it draws
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import pt_active_mount as pam
+    >>> from pt_active_mount import rig
+    >>> system = pam.example("park-singh-active")
+    >>> nodes = {1: (0.3, -0.2, 0.1), 2: (0.3, 0.2, 0.1), 3: (-0.3, 0.0, 0.1)}
+    >>> dofs = [(n, d) for n in nodes for d in (1, 2, 3)]
+    >>> modes = pam.complex_modes(system)
+    >>> test = rig.MeasuredModes(modes.frequencies_hz, modes.damping_ratios,
+    ...                          rig.model_shapes(system, dofs, nodes), dofs, nodes)
+    >>> cplt = rig.plot_mac(rig.correlate_modes(system, test))
+    >>> len(cplt.axes[0, 0].texts)
+    49
+    """
+    values = np.asarray(correlation.mac)
+    rows, columns = values.shape
+    drawn = canvas(ax, figure, (1, 1), (max(7.0, 1.0 * columns + 2.5), 0.6 * rows + 1.8),
+                   "plot_mac")
+    figure, ax = drawn.figure, drawn.axes[0, 0]
+    image = ax.imshow(values, cmap="Blues", vmin=0.0, vmax=1.0, aspect="auto")
+    for (i, j), value in np.ndenumerate(values):
+        ax.text(j, i, f"{value:.2f}", ha="center", va="center", fontsize=8,
+                color="white" if value > 0.6 else "black")
+    for m, t in correlation.pairs:
+        ax.add_patch(Rectangle((t - 0.5, m - 0.5), 1, 1, fill=False, edgecolor="tab:red",
+                               linewidth=1.5,
+                               label=label if (m, t) == correlation.pairs[0] else None))
+    ax.set_xticks(range(columns), [f"{f:.2f}" for f in correlation.test_frequencies_hz],
+                  rotation=30)
+    ax.set_yticks(range(rows), [f"{f:.2f}" for f in correlation.model_frequencies_hz])
+    ax.set_xlabel("test mode [Hz]")
+    ax.set_ylabel("model mode [Hz]")
+    figure.colorbar(image, ax=ax, label="MAC")
+    return drawn.finish(title, label, f"MAC of {correlation.system.name} and "
+                                      f"{correlation.test.name}, pairs boxed")
+
+
+def plot_frf_correlation(correlation, figure=None, *, ax=None, title=None, label=None):
+    """Model (lines) against test (dots) FRF magnitudes of each channel, and their FRAC.
+
+    Parameters
+    ----------
+    correlation : FrfCorrelation
+    figure : matplotlib.figure.Figure, optional
+        Draw into this figure (default: a new one).
+    ax : matplotlib.axes.Axes or array of Axes, optional
+        Draw on these axes (one per channel, in a column; shape-checked).
+    title : str, optional
+        The plot's title (default: none; each panel names its channel and FRAC).
+    label : str, optional
+        Names this call's model lines in the legend.
+
+    Returns
+    -------
+    control.ControlPlot
+        ``figure``, ``axes`` (at least 2-D) and ``lines``.
+
+    See Also
+    --------
+    correlate_frfs : the correlation it draws
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import numpy as np, pt_active_mount as pam
+    >>> from pt_active_mount import rig
+    >>> frd = pam.frequency_response(pam.example("park-singh-active"), np.linspace(2, 40, 50),
+    ...                              ["T"], ["rx", "ry"])
+    >>> rig.plot_frf_correlation(rig.correlate_frfs(frd, frd)).axes.shape
+    (2, 1)
+    """
+    count = len(correlation.channels)
+    drawn = canvas(ax, figure, (count, 1), (8.0, 2.4 * count + 0.6), "plot_frf_correlation",
+                   sharex=True)
+    for k, channel in enumerate(correlation.channels):
+        ax = drawn.axes[k, 0]
+        ax.plot(correlation.f_hz, np.abs(correlation.model[k]), label=label or "model")
+        ax.plot(correlation.f_hz, np.abs(correlation.test[k]), ".", markersize=3,
+                label="test")
+        _log_y(ax)
+        ax.set_ylabel(f"|{channel}|")
+        ax.set_title(f"{channel}: FRAC {correlation.frac[k]:.3f}, mean "
+                     f"{correlation.mean_difference_db[k]:+.1f} dB", fontsize=9)
+        ax.grid(True, which="both", alpha=0.3)
+    drawn.axes[0, 0].legend(fontsize=8)
+    drawn.axes[-1, 0].set_xlabel("frequency [Hz]")
+    return drawn.finish(title, label, None)
+
+
+def plot_identification(identification, figure=None, *, ax=None, title=None, label=None):
+    """An identified path against its measurement: magnitude, phase and the phase error.
+
+    Parameters
+    ----------
+    identification : PathIdentification
+    figure : matplotlib.figure.Figure, optional
+        Draw into this figure (default: a new one).
+    ax : matplotlib.axes.Axes or array of Axes, optional
+        Draw on these axes (three rows: magnitude, phase, phase error; shape-checked).
+    title : str, optional
+        The plot's title (default: the order and the error).
+    label : str, optional
+        Names this call's fitted lines in the legend.
+
+    Returns
+    -------
+    control.ControlPlot
+        ``figure``, ``axes`` (at least 2-D) and ``lines``.
+
+    See Also
+    --------
+    identify_path : the identification it draws
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import numpy as np, control, pt_active_mount as pam
+    >>> from pt_active_mount import rig
+    >>> true = control.ss(control.tf([1.0], [1.0, 0.4, 100.0]), inputs=["u"], outputs=["y"])
+    >>> f = np.linspace(0.1, 5.0, 100)
+    >>> measured = control.frd(true(2j * np.pi * f).reshape(1, 1, -1), 2 * np.pi * f,
+    ...                        inputs=["u"], outputs=["y"])
+    >>> rig.plot_identification(rig.identify_path(measured, tolerance=1e-6)).axes.shape
+    (3, 1)
+    """
+    drawn = canvas(ax, figure, (3, 1), (8.0, 7.5), "plot_identification", sharex=True)
+    magnitude, phase, error = drawn.axes[:, 0]
+    f = identification.f_hz
+    for k, channel in enumerate(identification.channels):
+        line, = magnitude.plot(f, np.abs(identification.measured[k]), ".", markersize=3,
+                               label=f"{channel} measured")
+        magnitude.plot(f, np.abs(identification.fitted[k]), color=line.get_color(),
+                       label=f"{channel} {label or 'identified'}")
+        phase.plot(f, np.degrees(np.angle(identification.measured[k])), ".", markersize=3,
+                   color=line.get_color())
+        phase.plot(f, np.degrees(np.angle(identification.fitted[k])), color=line.get_color())
+        error.plot(f, identification.phase_error_deg[k], color=line.get_color())
+    _log_y(magnitude)
+    magnitude.set_ylabel("|H|")
+    magnitude.legend(fontsize=7)
+    phase.set_ylabel("phase [deg]")
+    for limit in (-LMS_PHASE_LIMIT_DEG, LMS_PHASE_LIMIT_DEG):
+        error.axhline(limit, color="tab:red", linestyle="--", linewidth=0.8)
+    error.set_ylabel("phase error [deg]")
+    error.set_xlabel("frequency [Hz]")
+    for ax in drawn.axes[:, 0]:
+        ax.grid(True, which="both", alpha=0.3)
+    return drawn.finish(title, label, f"identified path: {identification.order} poles per "
+                                      f"input, relative RMS error {identification.error:.2g}")
+
+
+def plot_rpm_frequency_map(speed_map, figure=None, *, ax=None, title=None, label=None):
+    """A channel's amplitude over rpm and frequency, in dB of its largest value.
+
+    Parameters
+    ----------
+    speed_map : RpmFrequencyMap
+    figure : matplotlib.figure.Figure, optional
+        Draw into this figure (default: a new one).
+    ax : matplotlib.axes.Axes or array of Axes, optional
+        Draw on these axes (one; shape-checked) instead of a new figure.
+    title : str, optional
+        The plot's title (default: the channel).
+    label : str, optional
+        Labels the image (for a colour-bar legend).
+
+    Returns
+    -------
+    control.ControlPlot
+        ``figure``, ``axes`` (at least 2-D) and ``lines``.
+
+    See Also
+    --------
+    rpm_frequency_map : the map it draws
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import numpy as np
+    >>> from pt_active_mount import rig
+    >>> t = np.arange(0, 2, 1e-3)
+    >>> data = rig.ChannelData(t, {"a": np.sin(2 * np.pi * 30 * t)})
+    >>> m = rig.rpm_frequency_map(data, "a", 900 + 900 * t, nperseg=256)
+    >>> rig.plot_rpm_frequency_map(m).axes.shape
+    (1, 1)
+    """
+    drawn = canvas(ax, figure, (1, 1), (8.0, 5.0), "plot_rpm_frequency_map")
+    figure, ax = drawn.figure, drawn.axes[0, 0]
+    amplitude = np.asarray(speed_map.amplitude)
+    peak = amplitude.max() if amplitude.max() > 0 else 1.0
+    with np.errstate(divide="ignore"):
+        level = 20 * np.log10(np.maximum(amplitude / peak, 1e-6))
+    order = np.argsort(speed_map.rpm)
+    image = ax.pcolormesh(speed_map.f_hz, speed_map.rpm[order], level[order], shading="nearest",
+                          vmin=-60.0, vmax=0.0, cmap="viridis", label=label)
+    ax.set_xlabel("frequency [Hz]")
+    ax.set_ylabel("engine speed [rpm]")
+    figure.colorbar(image, ax=ax, label=f"dB re {peak:.3g} {speed_map.unit}".rstrip())
+    return drawn.finish(title, label, f"{speed_map.channel} over engine speed")

@@ -1,0 +1,591 @@
+"""Test data as Universal File Format (UFF) files, read and written with pyuff.
+
+The datasets, as a test lab writes them:
+
+- **151** header (model name, description, program), **164** units: the factors that take
+  the file's units to SI (``SI = value / factor``; a length factor of 1000 is a file in
+  mm).  Without a 164 the file is taken as SI, and `UffData.units` says so;
+- **15** and **2411** nodes: coordinates of each measured point, in the model's frame (CG at
+  the origin, ``docs/conventions.md``);
+- **58** functions at nodal DOFs: FRFs (function type 4: receptance, mobility or
+  accelerance by the ordinate's data type 8, 11 or 12 over a force, 13) and time histories
+  (function type 1).  Directions are UFF's: 1..6 = +X, +Y, +Z, +RX, +RY, +RZ, negative
+  for the opposite sense;
+- **55** modes at the nodes: normal modes (analysis type 2: frequency and viscous damping)
+  or complex modes (type 3: the eigenvalue).
+
+Everything read is converted to SI; a measured FRF is converted to receptance (m/N) when
+asked (mobility divided by ``j w``, accelerance by ``-w^2``).  Signal names come from the
+DOF: ``"<node>:<direction>"``, e.g. ``"101:+Z"``.  pyuff is the optional extra
+``pip install "pt_active_mount[test-data]"``.
+"""
+
+from __future__ import annotations
+
+import os
+import pathlib
+import tempfile
+from dataclasses import dataclass, field
+
+import control
+import numpy as np
+
+from ..errors import ModelError, ModelTypeError, SystemFileError
+from ..io.files import write_atomic
+from ..model.receivers import ReceptanceReceiver
+from ..results import Result, Table
+from .channels import ChannelData
+from .correlation import _DIRECTIONS, MeasuredModes, _dof_label
+
+__all__ = ["read_uff", "write_uff", "UffData", "UffFunction", "dof_name"]
+
+_QUANTITY = {8: "displacement", 11: "velocity", 12: "acceleration", 13: "force", 9: "force"}
+_FRF_KIND = {"displacement": "receptance", "velocity": "mobility",
+             "acceleration": "accelerance"}
+_UNIT = {"receptance": "m/N", "mobility": "m/s/N", "accelerance": "m/s^2/N",
+         "displacement": "m", "velocity": "m/s", "acceleration": "m/s^2", "force": "N"}
+_LENGTH_EXPONENT = {"displacement": 1, "velocity": 1, "acceleration": 1, "force": 0}
+
+
+def dof_name(node: int, direction: int) -> str:
+    """The signal name of a measured DOF: ``"<node>:<direction>"``.
+
+    Parameters
+    ----------
+    node : int
+    direction : int
+        UFF direction code, 1..6 or its negative.
+
+    Returns
+    -------
+    str
+        E.g. ``"101:+Z"``.
+
+    See Also
+    --------
+    read_uff : names its FRFs so
+
+    Examples
+    --------
+    >>> from pt_active_mount.rig import dof_name
+    >>> dof_name(101, 3), dof_name(7, -4)
+    ('101:+Z', '7:-RX')
+    """
+    return f"{int(node)}:{_DIRECTIONS[int(direction)]}"
+
+
+def _pyuff():
+    try:
+        import pyuff
+    except ImportError:
+        raise ImportError("UFF files need pyuff, which is not installed: pip install "
+                          "\"pt_active_mount[test-data]\" (or pip install pyuff)") from None
+    return pyuff
+
+
+@dataclass(frozen=True)
+class UffFunction:
+    """One dataset 58 of a UFF file: a function at a response DOF (over a reference DOF).
+
+    Attributes
+    ----------
+    kind : str
+        ``"receptance"``, ``"mobility"``, ``"accelerance"`` (FRFs) or ``"time"``.
+    quantity : str
+        What the ordinate measures (``"acceleration"``, ``"force"``, ...).
+    response, reference : tuple of (int, int)
+        ``(node, direction)``; the reference is ``(0, 0)`` for a time history.
+    x : ndarray
+        Frequencies (Hz) of an FRF, times (s) of a time history.
+    data : ndarray
+        The values, SI (complex for an FRF).
+    unit : str
+        The SI unit of ``data``.
+    dataset : int
+        The dataset's position in the file (0-based), for messages.
+
+    Examples
+    --------
+    >>> from pt_active_mount import rig
+    >>> function = rig.read_uff(rig.sample_campaign()["uff"]).functions[0]
+    >>> function.kind, function.response, function.reference, function.unit
+    ('accelerance', (1, 1), (5, 3), 'm/s^2/N')
+    """
+
+    kind: str
+    quantity: str
+    response: tuple
+    reference: tuple
+    x: np.ndarray
+    data: np.ndarray
+    unit: str
+    dataset: int
+
+
+@dataclass(frozen=True)
+class UffData(Result):
+    """What a UFF file holds, in SI: header, units, nodes, functions and modes.
+
+    Attributes
+    ----------
+    source : str
+        The file.
+    header : dict
+        Dataset 151 (``model_name``, ``description``, ``program``), empty without one.
+    units : dict
+        ``{"length": factor, "force": factor, "description": text, "given": bool}``; the
+        file's values divided by the factors are SI.
+    nodes : dict
+        Node -> ``(x, y, z)``, m.
+    functions : tuple of UffFunction
+    modes : MeasuredModes or None
+        The dataset 55 modes, with the coordinates of their nodes.
+
+    Examples
+    --------
+    >>> from pt_active_mount import rig
+    >>> data = rig.read_uff(rig.sample_campaign()["uff"])
+    >>> len(data.nodes), data.units["length"], data.frf().frdata.shape
+    (5, 1000.0, (12, 2, 291))
+    """
+
+    source: str
+    header: dict
+    units: dict
+    nodes: dict
+    functions: tuple
+    modes: object = field(default=None)
+
+    def frf(self, kind: str = "receptance", outputs=None, inputs=None):
+        """The FRFs as one named ``control.FrequencyResponseData`` matrix.
+
+        Parameters
+        ----------
+        kind : {"receptance", "mobility", "accelerance", "as measured"}
+            Convert every FRF to this kind (``"as measured"``: keep each, all must agree).
+        outputs, inputs : sequence of str, optional
+            The response and reference DOF names (`dof_name`) to take; default all.
+
+        Returns
+        -------
+        control.FrequencyResponseData
+            Outputs and inputs named ``"<node>:<direction>"``.
+        """
+        frfs = [f for f in self.functions if f.kind != "time"]
+        if not frfs:
+            raise SystemFileError(f"{self.source}: holds no FRF (dataset 58 of function type 4)")
+        if kind not in ("receptance", "mobility", "accelerance", "as measured"):
+            raise ModelError(f"kind = {kind!r}: must be 'receptance', 'mobility', "
+                             "'accelerance' or 'as measured'")
+        if kind == "as measured" and len({f.kind for f in frfs}) > 1:
+            raise ModelError(f"kind = 'as measured': {self.source} mixes "
+                             f"{sorted({f.kind for f in frfs})}; choose one to convert to")
+        grid = frfs[0].x
+        for f in frfs[1:]:
+            if f.x.shape != grid.shape or not np.allclose(f.x, grid, rtol=1e-9):
+                raise SystemFileError(f"{self.source}: dataset {f.dataset} (58): its frequencies "
+                                      f"differ from dataset {frfs[0].dataset}'s; an FRF matrix "
+                                      "needs one grid")
+        all_outputs = list(dict.fromkeys(dof_name(*f.response) for f in frfs))
+        all_inputs = list(dict.fromkeys(dof_name(*f.reference) for f in frfs))
+        outputs = all_outputs if outputs is None else list(outputs)
+        inputs = all_inputs if inputs is None else list(inputs)
+        for name, known, what in ((outputs, all_outputs, "response"),
+                                  (inputs, all_inputs, "reference")):
+            unknown = [n for n in name if n not in known]
+            if unknown:
+                raise ModelError(f"{what} DOFs {unknown}: not in {self.source} (it has "
+                                 f"{known[:12]})")
+        table = {(dof_name(*f.response), dof_name(*f.reference)): f for f in frfs}
+        missing = [(o, i) for o in outputs for i in inputs if (o, i) not in table]
+        if missing:
+            raise SystemFileError(f"{self.source}: no FRF of response {missing[0][0]} over "
+                                  f"reference {missing[0][1]} ({len(missing)} pairs missing); "
+                                  "choose outputs and inputs that were measured")
+        w = 2 * np.pi * grid
+        data = np.zeros((len(outputs), len(inputs), grid.size), dtype=complex)
+        for a, o in enumerate(outputs):
+            for b, i in enumerate(inputs):
+                f = table[(o, i)]
+                data[a, b] = _converted(f.data, f.kind, kind, w)
+        return control.frd(data, w, inputs=inputs, outputs=outputs)
+
+    def time(self) -> ChannelData:
+        """The time histories (dataset 58, function type 1) as `ChannelData`.
+
+        Returns
+        -------
+        ChannelData
+            Channels named by their DOF, on the common time grid.
+        """
+        series = [f for f in self.functions if f.kind == "time"]
+        if not series:
+            raise SystemFileError(f"{self.source}: holds no time history (dataset 58 of "
+                                  "function type 1)")
+        t = series[0].x
+        for f in series[1:]:
+            if f.x.shape != t.shape or not np.allclose(f.x, t, rtol=1e-9, atol=1e-12):
+                raise SystemFileError(f"{self.source}: dataset {f.dataset} (58): its time grid "
+                                      f"differs from dataset {series[0].dataset}'s")
+        return ChannelData(t, {dof_name(*f.response): f.data.real for f in series},
+                           {dof_name(*f.response): f.unit for f in series}, name=self.source)
+
+    def receptance_receiver(self, names: dict, name: str = "receiver") -> ReceptanceReceiver:
+        """A measured body receptance (translations, m/N) as a `ReceptanceReceiver`.
+
+        Parameters
+        ----------
+        names : dict
+            Node -> the receiver's name for it (a mount of the system for an attachment,
+            any other name for a response point).
+        name : str
+            The receiver's name.
+
+        Returns
+        -------
+        ReceptanceReceiver
+            ``H[k, 3 i + a, 3 j + b]`` from the FRFs of node ``i`` along ``a`` over node ``j``
+            along ``b`` (all nine directions of every pair must be measured).
+        """
+        if not isinstance(names, dict) or not names:
+            raise ModelTypeError(f"names = {names!r:.80}: must be a dict node -> name")
+        frd = self.frf("receptance")
+        nodes = list(names)
+        labels = [dof_name(n, d) for n in nodes for d in (1, 2, 3)]
+        out, inp = list(frd.output_labels), list(frd.input_labels)
+        missing = [lab for lab in labels if lab not in out or lab not in inp]
+        if missing:
+            raise SystemFileError(f"{self.source}: a receptance receiver needs x, y and z "
+                                  f"responses and references at every node; missing "
+                                  f"{missing[:6]}")
+        data = np.asarray(frd.frdata)
+        H = data[np.ix_([out.index(lab) for lab in labels], [inp.index(lab) for lab in labels])]
+        return ReceptanceReceiver(frd.omega / (2 * np.pi), np.moveaxis(H, 2, 0),
+                                  [names[n] for n in nodes], name=name)
+
+    def tables(self) -> tuple:
+        kinds = {}
+        for f in self.functions:
+            kinds[f.kind] = kinds.get(f.kind, 0) + 1
+        rows = [("file", self.source), ("nodes", len(self.nodes)),
+                ("units", self.units["description"] + ("" if self.units["given"] else
+                                                        " (no dataset 164: taken as SI)"))]
+        rows += [(f"{k} functions (58)", v) for k, v in kinds.items()]
+        if self.modes is not None:
+            rows.append(("modes (55)", f"{len(self.modes.frequencies_hz)} at "
+                                       f"{len(self.modes.dofs)} DOFs, "
+                                       f"{self.modes.frequencies_hz.min():.3g}-"
+                                       f"{self.modes.frequencies_hz.max():.3g} Hz"))
+        return (Table(f"UFF {self.header.get('model_name', '') or self.source}",
+                      ("content", "value"), tuple(rows)),)
+
+    def table(self) -> str:
+        return self.tables()[0].text()
+
+
+def _converted(data, have: str, want: str, w) -> np.ndarray:
+    if want in ("as measured", have):
+        return np.array(data, dtype=complex)
+    power = {"receptance": 0, "mobility": 1, "accelerance": 2}
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.array(data, dtype=complex) * (1j * w) ** (power[want] - power[have])
+
+
+def _field(where, record, key, default=None):
+    value = record.get(key, default)
+    if value is None:
+        raise SystemFileError(f"{where}: field {key!r} is missing")
+    return value
+
+
+def _function(source, index, record, length, force) -> UffFunction | None:
+    where = f"{source}: dataset {index} (58)"
+    func_type = int(_field(where, record, "func_type"))
+    if func_type not in (1, 4):
+        return None                                 # spectra, coherence: not read
+    x = np.asarray(_field(where, record, "x"), dtype=float)
+    data = np.asarray(_field(where, record, "data"))
+    if x.shape != data.shape or x.ndim != 1 or x.size < 2:
+        raise SystemFileError(f"{where}: {x.size} abscissae for {data.size} values")
+    if not np.all(np.isfinite(x)) or not np.all(np.isfinite(data)):
+        raise SystemFileError(f"{where}: field 'data' holds NaN or infinite values")
+    response = (int(_field(where, record, "rsp_node")), int(_field(where, record, "rsp_dir")))
+    if response[1] not in _DIRECTIONS:
+        raise SystemFileError(f"{where}: field 'rsp_dir' = {response[1]}: must be 1..6 or its "
+                              "negative")
+    numerator = _QUANTITY.get(int(record.get("ordinate_spec_data_type", 0) or 0))
+    rotation = abs(response[1]) > 3
+    if func_type == 1:
+        quantity = numerator or "displacement"
+        exponent = 0 if rotation else _LENGTH_EXPONENT[quantity]
+        scale = 1.0 / (force if quantity == "force" else length ** exponent)
+        return UffFunction("time", quantity, response, (0, 0), x, data.real * scale,
+                           "rad" if rotation and quantity == "displacement" else
+                           _UNIT[quantity], index)
+    reference = (int(_field(where, record, "ref_node")), int(_field(where, record, "ref_dir")))
+    if reference[1] not in _DIRECTIONS:
+        raise SystemFileError(f"{where}: field 'ref_dir' = {reference[1]}: must be 1..6 or its "
+                              "negative")
+    denominator = _QUANTITY.get(int(record.get("orddenom_spec_data_type", 13) or 13))
+    if numerator not in _FRF_KIND or denominator != "force":
+        raise SystemFileError(f"{where}: field 'ordinate_spec_data_type' = "
+                              f"{record.get('ordinate_spec_data_type')} over "
+                              "'orddenom_spec_data_type' = "
+                              f"{record.get('orddenom_spec_data_type')}"
+                              ": an FRF must be displacement (8), velocity (11) or acceleration "
+                              "(12) over force (13)")
+    kind = _FRF_KIND[numerator]
+    exponent = 0 if rotation else 1
+    # SI = value / (L^(num length exp) F^(num force exp)) * (L^(den) F^(den)): over a force
+    scale = force / length ** exponent
+    return UffFunction(kind, numerator, response, reference, x,
+                       np.asarray(data, dtype=complex) * scale, _UNIT[kind], index)
+
+
+def _modes(source, records, nodes, length) -> MeasuredModes | None:
+    if not records:
+        return None
+    frequencies, damping, columns, dofs = [], [], [], None
+    for index, record in records:
+        where = f"{source}: dataset {index} (55)"
+        analysis = int(_field(where, record, "analysis_type"))
+        numbers = [int(n) for n in _field(where, record, "node_nums")]
+        unknown = [n for n in numbers if n not in nodes]
+        if unknown:
+            raise SystemFileError(f"{where}: nodes {unknown[:6]} have no coordinates (no "
+                                  "dataset 15 or 2411 gives them)")
+        components = [k for k in range(1, 7) if f"r{k}" in record]
+        here = [(n, k) for n in numbers for k in components]
+        if dofs is None:
+            dofs = here
+        elif here != dofs:
+            raise SystemFileError(f"{where}: its nodes or directions differ from the first "
+                                  "mode's; every mode must be given at the same DOFs")
+        values = np.array([np.asarray(record[f"r{k}"], dtype=complex) *
+                           (1.0 / length if k <= 3 else 1.0) for k in components]).T.ravel()
+        if analysis == 2:
+            frequencies.append(float(_field(where, record, "freq")))
+            damping.append(float(record.get("modal_damp_vis", 0.0) or 0.0))
+        elif analysis in (3, 7):
+            eig = complex(_field(where, record, "eig"))
+            frequencies.append(abs(eig) / (2 * np.pi))
+            damping.append(-eig.real / abs(eig))
+        else:
+            raise SystemFileError(f"{where}: field 'analysis_type' = {analysis}: modes must be "
+                                  "normal (2) or complex (3)")
+        columns.append(values)
+    used = {n for n, _ in dofs}
+    return MeasuredModes(frequencies, damping, np.column_stack(columns), dofs,
+                         {n: nodes[n] for n in used}, name=os.path.basename(source))
+
+
+def read_uff(path) -> UffData:
+    """Read a UFF file (datasets 151, 164, 15, 2411, 55, 58) into SI arrays, with pyuff.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+
+    Returns
+    -------
+    UffData
+        Header, units, nodes (m), FRFs and time histories (`UffData.frf`,
+        `UffData.time`) and the modes (`MeasuredModes`).
+
+    Raises
+    ------
+    SystemFileError
+        For a file pyuff cannot read, naming the dataset and the field at fault.
+
+    See Also
+    --------
+    write_uff : the inverse, for model results
+    correlate_modes : the modes against the model
+    identify_path : a model of the measured FRFs
+
+    Examples
+    --------
+    >>> import numpy as np, tempfile, os, pt_active_mount as pam
+    >>> from pt_active_mount import rig
+    >>> modes = rig.MeasuredModes([10.0, 20.0], [0.01, 0.02], [[1.0, 0.2], [0.1, 1.0]],
+    ...                           [(1, 3), (2, 3)], {1: (0.3, 0.0, 0.0), 2: (-0.3, 0.0, 0.0)})
+    >>> path = os.path.join(tempfile.mkdtemp(), "test.uff")
+    >>> _ = rig.write_uff(path, modes=modes)
+    >>> rig.read_uff(path).modes.frequencies_hz.round(3).tolist()   # 55 keeps 6 digits
+    [10.0, 20.0]
+    """
+    pyuff = _pyuff()
+    source = os.fspath(path)
+    if not os.path.isfile(source):
+        raise SystemFileError(f"{source}: no such file")
+    try:
+        records = pyuff.UFF(source).read_sets()
+    except Exception as error:                      # pyuff raises bare Exceptions
+        raise SystemFileError(f"{source}: not a UFF file pyuff can read ({error})") from None
+    if isinstance(records, dict):
+        records = [records]
+    if not records:
+        raise SystemFileError(f"{source}: holds no UFF dataset (each starts and ends with a "
+                              "line '    -1'); is it a UFF file?")
+    header, units = {}, {"length": 1.0, "force": 1.0, "description": "SI", "given": False}
+    for index, record in enumerate(records):
+        kind = record.get("type")
+        if kind == 151:
+            header = {k: record.get(k, "") for k in ("model_name", "description", "program")}
+        elif kind == 164:
+            units = {"length": float(_field(f"{source}: dataset {index} (164)", record,
+                                            "length")),
+                     "force": float(_field(f"{source}: dataset {index} (164)", record, "force")),
+                     "description": str(record.get("units_description", "")).strip() or
+                     f"code {record.get('units_code')}", "given": True}
+            if units["length"] <= 0 or units["force"] <= 0:
+                raise SystemFileError(f"{source}: dataset {index} (164): unit factors must be "
+                                      f"> 0 (length {units['length']}, force {units['force']})")
+    nodes = {}
+    for index, record in enumerate(records):
+        if record.get("type") in (15, 2411):
+            where = f"{source}: dataset {index} ({record['type']})"
+            numbers = np.atleast_1d(_field(where, record, "node_nums"))
+            xyz = [np.atleast_1d(_field(where, record, k)) for k in ("x", "y", "z")]
+            for k, n in enumerate(numbers):
+                nodes[int(n)] = tuple(float(c[k]) / units["length"] for c in xyz)
+    functions = []
+    for index, record in enumerate(records):
+        if record.get("type") == 58:
+            function = _function(source, index, record, units["length"], units["force"])
+            if function is not None:
+                functions.append(function)
+    modes = _modes(source, [(i, r) for i, r in enumerate(records) if r.get("type") == 55],
+                   nodes, units["length"])
+    return UffData(source, header, units, nodes, tuple(functions), modes)
+
+
+def write_uff(path, *, modes=None, frf=None, nodes=None, time=None,
+              name: str = "pt_active_mount") -> pathlib.Path:
+    """Write model results (or test data) as a UFF file, SI units, with pyuff.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file, written whole or not at all.
+    modes : MeasuredModes, optional
+        Modes at translational DOFs (e.g. the model's, `model_shapes`): datasets 55
+        (complex modes with their eigenvalues, x, y and z at each node; a DOF not given is
+        written 0) and the nodes they use (2411).
+    frf : control.FrequencyResponseData, optional
+        Receptances with inputs and outputs named ``"<node>:<direction>"`` (`dof_name`):
+        datasets 58 (displacement over force).
+    nodes : dict, optional
+        Node -> ``(x, y, z)``, m, written as 2411 (with those of ``modes``).
+    time : ChannelData, optional
+        Time histories with channels named ``"<node>:<direction>"``: datasets 58 of function
+        type 1 (displacement in m, or the unit of the channel).
+    name : str
+        The model name in the header (151).
+
+    Returns
+    -------
+    pathlib.Path
+        The path written.
+
+    See Also
+    --------
+    read_uff : the inverse
+
+    Examples
+    --------
+    >>> import numpy as np, control, tempfile, os, pt_active_mount as pam
+    >>> from pt_active_mount import rig
+    >>> f = np.linspace(1.0, 10.0, 10)
+    >>> frd = control.frd(np.ones((1, 1, 10)) * 1e-6, 2 * np.pi * f, inputs=["1:+Z"],
+    ...                   outputs=["2:+Z"])
+    >>> path = rig.write_uff(os.path.join(tempfile.mkdtemp(), "frf.uff"), frf=frd)
+    >>> rig.read_uff(path).frf().frdata.real.max()
+    np.float64(1e-06)
+    """
+    pyuff = _pyuff()
+    sets = [pyuff.prepare_151(model_name=str(name), description="written by pt_active_mount",
+                              db_app="pt_active_mount", program="pt_active_mount"),
+            pyuff.prepare_164(units_code=1, units_description="SI", temp_mode=1, length=1.0,
+                              force=1.0, temp=1.0, temp_offset=273.15)]
+    points = dict(nodes or {})
+    if modes is not None:
+        if not isinstance(modes, MeasuredModes):
+            raise ModelTypeError(f"modes = {modes!r:.80}: must be MeasuredModes")
+        points.update(modes.coordinates)
+    if points:
+        numbers = sorted(points)
+        sets.append(pyuff.prepare_2411(node_nums=np.array(numbers, dtype=int),
+                                       def_cs=np.ones(len(numbers), dtype=int),
+                                       disp_cs=np.ones(len(numbers), dtype=int),
+                                       color=np.ones(len(numbers), dtype=int),
+                                       x=np.array([points[n][0] for n in numbers]),
+                                       y=np.array([points[n][1] for n in numbers]),
+                                       z=np.array([points[n][2] for n in numbers])))
+    if modes is not None:
+        numbers = list(dict.fromkeys(n for n, _ in modes.dofs))
+        rotations = [d for d in modes.dofs if abs(d[1]) > 3]
+        if rotations:
+            raise ModelError(f"modes: DOFs {rotations[:4]} are rotations; UFF 55 complex modes "
+                             "are written with the three translations per node (what pyuff "
+                             "reads back), so give translational DOFs")
+        for k, (f, zeta) in enumerate(zip(modes.frequencies_hz, modes.damping_ratios)):
+            components = {c: np.zeros(len(numbers), dtype=complex) for c in range(1, 4)}
+            for row, (node, direction) in enumerate(modes.dofs):
+                components[abs(direction)][numbers.index(node)] += \
+                    np.sign(direction) * modes.shapes[row, k]
+            w = 2 * np.pi * f
+            eig = complex(-zeta * w, w * np.sqrt(max(1 - zeta ** 2, 0.0)))
+            sets.append(pyuff.prepare_55(
+                model_type=1, id1=f"mode {k + 1}", analysis_type=3, data_ch=2,
+                spec_data_type=8, data_type=5, n_data_per_node=3,
+                node_nums=np.array(numbers, dtype=int), load_case=1, mode_n=k + 1,
+                eig=eig, modal_a=1.0 + 0j, modal_b=0.0 + 0j,
+                **{f"r{c}": components[c] for c in range(1, 4)}))
+    if frf is not None:
+        sets += _frf_sets(pyuff, frf)
+    if time is not None:
+        if not isinstance(time, ChannelData):
+            raise ModelTypeError(f"time = {time!r:.80}: must be ChannelData")
+        for channel, values in time.channels.items():
+            node, direction = _parse_dof("time", channel)
+            unit = time.units.get(channel, "m")
+            spec = {"m": 8, "rad": 8, "m/s": 11, "m/s^2": 12, "N": 13}.get(unit, 8)
+            sets.append(pyuff.prepare_58(
+                binary=0, func_type=1, id1=channel, rsp_node=node, rsp_dir=direction,
+                ref_node=0, ref_dir=0, abscissa_spacing=1, abscissa_spec_data_type=17,
+                ordinate_spec_data_type=spec, orddenom_spec_data_type=0,
+                data=np.asarray(values, dtype=float), x=np.asarray(time.t)))
+    folder = os.path.dirname(os.path.abspath(os.fspath(path)))
+    with tempfile.TemporaryDirectory(dir=folder if os.path.isdir(folder) else None) as scratch:
+        scratch_file = os.path.join(scratch, "written.uff")
+        pyuff.UFF(scratch_file).write_sets(sets, mode="overwrite")
+        data = pathlib.Path(scratch_file).read_bytes()
+    return write_atomic(path, data, "path")
+
+
+def _parse_dof(where, label) -> tuple:
+    try:
+        return _dof_label(label)
+    except ModelError as error:
+        raise ModelError(f"{where}: {error}") from None
+
+
+def _frf_sets(pyuff, frf) -> list:
+    if not isinstance(frf, control.FrequencyResponseData):
+        raise ModelTypeError(f"frf = {frf!r:.80}: must be a control.FrequencyResponseData")
+    f = np.asarray(frf.omega) / (2 * np.pi)
+    data = np.asarray(frf.frdata)
+    sets = []
+    for a, out in enumerate(frf.output_labels):
+        response = _parse_dof("frf output", out)
+        for b, inp in enumerate(frf.input_labels):
+            reference = _parse_dof("frf input", inp)
+            sets.append(pyuff.prepare_58(
+                binary=0, func_type=4, id1=f"{out}/{inp}", rsp_node=response[0],
+                rsp_dir=response[1], ref_node=reference[0], ref_dir=reference[1],
+                abscissa_spacing=0 if f.size < 2 or np.ptp(np.diff(f)) > 1e-9 * f[-1] else 1,
+                abscissa_spec_data_type=18, ordinate_spec_data_type=8,
+                ordinate_len_unit_exp=1, orddenom_spec_data_type=13,
+                orddenom_force_unit_exp=1, data=data[a, b].astype(complex), x=f))
+    return sets

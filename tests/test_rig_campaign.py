@@ -1,0 +1,86 @@
+"""The shipped synthetic campaign: what tests/campaign.py makes, and the loop run on it
+recovers what only this test knows (the perturbed rates)."""
+
+import warnings
+
+import numpy as np
+import pytest
+from campaign import ACCELEROMETERS, NODES, TRUTH, write_campaign
+
+import pt_active_mount as pam
+from pt_active_mount import rig
+
+pytest.importorskip("pyuff")
+FILES = rig.sample_campaign()
+
+
+def test_the_shipped_files_are_what_the_generator_makes(tmp_path):
+    fresh = write_campaign(tmp_path)
+    shipped, made = rig.read_uff(FILES["uff"]), rig.read_uff(fresh / "campaign.uff")
+    assert shipped.nodes == made.nodes
+    np.testing.assert_allclose(shipped.modes.shapes, made.modes.shapes, rtol=1e-5, atol=1e-12)
+    np.testing.assert_allclose(shipped.frf().frdata, made.frf().frdata, rtol=1e-5)
+    for name in ("path", "runup"):
+        a = rig.read_channels(FILES[name])
+        b = rig.read_channels(fresh / f"campaign_{name}.csv")
+        for channel in a.names:
+            np.testing.assert_allclose(a[channel], b[channel], rtol=1e-8, atol=1e-15)
+
+
+def test_the_campaign_reads_in_si_at_the_test_points():
+    data = rig.read_uff(FILES["uff"])
+    assert data.units["length"] == 1000.0                       # written in mm
+    assert data.nodes == {n: pytest.approx(xyz) for n, xyz in NODES.items()}
+    assert data.modes.dofs == tuple(ACCELEROMETERS) and len(data.modes.frequencies_hz) == 6
+    frd = data.frf("accelerance")
+    true = pam.with_parameters(pam.example("park-singh-active"), TRUTH)
+    exact = np.asarray(rig.model_frfs(true, frd, data.nodes, "accelerance").frdata)
+    ratio = np.asarray(frd.frdata) / exact
+    assert np.median(np.abs(ratio - 1)) < 0.03                  # 2 % noise
+
+
+def test_the_update_recovers_the_perturbed_rates_within_their_standard_errors():
+    data = rig.read_uff(FILES["uff"])
+    base = pam.example("park-singh-active")
+    before = rig.correlate_modes(base, data.modes)
+    result = rig.update_model(base, data.modes,
+                              {n: (0.5 * 280e3, 2 * 280e3) for n in TRUTH},
+                              frequency_noise=0.003, shape_noise=0.03)
+    truth = np.array(list(TRUTH.values()))
+    assert np.all(np.abs(result.values - truth) < 3 * result.standard_errors)
+    assert np.all(np.abs(result.values - truth) / truth < 0.03)
+    assert np.abs(result.frequency_errors_after).max() < np.abs(before.frequency_error).max()
+
+
+def test_the_identified_path_runs_fxlms_on_the_true_plant():
+    estimate = rig.estimate_frf(rig.read_channels(FILES["path"]), ["xa_m1"], ["rx"],
+                                nperseg=2048)
+    frd = estimate.frd()
+    keep = (estimate.f_hz >= 2.0) & (estimate.f_hz <= 60.0)
+    measured = type(frd)(np.asarray(frd.frdata)[:, :, keep], frd.omega[keep],
+                         inputs=["xa_m1"], outputs=["rx"])
+    fit = rig.identify_path(measured, tolerance=0.05)
+    true = pam.with_parameters(pam.example("park-singh-active"), TRUTH)
+    exact = pam.secondary_path(true)
+    f = np.array([50.0])                                        # the 2nd order at 1500 rpm
+    phase = np.degrees(np.angle(fit.system(2j * np.pi * f) / exact(2j * np.pi * f)))
+    assert abs(float(np.squeeze(phase))) < 90                   # what filtered-x LMS needs
+    t = np.arange(0.0, 2.0, 2e-4)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        run = pam.fxlms(true, t, 1500.0, {2.0: (100.0, 0.0)}, model=fit.system)
+    assert not run.diverged
+    reduction = run.order_reductions()["rx"][2.0]
+    assert reduction > 6.0, reduction
+
+
+def test_the_run_up_gives_the_speed_and_the_second_order_peak():
+    data = rig.read_channels(FILES["runup"])
+    rpm = rig.rpm_from_tacho(data.t, data["tacho"], 1)
+    inner = (data.t > 0.3) & (data.t < 5.7)
+    np.testing.assert_allclose(rpm[inner], 600 + 400 * data.t[inner], rtol=2e-3)
+    track = pam.track_orders(data.t, data["rx"], rpm, [2.0, 4.0], revolutions=4.0)
+    peak_rpm = track.rpm[np.argmax(np.abs(track.phasors[0]))]
+    roll_hz = [m.frequency_hz for m in pam.complex_modes(pam.with_parameters(
+        pam.example("park-singh-active"), TRUTH)) if m.dominant == ("rx",)][0]
+    assert abs(2 * peak_rpm / 60 - roll_hz) < 2.0          # the 2nd order crosses the roll mode

@@ -1,0 +1,163 @@
+"""UFF files: pyuff writes known arrays and ours reads them back; ours is read by pyuff."""
+
+import re
+
+import control
+import numpy as np
+import pytest
+from conftest import expect_error
+
+import pt_active_mount as pam
+from pt_active_mount import rig
+
+pyuff = pytest.importorskip("pyuff")
+
+
+def _write(path, sets):
+    pyuff.UFF(str(path)).write_sets(sets, mode="overwrite")
+    return path
+
+
+def _nodes(numbers, xyz_mm):
+    xyz = np.asarray(xyz_mm, dtype=float)
+    return pyuff.prepare_2411(node_nums=np.array(numbers), def_cs=np.ones(len(numbers), int),
+                              disp_cs=np.ones(len(numbers), int), color=np.ones(len(numbers), int),
+                              x=xyz[:, 0], y=xyz[:, 1], z=xyz[:, 2])
+
+
+MM = pyuff.prepare_164(units_code=5, units_description="mm", temp_mode=1, length=1000.0,
+                       force=1.0, temp=1.0, temp_offset=273.15)
+
+
+@pytest.mark.parametrize("spec, kind, power", [(8, "receptance", 0), (11, "mobility", 1),
+                                               (12, "accelerance", 2)])
+def test_an_frf_pyuff_wrote_reads_back_in_si_and_converts_between_kinds(tmp_path, spec, kind,
+                                                                          power):
+    f = np.linspace(1.0, 50.0, 50)
+    w = 2 * np.pi * f
+    receptance = 1e-6 / (1 - (f / 20.0) ** 2 + 0.05j * f / 20.0)           # m/N
+    written = receptance * (1j * w) ** power * 1e3                          # in mm units
+    path = _write(tmp_path / "frf.uff", [MM, _nodes([1, 2], [[0, 0, 0], [100, 0, 0]]),
+                                         pyuff.prepare_58(
+        binary=0, func_type=4, rsp_node=2, rsp_dir=3, ref_node=1, ref_dir=-2,
+        abscissa_spacing=1, abscissa_spec_data_type=18, ordinate_spec_data_type=spec,
+        ordinate_len_unit_exp=1, orddenom_spec_data_type=13, orddenom_force_unit_exp=1,
+        data=written, x=f)])
+    data = rig.read_uff(path)
+    assert data.nodes == {1: (0.0, 0.0, 0.0), 2: (0.1, 0.0, 0.0)}
+    assert data.functions[0].kind == kind
+    frd = data.frf("as measured")
+    assert frd.output_labels == ["2:+Z"] and frd.input_labels == ["1:-Y"]
+    np.testing.assert_allclose(frd.omega, w)
+    np.testing.assert_allclose(np.asarray(frd.frdata)[0, 0], receptance * (1j * w) ** power,
+                               rtol=1e-5)
+    np.testing.assert_allclose(np.asarray(data.frf("receptance").frdata)[0, 0], receptance,
+                               rtol=1e-5)
+
+
+def test_modes_and_nodes_pyuff_wrote_read_back_as_measured_modes(tmp_path):
+    shapes = np.array([[1.0, 0.2 + 0.1j], [0.5, -1.0], [0.0, 0.3]])          # node 1 x, y, z
+    sets = [MM, _nodes([1], [[300.0, -200.0, 100.0]])]
+    for k, (f, zeta) in enumerate([(10.0, 0.01), (25.0, 0.02)]):
+        w = 2 * np.pi * f
+        sets.append(pyuff.prepare_55(
+            model_type=1, id1="mode", analysis_type=3, data_ch=2, spec_data_type=8,
+            data_type=5, n_data_per_node=3, node_nums=np.array([1]), load_case=1,
+            mode_n=k + 1, eig=complex(-zeta * w, w * np.sqrt(1 - zeta ** 2)), modal_a=1 + 0j,
+            modal_b=0j, r1=shapes[0:1, k], r2=shapes[1:2, k], r3=shapes[2:3, k]))
+    modes = rig.read_uff(_write(tmp_path / "modes.uff", sets)).modes
+    np.testing.assert_allclose(modes.frequencies_hz, [10.0, 25.0], rtol=1e-5)
+    np.testing.assert_allclose(modes.damping_ratios, [0.01, 0.02], rtol=1e-4)
+    assert modes.dofs == ((1, 1), (1, 2), (1, 3))
+    assert modes.coordinates == {1: (0.3, -0.2, 0.1)}
+    np.testing.assert_allclose(modes.shapes, shapes / 1000.0, rtol=1e-5)   # mm -> m
+
+
+def test_a_time_history_pyuff_wrote_reads_back_as_channels(tmp_path):
+    t = np.arange(200) * 1e-3
+    path = _write(tmp_path / "time.uff", [pyuff.prepare_58(
+        binary=0, func_type=1, rsp_node=7, rsp_dir=3, ref_node=0, ref_dir=0,
+        abscissa_spacing=1, abscissa_spec_data_type=17, ordinate_spec_data_type=12,
+        orddenom_spec_data_type=0, data=np.sin(40 * t), x=t)])
+    data = rig.read_uff(path).time()
+    assert data.names == ("7:+Z",) and data.units == {"7:+Z": "m/s^2"}
+    np.testing.assert_allclose(data["7:+Z"], np.sin(40 * t), rtol=1e-6, atol=1e-9)
+
+
+def test_what_we_write_pyuff_reads_as_the_arrays(tmp_path):
+    system = pam.example("park-singh-active")
+    nodes = {1: (0.3, -0.2, 0.1), 2: (0.3, 0.2, 0.1)}
+    dofs = [(n, d) for n in nodes for d in (1, 2, 3)]
+    modes = pam.complex_modes(system)
+    test = rig.MeasuredModes(modes.frequencies_hz, modes.damping_ratios,
+                             rig.model_shapes(system, dofs, nodes), dofs, nodes)
+    f = np.linspace(2.0, 40.0, 20)
+    frd = rig.model_frfs(system, control.frd(np.zeros((2, 1, f.size)), 2 * np.pi * f,
+                                             inputs=["1:+Z"], outputs=["2:+Z", "1:+Y"]), nodes)
+    path = rig.write_uff(tmp_path / "model.uff", modes=test, frf=frd)
+    sets = pyuff.UFF(str(path)).read_sets()
+    assert [s["type"] for s in sets] == [151, 164, 2411] + [55] * 7 + [58] * 2
+    assert sets[1]["length"] == 1.0 and sets[1]["force"] == 1.0
+    np.testing.assert_allclose(sets[2]["x"], [0.3, 0.3])
+    for k, record in enumerate(sets[3:10]):
+        eig = record["eig"]
+        np.testing.assert_allclose(abs(eig) / (2 * np.pi), modes.frequencies_hz[k], rtol=1e-5)
+        np.testing.assert_allclose(np.column_stack([record["r1"], record["r2"], record["r3"]])
+                                   .ravel(), test.shapes[:, k], rtol=1e-4,
+                                   atol=1e-5 * np.abs(test.shapes[:, k]).max())
+    record = sets[10]
+    assert (record["rsp_node"], record["rsp_dir"], record["ref_node"], record["ref_dir"]) == \
+        (2, 3, 1, 3)
+    np.testing.assert_allclose(record["x"], f)
+    np.testing.assert_allclose(record["data"], np.asarray(frd.frdata)[0, 0], rtol=1e-5)
+
+
+def test_nothing_is_left_behind_when_a_write_fails(tmp_path):
+    path = tmp_path / "kept.uff"
+    path.write_text("before")
+    bad = control.frd(np.ones((1, 1, 2)), [1.0, 2.0], inputs=["u"], outputs=["1:+Z"])
+    with expect_error("frf input: signal 'u': not a DOF name '<node>:<direction>'"):
+        rig.write_uff(path, frf=bad)
+    assert path.read_text() == "before" and sorted(p.name for p in tmp_path.iterdir()) == \
+        ["kept.uff"]
+
+
+def _refused(message):
+    return pytest.raises(pam.SystemFileError, match=re.escape(message))
+
+
+def test_errors_name_the_file_the_dataset_and_the_field(tmp_path):
+    path = _write(tmp_path / "bad.uff", [pyuff.prepare_58(
+        binary=0, func_type=4, rsp_node=1, rsp_dir=3, ref_node=1, ref_dir=3,
+        abscissa_spacing=1, abscissa_spec_data_type=18, ordinate_spec_data_type=15,
+        orddenom_spec_data_type=13, data=np.ones(4) + 0j, x=np.arange(1.0, 5.0))])
+    with _refused("bad.uff: dataset 0 (58): field 'ordinate_spec_data_type' = 15"):
+        rig.read_uff(path)
+    nodeless = _write(tmp_path / "nodeless.uff", [pyuff.prepare_55(
+        model_type=1, id1="mode", analysis_type=2, data_ch=2, spec_data_type=8, data_type=2,
+        n_data_per_node=3, node_nums=np.array([9]), load_case=1, mode_n=1, freq=10.0,
+        modal_m=1.0, modal_damp_vis=0.01, modal_damp_his=0.0, r1=np.ones(1), r2=np.ones(1),
+        r3=np.ones(1))])
+    with _refused("nodeless.uff: dataset 0 (55): nodes [9] have no coordinates"):
+        rig.read_uff(nodeless)
+    (tmp_path / "text.uff").write_text("not a universal file\n")
+    with _refused("text.uff: holds no UFF dataset"):
+        rig.read_uff(tmp_path / "text.uff")
+    with _refused("no such file"):
+        rig.read_uff(tmp_path / "missing.uff")
+
+
+def test_a_measured_receptance_becomes_a_receiver(tmp_path):
+    f = np.linspace(1.0, 100.0, 12)
+    H = np.array([[1e-7 * (1 + i + 3 * j) for j in range(3)] for i in range(3)])
+    sets = [_nodes([4], [[0.0, 0.0, 0.0]])]
+    for i in range(3):
+        for j in range(3):
+            sets.append(pyuff.prepare_58(
+                binary=0, func_type=4, rsp_node=4, rsp_dir=i + 1, ref_node=4, ref_dir=j + 1,
+                abscissa_spacing=1, abscissa_spec_data_type=18, ordinate_spec_data_type=8,
+                ordinate_len_unit_exp=1, orddenom_spec_data_type=13, orddenom_force_unit_exp=1,
+                data=np.full(f.size, H[i, j], dtype=complex), x=f))
+    receiver = rig.read_uff(_write(tmp_path / "body.uff", sets)).receptance_receiver({4: "m1"})
+    np.testing.assert_allclose(receiver.receptance(2j * np.pi * np.array([50.0]))[0], H,
+                               rtol=1e-5)

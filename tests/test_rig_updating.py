@@ -1,0 +1,98 @@
+"""Model updating recovers known perturbations of mount rates, with honest standard errors."""
+
+import warnings
+
+import numpy as np
+import pytest
+from conftest import expect_error
+
+import pt_active_mount as pam
+from pt_active_mount import rig
+
+BASE = pam.example("park-singh-active")
+NODES = {1: (0.35, -0.25, 0.15), 2: (0.35, 0.25, 0.15), 3: (-0.35, -0.25, 0.15),
+         4: (-0.35, 0.25, 0.15)}
+DOFS = [(n, d) for n in NODES for d in (1, 2, 3)]
+BOUNDS = {name: (140e3, 560e3) for name in ("m2_z.k", "m3_z.k", "m4_z.k")}
+
+
+def _test(truth, rng=None, f_noise=0.0, shape_noise=0.0):
+    system = pam.with_parameters(BASE, truth)
+    modes = pam.complex_modes(system)
+    body = [k for k, m in enumerate(modes) if m.kind == "body"]
+    shapes = rig.model_shapes(system, DOFS, NODES)[:, body]
+    f = modes.frequencies_hz[body]
+    if rng is not None:
+        f = f * (1 + f_noise * rng.standard_normal(f.size))
+        shapes = shapes + shape_noise * np.linalg.norm(shapes, axis=0) / np.sqrt(2) * (
+            rng.standard_normal(shapes.shape) + 1j * rng.standard_normal(shapes.shape))
+    return rig.MeasuredModes(f, modes.damping_ratios[body], shapes, DOFS, NODES)
+
+
+@pytest.mark.parametrize("factors", [(1.03, 0.97, 1.0), (1.3, 0.8, 1.15), (0.7, 1.2, 1.4)])
+def test_noise_free_data_give_back_the_perturbed_rates(factors):
+    truth = dict(zip(BOUNDS, np.array(factors) * 280e3))
+    result = rig.update_model(BASE, _test(truth), BOUNDS)
+    np.testing.assert_allclose(result.values, list(truth.values()), rtol=1e-6)
+    assert result.cost_after < 1e-8 * max(result.cost_before, 1.0)
+    np.testing.assert_allclose(result.frequency_errors_after, 0.0, atol=1e-8)
+    assert [round(pam.get_parameter(result.system, n)) for n in BOUNDS] == \
+        [round(v) for v in truth.values()]
+
+
+def test_the_standard_errors_cover_the_truth_over_repeated_noise_draws():
+    truth = {"m2_z.k": 313.6e3, "m3_z.k": 252e3, "m4_z.k": 294e3}
+    rng = np.random.default_rng(7)
+    z = []
+    for _ in range(30):
+        result = rig.update_model(BASE, _test(truth, rng, 0.004, 0.04), BOUNDS,
+                                  frequency_noise=0.004, shape_noise=0.04)
+        z.append((result.values - np.array(list(truth.values()))) / result.standard_errors)
+    z = np.array(z)
+    covered = np.mean(np.abs(z) < 1.96)
+    assert covered > 0.85, covered                        # 95 % stated; 90 samples
+    assert 0.6 < np.std(z) < 1.5, np.std(z)
+
+
+def test_the_updated_system_saves_and_reads_back(tmp_path):
+    truth = dict(zip(BOUNDS, (300e3, 260e3, 290e3)))
+    result = rig.update_model(BASE, _test(truth), BOUNDS)
+    pam.write_system(result.system, tmp_path / "updated.toml")
+    back = pam.read_system(tmp_path / "updated.toml")
+    np.testing.assert_allclose([pam.get_parameter(back, n) for n in BOUNDS], result.values)
+    assert "updated" in result.table() and result.as_dict()["parameters"]["m2_z.k"]
+
+
+def test_a_set_the_data_cannot_tell_apart_is_refused():
+    # the body mass and every vertical rate scaled together leave every frequency alone
+    with expect_error("cannot all be identified"):
+        rig.update_model(BASE, _test({}), {"m1_z.scale": (0.5, 2.0), "m2_z.scale": (0.5, 2.0),
+                                           "m3_z.scale": (0.5, 2.0), "m4_z.scale": (0.5, 2.0),
+                                           "m1_x.scale": (0.5, 2.0), "m2_x.scale": (0.5, 2.0),
+                                           "m3_x.scale": (0.5, 2.0), "m4_x.scale": (0.5, 2.0),
+                                           "m1_y.scale": (0.5, 2.0), "m2_y.scale": (0.5, 2.0),
+                                           "m3_y.scale": (0.5, 2.0), "m4_y.scale": (0.5, 2.0),
+                                           "body.mass": (50.0, 200.0), "body.Ixx": (0.8, 3.3),
+                                           "body.Iyy": (1.2, 4.9), "body.Izz": (1.2, 5.1)},
+                         shape_noise=None)
+
+
+@pytest.mark.parametrize("parameters, message", [
+    ({"m9_z.k": (1.0, 2.0)}, "m9_z.k"),
+    ({"m2_z.k": (300e3, 400e3)}, "need low < high around the model's value 280000"),
+    ({"m2_z.k": 5.0}, "must be (low, high)"),
+    ({}, "must be a dict name -> (low, high), at least one"),
+])
+def test_bad_update_requests(parameters, message):
+    with pytest.raises((pam.ModelError, pam.ModelTypeError), match=__import__("re").escape(
+            message)):
+        rig.update_model(BASE, _test({}), parameters)
+
+
+def test_a_solution_on_a_bound_is_warned_about():
+    truth = {"m2_z.k": 400e3, "m3_z.k": 280e3, "m4_z.k": 280e3}
+    with pytest.warns(pam.PlausibilityWarning, match="ended on a bound"):
+        rig.update_model(BASE, _test(truth), {"m2_z.k": (200e3, 350e3)})
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        rig.update_model(BASE, _test(truth), {"m2_z.k": (200e3, 500e3)})
