@@ -30,11 +30,21 @@ from ..io.nastran import UNIT_SYSTEMS, format_nastran
 from ..io.system_file import format_system
 from ..model.parameters import parameter_unit
 from ..studies.optimisation import optimise_layout
+from ..rig.channels import read_channels
+from ..rig.correlation import correlate_frfs, correlate_modes, model_frfs
+from ..rig.estimation import estimate_frf
+from ..rig.identification import identify_path
+from ..rig.path_file import read_path, write_path
+from ..rig.speed import rpm_frequency_map, rpm_from_tacho
+from ..rig.uff import read_uff
+from ..rig.updating import update_model
+from ..analyses.timedomain import track_orders
+from ..model.parameters import get_parameter
 from .time_plots import plot_rpm_order_map
 from .report import write_report
 from ._options import (MAX_POINTS, STDIO, _stdin_text, resolve_system, _write_system, _print_json,
                       parse_actuator, frequency_grid, run_grid, _write_time_csv, _bounds,
-                      _stdout_outputs, _columns, _write_csv, _save_plot)
+                      _stdout_outputs, _columns, _write_csv, _save_plot, _write_rows)
 
 
 def _examples(arguments, out):
@@ -326,10 +336,12 @@ def _control(arguments, out):
                                                   if len(numbers) == 5 else None)
     orders = arguments.order or [engine_order(arguments.cylinders, arguments.strokes)]
     torque = {order: (arguments.torque, 0.0) for order in orders}
+    model = read_path(arguments.path_model) if arguments.path_model else None
     run = fxlms(system, t, rpm, torque, targets=arguments.target or None, step=arguments.step,
                 stroke_limit=arguments.stroke_limit, leak=arguments.leak,
-                actuator_models=models or None)
-    summary = {"system": system.name, "orders": list(orders), "targets": list(run.targets),
+                actuator_models=models or None, model=model)
+    summary = {"system": system.name, "path_model": arguments.path_model,
+               "orders": list(orders), "targets": list(run.targets),
                "actuators": list(run.actuators), "step": run.step, "step_bound": run.step_bound,
                "diverged": run.diverged, "message": run.message,
                "peak_stroke": {a: float(np.abs(c).max())
@@ -400,3 +412,137 @@ def _report(arguments, out):
                      "markdown": str(path.with_suffix(".md")), "figures": figures}, out)
         return
     print(f"wrote {path} and {path.with_suffix('.md')} (figures beside them)", file=out)
+
+
+def _band(text, option):
+    """``FLOW:FHIGH`` (Hz, or with units) -> (low, high)."""
+    return _bounds(f"band={text}", option, lambda name: "Hz")[1]
+
+
+def _correlate(arguments, out):
+    text_out = _stdout_outputs(arguments, out, "plot")
+    system = resolve_system(arguments.system)
+    test = read_uff(arguments.test)
+    if test.modes is None and not any(f.kind != "time" for f in test.functions):
+        raise ModelError(f"{arguments.test}: holds neither modes (55) nor FRFs (58); nothing to "
+                         "correlate")
+    summary, blocks = {"system": system.name, "test": arguments.test}, []
+    if test.modes is not None:
+        modes = correlate_modes(system, test.modes, arguments.threshold)
+        summary["modes"] = modes.as_dict()
+        blocks.append(modes.table())
+        if arguments.plot:
+            _save_plot(modes.plot, arguments.plot, out=out)
+    if any(f.kind != "time" for f in test.functions):
+        kinds = {f.kind for f in test.functions if f.kind != "time"}
+        kind = kinds.pop() if len(kinds) == 1 else "receptance"   # as measured, if one kind
+        measured = test.frf(kind)
+        model = model_frfs(system, measured, test.nodes, kind)
+        frfs = correlate_frfs(model, measured,
+                              _band(arguments.band, "--band") if arguments.band else None)
+        summary["frfs"] = frfs.as_dict()
+        blocks.append(frfs.table())
+    if arguments.json:
+        _print_json(summary, out)
+        return
+    print("\n\n".join(blocks), file=text_out)
+
+
+def _update(arguments, out):
+    text_out = _stdout_outputs(arguments, out, "out")
+    system = resolve_system(arguments.system)
+    test = read_uff(arguments.test)
+    if test.modes is None:
+        raise ModelError(f"{arguments.test}: holds no modes (dataset 55); update_model fits "
+                         "the model's modes to measured ones")
+    parameters = {}
+    for text in arguments.vary:
+        if re.search(r"[A-Za-z]", text.partition("=")[2]):      # with units: absolute
+            name, (low, high) = _bounds(text, "--vary", lambda name: parameter_unit(system, name))
+        else:                                                  # plain numbers: factors
+            name, (low, high) = _bounds(text, "--vary", lambda name: None)
+            value = get_parameter(system, name)
+            low, high = sorted((low * value, high * value))
+        parameters[name] = (low, high)
+    result = update_model(system, test.modes, parameters,
+                          frequency_noise=arguments.frequency_noise,
+                          shape_noise=arguments.shape_noise or None)
+    _write_system(result.system, arguments.out, "--out", arguments.system, out)
+    if arguments.json:
+        _print_json(result.as_dict(), out)
+        return
+    print(result.table(), file=text_out)
+    if arguments.out != STDIO:
+        print(f"wrote {arguments.out}", file=text_out)
+
+
+def _identify(arguments, out):
+    text_out = _stdout_outputs(arguments, out, "out", "plot")
+    estimate = None
+    if arguments.data.lower().endswith((".uff", ".unv")):
+        if arguments.input or arguments.output or arguments.nperseg:
+            raise ModelError("--input, --output and --nperseg are for a channel CSV; a UFF "
+                             "file's FRFs are used as measured")
+        measured = read_uff(arguments.data).frf("as measured")
+    else:
+        if not arguments.input or not arguments.output:
+            raise ModelError(f"{arguments.data}: a channel CSV needs --input (the actuator "
+                             "command) and --output (the error sensors)")
+        estimate = estimate_frf(read_channels(arguments.data), arguments.input,
+                                arguments.output, nperseg=arguments.nperseg)
+        measured = estimate.frd()
+    if arguments.band:
+        low, high = _band(arguments.band, "--band")
+        f = measured.omega / (2 * np.pi)
+        keep = (f >= low) & (f <= high)
+        if keep.sum() < 4:
+            raise ModelError(f"--band {arguments.band}: holds {int(keep.sum())} measured "
+                             "frequencies; give a wider band")
+        measured = type(measured)(np.asarray(measured.frdata)[:, :, keep], measured.omega[keep],
+                                  inputs=list(measured.input_labels),
+                                  outputs=list(measured.output_labels))
+    result = identify_path(measured, order=arguments.order, tolerance=arguments.tolerance)
+    write_path(arguments.out, result)
+    if arguments.plot:
+        _save_plot(result.plot, arguments.plot, out=out)
+    if arguments.json:
+        _print_json({**result.as_dict(), "out": arguments.out}, out)
+        return
+    print(result.table(), file=text_out)
+    if estimate is not None:
+        print("\nfrom the time data:\n" + estimate.table(), file=text_out)
+    print(f"wrote {arguments.out}", file=text_out)
+
+
+def _orders(arguments, out):
+    text_out = _stdout_outputs(arguments, out, "plot", "csv")
+    data = read_channels(arguments.data)
+    signal = data[arguments.channel]
+    if arguments.tacho:
+        rpm = rpm_from_tacho(data.t, data[arguments.tacho], arguments.pulses)
+    else:
+        rpm = data[arguments.rpm_channel]
+    orders = arguments.order or [1.0, 2.0, 4.0]
+    track = track_orders(data.t, signal, rpm, orders, revolutions=arguments.revolutions,
+                         name=arguments.channel, unit=data.units.get(arguments.channel, ""))
+    speed_map = rpm_frequency_map(data, arguments.channel, rpm)
+    if arguments.plot:
+        _save_plot(speed_map.plot, arguments.plot, out=out)
+    if arguments.csv:
+        _write_rows(arguments.csv, ["t", "rpm"] + [f"order_{o:g}_{part}" for o in track.orders
+                                                   for part in ("amplitude", "phase_deg")],
+                    ([repr(float(t)), repr(float(r))] +
+                     [v for Y in track.phasors[:, k] for v in
+                      (repr(float(abs(Y))), repr(float(np.degrees(np.angle(Y)) % 360)))]
+                     for k, (t, r) in enumerate(zip(track.t, track.rpm))), out)
+    if arguments.json:
+        _print_json({"channel": arguments.channel, "rpm_range": [float(rpm.min()),
+                                                                  float(rpm.max())],
+                     "orders": {f"{o:g}": {"peak": float(np.abs(Y).max()),
+                                           "at_rpm": float(track.rpm[np.argmax(np.abs(Y))])}
+                                for o, Y in zip(track.orders, track.phasors)}}, out)
+        return
+    print(f"{arguments.data}: {arguments.channel}, {rpm.min():.0f}-{rpm.max():.0f} rpm",
+          file=text_out)
+    print(track.table(), file=text_out)
+    print(speed_map.table(), file=text_out)

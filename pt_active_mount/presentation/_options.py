@@ -198,7 +198,7 @@ def _bounds(text, option, unit_of):
 
 
 #: The arguments that name files a command reads.
-_INPUTS = ("system", "data", "cases", "into")
+_INPUTS = ("system", "data", "cases", "into", "test")
 
 
 def _stdout_outputs(arguments, out, *options):

@@ -143,8 +143,20 @@ _EPILOGS = {
             "cat my_mount.csv | pt-active-mount fit - --json",
             "fit rig.csv --per-amplitude --orders 3/2 --passive"],
     "control": ["control park-singh-active --rpm 1500 --duration 10 --plot control.png",
+                "control park-singh-active --rpm 1500 --path-model path.npz --json",
                 "control park-singh-active --rpm 1400 1600 --stroke-limit '2 mm' --json",
                 "control park-singh-active --rpm 1500 --voice-coil m1=0.05,2e5,20,50,8 --json"],
+    "correlate": ["correlate park-singh-active test.uff",
+                  "correlate my_system.toml test.uff --threshold 0.8 --plot mac.png --json"],
+    "update": [("update park-singh-active test.uff --vary m2_z.k=0.5:2 --vary m3_z.k=0.5:2 "
+                "--vary m4_z.k=0.5:2 --out updated.toml"),
+               ("update my_system.toml test.uff --vary 'm1.location.z=-120 mm:-60 mm' "
+                "--frequency-noise 0.002 --out updated.toml --json")],
+    "identify": [("identify path.csv --input xa_m1 --output rx --band 2:60 --tolerance 0.05 "
+                  "--out path.npz --plot path.png"),
+                 "identify test.uff --band 2:60 --tolerance 0.05 --out path.npz --json"],
+    "orders": ["orders runup.csv --tacho tacho --pulses 1 --channel rx --order 2 --order 4",
+               "orders runup.csv --tacho tacho --channel rx --plot map.png --csv cuts.csv --json"],
     "export": ["export park-singh-active --nastran mounts.bdf --adams mounts.adm",
                "export my_system.toml --nastran mounts.inc --units mm-t-s --first-id 9000000"],
     "report": ["report park-singh-active --out report",
@@ -316,9 +328,74 @@ def _parser() -> _Parser:
                      metavar="MOUNT=MASS,K,C,BL[,IMAX]",
                      help="drive the mount through a voice-coil actuator (current in): its "
                           "peak current and force go into the summary; repeatable")
+    sub.add_argument("--path-model", metavar="PATH.npz",
+                     help="the secondary-path model the filter uses: an identified path "
+                          "(pt-active-mount identify --out); default the plant's own")
     sub.add_argument("--json", action="store_true", help="print a JSON summary")
     sub.add_argument("--plot", metavar="FILE.png",
                      help="save the error spectra and the convergence of each order")
+    sub = _command(commands, "correlate", "compare the model with a test (UFF): modes by MAC, "
+                   "and FRFs")
+    sub.add_argument("system", help=_SYSTEM_HELP)
+    sub.add_argument("test", help="the test's UFF file (nodes 15/2411, modes 55, FRFs 58)")
+    sub.add_argument("--threshold", type=float, default=0.6,
+                     help="the least MAC of a mode pair (default 0.6)")
+    sub.add_argument("--band", metavar="FLOW:FHIGH", help="compare FRFs within this band, Hz")
+    sub.add_argument("--json", action="store_true", help="print JSON")
+    sub.add_argument("--plot", metavar="FILE.png", help="save the MAC matrix")
+    sub = _command(commands, "update", "update chosen parameters so that the model's modes "
+                   "match a test's")
+    sub.add_argument("system", help=_SYSTEM_HELP)
+    sub.add_argument("test", help="the test's UFF file with its modes (55) and nodes")
+    sub.add_argument("--vary", action="append", required=True, metavar="NAME=LOW:HIGH",
+                     help="a parameter and its bounds: plain numbers are factors of the model's "
+                          "value (m1_z.k=0.5:2), numbers with units absolute "
+                          "(m1.location.z=-120mm:-60mm); repeatable")
+    sub.add_argument("--frequency-noise", type=float, default=0.005,
+                     help="standard deviation of a measured frequency, relative (default "
+                          "0.005)")
+    sub.add_argument("--shape-noise", type=float, default=0.05,
+                     help="standard deviation of a shape entry relative to the shape's norm "
+                          "(default 0.05); 0 fits the frequencies only")
+    sub.add_argument("--out", required=True, metavar="NEW.toml",
+                     help="the updated system (not the input file; - for standard output)")
+    sub.add_argument("--json", action="store_true", help="print JSON")
+    sub = _command(commands, "identify", "identify a stable state-space model of a measured "
+                   "secondary path")
+    sub.add_argument("data", help="a UFF file with FRFs (58), or a channel CSV with a time "
+                                  "column (then --input and --output)")
+    sub.add_argument("--input", action="append", metavar="CHANNEL",
+                     help="with a CSV: an excitation channel (the actuator command); repeatable")
+    sub.add_argument("--output", action="append", metavar="CHANNEL",
+                     help="with a CSV: a response channel (an error sensor); repeatable")
+    sub.add_argument("--nperseg", type=int, metavar="N",
+                     help="with a CSV: samples per Welch segment (default about 1/8 of the "
+                          "record)")
+    sub.add_argument("--order", type=int, metavar="N",
+                     help="poles per input (default: the least that reaches --tolerance)")
+    sub.add_argument("--tolerance", type=float, default=1e-3,
+                     help="relative RMS error the chosen order must reach (default 1e-3)")
+    sub.add_argument("--band", metavar="FLOW:FHIGH", help="fit within this band, Hz")
+    sub.add_argument("--out", required=True, metavar="PATH.npz",
+                     help="the identified model (A, B, C, D and signal names)")
+    sub.add_argument("--json", action="store_true", help="print JSON")
+    sub.add_argument("--plot", metavar="FILE.png", help="save measured against identified")
+    sub = _command(commands, "orders", "engine speed from a tacho, order cuts and an rpm x "
+                   "frequency map of a channel CSV")
+    sub.add_argument("data", help="a channel CSV with a time column")
+    sub.add_argument("--channel", required=True, help="the channel to analyse")
+    speed = sub.add_mutually_exclusive_group(required=True)
+    speed.add_argument("--tacho", metavar="CHANNEL", help="the tacho channel (with --pulses)")
+    speed.add_argument("--rpm-channel", metavar="CHANNEL", help="a channel holding the rpm")
+    sub.add_argument("--pulses", type=int, default=1,
+                     help="tacho pulses per revolution (default 1)")
+    sub.add_argument("--order", type=float, action="append",
+                     help="an order to cut; repeatable (default 1, 2, 4)")
+    sub.add_argument("--revolutions", type=float, default=8.0,
+                     help="crank revolutions per order-cut window (default 8)")
+    sub.add_argument("--json", action="store_true", help="print JSON")
+    sub.add_argument("--plot", metavar="FILE.png", help="save the rpm x frequency map")
+    sub.add_argument("--csv", metavar="FILE.csv", help="save the order cuts")
     sub = _command(commands, "export", "write the system as a Nastran deck and/or an Adams "
                    "dataset")
     sub.add_argument("system", help=_SYSTEM_HELP)

@@ -1,0 +1,82 @@
+"""The test-rig commands: correlate, update, identify, orders, and control with a path model."""
+
+import io
+import json
+
+import numpy as np
+import pytest
+
+import pt_active_mount as pam
+from pt_active_mount import rig
+from pt_active_mount.presentation.cli import main
+
+pytest.importorskip("pyuff")
+FILES = {k: str(v) for k, v in rig.sample_campaign().items()}
+
+
+def run(*argv):
+    out = io.StringIO()
+    status = main(list(argv), out=out)
+    return status, out.getvalue()
+
+
+def test_correlate_prints_the_pairs_first_and_the_same_as_the_api():
+    status, text = run("correlate", "park-singh-active", FILES["uff"])
+    assert status == 0 and text.startswith("park-singh-active against")
+    status, text = run("correlate", "park-singh-active", FILES["uff"], "--json")
+    document = json.loads(text)
+    api = rig.correlate_modes(pam.example("park-singh-active"), rig.read_uff(FILES["uff"]).modes)
+    assert [p["mac"] for p in document["modes"]["pairs"]] == pytest.approx(list(api.pair_mac))
+    assert len(document["frfs"]["channels"]) == 24
+
+
+def test_update_writes_the_updated_system_and_the_factors_mean_the_models_value(tmp_path):
+    out = tmp_path / "updated.toml"
+    status, text = run("update", "park-singh-active", FILES["uff"], "--vary", "m2_z.k=0.5:2",
+                       "--vary", "m3_z.k=0.5:2", "--vary", "m4_z.k=0.5:2", "--out", str(out),
+                       "--json")
+    assert status == 0
+    document = json.loads(text)
+    assert document["parameters"]["m2_z.k"]["bounds"] == [140e3, 560e3]
+    updated = pam.read_system(out)
+    assert pam.get_parameter(updated, "m2_z.k") == pytest.approx(
+        document["parameters"]["m2_z.k"]["updated"])
+
+
+def test_identify_from_the_channel_csv_writes_a_path_control_runs_with(tmp_path):
+    path = tmp_path / "path.npz"
+    status, text = run("identify", FILES["path"], "--input", "xa_m1", "--output", "rx",
+                       "--nperseg", "2048", "--band", "2:60", "--tolerance", "0.05",
+                       "--out", str(path), "--json")
+    assert status == 0
+    document = json.loads(text)
+    assert document["order"] >= 2 and document["error"] <= 0.05
+    with np.load(path) as archive:
+        assert list(archive["inputs"]) == ["xa_m1"] and list(archive["outputs"]) == ["rx"]
+    status, text = run("control", "park-singh-active", "--rpm", "1500", "--duration", "1",
+                       "--path-model", str(path), "--json")
+    assert status == 0
+    summary = json.loads(text)
+    assert summary["path_model"] == str(path) and not summary["diverged"]
+
+
+def test_orders_cuts_the_run_up_at_the_tacho_speed(tmp_path):
+    status, text = run("orders", FILES["runup"], "--tacho", "tacho", "--channel", "rx",
+                       "--order", "2", "--csv", str(tmp_path / "cuts.csv"), "--json")
+    assert status == 0
+    document = json.loads(text)
+    assert document["rpm_range"][0] == pytest.approx(600, rel=0.06)   # held before the 1st pulse pair
+    assert document["rpm_range"][1] == pytest.approx(3000, rel=0.02)
+    assert (tmp_path / "cuts.csv").read_text().startswith("t,rpm,order_2_amplitude")
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["identify", "nowhere.csv", "--out", "p.npz"], "needs --input"),
+    (["update", "park-singh-active", "nowhere.uff", "--vary", "m2_z.k=0.5:2", "--out", "x.toml"],
+     "nowhere.uff: no such file"),
+    (["orders", "x.csv", "--channel", "rx"], "one of the arguments --tacho --rpm-channel"),
+])
+def test_bad_rig_commands_are_one_line_and_status_2(argv, message, capsys):
+    status, text = run(*argv)
+    err = capsys.readouterr().err
+    assert status == 2 and err.count("\n") == 1 and message in err
