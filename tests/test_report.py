@@ -316,3 +316,20 @@ print("untouched")
     assert result.returncode == 0, result.stderr
     assert result.stdout.strip() == "untouched"
     assert len(list((tmp_path / "r").glob("*.png"))) == 3
+
+
+def test_a_test_adds_its_correlation_to_the_report_and_the_summary(tmp_path):
+    pytest.importorskip("pyuff")
+    from pt_active_mount import rig
+    test = rig.read_uff(rig.sample_campaign()["uff"])
+    system = pam.example("park-singh-active")
+    path = pam.write_report(system, tmp_path / "tested", test=test)
+    markdown = path.with_suffix(".md").read_text()
+    expected = rig.correlate_modes(system, test.modes)
+    assert "## Correlation with the test" in markdown and (path.parent / "test_mac.png").exists()
+    summary = markdown.split("\n## ")[0]
+    assert f"| Test modes | {len(expected.pairs)} of 6 test modes paired (least MAC " \
+           f"{expected.pair_mac.min():.2f})" in summary
+    assert "| Test FRFs | 24 accelerance channels" in summary
+    with pytest.raises(pam.ModelTypeError, match="must be UffData"):
+        pam.write_report(system, tmp_path / "other", test="campaign.uff")

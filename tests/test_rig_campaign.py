@@ -84,3 +84,14 @@ def test_the_run_up_gives_the_speed_and_the_second_order_peak():
     roll_hz = [m.frequency_hz for m in pam.complex_modes(pam.with_parameters(
         pam.example("park-singh-active"), TRUTH)) if m.dominant == ("rx",)][0]
     assert abs(2 * peak_rpm / 60 - roll_hz) < 2.0          # the 2nd order crosses the roll mode
+
+
+def test_the_update_against_the_frfs_recovers_the_rates_too():
+    test = rig.read_uff(FILES["uff"])
+    result = rig.update_model(pam.example("park-singh-active"), test,
+                              {n: (0.5 * 280e3, 2 * 280e3) for n in TRUTH},
+                              frequency_noise=None, level_noise_db=0.2, band_hz=(5.0, 45.0))
+    truth = np.array(list(TRUTH.values()))
+    assert np.all(np.abs(result.values - truth) < 3 * result.standard_errors)
+    assert result.level_difference_db_after < 0.2 < result.level_difference_db_before
+    assert result.mac_before.size == 0 and "FRF levels" in result.table()

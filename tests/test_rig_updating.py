@@ -96,3 +96,10 @@ def test_a_solution_on_a_bound_is_warned_about():
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         rig.update_model(BASE, _test(truth), {"m2_z.k": (200e3, 500e3)})
+
+
+def test_frfs_need_the_whole_test_and_something_must_be_fitted():
+    with expect_error("level_noise_db: FRFs need the whole test"):
+        rig.update_model(BASE, _test({}), BOUNDS, level_noise_db=0.5)
+    with expect_error("nothing to fit"):
+        rig.update_model(BASE, _test({}), BOUNDS, frequency_noise=None)

@@ -392,6 +392,7 @@ def _report(arguments, out):
     if arguments.stroke_limit is not None and not arguments.stroke_limit > 0:
         raise ModelError(f"--stroke-limit {arguments.stroke_limit}: must be > 0")
     cases = read_load_cases(arguments.cases) if arguments.cases is not None else None
+    test = read_uff(arguments.test) if arguments.test is not None else None
     f = None
     if (arguments.fmin, arguments.fmax, arguments.points) != (None, None, None):
         # what is not given comes from the system's own band
@@ -405,7 +406,7 @@ def _report(arguments, out):
     # the command line's own process: the figures are drawn on both cores
     path = write_report(system, arguments.out, f_hz=f, torque=arguments.torque,
                         stroke_limit=arguments.stroke_limit, overwrite=arguments.force,
-                        load_cases=cases, processes=2)
+                        load_cases=cases, test=test, processes=2)
     if arguments.json:
         figures = sorted(p.name for p in path.parent.glob("*.png"))
         _print_json({"system": system.name, "html": str(path),
@@ -452,9 +453,9 @@ def _update(arguments, out):
     text_out = _stdout_outputs(arguments, out, "out")
     system = resolve_system(arguments.system)
     test = read_uff(arguments.test)
-    if test.modes is None:
-        raise ModelError(f"{arguments.test}: holds no modes (dataset 55); update_model fits "
-                         "the model's modes to measured ones")
+    if test.modes is None and arguments.level_noise is None:
+        raise ModelError(f"{arguments.test}: holds no modes (dataset 55); give --level-noise "
+                         "to fit its FRFs")
     parameters = {}
     for text in arguments.vary:
         if re.search(r"[A-Za-z]", text.partition("=")[2]):      # with units: absolute
@@ -464,9 +465,12 @@ def _update(arguments, out):
             value = get_parameter(system, name)
             low, high = sorted((low * value, high * value))
         parameters[name] = (low, high)
-    result = update_model(system, test.modes, parameters,
-                          frequency_noise=arguments.frequency_noise,
-                          shape_noise=arguments.shape_noise or None)
+    fit_modes = arguments.modes == "yes" and test.modes is not None
+    result = update_model(system, test, parameters,
+                          frequency_noise=arguments.frequency_noise if fit_modes else None,
+                          shape_noise=arguments.shape_noise or None,
+                          level_noise_db=arguments.level_noise,
+                          band_hz=_band(arguments.band, "--band") if arguments.band else None)
     _write_system(result.system, arguments.out, "--out", arguments.system, out)
     if arguments.json:
         _print_json(result.as_dict(), out)

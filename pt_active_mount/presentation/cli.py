@@ -151,7 +151,9 @@ _EPILOGS = {
     "update": [("update park-singh-active test.uff --vary m2_z.k=0.5:2 --vary m3_z.k=0.5:2 "
                 "--vary m4_z.k=0.5:2 --out updated.toml"),
                ("update my_system.toml test.uff --vary 'm1.location.z=-120 mm:-60 mm' "
-                "--frequency-noise 0.002 --out updated.toml --json")],
+                "--frequency-noise 0.002 --out updated.toml --json"),
+               ("update park-singh-active test.uff --vary m2_z.k=0.5:2 --modes no "
+                "--level-noise 0.5 --band 5:45 --out updated.toml")],
     "identify": [("identify path.csv --input xa_m1 --output rx --band 2:60 --tolerance 0.05 "
                   "--out path.npz --plot path.png"),
                  "identify test.uff --band 2:60 --tolerance 0.05 --out path.npz --json"],
@@ -160,6 +162,7 @@ _EPILOGS = {
     "export": ["export park-singh-active --nastran mounts.bdf --adams mounts.adm",
                "export my_system.toml --nastran mounts.inc --units mm-t-s --first-id 9000000"],
     "report": ["report park-singh-active --out report",
+               "report park-singh-active --test test.uff --out tested",
                ("report my_system.toml --out my_report --fmax '3000 rpm' --stroke-limit '0.8 mm' "
                 "--json")],
 }
@@ -357,6 +360,13 @@ def _parser() -> _Parser:
     sub.add_argument("--shape-noise", type=float, default=0.05,
                      help="standard deviation of a shape entry relative to the shape's norm "
                           "(default 0.05); 0 fits the frequencies only")
+    sub.add_argument("--level-noise", type=float, metavar="DB",
+                     help="standard deviation of a measured FRF level, dB: fit the test's FRFs "
+                          "too (default: its modes only)")
+    sub.add_argument("--modes", choices=("yes", "no"), default="yes",
+                     help="fit the test's modes (default yes; no with --level-noise fits the "
+                          "FRFs only)")
+    sub.add_argument("--band", metavar="FLOW:FHIGH", help="the FRFs' band, Hz")
     sub.add_argument("--out", required=True, metavar="NEW.toml",
                      help="the updated system (not the input file; - for standard output)")
     sub.add_argument("--json", action="store_true", help="print JSON")
@@ -428,6 +438,9 @@ def _parser() -> _Parser:
                      help="write into a non-empty folder that is not an earlier report")
     sub.add_argument("--cases", metavar="CASES.toml",
                      help="a load-case file: a section with each case's equilibrium and modes")
+    sub.add_argument("--test", metavar="TEST.uff",
+                     help="a test's UFF file: a section comparing the model with it (modes by "
+                          "MAC, FRFs)")
     sub.add_argument("--json", action="store_true", help="print the files written as JSON")
     return parser
 

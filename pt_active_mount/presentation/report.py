@@ -39,6 +39,8 @@ from ..io.files import write_atomic
 from ..model.body import DOF_NAMES
 from ..model.body import AXES
 from ..model.system import require_system
+from ..rig.correlation import correlate_frfs, correlate_modes, model_frfs
+from ..rig.uff import UffData
 from ..validation import real_number
 from .mode_shapes import plot_axes, plot_mode_sheet
 from ._figures import offscreen
@@ -93,8 +95,8 @@ def _cell_markdown(value) -> str:
 
 #: The summary's rows in the order an engineer reads them: what the system does, whether it
 #: is decoupled, what the actuator achieves and costs, then the statics and the settings.
-_SUMMARY_ORDER = ("modes", "decoupling", "tra", "actuator", "amplification", "stroke",
-                  "statics", "receiver", "settings", "unavailable")
+_SUMMARY_ORDER = ("modes", "test", "test frfs", "decoupling", "tra", "actuator",
+                  "amplification", "stroke", "statics", "receiver", "settings", "unavailable")
 
 
 class _Document:
@@ -321,6 +323,40 @@ def _modes_section(doc, system, settings, **options):
                       for m in inside), "modes")
 
 
+def _test_section(doc, system, settings, test, **options):
+    doc.paragraph(f"The model against the test {os.path.basename(test.source)}: the model's "
+                  f"rigid-body motion seen at the test's {len(test.nodes)} nodes (Eq. 16), "
+                  "modes paired by MAC (at least 0.6), FRFs compared channel by channel.")
+    if test.modes is not None:
+        correlation = correlate_modes(system, test.modes)
+        for table in correlation.tables():
+            doc.add(table)
+        doc.figure(lambda: correlation.plot(), "test_mac",
+                   "MAC of the model's modes (rows) and the test's (columns), pairs boxed")
+        count = len(test.modes.frequencies_hz)
+        errors = 100 * correlation.frequency_error
+        text = (f"{len(correlation.pairs)} of {count} test modes paired" +
+                (f" (least MAC {correlation.pair_mac.min():.2f}), frequency errors "
+                 f"{errors.min():+.1f} to {errors.max():+.1f} %" if correlation.pairs else ""))
+        doc.summarise("test", "Test modes", text, "test")
+        if correlation.unpaired_test:
+            doc.warn(f"test modes {[k + 1 for k in correlation.unpaired_test]} have no model "
+                     "partner with MAC >= 0.6", "test")
+    kinds = {f.kind for f in test.functions if f.kind != "time"}
+    if kinds:
+        kind = kinds.pop() if len(kinds) == 1 else "receptance"
+        measured = test.frf(kind)
+        f = measured.omega / (2 * np.pi)
+        band = (max(f[0], settings.f_hz[0]), min(f[-1], settings.f_hz[-1]))
+        frfs = correlate_frfs(model_frfs(system, measured, test.nodes, kind), measured,
+                              band_hz=band if band[0] < band[1] else None)
+        doc.add(frfs.tables()[0])
+        doc.summarise("test frfs", "Test FRFs", f"{len(frfs.channels)} {kind} channels, "
+                      f"{frfs.f_hz[0]:g}-{frfs.f_hz[-1]:g} Hz: FRAC median "
+                      f"{np.median(frfs.frac):.3f} (least {frfs.frac.min():.3f}), level "
+                      f"difference median {np.median(frfs.mean_difference_db):+.1f} dB", "test")
+
+
 def _response_section(doc, system, settings, method, **options):
     f, torque = settings.f_hz, settings.torque
     response = harmonic_response(system, f, torque=torque, method=method)
@@ -450,7 +486,7 @@ _REPORT_MARKER = ".pt-active-mount-report"
 
 def write_report(system, out_dir, f_hz=None, torque: float | None = None,
                  stroke_limit: float | None = DEFAULT_STROKE, threshold: float = 0.95,
-                 overwrite: bool = False, load_cases=None, *,
+                 overwrite: bool = False, load_cases=None, test=None, *,
                  processes: int = 1) -> pathlib.Path:
     """Write ``report.html`` and ``report.md`` with their PNG figures into ``out_dir``.
 
@@ -482,6 +518,9 @@ def write_report(system, out_dir, f_hz=None, torque: float | None = None,
     load_cases : LoadCaseFile, optional
         Load cases (`read_load_cases`): a section with each case's equilibrium,
         contacts and linearised body modes.
+    test : UffData, optional
+        A test (``rig.read_uff``): a section comparing the model with it, its mode pairs
+        by MAC with their frequency errors, the MAC figure, and the FRF correlation.
     processes : {1, 2}
         Draw the figures here (1, the default) or also in a forked child process
         (2: the command line does, in its own process; where ``fork`` is missing
@@ -526,6 +565,8 @@ def write_report(system, out_dir, f_hz=None, torque: float | None = None,
                           "and its figures there (use another folder, or overwrite=True / "
                           "--force)")
     settings = analysis_settings(system, f_hz, torque, stroke_limit)
+    if test is not None and not isinstance(test, UffData):
+        raise ModelTypeError(f"test = {test!r:.80}: must be UffData (rig.read_uff)")
     threshold = real_number("threshold", threshold, minimum=0.0, strict=True)
     if threshold > 1.0:
         raise ModelError(f"threshold = {threshold!r}: must be in (0, 1] (a roll purity)")
@@ -541,7 +582,7 @@ def write_report(system, out_dir, f_hz=None, torque: float | None = None,
             from None
     try:
         path, messages = _write_sections(system, folder, settings, threshold, load_cases,
-                                         processes)
+                                         test, processes)
     except BaseException:
         if created is not None:  # a failed report leaves nothing behind in folders it made
             shutil.rmtree(created, ignore_errors=True)
@@ -551,7 +592,7 @@ def write_report(system, out_dir, f_hz=None, torque: float | None = None,
     return path
 
 
-def _write_sections(system, folder, settings, threshold, load_cases, processes):
+def _write_sections(system, folder, settings, threshold, load_cases, test, processes):
     """Every section of the report into ``folder``: the path and the warnings listed."""
     doc = _Document(folder)
     doc.heading(f"Mounting system report: {system.name}", 1)
@@ -562,14 +603,16 @@ def _write_sections(system, folder, settings, threshold, load_cases, processes):
                 ("Static sag and mount loads", "statics", _statics_section)]
     if load_cases is not None:
         sections.append(("Load cases", "load-cases", _load_cases_section))
-    sections += [("Modes", "modes", _modes_section),
-                 ("Response to the harmonic torque", "response", _response_section)]
+    sections.append(("Modes", "modes", _modes_section))
+    if test is not None:
+        sections.append(("Correlation with the test", "test", _test_section))
+    sections.append(("Response to the harmonic torque", "response", _response_section))
     if system.receiver is not None:
         sections.append(("Receiver", "receiver", _receiver_section))
     sections.append(("Torque roll axis and decoupling", "decoupling", _decoupling_section))
     if system.active_mounts:
         sections.append(("Actuator design against the torque", "actuator", _actuator_section))
-    options = dict(settings=settings, threshold=threshold, load_cases=load_cases,
+    options = dict(settings=settings, threshold=threshold, load_cases=load_cases, test=test,
                    method="modal" if modal else "direct")
     for title, anchor, section in sections:
         doc.heading(title, anchor=anchor)
