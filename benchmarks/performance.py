@@ -120,10 +120,10 @@ def lapack_floor(system, parameters, repeat):
     threads as the sweep uses: no sweep can be faster than its eigensolver."""
     from concurrent.futures import ThreadPoolExecutor
 
-    from pt_active_mount.studies.sweeps import _assemble, _variants
+    from pt_active_mount.studies.sweeps import _variants, assemble_variants
 
     names, values, _ = _variants(system, parameters, False)
-    A, B = pam.core.first_order_matrices(_assemble(system, names, values))
+    A, B = pam.core.first_order_matrices(assemble_variants(system, names, values))
     S = -np.linalg.solve(A, B)
     workers = os.cpu_count() or 1
     chunks = np.array_split(S, 2 * workers)
@@ -137,7 +137,7 @@ ONE_THREAD = """
 import os, sys, time
 import numpy as np
 import pt_active_mount as pam
-from pt_active_mount.studies.sweeps import _assemble, _variants
+from pt_active_mount.studies.sweeps import _variants, assemble_variants
 variants, repeat = int(sys.argv[1]), int(sys.argv[2])
 system = pam.example("park-singh-active")
 rng = np.random.default_rng(2009)
@@ -145,7 +145,7 @@ parameters = {"m1.angles.x": rng.uniform(-20.0, 20.0, variants),
               "m1.location.z": rng.uniform(-0.12, -0.07, variants),
               "m3_z.k": rng.uniform(2.5e5, 3.1e5, variants)}
 names, values, _ = _variants(system, parameters, False)
-A, B = pam.core.first_order_matrices(_assemble(system, names, values))
+A, B = pam.core.first_order_matrices(assemble_variants(system, names, values))
 chunks = np.array_split(-np.linalg.solve(A, B), max(1, variants // 2000))
 sweep, eig = [], []
 for _ in range(repeat):
