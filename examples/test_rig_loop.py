@@ -63,6 +63,9 @@ print(frfs.table())
 update = rig.update_model(model, test.modes, {name: (140e3, 560e3) for name in
                                               ("m2_z.k", "m3_z.k", "m4_z.k")})
 print(update.table())
+drawn = update.plot()
+drawn.figure.savefig(OUT / "test_rig_2_update.png", dpi=80)
+plt.close(drawn.figure)
 pam.write_system(update.system, OUT / "updated.toml")
 after = rig.correlate_frfs(rig.model_frfs(update.system, measured, test.nodes, "accelerance"),
                            measured, band_hz=(5.0, 45.0))
@@ -70,7 +73,7 @@ print(f"FRAC over 5-45 Hz, median of the 24 channels: {np.median(frfs.frac):.3f}
       f"{np.median(after.frac):.3f} after the update")
 drawn = after.plot(title="updated model (lines) against the test (dots)")
 drawn.figure.set_size_inches(8, 40)
-drawn.figure.savefig(OUT / "test_rig_2_frfs.png", dpi=60)
+drawn.figure.savefig(OUT / "test_rig_3_frfs.png", dpi=60)
 plt.close(drawn.figure)
 
 # %%
@@ -87,7 +90,7 @@ band = type(frd)(np.asarray(frd.frdata)[:, :, keep], frd.omega[keep], inputs=["x
 path = rig.identify_path(band, tolerance=0.05)
 print(path.table())
 drawn = path.plot()
-drawn.figure.savefig(OUT / "test_rig_3_path.png", dpi=80)
+drawn.figure.savefig(OUT / "test_rig_4_path.png", dpi=80)
 plt.close(drawn.figure)
 
 # %%
@@ -117,5 +120,5 @@ track = pam.track_orders(runup.t, runup["rx"], speed, [2.0, 4.0], revolutions=4.
 peak = track.rpm[np.argmax(np.abs(track.phasors[0]))]
 print(f"the 2nd order of the roll peaks at {peak:.0f} rpm ({2 * peak / 60:.1f} Hz)")
 drawn = rig.rpm_frequency_map(runup, "rx", speed).plot()
-drawn.figure.savefig(OUT / "test_rig_4_map.png", dpi=80)
+drawn.figure.savefig(OUT / "test_rig_5_map.png", dpi=80)
 plt.close(drawn.figure)

@@ -231,3 +231,16 @@ def test_every_result_prints_its_table_and_plots_itself():
         cls = getattr(pam, name)
         assert cls.table is not pam.Result.table, name
         assert callable(getattr(cls, "plot", None)), name
+
+
+def test_every_result_of_the_test_rig_prints_and_plots_itself():
+    """Its results print and draw; what it reads (a file's content, measured modes, channels)
+    prints as tables."""
+    containers = {"UffData", "MeasuredModes", "ChannelData"}
+    results = [name for name in pam.rig.__all__ if isinstance(getattr(pam.rig, name), type)
+               and issubclass(getattr(pam.rig, name), pam.Result)]
+    assert containers <= set(results)
+    for name in results:
+        cls = getattr(pam.rig, name)
+        assert cls.table is not pam.Result.table, name
+        assert name in containers or callable(getattr(cls, "plot", None)), name

@@ -226,6 +226,19 @@ def _tra(arguments, out):
     print(report.table(), file=text_out)
 
 
+def _system_result(result, arguments, out, text_out):
+    """A command whose result is a new system: write it (``--out``), then the answer."""
+    _write_system(result.system, arguments.out, "--out", arguments.system, out)
+    if getattr(arguments, "plot", None):
+        _save_plot(result.plot, arguments.plot, out=out)
+    if arguments.json:
+        _print_json(result.as_dict(), out)
+        return
+    print(result.table(), file=text_out)
+    if arguments.out != STDIO:
+        print(f"wrote {arguments.out}", file=text_out)
+
+
 def _optimise(arguments, out):
     text_out = _stdout_outputs(arguments, out, "out", "plot")
     system = resolve_system(arguments.system)
@@ -237,15 +250,7 @@ def _optimise(arguments, out):
     result = optimise_layout(system, variables, band_hz=window,
                              min_separation_hz=arguments.separation, method=arguments.method,
                              maxiter=arguments.maxiter)
-    _write_system(result.system, arguments.out, "--out", arguments.system, out)
-    if arguments.plot:
-        _save_plot(result.plot, arguments.plot, out=out)
-    if arguments.json:
-        _print_json(result.as_dict(), out)
-        return
-    print(result.table(), file=text_out)
-    if arguments.out != STDIO:
-        print(f"wrote {arguments.out}", file=text_out)
+    _system_result(result, arguments, out, text_out)
 
 
 def _fit(arguments, out):
@@ -471,13 +476,7 @@ def _update(arguments, out):
                           shape_noise=arguments.shape_noise or None,
                           level_noise_db=arguments.level_noise,
                           band_hz=_band(arguments.band, "--band") if arguments.band else None)
-    _write_system(result.system, arguments.out, "--out", arguments.system, out)
-    if arguments.json:
-        _print_json(result.as_dict(), out)
-        return
-    print(result.table(), file=text_out)
-    if arguments.out != STDIO:
-        print(f"wrote {arguments.out}", file=text_out)
+    _system_result(result, arguments, out, text_out)
 
 
 def _identify(arguments, out):

@@ -1,5 +1,6 @@
-"""Figures of the test-rig loop: the MAC matrix, model against measured FRFs, an identified
-path against its measurement, and a channel's rpm x frequency map.
+"""Figures of the test-rig loop: the MAC matrix, model against measured FRFs, an FRF estimate
+with its coherence, an identified path against its measurement, a model update, and a
+channel's rpm x frequency map.
 
 Every function takes ``ax=``, ``title=`` and ``label=``, returns a `control.ControlPlot`
 (``figure``, ``axes``, ``lines``) and never calls ``plt.show()``, so it works headless.
@@ -13,7 +14,8 @@ from matplotlib.patches import Rectangle
 from ..rig.identification import LMS_PHASE_LIMIT_DEG
 from ._figures import _log_y, canvas
 
-__all__ = ["plot_mac", "plot_frf_correlation", "plot_identification", "plot_rpm_frequency_map"]
+__all__ = ["plot_mac", "plot_frf_correlation", "plot_identification", "plot_rpm_frequency_map",
+           "plot_frf_estimate", "plot_update"]
 
 
 def plot_mac(correlation, figure=None, *, ax=None, title=None, label=None):
@@ -244,3 +246,127 @@ def plot_rpm_frequency_map(speed_map, figure=None, *, ax=None, title=None, label
     ax.set_ylabel("engine speed [rpm]")
     figure.colorbar(image, ax=ax, label=f"dB re {peak:.3g} {speed_map.unit}".rstrip())
     return drawn.finish(title, label, f"{speed_map.channel} over engine speed")
+
+
+def plot_frf_estimate(estimate, figure=None, *, ax=None, title=None, label=None):
+    """An FRF estimate: magnitude of each channel above, its coherence below.
+
+    Parameters
+    ----------
+    estimate : FrfEstimate
+    figure : matplotlib.figure.Figure, optional
+        Draw into this figure (default: a new one).
+    ax : matplotlib.axes.Axes or array of Axes, optional
+        Draw on these axes (two rows: magnitude, coherence; shape-checked).
+    title : str, optional
+        The plot's title (default: the estimator and its averages).
+    label : str, optional
+        Names this call's lines in the legend.
+
+    Returns
+    -------
+    control.ControlPlot
+        ``figure``, ``axes`` (at least 2-D) and ``lines``.
+
+    See Also
+    --------
+    estimate_frf : the estimate it draws
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import numpy as np
+    >>> from pt_active_mount import rig
+    >>> x = np.random.default_rng(0).standard_normal(4096)
+    >>> data = rig.ChannelData(np.arange(x.size) / 100.0, {"F": x, "a": 2 * x})
+    >>> rig.plot_frf_estimate(rig.estimate_frf(data, ["F"], ["a"], nperseg=256)).axes.shape
+    (2, 1)
+    """
+    drawn = canvas(ax, figure, (2, 1), (8.0, 6.0), "plot_frf_estimate", sharex=True)
+    magnitude, coherence = drawn.axes[:, 0]
+    for i, out in enumerate(estimate.outputs):
+        for j, inp in enumerate(estimate.inputs):
+            name = f"{out}/{inp}" + (f" {label}" if label else "")
+            line, = magnitude.plot(estimate.f_hz, np.abs(estimate.H[i, j]), label=name)
+            coherence.plot(estimate.f_hz, estimate.coherence[i, j], color=line.get_color())
+    _log_y(magnitude)
+    magnitude.set_ylabel("|H|")
+    magnitude.legend(fontsize=8)
+    coherence.set_ylim(0.0, 1.05)
+    coherence.set_ylabel("coherence")
+    coherence.set_xlabel("frequency [Hz]")
+    for axis in drawn.axes[:, 0]:
+        axis.grid(True, which="both", alpha=0.3)
+    return drawn.finish(title, label, f"{estimate.estimator}: {estimate.averages} averages of "
+                                      f"{estimate.nperseg} samples")
+
+
+def plot_update(update, figure=None, *, ax=None, title=None, label=None):
+    """A model update: each parameter's change with its standard error, and the test modes'
+    frequency errors before and after.
+
+    Parameters
+    ----------
+    update : ModelUpdate
+    figure : matplotlib.figure.Figure, optional
+        Draw into this figure (default: a new one).
+    ax : matplotlib.axes.Axes or array of Axes, optional
+        Draw on these axes (one row, two columns; shape-checked).
+    title : str, optional
+        The plot's title (default: the system and the test).
+    label : str, optional
+        Names this call's bars in the legend.
+
+    Returns
+    -------
+    control.ControlPlot
+        ``figure``, ``axes`` (at least 2-D) and ``lines``.
+
+    See Also
+    --------
+    update_model : the update it draws
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import pt_active_mount as pam
+    >>> from pt_active_mount import rig
+    >>> test = rig.read_uff(rig.sample_campaign()["uff"]).modes
+    >>> update = rig.update_model(pam.example("park-singh-active"), test,
+    ...                           {"m2_z.k": (140e3, 560e3)})
+    >>> rig.plot_update(update).axes.shape
+    (1, 2)
+    """
+    drawn = canvas(ax, figure, (1, 2), (11.0, 4.0), "plot_update")
+    changes, errors = drawn.axes[0]
+    position = np.arange(len(update.names))
+    initial = np.where(update.initial != 0, np.abs(update.initial), 1.0)
+    changes.bar(position, 100 * (update.values - update.initial) / initial,
+                yerr=100 * update.standard_errors / initial, capsize=4,
+                label=label or "change, +-1 standard error")
+    changes.set_xticks(position, update.names, rotation=20)
+    changes.set_ylabel("change [%]")
+    changes.axhline(0.0, color="black", linewidth=0.8)
+    changes.legend(fontsize=8)
+    if update.mac_before.size:
+        modes = np.arange(1, update.frequency_errors_before.size + 1)
+        errors.bar(modes - 0.2, 100 * update.frequency_errors_before, width=0.4,
+                   label="before")
+        errors.bar(modes + 0.2, 100 * update.frequency_errors_after, width=0.4,
+                   label="after")
+        errors.set_xticks(modes)
+        errors.set_xlabel("test mode")
+        errors.set_ylabel("frequency error [%]")
+        errors.axhline(0.0, color="black", linewidth=0.8)
+        errors.legend(fontsize=8)
+    else:
+        errors.text(0.5, 0.5, f"FRF levels: RMS difference\n"
+                              f"{update.level_difference_db_before:.2f} dB before, "
+                              f"{update.level_difference_db_after:.2f} dB after",
+                    ha="center", va="center", transform=errors.transAxes)
+        errors.set_axis_off()
+    for axis in drawn.axes[0]:
+        axis.grid(True, axis="y", alpha=0.3)
+    return drawn.finish(title, label, f"{update.initial_system.name} updated against the test")

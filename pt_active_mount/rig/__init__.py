@@ -73,6 +73,8 @@ _EXPORTS = {
     "plot_frf_correlation": "presentation.rig_plots",
     "plot_identification": "presentation.rig_plots",
     "plot_rpm_frequency_map": "presentation.rig_plots",
+    "plot_frf_estimate": "presentation.rig_plots",
+    "plot_update": "presentation.rig_plots",
 }
 
 __all__ = list(_EXPORTS)

@@ -97,6 +97,11 @@ class FrfEstimate(Result):
         return control.frd(np.array(self.H), 2 * np.pi * self.f_hz, inputs=list(self.inputs),
                            outputs=list(self.outputs))
 
+    def plot(self, **options):
+        """The result drawn (`plot_frf_estimate`)."""
+        from ..presentation.rig_plots import plot_frf_estimate
+        return plot_frf_estimate(self, **options)
+
     def tables(self) -> tuple:
         rows = []
         for i, out in enumerate(self.outputs):

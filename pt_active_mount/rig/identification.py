@@ -52,6 +52,22 @@ def _basis(s, real, upper) -> np.ndarray:
     return np.column_stack(columns)
 
 
+def _pole_block(real, upper) -> tuple:
+    """``(A, b)``: the poles in real block form, ``(sI - A)^-1 b`` giving the basis of
+    `_basis` (a 2x2 block ``[[s, w], [-w, s]]`` with ``b = [2, 0]`` per complex pair)."""
+    n = real.size + 2 * upper.size
+    A, b = np.zeros((n, n)), np.zeros(n)
+    k = 0
+    for a in real:
+        A[k, k], b[k] = a, 1.0
+        k += 1
+    for a in upper:
+        A[k:k + 2, k:k + 2] = [[a.real, a.imag], [-a.imag, a.real]]
+        b[k] = 2.0
+        k += 2
+    return A, b
+
+
 def _real_rows(matrix) -> np.ndarray:
     return np.concatenate([matrix.real, matrix.imag], axis=0)
 
@@ -69,16 +85,7 @@ def _relocate(s, data, weights, real, upper):
         rhs.append((Q.T @ b)[n + 1:])
     tilde, *_ = np.linalg.lstsq(np.vstack(blocks), np.concatenate(rhs), rcond=None)
     # zeros of sigma: eigenvalues of A - b c~^T in the real block form
-    A = np.zeros((n, n))
-    b = np.zeros(n)
-    k = 0
-    for a in real:
-        A[k, k], b[k] = a, 1.0
-        k += 1
-    for a in upper:
-        A[k:k + 2, k:k + 2] = [[a.real, a.imag], [-a.imag, a.real]]
-        b[k] = 2.0
-        k += 2
+    A, b = _pole_block(real, upper)
     zeros = np.linalg.eigvals(A - np.outer(b, tilde))
     zeros = np.where(zeros.real > 0, -zeros.real + 1j * zeros.imag, zeros)   # reflect
     zeros = np.where(zeros.real == 0, zeros - 1e-6 * np.abs(zeros), zeros)
@@ -115,17 +122,8 @@ def _fit(s, data, weights, poles, iterations):
 
 def _state_space(real, upper, residues, direct, outputs, inputs, name):
     """Each input's column realised with its own copy of the poles, named."""
-    n = real.size + 2 * upper.size
-    block = np.zeros((n, n))
-    column = np.zeros(n)
-    k = 0
-    for a in real:
-        block[k, k], column[k] = a, 1.0
-        k += 1
-    for a in upper:
-        block[k:k + 2, k:k + 2] = [[a.real, a.imag], [-a.imag, a.real]]
-        column[k] = 2.0
-        k += 2
+    block, column = _pole_block(real, upper)
+    n = column.size
     p, q = len(outputs), len(inputs)
     A = np.kron(np.eye(q), block)
     B = np.kron(np.eye(q), column[:, None])

@@ -233,6 +233,11 @@ class ModelUpdate(Result):
     initial_system: object = field(repr=False)
     test: object = field(repr=False)
 
+    def plot(self, **options):
+        """The result drawn (`plot_update`)."""
+        from ..presentation.rig_plots import plot_update
+        return plot_update(self, **options)
+
     def _test_name(self) -> str:
         return getattr(self.test, "name", None) or os.path.basename(self.test.source)
 
