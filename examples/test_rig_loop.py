@@ -51,7 +51,7 @@ plt.close(drawn.figure)
 
 measured = test.frf("accelerance")
 frfs = rig.correlate_frfs(rig.model_frfs(model, measured, test.nodes, "accelerance"),
-                          measured, band_hz=(5.0, 45.0))
+                          measured, band_hz=(5.0, 45.0), unit=test.frf_unit)
 print(frfs.table())
 
 # %%
@@ -68,12 +68,13 @@ drawn.figure.savefig(OUT / "test_rig_2_update.png", dpi=80)
 plt.close(drawn.figure)
 pam.write_system(update.system, OUT / "updated.toml")
 after = rig.correlate_frfs(rig.model_frfs(update.system, measured, test.nodes, "accelerance"),
-                           measured, band_hz=(5.0, 45.0))
+                           measured, band_hz=(5.0, 45.0), unit=test.frf_unit)
 print(f"FRAC over 5-45 Hz, median of the 24 channels: {np.median(frfs.frac):.3f} before, "
       f"{np.median(after.frac):.3f} after the update")
-drawn = after.plot(title="updated model (lines) against the test (dots)")
-drawn.figure.set_size_inches(8, 40)
-drawn.figure.savefig(OUT / "test_rig_3_frfs.png", dpi=60)
+# the vertical accelerances over the vertical shaker force, at the four corners
+drawn = after.plot(channels=[f"{n}:+Z/5:+Z" for n in (1, 2, 3, 4)],
+                   title="updated model (lines) against the test (dots)")
+drawn.figure.savefig(OUT / "test_rig_3_frfs.png", dpi=80)
 plt.close(drawn.figure)
 
 # %%
@@ -83,11 +84,8 @@ plt.close(drawn.figure)
 # (vector fitting, the order chosen by the tolerance).
 path_data = rig.read_channels(files["path"])
 estimate = rig.estimate_frf(path_data, ["xa_m1"], ["rx"], nperseg=2048)
-frd = estimate.frd()
-keep = (estimate.f_hz >= 2.0) & (estimate.f_hz <= 60.0)
-band = type(frd)(np.asarray(frd.frdata)[:, :, keep], frd.omega[keep], inputs=["xa_m1"],
-                 outputs=["rx"])
-path = rig.identify_path(band, tolerance=0.05)
+path = rig.identify_path(estimate.frd(), tolerance=0.05, band_hz=(2.0, 60.0),
+                         unit=estimate.unit)
 print(path.table())
 drawn = path.plot()
 drawn.figure.savefig(OUT / "test_rig_4_path.png", dpi=80)
@@ -119,6 +117,6 @@ track = pam.track_orders(runup.t, runup["rx"], speed, [2.0, 4.0], revolutions=4.
                          name="rx", unit="rad")
 peak = track.rpm[np.argmax(np.abs(track.phasors[0]))]
 print(f"the 2nd order of the roll peaks at {peak:.0f} rpm ({2 * peak / 60:.1f} Hz)")
-drawn = rig.rpm_frequency_map(runup, "rx", speed).plot()
+drawn = rig.rpm_frequency_map(runup, "rx", speed, nperseg=512).plot()
 drawn.figure.savefig(OUT / "test_rig_5_map.png", dpi=80)
 plt.close(drawn.figure)

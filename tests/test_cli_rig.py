@@ -1,5 +1,6 @@
 """The test-rig commands: correlate, update, identify, orders, and control with a path model."""
 
+import csv
 import io
 import json
 
@@ -65,9 +66,17 @@ def test_orders_cuts_the_run_up_at_the_tacho_speed(tmp_path):
                        "--order", "2", "--csv", str(tmp_path / "cuts.csv"), "--json")
     assert status == 0
     document = json.loads(text)
-    assert document["rpm_range"][0] == pytest.approx(600, rel=0.06)   # held before the 1st pulse pair
+    # the speed is held before the first pair of pulses
+    assert document["rpm_range"][0] == pytest.approx(600, rel=0.06)
     assert document["rpm_range"][1] == pytest.approx(3000, rel=0.02)
-    assert (tmp_path / "cuts.csv").read_text().startswith("t,rpm,order_2_amplitude")
+    with open(tmp_path / "cuts.csv", newline="") as handle:          # the csv module reads it
+        rows = list(csv.DictReader(handle))
+    data = rig.read_channels(FILES["runup"])
+    track = pam.track_orders(data.t, data["rx"], rig.rpm_from_tacho(data.t, data["tacho"], 1),
+                             [2.0])
+    np.testing.assert_allclose([float(r["order_2_amplitude"]) for r in rows],
+                               np.abs(track.phasors[0]), rtol=1e-12)
+    np.testing.assert_allclose([float(r["rpm"]) for r in rows], track.rpm, rtol=1e-12)
 
 
 @pytest.mark.parametrize("argv, message", [

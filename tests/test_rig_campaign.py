@@ -55,11 +55,8 @@ def test_the_update_recovers_the_perturbed_rates_within_their_standard_errors():
 def test_the_identified_path_runs_fxlms_on_the_true_plant():
     estimate = rig.estimate_frf(rig.read_channels(FILES["path"]), ["xa_m1"], ["rx"],
                                 nperseg=2048)
-    frd = estimate.frd()
-    keep = (estimate.f_hz >= 2.0) & (estimate.f_hz <= 60.0)
-    measured = type(frd)(np.asarray(frd.frdata)[:, :, keep], frd.omega[keep],
-                         inputs=["xa_m1"], outputs=["rx"])
-    fit = rig.identify_path(measured, tolerance=0.05)
+    fit = rig.identify_path(estimate.frd(), tolerance=0.05, band_hz=(2.0, 60.0))
+    assert fit.f_hz.min() >= 2.0 and fit.f_hz.max() <= 60.0
     true = pam.with_parameters(pam.example("park-singh-active"), TRUTH)
     exact = pam.secondary_path(true)
     f = np.array([50.0])                                        # the 2nd order at 1500 rpm

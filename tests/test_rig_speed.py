@@ -51,3 +51,13 @@ def test_bad_tachos():
         rig.rpm_from_tacho(T, np.zeros(T.size), 1)
     with expect_error("pulses_per_revolution = 0: must be an integer >= 1"):
         rig.rpm_from_tacho(T, np.sin(T), 0)
+
+
+def test_each_segment_of_the_map_sits_at_its_mean_speed():
+    t = np.arange(0.0, 2.0, 1e-3)
+    rpm = 900.0 + 900.0 * t ** 2
+    data = rig.ChannelData(t, {"a": np.sin(2 * np.pi * 30 * t)})
+    speed_map = rig.rpm_frequency_map(data, "a", rpm, nperseg=256, overlap=0.5)
+    starts = np.arange(len(speed_map.rpm)) * 128
+    np.testing.assert_allclose(speed_map.rpm, [rpm[s:s + 256].mean() for s in starts],
+                               rtol=1e-12)

@@ -440,12 +440,11 @@ def _correlate(arguments, out):
         if arguments.plot:
             _save_plot(modes.plot, arguments.plot, out=out)
     if any(f.kind != "time" for f in test.functions):
-        kinds = {f.kind for f in test.functions if f.kind != "time"}
-        kind = kinds.pop() if len(kinds) == 1 else "receptance"   # as measured, if one kind
-        measured = test.frf(kind)
-        model = model_frfs(system, measured, test.nodes, kind)
+        measured = test.frf(test.frf_kind)
+        model = model_frfs(system, measured, test.nodes, test.frf_kind)
         frfs = correlate_frfs(model, measured,
-                              _band(arguments.band, "--band") if arguments.band else None)
+                              _band(arguments.band, "--band") if arguments.band else None,
+                              unit=test.frf_unit)
         summary["frfs"] = frfs.as_dict()
         blocks.append(frfs.table())
     if arguments.json:
@@ -486,25 +485,18 @@ def _identify(arguments, out):
         if arguments.input or arguments.output or arguments.nperseg:
             raise ModelError("--input, --output and --nperseg are for a channel CSV; a UFF "
                              "file's FRFs are used as measured")
-        measured = read_uff(arguments.data).frf("as measured")
+        test = read_uff(arguments.data)
+        measured, unit = test.frf("as measured"), test.frf_unit
     else:
         if not arguments.input or not arguments.output:
             raise ModelError(f"{arguments.data}: a channel CSV needs --input (the actuator "
                              "command) and --output (the error sensors)")
         estimate = estimate_frf(read_channels(arguments.data), arguments.input,
                                 arguments.output, nperseg=arguments.nperseg)
-        measured = estimate.frd()
-    if arguments.band:
-        low, high = _band(arguments.band, "--band")
-        f = measured.omega / (2 * np.pi)
-        keep = (f >= low) & (f <= high)
-        if keep.sum() < 4:
-            raise ModelError(f"--band {arguments.band}: holds {int(keep.sum())} measured "
-                             "frequencies; give a wider band")
-        measured = type(measured)(np.asarray(measured.frdata)[:, :, keep], measured.omega[keep],
-                                  inputs=list(measured.input_labels),
-                                  outputs=list(measured.output_labels))
-    result = identify_path(measured, order=arguments.order, tolerance=arguments.tolerance)
+        measured, unit = estimate.frd(), estimate.unit
+    result = identify_path(measured, order=arguments.order, tolerance=arguments.tolerance,
+                           band_hz=_band(arguments.band, "--band") if arguments.band else None,
+                           unit=unit)
     write_path(arguments.out, result)
     if arguments.plot:
         _save_plot(result.plot, arguments.plot, out=out)

@@ -342,14 +342,13 @@ def _test_section(doc, system, settings, test, **options):
         if correlation.unpaired_test:
             doc.warn(f"test modes {[k + 1 for k in correlation.unpaired_test]} have no model "
                      "partner with MAC >= 0.6", "test")
-    kinds = {f.kind for f in test.functions if f.kind != "time"}
-    if kinds:
-        kind = kinds.pop() if len(kinds) == 1 else "receptance"
+    kind = test.frf_kind
+    if kind is not None:
         measured = test.frf(kind)
         f = measured.omega / (2 * np.pi)
         band = (max(f[0], settings.f_hz[0]), min(f[-1], settings.f_hz[-1]))
         frfs = correlate_frfs(model_frfs(system, measured, test.nodes, kind), measured,
-                              band_hz=band if band[0] < band[1] else None)
+                              band_hz=band if band[0] < band[1] else None, unit=test.frf_unit)
         doc.add(frfs.tables()[0])
         doc.summarise("test frfs", "Test FRFs", f"{len(frfs.channels)} {kind} channels, "
                       f"{frfs.f_hz[0]:g}-{frfs.f_hz[-1]:g} Hz: FRAC median "

@@ -12,6 +12,7 @@ import numpy as np
 from matplotlib.patches import Rectangle
 
 from ..rig.identification import LMS_PHASE_LIMIT_DEG
+from ..errors import ModelError
 from ._figures import _log_y, canvas
 
 __all__ = ["plot_mac", "plot_frf_correlation", "plot_identification", "plot_rpm_frequency_map",
@@ -81,12 +82,15 @@ def plot_mac(correlation, figure=None, *, ax=None, title=None, label=None):
                                       f"{correlation.test.name}, pairs boxed")
 
 
-def plot_frf_correlation(correlation, figure=None, *, ax=None, title=None, label=None):
+def plot_frf_correlation(correlation, channels=None, figure=None, *, ax=None, title=None,
+                         label=None):
     """Model (lines) against test (dots) FRF magnitudes of each channel, and their FRAC.
 
     Parameters
     ----------
     correlation : FrfCorrelation
+    channels : sequence of str, optional
+        The channels to draw (``"output/input"``); default all.
     figure : matplotlib.figure.Figure, optional
         Draw into this figure (default: a new one).
     ax : matplotlib.axes.Axes or array of Axes, optional
@@ -116,18 +120,28 @@ def plot_frf_correlation(correlation, figure=None, *, ax=None, title=None, label
     >>> rig.plot_frf_correlation(rig.correlate_frfs(frd, frd)).axes.shape
     (2, 1)
     """
-    count = len(correlation.channels)
-    drawn = canvas(ax, figure, (count, 1), (8.0, 2.4 * count + 0.6), "plot_frf_correlation",
+    names = list(correlation.channels)
+    chosen = names if channels is None else list(channels)
+    unknown = [c for c in chosen if c not in names]
+    if unknown or not chosen:
+        raise ModelError(f"channels = {channels!r:.80}: give some of {names[:6]}"
+                         + (f"; {unknown[:3]} are not among them" if unknown else ""))
+    count = len(chosen)
+    drawn = canvas(ax, figure, (count, 1), (8.0, 2.2 * count + 0.8), "plot_frf_correlation",
                    sharex=True)
-    for k, channel in enumerate(correlation.channels):
-        ax = drawn.axes[k, 0]
+    unit = f" [{correlation.unit}]" if correlation.unit else ""
+    for row, channel in enumerate(chosen):
+        k = names.index(channel)
+        ax = drawn.axes[row, 0]
         ax.plot(correlation.f_hz, np.abs(correlation.model[k]), label=label or "model")
         ax.plot(correlation.f_hz, np.abs(correlation.test[k]), ".", markersize=3,
                 label="test")
         _log_y(ax)
-        ax.set_ylabel(f"|{channel}|")
-        ax.set_title(f"{channel}: FRAC {correlation.frac[k]:.3f}, mean "
-                     f"{correlation.mean_difference_db[k]:+.1f} dB", fontsize=9)
+        ax.set_ylabel(f"|H|{unit}")
+        # round(.., 1) + 0.0: a level difference that rounds to 0 prints as 0.0, not -0.0
+        ax.text(0.01, 0.95, f"{channel}: FRAC {correlation.frac[k]:.3f}, mean "
+                f"{round(float(correlation.mean_difference_db[k]), 1) + 0.0:+.1f} dB",
+                transform=ax.transAxes, va="top", fontsize=8)
         ax.grid(True, which="both", alpha=0.3)
     drawn.axes[0, 0].legend(fontsize=8)
     drawn.axes[-1, 0].set_xlabel("frequency [Hz]")
@@ -184,7 +198,7 @@ def plot_identification(identification, figure=None, *, ax=None, title=None, lab
         phase.plot(f, np.degrees(np.angle(identification.fitted[k])), color=line.get_color())
         error.plot(f, identification.phase_error_deg[k], color=line.get_color())
     _log_y(magnitude)
-    magnitude.set_ylabel("|H|")
+    magnitude.set_ylabel(f"|H| [{identification.unit}]" if identification.unit else "|H|")
     magnitude.legend(fontsize=7)
     phase.set_ylabel("phase [deg]")
     for limit in (-LMS_PHASE_LIMIT_DEG, LMS_PHASE_LIMIT_DEG):
@@ -242,6 +256,10 @@ def plot_rpm_frequency_map(speed_map, figure=None, *, ax=None, title=None, label
     order = np.argsort(speed_map.rpm)
     image = ax.pcolormesh(speed_map.f_hz, speed_map.rpm[order], level[order], shading="nearest",
                           vmin=-60.0, vmax=0.0, cmap="viridis", label=label)
+    # the band with content: up to where the map last comes within 40 dB of its peak
+    content = speed_map.f_hz[np.any(level > -40.0, axis=0)]
+    if content.size:
+        ax.set_xlim(speed_map.f_hz[0], min(speed_map.f_hz[-1], 1.25 * content.max()))
     ax.set_xlabel("frequency [Hz]")
     ax.set_ylabel("engine speed [rpm]")
     figure.colorbar(image, ax=ax, label=f"dB re {peak:.3g} {speed_map.unit}".rstrip())
@@ -291,7 +309,7 @@ def plot_frf_estimate(estimate, figure=None, *, ax=None, title=None, label=None)
             line, = magnitude.plot(estimate.f_hz, np.abs(estimate.H[i, j]), label=name)
             coherence.plot(estimate.f_hz, estimate.coherence[i, j], color=line.get_color())
     _log_y(magnitude)
-    magnitude.set_ylabel("|H|")
+    magnitude.set_ylabel(f"|H| [{estimate.unit}]" if estimate.unit else "|H|")
     magnitude.legend(fontsize=8)
     coherence.set_ylim(0.0, 1.05)
     coherence.set_ylabel("coherence")

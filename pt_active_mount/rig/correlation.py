@@ -534,6 +534,8 @@ class FrfCorrelation(Result):
         The mean and the largest absolute level difference of each channel, dB.
     model, test : ndarray
         The compared FRFs, shape ``(channels, frequencies)``.
+    unit : str
+        Their SI unit (``"m/s^2/N"``), for tables and figures; ``""`` when not known.
 
     Examples
     --------
@@ -553,6 +555,7 @@ class FrfCorrelation(Result):
     max_difference_db: np.ndarray
     model: np.ndarray
     test: np.ndarray
+    unit: str = ""
 
     def tables(self) -> tuple:
         return (Table(f"FRF correlation over {self.f_hz[0]:.4g}-{self.f_hz[-1]:.4g} Hz",
@@ -577,7 +580,7 @@ class FrfCorrelation(Result):
         return plot_frf_correlation(self, **options)
 
 
-def correlate_frfs(model, test, band_hz=None) -> FrfCorrelation:
+def correlate_frfs(model, test, band_hz=None, unit: str = "") -> FrfCorrelation:
     """Compare two sets of FRFs channel by channel: FRAC and level difference in dB.
 
     Parameters
@@ -588,6 +591,8 @@ def correlate_frfs(model, test, band_hz=None) -> FrfCorrelation:
         ``control.StateSpace`` or ``TransferFunction``).
     band_hz : (float, float), optional
         Compare only within this band (Hz); default all measured frequencies.
+    unit : str
+        The FRFs' SI unit, for tables and figures (`UffData.frf_unit`).
 
     Returns
     -------
@@ -659,4 +664,4 @@ def correlate_frfs(model, test, band_hz=None) -> FrfCorrelation:
                   max_difference_db=np.nanmax(np.abs(finite), axis=1), model=hm, test=ht)
     for value in arrays.values():
         value.flags.writeable = False
-    return FrfCorrelation(channels=tuple(channels), **arrays)
+    return FrfCorrelation(channels=tuple(channels), unit=str(unit), **arrays)

@@ -64,6 +64,9 @@ class FrfEstimate(Result):
     random_error : ndarray
         The standard random error of ``|H|`` relative to ``|H|`` (Bendat & Piersol),
         ``sqrt((1 - g2) / (2 g2 n_d))``.
+    unit : str
+        The unit of ``H`` when every output shares one and every input another
+        (``"rad/m"``, from the channels' units), else ``""``.
 
     Examples
     --------
@@ -85,6 +88,7 @@ class FrfEstimate(Result):
     window: str
     overlap: float
     random_error: np.ndarray
+    unit: str = ""
 
     def frd(self):
         """The estimate as a named ``control.FrequencyResponseData``.
@@ -225,6 +229,11 @@ def estimate_frf(data: ChannelData, inputs, outputs, nperseg: int | None = None,
     arrays = dict(f_hz=f, H=H, coherence=coherence, random_error=error)
     for value in arrays.values():
         value.flags.writeable = False
+    out_units = {data.units.get(n, "") for n in outputs}
+    in_units = {data.units.get(n, "") for n in inputs}
+    unit = f"{out_units.pop()}/{in_units.pop()}" if len(out_units) == len(in_units) == 1 \
+        and "" not in out_units | in_units else ""
     return FrfEstimate(inputs=tuple(inputs), outputs=tuple(outputs), estimator=estimator,
+                       unit=unit,
                        averages=int(segments), nperseg=nperseg, window=str(window),
                        overlap=overlap, **arrays)

@@ -165,6 +165,8 @@ class PathIdentification(Result):
         ``angle(H^ / H)`` per channel and frequency, deg in (-180, 180].
     measured, fitted : ndarray
         Shape ``(channels, frequencies)``.
+    unit : str
+        The FRFs' unit, ``""`` when not known.
     phase_warnings : tuple of str
         Channels and bands where the phase error exceeds 90 deg (``LMS_PHASE_LIMIT_DEG``) while the
         channel carries more than 1 % of its largest magnitude.
@@ -195,6 +197,7 @@ class PathIdentification(Result):
     measured: np.ndarray
     fitted: np.ndarray
     phase_warnings: tuple
+    unit: str = ""
 
     def phase_error_at(self, f_hz) -> np.ndarray:
         """The phase error of each channel at given frequencies (linear interpolation), deg.
@@ -269,7 +272,8 @@ def _bands(f, mask) -> list:
 
 def identify_path(measured, order: int | None = None, max_order: int = 40,
                   tolerance: float = 1e-3, iterations: int = 20,
-                  weighting: str = "channel") -> PathIdentification:
+                  weighting: str = "channel", band_hz=None,
+                  unit: str = "") -> PathIdentification:
     """A stable rational state-space model of a measured FRF matrix (vector fitting).
 
     Parameters
@@ -289,6 +293,11 @@ def identify_path(measured, order: int | None = None, max_order: int = 40,
     weighting : {"channel", "none"}
         ``"channel"`` scales each channel by its RMS magnitude, so that small channels are
         fitted as well as large ones; ``"none"`` fits absolute errors.
+    band_hz : (float, float), optional
+        Fit only the measured frequencies within this band, Hz (leave out what the
+        excitation did not reach); default all.
+    unit : str
+        The FRFs' unit, for tables and figures (``FrfEstimate.unit``).
 
     Returns
     -------
@@ -329,6 +338,14 @@ def identify_path(measured, order: int | None = None, max_order: int = 40,
                              "read_uff(...).frf())")
     omega = np.asarray(measured.omega, dtype=float)
     data3 = np.asarray(measured.frdata)
+    if band_hz is not None:
+        low, high = (real_number("band_hz[0]", band_hz[0], minimum=0.0, unit="Hz"),
+                     real_number("band_hz[1]", band_hz[1], minimum=0.0, unit="Hz"))
+        keep = (omega >= 2 * np.pi * low) & (omega <= 2 * np.pi * high)
+        if not low < high or keep.sum() < 4:
+            raise ModelError(f"band_hz = {band_hz!r}: must be (low, high) holding at least 4 "
+                             f"measured frequencies (it holds {int(keep.sum())})")
+        omega, data3 = omega[keep], data3[:, :, keep]
     if omega.size < 4 or np.any(omega <= 0):
         raise ModelError(f"measured: {omega.size} frequencies, the lowest {omega.min():.4g} "
                          "rad/s; give at least 4 positive frequencies")
@@ -394,4 +411,4 @@ def identify_path(measured, order: int | None = None, max_order: int = 40,
     return PathIdentification(system=system, order=int(n), error=float(error),
                               tried=tuple((int(a), float(b)) for a, b in tried),
                               tolerance=tolerance, channels=channels,
-                              phase_warnings=tuple(notes), **arrays)
+                              phase_warnings=tuple(notes), unit=str(unit), **arrays)

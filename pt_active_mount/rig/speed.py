@@ -197,7 +197,8 @@ def rpm_frequency_map(data: ChannelData, channel: str, rpm, nperseg: int | None 
     # scaling="spectrum": |Z| of a sine of amplitude A on a line is A / 2
     amplitude = 2.0 * np.abs(Z).T
     starts = np.arange(amplitude.shape[0]) * step
-    speeds = np.array([rpm[s:s + nperseg].mean() for s in starts])
+    running = np.concatenate([[0.0], np.cumsum(rpm)])
+    speeds = (running[starts + nperseg] - running[starts]) / nperseg   # each segment's mean
     arrays = dict(rpm=speeds, f_hz=f, amplitude=amplitude)
     for value in arrays.values():
         value.flags.writeable = False

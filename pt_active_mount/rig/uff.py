@@ -156,6 +156,18 @@ class UffData(Result):
     functions: tuple
     modes: object = field(default=None)
 
+    @property
+    def frf_kind(self) -> str | None:
+        """The kind of the file's FRFs: as measured when they share one, else
+        ``"receptance"``; ``None`` without FRFs."""
+        kinds = {f.kind for f in self.functions if f.kind != "time"}
+        return None if not kinds else kinds.pop() if len(kinds) == 1 else "receptance"
+
+    @property
+    def frf_unit(self) -> str:
+        """The SI unit of `frf` with `frf_kind` (``"m/s^2/N"``), ``""`` without FRFs."""
+        return _UNIT.get(self.frf_kind, "")
+
     def frf(self, kind: str = "receptance", outputs=None, inputs=None):
         """The FRFs as one named ``control.FrequencyResponseData`` matrix.
 

@@ -43,7 +43,7 @@ from ..model.system import require_system
 from ..results import Result, Table
 from ..studies.sweeps import assemble_variants
 from ..validation import real_number
-from .correlation import MeasuredModes, _dof_label, correlate_modes, dof_rows, mac
+from .correlation import MeasuredModes, _dof_label, _pair, correlate_modes, dof_rows, mac
 from .uff import UffData
 
 __all__ = ["update_model", "ModelUpdate"]
@@ -104,13 +104,8 @@ class _Objective:
         test = self.test
         model = np.where(valid[None, :], shapes, 0.0)
         values = mac(np.where(np.any(model != 0, axis=0), model, 1e-300), test.shapes)
-        values = np.where(valid[:, None], values, -1.0)
-        pairs, used = [], set()
-        for t in np.argsort(-values.max(axis=0)):
-            order = [m for m in np.argsort(-values[:, t]) if m not in used]
-            pairs.append((int(order[0]), int(t)))
-            used.add(int(order[0]))
-        return sorted(pairs, key=lambda p: p[1])
+        # every test mode with a valid model mode: correlate_modes' pairing, no threshold
+        return _pair(np.where(valid[:, None], values, -1.0), 0.0)
 
     def _mode_residuals(self, frequencies, shapes, pairs):
         test, parts = self.test, []
@@ -324,11 +319,10 @@ def _bounds(system, parameters) -> tuple:
 
 def _measured_frfs(test: UffData, band_hz):
     """``(s, rows_out, rows_in, power, H)`` of a test's FRFs (as measured, within the band)."""
-    kinds = {f.kind for f in test.functions if f.kind != "time"}
-    if not kinds:
+    kind = test.frf_kind
+    if kind is None:
         raise ModelError(f"update_model: {test.source} holds no FRFs (dataset 58); give "
                          "level_noise_db=None to fit its modes only")
-    kind = kinds.pop() if len(kinds) == 1 else "receptance"
     frd = test.frf(kind)
     f = frd.omega / (2 * np.pi)
     keep = np.ones(f.size, dtype=bool)
