@@ -73,7 +73,7 @@ def frf_rows(system, points, repeat):
     t_ref, reference = best(lambda: control.frequency_response(ss, 2 * np.pi * f).frdata, repeat)
     rows = []
     for method, label in (("modal", "modal FRF"), ("direct", "direct FRF")):
-        t, frd = best(lambda: pam.frequency_response(system, f, method=method), repeat)
+        t, frd = best(lambda: pam.frf(system, f, method=method), repeat)
         rows.append((f"{label}, {points:,} frequencies", t, t_ref,
                      relative_difference(frd.frdata, reference)))
     sub = ss[list(ss.output_labels), ["T", "xa_m1"]]
@@ -306,7 +306,7 @@ def scale_rows(counts, points, variants, repeat):
         systems = [many_mounts(n) for _ in range(repeat)]
         t_modes = min(best(lambda s=s: pam.complex_modes(s), 1)[0] for s in systems)
         system = systems[0]
-        t_frf, _ = best(lambda: pam.frequency_response(system, f), repeat)
+        t_frf, _ = best(lambda: pam.frf(system, f), repeat)
         t_sweep, _ = best(lambda: pam.sweep(system, {"m1_z.k": np.linspace(1e4, 2e5, variants)},
                                             progress=False), repeat)
         rows.append((n, t_ss, t_modes, t_frf, t_sweep))
@@ -318,7 +318,7 @@ def memory_row(points):
     pam.complex_modes(system)
     f = np.linspace(0.5, 100.0, points)
     tracemalloc.start()
-    frd = pam.frequency_response(system, f)
+    frd = pam.frf(system, f)
     _, peak = tracemalloc.get_traced_memory()
     tracemalloc.stop()
     return points, frd.frdata.nbytes, peak

@@ -73,11 +73,15 @@ print(f"the same eigenvalues as pam.example('park-singh-active'): {same}")
 # 2. Each mount element is a transfer function
 # ----------------------------------------------
 # ``K(s)`` = force / compression, a ``control.TransferFunction``; its dynamic stiffness
-# ``K(j w)`` is the rate and loss angle the paper draws.  The active mount's passive
-# path stiffens from 127 N/mm to about twice that through the notch of its inertia track.
+# ``K(j 2 pi f)`` (``dynamic_stiffness(f_hz)``, frequencies in Hz) is the rate and loss
+# angle the paper draws.  The active mount's passive path is 137 N/mm at 1 Hz, dips to a
+# notch of about 37 N/mm near 5 Hz, where the fluid in the inertia track moves against
+# the rubber, and peaks at about 2,960 N/mm near 9.9 Hz, its resonance; between the two
+# the storage stiffness is negative and the loss angle exceeds 90 deg (153 deg at
+# 7.7 Hz), and above 20 Hz the track is blocked: 455 N/mm at 50 Hz, almost no loss.
 print(active_z.tf)
 f = np.linspace(1.0, 50.0, 491)
-K = active_z.dynamic_stiffness(f)
+K = active_z.dynamic_stiffness(f)                    # K(j 2 pi f): f_hz in Hz
 figure, (rate, loss) = plt.subplots(1, 2, figsize=(10, 3.6), layout="constrained")
 rate.plot(f, np.abs(K) / 1e3)
 rate.set(xlabel="frequency [Hz]", ylabel="|K| [N/mm]", title="active mount, z: rate")

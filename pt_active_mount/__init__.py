@@ -109,7 +109,7 @@ _EXPORTS = {
     "complex_modes": "analyses.modes",
     "real_modes": "analyses.modes",
     # analyses.frequency
-    "frequency_response": "analyses.frequency",
+    "frf": "analyses.frequency",
     "transmissibility": "analyses.frequency",
     "base_transmissibility": "analyses.frequency",
     # analyses.harmonic
@@ -169,8 +169,6 @@ _EXPORTS = {
     "fxlms": "analyses.adaptive",
     "FxlmsResult": "analyses.adaptive",
     "step_bound": "analyses.adaptive",
-    # analyses.substructuring
-    "substructured_response": "analyses.substructuring",
     # analyses.settings
     "analysis_settings": "analyses.settings",
     "AnalysisSettings": "analyses.settings",

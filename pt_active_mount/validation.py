@@ -137,6 +137,25 @@ def frequency_grid(f_hz) -> np.ndarray:
     return f
 
 
+def frequencies_hz(name: str, value) -> np.ndarray:
+    """``value`` (Hz, any shape) as a float array: real, finite and >= 0, or one clear error.
+
+    The engineer's frequencies (``f_hz``) everywhere a quantity is evaluated at
+    ``s = j 2 pi f``; a complex value is refused, since it is a Laplace variable ``s``
+    given where Hz are asked for (the ``laplace_*`` methods take those).
+    """
+    if np.iscomplexobj(value):
+        raise ModelTypeError(f"{name} = {np.asarray(value).ravel()[:3].tolist()!r:.80}: "
+                             "frequencies in Hz are real numbers; for complex s use the "
+                             "laplace_* method, or pass abs(s) / (2 pi)")
+    f = float_array(name, value, "must be a number or an array of numbers (Hz)")
+    if not np.all(np.isfinite(f)) or np.any(f < 0.0):
+        bad = f[~np.isfinite(f) | (f < 0.0)].ravel()[0]
+        raise ModelError(f"{name} contains {float(bad)!r}: frequencies must be finite and "
+                         ">= 0 Hz")
+    return f
+
+
 def name_selection(label: str, given, available, default=None, what: str = "names") -> tuple:
     """``given`` (a name or a sequence of names) checked against ``available``: a tuple.
 

@@ -42,7 +42,7 @@ def _actuator_columns(design, k):
     key = (id(design), k)
     if key not in _COLUMNS:
         system = design._system
-        frd = pam.frequency_response(system, design.f_hz[k:k + 1],
+        frd = pam.frf(system, design.f_hz[k:k + 1],
                                      inputs=[f"xa_{m}" for m in design.actuators],
                                      outputs=list(design.outputs), method=design.method)
         _COLUMNS[key] = np.asarray(frd.frdata)[:, :, 0]
@@ -84,7 +84,7 @@ def test_one_actuator_cancels_one_target_exactly():
     assert np.all(design.cancelled("rx")) and "cancelled" in design.table()
     assert not design.cancelled("x").any() and np.all(design.reduction_db("x") < 120.0)
     # the command that cancels rx is -T H_T / H_A
-    frd = np.asarray(pam.frequency_response(pam.example("park-singh-active"), F,
+    frd = np.asarray(pam.frf(pam.example("park-singh-active"), F,
                                             inputs=["T", "xa_m1"], outputs=["rx"]).frdata)
     np.testing.assert_allclose(design.commands[0], -100.0 * frd[0, 0] / frd[0, 1], rtol=1e-10)
 

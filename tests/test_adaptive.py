@@ -111,7 +111,7 @@ def test_through_an_actuator_model_it_converges_to_the_same_stroke_and_honours_t
                                               actuator_models={"m1": coil}))
     optimum = pam.design_actuator(ACTIVE, [50.0], torque=100.0, targets=["rx"]).commands[0, 0]
     # the converged current times the coil's stroke per ampere is the optimal stroke
-    stroke = run.final_commands()[0, 0] * complex(coil.stroke_per_input(2j * np.pi * 50.0))
+    stroke = run.final_commands()[0, 0] * complex(coil.laplace_stroke_per_input(2j * np.pi * 50.0))
     np.testing.assert_allclose(stroke, optimum, rtol=2e-3)
     assert run.command_units == ("A",) and set(run.monitors) == {"xa_m1", "i_m1", "Fa_m1"}
     assert run.limits["xa_m1"]["exceeded"] and "beyond the actuator limits: xa_m1" in run.message

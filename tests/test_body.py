@@ -88,7 +88,7 @@ def test_signals_of_a_two_body_system():
 @pytest.mark.parametrize("inputs", [None, ["xb_z", "xb_b2_x"]], ids=["loads", "base"])
 def test_three_methods_agree_on_two_bodies(inputs):
     f = np.linspace(0.0, 120.0, 241)
-    r = {m: pam.frequency_response(TWO, f, inputs, method=m).frdata for m in METHODS}
+    r = {m: pam.frf(TWO, f, inputs, method=m).frdata for m in METHODS}
     assert response_difference(TWO, r["modal"], r["direct"]) < 1e-9
     assert response_difference(TWO, r["state-space"], r["direct"]) < 1e-9
 
@@ -192,8 +192,8 @@ def test_two_bodies_joined_by_stiff_mounts_behave_as_one():
     # and the soft mounts carry the same forces under a torque (a pure moment either way)
     f = np.linspace(1.0, 40.0, 40)
     forces = [f"F_s{i}_{a}" for i in range(1, 5) for a in "xyz"]
-    a = pam.frequency_response(split, f, ["T"], forces, method="direct").frdata
-    b = pam.frequency_response(single, f, ["T"], forces, method="direct").frdata
+    a = pam.frf(split, f, ["T"], forces, method="direct").frdata
+    b = pam.frf(single, f, ["T"], forces, method="direct").frdata
     assert np.max(np.abs(a - b)) < 1e-3 * np.abs(b).max()
 
 

@@ -104,7 +104,7 @@ def test_frequency_dependent_mounts_get_their_tables():
     assert pbusht[0].fields[1] == "K" and pbusht[0].fields[9] == "B"
     k_table, b_table = int(pbusht[0].fields[4]), int(pbusht[0].fields[12])
     element = system.mounts[0].z
-    K = element.dynamic_stiffness(2j * np.pi * f)
+    K = element.laplace_stiffness(2j * np.pi * f)
     for table, expected in ((k_table, K.real), (b_table, K.imag / (2 * np.pi * f))):
         values = [v for v in tables[table].fields[8:] if v]
         assert values[-1] == "ENDT"
@@ -330,7 +330,7 @@ def test_pynastran_reads_the_deck_as_the_system(system, units, pynastran_reads):
         # K and B along local x, y, z from the elements themselves; rotations 0
         K = np.array([e.static_stiffness if e is not None else 0.0 for e in mount.elements])
         B = np.array([0.0 if e is None else e.c if isinstance(e, pam.Rubber) else
-                      e.dynamic_stiffness(2j * np.pi * f[0]).imag / (2 * np.pi * f[0])
+                      e.laplace_stiffness(2j * np.pi * f[0]).imag / (2 * np.pi * f[0])
                       for e in mount.elements])
         prop = read["pbush"][bush["pid"]]
         np.testing.assert_allclose(np.array(prop["K"]) * length, np.r_[K, 0, 0, 0], rtol=1e-9)
@@ -347,7 +347,7 @@ def test_pynastran_reads_the_deck_as_the_system(system, units, pynastran_reads):
             if j not in dynamic:
                 assert tables["K"][j] in (0, None) and tables["B"][j] in (0, None)
                 continue
-            Kf = element.dynamic_stiffness(2j * np.pi * f)
+            Kf = element.laplace_stiffness(2j * np.pi * f)
             for tid, expected in ((tables["K"][j], Kf.real), (tables["B"][j],
                                                                Kf.imag / (2 * np.pi * f))):
                 table = read["tables"][tid]
@@ -521,7 +521,7 @@ def test_the_adams_dataset_keeps_the_rules_and_has_the_systems_modes(system, uni
         np.testing.assert_allclose(values["K"] * length, K, rtol=1e-9)
         # C: a rubber's c, else Im K / w at 1 Hz (N s/m; N s/mm in mm-t-s)
         C = [0.0 if e is None else e.c if isinstance(e, pam.Rubber) else
-             e.dynamic_stiffness(2j * np.pi).imag / (2 * np.pi) for e in mount.elements]
+             e.laplace_stiffness(2j * np.pi).imag / (2 * np.pi) for e in mount.elements]
         np.testing.assert_allclose(values["C"] * length, C, rtol=1e-9, atol=1e-12)
         assert not values["KT"].any() and not values["CT"].any()
     np.testing.assert_allclose(_adams_modes_hz(bodies, bushings),

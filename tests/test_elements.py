@@ -34,7 +34,7 @@ def test_hydraulic_matches_direct_solution_of_eqs_7_to_10(extra):
     element = pam.Hydraulic(**PHYSICAL, **extra)
     s = FREQUENCIES[1:]
     expected = [direct_solution(z, 1.0, 0.0, **PHYSICAL, **extra) for z in s]
-    np.testing.assert_allclose(element.dynamic_stiffness(s), expected, rtol=1e-12)
+    np.testing.assert_allclose(element.laplace_stiffness(s), expected, rtol=1e-12)
 
 
 @pytest.mark.parametrize("extra", [{}, {"c_r": 80.0, "m_r": 0.2}])
@@ -43,8 +43,8 @@ def test_active_hydraulic_paths_match_direct_solution(extra):
     s = FREQUENCIES[1:]
     passive = [direct_solution(z, 1.0, 0.0, A_A=1.7e-3, **PHYSICAL, **extra) for z in s]
     active = [direct_solution(z, 0.0, 1.0, A_A=1.7e-3, **PHYSICAL, **extra) for z in s]
-    np.testing.assert_allclose(element.dynamic_stiffness(s), passive, rtol=1e-12)
-    np.testing.assert_allclose(element.actuator_stiffness(s), active, rtol=1e-12)
+    np.testing.assert_allclose(element.laplace_stiffness(s), passive, rtol=1e-12)
+    np.testing.assert_allclose(element.laplace_actuator_stiffness(s), active, rtol=1e-12)
 
 
 def test_printed_eq_11_differs_from_the_derivation():
@@ -59,7 +59,7 @@ def test_printed_eq_11_differs_from_the_derivation():
         printed = pam.HydraulicCoefficients(alpha, beta, A_r=p["A_r"], k_r=p["k_r"])
     s = FREQUENCIES[2]
     exact = direct_solution(s, 1.0, 0.0, **PHYSICAL)
-    assert abs(printed.dynamic_stiffness(s) - exact) > 1e-3 * abs(exact)
+    assert abs(printed.laplace_stiffness(s) - exact) > 1e-3 * abs(exact)
 
 
 def test_coefficient_form_equals_physical_form():
@@ -67,17 +67,17 @@ def test_coefficient_form_equals_physical_form():
     alpha, beta = physical.alpha_beta
     coefficients = pam.ActiveHydraulicCoefficients(alpha, beta, A_r=PHYSICAL["A_r"], A_A=1.7e-3,
                                                    k_r=PHYSICAL["k_r"])
-    np.testing.assert_allclose(coefficients.dynamic_stiffness(FREQUENCIES),
-                               physical.dynamic_stiffness(FREQUENCIES), rtol=1e-13)
-    np.testing.assert_allclose(coefficients.actuator_stiffness(FREQUENCIES),
-                               physical.actuator_stiffness(FREQUENCIES), rtol=1e-13)
+    np.testing.assert_allclose(coefficients.laplace_stiffness(FREQUENCIES),
+                               physical.laplace_stiffness(FREQUENCIES), rtol=1e-13)
+    np.testing.assert_allclose(coefficients.laplace_actuator_stiffness(FREQUENCIES),
+                               physical.laplace_actuator_stiffness(FREQUENCIES), rtol=1e-13)
 
 
 def test_paper_active_mount_static_values():
     element = pam.ActiveHydraulicCoefficients(A_A=1662e-6, **PAPER)
     # K_TP(0) = k_r + A_r alpha_0 / beta_0 and K_TA(0) = -A_A alpha_0 / beta_0
     np.testing.assert_allclose(element.static_stiffness, 127.4e3 + 4123e-6 * 2590 / 8.18e-4)
-    np.testing.assert_allclose(element.actuator_stiffness(0.0), -1662e-6 * 2590 / 8.18e-4)
+    np.testing.assert_allclose(element.laplace_actuator_stiffness(0.0), -1662e-6 * 2590 / 8.18e-4)
 
 
 def test_rubber_is_a_named_transfer_function():
@@ -101,9 +101,9 @@ def test_realisation_reproduces_the_transfer_functions(element):
     rest = np.array([(r.C @ np.linalg.solve(z * np.eye(len(r.A)) - r.A, r.B)).ravel()
                      if len(r.A) else np.zeros(r.B.shape[1]) for z in s])
     np.testing.assert_allclose(p0 + p1 * s + p2 * s**2 + rest[:, 0],
-                               element.dynamic_stiffness(s), rtol=1e-10)
+                               element.laplace_stiffness(s), rtol=1e-10)
     if element.is_active:
-        np.testing.assert_allclose(r.d_a + rest[:, 1], element.actuator_stiffness(s), rtol=1e-10)
+        np.testing.assert_allclose(r.d_a + rest[:, 1], element.laplace_actuator_stiffness(s), rtol=1e-10)
     assert len(r.A) == max(len(element.denominator),
                            len(getattr(element, "actuator_denominator", ()))) - 1 or \
         len(r.A) == len(element.denominator) + len(element.actuator_denominator) - 2
@@ -118,7 +118,7 @@ def test_parallel_active_from_tf_and_as_element():
     tf = control.tf([3e5], [1 / 600.0, 1])
     element = pam.ParallelActive.from_tf(control.tf([50.0, 2e5], [1.0]), tf)
     assert element.passive == pam.Rational((50.0, 2e5), (1.0,))
-    np.testing.assert_allclose(element.actuator_stiffness(0.0), 3e5)
+    np.testing.assert_allclose(element.laplace_actuator_stiffness(0.0), 3e5)
     assert pam.core.as_element(control.tf([1.0, 5.0], [1.0])) == pam.Rational((1.0, 5.0), (1.0,))
 
 
@@ -157,7 +157,7 @@ def test_bad_elements_are_rejected_with_a_clear_message(build, message):
 
 def _dense_damping(element, f_hz):
     omega = 2 * np.pi * f_hz
-    return element.dynamic_stiffness(1j * omega).imag / omega
+    return element.laplace_stiffness(1j * omega).imag / omega
 
 
 # (K(s) numerator, denominator, bands of negative damping in Hz, worked out by hand)
@@ -195,7 +195,7 @@ def test_passivity_bands_agree_with_a_dense_grid(c_negative):
     f = np.geomspace(1e-3, 1e5, 100_000)
     damping = _dense_damping(element, f)
     check = element.passivity()
-    negative = damping < -1e-9 * np.abs(element.dynamic_stiffness(2j * np.pi * f)) / (2 * np.pi * f)
+    negative = damping < -1e-9 * np.abs(element.laplace_stiffness(2j * np.pi * f)) / (2 * np.pi * f)
     assert check.passive == (not negative.any())
     inside = np.zeros_like(negative)
     for low, high in check.negative_bands_hz:
@@ -259,8 +259,8 @@ def test_each_printed_typo_of_eq_11_is_told_apart_by_value(variant):
     s = FREQUENCIES[1:]
     passive = np.array([direct_solution(z, 1.0, 0.0, A_A=1.7e-3, **PHYSICAL) for z in s])
     active = np.array([direct_solution(z, 0.0, 1.0, A_A=1.7e-3, **PHYSICAL) for z in s])
-    errors = [np.abs(element.dynamic_stiffness(s) - passive) / np.abs(passive),
-              np.abs(element.actuator_stiffness(s) - active) / np.abs(active)]
+    errors = [np.abs(element.laplace_stiffness(s) - passive) / np.abs(passive),
+              np.abs(element.laplace_actuator_stiffness(s) - active) / np.abs(active)]
     if variant == "derived":
         assert max(e.max() for e in errors) < 1e-12
     else:

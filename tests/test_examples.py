@@ -30,6 +30,23 @@ import json, os, runpy, sys, traceback
 import matplotlib
 matplotlib.use("Agg")
 import pt_active_mount  # noqa: F401 - imported once, inherited by every script's process
+from matplotlib.figure import Figure
+_savefig = Figure.savefig
+
+
+def _recording_savefig(self, fname, *args, **kwargs):
+    # save, and append every line the figure draws to the folder's .figures.jsonl
+    axes = [{"title": ax.get_title(), "xlabel": ax.get_xlabel(), "ylabel": ax.get_ylabel(),
+             "lines": [{"label": str(line.get_label()),
+                        "x": [float(v) for v in line.get_xdata(orig=False)],
+                        "y": [float(v) for v in line.get_ydata(orig=False)]}
+                       for line in ax.get_lines()]} for ax in self.axes]
+    with open(os.path.join(sys.argv[1], ".figures.jsonl"), "a") as record:
+        record.write(json.dumps({"file": os.path.basename(str(fname)), "axes": axes}) + chr(10))
+    return _savefig(self, fname, *args, **kwargs)
+
+
+Figure.savefig = _recording_savefig
 for script, folder in json.loads(sys.argv[1]):
     if hasattr(os, "fork"):
         pid = os.fork()
@@ -116,6 +133,69 @@ def test_there_are_examples():
 
 def _run(name):
     return _finished(name)[0]
+
+
+def _plotted(name, title):
+    """Every line of the axes titled ``title`` in the figures script ``name`` saved."""
+    _, folder = _finished(name)
+    records = [json.loads(line) for line in (folder / ".figures.jsonl").read_text().splitlines()]
+    found = [ax["lines"] for record in records for ax in record["axes"] if ax["title"] == title]
+    assert found, f"{name} saved no axes titled {title!r}"
+    return found[0]
+
+
+def _at(line, f_hz):
+    """A plotted line's value at the frequencies ``f_hz`` (on its own points)."""
+    import numpy as np
+    x, y = np.asarray(line["x"]), np.asarray(line["y"])
+    index = [int(np.argmin(np.abs(x - f))) for f in f_hz]
+    assert np.allclose(x[index], f_hz, rtol=1e-9), "the plotted grid misses the frequencies"
+    return y[index]
+
+
+def test_tutorial_plots_the_dynamic_stiffness_at_j_2_pi_f():
+    """The rate and loss angle drawn are those of K(j 2 pi f), from the transfer function."""
+    import numpy as np
+
+    import pt_active_mount as pam
+    element = pam.example("park-singh-active").mounts[0].z
+    f = np.array([5.0, 9.9, 30.0])                  # the notch, the peak, the blocked track
+    K = np.array([complex(element.tf(2j * np.pi * v)) for v in f])   # python-control's own
+    (rate,) = _plotted("tutorial.py", "active mount, z: rate")
+    (loss,) = _plotted("tutorial.py", "active mount, z: loss angle")
+    np.testing.assert_allclose(_at(rate, f), np.abs(K) / 1e3, rtol=1e-9)
+    np.testing.assert_allclose(_at(loss, f), np.degrees(np.angle(K)), rtol=1e-9)
+    assert _at(rate, [9.9])[0] > 2900 and _at(loss, [7.7])[0] > 150  # what the text says
+
+
+def test_frf_methods_plots_the_motions_python_control_gives():
+    """Fig. 8's lines against python-control's own evaluation of the state space at j 2 pi f."""
+    import control
+    import numpy as np
+
+    import pt_active_mount as pam
+    system = pam.example("park-singh-active")
+    f = np.array([6.0, 20.0, 40.0])
+    plant = pam.state_space(system)
+    H = control.frequency_response(plant[["x", "y", "z", "rx", "ry", "rz"], "T"],
+                                   2 * np.pi * f).complex          # omega in rad/s
+    _, folder = _finished("frf_methods.py")
+    records = [json.loads(line) for line in (folder / ".figures.jsonl").read_text().splitlines()]
+    (record,) = [r for r in records if r["file"] == "frf_methods.png"]
+    units = {"m": 1.0, "mm": 1e3, "rad": 1.0, "mrad": 1e3}
+    checked = []
+    for ax in record["axes"]:
+        label = ax["ylabel"]                                   # "|x| [m]"
+        if not label.startswith("|"):
+            continue
+        dof, unit = label[1:label.index("|", 1)], label[label.index("[") + 1:-1]
+        row = ["x", "y", "z", "rx", "ry", "rz"].index(dof)
+        expected = 100.0 * np.abs(H[row, 0]) * units[unit]
+        if expected.max() < 1e-12:                             # rz: zero by symmetry, not drawn
+            continue
+        np.testing.assert_allclose(_at(ax["lines"][0], f), expected, rtol=1e-6)
+        checked.append(dof)
+    assert len(checked) == 5, checked
 
 
 def test_fig9_states_what_is_and_is_not_reproduced():

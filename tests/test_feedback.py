@@ -156,7 +156,7 @@ def test_a_discrete_plant_keeps_its_sample_time_through_the_loop():
 def test_the_secondary_path_is_the_plant_channel():
     f = np.array([3.0, 12.0, 30.0])
     path = pam.secondary_path(SYSTEM, sensors=["rx", "F_m1_z"])
-    frd = pam.frequency_response(SYSTEM, f, inputs=["xa_m1"], outputs=["rx", "F_m1_z"],
+    frd = pam.frf(SYSTEM, f, inputs=["xa_m1"], outputs=["rx", "F_m1_z"],
                                  method="direct")
     np.testing.assert_allclose(np.asarray(path(2j * np.pi * f)).reshape(2, 1, 3), frd.frdata,
                                rtol=1e-9)
@@ -219,7 +219,7 @@ def test_a_dynamic_actuator_is_in_series_with_the_plant():
     driven = pam.with_actuators(PLANT, {"m1": coil})
     s = 2j * np.pi * np.array([5.0, 28.8, 80.0])
     c = PLANT.input_labels.index("xa_m1")
-    expected = np.asarray(PLANT(s))[:, c] * coil.stroke_per_input(s)
+    expected = np.asarray(PLANT(s))[:, c] * coil.laplace_stroke_per_input(s)
     np.testing.assert_allclose(np.asarray(driven(s))[:PLANT.noutputs, c], expected, rtol=1e-9)
     assert driven.nstates == PLANT.nstates + 2
 

@@ -14,7 +14,7 @@ F = np.geomspace(0.5, 60.0, 60)
 
 
 def table_of(element, f=F, noise=0.0, seed=0):
-    K = element.dynamic_stiffness(2j * np.pi * f)
+    K = element.laplace_stiffness(2j * np.pi * f)
     if noise:
         rng = np.random.default_rng(seed)
         K = K * (1 + noise * (rng.normal(size=f.size) + 1j * rng.normal(size=f.size)) / np.sqrt(2))
@@ -42,7 +42,7 @@ def test_noise_free_data_are_recovered(orders):
     np.testing.assert_allclose(fit.element.numerator, expected_num, rtol=1e-6)
     np.testing.assert_allclose(fit.element.denominator, expected_den, rtol=1e-6)
     dense = 2j * np.pi * np.geomspace(0.5, 60.0, 500)
-    np.testing.assert_allclose(fit.element.dynamic_stiffness(dense), element.dynamic_stiffness(dense),
+    np.testing.assert_allclose(fit.element.laplace_stiffness(dense), element.laplace_stiffness(dense),
                                rtol=1e-7)
 
 
@@ -148,8 +148,8 @@ def test_measured_file_is_a_method_i_element(tmp_path):
     mounts = [pam.Mount(m.name, m.location, x=m.x, y=m.y, z=table) for m in base.mounts]
     measured = base.replace(mounts=mounts)
     f = np.linspace(2, 45, 10)
-    a = pam.frequency_response(measured, f, inputs=["Fz"], outputs=["z"], method="direct").frdata
-    b = pam.frequency_response(base.replace(mounts=[pam.Mount(m.name, m.location, x=m.x, y=m.y,
+    a = pam.frf(measured, f, inputs=["Fz"], outputs=["z"], method="direct").frdata
+    b = pam.frf(base.replace(mounts=[pam.Mount(m.name, m.location, x=m.x, y=m.y,
                                                               z=pam.Rubber(280e3, 300.0))
                                                     for m in base.mounts]), f, inputs=["Fz"],
                                outputs=["z"], method="direct").frdata
@@ -180,7 +180,7 @@ def test_bad_measurement_files(text, message):
 
 def test_the_three_column_forms_agree():
     f = np.array([2.0, 10.0, 30.0])
-    K = KNOWN[(3, 2)].dynamic_stiffness(2j * np.pi * f)
+    K = KNOWN[(3, 2)].laplace_stiffness(2j * np.pi * f)
     f, K = f.tolist(), K.tolist()
     kc = "frequency [Hz], k [N/m], c [N*s/m]\n" + "".join(
         f"{a!r}, {b.real!r}, {b.imag / (2 * np.pi * a)!r}\n" for a, b in zip(f, K))
@@ -191,7 +191,7 @@ def test_the_three_column_forms_agree():
     f, K = np.array(f), np.array(K)
     for text in (kc, polar, storage):
         table = pam.parse_measurement(text)
-        np.testing.assert_allclose(table.dynamic_stiffness(2j * np.pi * f), K, rtol=1e-12)
+        np.testing.assert_allclose(table.laplace_stiffness(2j * np.pi * f), K, rtol=1e-12)
 
 
 @pytest.mark.parametrize("kwargs, message", [
@@ -222,7 +222,7 @@ def test_a_passive_fit_is_passive_at_all_frequencies(orders):
     data = pam.read_measurement(pam.sample_data("hydraulic"))
     fit = pam.fit_dynamic_stiffness(data, orders, passive=True)
     f = np.geomspace(1e-4, 1e8, 200_000)
-    K = fit.element.dynamic_stiffness(2j * np.pi * f)
+    K = fit.element.laplace_stiffness(2j * np.pi * f)
     assert np.all(K.imag >= -1e-9 * np.abs(K))  # a brute-force witness of the exact check
     assert fit.passive and fit.element.passivity().passive
     assert "passive at all frequencies: yes" in fit.table()
@@ -232,7 +232,7 @@ def test_the_unconstrained_hydraulic_fit_is_reported_non_passive_beyond_the_band
     data = pam.read_measurement(pam.sample_data("hydraulic"))
     fit = pam.fit_dynamic_stiffness(data, (4, 3))
     f = np.geomspace(1e-4, 1e8, 200_000)
-    damping = fit.element.dynamic_stiffness(2j * np.pi * f).imag / (2 * np.pi * f)
+    damping = fit.element.laplace_stiffness(2j * np.pi * f).imag / (2 * np.pi * f)
     assert not fit.passive and fit.element.allow_active
     np.testing.assert_allclose(fit.min_damping, damping.min(), rtol=1e-6)
     low, high = fit.element.passivity().negative_bands_hz[0]

@@ -93,7 +93,7 @@ def _layouts():
 def test_rig_layouts_are_read_by_their_headers(label, text):
     table = pam.parse_measurement(text)
     np.testing.assert_allclose(table.f_hz, [1.0, 10.0], rtol=1e-14)
-    np.testing.assert_allclose(table.dynamic_stiffness(2j * np.pi * np.array([1.0, 10.0])),
+    np.testing.assert_allclose(table.laplace_stiffness(2j * np.pi * np.array([1.0, 10.0])),
                                K_TRUE, rtol=1e-12)
 
 
@@ -128,10 +128,10 @@ def test_amplitude_interpolation_reproduces_the_nodes_and_is_monotone_between():
     element = pam.read_amplitude_tables(pam.sample_data("rig-amplitudes"), amplitude=1e-4)
     s = 2j * np.pi * np.array(element.tables[0].f_hz)
     for amplitude, table in zip(element.amplitudes, element.tables):
-        np.testing.assert_allclose(element.with_operating_point(amplitude).dynamic_stiffness(s),
-                                   table.dynamic_stiffness(s), rtol=1e-14)
+        np.testing.assert_allclose(element.with_operating_point(amplitude).laplace_stiffness(s),
+                                   table.laplace_stiffness(s), rtol=1e-14)
     amplitudes = np.linspace(1e-4, 1e-3, 37)
-    storage = np.array([element.with_operating_point(a).dynamic_stiffness(s).real
+    storage = np.array([element.with_operating_point(a).laplace_stiffness(s).real
                         for a in amplitudes])
     steps = np.diff(storage, axis=0)
     assert np.all((steps <= 1e-9 * np.abs(storage[:-1])) | (steps >= -1e-9 * np.abs(storage[:-1])))
@@ -139,8 +139,8 @@ def test_amplitude_interpolation_reproduces_the_nodes_and_is_monotone_between():
         for low, high in ((0, 1), (1, 2)):
             inside = (amplitudes >= element.amplitudes[low]) & \
                 (amplitudes <= element.amplitudes[high])
-            ends = sorted([element.tables[low].dynamic_stiffness(s[k]).real,
-                           element.tables[high].dynamic_stiffness(s[k]).real])
+            ends = sorted([element.tables[low].laplace_stiffness(s[k]).real,
+                           element.tables[high].laplace_stiffness(s[k]).real])
             assert np.all(storage[inside, k] >= ends[0] - 1e-9 * abs(ends[0]))
             assert np.all(storage[inside, k] <= ends[1] + 1e-9 * abs(ends[1]))
 
@@ -148,12 +148,12 @@ def test_amplitude_interpolation_reproduces_the_nodes_and_is_monotone_between():
 def test_outside_the_measured_amplitudes_is_an_error_unless_asked():
     element = parse_amplitude_tables(BLOCKS, amplitude=2e-3)
     with pytest.raises(pam.ModelError, match="amplitude = 0.002: outside the measured range"):
-        element.dynamic_stiffness(2j * np.pi * 5.0)
+        element.laplace_stiffness(2j * np.pi * 5.0)
     held = parse_amplitude_tables(BLOCKS, amplitude=2e-3, extrapolate=True)
-    np.testing.assert_allclose(held.dynamic_stiffness(2j * np.pi * 5.0),
-                               held.table_at(1e-3).dynamic_stiffness(2j * np.pi * 5.0))
+    np.testing.assert_allclose(held.laplace_stiffness(2j * np.pi * 5.0),
+                               held.table_at(1e-3).laplace_stiffness(2j * np.pi * 5.0))
     with pytest.raises(pam.ModelError, match="no operating amplitude"):
-        parse_amplitude_tables(BLOCKS).dynamic_stiffness(2j * np.pi * 5.0)
+        parse_amplitude_tables(BLOCKS).laplace_stiffness(2j * np.pi * 5.0)
 
 
 def test_preload_grid_is_bilinear():
@@ -162,9 +162,9 @@ def test_preload_grid_is_bilinear():
         ((0.1, 0, 0), (0.1, 1000, 40), (1, 0, -40), (1, 1000, 0)) for f, k in ((1, 280), (50, 300)))
     element = parse_amplitude_tables(text, amplitude=0.55e-3, preload=500.0)
     assert element.preloads == (0.0, 1000.0, 0.0, 1000.0)
-    np.testing.assert_allclose(element.dynamic_stiffness(2j * np.pi * 1.0).real, 280e3)
+    np.testing.assert_allclose(element.laplace_stiffness(2j * np.pi * 1.0).real, 280e3)
     moved = element.with_operating_point(amplitude=1e-4, preload=1000.0)
-    np.testing.assert_allclose(moved.dynamic_stiffness(2j * np.pi * 1.0).real, 320e3)
+    np.testing.assert_allclose(moved.laplace_stiffness(2j * np.pi * 1.0).real, 320e3)
 
 
 def test_an_amplitude_table_element_in_a_system_file_and_method_i(tmp_path):

@@ -27,14 +27,14 @@ def test_system_stiffness_matrix_is_the_sum_of_projected_element_stiffnesses():
     body = pam.RigidBody(120.0, [[3.0, 0.1, 0.0], [0.1, 4.0, 0.2], [0.0, 0.2, 5.0]])
     system = pam.MountingSystem(body, [mount] + others)
     s = np.array([0.0, 2j * np.pi * 10.0, 2j * np.pi * 40.0])
-    K = system.stiffness_matrix(s)
+    K = system.stiffness_matrix(np.array([0.0, 10.0, 40.0]))            # f_hz
     for i, z in enumerate(s):
         expected = np.zeros((6, 6), dtype=complex)
         for m in system.mounts:
             G = pam.core.principal_kinematics(m.location, m.angles_deg)
             for j, element in enumerate((m.x, m.y, m.z)):
                 if element is not None:
-                    expected += np.outer(G[j], G[j]) * complex(element.dynamic_stiffness(z))
+                    expected += np.outer(G[j], G[j]) * complex(element.laplace_stiffness(z))
         np.testing.assert_allclose(K[i], expected, rtol=1e-13, atol=1e-9)
     assert mount.active_axis == "z"
 
@@ -57,4 +57,4 @@ def test_distinct_stiffness_and_damping_ratios_reach_the_shear_elements():
     """L_k and L_c act on k and c separately (a swapped ratio would pass equal-ratio tests)."""
     mount = pam.rubber_mount("m", (0.3, 0.2, -0.1), k_a=280e3, c_a=30.0, L_k=2.5, L_c=4.0)
     assert mount.x == mount.y == pam.Rubber(280e3 / 2.5, 30.0 / 4.0)
-    np.testing.assert_allclose(mount.x.dynamic_stiffness(1j * 100.0), 112e3 + 7.5j * 100.0)
+    np.testing.assert_allclose(mount.x.laplace_stiffness(1j * 100.0), 112e3 + 7.5j * 100.0)

@@ -42,7 +42,7 @@ def test_signals_of_a_coupled_system():
     receiver=receiver_for(pam.example("park-singh-coupled"), seed=3, frequencies=(22.0, 35.0, 60.0),
                           damping=(0.01, 0.04, 0.02)))], ids=["active", "coupled-3-modes"])
 def test_three_methods_agree_on_a_flexible_receiver(system):
-    r = {m: pam.frequency_response(system, F_HZ, method=m).frdata for m in METHODS}
+    r = {m: pam.frf(system, F_HZ, method=m).frdata for m in METHODS}
     assert response_difference(system, r["modal"], r["direct"]) < 1e-9
     assert response_difference(system, r["state-space"], r["direct"]) < 1e-9
 
@@ -63,13 +63,13 @@ def test_modes_of_the_coupled_system_are_the_poles_of_its_state_space(system):
 def test_a_stiff_heavy_receiver_converges_to_the_rigid_ground():
     """Modes at 3-30 kHz and modal masses of 1e4-1e6 kg: the receiver hardly moves."""
     f = np.linspace(1.0, 60.0, 120)
-    rigid = pam.frequency_response(ACTIVE, f).frdata
+    rigid = pam.frf(ACTIVE, f).frdata
     errors = []
     for factor in (1.0, 10.0, 100.0):
         receiver = receiver_for(ACTIVE, seed=2, frequencies=(3000.0 * np.sqrt(factor),
                                                              4500.0 * np.sqrt(factor)),
                                 scale=0.01 / np.sqrt(factor))
-        flexible = pam.frequency_response(ACTIVE.replace(receiver=receiver), f,
+        flexible = pam.frf(ACTIVE.replace(receiver=receiver), f,
                                           ACTIVE.input_names, ACTIVE.output_names).frdata
         errors.append(response_difference(ACTIVE, flexible, rigid))
     # each step: 10 x the modal masses and 10 x the squared frequencies; the difference falls 100 x
@@ -82,9 +82,9 @@ def test_a_stiff_heavy_receiver_converges_to_the_rigid_ground():
 
 def test_a_rigid_ground_is_the_default_and_replace_gives_it_back():
     assert ACTIVE.receiver is None and COUPLED.replace(receiver=None) == ACTIVE
-    np.testing.assert_array_equal(pam.frequency_response(COUPLED.replace(receiver=None),
+    np.testing.assert_array_equal(pam.frf(COUPLED.replace(receiver=None),
                                                          F_HZ).frdata,
-                                  pam.frequency_response(ACTIVE, F_HZ).frdata)
+                                  pam.frf(ACTIVE, F_HZ).frdata)
 
 
 @pytest.mark.parametrize("method", METHODS)
@@ -104,7 +104,7 @@ def test_bounce_on_one_receiver_mode_is_the_two_dof_closed_form(method):
     det = (mass * s**2 + K) * (s**2 + 2 * zeta * w * s + w**2 + a**2 * K) - (a * K) ** 2
     z = (s**2 + 2 * zeta * w * s + w**2 + a**2 * K) / det
     eta = a * K / det
-    frd = pam.frequency_response(system, f, ["Fz", "Fb_floor_z"], ["z", "b_m1_z", "b_floor_z",
+    frd = pam.frf(system, f, ["Fz", "Fb_floor_z"], ["z", "b_m1_z", "b_floor_z",
                                                                   "F_m3_z"], method=method)
     np.testing.assert_allclose(frd.frdata[0, 0], z, rtol=1e-9)
     np.testing.assert_allclose(frd.frdata[1, 0], a * eta, rtol=1e-9)
@@ -121,16 +121,16 @@ def test_receptance_between_powertrain_and_receiver_is_reciprocal(method):
     f = np.linspace(0.5, 70.0, 140)
     loads = ["Fx", "Fy", "Fz"]
     points = ["Fb_seat_rail_x", "Fb_seat_rail_y", "Fb_seat_rail_z"]
-    forward = pam.frequency_response(system, f, loads, ["b_seat_rail_x", "b_seat_rail_y",
+    forward = pam.frf(system, f, loads, ["b_seat_rail_x", "b_seat_rail_y",
                                                         "b_seat_rail_z"], method=method).frdata
-    reverse = pam.frequency_response(system, f, points, ["x", "y", "z"], method=method).frdata
+    reverse = pam.frf(system, f, points, ["x", "y", "z"], method=method).frdata
     np.testing.assert_allclose(forward, np.swapaxes(reverse, 0, 1), rtol=1e-8,
                                atol=1e-10 * np.abs(forward).max())
 
 
 def test_receiver_points_move_with_the_modal_coordinates():
     f = np.linspace(1.0, 50.0, 50)
-    frd = pam.frequency_response(COUPLED, f, ["T"], method="direct").frdata[:, 0]
+    frd = pam.frf(COUPLED, f, ["T"], method="direct").frdata[:, 0]
     H = pam.core.receptance(COUPLED.assembly(), 2j * np.pi * f)[0]        # (f, d, d)
     eta = H[:, 6:, :] @ COUPLED.assembly().load_matrix[:, 0]
     receiver = COUPLED.receiver
@@ -180,10 +180,10 @@ def test_state_space_direct_and_substructured_couplings_agree(system):
     lti = system.replace(receiver=pam.LTIReceiver(receiver.state_space()))
     measured = system.replace(receiver=pam.ReceptanceReceiver.from_receiver(receiver, F_HZ))
     assert lti.input_names == modal.input_names and lti.output_names == modal.output_names
-    reference = pam.frequency_response(modal, F_HZ, method="direct").frdata
+    reference = pam.frf(modal, F_HZ, method="direct").frdata
     for coupled, method in ((modal, "modal"), (modal, "state-space"), (lti, "state-space"),
                             (lti, "direct"), (measured, "direct")):
-        data = pam.frequency_response(coupled, F_HZ, method=method).frdata
+        data = pam.frf(coupled, F_HZ, method=method).frdata
         assert response_difference(modal, data, reference) < 1e-9, (coupled.receiver, method)
     assert match_eigenvalues(pam.state_space(lti).poles(),
                              pam.complex_modes(modal).eigenvalues) < 1e-10
@@ -195,18 +195,18 @@ def test_measured_receptance_is_interpolated_between_its_frequencies():
     measured = ACTIVE.replace(receiver=pam.ReceptanceReceiver.from_receiver(receiver, f))
     modal = ACTIVE.replace(receiver=receiver)
     between = np.linspace(0.005, 79.995, 200)
-    exact = pam.frequency_response(modal, between, ["T"], ["rx", "b_seat_rail_z"],
+    exact = pam.frf(modal, between, ["T"], ["rx", "b_seat_rail_z"],
                                    method="direct").frdata
-    interpolated = pam.frequency_response(measured, between, ["T"], ["rx", "b_seat_rail_z"],
+    interpolated = pam.frf(measured, between, ["T"], ["rx", "b_seat_rail_z"],
                                           method="direct").frdata
     assert np.max(np.abs(interpolated - exact) / np.abs(exact).max(axis=2, keepdims=True)) < 1e-3
     with expect_error("80.5 Hz is outside its measured range 0-80 Hz"):
-        pam.frequency_response(measured, [80.5], method="direct")
+        pam.frf(measured, [80.5], method="direct")
 
 
 def test_harmonic_and_time_responses_on_a_receiver():
     response = pam.harmonic_response(COUPLED, [12.0, 30.0], commands={"m1": (1e-4, 180.0)})
-    direct = pam.frequency_response(COUPLED, [12.0, 30.0], ["T", "xa_m1"], ["b_seat_rail_z"],
+    direct = pam.frf(COUPLED, [12.0, 30.0], ["T", "xa_m1"], ["b_seat_rail_z"],
                                     method="direct").frdata[0]
     np.testing.assert_allclose(response["b_seat_rail_z"], 100.0 * direct[0] - 1e-4 * direct[1],
                                rtol=1e-9)
@@ -243,7 +243,7 @@ def test_harmonic_and_time_responses_on_a_receiver():
      "f_hz = [2.0, 1.0]: must be at least two finite, increasing frequencies"),
     (lambda: pam.complex_modes(ACTIVE.replace(receiver=pam.ReceptanceReceiver(
         [1.0, 2.0], np.zeros((2, 3, 3)), ["m1"]))), "sits on ReceptanceReceiver 'receiver'"),
-    (lambda: pam.frequency_response(ACTIVE.replace(receiver=pam.ReceptanceReceiver(
+    (lambda: pam.frf(ACTIVE.replace(receiver=pam.ReceptanceReceiver(
         [1.0, 2.0], np.zeros((2, 3, 3)), ["m1"])), [1.5]), "method='modal': system"),
 ])
 def test_bad_lti_and_measured_receivers_are_refused(build, message):
@@ -289,7 +289,7 @@ def test_sweeps_over_receiver_parameters_equal_rebuilt_systems():
         np.testing.assert_allclose(result.frequencies_hz[k], modes.frequencies_hz, rtol=1e-10)
         np.testing.assert_allclose(result.kinetic_energy[k], modes.kinetic_energy, atol=1e-10)
         np.testing.assert_array_equal(result.is_body[k], [m.kind == "body" for m in modes])
-        response = pam.frequency_response(rebuilt, [10.0, 30.0], ["T"], list(pam.DOF_NAMES),
+        response = pam.frf(rebuilt, [10.0, 30.0], ["T"], list(pam.DOF_NAMES),
                                           method="direct").frdata
         np.testing.assert_allclose(result.response[k, :, :, 0], response[:, 0].T, rtol=1e-10)
     assert pam.get_parameter(COUPLED, "receiver.frequencies_hz[1]") == 41.0
@@ -329,7 +329,7 @@ def test_a_receiver_with_repeated_poles_has_its_exact_receptance():
     receiver = _double_pole_receiver(a, 1e-7 * a * a)
     f = np.array([0.0, 3.0, 30.0, 90.0])
     s = 2j * np.pi * f
-    H = receiver.receptance(s)
+    H = receiver.laplace_receptance(s)
     for k in range(6):
         np.testing.assert_allclose(H[:, k, k], 1e-7 * a * a * (1 + 0.3 * k) / (s + a) ** 2,
                                    rtol=1e-12)
@@ -339,8 +339,8 @@ def test_a_receiver_with_repeated_poles_has_its_exact_receptance():
     # Method I (receptance) and the state space agree on a system on it
     system = ACTIVE.replace(receiver=receiver)
     f = np.linspace(2.0, 60.0, 30)
-    direct = pam.frequency_response(system, f, ["T", "xa_m1"], method="direct").frdata
-    state = pam.frequency_response(system, f, ["T", "xa_m1"], method="state-space").frdata
+    direct = pam.frf(system, f, ["T", "xa_m1"], method="direct").frdata
+    state = pam.frf(system, f, ["T", "xa_m1"], method="state-space").frdata
     assert response_difference(system, direct, state) < 1e-9
 
 
@@ -354,7 +354,7 @@ def test_a_critically_damped_mode_has_its_exact_receptance():
         outputs=["b_m1_x", "b_m1_y", "b_m1_z"]))
     s = 2j * np.pi * np.array([0.0, 5.0, 25.0, 80.0])
     expected = np.outer(shape, shape)[None] / (s * s + 2 * w * s + w * w)[:, None, None]
-    np.testing.assert_allclose(lti.receptance(s), expected, rtol=1e-10, atol=0)
+    np.testing.assert_allclose(lti.laplace_receptance(s), expected, rtol=1e-10, atol=0)
 
 
 def test_every_receiver_says_its_kind():

@@ -19,7 +19,7 @@ F_HZ = np.linspace(0.0, 60.0, 241)
 
 
 def all_methods(system, f_hz=F_HZ):
-    return {m: np.asarray(pam.frequency_response(system, f_hz, method=m).frdata)
+    return {m: np.asarray(pam.frf(system, f_hz, method=m).frdata)
             for m in METHODS}
 
 
@@ -44,7 +44,7 @@ def test_three_methods_agree_on_random_systems(seed):
 
 def test_frequency_response_data_works_with_python_control():
     system = pam.example("park-singh-active")
-    frd = pam.frequency_response(system, F_HZ[1:], inputs=["T", "xa_m1"], outputs=["rx", "F_m1_z"])
+    frd = pam.frf(system, F_HZ[1:], inputs=["T", "xa_m1"], outputs=["rx", "F_m1_z"])
     assert isinstance(frd, control.FrequencyResponseData)
     assert frd.input_labels == ["T", "xa_m1"] and frd.output_labels == ["rx", "F_m1_z"]
     np.testing.assert_allclose(frd.omega, 2 * np.pi * F_HZ[1:])
@@ -57,7 +57,7 @@ def test_frequency_response_data_works_with_python_control():
 
 def test_zero_frequency_equals_the_static_solution():
     system = pam.example("park-singh-coupled")
-    frd = pam.frequency_response(system, [0.0], outputs=list(pam.DOF_NAMES))
+    frd = pam.frf(system, [0.0], outputs=list(pam.DOF_NAMES))
     static = np.linalg.solve(system.static_stiffness(), system.input_matrix())
     np.testing.assert_allclose(frd.frdata[:, :7, 0], static, rtol=1e-10,
                                atol=1e-14 * np.abs(static).max())
@@ -68,7 +68,7 @@ def test_zero_frequency_equals_the_static_solution():
 @pytest.mark.parametrize("method", METHODS)
 def test_force_to_displacement_response_is_reciprocal(system, method):
     inputs = ["Fx", "Fy", "Fz", "Mx", "My", "Mz"]
-    H = np.asarray(pam.frequency_response(system, [3.0, 17.0, 45.0], inputs=inputs,
+    H = np.asarray(pam.frf(system, [3.0, 17.0, 45.0], inputs=inputs,
                                           outputs=list(pam.DOF_NAMES), method=method).frdata)
     for k in range(H.shape[2]):
         np.testing.assert_allclose(H[:, :, k], H[:, :, k].T, rtol=1e-8,
@@ -103,7 +103,7 @@ def test_fig_9_actuator_phase_effect_on_roll():
 def test_harmonic_response_is_the_superposition():
     system = pam.example("park-singh-active")
     f = np.array([4.0, 12.0, 33.0])
-    frd = np.asarray(pam.frequency_response(system, f, inputs=["T", "xa_m1"]).frdata)
+    frd = np.asarray(pam.frf(system, f, inputs=["T", "xa_m1"]).frdata)
     response = pam.harmonic_response(system, f, torque=80.0, commands={"m1": (1e-3, 45.0)})
     expected = 80.0 * frd[:, 0] + 1e-3 * np.exp(1j * np.pi / 4) * frd[:, 1]
     np.testing.assert_allclose(response.amplitudes, expected, rtol=1e-12)
@@ -159,7 +159,7 @@ def tabulated(system, f_hz, form):
             if element is None or element.is_active:
                 elements[axis] = element
                 continue
-            K = element.dynamic_stiffness(1j * w)
+            K = element.laplace_stiffness(1j * w)
             if form == "kc":
                 table = pam.MeasuredStiffness(tuple(f_hz), k=tuple(K.real),
                                               c=tuple(K.imag / w))
@@ -177,14 +177,14 @@ def test_method_i_with_tables_sampled_from_tfs_equals_method_ii(form):
     system = pam.example("park-singh-decoupled")
     f = np.linspace(1.0, 50.0, 50)
     table_system = tabulated(system, f, form)
-    direct = np.asarray(pam.frequency_response(table_system, f, method="direct").frdata)
-    modal = np.asarray(pam.frequency_response(system, f, method="modal").frdata)
+    direct = np.asarray(pam.frf(table_system, f, method="direct").frdata)
+    modal = np.asarray(pam.frf(system, f, method="modal").frdata)
     assert response_difference(system, direct, modal) < 1e-10
     with pytest.raises(pam.ModelError, match="frequency 60 Hz is outside the measured table"):
-        pam.frequency_response(table_system, [60.0], method="direct")
+        pam.frf(table_system, [60.0], method="direct")
     for method in ("modal", "state-space"):
         with pytest.raises(pam.ModelError, match=f"method='{method}' needs transfer-function"):
-            pam.frequency_response(table_system, f, method=method)
+            pam.frf(table_system, f, method=method)
 
 
 def test_structural_damping_matches_an_equivalent_viscous_element_at_one_frequency():
@@ -195,8 +195,8 @@ def test_structural_damping_matches_an_equivalent_viscous_element_at_one_frequen
                         *[pam.StructuralDamping(e.k, e.c * w0 / e.k) for e in m.elements])
               for m in system.mounts]
     structural = system.replace(mounts=mounts)
-    a = pam.frequency_response(structural, [f0], method="direct").frdata
-    b = pam.frequency_response(system, [f0], method="direct").frdata
+    a = pam.frf(structural, [f0], method="direct").frdata
+    b = pam.frf(system, [f0], method="direct").frdata
     np.testing.assert_allclose(a, b, rtol=1e-12)
     with pytest.raises(pam.ModelError, match="needs transfer-function elements"):
         pam.complex_modes(structural)
@@ -205,20 +205,20 @@ def test_structural_damping_matches_an_equivalent_viscous_element_at_one_frequen
 def test_measured_table_extrapolation_holds_the_end_values():
     table = pam.MeasuredStiffness((1.0, 10.0), k=(1e5, 2e5), c=(100.0, 50.0), extrapolate=True)
     w = 2 * np.pi * np.array([0.5, 20.0])
-    np.testing.assert_allclose(table.dynamic_stiffness(1j * w),
+    np.testing.assert_allclose(table.laplace_stiffness(1j * w),
                                [1e5 + 1j * 2 * np.pi * 1.0 * 100.0,
                                 2e5 + 1j * 2 * np.pi * 10.0 * 50.0])
 
 
 @pytest.mark.parametrize("call, message", [
-    (lambda s: pam.frequency_response(s, [1.0], method="exact"), "method = 'exact': must be one"),
-    (lambda s: pam.frequency_response(s, [1.0], inputs=["Tq"]), "inputs ['Tq']: unknown"),
-    (lambda s: pam.frequency_response(s, [1.0], outputs=["theta"]), "outputs ['theta']: unknown"),
-    (lambda s: pam.frequency_response(s, [-1.0]), "f_hz contains -1.0"),
-    (lambda s: pam.frequency_response(s, [np.nan]), "must be finite and >= 0 Hz"),
-    (lambda s: pam.frequency_response(s, []), "non-empty 1-D array"),
-    (lambda s: pam.frequency_response(s, [[1.0, 2.0]]), "non-empty 1-D array"),
-    (lambda s: pam.frequency_response(s, "10 Hz"), "f_hz = '10 Hz'"),
+    (lambda s: pam.frf(s, [1.0], method="exact"), "method = 'exact': must be one"),
+    (lambda s: pam.frf(s, [1.0], inputs=["Tq"]), "inputs ['Tq']: unknown"),
+    (lambda s: pam.frf(s, [1.0], outputs=["theta"]), "outputs ['theta']: unknown"),
+    (lambda s: pam.frf(s, [-1.0]), "f_hz contains -1.0"),
+    (lambda s: pam.frf(s, [np.nan]), "must be finite and >= 0 Hz"),
+    (lambda s: pam.frf(s, []), "non-empty 1-D array"),
+    (lambda s: pam.frf(s, [[1.0, 2.0]]), "non-empty 1-D array"),
+    (lambda s: pam.frf(s, "10 Hz"), "f_hz = '10 Hz'"),
     (lambda s: pam.harmonic_response(s, [1.0], commands={"m2": (1e-3, 0.0)}),
      "commands['m2']: not an active mount"),
     (lambda s: pam.harmonic_response(s, [1.0], commands={"m1": 1e-3}), "(amplitude, phase_deg)"),
@@ -283,10 +283,10 @@ def test_method_i_by_inverse_and_by_solve_agree(inputs):
     """More load columns than coordinates take the inverse; fewer the solve: the same numbers."""
     system = pam.example("park-singh-active")
     f = np.linspace(0.0, 80.0, 161)
-    direct = pam.frequency_response(system, f, inputs, method="direct").frdata
-    modal = pam.frequency_response(system, f, inputs, method="modal").frdata
+    direct = pam.frf(system, f, inputs, method="direct").frdata
+    modal = pam.frf(system, f, inputs, method="modal").frdata
     assert response_difference(system, direct, modal) < 1e-10
-    one_by_one = np.concatenate([pam.frequency_response(system, f, [u], method="direct").frdata
+    one_by_one = np.concatenate([pam.frf(system, f, [u], method="direct").frdata
                                  for u in (inputs or system.input_names)], axis=1)
     assert response_difference(system, direct, one_by_one) < 1e-12
 
@@ -307,8 +307,8 @@ def test_a_frequency_at_an_undamped_resonance_is_refused(method):
     mode = pam.complex_modes(system)[2]
     assert mode.damping_ratio < 1e-12      # zero to the eigensolver's round-off
     with pytest.raises(pam.ModelError, match=r"mode 3 .* is undamped"):
-        pam.frequency_response(system, [1.0, mode.frequency_hz], method=method)
-    frd = pam.frequency_response(system, [1.0, 1.001 * mode.frequency_hz], method=method)
+        pam.frf(system, [1.0, mode.frequency_hz], method=method)
+    frd = pam.frf(system, [1.0, 1.001 * mode.frequency_hz], method=method)
     assert np.all(np.isfinite(frd.frdata))
 
 
@@ -324,7 +324,7 @@ def test_an_unstable_system_has_no_steady_state():
     with pytest.raises(pam.ModelError, match="is unstable: mode"):
         pam.harmonic_response(unstable, [5.0, 20.0])
     formal = pam.harmonic_response(unstable, [5.0, 20.0], allow_unstable=True)
-    direct = pam.frequency_response(unstable, [5.0, 20.0], inputs=["T"], method="direct")
+    direct = pam.frf(unstable, [5.0, 20.0], inputs=["T"], method="direct")
     expected = 100.0 * direct.frdata[:, 0]
     units = [signal_unit(name) for name in formal.outputs]
     scale = {u: max(np.abs(w).max() for w, v in zip(expected, units) if v == u) for u in units}
@@ -397,7 +397,7 @@ def test_three_methods_agree_on_base_motion(system):
     system = system.replace(points={"sensor": (0.4, -0.2, 0.3)})
     f = np.linspace(0.0, 250.0, 251)
     inputs = list(system.base_input_names) + list(_GROUND_INPUTS)
-    r = {m: pam.frequency_response(system, f, inputs, method=m).frdata for m in METHODS}
+    r = {m: pam.frf(system, f, inputs, method=m).frdata for m in METHODS}
     assert response_difference(system, r["modal"], r["direct"]) < 1e-9
     assert response_difference(system, r["state-space"], r["direct"]) < 1e-9
 
@@ -414,8 +414,8 @@ def test_a_static_ground_translation_carries_the_body_and_compresses_nothing(nam
 def test_ground_inputs_are_the_sum_of_the_attachments():
     system = pam.example("park-singh-coupled")
     f = np.linspace(1.0, 60.0, 60)
-    one = pam.frequency_response(system, f, ["xb_y"]).frdata[:, 0]
-    each = pam.frequency_response(system, f, [n for n in system.base_input_names
+    one = pam.frf(system, f, ["xb_y"]).frdata[:, 0]
+    each = pam.frf(system, f, [n for n in system.base_input_names
                                               if n.endswith("_y")]).frdata
     np.testing.assert_allclose(one, each.sum(axis=1), rtol=1e-9,
                                atol=1e-12 * np.abs(one).max())
@@ -430,8 +430,8 @@ def test_base_motion_leaves_the_fixed_ground_results_alone():
         name.replace("xb_", f"{port}_", 1) for port in ("xb", "vb")
         for name in system.base_input_names]
     np.testing.assert_allclose(moved.A, pam.state_space(system).A)
-    fixed = pam.frequency_response(system, F_HZ).frdata
-    mixed = pam.frequency_response(system, F_HZ, list(system.input_names) + ["xb_z"]).frdata
+    fixed = pam.frf(system, F_HZ).frdata
+    mixed = pam.frf(system, F_HZ, list(system.input_names) + ["xb_z"]).frdata
     assert response_difference(system, mixed[:, :-1], fixed) < 1e-13
 
 
@@ -441,7 +441,7 @@ def test_harmonic_base_motion_is_the_superposition():
     base = {"xb_z": (1e-3, 30.0), "xb_m3_x": (2e-4, -60.0)}
     response = pam.harmonic_response(system, f, torque=50.0, commands={"m1": (1e-4, 90.0)},
                                      base=base, method="direct")
-    frd = pam.frequency_response(system, f, ["T", "xa_m1", "xb_z", "xb_m3_x"],
+    frd = pam.frf(system, f, ["T", "xa_m1", "xb_z", "xb_m3_x"],
                                  method="direct").frdata
     expected = np.einsum("pmf,m->pf", frd, [50.0, 1e-4 * 1j, 1e-3 * np.exp(1j * np.pi / 6),
                                              2e-4 * np.exp(-1j * np.pi / 3)])
@@ -455,19 +455,19 @@ def test_base_motion_response_is_reciprocal_with_the_force_on_the_base(method):
     system = random_system(5)
     f = np.linspace(0.5, 80.0, 40)
     inputs = ["Fx", "Fy", "Fz", "Mx", "My", "Mz"]
-    moved = pam.frequency_response(system, f, ["xb_x", "xb_y", "xb_z"], method=method).frdata
+    moved = pam.frf(system, f, ["xb_x", "xb_y", "xb_z"], method=method).frdata
     # force (N) into the ground per unit body load = (body motion per unit ground motion)^T
-    base = pam.frequency_response(system, f, inputs, list(_BASE_LOAD_NAMES[:3]),
+    base = pam.frf(system, f, inputs, list(_BASE_LOAD_NAMES[:3]),
                                   method=method).frdata
     np.testing.assert_allclose(base, np.swapaxes(moved[:6], 0, 1), rtol=1e-8,
                                atol=1e-9 * np.abs(base).max())
-    static = pam.frequency_response(system, [0.0], inputs, list(_BASE_LOAD_NAMES[:3]),
+    static = pam.frf(system, [0.0], inputs, list(_BASE_LOAD_NAMES[:3]),
                                     method=method).frdata[:, :, 0]
     np.testing.assert_allclose(static[:, :3], np.eye(3), atol=1e-9)   # the ground carries it
 
 
 @pytest.mark.parametrize("call, message", [
-    (lambda s: pam.frequency_response(s, [1.0], ["xb_m9_z"]), "inputs ['xb_m9_z']: unknown"),
+    (lambda s: pam.frf(s, [1.0], ["xb_m9_z"]), "inputs ['xb_m9_z']: unknown"),
     (lambda s: pam.harmonic_response(s, [1.0], base={"xb_q": (1e-3, 0.0)}),
      "base['xb_q']: unknown base input"),
     (lambda s: pam.harmonic_response(s, [1.0], base={"xb_z": (-1e-3, 0.0)}),

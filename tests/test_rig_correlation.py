@@ -67,7 +67,7 @@ def test_model_frfs_at_the_dofs_are_the_point_responses():
     template = control.frd(np.zeros((2, 1, f.size)), 2 * np.pi * f, inputs=["1:+Z"],
                            outputs=["2:+Z", "3:-X"])
     model = rig.model_frfs(SYSTEM, template, NODES)
-    H = np.asarray(pam.frequency_response(SYSTEM, f, ["Fx", "Fy", "Fz", "Mx", "My", "Mz"],
+    H = np.asarray(pam.frf(SYSTEM, f, ["Fx", "Fy", "Fz", "Mx", "My", "Mz"],
                                           ["x", "y", "z", "rx", "ry", "rz"]).frdata)
     load = np.concatenate([[0, 0, 1], np.cross(NODES[1], [0, 0, 1])])
     motion = np.einsum("klf,l->kf", H, load)
@@ -84,7 +84,7 @@ def test_model_frfs_at_the_dofs_are_the_point_responses():
 
 def test_the_frac_of_frfs_equal_up_to_a_factor_is_one_and_the_db_difference_that_factor():
     f = np.linspace(2.0, 40.0, 100)
-    model = pam.frequency_response(SYSTEM, f, ["T"], ["rx", "z"])
+    model = pam.frf(SYSTEM, f, ["T"], ["rx", "z"])
     test = control.frd(np.asarray(model.frdata) * 0.5, model.omega, inputs=["T"],
                        outputs=["rx", "z"])
     result = rig.correlate_frfs(model, test)

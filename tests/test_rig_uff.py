@@ -159,5 +159,5 @@ def test_a_measured_receptance_becomes_a_receiver(tmp_path):
                 ordinate_len_unit_exp=1, orddenom_spec_data_type=13, orddenom_force_unit_exp=1,
                 data=np.full(f.size, H[i, j], dtype=complex), x=f))
     receiver = rig.read_uff(_write(tmp_path / "body.uff", sets)).receptance_receiver({4: "m1"})
-    np.testing.assert_allclose(receiver.receptance(2j * np.pi * np.array([50.0]))[0], H,
+    np.testing.assert_allclose(receiver.laplace_receptance(2j * np.pi * np.array([50.0]))[0], H,
                                rtol=1e-5)

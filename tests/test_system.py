@@ -124,12 +124,12 @@ def test_actuator_force_sign_convention():
     gain = pam.state_space(system).dcgain()
     xa = system.input_names.index("xa_m1")
     G = system.mounts[0].kinematics()[2]
-    q = np.linalg.solve(system.static_stiffness(), G * element.actuator_stiffness(0.0).real)
+    q = np.linalg.solve(system.static_stiffness(), G * element.laplace_actuator_stiffness(0.0).real)
     np.testing.assert_allclose(gain[:6, xa], q, rtol=1e-10, atol=1e-12 * np.abs(q).max())
     compression = -G @ q
     np.testing.assert_allclose(gain[system.output_names.index("F_m1_z"), xa],
                                element.static_stiffness * compression
-                               + element.actuator_stiffness(0.0).real, rtol=1e-10)
+                               + element.laplace_actuator_stiffness(0.0).real, rtol=1e-10)
     # K_TA(0) < 0: a positive stroke pulls the engine down at mount 1 (z < 0 there)
     assert (system.mounts[0].kinematics()[2] @ q) < 0
 
@@ -233,8 +233,8 @@ def test_what_a_system_keeps_cannot_be_changed_by_a_caller():
     caller's own: no change of theirs alters a later result of the system."""
     system = pam.example("park-singh-active")
     f = np.linspace(1.0, 50.0, 25)
-    before = pam.frequency_response(system, f, method="state-space")
-    direct = pam.frequency_response(system, f, method="direct")
+    before = pam.frf(system, f, method="state-space")
+    direct = pam.frf(system, f, method="direct")
     ss = pam.state_space(system)
     for array in (ss.A, ss.B, ss.C, ss.D):
         with pytest.raises(ValueError, match="read-only"):
@@ -250,9 +250,9 @@ def test_what_a_system_keeps_cannot_be_changed_by_a_caller():
     kept = response.amplitudes.copy()
     response.amplitudes[...] = 0                      # the caller's own copy: allowed
     np.testing.assert_array_equal(pam.harmonic_response(system, f).amplitudes, kept)
-    np.testing.assert_array_equal(pam.frequency_response(system, f, method="state-space").frdata,
+    np.testing.assert_array_equal(pam.frf(system, f, method="state-space").frdata,
                                   before.frdata)
-    np.testing.assert_array_equal(pam.frequency_response(system, f, method="direct").frdata,
+    np.testing.assert_array_equal(pam.frf(system, f, method="direct").frdata,
                                   direct.frdata)
     assert pam.complex_modes(system).frequencies_hz.tolist() == modes.frequencies_hz.tolist()
 
@@ -275,7 +275,7 @@ def test_with_element_replaces_one_element_and_keeps_the_original():
     changed = system.with_element("m2", "z", rubber)
     assert changed.mounts[1].z is rubber and system.mounts[1].z is not rubber
     assert [m.name for m in changed.mounts] == [m.name for m in system.mounts]
-    static = [np.abs(pam.frequency_response(s, [0.0], ["Fz"], ["z"]).frdata).item()
+    static = [np.abs(pam.frf(s, [0.0], ["Fz"], ["z"]).frdata).item()
               for s in (system, changed)]
     assert static[1] < static[0]            # a stiffer mount: less static sag per newton
 

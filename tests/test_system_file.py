@@ -290,8 +290,8 @@ def test_receivers_round_trip(kind, tmp_path):
     back = pam.read_system(path)
     assert back == coupled and type(back.receiver) is type(receiver)
     f = [5.0, 20.0]
-    np.testing.assert_array_equal(pam.frequency_response(back, f, method="direct").frdata,
-                                  pam.frequency_response(coupled, f, method="direct").frdata)
+    np.testing.assert_array_equal(pam.frf(back, f, method="direct").frdata,
+                                  pam.frf(coupled, f, method="direct").frdata)
     if kind == "receptance":
         assert sorted(p.name for p in tmp_path.iterdir()) == ["car.receptance.npz", "car.toml"]
         with pytest.raises(pam.ModelError, match="measured receptance, which is not TOML"):

@@ -28,7 +28,7 @@ def test_a_modal_receptance_between_different_points_is_its_closed_form():
     W = 2 * np.pi * f_r
     modal = 1.0 / (W ** 2 - w[:, None] ** 2 + 2j * zeta * W * w[:, None])     # (f, r)
     expected = np.einsum("ir,fr,jr->fij", phi["seat"], modal, phi["m1"])
-    np.testing.assert_allclose(receiver.receptance(1j * w, rows=["seat"], columns=["m1"]),
+    np.testing.assert_allclose(receiver.laplace_receptance(1j * w, rows=["seat"], columns=["m1"]),
                                expected, rtol=1e-12)
     assert not np.allclose(expected, expected.transpose(0, 2, 1))   # a transpose would show
 
@@ -176,7 +176,7 @@ def test_a_measured_table_holds_its_end_values_beyond_its_band():
     f = (2.0, 10.0, 40.0)
     table = pam.MeasuredStiffness(f, k=(2.0e5, 2.4e5, 3.1e5), c=(400.0, 250.0, 90.0),
                                   extrapolate=True)
-    K = table.dynamic_stiffness(2j * np.pi * np.array([0.5, 2.0, 40.0, 200.0]))
+    K = table.laplace_stiffness(2j * np.pi * np.array([0.5, 2.0, 40.0, 200.0]))
     low = 2.0e5 + 1j * 2 * np.pi * 2.0 * 400.0
     high = 3.1e5 + 1j * 2 * np.pi * 40.0 * 90.0
     np.testing.assert_allclose(K, [low, low, high, high], rtol=1e-12)

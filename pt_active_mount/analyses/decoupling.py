@@ -19,7 +19,7 @@ from ..model.system import require_system
 from ..results import Result, Table
 from ..validation import real_number
 from .modes import complex_modes
-from .frequency import frequency_response
+from .frequency import frf
 
 __all__ = ["Axis", "torque_roll_axis", "tra_directions", "roll_alignment", "elastic_centre", "ElasticAxes", "elastic_axes",
            "elastic_roll_axis", "roll_purity", "response_decoupling_index", "Condition",
@@ -195,7 +195,7 @@ def _stiffness(system, frequency_hz):
     if frequency_hz is None:
         return system.static_stiffness(), "static K(0)"
     frequency_hz = real_number("frequency_hz", frequency_hz, minimum=0.0)
-    return (system.stiffness_matrix(2j * np.pi * frequency_hz).real,
+    return (system.stiffness_matrix(frequency_hz).real,
             f"storage stiffness Re K(j w) at {frequency_hz:g} Hz")
 
 
@@ -421,7 +421,7 @@ def response_decoupling_index(system, f_hz, method: str = "direct") -> np.ndarra
     f_hz : array_like
         Frequencies, Hz.
     method : {"modal", "direct", "state-space"}
-        Frequency-response method (see `frequency_response`).
+        Frequency-response method (see `frf`).
 
     Returns
     -------
@@ -441,7 +441,7 @@ def response_decoupling_index(system, f_hz, method: str = "direct") -> np.ndarra
     True
     """
     require_system(system)
-    frd = frequency_response(system, f_hz, inputs=["T"], outputs=list(DOF_NAMES), method=method)
+    frd = frf(system, f_hz, inputs=["T"], outputs=list(DOF_NAMES), method=method)
     q = np.asarray(frd.frdata)[:, 0, :]  # (6, n)
     M = system.mass_matrix()
     reference = _tra_motion(system)
@@ -545,7 +545,7 @@ def decoupling_conditions(system, f_hz=(), tolerance: float = 1e-6) -> list:
     matrices = [("static stiffness", system.static_stiffness())]
     for f in f_hz:
         f = real_number("f_hz", f, minimum=0.0, strict=True)
-        K = system.stiffness_matrix(2j * np.pi * f)
+        K = system.stiffness_matrix(f)
         matrices += [(f"storage stiffness at {f:g} Hz", K.real),
                      (f"damping at {f:g} Hz", K.imag / (2 * np.pi * f))]
     names = ["force x'", "force y'", "force z'", "moment y'", "moment z'"]

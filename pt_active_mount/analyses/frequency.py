@@ -15,10 +15,10 @@ from ..errors import ModelError
 from ..model.system import require_system
 from .methods import _BASE_LOAD_NAMES, _GROUND_INPUTS, _evaluate_response
 
-__all__ = ["frequency_response", "transmissibility", "base_transmissibility"]
+__all__ = ["frf", "transmissibility", "base_transmissibility"]
 
 
-def frequency_response(system, f_hz, inputs=None, outputs=None,
+def frf(system, f_hz, inputs=None, outputs=None,
                        method: str = "modal") -> control.FrequencyResponseData:
     """Frequency response of a mounting system, by any of three methods.
 
@@ -58,10 +58,10 @@ def frequency_response(system, f_hz, inputs=None, outputs=None,
     >>> import numpy as np
     >>> import pt_active_mount as pam
     >>> system = pam.example("park-singh-active")
-    >>> frd = pam.frequency_response(system, [5.0, 20.0], inputs=["T"], outputs=["rx"])
+    >>> frd = pam.frf(system, [5.0, 20.0], inputs=["T"], outputs=["rx"])
     >>> frd.frdata.shape, frd.input_labels, frd.output_labels
     ((1, 1, 2), ['T'], ['rx'])
-    >>> direct = pam.frequency_response(system, [5.0, 20.0], ["T"], ["rx"], method="direct")
+    >>> direct = pam.frf(system, [5.0, 20.0], ["T"], ["rx"], method="direct")
     >>> bool(np.allclose(frd.frdata, direct.frdata, rtol=1e-9))
     True
     """
@@ -99,7 +99,7 @@ def transmissibility(system, f_hz, inputs=None, method: str = "modal") \
     inputs : list of str, optional
         Input names (default all).
     method : {"modal", "direct", "state-space"}
-        Frequency-response method (see `frequency_response`).
+        Frequency-response method (see `frf`).
 
     Returns
     -------
@@ -109,7 +109,7 @@ def transmissibility(system, f_hz, inputs=None, method: str = "modal") \
     See Also
     --------
     base_transmissibility : the response to base motion
-    frequency_response : any outputs over any inputs
+    frf : any outputs over any inputs
 
     Examples
     --------
@@ -119,7 +119,7 @@ def transmissibility(system, f_hz, inputs=None, method: str = "modal") \
     1.0
     """
     require_system(system)
-    return frequency_response(system, f_hz, inputs, list(_BASE_LOAD_NAMES), method)
+    return frf(system, f_hz, inputs, list(_BASE_LOAD_NAMES), method)
 
 
 def base_transmissibility(system, f_hz, inputs=_GROUND_INPUTS, outputs=None,
@@ -168,5 +168,5 @@ def base_transmissibility(system, f_hz, inputs=_GROUND_INPUTS, outputs=None,
     if others:
         raise ModelError(f"inputs {others}: not base motion; base_transmissibility() takes "
                          f"{list(_GROUND_INPUTS)} and xb_<mount>_<x|y|z> (use "
-                         "frequency_response() for loads and actuators)")
-    return frequency_response(system, f_hz, inputs, outputs, method)
+                         "frf() for loads and actuators)")
+    return frf(system, f_hz, inputs, outputs, method)

@@ -336,7 +336,7 @@ def harmonic_response(system, f_hz, torque: float = 100.0, commands=None,
     See Also
     --------
     design_actuator : the commands that minimise chosen outputs
-    frequency_response : the transfer functions behind it
+    frf : the transfer functions behind it
     plot_motions : the six CG motions drawn
 
     Examples

@@ -157,7 +157,7 @@ def direct_motions(assembly: Assembly, s, loads) -> np.ndarray:
     See Also
     --------
     receptance : Method II
-    frequency_response : the user-facing result
+    frf : the user-facing result
 
     Examples
     --------

@@ -104,7 +104,7 @@ def phase_map(system, f_hz, mount: str, amplitude: float, output: str | None = N
     torque : float
         Torque amplitude, N m.
     method : {"modal", "direct", "state-space"}
-        Frequency-response method (see `frequency_response`).
+        Frequency-response method (see `frf`).
 
     Returns
     -------
@@ -169,7 +169,7 @@ def phase_sweep(system, f_hz: float, mount: str, amplitude: float, output: str |
     torque : float
         Torque amplitude, N m.
     method : {"modal", "direct", "state-space"}
-        Frequency-response method (see `frequency_response`).
+        Frequency-response method (see `frf`).
 
     Returns
     -------

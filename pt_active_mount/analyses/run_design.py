@@ -74,7 +74,7 @@ def design_along_run(system, rpm, cylinders: int = 4, strokes: int = 4, order=No
     targets, weights, stroke_limit, actuators : optional
         As in `design_actuator`.
     method : {"modal", "direct", "state-space"}
-        Frequency-response method (see `frequency_response`).
+        Frequency-response method (see `frf`).
 
     Other parameters are those of `design_actuator`.
 

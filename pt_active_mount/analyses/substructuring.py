@@ -58,15 +58,15 @@ def substructured_response(system, s, inputs, outputs, held_response, receptance
     >>> body = pam.ModalReceiver([30.0], [0.02], {m.name: np.full((3, 1), 0.01)
     ...                                           for m in system.mounts})
     >>> coupled, s = system.replace(receiver=body), 2j * np.pi * np.array([12.0])
-    >>> held = lambda h, s, i, o: pam.frequency_response(h, s.imag / (2 * np.pi), i, o,
+    >>> held = lambda h, s, i, o: pam.frf(h, s.imag / (2 * np.pi), i, o,
     ...                                                  method="direct").frdata
-    >>> fbs = pam.substructured_response(coupled, s, ["Fz"], ["z"], held)
-    >>> direct = pam.frequency_response(coupled, [12.0], ["Fz"], ["z"], method="direct").frdata
+    >>> fbs = pam.core.substructured_response(coupled, s, ["Fz"], ["z"], held)
+    >>> direct = pam.frf(coupled, [12.0], ["Fz"], ["z"], method="direct").frdata
     >>> bool(np.allclose(fbs, direct, rtol=1e-10))
     True
     """
     receiver = system.receiver
-    receptance = receiver.receptance if receptance is None else receptance
+    receptance = receiver.laplace_receptance if receptance is None else receptance
     held = require_system(system).held()
     attached, points = list(system.attached_mounts), list(system.receiver_points)
     base = [f"xb_{m}_{a}" for m in attached for a in AXES]

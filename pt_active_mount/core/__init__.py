@@ -77,6 +77,8 @@ _KERNELS = {
     "input_loads": "analyses.methods",
     "receptance": "analyses.methods",
     "direct_motions": "analyses.methods",
+    # analyses.substructuring
+    "substructured_response": "analyses.substructuring",
     # analyses.decoupling
     "Axis": "analyses.decoupling",
     "ElasticAxes": "analyses.decoupling",

@@ -19,7 +19,7 @@ import control
 import numpy as np
 
 from ..errors import ModelError
-from ..validation import real_number, real_vector
+from ..validation import frequencies_hz, real_number, real_vector
 
 __all__ = ["VoiceCoilActuator", "InertialActuator"]
 
@@ -120,8 +120,27 @@ class VoiceCoilActuator:
                           outputs=[f"xa_{mount}", f"i_{mount}", f"Fa_{mount}"],
                           name=f"{self.kind}-{mount}")
 
-    def stroke_per_input(self, s) -> np.ndarray:
-        """``x / i`` (current drive) or ``x / V`` (voltage drive) at ``s``, the closed form."""
+    def stroke_per_input(self, f_hz) -> np.ndarray:
+        """``x / i`` (m/A, current drive) or ``x / V`` (m/V, voltage drive) at ``f_hz`` (Hz).
+
+        Parameters
+        ----------
+        f_hz : float or array_like
+            Frequencies in Hz (any shape; finite, >= 0).
+
+        Returns
+        -------
+        numpy.ndarray
+            Complex, the shape of ``f_hz``.
+
+        See Also
+        --------
+        laplace_stroke_per_input : the same at complex ``s``
+        """
+        return self.laplace_stroke_per_input(2j * np.pi * frequencies_hz("f_hz", f_hz))
+
+    def laplace_stroke_per_input(self, s) -> np.ndarray:
+        """``x / i`` (current drive) or ``x / V`` (voltage drive) at complex ``s``, the closed form."""
         stroke_num, _, den, _ = self._polynomials()
         s = np.asarray(s, dtype=complex)
         return np.polyval(stroke_num, s) / np.polyval(den, s)

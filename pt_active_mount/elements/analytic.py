@@ -31,7 +31,7 @@ class Rubber(Element):
     Examples
     --------
     >>> from pt_active_mount import Rubber
-    >>> complex(Rubber(k=280e3, c=30.0).dynamic_stiffness(1j * 10.0))
+    >>> complex(Rubber(k=280e3, c=30.0).laplace_stiffness(1j * 10.0))    # at s = 10j rad/s
     (280000+300j)
     """
 
@@ -147,7 +147,7 @@ class ParallelActive(ActiveElement):
     >>> import control
     >>> from pt_active_mount import ParallelActive, Rubber
     >>> m = ParallelActive.from_tf(Rubber(2e5, 50.0), control.tf([3e5], [1 / 600.0, 1]))
-    >>> float(m.actuator_stiffness(0.0).real)
+    >>> float(m.laplace_actuator_stiffness(0.0).real)
     300000.0
     """
 

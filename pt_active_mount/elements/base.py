@@ -22,7 +22,7 @@ import scipy.optimize
 
 from ..errors import ModelError, NonPassiveWarning
 from ..units import with_units
-from ..validation import real_vector
+from ..validation import frequencies_hz, real_vector
 
 __all__ = ["Element", "ActiveElement", "Realisation", "Passivity", "passivity"]
 
@@ -408,8 +408,37 @@ class Element:
         """K(0) in N/m."""
         return self.numerator[-1] / self.denominator[-1]
 
-    def dynamic_stiffness(self, s) -> np.ndarray:
-        """K(s) evaluated at the complex frequencies ``s`` (any shape), vectorised."""
+    def dynamic_stiffness(self, f_hz) -> np.ndarray:
+        """The dynamic stiffness ``K(j 2 pi f)`` at the frequencies ``f_hz`` (Hz), N/m.
+
+        Parameters
+        ----------
+        f_hz : float or array_like
+            Frequencies in Hz (any shape; finite, >= 0).
+
+        Returns
+        -------
+        numpy.ndarray
+            Complex, the shape of ``f_hz``: ``abs`` is the rate, ``angle`` the loss angle.
+
+        See Also
+        --------
+        laplace_stiffness : K(s) at complex ``s`` (the kernels' convention)
+
+        Examples
+        --------
+        >>> import pt_active_mount as pam
+        >>> complex(pam.Rubber(280e3, 300.0).dynamic_stiffness(10.0))   # k + j 2 pi f c
+        (280000+18849.55592153876j)
+        """
+        return self.laplace_stiffness(2j * np.pi * frequencies_hz("f_hz", f_hz))
+
+    def laplace_stiffness(self, s) -> np.ndarray:
+        """K(s) at the complex frequencies ``s`` (1/s, any shape), vectorised; ``s = j 2 pi f``.
+
+        The Laplace-domain form the formulations use; an engineer's frequency in Hz
+        goes to `dynamic_stiffness`.
+        """
         s = np.asarray(s, dtype=complex)
         return np.polyval(self.numerator, s) / np.polyval(self.denominator, s)
 
@@ -457,8 +486,27 @@ class ActiveElement(Element):
         return control.tf(list(self.actuator_numerator), list(self.actuator_denominator),
                           name=self.kind + "-actuator", inputs="x_A", outputs="force")
 
-    def actuator_stiffness(self, s) -> np.ndarray:
-        """K_TA(s) evaluated at the complex frequencies ``s``, vectorised."""
+    def actuator_stiffness(self, f_hz) -> np.ndarray:
+        """``K_TA(j 2 pi f)``, transmitted force per actuator displacement at ``f_hz`` (Hz), N/m.
+
+        Parameters
+        ----------
+        f_hz : float or array_like
+            Frequencies in Hz (any shape; finite, >= 0).
+
+        Returns
+        -------
+        numpy.ndarray
+            Complex, the shape of ``f_hz``.
+
+        See Also
+        --------
+        laplace_actuator_stiffness : K_TA(s) at complex ``s``
+        """
+        return self.laplace_actuator_stiffness(2j * np.pi * frequencies_hz("f_hz", f_hz))
+
+    def laplace_actuator_stiffness(self, s) -> np.ndarray:
+        """K_TA(s) at the complex frequencies ``s`` (1/s, any shape), vectorised."""
         s = np.asarray(s, dtype=complex)
         return np.polyval(self.actuator_numerator, s) / np.polyval(self.actuator_denominator, s)
 

@@ -301,7 +301,7 @@ def _report(table_f, K, numerator, denominator, orders, iterations, reflected, w
         raise ModelError(f"fit of orders {orders[0]}/{orders[1]} was rejected as a mount "
                          f"element ({error}); try lower orders") from None
     omega = 2 * np.pi * table_f
-    fitted = element.dynamic_stiffness(1j * omega)
+    fitted = element.laplace_stiffness(1j * omega)
     magnitude = np.abs(K)
     residual = (fitted - K) / magnitude
     check = element.passivity()
@@ -351,7 +351,7 @@ def fit_dynamic_stiffness(data, orders=(1, 0), weights=None, passive: bool = Fal
     >>> import numpy as np
     >>> import pt_active_mount as pam
     >>> f = np.geomspace(1, 50, 30)
-    >>> K = pam.Rubber(280e3, 300.0).dynamic_stiffness(2j * np.pi * f)
+    >>> K = pam.Rubber(280e3, 300.0).laplace_stiffness(2j * np.pi * f)
     >>> data = pam.MeasuredStiffness(tuple(f), k=tuple(K.real), c=tuple(K.imag / (2 * np.pi * f)))
     >>> fit = pam.fit_dynamic_stiffness(data, orders=(1, 0))
     >>> [round(float(v), 6) for v in fit.element.numerator]
@@ -361,7 +361,7 @@ def fit_dynamic_stiffness(data, orders=(1, 0), weights=None, passive: bool = Fal
         raise ModelTypeError(f"data = {data!r}: must be a MeasuredStiffness (see "
                              "read_measurement)")
     f = np.array(data.f_hz)
-    K = data.dynamic_stiffness(2j * np.pi * f)
+    K = data.laplace_stiffness(2j * np.pi * f)
     if weights is None and np.any(K == 0):
         zero = int(np.flatnonzero(K == 0)[0])
         raise ModelError(f"data: K = 0 at {f[zero]:g} Hz"

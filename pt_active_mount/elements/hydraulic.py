@@ -214,7 +214,7 @@ class ActiveHydraulic(_HydraulicBase, ActiveElement):
     --------
     >>> from pt_active_mount import ActiveHydraulic
     >>> m = ActiveHydraulic(k_r=2e5, A_r=5e-3, A_A=2e-3, C_1=2e-11, C_2=5e-10, I_i=3e6, R_i=1e8)
-    >>> bool(m.actuator_stiffness(0.0) < 0)   # a positive stroke relieves the chamber
+    >>> bool(m.laplace_actuator_stiffness(0.0) < 0)   # a positive stroke relieves the chamber
     True
     """
 
@@ -263,7 +263,7 @@ class ActiveHydraulicCoefficients(_HydraulicBase, ActiveElement):
     >>> from pt_active_mount import ActiveHydraulicCoefficients
     >>> m = ActiveHydraulicCoefficients(alpha=(16.2, 103, 2590), beta=(2.12e-7, 1.36e-6, 8.18e-4),
     ...                                 A_r=4123e-6, A_A=1662e-6, k_r=127.4e3)
-    >>> round(float(m.actuator_stiffness(0.0).real))
+    >>> round(float(m.laplace_actuator_stiffness(0.0).real))
     -5262
     """
 

@@ -1,7 +1,7 @@
 """Frequency-domain-only mount elements: measured tables and structural damping.
 
 These elements have a complex dynamic stiffness K(j w) but no transfer
-function, so only the direct method (Method I) of `frequency_response` can use
+function, so only the direct method (Method I) of `frf` can use
 them; the state space, the modal method and the eigensolutions refuse them
 with a clear message.
 """
@@ -17,7 +17,7 @@ import numpy as np
 from scipy.interpolate import PchipInterpolator
 
 from ..errors import ModelError, ModelTypeError, NonPassiveWarning
-from ..validation import flag, real_number, real_vector
+from ..validation import flag, frequencies_hz, real_number, real_vector
 from .base import PASSIVITY_TOLERANCE
 
 __all__ = ["FrequencyDomainElement", "MeasuredStiffness", "StructuralDamping",
@@ -54,8 +54,27 @@ class FrequencyDomainElement:
                              "domain form)")
         return s.imag
 
-    def dynamic_stiffness(self, s) -> np.ndarray:
-        """K(j w) at ``s = j w`` (any shape, ``w >= 0``), vectorised."""
+    def dynamic_stiffness(self, f_hz) -> np.ndarray:
+        """The dynamic stiffness ``K(j 2 pi f)`` at the frequencies ``f_hz`` (Hz), N/m.
+
+        Parameters
+        ----------
+        f_hz : float or array_like
+            Frequencies in Hz (any shape; finite, >= 0).
+
+        Returns
+        -------
+        numpy.ndarray
+            Complex, the shape of ``f_hz``.
+
+        See Also
+        --------
+        laplace_stiffness : the same at ``s = j w`` (the kernels' convention)
+        """
+        return self.laplace_stiffness(2j * np.pi * frequencies_hz("f_hz", f_hz))
+
+    def laplace_stiffness(self, s) -> np.ndarray:
+        """K(j w) at ``s = j w`` (1/s, any shape, ``w >= 0``), vectorised."""
         raise NotImplementedError
 
     @property
@@ -78,7 +97,7 @@ class StructuralDamping(FrequencyDomainElement):
     Examples
     --------
     >>> from pt_active_mount import StructuralDamping
-    >>> complex(StructuralDamping(2e5, 0.1).dynamic_stiffness(10j))
+    >>> complex(StructuralDamping(2e5, 0.1).dynamic_stiffness(1.0))
     (200000+20000j)
     """
 
@@ -92,7 +111,7 @@ class StructuralDamping(FrequencyDomainElement):
         object.__setattr__(self, "k", real_number("k", self.k, minimum=0.0, strict=True))
         object.__setattr__(self, "eta", real_number("eta", self.eta, minimum=0.0))
 
-    def dynamic_stiffness(self, s) -> np.ndarray:
+    def laplace_stiffness(self, s) -> np.ndarray:
         omega = self._omega(s)
         return self.k * (1.0 + 1j * self.eta * (omega > 0.0))
 
@@ -148,7 +167,7 @@ class MeasuredStiffness(FrequencyDomainElement):
     --------
     >>> from pt_active_mount import MeasuredStiffness
     >>> table = MeasuredStiffness([1.0, 10.0, 50.0], k=[2.8e5, 2.9e5, 3.1e5], c=[300, 250, 200])
-    >>> round(table.dynamic_stiffness(2j * 3.141592653589793 * 10.0).real)
+    >>> round(table.laplace_stiffness(2j * 3.141592653589793 * 10.0).real)
     290000
     """
 
@@ -220,7 +239,7 @@ class MeasuredStiffness(FrequencyDomainElement):
         object.__setattr__(self, "_loss", PchipInterpolator(f, loss, extrapolate=False))
         object.__setattr__(self, "_ends", (storage[[0, -1]], loss[[0, -1]]))
 
-    def dynamic_stiffness(self, s) -> np.ndarray:
+    def laplace_stiffness(self, s) -> np.ndarray:
         f = self._omega(s) / (2 * np.pi)
         low, high = self.f_hz[0], self.f_hz[-1]
         outside = (f < low * (1 - 1e-12)) | (f > high * (1 + 1e-12))
@@ -289,7 +308,7 @@ class AmplitudeDependentStiffness(FrequencyDomainElement):
     >>> high = pam.MeasuredStiffness([1.0, 50.0], k=[2.4e5, 2.6e5], c=[400.0, 350.0])
     >>> element = pam.AmplitudeDependentStiffness((low, high), (0.1e-3, 1.0e-3),
     ...                                           amplitude=0.55e-3)
-    >>> round(float(element.dynamic_stiffness(2j * 3.141592653589793 * 1.0).real))
+    >>> round(float(element.laplace_stiffness(2j * 3.141592653589793 * 1.0).real))
     260000
     """
 
@@ -372,8 +391,8 @@ class AmplitudeDependentStiffness(FrequencyDomainElement):
                                "preload", self.extrapolate)
         return [(grid[i, j], u * v) for i, u in zip(ia, wa) for j, v in zip(ip, wp) if u * v]
 
-    def dynamic_stiffness(self, s) -> np.ndarray:
-        return sum(w * self.tables[k].dynamic_stiffness(s) for k, w in self._weights())
+    def laplace_stiffness(self, s) -> np.ndarray:
+        return sum(w * self.tables[k].laplace_stiffness(s) for k, w in self._weights())
 
     @property
     def static_stiffness(self):

@@ -194,7 +194,7 @@ def state_space(system, base_motion: bool = False) -> control.StateSpace:
 
     See Also
     --------
-    frequency_response : the frequency response from the same model
+    frf : the frequency response from the same model
     complex_modes : the eigenvalues its poles equal
     secondary_path : the path from the actuators to error sensors
 
@@ -232,7 +232,7 @@ def _on_receiver(system, base_motion: bool) -> control.StateSpace:
         raise ModelError(f"state_space(): an element of {system.name!r} has an s^2 (mass) term, "
                          f"which on LTIReceiver {receiver.name!r} would need the receiver's "
                          "acceleration as an input (an algebraic loop); use "
-                         "frequency_response(..., method='direct')")
+                         "frf(..., method='direct')")
     plant = state_space(held, base_motion=True)
     plant = control.ss(plant.A, plant.B, plant.C, plant.D, inputs=plant.input_labels,
                        outputs=plant.output_labels, states=plant.state_labels, name="powertrain")

@@ -394,7 +394,7 @@ def parse_measurement(text: str, source: str = "<string>", extrapolate: bool = F
     >>> import pt_active_mount as pam
     >>> table = pam.parse_measurement("Freq [Hz];Kdyn [N/mm];Loss angle [deg]\\n"
     ...                               "1;280,5;3,5\\n10;285;4\\n")
-    >>> round(table.dynamic_stiffness(2j * 3.141592653589793).real)
+    >>> round(table.laplace_stiffness(2j * 3.141592653589793).real)
     279977
     """
     f, K, amplitudes, preloads, lines, pair = _read(text, source, columns, skip_rows)
@@ -506,7 +506,7 @@ def read_measurement(path, extrapolate: bool = False, static_stiffness=None, col
                      skip_rows: int = 0, encoding: str = "auto") -> MeasuredStiffness:
     """Read a measurement CSV file (see the module docstring) into a `MeasuredStiffness`.
 
-    The result is a Method I element as it stands (``frequency_response(...,
+    The result is a Method I element as it stands (``frf(...,
     method="direct")``), and the input of `fit_dynamic_stiffness`.
 
     Parameters
@@ -593,7 +593,7 @@ def _noisy(element, seed: int = 2009):
     f = np.geomspace(1.0, 50.0, 40)
     rng = np.random.default_rng(seed)
     noise = 1.0 + 0.01 * (rng.normal(size=f.size) + 1j * rng.normal(size=f.size)) / np.sqrt(2)
-    return f, element.dynamic_stiffness(2j * np.pi * f) * noise
+    return f, element.laplace_stiffness(2j * np.pi * f) * noise
 
 
 def _kc_lines(f, K) -> list:
@@ -625,7 +625,7 @@ def _synthetic_measurement(name: str) -> str:
     # the "hydraulic" file's own numbers, in a test rig's layout
     table = parse_measurement(_synthetic_measurement("hydraulic"))
     f = np.array(table.f_hz)
-    K = table.dynamic_stiffness(2j * np.pi * f)
+    K = table.laplace_stiffness(2j * np.pi * f)
     if name == "rig-semicolon":
         lines = ["// rig export, channel 3 (SYNTHETIC: the 'hydraulic' sample)",
                  "Freq [Hz];Kdyn [N/mm];Loss angle [deg]"]

@@ -131,7 +131,7 @@ def _element_rates(element, f_hz=None):
         if np.any(f <= 0):
             raise ModelError("f_hz: the tables of a PBUSHT need frequencies > 0 Hz")
         omega = 2 * np.pi * f
-        K = element.dynamic_stiffness(1j * omega)
+        K = element.laplace_stiffness(1j * omega)
         tables = (K.real, K.imag / omega)
         damping = float(tables[1][0])
     if f_hz is None:

@@ -7,6 +7,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import ModelError
+from ..validation import frequencies_hz
 from .assembly import _EXTERNAL_INPUTS
 from .body import AXES, BASE
 from .kinematics import mount_kinematics, point_displacement_matrix
@@ -67,7 +68,7 @@ class _SystemArrays:
         if others:
             raise ModelError(f"{what} needs transfer-function elements, but {others} are "
                              "frequency-domain only (measured tables, structural damping); use "
-                             "frequency_response(..., method='direct')")
+                             "frf(..., method='direct')")
 
     def added_mass_matrix(self) -> np.ndarray:
         """6x6 mass added by the s^2 terms of the elements (``m_r`` of hydraulic mounts).
@@ -79,19 +80,20 @@ class _SystemArrays:
                         for slot in assembly.slots]])
         return assembly.weighted_sum(p2)[0][:6, :6]
 
-    def stiffness_matrix(self, s) -> np.ndarray:
-        """The 6x6 dynamic stiffness ``K(s)`` of all mounts (passive paths), vectorised over ``s``.
+    def stiffness_matrix(self, f_hz) -> np.ndarray:
+        """The 6x6 dynamic stiffness ``K(j 2 pi f)`` of all mounts (passive paths) at ``f_hz``.
 
-        Returns shape ``np.shape(s) + (6, 6)``; ``[s^2 M + K(s)] q = f`` (Eq. 3).
-        With a receiver it is the mounts' stiffness seen by the body with the
-        bases held (the body block of `Assembly.stiffness_matrix`).
+        Returns shape ``np.shape(f_hz) + (6, 6)``; ``[s^2 M + K(s)] q = f`` (Eq. 3) at
+        ``s = j 2 pi f``.  With a receiver it is the mounts' stiffness seen by the body
+        with the bases held (the body block of `Assembly.stiffness_matrix`, whose kernel
+        takes complex ``s``).
 
         Parameters
         ----------
-        s : complex or array_like
-            Complex frequencies, 1/s.
+        f_hz : float or array_like
+            Frequencies in Hz (finite, >= 0).
         """
-        s = np.asarray(s, dtype=complex)
+        s = 2j * np.pi * frequencies_hz("f_hz", f_hz)
         return self.assembly().stiffness_matrix(s.ravel())[0][:, :6, :6].reshape(s.shape
                                                                                   + (6, 6))
 

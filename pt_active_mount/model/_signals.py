@@ -32,7 +32,7 @@ class _SignalNames:
         """``xb_<mount>_x``, ``xb_<mount>_y``, ``xb_<mount>_z`` of every mount (m, global axes).
 
         The displacement of each mount's base attachment: zero on the rigid
-        ground (the default), an input of `frequency_response`,
+        ground (the default), an input of `frf`,
         `harmonic_response` (``base=``), `simulate` and
         ``state_space(system, base_motion=True)``.  They are not among
         `input_names`, so the default responses are those of the fixed ground.

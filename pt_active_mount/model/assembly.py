@@ -217,7 +217,7 @@ class SlotStack:
         s = np.atleast_1d(np.asarray(s, dtype=complex))
         if self.has_transfer_function:
             return polynomial_values(self.numerator, s) / polynomial_values(self.denominator, s)
-        values = np.stack([e.dynamic_stiffness(s) for e in self.tables])
+        values = np.stack([e.laplace_stiffness(s) for e in self.tables])
         return self.table_factor[:, None] * values[self.table_index]
 
     def actuator_stiffness(self, s) -> np.ndarray:

@@ -32,7 +32,7 @@ import control
 import numpy as np
 
 from ..errors import ModelError, ModelTypeError
-from ..validation import identifier
+from ..validation import frequencies_hz, identifier
 from .body import AXES
 
 __all__ = ["ModalReceiver", "LTIReceiver", "ReceptanceReceiver",
@@ -101,6 +101,31 @@ class _Receiver:
     """
 
     kind: str = ""
+
+    def receptance(self, f_hz, rows=None, columns=None) -> np.ndarray:
+        """The free receiver's receptance at ``f_hz`` (Hz), shape (len(f), 3 R, 3 C), m/N.
+
+        Rows ``b_<name>_<axis>`` of ``rows``, columns ``Fb_<name>_<axis>`` of ``columns``
+        (default every attachment and point), evaluated at ``s = j 2 pi f``.
+
+        Parameters
+        ----------
+        f_hz : float or array_like
+            Frequencies in Hz (finite, >= 0).
+        rows, columns : sequence of str, optional
+            Attachment or point names (default every name).
+
+        Returns
+        -------
+        numpy.ndarray
+            Complex receptance, m/N.
+
+        See Also
+        --------
+        laplace_receptance : the same at complex ``s`` (the formulations' convention)
+        """
+        f = np.atleast_1d(frequencies_hz("f_hz", f_hz)).ravel()
+        return self.laplace_receptance(2j * np.pi * f, rows, columns)
 
     @property
     def in_coordinates(self) -> bool:
@@ -266,7 +291,7 @@ class ModalReceiver(_Receiver):
                              f"{self.name!r}; it has {list(table)}")
         return np.vstack([table[n] for n in names])
 
-    def receptance(self, s, rows=None, columns=None) -> np.ndarray:
+    def laplace_receptance(self, s, rows=None, columns=None) -> np.ndarray:
         """The free receiver's receptance between attachments/points, shape (len(s), 3 R, 3 C).
 
         ``H(s) = sum_r phi_r phi_r^T / (s^2 + 2 zeta_r w_r s + w_r^2)``, rows
@@ -430,7 +455,7 @@ class LTIReceiver(_Receiver):
                           outputs=receiver_signal("b", names) + receiver_signal("vb", names),
                           name=self.name)
 
-    def receptance(self, s, rows=None, columns=None) -> np.ndarray:
+    def laplace_receptance(self, s, rows=None, columns=None) -> np.ndarray:
         """``C (s I - A)^-1 B`` between attachments/points, shape (len(s), 3 R, 3 C).
 
         Parameters
@@ -501,7 +526,7 @@ class ReceptanceReceiver(_Receiver):
     >>> import pt_active_mount as pam
     >>> f = np.linspace(1.0, 100.0, 100)
     >>> H = np.broadcast_to(np.eye(3) * 1e-7, (100, 3, 3)).astype(complex)
-    >>> pam.ReceptanceReceiver(f, H, ["m1"]).receptance(2j * np.pi * np.array([10.5])).shape
+    >>> pam.ReceptanceReceiver(f, H, ["m1"]).receptance([10.5]).shape
     (1, 3, 3)
     """
 
@@ -556,9 +581,9 @@ class ReceptanceReceiver(_Receiver):
         """
         names = list(receiver.names) if names is None else list(names)
         f = np.asarray(f_hz, dtype=float)
-        return cls(f, receiver.receptance(2j * np.pi * f, names, names), names, receiver.name)
+        return cls(f, receiver.receptance(f, names, names), names, receiver.name)
 
-    def receptance(self, s, rows=None, columns=None) -> np.ndarray:
+    def laplace_receptance(self, s, rows=None, columns=None) -> np.ndarray:
         """The measured receptance at ``s = j 2 pi f``, interpolated, shape (len(s), 3 R, 3 C).
 
         Parameters

@@ -137,7 +137,7 @@ class MountingSystem(_SignalNames, _SystemArrays):
     Notes
     -----
     The model is immutable.  Its formulations and analyses are functions of it
-    (`state_space`, `first_order_form`, `complex_modes`, `frequency_response`, ...);
+    (`state_space`, `first_order_form`, `complex_modes`, `frf`, ...);
     the expensive ones are computed once per system (`cached`).
 
     Signals of `state_space` (see ``docs/conventions.md``):
@@ -380,10 +380,10 @@ class MountingSystem(_SignalNames, _SystemArrays):
         """
         if self._receiver is not None and not self._receiver.in_coordinates:
             kind = type(self._receiver).__name__
-            allowed = ("frequency_response(..., method='direct'), harmonic_response and "
+            allowed = ("frf(..., method='direct'), harmonic_response and "
                        "state_space() (whose poles are the coupled eigenvalues)"
                        if self._receiver.kind == "lti" else
-                       "frequency_response(..., method='direct') and harmonic_response(..., "
+                       "frf(..., method='direct') and harmonic_response(..., "
                        "method='direct') (frequency-based substructuring)")
             raise ModelError(f"{what}: system {self._name!r} sits on {kind} "
                              f"{self._receiver.name!r}, whose coordinates are not in the model; "

@@ -115,7 +115,7 @@ def plot_frf_correlation(correlation, channels=None, figure=None, *, ax=None, ti
     >>> matplotlib.use("Agg")
     >>> import numpy as np, pt_active_mount as pam
     >>> from pt_active_mount import rig
-    >>> frd = pam.frequency_response(pam.example("park-singh-active"), np.linspace(2, 40, 50),
+    >>> frd = pam.frf(pam.example("park-singh-active"), np.linspace(2, 40, 50),
     ...                              ["T"], ["rx", "ry"])
     >>> rig.plot_frf_correlation(rig.correlate_frfs(frd, frd)).axes.shape
     (2, 1)

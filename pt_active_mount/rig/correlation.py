@@ -19,7 +19,7 @@ from dataclasses import dataclass, field
 import control
 import numpy as np
 
-from ..analyses.frequency import frequency_response
+from ..analyses.frequency import frf
 from ..analyses.modes import complex_modes
 from ..errors import ModelError, ModelTypeError
 from ..model.system import require_system
@@ -299,7 +299,7 @@ def model_frfs(system, test, coordinates, kind: str = "receptance"):
     See Also
     --------
     correlate_frfs : model and test compared
-    frequency_response : the model's FRFs by signal name
+    frf : the model's FRFs by signal name
 
     Examples
     --------
@@ -310,7 +310,7 @@ def model_frfs(system, test, coordinates, kind: str = "receptance"):
     >>> test = control.frd(np.ones((1, 1, 3)), 2 * np.pi * np.array([5.0, 10.0, 20.0]),
     ...                    inputs=["1:+Z"], outputs=["1:+Z"])
     >>> model = rig.model_frfs(system, test, nodes)
-    >>> direct = pam.frequency_response(system, [5.0, 10.0, 20.0], ["Fz"], ["z"])
+    >>> direct = pam.frf(system, [5.0, 10.0, 20.0], ["Fz"], ["z"])
     >>> bool(np.allclose(model.frdata, direct.frdata))
     True
     """
@@ -325,7 +325,7 @@ def model_frfs(system, test, coordinates, kind: str = "receptance"):
     R_out, R_in = dof_rows(outputs, coordinates), dof_rows(inputs, coordinates)
     loads = ["Fx", "Fy", "Fz", "Mx", "My", "Mz"]
     motions = ["x", "y", "z", "rx", "ry", "rz"]
-    H = np.asarray(frequency_response(system, omega / (2 * np.pi), loads, motions).frdata)
+    H = np.asarray(frf(system, omega / (2 * np.pi), loads, motions).frdata)
     data = np.einsum("ak,klf,bl->abf", R_out, H, R_in)
     power = {"receptance": 0, "mobility": 1, "accelerance": 2}[kind]
     data = data * (1j * omega) ** power
@@ -541,7 +541,7 @@ class FrfCorrelation(Result):
     --------
     >>> import numpy as np, pt_active_mount as pam
     >>> from pt_active_mount import rig
-    >>> frd = pam.frequency_response(pam.example("park-singh-active"), np.linspace(2, 40, 50),
+    >>> frd = pam.frf(pam.example("park-singh-active"), np.linspace(2, 40, 50),
     ...                              ["T"], ["rx"])
     >>> rig.correlate_frfs(frd, frd).channels
     ('rx/T',)
@@ -602,7 +602,7 @@ def correlate_frfs(model, test, band_hz=None, unit: str = "") -> FrfCorrelation:
     See Also
     --------
     correlate_modes : the modes compared
-    frequency_response : the model's FRFs
+    frf : the model's FRFs
 
     Examples
     --------
@@ -610,7 +610,7 @@ def correlate_frfs(model, test, band_hz=None, unit: str = "") -> FrfCorrelation:
     >>> from pt_active_mount import rig
     >>> system = pam.example("park-singh-active")
     >>> f = np.linspace(2.0, 40.0, 200)
-    >>> model = pam.frequency_response(system, f, ["T"], ["rx"])
+    >>> model = pam.frf(system, f, ["T"], ["rx"])
     >>> rig.correlate_frfs(model, model).frac.round(6).tolist()
     [1.0]
     """
@@ -631,7 +631,7 @@ def correlate_frfs(model, test, band_hz=None, unit: str = "") -> FrfCorrelation:
     if isinstance(model, control.FrequencyResponseData):
         if model.omega.shape != omega.shape or not np.allclose(model.omega, omega, rtol=1e-9):
             raise ModelError("model: its frequencies differ from the test's; evaluate the "
-                             "model at test.omega (frequency_response(system, f_hz, ...))")
+                             "model at test.omega (frf(system, f_hz, ...))")
         model_data = np.asarray(model.frdata)
     elif isinstance(model, control.LTI):
         model_data = np.asarray(model(1j * omega)).reshape(model.noutputs, model.ninputs,
