@@ -317,3 +317,34 @@ def test_every_variant_failing_is_an_error_even_when_masked():
 def test_on_error_must_be_raise_or_mask():
     with pytest.raises(pam.ModelError, match="on_error = 'skip': must be 'raise' or 'mask'"):
         pam.sweep(pam.example("park-singh-passive"), {"body.mass": [90.0]}, on_error="skip")
+
+
+MIXED = {"m2_z.scale": 1.7, "m2_z.k": 3.1e5, "m2_z.c": 450.0, "m3.L_k": 2.5, "m3_z.k": 2.4e5,
+         "body.mass": 190.0, "m4.location.z": -0.05}
+
+
+def test_with_parameters_is_independent_of_the_order_of_its_keys():
+    """Every permutation of a mixed set (a scale with the k it scales, a shear ratio with the
+    k_z it divides) gives the same system, and the sweep's assembly of the same set."""
+    import itertools
+    system = pam.example("park-singh-passive")
+    names = list(MIXED)
+    modes = pam.complex_modes(pam.with_parameters(system, MIXED))
+    reference = modes.eigenvalues
+    swept = pam.sweep(system, {n: [v] for n, v in MIXED.items()}, grid=True)
+    np.testing.assert_allclose(swept.frequencies_hz[0], np.sort(modes.frequencies_hz),
+                               rtol=1e-10)
+    for order in itertools.islice(itertools.permutations(names), 0, None, 37):
+        changed = pam.with_parameters(system, {n: MIXED[n] for n in order})
+        np.testing.assert_allclose(pam.complex_modes(changed).eigenvalues, reference,
+                                   rtol=1e-13)
+    scaled = pam.with_parameters(system, {"m2_z.scale": 2.0, "m2_z.k": 3e5})
+    assert scaled.mounts[1].z.k == pytest.approx(6e5)          # the scale applies last
+
+
+def test_a_shear_k_with_its_shear_ratio_is_refused_in_both_paths():
+    system = pam.example("park-singh-passive")
+    for call in (lambda: pam.with_parameters(system, {"m3_x.k": 1e5, "m3.L_k": 2.0}),
+                 lambda: pam.sweep(system, {"m3_x.k": [1e5], "m3.L_k": [2.0]}, grid=True)):
+        with pytest.raises(pam.ModelError, match=r"'m3_x.k' and 'm3.L_k' both set the shear"):
+            call()

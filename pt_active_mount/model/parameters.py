@@ -39,7 +39,8 @@ from .body import RigidBody
 from .system import require_system
 
 __all__ = ["parameter_names", "get_parameter", "with_parameters", "scale_element",
-           "parse_parameter", "Parameter", "element_with", "parameter_unit"]
+           "parse_parameter", "Parameter", "element_with", "parameter_unit",
+           "application_order"]
 
 #: The parameters of a `ModalReceiver`, per mode: ``receiver.<field>[k]``.
 RECEIVER_FIELDS = ("frequencies_hz", "damping_ratios")
@@ -306,8 +307,8 @@ def with_parameters(system, values: dict):
         raise ModelError(f"values = {values!r}: must be a dict name -> value")
     body, receiver = system.body, system.receiver
     mounts = {m.name: m for m in system.mounts}
-    for name, value in values.items():
-        p = parse_parameter(system, name)
+    for name, p in application_order(system, values):
+        value = values[name]
         if p.owner == "receiver":
             vector = list(getattr(receiver, p.field))
             vector[p.index] = value
@@ -341,6 +342,36 @@ def with_parameters(system, values: dict):
             mounts[p.mount] = dataclasses.replace(mount, **{p.axis: changed})
     return system.replace(body=body, mounts=[mounts[m.name] for m in system.mounts],
                           receiver=receiver)
+
+
+#: The order parameters apply in, whatever the order they are given in: the element's own
+#: fields first, then the shear ratio (``k_x = k_y = k_z / L_k``, from the new ``k_z``),
+#: then the stiffness scale (a factor on the element as the other changes left it).
+_APPLICATION_RANK = {"L_k": 1, "scale": 2}
+
+
+def application_order(system, names) -> list:
+    """``[(name, Parameter)]`` in the one order `with_parameters` and `sweep` apply them.
+
+    Independent of the order of ``names``; a set that gives one quantity twice (a shear
+    element's ``k`` with its mount's ``L_k``) is refused, since one of the two would be
+    lost.
+
+    Examples
+    --------
+    >>> import pt_active_mount as pam
+    >>> system = pam.example("park-singh-passive")
+    >>> [n for n, _ in application_order(system, ["m1_z.scale", "m1_z.k"])]
+    ['m1_z.k', 'm1_z.scale']
+    """
+    parsed = [(name, parse_parameter(system, name)) for name in names]
+    shear = {p.mount for _, p in parsed if p.field == "L_k"}
+    for name, p in parsed:
+        if p.mount in shear and p.axis in ("x", "y") and p.field == "k":
+            raise ModelError(f"parameters {name!r} and '{p.mount}.L_k' both set the shear "
+                             f"stiffness of mount {p.mount} (k_x = k_y = k_z / L_k); give "
+                             "one of them")
+    return sorted(parsed, key=lambda item: _APPLICATION_RANK.get(item[1].field, 0))
 
 
 def element_with(element, changes: dict):

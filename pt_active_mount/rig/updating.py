@@ -19,10 +19,21 @@ difference of all parameters at once: the ``n + 1`` variants are one batch of th
 core (`pt_active_mount.core.solve_modes` on stacked first-order matrices).
 
 The standard errors are ``sqrt(diag((J^T J)^-1) s2)`` at the solution, with
-``s2 = r^T r / (m - n)`` (the residual variance; 1 when the noise levels are right), and
-so cover the truth with 68 % probability each (1.96 of them, 95 %) when the model is
-linear enough over them.  A parameter set whose Jacobian is rank deficient at the start is
-refused (no data moves that combination); a condition number above 1e6 is warned about.
+``s2 = r^T r / (m - n)`` (the residual variance; 1 when the noise levels are right) and
+Student's t for the ``m - n`` degrees of freedom folded in, so that +-1.96 of them is the
+95 % interval.  Three things keep them honest where the linear picture fails:
+
+- below 5 degrees of freedom ``s2`` is not trusted (its own relative spread is
+  ``sqrt(2 / (m - n))``): the stated noise levels (``s2 = 1``) scale them, with a warning;
+- each principal axis of the covariance is stretched to where the cost really rises by
+  ``1.96^2 / 2`` when it rises slower than its linearisation (warned above 1.25x);
+- the fit is restarted 4 and 8 standard errors out along each principal axis; other
+  minima within ``chi2(n, 0.95) / 2`` of the best (a near-symmetry of the test's layout
+  makes them) are warned about and the standard errors span them.
+
+A parameter set is refused when the Jacobian's smallest singular value lies below the
+finite-difference Jacobian's own uncertainty (the difference of the Jacobians at two
+steps), naming the combination no data move; a condition number above 1e6 is warned about.
 """
 
 from __future__ import annotations
@@ -32,6 +43,7 @@ import warnings
 from dataclasses import dataclass, field
 
 import numpy as np
+import scipy.stats
 from scipy.optimize import least_squares
 
 from ..analyses.methods import direct_motions, input_loads
@@ -52,6 +64,11 @@ _STEP = 1e-6          # forward-difference step of the scaled variables
 _LOADS = ("Fx", "Fy", "Fz", "Mx", "My", "Mz")
 _POWER = {"receptance": 0, "mobility": 1, "accelerance": 2}
 _CONDITION_WARNING = 1e6
+#: A widening of the standard errors (for nonlinearity) above which update_model warns.
+_WIDENING_WARNING = 1.25
+#: Below this many degrees of freedom the residual variance is not trusted to scale the
+#: standard errors (its relative standard deviation, sqrt(2 / dof), exceeds 0.63).
+_MIN_DEGREES_OF_FREEDOM = 5
 
 
 class _Objective:
@@ -140,24 +157,119 @@ class _Objective:
         self.residual(x)
         return next(iter(self.cache.values()))[1]
 
-    def jacobian(self, x):
+    def cost_rise(self, x, directions, lower, upper):
+        """``(c(x + d) - c(x))`` for every row ``d`` of ``directions``, ``c = r^T r / 2``, one batch.
+
+        A point beyond the bounds, or one at which the modes pair differently, rises by inf.
+        """
+        points = x + directions
+        inside = np.all((points >= lower - 1e-12) & (points <= upper + 1e-12), axis=1)
+        batch = self._modes(np.vstack([x, np.clip(points, lower, upper)]))
+        base, _ = self._residual(*[None if v is None else v[0] for v in batch], x)
+        rise = np.full(len(points), np.inf)
+        for k in np.flatnonzero(inside):
+            moved, _ = self._residual(*[None if v is None else v[k + 1] for v in batch],
+                                      points[k])
+            if moved.size == base.size:
+                rise[k] = (moved @ moved - base @ base) / 2
+        return rise
+
+    def widened_covariance(self, x, covariance, variance, lower, upper):
+        """The covariance with each principal axis widened to where the cost really rises.
+
+        Along each axis ``d_i`` (one standard error), the linearisation says the cost rises
+        by ``t^2 / 2`` at ``x +- t d_i``; where the model is nonlinear and the cost rises
+        slower (a flat valley, a near-symmetry of the test), the axis is stretched to the
+        ``t`` at which it reaches ``1.96^2 / 2`` (never shrunk).  Returns the covariance, the
+        largest stretch and the axis it is along, as text.
+        """
+        eigenvalues, axes = np.linalg.eigh(covariance)
+        eigenvalues = np.clip(eigenvalues, 0.0, None)
+        steps = np.array([1.96, 3.0, 4.5, 7.0, 10.0])
+        target = 1.96 ** 2 / 2
+        directions = np.array([sign * t * np.sqrt(eigenvalues[i]) * axes[:, i]
+                               for i in range(len(eigenvalues)) for sign in (1, -1)
+                               for t in steps])
+        rise = self.cost_rise(x, directions, lower, upper).reshape(len(eigenvalues), 2,
+                                                                  len(steps)) / variance
+        stretch = np.ones(len(eigenvalues))
+        for i in range(len(eigenvalues)):
+            for side in rise[i]:
+                if side[0] >= target:
+                    continue
+                above = np.flatnonzero(side >= target)
+                if above.size == 0:
+                    stretch[i] = max(stretch[i], steps[-1] / 1.96)
+                    continue
+                k = above[0]       # between steps[k - 1] (below) and steps[k] (above)
+                t = np.interp(target, side[k - 1:k + 1], steps[k - 1:k + 1])
+                stretch[i] = max(stretch[i], t / 1.96)
+        worst = int(np.argmax(stretch))
+        along = " + ".join(f"{v:+.2f} {n}" for v, n in sorted(
+            zip(axes[:, worst], self.names), key=lambda p: -abs(p[0]))[:4] if abs(v) > 0.05)
+        widened = (axes * (eigenvalues * stretch ** 2)) @ axes.T
+        return widened, float(stretch[worst]), along
+
+    def jacobian(self, x, steps=(_STEP,)):
+        """The forward-difference Jacobian at ``x``, one per step in ``steps`` (one batch)."""
         x = np.asarray(x, dtype=float)
         n = x.size
-        X = np.vstack([x, x + _STEP * np.eye(n)])
+        X = np.vstack([x] + [x + h * np.eye(n) for h in steps])
         batch = self._modes(X)
 
         def variant(k):
             return [None if v is None else v[k] for v in batch]
         base, pairs = self._residual(*variant(0), x)
-        columns = []
-        for k in range(n):
-            moved, _ = self._residual(*variant(k + 1), X[k + 1])
-            if moved.size != base.size:
-                raise ModelError(f"update_model: moving {self.names[k]} changes which modes "
-                                 "pair with the test's; start nearer, or narrow the bounds")
-            columns.append((moved - base) / _STEP)
+        jacobians = []
+        for j, h in enumerate(steps):
+            columns = []
+            for k in range(n):
+                moved, _ = self._residual(*variant(1 + j * n + k), X[1 + j * n + k])
+                if moved.size != base.size:
+                    raise ModelError(f"update_model: moving {self.names[k]} changes which "
+                                     "modes pair with the test's; start nearer, or narrow "
+                                     "the bounds")
+                columns.append((moved - base) / h)
+            jacobians.append(np.column_stack(columns))
         self.cache = {tuple(np.round(x, 15)): (base, pairs)}
-        return np.column_stack(columns)
+        return jacobians[0] if len(steps) == 1 else jacobians
+
+
+def _other_solutions(objective, fit, solve, lower, upper):
+    """The best fit from starts around ``fit`` and the other minima that fit about as well.
+
+    The starts lie 4 and 8 standard errors (stated noise) out along each principal axis of
+    the linearised covariance, both ways: far enough to leave the first minimum's basin
+    (a near-symmetry of the test leaves a second one several standard errors away), near
+    enough to stay in the region the data allow.  A minimum counts as another solution when
+    its cost is within ``chi2(n, 0.95) / 2`` of the best and it lies more than 2 standard
+    errors from it.  Returns the best fit and the other solutions (scaled variables).
+    """
+    J = objective.jacobian(fit.x)
+    try:
+        covariance = np.linalg.inv(J.T @ J)
+    except np.linalg.LinAlgError:
+        return fit, []
+    eigenvalues, axes = np.linalg.eigh(covariance)
+    spread = np.sqrt(np.clip(eigenvalues, 0.0, None))
+    fits = [fit]
+    for i in range(len(spread)):
+        for step in (4.0, -4.0, 8.0, -8.0):
+            start = np.clip(fit.x + step * spread[i] * axes[:, i], lower, upper)
+            try:
+                fits.append(solve(start))
+            except ModelError:             # the modes paired otherwise there: no solution
+                continue
+    best = min(fits, key=lambda f: f.cost)
+    limit = best.cost + scipy.stats.chi2.ppf(0.95, len(spread)) / 2
+    inverse = np.linalg.inv(covariance)
+    others = []
+    for candidate in fits:
+        d = candidate.x - best.x
+        if candidate.cost <= limit and d @ inverse @ d > 4.0 and \
+                all((candidate.x - o) @ inverse @ (candidate.x - o) > 4.0 for o in others):
+            others.append(candidate.x)
+    return best, others
 
 
 @dataclass(frozen=True)
@@ -457,40 +569,88 @@ def update_model(system, test, parameters: dict, frequency_noise: float | None =
     objective = _Objective(system, modes, names, nominal, scale, sigma_f, sigma_phi, lam,
                            frfs, sigma_db)
     x0 = np.zeros(len(names))
-    J0 = objective.jacobian(x0)
+    J0, J_half = objective.jacobian(x0, steps=(_STEP, 2 * _STEP))
     r0 = objective.residual(x0)
     singular = np.linalg.svd(J0, compute_uv=True)
     s_values, vt = singular[1], singular[2]
+    # what the finite-difference Jacobian itself is uncertain by (truncation and round-off):
+    # a singular value below it is indistinguishable from zero
+    uncertainty = max(float(np.linalg.norm(J0 - J_half, 2)), 1e-10 * s_values[0])
     data = " and ".join(part for part in (
         None if modes is None else f"{len(modes.frequencies_hz)} modes at {len(modes.dofs)} "
                                    "DOFs",
         None if frfs is None else f"{frfs[4].shape[0] * frfs[4].shape[1]} FRFs") if part)
-    if r0.size < len(names) or s_values[-1] <= 1e-10 * s_values[0]:
+    if r0.size < len(names):
+        raise ModelError(f"update_model: the parameters {list(names)} cannot all be identified "
+                         f"from {r0.size} residuals ({data}): {len(names)} parameters need at "
+                         "least as many; give fewer parameters, or more data")
+    if s_values[-1] <= uncertainty:
         combination = " + ".join(f"{v:+.2f} {n}" for v, n in
                                  sorted(zip(vt[-1], names), key=lambda p: -abs(p[0]))[:4]
                                  if abs(v) > 0.05)
         raise ModelError(f"update_model: the parameters {list(names)} cannot all be identified "
                          f"from {data}: the combination {combination} moves no residual "
-                         f"(Jacobian rank {int(np.sum(s_values > 1e-10 * s_values[0]))} of "
-                         f"{len(names)}); fix one of them")
+                         f"(Jacobian rank {int(np.sum(s_values > uncertainty))} of "
+                         f"{len(names)}: its smallest singular value, "
+                         f"{s_values[-1] / s_values[0]:.2g} of the largest, is below the "
+                         f"finite-difference uncertainty {uncertainty / s_values[0]:.2g}); fix "
+                         "one of them")
     condition = float(s_values[0] / s_values[-1])
     if condition > _CONDITION_WARNING:
         warnings.warn(f"update_model: the parameters are poorly identifiable together "
                       f"(condition {condition:.3g}); their standard errors will be large",
                       PlausibilityWarning, stacklevel=2)
-    fit = least_squares(objective.residual, x0, jac=objective.jacobian,
-                        bounds=((low - nominal) / scale, (high - nominal) / scale),
-                        method="trf", x_scale=1.0, xtol=1e-12, ftol=1e-12, gtol=1e-12)
+    lower, upper = (low - nominal) / scale, (high - nominal) / scale
+
+    def solve(start):
+        return least_squares(objective.residual, start, jac=objective.jacobian,
+                             bounds=(lower, upper), method="trf", x_scale=1.0, xtol=1e-12,
+                             ftol=1e-12, gtol=1e-12)
+    fit = solve(x0)
+    fit, others = _other_solutions(objective, fit, solve, lower, upper)
     values = objective.values(fit.x)
     J = objective.jacobian(fit.x)
     r = objective.residual(fit.x)
     dof = r.size - len(names)
     variance = float(r @ r / dof) if dof > 0 else float("nan")
+    if dof < _MIN_DEGREES_OF_FREEDOM:
+        # s2 from so few residuals is itself too uncertain (its relative standard deviation
+        # is sqrt(2 / dof)): the stated noise levels scale the standard errors instead
+        warnings.warn(f"update_model: {r.size} residuals for {len(names)} parameters leave "
+                      f"{dof} degrees of freedom; the standard errors rest on the stated noise "
+                      f"levels (the residual variance {variance:.3g} from so few is not "
+                      "trusted): check them", PlausibilityWarning, stacklevel=2)
+        variance_used = 1.0
+    else:
+        variance_used = variance
     try:
-        covariance = np.linalg.inv(J.T @ J) * variance
-        errors = np.sqrt(np.diag(covariance)) * scale
+        covariance = np.linalg.inv(J.T @ J) * variance_used
     except np.linalg.LinAlgError:
-        errors = np.full(len(names), np.inf)
+        covariance = np.full((len(names), len(names)), np.inf)
+    if np.all(np.isfinite(covariance)):
+        covariance, widened, along = objective.widened_covariance(
+            fit.x, covariance, variance_used, (low - nominal) / scale, (high - nominal) / scale)
+        if widened > _WIDENING_WARNING:
+            warnings.warn(f"update_model: the model is nonlinear over its uncertainty: along "
+                          f"{along} the residual rises slower than its linearisation says, so "
+                          f"the standard errors there are widened {widened:.2g}x (to where the "
+                          "cost rises by 1.96^2 / 2)", PlausibilityWarning, stacklevel=2)
+    if others and np.all(np.isfinite(covariance)):
+        # the data fit other, separate solutions about as well: the uncertainty spans them
+        for other in others:
+            d = other - fit.x
+            covariance = covariance + np.outer(d, d) / 1.96 ** 2
+        listed = "; ".join(", ".join(f"{n} = {v:.4g}" for n, v in zip(names,
+                                                                        objective.values(o)))
+                           for o in others[:3])
+        warnings.warn(f"update_model: the data fit {len(others)} other solution(s) about as "
+                      f"well as the one returned ({listed}): the parameters are not uniquely "
+                      "determined by these data; the standard errors span the solutions. Add "
+                      "shapes or FRFs, or fix a parameter", PlausibilityWarning, stacklevel=2)
+    if dof >= _MIN_DEGREES_OF_FREEDOM:
+        # Student's t: +-1.96 standard errors is the 95 % interval with s2 estimated
+        covariance = covariance * (scipy.stats.t.ppf(0.975, dof) / 1.96) ** 2
+    errors = np.sqrt(np.diag(covariance)) * scale
     on_bound = [n for n, v, lo, hi in zip(names, values, low, high)
                 if np.isclose(v, lo, rtol=1e-6) or np.isclose(v, hi, rtol=1e-6)]
     if on_bound:

@@ -32,6 +32,7 @@ from ..model.assembly import Assembly, SlotStack
 from ..model.body import AXES
 from ..model.mounts import MAX_ANGLE_DEG
 from ..model.parameters import (
+    application_order,
     element_with,
     get_parameter,
     parameter_names,
@@ -178,6 +179,7 @@ def _variants(system, parameters, grid):
             raise ModelError(f"parameters[{name!r}][{k}] = {float(array[k])!r}: {rule}")
         names.append(name)
         columns.append(array)
+    application_order(system, names)       # a set that gives one quantity twice is refused
     if grid is None:
         if len(columns) > 1:
             product = int(np.prod([len(c) for c in columns], dtype=float))
