@@ -3,6 +3,7 @@
 import csv
 import io
 import json
+import pathlib
 
 import numpy as np
 import pytest
@@ -89,3 +90,59 @@ def test_bad_rig_commands_are_one_line_and_status_2(argv, message, capsys):
     status, text = run(*argv)
     err = capsys.readouterr().err
     assert status == 2 and err.count("\n") == 1 and message in err
+
+
+#: (command, option dest, API function, its parameter): a CLI default must be the API's
+_SHARED_DEFAULTS = [
+    ("identify", "tolerance", rig.identify_path, "tolerance"),
+    ("identify", "order", rig.identify_path, "order"),
+    ("identify", "nperseg", rig.estimate_frf, "nperseg"),
+    ("update", "frequency_noise", rig.update_model, "frequency_noise"),
+    ("update", "shape_noise", rig.update_model, "shape_noise"),
+    ("update", "level_noise", rig.update_model, "level_noise_db"),
+    ("correlate", "threshold", rig.correlate_modes, "threshold"),
+]
+
+
+@pytest.mark.parametrize("command, dest, function, parameter", _SHARED_DEFAULTS,
+                         ids=lambda v: v if isinstance(v, str) else None)
+def test_a_command_line_default_is_the_apis(command, dest, function, parameter):
+    import inspect
+
+    from pt_active_mount.presentation.cli import _parser
+    parser = _parser()
+    sub = next(a for a in parser._actions if getattr(a, "choices", None) and command in
+               a.choices).choices[command]
+    default = next(a.default for a in sub._actions if a.dest == dest)
+    assert default == inspect.signature(function).parameters[parameter].default
+
+
+def test_the_documented_command_and_python_give_one_path(tmp_path):
+    """docs/test-rig.md's identify line and docs/test-identification.md's Python, same file."""
+    import re
+    docs = pathlib.Path(__file__).parent.parent / "docs"
+    line = next(t for t in (docs / "test-rig.md").read_text().splitlines()
+                if t.startswith("pt-active-mount identify"))
+    argv = line.split()[1:]
+    argv[argv.index("campaign_path.csv")] = FILES["path"]
+    argv[argv.index("path.npz")] = str(tmp_path / "path.npz")
+    status, text = run(*argv, "--json")
+    assert status == 0
+    page = (docs / "test-identification.md").read_text()
+    nperseg = int(re.search(r"nperseg=(\d+)", page)[1])
+    tolerance = float(re.search(r"identify_path\(estimate.frd\(\), tolerance=([\d.]+)", page)[1])
+    estimate = rig.estimate_frf(rig.read_channels(FILES["path"]), ["xa_m1"], ["rx"],
+                                nperseg=nperseg)
+    path = rig.identify_path(estimate.frd(), tolerance=tolerance, band_hz=(2.0, 60.0))
+    assert json.loads(text)["order"] == path.order
+
+
+def test_an_updated_model_is_named_as_updated(tmp_path):
+    out = tmp_path / "updated.toml"
+    status, _ = run("update", "park-singh-active", FILES["uff"], "--vary", "m2_z.k=0.5:2",
+                    "--out", str(out))
+    assert status == 0
+    import tomllib
+    assert tomllib.loads(out.read_text())["name"] == "park-singh-active (updated)"
+    status, text = run("control", str(out), "--rpm", "1500", "--duration", "0.5")
+    assert status == 0 and text.startswith("park-singh-active (updated)")

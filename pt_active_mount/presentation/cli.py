@@ -154,7 +154,8 @@ _EPILOGS = {
                 "--frequency-noise 0.002 --out updated.toml --json"),
                ("update park-singh-active test.uff --vary m2_z.k=0.5:2 --modes no "
                 "--level-noise 0.5 --band 5:45 --out updated.toml")],
-    "identify": [("identify path.csv --input xa_m1 --output rx --band 2:60 --tolerance 0.05 "
+    "identify": [("identify path.csv --input xa_m1 --output rx --nperseg 2048 --band 2:60 "
+                  "--tolerance 0.05 "
                   "--out path.npz --plot path.png"),
                  "identify test.uff --band 2:60 --tolerance 0.05 --out path.npz --json"],
     "orders": ["orders runup.csv --tacho tacho --pulses 1 --channel rx --order 2 --order 4",

@@ -60,6 +60,7 @@ from .uff import UffData
 
 __all__ = ["update_model", "ModelUpdate"]
 
+_UPDATED = " (updated)"   # the suffix of an updated model's name
 _STEP = 1e-6          # forward-difference step of the scaled variables
 _LOADS = ("Fx", "Fy", "Fz", "Mx", "My", "Mz")
 _POWER = {"receptance": 0, "mobility": 1, "accelerance": 2}
@@ -657,6 +658,9 @@ def update_model(system, test, parameters: dict, frequency_noise: float | None =
         warnings.warn(f"update_model: {on_bound} ended on a bound; widen it, or the data ask "
                       "for a value outside it", PlausibilityWarning, stacklevel=2)
     updated = with_parameters(system, dict(zip(names, map(float, values))))
+    # named as what it is, in results, files and reports: never mistaken for the original
+    name = system.name if system.name.endswith(_UPDATED) else system.name + _UPDATED
+    updated = updated.replace(name=name)
     mode_arrays = {k: np.array([]) for k in ("frequency_errors_before", "frequency_errors_after",
                                              "mac_before", "mac_after")}
     if modes is not None:
