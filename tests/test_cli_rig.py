@@ -73,8 +73,9 @@ def test_orders_cuts_the_run_up_at_the_tacho_speed(tmp_path):
     with open(tmp_path / "cuts.csv", newline="") as handle:          # the csv module reads it
         rows = list(csv.DictReader(handle))
     data = rig.read_channels(FILES["runup"])
-    track = pam.track_orders(data.t, data["rx"], rig.rpm_from_tacho(data.t, data["tacho"], 1),
-                             [2.0])
+    pulses = rig.tacho_pulses(data.t, data["tacho"], 1)
+    track = pam.track_orders(data.t, data["rx"], pulses.rpm(data.t), [2.0],
+                             angle=pulses.angle(data.t))          # locked to the crank
     np.testing.assert_allclose([float(r["order_2_amplitude"]) for r in rows],
                                np.abs(track.phasors[0]), rtol=1e-12)
     np.testing.assert_allclose([float(r["rpm"]) for r in rows], track.rpm, rtol=1e-12)

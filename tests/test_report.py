@@ -333,3 +333,57 @@ def test_a_test_adds_its_correlation_to_the_report_and_the_summary(tmp_path):
     assert "| Test FRFs | 24 accelerance channels" in summary
     with pytest.raises(pam.ModelTypeError, match="must be UffData"):
         pam.write_report(system, tmp_path / "other", test="campaign.uff")
+
+
+def _snapshot(folder):
+    return {p.name: p.read_bytes() for p in sorted(folder.iterdir())}
+
+
+@pytest.mark.parametrize("failure", [KeyboardInterrupt(), OSError(28, "No space left on device")],
+                         ids=["ctrl-c", "full-disk"])
+def test_an_interrupted_report_leaves_the_earlier_one_intact(tmp_path, monkeypatch, failure):
+    """Ctrl-C or a full disk while the figures are written: the earlier report is there,
+    byte for byte, and nothing else is left beside it (no partial folder, no stray file)."""
+    import pt_active_mount.presentation.report as report
+    monkeypatch.setattr(report, "_png", lambda draw: b"\x89PNG\r\n\x1a\n")
+    folder = tmp_path / "report"
+    pam.write_report(pam.example("park-singh-passive"), folder, f_hz=np.linspace(1, 50, 20))
+    before = _snapshot(folder)
+    written = []
+    original = report.write_atomic
+
+    def failing(path, data, name):
+        written.append(path)
+        if len(written) == 4:             # after three of the figures
+            raise failure
+        return original(path, data, name)
+    monkeypatch.setattr(report, "write_atomic", failing)
+    with pytest.raises(type(failure)):
+        pam.write_report(pam.example("park-singh-active"), folder, f_hz=np.linspace(1, 50, 20))
+    assert _snapshot(folder) == before
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["report"]
+    assert all(folder not in p.parents and p.parent != folder for p in written)  # staged
+
+
+def test_ctrl_c_in_a_command_is_one_line_and_status_130(tmp_path, monkeypatch, capsys):
+    import pt_active_mount.presentation._commands as commands
+
+    def interrupted(arguments, out):
+        raise KeyboardInterrupt
+    monkeypatch.setattr(commands, "_report", interrupted)
+    status = main(["report", "park-singh-passive", "--out", str(tmp_path / "r")])
+    assert status == 130
+    err = capsys.readouterr().err
+    assert err == "pt-active-mount: interrupted\n"
+    assert not (tmp_path / "r").exists()
+
+
+def test_a_report_folder_has_the_permissions_mkdir_gives(tmp_path):
+    import os
+    umask = os.umask(0o022)
+    try:
+        pam.write_report(pam.example("park-singh-passive"), tmp_path / "r",
+                         f_hz=np.linspace(1, 50, 10))
+    finally:
+        os.umask(umask)
+    assert (tmp_path / "r").stat().st_mode & 0o777 == 0o755

@@ -61,3 +61,66 @@ def test_each_segment_of_the_map_sits_at_its_mean_speed():
     starts = np.arange(len(speed_map.rpm)) * 128
     np.testing.assert_allclose(speed_map.rpm, [rpm[s:s + 256].mean() for s in starts],
                                rtol=1e-12)
+
+
+@pytest.mark.parametrize("noise, worst", [(0.004, 0.005), (0.05, 0.01)])
+def test_a_noisy_one_pulse_sine_pickup_gives_the_speed(noise, worst):
+    """1 pulse/rev sine at 1200 rpm, noise of 0.4 % and 5 % of its swing (without
+    hysteresis, 0.4 % noise gave a median of 2390 rpm, peaks of 1e6).  Each interval's speed
+    rests on two pulse times: at 5 % noise and 10 kHz their jitter leaves 0.9 % at the
+    worst of 178 intervals (measured; the median is within 0.02 %)."""
+    t = np.arange(0.0, 9.0, 1e-4)
+    swing = 2.0
+    tacho = np.sin(2 * np.pi * 20.0 * t) + noise * swing * \
+        np.random.default_rng(5).standard_normal(t.size)
+    pulses = rig.tacho_pulses(t, tacho, 1)
+    rpm = pulses.rpm(t)
+    assert np.max(np.abs(rpm / 1200.0 - 1.0)) < worst
+    assert abs(np.median(rpm) / 1200.0 - 1.0) < 2e-4
+    assert len(pulses.times) == 179                        # the first rise is at t = 0
+
+
+def test_a_missed_pulse_and_a_glitch_are_counted_and_the_angle_kept():
+    """60 pulses/rev at 1500 rpm, one tooth lost and one spike: the speed holds, the spike is
+    rejected, and the crank angle still counts the lost tooth."""
+    t = np.arange(0.0, 2.0, 2e-5)
+    theta = 2 * np.pi * 25.0 * t
+    tacho = (np.sin(60 * theta) > 0).astype(float)
+    lost = (t > 0.5004) & (t < 0.5010)                    # one tooth (0.67 ms) missing
+    tacho[lost] = 0.0
+    spike = np.flatnonzero(t > 1.20031)[0]
+    tacho[spike:spike + 3] = 1.0 - tacho[spike:spike + 3]
+    pulses = rig.tacho_pulses(t, tacho, 60)
+    assert pulses.rejected >= 1
+    np.testing.assert_allclose(pulses.rpm(t), 1500.0, rtol=0.01)
+    inside = (t > pulses.times[0]) & (t < pulses.times[-1])
+    np.testing.assert_allclose(pulses.angle(t[inside]) - pulses.angle(t[inside])[0],
+                               theta[inside] - theta[inside][0], atol=2 * np.pi / 60 * 0.1)
+
+
+@pytest.mark.parametrize("pulses_per_rev, kind", [(60, "square"), (1, "sine")])
+def test_order_phases_stay_locked_to_the_crank_over_180_revolutions(pulses_per_rev, kind):
+    """Order 2 of known phase 40 deg over 180 revolutions at 1500 rpm, cut with the angle of
+    the tacho's pulses: within 2 deg everywhere (the speed integrated drifted by -175 deg)."""
+    fs = 50000.0 if kind == "square" else 5000.0          # a 1500 Hz tooth rate: 33 samples
+    t = np.arange(0.0, 180 / 25.0, 1 / fs)
+    theta = 2 * np.pi * 25.0 * t
+    if kind == "square":
+        tacho = (np.sin(pulses_per_rev * theta) > 0).astype(float)
+    else:
+        tacho = np.sin(theta) + 0.02 * np.random.default_rng(2).standard_normal(t.size)
+    y = np.cos(2 * theta + np.radians(40.0))
+    pulses = rig.tacho_pulses(t, tacho, pulses_per_rev)
+    # the reference: angle 0 at the first pulse, which sits at theta = 0 (mod 2 pi / pulses)
+    start = np.interp(pulses.times[0], t, theta)
+    track = pam.track_orders(t, y, pulses.rpm(t), [2.0], revolutions=4.0,
+                             angle=pulses.angle(t) + start)
+    phase = np.degrees(np.angle(track.phasors[:, 0]))
+    assert np.max(np.abs((phase - 40.0 + 180) % 360 - 180)) < 2.0
+    np.testing.assert_allclose(np.abs(track.phasors[:, 0]), 1.0, atol=0.02)
+
+
+def test_times_running_backwards_are_refused():
+    t = np.arange(0.0, 1.0, 1e-3)[::-1]
+    with pytest.raises(pam.ModelError, match=r"sample times must be finite and increasing"):
+        rig.rpm_from_tacho(t, np.sin(2 * np.pi * 20 * t), 1)

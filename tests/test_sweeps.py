@@ -348,3 +348,33 @@ def test_a_shear_k_with_its_shear_ratio_is_refused_in_both_paths():
                  lambda: pam.sweep(system, {"m3_x.k": [1e5], "m3.L_k": [2.0]}, grid=True)):
         with pytest.raises(pam.ModelError, match=r"'m3_x.k' and 'm3.L_k' both set the shear"):
             call()
+
+
+def test_ctrl_c_in_a_threaded_sweep_cancels_the_queued_chunks(monkeypatch):
+    """A real SIGINT while the sweep waits for its chunks: it reaches the caller within 2 s
+    (the chunks still queued are cancelled, not drained: 200 of 50 ms on two threads)."""
+    import os
+    import signal
+    import threading
+    import time
+
+    import pt_active_mount.studies.sweeps as sweeps
+    ran = []
+    original = sweeps._chunk
+
+    def slow(*args):
+        ran.append(args[-1])
+        time.sleep(0.05)
+        return original(*args)
+    monkeypatch.setattr(sweeps, "_chunk", slow)
+    monkeypatch.setattr(sweeps.os, "cpu_count", lambda: 2)
+    timer = threading.Timer(0.3, os.kill, (os.getpid(), signal.SIGINT))
+    began = time.monotonic()
+    timer.start()
+    with pytest.raises(KeyboardInterrupt):
+        pam.sweep(pam.example("park-singh-passive"), {"m1_z.k": np.linspace(2e5, 3e5, 400)},
+                  chunk_size=2, progress=False)
+    elapsed = time.monotonic() - began
+    timer.join()
+    assert elapsed < 2.0, f"{elapsed:.1f} s: {len(ran)} of 200 chunks ran"
+    assert len(ran) < 60

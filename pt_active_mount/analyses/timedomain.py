@@ -344,7 +344,7 @@ class OrderTrack(Result):
 
 
 def track_orders(t, signal, rpm, orders, revolutions: float = 8.0, name: str = "signal",
-                 unit: str = "") -> OrderTrack:
+                 unit: str = "", angle=None) -> OrderTrack:
     """Per-order amplitude and phase of a time signal by synchronous demodulation.
 
     Each order ``k`` is ``Y_k(t) = 2 <y e^{-j k theta}>``, the mean taken over a
@@ -368,6 +368,11 @@ def track_orders(t, signal, rpm, orders, revolutions: float = 8.0, name: str = "
         Window length in crank revolutions (> 0).
     name, unit : str
         What the signal is and its unit (e.g. ``"rx"``, ``"rad"``).
+    angle : array_like, optional
+        The crank angle at each time, rad, locked to the crank (a measured tacho's
+        ``rig.tacho_pulses(...).angle(t)``): the phases then hold over any number of
+        revolutions.  Default: ``rpm`` integrated (`crank_angle`), exact for a speed that
+        is known exactly (a simulation), drifting with any error of a measured one.
 
     Returns
     -------
@@ -391,7 +396,12 @@ def track_orders(t, signal, rpm, orders, revolutions: float = 8.0, name: str = "
     t = time_grid(t)
     y = profile("signal", signal, t)
     speed = profile("rpm", rpm, t)
-    theta = crank_angle(t, speed)
+    if angle is None:
+        theta = crank_angle(t, speed)
+    else:
+        theta = profile("angle", angle, t)
+        if np.any(np.diff(theta) < 0):
+            raise ModelError("angle: the crank angle must not decrease with time")
     orders = tuple(real_number("order", o, minimum=0.0, strict=True) for o in orders)
     if not orders:
         raise ModelError("orders: give at least one order to track")

@@ -35,7 +35,7 @@ from ..rig.correlation import correlate_frfs, correlate_modes, model_frfs
 from ..rig.estimation import estimate_frf
 from ..rig.identification import identify_path
 from ..rig.path_file import read_path, write_path
-from ..rig.speed import rpm_frequency_map, rpm_from_tacho
+from ..rig.speed import rpm_frequency_map, tacho_pulses
 from ..rig.uff import read_uff
 from ..rig.updating import update_model
 from ..analyses.timedomain import track_orders
@@ -513,13 +513,16 @@ def _orders(arguments, out):
     text_out = _stdout_outputs(arguments, out, "plot", "csv")
     data = read_channels(arguments.data)
     signal = data[arguments.channel]
+    angle = None
     if arguments.tacho:
-        rpm = rpm_from_tacho(data.t, data[arguments.tacho], arguments.pulses)
+        pulses = tacho_pulses(data.t, data[arguments.tacho], arguments.pulses)
+        rpm, angle = pulses.rpm(data.t), pulses.angle(data.t)   # orders locked to the crank
     else:
         rpm = data[arguments.rpm_channel]
     orders = arguments.order or [1.0, 2.0, 4.0]
     track = track_orders(data.t, signal, rpm, orders, revolutions=arguments.revolutions,
-                         name=arguments.channel, unit=data.units.get(arguments.channel, ""))
+                         name=arguments.channel, unit=data.units.get(arguments.channel, ""),
+                         angle=angle)
     speed_map = rpm_frequency_map(data, arguments.channel, rpm)
     if arguments.plot:
         _save_plot(speed_map.plot, arguments.plot, out=out)

@@ -464,6 +464,10 @@ def main(argv=None, out=None) -> int:
         message = " ".join(str(error).split())
         print(f"{PROG}: error: {message}", file=sys.stderr)
         return 2
+    except KeyboardInterrupt:
+        # every writer is atomic and a report is swapped in whole: nothing partial is left
+        print(f"{PROG}: interrupted", file=sys.stderr)
+        return 130
     return 0
 
 

@@ -20,6 +20,7 @@ import pathlib
 import pickle
 import re
 import shutil
+import tempfile
 import threading
 import warnings
 
@@ -579,16 +580,68 @@ def write_report(system, out_dir, f_hz=None, torque: float | None = None,
     except OSError as error:
         raise OutputError(f"out_dir = {str(folder)!r}: cannot be created ({error.strerror})") \
             from None
+    # written whole into a staging folder beside it, then swapped in: an interrupted or
+    # failed report (Ctrl-C, a full disk) leaves the previous one intact, or nothing
     try:
-        path, messages = _write_sections(system, folder, settings, threshold, load_cases,
-                                         test, processes)
+        stage = pathlib.Path(tempfile.mkdtemp(prefix=f".{folder.name}.partial-",
+                                              dir=folder.parent))
+    except OSError as error:
+        raise OutputError(f"out_dir = {str(folder)!r}: cannot write beside it "
+                          f"({error.strerror})") from None
+    umask = os.umask(0)
+    os.umask(umask)
+    stage.chmod(0o777 & ~umask)               # a folder as mkdir makes it, not mkdtemp's 0700
+    try:
+        _, messages = _write_sections(system, stage, settings, threshold, load_cases,
+                                      test, processes)
+        path = _swap_in(stage, folder)
     except BaseException:
+        shutil.rmtree(stage, ignore_errors=True)
         if created is not None:  # a failed report leaves nothing behind in folders it made
             shutil.rmtree(created, ignore_errors=True)
         raise
     for message in messages:
         warnings.warn(f"{system.name}: {message}", PlausibilityWarning, stacklevel=2)
     return path
+
+
+def _only_a_report(folder: pathlib.Path) -> bool:
+    """Whether ``folder`` holds nothing but what a report writes (or nothing at all)."""
+    return all(p.is_file() and (p.name in (_REPORT_MARKER, "report.html", "report.md")
+                                or p.suffix in (".png", ".gif"))
+               for p in folder.iterdir())
+
+
+def _swap_in(stage: pathlib.Path, folder: pathlib.Path) -> pathlib.Path:
+    """Put the finished report in ``stage`` at ``folder``; the path of its report.html.
+
+    A folder that holds only an earlier report (or nothing) is replaced whole by two
+    renames; one that holds other files too (``overwrite=True``) keeps them, and each of the
+    report's files replaces its namesake atomically.
+    """
+    try:
+        if not folder.exists() or _only_a_report(folder):
+            old = None
+            if folder.exists():
+                old = pathlib.Path(tempfile.mkdtemp(prefix=f".{folder.name}.old-",
+                                                    dir=folder.parent))
+                os.replace(folder, old / "report")
+            try:
+                os.replace(stage, folder)
+            except BaseException:
+                if old is not None:            # put the earlier report back
+                    os.replace(old / "report", folder)
+                raise
+            if old is not None:
+                shutil.rmtree(old, ignore_errors=True)
+        else:
+            for item in sorted(stage.iterdir(), key=lambda p: p.name == "report.html"):
+                os.replace(item, folder / item.name)       # the page last: it names the rest
+            stage.rmdir()
+    except OSError as error:
+        raise OutputError(f"out_dir = {str(folder)!r}: the finished report could not be put "
+                          f"in place ({error.strerror})") from None
+    return folder / "report.html"
 
 
 def _write_sections(system, folder, settings, threshold, load_cases, test, processes):

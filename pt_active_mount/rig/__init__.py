@@ -47,6 +47,8 @@ _EXPORTS = {
     "FrfEstimate": "rig.estimation",
     # rig.speed
     "rpm_from_tacho": "rig.speed",
+    "tacho_pulses": "rig.speed",
+    "TachoPulses": "rig.speed",
     "rpm_frequency_map": "rig.speed",
     "RpmFrequencyMap": "rig.speed",
     # rig.path_file

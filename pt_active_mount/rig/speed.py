@@ -20,16 +20,210 @@ from ..validation import real_number
 from .channels import ChannelData
 from .estimation import _segment_length
 
-__all__ = ["rpm_from_tacho", "rpm_frequency_map", "RpmFrequencyMap"]
+__all__ = ["rpm_from_tacho", "tacho_pulses", "TachoPulses", "rpm_frequency_map",
+           "RpmFrequencyMap"]
 
 
-def rpm_from_tacho(t, tacho, pulses_per_revolution: int, level: float | None = None):
-    """The engine speed from a tacho: pulse times by level crossing, then rpm over time.
+#: The highest engine speed a tacho is taken to show, rpm: pulses closer than one
+#: pulse interval at this speed are noise, not pulses.
+_MAX_RPM = 15000.0
+#: Hysteresis of the trigger, as a fraction of the signal's swing (1st to 99th percentile):
+#: a pulse counts when the signal rises from below ``level - h`` to above ``level + h``.
+_HYSTERESIS = 0.2
+#: An interval further than this from the local median interval is an outlier (a missed
+#: or an extra pulse, a glitch): left out of the speed, counted, and the pulse count kept.
+_OUTLIER = 0.3
 
-    Each rising crossing of ``level`` is timed by linear interpolation between samples;
-    one revolution takes ``pulses_per_revolution`` intervals, so the speed between two
-    pulses is ``60 / (pulses_per_revolution * interval)``, placed at the interval's middle
-    and interpolated (linearly, held at the ends) onto ``t``.
+
+@dataclass(frozen=True)
+class TachoPulses:
+    """The pulses of a tacho: their times and their crank angles, and what was rejected.
+
+    Attributes
+    ----------
+    times : ndarray
+        The accepted pulse times, s (each the crossing of the trigger level, interpolated).
+    angles : ndarray
+        The crank angle of each pulse, rad (0 at the first; ``2 pi / pulses`` apart, with
+        the pulses a missed one left out counted in).
+    pulses_per_revolution : int
+    rejected : int
+        Crossings rejected: closer than the minimum interval, or intervals that were
+        outliers against their neighbours.
+    level, hysteresis : float
+        The trigger level and half-width of its band, in the signal's units.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from pt_active_mount import rig
+    >>> t = np.arange(0, 1, 1e-4)
+    >>> pulses = rig.tacho_pulses(t, np.sin(2 * np.pi * 20.0 * t), 1)
+    >>> round(float(np.median(pulses.rpm(t))))
+    1200
+    """
+
+    times: np.ndarray
+    angles: np.ndarray
+    pulses_per_revolution: int
+    rejected: int
+    level: float
+    hysteresis: float
+
+    def rpm(self, t) -> np.ndarray:
+        """The speed at the times ``t``, rpm: the crank turns over one revolution's pulses
+        (``pulses_per_revolution`` intervals, so a wheel's tooth spacing and the sampling
+        of its edges average out) over their time, placed at the window's middle,
+        interpolated linearly and held at the ends."""
+        t = np.asarray(t, dtype=float)
+        n = max(1, min(self.pulses_per_revolution, self.times.size - 1))
+        turns = (self.angles[n:] - self.angles[:-n]) / (2 * np.pi)
+        rpm = 60.0 * turns / (self.times[n:] - self.times[:-n])
+        return np.interp(t, 0.5 * (self.times[n:] + self.times[:-n]), rpm)
+
+    def angle(self, t) -> np.ndarray:
+        """The crank angle at the times ``t``, rad: the pulses' angles interpolated linearly
+        between pulse times (locked to the crank, so no drift builds up), and continued at
+        the first and last interval's speed outside them."""
+        t = np.asarray(t, dtype=float)
+        theta = np.interp(t, self.times, self.angles)
+        first = (self.angles[1] - self.angles[0]) / (self.times[1] - self.times[0])
+        last = (self.angles[-1] - self.angles[-2]) / (self.times[-1] - self.times[-2])
+        theta = np.where(t < self.times[0], self.angles[0] + first * (t - self.times[0]), theta)
+        return np.where(t > self.times[-1], self.angles[-1] + last * (t - self.times[-1]),
+                        theta)
+
+
+def _crossing_times(t, x, first, last, level) -> np.ndarray:
+    """Where the least-squares line through samples ``first[k]..last[k]`` crosses ``level``."""
+    lengths = last - first + 1
+    index = np.repeat(first, lengths) + (np.arange(lengths.sum())
+                                         - np.repeat(np.cumsum(lengths) - lengths, lengths))
+    tau = t[index] - np.repeat(t[first], lengths)                # relative: epoch times too
+    y = x[index]
+    starts = np.cumsum(lengths) - lengths
+    n = lengths.astype(float)
+    st, sy = np.add.reduceat(tau, starts), np.add.reduceat(y, starts)
+    stt, sty = np.add.reduceat(tau * tau, starts), np.add.reduceat(tau * y, starts)
+    slope = (n * sty - st * sy) / (n * stt - st * st)
+    intercept = (sy - slope * st) / n
+    return t[first] + (level - intercept) / slope
+
+
+def _running_median(intervals: np.ndarray, width: int = 9) -> np.ndarray:
+    """The median of each interval's neighbourhood (``width`` intervals, held at the ends)."""
+    width = min(width, intervals.size) | 1
+    padded = np.pad(intervals, width // 2, mode="edge")
+    return np.median(np.lib.stride_tricks.sliding_window_view(padded, width), axis=1)
+
+
+def tacho_pulses(t, tacho, pulses_per_revolution: int, level: float | None = None,
+                 max_rpm: float = _MAX_RPM) -> TachoPulses:
+    """The pulses of a tacho signal, robust to a real pickup's noise.
+
+    A pulse is a rise from below ``level - h`` to above ``level + h`` (a Schmitt trigger,
+    ``h`` a fifth of the signal's swing between its 1st and 99th percentiles), timed where
+    the signal last crosses ``level`` before it, by linear interpolation between samples.
+    A pulse closer to the previous one than one interval at ``max_rpm`` is rejected; so is
+    an interval more than 30 % from the median of its neighbours (a glitch), while an
+    interval about k times the median counts k pulses (a missed one).
+
+    Parameters
+    ----------
+    t : array_like
+        Sample times, s (finite, increasing).
+    tacho : array_like
+        The tacho signal (any units), one value per time.
+    pulses_per_revolution : int
+        Pulses per crank revolution (>= 1).
+    level : float, optional
+        The trigger level; default halfway between the signal's 1st and 99th percentiles.
+    max_rpm : float
+        The highest speed the tacho can show, rpm (default 15000).
+
+    Returns
+    -------
+    TachoPulses
+        Pulse times and crank angles; ``.rpm(t)`` and ``.angle(t)``.
+
+    See Also
+    --------
+    rpm_from_tacho : the speed alone
+    track_orders : order cuts, with ``angle=`` locked to these pulses
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from pt_active_mount import rig
+    >>> t = np.arange(0, 2, 1e-4)
+    >>> noisy = np.sin(2 * np.pi * 20 * t) + 0.05 * np.random.default_rng(1).standard_normal(t.size)
+    >>> pulses = rig.tacho_pulses(t, noisy, 1)                       # 40 turns, the first at t = 0
+    >>> len(pulses.times), round(float(np.median(pulses.rpm(t))))
+    (39, 1200)
+    """
+    t = np.asarray(t, dtype=float)
+    tacho = np.asarray(tacho, dtype=float)
+    if t.ndim != 1 or tacho.shape != t.shape or t.size < 3:
+        raise ModelError(f"t and tacho: must be 1-D of the same length (got {t.shape} and "
+                         f"{tacho.shape})")
+    if not np.all(np.isfinite(t)) or np.any(np.diff(t) <= 0):
+        k = int(np.flatnonzero(~np.isfinite(t) | np.r_[False, np.diff(t) <= 0])[0])
+        raise ModelError(f"t[{k}] = {t[k]!r}: sample times must be finite and increasing")
+    if not np.all(np.isfinite(tacho)):
+        k = int(np.flatnonzero(~np.isfinite(tacho))[0])
+        raise ModelError(f"tacho[{k}] = {tacho[k]!r}: the tacho signal must be finite")
+    if isinstance(pulses_per_revolution, bool) or not isinstance(
+            pulses_per_revolution, (int, np.integer)) or pulses_per_revolution < 1:
+        raise ModelError(f"pulses_per_revolution = {pulses_per_revolution!r}: must be an "
+                         "integer >= 1")
+    max_rpm = real_number("max_rpm", max_rpm, minimum=0.0, strict=True)
+    low, high = np.percentile(tacho, [1, 99])
+    level = 0.5 * (low + high) if level is None else real_number("level", level)
+    h = _HYSTERESIS * (high - low)
+    # the Schmitt trigger, vectorised: the samples beyond the band, -1 below and +1 above;
+    # a pulse is a +1 that follows a -1 among them
+    beyond = np.flatnonzero((tacho < level - h) | (tacho > level + h))
+    state = np.where(tacho[beyond] > level + h, 1, -1)
+    fired = beyond[1:][(state[1:] == 1) & (state[:-1] == -1)]
+    # timed where a straight line through the rise (the last sample below the band to the
+    # first above it, every sample between lying in the band) crosses the level: with two
+    # samples the interpolation between them, with many a least-squares line that averages
+    # the pickup's noise out
+    armed = beyond[:-1][(state[1:] == 1) & (state[:-1] == -1)]
+    times = _crossing_times(t, tacho, armed, fired, level)
+    shortest = 60.0 / (pulses_per_revolution * max_rpm)
+    keep = np.r_[True, np.diff(times) >= shortest][:times.size]
+    rejected = int(np.sum(~keep))
+    times = times[keep]
+    if times.size < 3:
+        raise ModelError(f"tacho: {times.size} pulses through level {level:.6g} (band "
+                         f"+-{h:.3g}); need at least 3 pulses (check the level and the channel)")
+    # an interval far from a whole number of its neighbours' median ends in a glitch: that
+    # pulse is dropped (its interval joins the next) until none is left
+    for _ in range(times.size):
+        intervals = np.diff(times)
+        typical = _running_median(intervals)
+        count = np.maximum(np.rint(intervals / typical), 1.0)    # pulses each interval spans
+        off = np.flatnonzero(np.abs(intervals / (count * typical) - 1.0) > _OUTLIER)
+        if off.size == 0 or times.size <= 3:
+            break
+        times = np.delete(times, off[:1] + 1)    # one at a time: a glitch skews its window
+        rejected += 1
+    angles = 2 * np.pi / pulses_per_revolution * np.r_[0.0, np.cumsum(count)]
+    for array in (times, angles):
+        array.setflags(write=False)
+    return TachoPulses(times, angles, int(pulses_per_revolution), rejected, float(level),
+                       float(h))
+
+
+def rpm_from_tacho(t, tacho, pulses_per_revolution: int, level: float | None = None,
+                   max_rpm: float = _MAX_RPM):
+    """The engine speed from a tacho: its pulses (`tacho_pulses`), then rpm over time.
+
+    The speed between two pulses is ``60 / (pulses_per_revolution * interval)``, placed at
+    the interval's middle and interpolated (linearly, held at the ends) onto ``t``; a
+    pickup's noise is rejected by the trigger's hysteresis, the minimum interval and the
+    outlier test of `tacho_pulses`.
 
     Parameters
     ----------
@@ -41,6 +235,8 @@ def rpm_from_tacho(t, tacho, pulses_per_revolution: int, level: float | None = N
         Pulses per crank revolution (>= 1).
     level : float, optional
         The trigger level; default halfway between the signal's 1st and 99th percentiles.
+    max_rpm : float
+        The highest speed the tacho can show, rpm.
 
     Returns
     -------
@@ -49,6 +245,7 @@ def rpm_from_tacho(t, tacho, pulses_per_revolution: int, level: float | None = N
 
     See Also
     --------
+    tacho_pulses : the pulses, their crank angles and what was rejected
     track_orders : order cuts at this speed
     rpm_frequency_map : a colour map over rpm and frequency
 
@@ -62,30 +259,7 @@ def rpm_from_tacho(t, tacho, pulses_per_revolution: int, level: float | None = N
     >>> float(np.round(np.median(rpm)))
     1500.0
     """
-    t = np.asarray(t, dtype=float)
-    tacho = np.asarray(tacho, dtype=float)
-    if t.ndim != 1 or tacho.shape != t.shape or t.size < 3:
-        raise ModelError(f"t and tacho: must be 1-D of the same length (got {t.shape} and "
-                         f"{tacho.shape})")
-    if isinstance(pulses_per_revolution, bool) or not isinstance(
-            pulses_per_revolution, (int, np.integer)) or pulses_per_revolution < 1:
-        raise ModelError(f"pulses_per_revolution = {pulses_per_revolution!r}: must be an "
-                         "integer >= 1")
-    if level is None:
-        low, high = np.percentile(tacho, [1, 99])
-        level = 0.5 * (low + high)
-    level = real_number("level", level)
-    above = tacho >= level
-    rising = np.flatnonzero(~above[:-1] & above[1:])
-    if rising.size < 3:
-        raise ModelError(f"tacho: {rising.size} rising crossings of level {level:.6g}; "
-                         "need at least 3 pulses (check the level and the channel)")
-    fraction = (level - tacho[rising]) / (tacho[rising + 1] - tacho[rising])
-    times = t[rising] + fraction * (t[rising + 1] - t[rising])
-    intervals = np.diff(times)
-    rpm = 60.0 / (pulses_per_revolution * intervals)
-    middles = 0.5 * (times[1:] + times[:-1])
-    return np.interp(t, middles, rpm)
+    return tacho_pulses(t, tacho, pulses_per_revolution, level, max_rpm).rpm(t)
 
 
 @dataclass(frozen=True)

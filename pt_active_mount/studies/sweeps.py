@@ -504,7 +504,8 @@ def sweep(system, parameters: dict, grid: bool | None = None, f_hz=None, inputs=
             from error
     finally:
         if pool is not None:
-            pool.shutdown()
+            # an interrupt or an error: queued chunks are cancelled, not run to the end
+            pool.shutdown(cancel_futures=True)
     failures = tuple(failures)
     if failures and (on_error == "raise" or len(failures) == len(values)):
         index, message = failures[0]
