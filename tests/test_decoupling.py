@@ -260,3 +260,48 @@ def test_an_optimisation_reports_in_sentences():
                                  maxiter=2)
     assert result.message.startswith("The optimiser (L-BFGS-B) ") and result.message in \
         result.table() and "(" + result.message not in result.table()
+
+
+def _focal_box(theta_deg):
+    """A box on four mounts leaning +-theta in the y-z plane (compression axes meeting above
+    the mounts), whose decoupling tilt has a closed form (below)."""
+    kp, ks, b, h, a = 300e3, 75e3, 0.2, 0.1, 0.3
+    c = 1e-4                                  # damping proportional to stiffness, s
+    mounts = [pam.Mount(f"m{i}", (x, y, -h), x=pam.Rubber(ks, c * ks), y=pam.Rubber(ks, c * ks),
+                        z=pam.Rubber(kp, c * kp), angles_deg=(np.sign(y) * theta_deg, 0, 0))
+              for i, (x, y) in enumerate([(a, b), (a, -b), (-a, b), (-a, -b)], 1)]
+    return pam.MountingSystem(pam.RigidBody(100.0, [[16, 0, 0], [0, 10, 0], [0, 0, 12]]),
+                              mounts, name="box")
+
+
+def _focal_tilt_deg():
+    """K_{y,rx} = sum h (kp sin^2 + ks cos^2) - b (kp - ks) sin cos = 0: the smaller root of
+    kp h t^2 - b (kp - ks) t + ks h = 0, t = tan(theta)."""
+    kp, ks, b, h = 300e3, 75e3, 0.2, 0.1
+    t = (b * (kp - ks) - np.sqrt(b ** 2 * (kp - ks) ** 2 - 4 * kp * ks * h ** 2)) / (2 * kp * h)
+    return float(np.degrees(np.arctan(t)))
+
+
+def test_a_local_optimum_short_of_the_target_says_so_and_names_the_way_out():
+    """Roll purity falls (0.56 -> 0.51 near 4 deg) before it rises to 1 at the focal tilt
+    (10.81 deg, closed form): a local method from the untilted box stops at a local minimum
+    (purity 0.57) and must say it is one, with the way out, never "converged" alone."""
+    focal = _focal_tilt_deg()
+    assert focal == pytest.approx(10.8123, abs=1e-3)
+    assert pam.core.roll_purity(_focal_box(focal))[1] > 0.9999     # the target is reachable
+    purity = [pam.core.roll_purity(_focal_box(t))[1] for t in (0.0, 4.0, focal)]
+    assert purity[1] < purity[0] < purity[2]                       # falls before it rises
+    result = pam.optimise_layout(_focal_box(0.0), {f"m{i}.angles.x": (-30, 30)
+                                                   for i in range(1, 5)}, method="Powell")
+    assert result.after.purity < 0.6 and result.optimum == "local" and not result.reached_target
+    assert "converged to a local minimum" in result.message
+    assert "differential_evolution" in result.message and "above its least value 0" in \
+        result.message and f"roll purity {result.after.purity:.4f} of 1" in result.message
+    assert result.as_dict()["optimum"] == "local"
+
+
+def test_a_layout_that_meets_every_term_is_a_global_optimum():
+    result = pam.optimise_layout(pam.example("park-singh-coupled"),
+                                 {"m1.location.z": (-0.1, 0.05), "m1.angles.x": (-30, 30)})
+    assert result.reached_target and result.optimum == "global"
+    assert "local" not in result.message

@@ -114,7 +114,13 @@ class LayoutOptimisation(Result):
     before, after : DecouplingReport
     success : bool
     message : str
-        A complete sentence: converged or not, why (scipy's status, as words).
+        A complete sentence: converged or not, why (scipy's status, as words), and for an
+        answer short of the target whether it is a local minimum and the way out.
+    optimum : {"global", "local", "best found"}
+        ``"global"`` when the objective reached its least value 0 (`reached_target`: no
+        layout does better); above it, ``"local"`` for a local method (the minimum
+        nearest the start: a lower one may exist), ``"best found"`` for
+        ``differential_evolution`` (a search of the whole box, without a proof).
     definition : str
         The objective minimised, ``J = w x term + ...`` (the terms the call used).
     terms_before, terms_after : dict
@@ -145,6 +151,13 @@ class LayoutOptimisation(Result):
     definition: str = ""
     terms_before: dict | None = None
     terms_after: dict | None = None
+    optimum: str = "local"
+
+    @property
+    def reached_target(self) -> bool:
+        """Whether the objective reached its least value, 0 (every term met): then the layout
+        is a global optimum, whatever method found it."""
+        return self.objective_after <= _OBJECTIVE_TOLERANCE
 
     def table(self) -> str:
         """Objective and roll purity before and after, and every optimised parameter."""
@@ -176,7 +189,8 @@ class LayoutOptimisation(Result):
                 "frequencies_after_hz": self.after.frequencies_hz.tolist(),
                 "success": self.success, "message": self.message,
                 "evaluations": self.evaluations, "objective": self.definition,
-                "terms_before": self.terms_before, "terms_after": self.terms_after}
+                "terms_before": self.terms_before, "terms_after": self.terms_after,
+                "optimum": self.optimum, "reached_target": self.reached_target}
 
 
 def optimise_layout(system, variables: dict, band_hz=None, min_separation_hz=None,
@@ -294,13 +308,31 @@ def optimise_layout(system, variables: dict, band_hz=None, min_separation_hz=Non
     terms_before = _objective_terms(system, band_hz, min_separation_hz, weights)
     terms_after = _objective_terms(optimised, band_hz, min_separation_hz, weights)
     after = float(sum(terms_after.values()))
+    report_after = decoupling_report(optimised)
+    optimum = "global" if after <= _OBJECTIVE_TOLERANCE else \
+        "best found" if method == "differential_evolution" else "local"
+    message = _optimiser_message(result, method, maxiter, after, optimum)
+    if optimum != "global":
+        message += " " + _short_of_target(method, after, terms_after, report_after.purity)
     return LayoutOptimisation(optimised, values, start, bounds, np.array(history),
-                              objective_before, after,
-                              decoupling_report(system), decoupling_report(optimised),
+                              objective_before, after, decoupling_report(system), report_after,
                               bool(result.success) or after <= _OBJECTIVE_TOLERANCE,
-                              _optimiser_message(result, method, maxiter, after),
-                              len(history), _definition(terms_after, weights), terms_before,
-                              terms_after)
+                              message, len(history), _definition(terms_after, weights),
+                              terms_before, terms_after, optimum)
+
+
+def _short_of_target(method: str, objective: float, terms: dict, purity: float) -> str:
+    """What an answer above the objective's least value 0 is, and the way out, in words."""
+    unmet = ", ".join(f"{k} {v:.3g}" for k, v in terms.items() if v > _OBJECTIVE_TOLERANCE)
+    where = (f"J = {objective:.3g} is above its least value 0 (unmet: {unmet}; roll purity "
+             f"{purity:.4f} of 1)")
+    if method == "differential_evolution":
+        return (f"It is the best layout the global search found, not a proven optimum: "
+                f"{where}; the targets may not all be reachable within the bounds, or a "
+                "larger maxiter finds more.")
+    return (f"It is a local minimum only, the one nearest the start: {where}, and a lower "
+            "one may lie elsewhere in the bounds; method='differential_evolution' searches "
+            "the whole box, or start from another layout.")
 
 
 #: scipy's terse status texts, in words.
@@ -312,7 +344,8 @@ _SCIPY_TEXTS = {
 }
 
 
-def _optimiser_message(result, method: str, maxiter: int, objective: float | None = None) -> str:
+def _optimiser_message(result, method: str, maxiter: int, objective: float | None = None,
+                       optimum: str = "") -> str:
     """A complete sentence for a scipy ``OptimizeResult``: converged or not, why, what to do.
 
     Convergence is judged by the objective's own tolerance first: its least value
@@ -328,6 +361,8 @@ def _optimiser_message(result, method: str, maxiter: int, objective: float | Non
         The iteration limit given.
     objective : float, optional
         The objective reached.
+    optimum : str, optional
+        ``"local"`` says a converged local method found a local minimum.
 
     Returns
     -------
@@ -352,7 +387,8 @@ def _optimiser_message(result, method: str, maxiter: int, objective: float | Non
         words = raw.rstrip(".").strip() or "no reason given"
         words = words.lower() if words.isupper() else words[0].lower() + words[1:]
     if result.success:
-        return f"The optimiser ({method}) converged: {words}."
+        local = " to a local minimum" if optimum == "local" else ""
+        return f"The optimiser ({method}) converged{local}: {words}."
     if "maximum number" in raw.lower() or getattr(result, "nit", 0) >= maxiter:
         return (f"The optimiser ({method}) stopped after {maxiter} iterations without "
                 "converging; the result is the best layout found (a larger maxiter continues).")
