@@ -7,7 +7,8 @@ import pytest
 from conftest import expect_error
 
 import pt_active_mount as pam
-from pt_active_mount.analyses.actuator import REDUCTION_CAP_DB, _PLAUSIBLE_STROKE
+from pt_active_mount.analyses.actuator import REDUCTION_CAP_DB
+from pt_active_mount.analyses._plausibility import PLAUSIBLE_STROKE
 
 F = np.linspace(2.0, 50.0, 25)
 
@@ -310,7 +311,9 @@ def _designed(*args, **kwargs):
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         design = pam.design_actuator(*args, **kwargs)
-    messages = [str(w.message) for w in caught if w.category is pam.PlausibilityWarning]
+    # the modes' own judgement (light damping, once per system) is complex_modes', not the design's
+    messages = [str(w.message) for w in caught if w.category is pam.PlausibilityWarning
+                and "damped less than" not in str(w.message)]
     assert [w for w in caught if w.category is not pam.PlausibilityWarning] == []
     assert len(messages) == len(design.plausibility())
     return design, messages
@@ -322,7 +325,7 @@ def test_commands_beyond_any_stroke_warn_with_their_size():
     design, messages = _designed(TRANSVERSE, BAND, torque=60.0, targets=["F_rod_x"])
     assert design.reduction_db("F_rod_x").min() > 100          # exact: it is cancelled
     largest = design.amplitude.max()
-    assert largest > 10 * _PLAUSIBLE_STROKE
+    assert largest > 10 * PLAUSIBLE_STROKE
     [stroke] = [m for m in messages if "plausible stroke" in m]
     assert f"commands up to {1e3 * largest:.3g} mm (at " \
         f"{BAND[np.argmax(design.amplitude[0])]:.4g} Hz)" in stroke

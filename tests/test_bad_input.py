@@ -478,7 +478,10 @@ def test_cli_bad_input_exits_2_with_one_line_and_changes_nothing(argv, workspace
     assert main(argv, out=io.StringIO()) == 2
     err = capsys.readouterr().err
     lines = err.strip().splitlines()
-    assert len(lines) == 1 and lines[0].startswith("pt-active-mount: error: "), err
+    # one error line, last; before it at most the judgements of what was computed (a
+    # lightly damped model warns), each one line of its own
+    assert lines[-1].startswith("pt-active-mount: error: "), err
+    assert all(line.startswith("pt-active-mount: warning: ") for line in lines[:-1]), err
     assert "Traceback" not in err
     assert _snapshot(workspace) == before  # nothing changed, nothing new (no half-written file)
 

@@ -246,9 +246,15 @@ def test_the_report_opens_with_a_summary_whose_numbers_are_the_apis(name, tmp_pa
     static = pam.static_analysis(system, torque=engine.mean_torque if engine else 0.0,
                                  gear_ratio=engine.gear_ratio if engine else None)
     assert summary["Static sag"].startswith(f"CG z {1e3 * static.displacement[2]:.4g} mm")
-    # the warnings the summary lists are the design's, and write_report raised them too
+    # the warnings the summary lists are the modes', the response's and the design's (the
+    # one judgement of each, analyses._plausibility), and write_report raised them too
     listed = [row[1] for row in dict(reader.tables)["summary"][1:] if row[0] == "Warning"]
-    assert listed == list(design.plausibility()) and listed
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", pam.PlausibilityWarning)
+        response = pam.harmonic_response(system, f, torque=settings.torque)
+    assert listed == list(modes.plausibility() + response.plausibility()
+                          + design.plausibility()) and listed
+    assert any("mount lift-off: " in m for m in listed)     # kN against a few hundred N
     assert [str(w.message) for w in caught if w.category is pam.PlausibilityWarning] == \
         [f"{name}: {message}" for message in listed]
     # every link of the summary leads to a section of the page

@@ -93,9 +93,10 @@ def test_a_solution_on_a_bound_is_warned_about():
     truth = {"m2_z.k": 400e3, "m3_z.k": 280e3, "m4_z.k": 280e3}
     with pytest.warns(pam.PlausibilityWarning, match="ended on a bound"):
         rig.update_model(BASE, _test(truth), {"m2_z.k": (200e3, 350e3)})
-    with warnings.catch_warnings():
-        warnings.simplefilter("error")
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
         rig.update_model(BASE, _test(truth), {"m2_z.k": (200e3, 500e3)})
+    assert [str(w.message) for w in caught if "damped less than" not in str(w.message)] == []
 
 
 def test_frfs_need_the_whole_test_and_something_must_be_fitted():

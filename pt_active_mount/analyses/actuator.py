@@ -31,6 +31,7 @@ from ..validation import frequency_grid, name_selection, real_number
 from ..core.signals import phase_in_degrees, roundoff_scale, signal_unit, without_roundoff
 from ..core.least_squares import disk_least_squares
 from .methods import _BASE_LOAD_NAMES, _evaluate_response, _require_stable
+from ._plausibility import command_judgements
 
 __all__ = ["design_actuator", "ActuatorDesign", "REDUCTION_CAP_DB"]
 
@@ -103,7 +104,6 @@ REDUCTION_CAP_DB = 120.0
 #: The largest command an active mount's actuator plausibly makes, m: beyond it (with no
 #: stroke limit given) a design warns.  Electromagnetic actuators of active mounts move
 #: about +-1 mm; 3 mm leaves room for a long-stroke one.
-_PLAUSIBLE_STROKE = 3e-3
 #: A target reduced by less than 1 dB (median over the band) while another DOF rises by more
 #: than this, dB, is a design with little authority: it warns.
 _LITTLE_AUTHORITY_DB = 6.0
@@ -369,15 +369,10 @@ class ActuatorDesign(Result):
         worst = max(worst, default=None)
         rises = "" if worst is None or worst[0] <= 0.0 else \
             f"; {worst[1]} rises by up to {worst[0]:.1f} dB (at {worst[2]:.4g} Hz)"
-        for i, mount in enumerate(self.actuators):
-            largest = float(self.amplitude[i].max())
-            if not np.isfinite(self.stroke_limit[i]) and largest > _PLAUSIBLE_STROKE:
-                k = int(np.argmax(self.amplitude[i]))
-                messages.append(
-                    f"actuator {mount}: commands up to {1e3 * largest:.3g} mm (at "
-                    f"{self.f_hz[k]:.4g} Hz), beyond a plausible stroke of "
-                    f"{1e3 * _PLAUSIBLE_STROKE:g} mm, with no stroke limit given{rises}; "
-                    "give stroke_limit (--stroke-limit) for a design an actuator can make")
+        for message in command_judgements(self.actuators, self.amplitude, self.f_hz,
+                                          self.stroke_limit):
+            messages.append(f"{message}, with no stroke limit given{rises}; give stroke_limit "
+                            "(--stroke-limit) for a design an actuator can make")
         for target in self.targets:
             median = float(np.median(self.reduction_db(target)))
             if median < 1.0 and worst is not None and worst[0] > _LITTLE_AUTHORITY_DB:

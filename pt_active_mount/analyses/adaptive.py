@@ -40,6 +40,7 @@ from ..validation import real_number
 from .engine import _check_sampling, crank_angle, profile, time_grid
 from .feedback import with_actuators
 from ..core.signals import phase_in_degrees
+from ._plausibility import command_judgements, warn
 from .secondary import path_channels
 from .timedomain import TimeResponse, track_orders
 
@@ -798,8 +799,18 @@ def fxlms(system, t, rpm, torque_orders: dict, targets=None, actuators=None, ste
     exceeded = [n for n, v in limits.items() if v["exceeded"]]
     if exceeded:
         message += f"; beyond the actuator limits: {', '.join(exceeded)}"
-    return FxlmsResult(t, errors, commands, tuple(orders), tuple(actuators), tuple(targets),
-                       history, step, bound, mu, diverged, saturated, message, signals, limits,
-                       tuple("m" if a not in models else "A" if models[a].drive == "current"
-                             else "V" for a in actuators), radius, float(tau),
-                       float(speed[len(t) - 1]), np.array(speed[:len(t)]))
+    result = FxlmsResult(t, errors, commands, tuple(orders), tuple(actuators), tuple(targets),
+                         history, step, bound, mu, diverged, saturated, message, signals,
+                         limits, tuple("m" if a not in models else "A"
+                                       if models[a].drive == "current" else "V"
+                                       for a in actuators), radius, float(tau),
+                         float(speed[len(t) - 1]), np.array(speed[:len(t)]))
+    if not diverged:
+        # the converged strokes of the ideal actuators (a model's command is a current)
+        ideal = [j for j, a in enumerate(actuators) if a not in models]
+        final = np.abs(result.final_commands()).T[ideal]               # (actuators, orders)
+        f_orders = np.array(orders) * result.final_rpm / 60.0
+        strokes = np.full(len(ideal), limit)                   # inf without a stroke limit
+        warn(system.name, [m + " (the converged command)" for m in command_judgements(
+            [actuators[j] for j in ideal], final, f_orders, strokes)])
+    return result

@@ -15,6 +15,9 @@ from ..model.body import AXES
 from ..model.system import require_system
 from ..results import ZERO_TEXT, Result, magnitude_text
 from ..validation import frequency_grid, identifier, real_number
+from ._plausibility import (command_judgements, lift_off_judgements, motion_judgements,
+                           warn)
+from .statics import static_analysis
 from .methods import (_ACCELERATION_REFERENCE, _GROUND_INPUTS, _base_load, _evaluate_response,
                       _require_stable)
 
@@ -236,6 +239,24 @@ class HarmonicResponse(Result):
             result[mount.name] = local if frame == "principal" else mount.rotation @ local
         return result
 
+    def plausibility(self) -> tuple:
+        """What makes this response implausible for the linear model, one message each.
+
+        Commands beyond a plausible stroke, body motions beyond the small-motion range or
+        a mount's travel, mounts whose dynamic force passes their static preload (lift-off):
+        ``analyses._plausibility``, the one place they are judged.
+        `harmonic_response` warns each as a `PlausibilityWarning`; the report lists them.
+        """
+        system = self._system()
+        mounts = list(self.commands)
+        messages = command_judgements(mounts, [np.broadcast_to(np.abs(np.asarray(
+            self.commands[m][0], dtype=float)), self.f_hz.shape) for m in mounts],
+            self.f_hz) if mounts else []
+        messages += motion_judgements(self, system)
+        if any(name.startswith("F_") for name in self.outputs):
+            messages += lift_off_judgements(self, static_analysis(system))
+        return tuple(messages)
+
     def table(self) -> str:
         """Peak magnitude of every output, its unit and the frequency where it occurs."""
         lines = [f"{'output':<10} {'peak':>15} {'unit':<4} {'at [Hz]':>8}"]
@@ -333,6 +354,13 @@ def harmonic_response(system, f_hz, torque: float = 100.0, commands=None,
     HarmonicResponse
         The complex amplitudes of every output, by superposition.
 
+    Warns
+    -----
+    PlausibilityWarning
+        For each of `HarmonicResponse.plausibility`: a command beyond a plausible stroke,
+        a rotation beyond 0.1 rad or a translation beyond a mount's travel, a mount whose
+        dynamic force passes its static preload (lift-off).
+
     See Also
     --------
     design_actuator : the commands that minimise chosen outputs
@@ -372,5 +400,7 @@ def harmonic_response(system, f_hz, torque: float = 100.0, commands=None,
         weights = np.array([np.broadcast_to(v, f.shape) for v in [torque] + phasors])
         f, _, outputs, data = _evaluate_response(system, f, inputs, outputs, method)
         amplitudes = np.einsum("oif,if->of", data, weights)
-    return HarmonicResponse(system.name, f, tuple(outputs), amplitudes, torque, commands, method,
-                            base, system)
+    response = HarmonicResponse(system.name, f, tuple(outputs), amplitudes, torque, commands,
+                                method, base, system)
+    warn(system.name, response.plausibility())
+    return response

@@ -14,6 +14,7 @@ from ..model.body import DOF_NAMES
 from ..model.system import require_system
 from ..results import Result, Table
 from ..validation import real_number
+from ._plausibility import damping_judgements, warn
 
 __all__ = ["Mode", "ModeSet", "ModalSolution", "solve_modes", "complex_modes", "real_modes",
            "kinetic_energy_fractions"]
@@ -153,6 +154,11 @@ class ModeSet(Result, tuple):
                                                            for e in m.kinetic_energy)
                             for i, m in enumerate(self)),
                       ("d", ".3f", ".3f", "", "") + (".1f",) * len(self.coordinates)),)
+
+    def plausibility(self) -> tuple:
+        """What makes these modes implausible, one message each: body modes damped less
+        than 1 % (``analyses._plausibility``); `complex_modes` warns it once per system."""
+        return tuple(damping_judgements(self))
 
     def table(self) -> str:
         """A readable table: frequency, damping, kind, dominant DOFs, kinetic energy in %."""
@@ -687,6 +693,11 @@ def complex_modes(system) -> ModeSet:
         The modes (eigenvalues, shapes, damping, kinetic energies), lowest frequency first;
         cached: the same read-only result for every call on this system.
 
+    Warns
+    -----
+    PlausibilityWarning
+        Once per system, when a body mode is damped less than 1 %.
+
     See Also
     --------
     real_modes : the undamped modes at one stiffness
@@ -728,9 +739,12 @@ def _complex_modes(system) -> ModeSet:
         array.setflags(write=False)  # shared by every caller of the cached modes
     picked = solution.picked[0, :len(modes)].copy()
     picked.setflags(write=False)
-    return ModeSet(modes, method="complex", eigenvalues=values, right=right, left=left,
-                   picked=picked, first_order_form=form, stiffness="spectrally varying K(s)",
-                   system=system)
+    result = ModeSet(modes, method="complex", eigenvalues=values, right=right, left=left,
+                     picked=picked, first_order_form=form, stiffness="spectrally varying K(s)",
+                     system=system)
+    # once per system, where the modes are computed (complex_modes -> cached -> here)
+    warn(system.name, damping_judgements(result), stacklevel=5)
+    return result
 
 
 def real_modes(system, frequency_hz: float | None = None) -> ModeSet:

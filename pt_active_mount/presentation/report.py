@@ -302,6 +302,8 @@ def _modes_section(doc, system, settings, **options):
     doc.paragraph("Complex eigensolution with the spectrally-varying mounts (Eqs. 31-32); "
                   "kinetic energy in % of each mode, full mass matrix.")
     doc.add(modes.tables()[0])
+    for message in modes.plausibility():
+        doc.warn(message, "modes")
     body_modes = [m for m in modes if m.kind != "mount"]
     # pair each real mode with the complex body mode of the most similar energy distribution
     overlap = np.array([[r.kinetic_energy @ c.kinetic_energy for c in body_modes] for r in real])
@@ -362,6 +364,8 @@ def _response_section(doc, system, settings, method, **options):
     response = harmonic_response(system, f, torque=torque, method=method)
     doc.figure(lambda: response.plot(labels=[f"T = {torque:g} N m"]), "frf",
                f"CG motions under T = {torque:g} N m, {f[0]:g}-{f[-1]:g} Hz")
+    for message in response.plausibility():
+        doc.warn(message, "response")
 
 
 def _receiver_section(doc, system, settings, method, **options):
@@ -564,7 +568,9 @@ def write_report(system, out_dir, f_hz=None, torque: float | None = None,
                           "earlier report; the report would replace report.html, report.md "
                           "and its figures there (use another folder, or overwrite=True / "
                           "--force)")
-    settings = analysis_settings(system, f_hz, torque, stroke_limit)
+    with warnings.catch_warnings():   # the summary lists them; write_report warns once
+        warnings.simplefilter("ignore", PlausibilityWarning)
+        settings = analysis_settings(system, f_hz, torque, stroke_limit)
     if test is not None and not isinstance(test, UffData):
         raise ModelTypeError(f"test = {test!r:.80}: must be UffData (rig.read_uff)")
     threshold = real_number("threshold", threshold, minimum=0.0, strict=True)
@@ -669,7 +675,9 @@ def _write_sections(system, folder, settings, threshold, load_cases, test, proce
     for title, anchor, section in sections:
         doc.heading(title, anchor=anchor)
         try:
-            section(doc, system, **options)
+            with warnings.catch_warnings():   # the summary lists them; write_report warns once
+                warnings.simplefilter("ignore", PlausibilityWarning)
+                section(doc, system, **options)
         except ModelError as error:  # e.g. measured tables: no modes, no state space
             doc.paragraph(f"Not available for this system: {error}")
             doc.summarise("unavailable", title, f"not available: {error}", anchor)
