@@ -161,3 +161,105 @@ def test_a_measured_receptance_becomes_a_receiver(tmp_path):
     receiver = rig.read_uff(_write(tmp_path / "body.uff", sets)).receptance_receiver({4: "m1"})
     np.testing.assert_allclose(receiver.laplace_receptance(2j * np.pi * np.array([50.0]))[0], H,
                                rtol=1e-5)
+
+
+def _time_set(values, spec, direction=0, node=7, binary=0, label="", exponents=(0, 0, 0)):
+    t = np.arange(len(values)) * 1e-3
+    record = pyuff.prepare_58(binary=binary, func_type=1, id1="channel", rsp_node=node,
+                            rsp_dir=direction, ref_node=0, ref_dir=0, abscissa_spacing=1,
+                            abscissa_spec_data_type=17, ordinate_spec_data_type=min(spec, 20),
+                            ordinate_len_unit_exp=exponents[0],
+                            ordinate_force_unit_exp=exponents[1],
+                            ordinate_temp_unit_exp=exponents[2], ordinate_axis_units_lab=label,
+                            orddenom_spec_data_type=0, data=np.asarray(values, dtype=float),
+                            x=t)
+    # pyuff's prepare_58 checks types up to 20; its writer takes 21 (sound pressure) as is
+    return {**record, "ordinate_spec_data_type": spec}
+
+
+@pytest.mark.parametrize("sets, quantity, unit, expected", [
+    # a microphone: sound pressure, a scalar channel (direction 0), SI file
+    ([_time_set([2000.0, -1000.0], 21)], "sound pressure", "Pa", [2000.0, -1000.0]),
+    # the same pressure in a mm-N file, exponents given: 0.002 N/mm^2 is 2000 Pa
+    ([MM, _time_set([0.002, -0.001], 15, exponents=(-2, 1, 0))], "pressure", "Pa",
+     [2000.0, -1000.0]),
+    # and without exponents, the quantity's own dimension (L^-2 F): the same
+    ([MM, _time_set([0.002, -0.001], 15)], "pressure", "Pa", [2000.0, -1000.0]),
+    # a voltage: a general ordinate labelled V, no length or force in it
+    ([MM, _time_set([1.5, -0.5], 1, label="V")], "voltage", "V", [1.5, -0.5]),
+    # a strain gauge: dimensionless
+    ([MM, _time_set([1e-4, 2e-4], 3, direction=1)], "strain", "", [1e-4, 2e-4]),
+    # a thermocouple in deg C under the 164's offset of 273.15
+    ([MM, _time_set([20.0, 25.0], 5, exponents=(0, 0, 1))], "temperature", "K",
+     [293.15, 298.15]),
+    # a velocity in mm/s, binary 58b
+    ([MM, _time_set([5.0, -2.0], 11, direction=3, binary=1)], "velocity", "m/s",
+     [0.005, -0.002]),
+    # a force in N in a mm-N file: unchanged
+    ([MM, _time_set([10.0, 20.0], 13, direction=-3)], "force", "N", [10.0, 20.0]),
+], ids=["sound-pressure-scalar", "pressure-mm", "pressure-mm-no-exponents", "voltage",
+        "strain", "temperature", "velocity-58b", "force"])
+def test_every_ordinate_quantity_reads_in_its_own_si_unit(tmp_path, sets, quantity, unit,
+                                                          expected):
+    """Written by pyuff, read back: the quantity named as it is, scaled by dataset 164's
+    factor to the power of its own dimension (2000 Pa once read back as 2.0 m)."""
+    data = rig.read_uff(_write(tmp_path / "channels.uff", sets))
+    [function] = data.functions
+    assert (function.kind, function.quantity, function.unit) == ("time", quantity, unit)
+    np.testing.assert_allclose(function.data, expected, rtol=1e-6)
+    channels = data.time()
+    [name] = channels.channels
+    assert channels.units[name] == unit
+
+
+def test_a_scalar_channel_is_named_by_its_node_and_s(tmp_path):
+    data = rig.read_uff(_write(tmp_path / "mic.uff", [_time_set([1.0, 2.0], 21, node=12)]))
+    assert list(data.time().channels) == ["12:S"] and rig.dof_name(12, 0) == "12:S"
+
+
+@pytest.mark.parametrize("spec, words", [
+    (0, "field 'ordinate_spec_data_type' = 0 (unknown): not a quantity"),
+    (20, "field 'ordinate_spec_data_type' = 20: not a quantity"),      # an order axis
+])
+def test_an_ordinate_type_it_cannot_convert_is_refused_by_name(tmp_path, spec, words):
+    path = _write(tmp_path / "odd.uff", [_time_set([1.0, 2.0], spec)])
+    with pytest.raises(pam.SystemFileError, match=re.escape(words)):
+        rig.read_uff(path)
+
+
+def test_modes_whose_nodes_live_in_another_file_read_with_geometry(tmp_path):
+    """A mode file without nodes, its geometry apart in mm (each file its own 164)."""
+    geometry = _write(tmp_path / "geometry.uff", [MM, _nodes([1, 2], [[300.0, -200.0, 100.0],
+                                                                     [-300.0, 200.0, 0.0]])])
+    w = 2 * np.pi * 12.0
+    mode = pyuff.prepare_55(model_type=1, id1="mode", analysis_type=3, data_ch=2,
+                            spec_data_type=8, data_type=5, n_data_per_node=3,
+                            node_nums=np.array([1, 2]), load_case=1, mode_n=1,
+                            eig=complex(-0.02 * w, w), modal_a=1 + 0j, modal_b=0j,
+                            r1=np.array([1.0, 0.5]), r2=np.array([0.0, 0.1]),
+                            r3=np.array([0.2, -0.3]))
+    modes_file = _write(tmp_path / "modes.uff", [mode])
+    with pytest.raises(pam.SystemFileError, match=r"have no coordinates .*geometry="):
+        rig.read_uff(modes_file)
+    modes = rig.read_uff(modes_file, geometry=geometry).modes
+    assert modes.coordinates == {1: (0.3, -0.2, 0.1), 2: (-0.3, 0.2, 0.0)}
+    np.testing.assert_allclose(modes.frequencies_hz, [abs(complex(-0.02 * w, w)) / (2 * np.pi)],
+                               rtol=1e-5)
+
+
+def test_time_channels_are_written_as_what_they_are(tmp_path):
+    """Volts as a general ordinate labelled V, pascals as pressure: pyuff reads the types."""
+    channels = rig.ChannelData(np.arange(4) * 1e-3, {"3:S": np.ones(4), "4:S": np.ones(4),
+                                                     "5:+Z": np.ones(4)},
+                               {"3:S": "V", "4:S": "Pa", "5:+Z": "m/s^2"})
+    path = rig.write_uff(tmp_path / "out.uff", time=channels)
+    sets = pyuff.UFF(str(path)).read_sets()
+    types = {(s["rsp_node"], s["rsp_dir"]): s["ordinate_spec_data_type"] for s in sets
+             if s["type"] == 58}
+    assert types == {(3, 0): 1, (4, 0): 15, (5, 3): 12}
+    back = rig.read_uff(path).time()
+    assert back.units == {"3:S": "V", "4:S": "Pa", "5:+Z": "m/s^2"}
+    bad = rig.ChannelData(np.arange(4) * 1e-3, {"3:S": np.ones(4)}, {"3:S": "kg/s"})
+    with expect_error("channel '3:S' is in 'kg/s', which dataset 58 has no data type for"):
+        rig.write_uff(tmp_path / "bad.uff", time=bad)
+    assert not (tmp_path / "bad.uff").exists()

@@ -39,12 +39,41 @@ from .correlation import _DIRECTIONS, MeasuredModes, _dof_label
 
 __all__ = ["read_uff", "write_uff", "UffData", "UffFunction", "dof_name"]
 
-_QUANTITY = {8: "displacement", 11: "velocity", 12: "acceleration", 13: "force", 9: "force"}
+#: Dataset 58's ordinate (and denominator) data types: what each measures, its SI unit,
+#: and its dimension as exponents of dataset 164's (length, force, temperature) factors
+#: (``SI = value / (L^a F^b T^c)``; time is always seconds).  A type not listed is refused
+#: by name, never relabelled.
+_ORDINATES = {
+    1: ("general", "", (0, 0, 0)),
+    2: ("stress", "Pa", (-2, 1, 0)),
+    3: ("strain", "", (0, 0, 0)),
+    5: ("temperature", "K", (0, 0, 1)),
+    6: ("heat flux", "W/m^2", (-1, 1, 0)),
+    8: ("displacement", "m", (1, 0, 0)),
+    9: ("force", "N", (0, 1, 0)),
+    11: ("velocity", "m/s", (1, 0, 0)),
+    12: ("acceleration", "m/s^2", (1, 0, 0)),
+    13: ("force", "N", (0, 1, 0)),
+    15: ("pressure", "Pa", (-2, 1, 0)),
+    16: ("mass", "kg", (-1, 1, 0)),
+    17: ("time", "s", (0, 0, 0)),
+    19: ("rpm", "rpm", (0, 0, 0)),
+    21: ("sound pressure", "Pa", (-2, 1, 0)),
+    22: ("sound intensity", "W/m^2", (-1, 1, 0)),
+    23: ("sound power", "W", (1, 1, 0)),
+}
+#: A general (type 1) ordinate whose units label says volts: a voltage.
+_VOLT_LABELS = ("v", "volt", "volts")
+#: The data type written for a time channel of each SI unit.
+_TYPE_OF_UNIT = {"m": 8, "rad": 8, "m/s": 11, "rad/s": 11, "m/s^2": 12, "rad/s^2": 12,
+                 "N": 13, "N m": 13, "Pa": 15, "V": 1, "K": 5, "": 3, "kg": 16}
+_ROTATIONAL = {"displacement": "rad", "velocity": "rad/s", "acceleration": "rad/s^2",
+               "force": "N m"}
 _FRF_KIND = {"displacement": "receptance", "velocity": "mobility",
              "acceleration": "accelerance"}
-_UNIT = {"receptance": "m/N", "mobility": "m/s/N", "accelerance": "m/s^2/N",
-         "displacement": "m", "velocity": "m/s", "acceleration": "m/s^2", "force": "N"}
-_LENGTH_EXPONENT = {"displacement": 1, "velocity": 1, "acceleration": 1, "force": 0}
+_UNIT = {"receptance": "m/N", "mobility": "m/s/N", "accelerance": "m/s^2/N"}
+#: UFF directions of a channel: a DOF's, or 0 for a scalar (a microphone, a voltage).
+_CHANNEL_DIRECTIONS = {**_DIRECTIONS, 0: "S"}
 
 
 def dof_name(node: int, direction: int) -> str:
@@ -54,7 +83,7 @@ def dof_name(node: int, direction: int) -> str:
     ----------
     node : int
     direction : int
-        UFF direction code, 1..6 or its negative.
+        UFF direction code, 1..6 or its negative; 0 for a scalar channel (``"101:S"``).
 
     Returns
     -------
@@ -71,7 +100,13 @@ def dof_name(node: int, direction: int) -> str:
     >>> dof_name(101, 3), dof_name(7, -4)
     ('101:+Z', '7:-RX')
     """
-    return f"{int(node)}:{_DIRECTIONS[int(direction)]}"
+    if isinstance(node, bool) or not isinstance(node, (int, np.integer)) or \
+            isinstance(direction, bool) or not isinstance(direction, (int, np.integer)):
+        raise ModelTypeError(f"dof_name({node!r}, {direction!r}): node and direction must be "
+                             "whole numbers")
+    if int(direction) not in _CHANNEL_DIRECTIONS:
+        raise ModelError(f"direction = {direction!r}: must be 1..6, its negative, or 0 (scalar)")
+    return f"{int(node)}:{_CHANNEL_DIRECTIONS[int(direction)]}"
 
 
 def _pyuff():
@@ -310,7 +345,35 @@ def _field(where, record, key, default=None):
     return value
 
 
-def _function(source, index, record, length, force) -> UffFunction | None:
+def _ordinate(where, record, prefix, direction, units) -> tuple:
+    """``(quantity, SI unit, factor, offset)`` of dataset 58's ordinate (``prefix``
+    ``"ordinate"``) or denominator (``"orddenom"``): ``SI = value * factor + offset``."""
+    key = f"{prefix}_spec_data_type"
+    code = int(record.get(key, 0) or 0)
+    if code not in _ORDINATES:
+        known = ", ".join(f"{k} {v[0]}" for k, v in _ORDINATES.items())
+        raise SystemFileError(f"{where}: field {key!r} = {code}"
+                              f"{' (unknown)' if code == 0 else ''}: not a quantity "
+                              f"pt_active_mount converts to SI; it reads {known}")
+    quantity, unit, (a, b, c) = _ORDINATES[code]
+    label = str(record.get(f"{prefix}_axis_units_lab", "") or "").strip()
+    if code == 1 and label.lower() in _VOLT_LABELS:
+        quantity, unit = "voltage", "V"
+    elif code == 1:
+        unit = label                                    # general: as the file says
+    given = tuple(int(record.get(f"{prefix}_{k}_unit_exp", 0) or 0)
+                  for k in ("len", "force", "temp"))
+    if any(given):                                      # the file's own dimension first
+        a, b, c = given
+    if abs(direction) > 3 and quantity in _ROTATIONAL:  # a rotational DOF: radians, N m
+        unit = _ROTATIONAL[quantity]
+        a = a - 1 if quantity != "force" else a + 1
+    factor = 1.0 / (units["length"] ** a * units["force"] ** b * units["temperature"] ** c)
+    offset = units["temperature_offset"] if quantity == "temperature" else 0.0
+    return quantity, unit, factor, offset
+
+
+def _function(source, index, record, units) -> UffFunction | None:
     where = f"{source}: dataset {index} (58)"
     func_type = int(_field(where, record, "func_type"))
     if func_type not in (1, 4):
@@ -322,36 +385,33 @@ def _function(source, index, record, length, force) -> UffFunction | None:
     if not np.all(np.isfinite(x)) or not np.all(np.isfinite(data)):
         raise SystemFileError(f"{where}: field 'data' holds NaN or infinite values")
     response = (int(_field(where, record, "rsp_node")), int(_field(where, record, "rsp_dir")))
-    if response[1] not in _DIRECTIONS:
-        raise SystemFileError(f"{where}: field 'rsp_dir' = {response[1]}: must be 1..6 or its "
-                              "negative")
-    numerator = _QUANTITY.get(int(record.get("ordinate_spec_data_type", 0) or 0))
-    rotation = abs(response[1]) > 3
+    if response[1] not in _CHANNEL_DIRECTIONS:
+        raise SystemFileError(f"{where}: field 'rsp_dir' = {response[1]}: must be 1..6, its "
+                              "negative, or 0 (a scalar channel)")
+    quantity, unit, factor, offset = _ordinate(where, record, "ordinate", response[1], units)
     if func_type == 1:
-        quantity = numerator or "displacement"
-        exponent = 0 if rotation else _LENGTH_EXPONENT[quantity]
-        scale = 1.0 / (force if quantity == "force" else length ** exponent)
-        return UffFunction("time", quantity, response, (0, 0), x, data.real * scale,
-                           "rad" if rotation and quantity == "displacement" else
-                           _UNIT[quantity], index)
+        return UffFunction("time", quantity, response, (0, 0), x,
+                           data.real * factor + offset, unit, index)
     reference = (int(_field(where, record, "ref_node")), int(_field(where, record, "ref_dir")))
-    if reference[1] not in _DIRECTIONS:
-        raise SystemFileError(f"{where}: field 'ref_dir' = {reference[1]}: must be 1..6 or its "
-                              "negative")
-    denominator = _QUANTITY.get(int(record.get("orddenom_spec_data_type", 13) or 13))
-    if numerator not in _FRF_KIND or denominator != "force":
+    if reference[1] not in _CHANNEL_DIRECTIONS:
+        raise SystemFileError(f"{where}: field 'ref_dir' = {reference[1]}: must be 1..6, its "
+                              "negative, or 0 (a scalar channel)")
+    if not int(record.get("orddenom_spec_data_type", 0) or 0):
+        # an FRF whose denominator says "unknown" (0), as many exporters leave it: its
+        # reference is the excitation force that defines an FRF (read as such since 0.2)
+        record = {**record, "orddenom_spec_data_type": 13}
+    denominator, _, over, _ = _ordinate(where, record, "orddenom", reference[1], units)
+    if quantity not in _FRF_KIND or denominator != "force" or 0 in (reference[1], response[1]):
         raise SystemFileError(f"{where}: field 'ordinate_spec_data_type' = "
-                              f"{record.get('ordinate_spec_data_type')} over "
-                              "'orddenom_spec_data_type' = "
-                              f"{record.get('orddenom_spec_data_type')}"
-                              ": an FRF must be displacement (8), velocity (11) or acceleration "
-                              "(12) over force (13)")
-    kind = _FRF_KIND[numerator]
-    exponent = 0 if rotation else 1
-    # SI = value / (L^(num length exp) F^(num force exp)) * (L^(den) F^(den)): over a force
-    scale = force / length ** exponent
-    return UffFunction(kind, numerator, response, reference, x,
-                       np.asarray(data, dtype=complex) * scale, _UNIT[kind], index)
+                              f"{record.get('ordinate_spec_data_type')} ({quantity}, direction "
+                              f"{response[1]}) over 'orddenom_spec_data_type' = "
+                              f"{record.get('orddenom_spec_data_type')} ({denominator}, "
+                              f"direction {reference[1]}): the FRFs read are displacement (8), "
+                              "velocity (11) or acceleration (12) over force (13) at DOFs (a "
+                              "scalar channel's FRF is not a structural one)")
+    kind = _FRF_KIND[quantity]
+    return UffFunction(kind, quantity, response, reference, x,
+                       np.asarray(data, dtype=complex) * factor / over, _UNIT[kind], index)
 
 
 def _modes(source, records, nodes, length) -> MeasuredModes | None:
@@ -365,7 +425,8 @@ def _modes(source, records, nodes, length) -> MeasuredModes | None:
         unknown = [n for n in numbers if n not in nodes]
         if unknown:
             raise SystemFileError(f"{where}: nodes {unknown[:6]} have no coordinates (no "
-                                  "dataset 15 or 2411 gives them)")
+                                  "dataset 15 or 2411 gives them; for a geometry in another "
+                                  "file, read_uff(path, geometry=that_file))")
         components = [k for k in range(1, 7) if f"r{k}" in record]
         here = [(n, k) for n in numbers for k in components]
         if dofs is None:
@@ -391,12 +452,16 @@ def _modes(source, records, nodes, length) -> MeasuredModes | None:
                          {n: nodes[n] for n in used}, name=os.path.basename(source))
 
 
-def read_uff(path) -> UffData:
+def read_uff(path, geometry=None) -> UffData:
     """Read a UFF file (datasets 151, 164, 15, 2411, 55, 58) into SI arrays, with pyuff.
 
     Parameters
     ----------
     path : str or os.PathLike
+    geometry : str or os.PathLike, optional
+        Another UFF file with the nodes (15 or 2411, under its own 164 units) when the
+        modes' or functions' nodes are not in ``path`` (a mode file exported apart from
+        its geometry).  Nodes in ``path`` itself take precedence.
 
     Returns
     -------
@@ -426,8 +491,35 @@ def read_uff(path) -> UffData:
     >>> rig.read_uff(path).modes.frequencies_hz.round(3).tolist()   # 55 keeps 6 digits
     [10.0, 20.0]
     """
+    source = os.fspath(path) if isinstance(path, (str, os.PathLike)) else None
+    if source is None:
+        raise ModelTypeError(f"path = {path!r:.80}: must be a file path (str or os.PathLike)")
+    records = _records(source)
+    header, units = _header_and_units(source, records)
+    nodes = _nodes(source, records, units)
+    if geometry is not None:
+        other = os.fspath(geometry) if isinstance(geometry, (str, os.PathLike)) else None
+        if other is None:
+            raise ModelTypeError(f"geometry = {geometry!r:.80}: must be a file path")
+        more = _records(other)
+        nodes = {**_nodes(other, more, _header_and_units(other, more)[1]), **nodes}
+        if not nodes:
+            raise SystemFileError(f"{other}: geometry = this file, but it holds no nodes "
+                                  "(dataset 15 or 2411)")
+    functions = []
+    for index, record in enumerate(records):
+        if record.get("type") == 58:
+            function = _function(source, index, record, units)
+            if function is not None:
+                functions.append(function)
+    modes = _modes(source, [(i, r) for i, r in enumerate(records) if r.get("type") == 55],
+                   nodes, units["length"])
+    return UffData(source, header, units, nodes, tuple(functions), modes)
+
+
+def _records(source: str) -> list:
+    """Every dataset of a UFF file, as pyuff reads them."""
     pyuff = _pyuff()
-    source = os.fspath(path)
     if not os.path.isfile(source):
         raise SystemFileError(f"{source}: no such file")
     try:
@@ -439,20 +531,36 @@ def read_uff(path) -> UffData:
     if not records:
         raise SystemFileError(f"{source}: holds no UFF dataset (each starts and ends with a "
                               "line '    -1'); is it a UFF file?")
-    header, units = {}, {"length": 1.0, "force": 1.0, "description": "SI", "given": False}
+    return records
+
+
+def _header_and_units(source: str, records) -> tuple:
+    """Dataset 151's header and dataset 164's factors (SI without a 164)."""
+    header = {}
+    units = {"length": 1.0, "force": 1.0, "temperature": 1.0, "temperature_offset": 0.0,
+             "description": "SI", "given": False}
     for index, record in enumerate(records):
         kind = record.get("type")
         if kind == 151:
             header = {k: record.get(k, "") for k in ("model_name", "description", "program")}
         elif kind == 164:
-            units = {"length": float(_field(f"{source}: dataset {index} (164)", record,
-                                            "length")),
-                     "force": float(_field(f"{source}: dataset {index} (164)", record, "force")),
+            where = f"{source}: dataset {index} (164)"
+            units = {"length": float(_field(where, record, "length")),
+                     "force": float(_field(where, record, "force")),
+                     "temperature": float(record.get("temp", 1.0) or 1.0),
+                     "temperature_offset": float(record.get("temp_offset", 0.0) or 0.0),
                      "description": str(record.get("units_description", "")).strip() or
                      f"code {record.get('units_code')}", "given": True}
-            if units["length"] <= 0 or units["force"] <= 0:
-                raise SystemFileError(f"{source}: dataset {index} (164): unit factors must be "
-                                      f"> 0 (length {units['length']}, force {units['force']})")
+            factors = [units[k] for k in ("length", "force", "temperature")]
+            if not all(np.isfinite(v) and 0 < v < 1e30 for v in factors):
+                raise SystemFileError(f"{where}: unit factors must be finite and > 0 (length "
+                                      f"{units['length']}, force {units['force']}, temperature "
+                                      f"{units['temperature']})")
+    return header, units
+
+
+def _nodes(source: str, records, units) -> dict:
+    """Node -> (x, y, z) in m from the datasets 15 and 2411."""
     nodes = {}
     for index, record in enumerate(records):
         if record.get("type") in (15, 2411):
@@ -461,15 +569,7 @@ def read_uff(path) -> UffData:
             xyz = [np.atleast_1d(_field(where, record, k)) for k in ("x", "y", "z")]
             for k, n in enumerate(numbers):
                 nodes[int(n)] = tuple(float(c[k]) / units["length"] for c in xyz)
-    functions = []
-    for index, record in enumerate(records):
-        if record.get("type") == 58:
-            function = _function(source, index, record, units["length"], units["force"])
-            if function is not None:
-                functions.append(function)
-    modes = _modes(source, [(i, r) for i, r in enumerate(records) if r.get("type") == 55],
-                   nodes, units["length"])
-    return UffData(source, header, units, nodes, tuple(functions), modes)
+    return nodes
 
 
 def write_uff(path, *, modes=None, frf=None, nodes=None, time=None,
@@ -562,12 +662,16 @@ def write_uff(path, *, modes=None, frf=None, nodes=None, time=None,
         for channel, values in time.channels.items():
             node, direction = _parse_dof("time", channel)
             unit = time.units.get(channel, "m")
-            spec = {"m": 8, "rad": 8, "m/s": 11, "m/s^2": 12, "N": 13}.get(unit, 8)
+            if unit not in _TYPE_OF_UNIT:
+                raise ModelError(f"time: channel {channel!r} is in {unit!r}, which dataset 58 "
+                                 f"has no data type for; the units written are "
+                                 f"{sorted(u for u in _TYPE_OF_UNIT if u)} and '' (strain)")
             sets.append(pyuff.prepare_58(
                 binary=0, func_type=1, id1=channel, rsp_node=node, rsp_dir=direction,
                 ref_node=0, ref_dir=0, abscissa_spacing=1, abscissa_spec_data_type=17,
-                ordinate_spec_data_type=spec, orddenom_spec_data_type=0,
-                data=np.asarray(values, dtype=float), x=np.asarray(time.t)))
+                ordinate_spec_data_type=_TYPE_OF_UNIT[unit], orddenom_spec_data_type=0,
+                ordinate_axis_units_lab=unit, data=np.asarray(values, dtype=float),
+                x=np.asarray(time.t)))
     folder = os.path.dirname(os.path.abspath(os.fspath(path)))
     with tempfile.TemporaryDirectory(dir=folder if os.path.isdir(folder) else None) as scratch:
         scratch_file = os.path.join(scratch, "written.uff")
@@ -577,6 +681,9 @@ def write_uff(path, *, modes=None, frf=None, nodes=None, time=None,
 
 
 def _parse_dof(where, label) -> tuple:
+    node, _, direction = str(label).partition(":")
+    if direction == _CHANNEL_DIRECTIONS[0] and node.isdigit():
+        return int(node), 0                         # a scalar channel: "101:S"
     try:
         return _dof_label(label)
     except ModelError as error:
