@@ -63,19 +63,18 @@ def test_each_segment_of_the_map_sits_at_its_mean_speed():
                                rtol=1e-12)
 
 
-@pytest.mark.parametrize("noise, worst", [(0.004, 0.005), (0.05, 0.01)])
-def test_a_noisy_one_pulse_sine_pickup_gives_the_speed(noise, worst):
-    """1 pulse/rev sine at 1200 rpm, noise of 0.4 % and 5 % of its swing (without
-    hysteresis, 0.4 % noise gave a median of 2390 rpm, peaks of 1e6).  Each interval's speed
-    rests on two pulse times: at 5 % noise and 10 kHz their jitter leaves 0.9 % at the
-    worst of 178 intervals (measured; the median is within 0.02 %)."""
+@pytest.mark.parametrize("noise", [0.004, 0.05])
+def test_a_noisy_one_pulse_sine_pickup_gives_the_speed(noise):
+    """1 pulse/rev sine at 1200 rpm, noise of 0.4 % and 5 % of its swing: every speed within
+    0.5 % (measured: 0.02 % and 0.22 % at the worst; without hysteresis, 0.4 % noise gave a
+    median of 2390 rpm and peaks of 1e6 rpm)."""
     t = np.arange(0.0, 9.0, 1e-4)
     swing = 2.0
     tacho = np.sin(2 * np.pi * 20.0 * t) + noise * swing * \
         np.random.default_rng(5).standard_normal(t.size)
     pulses = rig.tacho_pulses(t, tacho, 1)
     rpm = pulses.rpm(t)
-    assert np.max(np.abs(rpm / 1200.0 - 1.0)) < worst
+    assert np.max(np.abs(rpm / 1200.0 - 1.0)) < 0.005
     assert abs(np.median(rpm) / 1200.0 - 1.0) < 2e-4
     assert len(pulses.times) == 179                        # the first rise is at t = 0
 

@@ -71,15 +71,35 @@ class TachoPulses:
     hysteresis: float
 
     def rpm(self, t) -> np.ndarray:
-        """The speed at the times ``t``, rpm: the crank turns over one revolution's pulses
-        (``pulses_per_revolution`` intervals, so a wheel's tooth spacing and the sampling
-        of its edges average out) over their time, placed at the window's middle,
-        interpolated linearly and held at the ends."""
-        t = np.asarray(t, dtype=float)
-        n = max(1, min(self.pulses_per_revolution, self.times.size - 1))
-        turns = (self.angles[n:] - self.angles[:-n]) / (2 * np.pi)
-        rpm = 60.0 * turns / (self.times[n:] - self.times[:-n])
-        return np.interp(t, 0.5 * (self.times[n:] + self.times[:-n]), rpm)
+        """The speed at the times ``t``, rpm.
+
+        The slope of a quadratic through the crank angle over a window of pulses (one
+        revolution, and at least 4 intervals), at the window's mean time: exact at any
+        constant acceleration, and it averages a pickup's timing jitter and a wheel's
+        tooth spacing out (five pulses give a fifth of a two-pulse difference's spread).
+        Interpolated linearly onto ``t``; the first and last windows' quadratics reach out
+        to the first and last pulse, and the speed is held beyond them.
+        """
+        shape = np.shape(t)
+        t = np.atleast_1d(np.asarray(t, dtype=float)).ravel()
+        width = min(max(self.pulses_per_revolution, 4), self.times.size - 1) + 1
+        times = np.lib.stride_tricks.sliding_window_view(self.times, width)
+        angles = np.lib.stride_tricks.sliding_window_view(self.angles, width)
+        centre = times.mean(axis=1)
+        tau = (times - centre[:, None]) / (times[:, -1] - times[:, 0])[:, None]  # scaled
+        powers = np.stack([np.ones_like(tau), tau, tau ** 2], axis=2)          # (k, m, 3)
+        coefficients = np.linalg.solve(np.einsum("kmi,kmj->kij", powers, powers),
+                                       np.einsum("kmi,km->ki", powers, angles)[..., None])[..., 0]
+        span = times[:, -1] - times[:, 0]
+        omega = coefficients[:, 1] / span                                      # rad/s at centre
+        rpm = np.interp(t, centre, 60.0 * omega / (2 * np.pi))
+        # before the first window's centre and after the last's, that window's own quadratic
+        # (its slope out to the first and last pulse, held beyond them)
+        for k, outside in ((0, t < centre[0]), (-1, t > centre[-1])):
+            tau = (np.clip(t[outside], self.times[0], self.times[-1]) - centre[k]) / span[k]
+            rpm[outside] = 60.0 * (coefficients[k, 1] + 2 * coefficients[k, 2] * tau) \
+                / span[k] / (2 * np.pi)
+        return rpm.reshape(shape)
 
     def angle(self, t) -> np.ndarray:
         """The crank angle at the times ``t``, rad: the pulses' angles interpolated linearly
