@@ -274,3 +274,25 @@ def test_flexible_body_example_numbers_are_the_apis():
     share = 100 * np.mean(design.cancelled("b_seat_rail_z"))
     assert f"designed against b_seat_rail_z: seat rail cancelled over {share:3.0f} %" in text
     assert "body_mode1" in text and "receiver" in text
+
+
+def test_fig02_draws_the_fitted_transfer_function_at_j_2_pi_f():
+    """The fitted curves of both mounts against python-control's evaluation of the fitted
+    element's K(s) at s = j 2 pi f, at every plotted point."""
+    import numpy as np
+
+    import pt_active_mount as pam
+    _, folder = _finished("fig02_fits.py")
+    records = {json.loads(line)["file"]: json.loads(line)
+               for line in (folder / ".figures.jsonl").read_text().splitlines()}
+    for name, orders in (("rubber", (1, 0)), ("hydraulic", (3, 2))):
+        fit = pam.fit_dynamic_stiffness(pam.read_measurement(pam.sample_data(name)), orders,
+                                        passive=True)
+        axes = {ax["title"]: ax for ax in records[f"fig02_{name}.png"]["axes"]}
+        stiffness = axes["(a) stiffness k(w) = Re K"]["lines"][1]
+        damping = axes["(b) damping c(w) = Im K / w"]["lines"][1]
+        f = np.asarray(stiffness["x"])
+        K = np.array([complex(fit.element.tf(2j * np.pi * v)) for v in f[::40]])
+        np.testing.assert_allclose(np.asarray(stiffness["y"])[::40], K.real / 1e3, rtol=1e-9)
+        np.testing.assert_allclose(np.asarray(damping["y"])[::40],
+                                   K.imag / (2 * np.pi * f[::40]), rtol=1e-9)

@@ -114,7 +114,7 @@ def plot_fit(fit, figure=None, *, ax=None, title=None, label=None):
                                      top=0.92 if title is None else 0.84, wspace=0.3)
     f = fit.f_hz
     dense = np.geomspace(max(f[f > 0].min(), 1e-3), f.max(), 400)
-    model = fit.element.laplace_stiffness(2j * np.pi * dense)
+    model = fit.element.dynamic_stiffness(dense)
     omega = 2 * np.pi * f
     with np.errstate(divide="ignore", invalid="ignore"):
         measured_c = np.where(omega > 0, fit.measured.imag / omega, np.nan)
