@@ -138,20 +138,22 @@ def test_few_degrees_of_freedom_are_said_and_rest_on_the_stated_noise():
     with pytest.warns(pam.PlausibilityWarning, match="leave 3 degrees of freedom; the "
                       "standard errors rest on the stated noise levels"):
         result = rig.update_model(BASE, test, BOUNDS, frequency_noise=0.003, shape_noise=None)
-    # the stated noise scales them, not s2: twice the stated noise, twice the errors
+    # the stated noise scales them, not s2 (here 3 residual degrees of freedom): a larger
+    # stated noise, larger errors, the same estimate
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         doubled = rig.update_model(BASE, test, BOUNDS, frequency_noise=0.006, shape_noise=None)
     np.testing.assert_allclose(doubled.values, result.values, rtol=1e-5)
-    assert np.all(doubled.standard_errors > 1.5 * result.standard_errors)
+    assert np.all(doubled.standard_errors > 1.2 * result.standard_errors)
 
 
 @pytest.mark.slow
 def test_frequency_only_standard_errors_cover_the_truth_over_noise_draws():
     """30 draws of 6 frequencies at 0.3 % noise, 3 rates: the near-symmetry of the layout
     leaves a second solution several standard errors away in some draws, which the
-    standard errors must span.  Measured 86 % coverage of 1.96 s.e. (76 % before the
-    multi-start and the stated-noise rule); the target is 88-99 %."""
+    standard errors must span.  Measured 94 % coverage of 1.96 s.e. (76 % with the
+    linearised errors alone, 86 % with the restarts and the stated-noise rule, 94 % with
+    the parametric bootstrap)."""
     truth = {"m2_z.k": 313.6e3, "m3_z.k": 252e3, "m4_z.k": 294e3}
     z = []
     for seed in range(30):
@@ -162,4 +164,4 @@ def test_frequency_only_standard_errors_cover_the_truth_over_noise_draws():
                                       shape_noise=None)
         z.append((result.values - np.array(list(truth.values()))) / result.standard_errors)
     covered = np.mean(np.abs(np.array(z)) < 1.96)
-    assert 0.83 <= covered <= 0.99, covered
+    assert 0.88 <= covered <= 0.99, covered

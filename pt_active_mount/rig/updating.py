@@ -87,6 +87,18 @@ class _Objective:
     def values(self, x):
         return self.nominal + x * self.scale
 
+    def predictions(self, x):
+        """The model's frequencies, shapes at the test's DOFs, valid flags and FRFs at ``x``."""
+        return tuple(None if v is None else v[0] for v in self._modes(np.asarray(x)[None]))
+
+    def with_data(self, test, measured_frfs):
+        """The same problem against other data (the bootstrap's simulated tests)."""
+        other = _Objective(self.system, test if self.test is not None else None, self.names,
+                           self.nominal, self.scale, self.sigma_f, self.sigma_phi, self.lam,
+                           None if self.frfs is None else self.frfs[:4] + (measured_frfs,),
+                           self.sigma_db)
+        return other
+
     def _modes(self, X):
         """Frequencies and shapes at the test's DOFs (and FRFs) of a batch of variables."""
         values = np.array([self.values(x) for x in X])
@@ -234,6 +246,54 @@ class _Objective:
             jacobians.append(np.column_stack(columns))
         self.cache = {tuple(np.round(x, 15)): (base, pairs)}
         return jacobians[0] if len(steps) == 1 else jacobians
+
+
+#: Refits of simulated data in the parametric bootstrap (seeded: the same data, the same errors).
+_BOOTSTRAP_DRAWS = 40
+
+
+def _bootstrap_spread(objective, x, solve, noise: float) -> np.ndarray:
+    """The standard deviation of refits to data simulated from the fit at the stated noise.
+
+    Each draw takes the fitted model's frequencies (and shapes, FRF levels) at the test's
+    pairs, adds noise at the stated levels (times ``noise``, the residual scale in use),
+    and refits from the starting model, as the estimate itself was found (so a second basin
+    the data allow shows in the spread); draws whose modes pair otherwise are left out.
+    Scaled variables.
+    """
+    test, frfs = objective.test, objective.frfs
+    frequencies, shapes, _, model_frfs = objective.predictions(x)
+    pairs = objective.pairs(x)
+    rng = np.random.default_rng(12345)
+    draws = []
+    for _ in range(_BOOTSTRAP_DRAWS):
+        simulated = objective.with_data(None if test is None else _simulated_modes(
+            test, frequencies, shapes, pairs, objective.sigma_f * noise,
+            None if objective.sigma_phi is None else objective.sigma_phi * noise, rng),
+            None if frfs is None else model_frfs * 10 ** (
+                objective.sigma_db * noise * rng.standard_normal(model_frfs.shape) / 20))
+        try:
+            refit = solve(np.zeros(len(x)), simulated)   # from the start, as the fit itself
+        except ModelError:
+            continue
+        draws.append(refit.x)
+    if len(draws) < _BOOTSTRAP_DRAWS // 2:
+        return np.zeros(len(x))
+    return np.std(draws, axis=0, ddof=1)
+
+
+def _simulated_modes(test, frequencies, shapes, pairs, sigma_f, sigma_phi, rng):
+    """The test's modes as the model gives them at its pairs, with noise at the stated levels."""
+    f = np.array(test.frequencies_hz, dtype=float)
+    phi = np.array(test.shapes, dtype=complex)
+    for m, t in pairs:
+        f[t] = frequencies[m] * (1 + sigma_f * rng.standard_normal())
+        if sigma_phi is not None:
+            model = shapes[:, m] * (np.linalg.norm(phi[:, t]) / np.linalg.norm(shapes[:, m]))
+            phi[:, t] = model + sigma_phi * np.linalg.norm(model) / np.sqrt(2) * (
+                rng.standard_normal(model.shape) + 1j * rng.standard_normal(model.shape))
+    return MeasuredModes(f, test.damping_ratios, phi, test.dofs, test.coordinates,
+                         name=test.name)
 
 
 def _other_solutions(objective, fit, solve, lower, upper):
@@ -603,8 +663,9 @@ def update_model(system, test, parameters: dict, frequency_noise: float | None =
                       PlausibilityWarning, stacklevel=2)
     lower, upper = (low - nominal) / scale, (high - nominal) / scale
 
-    def solve(start):
-        return least_squares(objective.residual, start, jac=objective.jacobian,
+    def solve(start, problem=None):
+        problem = objective if problem is None else problem
+        return least_squares(problem.residual, start, jac=problem.jacobian,
                              bounds=(lower, upper), method="trf", x_scale=1.0, xtol=1e-12,
                              ftol=1e-12, gtol=1e-12)
     fit = solve(x0)
@@ -628,6 +689,7 @@ def update_model(system, test, parameters: dict, frequency_noise: float | None =
         covariance = np.linalg.inv(J.T @ J) * variance_used
     except np.linalg.LinAlgError:
         covariance = np.full((len(names), len(names)), np.inf)
+    widened = 1.0
     if np.all(np.isfinite(covariance)):
         covariance, widened, along = objective.widened_covariance(
             fit.x, covariance, variance_used, (low - nominal) / scale, (high - nominal) / scale)
@@ -652,6 +714,12 @@ def update_model(system, test, parameters: dict, frequency_noise: float | None =
         # Student's t: +-1.96 standard errors is the 95 % interval with s2 estimated
         covariance = covariance * (scipy.stats.t.ppf(0.975, dof) / 1.96) ** 2
     errors = np.sqrt(np.diag(covariance)) * scale
+    if (widened > _WIDENING_WARNING or others or dof < _MIN_DEGREES_OF_FREEDOM) and \
+            np.all(np.isfinite(covariance)):
+        # where the linear picture is not trusted, the spread of refits to data simulated
+        # from the fitted model at the stated noise (a parametric bootstrap) is the floor
+        spread = _bootstrap_spread(objective, fit.x, solve, np.sqrt(variance_used))
+        errors = np.maximum(errors, spread * scale)
     on_bound = [n for n, v, lo, hi in zip(names, values, low, high)
                 if np.isclose(v, lo, rtol=1e-6) or np.isclose(v, hi, rtol=1e-6)]
     if on_bound:
