@@ -114,12 +114,27 @@ def test_order_phases_stay_locked_to_the_crank_over_180_revolutions(pulses_per_r
     start = np.interp(pulses.times[0], t, theta)
     track = pam.track_orders(t, y, pulses.rpm(t), [2.0], revolutions=4.0,
                              angle=pulses.angle(t) + start)
-    phase = np.degrees(np.angle(track.phasors[:, 0]))
+    phase = np.degrees(np.angle(track.phasors[0]))                 # every window
     assert np.max(np.abs((phase - 40.0 + 180) % 360 - 180)) < 2.0
-    np.testing.assert_allclose(np.abs(track.phasors[:, 0]), 1.0, atol=0.02)
+    np.testing.assert_allclose(np.abs(track.phasors[0]), 1.0, atol=0.02)
 
 
 def test_times_running_backwards_are_refused():
     t = np.arange(0.0, 1.0, 1e-3)[::-1]
     with pytest.raises(pam.ModelError, match=r"sample times must be finite and increasing"):
         rig.rpm_from_tacho(t, np.sin(2 * np.pi * 20 * t), 1)
+
+
+def test_an_angle_locked_to_the_crank_holds_the_phase_where_a_speed_error_drifts():
+    """A speed 0.11 % off (half a sample of a tooth's timing), integrated over 180
+    revolutions, turns order 2 by about -140 deg; the crank angle of the pulses does not."""
+    t = np.arange(0.0, 180 / 25.0, 2e-4)
+    theta = 2 * np.pi * 25.0 * t
+    y = np.cos(2 * theta + np.radians(40.0))
+    biased = np.full(t.size, 1500.0 * 1.0011)
+    locked = pam.track_orders(t, y, biased, [2.0], revolutions=4.0, angle=theta)
+    drifted = pam.track_orders(t, y, biased, [2.0], revolutions=4.0)
+    phase = np.degrees(np.angle(locked.phasors[0]))                # every window
+    assert np.max(np.abs((phase - 40.0 + 180) % 360 - 180)) < 0.5
+    last = np.degrees(np.angle(drifted.phasors[0, -1]))
+    assert abs((last - 40.0 + 180) % 360 - 180) > 90.0

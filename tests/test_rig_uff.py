@@ -263,3 +263,15 @@ def test_time_channels_are_written_as_what_they_are(tmp_path):
     with expect_error("channel '3:S' is in 'kg/s', which dataset 58 has no data type for"):
         rig.write_uff(tmp_path / "bad.uff", time=bad)
     assert not (tmp_path / "bad.uff").exists()
+
+
+@pytest.mark.parametrize("spec, values, unit, expected", [
+    (8, [0.5, -0.25], "rad", [0.5, -0.25]),          # a rotation: radians, no length factor
+    (13, [2000.0, 1000.0], "N m", [2.0, 1.0]),       # a moment in N mm: N m
+])
+def test_a_rotational_channel_reads_in_radians_and_newton_metres(tmp_path, spec, values, unit,
+                                                                  expected):
+    data = rig.read_uff(_write(tmp_path / "rot.uff", [MM, _time_set(values, spec, direction=4)]))
+    [function] = data.functions
+    assert function.unit == unit
+    np.testing.assert_allclose(function.data, expected, rtol=1e-9)
