@@ -40,7 +40,10 @@ def _recording_savefig(self, fname, *args, **kwargs):
              "lines": [{"label": str(line.get_label()),
                         "x": [float(v) for v in line.get_xdata(orig=False)],
                         "y": [float(v) for v in line.get_ydata(orig=False)]}
-                       for line in ax.get_lines()]} for ax in self.axes]
+                       for line in ax.get_lines()],
+             "points": [[[float(v) for v in row] for row in c.get_offsets()]
+                        for c in ax.collections if hasattr(c, "get_offsets")]}
+            for ax in self.axes]
     with open(os.path.join(sys.argv[1], ".figures.jsonl"), "a") as record:
         record.write(json.dumps({"file": os.path.basename(str(fname)), "axes": axes}) + chr(10))
     return _savefig(self, fname, *args, **kwargs)
@@ -296,3 +299,40 @@ def test_fig02_draws_the_fitted_transfer_function_at_j_2_pi_f():
         np.testing.assert_allclose(np.asarray(stiffness["y"])[::40], K.real / 1e3, rtol=1e-9)
         np.testing.assert_allclose(np.asarray(damping["y"])[::40],
                                    K.imag / (2 * np.pi * f[::40]), rtol=1e-9)
+
+
+def test_eigenvalue_table_plots_the_poles_of_python_controls_state_space():
+    """Each scattered mode (frequency, damping %) is a pole pair of the state space as
+    python-control's own damp() reports it."""
+    import control
+    import numpy as np
+
+    import pt_active_mount as pam
+    _, folder = _finished("eigenvalue_table.py")
+    [record] = [json.loads(line) for line in (folder / ".figures.jsonl").read_text()
+                .splitlines() if json.loads(line)["file"] == "eigenvalue_table.png"]
+    [ax] = [a for a in record["axes"] if a["points"]]
+    for points, name in zip(ax["points"], ("park-singh-passive", "park-singh-active")):
+        wn, zeta, poles = control.damp(pam.state_space(pam.example(name)), doprint=False)
+        pairs = poles.imag > 0
+        expected = sorted(zip(wn[pairs] / (2 * np.pi), 100 * zeta[pairs]))
+        np.testing.assert_allclose(sorted(map(tuple, points)), expected, rtol=1e-7)
+
+
+def test_fig12_draws_the_torque_and_the_out_of_phase_actuator_by_superposition():
+    """Panel (b), the roll: 100 N m through T and 1.5 mm at 180 deg through xa_m1, against
+    python-control's frequency response of the state space (inputs superposed here)."""
+    import control
+    import numpy as np
+
+    import pt_active_mount as pam
+    _, folder = _finished("fig12_decoupled.py")
+    [record] = [json.loads(line) for line in (folder / ".figures.jsonl").read_text()
+                .splitlines()]
+    axes = {ax["title"]: ax for ax in record["axes"]}
+    off, on = axes["(b) θx"]["lines"][:2]
+    plant = pam.state_space(pam.example("park-singh-decoupled"))
+    f = np.array([5.0, 12.0, 30.0])
+    H = np.asarray(control.frequency_response(plant["rx", ["T", "xa_m1"]], 2 * np.pi * f).complex)
+    np.testing.assert_allclose(_at(off, f), np.abs(100.0 * H[0, 0]), rtol=1e-6)
+    np.testing.assert_allclose(_at(on, f), np.abs(100.0 * H[0, 0] - 1.5e-3 * H[0, 1]), rtol=1e-6)
