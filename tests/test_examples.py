@@ -336,3 +336,78 @@ def test_fig12_draws_the_torque_and_the_out_of_phase_actuator_by_superposition()
     H = np.asarray(control.frequency_response(plant["rx", ["T", "xa_m1"]], 2 * np.pi * f).complex)
     np.testing.assert_allclose(_at(off, f), np.abs(100.0 * H[0, 0]), rtol=1e-6)
     np.testing.assert_allclose(_at(on, f), np.abs(100.0 * H[0, 0] - 1.5e-3 * H[0, 1]), rtol=1e-6)
+
+
+def _superposed(system, output, f, commands):
+    """|output| under 100 N m and ``{mount: (amplitude, phase_deg)}``, from python-control's
+    frequency response of the state space, the inputs superposed here."""
+    import control
+    import numpy as np
+
+    import pt_active_mount as pam
+    inputs = ["T"] + [f"xa_{m}" for m in commands]
+    response = control.frequency_response(pam.state_space(system)[[output], inputs],
+                                          2 * np.pi * np.asarray(f), squeeze=False)
+    H = np.asarray(response.complex)[0]                              # (inputs, f)
+    total = 100.0 * H[0]
+    for k, (amplitude, phase) in enumerate(commands.values(), 1):
+        total = total + amplitude * np.exp(1j * np.radians(phase)) * H[k]
+    return np.abs(total)
+
+
+def test_fig09_draws_each_actuator_case_as_python_control_superposes_it():
+    import numpy as np
+
+    import pt_active_mount as pam
+    _, folder = _finished("fig09_actuator_cases.py")
+    [record] = [json.loads(line) for line in (folder / ".figures.jsonl").read_text()
+                .splitlines()]
+    [roll] = [ax for ax in record["axes"] if ax["ylabel"].startswith("|rx|")]
+    f = np.array([6.0, 10.2, 28.8])
+    system = pam.example("park-singh-active")
+    for line, commands in zip(roll["lines"], ({}, {"m1": (1.0e-3, 0.0)},
+                                              {"m1": (1.5e-3, 180.0)})):
+        np.testing.assert_allclose(_at(line, f), _superposed(system, "rx", f, commands),
+                                   rtol=1e-6)
+
+
+def test_fig10_draws_the_inclined_mounts_roll_as_python_control_gives_it():
+    import dataclasses
+
+    import numpy as np
+
+    import pt_active_mount as pam
+    _, folder = _finished("fig10_orientation.py")
+    [record] = [json.loads(line) for line in (folder / ".figures.jsonl").read_text()
+                .splitlines()]
+    base = pam.example("park-singh-active")
+    f = np.array([6.0, 12.0, 30.0])
+    for ax, phi in zip(record["axes"], (30.0, -30.0)):
+        m1 = dataclasses.replace(base.mounts[0], angles_deg=(phi, 0.0, 0.0))
+        tilted = base.replace(mounts=[m1, *base.mounts[1:]])
+        command = {"m1": (1.5e-3, 180.0)}
+        for line, (system, commands) in zip(ax["lines"], ((tilted, {}), (tilted, command),
+                                                          (base, command))):
+            np.testing.assert_allclose(_at(line, f), _superposed(system, "rx", f, commands),
+                                       rtol=1e-6)
+
+
+def test_flexible_body_draws_the_seat_rail_level_python_control_gives():
+    """The actuator-off seat-rail level: 20 log10(w^2 |H| 100 N m / 1e-6 m/s^2) with H the
+    state space's b_seat_rail_z over T (the vehicle body coupled by interconnect)."""
+    import sys
+
+    import numpy as np
+
+    import pt_active_mount as pam
+    sys.path.insert(0, str(EXAMPLES[0].parent))
+    from flexible_body import vehicle_body
+    system = pam.example("park-singh-active").replace(receiver=vehicle_body())
+    _, folder = _finished("flexible_body.py")
+    [record] = [json.loads(line) for line in (folder / ".figures.jsonl").read_text()
+                .splitlines()]
+    off = record["axes"][0]["lines"][0]
+    f = np.array([8.0, 15.0, 40.0])
+    level = 20 * np.log10((2 * np.pi * f) ** 2 * _superposed(system, "b_seat_rail_z", f, {})
+                          / 1e-6)
+    np.testing.assert_allclose(_at(off, f), level, rtol=1e-7)
