@@ -411,3 +411,47 @@ def test_flexible_body_draws_the_seat_rail_level_python_control_gives():
     level = 20 * np.log10((2 * np.pi * f) ** 2 * _superposed(system, "b_seat_rail_z", f, {})
                           / 1e-6)
     np.testing.assert_allclose(_at(off, f), level, rtol=1e-7)
+
+
+def test_road_shake_draws_the_bounce_python_control_gives_through_the_base_ports():
+    """A uniform road at every mount: the displacement and rate ports of
+    state_space(base_motion=True), summed as xb + j w vb over the four bases."""
+    import control
+    import numpy as np
+
+    import pt_active_mount as pam
+    _, folder = _finished("road_shake.py")
+    [record] = [json.loads(line) for line in (folder / ".figures.jsonl").read_text()
+                .splitlines()]
+    rubber_line = record["axes"][0]["lines"][0]
+    f = np.array([5.0, 10.4, 30.0])
+    plant = pam.state_space(pam.example("park-singh-passive"), base_motion=True)
+    mounts = ["m1", "m2", "m3", "m4"]
+    H = np.asarray(control.frequency_response(
+        plant[["z"], [f"xb_{m}_z" for m in mounts] + [f"vb_{m}_z" for m in mounts]],
+        2 * np.pi * f, squeeze=False).complex)[0]
+    z = H[:4].sum(axis=0) + 2j * np.pi * f * H[4:].sum(axis=0)
+    np.testing.assert_allclose(_at(rubber_line, f), np.abs(z), rtol=1e-6)   # per unit road
+
+
+def test_run_up_draws_the_roll_scipy_integrates():
+    """The actuator-off roll of the run-up against scipy.signal.lsim of the state space's
+    matrices under the same torque (another integrator of the same linear model)."""
+    import numpy as np
+    import scipy.signal
+
+    import pt_active_mount as pam
+    _, folder = _finished("run_up.py")
+    [record] = [json.loads(line) for line in (folder / ".figures.jsonl").read_text()
+                .splitlines() if json.loads(line)["file"] == "run_up.png"]
+    off = record["axes"][0]["lines"][0]
+    t = np.linspace(0.0, 4.0, 16001)
+    rpm = pam.rpm_ramp(t, 900.0, 2700.0)
+    torque = pam.engine_torque(t, rpm, pam.firing_orders(4, amplitudes=(100.0,)))
+    plant = pam.state_space(pam.example("park-singh-active"))
+    u = np.zeros((t.size, plant.ninputs))
+    u[:, plant.input_labels.index("T")] = torque
+    _, y, _ = scipy.signal.lsim((plant.A, plant.B, plant.C, plant.D), u, t)
+    rx = y[:, plant.output_labels.index("rx")]
+    np.testing.assert_allclose(off["x"], t)
+    np.testing.assert_allclose(off["y"], rx, rtol=0, atol=1e-6 * np.abs(rx).max())
