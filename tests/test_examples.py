@@ -455,3 +455,26 @@ def test_run_up_draws_the_roll_scipy_integrates():
     rx = y[:, plant.output_labels.index("rx")]
     np.testing.assert_allclose(off["x"], t)
     np.testing.assert_allclose(off["y"], rx, rtol=0, atol=1e-6 * np.abs(rx).max())
+
+
+def test_two_stage_draws_the_seat_rail_level_python_control_gives():
+    """Both stages' seat-rail levels against python-control's state space of each system."""
+    import sys
+
+    import numpy as np
+
+    import pt_active_mount as pam
+    sys.path.insert(0, str(EXAMPLES[0].parent))
+    from flexible_body import vehicle_body
+    from two_stage import two_stage
+    single = pam.example("park-singh-active").replace(receiver=vehicle_body(),
+                                                      name="single stage")
+    _, folder = _finished("two_stage.py")
+    [record] = [json.loads(line) for line in (folder / ".figures.jsonl").read_text()
+                .splitlines()]
+    levels = record["axes"][1]["lines"]
+    f = np.array([8.0, 30.0, 90.0])
+    for line, system in zip(levels, (single, two_stage(single))):
+        level = 20 * np.log10((2 * np.pi * f) ** 2 * _superposed(system, "b_seat_rail_z", f, {})
+                              / 1e-6)
+        np.testing.assert_allclose(_at(line, f), level, rtol=1e-7)
