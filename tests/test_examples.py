@@ -478,3 +478,23 @@ def test_two_stage_draws_the_seat_rail_level_python_control_gives():
         level = 20 * np.log10((2 * np.pi * f) ** 2 * _superposed(system, "b_seat_rail_z", f, {})
                               / 1e-6)
         np.testing.assert_allclose(_at(line, f), level, rtol=1e-7)
+
+
+def test_optimal_actuator_draws_commands_whose_effect_python_control_confirms():
+    """The drawn amplitude (mm) and phase (deg against the torque) applied to the state space
+    by python-control give the drawn reduction of the roll (dB, off over on)."""
+    import numpy as np
+
+    import pt_active_mount as pam
+    _, folder = _finished("optimal_actuator.py")
+    [record] = [json.loads(line) for line in (folder / ".figures.jsonl").read_text()
+                .splitlines() if json.loads(line)["file"] == "optimal_actuator.png"]
+    amplitude, phase, reduction = (ax["lines"][0] for ax in record["axes"][:3])
+    f = np.array([3.0, 15.0, 40.0])
+    system = pam.example("park-singh-active")
+    off = _superposed(system, "rx", f, {})
+    X, phi = _at(amplitude, f) * 1e-3, _at(phase, f)
+    on = np.array([_superposed(system, "rx", [v], {"m1": (x, p)})[0]
+                   for v, x, p in zip(f, X, phi)])
+    expected = np.minimum(20 * np.log10(off / on), 40.0)          # drawn capped at 40 dB
+    np.testing.assert_allclose(_at(reduction, f), expected, rtol=1e-5, atol=1e-6)
