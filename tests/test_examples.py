@@ -498,3 +498,22 @@ def test_optimal_actuator_draws_commands_whose_effect_python_control_confirms():
                    for v, x, p in zip(f, X, phi)])
     expected = np.minimum(20 * np.log10(off / on), 40.0)          # drawn capped at 40 dB
     np.testing.assert_allclose(_at(reduction, f), expected, rtol=1e-5, atol=1e-6)
+
+
+def test_active_controller_converges_to_the_command_python_control_says_cancels_the_roll():
+    """The drawn command amplitude at the end of the FxLMS run against -100 H_T / H_xa of the
+    state space at the second order (50 Hz): the command that cancels the roll."""
+    import control
+    import numpy as np
+
+    import pt_active_mount as pam
+    _, folder = _finished("active_controller.py")
+    [record] = [json.loads(line) for line in (folder / ".figures.jsonl").read_text()
+                .splitlines()]
+    [convergence] = [ax for ax in record["axes"] if ax["title"] == "convergence of each order"]
+    drawn = np.asarray(convergence["lines"][0]["y"])
+    H = np.asarray(control.frequency_response(
+        pam.state_space(pam.example("park-singh-active"))[["rx"], ["T", "xa_m1"]],
+        [2 * np.pi * 50.0], squeeze=False).complex)[0, :, 0]
+    cancelling = abs(-100.0 * H[0] / H[1])
+    np.testing.assert_allclose(np.mean(drawn[-2000:]), 1e3 * cancelling, rtol=1e-2)   # mm
