@@ -78,17 +78,21 @@ def designs():
                                          np.vstack([plant.C, -K]), np.vstack([plant.D, np.zeros(
                                              (1, plant.ninputs))]), inputs=plant.input_labels,
                                          outputs=plant.output_labels + ["cmd_xa_m1"], name="lqr")
-    # H2: from a noisy roll measurement to xa_m1; w = [T, noise], z = [rx, xa], y = rx + noise
-    t = plant.input_labels.index("T")
+    results["H2 from the roll"] = pam.close_loop(plant, h2_controller(plant), "rx", "xa_m1",
+                                                 name="h2")
+    return results
+
+
+def h2_controller(plant):
+    """H2 from a noisy roll measurement to xa_m1: w = [T, noise], z = [rx, xa], y = rx + noise."""
+    t, c = plant.input_labels.index("T"), plant.input_labels.index("xa_m1")
+    roll = plant.C[[plant.output_labels.index("rx")]]
     A, Bw, Bu = plant.A, plant.B[:, [t]], plant.B[:, [c]]
     n = plant.nstates
     B = np.hstack([Bw / 100.0, np.zeros((n, 1)), Bu])
     C = np.vstack([1e3 * roll, np.zeros((1, n)), roll])
     D = np.array([[0.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.0, 1e-5, 0.0]])
-    controller = control.h2syn(control.ss(A, B, C, D), 1, 1)
-    h2 = pam.close_loop(plant, controller, "rx", "xa_m1", name="h2")
-    results["H2 from the roll"] = h2
-    return results
+    return control.h2syn(control.ss(A, B, C, D), 1, 1)
 
 
 def main(output_dir="."):

@@ -517,3 +517,30 @@ def test_active_controller_converges_to_the_command_python_control_says_cancels_
         [2 * np.pi * 50.0], squeeze=False).complex)[0, :, 0]
     cancelling = abs(-100.0 * H[0] / H[1])
     np.testing.assert_allclose(np.mean(drawn[-2000:]), 1e3 * cancelling, rtol=1e-2)   # mm
+
+
+def test_feedback_designs_draws_the_h2_loop_as_its_algebra_gives_it():
+    """The H2 design's roll: u = C y closed around rx -> xa_m1 (the package's convention,
+    docs: u = r + C y) is H_rT / (1 - H_ra C), from python-control's responses of the open
+    plant and of the controller, taken apart."""
+    import sys
+
+    import control
+    import numpy as np
+
+    import pt_active_mount as pam
+    sys.path.insert(0, str(EXAMPLES[0].parent))
+    import feedback_designs
+    _, folder = _finished("feedback_designs.py")
+    [record] = [json.loads(line) for line in (folder / ".figures.jsonl").read_text()
+                .splitlines()]
+    lines = {line["label"]: line for line in record["axes"][0]["lines"]}
+    plant = pam.state_space(pam.example("park-singh-active"))
+    f = np.array([6.0, 28.8, 45.0])
+    H = np.asarray(control.frequency_response(plant[["rx"], ["T", "xa_m1"]], 2 * np.pi * f,
+                                              squeeze=False).complex)[0]
+    # the controller as the script synthesises it (h2syn on the same matrices)
+    C = np.asarray(control.frequency_response(feedback_designs.h2_controller(plant),
+                                              2 * np.pi * f, squeeze=False).complex)[0, 0]
+    expected = 100.0 * np.abs(H[0] / (1.0 - H[1] * C))
+    np.testing.assert_allclose(_at(lines["H2 from the roll"], f), expected, rtol=1e-6)
