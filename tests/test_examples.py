@@ -544,3 +544,26 @@ def test_feedback_designs_draws_the_h2_loop_as_its_algebra_gives_it():
                                               2 * np.pi * f, squeeze=False).complex)[0, 0]
     expected = 100.0 * np.abs(H[0] / (1.0 - H[1] * C))
     np.testing.assert_allclose(_at(lines["H2 from the roll"], f), expected, rtol=1e-6)
+
+
+def test_test_rig_loop_draws_the_identified_path_python_control_evaluates():
+    """The fitted curve of the identified secondary path against python-control's frequency
+    response of its state space (path.system), at every third plotted line."""
+    import control
+    import numpy as np
+
+    from pt_active_mount import rig
+    _, folder = _finished("test_rig_loop.py")
+    [record] = [json.loads(line) for line in (folder / ".figures.jsonl").read_text()
+                .splitlines() if json.loads(line)["file"] == "test_rig_4_path.png"]
+    files = rig.sample_campaign()
+    estimate = rig.estimate_frf(rig.read_channels(files["path"]), ["xa_m1"], ["rx"],
+                                nperseg=2048)
+    path = rig.identify_path(estimate.frd(), tolerance=0.05, band_hz=(2.0, 60.0),
+                             unit=estimate.unit)
+    magnitude = next(ax for ax in record["axes"] if len(ax["lines"]) >= 2)
+    fitted = magnitude["lines"][1]
+    f = np.asarray(fitted["x"])[::3]
+    H = np.asarray(control.frequency_response(path.system, 2 * np.pi * f,
+                                              squeeze=False).complex)[0, 0]
+    np.testing.assert_allclose(np.asarray(fitted["y"])[::3], np.abs(H), rtol=1e-8)
