@@ -39,7 +39,9 @@ def _recording_savefig(self, fname, *args, **kwargs):
     axes = [{"title": ax.get_title(), "xlabel": ax.get_xlabel(), "ylabel": ax.get_ylabel(),
              "lines": [{"label": str(line.get_label()),
                         "x": [float(v) for v in line.get_xdata(orig=False)],
-                        "y": [float(v) for v in line.get_ydata(orig=False)]}
+                        "y": [float(v) for v in line.get_ydata(orig=False)],
+                        "xyz": [[float(v) for v in c] for c in line.get_data_3d()]
+                        if hasattr(line, "get_data_3d") else None}
                        for line in ax.get_lines()],
              "points": [[[float(v) for v in row] for row in c.get_offsets()]
                         for c in ax.collections if hasattr(c, "get_offsets")]}
@@ -567,3 +569,25 @@ def test_test_rig_loop_draws_the_identified_path_python_control_evaluates():
     H = np.asarray(control.frequency_response(path.system, 2 * np.pi * f,
                                               squeeze=False).complex)[0, 0]
     np.testing.assert_allclose(np.asarray(fitted["y"])[::3], np.abs(H), rtol=1e-8)
+
+
+def test_mode_shapes_titles_its_panels_with_the_poles_python_control_finds():
+    """Each panel of the mode sheet names its mode's frequency and damping: the pole pairs
+    of the state space as python-control's damp() gives them (to the two decimals shown)."""
+    import re
+
+    import control
+    import numpy as np
+
+    import pt_active_mount as pam
+    _, folder = _finished("mode_shapes.py")
+    [record] = [json.loads(line) for line in (folder / ".figures.jsonl").read_text()
+                .splitlines() if json.loads(line)["file"] == "mode_shapes.png"]
+    shown = sorted((float(m[1]), float(m[2])) for ax in record["axes"] for m in
+                   [re.match(r"#\d+: ([\d.]+) Hz, zeta ([\d.]+) %", ax["title"])] if m)
+    wn, zeta, poles = control.damp(pam.state_space(pam.example("park-singh-active")),
+                                   doprint=False)
+    pairs = poles.imag > 0
+    expected = sorted(zip(np.round(wn[pairs] / (2 * np.pi), 2), np.round(100 * zeta[pairs], 2)))
+    assert shown == expected and len(shown) == 7
+
