@@ -591,3 +591,38 @@ def test_mode_shapes_titles_its_panels_with_the_poles_python_control_finds():
     expected = sorted(zip(np.round(wn[pairs] / (2 * np.pi), 2), np.round(100 * zeta[pairs], 2)))
     assert shown == expected and len(shown) == 7
 
+
+
+def _roll_purity_by_python_control(system):
+    """max over the modes of |u^H M q|^2 / ((u^H M u)(q^T M q)), q a rotation about the TRA
+    (I^-1 e_crank), u the motions x..rz of each eigenvector of the state space's A."""
+    import numpy as np
+
+    import pt_active_mount as pam
+    plant = pam.state_space(system)
+    values, vectors = np.linalg.eig(plant.A)
+    rows = [plant.output_labels.index(d) for d in pam.DOF_NAMES]
+    shapes = (plant.C[rows] @ vectors)[:, values.imag > 0].T            # (modes, 6)
+    M = system.mass_matrix()
+    q = np.concatenate([np.zeros(3), np.linalg.solve(M[3:, 3:], system.crank_axis)])
+    return max(abs(u.conj() @ M @ q) ** 2 / ((u.conj() @ M @ u).real * (q @ M @ q))
+               for u in shapes)
+
+
+def test_layout_optimisation_draws_an_objective_python_controls_modes_confirm():
+    """The first drawn objective is 1 - roll purity of the start, the last that of the
+    optimised layout (about 0), both from the eigenvectors of python-control's state space."""
+    import numpy as np
+
+    import pt_active_mount as pam
+    _, folder = _finished("layout_optimisation.py")
+    [record] = [json.loads(line) for line in (folder / ".figures.jsonl").read_text()
+                .splitlines() if json.loads(line)["file"] == "optimisation.png"]
+    [history] = [ax["lines"][0] for ax in record["axes"] if ax["ylabel"] == "objective"]
+    start = pam.example("park-singh-coupled")
+    result = pam.optimise_layout(start, {"m1.location.z": (-0.1, 0.05),
+                                         "m1.angles.x": (-30.0, 30.0)})
+    np.testing.assert_allclose(history["y"][0], 1.0 - _roll_purity_by_python_control(start),
+                               rtol=1e-6)
+    assert 1.0 - _roll_purity_by_python_control(result.system) < 1e-9
+    assert min(history["y"]) < 1e-9
