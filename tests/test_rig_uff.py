@@ -275,3 +275,17 @@ def test_a_rotational_channel_reads_in_radians_and_newton_metres(tmp_path, spec,
     [function] = data.functions
     assert function.unit == unit
     np.testing.assert_allclose(function.data, expected, rtol=1e-9)
+
+
+@pytest.mark.parametrize("values, binary, id1", [
+    (np.arange(7.0), 0, "Kanal Ä (non-ASCII header)"),      # a last line not filled, ASCII
+    (np.arange(1.0, 12.0), 1, "binary 58b, 11 values"),
+])
+def test_the_field_s_awkward_datasets_read_whole(tmp_path, values, binary, id1):
+    """As pyuff's own sample files have them (non_ascii_header.uff,
+    time-history-not-all-columns-filled.uff, binary8byte.uff): every value read, in order."""
+    record = {**_time_set(values, 12, direction=3, binary=binary), "id1": id1}
+    # (pyuff reads no 58b written as the first dataset of a file: a 164 goes first)
+    [function] = rig.read_uff(_write(tmp_path / "awkward.uff", [MM, record])).functions
+    np.testing.assert_allclose(function.data, values / 1000.0, rtol=1e-6)   # mm/s^2 in
+    assert function.unit == "m/s^2" and len(function.x) == len(values)
