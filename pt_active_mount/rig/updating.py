@@ -65,6 +65,9 @@ _STEP = 1e-6          # forward-difference step of the scaled variables
 _LOADS = ("Fx", "Fy", "Fz", "Mx", "My", "Mz")
 _POWER = {"receptance": 0, "mobility": 1, "accelerance": 2}
 _CONDITION_WARNING = 1e6
+#: Below this residual variance (in stated-noise units) the fit is exact to round-off: the
+#: standard errors are ~0 and the nonlinearity along them is not measured.
+_RESOLVED_VARIANCE = 1e-10
 #: A widening of the standard errors (for nonlinearity) above which update_model warns.
 _WIDENING_WARNING = 1.25
 #: Below this many degrees of freedom the residual variance is not trusted to scale the
@@ -690,7 +693,8 @@ def update_model(system, test, parameters: dict, frequency_noise: float | None =
     except np.linalg.LinAlgError:
         covariance = np.full((len(names), len(names)), np.inf)
     widened = 1.0
-    if np.all(np.isfinite(covariance)):
+    # (a fit to noise-free data has s2 ~ 0: no uncertainty whose shape could be measured)
+    if np.all(np.isfinite(covariance)) and variance_used > _RESOLVED_VARIANCE:
         covariance, widened, along = objective.widened_covariance(
             fit.x, covariance, variance_used, (low - nominal) / scale, (high - nominal) / scale)
         if widened > _WIDENING_WARNING:
