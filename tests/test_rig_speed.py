@@ -138,3 +138,18 @@ def test_an_angle_locked_to_the_crank_holds_the_phase_where_a_speed_error_drifts
     assert np.max(np.abs((phase - 40.0 + 180) % 360 - 180)) < 0.5
     last = np.degrees(np.angle(drifted.phasors[0, -1]))
     assert abs((last - 40.0 + 180) % 360 - 180) > 90.0
+
+
+@pytest.mark.parametrize("call, error, words", [
+    (lambda: rig.tacho_pulses(T, np.sin(2 * np.pi * 20 * T), 1, max_rpm=-1.0), pam.ModelError,
+     "max_rpm = -1.0: must be > 0"),
+    (lambda: rig.tacho_pulses(T, np.where(T > 1, np.nan, 1.0), 1), pam.ModelError,
+     "the tacho signal must be finite"),
+    (lambda: pam.track_orders(T, np.ones(T.size), 1500.0, [2.0], angle=-T), pam.ModelError,
+     "angle: the crank angle must not decrease with time"),
+    (lambda: pam.track_orders(T, np.ones(T.size), 1500.0, [2.0], angle=T[:10]), pam.ModelError,
+     "angle: must be a number or one value per time point"),
+])
+def test_bad_tacho_and_angle_arguments_say_what_is_wrong(call, error, words):
+    with pytest.raises(error, match=__import__("re").escape(words)):
+        call()

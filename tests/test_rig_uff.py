@@ -289,3 +289,11 @@ def test_the_field_s_awkward_datasets_read_whole(tmp_path, values, binary, id1):
     [function] = rig.read_uff(_write(tmp_path / "awkward.uff", [MM, record])).functions
     np.testing.assert_allclose(function.data, values / 1000.0, rtol=1e-6)   # mm/s^2 in
     assert function.unit == "m/s^2" and len(function.x) == len(values)
+
+
+def test_a_geometry_that_is_not_a_path_is_refused(tmp_path):
+    path = _write(tmp_path / "m.uff", [MM, _nodes([1], [[0.0, 0.0, 0.0]])])
+    with pytest.raises(pam.ModelTypeError, match=r"geometry = 12: must be a file path"):
+        rig.read_uff(path, geometry=12)
+    with pytest.raises(pam.ModelTypeError, match=r"path = None: must be a file path"):
+        rig.read_uff(None)
