@@ -112,9 +112,10 @@ print(f"FxLMS: roll at the 2nd order reduced by {run.order_reductions()['rx'][2.
 # The speed from the tacho (one sine per revolution), the 2nd and 4th orders of the roll,
 # and the roll's map over speed and frequency.
 runup = rig.read_channels(files["runup"])
-speed = rig.rpm_from_tacho(runup.t, runup["tacho"], 1)
+pulses = rig.tacho_pulses(runup.t, runup["tacho"], 1)
+speed = pulses.rpm(runup.t)
 track = pam.track_orders(runup.t, runup["rx"], speed, [2.0, 4.0], revolutions=4.0,
-                         name="rx", unit="rad")
+                         name="rx", unit="rad", angle=pulses.angle(runup.t))
 peak = track.rpm[np.argmax(np.abs(track.phasors[0]))]
 print(f"the 2nd order of the roll peaks at {peak:.0f} rpm ({2 * peak / 60:.1f} Hz)")
 drawn = rig.rpm_frequency_map(runup, "rx", speed, nperseg=512).plot()

@@ -1,10 +1,11 @@
 """The engine speed from a tacho, and a channel's spectrum over that speed (rpm x frequency).
 
-A tacho gives pulses at fixed crank angles; each rising crossing of a trigger level is
-timed by linear interpolation between samples, and the speed between two pulses is
-``60 / (pulses per revolution * interval)`` rpm.  The colour map is the short-time
-spectrum of a channel (`scipy.signal.stft`), each segment placed at its mean speed; exact
-order cuts are `track_orders` at the speed found here.
+A tacho gives pulses at fixed crank angles (`tacho_pulses`): a Schmitt trigger finds them,
+a line through each rise times it, implausibly close pulses and glitches are rejected and a
+lost pulse is counted.  The crank angle is interpolated between the pulses (order cuts
+locked to the crank: ``track_orders(..., angle=pulses.angle(t))``), and the speed is the
+slope of a quadratic through it over a window of pulses.  The colour map is the short-time
+spectrum of a channel (`scipy.signal.stft`), each segment placed at its mean speed.
 """
 
 from __future__ import annotations
@@ -42,7 +43,7 @@ class TachoPulses:
     Attributes
     ----------
     times : ndarray
-        The accepted pulse times, s (each the crossing of the trigger level, interpolated).
+        The accepted pulse times, s (each where a line through its rise crosses the level).
     angles : ndarray
         The crank angle of each pulse, rad (0 at the first; ``2 pi / pulses`` apart, with
         the pulses a missed one left out counted in).
@@ -143,7 +144,8 @@ def tacho_pulses(t, tacho, pulses_per_revolution: int, level: float | None = Non
 
     A pulse is a rise from below ``level - h`` to above ``level + h`` (a Schmitt trigger,
     ``h`` a fifth of the signal's swing between its 1st and 99th percentiles), timed where
-    the signal last crosses ``level`` before it, by linear interpolation between samples.
+    a least-squares line through the samples of the rise (the last below the band to the
+    first above it) crosses ``level``: between two samples, their interpolation.
     A pulse closer to the previous one than one interval at ``max_rpm`` is rejected; so is
     an interval more than 30 % from the median of its neighbours (a glitch), while an
     interval about k times the median counts k pulses (a missed one).
