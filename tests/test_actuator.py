@@ -44,8 +44,8 @@ def _actuator_columns(design, k):
     if key not in _COLUMNS:
         system = design._system
         frd = pam.frf(system, design.f_hz[k:k + 1],
-                                     inputs=[f"xa_{m}" for m in design.actuators],
-                                     outputs=list(design.outputs), method=design.method)
+                      inputs=[f"xa_{m}" for m in design.actuators],
+                      outputs=list(design.outputs), method=design.method)
         _COLUMNS[key] = np.asarray(frd.frdata)[:, :, 0]
     return _COLUMNS[key]
 
@@ -86,7 +86,7 @@ def test_one_actuator_cancels_one_target_exactly():
     assert not design.cancelled("x").any() and np.all(design.reduction_db("x") < 120.0)
     # the command that cancels rx is -T H_T / H_A
     frd = np.asarray(pam.frf(pam.example("park-singh-active"), F,
-                                            inputs=["T", "xa_m1"], outputs=["rx"]).frdata)
+                             inputs=["T", "xa_m1"], outputs=["rx"]).frdata)
     np.testing.assert_allclose(design.commands[0], -100.0 * frd[0, 0] / frd[0, 1], rtol=1e-10)
 
 

@@ -157,7 +157,7 @@ def test_the_secondary_path_is_the_plant_channel():
     f = np.array([3.0, 12.0, 30.0])
     path = pam.secondary_path(SYSTEM, sensors=["rx", "F_m1_z"])
     frd = pam.frf(SYSTEM, f, inputs=["xa_m1"], outputs=["rx", "F_m1_z"],
-                                 method="direct")
+                  method="direct")
     np.testing.assert_allclose(np.asarray(path(2j * np.pi * f)).reshape(2, 1, 3), frd.frdata,
                                rtol=1e-9)
     assert path.input_labels == ["xa_m1"] and path.output_labels == ["rx", "F_m1_z"]

@@ -70,7 +70,7 @@ def test_a_stiff_heavy_receiver_converges_to_the_rigid_ground():
                                                              4500.0 * np.sqrt(factor)),
                                 scale=0.01 / np.sqrt(factor))
         flexible = pam.frf(ACTIVE.replace(receiver=receiver), f,
-                                          ACTIVE.input_names, ACTIVE.output_names).frdata
+                           ACTIVE.input_names, ACTIVE.output_names).frdata
         errors.append(response_difference(ACTIVE, flexible, rigid))
     # each step: 10 x the modal masses and 10 x the squared frequencies; the difference falls 100 x
     assert errors[0] < 1e-4 and errors[1] < errors[0] / 50 and errors[2] < errors[1] / 50
@@ -83,7 +83,7 @@ def test_a_stiff_heavy_receiver_converges_to_the_rigid_ground():
 def test_a_rigid_ground_is_the_default_and_replace_gives_it_back():
     assert ACTIVE.receiver is None and COUPLED.replace(receiver=None) == ACTIVE
     np.testing.assert_array_equal(pam.frf(COUPLED.replace(receiver=None),
-                                                         F_HZ).frdata,
+                                          F_HZ).frdata,
                                   pam.frf(ACTIVE, F_HZ).frdata)
 
 
@@ -196,9 +196,9 @@ def test_measured_receptance_is_interpolated_between_its_frequencies():
     modal = ACTIVE.replace(receiver=receiver)
     between = np.linspace(0.005, 79.995, 200)
     exact = pam.frf(modal, between, ["T"], ["rx", "b_seat_rail_z"],
-                                   method="direct").frdata
+                    method="direct").frdata
     interpolated = pam.frf(measured, between, ["T"], ["rx", "b_seat_rail_z"],
-                                          method="direct").frdata
+                           method="direct").frdata
     assert np.max(np.abs(interpolated - exact) / np.abs(exact).max(axis=2, keepdims=True)) < 1e-3
     with expect_error("80.5 Hz is outside its measured range 0-80 Hz"):
         pam.frf(measured, [80.5], method="direct")
@@ -207,7 +207,7 @@ def test_measured_receptance_is_interpolated_between_its_frequencies():
 def test_harmonic_and_time_responses_on_a_receiver():
     response = pam.harmonic_response(COUPLED, [12.0, 30.0], commands={"m1": (1e-4, 180.0)})
     direct = pam.frf(COUPLED, [12.0, 30.0], ["T", "xa_m1"], ["b_seat_rail_z"],
-                                    method="direct").frdata[0]
+                     method="direct").frdata[0]
     np.testing.assert_allclose(response["b_seat_rail_z"], 100.0 * direct[0] - 1e-4 * direct[1],
                                rtol=1e-9)
     t = np.linspace(0.0, 0.2, 401)
@@ -290,7 +290,7 @@ def test_sweeps_over_receiver_parameters_equal_rebuilt_systems():
         np.testing.assert_allclose(result.kinetic_energy[k], modes.kinetic_energy, atol=1e-10)
         np.testing.assert_array_equal(result.is_body[k], [m.kind == "body" for m in modes])
         response = pam.frf(rebuilt, [10.0, 30.0], ["T"], list(pam.DOF_NAMES),
-                                          method="direct").frdata
+                           method="direct").frdata
         np.testing.assert_allclose(result.response[k, :, :, 0], response[:, 0].T, rtol=1e-10)
     assert pam.get_parameter(COUPLED, "receiver.frequencies_hz[1]") == 41.0
     assert parameter_unit(COUPLED, "receiver.frequencies_hz[1]") == "Hz"

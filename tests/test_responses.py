@@ -69,7 +69,7 @@ def test_zero_frequency_equals_the_static_solution():
 def test_force_to_displacement_response_is_reciprocal(system, method):
     inputs = ["Fx", "Fy", "Fz", "Mx", "My", "Mz"]
     H = np.asarray(pam.frf(system, [3.0, 17.0, 45.0], inputs=inputs,
-                                          outputs=list(pam.DOF_NAMES), method=method).frdata)
+                           outputs=list(pam.DOF_NAMES), method=method).frdata)
     for k in range(H.shape[2]):
         np.testing.assert_allclose(H[:, :, k], H[:, :, k].T, rtol=1e-8,
                                    atol=1e-9 * np.abs(H[:, :, k]).max())
@@ -442,7 +442,7 @@ def test_harmonic_base_motion_is_the_superposition():
     response = pam.harmonic_response(system, f, torque=50.0, commands={"m1": (1e-4, 90.0)},
                                      base=base, method="direct")
     frd = pam.frf(system, f, ["T", "xa_m1", "xb_z", "xb_m3_x"],
-                                 method="direct").frdata
+                  method="direct").frdata
     expected = np.einsum("pmf,m->pf", frd, [50.0, 1e-4 * 1j, 1e-3 * np.exp(1j * np.pi / 6),
                                              2e-4 * np.exp(-1j * np.pi / 3)])
     np.testing.assert_allclose(response.amplitudes, expected, rtol=1e-12, atol=1e-18)
@@ -458,11 +458,11 @@ def test_base_motion_response_is_reciprocal_with_the_force_on_the_base(method):
     moved = pam.frf(system, f, ["xb_x", "xb_y", "xb_z"], method=method).frdata
     # force (N) into the ground per unit body load = (body motion per unit ground motion)^T
     base = pam.frf(system, f, inputs, list(_BASE_LOAD_NAMES[:3]),
-                                  method=method).frdata
+                   method=method).frdata
     np.testing.assert_allclose(base, np.swapaxes(moved[:6], 0, 1), rtol=1e-8,
                                atol=1e-9 * np.abs(base).max())
     static = pam.frf(system, [0.0], inputs, list(_BASE_LOAD_NAMES[:3]),
-                                    method=method).frdata[:, :, 0]
+                     method=method).frdata[:, :, 0]
     np.testing.assert_allclose(static[:, :3], np.eye(3), atol=1e-9)   # the ground carries it
 
 

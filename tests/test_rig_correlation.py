@@ -68,7 +68,7 @@ def test_model_frfs_at_the_dofs_are_the_point_responses():
                            outputs=["2:+Z", "3:-X"])
     model = rig.model_frfs(SYSTEM, template, NODES)
     H = np.asarray(pam.frf(SYSTEM, f, ["Fx", "Fy", "Fz", "Mx", "My", "Mz"],
-                                          ["x", "y", "z", "rx", "ry", "rz"]).frdata)
+                           ["x", "y", "z", "rx", "ry", "rz"]).frdata)
     load = np.concatenate([[0, 0, 1], np.cross(NODES[1], [0, 0, 1])])
     motion = np.einsum("klf,l->kf", H, load)
     expected_2z = motion[2] + (np.cross(motion[3:].T, NODES[2]).T)[2]

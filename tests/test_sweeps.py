@@ -63,7 +63,7 @@ def test_stiffness_scale_factors_equal_scaled_elements():
     np.testing.assert_allclose(variant.mounts[0].z.static_stiffness,
                                samples["m1_z.scale"][3] * system.mounts[0].z.static_stiffness)
     frd = pam.frf(variant, [4.0, 17.0], inputs=["T", "xa_m1"],
-                                 outputs=list(pam.DOF_NAMES), method="direct")
+                  outputs=list(pam.DOF_NAMES), method="direct")
     np.testing.assert_allclose(np.moveaxis(result.response[3], 0, 2), frd.frdata, rtol=1e-10)
     assert pam.get_parameter(variant, "m1_z.scale") == 1.0  # relative to the element as it is
 
@@ -93,7 +93,7 @@ def test_responses_equal_the_direct_method():
     assert result.response.shape == (3, 3, 6, 2)
     for k in range(3):
         frd = pam.frf(result.variant(system, k), f, inputs=["T", "xa_m1"],
-                                     outputs=list(pam.DOF_NAMES), method="direct")
+                      outputs=list(pam.DOF_NAMES), method="direct")
         np.testing.assert_allclose(np.moveaxis(result.response[k], 0, 2), frd.frdata, rtol=1e-10)
 
 

@@ -19,7 +19,7 @@ __all__ = ["frf", "transmissibility", "base_transmissibility"]
 
 
 def frf(system, f_hz, inputs=None, outputs=None,
-                       method: str = "modal") -> control.FrequencyResponseData:
+        method: str = "modal") -> control.FrequencyResponseData:
     """Frequency response of a mounting system, by any of three methods.
 
     Parameters
