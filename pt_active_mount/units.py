@@ -56,16 +56,9 @@ def _registry():
 _ANGLES = ("radian", "degree", "turn", "revolution", "arcminute", "arcsecond", "grad")
 
 
-def _frequency_target(quantity, unit: str) -> str:
-    """The unit to convert to: an angular rate (rpm, rad/s, deg/s) reaches Hz as turns per second.
-
-    pint drops the radian, so ``"60 rpm"`` would otherwise become 2 pi Hz; a
-    frequency in Hz is the number of turns (cycles) per second.
-    """
-    if unit == "Hz" and any(piece in name for name, _ in quantity.unit_items()
-                            for piece in _ANGLES):
-        return "turn / second"
-    return unit
+def _angular(quantity) -> bool:
+    """Whether a pint quantity's units hold an angle (rad, deg, turn, revolution, ...)."""
+    return any(piece in name for name, _ in quantity.unit_items() for piece in _ANGLES)
 
 
 @functools.lru_cache(maxsize=256)
@@ -79,11 +72,21 @@ def _factor(unit: str, target: str) -> float:
             KeyError) as error:
         raise ValueError(f"unknown unit ({error})") from None
     quantity = registry.Quantity(1.0, parsed)
-    if quantity.unitless and not any(piece in name for name, _ in quantity.unit_items()
-                                     for piece in _ANGLES):
+    if quantity.unitless and not _angular(quantity):
         raise ValueError("has no unit")
+    target_units = registry.parse_units(target)
+    target_quantity = registry.Quantity(1.0, target_units)
+    frequency = registry.hertz.dimensionality
+    # a frequency (Hz, kHz, 1/s) counts cycles: 1 Hz is one turn (2 pi rad) per second, both
+    # ways (pint, which drops the radian, would take 1 Hz for 1 rad/s)
+    if _angular(target_quantity) and not _angular(quantity) and \
+            quantity.dimensionality == frequency:
+        quantity = quantity * registry.turn
+    elif _angular(quantity) and not _angular(target_quantity) and \
+            target_quantity.dimensionality == frequency:
+        target_units = target_units * registry.turn
     try:
-        return float(quantity.to(_frequency_target(quantity, target)).magnitude)
+        return float(quantity.to(target_units).magnitude)
     except pint.errors.DimensionalityError:
         raise ValueError(f"has dimension {quantity.dimensionality}, expected that of "
                          f"{target} (write it as e.g. '2.5 {target}')") from None

@@ -141,3 +141,17 @@ def test_analysis_functions_read_the_quantities_a_user_types(call):
 def test_rubber_mount_reads_unit_strings():
     given = pam.rubber_mount("m1", ("318 mm", "-198 mm", "-94 mm"), "280 N/mm", "30 N s/m")
     assert given == pam.rubber_mount("m1", (0.318, -0.198, -0.094), 280e3, 30.0)
+
+
+@pytest.mark.parametrize("unit, target, expected", [
+    ("Hz", "rad/s", 2 * np.pi), ("rad/s", "Hz", 1 / (2 * np.pi)), ("kHz", "rad/s", 2e3 * np.pi),
+    ("Hz", "rpm", 60.0), ("rpm", "Hz", 1 / 60.0), ("rpm", "rad/s", 2 * np.pi / 60.0),
+    ("rad/s", "rpm", 60.0 / (2 * np.pi)), ("1/s", "rad/s", 2 * np.pi), ("deg/s", "Hz", 1 / 360.0),
+    ("Hz", "deg/s", 360.0),
+])
+def test_frequencies_and_angular_rates_convert_both_ways(unit, target, expected):
+    """A frequency counts cycles: 1 Hz is 2 pi rad/s both ways (pint alone gives 1 rad/s)."""
+    from pt_active_mount.units import unit_factor
+    assert unit_factor("f", unit, target) == pytest.approx(expected, rel=1e-14)
+    assert unit_factor("f", unit, target) * unit_factor("f", target, unit) == \
+        pytest.approx(1.0, rel=1e-14)
