@@ -44,7 +44,10 @@ def test_signal_names_are_exactly_the_documented_ones():
     assert ss.output_labels == ["x", "y", "z", "rx", "ry", "rz"] + forces
     assert ss.state_labels == ([f"body_{d}" for d in pam.DOF_NAMES]
                                + [f"body_v{d}" for d in pam.DOF_NAMES] + ["m1_z_xi0", "m1_z_xi1"])
-    assert isinstance(ss, control.StateSpace) and ss is pam.state_space(system)
+    # built once, handed out as a copy per call: equal, never the same object
+    again = pam.state_space(system)
+    assert isinstance(ss, control.StateSpace) and ss is not again
+    np.testing.assert_array_equal(ss.A, again.A)
 
 
 def test_names_survive_standard_tools():
@@ -293,3 +296,25 @@ def test_with_element_keeps_an_actuator_unless_told():
         system.with_element("m1", "z", pam.Rubber(2e5, 100.0))
     passive = system.with_element("m1", "z", pam.Rubber(2e5, 100.0), replace_actuator=True)
     assert system.active_mounts and not passive.active_mounts
+
+
+@pytest.mark.parametrize("base_motion", [False, True])
+def test_setting_any_attribute_of_a_state_space_changes_no_later_result(base_motion):
+    """dt, name, the signal names: each set on the state space handed out; the next one,
+    and the state-space frequency response, are as before (dt = 1e-3 once turned every
+    later state-space response of the system into a discrete one's)."""
+    system = pam.example("park-singh-active").replace(name="fresh-attributes")
+    f = np.linspace(1.0, 50.0, 25)
+    before = pam.frf(system, f, method="state-space").frdata.copy()
+    ss = pam.state_space(system, base_motion=base_motion)
+    reference = (ss.dt, ss.name, list(ss.input_labels), list(ss.output_labels),
+                 list(ss.state_labels))
+    ss.dt = 1e-3
+    ss.name = "changed"
+    ss.input_labels = [f"u{k}" for k in range(ss.ninputs)]
+    ss.output_labels = [f"y{k}" for k in range(ss.noutputs)]
+    ss.state_labels = [f"q{k}" for k in range(ss.nstates)]
+    again = pam.state_space(system, base_motion=base_motion)
+    assert (again.dt, again.name, list(again.input_labels), list(again.output_labels),
+            list(again.state_labels)) == reference
+    np.testing.assert_array_equal(pam.frf(system, f, method="state-space").frdata, before)
