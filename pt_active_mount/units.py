@@ -32,9 +32,12 @@ _UNIT = re.compile(r"(?:[A-Za-z_\u00b5\u03bc\u00b0\u2126%]+|\s+|[*/\u00b7()]|^1(
 MAX_UNIT_LENGTH = 64
 
 #: How NVH engineers write some units, and what they mean: ``Nm`` is a newton metre (pint would
-#: read a "nano-metre" of no dimension it knows), ``N.m`` the same with a dot, ``U/min`` (the
-#: German Umdrehungen pro Minute) and ``1/min`` are rpm.
-_ALIASES = ((re.compile(r"(?<![A-Za-z])(k?)N\.?m(?![A-Za-z])"), r"\1N*m"),
+#: read a "nano-metre" of no dimension it knows), ``N.m`` the same with a dot, ``mNm``,
+#: ``kNm``, ``MNm`` and ``Nmm`` their prefixed forms, ``U/min`` (the German Umdrehungen pro
+#: Minute) and ``1/min`` are rpm; superscript powers (``m/s²``) are ``^2``.
+_ALIASES = ((re.compile(r"(?<![A-Za-z])([mkM]?)N\.?m(m?)(?![A-Za-z])"), r"\1N*\2m"),
+            (re.compile("\u00b2"), "^2"), (re.compile("\u00b3"), "^3"),
+            (re.compile("\u207b\u00b9"), "^-1"), (re.compile("\u207b\u00b2"), "^-2"),
             (re.compile(r"(?<![A-Za-z])U\s*/\s*min(?![A-Za-z])"), "rpm"),
             (re.compile(r"^\s*1\s*/\s*min\s*$"), "rpm"))
 

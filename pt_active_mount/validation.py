@@ -137,6 +137,17 @@ def frequency_grid(f_hz) -> np.ndarray:
     return f
 
 
+def uniform_steps(t: np.ndarray) -> bool:
+    """Whether increasing times ``t`` are equally spaced, to what their floats can hold.
+
+    Each time is rounded to its float (an ulp of ``|t|``): the steps of a uniform grid far
+    from 0 (a logger's Unix time stamps at 1 kHz) or thousands of seconds long vary by a
+    few of those ulps, not by a share of the step.
+    """
+    steps = np.diff(t)
+    return bool(np.ptp(steps) <= max(1e-9 * steps.mean(), 8 * np.spacing(np.abs(t).max())))
+
+
 def frequencies_hz(name: str, value) -> np.ndarray:
     """``value`` (Hz, any shape) as a float array: real, finite and >= 0, or one clear error.
 

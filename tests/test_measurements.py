@@ -201,6 +201,14 @@ def test_a_loss_factor_in_percent_is_the_same_as_plain():
                                rtol=1e-12)
 
 
+@pytest.mark.parametrize("header", ["f [Hz], |K| [%], tan delta [-]",
+                                    "f [%], |K| [N/mm], tan delta [-]",
+                                    "f [Hz], k [%], c [N*s/m]"])
+def test_percent_is_refused_where_a_quantity_is_no_ratio(header):
+    with pytest.raises(pam.SystemFileError, match="'%' is the unit of a ratio"):
+        pam.parse_measurement(f"{header}\n1, 200, 10\n2, 250, 12\n")
+
+
 GERMAN = ("Prüfstand 3 / Kanal 2\nMessung vom 12.03.2026, Lager Motorseite\n\n"
           "Frequenz [Hz];Dyn. Steifigkeit [N/mm];Verlustwinkel [°]\n"
           "1,0;184,2;7,5\n2,0;185,1;8,0\n5,0;190,0;9,1\n")

@@ -57,6 +57,12 @@ def test_values_of_other_types_are_refused(value):
         to_si("key", value, "m")
 
 
+@pytest.mark.parametrize("unit, target", [("%", "N/m"), ("%", "m"), ("N/%", "N/m")])
+def test_percent_is_no_unit_of_a_quantity(unit, target):
+    with pytest.raises(pam.SystemFileError, match="has no unit|has dimension"):
+        to_si("k", f"2 {unit}", target)   # "has no unit" or "has dimension"
+
+
 def test_unit_factor_is_the_factor_of_to_si():
     for unit, target in [("N/mm", "N/m"), ("rpm", "Hz"), ("deg/s", "Hz"), ("mm^2", "m^2")]:
         assert unit_factor("k", unit, target) == to_si("k", f"1 {unit}", target)
@@ -76,6 +82,11 @@ def test_any_number_reads_exactly(number, unit):
     ("3000 U/min", "Hz", 50.0), ("600 1/min", "Hz", 10.0), ("600 rpm", "Hz", 10.0),
     ("5 nm", "m", 5e-9),               # a nanometre stays a nanometre
     ("280 N/mm", "N/m", 280e3), ("12 Nm/deg", "N*m/rad", 12 * 180 / np.pi),
+    ("100000 mNm", "N*m", 100.0), ("100000 mN m", "N*m", 100.0), ("2 MNm", "N*m", 2e6),
+    ("500 Nmm", "N*m", 0.5), ("500 N.mm", "N*m", 0.5),
+    ("9.81 m/s\u00b2", "m/s^2", 9.81), ("1000 mm\u00b3", "m^3", 1e-6), ("50 s\u207b\u00b9", "Hz", 50.0),
+    ("10 Hz", "rad/s", 20 * np.pi), ("62.83185307179586 rad/s", "Hz", 10.0),
+    ("600 rpm", "rad/s", 20 * np.pi), ("1 kHz", "rad/s", 2000 * np.pi),
 ])
 def test_units_as_nvh_engineers_write_them(text, unit, value):
     np.testing.assert_allclose(to_si("q", text, unit), value, rtol=1e-12)

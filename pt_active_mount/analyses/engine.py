@@ -14,7 +14,7 @@ import numpy as np
 
 from ..errors import ModelError, ModelTypeError
 from ..model.engine import engine_order
-from ..validation import MAX_TIME_STEPS, float_array, real_number
+from ..validation import MAX_TIME_STEPS, float_array, real_number, uniform_steps
 
 __all__ = ["time_grid", "crank_angle", "firing_orders", "engine_torque", "rpm_ramp",
            "start_stop"]
@@ -57,9 +57,7 @@ def time_grid(t) -> np.ndarray:
     steps = np.diff(t)
     if np.any(steps <= 0):
         raise ModelError(f"t: times must be strictly increasing (step {steps.min():g} s found)")
-    # each time is rounded to its float (an ulp of |t|): steps of a uniform grid far from 0
-    # or thousands of seconds long vary by a few of those ulps, not by a share of the step
-    if np.ptp(steps) > max(1e-9 * steps.mean(), 8 * np.spacing(np.abs(t).max())):
+    if not uniform_steps(t):
         raise ModelError(f"t: times must be equally spaced (steps from {steps.min():g} to "
                          f"{steps.max():g} s); use numpy.linspace")
     return t

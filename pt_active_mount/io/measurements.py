@@ -268,6 +268,9 @@ def _read(text, source, columns, skip_rows=0):
             raise SystemFileError(f"{source}: column {names[index]!r}: a loss factor tan delta "
                                   f"has no unit (give '-'), not {unit!r}; a loss angle goes in "
                                   "a 'loss angle [deg]' column")
+        if unit == "%" and role != "tan delta":
+            raise SystemFileError(f"{source}: column {names[index]!r}: '%' is the unit of a "
+                                  f"ratio (a loss factor); give {role} in {_UNITS[role]!r}")
         factor = 0.01 if unit == "%" else unit_factor(
             f"{source}: column {names[index]!r}", unit, _UNITS[role]) \
             if unit and unit not in ("-", "1") else 1.0

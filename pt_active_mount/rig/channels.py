@@ -3,10 +3,14 @@
 The first non-comment line names the columns, each with its unit in brackets or
 parentheses: ``time [s], F_shaker [N], 101:+Z [m/s^2], tacho [V], engine [rpm]``.  The
 separator is found (comma, semicolon or tab); ``#`` starts a comment line.  The time column
-is the one named ``t`` or ``time`` (any case), or the one given.  Every value is converted
+is the one named ``t`` or ``time`` (any case), or the one given; its unit must be a time
+(``s``, ``ms``, ``min``) or none (seconds), and a logger's Unix time stamps are a uniform
+grid to what their floats hold (as `time_grid`).  Every value is converted
 to SI on reading (``mm`` to m, ``g`` to m/s^2 as standard gravity, ``kN`` to N); a unit
 of speed (``rpm``, ``U/min``, ``1/min``) stays in rpm, the package's unit of engine speed;
 a channel without a unit, or in a unit outside mechanics (``V``, ``A``), is kept as given.
+Prefixed moments (``mNm``, ``kN m``, ``Nmm``) and superscript powers (``m/s²``) are read;
+``%`` is no unit of a channel.  A column name may appear once.
 """
 
 from __future__ import annotations
@@ -23,6 +27,7 @@ from ..errors import ModelError, ModelTypeError, SystemFileError
 from ..io.files import read_text
 from ..results import Result, Table
 from ..units import unit_factor
+from ..validation import uniform_steps
 
 __all__ = ["ChannelData", "read_channels", "parse_channels"]
 
@@ -67,7 +72,7 @@ class ChannelData(Result):
         if t.ndim != 1 or t.size < 2 or not np.all(np.isfinite(t)):
             raise ModelError(f"{self.name}: t must be at least two finite times")
         step = np.diff(t)
-        if not np.all(step > 0) or np.ptp(step) > 1e-6 * step.mean():
+        if not np.all(step > 0) or not uniform_steps(t):
             raise ModelError(f"{self.name}: t must be uniform and increasing (steps from "
                              f"{step.min():.6g} to {step.max():.6g} s); resample first")
         if not isinstance(self.channels, dict) or not self.channels:
@@ -117,11 +122,25 @@ class ChannelData(Result):
         return self.tables()[0].text()
 
 
-def _column(source, heading) -> tuple:
+def _heading(source, heading) -> tuple:
     match = _HEADER.match(heading)
     name, unit = match["name"], (match["unit"] or "").strip()
     if not name:
         raise SystemFileError(f"{source}: a column has no name (header {heading!r})")
+    return name, unit
+
+
+def _time_column(source, name, unit) -> tuple:
+    """The time column's ``(name, factor to s, "s")``: a time, or no unit (seconds)."""
+    if unit in ("", "-"):
+        return name, 1.0, "s"
+    try:
+        return name, unit_factor(f"{source}: time column {name!r}", unit, "s"), "s"
+    except SystemFileError as error:
+        raise SystemFileError(f"{error}; the time column holds times (s, ms, min)") from None
+
+
+def _column(source, name, unit) -> tuple:
     if unit in _KEPT:
         return name, 1.0, unit
     if unit.replace(" ", "") in _SPEEDS:
@@ -174,6 +193,13 @@ def parse_channels(text: str, source: str = "<string>", time: str | None = None)
     >>> data["a"].tolist(), data["x"].tolist(), data.units["a"]
     ([9.80665, 0.0], [0.002, 0.003], 'm/s^2')
     """
+    if not isinstance(text, str):
+        raise ModelTypeError(f"text = {text!r:.60}: must be str (the CSV text; a file's "
+                             "path goes to read_channels, bytes are decoded first)")
+    if not isinstance(source, str):
+        raise ModelTypeError(f"source = {source!r:.60}: must be str")
+    if time is not None and not isinstance(time, str):
+        raise ModelTypeError(f"time = {time!r:.60}: must be a column name (str) or None")
     lines = [line for line in text.splitlines() if line.strip() and
              not line.lstrip().startswith("#")]
     if len(lines) < 3:
@@ -184,10 +210,12 @@ def parse_channels(text: str, source: str = "<string>", time: str | None = None)
     except csv.Error:
         delimiter = ","
     rows = list(csv.reader(io.StringIO("\n".join(lines)), delimiter=delimiter))
-    columns = [_column(source, h) for h in rows[0]]
-    names = [c[0] for c in columns]
-    if len(set(names)) != len(names):
-        raise SystemFileError(f"{source}: column names repeat ({names}); each channel once")
+    headings = [_heading(source, h) for h in rows[0]]
+    names = [name for name, _ in headings]
+    repeated = sorted({n for n in names if names.count(n) > 1})
+    if repeated:
+        raise SystemFileError(f"{source}: columns {repeated} appear more than once; each "
+                              "channel once")
     if time is None:
         found = [n for n in names if n.lower() in ("t", "time")]
         if not found:
@@ -196,6 +224,8 @@ def parse_channels(text: str, source: str = "<string>", time: str | None = None)
         time = found[0]
     elif time not in names:
         raise SystemFileError(f"{source}: time = {time!r}: no such column (columns {names})")
+    columns = [_time_column(source, *h) if h[0] == time else _column(source, *h)
+               for h in headings]
     values = np.empty((len(rows) - 1, len(names)))
     for i, row in enumerate(rows[1:]):
         if len(row) != len(names):
