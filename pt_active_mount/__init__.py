@@ -45,6 +45,7 @@ _EXPORTS = {
     "ExecutorError": "errors",
     "NonPassiveWarning": "errors",
     "PlausibilityWarning": "errors",
+    "PartialFileWarning": "errors",
     # units
     "to_si": "units",
     # results

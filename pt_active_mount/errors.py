@@ -5,7 +5,7 @@ breaks, so that a user can fix the input without reading the source.
 """
 
 __all__ = ["ModelError", "ModelTypeError", "SystemFileError", "OutputError", "ExecutorError",
-           "NonPassiveWarning", "PlausibilityWarning"]
+           "NonPassiveWarning", "PlausibilityWarning", "PartialFileWarning"]
 
 
 class ModelError(ValueError):
@@ -127,4 +127,25 @@ class PlausibilityWarning(UserWarning):
     ...                                  stroke_limit=1e-4)
     >>> caught[0].category.__name__
     'PlausibilityWarning'
+    """
+
+
+class PartialFileWarning(UserWarning):
+    """A file read with ``partial=True`` lost datasets: each is named, with the reason.
+
+    Without ``partial=True`` the same file is an error naming the first dataset lost.
+
+    Examples
+    --------
+    >>> import os, tempfile, warnings
+    >>> import pt_active_mount as pam
+    >>> from pt_active_mount import rig
+    >>> text = open(rig.sample_campaign()["uff"]).read()
+    >>> path = os.path.join(tempfile.mkdtemp(), "cut.uff")
+    >>> _ = open(path, "w").write(text[:len(text) // 2])
+    >>> with warnings.catch_warnings(record=True) as caught:
+    ...     warnings.simplefilter("always")
+    ...     data = rig.read_uff(path, partial=True)
+    >>> caught[0].category.__name__
+    'PartialFileWarning'
     """

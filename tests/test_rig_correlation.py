@@ -1,5 +1,7 @@
 """MAC, mode pairing and FRF correlation: analytic properties and the model against itself."""
 
+import re
+
 import control
 import numpy as np
 import pytest
@@ -104,7 +106,30 @@ def test_the_frac_of_frfs_equal_up_to_a_factor_is_one_and_the_db_difference_that
     (lambda: rig.MeasuredModes([-1.0], [0.01], [[1.0]], [(1, 3)], {1: (0, 0, 0)}),
      "frequencies_hz = [-1.0]: must be positive"),
     (lambda: rig.mac(np.zeros((3, 1))), "a shape is zero at every DOF"),
+    (lambda: rig.mac(np.array([[1.0], [np.nan]])), "mac: a[1, 0] = (nan+0j): shapes must be"),
+    (lambda: rig.mac(np.ones((2, 1)), np.array([[np.inf], [1.0]])), "mac: b[0, 0] = (inf+0j)"),
+    (lambda: rig.MeasuredModes([10.0], [-0.01], [[1.0]], [(1, 3)], {1: (0, 0, 0)}),
+     "damping_ratios[0] = -0.01: must be in [0, 1)"),
+    (lambda: rig.MeasuredModes([10.0], [1.2], [[1.0]], [(1, 3)], {1: (0, 0, 0)}),
+     "damping_ratios[0] = 1.2: must be in [0, 1)"),
+    (lambda: rig.MeasuredModes([10.0], [0.01], [[1.0], [2.0]], [(1, 3), (1, -3)],
+                               {1: (0, 0, 0)}),
+     "dofs[1] = (1, -3): the same DOF as dofs[0]; each DOF is measured once"),
+    (lambda: rig.dof_name(101, 9), "direction = 9: must be 1..6"),
 ])
 def test_bad_measured_modes(make, message):
     with expect_error(message):
+        make()
+
+
+@pytest.mark.parametrize("make, message", [
+    (lambda: rig.MeasuredModes([10.0], [0.01], [[1.0]], [(1.7, 3)], {1: (0, 0, 0)}),
+     "dofs[0] = (1.7, 3): must be a (node, direction) pair of integers"),
+    (lambda: rig.MeasuredModes([10.0], [0.01], [[1.0]], [(1, 3)], {"a": (0, 0, 0)}),
+     "coordinates: node 'a': must be a whole number"),
+    (lambda: rig.dof_name(1.7, 3), "dof_name(1.7, 3): node and direction must be whole"),
+    (lambda: rig.mac([["x"]]), "mac: shapes must be arrays of numbers"),
+])
+def test_wrong_types_in_measured_modes_are_named(make, message):
+    with pytest.raises(pam.ModelTypeError, match=re.escape(message)):
         make()

@@ -297,3 +297,206 @@ def test_a_geometry_that_is_not_a_path_is_refused(tmp_path):
         rig.read_uff(path, geometry=12)
     with pytest.raises(pam.ModelTypeError, match=r"path = None: must be a file path"):
         rig.read_uff(None)
+
+
+def _frf_set(response, reference, values, f=np.arange(1.0, 6.0)):
+    return pyuff.prepare_58(binary=0, func_type=4, rsp_node=response[0], rsp_dir=response[1],
+                            ref_node=reference[0], ref_dir=reference[1], abscissa_spacing=1,
+                            abscissa_spec_data_type=18, ordinate_spec_data_type=8,
+                            ordinate_len_unit_exp=1, orddenom_spec_data_type=13,
+                            orddenom_force_unit_exp=1,
+                            data=np.full(f.size, values, dtype=complex), x=f)
+
+
+def _campaign_sets():
+    sets = [MM, _nodes([1, 2], [[0.0, 0.0, 0.0], [100.0, 0.0, 0.0]])]
+    return sets + [_frf_set((2, d), (1, 3), 1e-3 * (d + 1)) for d in (1, 2, 3, -1, -2, -3)]
+
+
+@pytest.mark.parametrize("lost", [3, 5, 7])
+@pytest.mark.parametrize("where", [0.02, 0.5, 0.98])
+def test_a_truncated_file_is_an_error_naming_the_first_dataset_lost(tmp_path, lost, where):
+    """The truth by construction: pyuff writes the first ``lost`` datasets alone and the
+    whole file; the whole file cut inside dataset ``lost`` has lost it and every later one."""
+    sets = _campaign_sets()
+    whole = _write(tmp_path / "whole.uff", sets).read_bytes()
+    head = _write(tmp_path / "head.uff", sets[:lost]).read_bytes()
+    assert whole.startswith(head)
+    size = len(_write(tmp_path / "one.uff", sets[:lost + 1]).read_bytes()) - len(head)
+    cut = tmp_path / "cut.uff"
+    cut.write_bytes(whole[:len(head) + max(1, int(where * size))])
+    assert len(pyuff.UFF(str(cut)).read_sets()) == lost    # pyuff alone: a shorter file
+    with _refused(f"cut.uff: dataset {lost} (58) has no closing '    -1' line: the file "
+                  "ends inside it"):
+        rig.read_uff(cut)
+    with pytest.warns(pam.PartialFileWarning, match=f"dataset {lost} \\(58\\) has no closing"):
+        data = rig.read_uff(cut, partial=True)
+    assert len(data.functions) == lost - 2                 # the FRFs before the cut, whole
+    assert data.nodes == {1: (0.0, 0.0, 0.0), 2: (0.1, 0.0, 0.0)}
+
+
+def test_a_dataset_pyuff_cannot_read_or_text_outside_datasets_is_named(tmp_path):
+    text = _write(tmp_path / "good.uff", _campaign_sets()).read_text()
+    blocks = text.split("    -1\n    -1\n")
+    assert len(blocks) == 8
+    blocks[1] = blocks[1].replace("1.0000000000000000e+02", "1.00000000000XXXXXe+02")
+    (tmp_path / "broken.uff").write_text("    -1\n    -1\n".join(blocks))
+    with _refused("broken.uff: dataset 1 (2411) cannot be read by pyuff"):
+        rig.read_uff(tmp_path / "broken.uff")
+    with pytest.warns(pam.PartialFileWarning, match="dataset 1 \\(2411\\)"):
+        assert rig.read_uff(tmp_path / "broken.uff", partial=True).nodes == {}
+    stray = text.replace("    -1\n    -1\n", "    -1\nstray line of a lost dataset\n    -1\n", 1)
+    (tmp_path / "stray.uff").write_text(stray)
+    with _refused("stray.uff: text outside any dataset follows it"):
+        rig.read_uff(tmp_path / "stray.uff")
+
+
+def test_a_function_shorter_than_its_header_announces_is_refused(tmp_path):
+    path = _write(tmp_path / "short.uff", [MM, _frf_set((2, 3), (1, 3), 1e-3)])
+    lines = path.read_text().splitlines(keepends=True)
+    k = next(i for i, line in enumerate(lines) if line.split()[:3] == ["6", "5", "1"])
+    lines[k] = lines[k].replace("         6         5", "         6         6", 1)
+    path.write_text("".join(lines))
+    with _refused("short.uff: dataset 1 (58): holds 5 values where its header announces 6"):
+        rig.read_uff(path)
+
+
+def test_each_164_applies_to_the_datasets_after_it(tmp_path):
+    """Nodes in mm under a mm 164, then nodes in m under an SI 164: each as its units say
+    (the last 164 once applied to the whole file: the mm nodes came out 1000x too far)."""
+    si = pyuff.prepare_164(units_code=1, units_description="SI", temp_mode=1, length=1.0,
+                           force=1.0, temp=1.0, temp_offset=273.15)
+    sets = [MM, _nodes([1], [[300.0, 0.0, 0.0]]), _frf_set((1, 3), (1, 3), 2.0),
+            si, _nodes([2], [[-0.3, 0.0, 0.0]]), _frf_set((2, 3), (1, 3), 2.0)]
+    data = rig.read_uff(_write(tmp_path / "two.uff", sets))
+    assert data.nodes == {1: (0.3, 0.0, 0.0), 2: (-0.3, 0.0, 0.0)}
+    first, second = (np.asarray(f.data) for f in data.functions)
+    np.testing.assert_allclose(first.real, 2e-3)                 # 2 mm/N is 2e-3 m/N
+    np.testing.assert_allclose(second.real, 2.0)
+    assert data.units["length"] == 1000.0 and "1 later 164" in data.units["description"]
+
+
+@pytest.mark.parametrize("value", ["NaN", "Inf", "1.0D+300", "0.0D+00", "-1.0D+03"])
+def test_a_164_factor_that_is_not_finite_and_positive_is_refused(tmp_path, value):
+    path = _write(tmp_path / "units.uff", [MM, _nodes([1], [[300.0, 0.0, 0.0]])])
+    text = path.read_text()
+    assert text.count("1.0000000000000000D+03") == 1
+    path.write_text(text.replace("1.0000000000000000D+03", f"{value:>24}"))
+    with _refused("units.uff: dataset 0 (164): unit factors must be"):
+        rig.read_uff(path)
+
+
+@pytest.mark.parametrize("sets, message", [
+    ([_frf_set((2, 3), (1, 3), 1.0), _frf_set((2, 3), (1, 3), 2.0)],
+     "dataset 1 (58): the FRF of 2:+Z over 1:+Z is also dataset 0"),
+    ([MM, _time_set([1.0, 2.0], 12, direction=3), _time_set([3.0, 4.0], 12, direction=3)],
+     "dataset 2 (58): the time channel 7:+Z is also dataset 1"),
+    ([_nodes([1], [[0.0, 0.0, 0.0]]), _nodes([1], [[1.0, 0.0, 0.0]])],
+     "dataset 1 (2411): node 1 is given twice (also in dataset 0"),
+    ([_nodes([1, 1], [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0]])],
+     "dataset 0 (2411): node 1 is given twice"),
+])
+def test_a_duplicate_is_an_error_not_the_last_one_winning(tmp_path, sets, message):
+    with _refused(message):
+        rig.read_uff(_write(tmp_path / "twice.uff", sets))
+
+
+def test_a_name_with_line_breaks_is_written_as_one_line_pyuff_reads(tmp_path):
+    frd = control.frd(np.full((1, 1, 3), 1e-6 + 0j), 2 * np.pi * np.arange(1.0, 4.0),
+                      inputs=["1:+Z"], outputs=["2:+Z"])
+    path = rig.write_uff(tmp_path / "n.uff", frf=frd, name="line one\nline two\r\tend" + "x" * 99)
+    [header] = [s for s in pyuff.UFF(str(path)).read_sets() if s["type"] == 151]
+    assert header["model_name"].strip() == ("line one line two end" + "x" * 99)[:80]
+    assert rig.read_uff(path).frf().frdata.shape == (1, 1, 3)
+
+
+@pytest.mark.parametrize("bad, message", [
+    (np.nan, "frf: 2:+Z over 1:+Z is (nan+0j) at 2 Hz; UFF 58 holds finite numbers"),
+    (np.inf, "frf: 2:+Z over 1:+Z is (inf+0j) at 2 Hz"),
+])
+def test_nan_or_inf_in_an_frf_is_refused_and_nothing_written(tmp_path, bad, message):
+    data = np.full((1, 1, 3), 1e-6 + 0j)
+    data[0, 0, 1] = bad
+    frd = control.frd(data, 2 * np.pi * np.arange(1.0, 4.0), inputs=["1:+Z"], outputs=["2:+Z"])
+    with expect_error(message):
+        rig.write_uff(tmp_path / "nan.uff", frf=frd)
+    assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("nodes, message, error", [
+    ({1: (np.nan, 0.0, 0.0)}, "nodes: node 1 at (nan, 0.0, 0.0): must be three finite", "value"),
+    ({1: (0.0, 0.0)}, "must be three finite coordinates", "value"),
+    ({1.5: (0.0, 0.0, 0.0)}, "nodes: node 1.5: must be a whole number >= 1", "value"),
+    ([(0.0, 0.0, 0.0)], "nodes = [(0.0, 0.0, 0.0)]: must be a dict", "type"),
+])
+def test_bad_nodes_are_refused_on_writing(tmp_path, nodes, message, error):
+    with (expect_error(message) if error == "value" else
+          pytest.raises(pam.ModelTypeError, match=re.escape(message))):
+        rig.write_uff(tmp_path / "nodes.uff", nodes=nodes)
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_an_os_error_while_writing_is_an_output_error_and_the_old_file_stays(tmp_path,
+                                                                              monkeypatch):
+    path = tmp_path / "kept.uff"
+    path.write_text("before")
+    import errno
+
+    def full(self, *args, **kwargs):
+        raise OSError(errno.ENOSPC, "No space left on device")
+    monkeypatch.setattr(pyuff.UFF, "write_sets", full)
+    with pytest.raises(pam.OutputError, match="kept.uff'.*cannot be written \\(No space left"):
+        rig.write_uff(path, nodes={1: (0.0, 0.0, 0.0)})
+    assert path.read_text() == "before" and [p.name for p in tmp_path.iterdir()] == ["kept.uff"]
+    with pytest.raises(pam.OutputError, match="does not exist"):
+        rig.write_uff(tmp_path / "no" / "such.uff", nodes={1: (0.0, 0.0, 0.0)})
+
+
+def test_negative_directions_are_written_as_given_and_modes_on_positive_axes(tmp_path):
+    """pyuff reads what we wrote: an FRF along -Z over -X keeps its data and its signs of
+    direction; a mode shape at (1, -3) is written as r3 = -shape (55 holds +x, +y, +z)."""
+    f = np.arange(1.0, 4.0)
+    data = (np.arange(3.0) + 1j)[None, None, :] * 1e-6
+    frd = control.frd(data, 2 * np.pi * f, inputs=["1:-X"], outputs=["2:-Z"])
+    modes = rig.MeasuredModes([10.0], [0.02], [[0.5], [-0.25]], [(1, -3), (1, 2)],
+                              {1: (0.1, 0.2, 0.3)})
+    path = rig.write_uff(tmp_path / "neg.uff", frf=frd, modes=modes)
+    sets = pyuff.UFF(str(path)).read_sets()
+    [frf] = [s for s in sets if s["type"] == 58]
+    assert (frf["rsp_dir"], frf["ref_dir"]) == (-3, -1)
+    np.testing.assert_allclose(frf["data"], data[0, 0], rtol=1e-9)
+    [mode] = [s for s in sets if s["type"] == 55]
+    np.testing.assert_allclose([mode["r1"][0], mode["r2"][0], mode["r3"][0]],
+                               [0.0, -0.25, -0.5], rtol=1e-6)
+    back = rig.read_uff(path)
+    assert back.frf().output_labels == ["2:-Z"]
+    np.testing.assert_allclose(back.modes.shapes[[2, 1], 0], [-0.5, -0.25], rtol=1e-6)
+
+
+def test_an_frf_over_a_moment_reads_in_si_with_its_unit(tmp_path):
+    """In a mm-N file: a rotation (rad) over a moment (N mm) and a translation (mm) over a
+    moment; SI is rad/(N m) = 1000 x the file's number, m/(N m) = the file's number."""
+    f = np.arange(1.0, 4.0)
+    rot = {**_frf_set((2, 5), (1, 4), 2e-6, f), "ordinate_len_unit_exp": 0,
+           "orddenom_len_unit_exp": 1}
+    trans = {**_frf_set((2, 3), (1, 4), 3e-6, f), "orddenom_len_unit_exp": 1}
+    data = rig.read_uff(_write(tmp_path / "moment.uff", [MM, rot, trans]))
+    first, second = data.functions
+    np.testing.assert_allclose(first.data.real, 2e-6 * 1000.0)
+    np.testing.assert_allclose(second.data.real, 3e-6)
+    assert (first.unit, second.unit) == ("rad/(N m)", "m/(N m)")
+    assert data.frf_unit == "SI"
+
+
+def test_six_component_mode_shapes_read_with_rotations_unscaled(tmp_path):
+    w = 2 * np.pi * 15.0
+    r = {f"r{k}": np.array([float(k)]) for k in range(1, 7)}
+    mode = pyuff.prepare_55(model_type=1, id1="mode", analysis_type=3, data_ch=3,
+                            spec_data_type=8, data_type=5, n_data_per_node=6,
+                            node_nums=np.array([1]), load_case=1, mode_n=1,
+                            eig=complex(-0.01 * w, w), modal_a=1 + 0j, modal_b=0j, **r)
+    modes = rig.read_uff(_write(tmp_path / "six.uff", [MM, _nodes([1], [[0.0, 0.0, 0.0]]),
+                                                        mode])).modes
+    assert modes.dofs == tuple((1, k) for k in range(1, 7))
+    np.testing.assert_allclose(modes.shapes[:, 0], [1e-3, 2e-3, 3e-3, 4.0, 5.0, 6.0],
+                               rtol=1e-6)

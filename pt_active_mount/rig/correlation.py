@@ -39,10 +39,12 @@ def _dofs(dofs, coordinates) -> tuple:
     if isinstance(dofs, (str, bytes)) or not hasattr(dofs, "__iter__"):
         raise ModelTypeError(f"dofs = {dofs!r:.80}: must be a sequence of (node, direction) "
                              "pairs")
-    checked = []
+    checked, axes = [], {}
     for k, dof in enumerate(dofs):
         try:
             node, direction = dof
+            if not all(_whole(v) for v in (node, direction)):
+                raise TypeError
             node, direction = int(node), int(direction)
         except (TypeError, ValueError):
             raise ModelTypeError(f"dofs[{k}] = {dof!r}: must be a (node, direction) pair of "
@@ -53,10 +55,19 @@ def _dofs(dofs, coordinates) -> tuple:
         if node not in coordinates:
             raise ModelError(f"dofs[{k}] = ({node}, {direction}): node {node} has no "
                              f"coordinates (known nodes: {sorted(coordinates)[:12]})")
+        if (node, abs(direction)) in axes:
+            raise ModelError(f"dofs[{k}] = ({node}, {direction}): the same DOF as dofs"
+                             f"[{axes[(node, abs(direction))]}]; each DOF is measured once")
+        axes[(node, abs(direction))] = k
         checked.append((node, direction))
     if not checked:
         raise ModelError("dofs = []: give at least one measured DOF")
     return tuple(checked)
+
+
+def _whole(value) -> bool:
+    """Whether ``value`` is a whole number (an int, not a bool or 1.7)."""
+    return not isinstance(value, bool) and isinstance(value, (int, np.integer))
 
 
 def _coordinates(coordinates) -> dict:
@@ -65,7 +76,12 @@ def _coordinates(coordinates) -> dict:
                              "(x, y, z) in m")
     checked = {}
     for node, xyz in coordinates.items():
-        values = np.asarray(xyz, dtype=float)
+        if not _whole(node):
+            raise ModelTypeError(f"coordinates: node {node!r}: must be a whole number")
+        try:
+            values = np.asarray(xyz, dtype=float)
+        except (TypeError, ValueError):
+            values = np.empty(0)
         if values.shape != (3,) or not np.all(np.isfinite(values)):
             raise ModelError(f"coordinates[{node!r}] = {xyz!r}: must be three finite numbers (m)")
         checked[int(node)] = tuple(float(v) for v in values)
@@ -144,11 +160,19 @@ def mac(a, b=None) -> np.ndarray:
     >>> mac(np.array([[1.0, 0.0], [0.0, 1.0]]), np.array([[2.0], [2.0]])).round(3).tolist()
     [[0.5], [0.5]]
     """
-    a = np.asarray(a)
-    b = a if b is None else np.asarray(b)
+    try:
+        a = np.asarray(a, dtype=complex)
+        b = a if b is None else np.asarray(b, dtype=complex)
+    except (TypeError, ValueError):
+        raise ModelTypeError("mac: shapes must be arrays of numbers") from None
     if a.ndim != 2 or b.ndim != 2 or a.shape[0] != b.shape[0]:
         raise ModelError(f"mac: shapes of {a.shape} and {b.shape}: both must be (dofs, modes) "
                          "with the same DOFs")
+    for name, value in (("a", a), ("b", b)):
+        if not np.all(np.isfinite(value)):
+            row, column = (int(i[0]) for i in np.nonzero(~np.isfinite(value)))
+            raise ModelError(f"mac: {name}[{row}, {column}] = {value[row, column]}: shapes must "
+                             "be finite")
     norms_a = np.einsum("ij,ij->j", a.conj(), a).real
     norms_b = np.einsum("ij,ij->j", b.conj(), b).real
     if np.any(norms_a == 0) or np.any(norms_b == 0):
@@ -204,6 +228,10 @@ class MeasuredModes(Result):
         if zeta.shape != f.shape or not np.all(np.isfinite(zeta)):
             raise ModelError(f"damping_ratios: {zeta.size} values for {f.size} modes; give one "
                              "finite ratio per mode")
+        if np.any((zeta < 0) | (zeta >= 1)):
+            k = int(np.flatnonzero((zeta < 0) | (zeta >= 1))[0])
+            raise ModelError(f"damping_ratios[{k}] = {zeta[k]:g}: must be in [0, 1) (a negative "
+                             "ratio is an unstable mode, one of 1 or more no vibration mode)")
         if shapes.shape != (len(dofs), f.size) or not np.all(np.isfinite(shapes)):
             raise ModelError(f"shapes: shape {shapes.shape}, expected (dofs, modes) = "
                              f"({len(dofs)}, {f.size}) of finite numbers")

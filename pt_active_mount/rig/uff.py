@@ -24,14 +24,17 @@ from __future__ import annotations
 
 import os
 import pathlib
+import re
 import tempfile
+import warnings
 from dataclasses import dataclass, field
 
 import control
 import numpy as np
 
-from ..errors import ModelError, ModelTypeError, SystemFileError
-from ..io.files import write_atomic
+from ..errors import (ModelError, ModelTypeError, OutputError, PartialFileWarning,
+                      SystemFileError)
+from ..io.files import output_path, write_atomic
 from ..model.receivers import ReceptanceReceiver
 from ..results import Result, Table
 from .channels import ChannelData
@@ -71,7 +74,14 @@ _ROTATIONAL = {"displacement": "rad", "velocity": "rad/s", "acceleration": "rad/
                "force": "N m"}
 _FRF_KIND = {"displacement": "receptance", "velocity": "mobility",
              "acceleration": "accelerance"}
-_UNIT = {"receptance": "m/N", "mobility": "m/s/N", "accelerance": "m/s^2/N"}
+_PER_TIME = {"receptance": "", "mobility": "/s", "accelerance": "/s^2"}
+
+
+def _frf_unit(kind: str, response: int, reference: int) -> str:
+    """The SI unit of an FRF of ``kind`` between UFF directions: m or rad (a rotation,
+    4..6) per N or per N m (a moment)."""
+    top = ("rad" if abs(response) > 3 else "m") + _PER_TIME[kind]
+    return f"{top}/(N m)" if abs(reference) > 3 else f"{top}/N"
 #: UFF directions of a channel: a DOF's, or 0 for a scalar (a microphone, a voltage).
 _CHANNEL_DIRECTIONS = {**_DIRECTIONS, 0: "S"}
 
@@ -200,8 +210,12 @@ class UffData(Result):
 
     @property
     def frf_unit(self) -> str:
-        """The SI unit of `frf` with `frf_kind` (``"m/s^2/N"``), ``""`` without FRFs."""
-        return _UNIT.get(self.frf_kind, "")
+        """The SI unit of `frf` with `frf_kind` (``"m/s^2/N"``), ``""`` without FRFs; for
+        FRFs of rotations or over moments, the unit when they share one, else ``"SI"``."""
+        kind = self.frf_kind
+        units = {_frf_unit(kind, f.response[1], f.reference[1]) for f in self.functions
+                 if f.kind != "time"}
+        return "" if kind is None else units.pop() if len(units) == 1 else "SI"
 
     def frf(self, kind: str = "receptance", outputs=None, inputs=None):
         """The FRFs as one named ``control.FrequencyResponseData`` matrix.
@@ -363,11 +377,11 @@ def _ordinate(where, record, prefix, direction, units) -> tuple:
         unit = label                                    # general: as the file says
     given = tuple(int(record.get(f"{prefix}_{k}_unit_exp", 0) or 0)
                   for k in ("len", "force", "temp"))
-    if any(given):                                      # the file's own dimension first
-        a, b, c = given
     if abs(direction) > 3 and quantity in _ROTATIONAL:  # a rotational DOF: radians, N m
         unit = _ROTATIONAL[quantity]
         a = a - 1 if quantity != "force" else a + 1
+    if any(given):                  # the file's own dimension, the rotation's already in it
+        a, b, c = given
     factor = 1.0 / (units["length"] ** a * units["force"] ** b * units["temperature"] ** c)
     offset = units["temperature_offset"] if quantity == "temperature" else 0.0
     return quantity, unit, factor, offset
@@ -382,6 +396,10 @@ def _function(source, index, record, units) -> UffFunction | None:
     data = np.asarray(_field(where, record, "data"))
     if x.shape != data.shape or x.ndim != 1 or x.size < 2:
         raise SystemFileError(f"{where}: {x.size} abscissae for {data.size} values")
+    announced = record.get("num_pts")
+    if announced is not None and int(announced) != x.size:
+        raise SystemFileError(f"{where}: holds {x.size} values where its header announces "
+                              f"{int(announced)} (field 'num_pts')")
     if not np.all(np.isfinite(x)) or not np.all(np.isfinite(data)):
         raise SystemFileError(f"{where}: field 'data' holds NaN or infinite values")
     response = (int(_field(where, record, "rsp_node")), int(_field(where, record, "rsp_dir")))
@@ -411,14 +429,16 @@ def _function(source, index, record, units) -> UffFunction | None:
                               "scalar channel's FRF is not a structural one)")
     kind = _FRF_KIND[quantity]
     return UffFunction(kind, quantity, response, reference, x,
-                       np.asarray(data, dtype=complex) * factor / over, _UNIT[kind], index)
+                       np.asarray(data, dtype=complex) * factor / over,
+                       _frf_unit(kind, response[1], reference[1]), index)
 
 
-def _modes(source, records, nodes, length) -> MeasuredModes | None:
+def _modes(source, records, nodes) -> MeasuredModes | None:
     if not records:
         return None
     frequencies, damping, columns, dofs = [], [], [], None
-    for index, record in records:
+    for index, record, units in records:
+        length = units["length"]
         where = f"{source}: dataset {index} (55)"
         analysis = int(_field(where, record, "analysis_type"))
         numbers = [int(n) for n in _field(where, record, "node_nums")]
@@ -452,8 +472,12 @@ def _modes(source, records, nodes, length) -> MeasuredModes | None:
                          {n: nodes[n] for n in used}, name=os.path.basename(source))
 
 
-def read_uff(path, geometry=None) -> UffData:
+def read_uff(path, geometry=None, partial: bool = False) -> UffData:
     """Read a UFF file (datasets 151, 164, 15, 2411, 55, 58) into SI arrays, with pyuff.
+
+    The whole file is read or none of it: the datasets pyuff returns are compared with the
+    ``    -1`` delimited blocks the file holds, so a truncated file, a dataset pyuff cannot
+    read, or text outside any dataset is an error naming the first dataset lost.
 
     Parameters
     ----------
@@ -462,17 +486,22 @@ def read_uff(path, geometry=None) -> UffData:
         Another UFF file with the nodes (15 or 2411, under its own 164 units) when the
         modes' or functions' nodes are not in ``path`` (a mode file exported apart from
         its geometry).  Nodes in ``path`` itself take precedence.
+    partial : bool
+        Read what can be read of a damaged file: each dataset lost is skipped and named in
+        one `PartialFileWarning`.
 
     Returns
     -------
     UffData
         Header, units, nodes (m), FRFs and time histories (`UffData.frf`,
-        `UffData.time`) and the modes (`MeasuredModes`).
+        `UffData.time`) and the modes (`MeasuredModes`).  A dataset 164 applies to the
+        datasets after it (until the next 164); before any 164 the file is SI.
 
     Raises
     ------
     SystemFileError
-        For a file pyuff cannot read, naming the dataset and the field at fault.
+        For a file pyuff cannot read whole, naming the dataset and the field at fault; for a
+        node, an FRF (response and reference DOF) or a time channel given twice.
 
     See Also
     --------
@@ -494,81 +523,173 @@ def read_uff(path, geometry=None) -> UffData:
     source = os.fspath(path) if isinstance(path, (str, os.PathLike)) else None
     if source is None:
         raise ModelTypeError(f"path = {path!r:.80}: must be a file path (str or os.PathLike)")
-    records = _records(source)
-    header, units = _header_and_units(source, records)
-    nodes = _nodes(source, records, units)
+    if not isinstance(partial, bool):
+        raise ModelTypeError(f"partial = {partial!r:.40}: must be True or False")
+    records = _records(source, partial)
+    header, units, scopes = _header_and_units(source, records)
+    nodes = _nodes(source, records, scopes)
     if geometry is not None:
         other = os.fspath(geometry) if isinstance(geometry, (str, os.PathLike)) else None
         if other is None:
             raise ModelTypeError(f"geometry = {geometry!r:.80}: must be a file path")
-        more = _records(other)
-        nodes = {**_nodes(other, more, _header_and_units(other, more)[1]), **nodes}
+        more = _records(other, partial)
+        nodes = {**_nodes(other, more, _header_and_units(other, more)[2]), **nodes}
         if not nodes:
             raise SystemFileError(f"{other}: geometry = this file, but it holds no nodes "
                                   "(dataset 15 or 2411)")
-    functions = []
-    for index, record in enumerate(records):
+    functions, seen = [], {}
+    for (index, record), scope in zip(records, scopes):
         if record.get("type") == 58:
-            function = _function(source, index, record, units)
-            if function is not None:
-                functions.append(function)
-    modes = _modes(source, [(i, r) for i, r in enumerate(records) if r.get("type") == 55],
-                   nodes, units["length"])
+            function = _function(source, index, record, scope)
+            if function is None:
+                continue
+            key = (function.kind == "time", function.response, function.reference)
+            if key in seen:
+                what = (f"time channel {dof_name(*function.response)}" if key[0] else
+                        f"FRF of {dof_name(*function.response)} over "
+                        f"{dof_name(*function.reference)}")
+                raise SystemFileError(f"{source}: dataset {index} (58): the {what} is also "
+                                      f"dataset {seen[key]}; each is measured once (average "
+                                      "repeated runs before export)")
+            seen[key] = index
+            functions.append(function)
+    modes = _modes(source, [(i, r, u) for (i, r), u in zip(records, scopes)
+                            if r.get("type") == 55], nodes)
     return UffData(source, header, units, nodes, tuple(functions), modes)
 
 
-def _records(source: str) -> list:
-    """Every dataset of a UFF file, as pyuff reads them."""
+#: A UFF dataset's delimiter: ``    -1`` at the end of a line (a binary 58b's data run into
+#: it) or padded with blanks to 80 columns.
+_DELIMITER = re.compile(rb"    -1(?=\r|\n|$| {74})")
+
+
+def _blocks(source: str, data: bytes) -> tuple:
+    """``(blocks, lost)`` of a UFF file's bytes, read apart from pyuff: the ``(start, type)``
+    of each ``    -1`` delimited dataset, and ``(position, reason)`` of what belongs to none."""
+    marks = [(m.start(), m.end()) for m in _DELIMITER.finditer(data)]
+    blocks, lost = [], []
+    for k in range(0, len(marks) - 1, 2):
+        start, end = marks[k][1], marks[k + 1][0]
+        line = data[start:end].lstrip(b"\r\n").split(b"\n", 1)[0][:6].strip()
+        line = line[:-1] if line[-1:] in (b"b", b"B") else line          # 58b: binary
+        code = int(line) if line.isdigit() else None
+        blocks.append((marks[k][0], code))
+        following = marks[k + 2][0] if k + 2 < len(marks) else len(data)
+        if data[marks[k + 1][1]:following].strip(b" \t\r\n\x1a"):
+            lost.append((len(blocks), "text outside any dataset follows it"))
+    if len(marks) % 2:
+        start = marks[-1][1]
+        line = data[start:].lstrip(b"\r\n").split(b"\n", 1)[0][:6].strip().rstrip(b"bB")
+        lost.append((len(blocks), f"dataset {len(blocks)}"
+                     f"{f' ({int(line)})' if line.isdigit() else ''} has no closing '    -1' "
+                     "line: the file ends inside it (truncated?)"))
+    return blocks, lost
+
+
+def _records(source: str, partial: bool = False) -> list:
+    """``(index, record)`` of every dataset of a UFF file, as pyuff reads them, checked
+    against the datasets the file holds (`_blocks`)."""
     pyuff = _pyuff()
     if not os.path.isfile(source):
         raise SystemFileError(f"{source}: no such file")
     try:
-        records = pyuff.UFF(source).read_sets()
+        data = pathlib.Path(source).read_bytes()
+        reader = pyuff.UFF(source)
+        count = int(reader.get_n_sets())
+    except OSError as error:
+        raise SystemFileError(f"{source}: cannot be read ({error.strerror})") from None
     except Exception as error:                      # pyuff raises bare Exceptions
         raise SystemFileError(f"{source}: not a UFF file pyuff can read ({error})") from None
-    if isinstance(records, dict):
-        records = [records]
-    if not records:
+    blocks, lost = _blocks(source, data)
+    if not blocks and not lost:
         raise SystemFileError(f"{source}: holds no UFF dataset (each starts and ends with a "
                               "line '    -1'); is it a UFF file?")
+    if count != len(blocks):
+        lost.append((min(count, len(blocks)), f"pyuff finds {count} datasets where the file's "
+                     f"'    -1' lines delimit {len(blocks)}"))
+    records = []
+    for index in range(min(count, len(blocks))):
+        try:
+            record = reader.read_sets(index)
+        except Exception as error:                  # pyuff raises bare Exceptions
+            lost.append((index, f"dataset {index} ({blocks[index][1]}) cannot be read by "
+                         f"pyuff ({error})"))
+            continue
+        if not isinstance(record, dict):
+            lost.append((index, f"dataset {index} ({blocks[index][1]}) is not a dataset"))
+            continue
+        records.append((index, record))
+    if lost:
+        lost.sort(key=lambda item: item[0])
+        if not partial:
+            raise SystemFileError(f"{source}: {lost[0][1]}; {len(lost)} problem(s), nothing "
+                                  "read (read_uff(..., partial=True) reads the rest, warned)")
+        warnings.warn(f"{source}: read in part, {len(lost)} problem(s): "
+                      + "; ".join(reason for _, reason in lost), PartialFileWarning,
+                      stacklevel=3)
+    if not records:
+        raise SystemFileError(f"{source}: no dataset could be read")
     return records
 
 
 def _header_and_units(source: str, records) -> tuple:
-    """Dataset 151's header and dataset 164's factors (SI without a 164)."""
+    """Dataset 151's header, the units of the file's first 164 (SI without one), and the
+    units in force at each record: a 164 applies to what follows it."""
     header = {}
-    units = {"length": 1.0, "force": 1.0, "temperature": 1.0, "temperature_offset": 0.0,
-             "description": "SI", "given": False}
-    for index, record in enumerate(records):
+    current = {"length": 1.0, "force": 1.0, "temperature": 1.0, "temperature_offset": 0.0,
+               "description": "SI", "given": False}
+    first, scopes = None, []
+    for index, record in records:
         kind = record.get("type")
         if kind == 151:
             header = {k: record.get(k, "") for k in ("model_name", "description", "program")}
         elif kind == 164:
             where = f"{source}: dataset {index} (164)"
-            units = {"length": float(_field(where, record, "length")),
-                     "force": float(_field(where, record, "force")),
-                     "temperature": float(record.get("temp", 1.0) or 1.0),
-                     "temperature_offset": float(record.get("temp_offset", 0.0) or 0.0),
-                     "description": str(record.get("units_description", "")).strip() or
-                     f"code {record.get('units_code')}", "given": True}
-            factors = [units[k] for k in ("length", "force", "temperature")]
-            if not all(np.isfinite(v) and 0 < v < 1e30 for v in factors):
+            try:
+                current = {"length": float(_field(where, record, "length")),
+                           "force": float(_field(where, record, "force")),
+                           "temperature": float(record.get("temp", 1.0) or 1.0),
+                           "temperature_offset": float(record.get("temp_offset", 0.0) or 0.0),
+                           "description": str(record.get("units_description", "")).strip() or
+                           f"code {record.get('units_code')}", "given": True}
+            except (TypeError, ValueError):
+                raise SystemFileError(f"{where}: unit factors must be numbers") from None
+            factors = [current[k] for k in ("length", "force", "temperature")]
+            if not all(np.isfinite(v) and 1e-30 < v < 1e30 for v in factors) or \
+                    not np.isfinite(current["temperature_offset"]):
                 raise SystemFileError(f"{where}: unit factors must be finite and > 0 (length "
-                                      f"{units['length']}, force {units['force']}, temperature "
-                                      f"{units['temperature']})")
-    return header, units
+                                      f"{current['length']}, force {current['force']}, "
+                                      f"temperature {current['temperature']}, offset "
+                                      f"{current['temperature_offset']})")
+            if first is None:
+                first = current
+        scopes.append(current)
+    units = dict(first or current)
+    later = sum(1 for _, r in records if r.get("type") == 164) - 1
+    if later > 0:
+        units["description"] += f" (and {later} later 164, each for the datasets after it)"
+    return header, units, scopes
 
 
-def _nodes(source: str, records, units) -> dict:
-    """Node -> (x, y, z) in m from the datasets 15 and 2411."""
-    nodes = {}
-    for index, record in enumerate(records):
+def _nodes(source: str, records, scopes) -> dict:
+    """Node -> (x, y, z) in m from the datasets 15 and 2411, each under its 164."""
+    nodes, where_from = {}, {}
+    for (index, record), units in zip(records, scopes):
         if record.get("type") in (15, 2411):
             where = f"{source}: dataset {index} ({record['type']})"
             numbers = np.atleast_1d(_field(where, record, "node_nums"))
-            xyz = [np.atleast_1d(_field(where, record, k)) for k in ("x", "y", "z")]
+            xyz = [np.atleast_1d(np.asarray(_field(where, record, k), dtype=float))
+                   for k in ("x", "y", "z")]
             for k, n in enumerate(numbers):
-                nodes[int(n)] = tuple(float(c[k]) / units["length"] for c in xyz)
+                point = tuple(float(c[k]) / units["length"] for c in xyz)
+                if not all(np.isfinite(point)):
+                    raise SystemFileError(f"{where}: node {int(n)} has coordinates {point}; "
+                                          "they must be finite")
+                if int(n) in nodes:
+                    raise SystemFileError(f"{where}: node {int(n)} is given twice (also in "
+                                          f"dataset {where_from[int(n)]}, at "
+                                          f"{nodes[int(n)]} m, here {point} m)")
+                nodes[int(n)], where_from[int(n)] = point, index
     return nodes
 
 
@@ -616,11 +737,15 @@ def write_uff(path, *, modes=None, frf=None, nodes=None, time=None,
     np.float64(1e-06)
     """
     pyuff = _pyuff()
-    sets = [pyuff.prepare_151(model_name=str(name), description="written by pt_active_mount",
+    if not isinstance(name, str):
+        raise ModelTypeError(f"name = {name!r:.60}: must be str")
+    # dataset 151's model name is one line of 80 characters: a line break ends the dataset
+    name = " ".join(name.split())[:80] or "pt_active_mount"
+    sets = [pyuff.prepare_151(model_name=name, description="written by pt_active_mount",
                               db_app="pt_active_mount", program="pt_active_mount"),
             pyuff.prepare_164(units_code=1, units_description="SI", temp_mode=1, length=1.0,
                               force=1.0, temp=1.0, temp_offset=273.15)]
-    points = dict(nodes or {})
+    points = _points(nodes)
     if modes is not None:
         if not isinstance(modes, MeasuredModes):
             raise ModelTypeError(f"modes = {modes!r:.80}: must be MeasuredModes")
@@ -672,12 +797,37 @@ def write_uff(path, *, modes=None, frf=None, nodes=None, time=None,
                 ordinate_spec_data_type=_TYPE_OF_UNIT[unit], orddenom_spec_data_type=0,
                 ordinate_axis_units_lab=unit, data=np.asarray(values, dtype=float),
                 x=np.asarray(time.t)))
-    folder = os.path.dirname(os.path.abspath(os.fspath(path)))
-    with tempfile.TemporaryDirectory(dir=folder if os.path.isdir(folder) else None) as scratch:
-        scratch_file = os.path.join(scratch, "written.uff")
-        pyuff.UFF(scratch_file).write_sets(sets, mode="overwrite")
-        data = pathlib.Path(scratch_file).read_bytes()
-    return write_atomic(path, data, "path")
+    target = output_path(path, "path")
+    try:
+        with tempfile.TemporaryDirectory(dir=target.parent) as scratch:
+            scratch_file = os.path.join(scratch, "written.uff")
+            pyuff.UFF(scratch_file).write_sets(sets, mode="overwrite")
+            data = pathlib.Path(scratch_file).read_bytes()
+    except OSError as error:
+        raise OutputError(f"path = {str(target)!r}: cannot be written "
+                          f"({error.strerror or error})") from None
+    return write_atomic(target, data, "path")
+
+
+def _points(nodes) -> dict:
+    """``nodes`` checked: whole node numbers to three finite coordinates, m."""
+    if nodes is None:
+        return {}
+    if not isinstance(nodes, dict):
+        raise ModelTypeError(f"nodes = {nodes!r:.80}: must be a dict node -> (x, y, z)")
+    points = {}
+    for node, xyz in nodes.items():
+        if isinstance(node, bool) or not isinstance(node, (int, np.integer)) or node < 1:
+            raise ModelError(f"nodes: node {node!r}: must be a whole number >= 1")
+        try:
+            point = tuple(float(c) for c in xyz)
+        except (TypeError, ValueError):
+            point = ()
+        if len(point) != 3 or not all(np.isfinite(point)):
+            raise ModelError(f"nodes: node {node} at {xyz!r:.60}: must be three finite "
+                             "coordinates (m)")
+        points[int(node)] = point
+    return points
 
 
 def _parse_dof(where, label) -> tuple:
@@ -695,6 +845,12 @@ def _frf_sets(pyuff, frf) -> list:
         raise ModelTypeError(f"frf = {frf!r:.80}: must be a control.FrequencyResponseData")
     f = np.asarray(frf.omega) / (2 * np.pi)
     data = np.asarray(frf.frdata)
+    bad = ~np.isfinite(data)
+    if bad.any():
+        a, b, k = (int(i[0]) for i in np.nonzero(bad))
+        raise ModelError(f"frf: {frf.output_labels[a]} over {frf.input_labels[b]} is "
+                         f"{data[a, b, k]} at {f[k]:.6g} Hz; UFF 58 holds finite numbers (a "
+                         "NaN was once written as 0.0)")
     sets = []
     for a, out in enumerate(frf.output_labels):
         response = _parse_dof("frf output", out)
