@@ -148,6 +148,18 @@ def uniform_steps(t: np.ndarray) -> bool:
     return bool(np.ptp(steps) <= max(1e-9 * steps.mean(), 8 * np.spacing(np.abs(t).max())))
 
 
+def frequency_band(name: str, value) -> tuple[float, float]:
+    """``value`` as a band ``(low, high)`` in Hz, ``0 <= low < high`` (unit strings read)."""
+    if isinstance(value, (str, bytes)) or not hasattr(value, "__len__") or len(value) != 2:
+        raise ModelTypeError(f"{name} = {value!r:.60}: must be a pair (low, high) of "
+                             "frequencies, Hz")
+    low, high = (real_number(f"{name}[0]", value[0], minimum=0.0, unit="Hz"),
+                 real_number(f"{name}[1]", value[1], minimum=0.0, unit="Hz"))
+    if not low < high:
+        raise ModelError(f"{name} = {value!r}: must be (low, high) with low < high")
+    return low, high
+
+
 def frequencies_hz(name: str, value) -> np.ndarray:
     """``value`` (Hz, any shape) as a float array: real, finite and >= 0, or one clear error.
 

@@ -133,3 +133,18 @@ def test_bad_measured_modes(make, message):
 def test_wrong_types_in_measured_modes_are_named(make, message):
     with pytest.raises(pam.ModelTypeError, match=re.escape(message)):
         make()
+
+
+def test_a_measured_zero_or_a_band_that_is_no_pair_is_named():
+    system = pam.example("park-singh-active")
+    nodes = {1: (0.3, -0.2, 0.1), 2: (0.3, 0.2, 0.1)}
+    f = np.linspace(2.0, 40.0, 20)
+    test = rig.model_frfs(system, control.frd(np.zeros((1, 1, f.size)), 2 * np.pi * f,
+                                              inputs=["1:+Z"], outputs=["2:+Z"]), nodes)
+    data = np.array(test.frdata)
+    data[0, 0, 3] = 0.0
+    empty = control.frd(data, test.omega, inputs=["1:+Z"], outputs=["2:+Z"])
+    with expect_error(f"test: 2:+Z/1:+Z is exactly 0 at {f[3]:.6g} Hz"):
+        rig.correlate_frfs(test, empty)
+    with pytest.raises(pam.ModelTypeError, match="band_hz = 5.0: must be a pair"):
+        rig.correlate_frfs(test, test, band_hz=5.0)

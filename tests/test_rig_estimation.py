@@ -85,3 +85,39 @@ def test_channel_data_refuses_what_is_not_a_record():
         rig.ChannelData([0.0, 1.0, 2.0], {"a": [1.0, np.nan, 3.0]})
     with expect_error("channel 'a' has 2 samples for 3 times"):
         rig.ChannelData([0.0, 1.0, 2.0], {"a": [1.0, 2.0]})
+
+
+@pytest.mark.parametrize("estimator", ["H1", "H2"])
+def test_a_zero_output_channel_is_named_not_a_nan(estimator):
+    data, _ = _record(seconds=20.0)
+    dead = rig.ChannelData(data.t, {**data.channels, "b": np.zeros(data.t.size)})
+    with expect_error("output channel 'b' is zero throughout"):
+        rig.estimate_frf(dead, ["F"], ["a", "b"], estimator=estimator)
+
+
+@pytest.mark.parametrize("window", ["boxcar", "hamming", ("tukey", 0.25), "blackmanharris"])
+@pytest.mark.parametrize("estimator", ["H1", "H2"])
+def test_every_welch_window_is_scipys_own(window, estimator):
+    """H1 = G_xy / G_xx, H2 = G_yy / G_yx and the coherence from scipy.signal.csd/coherence
+    with that window, segment and overlap: the witness computed here with scipy alone."""
+    from scipy import signal
+    data, _ = _record(noise=0.2, seconds=40.0)
+    x, y = data["F"], data["a"]
+    estimate = rig.estimate_frf(data, ["F"], ["a"], nperseg=512, window=window, overlap=0.25,
+                                estimator=estimator)
+    options = dict(fs=data.fs, window=window, nperseg=512, noverlap=128, detrend=False)
+    f, Gxy = signal.csd(x, y, **options)
+    _, Gxx = signal.welch(x, **options)
+    _, Gyy = signal.welch(y, **options)
+    _, coherence = signal.coherence(x, y, **options)
+    keep = f > 0
+    H = Gxy / Gxx if estimator == "H1" else Gyy / np.conj(Gxy)
+    np.testing.assert_allclose(estimate.f_hz, f[keep])
+    np.testing.assert_allclose(estimate.H[0, 0], H[keep], rtol=1e-9)
+    np.testing.assert_allclose(estimate.coherence[0, 0], coherence[keep], rtol=1e-9, atol=1e-12)
+    n_d = 1 + (x.size - 512) // (512 - 128)
+    segments = signal.spectrogram(x, fs=data.fs, nperseg=512, noverlap=128)[1].size
+    assert estimate.averages == n_d == segments             # scipy's own count of segments
+    g2 = coherence[keep]
+    np.testing.assert_allclose(estimate.random_error[0, 0], np.sqrt((1 - g2) / (2 * g2 * n_d)),
+                               rtol=1e-9)

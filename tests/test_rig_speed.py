@@ -153,3 +153,52 @@ def test_an_angle_locked_to_the_crank_holds_the_phase_where_a_speed_error_drifts
 def test_bad_tacho_and_angle_arguments_say_what_is_wrong(call, error, words):
     with pytest.raises(error, match=__import__("re").escape(words)):
         call()
+
+
+def test_nan_times_are_refused():
+    t = np.arange(0.0, 1.0, 1e-3)
+    t[5] = np.nan
+    with pytest.raises(pam.ModelError, match=r"sample times must be finite and increasing"):
+        rig.rpm_from_tacho(t, np.sin(2 * np.pi * 20 * np.arange(t.size) * 1e-3), 1)
+
+
+@pytest.mark.parametrize("window", ["boxcar", "hamming", ("tukey", 0.3)])
+def test_the_map_uses_the_window_it_is_given_as_scipy_does(window):
+    """The map's amplitudes are scipy's STFT with that window ('spectrum' scaling: a sine
+    of amplitude A reads A on its line), the witness computed here."""
+    from scipy import signal
+    t = np.arange(0.0, 2.0, 1e-3)
+    y = np.sin(2 * np.pi * 62.5 * t) + 0.3 * np.cos(2 * np.pi * 140.625 * t)   # on lines
+    data = rig.ChannelData(t, {"a": y})
+    speed_map = rig.rpm_frequency_map(data, "a", np.full(t.size, 1500.0), nperseg=256,
+                                      overlap=0.25, window=window)
+    _, _, Z = signal.stft(y, fs=1000.0, window=window, nperseg=256, noverlap=64,
+                          boundary=None, padded=False, detrend=False, scaling="spectrum")
+    np.testing.assert_allclose(speed_map.amplitude, 2 * np.abs(Z).T, rtol=1e-12, atol=1e-15)
+    line = int(round(62.5 * 256 / 1000.0))
+    if window == "boxcar":                         # on its line, no leakage: exactly 1
+        np.testing.assert_allclose(speed_map.amplitude[:, line], 1.0, rtol=1e-9)
+
+
+def test_a_window_scipy_does_not_know_is_named():
+    t = np.arange(0.0, 2.0, 1e-3)
+    data = rig.ChannelData(t, {"a": np.sin(t)})
+    with expect_error("window = 'bogus': not a window scipy.signal.get_window knows"):
+        rig.rpm_frequency_map(data, "a", np.full(t.size, 1500.0), window="bogus")
+
+
+@pytest.mark.parametrize("orders, amplitudes", [([1.5, 2.0], [0.7, 1.0]),
+                                                ([0.5, 2.5, 3.0], [0.2, 0.4, 1.1])])
+def test_half_orders_are_cut_at_their_own_order(orders, amplitudes):
+    """A four-stroke's half orders: cos(k theta + phi_k) with k = 1.5, 2.5 read back at k,
+    amplitude and phase, over an even number of revolutions (the halves cancel)."""
+    t = np.arange(0.0, 4.0, 1e-4)
+    rpm = np.full(t.size, 1800.0)
+    theta = pam.crank_angle(t, rpm)
+    phases = np.radians([20.0, -75.0, 130.0][:len(orders)])
+    y = sum(a * np.cos(k * theta + p) for k, a, p in zip(orders, amplitudes, phases))
+    track = pam.track_orders(t, y, rpm, orders, revolutions=8.0)
+    middle = slice(t.size // 3, 2 * t.size // 3)
+    for k, (a, p) in enumerate(zip(amplitudes, phases)):
+        np.testing.assert_allclose(np.abs(track.phasors[k][middle]), a, rtol=1e-6)
+        np.testing.assert_allclose(np.angle(track.phasors[k][middle]), p, atol=1e-6)

@@ -500,3 +500,17 @@ def test_six_component_mode_shapes_read_with_rotations_unscaled(tmp_path):
     assert modes.dofs == tuple((1, k) for k in range(1, 7))
     np.testing.assert_allclose(modes.shapes[:, 0], [1e-3, 2e-3, 3e-3, 4.0, 5.0, 6.0],
                                rtol=1e-6)
+
+
+@pytest.mark.parametrize("spec, kind", [(11, "mobility"), (12, "accelerance")])
+def test_an_frf_from_0_hz_is_not_silently_nan_as_a_receptance(tmp_path, spec, kind):
+    f = np.arange(0.0, 5.0)
+    record = {**_frf_set((2, 3), (1, 3), 1e-3, f), "ordinate_spec_data_type": spec}
+    data = rig.read_uff(_write(tmp_path / "dc.uff", [record]))
+    with expect_error(f"kind = 'receptance': {tmp_path / 'dc.uff'}: dataset 0 (58): the "
+                      f"{kind} at 0 Hz has no receptance"):
+        data.frf("receptance")
+    as_measured = np.asarray(data.frf("as measured").frdata)
+    np.testing.assert_allclose(as_measured[0, 0], 1e-3)
+    higher = np.asarray(data.frf("accelerance").frdata)[0, 0]    # multiplying is fine at 0
+    np.testing.assert_allclose(higher, 1e-3 * (2j * np.pi * f) ** (spec == 11), atol=0)

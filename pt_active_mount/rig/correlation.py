@@ -24,7 +24,7 @@ from ..analyses.modes import complex_modes
 from ..errors import ModelError, ModelTypeError
 from ..model.system import require_system
 from ..results import Result, Table
-from ..validation import real_number
+from ..validation import frequency_band, real_number
 
 __all__ = ["MeasuredModes", "mac", "dof_rows", "model_shapes", "model_frfs", "correlate_modes",
            "ModeCorrelation", "correlate_frfs", "FrfCorrelation"]
@@ -648,10 +648,7 @@ def correlate_frfs(model, test, band_hz=None, unit: str = "") -> FrfCorrelation:
     f = omega / (2 * np.pi)
     keep = np.ones(f.size, dtype=bool)
     if band_hz is not None:
-        low, high = (real_number("band_hz[0]", band_hz[0], minimum=0.0),
-                     real_number("band_hz[1]", band_hz[1], minimum=0.0))
-        if not low < high:
-            raise ModelError(f"band_hz = {band_hz!r}: must be (low, high) with low < high")
+        low, high = frequency_band("band_hz", band_hz)
         keep = (f >= low) & (f <= high)
         if keep.sum() < 2:
             raise ModelError(f"band_hz = {band_hz!r}: holds {int(keep.sum())} of the measured "
@@ -682,6 +679,11 @@ def correlate_frfs(model, test, band_hz=None, unit: str = "") -> FrfCorrelation:
     hm, ht = np.array(pairs_model), np.array(pairs_test)
     if np.any(np.all(ht == 0, axis=1)) or np.any(np.all(hm == 0, axis=1)):
         raise ModelError("a channel is zero over the whole band; nothing to correlate")
+    if np.any(ht == 0):
+        c, k = (int(i[0]) for i in np.nonzero(ht == 0))
+        raise ModelError(f"test: {channels[c]} is exactly 0 at {f[keep][k]:.6g} Hz; a measured "
+                         "FRF never is (a line left empty?): leave that frequency out "
+                         "(band_hz)")
     frac = np.abs(np.einsum("cf,cf->c", hm.conj(), ht)) ** 2 / (
         np.einsum("cf,cf->c", hm.conj(), hm).real * np.einsum("cf,cf->c", ht.conj(), ht).real)
     with np.errstate(divide="ignore"):

@@ -41,6 +41,15 @@ def _segment_length(nperseg, size, fs) -> int:
     return int(nperseg)
 
 
+def _check_window(window, nperseg: int) -> None:
+    """``window`` checked: a window `scipy.signal.get_window` makes of ``nperseg`` samples."""
+    try:
+        signal.get_window(window, nperseg)
+    except (ValueError, TypeError):
+        raise ModelError(f"window = {window!r}: not a window scipy.signal.get_window "
+                         "knows (e.g. 'hann', 'boxcar', ('tukey', 0.25))") from None
+
+
 @dataclass(frozen=True)
 class FrfEstimate(Result):
     """FRFs estimated from time data, with the coherence of every pair.
@@ -190,11 +199,7 @@ def estimate_frf(data: ChannelData, inputs, outputs, nperseg: int | None = None,
     size = data.t.size
     nperseg = _segment_length(nperseg, size, fs)
     noverlap = int(round(overlap * nperseg))
-    try:
-        signal.get_window(window, nperseg)
-    except (ValueError, TypeError):
-        raise ModelError(f"window = {window!r}: not a window scipy.signal.get_window "
-                         "knows") from None
+    _check_window(window, nperseg)
     x = np.array([data[n] for n in inputs])
     y = np.array([data[n] for n in outputs])
     options = dict(fs=fs, window=window, nperseg=nperseg, noverlap=noverlap, detrend=False)
@@ -206,8 +211,17 @@ def estimate_frf(data: ChannelData, inputs, outputs, nperseg: int | None = None,
     f, Gxx, Gxy, Gyy = f[keep], Gxx[..., keep], Gxy[..., keep], Gyy[..., keep].real
     autos = np.real(np.einsum("iif->if", Gxx))
     if np.any(autos <= 0):
-        raise ModelError("an input channel has no power at some frequency lines; it cannot "
-                         "be an excitation")
+        k = int(np.nonzero(autos <= 0)[0][0])
+        raise ModelError(f"input channel {inputs[k]!r} has no power at some frequency lines "
+                         f"({int(np.sum(autos[k] <= 0))} of {f.size}); it cannot be an "
+                         "excitation")
+    silent = [n for n, g in zip(outputs, Gyy) if np.all(g <= 0)]
+    if silent:
+        raise ModelError(f"output channel {silent[0]!r} is zero throughout (a sensor not "
+                         "connected?); it has no FRF and no coherence: leave it out")
+    if estimator == "H2" and np.any(np.abs(Gxy[0]) == 0):
+        raise ModelError("estimator = 'H2': an output has no cross power with the input at "
+                         "some lines (G_yx = 0), where H2 = G_yy / G_yx is undefined; use H1")
     if estimator == "H1":
         # y = H x gives G_xy[a, b] = sum_c G_xx[a, c] H[b, c]: G_xx H^T = G_xy per line
         G = np.moveaxis(Gxx, -1, 0)                  # (f, in, in), G[f, a, c] = E[conj(a) c]
@@ -221,8 +235,10 @@ def estimate_frf(data: ChannelData, inputs, outputs, nperseg: int | None = None,
         H = np.moveaxis(H, 0, -1).swapaxes(0, 1)     # (out, in, f)
     else:
         H = (Gyy / np.conj(Gxy[0]))[:, None, :]     # G_yy / G_yx, G_yx = conj(G_xy)
-    coherence = np.abs(np.swapaxes(Gxy, 0, 1)) ** 2 / (Gyy[:, None, :] * autos[None, :, :])
-    coherence = np.clip(coherence, 0.0, 1.0)
+    power = Gyy[:, None, :] * autos[None, :, :]
+    # a line where an output has no power holds nothing coherent with the inputs: 0
+    coherence = np.abs(np.swapaxes(Gxy, 0, 1)) ** 2 / np.where(power > 0, power, 1.0)
+    coherence = np.clip(np.where(power > 0, coherence, 0.0), 0.0, 1.0)
     segments = 1 + (size - nperseg) // max(nperseg - noverlap, 1)
     with np.errstate(divide="ignore", invalid="ignore"):
         error = np.sqrt((1 - coherence) / (2 * coherence * segments))

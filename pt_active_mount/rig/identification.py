@@ -26,7 +26,7 @@ import numpy as np
 
 from ..errors import ModelError, ModelTypeError, PlausibilityWarning
 from ..results import Result, Table
-from ..validation import real_number
+from ..validation import frequency_band, real_number
 
 __all__ = ["identify_path", "PathIdentification", "LMS_PHASE_LIMIT_DEG"]
 
@@ -339,10 +339,9 @@ def identify_path(measured, order: int | None = None, max_order: int = 40,
     omega = np.asarray(measured.omega, dtype=float)
     data3 = np.asarray(measured.frdata)
     if band_hz is not None:
-        low, high = (real_number("band_hz[0]", band_hz[0], minimum=0.0, unit="Hz"),
-                     real_number("band_hz[1]", band_hz[1], minimum=0.0, unit="Hz"))
+        low, high = frequency_band("band_hz", band_hz)
         keep = (omega >= 2 * np.pi * low) & (omega <= 2 * np.pi * high)
-        if not low < high or keep.sum() < 4:
+        if keep.sum() < 4:
             raise ModelError(f"band_hz = {band_hz!r}: must be (low, high) holding at least 4 "
                              f"measured frequencies (it holds {int(keep.sum())})")
         omega, data3 = omega[keep], data3[:, :, keep]
@@ -351,6 +350,11 @@ def identify_path(measured, order: int | None = None, max_order: int = 40,
                          "rad/s; give at least 4 positive frequencies")
     if not np.all(np.isfinite(data3)):
         raise ModelError("measured: holds NaN or infinite values")
+    if np.any(data3 == 0):
+        a, b, k = (int(i[0]) for i in np.nonzero(data3 == 0))
+        raise ModelError(f"measured: {measured.output_labels[a]}/{measured.input_labels[b]} is "
+                         f"exactly 0 at {omega[k] / (2 * np.pi):.6g} Hz; a measured FRF never is "
+                         "(a line left empty?): leave that frequency out (band_hz)")
     tolerance = real_number("tolerance", tolerance, minimum=0.0, strict=True)
     for key, value, least in (("max_order", max_order, 1), ("iterations", iterations, 1)):
         if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < least:
@@ -358,6 +362,13 @@ def identify_path(measured, order: int | None = None, max_order: int = 40,
     if order is not None and (isinstance(order, bool) or not isinstance(order, (int, np.integer))
                               or order < 1):
         raise ModelError(f"order = {order!r}: must be an integer >= 1 (poles per input)")
+    # a relocation solves 2 n + 1 real unknowns per channel from 2 K real equations; with
+    # fewer than twice as many equations as unknowns the poles interpolate the data
+    most = (omega.size - 1) // 2
+    if order is not None and order > most:
+        raise ModelError(f"order = {order}: more poles than {omega.size} measured frequencies "
+                         f"support (at most {most}: 2 n + 1 unknowns per channel against "
+                         "2 K real values, at least twice as many)")
     if weighting not in ("channel", "none"):
         raise ModelError(f"weighting = {weighting!r}: must be 'channel' or 'none'")
     outputs, inputs = list(measured.output_labels), list(measured.input_labels)
@@ -368,7 +379,10 @@ def identify_path(measured, order: int | None = None, max_order: int = 40,
     if np.any(rms == 0):
         raise ModelError("measured: a channel is zero at every frequency; leave it out")
     weights = 1.0 / rms if weighting == "channel" else np.ones(p * q)
-    candidates = [order] if order is not None else list(range(2, max_order + 1, 2))
+    candidates = [order] if order is not None else list(range(2, min(max_order, most) + 1, 2))
+    if not candidates:
+        raise ModelError(f"measured: {omega.size} frequencies support no pole pair (2 poles "
+                         "need at least 5); measure more lines")
     tried, best = [], None
     with np.errstate(all="ignore"):
         for n in candidates:
@@ -381,8 +395,10 @@ def identify_path(measured, order: int | None = None, max_order: int = 40,
                 break
     n, (real, upper, residues, direct, error) = best
     if error > tolerance:
-        warnings.warn(f"identify_path: no order up to {candidates[-1]} poles reaches the "
-                      f"tolerance {tolerance:g}; the best, {n} poles, leaves {error:.3g} "
+        capped = (f" (max_order = {max_order} capped at {most} by the {omega.size} "
+                  "frequencies)" if order is None and max_order > most else "")
+        warnings.warn(f"identify_path: no order up to {candidates[-1]} poles{capped} reaches "
+                      f"the tolerance {tolerance:g}; the best, {n} poles, leaves {error:.3g} "
                       "(noisy data, or a delay the poles cannot follow)", PlausibilityWarning,
                       stacklevel=2)
     fitted = _evaluate(s, real, upper, residues, direct)

@@ -14,7 +14,7 @@ import os
 import control
 import numpy as np
 
-from ..errors import ModelTypeError, SystemFileError
+from ..errors import ModelError, ModelTypeError, SystemFileError
 from ..io.files import write_atomic
 from .identification import PathIdentification
 
@@ -54,6 +54,9 @@ def write_path(path, model) -> "os.PathLike":
     if not isinstance(system, control.StateSpace) or not system.isctime(strict=True):
         raise ModelTypeError(f"model = {model!r:.80}: must be a PathIdentification or a "
                              "continuous-time control.StateSpace")
+    if not all(np.all(np.isfinite(m)) for m in (system.A, system.B, system.C, system.D)):
+        raise ModelError("model: its state space holds NaN or inf; a path file holds finite "
+                         "numbers")
     buffer = io.BytesIO()
     np.savez(buffer, A=system.A, B=system.B, C=system.C, D=system.D,
              inputs=np.array(system.input_labels), outputs=np.array(system.output_labels),
@@ -87,20 +90,36 @@ def read_path(path) -> control.StateSpace:
     >>> rig.read_path(path).output_labels
     ['rx']
     """
+    if isinstance(path, bool) or not isinstance(path, (str, os.PathLike)):
+        raise ModelTypeError(f"path = {path!r:.80}: must be a file path (str or os.PathLike)")
     source = os.fspath(path)
+    if not os.path.isfile(source):
+        raise SystemFileError(f"{source}: no such file")
     try:
         with np.load(source, allow_pickle=False) as archive:
+            if not hasattr(archive, "files"):
+                raise ValueError("a single array, not an .npz archive")
             data = {k: archive[k] for k in archive.files}
-    except (OSError, ValueError) as error:
-        raise SystemFileError(f"{source}: not a path file numpy can read ({error})") from None
+    except Exception as error:        # numpy and zipfile raise many kinds on a damaged file
+        raise SystemFileError(f"{source}: not a path file numpy can read "
+                              f"({type(error).__name__}: {error})") from None
     missing = [k for k in ("A", "B", "C", "D", "inputs", "outputs", "format") if k not in data]
     if missing:
         raise SystemFileError(f"{source}: field {missing[0]!r} is missing (a path file holds A, "
                               "B, C, D, inputs, outputs, states, format)")
-    if int(data["format"]) != _FORMAT:
-        raise SystemFileError(f"{source}: field 'format' = {int(data['format'])}: this version "
+    if data["format"].shape != () or data["format"].dtype.kind not in "iu" or \
+            int(data["format"]) != _FORMAT:
+        raise SystemFileError(f"{source}: field 'format' = {data['format']!r:.40}: this version "
                               f"reads format {_FORMAT}")
-    A, B, C, D = (np.asarray(data[k], dtype=float) for k in ("A", "B", "C", "D"))
+    try:
+        A, B, C, D = (np.asarray(data[k], dtype=float) for k in ("A", "B", "C", "D"))
+    except (TypeError, ValueError):
+        raise SystemFileError(f"{source}: fields A, B, C, D must hold numbers") from None
+    for key, value in zip("ABCD", (A, B, C, D)):
+        if value.ndim != 2 or not np.all(np.isfinite(value)):
+            raise SystemFileError(f"{source}: field {key!r} must be a 2-D array of finite "
+                                  f"numbers (shape {value.shape}"
+                                  f"{', NaN or inf in it' if value.ndim == 2 else ''})")
     n = A.shape[0]
     if A.shape != (n, n) or B.shape[0] != n or C.shape[1] != n or \
             D.shape != (C.shape[0], B.shape[1]):

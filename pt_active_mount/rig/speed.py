@@ -19,7 +19,7 @@ from ..errors import ModelError, ModelTypeError
 from ..results import Result, Table
 from ..validation import real_number
 from .channels import ChannelData
-from .estimation import _segment_length
+from .estimation import _check_window, _segment_length
 
 __all__ = ["rpm_from_tacho", "tacho_pulses", "TachoPulses", "rpm_frequency_map",
            "RpmFrequencyMap"]
@@ -386,6 +386,7 @@ def rpm_frequency_map(data: ChannelData, channel: str, rpm, nperseg: int | None 
     if nperseg is None:
         nperseg = int(min(size, 2 ** int(np.floor(np.log2(max(size // 32, 16))))))
     nperseg = _segment_length(nperseg, size, data.fs)
+    _check_window(window, nperseg)
     step = max(nperseg - int(round(overlap * nperseg)), 1)
     f, times, Z = signal.stft(values, fs=data.fs, window=window, nperseg=nperseg,
                               noverlap=nperseg - step, boundary=None, padded=False,

@@ -268,7 +268,8 @@ class UffData(Result):
         for a, o in enumerate(outputs):
             for b, i in enumerate(inputs):
                 f = table[(o, i)]
-                data[a, b] = _converted(f.data, f.kind, kind, w)
+                data[a, b] = _converted(f.data, f.kind, kind, w,
+                                        f"{self.source}: dataset {f.dataset} (58): ")
         return control.frd(data, w, inputs=inputs, outputs=outputs)
 
     def time(self) -> ChannelData:
@@ -344,12 +345,16 @@ class UffData(Result):
         return self.tables()[0].text()
 
 
-def _converted(data, have: str, want: str, w) -> np.ndarray:
+def _converted(data, have: str, want: str, w, where: str = "") -> np.ndarray:
     if want in ("as measured", have):
         return np.array(data, dtype=complex)
     power = {"receptance": 0, "mobility": 1, "accelerance": 2}
-    with np.errstate(divide="ignore", invalid="ignore"):
-        return np.array(data, dtype=complex) * (1j * w) ** (power[want] - power[have])
+    change = power[want] - power[have]
+    if change < 0 and np.any(w == 0):
+        raise ModelError(f"kind = {want!r}: {where}the {have} at 0 Hz has no {want} (it is "
+                         f"divided by (j w)^{-change}); read it 'as measured', or drop the "
+                         "0 Hz line")
+    return np.array(data, dtype=complex) * (1j * w) ** change
 
 
 def _field(where, record, key, default=None):

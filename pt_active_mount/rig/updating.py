@@ -54,7 +54,7 @@ from ..model.parameters import get_parameter, parameter_names, with_parameters
 from ..model.system import require_system
 from ..results import Result, Table
 from ..studies.sweeps import assemble_variants
-from ..validation import real_number
+from ..validation import frequency_band, real_number
 from .correlation import MeasuredModes, _dof_label, _pair, correlate_modes, dof_rows, mac
 from .uff import UffData
 
@@ -612,8 +612,7 @@ def update_model(system, test, parameters: dict, frequency_noise: float | None =
                              "its modes alone")
         sigma_db = real_number("level_noise_db", level_noise_db, minimum=0.0, strict=True)
         if band_hz is not None:
-            band_hz = (real_number("band_hz[0]", band_hz[0], minimum=0.0),
-                       real_number("band_hz[1]", band_hz[1], minimum=0.0))
+            band_hz = frequency_band("band_hz", band_hz)
         frfs = _measured_frfs(whole, band_hz)
     if modes is None and frfs is None:
         raise ModelError("update_model: nothing to fit: the test has no modes (or "
