@@ -14,6 +14,8 @@ import html
 import numbers
 from dataclasses import dataclass
 
+from .errors import ModelError, ModelTypeError
+
 __all__ = ["Result", "Table", "magnitude_text", "ZERO_TEXT"]
 
 
@@ -45,6 +47,19 @@ class Table:
     header: tuple
     rows: tuple
     formats: tuple = ()
+
+    def __post_init__(self):
+        header, rows = tuple(self.header), tuple(tuple(row) for row in self.rows)
+        if not header or not all(isinstance(h, str) for h in header):
+            raise ModelTypeError(f"Table {self.caption!r:.40}: header = {self.header!r:.60}: "
+                                 "must be column names (str)")
+        for k, row in enumerate(rows):
+            if len(row) != len(header):
+                raise ModelError(f"Table {self.caption!r:.40}: row {k} has {len(row)} values "
+                                 f"for {len(header)} columns {header}")
+        object.__setattr__(self, "header", header)
+        object.__setattr__(self, "rows", rows)
+        object.__setattr__(self, "formats", tuple(self.formats))
 
     def cells(self) -> list:
         """Every value as the text it prints as (numbers in their column's format)."""

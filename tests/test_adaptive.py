@@ -298,3 +298,80 @@ def test_order_reductions_of_a_run():
     assert_allclose(reductions["rx"][2.0], 20 * np.log10(first / last), rtol=1e-12)
     assert reductions["rx"][2.0] > 5.0
     assert run.order_reductions(revolutions=30.0) == {}   # two 30-turn windows need 2.4 s
+
+
+# -- the numbers of the verdict against the run's own weights and errors ------------------
+
+def _optimum(targets):
+    return pam.design_actuator(ACTIVE, [2.0 * RPM / 60.0], torque=100.0,
+                               targets=targets).commands[0, 0]
+
+
+@pytest.mark.parametrize("fraction", [0.1, 0.3])
+def test_the_stated_time_constant_is_the_weights_own_decay(fraction):
+    """The weights' distance from the optimum decays as exp(-t / tau): tau fitted to the
+    run (from 30 % down to 0.3 % of the optimum) against the stated one."""
+    t = np.arange(0.0, 6.0, DT)
+    bound = pam.step_bound(ACTIVE, RPM, [2.0], ["rx"], dt=DT)
+    with pytest.warns(RuntimeWarning) if fraction == 0.1 else _no_warning():
+        run = pam.fxlms(ACTIVE, t, RPM, {2.0: (100.0, 0.0)}, targets=["rx"],
+                        step=fraction * bound)
+    optimum = _optimum(["rx"])
+    distance = np.abs(run.weights[:, 0, 0] - optimum) / abs(optimum)
+    inside = (distance < 0.3) & (distance > 0.003)
+    slope = np.polyfit(run.t[inside], np.log(distance[inside]), 1)[0]
+    assert_allclose(run.time_constant, -1.0 / slope, rtol=0.01)
+    numbers = re.search(r"time constant ([0-9.]+) s .* to 1 % in about ([0-9.]+) s",
+                        run.message)
+    assert_allclose([float(numbers[1]), float(numbers[2])],
+                    [run.time_constant, 4.6 * run.time_constant], rtol=5e-3)   # 3 digits
+
+
+def _no_warning():
+    import contextlib
+    import warnings as _warnings
+
+    @contextlib.contextmanager
+    def strict():
+        with _warnings.catch_warnings():
+            _warnings.simplefilter("error", RuntimeWarning)
+            yield
+    return strict()
+
+
+def test_the_stated_growth_time_is_the_errors_own_growth():
+    """1.1x the bound: the error's envelope over the second half of a 20 s run grows by e
+    in the time the verdict states (from the spectral radius), to 10 %."""
+    t = np.arange(0.0, 20.0, DT)
+    bound = pam.step_bound(ACTIVE, RPM, [2.0], ["rx"], dt=DT)
+    with pytest.warns(RuntimeWarning, match="grows by e every"):
+        run = pam.fxlms(ACTIVE, t, RPM, {2.0: (100.0, 0.0)}, targets=["rx"],
+                        step=1.1 * bound)
+    stated = float(re.search(r"grows by e every ([0-9.]+) s", run.message)[1])
+    assert_allclose(stated, DT / np.log(run.spectral_radius), rtol=5e-3)
+    width = int(0.05 / DT)
+    count = run.t.size // width
+    envelope = np.abs(run.errors[0, :count * width]).reshape(count, width).max(axis=1)
+    middle = run.t[:count * width].reshape(count, width).mean(axis=1)
+    late = slice(count // 2, None)
+    measured = 1.0 / np.polyfit(middle[late], np.log(envelope[late]), 1)[0]
+    assert_allclose(stated, measured, rtol=0.1)
+
+
+def test_final_commands_are_the_mean_of_the_ripple_not_its_last_sample():
+    """Two errors, one actuator: the weights ripple about the optimum at twice the order
+    frequency (10 ms). Ending the run a quarter and a half ripple later moves the last
+    sample by the ripple; the mean over whole revolutions stays on the optimum."""
+    targets = ["rx", "ry"]
+    bound = pam.step_bound(ACTIVE, RPM, [2.0], targets, dt=DT)
+    optimum = _optimum(targets)
+    last, mean, ripple = [], [], []
+    for end in (14.0, 14.0025, 14.005, 14.0075):
+        run = pam.fxlms(ACTIVE, np.arange(0.0, end, DT), RPM, {2.0: (100.0, 0.0)},
+                        targets=targets, step=0.9 * bound)
+        last.append(abs(run.weights[-1, 0, 0] - optimum) / abs(optimum))
+        mean.append(abs(run.final_commands()[0, 0] - optimum) / abs(optimum))
+        ripple.append(run.weight_ripple)
+    assert max(last) - min(last) > 0.3 * max(ripple)   # the last sample swings with it
+    assert max(mean) - min(mean) < 0.01 * (max(last) - min(last))     # the mean does not
+    assert max(mean) < 1e-4                            # and sits on the optimum

@@ -11,7 +11,16 @@ import pytest
 import pt_active_mount as pam
 from pt_active_mount.io.nastran import _element_rates, _parse_bulk_data
 
-SYSTEMS = [pam.example(n) for n in pam.example_names()]
+def _with_products_of_inertia():
+    """The active system on a body whose inertia tensor has products (no example has)."""
+    system = pam.example("park-singh-active")
+    J = np.array(system.body.inertia_tensor, dtype=float)
+    J += np.array([[0.0, 0.8, -0.5], [0.8, 0.0, 0.3], [-0.5, 0.3, 0.0]])
+    return system.replace(body=pam.RigidBody(system.body.mass, J),
+                          name="products-of-inertia")
+
+
+SYSTEMS = [pam.example(n) for n in pam.example_names()] + [_with_products_of_inertia()]
 
 
 def _skew(r):

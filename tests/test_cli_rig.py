@@ -86,6 +86,15 @@ def test_orders_cuts_the_run_up_at_the_tacho_speed(tmp_path):
     (["update", "park-singh-active", "nowhere.uff", "--vary", "m2_z.k=0.5:2", "--out", "x.toml"],
      "nowhere.uff: no such file"),
     (["orders", "x.csv", "--channel", "rx"], "one of the arguments --tacho --rpm-channel"),
+    (["update", "park-singh-active", str(FILES["uff"]), "--vary", "m2_z.k=0.5:2", "--vary",
+      "m2_z.k=0.8:1.2", "--out", "x.toml"], "--vary m2_z.k: given twice"),
+    (["optimise", "park-singh-coupled", "--vary", "m1.location.z=-0.1:0.05", "--vary",
+      "m1.location.z=-0.2:0.05", "--out", "x.toml"], "--vary m1.location.z: given twice"),
+    (["control", "park-singh-active", "--voice-coil", "m1=0.05,2e5,20,50", "--voice-coil",
+      "m1=0.05,2e5,20,60", "--rpm", "1500"], "--voice-coil m1: given twice"),
+    (["simulate", "park-singh-active", "--actuator", "m1=1mm@0", "--actuator", "m1=2mm@0",
+      "--rpm", "1500"],
+     "--actuator m1: given twice"),
 ])
 def test_bad_rig_commands_are_one_line_and_status_2(argv, message, capsys):
     status, text = run(*argv)

@@ -282,3 +282,17 @@ def test_passivity_is_exact_near_zero_and_at_high_frequency(numerator, denominat
     assert len(check.negative_bands_hz) == len(bands_hz)
     for got, expected in zip(check.negative_bands_hz, bands_hz):
         np.testing.assert_allclose(got, expected, rtol=1e-9)
+
+
+@pytest.mark.parametrize("c_negative", [60.0, 300.0, 3000.0])
+def test_the_least_damping_and_where_it_is_agree_with_a_dense_grid_in_hz(c_negative):
+    """The smallest c(w) and its frequency, in Hz, against brute force on 10^6 points in Hz
+    (the refinement works in log rad/s; its answer is given in Hz)."""
+    element = _absorber(c_negative)
+    f = np.geomspace(1.0, 400.0, 1_000_000)
+    damping = _dense_damping(element, f)
+    check = element.passivity()
+    k = int(np.argmin(damping))
+    np.testing.assert_allclose(check.min_damping, damping[k], rtol=1e-6)
+    np.testing.assert_allclose(check.f_min_damping_hz, f[k], rtol=1e-4)
+    assert 10.0 < check.f_min_damping_hz < 40.0        # the branch sits near 20 Hz

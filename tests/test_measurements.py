@@ -262,3 +262,23 @@ def test_skip_rows_passes_over_a_preamble_that_looks_like_a_header():
         pam.parse_measurement(text)
     table = pam.parse_measurement(text, skip_rows=1)
     np.testing.assert_array_equal(table.k, [200e3, 210e3])
+
+
+@pytest.mark.parametrize("amplitude, held", [(5e-5, 1e-4), (2e-3, 1e-3)])
+def test_either_side_of_the_measured_amplitudes_holds_the_nearest_table_only_when_asked(
+        amplitude, held):
+    s = 2j * np.pi * np.array([1.0, 5.0, 50.0])
+    with pytest.raises(pam.ModelError, match=f"amplitude = {amplitude:g}: outside the measured "
+                                             r"range \[0.0001, 0.001\]"):
+        parse_amplitude_tables(BLOCKS, amplitude=amplitude).laplace_stiffness(s)
+    element = parse_amplitude_tables(BLOCKS, amplitude=amplitude, extrapolate=True)
+    np.testing.assert_allclose(element.laplace_stiffness(s),
+                               element.table_at(held).laplace_stiffness(s), rtol=1e-15)
+
+
+@pytest.mark.parametrize("amplitude", [1e-4, 1e-3])
+def test_at_each_end_of_the_measured_amplitudes_the_table_is_that_one(amplitude):
+    s = 2j * np.pi * np.array([1.0, 50.0])
+    element = parse_amplitude_tables(BLOCKS, amplitude=amplitude)
+    np.testing.assert_allclose(element.laplace_stiffness(s),
+                               element.table_at(amplitude).laplace_stiffness(s), rtol=1e-15)

@@ -2,6 +2,7 @@
 HTML parser) sees them, and the same tables as pandas DataFrames."""
 
 import html.parser
+import re
 import warnings
 
 import numpy as np
@@ -143,3 +144,12 @@ def test_to_pandas_says_what_is_missing_without_pandas(monkeypatch):
         pam.complex_modes(SYSTEM).to_pandas()
     with pytest.raises(TypeError, match="has no tables"):
         pam.harmonic_response(SYSTEM, [10.0]).to_pandas()
+
+
+@pytest.mark.parametrize("rows, message", [
+    (((1,),), "Table 'x': row 0 has 1 values for 2 columns ('a', 'b')"),
+    (((1, 2), (1, 2, 3)), "row 1 has 3 values for 2 columns"),
+])
+def test_a_table_with_a_short_or_long_row_is_refused(rows, message):
+    with pytest.raises(pam.ModelError, match=re.escape(message)):
+        pam.Table("x", ("a", "b"), rows)

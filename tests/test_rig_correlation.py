@@ -148,3 +148,46 @@ def test_a_measured_zero_or_a_band_that_is_no_pair_is_named():
         rig.correlate_frfs(test, empty)
     with pytest.raises(pam.ModelTypeError, match="band_hz = 5.0: must be a pair"):
         rig.correlate_frfs(test, test, band_hz=5.0)
+
+
+def test_the_modes_of_another_system_are_refused():
+    system, other = pam.example("park-singh-active"), pam.example("park-singh-coupled")
+    nodes = {1: (0.3, -0.2, 0.1)}
+    dofs = [(1, 1), (1, 2), (1, 3)]
+    modes = pam.complex_modes(system)
+    test = rig.MeasuredModes(modes.frequencies_hz[:3], modes.damping_ratios[:3],
+                             rig.model_shapes(system, dofs, nodes)[:, :3], dofs, nodes)
+    with expect_error("modes: they are the modes of 'park-singh-coupled', not of "
+                      "'park-singh-active'"):
+        rig.correlate_modes(system, test, modes=pam.complex_modes(other))
+    with pytest.raises(pam.ModelTypeError, match="modes = 3: must be a ModeSet"):
+        rig.model_shapes(system, dofs, nodes, modes=3)
+    same = rig.correlate_modes(pam.example("park-singh-active"), test, modes=modes)   # equal
+    assert len(same.pairs) == 3
+
+
+def test_frequency_errors_are_relative_to_the_test():
+    """Test frequencies 1.25x the model's: (f_model - f_test) / f_test = 1/1.25 - 1 = -0.2
+    (relative to the model it would be -0.25)."""
+    modes = pam.complex_modes(SYSTEM)
+    test = rig.MeasuredModes(modes.frequencies_hz * 1.25, modes.damping_ratios,
+                             rig.model_shapes(SYSTEM, DOFS, NODES), DOFS, NODES)
+    result = rig.correlate_modes(SYSTEM, test)
+    np.testing.assert_allclose(result.frequency_error, -0.2, rtol=1e-12)
+
+
+def test_a_pair_exactly_at_the_threshold_is_kept_and_just_below_it_is_not():
+    """The threshold is the least MAC of a pair: MAC >= threshold pairs."""
+    modes = pam.complex_modes(SYSTEM)
+    shapes = rig.model_shapes(SYSTEM, DOFS, NODES)
+    mixed = shapes + 0.4 * np.roll(shapes, 1, axis=1)                 # each mode blurred
+    test = rig.MeasuredModes(modes.frequencies_hz, modes.damping_ratios, mixed, DOFS, NODES)
+    values = rig.mac(shapes, mixed)
+    best = int(np.argmax(np.diag(values)))
+    weakest = min(np.max(values, axis=1))
+    at = float(values[best, best])
+    assert at > weakest
+    kept = rig.correlate_modes(SYSTEM, test, threshold=at)
+    assert (best, best) in kept.pairs
+    above = rig.correlate_modes(SYSTEM, test, threshold=float(np.nextafter(at, 2.0)))
+    assert (best, best) not in above.pairs and best in above.unpaired_model

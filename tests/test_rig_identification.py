@@ -177,3 +177,19 @@ def test_the_stated_errors_are_the_models_own_against_the_data():
     np.testing.assert_allclose(fit.magnitude_error_db[0], 20 * np.log10(np.abs(ratio)),
                                atol=1e-8)
     assert np.abs(fit.phase_error_deg).max() > 1.0        # a delay the poles do not follow
+
+
+def test_a_mode_seen_in_one_channel_only_is_found():
+    """Two outputs sharing the fit's poles: y1 sees a 1.6 Hz mode, y2 a 3.2 Hz mode only
+    (closed form); the fit has both pole pairs and each channel's own FRF."""
+    w1, w2 = 2 * np.pi * 1.6, 2 * np.pi * 3.2
+    true = control.ss(control.tf([[[w1 ** 2]], [[0.3, 0.0]]],
+                                 [[[1.0, 0.02 * w1, w1 ** 2]], [[1.0, 0.04 * w2, w2 ** 2]]]),
+                      inputs=["u"], outputs=["y1", "y2"])
+    f = np.linspace(0.1, 6.0, 300)
+    fit = rig.identify_path(_measured(true, f), tolerance=1e-9)
+    expected = np.sort_complex(np.array([p for p in true.poles() if p.imag > 0]))
+    np.testing.assert_allclose(np.sort_complex(fit.poles), expected, rtol=1e-7)
+    check = np.linspace(0.15, 5.9, 77)
+    np.testing.assert_allclose(np.asarray(fit.system(2j * np.pi * check)),
+                               np.asarray(true(2j * np.pi * check)), rtol=1e-6, atol=1e-9)

@@ -25,6 +25,8 @@ def _nodes(numbers, xyz_mm):
                               x=xyz[:, 0], y=xyz[:, 1], z=xyz[:, 2])
 
 
+KN = pyuff.prepare_164(units_code=5, units_description="mm kN", temp_mode=1, length=1000.0,
+                       force=1e-3, temp=1.0, temp_offset=273.15)
 MM = pyuff.prepare_164(units_code=5, units_description="mm", temp_mode=1, length=1000.0,
                        force=1.0, temp=1.0, temp_offset=273.15)
 
@@ -197,8 +199,12 @@ def _time_set(values, spec, direction=0, node=7, binary=0, label="", exponents=(
      [0.005, -0.002]),
     # a force in N in a mm-N file: unchanged
     ([MM, _time_set([10.0, 20.0], 13, direction=-3)], "force", "N", [10.0, 20.0]),
+    # a force in a kN file (force factor 1e-3): 0.01 kN is 10 N
+    ([KN, _time_set([0.01, 0.02], 13, direction=-3)], "force", "N", [10.0, 20.0]),
+    # a pressure in kN/mm^2: L^-2 F
+    ([KN, _time_set([2e-6, -1e-6], 15)], "pressure", "Pa", [2000.0, -1000.0]),
 ], ids=["sound-pressure-scalar", "pressure-mm", "pressure-mm-no-exponents", "voltage",
-        "strain", "temperature", "velocity-58b", "force"])
+        "strain", "temperature", "velocity-58b", "force", "force-kN", "pressure-kN-mm"])
 def test_every_ordinate_quantity_reads_in_its_own_si_unit(tmp_path, sets, quantity, unit,
                                                           expected):
     """Written by pyuff, read back: the quantity named as it is, scaled by dataset 164's

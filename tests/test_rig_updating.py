@@ -165,3 +165,27 @@ def test_frequency_only_standard_errors_cover_the_truth_over_noise_draws():
         z.append((result.values - np.array(list(truth.values()))) / result.standard_errors)
     covered = np.mean(np.abs(np.array(z)) < 1.96)
     assert 0.88 <= covered <= 0.99, covered
+
+
+def test_the_residual_variance_is_r_r_over_m_minus_n_recomputed_from_the_updated_model():
+    """Frequencies only, seven modes, one parameter: m - n = 6. The residuals recomputed
+    here from complex_modes of the updated model and the pairing of correlate_modes."""
+    system = pam.example("park-singh-active")
+    truth = pam.with_parameters(system, {"m2_z.k": 1.1 * pam.get_parameter(system, "m2_z.k")})
+    nodes = {1: (0.3, -0.2, 0.1), 2: (0.3, 0.2, 0.1), 3: (-0.3, 0.0, 0.2)}
+    dofs = [(n, d) for n in nodes for d in (1, 2, 3)]
+    modes = pam.complex_modes(truth)
+    offsets = np.array([0.004, -0.006, 0.002, 0.007, -0.003, 0.001, -0.005])
+    test = rig.MeasuredModes(modes.frequencies_hz * (1 + offsets), modes.damping_ratios,
+                             rig.model_shapes(truth, dofs, nodes), dofs, nodes)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        result = rig.update_model(system, test, {"m2_z.k": (140e3, 560e3)},
+                                  frequency_noise=0.005, shape_noise=None)
+    pairs = rig.correlate_modes(result.system, test).pairs
+    f_model = pam.complex_modes(result.system).frequencies_hz
+    r = np.array([(f_model[m] - test.frequencies_hz[t]) / (test.frequencies_hz[t] * 0.005)
+                  for m, t in pairs])
+    assert len(r) == 7 and result.degrees_of_freedom == 7 - 1
+    np.testing.assert_allclose(result.cost_after, r @ r / 2, rtol=1e-9)
+    np.testing.assert_allclose(result.residual_variance, r @ r / (7 - 1), rtol=1e-9)

@@ -177,6 +177,7 @@ def _simulate(arguments, out):
     actuators = {}
     for text in arguments.actuator:
         mount, amplitude, phase = parse_actuator(text, "--actuator")
+        _once(actuators, mount, "--actuator")
         actuators[mount] = harmonic_command(t, rpm, order, amplitude, phase)
     if arguments.order_map and len(arguments.rpm) != 2:
         raise ModelError("--order-map needs a run-up: --rpm START END")
@@ -242,8 +243,11 @@ def _system_result(result, arguments, out, text_out):
 def _optimise(arguments, out):
     text_out = _stdout_outputs(arguments, out, "out", "plot")
     system = resolve_system(arguments.system)
-    variables = dict(_bounds(text, "--vary", lambda name: parameter_unit(system, name))
-                     for text in arguments.vary)
+    variables = {}
+    for text in arguments.vary:
+        name, bounds = _bounds(text, "--vary", lambda name: parameter_unit(system, name))
+        _once(variables, name, "--vary")
+        variables[name] = bounds
     window = None
     if arguments.window:
         _, window = _bounds(f"window={arguments.window}", "--window", lambda name: "Hz")
@@ -337,6 +341,7 @@ def _control(arguments, out):
         if len(numbers) not in (4, 5) or not mount.strip():
             raise ModelError(f"--voice-coil {text!r}: must be MOUNT=MASS,K,C,BL[,CURRENT_LIMIT] "
                              "(kg, N/m, N s/m, N/A, A), e.g. m1=0.05,2e5,20,50,8")
+        _once(models, mount.strip(), "--voice-coil")
         models[mount.strip()] = VoiceCoilActuator(*numbers[:4], current_limit=numbers[4]
                                                   if len(numbers) == 5 else None)
     orders = arguments.order or [engine_order(arguments.cylinders, arguments.strokes)]
@@ -453,6 +458,13 @@ def _correlate(arguments, out):
     print("\n\n".join(blocks), file=text_out)
 
 
+def _once(given: dict, name: str, flag: str) -> None:
+    """Refuse an option's second value for the same name (the last would win silently)."""
+    if name in given:
+        raise ModelError(f"{flag} {name}: given twice ({given[name]} and again); give each "
+                         "once")
+
+
 def _update(arguments, out):
     text_out = _stdout_outputs(arguments, out, "out")
     system = resolve_system(arguments.system)
@@ -468,6 +480,7 @@ def _update(arguments, out):
             name, (low, high) = _bounds(text, "--vary", lambda name: None)
             value = get_parameter(system, name)
             low, high = sorted((low * value, high * value))
+        _once(parameters, name, "--vary")
         parameters[name] = (low, high)
     fit_modes = arguments.modes == "yes" and test.modes is not None
     result = update_model(system, test, parameters,

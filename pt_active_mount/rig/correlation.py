@@ -20,7 +20,7 @@ import control
 import numpy as np
 
 from ..analyses.frequency import frf
-from ..analyses.modes import complex_modes
+from ..analyses.modes import ModeSet, complex_modes
 from ..errors import ModelError, ModelTypeError
 from ..model.system import require_system
 from ..results import Result, Table
@@ -285,9 +285,21 @@ def model_shapes(system, dofs, coordinates, modes=None) -> np.ndarray:
     (1, 7)
     """
     system = require_system(system)
-    modes = complex_modes(system) if modes is None else modes
+    modes = _model_modes(system, modes)
     shapes = np.column_stack([np.asarray(m.shape)[:6] for m in modes])
     return dof_rows(dofs, coordinates) @ shapes
+
+
+def _model_modes(system, modes):
+    """The model's modes: ``complex_modes(system)``, or ``modes`` when they are its own."""
+    if modes is None:
+        return complex_modes(system)
+    if not isinstance(modes, ModeSet):
+        raise ModelTypeError(f"modes = {modes!r:.80}: must be a ModeSet (complex_modes(system))")
+    if modes.system is not system and modes.system != system:
+        raise ModelError(f"modes: they are the modes of {modes.system.name!r}, not of "
+                         f"{system.name!r} (the system given); pass that system's modes")
+    return modes
 
 
 def _dof_label(label: str) -> tuple:
@@ -522,7 +534,7 @@ def correlate_modes(system, test: MeasuredModes, threshold: float = 0.6,
     threshold = real_number("threshold", threshold, minimum=0.0, strict=True)
     if threshold > 1.0:
         raise ModelError(f"threshold = {threshold!r}: must be <= 1 (a MAC)")
-    modes = complex_modes(system) if modes is None else modes
+    modes = _model_modes(system, modes)
     model = model_shapes(system, test.dofs, test.coordinates, modes)
     values = mac(model, test.shapes)
     pairs = _pair(values, threshold)
