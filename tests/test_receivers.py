@@ -371,3 +371,29 @@ def test_every_receiver_says_its_kind():
     assert on["lti"].modal_receiver is None and on["receptance"].modal_receiver is None
     with pytest.raises(pam.ModelError, match="state_space"):
         pam.complex_modes(on["lti"])
+
+
+def test_no_receiver_can_be_changed_after_it_is_built():
+    """Every kind: setting or deleting any attribute is refused, the arrays it keeps are
+    read-only, and the state space an LTIReceiver hands out is a copy."""
+    modal = receiver_for(ACTIVE, seed=8)
+    lti = pam.LTIReceiver(modal.state_space())
+    measured = pam.ReceptanceReceiver.from_receiver(modal, F_HZ)
+    system = ACTIVE.replace(receiver=lti)
+    before = pam.frf(system, F_HZ[:20], method="state-space").frdata.copy()
+    for receiver in (modal, lti, measured):
+        for name in set(vars(receiver)) | {"name", "kind"}:
+            with pytest.raises((AttributeError, TypeError)):
+                setattr(receiver, name, None)
+            with pytest.raises((AttributeError, TypeError)):
+                delattr(receiver, name)
+    assert not measured.f_hz.flags.writeable and not measured.matrix.flags.writeable
+    handed = lti.system
+    handed.dt = 1e-3
+    handed.input_labels = [f"u{k}" for k in range(handed.ninputs)]
+    assert lti.system.dt == 0 and lti.system.input_labels[0].startswith("Fb_")
+    kept = lti.system.A[0, 0]
+    handed.A[0, 0] = kept + 1.0                       # a copy's own array
+    assert lti.system.A[0, 0] == kept
+    np.testing.assert_array_equal(pam.frf(system, F_HZ[:20], method="state-space").frdata,
+                                  before)

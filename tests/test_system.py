@@ -318,3 +318,45 @@ def test_setting_any_attribute_of_a_state_space_changes_no_later_result(base_mot
     assert (again.dt, again.name, list(again.input_labels), list(again.output_labels),
             list(again.state_labels)) == reference
     np.testing.assert_array_equal(pam.frf(system, f, method="state-space").frdata, before)
+
+
+def _kept_objects(system):
+    """Every object a system keeps and hands out as it is (not as a copy)."""
+    from pt_active_mount.formulations.first_order import first_order_form
+    modes = pam.complex_modes(system)
+    return {"assembly": system.assembly(), "complex_modes": modes, "mode": modes[0],
+            "first_order_form": first_order_form(system), "held": system.held(),
+            "element_slots": system.element_slots()[0]}
+
+
+def _attribute_names(value):
+    import dataclasses
+    names = set(getattr(value, "__dict__", {}))
+    if dataclasses.is_dataclass(value):
+        names |= {f.name for f in dataclasses.fields(value)}
+    return sorted(names | set(getattr(value, "_fields", ())))
+
+
+def test_no_attribute_of_any_kept_object_can_be_set_and_later_results_stay():
+    """Each object a system keeps (its assembly, modes, first-order form, held system,
+    slots): setting or deleting any of its attributes is refused, its arrays are read-only,
+    and the modes and the frequency response afterwards are those from before."""
+    system = pam.example("park-singh-active").replace(name="fresh-kept-objects")
+    f = np.linspace(1.0, 50.0, 25)
+    before = (pam.frf(system, f).frdata.copy(), pam.complex_modes(system).frequencies_hz)
+    tried = 0
+    for where, value in _kept_objects(system).items():
+        names = _attribute_names(value)
+        assert names, where
+        for name in names:
+            with pytest.raises((AttributeError, TypeError)):
+                setattr(value, name, None)
+            with pytest.raises((AttributeError, TypeError)):
+                delattr(value, name)
+            item = getattr(value, name)
+            if isinstance(item, np.ndarray):
+                assert not item.flags.writeable, f"{where}.{name}"
+            tried += 1
+    assert tried > 30
+    np.testing.assert_array_equal(pam.frf(system, f).frdata, before[0])
+    np.testing.assert_array_equal(pam.complex_modes(system).frequencies_hz, before[1])

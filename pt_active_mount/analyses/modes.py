@@ -113,8 +113,16 @@ class ModeSet(Result, tuple):
     def __new__(cls, modes, **attributes):
         self = super().__new__(cls, modes)
         for key, value in attributes.items():
-            setattr(self, key, value)
+            object.__setattr__(self, key, value)
         return self
+
+    # a system keeps its modes and hands the same set to every caller: none may change it
+    def __setattr__(self, name, value):
+        raise AttributeError(f"ModeSet is immutable: cannot set {name!r} (the modes are the "
+                             "system's, shared by every later result)")
+
+    def __delattr__(self, name):
+        raise AttributeError(f"ModeSet is immutable: cannot delete {name!r}")
 
     @property
     def frequencies_hz(self) -> np.ndarray:

@@ -240,6 +240,11 @@ class SlotStack:
         return self.table_factor * np.array(statics, dtype=float)[self.table_index]
 
 
+def _frozen(array: np.ndarray) -> np.ndarray:
+    array.flags.writeable = False
+    return array
+
+
 @dataclass(frozen=True, eq=False)
 class Assembly:
     """Body mass and element slots of N variants: the arrays every formulation uses.
@@ -319,8 +324,8 @@ class Assembly:
 
     @cached_property
     def kinematics(self) -> np.ndarray:
-        """``G`` of every slot, shape (N, slots, 6)."""
-        return np.stack([slot.kinematics for slot in self.slots], axis=1)
+        """``G`` of every slot, shape (N, slots, 6) (read-only: the assembly is shared)."""
+        return _frozen(np.stack([slot.kinematics for slot in self.slots], axis=1))
 
     @cached_property
     def base_inputs(self) -> tuple:
@@ -394,7 +399,7 @@ class Assembly:
     def outer_products(self) -> np.ndarray:
         """``G_j^T G_j`` of every slot, flattened: shape (N, slots, d^2)."""
         G = self.kinematics
-        return (G[:, :, :, None] * G[:, :, None, :]).reshape(G.shape[0], G.shape[1], -1)
+        return _frozen((G[:, :, :, None] * G[:, :, None, :]).reshape(G.shape[0], G.shape[1], -1))
 
     def polynomial_matrices(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Stiffness, damping and mass of the elements' polynomial parts, (N, d, d) each.

@@ -102,6 +102,13 @@ class _Receiver:
 
     kind: str = ""
 
+    # immutable: a receiver is shared by every system built on it and by their caches
+    def __setattr__(self, name, value):
+        raise AttributeError(f"{type(self).__name__} is immutable: cannot set {name!r}")
+
+    def __delattr__(self, name):
+        raise AttributeError(f"{type(self).__name__} is immutable: cannot delete {name!r}")
+
     def receptance(self, f_hz, rows=None, columns=None) -> np.ndarray:
         """The free receiver's receptance at ``f_hz`` (Hz), shape (len(f), 3 R, 3 C), m/N.
 
@@ -411,16 +418,22 @@ class LTIReceiver(_Receiver):
                              "(give D = 0)")
         if name is None:   # python-control's generated names ("sys[3]") are not identifiers
             name = system.name if re.fullmatch(r"[A-Za-z]\w*", system.name) else "receiver"
-        self.name = identifier("receiver name", name)
-        self._ss = control.ss(A, B, C, D, inputs=receiver_signal("Fb", inputs),
-                              outputs=receiver_signal("b", inputs), states=system.state_labels,
-                              name=self.name)
-        self._names = tuple(inputs)
+        object.__setattr__(self, "name", identifier("receiver name", name))
+        kept = control.ss(A, B, C, D, inputs=receiver_signal("Fb", inputs),
+                          outputs=receiver_signal("b", inputs), states=system.state_labels,
+                          name=self.name)
+        for matrix in (kept.A, kept.B, kept.C, kept.D):
+            matrix.setflags(write=False)
+        object.__setattr__(self, "_ss", kept)
+        object.__setattr__(self, "_names", tuple(inputs))
 
     @property
     def system(self) -> control.StateSpace:
-        """The receiver's state space, signals in the order of `names`."""
-        return self._ss
+        """The receiver's state space, signals in the order of `names` (a copy: setting its
+        ``dt`` or names changes nothing of the receiver)."""
+        ss = self._ss
+        return control.ss(ss.A, ss.B, ss.C, ss.D, inputs=ss.input_labels,
+                          outputs=ss.output_labels, states=ss.state_labels, name=ss.name)
 
     @property
     def names(self) -> tuple:
@@ -533,7 +546,7 @@ class ReceptanceReceiver(_Receiver):
     kind = "receptance"
 
     def __init__(self, f_hz, receptance, names, name: str = "receiver"):
-        self.name = identifier("receiver name", name)
+        object.__setattr__(self, "name", identifier("receiver name", name))
         if isinstance(names, str) or not hasattr(names, "__iter__"):
             raise ModelTypeError(f"names = {names!r:.80}: must be a sequence of attachment/point "
                                  "names")
@@ -559,10 +572,13 @@ class ReceptanceReceiver(_Receiver):
             bad = np.argwhere(~np.isfinite(H))[0]
             raise ModelError(f"receptance[{bad[0]}, {bad[1]}, {bad[2]}] = {H[tuple(bad)]!r} at "
                              f"{f[bad[0]]:g} Hz: must be finite")
-        self.f_hz = f
-        self._H = np.array(H, dtype=complex)
-        self._H.setflags(write=False)
-        self._names = names
+        f = np.array(f)
+        f.setflags(write=False)
+        matrix = np.array(H, dtype=complex)
+        matrix.setflags(write=False)
+        object.__setattr__(self, "f_hz", f)
+        object.__setattr__(self, "_H", matrix)
+        object.__setattr__(self, "_names", names)
 
     names = property(lambda self: self._names, doc="Every attachment and point.")
     matrix = property(lambda self: self._H, doc="The measured receptance, (nf, 3 N, 3 N).")

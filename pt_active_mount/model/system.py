@@ -192,18 +192,18 @@ class MountingSystem(_SignalNames, _SystemArrays):
             except UnicodeEncodeError:
                 raise ModelError(f"{label} = {text!r}: holds a lone surrogate, which no file "
                                  "can store (UTF-8); give whole characters") from None
-        self._body = body
-        self._mounts = mounts
-        self._crank_axis = tuple(float(v) for v in axis)
-        self._points = self._check_points(points)
-        self._name = name
-        self._description = description
+        object.__setattr__(self, "_body", body)
+        object.__setattr__(self, "_mounts", mounts)
+        object.__setattr__(self, "_crank_axis", tuple(float(v) for v in axis))
+        object.__setattr__(self, "_points", self._check_points(points))
+        object.__setattr__(self, "_name", name)
+        object.__setattr__(self, "_description", description)
         if engine is not None and not isinstance(engine, Engine):
             raise ModelTypeError(f"engine = {engine!r:.80}: must be an Engine (or None)")
-        self._engine = engine
-        self._bodies = self._check_bodies(bodies, mounts)
-        self._receiver = self._check_receiver(receiver, mounts)
-        self._cache = {}
+        object.__setattr__(self, "_engine", engine)
+        object.__setattr__(self, "_bodies", self._check_bodies(bodies, mounts))
+        object.__setattr__(self, "_receiver", self._check_receiver(receiver, mounts))
+        object.__setattr__(self, "_cache", {})
         self._check_signal_names()
         self._check_restrained()
 
@@ -411,7 +411,15 @@ class MountingSystem(_SignalNames, _SystemArrays):
 
     def __setstate__(self, state):
         self.__dict__.update(state)
-        self._cache = {}
+        object.__setattr__(self, "_cache", {})
+
+    # immutable: a system is shared by its results, its cache and every variant made of it
+    def __setattr__(self, name, value):
+        raise AttributeError(f"MountingSystem is immutable: cannot set {name!r}; make a "
+                             "changed copy with replace(), with_element() or with_parameters()")
+
+    def __delattr__(self, name):
+        raise AttributeError(f"MountingSystem is immutable: cannot delete {name!r}")
 
     def __hash__(self):
         return hash((self._name, self._body, self._mounts, self._crank_axis))
@@ -541,10 +549,10 @@ class MountingSystem(_SignalNames, _SystemArrays):
         if slots is None:
             slots = []
             for mount in self._mounts:
-                G = mount.kinematics()
+                G = np.array(mount.kinematics())
+                G.setflags(write=False)        # its rows are views: shared read-only with it
                 for j, (axis, element) in enumerate(zip(AXES, mount.elements)):
                     if element is not None:
-                        G[j].setflags(write=False)
                         slots.append(ElementSlot(mount, axis, element, G[j]))
             slots = self._cache["element_slots"] = tuple(slots)
         return slots
