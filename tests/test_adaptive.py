@@ -375,3 +375,33 @@ def test_final_commands_are_the_mean_of_the_ripple_not_its_last_sample():
     assert max(last) - min(last) > 0.3 * max(ripple)   # the last sample swings with it
     assert max(mean) - min(mean) < 0.01 * (max(last) - min(last))     # the mean does not
     assert max(mean) < 1e-4                            # and sits on the optimum
+
+
+def test_the_run_starts_in_the_torque_s_periodic_steady_state():
+    """Before the weights move, the error is the passive response to the torque order from
+    python-control's frequency response of the state space, with no start-up transient."""
+    import control
+    t = np.arange(0.0, 0.02, DT)
+    bound = pam.step_bound(ACTIVE, RPM, [2.0], ["rx"], dt=DT)
+    with pytest.warns(RuntimeWarning, match="shorter than the loop needs"):
+        run = pam.fxlms(ACTIVE, t, RPM, {2.0: (100.0, 30.0)}, targets=["rx"],
+                        step=1e-6 * bound)
+    ss = pam.state_space(ACTIVE)
+    w = 2 * np.pi * 2.0 * RPM / 60.0
+    H = control.frequency_response(ss[ss.output_labels.index("rx"), ss.input_labels.index("T")],
+                                   [w]).complex.ravel()[0]
+    passive = (H * 100.0 * np.exp(1j * np.radians(30.0)) * np.exp(1j * w * t)).real
+    assert_allclose(run.errors[0], passive, rtol=0, atol=5e-3 * np.abs(passive).max())
+
+
+def test_a_run_that_starts_later_is_the_same_run():
+    """Times from 5 s instead of 0 (a logger's clock): the crank angle, the step and the
+    steady state are those of the run from 0; the errors and weights are the same."""
+    t = np.arange(0.0, 0.5, DT)
+    with pytest.warns(RuntimeWarning):
+        first = pam.fxlms(ACTIVE, t, RPM, {2.0: (100.0, 0.0)}, targets=["rx"])
+    with pytest.warns(RuntimeWarning):
+        later = pam.fxlms(ACTIVE, t + 5.0, RPM, {2.0: (100.0, 0.0)}, targets=["rx"])
+    assert_allclose(later.errors, first.errors, rtol=1e-6, atol=1e-9 * np.abs(first.errors).max())
+    assert_allclose(later.weights, first.weights, rtol=1e-6,
+                    atol=1e-9 * np.abs(first.weights).max())

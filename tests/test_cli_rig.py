@@ -156,3 +156,24 @@ def test_an_updated_model_is_named_as_updated(tmp_path):
     assert tomllib.loads(out.read_text())["name"] == "park-singh-active (updated)"
     status, text = run("control", str(out), "--rpm", "1500", "--duration", "0.5")
     assert status == 0 and text.startswith("park-singh-active (updated)")
+
+
+@pytest.mark.parametrize("command, patched", [
+    (["update", "park-singh-active", FILES["uff"], "--vary", "m2_z.k=0.5:2"],
+     ("pt_active_mount.presentation._commands", "update_model")),
+    (["report", "park-singh-active", "--test", FILES["uff"]],
+     ("pt_active_mount.presentation.report", "correlate_frfs")),
+], ids=["update", "report --test"])
+def test_ctrl_c_inside_a_rig_command_is_one_line_status_130_and_nothing_left(
+        command, patched, tmp_path, monkeypatch, capsys):
+    import importlib
+    module = importlib.import_module(patched[0])
+
+    def interrupted(*args, **kwargs):
+        raise KeyboardInterrupt
+    monkeypatch.setattr(module, patched[1], interrupted)
+    out = tmp_path / ("updated.toml" if command[0] == "update" else "report")
+    status, _ = run(*command, "--out", str(out))
+    assert status == 130
+    assert capsys.readouterr().err == "pt-active-mount: interrupted\n"
+    assert list(tmp_path.iterdir()) == []

@@ -93,3 +93,22 @@ def test_channel_units_convert_as_the_unit_says(unit, factor, si):
 def test_wrong_argument_types_are_named(call, message):
     with pytest.raises(pam.ModelTypeError, match=__import__("re").escape(message)):
         call()
+
+
+def test_a_header_and_two_rows_are_a_record():
+    data = rig.parse_channels("t [s],a [m]\n0,1\n1,2\n")
+    assert data.t.tolist() == [0.0, 1.0] and data["a"].tolist() == [1.0, 2.0]
+
+
+def test_the_table_gives_each_channel_s_rms_and_peak():
+    values = np.array([3.0, -4.0, 0.0, 1.0])
+    data = rig.ChannelData(np.arange(4) * 1e-3, {"F": values}, {"F": "N"})
+    [(name, unit, rms, peak)] = data.tables()[0].rows
+    assert (name, unit) == ("F", "N")
+    np.testing.assert_allclose([rms, peak], [np.sqrt(26.0 / 4), 4.0], rtol=1e-15)
+
+
+@pytest.mark.parametrize("t", [[1.0, 1.0, 1.0], [0.0, 1.0, 1.0, 2.0]])
+def test_repeated_times_are_no_record(t):
+    with pytest.raises(pam.ModelError, match="must be uniform and increasing"):
+        rig.ChannelData(t, {"a": np.ones(len(t))})

@@ -191,3 +191,20 @@ def test_a_pair_exactly_at_the_threshold_is_kept_and_just_below_it_is_not():
     assert (best, best) in kept.pairs
     above = rig.correlate_modes(SYSTEM, test, threshold=float(np.nextafter(at, 2.0)))
     assert (best, best) not in above.pairs and best in above.unpaired_model
+
+
+def test_a_test_of_fewer_modes_leaves_the_model_s_others_unpaired():
+    modes = pam.complex_modes(SYSTEM)
+    shapes = rig.model_shapes(SYSTEM, DOFS, NODES)
+    test = rig.MeasuredModes(modes.frequencies_hz[:2], modes.damping_ratios[:2],
+                             shapes[:, :2], DOFS, NODES)
+    result = rig.correlate_modes(SYSTEM, test)
+    assert result.pairs == ((0, 0), (1, 1))
+    assert result.unpaired_model == tuple(range(2, len(modes))) and result.unpaired_test == ()
+    assert result.mac.shape == (len(modes), 2)
+
+
+@pytest.mark.parametrize("f_hz", [0.05, 0.5, 1.0])
+def test_measured_modes_below_1_hz_are_modes(f_hz):
+    modes = rig.MeasuredModes([f_hz], [0.01], [[1.0]], [(1, 3)], {1: (0, 0, 0)})
+    assert modes.frequencies_hz.tolist() == [f_hz]

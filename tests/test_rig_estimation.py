@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 from conftest import expect_error
 
+import pt_active_mount as pam
 from pt_active_mount import rig
 
 DT = 1 / 200.0
@@ -121,3 +122,28 @@ def test_every_welch_window_is_scipys_own(window, estimator):
     g2 = coherence[keep]
     np.testing.assert_allclose(estimate.random_error[0, 0], np.sqrt((1 - g2) / (2 * g2 * n_d)),
                                rtol=1e-9)
+
+
+def test_an_input_without_power_is_named_and_the_estimate_is_read_only():
+    data, _ = _record(seconds=20.0)
+    quiet = rig.ChannelData(data.t, {**data.channels, "G": np.zeros(data.t.size)})
+    with expect_error("input channel 'G' has no power at some frequency lines"):
+        rig.estimate_frf(quiet, ["F", "G"], ["a"])
+    estimate = rig.estimate_frf(data, ["F"], ["a"], nperseg=256)
+    for name in ("f_hz", "H", "coherence", "random_error"):
+        with pytest.raises(ValueError):
+            getattr(estimate, name).flat[0] = 1.0
+
+
+@pytest.mark.parametrize("kwargs, words", [
+    (dict(inputs=None), "inputs = None: must be a channel name or a sequence"),
+    (dict(outputs=3.5), "outputs = 3.5: must be a channel name or a sequence"),
+    (dict(inputs=[1]), "inputs = [1]: channel names must be str"),
+    (dict(window=-1), "window = -1: must be a window name"),
+])
+def test_wrong_types_in_an_estimate_are_named(kwargs, words):
+    import re
+    data, _ = _record(seconds=20.0)
+    arguments = {"inputs": ["F"], "outputs": ["a"], **kwargs}
+    with pytest.raises(pam.ModelTypeError, match=re.escape(words)):
+        rig.estimate_frf(data, **arguments)

@@ -70,6 +70,9 @@ def test_a_phase_error_beyond_90_degrees_is_warned_about():
 
 
 @pytest.mark.parametrize("call, message", [
+    (lambda m: rig.identify_path(control.frd(np.asarray(m.frdata), np.r_[0.0, m.omega[1:]],
+                                             inputs=m.input_labels, outputs=m.output_labels)),
+     "give at least 4 positive frequencies"),
     (lambda m: rig.identify_path(m, order=0), "order = 0: must be an integer >= 1"),
     (lambda m: rig.identify_path(m, tolerance=0.0), "tolerance = 0.0: must be > 0"),
     (lambda m: rig.identify_path(m, weighting="log"), "weighting = 'log'"),

@@ -158,7 +158,9 @@ def test_bad_tacho_and_angle_arguments_say_what_is_wrong(call, error, words):
 def test_nan_times_are_refused():
     t = np.arange(0.0, 1.0, 1e-3)
     t[5] = np.nan
-    with pytest.raises(pam.ModelError, match=r"sample times must be finite and increasing"):
+    t[9] = np.nan
+    with pytest.raises(pam.ModelError, match=r"t\[5\] = nan: sample times must be finite and "
+                                             r"increasing"):
         rig.rpm_from_tacho(t, np.sin(2 * np.pi * 20 * np.arange(t.size) * 1e-3), 1)
 
 
@@ -202,3 +204,29 @@ def test_half_orders_are_cut_at_their_own_order(orders, amplitudes):
     for k, (a, p) in enumerate(zip(amplitudes, phases)):
         np.testing.assert_allclose(np.abs(track.phasors[k][middle]), a, rtol=1e-6)
         np.testing.assert_allclose(np.angle(track.phasors[k][middle]), p, atol=1e-6)
+
+
+def test_the_default_top_speed_is_15000_rpm():
+    """Pulses closer than one revolution at max_rpm are glitches: a true 16000 rpm pickup is
+    refused by default (15000 rpm) and read with max_rpm=20000."""
+    t = np.arange(0.0, 0.2, 1e-5)
+    tacho = np.sin(2 * np.pi * 16000.0 / 60.0 * t)
+    with pytest.raises(pam.ModelError):
+        rig.rpm_from_tacho(t, tacho, 1)
+    np.testing.assert_allclose(np.median(rig.rpm_from_tacho(t, tacho, 1, max_rpm=20000.0)),
+                               16000.0, rtol=1e-3)
+
+
+@pytest.mark.parametrize("call, words", [
+    (lambda: rig.rpm_from_tacho("x", np.ones(3), 1), "t = 'x': must be the sample times"),
+    (lambda: rig.rpm_from_tacho(np.arange(3.0), {}, 1), "tacho = {}: must be the tacho"),
+    (lambda: rig.rpm_frequency_map(rig.ChannelData(T[:100], {"a": np.ones(100)}), ["a"],
+                                   np.ones(100)), "channel = ['a']: must be a channel name"),
+    (lambda: rig.rpm_frequency_map(rig.ChannelData(T[:100], {"a": np.ones(100)}), "a", "x"),
+     "rpm = 'x': must be the engine speed"),
+    (lambda: rig.rpm_frequency_map(rig.ChannelData(T[:100], {"a": np.ones(100)}), "a",
+                                   np.ones(100), window=3.5), "window = 3.5: must be a window"),
+])
+def test_wrong_types_in_the_speed_tools_are_named(call, words):
+    with pytest.raises(pam.ModelTypeError, match=__import__("re").escape(words)):
+        call()

@@ -25,6 +25,8 @@ def _nodes(numbers, xyz_mm):
                               x=xyz[:, 0], y=xyz[:, 1], z=xyz[:, 2])
 
 
+ODD_TEMPERATURE = pyuff.prepare_164(units_code=1, units_description="SI, deg F", temp_mode=2,
+                                    length=1.0, force=1.0, temp=1.8, temp_offset=255.372)
 KN = pyuff.prepare_164(units_code=5, units_description="mm kN", temp_mode=1, length=1000.0,
                        force=1e-3, temp=1.0, temp_offset=273.15)
 MM = pyuff.prepare_164(units_code=5, units_description="mm", temp_mode=1, length=1000.0,
@@ -110,6 +112,9 @@ def test_what_we_write_pyuff_reads_as_the_arrays(tmp_path):
     record = sets[10]
     assert (record["rsp_node"], record["rsp_dir"], record["ref_node"], record["ref_dir"]) == \
         (2, 3, 1, 3)
+    # displacement (8) over force (13), function type 4: a receptance as pyuff reads it
+    assert (record["func_type"], record["ordinate_spec_data_type"],
+            record["orddenom_spec_data_type"]) == (4, 8, 13)
     np.testing.assert_allclose(record["x"], f)
     np.testing.assert_allclose(record["data"], np.asarray(frd.frdata)[0, 0], rtol=1e-5)
 
@@ -199,12 +204,18 @@ def _time_set(values, spec, direction=0, node=7, binary=0, label="", exponents=(
      [0.005, -0.002]),
     # a force in N in a mm-N file: unchanged
     ([MM, _time_set([10.0, 20.0], 13, direction=-3)], "force", "N", [10.0, 20.0]),
+    # dataset 58's other force type (9) in a mm-N file: N, no length in it
+    ([MM, _time_set([10.0, 20.0], 9, direction=2)], "force", "N", [10.0, 20.0]),
+    # forces of both types in a file whose temperature factor is not 1: no temperature in them
+    ([ODD_TEMPERATURE, _time_set([10.0, 20.0], 9, direction=2)], "force", "N", [10.0, 20.0]),
+    ([ODD_TEMPERATURE, _time_set([10.0, 20.0], 13, direction=2)], "force", "N", [10.0, 20.0]),
     # a force in a kN file (force factor 1e-3): 0.01 kN is 10 N
     ([KN, _time_set([0.01, 0.02], 13, direction=-3)], "force", "N", [10.0, 20.0]),
     # a pressure in kN/mm^2: L^-2 F
     ([KN, _time_set([2e-6, -1e-6], 15)], "pressure", "Pa", [2000.0, -1000.0]),
 ], ids=["sound-pressure-scalar", "pressure-mm", "pressure-mm-no-exponents", "voltage",
-        "strain", "temperature", "velocity-58b", "force", "force-kN", "pressure-kN-mm"])
+        "strain", "temperature", "velocity-58b", "force", "force-9", "force-9-degF",
+        "force-13-degF", "force-kN", "pressure-kN-mm"])
 def test_every_ordinate_quantity_reads_in_its_own_si_unit(tmp_path, sets, quantity, unit,
                                                           expected):
     """Written by pyuff, read back: the quantity named as it is, scaled by dataset 164's
@@ -520,3 +531,26 @@ def test_an_frf_from_0_hz_is_not_silently_nan_as_a_receptance(tmp_path, spec, ki
     np.testing.assert_allclose(as_measured[0, 0], 1e-3)
     higher = np.asarray(data.frf("accelerance").frdata)[0, 0]    # multiplying is fine at 0
     np.testing.assert_allclose(higher, 1e-3 * (2j * np.pi * f) ** (spec == 11), atol=0)
+
+
+@pytest.mark.parametrize("response, reference, unit", [
+    (1, 1, "m/N"), (3, 3, "m/N"), (-3, 2, "m/N"), (3, -3, "m/N"), (4, 3, "rad/N"),
+    (3, 4, "m/(N m)"), (-6, -5, "rad/(N m)"), (2, 6, "m/(N m)"),
+])
+def test_each_frf_carries_the_unit_of_its_directions(tmp_path, response, reference, unit):
+    """Translations 1..3 (either sign) in m and over N; rotations 4..6 in rad, over N m."""
+    data = rig.read_uff(_write(tmp_path / "u.uff", [_frf_set((2, response), (1, reference),
+                                                             1e-6)]))
+    assert data.functions[0].unit == unit and data.frf_unit == unit
+
+
+def test_the_table_of_a_file_says_what_it_holds(tmp_path):
+    sets = _campaign_sets()
+    data = rig.read_uff(_write(tmp_path / "t.uff", sets))
+    text = data.table()
+    assert text == data.tables()[0].text()
+    rows = dict(data.tables()[0].rows)
+    assert rows["nodes"] == 2 and rows["receptance functions (58)"] == 6
+    assert rows["units"] == "mm" and "t.uff" in text
+    bare = rig.read_uff(_write(tmp_path / "si.uff", [_frf_set((2, 3), (1, 3), 1.0)]))
+    assert dict(bare.tables()[0].rows)["units"] == "SI (no dataset 164: taken as SI)"

@@ -189,3 +189,36 @@ def test_the_residual_variance_is_r_r_over_m_minus_n_recomputed_from_the_updated
     assert len(r) == 7 and result.degrees_of_freedom == 7 - 1
     np.testing.assert_allclose(result.cost_after, r @ r / 2, rtol=1e-9)
     np.testing.assert_allclose(result.residual_variance, r @ r / (7 - 1), rtol=1e-9)
+
+
+def test_the_standard_error_of_a_near_linear_fit_is_s2_over_j_t_j_with_student_t():
+    """Frequencies only, one parameter, m - n = 6: the standard error is
+    sqrt(s2 / J^T J) times t(0.975, 6) / 1.96, with J the central difference of the
+    residuals recomputed here from complex_modes (the fit is near-linear: no widening)."""
+    import scipy.stats
+    system = pam.example("park-singh-active")
+    name = "m2_z.k"
+    truth = pam.with_parameters(system, {name: 1.1 * pam.get_parameter(system, name)})
+    nodes = {1: (0.3, -0.2, 0.1), 2: (0.3, 0.2, 0.1), 3: (-0.3, 0.0, 0.2)}
+    dofs = [(n, d) for n in nodes for d in (1, 2, 3)]
+    modes = pam.complex_modes(truth)
+    offsets = np.array([0.004, -0.006, 0.002, 0.007, -0.003, 0.001, -0.005])
+    test = rig.MeasuredModes(modes.frequencies_hz * (1 + offsets), modes.damping_ratios,
+                             rig.model_shapes(truth, dofs, nodes), dofs, nodes)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        result = rig.update_model(system, test, {name: (140e3, 560e3)},
+                                  frequency_noise=0.005, shape_noise=None)
+    k = float(result.values[0])
+    pairs = rig.correlate_modes(result.system, test).pairs
+    f_t = test.frequencies_hz
+
+    def residuals(value):
+        f_m = pam.complex_modes(pam.with_parameters(system, {name: value})).frequencies_hz
+        return np.array([(f_m[m] - f_t[t]) / (f_t[t] * 0.005) for m, t in pairs])
+    h = 1e-4 * k
+    J = (residuals(k + h) - residuals(k - h)) / (2 * h)
+    r = residuals(k)
+    s2 = r @ r / (len(r) - 1)
+    expected = np.sqrt(s2 / (J @ J)) * scipy.stats.t.ppf(0.975, len(r) - 1) / 1.96
+    np.testing.assert_allclose(result.standard_errors[0], expected, rtol=0.01)

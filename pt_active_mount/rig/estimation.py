@@ -43,11 +43,27 @@ def _segment_length(nperseg, size, fs) -> int:
 
 def _check_window(window, nperseg: int) -> None:
     """``window`` checked: a window `scipy.signal.get_window` makes of ``nperseg`` samples."""
+    if not isinstance(window, (str, tuple)):
+        raise ModelTypeError(f"window = {window!r:.40}: must be a window name (str) or a "
+                             "(name, parameter) tuple, e.g. 'hann' or ('tukey', 0.25)")
     try:
         signal.get_window(window, nperseg)
     except (ValueError, TypeError):
         raise ModelError(f"window = {window!r}: not a window scipy.signal.get_window "
                          "knows (e.g. 'hann', 'boxcar', ('tukey', 0.25))") from None
+
+
+def _channel_names(key: str, value) -> list:
+    """``value`` as a list of channel names: one name (str) or a sequence of them."""
+    if isinstance(value, str):
+        return [value]
+    if isinstance(value, bytes) or not hasattr(value, "__iter__"):
+        raise ModelTypeError(f"{key} = {value!r:.60}: must be a channel name or a sequence of "
+                             "them")
+    names = list(value)
+    if not all(isinstance(n, str) for n in names):
+        raise ModelTypeError(f"{key} = {value!r:.60}: channel names must be str")
+    return names
 
 
 @dataclass(frozen=True)
@@ -181,8 +197,8 @@ def estimate_frf(data: ChannelData, inputs, outputs, nperseg: int | None = None,
     if not isinstance(data, ChannelData):
         raise ModelTypeError(f"data = {data!r:.80}: must be ChannelData (read_channels, "
                              "read_uff(...).time)")
-    inputs = [inputs] if isinstance(inputs, str) else list(inputs)
-    outputs = [outputs] if isinstance(outputs, str) else list(outputs)
+    inputs, outputs = (_channel_names(key, value) for key, value in
+                       (("inputs", inputs), ("outputs", outputs)))
     if not inputs or not outputs:
         raise ModelError("inputs and outputs: give at least one channel of each")
     for name in inputs + outputs:

@@ -17,7 +17,7 @@ from scipy import signal
 
 from ..errors import ModelError, ModelTypeError
 from ..results import Result, Table
-from ..validation import real_number
+from ..validation import float_array, real_number
 from .channels import ChannelData
 from .estimation import _check_window, _segment_length
 
@@ -183,17 +183,17 @@ def tacho_pulses(t, tacho, pulses_per_revolution: int, level: float | None = Non
     >>> len(pulses.times), round(float(np.median(pulses.rpm(t))))
     (39, 1200)
     """
-    t = np.asarray(t, dtype=float)
-    tacho = np.asarray(tacho, dtype=float)
+    t = float_array("t", t, "must be the sample times, s")
+    tacho = float_array("tacho", tacho, "must be the tacho signal's samples")
     if t.ndim != 1 or tacho.shape != t.shape or t.size < 3:
         raise ModelError(f"t and tacho: must be 1-D of the same length (got {t.shape} and "
                          f"{tacho.shape})")
     if not np.all(np.isfinite(t)) or np.any(np.diff(t) <= 0):
         k = int(np.flatnonzero(~np.isfinite(t) | np.r_[False, np.diff(t) <= 0])[0])
-        raise ModelError(f"t[{k}] = {t[k]!r}: sample times must be finite and increasing")
+        raise ModelError(f"t[{k}] = {t[k]:g}: sample times must be finite and increasing")
     if not np.all(np.isfinite(tacho)):
         k = int(np.flatnonzero(~np.isfinite(tacho))[0])
-        raise ModelError(f"tacho[{k}] = {tacho[k]!r}: the tacho signal must be finite")
+        raise ModelError(f"tacho[{k}] = {tacho[k]:g}: the tacho signal must be finite")
     if isinstance(pulses_per_revolution, bool) or not isinstance(
             pulses_per_revolution, (int, np.integer)) or pulses_per_revolution < 1:
         raise ModelError(f"pulses_per_revolution = {pulses_per_revolution!r}: must be an "
@@ -374,8 +374,10 @@ def rpm_frequency_map(data: ChannelData, channel: str, rpm, nperseg: int | None 
     """
     if not isinstance(data, ChannelData):
         raise ModelTypeError(f"data = {data!r:.80}: must be ChannelData")
+    if not isinstance(channel, str):
+        raise ModelTypeError(f"channel = {channel!r:.60}: must be a channel name (str)")
     values = data[channel]
-    rpm = np.asarray(rpm, dtype=float)
+    rpm = float_array("rpm", rpm, "must be the engine speed at each sample, rpm")
     if rpm.shape != values.shape or not np.all(np.isfinite(rpm)):
         raise ModelError(f"rpm: must give a finite speed per sample ({values.size}), got shape "
                          f"{rpm.shape}")

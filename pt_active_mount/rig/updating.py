@@ -416,7 +416,7 @@ class ModelUpdate(Result):
         values = Table(f"{self.initial_system.name} updated against {self._test_name()}",
                        ("parameter", "initial", "updated", "standard error", "change [%]"),
                        tuple((n, float(a), float(b), float(e),
-                              100 * (b - a) / a if a != 0 else float("nan"))
+                              100 * (b - a) / a if a != 0 else None)       # "" from 0
                              for n, a, b, e in zip(self.names, self.initial, self.values,
                                                    self.standard_errors)),
                        ("", ".6g", ".6g", ".3g", "+.2f"))
