@@ -222,3 +222,88 @@ def test_the_standard_error_of_a_near_linear_fit_is_s2_over_j_t_j_with_student_t
     s2 = r @ r / (len(r) - 1)
     expected = np.sqrt(s2 / (J @ J)) * scipy.stats.t.ppf(0.975, len(r) - 1) / 1.96
     np.testing.assert_allclose(result.standard_errors[0], expected, rtol=0.01)
+
+
+def test_an_axis_is_stretched_to_where_the_cost_really_rises_on_either_side():
+    """A cost of known shape along one parameter (standard error 1): t^2 / 2 on one side and
+    (t / 2)^2 / 2 on the other, which reaches 1.96^2 / 2 at t = 3.92: that side stretches
+    the axis 2x; the other is linear and leaves it. Both sides, and a second axis that is
+    quadratic both ways, in closed form."""
+    from pt_active_mount.rig.updating import _Objective
+
+    class Shaped(_Objective):
+        def __init__(self, slow_side):
+            self.names, self.slow_side = ("a", "b"), slow_side
+
+        def cost_rise(self, x, directions, lower, upper):
+            t = directions[:, 0]
+            slow = (t * self.slow_side > 0)
+            return np.where(slow, (t / 2) ** 2 / 2, t ** 2 / 2) + directions[:, 1] ** 2 / 2
+
+    covariance = np.diag([1.0, 1.0])
+    for side in (1, -1):
+        widened, stretch, along = Shaped(side).widened_covariance(
+            np.zeros(2), covariance, 1.0, np.full(2, -100.0), np.full(2, 100.0))
+        np.testing.assert_allclose(stretch, 2.0, rtol=0.05)
+        np.testing.assert_allclose(np.diag(widened), [stretch ** 2, 1.0], rtol=1e-9)
+        assert along == "+1.00 a" or along == "-1.00 a"
+
+
+@pytest.mark.parametrize("failures, spread", [(20, True), (21, False)])
+def test_the_bootstrap_needs_half_of_its_refits(failures, spread):
+    """40 refits; with 20 failing the other 20 give the spread (their standard deviation,
+    ddof 1), with 21 failing there is no spread to trust (zeros)."""
+    from pt_active_mount.rig import updating
+
+    class Data:
+        test = frfs = None
+        sigma_f = sigma_phi = sigma_db = 1.0
+
+        def predictions(self, x):
+            return None, None, None, None
+
+        def pairs(self, x):
+            return []
+
+        def with_data(self, test, frfs):
+            return self
+
+    values = iter(np.arange(40.0))
+
+    def solve(start, data):
+        value = next(values)
+        if value < failures:
+            raise pam.ModelError("no fit")
+        return type("Fit", (), {"x": np.array([value])})()
+    result = updating._bootstrap_spread(Data(), np.zeros(1), solve, 1.0)
+    expected = np.std(np.arange(float(failures), 40.0), ddof=1) if spread else 0.0
+    np.testing.assert_allclose(result, [expected])
+    assert updating._BOOTSTRAP_DRAWS == 40
+
+
+def test_the_bootstrap_simulates_frf_levels_at_the_residual_scale_in_use():
+    """The simulated FRF levels scatter by sigma_db times the residual scale: 0.5 dB x 3."""
+    from pt_active_mount.rig import updating
+    seen = []
+
+    class Data:
+        test = None
+        frfs = object()
+        sigma_f = sigma_phi = None
+        sigma_db = 0.5
+
+        def predictions(self, x):
+            return None, None, None, np.ones(200)
+
+        def pairs(self, x):
+            return []
+
+        def with_data(self, test, frfs):
+            seen.append(frfs)
+            return self
+
+    updating._bootstrap_spread(Data(), np.zeros(1), lambda start, data: type(
+        "Fit", (), {"x": np.zeros(1)})(), 3.0)
+    levels = 20 * np.log10(np.array(seen))
+    assert levels.shape == (40, 200)
+    np.testing.assert_allclose(np.std(levels), 1.5, rtol=0.05)
