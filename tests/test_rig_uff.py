@@ -364,7 +364,7 @@ def test_a_dataset_pyuff_cannot_read_or_text_outside_datasets_is_named(tmp_path)
         assert rig.read_uff(tmp_path / "broken.uff", partial=True).nodes == {}
     stray = text.replace("    -1\n    -1\n", "    -1\nstray line of a lost dataset\n    -1\n", 1)
     (tmp_path / "stray.uff").write_text(stray)
-    with _refused("stray.uff: text outside any dataset follows it"):
+    with _refused("stray.uff: text outside any dataset follows dataset 0 (164)"):
         rig.read_uff(tmp_path / "stray.uff")
 
 

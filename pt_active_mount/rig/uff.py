@@ -568,26 +568,28 @@ def read_uff(path, geometry=None, partial: bool = False) -> UffData:
 _DELIMITER = re.compile(rb"    -1(?=\r|\n|$| {74})")
 
 
-def _blocks(source: str, data: bytes) -> tuple:
-    """``(blocks, lost)`` of a UFF file's bytes, read apart from pyuff: the ``(start, type)``
-    of each ``    -1`` delimited dataset, and ``(position, reason)`` of what belongs to none."""
+def _dataset_type(data: bytes, start: int, end: int | None = None) -> int | None:
+    """The dataset number on the line after a ``    -1`` (``58b``: 58), None if unreadable."""
+    line = data[start:end].lstrip(b"\r\n").split(b"\n", 1)[0][:6].strip().rstrip(b"bB")
+    return int(line) if line.isdigit() else None
+
+
+def _blocks(data: bytes) -> tuple:
+    """``(blocks, lost)`` of a UFF file's bytes, read apart from pyuff: the type of each
+    ``    -1`` delimited dataset, and ``(index, reason)`` of what belongs to none."""
     marks = [(m.start(), m.end()) for m in _DELIMITER.finditer(data)]
     blocks, lost = [], []
     for k in range(0, len(marks) - 1, 2):
-        start, end = marks[k][1], marks[k + 1][0]
-        line = data[start:end].lstrip(b"\r\n").split(b"\n", 1)[0][:6].strip()
-        line = line[:-1] if line[-1:] in (b"b", b"B") else line          # 58b: binary
-        code = int(line) if line.isdigit() else None
-        blocks.append((marks[k][0], code))
+        blocks.append(_dataset_type(data, marks[k][1], marks[k + 1][0]))
         following = marks[k + 2][0] if k + 2 < len(marks) else len(data)
         if data[marks[k + 1][1]:following].strip(b" \t\r\n\x1a"):
-            lost.append((len(blocks), "text outside any dataset follows it"))
+            lost.append((len(blocks), f"text outside any dataset follows dataset "
+                                      f"{len(blocks) - 1} ({blocks[-1]})"))
     if len(marks) % 2:
-        start = marks[-1][1]
-        line = data[start:].lstrip(b"\r\n").split(b"\n", 1)[0][:6].strip().rstrip(b"bB")
+        code = _dataset_type(data, marks[-1][1])
         lost.append((len(blocks), f"dataset {len(blocks)}"
-                     f"{f' ({int(line)})' if line.isdigit() else ''} has no closing '    -1' "
-                     "line: the file ends inside it (truncated?)"))
+                     f"{'' if code is None else f' ({code})'} has no closing '    -1' line: "
+                     "the file ends inside it (truncated?)"))
     return blocks, lost
 
 
@@ -605,7 +607,7 @@ def _records(source: str, partial: bool = False) -> list:
         raise SystemFileError(f"{source}: cannot be read ({error.strerror})") from None
     except Exception as error:                      # pyuff raises bare Exceptions
         raise SystemFileError(f"{source}: not a UFF file pyuff can read ({error})") from None
-    blocks, lost = _blocks(source, data)
+    blocks, lost = _blocks(data)
     if not blocks and not lost:
         raise SystemFileError(f"{source}: holds no UFF dataset (each starts and ends with a "
                               "line '    -1'); is it a UFF file?")
@@ -617,11 +619,11 @@ def _records(source: str, partial: bool = False) -> list:
         try:
             record = reader.read_sets(index)
         except Exception as error:                  # pyuff raises bare Exceptions
-            lost.append((index, f"dataset {index} ({blocks[index][1]}) cannot be read by "
+            lost.append((index, f"dataset {index} ({blocks[index]}) cannot be read by "
                          f"pyuff ({error})"))
             continue
         if not isinstance(record, dict):
-            lost.append((index, f"dataset {index} ({blocks[index][1]}) is not a dataset"))
+            lost.append((index, f"dataset {index} ({blocks[index]}) is not a dataset"))
             continue
         records.append((index, record))
     if lost:
