@@ -38,7 +38,7 @@ from ..io.files import output_path, write_atomic
 from ..model.receivers import ReceptanceReceiver
 from ..results import Result, Table
 from .channels import ChannelData
-from .correlation import _DIRECTIONS, MeasuredModes, _dof_label
+from .correlation import _DIRECTIONS, MeasuredModes, _dof_label, _whole
 
 __all__ = ["read_uff", "write_uff", "UffData", "UffFunction", "dof_name"]
 
@@ -110,8 +110,7 @@ def dof_name(node: int, direction: int) -> str:
     >>> dof_name(101, 3), dof_name(7, -4)
     ('101:+Z', '7:-RX')
     """
-    if isinstance(node, bool) or not isinstance(node, (int, np.integer)) or \
-            isinstance(direction, bool) or not isinstance(direction, (int, np.integer)):
+    if not (_whole(node) and _whole(direction)):
         raise ModelTypeError(f"dof_name({node!r}, {direction!r}): node and direction must be "
                              "whole numbers")
     if int(direction) not in _CHANNEL_DIRECTIONS:
@@ -824,7 +823,7 @@ def _points(nodes) -> dict:
         raise ModelTypeError(f"nodes = {nodes!r:.80}: must be a dict node -> (x, y, z)")
     points = {}
     for node, xyz in nodes.items():
-        if isinstance(node, bool) or not isinstance(node, (int, np.integer)) or node < 1:
+        if not _whole(node) or node < 1:
             raise ModelError(f"nodes: node {node!r}: must be a whole number >= 1")
         try:
             point = tuple(float(c) for c in xyz)
