@@ -167,9 +167,9 @@ def test_frequency_only_standard_errors_cover_the_truth_over_noise_draws():
     assert 0.88 <= covered <= 0.99, covered
 
 
-def test_the_residual_variance_is_r_r_over_m_minus_n_recomputed_from_the_updated_model():
-    """Frequencies only, seven modes, one parameter: m - n = 6. The residuals recomputed
-    here from complex_modes of the updated model and the pairing of correlate_modes."""
+def _seven_modes_one_rate():
+    """m2_z.k 10 % stiff in truth; the test its seven frequencies with fixed offsets of
+    +-0.1..0.7 %; the model updated from frequencies only (m - n = 6)."""
     system = pam.example("park-singh-active")
     truth = pam.with_parameters(system, {"m2_z.k": 1.1 * pam.get_parameter(system, "m2_z.k")})
     nodes = {1: (0.3, -0.2, 0.1), 2: (0.3, 0.2, 0.1), 3: (-0.3, 0.0, 0.2)}
@@ -182,6 +182,13 @@ def test_the_residual_variance_is_r_r_over_m_minus_n_recomputed_from_the_updated
         warnings.simplefilter("ignore")
         result = rig.update_model(system, test, {"m2_z.k": (140e3, 560e3)},
                                   frequency_noise=0.005, shape_noise=None)
+    return system, test, result
+
+
+def test_the_residual_variance_is_r_r_over_m_minus_n_recomputed_from_the_updated_model():
+    """Frequencies only, seven modes, one parameter: m - n = 6. The residuals recomputed
+    here from complex_modes of the updated model and the pairing of correlate_modes."""
+    system, test, result = _seven_modes_one_rate()
     pairs = rig.correlate_modes(result.system, test).pairs
     f_model = pam.complex_modes(result.system).frequencies_hz
     r = np.array([(f_model[m] - test.frequencies_hz[t]) / (test.frequencies_hz[t] * 0.005)
@@ -196,19 +203,8 @@ def test_the_standard_error_of_a_near_linear_fit_is_s2_over_j_t_j_with_student_t
     sqrt(s2 / J^T J) times t(0.975, 6) / 1.96, with J the central difference of the
     residuals recomputed here from complex_modes (the fit is near-linear: no widening)."""
     import scipy.stats
-    system = pam.example("park-singh-active")
+    system, test, result = _seven_modes_one_rate()
     name = "m2_z.k"
-    truth = pam.with_parameters(system, {name: 1.1 * pam.get_parameter(system, name)})
-    nodes = {1: (0.3, -0.2, 0.1), 2: (0.3, 0.2, 0.1), 3: (-0.3, 0.0, 0.2)}
-    dofs = [(n, d) for n in nodes for d in (1, 2, 3)]
-    modes = pam.complex_modes(truth)
-    offsets = np.array([0.004, -0.006, 0.002, 0.007, -0.003, 0.001, -0.005])
-    test = rig.MeasuredModes(modes.frequencies_hz * (1 + offsets), modes.damping_ratios,
-                             rig.model_shapes(truth, dofs, nodes), dofs, nodes)
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        result = rig.update_model(system, test, {name: (140e3, 560e3)},
-                                  frequency_noise=0.005, shape_noise=None)
     k = float(result.values[0])
     pairs = rig.correlate_modes(result.system, test).pairs
     f_t = test.frequencies_hz
