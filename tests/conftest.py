@@ -233,3 +233,15 @@ def pytest_collection_finish(session):
         if item.path.name == "test_examples.py":
             item.module.background_runs()
             break
+
+
+def peer_python():
+    """The python of the field's peer packages (sdypy-EMA, pyFBS), in a venv of their own
+    (`.ci/run` makes it and names it in PAM_PEERS_PYTHON): skipped without one, failed in CI."""
+    python = os.environ.get("PAM_PEERS_PYTHON")
+    if python:
+        return python
+    if os.environ.get("CI"):
+        pytest.fail("PAM_PEERS_PYTHON is not set in CI: .ci/run makes the peers' venv")
+    pytest.skip("the peers' comparison needs PAM_PEERS_PYTHON, a python with sdypy-EMA and "
+                "pyFBS (bash .ci/run makes one)")

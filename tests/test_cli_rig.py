@@ -10,6 +10,7 @@ import pytest
 
 import pt_active_mount as pam
 from pt_active_mount import rig
+from pt_active_mount.io.measurements import SAMPLE_NAMES
 from pt_active_mount.presentation.cli import main
 
 pytest.importorskip("pyuff")
@@ -62,6 +63,48 @@ def test_identify_from_the_channel_csv_writes_a_path_control_runs_with(tmp_path)
     assert summary["path_model"] == str(path) and not summary["diverged"]
 
 
+def test_modes_from_test_writes_the_api_s_modes_as_a_uff_55_pyuff_reads(tmp_path):
+    import pyuff
+    out = tmp_path / "modes.uff"
+    status, text = run("modes-from-test", FILES["uff"], "--band", "3:60", "--out", str(out),
+                       "--plot", str(tmp_path / "stabilisation.png"))
+    assert status == 0 and text.startswith("campaign: 7 modes from 12 x 2 FRFs, 3-60 Hz")
+    assert (tmp_path / "stabilisation.png").stat().st_size > 10_000
+    api = rig.identify_modes(rig.read_uff(FILES["uff"]), band_hz=(3, 60))
+    sets = [s for s in pyuff.UFF(str(out)).read_sets() if s["type"] == 55]
+    eig = np.array([s["eig"] for s in sets])
+    np.testing.assert_allclose(np.abs(eig) / (2 * np.pi), api.modes.frequencies_hz, rtol=1e-5)
+    nodes = [s for s in pyuff.UFF(str(out)).read_sets() if s["type"] == 2411][0]
+    assert sorted(nodes["node_nums"]) == [1, 2, 3, 4, 5]
+    status, text = run("modes-from-test", FILES["uff"], "--band", "3:60", "--out", str(out),
+                       "--json")
+    document = json.loads(text)
+    assert document["frequencies_hz"] == pytest.approx(api.modes.frequencies_hz.tolist())
+    assert document["scaled"] is False and document["out"] == str(out)
+    # the file goes on into the correlation as a test's modes
+    read = rig.read_uff(out).modes
+    np.testing.assert_allclose(read.frequencies_hz, api.modes.frequencies_hz, rtol=1e-5)
+    assert np.all(np.diag(rig.mac(read.shapes, api.modes.shapes)) > 1 - 1e-9)
+
+
+def test_samples_copies_the_shipped_files_and_keeps_what_is_there(tmp_path):
+    status, text = run("samples", "--out", str(tmp_path / "data"))
+    assert status == 0 and text.count("wrote") == 3 + len(SAMPLE_NAMES)
+    for name, source in rig.sample_campaign().items():
+        assert (tmp_path / "data" / source.name).read_bytes() == source.read_bytes()
+    assert (tmp_path / "data" / "hydraulic_mount.csv").read_bytes() == \
+        pam.sample_data("hydraulic").read_bytes()
+    (tmp_path / "data" / "campaign.uff").write_text("mine")
+    status, _ = run("samples", "--out", str(tmp_path / "data"))
+    assert status == 2 and (tmp_path / "data" / "campaign.uff").read_text() == "mine"
+    status, text = run("samples", "--out", str(tmp_path / "data"), "--force", "--json")
+    assert status == 0 and len(json.loads(text)["files"]) == 3 + len(SAMPLE_NAMES)
+    assert (tmp_path / "data" / "campaign.uff").read_bytes() == \
+        rig.sample_campaign()["uff"].read_bytes()
+    (tmp_path / "file").write_text("x")
+    assert run("samples", "--out", str(tmp_path / "file"))[0] == 2
+
+
 def test_orders_cuts_the_run_up_at_the_tacho_speed(tmp_path):
     status, text = run("orders", FILES["runup"], "--tacho", "tacho", "--channel", "rx",
                        "--order", "2", "--csv", str(tmp_path / "cuts.csv"), "--json")
@@ -86,6 +129,9 @@ def test_orders_cuts_the_run_up_at_the_tacho_speed(tmp_path):
     (["update", "park-singh-active", "nowhere.uff", "--vary", "m2_z.k=0.5:2", "--out", "x.toml"],
      "nowhere.uff: no such file"),
     (["orders", "x.csv", "--channel", "rx"], "one of the arguments --tacho --rpm-channel"),
+    (["modes-from-test", FILES["path"], "--out", "m.uff"], "campaign_path.csv"),
+    (["modes-from-test", FILES["uff"], "--max-order", "7", "--out", "m.uff"],
+     "max_order = 7: must be an even whole number"),
     (["update", "park-singh-active", str(FILES["uff"]), "--vary", "m2_z.k=0.5:2", "--vary",
       "m2_z.k=0.8:1.2", "--out", "x.toml"], "--vary m2_z.k: given twice"),
     (["optimise", "park-singh-coupled", "--vary", "m1.location.z=-0.1:0.05", "--vary",
@@ -111,6 +157,7 @@ _SHARED_DEFAULTS = [
     ("update", "shape_noise", rig.update_model, "shape_noise"),
     ("update", "level_noise", rig.update_model, "level_noise_db"),
     ("correlate", "threshold", rig.correlate_modes, "threshold"),
+    ("modes-from-test", "max_order", rig.identify_modes, "max_order"),
 ]
 
 

@@ -7,7 +7,7 @@ import pytest
 from conftest import expect_error
 
 import pt_active_mount as pam
-from pt_active_mount.io.measurements import _SAMPLES
+from pt_active_mount.io.measurements import SAMPLE_NAMES
 from pt_active_mount.io.measurements import _synthetic_measurement
 
 F = np.geomspace(0.5, 60.0, 60)
@@ -86,7 +86,7 @@ def test_shipped_samples_are_the_documented_synthetic_data():
     by 1e-12 relative for numbers printed with all 17 digits (``abs``/``angle``
     from libm differ by a few ulp between builds).
     """
-    for name in _SAMPLES:
+    for name in SAMPLE_NAMES:
         shipped = pam.sample_data(name).read_text().splitlines()
         regenerated = _synthetic_measurement(name).splitlines()
         assert len(shipped) == len(regenerated), name

@@ -35,10 +35,10 @@ from .files import read_text
 from ..units import unit_factor
 
 __all__ = ["read_measurement", "parse_measurement", "read_amplitude_tables",
-           "parse_amplitude_tables", "sample_data", "COLUMN_NAMES"]
+           "parse_amplitude_tables", "sample_data", "SAMPLE_NAMES", "COLUMN_NAMES"]
 
 #: Shipped sample measurements (synthetic, see `sample_data`).
-_SAMPLES = ("rubber", "hydraulic", "template", "rig-semicolon", "rig-polar", "rig-amplitudes")
+SAMPLE_NAMES = ("rubber", "hydraulic", "template", "rig-semicolon", "rig-polar", "rig-amplitudes")
 
 #: The names each column role is recognised by (compared without case, spaces, ``_``, ``-``
 #: and ``.``).  A bare ``K`` is the storage stiffness next to ``c`` and the magnitude next to
@@ -584,8 +584,8 @@ def sample_data(name: str):
     >>> pam.read_measurement(pam.sample_data("rubber")).f_hz[0]
     1.0
     """
-    if name not in _SAMPLES:
-        raise SystemFileError(f"sample {name!r}: unknown; the samples are {list(_SAMPLES)}")
+    if name not in SAMPLE_NAMES:
+        raise SystemFileError(f"sample {name!r}: unknown; the samples are {list(SAMPLE_NAMES)}")
     return importlib.resources.files("pt_active_mount.io") / "data" / f"{name}_mount.csv"
 
 

@@ -3,6 +3,7 @@ first (tables, JSON or files); no analysis is done here."""
 
 from __future__ import annotations
 
+import pathlib
 import re
 
 import numpy as np
@@ -19,13 +20,13 @@ from ..analyses.settings import analysis_settings
 from ..analyses.timedomain import harmonic_command, rpm_order_map, simulate
 from ..elements.actuators import VoiceCoilActuator
 from ..elements.fitting import fit_amplitude_tables, fit_dynamic_stiffness
-from ..errors import ModelError
+from ..errors import ModelError, OutputError
 from ..io.adams import format_adams
 from ..io.examples import example, example_names
 from ..io.files import write_atomic
 from ..io.load_case_file import read_load_cases
-from ..io.measurements import (parse_amplitude_tables, parse_measurement, read_amplitude_tables,
-                               read_measurement)
+from ..io.measurements import (SAMPLE_NAMES, parse_amplitude_tables, parse_measurement,
+                               read_amplitude_tables, read_measurement, sample_data)
 from ..io.nastran import UNIT_SYSTEMS, format_nastran
 from ..io.system_file import format_system
 from ..model.parameters import parameter_unit
@@ -34,9 +35,11 @@ from ..rig.channels import read_channels
 from ..rig.correlation import correlate_frfs, correlate_modes, model_frfs
 from ..rig.estimation import estimate_frf
 from ..rig.identification import identify_path
+from ..rig.modal_analysis import identify_modes
 from ..rig.path_file import read_path, write_path
+from ..rig.samples import sample_campaign
 from ..rig.speed import rpm_frequency_map, tacho_pulses
-from ..rig.uff import read_uff
+from ..rig.uff import read_uff, write_uff
 from ..rig.updating import update_model
 from ..analyses.timedomain import track_orders
 from ..model.parameters import get_parameter
@@ -60,6 +63,30 @@ def _example(arguments, out):
         raise ModelError(f"NAME = {arguments.name!r}: unknown; the built-ins are "
                          f"{', '.join(example_names())}")
     out.write(format_system(example(arguments.name)))
+
+
+def _samples(arguments, out):
+    files = {path.name: path for path in sample_campaign().values()}
+    files.update({f"{name}_mount.csv": sample_data(name) for name in SAMPLE_NAMES})
+    folder = pathlib.Path(arguments.out)
+    if folder.exists() and not folder.is_dir():
+        raise ModelError(f"--out {arguments.out}: is a file, not a folder")
+    there = sorted(name for name in files if (folder / name).exists())
+    if there and not arguments.force:
+        raise ModelError(f"--out {arguments.out}: holds {', '.join(there)} already; nothing "
+                         "was written (--force replaces them)")
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError as error:
+        raise OutputError(f"--out {arguments.out}: cannot make the folder "
+                          f"({error.strerror or error})") from None
+    written = [str(write_atomic(folder / name, source.read_bytes(), "--out"))
+               for name, source in files.items()]
+    if arguments.json:
+        _print_json({"folder": str(folder), "files": written}, out)
+        return
+    for path in written:
+        print(f"wrote {path}", file=out)
 
 
 def _modes(arguments, out):
@@ -519,6 +546,23 @@ def _identify(arguments, out):
     print(result.table(), file=text_out)
     if estimate is not None:
         print("\nfrom the time data:\n" + estimate.table(), file=text_out)
+    print(f"wrote {arguments.out}", file=text_out)
+
+
+def _modes_from_test(arguments, out):
+    text_out = _stdout_outputs(arguments, out, "out", "plot")
+    test = read_uff(arguments.test)
+    result = identify_modes(test, band_hz=_band(arguments.band, "--band") if arguments.band
+                            else None, max_order=arguments.max_order,
+                            name=pathlib.Path(arguments.test).stem)
+    write_uff(arguments.out, modes=result.modes, nodes=test.nodes,
+              name=f"modes of {arguments.test}")
+    if arguments.plot:
+        _save_plot(result.plot, arguments.plot, out=out)
+    if arguments.json:
+        _print_json({**result.as_dict(), "out": arguments.out}, out)
+        return
+    print(result.table(), file=text_out)
     print(f"wrote {arguments.out}", file=text_out)
 
 

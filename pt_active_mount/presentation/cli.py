@@ -120,6 +120,7 @@ _UNITS_NOTE = ("Dimensional values are plain SI numbers (degrees for angles, rpm
 _EPILOGS = {
     "examples": ["examples", "examples --json"],
     "example": ["example park-singh-active > my_system.toml"],
+    "samples": ["samples --out .", "samples --out data --json"],
     "modes": ["modes park-singh-active", "modes my_system.toml --real --frequency '20 Hz'",
               "example park-singh-active | pt-active-mount modes - --json"],
     "frf": ["frf park-singh-active --fmin 5 --fmax 40 --plot frf.png",
@@ -158,6 +159,9 @@ _EPILOGS = {
                   "--tolerance 0.05 "
                   "--out path.npz --plot path.png"),
                  "identify test.uff --band 2:60 --tolerance 0.05 --out path.npz --json"],
+    "modes-from-test": ["modes-from-test test.uff --band 3:60 --out modes.uff",
+                        ("modes-from-test test.uff --band 3:60 --max-order 60 --plot "
+                         "stabilisation.png --out modes.uff --json")],
     "orders": ["orders runup.csv --tacho tacho --pulses 1 --channel rx --order 2 --order 4",
                "orders runup.csv --tacho tacho --channel rx --plot map.png --csv cuts.csv --json"],
     "export": ["export park-singh-active --nastran mounts.bdf --adams mounts.adm",
@@ -186,6 +190,13 @@ def _parser() -> _Parser:
     sub.add_argument("--json", action="store_true", help="print JSON")
     sub = _command(commands, "example", "print a built-in system as TOML")
     sub.add_argument("name")
+    sub = _command(commands, "samples", "copy the shipped sample data (the test campaign, "
+                   "mount measurements) into a folder")
+    sub.add_argument("--out", required=True, metavar="FOLDER",
+                     help="the folder (made if absent); a file already there is kept and "
+                          "the command refused, unless --force")
+    sub.add_argument("--force", action="store_true", help="replace files of the same names")
+    sub.add_argument("--json", action="store_true", help="print the files written as JSON")
     sub = _command(commands, "modes", "natural frequencies, damping and kinetic energies")
     sub.add_argument("system", help=_SYSTEM_HELP)
     sub.add_argument("--real", action="store_true",
@@ -391,6 +402,17 @@ def _parser() -> _Parser:
                      help="the identified model (A, B, C, D and signal names)")
     sub.add_argument("--json", action="store_true", help="print JSON")
     sub.add_argument("--plot", metavar="FILE.png", help="save measured against identified")
+    sub = _command(commands, "modes-from-test", "identify modes from a test's FRFs (UFF): "
+                   "LSCF poles, stabilisation, LSFD shapes")
+    sub.add_argument("test", help="the test's UFF file with FRFs (58) and nodes (15/2411)")
+    sub.add_argument("--band", metavar="FLOW:FHIGH", help="fit within this band, Hz (default "
+                                                         "the measured one)")
+    sub.add_argument("--max-order", type=int, default=48, metavar="N",
+                     help="the highest model order of the stabilisation, even (default 48)")
+    sub.add_argument("--out", required=True, metavar="MODES.uff",
+                     help="the identified modes (55) with their nodes (2411), SI")
+    sub.add_argument("--json", action="store_true", help="print JSON")
+    sub.add_argument("--plot", metavar="FILE.png", help="save the stabilisation diagram")
     sub = _command(commands, "orders", "engine speed from a tacho, order cuts and an rpm x "
                    "frequency map of a channel CSV")
     sub.add_argument("data", help="a channel CSV with a time column")
@@ -459,7 +481,7 @@ def main(argv=None, out=None) -> int:
             warnings.showwarning = show
             arguments = _parser().parse_args(argv)
             from . import _commands       # the API, imported once a command is to run
-            getattr(_commands, "_" + arguments.command)(arguments, out)
+            getattr(_commands, "_" + arguments.command.replace("-", "_"))(arguments, out)
     except (_UsageError, ModelError, ModelTypeError, OutputError) as error:
         message = " ".join(str(error).split())
         print(f"{PROG}: error: {message}", file=sys.stderr)

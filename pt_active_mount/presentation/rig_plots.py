@@ -16,7 +16,7 @@ from ..errors import ModelError
 from ._figures import _log_y, canvas
 
 __all__ = ["plot_mac", "plot_frf_correlation", "plot_identification", "plot_rpm_frequency_map",
-           "plot_frf_estimate", "plot_update"]
+           "plot_frf_estimate", "plot_update", "plot_stabilisation"]
 
 
 def plot_mac(correlation, figure=None, *, ax=None, title=None, label=None):
@@ -388,3 +388,75 @@ def plot_update(update, figure=None, *, ax=None, title=None, label=None):
     for axis in drawn.axes[0]:
         axis.grid(True, axis="y", alpha=0.3)
     return drawn.finish(title, label, f"{update.initial_system.name} updated against the test")
+
+
+#: The stabilisation diagram's markers: code -> (marker, colour, legend).
+_STABILISATION_MARKERS = {0: ("o", "0.6", "new"), 1: ("x", "tab:orange", "frequency"),
+                          2: ("d", "tab:purple", "frequency + damping"),
+                          3: ("v", "tab:blue", "frequency + shape"),
+                          4: ("s", "tab:green", "stable (f, damping, shape)")}
+
+
+def plot_stabilisation(identification, figure=None, *, ax=None, title=None, label=None):
+    """The stabilisation diagram: each order's poles over the FRFs' sum, selected modes marked.
+
+    Parameters
+    ----------
+    identification : ModalIdentification
+    figure : matplotlib.figure.Figure, optional
+        Draw into this figure (default: a new one).
+    ax : matplotlib.axes.Axes or array of Axes, optional
+        Draw on these axes (one; shape-checked) instead of a new figure.
+    title : str, optional
+        The plot's title (default: the modes found and the orders).
+    label : str, optional
+        Names this call's markers in the legend.
+
+    Returns
+    -------
+    control.ControlPlot
+        ``figure``, ``axes`` (at least 2-D) and ``lines``: the markers of each stability
+        class, the selected modes' lines and the FRF sum (on a twin axis).
+
+    See Also
+    --------
+    identify_modes : the identification it draws
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> from pt_active_mount import rig
+    >>> ema = rig.identify_modes(rig.read_uff(rig.sample_campaign()["uff"]), band_hz=(3, 60))
+    >>> rig.plot_stabilisation(ema).axes.shape
+    (1, 1)
+    """
+    drawn = canvas(ax, figure, (1, 1), (9.0, 5.5), "plot_stabilisation")
+    axis = drawn.axes[0, 0]
+    for code, (marker, colour, legend) in _STABILISATION_MARKERS.items():
+        f, n = [], []
+        for order, poles, codes in zip(identification.orders, identification.poles,
+                                       identification.codes):
+            chosen = codes == code
+            f.extend(np.abs(poles[chosen]) / (2 * np.pi))
+            n.extend([order] * int(chosen.sum()))
+        axis.plot(f, n, marker, color=colour, markersize=4, linestyle="none",
+                  markerfacecolor="none" if code < 4 else colour, label=legend)
+    for k, f in enumerate(identification.modes.frequencies_hz):
+        axis.axvline(f, color="tab:green", linewidth=0.8, alpha=0.6,
+                     label="selected" if k == 0 else None)
+    axis.set_xlim(*identification.band_hz)
+    axis.set_xlabel("frequency [Hz]")
+    axis.set_ylabel("model order")
+    frf = identification.frf
+    w = np.asarray(frf.omega)
+    total = np.sum(np.abs(np.asarray(frf.frdata)), axis=(0, 1))
+    twin = axis.twinx()
+    twin.plot(w / (2 * np.pi), total, color="0.3", linewidth=0.8, label="sum of |H|")
+    _log_y(twin)
+    twin.set_ylabel("sum of |H| [m/N]")
+    axis.legend(fontsize=7, loc="upper right")
+    axis.grid(True, alpha=0.3)
+    return drawn.finish(title, label, f"{identification.modes.name}: "
+                                      f"{identification.modes.frequencies_hz.size} modes, "
+                                      f"LSCF orders 2-{identification.orders[-1]}")

@@ -57,6 +57,10 @@ _EXPORTS = {
     # rig.identification
     "identify_path": "rig.identification",
     "PathIdentification": "rig.identification",
+    # rig.modal_analysis
+    "identify_modes": "rig.modal_analysis",
+    "ModalIdentification": "rig.modal_analysis",
+    "STABILISATION_TOLERANCES": "rig.modal_analysis",
     # rig.correlation
     "MeasuredModes": "rig.correlation",
     "mac": "rig.correlation",
@@ -77,6 +81,7 @@ _EXPORTS = {
     "plot_rpm_frequency_map": "presentation.rig_plots",
     "plot_frf_estimate": "presentation.rig_plots",
     "plot_update": "presentation.rig_plots",
+    "plot_stabilisation": "presentation.rig_plots",
 }
 
 __all__ = list(_EXPORTS)
