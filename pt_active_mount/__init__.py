@@ -136,6 +136,10 @@ _EXPORTS = {
     # analyses.run_design
     "design_along_run": "analyses.run_design",
     "RunDesign": "analyses.run_design",
+    # analyses.transfer_paths
+    "path_contributions": "analyses.transfer_paths",
+    "order_path_contributions": "analyses.transfer_paths",
+    "PathContributions": "analyses.transfer_paths",
     # analyses.engine
     "time_grid": "analyses.engine",
     "crank_angle": "analyses.engine",
@@ -179,6 +183,9 @@ _EXPORTS = {
     # studies.optimisation
     "optimise_layout": "studies.optimisation",
     "LayoutOptimisation": "studies.optimisation",
+    # studies.placement
+    "place_actuators": "studies.placement",
+    "ActuatorPlacement": "studies.placement",
     # studies.tolerances
     "tolerance_study": "studies.tolerances",
     "ToleranceStudy": "studies.tolerances",
@@ -225,6 +232,9 @@ _EXPORTS = {
     "plot_order_track": "presentation.time_plots",
     "plot_fxlms": "presentation.actuator_plots",
     "plot_acceleration_levels": "presentation.response_plots",
+    # presentation.tpa_plots
+    "plot_path_contributions": "presentation.tpa_plots",
+    "plot_placement": "presentation.tpa_plots",
     # presentation.mode_shapes
     "plot_mode_shape": "presentation.mode_shapes",
     "plot_mode_sheet": "presentation.mode_shapes",

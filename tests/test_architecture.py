@@ -196,9 +196,9 @@ def test_a_namespace_holds_names_of_the_modules_that_define_them(namespace):
 
 
 def test_the_user_namespace_is_small_and_apart_from_the_kernels():
-    """What users call: at most 150 names (issue 26), none of them also a kernel or a name of
+    """What users call: at most 160 names (issue 26; 150 until transfer paths and placement), none of them also a kernel or a name of
     the test rig's namespace."""
-    assert len(pam.__all__) <= 150, len(pam.__all__)
+    assert len(pam.__all__) <= 160, len(pam.__all__)
     assert not set(pam.__all__) & set(pam.core.__all__)
     assert not set(pam.rig.__all__) & (set(pam.__all__) | set(pam.core.__all__))
 

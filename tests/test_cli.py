@@ -504,12 +504,59 @@ def _epilog_examples():
             if "|" not in line and ">" not in line]
 
 
+#: A car: the active powertrain on a body with one mode and a seat (the tpa examples' system).
+CAR = pam.example("park-singh-active").replace(
+    receiver=pam.ModalReceiver([24.0], [0.02], {m: [[0.0], [0.0], [0.05]] for m in
+                                                ("m1", "m2", "m3", "m4")},
+                               points={"seat": [[0.0], [0.0], [0.06]]}, name="body"),
+    name="car")
+
+
+def test_tpa_prints_the_api_s_ranking_and_place_the_api_s_placement(tmp_path):
+    path = tmp_path / "car.toml"
+    pam.write_system(CAR, path)
+    status, text = run("tpa", str(path), "--target", "b_seat_z", "--fmin", "5", "--fmax",
+                       "60", "--points", "56", "--json")
+    assert status == 0
+    api = pam.path_contributions(pam.read_system(path), np.linspace(5, 60, 56), "b_seat_z")
+    assert [r["path"] for r in json.loads(text)["ranking"]] == [p for p, _ in api.ranking()]
+    status, text = run("tpa", str(path), "--target", "b_seat_z", "--rpm", "900", "3000",
+                       "--points", "22", "--order", "2", "--plot", str(tmp_path / "p.png"))
+    assert status == 0 and text.startswith("paths into b_seat_z (model, order 2, 900-3000 rpm)")
+    assert (tmp_path / "p.png").stat().st_size > 10_000
+    status, text = run("place", "park-singh-passive", "--rpm", "900", "6000", "--rpm-points",
+                       "12", "--order", "2=100", "--order", "4=30 N*m", "--stroke-limit",
+                       "0.5 mm", "--json")
+    assert status == 0
+    api = pam.place_actuators(pam.example("park-singh-passive"), np.linspace(900, 6000, 12),
+                              orders={2.0: 100.0, 4.0: 30.0}, stroke_limit=0.5e-3)
+    document = json.loads(text)
+    assert [r["candidate"] for r in document["ranking"]] == \
+        [list(api.candidates[i]) for i in api.order()]
+    assert document["orders"] == {"2": 100.0, "4": 30.0}
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["tpa", "park-singh-active", "--target", "b_seat_z"], "the system has no receiver"),
+    (["place", "park-singh-passive", "--rpm", "900", "600"], "--rpm 900 600: must be 0 < FROM"),
+    (["place", "park-singh-passive", "--rpm", "900", "6000", "--order", "2"],
+     "--order 2: must be ORDER=TORQUE"),
+    (["place", "park-singh-passive", "--rpm", "900", "6000", "--order", "2=100", "--order",
+      "2=50"], "--order 2.0: given twice"),
+])
+def test_bad_tpa_and_place_commands_are_one_line(argv, message, capsys):
+    status, _ = run(*argv)
+    err = capsys.readouterr().err
+    assert status == 2 and err.count("\n") == 1 and message in err, err
+
+
 @pytest.mark.parametrize("line", _epilog_examples())
 def test_every_help_example_runs(line, tmp_path, monkeypatch):
     """The examples at the end of each subcommand's help work as written."""
     import shlex
     monkeypatch.chdir(tmp_path)
     pam.write_system(pam.example("park-singh-active"), tmp_path / "my_system.toml")
+    pam.write_system(CAR, tmp_path / "car.toml")
     (tmp_path / "my_mount.csv").write_text(pam.sample_data("hydraulic").read_text())
     (tmp_path / "cases.toml").write_text('[[case]]\nname = "curb"\n')
     (tmp_path / "rig.csv").write_text(pam.sample_data("rig-amplitudes").read_text())

@@ -195,6 +195,13 @@ def _plot_cases():
             progress=False),), (1, 2), False),
         "plot_sweep": (lambda: (pam.sweep(passive, {"m1_z.k": np.linspace(2e5, 4e5, 5)}),),
                        (2, 1), False),
+        "plot_path_contributions": (lambda: (pam.path_contributions(active.replace(
+            receiver=pam.ModalReceiver([24.0], [0.02], {m: [[0.0], [0.0], [0.05]] for m in
+                                                        ("m1", "m2", "m3", "m4")},
+                                       points={"seat": [[0.0], [0.0], [0.06]]})),
+            f, "b_seat_z"),), (1, 1), False),
+        "plot_placement": (lambda: (pam.place_actuators(passive, [900.0, 3000.0]),), (1, 1),
+                           False),
         "plot_mode_shape": (lambda: (passive, 2), (1, 1), True),
         "plot_mode_sheet": (lambda: (passive,), (1, 6), True),
         "plot_axes": (lambda: (passive,), (1, 1), True),

@@ -24,6 +24,7 @@ def test_report_has_every_section(name, tmp_path):
                 "decoupling": "Torque roll axis and decoupling"}
     if system.active_mounts:
         sections["actuator"] = "Actuator design against the torque"
+    sections["placement"] = "Actuator placement"
     for anchor, section in sections.items():
         assert f'<h2 id="{anchor}">{section}</h2>' in html and f"## {section}" in markdown
     assert ("Actuator design" in html) == bool(system.active_mounts)
@@ -32,7 +33,7 @@ def test_report_has_every_section(name, tmp_path):
         assert f"{mode.frequency_hz:.3f}" in markdown
     # figures: beside the report, and embedded in the HTML (a file that stands alone)
     pictures = re.findall(r"!\[[^\]]*\]\(([^)]+\.png)\)", markdown)
-    assert len(pictures) == (4 if system.active_mounts else 3)
+    assert len(pictures) == (5 if system.active_mounts else 4)
     assert "<pre" not in html   # every data block is a table
     for picture in pictures:
         data = (tmp_path / "out" / picture).read_bytes()
@@ -132,6 +133,14 @@ def test_report_of_a_system_on_a_receiver_and_of_two_bodies(tmp_path):
     pam.write_report(COUPLED, tmp_path / "receiver")
     text = (tmp_path / "receiver" / "report.md").read_text()
     assert "## Receiver" in text and "b_seat_rail_z" in text and "body_mode1" in text
+    # the transfer paths to the seat rail's loudest axis (by peak): the API's ranking
+    f = pam.analysis_settings(COUPLED).f_hz
+    response = pam.harmonic_response(COUPLED, f, method="direct")
+    target = max((f"b_seat_rail_{a}" for a in "xyz"),
+                 key=lambda name: np.abs(response[name]).max())
+    paths = pam.path_contributions(COUPLED, f, target, method="modal")
+    top, rms = paths.ranking()[0]
+    assert f"| Main path to {target} | {top}: RMS {rms:.3g} m" in text
     assert (tmp_path / "receiver" / "receiver.png").stat().st_size > 10000
     level = pam.harmonic_response(COUPLED, pam.analysis_settings(COUPLED).f_hz).acceleration_db(
         "b_seat_rail_z")
@@ -242,6 +251,18 @@ def test_the_report_opens_with_a_summary_whose_numbers_are_the_apis(name, tmp_pa
     assert summary["Stroke"] == (f"{mount}: largest command {1e3 * design.amplitude.max():.3f} "
                                  f"mm, limit 1 mm active over "
                                  f"{100 * design.at_limit.mean():.0f} % of the band")
+    # the placement: the API's ranking over the band's order-2 speeds from 600 rpm
+    rpm = 30.0 * f[f > 0]
+    rpm = rpm[rpm >= 600.0] if rpm.max() > 600.0 else rpm
+    ranking = pam.place_actuators(system, np.linspace(rpm.min(), rpm.max(), min(rpm.size, 101)),
+                                  orders={2.0: settings.torque}, stroke_limit=1e-3,
+                                  method="modal")
+    best = ranking.order()[0]
+    effect = ("cancels the roll over the run" if ranking.reduction_db[best] >= 120.0 else
+              f"{ranking.reduction_db[best]:.1f} dB off the roll's energy over the run")
+    assert summary["Best actuator place"] == (
+        f"{' + '.join(ranking.candidates[best])}: {effect}, peak stroke "
+        f"{1e3 * ranking.peak_stroke[best]:.3g} mm")
     engine = system.engine
     static = pam.static_analysis(system, torque=engine.mean_torque if engine else 0.0,
                                  gear_ratio=engine.gear_ratio if engine else None)
@@ -294,7 +315,7 @@ def test_the_summary_quoted_in_getting_started_is_the_reports(tmp_path):
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", pam.PlausibilityWarning)
         _, summary = _summary(pam.write_report(pam.example("park-singh-active"), tmp_path))
-    assert len(quoted) == 4 and {k: summary[k] for k in quoted} == quoted
+    assert len(quoted) == 5 and {k: summary[k] for k in quoted} == quoted
 
 
 def test_the_report_leaves_the_callers_backend_and_process_alone(tmp_path):
@@ -321,7 +342,7 @@ print("untouched")
                             timeout=300)
     assert result.returncode == 0, result.stderr
     assert result.stdout.strip() == "untouched"
-    assert len(list((tmp_path / "r").glob("*.png"))) == 3
+    assert len(list((tmp_path / "r").glob("*.png"))) == 4
 
 
 def test_a_test_adds_its_correlation_to_the_report_and_the_summary(tmp_path):

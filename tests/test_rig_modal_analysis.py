@@ -240,3 +240,52 @@ def test_sdypy_ema_finds_the_same_modes_in_the_campaign(tmp_path):
     A = np.array(peer["A"][0]) + 1j * np.array(peer["A"][1])           # (channels, modes)
     ours = ema.residues.reshape(ema.residues.shape[0], -1).T
     assert np.all(np.diag(rig.mac(A, ours)) > 0.99)          # 0.9916 for the 7 % mode, else > 0.9999
+
+
+# -- scikit-rf's vector fitting on the same receptances, in the peers' venv ------------------
+_SKRF = r'''
+import json, sys, warnings
+import numpy as np
+import skrf
+from skrf.vectorFitting import VectorFitting
+warnings.simplefilter("ignore")
+data = np.load(sys.argv[1])
+f, frf = data["f"], data["frf"]                            # (channels, F) receptances
+n = frf.shape[0]
+s = np.zeros((f.size, n, n), dtype=complex)                # the channels as a diagonal N-port
+s[:, np.arange(n), np.arange(n)] = frf.T / np.abs(frf).max(axis=1)
+fit = VectorFitting(skrf.Network(frequency=skrf.Frequency.from_f(f, unit="hz"), s=s))
+fit.vector_fit(n_poles_real=0, n_poles_cmplx=int(data["pairs"]))
+print(json.dumps({"re": fit.poles.real.tolist(), "im": fit.poles.imag.tolist()}))
+'''
+
+
+@pytest.mark.slow
+def test_scikit_rf_vector_fitting_finds_the_same_poles(tmp_path):
+    import json
+    import subprocess
+
+    from conftest import peer_python
+    python = peer_python()
+    data = rig.read_uff(rig.sample_campaign()["uff"])
+    ema = rig.identify_modes(data, band_hz=(3, 60))
+    measured = ema.frf                                       # receptances in the band
+    f = measured.omega / (2 * np.pi)
+    inside = f >= 3.0
+    H = np.asarray(measured.frdata)[:, :, inside]
+    # 12 of the 24 channels (half of each reference's): scikit-rf fits an N-port's N^2
+    # responses, so the 24 as a diagonal 24-port take 2.5 min; these 12 see every mode
+    np.savez(tmp_path / "frf.npz", frf=np.concatenate([H[::2, 0], H[1::2, 1]]), f=f[inside],
+             pairs=10)
+    done = subprocess.run([python, "-c", _SKRF, str(tmp_path / "frf.npz")],
+                          capture_output=True, text=True, timeout=900)
+    assert done.returncode == 0, done.stderr[-3000:]
+    peer = json.loads(done.stdout.strip().splitlines()[-1])
+    poles = np.array(peer["re"]) + 1j * np.array(peer["im"])
+    poles = poles[poles.imag > 0]
+    f_peer, zeta_peer = np.abs(poles) / (2 * np.pi), -poles.real / np.abs(poles)
+    nearest = [int(np.argmin(np.abs(f_peer - f_r))) for f_r in ema.modes.frequencies_hz]
+    # stated in docs/test-modal-analysis.md: within 3e-4 in frequency (2.1e-4 for the 7 %
+    # damped mode, 1e-4 for the others) and 2 % in damping
+    np.testing.assert_allclose(f_peer[nearest], ema.modes.frequencies_hz, rtol=3e-4)
+    np.testing.assert_allclose(zeta_peer[nearest], ema.modes.damping_ratios, rtol=0.02)

@@ -18,6 +18,7 @@ from ..analyses.harmonic import harmonic_response
 from ..analyses.statics import static_analysis
 from ..analyses.settings import analysis_settings
 from ..analyses.timedomain import harmonic_command, rpm_order_map, simulate
+from ..analyses.transfer_paths import order_path_contributions, path_contributions
 from ..elements.actuators import VoiceCoilActuator
 from ..elements.fitting import fit_amplitude_tables, fit_dynamic_stiffness
 from ..errors import ModelError, OutputError
@@ -31,6 +32,8 @@ from ..io.nastran import UNIT_SYSTEMS, format_nastran
 from ..io.system_file import format_system
 from ..model.parameters import parameter_unit
 from ..studies.optimisation import optimise_layout
+from ..studies.placement import place_actuators
+from ..units import to_si
 from ..rig.channels import read_channels
 from ..rig.correlation import correlate_frfs, correlate_modes, model_frfs
 from ..rig.estimation import estimate_frf
@@ -158,6 +161,64 @@ def _actuator(arguments, out):
     print("reduction in dB against the actuators off; what the optimum does elsewhere:",
           file=text_out)
     print(design.coupling_table(), file=text_out)
+
+
+def _tpa(arguments, out):
+    text_out = _stdout_outputs(arguments, out, "plot")
+    system = resolve_system(arguments.system)
+    if arguments.rpm:
+        low, high = arguments.rpm
+        if not 0 < low < high:
+            raise ModelError(f"--rpm {low:g} {high:g}: must be 0 < FROM < TO")
+        frequency_grid(arguments)                 # --points checked as for a frequency grid
+        result = order_path_contributions(system, np.linspace(low, high, arguments.points),
+                                          arguments.order, arguments.target,
+                                          torque=arguments.torque, method=arguments.method)
+    else:
+        result = path_contributions(system, frequency_grid(arguments), arguments.target,
+                                    torque=arguments.torque, method=arguments.method)
+    if arguments.plot:
+        _save_plot(lambda **options: result.plot(f_hz=arguments.at, **options),
+                   arguments.plot, out=out)
+    if arguments.json:
+        _print_json(result.as_dict(), out)
+        return
+    print(result.table(), file=text_out)
+
+
+def _place(arguments, out):
+    text_out = _stdout_outputs(arguments, out, "plot")
+    system = resolve_system(arguments.system)
+    low, high = arguments.rpm
+    if not 0 < low < high:
+        raise ModelError(f"--rpm {low:g} {high:g}: must be 0 < FROM < TO")
+    if not 2 <= arguments.rpm_points <= MAX_POINTS:
+        raise ModelError(f"--rpm-points {arguments.rpm_points}: must be from 2 to "
+                         f"{MAX_POINTS:,}")
+    orders = {}
+    for text in arguments.order:
+        order, sep, torque = text.partition("=")
+        try:
+            value = float(order)
+        except ValueError:
+            value = None
+        if not sep or value is None:
+            raise ModelError(f"--order {text}: must be ORDER=TORQUE, e.g. 2=100 or '4=30 N*m'")
+        _once(orders, value, "--order")
+        try:
+            orders[value] = float(torque)
+        except ValueError:
+            orders[value] = to_si(f"--order {text}", torque, "N*m")
+    result = place_actuators(system, np.linspace(low, high, arguments.rpm_points),
+                             orders=orders or None, targets=arguments.target,
+                             stroke_limit=arguments.stroke_limit,
+                             candidates=arguments.candidate, pairs=arguments.pairs)
+    if arguments.plot:
+        _save_plot(result.plot, arguments.plot, out=out)
+    if arguments.json:
+        _print_json(result.as_dict(), out)
+        return
+    print(result.table(), file=text_out)
 
 
 def _static(arguments, out):

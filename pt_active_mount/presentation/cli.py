@@ -130,6 +130,12 @@ _EPILOGS = {
     "actuator": ["actuator park-singh-active --target rx",
                  ("actuator park-singh-active --target rx --target F_m1_z --stroke-limit '1 mm' "
                   "--plot design.png")],
+    "tpa": ["tpa car.toml --target b_seat_z --fmin 5 --fmax 60 --points 111",
+            "tpa car.toml --target b_seat_z --rpm 900 3000 --order 2 --plot paths.png --json",
+            "tpa car.toml --target b_seat_z --plot paths.png --at '30 Hz'"],
+    "place": ["place park-singh-passive --rpm 900 6000",
+              ("place park-singh-active --rpm 900 6000 --order 2=100 --order '4=30 N*m' "
+               "--stroke-limit '0.5 mm' --pairs --plot placement.png --json")],
     "static": ["static park-singh-active --torque '150 N*m' --gear-ratio 3.5",
                "static my_system.toml --deflection-limit '5 mm' --json",
                "static my_system.toml --cases cases.toml"],
@@ -232,6 +238,42 @@ def _parser() -> _Parser:
     sub.add_argument("--method", choices=_METHODS, default="modal")
     sub.add_argument("--json", action="store_true", help="print JSON")
     sub.add_argument("--plot", metavar="FILE.png", help="save commands and targets as a figure")
+    sub = _command(commands, "tpa", "transfer path analysis: each mount's contribution to a "
+                   "receiver's target, over frequency or an engine order over rpm")
+    sub.add_argument("system", help=_SYSTEM_HELP + " (with a receiver)")
+    sub.add_argument("--target", required=True, metavar="OUTPUT",
+                     help="the receiver's displacement b_<name>_<axis>, e.g. b_seat_z")
+    _add_grid_options(sub)
+    sub.add_argument("--rpm", type=float, nargs=2, metavar=("FROM", "TO"),
+                     help="an engine order over this speed range instead of --fmin/--fmax "
+                          "(--points speeds)")
+    sub.add_argument("--order", type=float, default=2.0,
+                     help="with --rpm: the torque order (default 2)")
+    sub.add_argument("--at", type=quantity("Hz"), metavar="HZ",
+                     help="with --plot: bars per path at this frequency, Hz or with a unit")
+    sub.add_argument("--method", choices=_METHODS, default="direct")
+    sub.add_argument("--json", action="store_true", help="print JSON")
+    sub.add_argument("--plot", metavar="FILE.png", help="save the contributions")
+    sub = _command(commands, "place", "rank candidate actuator locations (mount, axis) by "
+                   "what an optimal stroke-limited actuator buys over an engine run")
+    sub.add_argument("system", help=_SYSTEM_HELP)
+    sub.add_argument("--rpm", type=float, nargs=2, required=True, metavar=("FROM", "TO"),
+                     help="the engine speed range, rev/min")
+    sub.add_argument("--rpm-points", type=int, default=52, metavar="N",
+                     help="speeds in the range, ends included (default 52)")
+    sub.add_argument("--order", action="append", default=[], metavar="ORDER=NM",
+                     help="an engine order and its torque amplitude, N m or with a unit "
+                          "(2=100); repeatable; default the firing order at 100 N m")
+    sub.add_argument("--target", action="append", metavar="OUTPUT",
+                     help="output to quieten (default the roll); repeatable")
+    sub.add_argument("--stroke-limit", type=quantity("m"), default=1e-3, metavar="M",
+                     help="the actuator's stroke limit, m or with a unit (default 1 mm)")
+    sub.add_argument("--candidate", action="append", metavar="ELEMENT",
+                     help="an element label such as m2_z; repeatable (default every element "
+                          "of a grounded mount)")
+    sub.add_argument("--pairs", action="store_true", help="rank every pair of candidates too")
+    sub.add_argument("--json", action="store_true", help="print JSON")
+    sub.add_argument("--plot", metavar="FILE.png", help="save the ranking")
     sub = _command(commands, "static", "static sag and mount loads (K(0))")
     sub.add_argument("system", help=_SYSTEM_HELP)
     sub.add_argument("--torque", type=quantity("N*m"), default=0.0, metavar="NM",

@@ -35,11 +35,13 @@ from ..analyses.harmonic import harmonic_response
 from ..core.signals import without_roundoff
 from ..analyses.settings import DEFAULT_STROKE, analysis_settings
 from ..analyses.statics import static_analysis
+from ..analyses.transfer_paths import path_contributions
 from ..errors import ModelError, ModelTypeError, OutputError, PlausibilityWarning
 from ..io.files import write_atomic
 from ..model.body import DOF_NAMES
 from ..model.body import AXES
 from ..model.system import require_system
+from ..studies.placement import place_actuators
 from ..rig.correlation import correlate_frfs, correlate_modes, model_frfs
 from ..rig.uff import UffData
 from ..validation import real_number
@@ -97,7 +99,8 @@ def _cell_markdown(value) -> str:
 #: The summary's rows in the order an engineer reads them: what the system does, whether it
 #: is decoupled, what the actuator achieves and costs, then the statics and the settings.
 _SUMMARY_ORDER = ("modes", "test", "test frfs", "decoupling", "tra", "actuator",
-                  "amplification", "stroke", "statics", "receiver", "settings", "unavailable")
+                  "amplification", "stroke", "placement", "statics", "receiver", "paths",
+                  "settings", "unavailable")
 
 
 class _Document:
@@ -403,6 +406,55 @@ def _receiver_section(doc, system, settings, method, **options):
                       f"{top[2]} Hz", "receiver")
 
 
+def _paths_section(doc, system, settings, method, **options):
+    f, torque = settings.f_hz, settings.torque
+    response = harmonic_response(system, f, torque=torque, method=method,
+                                 outputs=[f"b_{p}_{a}" for p in system.receiver_points
+                                          for a in AXES])
+    doc.paragraph(f"Each mount's complex contribution to the loudest axis of every point of "
+                  f"the receiver under T = {torque:g} N m: the force the mount puts into the "
+                  "receiver times the receiver's receptance from the attachment to the point; "
+                  "the contributions sum to the coupled model's motion.")
+    for point in system.receiver_points:
+        target = max((f"b_{point}_{a}" for a in AXES),
+                     key=lambda name: float(np.max(np.abs(response[name]))))
+        paths = path_contributions(system, f, target, torque=torque, method=method)
+        doc.add(paths.tables()[0])
+        doc.figure(lambda paths=paths: paths.plot(), f"paths-{point}",
+                   f"Path contributions to {target} under T = {torque:g} N m")
+        (top, rms), total = paths.ranking()[0], np.sqrt(np.mean(np.abs(paths.total) ** 2))
+        share = (f"{100 * rms / total:.0f} % of the target's RMS ({total:.3g} m)"
+                 if rms <= total else
+                 f"{rms / total:.2g} x the target's RMS ({total:.3g} m): the paths partly "
+                 "cancel")
+        doc.summarise("paths", f"Main path to {target}",
+                      f"{top}: RMS {rms:.3g} m, {share} over {f[0]:g}-{f[-1]:g} Hz", "paths")
+
+
+def _placement_section(doc, system, settings, method, **options):
+    f, torque = settings.f_hz, settings.torque
+    order = 2.0
+    rpm = 60.0 * f[f > 0] / order
+    if rpm.max() > 600.0:                     # an engine turns at 600 rpm or more
+        rpm = rpm[rpm >= 600.0]
+    stroke = settings.stroke_limit if settings.stroke_limit is not None else 1e-3
+    ranking = place_actuators(system, np.linspace(rpm.min(), rpm.max(), min(rpm.size, 101)),
+                              orders={order: torque}, stroke_limit=stroke, method=method)
+    doc.paragraph(f"Where an actuator would buy the most against the roll {system.roll_dof}: "
+                  f"every element of a grounded mount as a candidate (its base moved along its "
+                  f"axis, stroke limit {1e3 * stroke:g} mm), order {order:g} at {torque:g} N m "
+                  f"over {rpm.min():.0f}-{rpm.max():.0f} rpm (the report's band).")
+    doc.add(ranking.tables()[0])
+    doc.figure(lambda: ranking.plot(), "placement", "Reduction and coupling per candidate")
+    best = ranking.order()[0]
+    value = ranking.reduction_db[best]
+    text = "cancels the roll over the run" if value >= REDUCTION_CAP_DB else \
+        f"{value:.1f} dB off the roll's energy over the run"
+    doc.summarise("placement", "Best actuator place",
+                  f"{' + '.join(ranking.candidates[best])}: {text}, peak stroke "
+                  f"{1e3 * ranking.peak_stroke[best]:.3g} mm", "placement")
+
+
 def _decoupling_section(doc, system, settings, threshold, **options):
     report = decoupling_report(system, threshold=threshold, band_hz=settings.f_hz)
     elastic = report.elastic_roll
@@ -667,9 +719,13 @@ def _write_sections(system, folder, settings, threshold, load_cases, test, proce
     sections.append(("Response to the harmonic torque", "response", _response_section))
     if system.receiver is not None:
         sections.append(("Receiver", "receiver", _receiver_section))
+        if system.receiver_points:
+            sections.append(("Transfer paths", "paths", _paths_section))
     sections.append(("Torque roll axis and decoupling", "decoupling", _decoupling_section))
     if system.active_mounts:
         sections.append(("Actuator design against the torque", "actuator", _actuator_section))
+    if transfer_functions and system.grounded_mounts:
+        sections.append(("Actuator placement", "placement", _placement_section))
     options = dict(settings=settings, threshold=threshold, load_cases=load_cases, test=test,
                    method="modal" if modal else "direct")
     for title, anchor, section in sections:

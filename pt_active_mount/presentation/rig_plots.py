@@ -16,7 +16,7 @@ from ..errors import ModelError
 from ._figures import _log_y, canvas
 
 __all__ = ["plot_mac", "plot_frf_correlation", "plot_identification", "plot_rpm_frequency_map",
-           "plot_frf_estimate", "plot_update", "plot_stabilisation"]
+           "plot_frf_estimate", "plot_update", "plot_stabilisation", "plot_path_forces"]
 
 
 def plot_mac(correlation, figure=None, *, ax=None, title=None, label=None):
@@ -460,3 +460,60 @@ def plot_stabilisation(identification, figure=None, *, ax=None, title=None, labe
     return drawn.finish(title, label, f"{identification.modes.name}: "
                                       f"{identification.modes.frequencies_hz.size} modes, "
                                       f"LSCF orders 2-{identification.orders[-1]}")
+
+
+def plot_path_forces(forces, figure=None, *, ax=None, title=None, label=None):
+    """Path forces found from test data: the magnitude of each channel over frequency, with the
+    inverted FRF matrix's condition number where there is one.
+
+    Parameters
+    ----------
+    forces : OperationalForces
+    figure : matplotlib.figure.Figure, optional
+        Draw into this figure (default: a new one).
+    ax : matplotlib.axes.Axes or array of Axes, optional
+        Draw on these axes (two rows: forces, condition; shape-checked).
+    title : str, optional
+        The plot's title (default: the method).
+    label : str, optional
+        Names this call's lines in the legend.
+
+    Returns
+    -------
+    control.ControlPlot
+        ``figure``, ``axes`` (at least 2-D) and ``lines``.
+
+    See Also
+    --------
+    inverse_forces, mount_stiffness_forces : the forces it draws
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> import numpy as np, pt_active_mount as pam
+    >>> from pt_active_mount import rig
+    >>> down = {"m1": np.array([[0.0, 0.0], [0.0, 0.0], [-1e-3, -1e-3]])}
+    >>> forces = rig.mount_stiffness_forces(pam.example("park-singh-passive"), [1.0, 2.0],
+    ...                                     down, {})
+    >>> rig.plot_path_forces(forces).axes.shape
+    (2, 1)
+    """
+    drawn = canvas(ax, figure, (2, 1), (8.0, 6.0), "plot_path_forces", sharex=True)
+    top, bottom = drawn.axes[:, 0]
+    for channel, value in zip(forces.channels, forces.forces):
+        top.plot(forces.f_hz, np.abs(value), label=channel)
+    _log_y(top)
+    top.set_ylabel("|force| [N]")
+    top.legend(fontsize=6, ncol=3)
+    if forces.condition is not None:
+        bottom.plot(forces.f_hz, forces.condition, color="k", label="condition of H")
+        _log_y(bottom)
+        bottom.set_ylabel("condition number")
+    else:
+        bottom.text(0.5, 0.5, "no inversion (mount stiffness)", ha="center", va="center",
+                    transform=bottom.transAxes)
+    bottom.set_xlabel("frequency [Hz]")
+    for axis in drawn.axes[:, 0]:
+        axis.grid(True, which="both", alpha=0.3)
+    return drawn.finish(title, label, f"path forces ({forces.method})")

@@ -61,6 +61,10 @@ _EXPORTS = {
     "identify_modes": "rig.modal_analysis",
     "ModalIdentification": "rig.modal_analysis",
     "STABILISATION_TOLERANCES": "rig.modal_analysis",
+    # rig.tpa
+    "mount_stiffness_forces": "rig.tpa",
+    "inverse_forces": "rig.tpa",
+    "OperationalForces": "rig.tpa",
     # rig.correlation
     "MeasuredModes": "rig.correlation",
     "mac": "rig.correlation",
@@ -82,6 +86,7 @@ _EXPORTS = {
     "plot_frf_estimate": "presentation.rig_plots",
     "plot_update": "presentation.rig_plots",
     "plot_stabilisation": "presentation.rig_plots",
+    "plot_path_forces": "presentation.rig_plots",
 }
 
 __all__ = list(_EXPORTS)
