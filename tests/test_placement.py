@@ -11,6 +11,10 @@ from pt_active_mount.analyses.actuator import REDUCTION_CAP_DB
 
 PASSIVE = pam.example("park-singh-passive")
 RPM = np.linspace(900.0, 6000.0, 18)
+#: The passive layout with every mount inclined: element axes that are not global axes.
+TILTED = PASSIVE.replace(mounts=[pam.Mount(m.name, m.location, x=m.x, y=m.y, z=m.z,
+                                           angles_deg=(10.0 * k, -15.0 + 5 * k, 25.0 - 7 * k))
+                                 for k, m in enumerate(PASSIVE.mounts, 1)], name="tilted")
 
 
 def _one_by_one(system, label, actuator_tf, rpm, orders, targets, limit):
@@ -31,20 +35,33 @@ def _one_by_one(system, label, actuator_tf, rpm, orders, targets, limit):
     return 10 * np.log10(before / after), design
 
 
+@pytest.mark.parametrize("system", [PASSIVE, TILTED], ids=["upright", "tilted"])
 @pytest.mark.parametrize("targets", [("rx",), ("rx", "F_m1_z")])
-def test_the_ranking_is_that_of_designing_each_candidate_by_hand(targets):
+def test_the_ranking_is_that_of_designing_each_candidate_by_hand(targets, system):
     k = 280e3                                          # a constant actuator path, N/m
     actuator = control.tf([k], [1.0])
     orders = {2.0: 100.0, 4.0: 30.0}
-    ranking = pam.place_actuators(PASSIVE, RPM, orders=orders, targets=targets,
+    ranking = pam.place_actuators(system, RPM, orders=orders, targets=targets,
                                   stroke_limit=0.5e-3, actuator=actuator)
     assert len(ranking.candidates) == 12
-    for label, reduction, peak in zip(ranking.candidates, ranking.reduction_db,
-                                      ranking.peak_stroke):
-        expected, design = _one_by_one(PASSIVE, label[0], actuator, RPM, orders, targets,
+    f = np.concatenate([o * RPM / 60.0 for o in orders])
+    for label, reduction, peak, coupling, coupled, levels in zip(
+            ranking.candidates, ranking.reduction_db, ranking.peak_stroke, ranking.coupling_db,
+            ranking.coupled, ranking.other_levels_db):
+        expected, design = _one_by_one(system, label[0], actuator, RPM, orders, targets,
                                        0.5e-3)
         np.testing.assert_allclose(reduction, expected, rtol=1e-6, atol=1e-6)
         np.testing.assert_allclose(peak, np.abs(design.amplitude).max(), rtol=1e-6)
+        # the coupling: the worst other motion against the largest passive one of its kind
+        energy = {n: np.sum(np.abs(design.passive[design.outputs.index(n)]) ** 2)
+                  for n in ("x", "y", "z", "rx", "ry", "rz")}
+        for name, value in zip(ranking.others, levels):
+            kind = ("x", "y", "z") if name in ("x", "y", "z") else ("rx", "ry", "rz")
+            level = np.sum(np.abs(design.residual[design.outputs.index(name)]) ** 2)
+            expected = max(10 * np.log10(level / max(energy[n] for n in kind)), -120.0)
+            np.testing.assert_allclose(value, expected, rtol=1e-6, atol=1e-6)   # -120: none
+        assert coupling == levels.max() and coupled == ranking.others[int(np.argmax(levels))]
+    assert f.size == ranking.commands.shape[1]
 
 
 def test_the_default_actuator_is_base_motion_of_the_element():
@@ -68,6 +85,17 @@ def test_pairs_are_ranked_and_a_pair_does_no_worse_than_its_members():
     for (a, b), reduction in pairs:
         assert reduction >= max(singles[a], singles[b]) - 1e-6, (a, b)
     assert len(ranking.best()) == 2
+
+
+def test_a_pair_that_cancels_one_target_takes_the_least_norm_commands():
+    ranking = pam.place_actuators(PASSIVE, RPM, candidates=["m1_z", "m2_y"], pairs=True,
+                                  stroke_limit=1.0)
+    f = 2.0 * RPM / 60.0
+    H = np.asarray(pam.frf(PASSIVE, f, ["T", "xb_m1_z", "xb_m2_y"], ["rx"],
+                           method="direct").frdata)[0]               # (inputs, F)
+    a, b = H[1:].T, 100.0 * H[0]
+    least = -a.conj() * (b / np.sum(np.abs(a) ** 2, axis=1))[:, None]
+    np.testing.assert_allclose(ranking.commands[-1], least, rtol=1e-9)
 
 
 def test_a_symmetric_layout_s_round_off_is_not_coupling():

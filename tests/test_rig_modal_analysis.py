@@ -70,16 +70,21 @@ def test_noise_free_frfs_give_the_closed_form_modes_scaled_to_unit_modal_mass(ki
     np.testing.assert_allclose(np.asarray(check.frdata), np.asarray(ema.frf.frdata), rtol=1e-7)
 
 
-def test_a_driving_point_measured_in_the_opposite_sense_scales_the_same_shapes():
+@pytest.mark.parametrize("response, reference", [((2, -3), (2, 3)), ((2, -3), (2, -3)),
+                                                 ((2, 3), (2, -3))])
+def test_a_driving_point_measured_in_either_sense_scales_the_same_shapes(response, reference):
     *_, f_true, _, phi = _chain()
     plus = rig.identify_modes(_frd(RESPONSES, [(2, 3)]), NODES, kind="receptance")
-    minus = rig.identify_modes(_frd([(1, 3), (2, -3), (3, 3)], [(2, 3)]), NODES,
+    other = rig.identify_modes(_frd([(1, 3), response, (3, 3)], [reference]), NODES,
                                kind="receptance")
-    np.testing.assert_allclose(minus.modes.frequencies_hz, f_true, rtol=1e-8)
-    assert minus.modes.dofs == ((1, 3), (2, -3), (3, 3)) and minus.scaled
-    flip = np.array([[1.0], [-1.0], [1.0]])                 # the -Z row is the +Z row negated
-    np.testing.assert_allclose(minus.modes.shapes, flip * plus.modes.shapes, rtol=1e-6,
+    np.testing.assert_allclose(other.modes.frequencies_hz, f_true, rtol=1e-8)
+    assert other.modes.dofs == ((1, 3), response, (3, 3)) and other.scaled
+    # a row measured along -Z is the +Z row negated, and a reference along -Z turns the
+    # whole shape over (each shape's sign is set by its driving point)
+    flip = np.array([[1.0], [np.sign(response[1])], [1.0]]) * np.sign(reference[1])
+    np.testing.assert_allclose(other.modes.shapes, flip * plus.modes.shapes, rtol=1e-6,
                                atol=1e-9)
+    np.testing.assert_allclose(plus.modes.shapes.imag, 0.0, atol=1e-9)   # real normal modes
     np.testing.assert_allclose(np.abs(plus.modes.shapes), np.abs(phi), rtol=1e-6, atol=1e-9)
 
 
@@ -121,6 +126,35 @@ def test_the_stabilisation_marks_a_mode_stable_from_the_order_that_holds_it():
                              else 1e-7), order
         assert nearest == ([0, 0, 0] if order == 6 else [4, 4, 4]) or order == 8, order
     assert min(ema.stable_orders) >= 20
+
+
+def test_a_mode_below_the_band_is_the_lower_residual():
+    """The 11.5 Hz mode below a 20-60 Hz band acts as a mass line, L / (j w)^2."""
+    *_, f_true, zeta_true, _ = _chain()
+    ema = rig.identify_modes(_frd(RESPONSES, [(1, 3)]), NODES, kind="receptance",
+                             band_hz=(20.0, 60.0))
+    np.testing.assert_allclose(ema.modes.frequencies_hz, f_true[1:], rtol=1e-4)
+    # phi phi^T / (w1^2 - w^2) ~ -phi_1^2 / w^2 = L / (j w)^2 with L = phi_1^2 > 0 at the
+    # driving point; the fit error is 0.5 % (5 % with L / (j w), a wrong residual's)
+    assert ema.error < 0.01 and ema.lower[0, 0] > 0
+
+
+def test_the_stabilisation_asks_frequency_damping_and_shape_of_a_pole():
+    from pt_active_mount.rig.modal_analysis import _select, _stability
+    tolerances = dict(rig.STABILISATION_TOLERANCES)
+    pole = -0.5 + 2j * np.pi * 10.0
+    shape, other = np.array([[1.0], [0.0]]), np.array([[0.0], [1.0]])
+    found = [(np.array([pole]), shape), (np.array([pole]), other),
+             (np.array([pole * 1.001]), other), (np.array([pole.real * 1.5 + 1j * pole.imag]),
+                                                 other)]
+    codes = _stability(found, tolerances)
+    assert [int(c[0]) for c in codes] == [0, 2, 4, 3]     # new; damping, not shape; all; shape
+    # a group counts the orders it is stable at, not its poles: two at one order are one
+    twice = [(np.array([pole, pole * 1.0005]), np.hstack([shape, shape]))] * 3
+    codes = _stability(twice, tolerances)                  # stable at orders 4 and 6
+    chosen = _select(twice, codes, (2, 4, 6), (5.0, 20.0), 0.3, 2, tolerances["frequency"])
+    assert len(chosen) == 1 and chosen[0][2] == 2
+    assert _select(twice, codes, (2, 4, 6), (5.0, 20.0), 0.3, 3, tolerances["frequency"]) == []
 
 
 def test_pure_noise_has_no_mode():

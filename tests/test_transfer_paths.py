@@ -251,6 +251,20 @@ def test_the_mount_stiffness_method_gives_the_model_s_forces():
     np.testing.assert_allclose(local_off, [local[0], local[1], 1.1 * local[2]], rtol=1e-9)
 
 
+def test_the_mount_stiffness_method_on_inclined_mounts_on_the_ground():
+    tilted = SYSTEM.replace(mounts=[pam.Mount(m.name, m.location, x=m.x, y=m.y, z=m.z,
+                                              angles_deg=(12.0 * k, -20.0 + 6 * k, 30 - 9 * k))
+                                    for k, m in enumerate(SYSTEM.mounts, 1)], name="tilted")
+    response = _quiet(pam.harmonic_response, tilted, F_HZ, method="direct")
+    q = np.array([response[n] for n in ("x", "y", "z", "rx", "ry", "rz")])
+    active = {m.name: q[:3] + np.cross(q[3:].T, np.asarray(m.location)).T for m in tilted.mounts}
+    forces = rig.mount_stiffness_forces(tilted, F_HZ, active, {})
+    into_ground = np.concatenate([-m.rotation @ np.array([response[f"F_{m.name}_{a}"]
+                                                          for a in AXES]) for m in tilted.mounts])
+    np.testing.assert_allclose(forces.forces, into_ground, rtol=1e-9,
+                               atol=1e-9 * np.abs(into_ground).max())
+
+
 @pytest.mark.parametrize("call, message", [
     (lambda: rig.inverse_forces(_frd(np.ones((2, 3, F_HZ.size)), ["m1_X", "m1_Y", "m1_Z"],
                                      ["a", "b"]),

@@ -74,6 +74,11 @@ class ActuatorPlacement(Result):
     commands : ndarray
         ``(candidates, points, actuators)``: the optimal commands, m (complex, phase against
         the torque), points ordered order by order, then rpm.
+    others : tuple of str
+        The CG motions that are not targets.
+    other_levels_db : ndarray
+        ``(candidates, others)``: each one's level over the run with the actuator, dB re the
+        largest passive motion of its kind (`coupling_db` is the largest).
     system : MountingSystem
 
     Examples
@@ -95,12 +100,14 @@ class ActuatorPlacement(Result):
     targets: tuple
     stroke_limit: float
     commands: np.ndarray
+    others: tuple = ()
+    other_levels_db: np.ndarray = field(default_factory=lambda: np.zeros((0, 0)))
     actuator: str = "base motion (K_TA = K_TP)"
     system: object = field(default=None, repr=False, compare=False)
 
     def __post_init__(self):
         for name in ("reduction_db", "coupling_db", "peak_stroke", "at_limit", "rpm",
-                     "commands"):
+                     "commands", "other_levels_db"):
             value = np.array(getattr(self, name))
             value.flags.writeable = False
             object.__setattr__(self, name, value)
@@ -292,6 +299,7 @@ def place_actuators(system, rpm, *, orders=None, cylinders: int = 4, strokes: in
     root = np.sqrt(w)
     passive = T[:, None] * H[:, :, 0]                            # (F, outputs)
     reduction, coupling, coupled, peak, at_limit, commands = [], [], [], [], [], []
+    levels = []
     for size in (1, 2):
         chosen = [c for c in sets if len(c) == size]
         if not chosen:
@@ -324,10 +332,12 @@ def place_actuators(system, rpm, *, orders=None, cylinders: int = 4, strokes: in
             with np.errstate(divide="ignore"):
                 level = 10 * np.log10(np.sum(np.abs(residual[:, :, others]) ** 2, axis=1) /
                                       reference)
+            levels.append(np.maximum(level, -REDUCTION_CAP_DB))
             worst = np.argmax(level, axis=1)                    # (C,)
             coupling += list(np.maximum(level[np.arange(n), worst], -REDUCTION_CAP_DB))
             coupled += [outputs[others[k]] for k in worst]
         else:
+            levels.append(np.zeros((n, 0)))
             coupling += [float("nan")] * n
             coupled += ["-"] * n
         peak += list(np.abs(X).max(axis=(1, 2)))
@@ -335,8 +345,9 @@ def place_actuators(system, rpm, *, orders=None, cylinders: int = 4, strokes: in
         commands += [np.pad(X[c], ((0, 0), (0, 2 - size))) for c in range(n)]
     labels = tuple(tuple(slots[j].label for j in c) for c in
                    [c for c in sets if len(c) == 1] + [c for c in sets if len(c) == 2])
+    others = tuple(m for m in _MOTIONS if m not in targets)
     return ActuatorPlacement(labels, np.array(reduction), np.array(coupling), tuple(coupled),
                              np.array(peak), np.array(at_limit), speeds, orders, targets,
-                             limit, np.array(commands),
+                             limit, np.array(commands), others, np.concatenate(levels),
                              "base motion (K_TA = K_TP)" if actuator is None else
                              "K_TA(s) given", system)
