@@ -12,6 +12,12 @@ that the shipped files are what this makes.
   2-60 Hz, 2 % complex noise, in mm/s^2/N);
 - ``campaign_path.csv``: 60 s at 200 Hz of a random actuator command ``xa_m1`` (mm) and
   the roll ``rx`` (rad, 1 % noise) it produced: the secondary path's measurement;
+- ``vehicle_tpa.uff``: the same powertrain in a vehicle, on a made-up body of 16 modes
+  (14-190 Hz): nodes at the powertrain side of each mount (11-14), at the body's attachments
+  (101-104), six indicator points (201-206) and the seat (301); the body's receptances with
+  the powertrain removed (58 FRFs, every response over a force at each attachment along X, Y,
+  Z, 1 % noise) and the operational responses under a 100 N m torque at 5-80 Hz (58
+  spectra, displacement, 1 % noise): what transfer path analysis needs;
 - ``campaign_runup.csv``: a 600-3000 rpm run-up in 6 s at 1 kHz under a 100 N m second
   order and a 30 N m fourth order, with a one-per-revolution tacho (V; a magnetic pickup's
   sine) and the roll.
@@ -106,6 +112,74 @@ def _write_uff(path, rng):
     pyuff.UFF(str(path)).write_sets(sets, mode="overwrite")
 
 
+VEHICLE_F_HZ = np.arange(5.0, 80.0001, 1.0)
+VEHICLE_NOISE = 0.01
+#: The nodes of the vehicle file: powertrain side, body side of each mount; indicators; seat.
+ACTIVE_NODES = {"m1": 11, "m2": 12, "m3": 13, "m4": 14}
+PASSIVE_NODES = {"m1": 101, "m2": 102, "m3": 103, "m4": 104}
+INDICATOR_NODES = {f"p{k}": 200 + k for k in range(1, 7)}
+INDICATOR_XYZ = {201: (0.6, -0.5, -0.3), 202: (0.6, 0.5, -0.3), 203: (0.0, -0.7, -0.35),
+                 204: (0.0, 0.7, -0.35), 205: (-0.6, -0.5, -0.3), 206: (-0.6, 0.5, -0.3)}
+SEAT = 301
+
+
+def vehicle_body(seed=7):
+    """The made-up body: 16 modes, 14-190 Hz, shapes at the attachments, indicators, seat."""
+    rng = np.random.default_rng(seed)
+    modes = 16
+    attachments = {m: 0.02 * rng.standard_normal((3, modes)) for m in PASSIVE_NODES}
+    points = {p: 0.02 * rng.standard_normal((3, modes)) for p in INDICATOR_NODES}
+    points["seat"] = 0.02 * rng.standard_normal((3, modes))
+    return pam.ModalReceiver(np.geomspace(14.0, 190.0, modes), np.full(modes, 0.03),
+                             attachments, points, name="body")
+
+
+def vehicle():
+    return true_system().replace(receiver=vehicle_body(), name="vehicle")
+
+
+def _write_vehicle(path, rng):
+    car = vehicle()
+    f = VEHICLE_F_HZ
+    w = 2 * np.pi * f
+
+    def noisy(x):
+        return x + VEHICLE_NOISE * np.abs(x) / np.sqrt(2) * (
+            rng.standard_normal(x.shape) + 1j * rng.standard_normal(x.shape))
+
+    mounts = list(PASSIVE_NODES)
+    rows = list(INDICATOR_NODES) + ["seat"]
+    R = car.receiver.receptance(f, rows, mounts)                          # (F, 21, 12)
+    responses = [rig.dof_name(INDICATOR_NODES.get(p, SEAT), d) for p in rows for d in (1, 2, 3)]
+    references = [rig.dof_name(PASSIVE_NODES[m], d) for m in mounts for d in (1, 2, 3)]
+    frf = control.frd(noisy(np.moveaxis(R, 0, 2)), w, inputs=references, outputs=responses)
+    response = pam.harmonic_response(car, f, method="direct", outputs=list(car.output_names))
+    q = np.array([response[n] for n in ("x", "y", "z", "rx", "ry", "rz")])
+    names, values = [], []
+    for mount in car.mounts:
+        active = q[:3] + np.cross(q[3:].T, np.asarray(mount.location)).T
+        for d in range(3):
+            names.append(rig.dof_name(ACTIVE_NODES[mount.name], d + 1))
+            values.append(active[d])
+        for d, axis in enumerate("xyz"):
+            names.append(rig.dof_name(PASSIVE_NODES[mount.name], d + 1))
+            values.append(response[f"b_{mount.name}_{axis}"])
+    for p in rows:
+        for d, axis in enumerate("xyz"):
+            names.append(rig.dof_name(INDICATOR_NODES.get(p, SEAT), d + 1))
+            values.append(response[f"b_{p}_{axis}"])
+    spectra = control.frd(noisy(np.array(values))[:, None], w, inputs=["operation"],
+                          outputs=names)
+    nodes = {ACTIVE_NODES[m.name]: tuple(m.location) for m in car.mounts}
+    nodes.update({PASSIVE_NODES[m.name]: tuple(m.location) for m in car.mounts})
+    nodes.update(INDICATOR_XYZ)
+    nodes[SEAT] = (0.9, -0.35, 0.1)
+    if path.exists():
+        path.unlink()
+    rig.write_uff(path, frf=frf, spectra=spectra, nodes=nodes,
+                  name="vehicle: the campaign's powertrain on a made-up body (tests/campaign.py)")
+
+
 def path_record(rng):
     """60 s at 200 Hz: a random command (m) and the roll it made (rad), the roll with noise."""
     dt = 1 / 200.0
@@ -144,6 +218,7 @@ def write_campaign(folder=DATA):
     t, _, tacho, roll = runup_record()
     _write_csv(folder / "campaign_runup.csv", ["t [s]", "tacho [V]", "rx [rad]"],
                [t, tacho, roll])
+    _write_vehicle(folder / "vehicle_tpa.uff", np.random.default_rng(2027))
     return folder
 
 

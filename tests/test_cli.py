@@ -561,7 +561,8 @@ def test_every_help_example_runs(line, tmp_path, monkeypatch):
     (tmp_path / "cases.toml").write_text('[[case]]\nname = "curb"\n')
     (tmp_path / "rig.csv").write_text(pam.sample_data("rig-amplitudes").read_text())
     campaign = pam.rig.sample_campaign()
-    for name, source in (("test.uff", "uff"), ("path.csv", "path"), ("runup.csv", "runup")):
+    for name, source in (("test.uff", "uff"), ("path.csv", "path"), ("runup.csv", "runup"),
+                         ("vehicle.uff", "vehicle")):
         (tmp_path / name).write_bytes(campaign[source].read_bytes())
     exact = pam.secondary_path(pam.example("park-singh-active"))
     pam.rig.write_path(tmp_path / "path.npz", exact)

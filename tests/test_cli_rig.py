@@ -87,9 +87,32 @@ def test_modes_from_test_writes_the_api_s_modes_as_a_uff_55_pyuff_reads(tmp_path
     assert np.all(np.diag(rig.mac(read.shapes, api.modes.shapes)) > 1 - 1e-9)
 
 
+def test_tpa_from_a_test_gives_the_api_s_forces_both_ways():
+    mounts = {"m1": (11, 101), "m2": (12, 102), "m3": (13, 103), "m4": (14, 104)}
+    argv = ["tpa", "park-singh-active", "--test", FILES["vehicle"], "--target", "301:+Z",
+            "--noise", "0.01", "--frf-noise", "0.01"]
+    for mount, (a, p) in mounts.items():
+        argv += ["--mount", f"{mount}={a},{p}"]
+    status, text = run(*argv, "--json")
+    assert status == 0
+    document = json.loads(text)
+    data = rig.read_uff(FILES["vehicle"])
+    f, active, passive = rig.mount_motions(data, mounts)
+    api = rig.mount_stiffness_forces(pam.example("park-singh-active"), f, active, passive)
+    re, im = document["mount stiffness"]["forces"]["forces"]
+    np.testing.assert_allclose(np.array(re) + 1j * np.array(im), api.forces, rtol=1e-12)
+    assert [r["path"] for r in document["matrix inversion"]["paths"]["ranking"]] and \
+        document["measured_rms"] > 0
+    status, text = run(*argv)
+    assert status == 0 and text.startswith(f"{FILES['vehicle']}: 301:+Z measured, RMS")
+    assert "path forces (matrix inversion" in text and "paths into 301:+Z (mount stiffness" in text
+    assert run("tpa", "park-singh-active", "--test", FILES["vehicle"], "--target",
+               "301:+Z")[0] == 2                       # no --mount
+
+
 def test_samples_copies_the_shipped_files_and_keeps_what_is_there(tmp_path):
     status, text = run("samples", "--out", str(tmp_path / "data"))
-    assert status == 0 and text.count("wrote") == 3 + len(SAMPLE_NAMES)
+    assert status == 0 and text.count("wrote") == 4 + len(SAMPLE_NAMES)
     for name, source in rig.sample_campaign().items():
         assert (tmp_path / "data" / source.name).read_bytes() == source.read_bytes()
     assert (tmp_path / "data" / "hydraulic_mount.csv").read_bytes() == \
@@ -98,7 +121,7 @@ def test_samples_copies_the_shipped_files_and_keeps_what_is_there(tmp_path):
     status, _ = run("samples", "--out", str(tmp_path / "data"))
     assert status == 2 and (tmp_path / "data" / "campaign.uff").read_text() == "mine"
     status, text = run("samples", "--out", str(tmp_path / "data"), "--force", "--json")
-    assert status == 0 and len(json.loads(text)["files"]) == 3 + len(SAMPLE_NAMES)
+    assert status == 0 and len(json.loads(text)["files"]) == 4 + len(SAMPLE_NAMES)
     assert (tmp_path / "data" / "campaign.uff").read_bytes() == \
         rig.sample_campaign()["uff"].read_bytes()
     (tmp_path / "file").write_text("x")

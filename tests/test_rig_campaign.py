@@ -92,3 +92,66 @@ def test_the_update_against_the_frfs_recovers_the_rates_too():
     assert np.all(np.abs(result.values - truth) < 3 * result.standard_errors)
     assert result.level_difference_db_after < 0.2 < result.level_difference_db_before
     assert result.mac_before.size == 0 and "FRF levels" in result.table()
+
+
+# -- the vehicle: transfer path analysis on the shipped operational data ---------------------
+def test_the_shipped_vehicle_file_is_what_the_generator_makes(tmp_path):
+    from campaign import _write_vehicle
+    _write_vehicle(tmp_path / "vehicle.uff", np.random.default_rng(2027))
+    shipped, made = rig.read_uff(FILES["vehicle"]), rig.read_uff(tmp_path / "vehicle.uff")
+    assert shipped.nodes == made.nodes
+    np.testing.assert_allclose(shipped.frf().frdata, made.frf().frdata, rtol=1e-9)
+    np.testing.assert_allclose(shipped.spectra().frdata, made.spectra().frdata, rtol=1e-9)
+
+
+def _vehicle_paths():
+    from campaign import ACTIVE_NODES, PASSIVE_NODES, vehicle
+    data = rig.read_uff(FILES["vehicle"])
+    mounts = {m: (ACTIVE_NODES[m], PASSIVE_NODES[m]) for m in PASSIVE_NODES}
+    f, active, passive = rig.mount_motions(data, mounts)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", pam.PlausibilityWarning)
+        truth = pam.path_contributions(vehicle(), f, "b_seat_z")
+    return data, mounts, f, active, passive, truth
+
+
+def test_the_mount_stiffness_method_on_the_vehicle_is_as_good_as_the_model_s_rates():
+    from campaign import true_system
+    _, _, f, active, passive, truth = _vehicle_paths()
+    scale = np.abs(truth.forces).max(axis=1, keepdims=True)
+    exact = rig.mount_stiffness_forces(true_system(), f, active, passive)
+    nominal = rig.mount_stiffness_forces(pam.example("park-singh-active"), f, active, passive)
+    # 1 % noise on the motions; the nominal model's vertical rates of m2..m4 are 12, 10 and
+    # 5 % off the truth, and so are its vertical forces there
+    error = np.abs(exact.forces - truth.forces) / scale
+    assert np.median(error) < 0.002 and np.percentile(error, 99) < 0.02
+    z = [exact.channels.index(f"{m}_Z") for m in ("m2", "m3", "m4")]
+    ratio = np.median(np.abs(nominal.forces[z] / exact.forces[z]), axis=1)
+    np.testing.assert_allclose(ratio, [1 / 1.12, 1 / 0.90, 1 / 1.05], rtol=0.02)
+
+
+def test_matrix_inversion_on_the_vehicle_is_within_its_stated_uncertainty():
+    data, mounts, f, _, _, truth = _vehicle_paths()
+    indicators = [o for o in data.frf().output_labels if not o.startswith("301:")]
+    forces = rig.inverse_forces(rig.path_frf(data, mounts, indicators),
+                                data.spectra(indicators), noise=0.01, frf_noise=0.01)
+    z = np.abs(forces.forces - truth.forces) / forces.std
+    # first order, a complex Gaussian: 95 % within 1.731 sigma, 99 % within 2.146
+    assert 0.93 < np.mean(z < 1.731) < 0.98 and np.mean(z < 2.146) > 0.98
+    seat = forces.contributions(rig.path_frf(data, mounts, ["301:+Z"]), "301:+Z", "m")
+    measured = np.asarray(data.spectra(["301:+Z"]).frdata)[0, 0]
+    assert np.median(np.abs(seat.total - measured) / np.abs(measured)) < 0.05
+
+
+def test_the_vehicle_s_true_paths_and_what_each_method_makes_of_them():
+    """The numbers docs/transfer-paths.md states."""
+    from campaign import true_system
+    data, mounts, f, active, passive, truth = _vehicle_paths()
+    seat = rig.path_frf(data, mounts, ["301:+Z"])
+    assert [p for p, _ in truth.ranking()] == ["m2", "m3", "m1", "m4"]
+    nominal = rig.mount_stiffness_forces(pam.example("park-singh-active"), f, active, passive)
+    exact = rig.mount_stiffness_forces(true_system(), f, active, passive)
+    assert [p for p, _ in nominal.contributions(seat, "seat").ranking()] == \
+        ["m3", "m2", "m1", "m4"]
+    assert [p for p, _ in exact.contributions(seat, "seat").ranking()] == \
+        ["m2", "m3", "m1", "m4"]

@@ -554,3 +554,42 @@ def test_the_table_of_a_file_says_what_it_holds(tmp_path):
     assert rows["units"] == "mm" and "t.uff" in text
     bare = rig.read_uff(_write(tmp_path / "si.uff", [_frf_set((2, 3), (1, 3), 1.0)]))
     assert dict(bare.tables()[0].rows)["units"] == "SI (no dataset 164: taken as SI)"
+
+
+def test_spectra_are_written_as_function_type_12_that_pyuff_reads_back(tmp_path):
+    """Operational responses: pyuff writes no type 12, so they are written as 0 and retyped;
+    pyuff reads the file back as spectra with the data and the signed directions given."""
+    import control
+    import pyuff
+    f = np.linspace(5.0, 80.0, 76)
+    y = (np.arange(1, 4)[:, None] * np.exp(1j * f / 10.0)[None]) * 1e-4
+    spectra = control.frd(y[:, None], 2 * np.pi * f, inputs=["operation"],
+                          outputs=["1:+X", "2:-Z", "3:+Y"])
+    path = rig.write_uff(tmp_path / "s.uff", spectra=spectra, spectra_unit="m/s^2",
+                         nodes={1: (0, 0, 0), 2: (1, 0, 0), 3: (0, 1, 0)})
+    sets = [s for s in pyuff.UFF(str(path)).read_sets() if s["type"] == 58]
+    assert [s["func_type"] for s in sets] == [12, 12, 12]
+    assert [s["rsp_dir"] for s in sets] == [1, -3, 2] and [s["ref_dir"] for s in sets] == [0] * 3
+    assert [s["ordinate_spec_data_type"] for s in sets] == [12] * 3
+    np.testing.assert_allclose(np.array([s["data"] for s in sets]), y, rtol=1e-9)
+    read = rig.read_uff(path)
+    np.testing.assert_allclose(np.asarray(read.spectra().frdata), y[:, None], rtol=1e-9)
+    assert read.spectrum_units == {"1:+X": "m/s^2", "2:-Z": "m/s^2", "3:+Y": "m/s^2"}
+    assert read.frf_kind is None                       # spectra are not FRFs
+    with pytest.raises(pam.SystemFileError, match="holds no FRF"):
+        read.frf()
+    with pytest.raises(pam.ModelError, match="not in"):
+        read.spectra(["9:+Z"])
+
+
+def test_a_spectrum_given_twice_is_refused(tmp_path):
+    import control
+    f = np.linspace(5.0, 80.0, 10)
+    spectra = control.frd(np.ones((1, 1, 10)) + 0j, 2 * np.pi * f, inputs=["u"],
+                          outputs=["1:+X"])
+    once = rig.write_uff(tmp_path / "a.uff", spectra=spectra, nodes={1: (0, 0, 0)})
+    text = once.read_text()
+    block = text[text.index("    -1\n    58"):]
+    (tmp_path / "twice.uff").write_text(text + block)
+    with pytest.raises(pam.SystemFileError, match="the spectrum 1:[+]X is also dataset"):
+        rig.read_uff(tmp_path / "twice.uff")

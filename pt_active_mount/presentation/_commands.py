@@ -41,6 +41,7 @@ from ..rig.identification import identify_path
 from ..rig.modal_analysis import identify_modes
 from ..rig.path_file import read_path, write_path
 from ..rig.samples import sample_campaign
+from ..rig.tpa import inverse_forces, mount_motions, mount_stiffness_forces, path_frf
 from ..rig.speed import rpm_frequency_map, tacho_pulses
 from ..rig.uff import read_uff, write_uff
 from ..rig.updating import update_model
@@ -163,9 +164,54 @@ def _actuator(arguments, out):
     print(design.coupling_table(), file=text_out)
 
 
+def _tpa_test(arguments, system, out, text_out):
+    """``tpa --test``: path forces from a test two ways, and their contributions."""
+    mounts = {}
+    for text in arguments.mount:
+        name, _, nodes = text.partition("=")
+        try:
+            active, passive = (int(v) for v in nodes.split(","))
+        except ValueError:
+            raise ModelError(f"--mount {text}: must be MOUNT=ACTIVE,PASSIVE with two node "
+                             "numbers (m1=11,101)") from None
+        _once(mounts, name, "--mount")
+        mounts[name] = (active, passive)
+    if not mounts:
+        raise ModelError("--test: give the nodes of every mount with --mount m1=11,101")
+    test = read_uff(arguments.test)
+    measured = test.spectra([arguments.target])
+    transfer = path_frf(test, mounts, [arguments.target])
+    f, active, passive = mount_motions(test, mounts)
+    by_stiffness = mount_stiffness_forces(system, f, active, passive)
+    indicators = [o for o in test.frf().output_labels if o != arguments.target]
+    by_inversion = inverse_forces(path_frf(test, mounts, indicators), test.spectra(indicators),
+                                  noise=arguments.noise, frf_noise=arguments.frf_noise)
+    unit = test.spectrum_units[arguments.target]
+    results = {"mount stiffness": by_stiffness, "matrix inversion": by_inversion}
+    contributions = {k: v.contributions(transfer, arguments.target, unit)
+                     for k, v in results.items()}
+    target = np.asarray(measured.frdata)[0, 0]
+    rms = float(np.sqrt(np.mean(np.abs(target) ** 2)))
+    if arguments.plot:
+        _save_plot(lambda **options: contributions["mount stiffness"].plot(
+            f_hz=arguments.at, **options), arguments.plot, out=out)
+    if arguments.json:
+        _print_json({"target": arguments.target, "measured_rms": rms,
+                     **{k: {"forces": results[k].as_dict(), "paths": c.as_dict()}
+                        for k, c in contributions.items()}}, out)
+        return
+    print(f"{arguments.test}: {arguments.target} measured, RMS {rms:.4g} {unit}", file=text_out)
+    for method, result in results.items():
+        print("\n" + result.table() + "\n\n" + contributions[method].table(), file=text_out)
+
+
 def _tpa(arguments, out):
     text_out = _stdout_outputs(arguments, out, "plot")
     system = resolve_system(arguments.system)
+    if arguments.test:
+        return _tpa_test(arguments, system, out, text_out)
+    if arguments.mount or arguments.noise is not None or arguments.frf_noise is not None:
+        raise ModelError("--mount, --noise and --frf-noise are for --test")
     if arguments.rpm:
         low, high = arguments.rpm
         if not 0 < low < high:
@@ -522,7 +568,7 @@ def _correlate(arguments, out):
     text_out = _stdout_outputs(arguments, out, "plot")
     system = resolve_system(arguments.system)
     test = read_uff(arguments.test)
-    if test.modes is None and not any(f.kind != "time" for f in test.functions):
+    if test.modes is None and test.frf_kind is None:
         raise ModelError(f"{arguments.test}: holds neither modes (55) nor FRFs (58); nothing to "
                          "correlate")
     summary, blocks = {"system": system.name, "test": arguments.test}, []
@@ -532,7 +578,7 @@ def _correlate(arguments, out):
         blocks.append(modes.table())
         if arguments.plot:
             _save_plot(modes.plot, arguments.plot, out=out)
-    if any(f.kind != "time" for f in test.functions):
+    if test.frf_kind is not None:
         measured = test.frf(test.frf_kind)
         model = model_frfs(system, measured, test.nodes, test.frf_kind)
         frfs = correlate_frfs(model, measured,

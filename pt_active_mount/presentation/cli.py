@@ -132,7 +132,10 @@ _EPILOGS = {
                   "--plot design.png")],
     "tpa": ["tpa car.toml --target b_seat_z --fmin 5 --fmax 60 --points 111",
             "tpa car.toml --target b_seat_z --rpm 900 3000 --order 2 --plot paths.png --json",
-            "tpa car.toml --target b_seat_z --plot paths.png --at '30 Hz'"],
+            "tpa car.toml --target b_seat_z --plot paths.png --at '30 Hz'",
+            ("tpa park-singh-active --test vehicle.uff --mount m1=11,101 --mount m2=12,102 "
+             "--mount m3=13,103 --mount m4=14,104 --target 301:+Z --noise 0.01 "
+             "--frf-noise 0.01")],
     "place": ["place park-singh-passive --rpm 900 6000",
               ("place park-singh-active --rpm 900 6000 --order 2=100 --order '4=30 N*m' "
                "--stroke-limit '0.5 mm' --pairs --plot placement.png --json")],
@@ -240,9 +243,22 @@ def _parser() -> _Parser:
     sub.add_argument("--plot", metavar="FILE.png", help="save commands and targets as a figure")
     sub = _command(commands, "tpa", "transfer path analysis: each mount's contribution to a "
                    "receiver's target, over frequency or an engine order over rpm")
-    sub.add_argument("system", help=_SYSTEM_HELP + " (with a receiver)")
+    sub.add_argument("system", help=_SYSTEM_HELP + " (with a receiver, or with --test the "
+                                                   "powertrain whose K(j w) is used)")
     sub.add_argument("--target", required=True, metavar="OUTPUT",
-                     help="the receiver's displacement b_<name>_<axis>, e.g. b_seat_z")
+                     help="the receiver's displacement b_<name>_<axis> (b_seat_z); with --test "
+                          "a measured DOF, <node>:<direction> (301:+Z)")
+    sub.add_argument("--test", metavar="TEST.uff",
+                     help="operational spectra (58, type 12) and the body's FRFs (58) of a "
+                          "test: path forces by the mount-stiffness method and by matrix "
+                          "inversion, and their contributions to --target")
+    sub.add_argument("--mount", action="append", default=[], metavar="MOUNT=ACTIVE,PASSIVE",
+                     help="with --test: a mount's powertrain-side and body-side nodes "
+                          "(m1=11,101); repeatable")
+    sub.add_argument("--noise", type=float, metavar="REL",
+                     help="with --test: the spectra's relative standard deviation")
+    sub.add_argument("--frf-noise", type=float, metavar="REL",
+                     help="with --test: the FRFs' relative standard deviation")
     _add_grid_options(sub)
     sub.add_argument("--rpm", type=float, nargs=2, metavar=("FROM", "TO"),
                      help="an engine order over this speed range instead of --fmin/--fmax "

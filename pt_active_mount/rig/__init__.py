@@ -65,6 +65,8 @@ _EXPORTS = {
     "mount_stiffness_forces": "rig.tpa",
     "inverse_forces": "rig.tpa",
     "OperationalForces": "rig.tpa",
+    "mount_motions": "rig.tpa",
+    "path_frf": "rig.tpa",
     # rig.correlation
     "MeasuredModes": "rig.correlation",
     "mac": "rig.correlation",

@@ -37,7 +37,8 @@ from ..model.system import require_system
 from ..results import Result, Table
 from ..validation import frequency_grid, real_number
 
-__all__ = ["mount_stiffness_forces", "inverse_forces", "OperationalForces"]
+__all__ = ["mount_stiffness_forces", "inverse_forces", "OperationalForces", "mount_motions",
+           "path_frf"]
 
 _GLOBAL = ("X", "Y", "Z")
 
@@ -133,7 +134,7 @@ class OperationalForces(Result):
             j = int(np.argmax(value))
             rows.append((channel, float(value[j]), float(self.f_hz[j]),
                          float(np.sqrt(np.mean(value ** 2))),
-                         float(self.std[k, j]) if self.std is not None else float("nan")))
+                         float(self.std[k, j]) if self.std is not None else "-"))
         extra = ""
         if self.condition is not None:
             extra = (f"; condition of H {np.min(self.condition):.3g}-"
@@ -260,7 +261,7 @@ def _axis(slot) -> np.ndarray:
 
 
 def inverse_forces(frf, responses, *, rcond: float = 1e-6, keep: int | None = None,
-                   noise: float | None = None,
+                   noise: float | None = None, frf_noise: float | None = None,
                    what: str = "matrix inversion") -> OperationalForces:
     """Path forces by inverting indicator responses: ``f = H^+ y``, regularised by truncated SVD.
 
@@ -279,7 +280,12 @@ def inverse_forces(frf, responses, *, rcond: float = 1e-6, keep: int | None = No
         Keep this many singular values instead (a truncation chosen by the user).
     noise : float, optional
         The responses' relative standard deviation (0.01 = 1 %): gives the forces'
-        standard deviations, ``sqrt(diag(H^+ S H^+^H))`` with ``S`` the response variances.
+        standard deviations to first order, ``sqrt(sum_i |H^+_ci|^2 S_i)`` with ``S_i`` the
+        variance of indicator ``i``.
+    frf_noise : float, optional
+        The FRFs' relative standard deviation, each entry alike: adds
+        ``sum_k (frf_noise |H_ik| |f_k|)^2`` to ``S_i`` (``delta f = H^+ (delta y - delta H
+        f)``).
     what : {"matrix inversion", "blocked forces"}
         What the FRFs make of the forces (a label: the arithmetic is the same).
 
@@ -347,8 +353,134 @@ def inverse_forces(frf, responses, *, rcond: float = 1e-6, keep: int | None = No
     with np.errstate(divide="ignore"):
         condition = np.where(s[:, -1] > 0, s[:, 0] / s[:, -1], np.inf)
     std = None
-    if noise is not None:
-        noise = real_number("noise", noise, minimum=0.0)
-        variance = (noise * np.abs(y)) ** 2                                  # (F, I)
+    if noise is not None or frf_noise is not None:
+        noise = 0.0 if noise is None else real_number("noise", noise, minimum=0.0)
+        frf_noise = 0.0 if frf_noise is None else real_number("frf_noise", frf_noise,
+                                                              minimum=0.0)
+        variance = (noise * np.abs(y)) ** 2 + np.einsum(                      # (F, I)
+            "fik,kf->fi", (frf_noise * np.abs(H)) ** 2, np.abs(forces) ** 2)
         std = np.sqrt(np.einsum("fci,fi->cf", np.abs(pinv) ** 2, variance))
     return OperationalForces(f, channels, forces, what, condition, mask.sum(axis=1), std)
+
+
+def _mount_nodes(mounts) -> dict:
+    if not isinstance(mounts, dict) or not mounts:
+        raise ModelTypeError(f"mounts = {mounts!r:.80}: must be a dict mount -> (active node, "
+                             "passive node or None)")
+    checked = {}
+    for mount, nodes in mounts.items():
+        try:
+            active, passive = nodes
+        except (TypeError, ValueError):
+            raise ModelTypeError(f"mounts[{mount!r}] = {nodes!r}: must be (active node, passive "
+                                 "node or None)") from None
+        checked[str(mount)] = (active, passive)
+    return checked
+
+
+def mount_motions(data, mounts) -> tuple:
+    """The motions on both sides of each mount from a test's spectra (for
+    `mount_stiffness_forces`).
+
+    Parameters
+    ----------
+    data : UffData
+        Its spectra (dataset 58, function type 12) at the nodes named, three translations each
+        (any sense: a ``-X`` channel is negated).
+    mounts : dict
+        Mount -> ``(active node, passive node)``: the node on the powertrain at the mount and
+        the node on the body at its attachment (``None`` for a mount on the rig's ground).
+
+    Returns
+    -------
+    tuple
+        ``(f_hz, active, passive)``: the frequencies and the two dicts of ``(3, frequencies)``
+        global displacements `mount_stiffness_forces` takes.
+
+    See Also
+    --------
+    path_frf : the FRFs over the attachment forces, for `inverse_forces`
+
+    Examples
+    --------
+    >>> from pt_active_mount import rig
+    >>> vehicle = rig.read_uff(rig.sample_campaign()["vehicle"])
+    >>> f, active, passive = rig.mount_motions(vehicle, {"m1": (11, 101)})
+    >>> active["m1"].shape, f[0]
+    ((3, 76), np.float64(5.0))
+    """
+    spectra = data.spectra()
+    names = list(spectra.output_labels)
+    values = np.asarray(spectra.frdata)[:, 0]
+    f = np.asarray(spectra.omega) / (2 * np.pi)
+
+    def motion(mount, node, side):
+        rows = np.zeros((3, f.size), dtype=complex)
+        for axis in range(3):
+            for sign, name in ((1.0, f"{node}:+{'XYZ'[axis]}"), (-1.0, f"{node}:-{'XYZ'[axis]}")):
+                if name in names:
+                    rows[axis] = sign * values[names.index(name)]
+                    break
+            else:
+                raise ModelError(f"mounts[{mount!r}]: the {side} node {node} has no spectrum "
+                                 f"along {'XYZ'[axis]} in {data.source}")
+        return rows
+
+    active, passive = {}, {}
+    for mount, (a, p) in _mount_nodes(mounts).items():
+        active[mount] = motion(mount, a, "active")
+        if p is not None:
+            passive[mount] = motion(mount, p, "passive")
+    return f, active, passive
+
+
+def path_frf(data, mounts, outputs=None):
+    """A test's FRFs over the forces at the mounts' attachments, inputs named as path forces.
+
+    Parameters
+    ----------
+    data : UffData
+        FRFs whose references are the attachment nodes along X, Y and Z (any sense).
+    mounts : dict
+        Mount -> ``(active node, passive node)`` as in `mount_motions`; the passive nodes are
+        the references.
+    outputs : sequence of str, optional
+        The response DOFs (`dof_name`); default every response of the FRFs.
+
+    Returns
+    -------
+    control.FrequencyResponseData
+        Receptances (m/N), inputs ``<mount>_<X|Y|Z>``: for `inverse_forces` (indicators) and
+        `OperationalForces.contributions` (a target).
+
+    See Also
+    --------
+    mount_motions : the motions on both sides of the mounts
+    inverse_forces : the forces from indicator responses
+
+    Examples
+    --------
+    >>> from pt_active_mount import rig
+    >>> vehicle = rig.read_uff(rig.sample_campaign()["vehicle"])
+    >>> rig.path_frf(vehicle, {"m1": (11, 101)}, ["301:+Z"]).input_labels
+    ['m1_X', 'm1_Y', 'm1_Z']
+    """
+    measured = data.frf("receptance", outputs=outputs)
+    inputs = list(measured.input_labels)
+    H = np.asarray(measured.frdata)
+    columns, channels = [], []
+    for mount, (_, passive) in _mount_nodes(mounts).items():
+        if passive is None:
+            raise ModelError(f"mounts[{mount!r}]: no passive node; the FRFs are over forces "
+                             "at the attachments")
+        for axis in "XYZ":
+            for sign, name in ((1.0, f"{passive}:+{axis}"), (-1.0, f"{passive}:-{axis}")):
+                if name in inputs:
+                    columns.append(sign * H[:, inputs.index(name)])
+                    break
+            else:
+                raise ModelError(f"mounts[{mount!r}]: no FRF over a force at node {passive} "
+                                 f"along {axis} in {data.source}")
+            channels.append(f"{mount}_{axis}")
+    return control.frd(np.stack(columns, axis=1), measured.omega, inputs=channels,
+                       outputs=list(measured.output_labels))

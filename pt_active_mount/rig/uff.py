@@ -75,6 +75,8 @@ _ROTATIONAL = {"displacement": "rad", "velocity": "rad/s", "acceleration": "rad/
 _FRF_KIND = {"displacement": "receptance", "velocity": "mobility",
              "acceleration": "accelerance"}
 _PER_TIME = {"receptance": "", "mobility": "/s", "accelerance": "/s^2"}
+#: The kinds of function that are FRFs (the others: "time", "spectrum").
+_FRF_KINDS = tuple(_FRF_KIND.values())
 
 
 def _frf_unit(kind: str, response: int, reference: int) -> str:
@@ -134,13 +136,14 @@ class UffFunction:
     Attributes
     ----------
     kind : str
-        ``"receptance"``, ``"mobility"``, ``"accelerance"`` (FRFs) or ``"time"``.
+        ``"receptance"``, ``"mobility"``, ``"accelerance"`` (FRFs), ``"time"`` or
+        ``"spectrum"`` (complex amplitudes at frequencies: operational responses).
     quantity : str
         What the ordinate measures (``"acceleration"``, ``"force"``, ...).
     response, reference : tuple of (int, int)
-        ``(node, direction)``; the reference is ``(0, 0)`` for a time history.
+        ``(node, direction)``; the reference is ``(0, 0)`` for a time history or spectrum.
     x : ndarray
-        Frequencies (Hz) of an FRF, times (s) of a time history.
+        Frequencies (Hz) of an FRF or spectrum, times (s) of a time history.
     data : ndarray
         The values, SI (complex for an FRF).
     unit : str
@@ -204,7 +207,7 @@ class UffData(Result):
     def frf_kind(self) -> str | None:
         """The kind of the file's FRFs: as measured when they share one, else
         ``"receptance"``; ``None`` without FRFs."""
-        kinds = {f.kind for f in self.functions if f.kind != "time"}
+        kinds = {f.kind for f in self.functions if f.kind in _FRF_KINDS}
         return None if not kinds else kinds.pop() if len(kinds) == 1 else "receptance"
 
     @property
@@ -213,7 +216,7 @@ class UffData(Result):
         FRFs of rotations or over moments, the unit when they share one, else ``"SI"``."""
         kind = self.frf_kind
         units = {_frf_unit(kind, f.response[1], f.reference[1]) for f in self.functions
-                 if f.kind != "time"}
+                 if f.kind in _FRF_KINDS}
         return "" if kind is None else units.pop() if len(units) == 1 else "SI"
 
     def frf(self, kind: str = "receptance", outputs=None, inputs=None):
@@ -231,7 +234,7 @@ class UffData(Result):
         control.FrequencyResponseData
             Outputs and inputs named ``"<node>:<direction>"``.
         """
-        frfs = [f for f in self.functions if f.kind != "time"]
+        frfs = [f for f in self.functions if f.kind in _FRF_KINDS]
         if not frfs:
             raise SystemFileError(f"{self.source}: holds no FRF (dataset 58 of function type 4)")
         if kind not in ("receptance", "mobility", "accelerance", "as measured"):
@@ -290,6 +293,44 @@ class UffData(Result):
                                       f"differs from dataset {series[0].dataset}'s")
         return ChannelData(t, {dof_name(*f.response): f.data.real for f in series},
                            {dof_name(*f.response): f.unit for f in series}, name=self.source)
+
+    def spectra(self, outputs=None):
+        """The spectra (dataset 58, function type 12) as one named
+        ``control.FrequencyResponseData``: operational responses, one input ``"operation"``.
+
+        Parameters
+        ----------
+        outputs : sequence of str, optional
+            The response DOF names (`dof_name`) to take; default all.
+
+        Returns
+        -------
+        control.FrequencyResponseData
+            Outputs named ``"<node>:<direction>"``, complex amplitudes in SI (`spectrum_units`).
+        """
+        series = [f for f in self.functions if f.kind == "spectrum"]
+        if not series:
+            raise SystemFileError(f"{self.source}: holds no spectrum (dataset 58 of function "
+                                  "type 12)")
+        grid = series[0].x
+        for f in series[1:]:
+            if f.x.shape != grid.shape or not np.allclose(f.x, grid, rtol=1e-9):
+                raise SystemFileError(f"{self.source}: dataset {f.dataset} (58): its frequencies "
+                                      f"differ from dataset {series[0].dataset}'s; spectra "
+                                      "taken together need one grid")
+        table = {dof_name(*f.response): f for f in series}
+        outputs = list(table) if outputs is None else list(outputs)
+        unknown = [o for o in outputs if o not in table]
+        if unknown:
+            raise ModelError(f"spectra {unknown}: not in {self.source} (it has "
+                             f"{list(table)[:12]})")
+        data = np.array([table[o].data for o in outputs])[:, None, :]
+        return control.frd(data, 2 * np.pi * grid, inputs=["operation"], outputs=outputs)
+
+    @property
+    def spectrum_units(self) -> dict:
+        """Response DOF name -> the SI unit of its spectrum."""
+        return {dof_name(*f.response): f.unit for f in self.functions if f.kind == "spectrum"}
 
     def receptance_receiver(self, names: dict, name: str = "receiver") -> ReceptanceReceiver:
         """A measured body receptance (translations, m/N) as a `ReceptanceReceiver`.
@@ -394,8 +435,8 @@ def _ordinate(where, record, prefix, direction, units) -> tuple:
 def _function(source, index, record, units) -> UffFunction | None:
     where = f"{source}: dataset {index} (58)"
     func_type = int(_field(where, record, "func_type"))
-    if func_type not in (1, 4):
-        return None                                 # spectra, coherence: not read
+    if func_type not in (1, 4, 12):
+        return None                                 # auto/cross spectra, coherence: not read
     x = np.asarray(_field(where, record, "x"), dtype=float)
     data = np.asarray(_field(where, record, "data"))
     if x.shape != data.shape or x.ndim != 1 or x.size < 2:
@@ -414,6 +455,10 @@ def _function(source, index, record, units) -> UffFunction | None:
     if func_type == 1:
         return UffFunction("time", quantity, response, (0, 0), x,
                            data.real * factor + offset, unit, index)
+    if func_type == 12:
+        # a spectrum: complex amplitudes at frequencies (an offset has no meaning there)
+        return UffFunction("spectrum", quantity, response, (0, 0), x,
+                           np.asarray(data, dtype=complex) * factor, unit, index)
     reference = (int(_field(where, record, "ref_node")), int(_field(where, record, "ref_dir")))
     if reference[1] not in _CHANNEL_DIRECTIONS:
         raise SystemFileError(f"{where}: field 'ref_dir' = {reference[1]}: must be 1..6, its "
@@ -547,9 +592,11 @@ def read_uff(path, geometry=None, partial: bool = False) -> UffData:
             function = _function(source, index, record, scope)
             if function is None:
                 continue
-            key = (function.kind == "time", function.response, function.reference)
+            group = function.kind if function.kind in ("time", "spectrum") else "frf"
+            key = (group, function.response, function.reference)
             if key in seen:
-                what = (f"time channel {dof_name(*function.response)}" if key[0] else
+                what = (f"{'time channel' if group == 'time' else 'spectrum'} "
+                        f"{dof_name(*function.response)}" if group != "frf" else
                         f"FRF of {dof_name(*function.response)} over "
                         f"{dof_name(*function.reference)}")
                 raise SystemFileError(f"{source}: dataset {index} (58): the {what} is also "
@@ -699,8 +746,8 @@ def _nodes(source: str, records, scopes) -> dict:
     return nodes
 
 
-def write_uff(path, *, modes=None, frf=None, nodes=None, time=None,
-              name: str = "pt_active_mount") -> pathlib.Path:
+def write_uff(path, *, modes=None, frf=None, nodes=None, time=None, spectra=None,
+              spectra_unit: str = "m", name: str = "pt_active_mount") -> pathlib.Path:
     """Write model results (or test data) as a UFF file, SI units, with pyuff.
 
     Parameters
@@ -719,6 +766,11 @@ def write_uff(path, *, modes=None, frf=None, nodes=None, time=None,
     time : ChannelData, optional
         Time histories with channels named ``"<node>:<direction>"``: datasets 58 of function
         type 1 (displacement in m, or the unit of the channel).
+    spectra : control.FrequencyResponseData, optional
+        Operational responses (one input, outputs named ``"<node>:<direction>"``): datasets
+        58 of function type 12 (spectrum), complex, in ``spectra_unit``.
+    spectra_unit : str
+        The SI unit of ``spectra`` (``"m"``, ``"m/s"``, ``"m/s^2"``, ``"N"``, ``"Pa"``...).
     name : str
         The model name in the header (151).
 
@@ -787,6 +839,8 @@ def write_uff(path, *, modes=None, frf=None, nodes=None, time=None,
                 **{f"r{c}": components[c] for c in range(1, 4)}))
     if frf is not None:
         sets += _frf_sets(pyuff, frf)
+    if spectra is not None:
+        sets += _spectrum_sets(pyuff, spectra, spectra_unit)
     if time is not None:
         if not isinstance(time, ChannelData):
             raise ModelTypeError(f"time = {time!r:.80}: must be ChannelData")
@@ -809,6 +863,8 @@ def write_uff(path, *, modes=None, frf=None, nodes=None, time=None,
             scratch_file = os.path.join(scratch, "written.uff")
             pyuff.UFF(scratch_file).write_sets(sets, mode="overwrite")
             data = pathlib.Path(scratch_file).read_bytes()
+            if spectra is not None:
+                data = _spectrum_types(data)
     except OSError as error:
         raise OutputError(f"path = {str(target)!r}: cannot be written "
                           f"({error.strerror or error})") from None
@@ -844,6 +900,52 @@ def _parse_dof(where, label) -> tuple:
         return _dof_label(label)
     except ModelError as error:
         raise ModelError(f"{where}: {error}") from None
+
+
+#: The first word of a spectrum's record 1 as written (what `_spectrum_types` looks for).
+_SPECTRUM_ID = "spectrum"
+
+
+def _spectrum_types(data: bytes) -> bytes:
+    """Each written spectrum's function type (record 6, columns 1-5) set from 0 to 12."""
+    lines = data.split(b"\n")
+    for k, line in enumerate(lines[:-6]):
+        if lines[k - 1].strip() == b"58" and line.startswith(_SPECTRUM_ID.encode() + b" "):
+            record = lines[k + 5]
+            if record[:5].strip() != b"0":
+                raise OutputError(f"a spectrum's record 6 reads {record[:20]!r}: not the "
+                                  "function type 0 written; nothing was written")
+            lines[k + 5] = b"%5d" % 12 + record[5:]
+    return b"\n".join(lines)
+
+
+def _spectrum_sets(pyuff, spectra, unit) -> list:
+    if not isinstance(spectra, control.FrequencyResponseData) or spectra.ninputs != 1:
+        raise ModelTypeError(f"spectra = {spectra!r:.80}: must be a "
+                             "control.FrequencyResponseData with one input (the operation)")
+    if unit not in _TYPE_OF_UNIT:
+        raise ModelError(f"spectra_unit = {unit!r}: dataset 58 has no data type for it; the "
+                         f"units written are {sorted(u for u in _TYPE_OF_UNIT if u)}")
+    f = np.asarray(spectra.omega) / (2 * np.pi)
+    data = np.asarray(spectra.frdata)[:, 0]
+    if not np.all(np.isfinite(data)):
+        a, k = (int(i[0]) for i in np.nonzero(~np.isfinite(data)))
+        raise ModelError(f"spectra: {spectra.output_labels[a]} is {data[a, k]} at {f[k]:.6g} "
+                         "Hz; UFF 58 holds finite numbers")
+    sets = []
+    for a, out in enumerate(spectra.output_labels):
+        node, direction = _parse_dof("spectra output", out)
+        # pyuff writes function types 0-4, 6 and 9 only: written as 0 ("general") and
+        # turned into 12 ("spectrum") in the file by `_spectrum_types` (pyuff reads it back)
+        sets.append(pyuff.prepare_58(
+            binary=0, func_type=0, id1=f"{_SPECTRUM_ID} {out}", rsp_node=node,
+            rsp_dir=direction,
+            ref_node=0, ref_dir=0,
+            abscissa_spacing=0 if f.size < 2 or np.ptp(np.diff(f)) > 1e-9 * f[-1] else 1,
+            abscissa_spec_data_type=18, ordinate_spec_data_type=_TYPE_OF_UNIT[unit],
+            orddenom_spec_data_type=0, ordinate_axis_units_lab=unit,
+            data=data[a].astype(complex), x=f))
+    return sets
 
 
 def _frf_sets(pyuff, frf) -> list:
