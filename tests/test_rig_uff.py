@@ -593,3 +593,50 @@ def test_a_spectrum_given_twice_is_refused(tmp_path):
     (tmp_path / "twice.uff").write_text(text + block)
     with pytest.raises(pam.SystemFileError, match="the spectrum 1:[+]X is also dataset"):
         rig.read_uff(tmp_path / "twice.uff")
+
+
+def test_spectra_in_mm_read_in_metres(tmp_path):
+    import pyuff
+
+    from pt_active_mount.rig.uff import _SPECTRUM_ID, _spectrum_types
+    f = np.linspace(5.0, 80.0, 10)
+    data = (1.0 + 2.0j) * np.ones(10)                                  # mm
+    sets = [pyuff.prepare_164(units_code=5, units_description="mm", temp_mode=1,
+                              length=1000.0, force=1.0, temp=1.0, temp_offset=273.15),
+            pyuff.prepare_58(binary=0, func_type=0, id1=f"{_SPECTRUM_ID} 1:+Z", rsp_node=1,
+                             rsp_dir=3, ref_node=0, ref_dir=0, abscissa_spacing=1,
+                             abscissa_spec_data_type=18, ordinate_spec_data_type=8,
+                             orddenom_spec_data_type=0, data=data, x=f)]
+    pyuff.UFF(str(tmp_path / "mm.uff")).write_sets(sets, mode="overwrite")
+    (tmp_path / "mm.uff").write_bytes(_spectrum_types((tmp_path / "mm.uff").read_bytes()))
+    read = rig.read_uff(tmp_path / "mm.uff")
+    np.testing.assert_allclose(np.asarray(read.spectra().frdata)[0, 0], data / 1000.0)
+    assert read.spectrum_units == {"1:+Z": "m"}
+
+
+def test_tpa_reads_channels_and_references_in_either_sense(tmp_path):
+    """A -X accelerometer or a force along -Y: the data negated, the motions and FRFs alike."""
+    import control
+    vehicle = rig.read_uff(rig.sample_campaign()["vehicle"])
+    mounts = {"m1": (11, 101), "m2": (12, 102)}
+    spectra, frf = vehicle.spectra(), vehicle.frf()
+    flip_out = {"11:+X": "11:-X", "101:+Y": "101:-Y"}
+    flip_in = {"101:+Y": "101:-Y", "102:+Z": "102:-Z"}
+    outputs = [flip_out.get(o, o) for o in spectra.output_labels]
+    signs = np.array([-1.0 if o in flip_out else 1.0 for o in spectra.output_labels])
+    flipped_spectra = control.frd(np.asarray(spectra.frdata) * signs[:, None, None],
+                                  spectra.omega, inputs=["operation"], outputs=outputs)
+    inputs = [flip_in.get(i, i) for i in frf.input_labels]
+    column = np.array([-1.0 if i in flip_in else 1.0 for i in frf.input_labels])
+    flipped_frf = control.frd(np.asarray(frf.frdata) * column[None, :, None], frf.omega,
+                              inputs=inputs, outputs=list(frf.output_labels))
+    path = rig.write_uff(tmp_path / "flipped.uff", spectra=flipped_spectra, frf=flipped_frf,
+                         nodes=vehicle.nodes)
+    flipped = rig.read_uff(path)
+    for a, b in zip(rig.mount_motions(vehicle, mounts), rig.mount_motions(flipped, mounts)):
+        if isinstance(a, dict):
+            for mount in a:
+                np.testing.assert_allclose(b[mount], a[mount], rtol=1e-9)
+    np.testing.assert_allclose(np.asarray(rig.path_frf(flipped, mounts, ["301:+Z"]).frdata),
+                               np.asarray(rig.path_frf(vehicle, mounts, ["301:+Z"]).frdata),
+                               rtol=1e-9)
