@@ -137,6 +137,14 @@ def frequency_grid(f_hz) -> np.ndarray:
     return f
 
 
+def engine_speeds(rpm) -> np.ndarray:
+    """``rpm`` as a validated 1-D float array of engine speeds: finite and > 0 rev/min."""
+    speeds = np.atleast_1d(float_array("rpm", rpm, "must be engine speeds, rev/min"))
+    if speeds.ndim != 1 or not speeds.size or not np.all(np.isfinite(speeds) & (speeds > 0.0)):
+        raise ModelError(f"rpm = {rpm!r:.60}: engine speeds must be finite and > 0 (rev/min)")
+    return speeds
+
+
 def uniform_steps(t: np.ndarray) -> bool:
     """Whether increasing times ``t`` are equally spaced, to what their floats can hold.
 

@@ -23,7 +23,7 @@ from ..errors import ModelError, ModelTypeError
 from ..model.body import AXES
 from ..model.system import require_system
 from ..results import Result, Table
-from ..validation import float_array, frequency_grid, real_number
+from ..validation import engine_speeds, frequency_grid, real_number
 from .harmonic import harmonic_response
 
 __all__ = ["path_contributions", "order_path_contributions", "PathContributions",
@@ -336,9 +336,7 @@ def order_path_contributions(system, rpm, order: float, target: str, torque=100.
     >>> tpa.f_hz.tolist()
     [20.0, 30.0]
     """
-    speeds = np.atleast_1d(float_array("rpm", rpm, "must be engine speeds, rev/min"))
-    if speeds.ndim != 1 or not np.all(np.isfinite(speeds) & (speeds > 0.0)):
-        raise ModelError(f"rpm = {rpm!r:.60}: engine speeds must be finite and > 0 (rev/min)")
+    speeds = engine_speeds(rpm)
     order = real_number("order", order, minimum=0.0, strict=True)
     result = path_contributions(system, order * speeds / 60.0, target, torque,
                                 transfer=transfer, unit=unit, method=method)

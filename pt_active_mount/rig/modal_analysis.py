@@ -316,10 +316,7 @@ def identify_modes(frf, coordinates=None, *, kind: str | None = None, band_hz=No
                           np.sum(np.abs(channels) ** 2)))
     matrices = residues.T.reshape(poles.size, len(outputs), len(inputs))
     shapes, drives = _shapes(matrices, poles, outputs, inputs)
-    modes = MeasuredModes(f_r, zeta_r, shapes, outputs,
-                          {node: coordinates[node] for node, _ in outputs
-                           if node in coordinates} | {n: coordinates[n] for n in coordinates},
-                          name=name)
+    modes = MeasuredModes(f_r, zeta_r, shapes, outputs, coordinates, name=name)
     return ModalIdentification(
         modes, measured, band, orders, tuple(lam for lam, _ in found),
         tuple(np.asarray(c) for c in codes), tolerances, min_stable,

@@ -36,7 +36,7 @@ from ..errors import ModelError, ModelTypeError
 from ..model.body import AXES
 from ..model.system import require_system
 from ..results import Result, Table
-from ..validation import float_array, name_selection, real_number
+from ..validation import engine_speeds, name_selection, real_number
 
 __all__ = ["place_actuators", "ActuatorPlacement"]
 
@@ -259,9 +259,7 @@ def place_actuators(system, rpm, *, orders=None, cylinders: int = 4, strokes: in
     (78, ('m1_z', 'm2_z'))
     """
     system = require_system(system)
-    speeds = np.atleast_1d(float_array("rpm", rpm, "must be engine speeds, rev/min"))
-    if speeds.ndim != 1 or not np.all(np.isfinite(speeds) & (speeds > 0.0)):
-        raise ModelError(f"rpm = {rpm!r:.60}: engine speeds must be finite and > 0 (rev/min)")
+    speeds = engine_speeds(rpm)
     orders = _orders(orders, cylinders, strokes)
     targets = name_selection("targets", targets, system.output_names, (system.roll_dof,),
                              "outputs")
