@@ -109,6 +109,7 @@ def test_the_campaign_s_frfs_give_the_true_system_s_modes():
     pairs = rig.correlate_modes(campaign.true_system(), ema.modes)
     assert len(pairs.pairs) == 7 and pairs.pair_mac.min() > 0.998
     assert not ema.scaled                                   # no reference is a response
+    assert ema.kind == "accelerance"                        # as measured, fitted as receptance
     np.testing.assert_allclose(np.abs(ema.modes.shapes).max(axis=0), 1.0)
 
 

@@ -68,7 +68,7 @@ def _measured(frf, coordinates, kind):
         if coordinates is not None or kind is not None:
             raise ModelError("identify_modes: a UffData brings its nodes and FRF kind; give "
                              "coordinates and kind only with a FrequencyResponseData")
-        return frf.frf("receptance"), _coordinates(frf.nodes), "receptance"
+        return frf.frf("receptance"), _coordinates(frf.nodes), frf.frf_kind
     if not isinstance(frf, control.FrequencyResponseData):
         raise ModelTypeError(f"frf = {frf!r:.80}: must be UffData (read_uff) or a "
                              "control.FrequencyResponseData named '<node>:<direction>'")
