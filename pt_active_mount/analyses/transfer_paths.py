@@ -120,7 +120,7 @@ class PathContributions(Result):
 
     @property
     def paths(self) -> tuple:
-        """The mounts, in the order of `channels`."""
+        """The mounts, in the order of ``channels``."""
         return tuple(dict.fromkeys(c.rsplit("_", 1)[0] for c in self.channels))
 
     def by_path(self) -> dict:
@@ -135,8 +135,8 @@ class PathContributions(Result):
         Parameters
         ----------
         f_hz : float, optional
-            At this frequency (the nearest computed), |contribution|; default the RMS over
-            all frequencies.
+            At this frequency (the nearest computed), the magnitude of each contribution;
+            default the RMS over all frequencies.
         """
         paths = self.by_path()
         if f_hz is None:

@@ -22,9 +22,9 @@ def plot_path_contributions(contributions, f_hz=None, figure=None, *, ax=None, t
     ----------
     contributions : PathContributions
     f_hz : float, optional
-        Bars of |contribution| per path (and the target's total) at this frequency, Hz (the
-        nearest computed); default each path and the total over frequency (over rpm for an
-        engine order), log magnitude.
+        Bars of the magnitude of each path's contribution (and the target's total) at this
+        frequency, Hz (the nearest computed); default each path and the total over
+        frequency (over rpm for an engine order), log magnitude.
     figure : matplotlib.figure.Figure, optional
         Draw into this figure (default: a new one).
     ax : matplotlib.axes.Axes or array of Axes, optional

@@ -100,7 +100,7 @@ class OperationalForces(Result):
         Parameters
         ----------
         transfer : control.FrequencyResponseData
-            One output (the target), inputs named as `channels` (any subset; a channel
+            One output (the target), inputs named as ``channels`` (any subset; a channel
             without a transfer contributes nothing and is refused), on the forces'
             frequencies.
         target : str

@@ -59,7 +59,7 @@ class ActuatorPlacement(Result):
     coupling_db : ndarray
         Per candidate: the level of the most moving other CG motion over the run with the
         actuator, dB re the largest motion of its kind (translation, rotation) without it
-        (0 dB: it moves as much as the largest passive one); `coupled` names it.
+        (0 dB: it moves as much as the largest passive one); ``coupled`` names it.
     coupled : tuple of str
     peak_stroke : ndarray
         Per candidate: the largest command over the run, m (the largest actuator's for a pair).
@@ -78,7 +78,7 @@ class ActuatorPlacement(Result):
         The CG motions that are not targets.
     other_levels_db : ndarray
         ``(candidates, others)``: each one's level over the run with the actuator, dB re the
-        largest passive motion of its kind (`coupling_db` is the largest).
+        largest passive motion of its kind (``coupling_db`` is the largest).
     system : MountingSystem
 
     Examples
