@@ -640,3 +640,28 @@ def test_tpa_reads_channels_and_references_in_either_sense(tmp_path):
     np.testing.assert_allclose(np.asarray(rig.path_frf(flipped, mounts, ["301:+Z"]).frdata),
                                np.asarray(rig.path_frf(vehicle, mounts, ["301:+Z"]).frdata),
                                rtol=1e-9)
+
+
+def test_what_the_reader_skips_it_says(tmp_path):
+    """Coherence and auto spectra (58 types 6 and 2) and elements (2412) are not read; the
+    data and its table list them, so nothing is lost silently."""
+    import pyuff
+    f = np.linspace(1.0, 10.0, 10)
+    sets = [pyuff.prepare_2411(node_nums=np.array([1, 2]), def_cs=np.ones(2, dtype=int),
+                               disp_cs=np.ones(2, dtype=int), color=np.ones(2, dtype=int),
+                               x=np.zeros(2), y=np.zeros(2), z=np.array([0.0, 1.0])),
+            pyuff.prepare_2412(element_nums=np.array([1]), fe_descriptor=np.array([11]),
+                               phys_table=np.array([1]), mat_table=np.array([1]),
+                               color=np.array([1]), num_nodes=np.array([2]),
+                               nodes_nums=[np.array([1, 2])])]
+    for func_type in (6, 2):
+        sets.append(pyuff.prepare_58(binary=0, func_type=func_type, rsp_node=1, rsp_dir=3,
+                                     ref_node=2, ref_dir=3, abscissa_spacing=1,
+                                     abscissa_spec_data_type=18, ordinate_spec_data_type=1,
+                                     orddenom_spec_data_type=0, data=np.ones(10), x=f))
+    pyuff.UFF(str(tmp_path / "skip.uff")).write_sets(sets, mode="overwrite")
+    data = rig.read_uff(tmp_path / "skip.uff")
+    assert data.skipped == ((1, "dataset 2412"), (2, "dataset 58 of function type 6 (coherence)"),
+                            (3, "dataset 58 of function type 2 (auto spectrum)"))
+    assert "not read: dataset 58 of function type 6 (coherence)" in data.table()
+    assert len(data.nodes) == 2 and data.functions == ()

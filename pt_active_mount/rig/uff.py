@@ -75,6 +75,14 @@ _ROTATIONAL = {"displacement": "rad", "velocity": "rad/s", "acceleration": "rad/
 _FRF_KIND = {"displacement": "receptance", "velocity": "mobility",
              "acceleration": "accelerance"}
 _PER_TIME = {"receptance": "", "mobility": "/s", "accelerance": "/s^2"}
+#: The datasets read; any other is listed in `UffData.skipped`.
+_READ_TYPES = (151, 164, 15, 2411, 55, 58)
+#: Dataset 58 function types not read, by name (for `UffData.skipped`).
+_FUNCTION_TYPES = {0: "general", 2: "auto spectrum", 3: "cross spectrum", 5: "transmissibility",
+                   6: "coherence", 7: "auto correlation", 8: "cross correlation",
+                   9: "power spectral density", 10: "energy spectral density",
+                   11: "probability density function", 13: "probability density function",
+                   14: "cumulative distribution function", 15: "cumulative distribution function"}
 #: The kinds of function that are FRFs (the others: "time", "spectrum").
 _FRF_KINDS = tuple(_FRF_KIND.values())
 
@@ -187,6 +195,9 @@ class UffData(Result):
     functions : tuple of UffFunction
     modes : MeasuredModes or None
         The dataset 55 modes, with the coordinates of their nodes.
+    skipped : tuple of (int, str)
+        The datasets the file holds that are not read (their position and what they are:
+        elements, coherence, auto spectra, ...); the table lists them.
 
     Examples
     --------
@@ -202,6 +213,7 @@ class UffData(Result):
     nodes: dict
     functions: tuple
     modes: object = field(default=None)
+    skipped: tuple = ()
 
     @property
     def frf_kind(self) -> str | None:
@@ -378,6 +390,11 @@ class UffData(Result):
                                        f"{len(self.modes.dofs)} DOFs, "
                                        f"{self.modes.frequencies_hz.min():.3g}-"
                                        f"{self.modes.frequencies_hz.max():.3g} Hz"))
+        if self.skipped:
+            counts = {}
+            for _, what in self.skipped:
+                counts[what] = counts.get(what, 0) + 1
+            rows += [(f"not read: {what}", count) for what, count in counts.items()]
         return (Table(f"UFF {self.header.get('model_name', '') or self.source}",
                       ("content", "value"), tuple(rows)),)
 
@@ -587,10 +604,16 @@ def read_uff(path, geometry=None, partial: bool = False) -> UffData:
             raise SystemFileError(f"{other}: geometry = this file, but it holds no nodes "
                                   "(dataset 15 or 2411)")
     functions, seen = [], {}
+    skipped = [(index, f"dataset {record.get('type')}") for index, record in records
+               if record.get("type") not in _READ_TYPES]
     for (index, record), scope in zip(records, scopes):
         if record.get("type") == 58:
             function = _function(source, index, record, scope)
             if function is None:
+                kind = int(record.get("func_type", -1))
+                skipped.append((index, f"dataset 58 of function type {kind}"
+                                + (f" ({_FUNCTION_TYPES[kind]})" if kind in _FUNCTION_TYPES
+                                   else "")))
                 continue
             group = function.kind if function.kind in ("time", "spectrum") else "frf"
             key = (group, function.response, function.reference)
@@ -606,7 +629,8 @@ def read_uff(path, geometry=None, partial: bool = False) -> UffData:
             functions.append(function)
     modes = _modes(source, [(i, r, u) for (i, r), u in zip(records, scopes)
                             if r.get("type") == 55], nodes)
-    return UffData(source, header, units, nodes, tuple(functions), modes)
+    return UffData(source, header, units, nodes, tuple(functions), modes,
+                   tuple(sorted(skipped)))
 
 
 #: A UFF dataset's delimiter: ``    -1`` at the end of a line (a binary 58b's data run into
