@@ -3,6 +3,7 @@ the gallery of examples/ (sphinx-gallery, every script run at build time) and th
 line's reference (its own ``--help``, written at build time)."""
 
 import pathlib
+import re
 import sys
 
 import pt_active_mount
@@ -108,8 +109,28 @@ def _by_suffix(app, env, node, contnode):
                         matches[0])
 
 
+#: A warning as Python prints it: ``<file>:<line>: <Kind>: <message>``, then the source line.
+_WARNING = re.compile(r"^( *)\S+\.py:\d+: (\w+Warning): (.*)\n\1  \S.*\n", re.M)
+
+
+def _no_machine_paths(app, docname, source):
+    """The gallery's pages name no path of this machine: a warning is its kind and message
+    (not the file and line that raised it), the scripts' output folder is OUTPUT_DIR and a
+    shipped file is named from the package (``pt_active_mount/rig/data/...``)."""
+    if docname.startswith("auto_examples/"):
+        import _gallery
+
+        text = _WARNING.sub(r"\1\2: \3\n", source[0])
+        # the output folder of this build or of an earlier one (a page it did not rerun)
+        text = re.sub(r"\S*" + re.escape(_gallery.OUTPUT.name.rsplit("-", 1)[0]) + r"-[^/\s]+",
+                      "OUTPUT_DIR", text)
+        source[0] = text.replace(str(pathlib.Path(pt_active_mount.__file__).parent),
+                                 "pt_active_mount")
+
+
 def setup(app):
     app.connect("builder-inited", _cli_reference)
     app.connect("missing-reference", _by_suffix)
+    app.connect("source-read", _no_machine_paths)
 
 suppress_warnings = ["myst.xref_missing"]
