@@ -324,3 +324,22 @@ def test_scikit_rf_vector_fitting_finds_the_same_poles(tmp_path):
     # damped mode, 1e-4 for the others) and 2 % in damping
     np.testing.assert_allclose(f_peer[nearest], ema.modes.frequencies_hz, rtol=3e-4)
     np.testing.assert_allclose(zeta_peer[nearest], ema.modes.damping_ratios, rtol=0.02)
+
+
+def test_the_stabilisation_diagram_draws_every_pole_by_its_class_and_the_modes():
+    import matplotlib
+    matplotlib.use("Agg")
+    from pt_active_mount.presentation.rig_plots import _STABILISATION_MARKERS
+    ema = rig.identify_modes(_frd(RESPONSES, [(1, 3)]), NODES, kind="receptance")
+    axis = rig.plot_stabilisation(ema).axes[0, 0]
+    lines = {line.get_label(): line for line in axis.get_lines()}
+    for code, (_, _, legend) in _STABILISATION_MARKERS.items():
+        f = np.concatenate([np.abs(p[c == code]) / (2 * np.pi)
+                            for p, c in zip(ema.poles, ema.codes)])
+        n = np.concatenate([[o] * int((c == code).sum()) for o, c in zip(ema.orders, ema.codes)])
+        np.testing.assert_allclose(lines[legend].get_xdata(), f)
+        np.testing.assert_array_equal(lines[legend].get_ydata(), n)
+    # the selected modes: vertical lines across the axes (axvline: y from 0 to 1)
+    verticals = [line for line in axis.get_lines() if list(line.get_ydata()) == [0, 1]]
+    np.testing.assert_allclose(sorted(line.get_xdata()[0] for line in verticals),
+                               ema.modes.frequencies_hz)

@@ -327,3 +327,26 @@ def test_pyfbs_gives_the_same_forces(tmp_path, keep):
     peer = json.loads(done.stdout.strip().splitlines()[-1])
     theirs = (np.array(peer["re"]) + 1j * np.array(peer["im"])).T
     np.testing.assert_allclose(ours.forces, theirs, rtol=1e-9, atol=1e-12 * np.abs(theirs).max())
+
+
+def test_the_force_plot_draws_the_forces_and_the_condition():
+    import matplotlib
+    matplotlib.use("Agg")
+    outputs, y, _, _ = _operation()
+    forces = rig.inverse_forces(_receiver_frfs(outputs), _frd(y[:, None], ["operation"], outputs))
+    top, bottom = rig.plot_path_forces(forces).axes[:, 0]
+    for line, value in zip(top.get_lines(), forces.forces):
+        np.testing.assert_allclose(line.get_ydata(), np.abs(value))
+    assert [line.get_label() for line in top.get_lines()] == list(forces.channels)
+    np.testing.assert_allclose(bottom.get_lines()[0].get_ydata(), forces.condition)
+
+
+def test_the_placement_plot_draws_the_ranking_best_first():
+    import matplotlib
+    matplotlib.use("Agg")
+    ranking = pam.place_actuators(pam.example("park-singh-passive"), [900.0, 3000.0])
+    bars = pam.plot_placement(ranking).axes[0, 0].patches
+    n = len(ranking.candidates)
+    order = ranking.order()
+    np.testing.assert_allclose([b.get_height() for b in bars[:n]], ranking.reduction_db[order])
+    np.testing.assert_allclose([b.get_height() for b in bars[n:]], ranking.coupling_db[order])
